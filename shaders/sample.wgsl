@@ -1,0 +1,35 @@
+// Sampling kernel: canonical points from the scene's sampler, warped by the scene's warp.
+// `canonical_point` and `warp` are generated for the scene (src/gpu/compose.rs), so a
+// pipeline holds only the sampler and warp it draws.
+#import rng
+#import samplers
+#import warps
+
+// Kept in sync with `SampleParams` in src/gpu/sampling.rs.
+struct SampleParams {
+    sampler: SamplerConfig,
+    first_index: vec2<u32>,
+    count: u32,
+    table_len: u32,
+    warp: array<vec4<f32>, 2>,
+}
+
+@group(0) @binding(0) var<uniform> params: SampleParams;
+// One vec4 per sample: (x, y, z, pdf). 1D warps keep the canonical xi in y.
+@group(0) @binding(1) var<storage, read_write> samples: array<vec4<f32>>;
+
+const WORKGROUP_SIZE: u32 = 256u;
+const SAMPLES_PER_INVOCATION: u32 = 8u;
+
+@compute @workgroup_size(256)
+fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) groups: vec3<u32>) {
+    let stride = groups.x * WORKGROUP_SIZE;
+    for (var k = 0u; k < SAMPLES_PER_INVOCATION; k++) {
+        let local = gid.x + k * stride;
+        if local >= params.count {
+            return;
+        }
+        let index = add_u64(params.first_index, local);
+        samples[local] = warp(canonical_point(index));
+    }
+}

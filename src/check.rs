@@ -1,0 +1,199 @@
+//! `warpscope check`: the statistical suite over every warp, run on the GPU.
+
+use crate::gpu::Gpu;
+use crate::gpu::sampling::SamplePipeline;
+use crate::gpu::sweep::sweep;
+use crate::sampling::sampler::CpuSampler;
+use crate::sampling::{Sampler, SamplerConfig};
+use crate::stats::chi2::sidak;
+use crate::stats::suite::{ALPHA, Report, evaluate};
+use crate::warp::{Warp, mirror};
+
+/// One warp under test, and whether the suite must reject it.
+pub struct Case {
+    pub label: String,
+    pub warp: Warp,
+    pub must_fail: bool,
+}
+
+fn case(label: &str, distribution: &str, params: &[&str]) -> Case {
+    let pairs: Vec<String> = params.iter().map(|s| s.to_string()).collect();
+    let warp = Warp::from_cli(distribution, &pairs).expect("built-in check cases are valid");
+    Case {
+        label: label.into(),
+        warp,
+        must_fail: false,
+    }
+}
+
+/// Every warp, with the lecture's parameters, plus the deliberate failure.
+pub fn default_cases() -> Vec<Case> {
+    let mut cases = vec![
+        case("uniform", "uniform", &[]),
+        case("uniform [-2,3]", "uniform", &["a=-2", "b=3"]),
+        case("exponential l=2", "exponential", &["lambda=2"]),
+        case("exponential l=5", "exponential", &["lambda=5"]),
+        case("linear [0,1]", "linear", &[]),
+        case("linear [2,4]", "linear", &["a=2", "b=4"]),
+        case("cosine", "cosine", &[]),
+        case("discrete fair die", "discrete", &["first=1"]),
+        case(
+            "discrete loaded",
+            "discrete",
+            &["weights=[1,0,1,1,1,5,0]", "first=1"],
+        ),
+        case("tabulated gaussian", "tabulated", &[]),
+        case(
+            "tabulated sin2 [0,pi]",
+            "tabulated",
+            &["function=sin2", "a=0", "b=3.14159265", "bins=256"],
+        ),
+        case("product xi, asin", "product", &["x=uniform", "y=cosine"]),
+        case("product sqrt, sqrt", "product", &["x=linear", "y=linear"]),
+        case(
+            "product exp, linear",
+            "product",
+            &["x=exponential", "x.lambda=3", "y=linear", "y.a=2", "y.b=4"],
+        ),
+        case("disk-polar", "disk-polar", &[]),
+        case("disk-concentric", "disk-concentric", &[]),
+        case("sphere", "sphere", &[]),
+        case("hemisphere", "hemisphere", &[]),
+        case("cosine-hemisphere", "cosine-hemisphere", &[]),
+    ];
+    let mut broken = case(
+        "linear [2,4] unnormalized",
+        "linear",
+        &["a=2", "b=4", "normalized=false"],
+    );
+    broken.must_fail = true;
+    cases.push(broken);
+    cases
+}
+
+/// Number of hypothesis tests the suite runs over these cases (for Sidak's correction).
+pub fn test_count(cases: &[Case]) -> usize {
+    cases
+        .iter()
+        .map(|c| {
+            if c.warp.is_1d() && !matches!(c.warp, Warp::Discrete { .. }) {
+                2
+            } else {
+                1
+            }
+        })
+        .sum()
+}
+
+/// Samples a warp on the GPU and runs the suite on them (and the sweep, for 1D warps).
+pub fn check_warp(
+    gpu: &Gpu,
+    warp: &Warp,
+    sampler: Sampler,
+    n: u32,
+    seed: u32,
+    alpha: f64,
+) -> anyhow::Result<Report> {
+    let pipeline = SamplePipeline::new(gpu, warp, sampler)?;
+    let samples = pipeline.generate(gpu, 0, n, n as u64, seed)?;
+    let cpu = CpuSampler::new(
+        sampler,
+        SamplerConfig::new(seed, n as u64, warp.canonical_dims()),
+    );
+    let xi: Vec<[f32; 3]> = (0..n as u64)
+        .map(|i| cpu.point(i, warp.canonical_dims()))
+        .collect();
+    let table = warp.table().unwrap_or_default();
+    let mut report = evaluate(
+        warp,
+        &table,
+        &samples,
+        &xi,
+        &|p| mirror::pdf(warp, &table, p),
+        alpha,
+    );
+    let sweeps: Vec<&Warp> = match warp {
+        Warp::Product(x, y) => vec![x, y],
+        w if w.is_1d() => vec![w],
+        _ => vec![],
+    };
+    for w in sweeps {
+        let s = sweep(gpu, w)?;
+        if !s.passed() {
+            report.problems.push(format!(
+                "sweep of all 2^24 xi through {}: {}",
+                w.name(),
+                s.summary()
+            ));
+        }
+        if report.sweep.as_ref().is_none_or(|r| r.passed()) {
+            report.sweep = Some(s);
+        }
+    }
+    Ok(report)
+}
+
+pub struct Row {
+    pub case: Case,
+    pub report: Report,
+}
+
+impl Row {
+    /// Whether the suite reached the verdict it must: pass, or reject a deliberate failure.
+    pub fn as_required(&self) -> bool {
+        self.report.passed() != self.case.must_fail
+    }
+}
+
+/// Runs every case; `progress` hears about each finished row.
+pub fn run_suite(
+    gpu: &Gpu,
+    cases: Vec<Case>,
+    sampler: Sampler,
+    n: u32,
+    seed: u32,
+    mut progress: impl FnMut(&Row),
+) -> anyhow::Result<Vec<Row>> {
+    let alpha = sidak(ALPHA, test_count(&cases));
+    let mut rows = Vec::new();
+    for case in cases {
+        let report = check_warp(gpu, &case.warp, sampler, n, seed, alpha)?;
+        let row = Row { case, report };
+        progress(&row);
+        rows.push(row);
+    }
+    Ok(rows)
+}
+
+pub fn table_header() -> String {
+    format!(
+        "{:<27} {:>8} {:>10} {:>5} {:>9} {:>9} {:>9} {:>6} {}",
+        "warp", "N", "chi2", "dof", "p", "KS p", "trip err", "sweep", "verdict"
+    )
+}
+
+pub fn table_row(row: &Row) -> String {
+    let r = &row.report;
+    let opt = |x: Option<f64>, f: &dyn Fn(f64) -> String| x.map(f).unwrap_or_else(|| "-".into());
+    let verdict = match (r.passed(), row.case.must_fail) {
+        (true, false) => "PASS".to_string(),
+        (false, true) => format!("REJECTED as it must: {}", r.problems.join("; ")),
+        (true, true) => "FAIL: a broken warp passed".to_string(),
+        (false, false) => format!("FAIL: {}", r.problems.join("; ")),
+    };
+    format!(
+        "{:<27} {:>8} {:>10.2} {:>5} {:>9.3e} {:>9} {:>9} {:>6} {}",
+        row.case.label,
+        r.n,
+        r.chi2.statistic,
+        r.chi2.dof,
+        r.chi2.p_value,
+        opt(r.ks.as_ref().map(|k| k.p_value), &|p| format!("{p:.3e}")),
+        opt(r.round_trip, &|e| format!("{e:.1e}")),
+        r.sweep
+            .as_ref()
+            .map(|s| if s.passed() { "ok" } else { "FAIL" })
+            .unwrap_or("-"),
+        verdict
+    )
+}

@@ -1,0 +1,166 @@
+//! Shader composition: the `#import name` resolver shared by the runtime and the naga
+//! validation test, plus the per-scene generated functions (which sampler, which warp).
+
+use super::{Gpu, GpuError};
+use crate::sampling::Sampler;
+use crate::warp::Warp;
+
+/// Every shader file, embedded at build time: (import name, text).
+pub const SHADER_FILES: &[(&str, &str)] = &[
+    ("rng", include_str!("../../shaders/rng.wgsl")),
+    (
+        "sobol_matrices",
+        include_str!("../../shaders/sobol_matrices.wgsl"),
+    ),
+    ("samplers", include_str!("../../shaders/samplers.wgsl")),
+    ("warps", include_str!("../../shaders/warps.wgsl")),
+    ("sample", include_str!("../../shaders/sample.wgsl")),
+    ("sweep", include_str!("../../shaders/sweep.wgsl")),
+    ("points", include_str!("../../shaders/points.wgsl")),
+];
+
+/// Entry shaders that call per-scene generated functions (`warp`, `canonical_point`).
+pub const NEEDS_GENERATED: &[&str] = &["sample", "sweep"];
+
+pub fn shader_text(name: &str) -> Result<&'static str, GpuError> {
+    SHADER_FILES
+        .iter()
+        .find(|(n, _)| *n == name)
+        .map(|(_, text)| *text)
+        .ok_or_else(|| GpuError::Shader {
+            name: name.into(),
+            message: "no such shader file".into(),
+        })
+}
+
+/// Inlines `#import` lines depth-first, each file once.
+pub fn resolve_imports(entry: &str) -> Result<String, GpuError> {
+    fn visit(name: &str, seen: &mut Vec<String>, out: &mut String) -> Result<(), GpuError> {
+        if seen.iter().any(|s| s == name) {
+            return Ok(());
+        }
+        seen.push(name.into());
+        for line in shader_text(name)?.lines() {
+            match line.trim().strip_prefix("#import ") {
+                Some(import) => visit(import.trim(), seen, out)?,
+                None => {
+                    out.push_str(line);
+                    out.push('\n');
+                }
+            }
+        }
+        Ok(())
+    }
+    let mut out = String::new();
+    visit(entry, &mut Vec::new(), &mut out)?;
+    Ok(out)
+}
+
+/// The generated `canonical_point(index) -> vec3<f32>` for a sampler and dimension count.
+pub fn canonical_point_fn(sampler: Sampler, dims: u32) -> String {
+    let f = sampler.wgsl_fn();
+    let coord = |d: u32| {
+        if d < dims {
+            format!("{f}(index, {d}u, cfg)")
+        } else {
+            "0.0".into()
+        }
+    };
+    format!(
+        "fn canonical_point(index: vec2<u32>) -> vec3<f32> {{\n    let cfg = params.sampler;\n    \
+         return vec3<f32>({}, {}, {});\n}}\n",
+        coord(0),
+        coord(1),
+        coord(2)
+    )
+}
+
+/// Full source of the sampling kernel for a warp and sampler.
+pub fn sample_kernel_source(warp: &Warp, sampler: Sampler) -> Result<String, GpuError> {
+    Ok(format!(
+        "{}\n// ---- generated for this scene ----\n{}\n{}",
+        resolve_imports("sample")?,
+        canonical_point_fn(sampler, warp.canonical_dims()),
+        warp.wgsl_warp_fn()
+    ))
+}
+
+/// Full source of the sweep kernel for a 1D warp.
+pub fn sweep_kernel_source(warp: &Warp) -> Result<String, GpuError> {
+    Ok(format!(
+        "{}\n// ---- generated for this warp ----\n{}",
+        resolve_imports("sweep")?,
+        warp.wgsl_warp_fn()
+    ))
+}
+
+/// Parses and validates WGSL with naga, reporting errors with line and column.
+pub fn validate(name: &str, source: &str) -> Result<naga::Module, GpuError> {
+    let module = naga::front::wgsl::parse_str(source).map_err(|e| GpuError::Shader {
+        name: name.into(),
+        message: e.emit_to_string(source),
+    })?;
+    naga::valid::Validator::new(
+        naga::valid::ValidationFlags::all(),
+        naga::valid::Capabilities::default(),
+    )
+    .validate(&module)
+    .map_err(|e| GpuError::Shader {
+        name: name.into(),
+        message: e.emit_to_string(source),
+    })?;
+    Ok(module)
+}
+
+/// Validates with naga first, so a bad shader never reaches the driver.
+pub fn create_shader_module(
+    gpu: &Gpu,
+    name: &str,
+    source: &str,
+) -> Result<wgpu::ShaderModule, GpuError> {
+    validate(name, source)?;
+    gpu.checked(|| {
+        gpu.device
+            .create_shader_module(wgpu::ShaderModuleDescriptor {
+                label: Some(name),
+                source: wgpu::ShaderSource::Wgsl(source.into()),
+            })
+    })
+}
+
+/// The bind group layout every warp kernel shares: 0 uniform parameters, 1 read-write
+/// output, 2 the warp's table (kept even when a warp leaves it unused).
+pub fn warp_kernel_layout(gpu: &Gpu) -> wgpu::PipelineLayout {
+    let entry = |binding, ty| wgpu::BindGroupLayoutEntry {
+        binding,
+        visibility: wgpu::ShaderStages::COMPUTE,
+        ty,
+        count: None,
+    };
+    let storage = |read_only| wgpu::BindingType::Buffer {
+        ty: wgpu::BufferBindingType::Storage { read_only },
+        has_dynamic_offset: false,
+        min_binding_size: None,
+    };
+    let uniform = wgpu::BindingType::Buffer {
+        ty: wgpu::BufferBindingType::Uniform,
+        has_dynamic_offset: false,
+        min_binding_size: None,
+    };
+    let group = gpu
+        .device
+        .create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("warp kernel"),
+            entries: &[
+                entry(0, uniform),
+                entry(1, storage(false)),
+                entry(2, storage(true)),
+            ],
+        });
+    gpu.device
+        .create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("warp kernel"),
+            bind_group_layouts: &[Some(&group)],
+            immediate_size: 0,
+        })
+}

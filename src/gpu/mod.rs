@@ -1,0 +1,119 @@
+//! GPU access: adapter choice, shader composition, and the compute kernels. Kernels take a
+//! [`Gpu`] (device and queue) and never create their own, so tests and the window share one.
+
+pub mod compose;
+pub mod readback;
+pub mod sampling;
+pub mod sweep;
+
+use thiserror::Error;
+
+#[derive(Debug, Error)]
+pub enum GpuError {
+    #[error(
+        "no GPU adapter found (install a Vulkan driver; on Debian: apt-get install mesa-vulkan-drivers)"
+    )]
+    NoAdapter,
+    #[error("WGPU_ADAPTER_NAME={wanted} matches no adapter; available: {available}")]
+    NoMatchingAdapter { wanted: String, available: String },
+    #[error("could not open the GPU device: {0}")]
+    Device(#[from] wgpu::RequestDeviceError),
+    #[error("shader {name}: {message}")]
+    Shader { name: String, message: String },
+    #[error("GPU validation error: {0}")]
+    Validation(String),
+    #[error("reading back from the GPU failed: {0}")]
+    Readback(String),
+}
+
+/// A device and queue with the adapter that made them.
+pub struct Gpu {
+    pub device: wgpu::Device,
+    pub queue: wgpu::Queue,
+    pub info: wgpu::AdapterInfo,
+    pub limits: wgpu::Limits,
+}
+
+impl Gpu {
+    /// Opens the best adapter: `WGPU_ADAPTER_NAME` (substring) and `WGPU_BACKEND` are obeyed,
+    /// otherwise discrete before integrated before software.
+    pub fn new() -> Result<Gpu, GpuError> {
+        pollster::block_on(Self::new_async())
+    }
+
+    async fn new_async() -> Result<Gpu, GpuError> {
+        let mut desc = wgpu::InstanceDescriptor::new_without_display_handle_from_env();
+        if std::env::var_os("WGPU_BACKEND").is_none() {
+            desc.backends = wgpu::Backends::PRIMARY;
+        }
+        let instance = wgpu::Instance::new(desc);
+        let adapters = instance.enumerate_adapters(wgpu::Backends::all()).await;
+        let adapter = match std::env::var("WGPU_ADAPTER_NAME") {
+            Ok(wanted) => {
+                let names: Vec<String> = adapters.iter().map(|a| a.get_info().name).collect();
+                let lower = wanted.to_lowercase();
+                adapters
+                    .into_iter()
+                    .find(|a| a.get_info().name.to_lowercase().contains(&lower))
+                    .ok_or(GpuError::NoMatchingAdapter {
+                        wanted,
+                        available: names.join(", "),
+                    })?
+            }
+            Err(_) => {
+                let rank = |a: &wgpu::Adapter| match a.get_info().device_type {
+                    wgpu::DeviceType::DiscreteGpu => 0,
+                    wgpu::DeviceType::IntegratedGpu => 1,
+                    wgpu::DeviceType::VirtualGpu => 2,
+                    wgpu::DeviceType::Cpu => 3,
+                    wgpu::DeviceType::Other => 4,
+                };
+                adapters
+                    .into_iter()
+                    .min_by_key(rank)
+                    .ok_or(GpuError::NoAdapter)?
+            }
+        };
+        let info = adapter.get_info();
+        let adapter_limits = adapter.limits();
+        let limits = wgpu::Limits {
+            max_storage_buffer_binding_size: adapter_limits.max_storage_buffer_binding_size,
+            max_buffer_size: adapter_limits.max_buffer_size,
+            max_compute_workgroups_per_dimension: adapter_limits
+                .max_compute_workgroups_per_dimension,
+            ..wgpu::Limits::default()
+        };
+        let (device, queue) = adapter
+            .request_device(&wgpu::DeviceDescriptor {
+                label: Some("warpscope"),
+                required_features: wgpu::Features::empty(),
+                required_limits: limits.clone(),
+                ..Default::default()
+            })
+            .await?;
+        Ok(Gpu {
+            device,
+            queue,
+            info,
+            limits,
+        })
+    }
+
+    /// A short adapter description such as `llvmpipe (LLVM 15.0.6, 256 bits) (Vulkan, Cpu)`.
+    pub fn describe(&self) -> String {
+        format!(
+            "{} ({:?}, {:?})",
+            self.info.name, self.info.backend, self.info.device_type
+        )
+    }
+
+    /// Runs `f`, turning any wgpu validation error it raised into a [`GpuError`].
+    pub fn checked<T>(&self, f: impl FnOnce() -> T) -> Result<T, GpuError> {
+        let scope = self.device.push_error_scope(wgpu::ErrorFilter::Validation);
+        let value = f();
+        match pollster::block_on(scope.pop()) {
+            Some(err) => Err(GpuError::Validation(err.to_string())),
+            None => Ok(value),
+        }
+    }
+}

@@ -1,0 +1,208 @@
+//! The sampling kernel: canonical points from a sampler, warped, written as (x, y, z, pdf)
+//! per sample into a storage buffer. Many samples per invocation, no per-sample readback.
+
+use super::compose::{create_shader_module, sample_kernel_source, warp_kernel_layout};
+use super::readback::read_buffer;
+use super::{Gpu, GpuError};
+use crate::sampling::{Sampler, SamplerConfig};
+use crate::warp::Warp;
+
+/// Kept in sync with `SampleParams` in shaders/sample.wgsl.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, bytemuck::Pod, bytemuck::Zeroable)]
+pub struct SampleParams {
+    pub sampler: SamplerConfig,
+    pub first_index: [u32; 2],
+    pub count: u32,
+    pub table_len: u32,
+    pub warp: [f32; 8],
+}
+const _: () = assert!(std::mem::size_of::<SampleParams>() == 64);
+
+pub const WORKGROUP_SIZE: u32 = 256;
+pub const SAMPLES_PER_INVOCATION: u32 = 8;
+/// Bytes per sample in the output buffer: vec4<f32>.
+pub const SAMPLE_BYTES: u64 = 16;
+
+/// A storage buffer of samples, reusable across batches.
+pub struct SampleBuffer {
+    pub buffer: wgpu::Buffer,
+    pub capacity: u32,
+}
+
+impl SampleBuffer {
+    pub fn new(gpu: &Gpu, capacity: u32) -> SampleBuffer {
+        let buffer = gpu.device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("samples"),
+            size: capacity.max(1) as u64 * SAMPLE_BYTES,
+            usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC,
+            mapped_at_creation: false,
+        });
+        SampleBuffer { buffer, capacity }
+    }
+}
+
+/// The compute pipeline for one warp and one sampler.
+pub struct SamplePipeline {
+    pub warp: Warp,
+    pub sampler: Sampler,
+    pipeline: wgpu::ComputePipeline,
+    params: wgpu::Buffer,
+    table: wgpu::Buffer,
+    table_len: u32,
+}
+
+/// Largest batch one dispatch may write, given the device limits.
+pub fn max_batch(gpu: &Gpu) -> u32 {
+    let by_binding = gpu.limits.max_storage_buffer_binding_size as u64 / SAMPLE_BYTES;
+    let by_groups = gpu.limits.max_compute_workgroups_per_dimension as u64
+        * (WORKGROUP_SIZE * SAMPLES_PER_INVOCATION) as u64;
+    by_binding.min(by_groups).min(1 << 24) as u32
+}
+
+/// Uploads a warp's CDF table (a one-entry placeholder for warps without one).
+pub fn table_buffer(gpu: &Gpu, warp: &Warp) -> (wgpu::Buffer, u32) {
+    use wgpu::util::DeviceExt;
+    let table = warp.table().unwrap_or_else(|| vec![1.0]);
+    let buffer = gpu
+        .device
+        .create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some("warp table"),
+            contents: bytemuck::cast_slice(&table),
+            usage: wgpu::BufferUsages::STORAGE,
+        });
+    (buffer, table.len() as u32)
+}
+
+impl SamplePipeline {
+    pub fn new(gpu: &Gpu, warp: &Warp, sampler: Sampler) -> Result<SamplePipeline, GpuError> {
+        let source = sample_kernel_source(warp, sampler)?;
+        let label = format!("sample {} / {}", warp.name(), sampler.name());
+        let module = create_shader_module(gpu, &label, &source)?;
+        let layout = warp_kernel_layout(gpu);
+        let pipeline = gpu.checked(|| {
+            gpu.device
+                .create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
+                    label: Some(&label),
+                    layout: Some(&layout),
+                    module: &module,
+                    entry_point: Some("main"),
+                    compilation_options: Default::default(),
+                    cache: None,
+                })
+        })?;
+        let params = gpu.device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("sample params"),
+            size: std::mem::size_of::<SampleParams>() as u64,
+            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        let (table, table_len) = table_buffer(gpu, warp);
+        Ok(SamplePipeline {
+            warp: warp.clone(),
+            sampler,
+            pipeline,
+            params,
+            table,
+            table_len,
+        })
+    }
+
+    /// Records one dispatch writing samples first..first+count of an N-sample run into `out`.
+    /// The parameters are written at once, so submit before the next call.
+    pub fn encode(
+        &self,
+        gpu: &Gpu,
+        encoder: &mut wgpu::CommandEncoder,
+        out: &SampleBuffer,
+        first: u64,
+        count: u32,
+        total: u64,
+        seed: u32,
+    ) {
+        assert!(count <= out.capacity, "batch larger than its buffer");
+        let params = SampleParams {
+            sampler: SamplerConfig::new(seed, total, self.warp.canonical_dims()),
+            first_index: crate::sampling::rng::split_index(first),
+            count,
+            table_len: self.table_len,
+            warp: self.warp.gpu_params(),
+        };
+        gpu.queue
+            .write_buffer(&self.params, 0, bytemuck::bytes_of(&params));
+        let bind_group = gpu.device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("sample bindings"),
+            layout: &self.pipeline.get_bind_group_layout(0),
+            entries: &[
+                wgpu::BindGroupEntry {
+                    binding: 0,
+                    resource: self.params.as_entire_binding(),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 1,
+                    resource: out.buffer.as_entire_binding(),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 2,
+                    resource: self.table.as_entire_binding(),
+                },
+            ],
+        });
+        let per_group = WORKGROUP_SIZE * SAMPLES_PER_INVOCATION;
+        let mut pass = encoder.begin_compute_pass(&Default::default());
+        pass.set_pipeline(&self.pipeline);
+        pass.set_bind_group(0, &bind_group, &[]);
+        pass.dispatch_workgroups(count.div_ceil(per_group).max(1), 1, 1);
+    }
+
+    /// Runs one batch and submits it.
+    pub fn run(
+        &self,
+        gpu: &Gpu,
+        out: &SampleBuffer,
+        first: u64,
+        count: u32,
+        total: u64,
+        seed: u32,
+    ) {
+        let mut encoder = gpu.device.create_command_encoder(&Default::default());
+        self.encode(gpu, &mut encoder, out, first, count, total, seed);
+        gpu.queue.submit([encoder.finish()]);
+    }
+
+    /// Generates samples first..first+count and reads them back.
+    pub fn generate(
+        &self,
+        gpu: &Gpu,
+        first: u64,
+        count: u32,
+        total: u64,
+        seed: u32,
+    ) -> Result<Vec<[f32; 4]>, GpuError> {
+        let out = SampleBuffer::new(gpu, count);
+        gpu.checked(|| self.run(gpu, &out, first, count, total, seed))?;
+        let bytes = read_buffer(gpu, &out.buffer, count as u64 * SAMPLE_BYTES)?;
+        Ok(bytemuck::cast_slice(&bytes).to_vec())
+    }
+
+    /// Generates all N samples in batches, calling `sink` with each batch in order.
+    pub fn generate_all(
+        &self,
+        gpu: &Gpu,
+        total: u64,
+        seed: u32,
+        mut sink: impl FnMut(u64, &[[f32; 4]]) -> anyhow::Result<()>,
+    ) -> anyhow::Result<()> {
+        let batch = max_batch(gpu).min(total.max(1) as u32);
+        let out = SampleBuffer::new(gpu, batch);
+        let mut first = 0u64;
+        while first < total {
+            let count = (total - first).min(batch as u64) as u32;
+            gpu.checked(|| self.run(gpu, &out, first, count, total, seed))?;
+            let bytes = read_buffer(gpu, &out.buffer, count as u64 * SAMPLE_BYTES)?;
+            sink(first, bytemuck::cast_slice(&bytes))?;
+            first += count as u64;
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,176 @@
+//! The exhaustive sweep: all 2^24 canonical values through a 1D warp on the GPU.
+
+use super::compose::{create_shader_module, sweep_kernel_source, warp_kernel_layout};
+use super::readback::read_buffer;
+use super::sampling::table_buffer;
+use super::{Gpu, GpuError};
+use crate::warp::Warp;
+use wgpu::util::DeviceExt;
+
+/// Kept in sync with `SweepParams` in shaders/sweep.wgsl.
+#[repr(C)]
+#[derive(Clone, Copy, bytemuck::Pod, bytemuck::Zeroable)]
+struct SweepParams {
+    domain_lo: f32,
+    domain_hi: f32,
+    table_len: u32,
+    _pad: u32,
+    warp: [f32; 8],
+}
+
+/// Kept in sync with `SweepCounts` in shaders/sweep.wgsl.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, bytemuck::Pod, bytemuck::Zeroable)]
+struct SweepCounts {
+    nan: u32,
+    inf: u32,
+    outside: u32,
+    bad_pdf: u32,
+    zero_pdf: u32,
+    first_failure: u32,
+    min_key: u32,
+    max_key: u32,
+}
+
+pub const SWEEP_SIZE: u32 = 1 << 24;
+const XI_PER_INVOCATION: u32 = 16;
+
+/// What the sweep found.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SweepReport {
+    pub nan: u32,
+    pub inf: u32,
+    pub outside: u32,
+    pub bad_pdf: u32,
+    /// xi whose sample has density exactly zero (edges such as x = 0 for p = 2x).
+    pub zero_pdf: u32,
+    /// The smallest xi that failed any check.
+    pub first_failure: Option<f32>,
+    pub min: f32,
+    pub max: f32,
+}
+
+impl SweepReport {
+    pub fn passed(&self) -> bool {
+        self.nan == 0 && self.inf == 0 && self.outside == 0 && self.bad_pdf == 0
+    }
+
+    pub fn summary(&self) -> String {
+        if self.passed() {
+            return "ok".into();
+        }
+        let mut parts = Vec::new();
+        for (n, what) in [
+            (self.nan, "NaN"),
+            (self.inf, "Inf"),
+            (self.outside, "outside"),
+            (self.bad_pdf, "pdf<0 or NaN"),
+        ] {
+            if n > 0 {
+                parts.push(format!("{n} {what}"));
+            }
+        }
+        if let Some(xi) = self.first_failure {
+            parts.push(format!("first at xi={xi}"));
+        }
+        parts.join(", ")
+    }
+}
+
+fn from_key(key: u32) -> f32 {
+    f32::from_bits(if key & 0x8000_0000 != 0 {
+        key & 0x7fff_ffff
+    } else {
+        !key
+    })
+}
+
+/// Sweeps every xi = k 2^-24 through a 1D warp, checking against its closed domain.
+pub fn sweep(gpu: &Gpu, warp: &Warp) -> Result<SweepReport, GpuError> {
+    assert!(warp.is_1d(), "the sweep covers 1D warps");
+    let source = sweep_kernel_source(warp)?;
+    let module = create_shader_module(gpu, &format!("sweep {}", warp.name()), &source)?;
+    let (lo, hi) = warp.domain().bounds();
+    let (table, table_len) = table_buffer(gpu, warp);
+    let params = SweepParams {
+        domain_lo: lo as f32,
+        domain_hi: hi as f32,
+        table_len,
+        _pad: 0,
+        warp: warp.gpu_params(),
+    };
+    let initial = SweepCounts {
+        first_failure: u32::MAX,
+        min_key: u32::MAX,
+        ..bytemuck::Zeroable::zeroed()
+    };
+    let layout = warp_kernel_layout(gpu);
+    gpu.checked(|| {
+        let params = gpu
+            .device
+            .create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some("sweep params"),
+                contents: bytemuck::bytes_of(&params),
+                usage: wgpu::BufferUsages::UNIFORM,
+            });
+        let counts = gpu
+            .device
+            .create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some("sweep counts"),
+                contents: bytemuck::bytes_of(&initial),
+                usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC,
+            });
+        let pipeline = gpu
+            .device
+            .create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
+                label: Some("sweep"),
+                layout: Some(&layout),
+                module: &module,
+                entry_point: Some("main"),
+                compilation_options: Default::default(),
+                cache: None,
+            });
+        let bind_group = gpu.device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("sweep bindings"),
+            layout: &pipeline.get_bind_group_layout(0),
+            entries: &[
+                wgpu::BindGroupEntry {
+                    binding: 0,
+                    resource: params.as_entire_binding(),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 1,
+                    resource: counts.as_entire_binding(),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 2,
+                    resource: table.as_entire_binding(),
+                },
+            ],
+        });
+        let mut encoder = gpu.device.create_command_encoder(&Default::default());
+        {
+            let mut pass = encoder.begin_compute_pass(&Default::default());
+            pass.set_pipeline(&pipeline);
+            pass.set_bind_group(0, &bind_group, &[]);
+            pass.dispatch_workgroups(SWEEP_SIZE / (256 * XI_PER_INVOCATION), 1, 1);
+        }
+        gpu.queue.submit([encoder.finish()]);
+        counts
+    })
+    .and_then(|counts| {
+        let bytes = read_buffer(gpu, &counts, std::mem::size_of::<SweepCounts>() as u64)?;
+        let c: SweepCounts = bytemuck::pod_read_unaligned(&bytes);
+        Ok(SweepReport {
+            nan: c.nan,
+            inf: c.inf,
+            outside: c.outside,
+            bad_pdf: c.bad_pdf,
+            zero_pdf: c.zero_pdf,
+            first_failure: (c.first_failure != u32::MAX)
+                .then(|| c.first_failure as f32 / SWEEP_SIZE as f32),
+            min: from_key(c.min_key),
+            max: from_key(c.max_key),
+        })
+    })
+}

@@ -1,0 +1,11 @@
+//! warpscope: see and measure Monte Carlo sampling. Canonical random numbers are warped
+//! through inverse CDFs on the GPU, validated statistically, drawn and exported.
+
+pub mod check;
+pub mod export;
+pub mod gpu;
+pub mod sampling;
+pub mod stats;
+pub mod warp;
+
+pub const VERSION: &str = env!("CARGO_PKG_VERSION");

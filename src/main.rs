@@ -1,0 +1,214 @@
+//! The `warpscope` command line.
+
+use anyhow::{Context, bail};
+use clap::{Parser, Subcommand};
+use std::path::PathBuf;
+use std::process::ExitCode;
+use warpscope::check::{default_cases, run_suite, table_header, table_row};
+use warpscope::export::SampleWriter;
+use warpscope::gpu::Gpu;
+use warpscope::gpu::sampling::SamplePipeline;
+use warpscope::sampling::Sampler;
+use warpscope::warp::{Function, Warp, distribution_specs};
+
+#[derive(Parser)]
+#[command(
+    name = "warpscope",
+    version,
+    about = "See and measure Monte Carlo sampling on the GPU"
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Option<Command>,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Draw samples from a distribution or a scene and write them as .npy or .csv.
+    Sample(SampleArgs),
+    /// Run the statistical suite over every warp; exit code 0 only if all pass.
+    Check(CheckArgs),
+    /// List distributions, samplers and scenes with their parameters.
+    List {
+        /// Print the generated shaders/sobol_matrices.wgsl instead.
+        #[arg(long, hide = true)]
+        sobol_wgsl: bool,
+    },
+}
+
+#[derive(clap::Args)]
+struct SampleArgs {
+    /// Distribution name (see `warpscope list`).
+    distribution: Option<String>,
+    /// Distribution parameter as name=value (repeatable).
+    #[arg(long = "param", short = 'p', value_name = "NAME=VALUE")]
+    params: Vec<String>,
+    /// Number of samples (accepts 1e6).
+    #[arg(long, short = 'n', value_parser = parse_count)]
+    n: Option<u64>,
+    #[arg(long)]
+    seed: Option<u32>,
+    #[arg(long, value_enum)]
+    sampler: Option<Sampler>,
+    /// Output file: .npy or .csv.
+    #[arg(long, short = 'o')]
+    out: PathBuf,
+}
+
+#[derive(clap::Args)]
+struct CheckArgs {
+    /// Samples per warp.
+    #[arg(long, short = 'n', default_value = "1000000", value_parser = parse_count)]
+    n: u64,
+    #[arg(long, default_value_t = 1)]
+    seed: u32,
+    #[arg(long, value_enum, default_value = "independent")]
+    sampler: Sampler,
+}
+
+/// Parses counts such as 1000000, 1e6 or 2^20.
+fn parse_count(text: &str) -> Result<u64, String> {
+    let bad = || format!("'{text}' is not a sample count (try 1000000, 1e6 or 2^20)");
+    if let Some((base, exp)) = text.split_once('^') {
+        let (b, e): (u64, u32) = (
+            base.parse().map_err(|_| bad())?,
+            exp.parse().map_err(|_| bad())?,
+        );
+        return b.checked_pow(e).ok_or_else(bad);
+    }
+    if let Ok(n) = text.parse::<u64>() {
+        return Ok(n);
+    }
+    let x: f64 = text.parse().map_err(|_| bad())?;
+    if !(x.is_finite() && x >= 0.0 && x.fract() == 0.0 && x < 1.8e19) {
+        return Err(bad());
+    }
+    Ok(x as u64)
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    match run(cli) {
+        Ok(code) => code,
+        Err(err) => {
+            eprintln!("error: {err:#}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+fn run(cli: Cli) -> anyhow::Result<ExitCode> {
+    match cli.command {
+        None => bail!("no command given; try `warpscope --help`"),
+        Some(Command::Sample(args)) => sample(args),
+        Some(Command::Check(args)) => check(args),
+        Some(Command::List { sobol_wgsl }) => {
+            if sobol_wgsl {
+                print!("{}", warpscope::sampling::sobol::sobol_matrices_wgsl());
+            } else {
+                list();
+            }
+            Ok(ExitCode::SUCCESS)
+        }
+    }
+}
+
+fn sample(args: SampleArgs) -> anyhow::Result<ExitCode> {
+    let Some(distribution) = args.distribution else {
+        bail!("name a distribution (see `warpscope list`)");
+    };
+    let warp = Warp::from_cli(&distribution, &args.params)?;
+    let n = args.n.unwrap_or(100_000);
+    let seed = args.seed.unwrap_or(0);
+    let sampler = args.sampler.unwrap_or(Sampler::Independent);
+    write_samples(&warp, sampler, n, seed, &args.out)?;
+    Ok(ExitCode::SUCCESS)
+}
+
+fn write_samples(
+    warp: &Warp,
+    sampler: Sampler,
+    n: u64,
+    seed: u32,
+    out: &std::path::Path,
+) -> anyhow::Result<()> {
+    if n == 0 {
+        bail!("--n must be at least 1");
+    }
+    if n > sampler.max_count() {
+        bail!(
+            "the {} sampler indexes 32-bit: N must be at most {}",
+            sampler.name(),
+            sampler.max_count()
+        );
+    }
+    let gpu = Gpu::new()?;
+    let pipeline = SamplePipeline::new(&gpu, warp, sampler)?;
+    let mut writer = SampleWriter::create(out, n, warp.dims() as usize)?;
+    let loud = n >= 1 << 24;
+    pipeline.generate_all(&gpu, n, seed, |first, batch| {
+        writer.write(batch)?;
+        if loud {
+            eprint!(
+                "\r{:.0}% of {n} samples",
+                100.0 * (first + batch.len() as u64) as f64 / n as f64
+            );
+        }
+        Ok(())
+    })?;
+    if loud {
+        eprintln!();
+    }
+    writer.finish()?;
+    eprintln!(
+        "wrote {n} samples of {} ({} sampler, seed {seed}) to {}",
+        warp.describe(),
+        sampler.name(),
+        out.display()
+    );
+    Ok(())
+}
+
+fn check(args: CheckArgs) -> anyhow::Result<ExitCode> {
+    let n = u32::try_from(args.n)
+        .ok()
+        .filter(|n| *n >= 100)
+        .context("--n must be from 100 to 4294967295")?;
+    let gpu = Gpu::new()?;
+    println!("adapter: {}", gpu.describe());
+    println!(
+        "sampler: {}, seed {}, significance 0.01 over all tests (Sidak)",
+        args.sampler.name(),
+        args.seed
+    );
+    println!("{}", table_header());
+    let rows = run_suite(&gpu, default_cases(), args.sampler, n, args.seed, |row| {
+        println!("{}", table_row(row))
+    })?;
+    let failed = rows.iter().filter(|r| !r.as_required()).count();
+    if failed == 0 {
+        println!("all {} warps behave as required", rows.len());
+        Ok(ExitCode::SUCCESS)
+    } else {
+        println!("{failed} of {} warps failed", rows.len());
+        Ok(ExitCode::FAILURE)
+    }
+}
+
+fn list() {
+    println!("distributions (warpscope sample NAME --param name=value):");
+    for (name, about, params) in distribution_specs() {
+        println!("  {name:<18} {about}");
+        for p in params {
+            println!("      {:<11} default {:<14} {}", p.name, p.default, p.range);
+        }
+    }
+    println!("\nfunctions for `tabulated` (--param function=NAME):");
+    for f in Function::ALL {
+        println!("  {:<18} {}", f.name(), f.formula());
+    }
+    println!("\nsamplers (--sampler NAME):");
+    for s in Sampler::ALL {
+        println!("  {:<18} {}", s.name(), s.description());
+    }
+}

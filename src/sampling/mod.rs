@@ -1,0 +1,8 @@
+//! Canonical random numbers in [0,1)^d: the counter-based generator and the samplers
+//! built on it. CPU mirrors of `shaders/rng.wgsl` and `shaders/samplers.wgsl`.
+
+pub mod rng;
+pub mod sampler;
+pub mod sobol;
+
+pub use sampler::{Sampler, SamplerConfig};

@@ -1,0 +1,317 @@
+//! Samplers: where canonical points come from. Mirror of `shaders/samplers.wgsl`.
+
+use super::rng::{ONE_MINUS_EPSILON, hash_u32, rng_xi, split_index, xi_from_bits};
+use super::sobol::{SOBOL_DIMS, sobol_matrices};
+use serde::{Deserialize, Serialize};
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize, clap::ValueEnum)]
+#[serde(rename_all = "kebab-case")]
+pub enum Sampler {
+    Independent,
+    Grid,
+    Stratified,
+    LatinHypercube,
+    Halton,
+    Sobol,
+}
+
+impl Sampler {
+    pub const ALL: [Sampler; 6] = [
+        Sampler::Independent,
+        Sampler::Grid,
+        Sampler::Stratified,
+        Sampler::LatinHypercube,
+        Sampler::Halton,
+        Sampler::Sobol,
+    ];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Sampler::Independent => "independent",
+            Sampler::Grid => "grid",
+            Sampler::Stratified => "stratified",
+            Sampler::LatinHypercube => "latin-hypercube",
+            Sampler::Halton => "halton",
+            Sampler::Sobol => "sobol",
+        }
+    }
+
+    pub fn description(self) -> &'static str {
+        match self {
+            Sampler::Independent => "independent uniform xi from the counter-based hash",
+            Sampler::Grid => "cell centres of a regular grid, floor(N^(1/d)) cells per axis",
+            Sampler::Stratified => "one jittered sample per grid cell",
+            Sampler::LatinHypercube => "one sample per 1/N slab in every dimension",
+            Sampler::Halton => "radical inverses in prime bases 2, 3, 5, ... (up to 8 dims)",
+            Sampler::Sobol => "Owen-scrambled Sobol, hash-based (up to 8 dims)",
+        }
+    }
+
+    /// The WGSL function implementing this sampler in `shaders/samplers.wgsl`.
+    pub fn wgsl_fn(self) -> &'static str {
+        match self {
+            Sampler::Independent => "sample_independent",
+            Sampler::Grid => "sample_grid",
+            Sampler::Stratified => "sample_stratified",
+            Sampler::LatinHypercube => "sample_latin_hypercube",
+            Sampler::Halton => "sample_halton",
+            Sampler::Sobol => "sample_sobol",
+        }
+    }
+
+    /// Whether sample `i` depends on the total count N (so N must fit the 32-bit index).
+    pub fn depends_on_count(self) -> bool {
+        matches!(
+            self,
+            Sampler::Grid | Sampler::Stratified | Sampler::LatinHypercube
+        )
+    }
+
+    /// Samplers that index with the low 32 bits of the sample index.
+    pub fn max_count(self) -> u64 {
+        match self {
+            Sampler::Independent => u64::MAX,
+            _ => u32::MAX as u64,
+        }
+    }
+
+    pub fn max_dims(self) -> u32 {
+        match self {
+            Sampler::Halton | Sampler::Sobol => SOBOL_DIMS as u32,
+            _ => 32,
+        }
+    }
+}
+
+/// Kept in sync with `SamplerConfig` in shaders/samplers.wgsl.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, PartialEq, bytemuck::Pod, bytemuck::Zeroable)]
+pub struct SamplerConfig {
+    pub seed: u32,
+    pub count: u32,
+    pub cells_per_axis: u32,
+    pub dims: u32,
+}
+
+impl SamplerConfig {
+    pub fn new(seed: u32, count: u64, dims: u32) -> Self {
+        let count32 = count.min(u32::MAX as u64) as u32;
+        Self {
+            seed,
+            count: count32.max(1),
+            cells_per_axis: cells_per_axis(count, dims),
+            dims,
+        }
+    }
+}
+
+/// floor(N^(1/d)), exact for perfect powers, at least 1.
+pub fn cells_per_axis(count: u64, dims: u32) -> u32 {
+    let count = count.min(u32::MAX as u64).max(1);
+    let mut n = (count as f64).powf(1.0 / dims.max(1) as f64).round() as u64;
+    while n > 1 && n.pow(dims) > count {
+        n -= 1;
+    }
+    while (n + 1).checked_pow(dims).is_some_and(|p| p <= count) {
+        n += 1;
+    }
+    n.max(1) as u32
+}
+
+fn grid_cell(index: u32, dim: u32, cfg: &SamplerConfig) -> u32 {
+    let mut cell = index;
+    for _ in 0..dim {
+        cell /= cfg.cells_per_axis;
+    }
+    cell % cfg.cells_per_axis
+}
+
+/// Kensler's permutation of [0, n), as in the shader.
+pub fn permute(i_in: u32, n: u32, p: u32) -> u32 {
+    let mut w = n - 1;
+    w |= w >> 1;
+    w |= w >> 2;
+    w |= w >> 4;
+    w |= w >> 8;
+    w |= w >> 16;
+    let mut i = i_in;
+    loop {
+        i ^= p;
+        i = i.wrapping_mul(0xe170893d);
+        i ^= p >> 16;
+        i ^= (i & w) >> 4;
+        i ^= p >> 8;
+        i = i.wrapping_mul(0x0929eb3f);
+        i ^= p >> 23;
+        i ^= (i & w) >> 1;
+        i = i.wrapping_mul(1 | (p >> 27));
+        i = i.wrapping_mul(0x6935fa69);
+        i ^= (i & w) >> 11;
+        i = i.wrapping_mul(0x74dcb303);
+        i ^= (i & w) >> 2;
+        i = i.wrapping_mul(0x9e501cc3);
+        i ^= (i & w) >> 2;
+        i = i.wrapping_mul(0xc860a3df);
+        i &= w;
+        i ^= i >> 5;
+        if i < n {
+            break;
+        }
+    }
+    i.wrapping_add(p) % n
+}
+
+const HALTON_BASES: [u32; 8] = [2, 3, 5, 7, 11, 13, 17, 19];
+
+fn laine_karras_permutation(x_in: u32, seed: u32) -> u32 {
+    let mut x = x_in.wrapping_add(seed);
+    x ^= x.wrapping_mul(0x6c50b47c);
+    x ^= x.wrapping_mul(0xb82f1e52);
+    x ^= x.wrapping_mul(0xc7afe638);
+    x ^= x.wrapping_mul(0x8d22f6e6);
+    x
+}
+
+fn nested_uniform_scramble(x: u32, seed: u32) -> u32 {
+    laine_karras_permutation(x.reverse_bits(), seed).reverse_bits()
+}
+
+/// Evaluates samplers on the CPU, exactly as the shaders do.
+pub struct CpuSampler {
+    pub sampler: Sampler,
+    pub cfg: SamplerConfig,
+    sobol: Vec<u32>,
+}
+
+impl CpuSampler {
+    pub fn new(sampler: Sampler, cfg: SamplerConfig) -> Self {
+        Self {
+            sampler,
+            cfg,
+            sobol: sobol_matrices(),
+        }
+    }
+
+    /// Integer bits of the Owen-scrambled Sobol point (top 24 become xi).
+    pub fn sobol_bits(&self, index: u32, dim: u32) -> u32 {
+        let seed = self.cfg.seed;
+        let shuffled = nested_uniform_scramble(index, hash_u32([0x50, 0], 0xffff_ffff, seed));
+        let mut x = 0u32;
+        let mut i = shuffled;
+        let mut bit = 0;
+        while i != 0 {
+            if i & 1 != 0 {
+                x ^= self.sobol[(dim * 32 + bit) as usize];
+            }
+            i >>= 1;
+            bit += 1;
+        }
+        nested_uniform_scramble(x, hash_u32([0x50, 1], dim, seed))
+    }
+
+    pub fn xi(&self, index: u64, dim: u32) -> f32 {
+        let cfg = &self.cfg;
+        let low = index as u32;
+        match self.sampler {
+            Sampler::Independent => rng_xi(index, dim, cfg.seed),
+            Sampler::Grid => {
+                let cell = grid_cell(low, dim, cfg);
+                ((cell as f32 + 0.5) / cfg.cells_per_axis as f32).min(ONE_MINUS_EPSILON)
+            }
+            Sampler::Stratified => {
+                let cell = grid_cell(low, dim, cfg);
+                let jitter = rng_xi(index, dim, cfg.seed);
+                ((cell as f32 + jitter) / cfg.cells_per_axis as f32).min(ONE_MINUS_EPSILON)
+            }
+            Sampler::LatinHypercube => {
+                let p = hash_u32([dim, 0x4c48], 0, cfg.seed);
+                let stratum = permute(low % cfg.count, cfg.count, p);
+                let jitter = rng_xi(index, dim, cfg.seed);
+                ((stratum as f32 + jitter) / cfg.count as f32).min(ONE_MINUS_EPSILON)
+            }
+            Sampler::Halton => {
+                let base = HALTON_BASES[dim as usize];
+                let inv_base = 1.0 / base as f32;
+                let (mut i, mut value, mut scale) = (low, 0.0f32, inv_base);
+                while i != 0 {
+                    value += (i % base) as f32 * scale;
+                    i /= base;
+                    scale *= inv_base;
+                }
+                value.min(ONE_MINUS_EPSILON)
+            }
+            Sampler::Sobol => xi_from_bits(self.sobol_bits(low, dim)),
+        }
+    }
+
+    pub fn point(&self, index: u64, dims: u32) -> [f32; 3] {
+        let mut p = [0.0; 3];
+        for (d, slot) in p.iter_mut().enumerate().take(dims as usize) {
+            *slot = self.xi(index, d as u32);
+        }
+        p
+    }
+}
+
+/// Exposed for the shaders' split of the sample index.
+pub fn index_words(index: u64) -> [u32; 2] {
+    split_index(index)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn cells_per_axis_is_floor_of_root() {
+        assert_eq!(cells_per_axis(1_000_000, 2), 1000);
+        assert_eq!(cells_per_axis(999_999, 2), 999);
+        assert_eq!(cells_per_axis(1000, 3), 10);
+        assert_eq!(cells_per_axis(7, 1), 7);
+    }
+
+    #[test]
+    fn permute_is_a_permutation() {
+        for n in [1u32, 2, 7, 64, 1000] {
+            let mut seen = vec![false; n as usize];
+            for i in 0..n {
+                let j = permute(i, n, 0x1234_5678) as usize;
+                assert!(!seen[j], "n = {n}: {j} twice");
+                seen[j] = true;
+            }
+        }
+    }
+
+    /// Each coordinate of the first 2^k scrambled Sobol points hits every 2^-k interval once.
+    #[test]
+    fn sobol_dimensions_are_stratified() {
+        let s = CpuSampler::new(Sampler::Sobol, SamplerConfig::new(7, 1024, 8));
+        for dim in 0..8 {
+            let mut seen = [false; 1024];
+            for i in 0..1024 {
+                let cell = (s.xi(i, dim) * 1024.0) as usize;
+                assert!(!seen[cell], "dim {dim}: cell {cell} twice");
+                seen[cell] = true;
+            }
+        }
+    }
+
+    /// Dimensions 0 and 1 form a (0,2)-sequence: the first 2^m points put one point in every
+    /// elementary interval of area 2^-m.
+    #[test]
+    fn sobol_first_two_dimensions_are_a_0_2_net() {
+        let s = CpuSampler::new(Sampler::Sobol, SamplerConfig::new(3, 256, 2));
+        let m = 8;
+        for kx in 0..=m {
+            let ky = m - kx;
+            let mut seen = vec![false; 1 << m];
+            for i in 0..(1u64 << m) {
+                let cx = (s.xi(i, 0) * (1u32 << kx) as f32) as usize;
+                let cy = (s.xi(i, 1) * (1u32 << ky) as f32) as usize;
+                let cell = cx * (1 << ky) + cy;
+                assert!(!seen[cell], "intervals 2^-{kx} x 2^-{ky}: cell twice");
+                seen[cell] = true;
+            }
+        }
+    }
+}

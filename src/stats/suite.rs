@@ -1,0 +1,233 @@
+//! The statistical suite over a set of warp samples: domain and finiteness checks, the
+//! pdf's total mass, chi-square over chart cells, Kolmogorov-Smirnov and the inverse round
+//! trip for 1D warps. `warpscope check` runs it for every warp, with the GPU sweep.
+
+use super::chi2::{ChiSquare, chi_square};
+use super::ks::{KolmogorovSmirnov, kolmogorov_smirnov};
+use super::quadrature::{chart_dims, integrate_cells, to_unit};
+use crate::gpu::sweep::SweepReport;
+use crate::warp::{Domain, Warp, mirror};
+use std::f64::consts::PI;
+
+/// Family-wise significance of `warpscope check`, split over its tests by Sidak's correction.
+pub const ALPHA: f64 = 0.01;
+/// Largest allowed |CDF(sample(xi)) - xi|, in canonical units (about 84 f32 ulps at 1).
+pub const ROUND_TRIP_TOLERANCE: f64 = 5e-6;
+/// Largest allowed |integral of the pdf over the domain - 1|.
+pub const MASS_TOLERANCE: f64 = 1e-3;
+
+/// Everything the suite concluded about one sample set.
+#[derive(Clone, Debug)]
+pub struct Report {
+    pub n: usize,
+    pub nonfinite: usize,
+    pub outside: usize,
+    pub mass: f64,
+    pub chi2: ChiSquare,
+    pub ks: Option<KolmogorovSmirnov>,
+    pub round_trip: Option<f64>,
+    pub sweep: Option<SweepReport>,
+    /// Why the set failed, in words; empty when it passed.
+    pub problems: Vec<String>,
+}
+
+impl Report {
+    pub fn passed(&self) -> bool {
+        self.problems.is_empty()
+    }
+}
+
+/// Cells per chart axis for a warp.
+pub fn cells_per_axis(warp: &Warp) -> (usize, usize) {
+    match warp {
+        // Align cell edges with table steps so every cell integrates exactly.
+        Warp::Tabulated { bins, .. } => (
+            (1..=128).rev().find(|c| bins % c == 0).unwrap_or(1) as usize,
+            1,
+        ),
+        w if chart_dims(&w.domain()) == 1 => (100, 1),
+        _ => (32, 32),
+    }
+}
+
+/// Observed counts per cell, with the number of non-finite and out-of-domain samples.
+fn bin(domain: &Domain, samples: &[[f32; 4]], nx: usize, ny: usize) -> (Vec<f64>, usize, usize) {
+    let (mut nonfinite, mut outside) = (0, 0);
+    let mut counts = vec![0.0; nx * ny];
+    for s in samples {
+        let p = [s[0] as f64, s[1] as f64, s[2] as f64];
+        let used = if chart_dims(domain) == 1 { 1 } else { 3 };
+        if p[..used].iter().any(|c| !c.is_finite()) {
+            nonfinite += 1;
+            continue;
+        }
+        let cell = match domain {
+            Domain::Discrete { first, count } => {
+                let k = (p[0] - first).round();
+                ((p[0] - first - k).abs() < 1e-6 && k >= 0.0 && (k as usize) < *count)
+                    .then_some(k as usize)
+            }
+            _ => to_unit(domain, p).map(|[u, v]| {
+                let i = ((u * nx as f64) as usize).min(nx - 1);
+                let j = ((v * ny as f64) as usize).min(ny - 1);
+                j * nx + i
+            }),
+        };
+        match cell {
+            Some(c) => counts[c] += 1.0,
+            None => outside += 1,
+        }
+    }
+    (counts, nonfinite, outside)
+}
+
+/// Canonical coordinates that produced a sample, recovered through the inverse CDF(s);
+/// None where the warp has no closed-form inverse.
+pub fn invert(warp: &Warp, table: &[f32], s: [f32; 4]) -> Option<[f64; 2]> {
+    let p = [s[0] as f64, s[1] as f64, s[2] as f64];
+    let angle = (p[1].atan2(p[0]) / (2.0 * PI)).rem_euclid(1.0);
+    match warp {
+        Warp::Product(x, y) => Some([mirror::cdf(x, table, p[0])?, mirror::cdf(y, table, p[1])?]),
+        Warp::DiskPolar => Some([p[0] * p[0] + p[1] * p[1], angle]),
+        Warp::Sphere => Some([0.5 * (1.0 - p[2]), angle]),
+        Warp::Hemisphere => Some([1.0 - p[2], angle]),
+        Warp::DiskConcentric | Warp::CosineHemisphere | Warp::Discrete { .. } => None,
+        one_d => Some([mirror::cdf(one_d, table, p[0])?, 0.0]),
+    }
+}
+
+/// Runs the suite on `samples` of `warp`. `pdf` is the density claimed for them (the
+/// mirror's, or a deliberately wrong one in tests), `xi` the canonical points that made
+/// them, `alpha` the per-test significance.
+pub fn evaluate(
+    warp: &Warp,
+    table: &[f32],
+    samples: &[[f32; 4]],
+    xi: &[[f32; 3]],
+    pdf: &dyn Fn([f64; 3]) -> f64,
+    alpha: f64,
+) -> Report {
+    let domain = warp.domain();
+    let n = samples.len();
+    let mut problems = Vec::new();
+
+    let (nx, ny) = cells_per_axis(warp);
+    let (observed, nonfinite, outside) = match &domain {
+        Domain::Discrete { count, .. } => bin(&domain, samples, *count, 1),
+        _ => bin(&domain, samples, nx, ny),
+    };
+    if nonfinite > 0 {
+        problems.push(format!("{nonfinite} samples are NaN or Inf"));
+    }
+    if outside > 0 {
+        problems.push(format!(
+            "{outside} of {n} samples lie outside the domain {}",
+            domain.bounds_text()
+        ));
+    }
+
+    let masses = match &domain {
+        Domain::Discrete { first, count } => (0..*count)
+            .map(|k| pdf([first + k as f64, 0.0, 0.0]))
+            .collect(),
+        _ => integrate_cells(&domain, nx, ny, pdf),
+    };
+    let mass: f64 = masses.iter().sum();
+    if !mass.is_finite() || (mass - 1.0).abs() > MASS_TOLERANCE {
+        problems.push(format!(
+            "the pdf integrates to {mass:.6} over the domain, not 1: it is not normalised"
+        ));
+    }
+
+    let expected: Vec<f64> = masses.iter().map(|m| m * n as f64).collect();
+    let chi2 = chi_square(&observed, &expected);
+    if let Some(f) = &chi2.failure {
+        problems.push(f.clone());
+    } else if chi2.p_value < alpha {
+        problems.push(format!(
+            "chi-square rejects the pdf: p = {:.3e} < {alpha:.2e}",
+            chi2.p_value
+        ));
+    }
+
+    let continuous_1d = warp.is_1d() && !matches!(warp, Warp::Discrete { .. });
+    let ks = continuous_1d.then(|| {
+        let mut xs: Vec<f64> = samples.iter().map(|s| s[0] as f64).collect();
+        kolmogorov_smirnov(&mut xs, |x| mirror::cdf(warp, table, x).unwrap_or(f64::NAN))
+    });
+    if let Some(ks) = &ks
+        && ks.p_value < alpha
+    {
+        problems.push(format!(
+            "Kolmogorov-Smirnov rejects the CDF: p = {:.3e} < {alpha:.2e}",
+            ks.p_value
+        ));
+    }
+
+    let round_trip = round_trip_error(warp, table, samples, xi);
+    if let Some(err) = round_trip
+        && !(err <= ROUND_TRIP_TOLERANCE)
+    {
+        problems.push(format!(
+            "CDF(sample(xi)) misses xi by {err:.3e} (tolerance {ROUND_TRIP_TOLERANCE:.0e})"
+        ));
+    }
+
+    Report {
+        n,
+        nonfinite,
+        outside,
+        mass,
+        chi2,
+        ks,
+        round_trip,
+        sweep: None,
+        problems,
+    }
+}
+
+/// Largest |inverse(sample(xi)) - xi| over the samples (angles compared on the circle);
+/// NaN anywhere gives NaN.
+pub fn round_trip_error(
+    warp: &Warp,
+    table: &[f32],
+    samples: &[[f32; 4]],
+    xi: &[[f32; 3]],
+) -> Option<f64> {
+    let circular = matches!(warp, Warp::DiskPolar | Warp::Sphere | Warp::Hemisphere);
+    let mut worst: f64 = 0.0;
+    for (s, u) in samples.iter().zip(xi) {
+        let back = invert(warp, table, *s)?;
+        for d in 0..warp.canonical_dims() as usize {
+            let mut err = (back[d] - u[d] as f64).abs();
+            if circular && d == 1 {
+                err = err.min(1.0 - err);
+            }
+            // Angles are undefined at the poles and the centre.
+            let degenerate = circular && d == 1 && (s[0] as f64).hypot(s[1] as f64) < 1e-3;
+            if err.is_nan() {
+                return Some(f64::NAN);
+            }
+            if !degenerate {
+                worst = worst.max(err);
+            }
+        }
+    }
+    Some(worst)
+}
+
+impl Domain {
+    fn bounds_text(&self) -> String {
+        match self {
+            Domain::Interval { lo, hi } => format!("[{lo}, {hi}]"),
+            Domain::HalfLine { lo, .. } => format!("[{lo}, inf)"),
+            Domain::Discrete { first, count } => {
+                format!("{{{first}, ..., {}}}", first + *count as f64 - 1.0)
+            }
+            Domain::Rect(x, y) => format!("{} x {}", x.bounds_text(), y.bounds_text()),
+            Domain::Disk => "unit disk".into(),
+            Domain::Sphere => "unit sphere".into(),
+            Domain::Hemisphere => "unit hemisphere z >= 0".into(),
+        }
+    }
+}

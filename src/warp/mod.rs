@@ -1,0 +1,359 @@
+//! Warps: the distributions warpscope samples by inversion, their parameters, domains,
+//! and the WGSL that draws them. Formulas live in `shaders/warps.wgsl`; `mirror` is their
+//! CPU twin for tests and statistics.
+
+pub mod functions;
+pub mod mirror;
+mod params;
+
+pub use functions::Function;
+pub use params::{ParamSpec, WarpError, distribution_specs};
+
+use std::f64::consts::PI;
+
+/// A validated warp with its parameters.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Warp {
+    Uniform {
+        a: f64,
+        b: f64,
+    },
+    Exponential {
+        lambda: f64,
+    },
+    /// p(x) proportional to x on [a, b]; `normalized = false` is the lecture's failure.
+    Linear {
+        a: f64,
+        b: f64,
+        normalized: bool,
+    },
+    Cosine,
+    Discrete {
+        weights: Vec<f64>,
+        first: f64,
+    },
+    Tabulated {
+        function: Function,
+        a: f64,
+        b: f64,
+        bins: u32,
+    },
+    Product(Box<Warp>, Box<Warp>),
+    DiskPolar,
+    DiskConcentric,
+    Sphere,
+    Hemisphere,
+    CosineHemisphere,
+}
+
+/// Where a warp's samples live, and how the statistical tests chart it into cells.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Domain {
+    Interval {
+        lo: f64,
+        hi: f64,
+    },
+    /// [lo, inf): charted by u = t / (1 + t), t = (x - lo) / scale.
+    HalfLine {
+        lo: f64,
+        scale: f64,
+    },
+    /// Outcomes first, first + 1, ..., first + count - 1.
+    Discrete {
+        first: f64,
+        count: usize,
+    },
+    Rect(Box<Domain>, Box<Domain>),
+    Disk,
+    Sphere,
+    Hemisphere,
+}
+
+impl Domain {
+    /// The 1D range drawn in figures (half-lines cut where the tail is negligible).
+    pub fn display_range(&self) -> (f64, f64) {
+        match self {
+            Domain::Interval { lo, hi } => (*lo, *hi),
+            Domain::HalfLine { lo, scale } => (*lo, lo + 5.0 * scale),
+            Domain::Discrete { first, count } => (first - 0.5, first + *count as f64 - 0.5),
+            Domain::Rect(x, _) => x.display_range(),
+            Domain::Disk | Domain::Sphere | Domain::Hemisphere => (-1.0, 1.0),
+        }
+    }
+
+    /// Closed bounds of a 1D domain.
+    pub fn bounds(&self) -> (f64, f64) {
+        match self {
+            Domain::Interval { lo, hi } => (*lo, *hi),
+            Domain::HalfLine { lo, .. } => (*lo, f64::INFINITY),
+            Domain::Discrete { first, count } => (*first, first + *count as f64 - 1.0),
+            _ => (f64::NEG_INFINITY, f64::INFINITY),
+        }
+    }
+}
+
+impl Warp {
+    pub fn name(&self) -> &'static str {
+        match self {
+            Warp::Uniform { .. } => "uniform",
+            Warp::Exponential { .. } => "exponential",
+            Warp::Linear { .. } => "linear",
+            Warp::Cosine => "cosine",
+            Warp::Discrete { .. } => "discrete",
+            Warp::Tabulated { .. } => "tabulated",
+            Warp::Product(..) => "product",
+            Warp::DiskPolar => "disk-polar",
+            Warp::DiskConcentric => "disk-concentric",
+            Warp::Sphere => "sphere",
+            Warp::Hemisphere => "hemisphere",
+            Warp::CosineHemisphere => "cosine-hemisphere",
+        }
+    }
+
+    /// Parameters as a user would type them back, e.g. `lambda=2`.
+    pub fn describe(&self) -> String {
+        let num = |x: f64| format!("{x}");
+        match self {
+            Warp::Uniform { a, b } => format!("uniform(a={}, b={})", num(*a), num(*b)),
+            Warp::Exponential { lambda } => format!("exponential(lambda={})", num(*lambda)),
+            Warp::Linear { a, b, normalized } => format!(
+                "linear(a={}, b={}{})",
+                num(*a),
+                num(*b),
+                if *normalized { "" } else { ", unnormalized" }
+            ),
+            Warp::Cosine => "cosine".into(),
+            Warp::Discrete { weights, first } => {
+                let w: Vec<String> = weights.iter().map(|w| num(*w)).collect();
+                format!("discrete(weights=[{}], first={})", w.join(","), num(*first))
+            }
+            Warp::Tabulated {
+                function,
+                a,
+                b,
+                bins,
+            } => format!(
+                "tabulated({} on [{}, {}], {} bins)",
+                function.formula(),
+                num(*a),
+                num(*b),
+                bins
+            ),
+            Warp::Product(x, y) => format!("product(x={}, y={})", x.describe(), y.describe()),
+            other => other.name().into(),
+        }
+    }
+
+    /// Dimension of the samples (1, 2 or 3).
+    pub fn dims(&self) -> u32 {
+        match self {
+            Warp::Product(..) | Warp::DiskPolar | Warp::DiskConcentric => 2,
+            Warp::Sphere | Warp::Hemisphere | Warp::CosineHemisphere => 3,
+            _ => 1,
+        }
+    }
+
+    /// Dimension of the canonical points it consumes.
+    pub fn canonical_dims(&self) -> u32 {
+        if self.dims() == 1 { 1 } else { 2 }
+    }
+
+    pub fn is_1d(&self) -> bool {
+        self.dims() == 1
+    }
+
+    pub fn domain(&self) -> Domain {
+        match self {
+            Warp::Uniform { a, b } => Domain::Interval { lo: *a, hi: *b },
+            Warp::Exponential { lambda } => Domain::HalfLine {
+                lo: 0.0,
+                scale: 1.0 / lambda,
+            },
+            Warp::Linear { a, b, .. } => Domain::Interval { lo: *a, hi: *b },
+            Warp::Cosine => Domain::Interval {
+                lo: 0.0,
+                hi: PI / 2.0,
+            },
+            Warp::Discrete { weights, first } => Domain::Discrete {
+                first: *first,
+                count: weights.len(),
+            },
+            Warp::Tabulated { a, b, .. } => Domain::Interval { lo: *a, hi: *b },
+            Warp::Product(x, y) => Domain::Rect(Box::new(x.domain()), Box::new(y.domain())),
+            Warp::DiskPolar | Warp::DiskConcentric => Domain::Disk,
+            Warp::Sphere => Domain::Sphere,
+            Warp::Hemisphere | Warp::CosineHemisphere => Domain::Hemisphere,
+        }
+    }
+
+    /// Volume of the domain (length, area, solid angle); infinite for half-lines.
+    pub fn volume(&self) -> f64 {
+        match self.domain() {
+            Domain::Interval { lo, hi } => hi - lo,
+            Domain::HalfLine { .. } => f64::INFINITY,
+            Domain::Discrete { count, .. } => count as f64,
+            Domain::Rect(..) => match self {
+                Warp::Product(x, y) => x.volume() * y.volume(),
+                _ => unreachable!("only products have rectangular domains"),
+            },
+            Domain::Disk => PI,
+            Domain::Sphere => 4.0 * PI,
+            Domain::Hemisphere => 2.0 * PI,
+        }
+    }
+
+    /// The CDF table a discrete or tabulated warp searches (f32, last entry exactly 1).
+    pub fn table(&self) -> Option<Vec<f32>> {
+        let masses: Vec<f64> = match self {
+            Warp::Discrete { weights, .. } => weights.clone(),
+            Warp::Tabulated {
+                function,
+                a,
+                b,
+                bins,
+            } => tabulate(*function, *a, *b, *bins).ok()?,
+            _ => return None,
+        };
+        let total: f64 = masses.iter().sum();
+        let mut running = 0.0;
+        let mut cdf: Vec<f32> = masses
+            .iter()
+            .map(|m| {
+                running += m;
+                (running / total) as f32
+            })
+            .collect();
+        // Entries after the last non-zero mass, and the last one, are exactly 1.
+        let last_nonzero = masses.iter().rposition(|m| *m > 0.0).unwrap_or(0);
+        for c in &mut cdf[last_nonzero..] {
+            *c = 1.0;
+        }
+        Some(cdf)
+    }
+
+    /// The parameter block passed to the shaders: eight floats, a product's y warp from slot 4.
+    pub fn gpu_params(&self) -> [f32; 8] {
+        let mut p = [0.0f32; 8];
+        match self {
+            Warp::Product(x, y) => {
+                p[..4].copy_from_slice(&x.gpu_params()[..4]);
+                p[4..].copy_from_slice(&y.gpu_params()[..4]);
+            }
+            Warp::Uniform { a, b } => {
+                p[0] = *a as f32;
+                p[1] = *b as f32;
+            }
+            Warp::Exponential { lambda } => p[0] = *lambda as f32,
+            Warp::Linear { a, b, normalized } => {
+                p[0] = *a as f32;
+                p[1] = *b as f32;
+                p[2] = if *normalized { 1.0 } else { 0.0 };
+            }
+            Warp::Discrete { first, .. } => p[0] = *first as f32,
+            Warp::Tabulated { a, b, .. } => {
+                p[0] = *a as f32;
+                p[1] = *b as f32;
+            }
+            _ => {}
+        }
+        p
+    }
+
+    /// WGSL for a 1D warp of canonical `u`, parameters from slot `base`:
+    /// (statements, expression for x, expression for the pdf at x).
+    fn wgsl_1d(&self, u: &str, base: usize, var: &str) -> (String, String) {
+        let p = |i: usize| format!("params.warp[{}][{}]", (base + i) / 4, (base + i) % 4);
+        let (sample, pdf) = match self {
+            Warp::Uniform { .. } => (
+                format!("uniform_sample({u}, {}, {})", p(0), p(1)),
+                format!("uniform_pdf({var}, {}, {})", p(0), p(1)),
+            ),
+            Warp::Exponential { .. } => (
+                format!("exponential_sample({u}, {})", p(0)),
+                format!("exponential_pdf({var}, {})", p(0)),
+            ),
+            Warp::Linear { .. } => (
+                format!("linear_sample({u}, {}, {}, {})", p(0), p(1), p(2)),
+                format!("linear_pdf({var}, {}, {}, {})", p(0), p(1), p(2)),
+            ),
+            Warp::Cosine => (format!("cosine_sample({u})"), format!("cosine_pdf({var})")),
+            Warp::Discrete { .. } => {
+                let s = format!(
+                    "    let {var}_s = discrete_sample({u}, params.table_len, {});\n",
+                    p(0)
+                );
+                return (s, format!("{var}_s"));
+            }
+            Warp::Tabulated { .. } => {
+                let s = format!(
+                    "    let {var}_s = tabulated_sample({u}, {}, {}, params.table_len);\n",
+                    p(0),
+                    p(1)
+                );
+                return (s, format!("{var}_s"));
+            }
+            _ => unreachable!("wgsl_1d is only called for 1D warps"),
+        };
+        (
+            format!("    let {var} = {sample};\n    let {var}_s = vec2<f32>({var}, {pdf});\n"),
+            format!("{var}_s"),
+        )
+    }
+
+    /// The generated `fn warp(u: vec3<f32>) -> vec4<f32>` returning (x, y, z, pdf).
+    pub fn wgsl_warp_fn(&self) -> String {
+        let body = match self {
+            Warp::Product(x, y) => {
+                let (sx, vx) = x.wgsl_1d("u.x", 0, "wx");
+                let (sy, vy) = y.wgsl_1d("u.y", 4, "wy");
+                format!("{sx}{sy}    return vec4<f32>({vx}.x, {vy}.x, 0.0, {vx}.y * {vy}.y);\n")
+            }
+            Warp::DiskPolar => "    let d = disk_polar_sample(u.xy);\n    return vec4<f32>(d, 0.0, disk_pdf(d));\n".into(),
+            Warp::DiskConcentric => {
+                "    let d = disk_concentric_sample(u.xy);\n    return vec4<f32>(d, 0.0, disk_pdf(d));\n".into()
+            }
+            Warp::Sphere => "    return vec4<f32>(sphere_sample(u.xy), sphere_pdf());\n".into(),
+            Warp::Hemisphere => "    let w = hemisphere_sample(u.xy);\n    return vec4<f32>(w, hemisphere_pdf(w));\n".into(),
+            Warp::CosineHemisphere => {
+                "    let w = cosine_hemisphere_sample(u.xy);\n    return vec4<f32>(w, cosine_hemisphere_pdf(w));\n".into()
+            }
+            one_d => {
+                let (s, v) = one_d.wgsl_1d("u.x", 0, "wx");
+                format!("{s}    return vec4<f32>({v}.x, u.x, 0.0, {v}.y);\n")
+            }
+        };
+        format!("fn warp(u: vec3<f32>) -> vec4<f32> {{\n{body}}}\n")
+    }
+}
+
+/// Masses of `bins` equal bins of f on [a, b] (Gauss-Legendre per bin), checked: f must be
+/// finite and >= 0 everywhere it is evaluated, and not all zero.
+pub fn tabulate(function: Function, a: f64, b: f64, bins: u32) -> Result<Vec<f64>, WarpError> {
+    let width = (b - a) / bins as f64;
+    let mut masses = Vec::with_capacity(bins as usize);
+    for k in 0..bins {
+        let lo = a + k as f64 * width;
+        let mut mass = 0.0;
+        for (node, weight) in crate::stats::quadrature::GAUSS_LEGENDRE_8 {
+            let x = lo + 0.5 * width * (1.0 + node);
+            let f = function.eval(x);
+            if !f.is_finite() || f < 0.0 {
+                return Err(WarpError::BadFunction {
+                    function: function.formula().into(),
+                    x,
+                    value: f,
+                });
+            }
+            mass += 0.5 * width * weight * f;
+        }
+        masses.push(mass);
+    }
+    if masses.iter().all(|m| *m == 0.0) {
+        return Err(WarpError::ZeroFunction {
+            function: function.formula().into(),
+            a,
+            b,
+        });
+    }
+    Ok(masses)
+}
