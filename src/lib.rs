@@ -3,8 +3,10 @@
 
 pub mod check;
 pub mod export;
+pub mod figure;
 pub mod gpu;
 pub mod sampling;
+pub mod scene;
 pub mod stats;
 pub mod warp;
 

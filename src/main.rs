@@ -6,9 +6,12 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 use warpscope::check::{default_cases, run_suite, table_header, table_row};
 use warpscope::export::SampleWriter;
+use warpscope::figure::render::write_png;
+use warpscope::figure::render_scene;
 use warpscope::gpu::Gpu;
 use warpscope::gpu::sampling::SamplePipeline;
 use warpscope::sampling::Sampler;
+use warpscope::scene::{BUILTIN_SCENES, Scene};
 use warpscope::warp::{Function, Warp, distribution_specs};
 
 #[derive(Parser)]
@@ -26,6 +29,8 @@ struct Cli {
 enum Command {
     /// Draw samples from a distribution or a scene and write them as .npy or .csv.
     Sample(SampleArgs),
+    /// Render a scene's figure to PNG (a scene file, or a built-in scene's name).
+    Render(RenderArgs),
     /// Run the statistical suite over every warp; exit code 0 only if all pass.
     Check(CheckArgs),
     /// List distributions, samplers and scenes with their parameters.
@@ -40,6 +45,9 @@ enum Command {
 struct SampleArgs {
     /// Distribution name (see `warpscope list`).
     distribution: Option<String>,
+    /// Take the distribution, N, seed and sampler from a scene (flags override it).
+    #[arg(long, conflicts_with = "distribution")]
+    scene: Option<String>,
     /// Distribution parameter as name=value (repeatable).
     #[arg(long = "param", short = 'p', value_name = "NAME=VALUE")]
     params: Vec<String>,
@@ -53,6 +61,28 @@ struct SampleArgs {
     /// Output file: .npy or .csv.
     #[arg(long, short = 'o')]
     out: PathBuf,
+}
+
+#[derive(clap::Args)]
+struct RenderArgs {
+    /// Scene file (.toml) or built-in scene name (see `warpscope list`).
+    scene: String,
+    /// Output PNG file.
+    #[arg(long, short = 'o')]
+    out: PathBuf,
+    #[arg(long, default_value_t = 1600)]
+    width: u32,
+    #[arg(long, default_value_t = 900)]
+    height: u32,
+    /// Override the scene's seed.
+    #[arg(long)]
+    seed: Option<u32>,
+    /// Override the scene's sample count.
+    #[arg(long, short = 'n', value_parser = parse_count)]
+    n: Option<u64>,
+    /// Override the scene's sampler.
+    #[arg(long, value_enum)]
+    sampler: Option<Sampler>,
 }
 
 #[derive(clap::Args)]
@@ -99,8 +129,9 @@ fn main() -> ExitCode {
 
 fn run(cli: Cli) -> anyhow::Result<ExitCode> {
     match cli.command {
-        None => bail!("no command given; try `warpscope --help`"),
+        None => default_scene(),
         Some(Command::Sample(args)) => sample(args),
+        Some(Command::Render(args)) => render(args),
         Some(Command::Check(args)) => check(args),
         Some(Command::List { sobol_wgsl }) => {
             if sobol_wgsl {
@@ -114,14 +145,90 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
 }
 
 fn sample(args: SampleArgs) -> anyhow::Result<ExitCode> {
-    let Some(distribution) = args.distribution else {
-        bail!("name a distribution (see `warpscope list`)");
+    let (warp, n, seed, sampler) = match (&args.scene, &args.distribution) {
+        (Some(path), _) => {
+            if !args.params.is_empty() {
+                bail!(
+                    "--param sets a named distribution's parameters; a scene names its own in [warp]"
+                );
+            }
+            let scene = Scene::load(path)?;
+            (scene.warp, scene.n, scene.seed, scene.sampler)
+        }
+        (None, Some(distribution)) => (
+            Warp::from_cli(distribution, &args.params)?,
+            100_000,
+            0,
+            Sampler::Independent,
+        ),
+        (None, None) => bail!("name a distribution or a --scene (see `warpscope list`)"),
     };
-    let warp = Warp::from_cli(&distribution, &args.params)?;
-    let n = args.n.unwrap_or(100_000);
-    let seed = args.seed.unwrap_or(0);
-    let sampler = args.sampler.unwrap_or(Sampler::Independent);
+    let n = args.n.unwrap_or(n);
+    let seed = args.seed.unwrap_or(seed);
+    let sampler = args.sampler.unwrap_or(sampler);
     write_samples(&warp, sampler, n, seed, &args.out)?;
+    Ok(ExitCode::SUCCESS)
+}
+
+/// With no command: render the default scene and say where it went.
+fn default_scene() -> anyhow::Result<ExitCode> {
+    let out = PathBuf::from("warpscope-default.png");
+    render(RenderArgs {
+        scene: warpscope::scene::DEFAULT_SCENE.into(),
+        out,
+        width: 1600,
+        height: 900,
+        seed: None,
+        n: None,
+        sampler: None,
+    })?;
+    eprintln!("(run `warpscope --help` for every command, `warpscope list` for scenes)");
+    Ok(ExitCode::SUCCESS)
+}
+
+fn render(args: RenderArgs) -> anyhow::Result<ExitCode> {
+    let mut scene = Scene::load(&args.scene)?;
+    if let Some(seed) = args.seed {
+        scene.seed = seed;
+    }
+    if let Some(n) = args.n {
+        if n == 0 || n > warpscope::scene::MAX_SCENE_SAMPLES {
+            bail!(
+                "--n must be from 1 to {} for a figure",
+                warpscope::scene::MAX_SCENE_SAMPLES
+            );
+        }
+        scene.n = n;
+    }
+    if let Some(sampler) = args.sampler {
+        scene.sampler = sampler;
+    }
+    if args
+        .out
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase)
+        .as_deref()
+        != Some("png")
+    {
+        bail!("--out {}: figures are written as .png", args.out.display());
+    }
+    let gpu = Gpu::new()?;
+    let figure = render_scene(&gpu, &scene, args.width, args.height)?;
+    write_png(&args.out, &figure, &scene, &gpu.describe())?;
+    for warning in &figure.figure.warnings {
+        eprintln!("warning: {warning}");
+    }
+    eprintln!(
+        "wrote {} ({}x{}, scene {}, N = {}, seed {}, {} sampler)",
+        args.out.display(),
+        args.width,
+        args.height,
+        scene.name,
+        scene.n,
+        scene.seed,
+        scene.sampler.name()
+    );
     Ok(ExitCode::SUCCESS)
 }
 
@@ -210,5 +317,12 @@ fn list() {
     println!("\nsamplers (--sampler NAME):");
     for s in Sampler::ALL {
         println!("  {:<18} {}", s.name(), s.description());
+    }
+    println!("\nscenes (warpscope render NAME --out FILE.png; files in assets/scenes/):");
+    for (name, _) in BUILTIN_SCENES {
+        match Scene::builtin(name) {
+            Ok(scene) => println!("  {name:<18} {}", scene.title),
+            Err(e) => println!("  {name:<18} (invalid: {e})"),
+        }
     }
 }

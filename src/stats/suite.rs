@@ -37,16 +37,24 @@ impl Report {
     }
 }
 
-/// Cells per chart axis for a warp.
-pub fn cells_per_axis(warp: &Warp) -> (usize, usize) {
+/// Cells per chart axis for `n` samples of a warp: at most 100 (1D) or 32 x 32 (2D), and
+/// few enough that a cell expects about 20 samples.
+pub fn cells_per_axis(warp: &Warp, n: usize) -> (usize, usize) {
+    let one_d = (n / 20).clamp(8, 100);
     match warp {
         // Align cell edges with table steps so every cell integrates exactly.
-        Warp::Tabulated { bins, .. } => (
-            (1..=128).rev().find(|c| bins % c == 0).unwrap_or(1) as usize,
-            1,
-        ),
-        w if chart_dims(&w.domain()) == 1 => (100, 1),
-        _ => (32, 32),
+        Warp::Tabulated { bins, .. } => {
+            let most = one_d.min(128) as u32;
+            (
+                (1..=most).rev().find(|c| bins % c == 0).unwrap_or(1) as usize,
+                1,
+            )
+        }
+        w if chart_dims(&w.domain()) == 1 => (one_d, 1),
+        _ => {
+            let side = (((n / 20) as f64).sqrt() as usize).clamp(4, 32);
+            (side, side)
+        }
     }
 }
 
@@ -111,7 +119,7 @@ pub fn evaluate(
     let n = samples.len();
     let mut problems = Vec::new();
 
-    let (nx, ny) = cells_per_axis(warp);
+    let (nx, ny) = cells_per_axis(warp, n);
     let (observed, nonfinite, outside) = match &domain {
         Domain::Discrete { count, .. } => bin(&domain, samples, *count, 1),
         _ => bin(&domain, samples, nx, ny),

@@ -1,0 +1,11 @@
+//! Figures: the scene's views laid out with egui, drawn offscreen with egui-wgpu (the same
+//! drawing path as the window) and written as PNG.
+
+pub mod model;
+pub mod plot;
+pub mod points;
+pub mod render;
+pub mod view;
+
+pub use model::{Figure, Panel};
+pub use render::{RenderedFigure, render_scene};

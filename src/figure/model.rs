@@ -1,0 +1,431 @@
+//! What a figure shows, computed from a scene and its samples: histograms, point views,
+//! warped grids, and the labels and warnings around them.
+
+use crate::sampling::sampler::CpuSampler;
+use crate::sampling::{Sampler, SamplerConfig};
+use crate::scene::{Scene, View};
+use crate::stats::suite::{Report, evaluate};
+use crate::warp::{Domain, Warp, mirror};
+use rand::SeedableRng;
+use rand_distr::Distribution;
+
+/// One panel of a figure.
+#[derive(Clone, Debug)]
+pub enum Panel {
+    Histogram(Histogram),
+    Points(PointView),
+    Grid(GridView),
+}
+
+#[derive(Clone, Debug)]
+pub struct Histogram {
+    pub title: String,
+    pub x_label: String,
+    pub range: (f64, f64),
+    /// Bar heights: density for continuous warps, probability for discrete ones.
+    pub bars: Vec<f64>,
+    /// Bar centres for discrete warps (None: equal bins across the range).
+    pub centers: Option<Vec<f64>>,
+    /// The analytic pdf (or probabilities) to draw over the bars.
+    pub curve: Vec<[f64; 2]>,
+    pub y_max: f64,
+    /// Samples outside the drawn range.
+    pub outside: usize,
+}
+
+#[derive(Clone, Debug)]
+pub struct PointView {
+    pub title: String,
+    pub x_label: String,
+    pub y_label: String,
+    pub x: (f64, f64),
+    pub y: (f64, f64),
+    pub count: u32,
+    /// 2: draw (x, y); 3: project (x, y, z) with `view_from_world`.
+    pub dims: u32,
+    pub view_from_world: Option<glam::Mat4>,
+}
+
+#[derive(Clone, Debug)]
+pub struct GridView {
+    pub title: String,
+    pub x_label: String,
+    pub y_label: String,
+    pub x: (f64, f64),
+    pub y: (f64, f64),
+    /// Outline of each cell, as a closed polyline in data space.
+    pub cells: Vec<Vec<[f64; 2]>>,
+    /// Area change 1/p at each cell's centre.
+    pub inverse_pdf: Vec<f64>,
+}
+
+/// Everything drawn in a figure.
+#[derive(Clone, Debug)]
+pub struct Figure {
+    pub title: String,
+    pub caption: String,
+    pub footer: String,
+    pub warnings: Vec<String>,
+    pub panels: Vec<Panel>,
+}
+
+/// Orthographic view used for sphere and hemisphere point clouds: elevation 25 degrees.
+pub fn sphere_view() -> glam::Mat4 {
+    let eye = glam::Vec3::new(3.0 * 0.82, 3.0 * 0.38, 3.0 * 0.42);
+    let view = glam::Mat4::look_at_rh(eye, glam::Vec3::ZERO, glam::Vec3::Z);
+    glam::Mat4::orthographic_rh(-1.3, 1.3, -1.3, 1.3, 0.1, 10.0) * view
+}
+
+const GRID_CELLS: usize = 12;
+const GRID_EDGE_STEPS: usize = 8;
+
+fn union(a: (f64, f64), samples: impl Iterator<Item = f64>) -> (f64, f64) {
+    let (mut lo, mut hi) = a;
+    for s in samples.filter(|s| s.is_finite()) {
+        lo = lo.min(s);
+        hi = hi.max(s);
+    }
+    (lo, hi)
+}
+
+fn pad(r: (f64, f64)) -> (f64, f64) {
+    let m = 0.03 * (r.1 - r.0).max(1e-9);
+    (r.0 - m, r.1 + m)
+}
+
+fn axis_name(warp: &Warp) -> String {
+    match warp {
+        Warp::Discrete { .. } => "outcome".into(),
+        _ => "x".into(),
+    }
+}
+
+/// Histogram of 1D values with an overlaid density.
+fn histogram(
+    title: &str,
+    values: &[f64],
+    range: (f64, f64),
+    density: &dyn Fn(f64) -> f64,
+) -> Histogram {
+    let n = values.len();
+    let bins = ((n as f64).sqrt() as usize).clamp(20, 80);
+    let width = (range.1 - range.0) / bins as f64;
+    let mut counts = vec![0usize; bins];
+    let mut outside = 0;
+    for &v in values {
+        let t = (v - range.0) / width;
+        if t >= 0.0 && t < bins as f64 {
+            counts[t as usize] += 1;
+        } else if v == range.1 {
+            counts[bins - 1] += 1;
+        } else {
+            outside += 1;
+        }
+    }
+    let bars: Vec<f64> = counts
+        .iter()
+        .map(|c| *c as f64 / (n as f64 * width))
+        .collect();
+    let curve: Vec<[f64; 2]> = (0..=400)
+        .map(|i| {
+            let x = range.0 + (range.1 - range.0) * i as f64 / 400.0;
+            [x, density(x)]
+        })
+        .collect();
+    let y_max = bars
+        .iter()
+        .chain(curve.iter().map(|c| &c[1]))
+        .fold(0.0f64, |m, v| m.max(*v))
+        * 1.1;
+    Histogram {
+        title: title.into(),
+        x_label: "x".into(),
+        range,
+        bars,
+        centers: None,
+        curve,
+        y_max: if y_max > 0.0 { y_max } else { 1.0 },
+        outside,
+    }
+}
+
+fn discrete_histogram(warp: &Warp, table: &[f32], values: &[f64]) -> Histogram {
+    let Domain::Discrete { first, count } = warp.domain() else {
+        unreachable!("discrete warps only")
+    };
+    let mut counts = vec![0usize; count];
+    let mut outside = 0;
+    for &v in values {
+        let k = (v - first).round();
+        if k >= 0.0 && (k as usize) < count {
+            counts[k as usize] += 1;
+        } else {
+            outside += 1;
+        }
+    }
+    let centers: Vec<f64> = (0..count).map(|k| first + k as f64).collect();
+    let bars: Vec<f64> = counts
+        .iter()
+        .map(|c| *c as f64 / values.len() as f64)
+        .collect();
+    let curve: Vec<[f64; 2]> = centers
+        .iter()
+        .map(|&x| [x, mirror::pdf(warp, table, [x, 0.0, 0.0])])
+        .collect();
+    let y_max = bars
+        .iter()
+        .chain(curve.iter().map(|c| &c[1]))
+        .fold(0.0f64, |m, v| m.max(*v))
+        * 1.15;
+    Histogram {
+        title: "histogram of outcomes, probabilities in red".into(),
+        x_label: "outcome".into(),
+        range: warp.domain().display_range(),
+        bars,
+        centers: Some(centers),
+        curve,
+        y_max,
+        outside,
+    }
+}
+
+/// Cells of a regular grid in xi, warped (or left as they are with `warp = None`).
+fn grid_cells(map: &dyn Fn([f32; 2]) -> [f32; 4]) -> (Vec<Vec<[f64; 2]>>, Vec<f64>) {
+    let mut cells = Vec::new();
+    let mut inverse_pdf = Vec::new();
+    let h = 1.0 / GRID_CELLS as f32;
+    // Keep the last edge just inside [0, 1), where every warp is defined.
+    let at = |t: f32| t.min(crate::sampling::rng::ONE_MINUS_EPSILON);
+    for j in 0..GRID_CELLS {
+        for i in 0..GRID_CELLS {
+            let (u0, v0) = (i as f32 * h, j as f32 * h);
+            let mut outline = Vec::with_capacity(4 * GRID_EDGE_STEPS);
+            let corners = [(u0, v0), (u0 + h, v0), (u0 + h, v0 + h), (u0, v0 + h)];
+            for e in 0..4 {
+                let (a, b) = (corners[e], corners[(e + 1) % 4]);
+                for s in 0..GRID_EDGE_STEPS {
+                    let t = s as f32 / GRID_EDGE_STEPS as f32;
+                    let p = map([at(a.0 + (b.0 - a.0) * t), at(a.1 + (b.1 - a.1) * t)]);
+                    outline.push([p[0] as f64, p[1] as f64]);
+                }
+            }
+            let centre = map([u0 + 0.5 * h, v0 + 0.5 * h]);
+            cells.push(outline);
+            inverse_pdf.push(1.0 / centre[3] as f64);
+        }
+    }
+    (cells, inverse_pdf)
+}
+
+/// Samples of the same distribution from the `rand_distr` crate, where it has one.
+fn standard_library_samples(warp: &Warp, n: usize, seed: u32) -> Option<Vec<f64>> {
+    let mut rng = rand::rngs::StdRng::seed_from_u64(seed as u64 ^ 0xcaffe);
+    match warp {
+        Warp::Exponential { lambda } => {
+            let d = rand_distr::Exp::new(*lambda).ok()?;
+            Some((0..n).map(|_| d.sample(&mut rng)).collect())
+        }
+        Warp::Uniform { a, b } => {
+            let d = rand_distr::Uniform::new(*a, *b).ok()?;
+            Some((0..n).map(|_| d.sample(&mut rng)).collect())
+        }
+        _ => None,
+    }
+}
+
+/// The canonical points behind the samples, recomputed on the CPU.
+pub fn canonical_points(sampler: Sampler, seed: u32, n: u64, dims: u32) -> Vec<[f32; 3]> {
+    let cpu = CpuSampler::new(sampler, SamplerConfig::new(seed, n, dims));
+    (0..n).map(|i| cpu.point(i, dims)).collect()
+}
+
+impl Figure {
+    /// Builds the figure of `scene` from its samples (as the GPU wrote them).
+    pub fn new(scene: &Scene, samples: &[[f32; 4]], adapter: &str) -> (Figure, Report) {
+        let warp = &scene.warp;
+        let table = warp.table().unwrap_or_default();
+        let xi = canonical_points(
+            scene.sampler,
+            scene.seed,
+            samples.len() as u64,
+            warp.canonical_dims(),
+        );
+        let report = evaluate(
+            warp,
+            &table,
+            samples,
+            &xi,
+            &|p| mirror::pdf(warp, &table, p),
+            0.01,
+        );
+        let xs: Vec<f64> = samples.iter().map(|s| s[0] as f64).collect();
+        let domain = warp.domain();
+        let mut panels = Vec::new();
+        for view in &scene.views {
+            match view {
+                View::Histogram if matches!(warp, Warp::Discrete { .. }) => {
+                    panels.push(Panel::Histogram(discrete_histogram(warp, &table, &xs)))
+                }
+                View::Histogram => {
+                    let mut h = histogram(
+                        "histogram of X, pdf in red",
+                        &xs,
+                        domain.display_range(),
+                        &|x| mirror::pdf(warp, &table, [x, 0.0, 0.0]),
+                    );
+                    h.x_label = axis_name(warp);
+                    panels.push(Panel::Histogram(h));
+                }
+                View::Histograms => {
+                    let us: Vec<f64> = xi.iter().map(|u| u[0] as f64).collect();
+                    let mut hx = histogram("xi: canonical uniform", &us, (0.0, 1.0), &|_| 1.0);
+                    hx.x_label = "xi".into();
+                    panels.push(Panel::Histogram(hx));
+                    if let Some(reference) =
+                        standard_library_samples(warp, samples.len(), scene.seed)
+                    {
+                        let h = histogram(
+                            "R: rand_distr's own sampler",
+                            &reference,
+                            domain.display_range(),
+                            &|x| mirror::pdf(warp, &table, [x, 0.0, 0.0]),
+                        );
+                        panels.push(Panel::Histogram(h));
+                    }
+                    let h = histogram("X = P^-1(xi): warped", &xs, domain.display_range(), &|x| {
+                        mirror::pdf(warp, &table, [x, 0.0, 0.0])
+                    });
+                    panels.push(Panel::Histogram(h));
+                }
+                View::Points => panels.push(Panel::Points(point_view(warp, samples))),
+                View::Grid => {
+                    let map = |u: [f32; 2]| -> [f32; 4] {
+                        if warp.is_1d() {
+                            let s = mirror::sample(warp, &table, [u[0], 0.0, 0.0]);
+                            [s[0], u[1], 0.0, s[3]]
+                        } else {
+                            mirror::sample(warp, &table, [u[0], u[1], 0.0])
+                        }
+                    };
+                    let (plain, _) = grid_cells(&|u| [u[0], u[1], 0.0, 1.0]);
+                    panels.push(Panel::Grid(GridView {
+                        title: "regular grid in (xi1, xi2)".into(),
+                        x_label: "xi1".into(),
+                        y_label: "xi2".into(),
+                        x: pad((0.0, 1.0)),
+                        y: pad((0.0, 1.0)),
+                        inverse_pdf: vec![1.0; plain.len()],
+                        cells: plain,
+                    }));
+                    let (cells, inverse_pdf) = grid_cells(&map);
+                    let all = || cells.iter().flatten();
+                    let (x, y) = match &domain {
+                        Domain::Rect(dx, dy) => (
+                            union(dx.display_range(), all().map(|p| p[0])),
+                            union(dy.display_range(), all().map(|p| p[1])),
+                        ),
+                        Domain::Disk => ((-1.0, 1.0), (-1.0, 1.0)),
+                        d => (union(d.display_range(), all().map(|p| p[0])), (0.0, 1.0)),
+                    };
+                    panels.push(Panel::Grid(GridView {
+                        title: "warped: cell area = 1/p, lighter is larger".into(),
+                        x_label: "x".into(),
+                        y_label: if warp.is_1d() {
+                            "xi2".into()
+                        } else {
+                            "y".into()
+                        },
+                        x: pad(x),
+                        y: pad(y),
+                        cells,
+                        inverse_pdf,
+                    }));
+                }
+            }
+        }
+        let chi2 = if let Some(f) = &report.chi2.failure {
+            format!("chi-square: {f}")
+        } else {
+            format!(
+                "chi-square p = {:.3} ({} dof)",
+                report.chi2.p_value, report.chi2.dof
+            )
+        };
+        let footer = format!(
+            "{}  ·  N = {}  ·  seed {}  ·  sampler {}  ·  {}  ·  warpscope {}{}",
+            warp.describe(),
+            samples.len(),
+            scene.seed,
+            scene.sampler.name(),
+            chi2,
+            crate::VERSION,
+            if adapter.is_empty() {
+                String::new()
+            } else {
+                format!("  ·  {adapter}")
+            }
+        );
+        let figure = Figure {
+            title: scene.title.clone(),
+            caption: scene.caption.clone(),
+            footer,
+            warnings: report.problems.clone(),
+            panels,
+        };
+        (figure, report)
+    }
+}
+
+fn point_view(warp: &Warp, samples: &[[f32; 4]]) -> PointView {
+    let domain = warp.domain();
+    let count = samples.len() as u32;
+    match warp.dims() {
+        1 => PointView {
+            title: "(X, xi): each xi maps to X = P^-1(xi)".into(),
+            x_label: axis_name(warp),
+            y_label: "xi".into(),
+            x: pad(union(
+                domain.display_range(),
+                samples.iter().map(|s| s[0] as f64),
+            )),
+            y: pad((0.0, 1.0)),
+            count,
+            dims: 2,
+            view_from_world: None,
+        },
+        2 => {
+            let (x, y) = match &domain {
+                Domain::Rect(dx, dy) => (dx.display_range(), dy.display_range()),
+                _ => ((-1.0, 1.0), (-1.0, 1.0)),
+            };
+            // Include where the samples really went: the unnormalised range lands outside.
+            let (x0, x1) = union(x, samples.iter().map(|s| s[0] as f64));
+            let (y0, y1) = union(y, samples.iter().map(|s| s[1] as f64));
+            let (x, y) = if matches!(domain, Domain::Rect(..)) && (x0 < x.0 || y0 < y.0) {
+                ((x0.min(0.0), x1), (y0.min(0.0), y1))
+            } else {
+                ((x0, x1), (y0, y1))
+            };
+            PointView {
+                title: "samples (X, Y)".into(),
+                x_label: "x".into(),
+                y_label: "y".into(),
+                x: pad(x),
+                y: pad(y),
+                count,
+                dims: 2,
+                view_from_world: None,
+            }
+        }
+        _ => PointView {
+            title: "directions on the unit sphere (orthographic view)".into(),
+            x_label: String::new(),
+            y_label: String::new(),
+            x: (-1.0, 1.0),
+            y: (-1.0, 1.0),
+            count,
+            dims: 3,
+            view_from_world: Some(sphere_view()),
+        },
+    }
+}

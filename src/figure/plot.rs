@@ -1,0 +1,166 @@
+//! Axes for the figure panels: data-to-screen mapping, frame, ticks and labels, drawn with
+//! egui's painter so the window, figures and projection share them.
+
+use egui::{Align2, Color32, FontId, Painter, Pos2, Rect, Stroke, pos2};
+
+/// A rectangle of data space shown in a screen rectangle (y up).
+#[derive(Clone, Copy, Debug)]
+pub struct Axes {
+    pub rect: Rect,
+    pub x: (f64, f64),
+    pub y: (f64, f64),
+}
+
+impl Axes {
+    pub fn to_screen(&self, x: f64, y: f64) -> Pos2 {
+        let tx = (x - self.x.0) / (self.x.1 - self.x.0);
+        let ty = (y - self.y.0) / (self.y.1 - self.y.0);
+        pos2(
+            self.rect.left() + tx as f32 * self.rect.width(),
+            self.rect.bottom() - ty as f32 * self.rect.height(),
+        )
+    }
+
+    /// Column-major matrix taking data (x, y) to the clip space of `self.rect`.
+    pub fn clip_from_data(&self) -> [[f32; 4]; 4] {
+        let sx = 2.0 / (self.x.1 - self.x.0);
+        let sy = 2.0 / (self.y.1 - self.y.0);
+        glam::Mat4::from_cols_array_2d(&[
+            [sx as f32, 0.0, 0.0, 0.0],
+            [0.0, sy as f32, 0.0, 0.0],
+            [0.0, 0.0, 1.0, 0.0],
+            [
+                (-1.0 - self.x.0 * sx) as f32,
+                (-1.0 - self.y.0 * sy) as f32,
+                0.0,
+                1.0,
+            ],
+        ])
+        .to_cols_array_2d()
+    }
+
+    /// Frame, ticks and tick labels.
+    pub fn draw(&self, painter: &Painter, style: &PlotStyle, x_label: &str, y_label: &str) {
+        let stroke = Stroke::new(1.0, style.axis);
+        painter.rect_stroke(self.rect, 0.0, stroke, egui::StrokeKind::Middle);
+        let font = FontId::proportional(style.tick_size);
+        for t in nice_ticks(self.x.0, self.x.1, 6) {
+            let p = self.to_screen(t, self.y.0);
+            painter.line_segment([p, p + egui::vec2(0.0, 5.0)], stroke);
+            painter.text(
+                p + egui::vec2(0.0, 7.0),
+                Align2::CENTER_TOP,
+                format_tick(t),
+                font.clone(),
+                style.text,
+            );
+        }
+        for t in nice_ticks(self.y.0, self.y.1, 5) {
+            let p = self.to_screen(self.x.0, t);
+            painter.line_segment([p, p - egui::vec2(5.0, 0.0)], stroke);
+            painter.text(
+                p - egui::vec2(7.0, 0.0),
+                Align2::RIGHT_CENTER,
+                format_tick(t),
+                font.clone(),
+                style.text,
+            );
+        }
+        let label = FontId::proportional(style.label_size);
+        painter.text(
+            pos2(
+                self.rect.center().x,
+                self.rect.bottom() + style.tick_size + 12.0,
+            ),
+            Align2::CENTER_TOP,
+            x_label,
+            label.clone(),
+            style.text,
+        );
+        painter.text(
+            pos2(self.rect.left(), self.rect.top() - 6.0),
+            Align2::LEFT_BOTTOM,
+            y_label,
+            label,
+            style.text,
+        );
+    }
+
+    /// Clips a screen-space painter to the plot area.
+    pub fn painter<'a>(&self, painter: &'a Painter) -> Painter {
+        painter.with_clip_rect(self.rect)
+    }
+}
+
+/// Colours and type sizes of a figure.
+#[derive(Clone, Debug)]
+pub struct PlotStyle {
+    pub background: Color32,
+    pub text: Color32,
+    pub axis: Color32,
+    pub bar: Color32,
+    pub curve: Color32,
+    pub points: Color32,
+    pub warning: Color32,
+    pub title_size: f32,
+    pub label_size: f32,
+    pub tick_size: f32,
+}
+
+impl PlotStyle {
+    /// High-contrast light style for printed figures and projectors.
+    pub fn light() -> PlotStyle {
+        PlotStyle {
+            background: Color32::WHITE,
+            text: Color32::from_gray(20),
+            axis: Color32::from_gray(60),
+            bar: Color32::from_rgb(120, 160, 215),
+            curve: Color32::from_rgb(200, 40, 30),
+            points: Color32::from_rgba_unmultiplied(25, 70, 150, 140),
+            warning: Color32::from_rgb(190, 20, 20),
+            title_size: 26.0,
+            label_size: 15.0,
+            tick_size: 13.0,
+        }
+    }
+}
+
+/// About `count` round tick positions covering [lo, hi].
+pub fn nice_ticks(lo: f64, hi: f64, count: usize) -> Vec<f64> {
+    let span = hi - lo;
+    if !(span.is_finite() && span > 0.0) {
+        return vec![lo];
+    }
+    let raw = span / count.max(1) as f64;
+    let magnitude = 10f64.powf(raw.log10().floor());
+    let step = [1.0, 2.0, 2.5, 5.0, 10.0]
+        .iter()
+        .map(|m| m * magnitude)
+        .find(|s| *s >= raw)
+        .unwrap_or(magnitude * 10.0);
+    let first = (lo / step).ceil() as i64;
+    let last = (hi / step + 1e-9).floor() as i64;
+    (first..=last).map(|k| k as f64 * step).collect()
+}
+
+pub fn format_tick(t: f64) -> String {
+    let t = if t.abs() < 1e-12 { 0.0 } else { t };
+    let s = format!("{t:.4}");
+    s.trim_end_matches('0').trim_end_matches('.').to_string()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn ticks_are_round_and_inside() {
+        assert_eq!(
+            nice_ticks(0.0, 1.0, 5),
+            vec![0.0, 0.2, 0.4, 0.6000000000000001, 0.8, 1.0]
+        );
+        let t = nice_ticks(2.0, 4.0, 5);
+        assert!(t.first() == Some(&2.0) && t.last() == Some(&4.0));
+        assert_eq!(format_tick(0.6000000000000001), "0.6");
+    }
+}

@@ -1,0 +1,230 @@
+//! Offscreen rendering of a scene's figure: samples on the GPU, the figure laid out by egui
+//! and painted by egui-wgpu into a texture, read back and encoded as PNG with metadata.
+
+use super::model::{Figure, Panel};
+use super::plot::PlotStyle;
+use super::points::PointCloudResources;
+use super::view::figure_ui;
+use crate::gpu::Gpu;
+use crate::gpu::readback::map_and_read;
+use crate::gpu::sampling::{SampleBuffer, SamplePipeline};
+use crate::scene::Scene;
+use crate::stats::suite::Report;
+use anyhow::{Context, bail};
+
+/// Colour format of figures: egui writes gamma-encoded colours into a non-sRGB target.
+pub const FIGURE_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
+
+pub struct RenderedFigure {
+    pub width: u32,
+    pub height: u32,
+    /// RGBA8, row-major, top row first.
+    pub rgba: Vec<u8>,
+    pub report: Report,
+    pub figure: Figure,
+}
+
+/// Largest figure side in pixels.
+pub const MAX_SIDE: u32 = 8192;
+
+/// Samples `scene` on the GPU and draws its figure at `width` x `height` pixels.
+pub fn render_scene(
+    gpu: &Gpu,
+    scene: &Scene,
+    width: u32,
+    height: u32,
+) -> anyhow::Result<RenderedFigure> {
+    if !(64..=MAX_SIDE).contains(&width) || !(64..=MAX_SIDE).contains(&height) {
+        bail!("figure size {width}x{height}: each side must be from 64 to {MAX_SIDE} pixels");
+    }
+    let n = u32::try_from(scene.n).context("too many samples for one figure")?;
+    let pipeline = SamplePipeline::new(gpu, &scene.warp, scene.sampler)?;
+    let samples = SampleBuffer::new(gpu, n);
+    gpu.checked(|| pipeline.run(gpu, &samples, 0, n, n as u64, scene.seed))?;
+    let values: Vec<[f32; 4]> = bytemuck::cast_slice(&crate::gpu::readback::read_buffer(
+        gpu,
+        &samples.buffer,
+        n as u64 * crate::gpu::sampling::SAMPLE_BYTES,
+    )?)
+    .to_vec();
+    let (figure, report) = Figure::new(scene, &values, "");
+
+    let mut renderer = egui_wgpu::Renderer::new(
+        &gpu.device,
+        FIGURE_FORMAT,
+        egui_wgpu::RendererOptions::PREDICTABLE,
+    );
+    let mut points = PointCloudResources::new(gpu, FIGURE_FORMAT)?;
+    let slots: Vec<usize> = figure
+        .panels
+        .iter()
+        .filter(|p| matches!(p, Panel::Points(_)))
+        .map(|_| points.add_view(gpu, &samples.buffer))
+        .collect();
+    renderer.callback_resources.insert(points);
+
+    let pixels_per_point = (width as f32 / 1280.0).clamp(0.5, 4.0);
+    let ctx = egui::Context::default();
+    let style = PlotStyle::light();
+    let mut input = egui::RawInput {
+        screen_rect: Some(egui::Rect::from_min_size(
+            egui::Pos2::ZERO,
+            egui::vec2(
+                width as f32 / pixels_per_point,
+                height as f32 / pixels_per_point,
+            ),
+        )),
+        max_texture_side: Some(gpu.limits.max_texture_dimension_2d as usize),
+        time: Some(0.0),
+        ..Default::default()
+    };
+    input
+        .viewports
+        .entry(egui::ViewportId::ROOT)
+        .or_default()
+        .native_pixels_per_point = Some(pixels_per_point);
+    // Two passes: the first loads fonts and measures, the second is drawn.
+    let mut textures = egui::TexturesDelta::default();
+    let mut output = None;
+    for _ in 0..2 {
+        let out = ctx.run_ui(input.clone(), |ui| {
+            let rect = ui.max_rect();
+            figure_ui(ui, rect, &figure, &style, &slots);
+        });
+        textures.append(out.textures_delta.clone());
+        output = Some(out);
+    }
+    let output = output.expect("two passes ran");
+    let jobs = ctx.tessellate(output.shapes, output.pixels_per_point);
+    let screen = egui_wgpu::ScreenDescriptor {
+        size_in_pixels: [width, height],
+        pixels_per_point: output.pixels_per_point,
+    };
+
+    let rgba = gpu.checked(|| -> anyhow::Result<Vec<u8>> {
+        for (id, deltas) in &textures.set {
+            for delta in deltas {
+                renderer.update_texture(&gpu.device, &gpu.queue, *id, delta);
+            }
+        }
+        let target = gpu.device.create_texture(&wgpu::TextureDescriptor {
+            label: Some("figure"),
+            size: wgpu::Extent3d {
+                width,
+                height,
+                depth_or_array_layers: 1,
+            },
+            mip_level_count: 1,
+            sample_count: 1,
+            dimension: wgpu::TextureDimension::D2,
+            format: FIGURE_FORMAT,
+            usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
+            view_formats: &[],
+        });
+        let view = target.create_view(&Default::default());
+        let mut encoder = gpu.device.create_command_encoder(&Default::default());
+        let extra = renderer.update_buffers(&gpu.device, &gpu.queue, &mut encoder, &jobs, &screen);
+        {
+            let pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+                label: Some("figure"),
+                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                    view: &view,
+                    depth_slice: None,
+                    resolve_target: None,
+                    ops: wgpu::Operations {
+                        load: wgpu::LoadOp::Clear(wgpu::Color::WHITE),
+                        store: wgpu::StoreOp::Store,
+                    },
+                })],
+                depth_stencil_attachment: None,
+                timestamp_writes: None,
+                occlusion_query_set: None,
+                multiview_mask: None,
+            });
+            renderer.render(&mut pass.forget_lifetime(), &jobs, &screen);
+        }
+        let row_bytes = width * 4;
+        let padded = row_bytes.div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT)
+            * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
+        let staging = gpu.device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("figure readback"),
+            size: padded as u64 * height as u64,
+            usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
+            mapped_at_creation: false,
+        });
+        encoder.copy_texture_to_buffer(
+            target.as_image_copy(),
+            wgpu::TexelCopyBufferInfo {
+                buffer: &staging,
+                layout: wgpu::TexelCopyBufferLayout {
+                    offset: 0,
+                    bytes_per_row: Some(padded),
+                    rows_per_image: Some(height),
+                },
+            },
+            wgpu::Extent3d {
+                width,
+                height,
+                depth_or_array_layers: 1,
+            },
+        );
+        gpu.queue
+            .submit(extra.into_iter().chain([encoder.finish()]));
+        let bytes = map_and_read(gpu, &staging)?;
+        let mut rgba = Vec::with_capacity((row_bytes * height) as usize);
+        for row in bytes.chunks(padded as usize).take(height as usize) {
+            rgba.extend_from_slice(&row[..row_bytes as usize]);
+        }
+        Ok(rgba)
+    })??;
+    for id in &textures.free {
+        renderer.free_texture(id);
+    }
+    Ok(RenderedFigure {
+        width,
+        height,
+        rgba,
+        report,
+        figure,
+    })
+}
+
+/// Writes the figure as PNG, with the scene, seed, N, sampler and version as text chunks.
+pub fn write_png(
+    path: &std::path::Path,
+    fig: &RenderedFigure,
+    scene: &Scene,
+    adapter: &str,
+) -> anyhow::Result<()> {
+    let file =
+        std::fs::File::create(path).with_context(|| format!("cannot write {}", path.display()))?;
+    let mut encoder = png::Encoder::new(std::io::BufWriter::new(file), fig.width, fig.height);
+    encoder.set_color(png::ColorType::Rgba);
+    encoder.set_depth(png::BitDepth::Eight);
+    encoder.set_compression(png::Compression::Balanced);
+    let text = [
+        ("Software", format!("warpscope {}", crate::VERSION)),
+        ("Title", scene.title.clone()),
+        ("warpscope:scene", scene.name.clone()),
+        ("warpscope:warp", scene.warp.describe()),
+        ("warpscope:n", scene.n.to_string()),
+        ("warpscope:seed", scene.seed.to_string()),
+        ("warpscope:sampler", scene.sampler.name().to_string()),
+        ("warpscope:adapter", adapter.to_string()),
+    ];
+    for (key, value) in text {
+        encoder
+            .add_text_chunk(key.to_string(), value)
+            .context("PNG metadata")?;
+    }
+    let mut writer = encoder
+        .write_header()
+        .with_context(|| format!("writing {}", path.display()))?;
+    writer
+        .write_image_data(&fig.rgba)
+        .with_context(|| format!("writing {}", path.display()))?;
+    writer
+        .finish()
+        .with_context(|| format!("writing {}", path.display()))?;
+    Ok(())
+}

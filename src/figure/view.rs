@@ -1,0 +1,280 @@
+//! Drawing a [`Figure`] into an egui `Ui`: the one drawing path for the window, the PNG
+//! figures and the projector.
+
+use super::model::{Figure, GridView, Histogram, Panel, PointView};
+use super::plot::{Axes, PlotStyle};
+use super::points::{PointCloudCallback, PointUniforms};
+use egui::{Align2, Color32, FontId, Pos2, Rect, Shape, Stroke, pos2, vec2};
+
+/// Where the points of the i-th point panel live in the point-cloud resources.
+pub type PointSlots = Vec<usize>;
+
+/// Draws the whole figure into `rect`.
+pub fn figure_ui(
+    ui: &mut egui::Ui,
+    rect: Rect,
+    figure: &Figure,
+    style: &PlotStyle,
+    point_slots: &PointSlots,
+) {
+    let painter = ui.painter_at(rect);
+    painter.rect_filled(rect, 0.0, style.background);
+    let margin = 24.0;
+    let mut top = rect.top() + margin;
+    let title = painter.text(
+        pos2(rect.left() + margin, top),
+        Align2::LEFT_TOP,
+        &figure.title,
+        FontId::proportional(style.title_size),
+        style.text,
+    );
+    top = title.bottom() + 6.0;
+    if !figure.caption.is_empty() {
+        let caption = painter.text(
+            pos2(rect.left() + margin, top),
+            Align2::LEFT_TOP,
+            &figure.caption,
+            FontId::proportional(style.label_size + 1.0),
+            style.text,
+        );
+        top = caption.bottom();
+    }
+    let mut bottom = rect.bottom() - margin;
+    let footer = painter.text(
+        pos2(rect.left() + margin, bottom),
+        Align2::LEFT_BOTTOM,
+        &figure.footer,
+        FontId::proportional(style.tick_size),
+        style.axis,
+    );
+    bottom = footer.top() - 6.0;
+    for warning in figure.warnings.iter().rev() {
+        let w = painter.text(
+            pos2(rect.left() + margin, bottom),
+            Align2::LEFT_BOTTOM,
+            format!("warning: {warning}"),
+            FontId::proportional(style.label_size),
+            style.warning,
+        );
+        bottom = w.top() - 4.0;
+    }
+
+    let area = Rect::from_min_max(
+        pos2(rect.left() + margin, top + 16.0),
+        pos2(rect.right() - margin, bottom - 8.0),
+    );
+    let count = figure.panels.len().max(1) as f32;
+    let gap = 28.0;
+    let width = (area.width() - gap * (count - 1.0)) / count;
+    let mut point_index = 0;
+    for (i, panel) in figure.panels.iter().enumerate() {
+        let left = area.left() + i as f32 * (width + gap);
+        let cell = Rect::from_min_size(pos2(left, area.top()), vec2(width, area.height()));
+        let title = match panel {
+            Panel::Histogram(h) => &h.title,
+            Panel::Points(p) => &p.title,
+            Panel::Grid(g) => &g.title,
+        };
+        painter.text(
+            pos2(cell.left(), cell.top()),
+            Align2::LEFT_TOP,
+            title,
+            FontId::proportional(style.label_size + 1.0),
+            style.text,
+        );
+        let plot = Rect::from_min_max(
+            pos2(cell.left() + 52.0, cell.top() + style.label_size + 30.0),
+            pos2(
+                cell.right() - 8.0,
+                cell.bottom() - 2.0 * style.tick_size - 20.0,
+            ),
+        );
+        let plot = square_if(plot, !matches!(panel, Panel::Histogram(_)));
+        match panel {
+            Panel::Histogram(h) => histogram_ui(&painter, plot, h, style),
+            Panel::Grid(g) => grid_ui(&painter, plot, g, style),
+            Panel::Points(p) => {
+                let slot = point_slots.get(point_index).copied();
+                point_index += 1;
+                points_ui(ui, &painter, plot, p, style, slot);
+            }
+        }
+    }
+}
+
+fn square_if(rect: Rect, square: bool) -> Rect {
+    if !square {
+        return rect;
+    }
+    let side = rect.width().min(rect.height());
+    Rect::from_center_size(rect.center(), vec2(side, side))
+}
+
+fn histogram_ui(painter: &egui::Painter, rect: Rect, h: &Histogram, style: &PlotStyle) {
+    let axes = Axes {
+        rect,
+        x: h.range,
+        y: (0.0, h.y_max),
+    };
+    let clip = axes.painter(painter);
+    match &h.centers {
+        None => {
+            let width = (h.range.1 - h.range.0) / h.bars.len() as f64;
+            for (i, bar) in h.bars.iter().enumerate() {
+                let x0 = h.range.0 + i as f64 * width;
+                let r =
+                    Rect::from_two_pos(axes.to_screen(x0, 0.0), axes.to_screen(x0 + width, *bar));
+                clip.rect_filled(r, 0.0, style.bar);
+            }
+            let line: Vec<Pos2> = h
+                .curve
+                .iter()
+                .map(|[x, y]| axes.to_screen(*x, *y))
+                .collect();
+            clip.add(Shape::line(line, Stroke::new(2.5, style.curve)));
+        }
+        Some(centers) => {
+            for (c, bar) in centers.iter().zip(&h.bars) {
+                let r = Rect::from_two_pos(
+                    axes.to_screen(c - 0.35, 0.0),
+                    axes.to_screen(c + 0.35, *bar),
+                );
+                clip.rect_filled(r, 0.0, style.bar);
+            }
+            for [x, p] in &h.curve {
+                let (a, b) = (axes.to_screen(x - 0.4, *p), axes.to_screen(x + 0.4, *p));
+                clip.line_segment([a, b], Stroke::new(3.0, style.curve));
+            }
+        }
+    }
+    let y_label = if h.centers.is_some() {
+        "probability"
+    } else {
+        "density"
+    };
+    axes.draw(painter, style, &h.x_label, y_label);
+    if h.outside > 0 {
+        painter.text(
+            rect.right_top() + vec2(-6.0, 6.0),
+            Align2::RIGHT_TOP,
+            format!("{} samples beyond the axis", h.outside),
+            FontId::proportional(style.tick_size),
+            style.text,
+        );
+    }
+}
+
+fn grid_ui(painter: &egui::Painter, rect: Rect, g: &GridView, style: &PlotStyle) {
+    let axes = Axes {
+        rect,
+        x: g.x,
+        y: g.y,
+    };
+    let clip = axes.painter(painter);
+    let logs: Vec<f64> = g
+        .inverse_pdf
+        .iter()
+        .map(|a| a.max(1e-12).ln())
+        .filter(|a| a.is_finite())
+        .collect();
+    let (lo, hi) = logs
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), v| {
+            (l.min(*v), h.max(*v))
+        });
+    for (cell, area) in g.cells.iter().zip(&g.inverse_pdf) {
+        let t = if hi > lo {
+            ((area.max(1e-12).ln() - lo) / (hi - lo)).clamp(0.0, 1.0)
+        } else {
+            0.5
+        };
+        let fill = lerp_color(
+            Color32::from_rgb(40, 75, 150),
+            Color32::from_rgb(225, 235, 250),
+            t as f32,
+        );
+        let outline: Vec<Pos2> = cell.iter().map(|[x, y]| axes.to_screen(*x, *y)).collect();
+        clip.add(Shape::convex_polygon(outline.clone(), fill, Stroke::NONE));
+        clip.add(Shape::closed_line(outline, Stroke::new(1.0, style.axis)));
+    }
+    axes.draw(painter, style, &g.x_label, &g.y_label);
+}
+
+fn lerp_color(a: Color32, b: Color32, t: f32) -> Color32 {
+    let mix = |x: u8, y: u8| (x as f32 + (y as f32 - x as f32) * t).round() as u8;
+    Color32::from_rgb(mix(a.r(), b.r()), mix(a.g(), b.g()), mix(a.b(), b.b()))
+}
+
+fn points_ui(
+    ui: &egui::Ui,
+    painter: &egui::Painter,
+    rect: Rect,
+    p: &PointView,
+    style: &PlotStyle,
+    slot: Option<usize>,
+) {
+    let axes = Axes {
+        rect,
+        x: p.x,
+        y: p.y,
+    };
+    let clip_from_data = match p.view_from_world {
+        Some(m) => m.to_cols_array_2d(),
+        None => axes.clip_from_data(),
+    };
+    if let Some(m) = p.view_from_world {
+        // Outline of the unit sphere's equator and the z axis, for orientation.
+        let to_screen = |v: glam::Vec3| {
+            let c = m.project_point3(v);
+            pos2(
+                rect.center().x + c.x * rect.width() / 2.0,
+                rect.center().y - c.y * rect.height() / 2.0,
+            )
+        };
+        let equator: Vec<Pos2> = (0..=96)
+            .map(|i| {
+                let a = i as f32 / 96.0 * std::f32::consts::TAU;
+                to_screen(glam::Vec3::new(a.cos(), a.sin(), 0.0))
+            })
+            .collect();
+        painter.add(Shape::line(equator, Stroke::new(1.5, style.axis)));
+        painter.line_segment(
+            [to_screen(glam::Vec3::ZERO), to_screen(glam::Vec3::Z * 1.15)],
+            Stroke::new(1.5, style.axis),
+        );
+        painter.text(
+            to_screen(glam::Vec3::Z * 1.2),
+            Align2::CENTER_BOTTOM,
+            "z",
+            FontId::proportional(style.label_size),
+            style.text,
+        );
+    } else {
+        axes.draw(painter, style, &p.x_label, &p.y_label);
+    }
+    if let Some(slot) = slot {
+        let ppp = ui.ctx().pixels_per_point();
+        let radius_px = 1.6 * ppp;
+        // Premultiplied and gamma-encoded, as egui writes into a non-sRGB target.
+        let c = style.points.to_array().map(|v| v as f32 / 255.0);
+        let uniforms = PointUniforms {
+            clip_from_data,
+            color: c,
+            half_size: [
+                2.0 * radius_px / (rect.width() * ppp),
+                2.0 * radius_px / (rect.height() * ppp),
+            ],
+            dims: if p.dims == 3 { 3 } else { 1 },
+            _pad: 0,
+        };
+        axes.painter(painter)
+            .add(egui_wgpu::Callback::new_paint_callback(
+                rect,
+                PointCloudCallback {
+                    slot,
+                    count: p.count,
+                    uniforms,
+                },
+            ));
+    }
+}

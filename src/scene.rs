@@ -1,0 +1,270 @@
+//! Scene files (`assets/scenes/*.toml`): what to sample and which views to draw. A scene
+//! names only what it uses; everything else takes its default.
+
+use crate::sampling::Sampler;
+use crate::warp::Warp;
+use serde::Deserialize;
+use std::path::Path;
+use thiserror::Error;
+
+/// The scenes shipped with warpscope, embedded so they work from any directory.
+pub const BUILTIN_SCENES: &[(&str, &str)] = &[
+    (
+        "exponential",
+        include_str!("../assets/scenes/exponential.toml"),
+    ),
+    ("inversion", include_str!("../assets/scenes/inversion.toml")),
+    ("asin-2d", include_str!("../assets/scenes/asin-2d.toml")),
+    ("sqrt-2d", include_str!("../assets/scenes/sqrt-2d.toml")),
+    (
+        "range-unnormalized",
+        include_str!("../assets/scenes/range-unnormalized.toml"),
+    ),
+    (
+        "range-normalized",
+        include_str!("../assets/scenes/range-normalized.toml"),
+    ),
+    (
+        "grid-linear",
+        include_str!("../assets/scenes/grid-linear.toml"),
+    ),
+    (
+        "grid-linear-2d",
+        include_str!("../assets/scenes/grid-linear-2d.toml"),
+    ),
+    ("dice", include_str!("../assets/scenes/dice.toml")),
+    ("disk", include_str!("../assets/scenes/disk.toml")),
+    (
+        "cosine-hemisphere",
+        include_str!("../assets/scenes/cosine-hemisphere.toml"),
+    ),
+];
+
+/// The scene `cargo run --release` shows.
+pub const DEFAULT_SCENE: &str = "exponential";
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum View {
+    /// Samples as points: (x, xi) for 1D warps, (x, y) for 2D, projected for 3D.
+    Points,
+    /// Histogram of a 1D warp's samples with the analytic pdf over it.
+    Histogram,
+    /// The lecture's comparison: histograms of xi, a standard-library sampler, the warp.
+    Histograms,
+    /// A regular grid of xi warped, cells shaded by the area change 1/p.
+    Grid,
+}
+
+impl View {
+    pub const ALL: [View; 4] = [View::Points, View::Histogram, View::Histograms, View::Grid];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            View::Points => "points",
+            View::Histogram => "histogram",
+            View::Histograms => "histograms",
+            View::Grid => "grid",
+        }
+    }
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct SceneFile {
+    title: Option<String>,
+    caption: Option<String>,
+    n: Option<u64>,
+    seed: Option<u32>,
+    sampler: Option<Sampler>,
+    views: Option<Vec<View>>,
+    warp: toml::Spanned<toml::Table>,
+}
+
+/// A validated scene.
+#[derive(Clone, Debug)]
+pub struct Scene {
+    pub name: String,
+    pub title: String,
+    pub caption: String,
+    pub n: u64,
+    pub seed: u32,
+    pub sampler: Sampler,
+    pub views: Vec<View>,
+    pub warp: Warp,
+}
+
+#[derive(Debug, Error)]
+pub enum SceneError {
+    #[error("{path}:{line}:{column}: {message}")]
+    Parse {
+        path: String,
+        line: usize,
+        column: usize,
+        message: String,
+    },
+    #[error("cannot read scene {path}: {source}")]
+    Io {
+        path: String,
+        source: std::io::Error,
+    },
+    #[error("no built-in scene '{name}'; built-in scenes: {valid}")]
+    UnknownBuiltin { name: String, valid: String },
+}
+
+/// Most samples a scene may draw at once.
+pub const MAX_SCENE_SAMPLES: u64 = 1 << 24;
+
+fn line_column(text: &str, offset: usize) -> (usize, usize) {
+    let before = &text[..offset.min(text.len())];
+    let line = before.matches('\n').count() + 1;
+    let column = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
+    (line, column)
+}
+
+impl Scene {
+    /// Parses scene text; `path` names it in error messages.
+    pub fn parse(path: &str, text: &str) -> Result<Scene, SceneError> {
+        let error_at = |offset: usize, message: String| {
+            let (line, column) = line_column(text, offset);
+            SceneError::Parse {
+                path: path.into(),
+                line,
+                column,
+                message,
+            }
+        };
+        let file: SceneFile = toml::from_str(text).map_err(|e| {
+            let offset = e.span().map_or(0, |s| s.start);
+            error_at(offset, e.message().trim().to_string())
+        })?;
+        let warp_offset = file.warp.span().start;
+        let mut table = file.warp.into_inner();
+        let distribution = match table.remove("distribution") {
+            Some(toml::Value::String(d)) => d,
+            _ => {
+                return Err(error_at(
+                    warp_offset,
+                    "[warp] needs distribution = \"NAME\"".into(),
+                ));
+            }
+        };
+        let warp = Warp::from_params(&distribution, &table)
+            .map_err(|e| error_at(warp_offset, e.to_string()))?;
+        let sampler = file.sampler.unwrap_or(Sampler::Independent);
+        let n = file.n.unwrap_or(100_000);
+        if n == 0 || n > MAX_SCENE_SAMPLES {
+            return Err(error_at(
+                0,
+                format!("n = {n}: a scene draws 1 to {MAX_SCENE_SAMPLES} samples"),
+            ));
+        }
+        let views = file.views.unwrap_or_else(|| {
+            vec![if warp.is_1d() {
+                View::Histogram
+            } else {
+                View::Points
+            }]
+        });
+        if views.is_empty() {
+            return Err(error_at(
+                0,
+                "views is empty: name at least one of points, histogram, histograms, grid".into(),
+            ));
+        }
+        for view in &views {
+            if matches!(view, View::Histogram | View::Histograms) && !warp.is_1d() {
+                return Err(error_at(
+                    0,
+                    format!(
+                        "the {} view needs a 1D warp, and {} is {}D",
+                        view.name(),
+                        warp.name(),
+                        warp.dims()
+                    ),
+                ));
+            }
+            if *view == View::Grid && warp.dims() == 3 {
+                return Err(error_at(
+                    0,
+                    format!("the grid view draws 1D and 2D warps, not {}", warp.name()),
+                ));
+            }
+        }
+        let name = Path::new(path)
+            .file_stem()
+            .and_then(|s| s.to_str())
+            .unwrap_or(path)
+            .to_string();
+        Ok(Scene {
+            title: file.title.unwrap_or_else(|| warp.describe()),
+            caption: file.caption.unwrap_or_default(),
+            name,
+            n,
+            seed: file.seed.unwrap_or(0),
+            sampler,
+            views,
+            warp,
+        })
+    }
+
+    /// Loads a scene file, or a built-in scene by name.
+    pub fn load(path_or_name: &str) -> Result<Scene, SceneError> {
+        let path = Path::new(path_or_name);
+        if path.exists() || path_or_name.ends_with(".toml") {
+            let text = std::fs::read_to_string(path).map_err(|source| SceneError::Io {
+                path: path_or_name.into(),
+                source,
+            })?;
+            return Scene::parse(path_or_name, &text);
+        }
+        Scene::builtin(path_or_name)
+    }
+
+    pub fn builtin(name: &str) -> Result<Scene, SceneError> {
+        let (_, text) = BUILTIN_SCENES
+            .iter()
+            .find(|(n, _)| *n == name)
+            .ok_or_else(|| {
+                let valid: Vec<&str> = BUILTIN_SCENES.iter().map(|(n, _)| *n).collect();
+                SceneError::UnknownBuiltin {
+                    name: name.into(),
+                    valid: valid.join(", "),
+                }
+            })?;
+        Scene::parse(&format!("assets/scenes/{name}.toml"), text)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_builtin_scene_parses() {
+        for (name, _) in BUILTIN_SCENES {
+            Scene::builtin(name).unwrap_or_else(|e| panic!("{name}: {e}"));
+        }
+    }
+
+    #[test]
+    fn errors_point_at_the_line() {
+        let err = Scene::parse(
+            "s.toml",
+            "n = 10\n[warp]\ndistribution = \"exponential\"\nlambda = -1\n",
+        )
+        .unwrap_err()
+        .to_string();
+        assert!(err.starts_with("s.toml:2:1:"), "{err}");
+        assert!(err.contains("lambda"), "{err}");
+        let err = Scene::parse(
+            "s.toml",
+            "n = 10\nbogus = 1\n[warp]\ndistribution = \"uniform\"\n",
+        )
+        .unwrap_err()
+        .to_string();
+        assert!(err.starts_with("s.toml:2:1:"), "{err}");
+        let err = Scene::parse("s.toml", "n = [\n").unwrap_err().to_string();
+        assert!(err.starts_with("s.toml:"), "{err}");
+    }
+}
