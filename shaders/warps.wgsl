@@ -139,22 +139,20 @@ fn disk_polar_sample(u: vec2<f32>) -> vec2<f32> {
     let phi = TWO_PI * u.y;
     return vec2<f32>(r * cos(phi), r * sin(phi));
 }
-// Shirley and Chiu's concentric map: keeps strata compact.
-fn disk_concentric_sample(u: vec2<f32>) -> vec2<f32> {
+// Shirley and Chiu's concentric map: keeps strata compact. Returns (r, theta), r >= 0.
+fn disk_concentric_polar(u: vec2<f32>) -> vec2<f32> {
     let o = 2.0 * u - vec2<f32>(1.0);
     if o.x == 0.0 && o.y == 0.0 {
         return vec2<f32>(0.0);
     }
-    var r: f32;
-    var theta: f32;
     if abs(o.x) > abs(o.y) {
-        r = o.x;
-        theta = (PI / 4.0) * (o.y / o.x);
-    } else {
-        r = o.y;
-        theta = (PI / 2.0) - (PI / 4.0) * (o.x / o.y);
+        return vec2<f32>(abs(o.x), (PI / 4.0) * (o.y / o.x) + select(0.0, PI, o.x < 0.0));
     }
-    return r * vec2<f32>(cos(theta), sin(theta));
+    return vec2<f32>(abs(o.y), (PI / 2.0) - (PI / 4.0) * (o.x / o.y) + select(0.0, PI, o.y < 0.0));
+}
+fn disk_concentric_sample(u: vec2<f32>) -> vec2<f32> {
+    let p = disk_concentric_polar(u);
+    return p.x * vec2<f32>(cos(p.y), sin(p.y));
 }
 fn disk_pdf(x: vec2<f32>) -> f32 {
     return select(0.0, INV_PI, dot(x, x) <= 1.0 + 1e-6);
@@ -179,10 +177,12 @@ fn hemisphere_sample(u: vec2<f32>) -> vec3<f32> {
 fn hemisphere_pdf(w: vec3<f32>) -> f32 {
     return select(0.0, 0.5 * INV_PI, w.z >= 0.0);
 }
-// Malley's method: project the concentric disk up onto the hemisphere.
+// Malley's method: project the concentric disk up onto the hemisphere. z = sqrt(1 - r^2)
+// as sqrt((1 - r)(1 + r)), which keeps its accuracy near the horizon.
 fn cosine_hemisphere_sample(u: vec2<f32>) -> vec3<f32> {
-    let d = disk_concentric_sample(u);
-    return vec3<f32>(d, sqrt(max(0.0, 1.0 - dot(d, d))));
+    let p = disk_concentric_polar(u);
+    let d = p.x * vec2<f32>(cos(p.y), sin(p.y));
+    return vec3<f32>(d, sqrt(max(0.0, (1.0 - p.x) * (1.0 + p.x))));
 }
 fn cosine_hemisphere_pdf(w: vec3<f32>) -> f32 {
     return max(w.z, 0.0) * INV_PI;

@@ -19,11 +19,7 @@ pub struct Case {
 fn case(label: &str, distribution: &str, params: &[&str]) -> Case {
     let pairs: Vec<String> = params.iter().map(|s| s.to_string()).collect();
     let warp = Warp::from_cli(distribution, &pairs).expect("built-in check cases are valid");
-    Case {
-        label: label.into(),
-        warp,
-        must_fail: false,
-    }
+    Case { label: label.into(), warp, must_fail: false }
 }
 
 /// Every warp, with the lecture's parameters, plus the deliberate failure.
@@ -37,17 +33,9 @@ pub fn default_cases() -> Vec<Case> {
         case("linear [2,4]", "linear", &["a=2", "b=4"]),
         case("cosine", "cosine", &[]),
         case("discrete fair die", "discrete", &["first=1"]),
-        case(
-            "discrete loaded",
-            "discrete",
-            &["weights=[1,0,1,1,1,5,0]", "first=1"],
-        ),
+        case("discrete loaded", "discrete", &["weights=[1,0,1,1,1,5,0]", "first=1"]),
         case("tabulated gaussian", "tabulated", &[]),
-        case(
-            "tabulated sin2 [0,pi]",
-            "tabulated",
-            &["function=sin2", "a=0", "b=3.14159265", "bins=256"],
-        ),
+        case("tabulated sin2 [0,pi]", "tabulated", &["function=sin2", "a=0", "b=3.14159265", "bins=256"]),
         case("product xi, asin", "product", &["x=uniform", "y=cosine"]),
         case("product sqrt, sqrt", "product", &["x=linear", "y=linear"]),
         case(
@@ -61,11 +49,7 @@ pub fn default_cases() -> Vec<Case> {
         case("hemisphere", "hemisphere", &[]),
         case("cosine-hemisphere", "cosine-hemisphere", &[]),
     ];
-    let mut broken = case(
-        "linear [2,4] unnormalized",
-        "linear",
-        &["a=2", "b=4", "normalized=false"],
-    );
+    let mut broken = case("linear [2,4] unnormalized", "linear", &["a=2", "b=4", "normalized=false"]);
     broken.must_fail = true;
     cases.push(broken);
     cases
@@ -73,16 +57,7 @@ pub fn default_cases() -> Vec<Case> {
 
 /// Number of hypothesis tests the suite runs over these cases (for Sidak's correction).
 pub fn test_count(cases: &[Case]) -> usize {
-    cases
-        .iter()
-        .map(|c| {
-            if c.warp.is_1d() && !matches!(c.warp, Warp::Discrete { .. }) {
-                2
-            } else {
-                1
-            }
-        })
-        .sum()
+    cases.iter().map(|c| if c.warp.is_1d() && !matches!(c.warp, Warp::Discrete { .. }) { 2 } else { 1 }).sum()
 }
 
 /// Samples a warp on the GPU and runs the suite on them (and the sweep, for 1D warps).
@@ -96,22 +71,15 @@ pub fn check_warp(
 ) -> anyhow::Result<Report> {
     let pipeline = SamplePipeline::new(gpu, warp, sampler)?;
     let samples = pipeline.generate(gpu, 0, n, n as u64, seed)?;
-    let cpu = CpuSampler::new(
-        sampler,
-        SamplerConfig::new(seed, n as u64, warp.canonical_dims()),
-    );
-    let xi: Vec<[f32; 3]> = (0..n as u64)
-        .map(|i| cpu.point(i, warp.canonical_dims()))
-        .collect();
+    let cpu = CpuSampler::new(sampler, SamplerConfig::new(seed, n as u64, warp.canonical_dims()));
+    let xi: Vec<[f32; 3]> = (0..n as u64).map(|i| cpu.point(i, warp.canonical_dims())).collect();
     let table = warp.table().unwrap_or_default();
-    let mut report = evaluate(
-        warp,
-        &table,
-        &samples,
-        &xi,
-        &|p| mirror::pdf(warp, &table, p),
-        alpha,
-    );
+    Ok(evaluate(warp, &table, &samples, &xi, &|p| mirror::pdf(warp, &table, p), alpha))
+}
+
+/// Sweeps every 1D warp inside `warp` through all 2^24 canonical values, adding what fails
+/// to the report.
+pub fn sweep_warp(gpu: &Gpu, warp: &Warp, report: &mut Report) -> anyhow::Result<()> {
     let sweeps: Vec<&Warp> = match warp {
         Warp::Product(x, y) => vec![x, y],
         w if w.is_1d() => vec![w],
@@ -120,17 +88,13 @@ pub fn check_warp(
     for w in sweeps {
         let s = sweep(gpu, w)?;
         if !s.passed() {
-            report.problems.push(format!(
-                "sweep of all 2^24 xi through {}: {}",
-                w.name(),
-                s.summary()
-            ));
+            report.problems.push(format!("sweep of all 2^24 xi through {}: {}", w.name(), s.summary()));
         }
         if report.sweep.as_ref().is_none_or(|r| r.passed()) {
             report.sweep = Some(s);
         }
     }
-    Ok(report)
+    Ok(())
 }
 
 pub struct Row {
@@ -157,7 +121,8 @@ pub fn run_suite(
     let alpha = sidak(ALPHA, test_count(&cases));
     let mut rows = Vec::new();
     for case in cases {
-        let report = check_warp(gpu, &case.warp, sampler, n, seed, alpha)?;
+        let mut report = check_warp(gpu, &case.warp, sampler, n, seed, alpha)?;
+        sweep_warp(gpu, &case.warp, &mut report)?;
         let row = Row { case, report };
         progress(&row);
         rows.push(row);
@@ -190,10 +155,7 @@ pub fn table_row(row: &Row) -> String {
         r.chi2.p_value,
         opt(r.ks.as_ref().map(|k| k.p_value), &|p| format!("{p:.3e}")),
         opt(r.round_trip, &|e| format!("{e:.1e}")),
-        r.sweep
-            .as_ref()
-            .map(|s| if s.passed() { "ok" } else { "FAIL" })
-            .unwrap_or("-"),
+        r.sweep.as_ref().map(|s| if s.passed() { "ok" } else { "FAIL" }).unwrap_or("-"),
         verdict
     )
 }

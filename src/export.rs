@@ -13,18 +13,10 @@ pub enum Format {
 
 impl Format {
     pub fn from_path(path: &Path) -> anyhow::Result<Format> {
-        match path
-            .extension()
-            .and_then(|e| e.to_str())
-            .map(str::to_ascii_lowercase)
-            .as_deref()
-        {
+        match path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase).as_deref() {
             Some("npy") => Ok(Format::Npy),
             Some("csv") => Ok(Format::Csv),
-            _ => bail!(
-                "cannot tell the format of {}: name it .npy or .csv",
-                path.display()
-            ),
+            _ => bail!("cannot tell the format of {}: name it .npy or .csv", path.display()),
         }
     }
 }
@@ -44,16 +36,11 @@ enum Inner {
 impl SampleWriter {
     pub fn create(path: &Path, n: u64, dims: usize) -> anyhow::Result<SampleWriter> {
         let format = Format::from_path(path)?;
-        let file = std::fs::File::create(path)
-            .with_context(|| format!("cannot write {}", path.display()))?;
+        let file = std::fs::File::create(path).with_context(|| format!("cannot write {}", path.display()))?;
         let out = std::io::BufWriter::new(file);
         let inner = match format {
             Format::Npy => {
-                let shape: Vec<u64> = if dims == 1 {
-                    vec![n]
-                } else {
-                    vec![n, dims as u64]
-                };
+                let shape: Vec<u64> = if dims == 1 { vec![n] } else { vec![n, dims as u64] };
                 Inner::Npy(
                     npyz::WriteOptions::<f32>::new()
                         .default_dtype()
@@ -70,11 +57,7 @@ impl SampleWriter {
                 Inner::Csv(out)
             }
         };
-        Ok(SampleWriter {
-            inner,
-            dims,
-            path: path.display().to_string(),
-        })
+        Ok(SampleWriter { inner, dims, path: path.display().to_string() })
     }
 
     /// Appends samples, keeping the first `dims` components of each.

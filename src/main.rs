@@ -15,11 +15,7 @@ use warpscope::scene::{BUILTIN_SCENES, Scene};
 use warpscope::warp::{Function, Warp, distribution_specs};
 
 #[derive(Parser)]
-#[command(
-    name = "warpscope",
-    version,
-    about = "See and measure Monte Carlo sampling on the GPU"
-)]
+#[command(name = "warpscope", version, about = "See and measure Monte Carlo sampling on the GPU")]
 struct Cli {
     #[command(subcommand)]
     command: Option<Command>,
@@ -100,10 +96,7 @@ struct CheckArgs {
 fn parse_count(text: &str) -> Result<u64, String> {
     let bad = || format!("'{text}' is not a sample count (try 1000000, 1e6 or 2^20)");
     if let Some((base, exp)) = text.split_once('^') {
-        let (b, e): (u64, u32) = (
-            base.parse().map_err(|_| bad())?,
-            exp.parse().map_err(|_| bad())?,
-        );
+        let (b, e): (u64, u32) = (base.parse().map_err(|_| bad())?, exp.parse().map_err(|_| bad())?);
         return b.checked_pow(e).ok_or_else(bad);
     }
     if let Ok(n) = text.parse::<u64>() {
@@ -148,19 +141,14 @@ fn sample(args: SampleArgs) -> anyhow::Result<ExitCode> {
     let (warp, n, seed, sampler) = match (&args.scene, &args.distribution) {
         (Some(path), _) => {
             if !args.params.is_empty() {
-                bail!(
-                    "--param sets a named distribution's parameters; a scene names its own in [warp]"
-                );
+                bail!("--param sets a named distribution's parameters; a scene names its own in [warp]");
             }
             let scene = Scene::load(path)?;
             (scene.warp, scene.n, scene.seed, scene.sampler)
         }
-        (None, Some(distribution)) => (
-            Warp::from_cli(distribution, &args.params)?,
-            100_000,
-            0,
-            Sampler::Independent,
-        ),
+        (None, Some(distribution)) => {
+            (Warp::from_cli(distribution, &args.params)?, 100_000, 0, Sampler::Independent)
+        }
         (None, None) => bail!("name a distribution or a --scene (see `warpscope list`)"),
     };
     let n = args.n.unwrap_or(n);
@@ -193,24 +181,14 @@ fn render(args: RenderArgs) -> anyhow::Result<ExitCode> {
     }
     if let Some(n) = args.n {
         if n == 0 || n > warpscope::scene::MAX_SCENE_SAMPLES {
-            bail!(
-                "--n must be from 1 to {} for a figure",
-                warpscope::scene::MAX_SCENE_SAMPLES
-            );
+            bail!("--n must be from 1 to {} for a figure", warpscope::scene::MAX_SCENE_SAMPLES);
         }
         scene.n = n;
     }
     if let Some(sampler) = args.sampler {
         scene.sampler = sampler;
     }
-    if args
-        .out
-        .extension()
-        .and_then(|e| e.to_str())
-        .map(str::to_ascii_lowercase)
-        .as_deref()
-        != Some("png")
-    {
+    if args.out.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase).as_deref() != Some("png") {
         bail!("--out {}: figures are written as .png", args.out.display());
     }
     let gpu = Gpu::new()?;
@@ -243,11 +221,7 @@ fn write_samples(
         bail!("--n must be at least 1");
     }
     if n > sampler.max_count() {
-        bail!(
-            "the {} sampler indexes 32-bit: N must be at most {}",
-            sampler.name(),
-            sampler.max_count()
-        );
+        bail!("the {} sampler indexes 32-bit: N must be at most {}", sampler.name(), sampler.max_count());
     }
     let gpu = Gpu::new()?;
     let pipeline = SamplePipeline::new(&gpu, warp, sampler)?;
@@ -256,10 +230,7 @@ fn write_samples(
     pipeline.generate_all(&gpu, n, seed, |first, batch| {
         writer.write(batch)?;
         if loud {
-            eprint!(
-                "\r{:.0}% of {n} samples",
-                100.0 * (first + batch.len() as u64) as f64 / n as f64
-            );
+            eprint!("\r{:.0}% of {n} samples", 100.0 * (first + batch.len() as u64) as f64 / n as f64);
         }
         Ok(())
     })?;
@@ -277,10 +248,7 @@ fn write_samples(
 }
 
 fn check(args: CheckArgs) -> anyhow::Result<ExitCode> {
-    let n = u32::try_from(args.n)
-        .ok()
-        .filter(|n| *n >= 100)
-        .context("--n must be from 100 to 4294967295")?;
+    let n = u32::try_from(args.n).ok().filter(|n| *n >= 100).context("--n must be from 100 to 4294967295")?;
     let gpu = Gpu::new()?;
     println!("adapter: {}", gpu.describe());
     println!(
@@ -289,9 +257,8 @@ fn check(args: CheckArgs) -> anyhow::Result<ExitCode> {
         args.seed
     );
     println!("{}", table_header());
-    let rows = run_suite(&gpu, default_cases(), args.sampler, n, args.seed, |row| {
-        println!("{}", table_row(row))
-    })?;
+    let rows =
+        run_suite(&gpu, default_cases(), args.sampler, n, args.seed, |row| println!("{}", table_row(row)))?;
     let failed = rows.iter().filter(|r| !r.as_required()).count();
     if failed == 0 {
         println!("all {} warps behave as required", rows.len());

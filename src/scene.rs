@@ -9,35 +9,17 @@ use thiserror::Error;
 
 /// The scenes shipped with warpscope, embedded so they work from any directory.
 pub const BUILTIN_SCENES: &[(&str, &str)] = &[
-    (
-        "exponential",
-        include_str!("../assets/scenes/exponential.toml"),
-    ),
+    ("exponential", include_str!("../assets/scenes/exponential.toml")),
     ("inversion", include_str!("../assets/scenes/inversion.toml")),
     ("asin-2d", include_str!("../assets/scenes/asin-2d.toml")),
     ("sqrt-2d", include_str!("../assets/scenes/sqrt-2d.toml")),
-    (
-        "range-unnormalized",
-        include_str!("../assets/scenes/range-unnormalized.toml"),
-    ),
-    (
-        "range-normalized",
-        include_str!("../assets/scenes/range-normalized.toml"),
-    ),
-    (
-        "grid-linear",
-        include_str!("../assets/scenes/grid-linear.toml"),
-    ),
-    (
-        "grid-linear-2d",
-        include_str!("../assets/scenes/grid-linear-2d.toml"),
-    ),
+    ("range-unnormalized", include_str!("../assets/scenes/range-unnormalized.toml")),
+    ("range-normalized", include_str!("../assets/scenes/range-normalized.toml")),
+    ("grid-linear", include_str!("../assets/scenes/grid-linear.toml")),
+    ("grid-linear-2d", include_str!("../assets/scenes/grid-linear-2d.toml")),
     ("dice", include_str!("../assets/scenes/dice.toml")),
     ("disk", include_str!("../assets/scenes/disk.toml")),
-    (
-        "cosine-hemisphere",
-        include_str!("../assets/scenes/cosine-hemisphere.toml"),
-    ),
+    ("cosine-hemisphere", include_str!("../assets/scenes/cosine-hemisphere.toml")),
 ];
 
 /// The scene `cargo run --release` shows.
@@ -97,17 +79,9 @@ pub struct Scene {
 #[derive(Debug, Error)]
 pub enum SceneError {
     #[error("{path}:{line}:{column}: {message}")]
-    Parse {
-        path: String,
-        line: usize,
-        column: usize,
-        message: String,
-    },
+    Parse { path: String, line: usize, column: usize, message: String },
     #[error("cannot read scene {path}: {source}")]
-    Io {
-        path: String,
-        source: std::io::Error,
-    },
+    Io { path: String, source: std::io::Error },
     #[error("no built-in scene '{name}'; built-in scenes: {valid}")]
     UnknownBuiltin { name: String, valid: String },
 }
@@ -127,12 +101,7 @@ impl Scene {
     pub fn parse(path: &str, text: &str) -> Result<Scene, SceneError> {
         let error_at = |offset: usize, message: String| {
             let (line, column) = line_column(text, offset);
-            SceneError::Parse {
-                path: path.into(),
-                line,
-                column,
-                message,
-            }
+            SceneError::Parse { path: path.into(), line, column, message }
         };
         let file: SceneFile = toml::from_str(text).map_err(|e| {
             let offset = e.span().map_or(0, |s| s.start);
@@ -143,29 +112,18 @@ impl Scene {
         let distribution = match table.remove("distribution") {
             Some(toml::Value::String(d)) => d,
             _ => {
-                return Err(error_at(
-                    warp_offset,
-                    "[warp] needs distribution = \"NAME\"".into(),
-                ));
+                return Err(error_at(warp_offset, "[warp] needs distribution = \"NAME\"".into()));
             }
         };
-        let warp = Warp::from_params(&distribution, &table)
-            .map_err(|e| error_at(warp_offset, e.to_string()))?;
+        let warp =
+            Warp::from_params(&distribution, &table).map_err(|e| error_at(warp_offset, e.to_string()))?;
         let sampler = file.sampler.unwrap_or(Sampler::Independent);
         let n = file.n.unwrap_or(100_000);
         if n == 0 || n > MAX_SCENE_SAMPLES {
-            return Err(error_at(
-                0,
-                format!("n = {n}: a scene draws 1 to {MAX_SCENE_SAMPLES} samples"),
-            ));
+            return Err(error_at(0, format!("n = {n}: a scene draws 1 to {MAX_SCENE_SAMPLES} samples")));
         }
-        let views = file.views.unwrap_or_else(|| {
-            vec![if warp.is_1d() {
-                View::Histogram
-            } else {
-                View::Points
-            }]
-        });
+        let views =
+            file.views.unwrap_or_else(|| vec![if warp.is_1d() { View::Histogram } else { View::Points }]);
         if views.is_empty() {
             return Err(error_at(
                 0,
@@ -185,17 +143,10 @@ impl Scene {
                 ));
             }
             if *view == View::Grid && warp.dims() == 3 {
-                return Err(error_at(
-                    0,
-                    format!("the grid view draws 1D and 2D warps, not {}", warp.name()),
-                ));
+                return Err(error_at(0, format!("the grid view draws 1D and 2D warps, not {}", warp.name())));
             }
         }
-        let name = Path::new(path)
-            .file_stem()
-            .and_then(|s| s.to_str())
-            .unwrap_or(path)
-            .to_string();
+        let name = Path::new(path).file_stem().and_then(|s| s.to_str()).unwrap_or(path).to_string();
         Ok(Scene {
             title: file.title.unwrap_or_else(|| warp.describe()),
             caption: file.caption.unwrap_or_default(),
@@ -212,26 +163,18 @@ impl Scene {
     pub fn load(path_or_name: &str) -> Result<Scene, SceneError> {
         let path = Path::new(path_or_name);
         if path.exists() || path_or_name.ends_with(".toml") {
-            let text = std::fs::read_to_string(path).map_err(|source| SceneError::Io {
-                path: path_or_name.into(),
-                source,
-            })?;
+            let text = std::fs::read_to_string(path)
+                .map_err(|source| SceneError::Io { path: path_or_name.into(), source })?;
             return Scene::parse(path_or_name, &text);
         }
         Scene::builtin(path_or_name)
     }
 
     pub fn builtin(name: &str) -> Result<Scene, SceneError> {
-        let (_, text) = BUILTIN_SCENES
-            .iter()
-            .find(|(n, _)| *n == name)
-            .ok_or_else(|| {
-                let valid: Vec<&str> = BUILTIN_SCENES.iter().map(|(n, _)| *n).collect();
-                SceneError::UnknownBuiltin {
-                    name: name.into(),
-                    valid: valid.join(", "),
-                }
-            })?;
+        let (_, text) = BUILTIN_SCENES.iter().find(|(n, _)| *n == name).ok_or_else(|| {
+            let valid: Vec<&str> = BUILTIN_SCENES.iter().map(|(n, _)| *n).collect();
+            SceneError::UnknownBuiltin { name: name.into(), valid: valid.join(", ") }
+        })?;
         Scene::parse(&format!("assets/scenes/{name}.toml"), text)
     }
 }
@@ -249,20 +192,14 @@ mod tests {
 
     #[test]
     fn errors_point_at_the_line() {
-        let err = Scene::parse(
-            "s.toml",
-            "n = 10\n[warp]\ndistribution = \"exponential\"\nlambda = -1\n",
-        )
-        .unwrap_err()
-        .to_string();
+        let err = Scene::parse("s.toml", "n = 10\n[warp]\ndistribution = \"exponential\"\nlambda = -1\n")
+            .unwrap_err()
+            .to_string();
         assert!(err.starts_with("s.toml:2:1:"), "{err}");
         assert!(err.contains("lambda"), "{err}");
-        let err = Scene::parse(
-            "s.toml",
-            "n = 10\nbogus = 1\n[warp]\ndistribution = \"uniform\"\n",
-        )
-        .unwrap_err()
-        .to_string();
+        let err = Scene::parse("s.toml", "n = 10\nbogus = 1\n[warp]\ndistribution = \"uniform\"\n")
+            .unwrap_err()
+            .to_string();
         assert!(err.starts_with("s.toml:2:1:"), "{err}");
         let err = Scene::parse("s.toml", "n = [\n").unwrap_err().to_string();
         assert!(err.starts_with("s.toml:"), "{err}");

@@ -101,12 +101,7 @@ fn axis_name(warp: &Warp) -> String {
 }
 
 /// Histogram of 1D values with an overlaid density.
-fn histogram(
-    title: &str,
-    values: &[f64],
-    range: (f64, f64),
-    density: &dyn Fn(f64) -> f64,
-) -> Histogram {
+fn histogram(title: &str, values: &[f64], range: (f64, f64), density: &dyn Fn(f64) -> f64) -> Histogram {
     let n = values.len();
     let bins = ((n as f64).sqrt() as usize).clamp(20, 80);
     let width = (range.1 - range.0) / bins as f64;
@@ -122,21 +117,14 @@ fn histogram(
             outside += 1;
         }
     }
-    let bars: Vec<f64> = counts
-        .iter()
-        .map(|c| *c as f64 / (n as f64 * width))
-        .collect();
+    let bars: Vec<f64> = counts.iter().map(|c| *c as f64 / (n as f64 * width)).collect();
     let curve: Vec<[f64; 2]> = (0..=400)
         .map(|i| {
             let x = range.0 + (range.1 - range.0) * i as f64 / 400.0;
             [x, density(x)]
         })
         .collect();
-    let y_max = bars
-        .iter()
-        .chain(curve.iter().map(|c| &c[1]))
-        .fold(0.0f64, |m, v| m.max(*v))
-        * 1.1;
+    let y_max = bars.iter().chain(curve.iter().map(|c| &c[1])).fold(0.0f64, |m, v| m.max(*v)) * 1.1;
     Histogram {
         title: title.into(),
         x_label: "x".into(),
@@ -150,9 +138,7 @@ fn histogram(
 }
 
 fn discrete_histogram(warp: &Warp, table: &[f32], values: &[f64]) -> Histogram {
-    let Domain::Discrete { first, count } = warp.domain() else {
-        unreachable!("discrete warps only")
-    };
+    let Domain::Discrete { first, count } = warp.domain() else { unreachable!("discrete warps only") };
     let mut counts = vec![0usize; count];
     let mut outside = 0;
     for &v in values {
@@ -164,19 +150,10 @@ fn discrete_histogram(warp: &Warp, table: &[f32], values: &[f64]) -> Histogram {
         }
     }
     let centers: Vec<f64> = (0..count).map(|k| first + k as f64).collect();
-    let bars: Vec<f64> = counts
-        .iter()
-        .map(|c| *c as f64 / values.len() as f64)
-        .collect();
-    let curve: Vec<[f64; 2]> = centers
-        .iter()
-        .map(|&x| [x, mirror::pdf(warp, table, [x, 0.0, 0.0])])
-        .collect();
-    let y_max = bars
-        .iter()
-        .chain(curve.iter().map(|c| &c[1]))
-        .fold(0.0f64, |m, v| m.max(*v))
-        * 1.15;
+    let bars: Vec<f64> = counts.iter().map(|c| *c as f64 / values.len() as f64).collect();
+    let curve: Vec<[f64; 2]> =
+        centers.iter().map(|&x| [x, mirror::pdf(warp, table, [x, 0.0, 0.0])]).collect();
+    let y_max = bars.iter().chain(curve.iter().map(|c| &c[1])).fold(0.0f64, |m, v| m.max(*v)) * 1.15;
     Histogram {
         title: "histogram of outcomes, probabilities in red".into(),
         x_label: "outcome".into(),
@@ -244,20 +221,8 @@ impl Figure {
     pub fn new(scene: &Scene, samples: &[[f32; 4]], adapter: &str) -> (Figure, Report) {
         let warp = &scene.warp;
         let table = warp.table().unwrap_or_default();
-        let xi = canonical_points(
-            scene.sampler,
-            scene.seed,
-            samples.len() as u64,
-            warp.canonical_dims(),
-        );
-        let report = evaluate(
-            warp,
-            &table,
-            samples,
-            &xi,
-            &|p| mirror::pdf(warp, &table, p),
-            0.01,
-        );
+        let xi = canonical_points(scene.sampler, scene.seed, samples.len() as u64, warp.canonical_dims());
+        let report = evaluate(warp, &table, samples, &xi, &|p| mirror::pdf(warp, &table, p), 0.01);
         let xs: Vec<f64> = samples.iter().map(|s| s[0] as f64).collect();
         let domain = warp.domain();
         let mut panels = Vec::new();
@@ -267,12 +232,9 @@ impl Figure {
                     panels.push(Panel::Histogram(discrete_histogram(warp, &table, &xs)))
                 }
                 View::Histogram => {
-                    let mut h = histogram(
-                        "histogram of X, pdf in red",
-                        &xs,
-                        domain.display_range(),
-                        &|x| mirror::pdf(warp, &table, [x, 0.0, 0.0]),
-                    );
+                    let mut h = histogram("histogram of X, pdf in red", &xs, domain.display_range(), &|x| {
+                        mirror::pdf(warp, &table, [x, 0.0, 0.0])
+                    });
                     h.x_label = axis_name(warp);
                     panels.push(Panel::Histogram(h));
                 }
@@ -281,9 +243,7 @@ impl Figure {
                     let mut hx = histogram("xi: canonical uniform", &us, (0.0, 1.0), &|_| 1.0);
                     hx.x_label = "xi".into();
                     panels.push(Panel::Histogram(hx));
-                    if let Some(reference) =
-                        standard_library_samples(warp, samples.len(), scene.seed)
-                    {
+                    if let Some(reference) = standard_library_samples(warp, samples.len(), scene.seed) {
                         let h = histogram(
                             "R: rand_distr's own sampler",
                             &reference,
@@ -330,11 +290,7 @@ impl Figure {
                     panels.push(Panel::Grid(GridView {
                         title: "warped: cell area = 1/p, lighter is larger".into(),
                         x_label: "x".into(),
-                        y_label: if warp.is_1d() {
-                            "xi2".into()
-                        } else {
-                            "y".into()
-                        },
+                        y_label: if warp.is_1d() { "xi2".into() } else { "y".into() },
                         x: pad(x),
                         y: pad(y),
                         cells,
@@ -346,10 +302,7 @@ impl Figure {
         let chi2 = if let Some(f) = &report.chi2.failure {
             format!("chi-square: {f}")
         } else {
-            format!(
-                "chi-square p = {:.3} ({} dof)",
-                report.chi2.p_value, report.chi2.dof
-            )
+            format!("chi-square p = {:.3} ({} dof)", report.chi2.p_value, report.chi2.dof)
         };
         let footer = format!(
             "{}  ·  N = {}  ·  seed {}  ·  sampler {}  ·  {}  ·  warpscope {}{}",
@@ -359,11 +312,7 @@ impl Figure {
             scene.sampler.name(),
             chi2,
             crate::VERSION,
-            if adapter.is_empty() {
-                String::new()
-            } else {
-                format!("  ·  {adapter}")
-            }
+            if adapter.is_empty() { String::new() } else { format!("  ·  {adapter}") }
         );
         let figure = Figure {
             title: scene.title.clone(),
@@ -384,10 +333,7 @@ fn point_view(warp: &Warp, samples: &[[f32; 4]]) -> PointView {
             title: "(X, xi): each xi maps to X = P^-1(xi)".into(),
             x_label: axis_name(warp),
             y_label: "xi".into(),
-            x: pad(union(
-                domain.display_range(),
-                samples.iter().map(|s| s[0] as f64),
-            )),
+            x: pad(union(domain.display_range(), samples.iter().map(|s| s[0] as f64))),
             y: pad((0.0, 1.0)),
             count,
             dims: 2,

@@ -29,12 +29,7 @@ impl Axes {
             [sx as f32, 0.0, 0.0, 0.0],
             [0.0, sy as f32, 0.0, 0.0],
             [0.0, 0.0, 1.0, 0.0],
-            [
-                (-1.0 - self.x.0 * sx) as f32,
-                (-1.0 - self.y.0 * sy) as f32,
-                0.0,
-                1.0,
-            ],
+            [(-1.0 - self.x.0 * sx) as f32, (-1.0 - self.y.0 * sy) as f32, 0.0, 1.0],
         ])
         .to_cols_array_2d()
     }
@@ -68,10 +63,7 @@ impl Axes {
         }
         let label = FontId::proportional(style.label_size);
         painter.text(
-            pos2(
-                self.rect.center().x,
-                self.rect.bottom() + style.tick_size + 12.0,
-            ),
+            pos2(self.rect.center().x, self.rect.bottom() + style.tick_size + 12.0),
             Align2::CENTER_TOP,
             x_label,
             label.clone(),
@@ -155,10 +147,7 @@ mod tests {
 
     #[test]
     fn ticks_are_round_and_inside() {
-        assert_eq!(
-            nice_ticks(0.0, 1.0, 5),
-            vec![0.0, 0.2, 0.4, 0.6000000000000001, 0.8, 1.0]
-        );
+        assert_eq!(nice_ticks(0.0, 1.0, 5), vec![0.0, 0.2, 0.4, 0.6000000000000001, 0.8, 1.0]);
         let t = nice_ticks(2.0, 4.0, 5);
         assert!(t.first() == Some(&2.0) && t.last() == Some(&4.0));
         assert_eq!(format_tick(0.6000000000000001), "0.6");

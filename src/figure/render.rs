@@ -28,12 +28,7 @@ pub struct RenderedFigure {
 pub const MAX_SIDE: u32 = 8192;
 
 /// Samples `scene` on the GPU and draws its figure at `width` x `height` pixels.
-pub fn render_scene(
-    gpu: &Gpu,
-    scene: &Scene,
-    width: u32,
-    height: u32,
-) -> anyhow::Result<RenderedFigure> {
+pub fn render_scene(gpu: &Gpu, scene: &Scene, width: u32, height: u32) -> anyhow::Result<RenderedFigure> {
     if !(64..=MAX_SIDE).contains(&width) || !(64..=MAX_SIDE).contains(&height) {
         bail!("figure size {width}x{height}: each side must be from 64 to {MAX_SIDE} pixels");
     }
@@ -49,11 +44,8 @@ pub fn render_scene(
     .to_vec();
     let (figure, report) = Figure::new(scene, &values, "");
 
-    let mut renderer = egui_wgpu::Renderer::new(
-        &gpu.device,
-        FIGURE_FORMAT,
-        egui_wgpu::RendererOptions::PREDICTABLE,
-    );
+    let mut renderer =
+        egui_wgpu::Renderer::new(&gpu.device, FIGURE_FORMAT, egui_wgpu::RendererOptions::PREDICTABLE);
     let mut points = PointCloudResources::new(gpu, FIGURE_FORMAT)?;
     let slots: Vec<usize> = figure
         .panels
@@ -69,20 +61,14 @@ pub fn render_scene(
     let mut input = egui::RawInput {
         screen_rect: Some(egui::Rect::from_min_size(
             egui::Pos2::ZERO,
-            egui::vec2(
-                width as f32 / pixels_per_point,
-                height as f32 / pixels_per_point,
-            ),
+            egui::vec2(width as f32 / pixels_per_point, height as f32 / pixels_per_point),
         )),
         max_texture_side: Some(gpu.limits.max_texture_dimension_2d as usize),
         time: Some(0.0),
         ..Default::default()
     };
-    input
-        .viewports
-        .entry(egui::ViewportId::ROOT)
-        .or_default()
-        .native_pixels_per_point = Some(pixels_per_point);
+    input.viewports.entry(egui::ViewportId::ROOT).or_default().native_pixels_per_point =
+        Some(pixels_per_point);
     // Two passes: the first loads fonts and measures, the second is drawn.
     let mut textures = egui::TexturesDelta::default();
     let mut output = None;
@@ -109,11 +95,7 @@ pub fn render_scene(
         }
         let target = gpu.device.create_texture(&wgpu::TextureDescriptor {
             label: Some("figure"),
-            size: wgpu::Extent3d {
-                width,
-                height,
-                depth_or_array_layers: 1,
-            },
+            size: wgpu::Extent3d { width, height, depth_or_array_layers: 1 },
             mip_level_count: 1,
             sample_count: 1,
             dimension: wgpu::TextureDimension::D2,
@@ -144,8 +126,8 @@ pub fn render_scene(
             renderer.render(&mut pass.forget_lifetime(), &jobs, &screen);
         }
         let row_bytes = width * 4;
-        let padded = row_bytes.div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT)
-            * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
+        let padded =
+            row_bytes.div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT) * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
         let staging = gpu.device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("figure readback"),
             size: padded as u64 * height as u64,
@@ -162,14 +144,9 @@ pub fn render_scene(
                     rows_per_image: Some(height),
                 },
             },
-            wgpu::Extent3d {
-                width,
-                height,
-                depth_or_array_layers: 1,
-            },
+            wgpu::Extent3d { width, height, depth_or_array_layers: 1 },
         );
-        gpu.queue
-            .submit(extra.into_iter().chain([encoder.finish()]));
+        gpu.queue.submit(extra.into_iter().chain([encoder.finish()]));
         let bytes = map_and_read(gpu, &staging)?;
         let mut rgba = Vec::with_capacity((row_bytes * height) as usize);
         for row in bytes.chunks(padded as usize).take(height as usize) {
@@ -180,13 +157,7 @@ pub fn render_scene(
     for id in &textures.free {
         renderer.free_texture(id);
     }
-    Ok(RenderedFigure {
-        width,
-        height,
-        rgba,
-        report,
-        figure,
-    })
+    Ok(RenderedFigure { width, height, rgba, report, figure })
 }
 
 /// Writes the figure as PNG, with the scene, seed, N, sampler and version as text chunks.
@@ -196,8 +167,7 @@ pub fn write_png(
     scene: &Scene,
     adapter: &str,
 ) -> anyhow::Result<()> {
-    let file =
-        std::fs::File::create(path).with_context(|| format!("cannot write {}", path.display()))?;
+    let file = std::fs::File::create(path).with_context(|| format!("cannot write {}", path.display()))?;
     let mut encoder = png::Encoder::new(std::io::BufWriter::new(file), fig.width, fig.height);
     encoder.set_color(png::ColorType::Rgba);
     encoder.set_depth(png::BitDepth::Eight);
@@ -213,18 +183,10 @@ pub fn write_png(
         ("warpscope:adapter", adapter.to_string()),
     ];
     for (key, value) in text {
-        encoder
-            .add_text_chunk(key.to_string(), value)
-            .context("PNG metadata")?;
+        encoder.add_text_chunk(key.to_string(), value).context("PNG metadata")?;
     }
-    let mut writer = encoder
-        .write_header()
-        .with_context(|| format!("writing {}", path.display()))?;
-    writer
-        .write_image_data(&fig.rgba)
-        .with_context(|| format!("writing {}", path.display()))?;
-    writer
-        .finish()
-        .with_context(|| format!("writing {}", path.display()))?;
+    let mut writer = encoder.write_header().with_context(|| format!("writing {}", path.display()))?;
+    writer.write_image_data(&fig.rgba).with_context(|| format!("writing {}", path.display()))?;
+    writer.finish().with_context(|| format!("writing {}", path.display()))?;
     Ok(())
 }

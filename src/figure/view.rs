@@ -59,10 +59,8 @@ pub fn figure_ui(
         bottom = w.top() - 4.0;
     }
 
-    let area = Rect::from_min_max(
-        pos2(rect.left() + margin, top + 16.0),
-        pos2(rect.right() - margin, bottom - 8.0),
-    );
+    let area =
+        Rect::from_min_max(pos2(rect.left() + margin, top + 16.0), pos2(rect.right() - margin, bottom - 8.0));
     let count = figure.panels.len().max(1) as f32;
     let gap = 28.0;
     let width = (area.width() - gap * (count - 1.0)) / count;
@@ -84,10 +82,7 @@ pub fn figure_ui(
         );
         let plot = Rect::from_min_max(
             pos2(cell.left() + 52.0, cell.top() + style.label_size + 30.0),
-            pos2(
-                cell.right() - 8.0,
-                cell.bottom() - 2.0 * style.tick_size - 20.0,
-            ),
+            pos2(cell.right() - 8.0, cell.bottom() - 2.0 * style.tick_size - 20.0),
         );
         let plot = square_if(plot, !matches!(panel, Panel::Histogram(_)));
         match panel {
@@ -111,34 +106,22 @@ fn square_if(rect: Rect, square: bool) -> Rect {
 }
 
 fn histogram_ui(painter: &egui::Painter, rect: Rect, h: &Histogram, style: &PlotStyle) {
-    let axes = Axes {
-        rect,
-        x: h.range,
-        y: (0.0, h.y_max),
-    };
+    let axes = Axes { rect, x: h.range, y: (0.0, h.y_max) };
     let clip = axes.painter(painter);
     match &h.centers {
         None => {
             let width = (h.range.1 - h.range.0) / h.bars.len() as f64;
             for (i, bar) in h.bars.iter().enumerate() {
                 let x0 = h.range.0 + i as f64 * width;
-                let r =
-                    Rect::from_two_pos(axes.to_screen(x0, 0.0), axes.to_screen(x0 + width, *bar));
+                let r = Rect::from_two_pos(axes.to_screen(x0, 0.0), axes.to_screen(x0 + width, *bar));
                 clip.rect_filled(r, 0.0, style.bar);
             }
-            let line: Vec<Pos2> = h
-                .curve
-                .iter()
-                .map(|[x, y]| axes.to_screen(*x, *y))
-                .collect();
+            let line: Vec<Pos2> = h.curve.iter().map(|[x, y]| axes.to_screen(*x, *y)).collect();
             clip.add(Shape::line(line, Stroke::new(2.5, style.curve)));
         }
         Some(centers) => {
             for (c, bar) in centers.iter().zip(&h.bars) {
-                let r = Rect::from_two_pos(
-                    axes.to_screen(c - 0.35, 0.0),
-                    axes.to_screen(c + 0.35, *bar),
-                );
+                let r = Rect::from_two_pos(axes.to_screen(c - 0.35, 0.0), axes.to_screen(c + 0.35, *bar));
                 clip.rect_filled(r, 0.0, style.bar);
             }
             for [x, p] in &h.curve {
@@ -147,11 +130,7 @@ fn histogram_ui(painter: &egui::Painter, rect: Rect, h: &Histogram, style: &Plot
             }
         }
     }
-    let y_label = if h.centers.is_some() {
-        "probability"
-    } else {
-        "density"
-    };
+    let y_label = if h.centers.is_some() { "probability" } else { "density" };
     axes.draw(painter, style, &h.x_label, y_label);
     if h.outside > 0 {
         painter.text(
@@ -165,34 +144,13 @@ fn histogram_ui(painter: &egui::Painter, rect: Rect, h: &Histogram, style: &Plot
 }
 
 fn grid_ui(painter: &egui::Painter, rect: Rect, g: &GridView, style: &PlotStyle) {
-    let axes = Axes {
-        rect,
-        x: g.x,
-        y: g.y,
-    };
+    let axes = Axes { rect, x: g.x, y: g.y };
     let clip = axes.painter(painter);
-    let logs: Vec<f64> = g
-        .inverse_pdf
-        .iter()
-        .map(|a| a.max(1e-12).ln())
-        .filter(|a| a.is_finite())
-        .collect();
-    let (lo, hi) = logs
-        .iter()
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), v| {
-            (l.min(*v), h.max(*v))
-        });
+    let logs: Vec<f64> = g.inverse_pdf.iter().map(|a| a.max(1e-12).ln()).filter(|a| a.is_finite()).collect();
+    let (lo, hi) = logs.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), v| (l.min(*v), h.max(*v)));
     for (cell, area) in g.cells.iter().zip(&g.inverse_pdf) {
-        let t = if hi > lo {
-            ((area.max(1e-12).ln() - lo) / (hi - lo)).clamp(0.0, 1.0)
-        } else {
-            0.5
-        };
-        let fill = lerp_color(
-            Color32::from_rgb(40, 75, 150),
-            Color32::from_rgb(225, 235, 250),
-            t as f32,
-        );
+        let t = if hi > lo { ((area.max(1e-12).ln() - lo) / (hi - lo)).clamp(0.0, 1.0) } else { 0.5 };
+        let fill = lerp_color(Color32::from_rgb(40, 75, 150), Color32::from_rgb(225, 235, 250), t as f32);
         let outline: Vec<Pos2> = cell.iter().map(|[x, y]| axes.to_screen(*x, *y)).collect();
         clip.add(Shape::convex_polygon(outline.clone(), fill, Stroke::NONE));
         clip.add(Shape::closed_line(outline, Stroke::new(1.0, style.axis)));
@@ -213,11 +171,7 @@ fn points_ui(
     style: &PlotStyle,
     slot: Option<usize>,
 ) {
-    let axes = Axes {
-        rect,
-        x: p.x,
-        y: p.y,
-    };
+    let axes = Axes { rect, x: p.x, y: p.y };
     let clip_from_data = match p.view_from_world {
         Some(m) => m.to_cols_array_2d(),
         None => axes.clip_from_data(),
@@ -226,10 +180,7 @@ fn points_ui(
         // Outline of the unit sphere's equator and the z axis, for orientation.
         let to_screen = |v: glam::Vec3| {
             let c = m.project_point3(v);
-            pos2(
-                rect.center().x + c.x * rect.width() / 2.0,
-                rect.center().y - c.y * rect.height() / 2.0,
-            )
+            pos2(rect.center().x + c.x * rect.width() / 2.0, rect.center().y - c.y * rect.height() / 2.0)
         };
         let equator: Vec<Pos2> = (0..=96)
             .map(|i| {
@@ -260,21 +211,13 @@ fn points_ui(
         let uniforms = PointUniforms {
             clip_from_data,
             color: c,
-            half_size: [
-                2.0 * radius_px / (rect.width() * ppp),
-                2.0 * radius_px / (rect.height() * ppp),
-            ],
+            half_size: [2.0 * radius_px / (rect.width() * ppp), 2.0 * radius_px / (rect.height() * ppp)],
             dims: if p.dims == 3 { 3 } else { 1 },
             _pad: 0,
         };
-        axes.painter(painter)
-            .add(egui_wgpu::Callback::new_paint_callback(
-                rect,
-                PointCloudCallback {
-                    slot,
-                    count: p.count,
-                    uniforms,
-                },
-            ));
+        axes.painter(painter).add(egui_wgpu::Callback::new_paint_callback(
+            rect,
+            PointCloudCallback { slot, count: p.count, uniforms },
+        ));
     }
 }

@@ -8,10 +8,7 @@ use crate::warp::Warp;
 /// Every shader file, embedded at build time: (import name, text).
 pub const SHADER_FILES: &[(&str, &str)] = &[
     ("rng", include_str!("../../shaders/rng.wgsl")),
-    (
-        "sobol_matrices",
-        include_str!("../../shaders/sobol_matrices.wgsl"),
-    ),
+    ("sobol_matrices", include_str!("../../shaders/sobol_matrices.wgsl")),
     ("samplers", include_str!("../../shaders/samplers.wgsl")),
     ("warps", include_str!("../../shaders/warps.wgsl")),
     ("sample", include_str!("../../shaders/sample.wgsl")),
@@ -27,10 +24,7 @@ pub fn shader_text(name: &str) -> Result<&'static str, GpuError> {
         .iter()
         .find(|(n, _)| *n == name)
         .map(|(_, text)| *text)
-        .ok_or_else(|| GpuError::Shader {
-            name: name.into(),
-            message: "no such shader file".into(),
-        })
+        .ok_or_else(|| GpuError::Shader { name: name.into(), message: "no such shader file".into() })
 }
 
 /// Inlines `#import` lines depth-first, each file once.
@@ -60,11 +54,7 @@ pub fn resolve_imports(entry: &str) -> Result<String, GpuError> {
 pub fn canonical_point_fn(sampler: Sampler, dims: u32) -> String {
     let f = sampler.wgsl_fn();
     let coord = |d: u32| {
-        if d < dims {
-            format!("{f}(index, {d}u, cfg)")
-        } else {
-            "0.0".into()
-        }
+        if d < dims { format!("{f}(index, {d}u, cfg)") } else { "0.0".into() }
     };
     format!(
         "fn canonical_point(index: vec2<u32>) -> vec3<f32> {{\n    let cfg = params.sampler;\n    \
@@ -98,33 +88,25 @@ pub fn sweep_kernel_source(warp: &Warp) -> Result<String, GpuError> {
 pub fn validate(name: &str, source: &str) -> Result<naga::Module, GpuError> {
     let module = naga::front::wgsl::parse_str(source).map_err(|e| GpuError::Shader {
         name: name.into(),
-        message: e.emit_to_string(source),
+        message: e.emit_to_string_with_path(source, name),
     })?;
-    naga::valid::Validator::new(
-        naga::valid::ValidationFlags::all(),
-        naga::valid::Capabilities::default(),
-    )
-    .validate(&module)
-    .map_err(|e| GpuError::Shader {
-        name: name.into(),
-        message: e.emit_to_string(source),
-    })?;
+    naga::valid::Validator::new(naga::valid::ValidationFlags::all(), naga::valid::Capabilities::default())
+        .validate(&module)
+        .map_err(|e| GpuError::Shader {
+            name: name.into(),
+            message: e.emit_to_string_with_path(source, name),
+        })?;
     Ok(module)
 }
 
 /// Validates with naga first, so a bad shader never reaches the driver.
-pub fn create_shader_module(
-    gpu: &Gpu,
-    name: &str,
-    source: &str,
-) -> Result<wgpu::ShaderModule, GpuError> {
+pub fn create_shader_module(gpu: &Gpu, name: &str, source: &str) -> Result<wgpu::ShaderModule, GpuError> {
     validate(name, source)?;
     gpu.checked(|| {
-        gpu.device
-            .create_shader_module(wgpu::ShaderModuleDescriptor {
-                label: Some(name),
-                source: wgpu::ShaderSource::Wgsl(source.into()),
-            })
+        gpu.device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some(name),
+            source: wgpu::ShaderSource::Wgsl(source.into()),
+        })
     })
 }
 
@@ -147,20 +129,13 @@ pub fn warp_kernel_layout(gpu: &Gpu) -> wgpu::PipelineLayout {
         has_dynamic_offset: false,
         min_binding_size: None,
     };
-    let group = gpu
-        .device
-        .create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some("warp kernel"),
-            entries: &[
-                entry(0, uniform),
-                entry(1, storage(false)),
-                entry(2, storage(true)),
-            ],
-        });
-    gpu.device
-        .create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-            label: Some("warp kernel"),
-            bind_group_layouts: &[Some(&group)],
-            immediate_size: 0,
-        })
+    let group = gpu.device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+        label: Some("warp kernel"),
+        entries: &[entry(0, uniform), entry(1, storage(false)), entry(2, storage(true))],
+    });
+    gpu.device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+        label: Some("warp kernel"),
+        bind_group_layouts: &[Some(&group)],
+        immediate_size: 0,
+    })
 }

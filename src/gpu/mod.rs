@@ -10,9 +10,7 @@ use thiserror::Error;
 
 #[derive(Debug, Error)]
 pub enum GpuError {
-    #[error(
-        "no GPU adapter found (install a Vulkan driver; on Debian: apt-get install mesa-vulkan-drivers)"
-    )]
+    #[error("no GPU adapter found (install a Vulkan driver; on Debian: apt-get install mesa-vulkan-drivers)")]
     NoAdapter,
     #[error("WGPU_ADAPTER_NAME={wanted} matches no adapter; available: {available}")]
     NoMatchingAdapter { wanted: String, available: String },
@@ -55,10 +53,7 @@ impl Gpu {
                 adapters
                     .into_iter()
                     .find(|a| a.get_info().name.to_lowercase().contains(&lower))
-                    .ok_or(GpuError::NoMatchingAdapter {
-                        wanted,
-                        available: names.join(", "),
-                    })?
+                    .ok_or(GpuError::NoMatchingAdapter { wanted, available: names.join(", ") })?
             }
             Err(_) => {
                 let rank = |a: &wgpu::Adapter| match a.get_info().device_type {
@@ -68,10 +63,7 @@ impl Gpu {
                     wgpu::DeviceType::Cpu => 3,
                     wgpu::DeviceType::Other => 4,
                 };
-                adapters
-                    .into_iter()
-                    .min_by_key(rank)
-                    .ok_or(GpuError::NoAdapter)?
+                adapters.into_iter().min_by_key(rank).ok_or(GpuError::NoAdapter)?
             }
         };
         let info = adapter.get_info();
@@ -79,8 +71,7 @@ impl Gpu {
         let limits = wgpu::Limits {
             max_storage_buffer_binding_size: adapter_limits.max_storage_buffer_binding_size,
             max_buffer_size: adapter_limits.max_buffer_size,
-            max_compute_workgroups_per_dimension: adapter_limits
-                .max_compute_workgroups_per_dimension,
+            max_compute_workgroups_per_dimension: adapter_limits.max_compute_workgroups_per_dimension,
             ..wgpu::Limits::default()
         };
         let (device, queue) = adapter
@@ -91,20 +82,12 @@ impl Gpu {
                 ..Default::default()
             })
             .await?;
-        Ok(Gpu {
-            device,
-            queue,
-            info,
-            limits,
-        })
+        Ok(Gpu { device, queue, info, limits })
     }
 
     /// A short adapter description such as `llvmpipe (LLVM 15.0.6, 256 bits) (Vulkan, Cpu)`.
     pub fn describe(&self) -> String {
-        format!(
-            "{} ({:?}, {:?})",
-            self.info.name, self.info.backend, self.info.device_type
-        )
+        format!("{} ({:?}, {:?})", self.info.name, self.info.backend, self.info.device_type)
     }
 
     /// Runs `f`, turning any wgpu validation error it raised into a [`GpuError`].

@@ -64,13 +64,11 @@ pub fn max_batch(gpu: &Gpu) -> u32 {
 pub fn table_buffer(gpu: &Gpu, warp: &Warp) -> (wgpu::Buffer, u32) {
     use wgpu::util::DeviceExt;
     let table = warp.table().unwrap_or_else(|| vec![1.0]);
-    let buffer = gpu
-        .device
-        .create_buffer_init(&wgpu::util::BufferInitDescriptor {
-            label: Some("warp table"),
-            contents: bytemuck::cast_slice(&table),
-            usage: wgpu::BufferUsages::STORAGE,
-        });
+    let buffer = gpu.device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+        label: Some("warp table"),
+        contents: bytemuck::cast_slice(&table),
+        usage: wgpu::BufferUsages::STORAGE,
+    });
     (buffer, table.len() as u32)
 }
 
@@ -81,15 +79,14 @@ impl SamplePipeline {
         let module = create_shader_module(gpu, &label, &source)?;
         let layout = warp_kernel_layout(gpu);
         let pipeline = gpu.checked(|| {
-            gpu.device
-                .create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
-                    label: Some(&label),
-                    layout: Some(&layout),
-                    module: &module,
-                    entry_point: Some("main"),
-                    compilation_options: Default::default(),
-                    cache: None,
-                })
+            gpu.device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
+                label: Some(&label),
+                layout: Some(&layout),
+                module: &module,
+                entry_point: Some("main"),
+                compilation_options: Default::default(),
+                cache: None,
+            })
         })?;
         let params = gpu.device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("sample params"),
@@ -98,14 +95,7 @@ impl SamplePipeline {
             mapped_at_creation: false,
         });
         let (table, table_len) = table_buffer(gpu, warp);
-        Ok(SamplePipeline {
-            warp: warp.clone(),
-            sampler,
-            pipeline,
-            params,
-            table,
-            table_len,
-        })
+        Ok(SamplePipeline { warp: warp.clone(), sampler, pipeline, params, table, table_len })
     }
 
     /// Records one dispatch writing samples first..first+count of an N-sample run into `out`.
@@ -128,24 +118,14 @@ impl SamplePipeline {
             table_len: self.table_len,
             warp: self.warp.gpu_params(),
         };
-        gpu.queue
-            .write_buffer(&self.params, 0, bytemuck::bytes_of(&params));
+        gpu.queue.write_buffer(&self.params, 0, bytemuck::bytes_of(&params));
         let bind_group = gpu.device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("sample bindings"),
             layout: &self.pipeline.get_bind_group_layout(0),
             entries: &[
-                wgpu::BindGroupEntry {
-                    binding: 0,
-                    resource: self.params.as_entire_binding(),
-                },
-                wgpu::BindGroupEntry {
-                    binding: 1,
-                    resource: out.buffer.as_entire_binding(),
-                },
-                wgpu::BindGroupEntry {
-                    binding: 2,
-                    resource: self.table.as_entire_binding(),
-                },
+                wgpu::BindGroupEntry { binding: 0, resource: self.params.as_entire_binding() },
+                wgpu::BindGroupEntry { binding: 1, resource: out.buffer.as_entire_binding() },
+                wgpu::BindGroupEntry { binding: 2, resource: self.table.as_entire_binding() },
             ],
         });
         let per_group = WORKGROUP_SIZE * SAMPLES_PER_INVOCATION;
@@ -156,15 +136,7 @@ impl SamplePipeline {
     }
 
     /// Runs one batch and submits it.
-    pub fn run(
-        &self,
-        gpu: &Gpu,
-        out: &SampleBuffer,
-        first: u64,
-        count: u32,
-        total: u64,
-        seed: u32,
-    ) {
+    pub fn run(&self, gpu: &Gpu, out: &SampleBuffer, first: u64, count: u32, total: u64, seed: u32) {
         let mut encoder = gpu.device.create_command_encoder(&Default::default());
         self.encode(gpu, &mut encoder, out, first, count, total, seed);
         gpu.queue.submit([encoder.finish()]);

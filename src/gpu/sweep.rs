@@ -60,12 +60,9 @@ impl SweepReport {
             return "ok".into();
         }
         let mut parts = Vec::new();
-        for (n, what) in [
-            (self.nan, "NaN"),
-            (self.inf, "Inf"),
-            (self.outside, "outside"),
-            (self.bad_pdf, "pdf<0 or NaN"),
-        ] {
+        for (n, what) in
+            [(self.nan, "NaN"), (self.inf, "Inf"), (self.outside, "outside"), (self.bad_pdf, "pdf<0 or NaN")]
+        {
             if n > 0 {
                 parts.push(format!("{n} {what}"));
             }
@@ -78,11 +75,7 @@ impl SweepReport {
 }
 
 fn from_key(key: u32) -> f32 {
-    f32::from_bits(if key & 0x8000_0000 != 0 {
-        key & 0x7fff_ffff
-    } else {
-        !key
-    })
+    f32::from_bits(if key & 0x8000_0000 != 0 { key & 0x7fff_ffff } else { !key })
 }
 
 /// Sweeps every xi = k 2^-24 through a 1D warp, checking against its closed domain.
@@ -99,53 +92,34 @@ pub fn sweep(gpu: &Gpu, warp: &Warp) -> Result<SweepReport, GpuError> {
         _pad: 0,
         warp: warp.gpu_params(),
     };
-    let initial = SweepCounts {
-        first_failure: u32::MAX,
-        min_key: u32::MAX,
-        ..bytemuck::Zeroable::zeroed()
-    };
+    let initial = SweepCounts { first_failure: u32::MAX, min_key: u32::MAX, ..bytemuck::Zeroable::zeroed() };
     let layout = warp_kernel_layout(gpu);
     gpu.checked(|| {
-        let params = gpu
-            .device
-            .create_buffer_init(&wgpu::util::BufferInitDescriptor {
-                label: Some("sweep params"),
-                contents: bytemuck::bytes_of(&params),
-                usage: wgpu::BufferUsages::UNIFORM,
-            });
-        let counts = gpu
-            .device
-            .create_buffer_init(&wgpu::util::BufferInitDescriptor {
-                label: Some("sweep counts"),
-                contents: bytemuck::bytes_of(&initial),
-                usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC,
-            });
-        let pipeline = gpu
-            .device
-            .create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
-                label: Some("sweep"),
-                layout: Some(&layout),
-                module: &module,
-                entry_point: Some("main"),
-                compilation_options: Default::default(),
-                cache: None,
-            });
+        let params = gpu.device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some("sweep params"),
+            contents: bytemuck::bytes_of(&params),
+            usage: wgpu::BufferUsages::UNIFORM,
+        });
+        let counts = gpu.device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some("sweep counts"),
+            contents: bytemuck::bytes_of(&initial),
+            usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC,
+        });
+        let pipeline = gpu.device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
+            label: Some("sweep"),
+            layout: Some(&layout),
+            module: &module,
+            entry_point: Some("main"),
+            compilation_options: Default::default(),
+            cache: None,
+        });
         let bind_group = gpu.device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("sweep bindings"),
             layout: &pipeline.get_bind_group_layout(0),
             entries: &[
-                wgpu::BindGroupEntry {
-                    binding: 0,
-                    resource: params.as_entire_binding(),
-                },
-                wgpu::BindGroupEntry {
-                    binding: 1,
-                    resource: counts.as_entire_binding(),
-                },
-                wgpu::BindGroupEntry {
-                    binding: 2,
-                    resource: table.as_entire_binding(),
-                },
+                wgpu::BindGroupEntry { binding: 0, resource: params.as_entire_binding() },
+                wgpu::BindGroupEntry { binding: 1, resource: counts.as_entire_binding() },
+                wgpu::BindGroupEntry { binding: 2, resource: table.as_entire_binding() },
             ],
         });
         let mut encoder = gpu.device.create_command_encoder(&Default::default());
@@ -167,8 +141,7 @@ pub fn sweep(gpu: &Gpu, warp: &Warp) -> Result<SweepReport, GpuError> {
             outside: c.outside,
             bad_pdf: c.bad_pdf,
             zero_pdf: c.zero_pdf,
-            first_failure: (c.first_failure != u32::MAX)
-                .then(|| c.first_failure as f32 / SWEEP_SIZE as f32),
+            first_failure: (c.first_failure != u32::MAX).then(|| c.first_failure as f32 / SWEEP_SIZE as f32),
             min: from_key(c.min_key),
             max: from_key(c.max_key),
         })

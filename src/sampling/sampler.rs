@@ -61,10 +61,7 @@ impl Sampler {
 
     /// Whether sample `i` depends on the total count N (so N must fit the 32-bit index).
     pub fn depends_on_count(self) -> bool {
-        matches!(
-            self,
-            Sampler::Grid | Sampler::Stratified | Sampler::LatinHypercube
-        )
+        matches!(self, Sampler::Grid | Sampler::Stratified | Sampler::LatinHypercube)
     }
 
     /// Samplers that index with the low 32 bits of the sample index.
@@ -96,12 +93,7 @@ pub struct SamplerConfig {
 impl SamplerConfig {
     pub fn new(seed: u32, count: u64, dims: u32) -> Self {
         let count32 = count.min(u32::MAX as u64) as u32;
-        Self {
-            seed,
-            count: count32.max(1),
-            cells_per_axis: cells_per_axis(count, dims),
-            dims,
-        }
+        Self { seed, count: count32.max(1), cells_per_axis: cells_per_axis(count, dims), dims }
     }
 }
 
@@ -185,11 +177,7 @@ pub struct CpuSampler {
 
 impl CpuSampler {
     pub fn new(sampler: Sampler, cfg: SamplerConfig) -> Self {
-        Self {
-            sampler,
-            cfg,
-            sobol: sobol_matrices(),
-        }
+        Self { sampler, cfg, sobol: sobol_matrices() }
     }
 
     /// Integer bits of the Owen-scrambled Sobol point (top 24 become xi).

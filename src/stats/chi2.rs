@@ -25,10 +25,7 @@ pub fn chi_square(observed: &[f64], expected: &[f64]) -> ChiSquare {
             dof: 0,
             p_value: 0.0,
             pooled_cells: 0,
-            failure: Some(format!(
-                "{} samples in cell {i}, where the pdf integrates to zero",
-                observed[i]
-            )),
+            failure: Some(format!("{} samples in cell {i}, where the pdf integrates to zero", observed[i])),
         };
     }
     let mut order: Vec<usize> = (0..observed.len()).collect();
@@ -53,18 +50,8 @@ pub fn chi_square(observed: &[f64], expected: &[f64]) -> ChiSquare {
         terms += 1;
     }
     let dof = terms.saturating_sub(1);
-    let p_value = if dof == 0 {
-        1.0
-    } else {
-        upper_regularized_gamma(dof as f64 / 2.0, statistic / 2.0)
-    };
-    ChiSquare {
-        statistic,
-        dof,
-        p_value,
-        pooled_cells,
-        failure: None,
-    }
+    let p_value = if dof == 0 { 1.0 } else { upper_regularized_gamma(dof as f64 / 2.0, statistic / 2.0) };
+    ChiSquare { statistic, dof, p_value, pooled_cells, failure: None }
 }
 
 /// Q(a, x) = Gamma(a, x) / Gamma(a): the series below a + 1, Lentz's continued fraction
@@ -147,10 +134,7 @@ mod tests {
             let z = ((x / k).powf(1.0 / 3.0) - (1.0 - h)) / h.sqrt();
             let normal_tail = 0.5 * puruspe::erfc(z / std::f64::consts::SQRT_2);
             let q = upper_regularized_gamma(k / 2.0, x / 2.0);
-            assert!(
-                (q - normal_tail).abs() < 1e-3,
-                "k = {k}, x = {x}: {q} vs {normal_tail}"
-            );
+            assert!((q - normal_tail).abs() < 1e-3, "k = {k}, x = {x}: {q} vs {normal_tail}");
         }
     }
 

@@ -10,23 +10,15 @@ pub struct KolmogorovSmirnov {
 pub fn kolmogorov_smirnov(samples: &mut [f64], cdf: impl Fn(f64) -> f64) -> KolmogorovSmirnov {
     let n = samples.len();
     if n == 0 || samples.iter().any(|x| x.is_nan()) {
-        return KolmogorovSmirnov {
-            statistic: 1.0,
-            p_value: 0.0,
-        };
+        return KolmogorovSmirnov { statistic: 1.0, p_value: 0.0 };
     }
     samples.sort_by(f64::total_cmp);
     let mut d: f64 = 0.0;
     for (i, &x) in samples.iter().enumerate() {
         let f = cdf(x);
-        d = d
-            .max(f - i as f64 / n as f64)
-            .max((i + 1) as f64 / n as f64 - f);
+        d = d.max(f - i as f64 / n as f64).max((i + 1) as f64 / n as f64 - f);
     }
-    KolmogorovSmirnov {
-        statistic: d,
-        p_value: kolmogorov_q(n, d),
-    }
+    KolmogorovSmirnov { statistic: d, p_value: kolmogorov_q(n, d) }
 }
 
 /// P(D_n > d), by the asymptotic Kolmogorov series with Stephens' small-n correction.

@@ -42,9 +42,7 @@ fn to_unit_1d(domain: &Domain, x: f64) -> Option<f64> {
 fn from_unit_1d(domain: &Domain, u: f64) -> (f64, f64) {
     match domain {
         Domain::Interval { lo, hi } => (lo + u * (hi - lo), hi - lo),
-        Domain::HalfLine { lo, scale } => {
-            (lo + scale * u / (1.0 - u), scale / ((1.0 - u) * (1.0 - u)))
-        }
+        Domain::HalfLine { lo, scale } => (lo + scale * u / (1.0 - u), scale / ((1.0 - u) * (1.0 - u))),
         _ => unreachable!("1D charts only"),
     }
 }
@@ -67,11 +65,7 @@ pub fn to_unit(domain: &Domain, p: [f64; 3]) -> Option<[f64; 2]> {
             if !on_sphere || (hemisphere && p[2] < -1e-6) {
                 return None;
             }
-            let u = if hemisphere {
-                1.0 - p[2]
-            } else {
-                0.5 * (1.0 - p[2])
-            };
+            let u = if hemisphere { 1.0 - p[2] } else { 0.5 * (1.0 - p[2]) };
             Some([u.clamp(0.0, 1.0), angle(p)])
         }
     }
@@ -116,18 +110,9 @@ pub fn chart_dims(domain: &Domain) -> usize {
 }
 
 /// Integrals of `f` over an nx by ny grid of chart cells (ny = 1 for 1D), row-major in v.
-pub fn integrate_cells(
-    domain: &Domain,
-    nx: usize,
-    ny: usize,
-    f: impl Fn([f64; 3]) -> f64,
-) -> Vec<f64> {
+pub fn integrate_cells(domain: &Domain, nx: usize, ny: usize, f: impl Fn([f64; 3]) -> f64) -> Vec<f64> {
     let two_d = chart_dims(domain) == 2;
-    let (sub_x, sub_y) = if two_d {
-        (SUBDIVISIONS_2D, SUBDIVISIONS_2D)
-    } else {
-        (SUBDIVISIONS_1D, 1)
-    };
+    let (sub_x, sub_y) = if two_d { (SUBDIVISIONS_2D, SUBDIVISIONS_2D) } else { (SUBDIVISIONS_1D, 1) };
     let ny = if two_d { ny } else { 1 };
     let mut cells = vec![0.0; nx * ny];
     let (hu, hv) = (1.0 / (nx * sub_x) as f64, 1.0 / (ny * sub_y) as f64);
@@ -170,29 +155,16 @@ mod tests {
         assert!((volume(&Domain::Disk) - PI).abs() < 1e-12);
         assert!((volume(&Domain::Sphere) - 4.0 * PI).abs() < 1e-12);
         assert!((volume(&Domain::Hemisphere) - 2.0 * PI).abs() < 1e-12);
-        let exp = integrate_cells(
-            &Domain::HalfLine {
-                lo: 0.0,
-                scale: 0.5,
-            },
-            64,
-            1,
-            |p| 2.0 * (-2.0 * p[0]).exp(),
-        );
+        let exp =
+            integrate_cells(&Domain::HalfLine { lo: 0.0, scale: 0.5 }, 64, 1, |p| 2.0 * (-2.0 * p[0]).exp());
         assert!((exp.iter().sum::<f64>() - 1.0).abs() < 1e-9);
     }
 
     #[test]
     fn to_unit_inverts_from_unit() {
-        for domain in [
-            Domain::Disk,
-            Domain::Sphere,
-            Domain::Hemisphere,
-            Domain::HalfLine {
-                lo: 1.0,
-                scale: 3.0,
-            },
-        ] {
+        for domain in
+            [Domain::Disk, Domain::Sphere, Domain::Hemisphere, Domain::HalfLine { lo: 1.0, scale: 3.0 }]
+        {
             for (u, v) in [(0.1, 0.2), (0.5, 0.7), (0.9, 0.95)] {
                 let (p, _) = from_unit(&domain, u, v);
                 let back = to_unit(&domain, p).expect("inside");

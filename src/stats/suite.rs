@@ -23,6 +23,8 @@ pub struct Report {
     pub nonfinite: usize,
     pub outside: usize,
     pub mass: f64,
+    /// Half the summed |observed - expected| frequency over the cells.
+    pub total_variation: f64,
     pub chi2: ChiSquare,
     pub ks: Option<KolmogorovSmirnov>,
     pub round_trip: Option<f64>,
@@ -45,10 +47,7 @@ pub fn cells_per_axis(warp: &Warp, n: usize) -> (usize, usize) {
         // Align cell edges with table steps so every cell integrates exactly.
         Warp::Tabulated { bins, .. } => {
             let most = one_d.min(128) as u32;
-            (
-                (1..=most).rev().find(|c| bins % c == 0).unwrap_or(1) as usize,
-                1,
-            )
+            ((1..=most).rev().find(|c| bins % c == 0).unwrap_or(1) as usize, 1)
         }
         w if chart_dims(&w.domain()) == 1 => (one_d, 1),
         _ => {
@@ -72,8 +71,7 @@ fn bin(domain: &Domain, samples: &[[f32; 4]], nx: usize, ny: usize) -> (Vec<f64>
         let cell = match domain {
             Domain::Discrete { first, count } => {
                 let k = (p[0] - first).round();
-                ((p[0] - first - k).abs() < 1e-6 && k >= 0.0 && (k as usize) < *count)
-                    .then_some(k as usize)
+                ((p[0] - first - k).abs() < 1e-6 && k >= 0.0 && (k as usize) < *count).then_some(k as usize)
             }
             _ => to_unit(domain, p).map(|[u, v]| {
                 let i = ((u * nx as f64) as usize).min(nx - 1);
@@ -128,34 +126,29 @@ pub fn evaluate(
         problems.push(format!("{nonfinite} samples are NaN or Inf"));
     }
     if outside > 0 {
-        problems.push(format!(
-            "{outside} of {n} samples lie outside the domain {}",
-            domain.bounds_text()
-        ));
+        problems.push(format!("{outside} of {n} samples lie outside the domain {}", domain.bounds_text()));
     }
 
     let masses = match &domain {
-        Domain::Discrete { first, count } => (0..*count)
-            .map(|k| pdf([first + k as f64, 0.0, 0.0]))
-            .collect(),
+        Domain::Discrete { first, count } => (0..*count).map(|k| pdf([first + k as f64, 0.0, 0.0])).collect(),
         _ => integrate_cells(&domain, nx, ny, pdf),
     };
     let mass: f64 = masses.iter().sum();
     if !mass.is_finite() || (mass - 1.0).abs() > MASS_TOLERANCE {
-        problems.push(format!(
-            "the pdf integrates to {mass:.6} over the domain, not 1: it is not normalised"
-        ));
+        problems
+            .push(format!("the pdf integrates to {mass:.6} over the domain, not 1: it is not normalised"));
     }
 
     let expected: Vec<f64> = masses.iter().map(|m| m * n as f64).collect();
     let chi2 = chi_square(&observed, &expected);
+    let total_variation =
+        observed.iter().zip(&expected).map(|(o, e)| (o - e).abs()).sum::<f64>() / (2.0 * n.max(1) as f64);
+    let total_variation =
+        observed.iter().zip(&expected).map(|(o, e)| (o - e).abs()).sum::<f64>() / (2.0 * n.max(1) as f64);
     if let Some(f) = &chi2.failure {
         problems.push(f.clone());
     } else if chi2.p_value < alpha {
-        problems.push(format!(
-            "chi-square rejects the pdf: p = {:.3e} < {alpha:.2e}",
-            chi2.p_value
-        ));
+        problems.push(format!("chi-square rejects the pdf: p = {:.3e} < {alpha:.2e}", chi2.p_value));
     }
 
     let continuous_1d = warp.is_1d() && !matches!(warp, Warp::Discrete { .. });
@@ -166,42 +159,23 @@ pub fn evaluate(
     if let Some(ks) = &ks
         && ks.p_value < alpha
     {
-        problems.push(format!(
-            "Kolmogorov-Smirnov rejects the CDF: p = {:.3e} < {alpha:.2e}",
-            ks.p_value
-        ));
+        problems.push(format!("Kolmogorov-Smirnov rejects the CDF: p = {:.3e} < {alpha:.2e}", ks.p_value));
     }
 
     let round_trip = round_trip_error(warp, table, samples, xi);
     if let Some(err) = round_trip
         && !(err <= ROUND_TRIP_TOLERANCE)
     {
-        problems.push(format!(
-            "CDF(sample(xi)) misses xi by {err:.3e} (tolerance {ROUND_TRIP_TOLERANCE:.0e})"
-        ));
+        problems
+            .push(format!("CDF(sample(xi)) misses xi by {err:.3e} (tolerance {ROUND_TRIP_TOLERANCE:.0e})"));
     }
 
-    Report {
-        n,
-        nonfinite,
-        outside,
-        mass,
-        chi2,
-        ks,
-        round_trip,
-        sweep: None,
-        problems,
-    }
+    Report { n, nonfinite, outside, mass, total_variation, chi2, ks, round_trip, sweep: None, problems }
 }
 
 /// Largest |inverse(sample(xi)) - xi| over the samples (angles compared on the circle);
 /// NaN anywhere gives NaN.
-pub fn round_trip_error(
-    warp: &Warp,
-    table: &[f32],
-    samples: &[[f32; 4]],
-    xi: &[[f32; 3]],
-) -> Option<f64> {
+pub fn round_trip_error(warp: &Warp, table: &[f32], samples: &[[f32; 4]], xi: &[[f32; 3]]) -> Option<f64> {
     let circular = matches!(warp, Warp::DiskPolar | Warp::Sphere | Warp::Hemisphere);
     let mut worst: f64 = 0.0;
     for (s, u) in samples.iter().zip(xi) {

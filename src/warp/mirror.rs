@@ -73,25 +73,11 @@ fn sample_1d(warp: &Warp, table: &[f32], u: f32) -> (f32, f32) {
                 return (x, 2.0 * x);
             }
             let x = (a * a + u * (b * b - a * a)).sqrt().clamp(a, b);
-            (
-                x,
-                if x >= a && x <= b {
-                    2.0 * x / (b * b - a * a)
-                } else {
-                    0.0
-                },
-            )
+            (x, if x >= a && x <= b { 2.0 * x / (b * b - a * a) } else { 0.0 })
         }
         Warp::Cosine => {
             let x = asin_unit(u).min(HALF_PI_BELOW);
-            (
-                x,
-                if (0.0..=HALF_PI_BELOW).contains(&x) {
-                    x.cos().max(0.0)
-                } else {
-                    0.0
-                },
-            )
+            (x, if (0.0..=HALF_PI_BELOW).contains(&x) { x.cos().max(0.0) } else { 0.0 })
         }
         Warp::Discrete { first, .. } => {
             let k = cdf_search(table, u);
@@ -112,17 +98,22 @@ fn sample_1d(warp: &Warp, table: &[f32], u: f32) -> (f32, f32) {
     }
 }
 
-fn concentric(u: [f32; 2]) -> [f32; 2] {
+/// Mirror of `disk_concentric_polar`: (r, theta), r >= 0.
+fn concentric_polar(u: [f32; 2]) -> (f32, f32) {
     let o = [2.0 * u[0] - 1.0, 2.0 * u[1] - 1.0];
     if o[0] == 0.0 && o[1] == 0.0 {
-        return [0.0, 0.0];
+        return (0.0, 0.0);
     }
     let pi = std::f32::consts::PI;
-    let (r, theta) = if o[0].abs() > o[1].abs() {
-        (o[0], (pi / 4.0) * (o[1] / o[0]))
+    if o[0].abs() > o[1].abs() {
+        (o[0].abs(), (pi / 4.0) * (o[1] / o[0]) + if o[0] < 0.0 { pi } else { 0.0 })
     } else {
-        (o[1], (pi / 2.0) - (pi / 4.0) * (o[0] / o[1]))
-    };
+        (o[1].abs(), (pi / 2.0) - (pi / 4.0) * (o[0] / o[1]) + if o[1] < 0.0 { pi } else { 0.0 })
+    }
+}
+
+fn concentric(u: [f32; 2]) -> [f32; 2] {
+    let (r, theta) = concentric_polar(u);
     [r * theta.cos(), r * theta.sin()]
 }
 
@@ -157,16 +148,12 @@ pub fn sample(warp: &Warp, table: &[f32], u: [f32; 3]) -> [f32; 4] {
         }
         Warp::Hemisphere => {
             let w = sphere_point(1.0 - u[0], u[1]);
-            [
-                w[0],
-                w[1],
-                w[2],
-                if w[2] >= 0.0 { 0.5 * INV_PI } else { 0.0 },
-            ]
+            [w[0], w[1], w[2], if w[2] >= 0.0 { 0.5 * INV_PI } else { 0.0 }]
         }
         Warp::CosineHemisphere => {
-            let d = concentric([u[0], u[1]]);
-            let z = (1.0 - (d[0] * d[0] + d[1] * d[1])).max(0.0).sqrt();
+            let (r, theta) = concentric_polar([u[0], u[1]]);
+            let d = [r * theta.cos(), r * theta.sin()];
+            let z = ((1.0 - r) * (1.0 + r)).max(0.0).sqrt();
             [d[0], d[1], z, z.max(0.0) * INV_PI]
         }
         one_d => {
@@ -181,9 +168,7 @@ pub fn sample(warp: &Warp, table: &[f32], u: [f32; 3]) -> [f32; 4] {
 fn pdf_1d(warp: &Warp, table: &[f32], x: f64) -> f64 {
     let (lo, hi) = warp.domain().bounds();
     match warp {
-        Warp::Linear {
-            normalized: false, ..
-        } => 2.0 * x,
+        Warp::Linear { normalized: false, .. } => 2.0 * x,
         _ if x < lo || x > hi => 0.0,
         Warp::Uniform { a, b } => 1.0 / (b - a),
         Warp::Exponential { lambda } => lambda * (-lambda * x).exp(),
@@ -236,9 +221,7 @@ pub fn cdf(warp: &Warp, table: &[f32], x: f64) -> Option<f64> {
     let c = match warp {
         Warp::Uniform { a, b } => (x - a) / (b - a),
         Warp::Exponential { lambda } => -(-lambda * x.max(0.0)).exp_m1(),
-        Warp::Linear {
-            normalized: false, ..
-        } => return Some(x * x),
+        Warp::Linear { normalized: false, .. } => return Some(x * x),
         Warp::Linear { a, b, .. } => (x * x - a * a) / (b * b - a * a),
         Warp::Cosine => x.clamp(0.0, PI / 2.0).sin(),
         Warp::Tabulated { a, b, .. } => {
@@ -264,9 +247,9 @@ pub fn cdf(warp: &Warp, table: &[f32], x: f64) -> Option<f64> {
 pub fn total_mass(warp: &Warp, table: &[f32]) -> f64 {
     use crate::stats::quadrature::integrate_cells;
     match warp.domain() {
-        Domain::Discrete { first, count } => (0..count)
-            .map(|k| pdf(warp, table, [first + k as f64, 0.0, 0.0]))
-            .sum(),
+        Domain::Discrete { first, count } => {
+            (0..count).map(|k| pdf(warp, table, [first + k as f64, 0.0, 0.0])).sum()
+        }
         domain => integrate_cells(&domain, 1, 1, |p| pdf(warp, table, p))[0],
     }
 }

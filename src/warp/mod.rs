@@ -127,18 +127,9 @@ impl Warp {
                 let w: Vec<String> = weights.iter().map(|w| num(*w)).collect();
                 format!("discrete(weights=[{}], first={})", w.join(","), num(*first))
             }
-            Warp::Tabulated {
-                function,
-                a,
-                b,
-                bins,
-            } => format!(
-                "tabulated({} on [{}, {}], {} bins)",
-                function.formula(),
-                num(*a),
-                num(*b),
-                bins
-            ),
+            Warp::Tabulated { function, a, b, bins } => {
+                format!("tabulated({} on [{}, {}], {} bins)", function.formula(), num(*a), num(*b), bins)
+            }
             Warp::Product(x, y) => format!("product(x={}, y={})", x.describe(), y.describe()),
             other => other.name().into(),
         }
@@ -165,19 +156,10 @@ impl Warp {
     pub fn domain(&self) -> Domain {
         match self {
             Warp::Uniform { a, b } => Domain::Interval { lo: *a, hi: *b },
-            Warp::Exponential { lambda } => Domain::HalfLine {
-                lo: 0.0,
-                scale: 1.0 / lambda,
-            },
+            Warp::Exponential { lambda } => Domain::HalfLine { lo: 0.0, scale: 1.0 / lambda },
             Warp::Linear { a, b, .. } => Domain::Interval { lo: *a, hi: *b },
-            Warp::Cosine => Domain::Interval {
-                lo: 0.0,
-                hi: PI / 2.0,
-            },
-            Warp::Discrete { weights, first } => Domain::Discrete {
-                first: *first,
-                count: weights.len(),
-            },
+            Warp::Cosine => Domain::Interval { lo: 0.0, hi: PI / 2.0 },
+            Warp::Discrete { weights, first } => Domain::Discrete { first: *first, count: weights.len() },
             Warp::Tabulated { a, b, .. } => Domain::Interval { lo: *a, hi: *b },
             Warp::Product(x, y) => Domain::Rect(Box::new(x.domain()), Box::new(y.domain())),
             Warp::DiskPolar | Warp::DiskConcentric => Domain::Disk,
@@ -206,12 +188,7 @@ impl Warp {
     pub fn table(&self) -> Option<Vec<f32>> {
         let masses: Vec<f64> = match self {
             Warp::Discrete { weights, .. } => weights.clone(),
-            Warp::Tabulated {
-                function,
-                a,
-                b,
-                bins,
-            } => tabulate(*function, *a, *b, *bins).ok()?,
+            Warp::Tabulated { function, a, b, bins } => tabulate(*function, *a, *b, *bins).ok()?,
             _ => return None,
         };
         let total: f64 = masses.iter().sum();
@@ -268,20 +245,16 @@ impl Warp {
                 format!("uniform_sample({u}, {}, {})", p(0), p(1)),
                 format!("uniform_pdf({var}, {}, {})", p(0), p(1)),
             ),
-            Warp::Exponential { .. } => (
-                format!("exponential_sample({u}, {})", p(0)),
-                format!("exponential_pdf({var}, {})", p(0)),
-            ),
+            Warp::Exponential { .. } => {
+                (format!("exponential_sample({u}, {})", p(0)), format!("exponential_pdf({var}, {})", p(0)))
+            }
             Warp::Linear { .. } => (
                 format!("linear_sample({u}, {}, {}, {})", p(0), p(1), p(2)),
                 format!("linear_pdf({var}, {}, {}, {})", p(0), p(1), p(2)),
             ),
             Warp::Cosine => (format!("cosine_sample({u})"), format!("cosine_pdf({var})")),
             Warp::Discrete { .. } => {
-                let s = format!(
-                    "    let {var}_s = discrete_sample({u}, params.table_len, {});\n",
-                    p(0)
-                );
+                let s = format!("    let {var}_s = discrete_sample({u}, params.table_len, {});\n", p(0));
                 return (s, format!("{var}_s"));
             }
             Warp::Tabulated { .. } => {
@@ -338,22 +311,14 @@ pub fn tabulate(function: Function, a: f64, b: f64, bins: u32) -> Result<Vec<f64
             let x = lo + 0.5 * width * (1.0 + node);
             let f = function.eval(x);
             if !f.is_finite() || f < 0.0 {
-                return Err(WarpError::BadFunction {
-                    function: function.formula().into(),
-                    x,
-                    value: f,
-                });
+                return Err(WarpError::BadFunction { function: function.formula().into(), x, value: f });
             }
             mass += 0.5 * width * weight * f;
         }
         masses.push(mass);
     }
     if masses.iter().all(|m| *m == 0.0) {
-        return Err(WarpError::ZeroFunction {
-            function: function.formula().into(),
-            a,
-            b,
-        });
+        return Err(WarpError::ZeroFunction { function: function.formula().into(), a, b });
     }
     Ok(masses)
 }

@@ -10,23 +10,11 @@ pub enum WarpError {
     #[error("unknown distribution '{name}'; valid distributions: {valid}")]
     UnknownDistribution { name: String, valid: String },
     #[error("{distribution} has no parameter '{name}'; its parameters: {valid}")]
-    UnknownParam {
-        distribution: String,
-        name: String,
-        valid: String,
-    },
+    UnknownParam { distribution: String, name: String, valid: String },
     #[error("{distribution}: parameter '{name}' {reason}")]
-    BadParam {
-        distribution: String,
-        name: String,
-        reason: String,
-    },
+    BadParam { distribution: String, name: String, reason: String },
     #[error("f(x) = {function} is {value} at x = {x}: a pdf must be finite and >= 0")]
-    BadFunction {
-        function: String,
-        x: f64,
-        value: f64,
-    },
+    BadFunction { function: String, x: f64, value: f64 },
     #[error("f(x) = {function} is zero everywhere on [{a}, {b}]: nothing to normalise")]
     ZeroFunction { function: String, a: f64, b: f64 },
 }
@@ -40,21 +28,13 @@ pub struct ParamSpec {
 }
 
 const fn param(name: &'static str, default: &'static str, range: &'static str) -> ParamSpec {
-    ParamSpec {
-        name,
-        default,
-        range,
-    }
+    ParamSpec { name, default, range }
 }
 
 /// Every distribution with its parameters and a one-line description.
 pub fn distribution_specs() -> Vec<(&'static str, &'static str, Vec<ParamSpec>)> {
     vec![
-        (
-            "uniform",
-            "p = 1/(b-a) on [a, b)",
-            vec![param("a", "0", "finite"), param("b", "1", "finite, > a")],
-        ),
+        ("uniform", "p = 1/(b-a) on [a, b)", vec![param("a", "0", "finite"), param("b", "1", "finite, > a")]),
         (
             "exponential",
             "p = lambda exp(-lambda x), x = -log(1-xi)/lambda",
@@ -66,11 +46,7 @@ pub fn distribution_specs() -> Vec<(&'static str, &'static str, Vec<ParamSpec>)>
             vec![
                 param("a", "0", ">= 0"),
                 param("b", "1", "> a"),
-                param(
-                    "normalized",
-                    "true",
-                    "false keeps p = 2x, x = sqrt(xi): the lecture's failure",
-                ),
+                param("normalized", "true", "false keeps p = 2x, x = sqrt(xi): the lecture's failure"),
             ],
         ),
         ("cosine", "p = cos x on [0, pi/2), x = asin(xi)", vec![]),
@@ -78,11 +54,7 @@ pub fn distribution_specs() -> Vec<(&'static str, &'static str, Vec<ParamSpec>)>
             "discrete",
             "outcome k with probability w_k / sum w, by CDF search",
             vec![
-                param(
-                    "weights",
-                    "[1,1,1,1,1,1]",
-                    ">= 0, finite, not all zero, at most 65536",
-                ),
+                param("weights", "[1,1,1,1,1,1]", ">= 0, finite, not all zero, at most 65536"),
                 param("first", "0", "value of the first outcome (1 for a die)"),
             ],
         ),
@@ -90,11 +62,7 @@ pub fn distribution_specs() -> Vec<(&'static str, &'static str, Vec<ParamSpec>)>
             "tabulated",
             "piecewise-constant pdf from a built-in f on [a, b], by CDF search",
             vec![
-                param(
-                    "function",
-                    "gaussian",
-                    "gaussian, quarter-circle, cos, sin, sin2, x, x2, exp, step",
-                ),
+                param("function", "gaussian", "gaussian, quarter-circle, cos, sin, sin2, x, x2, exp, step"),
                 param("a", "-3", "finite"),
                 param("b", "3", "> a"),
                 param("bins", "1024", "1 to 1048576"),
@@ -104,35 +72,15 @@ pub fn distribution_specs() -> Vec<(&'static str, &'static str, Vec<ParamSpec>)>
             "product",
             "independent X and Y, joint pdf p(x) p(y)",
             vec![
-                param(
-                    "x",
-                    "uniform",
-                    "a 1D continuous distribution (table: distribution + parameters)",
-                ),
+                param("x", "uniform", "a 1D continuous distribution (table: distribution + parameters)"),
                 param("y", "uniform", "a 1D continuous distribution"),
             ],
         ),
-        (
-            "disk-polar",
-            "uniform unit disk, r = sqrt(xi1), phi = 2 pi xi2",
-            vec![],
-        ),
-        (
-            "disk-concentric",
-            "uniform unit disk, Shirley-Chiu concentric map",
-            vec![],
-        ),
+        ("disk-polar", "uniform unit disk, r = sqrt(xi1), phi = 2 pi xi2", vec![]),
+        ("disk-concentric", "uniform unit disk, Shirley-Chiu concentric map", vec![]),
         ("sphere", "uniform unit sphere, p = 1/(4 pi)", vec![]),
-        (
-            "hemisphere",
-            "uniform hemisphere z >= 0, p = 1/(2 pi)",
-            vec![],
-        ),
-        (
-            "cosine-hemisphere",
-            "cosine-weighted hemisphere, p = cos(theta)/pi",
-            vec![],
-        ),
+        ("hemisphere", "uniform hemisphere z >= 0, p = 1/(2 pi)", vec![]),
+        ("cosine-hemisphere", "cosine-weighted hemisphere, p = cos(theta)/pi", vec![]),
     ]
 }
 
@@ -191,24 +139,13 @@ impl Warp {
                 return Err(WarpError::UnknownParam {
                     distribution: distribution.into(),
                     name: key.clone(),
-                    valid: if valid.is_empty() {
-                        "none".into()
-                    } else {
-                        valid.join(", ")
-                    },
+                    valid: if valid.is_empty() { "none".into() } else { valid.join(", ") },
                 });
             }
         }
-        let p = Params {
-            distribution,
-            table,
-        };
+        let p = Params { distribution, table };
         let ordered = |a: f64, b: f64| {
-            if b > a {
-                Ok(())
-            } else {
-                Err(p.bad("b", format!("must be greater than a = {a}, got {b}")))
-            }
+            if b > a { Ok(()) } else { Err(p.bad("b", format!("must be greater than a = {a}, got {b}"))) }
         };
         Ok(match distribution {
             "uniform" => {
@@ -226,17 +163,10 @@ impl Warp {
             "linear" => {
                 let (a, b) = (p.number("a", 0.0)?, p.number("b", 1.0)?);
                 if a < 0.0 {
-                    return Err(p.bad(
-                        "a",
-                        format!("must be >= 0 (p = x would be negative), got {a}"),
-                    ));
+                    return Err(p.bad("a", format!("must be >= 0 (p = x would be negative), got {a}")));
                 }
                 ordered(a, b)?;
-                Warp::Linear {
-                    a,
-                    b,
-                    normalized: p.boolean("normalized", true)?,
-                }
+                Warp::Linear { a, b, normalized: p.boolean("normalized", true)? }
             }
             "cosine" => Warp::Cosine,
             "discrete" => {
@@ -247,40 +177,27 @@ impl Warp {
                         .map(|v| match v {
                             Value::Float(x) => Ok(*x),
                             Value::Integer(i) => Ok(*i as f64),
-                            other => {
-                                Err(p.bad("weights", format!("must hold numbers, not {other}")))
-                            }
+                            other => Err(p.bad("weights", format!("must hold numbers, not {other}"))),
                         })
                         .collect::<Result<Vec<f64>, _>>()?,
                     Some(other) => {
-                        return Err(
-                            p.bad("weights", format!("must be a list of numbers, not {other}"))
-                        );
+                        return Err(p.bad("weights", format!("must be a list of numbers, not {other}")));
                     }
                 };
                 if weights.is_empty() || weights.len() > 65536 {
-                    return Err(p.bad(
-                        "weights",
-                        format!("must have 1 to 65536 entries, got {}", weights.len()),
-                    ));
+                    return Err(
+                        p.bad("weights", format!("must have 1 to 65536 entries, got {}", weights.len()))
+                    );
                 }
-                if let Some((k, w)) = weights
-                    .iter()
-                    .enumerate()
-                    .find(|(_, w)| !w.is_finite() || **w < 0.0)
-                {
-                    return Err(p.bad(
-                        "weights",
-                        format!("entry {k} is {w}: weights must be finite and >= 0"),
-                    ));
+                if let Some((k, w)) = weights.iter().enumerate().find(|(_, w)| !w.is_finite() || **w < 0.0) {
+                    return Err(
+                        p.bad("weights", format!("entry {k} is {w}: weights must be finite and >= 0"))
+                    );
                 }
                 if weights.iter().all(|w| *w == 0.0) {
                     return Err(p.bad("weights", "are all zero: no outcome can be drawn"));
                 }
-                Warp::Discrete {
-                    weights,
-                    first: p.number("first", 0.0)?,
-                }
+                Warp::Discrete { weights, first: p.number("first", 0.0)? }
             }
             "tabulated" => {
                 let name = match table.get("function") {
@@ -292,27 +209,18 @@ impl Warp {
                 };
                 let function = Function::from_name(name).ok_or_else(|| {
                     let valid: Vec<&str> = Function::ALL.iter().map(|f| f.name()).collect();
-                    p.bad(
-                        "function",
-                        format!("'{name}' is unknown; valid: {}", valid.join(", ")),
-                    )
+                    p.bad("function", format!("'{name}' is unknown; valid: {}", valid.join(", ")))
                 })?;
                 let (a, b) = (p.number("a", -3.0)?, p.number("b", 3.0)?);
                 ordered(a, b)?;
                 let bins = p.number("bins", 1024.0)?;
                 if bins.fract() != 0.0 || !(1.0..=1_048_576.0).contains(&bins) {
-                    return Err(p.bad(
-                        "bins",
-                        format!("must be a whole number from 1 to 1048576, got {bins}"),
-                    ));
+                    return Err(
+                        p.bad("bins", format!("must be a whole number from 1 to 1048576, got {bins}"))
+                    );
                 }
                 super::tabulate(function, a, b, bins as u32)?;
-                Warp::Tabulated {
-                    function,
-                    a,
-                    b,
-                    bins: bins as u32,
-                }
+                Warp::Tabulated { function, a, b, bins: bins as u32 }
             }
             "product" => {
                 let axis = |name: &str| -> Result<Warp, WarpError> {
@@ -328,9 +236,7 @@ impl Warp {
                             Warp::from_params(&d, &t)?
                         }
                         Some(other) => {
-                            return Err(
-                                p.bad(name, format!("must name a distribution, not {other}"))
-                            );
+                            return Err(p.bad(name, format!("must name a distribution, not {other}")));
                         }
                     };
                     match warp {
@@ -340,10 +246,7 @@ impl Warp {
                         | Warp::Cosine => Ok(warp),
                         other => Err(p.bad(
                             name,
-                            format!(
-                                "must be uniform, exponential, linear or cosine, not {}",
-                                other.name()
-                            ),
+                            format!("must be uniform, exponential, linear or cosine, not {}", other.name()),
                         )),
                     }
                 };
@@ -376,17 +279,13 @@ impl Warp {
             let last = path.pop().unwrap_or_default();
             let mut slot = &mut table;
             for key in path {
-                let entry = slot
-                    .entry(key.to_string())
-                    .or_insert_with(|| Value::Table(Table::new()));
+                let entry = slot.entry(key.to_string()).or_insert_with(|| Value::Table(Table::new()));
                 if let Value::String(d) = entry {
                     let mut t = Table::new();
                     t.insert("distribution".into(), Value::String(d.clone()));
                     *entry = Value::Table(t);
                 }
-                let Value::Table(t) = entry else {
-                    unreachable!("made a table above")
-                };
+                let Value::Table(t) = entry else { unreachable!("made a table above") };
                 slot = t;
             }
             match (slot.get_mut(last), value) {
@@ -431,31 +330,15 @@ mod tests {
 
     #[test]
     fn parses_the_lecture_examples() {
-        assert_eq!(
-            cli("exponential", &["lambda=2"]),
-            Ok(Warp::Exponential { lambda: 2.0 })
-        );
-        assert_eq!(
-            cli("linear", &["a=2", "b=4"]),
-            Ok(Warp::Linear {
-                a: 2.0,
-                b: 4.0,
-                normalized: true
-            })
-        );
+        assert_eq!(cli("exponential", &["lambda=2"]), Ok(Warp::Exponential { lambda: 2.0 }));
+        assert_eq!(cli("linear", &["a=2", "b=4"]), Ok(Warp::Linear { a: 2.0, b: 4.0, normalized: true }));
         assert_eq!(
             cli("discrete", &["weights=1,1,1,1,1,5", "first=1"]),
-            Ok(Warp::Discrete {
-                weights: vec![1.0, 1.0, 1.0, 1.0, 1.0, 5.0],
-                first: 1.0
-            })
+            Ok(Warp::Discrete { weights: vec![1.0, 1.0, 1.0, 1.0, 1.0, 5.0], first: 1.0 })
         );
         assert_eq!(
             cli("product", &["x=uniform", "y=cosine"]),
-            Ok(Warp::Product(
-                Box::new(Warp::Uniform { a: 0.0, b: 1.0 }),
-                Box::new(Warp::Cosine)
-            ))
+            Ok(Warp::Product(Box::new(Warp::Uniform { a: 0.0, b: 1.0 }), Box::new(Warp::Cosine)))
         );
         assert_eq!(
             cli("product", &["x=exponential", "x.lambda=3"]),

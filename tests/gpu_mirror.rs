@@ -1,0 +1,130 @@
+//! The GPU agrees with its CPU mirror: canonical numbers bit for bit where they are pure
+//! integer arithmetic, warps within stated tolerances, and sample i never depends on how
+//! the run is batched.
+
+mod common;
+
+use common::{gpu, unit_ulps};
+use warpscope::check::default_cases;
+use warpscope::gpu::sampling::SamplePipeline;
+use warpscope::sampling::sampler::CpuSampler;
+use warpscope::sampling::{Sampler, SamplerConfig};
+use warpscope::warp::{Warp, mirror};
+
+/// Samplers whose xi is pure integer arithmetic (hash bits, Sobol bits): bit-exact.
+const EXACT_SAMPLERS: [Sampler; 2] = [Sampler::Independent, Sampler::Sobol];
+/// The others divide in f32; WGSL allows 2.5 ulp for division.
+const ARITHMETIC_SAMPLER_ULPS: f32 = 3.0;
+/// Warps use log, exp, sin, cos and sqrt, whose GPU accuracy differs from libm's:
+/// allowed error in f32 epsilons at max(1, |x|).
+const WARP_UNIT_ULPS: f32 = 8.0;
+
+fn uniform01() -> Warp {
+    Warp::Uniform { a: 0.0, b: 1.0 }
+}
+
+#[test]
+fn canonical_numbers_match_the_cpu_mirror() {
+    let Some(gpu) = gpu() else { return };
+    let n = 1 << 16;
+    for sampler in Sampler::ALL {
+        // A 1D warp keeps its canonical xi in the y slot.
+        let pipeline = SamplePipeline::new(&gpu, &uniform01(), sampler).expect("pipeline");
+        let samples = pipeline.generate(&gpu, 0, n, n as u64, 42).expect("samples");
+        let cpu = CpuSampler::new(sampler, SamplerConfig::new(42, n as u64, 1));
+        let mut worst = 0.0f32;
+        for (i, s) in samples.iter().enumerate() {
+            let want = cpu.xi(i as u64, 0);
+            if EXACT_SAMPLERS.contains(&sampler) {
+                assert_eq!(s[1].to_bits(), want.to_bits(), "{} sample {i}", sampler.name());
+            }
+            worst = worst.max(unit_ulps(s[1], want));
+            assert!(s[1] < 1.0 && s[1] >= 0.0, "{} sample {i} = {}", sampler.name(), s[1]);
+        }
+        assert!(worst <= ARITHMETIC_SAMPLER_ULPS, "{}: {worst} ulps", sampler.name());
+    }
+}
+
+#[test]
+fn two_dimensional_canonical_points_match() {
+    let Some(gpu) = gpu() else { return };
+    let n = 1 << 14;
+    let warp = Warp::Product(Box::new(uniform01()), Box::new(uniform01()));
+    for sampler in Sampler::ALL {
+        let pipeline = SamplePipeline::new(&gpu, &warp, sampler).expect("pipeline");
+        let samples = pipeline.generate(&gpu, 0, n, n as u64, 9).expect("samples");
+        let cpu = CpuSampler::new(sampler, SamplerConfig::new(9, n as u64, 2));
+        for (i, s) in samples.iter().enumerate() {
+            let want = cpu.point(i as u64, 2);
+            for d in 0..2 {
+                let ulps = unit_ulps(s[d], want[d]);
+                assert!(
+                    ulps <= ARITHMETIC_SAMPLER_ULPS,
+                    "{} sample {i} dim {d}: {ulps} ulps",
+                    sampler.name()
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn the_64_bit_index_carries_across_the_word_boundary() {
+    let Some(gpu) = gpu() else { return };
+    let pipeline = SamplePipeline::new(&gpu, &uniform01(), Sampler::Independent).expect("pipeline");
+    let first = (1u64 << 32) - 100;
+    let samples = pipeline.generate(&gpu, first, 200, u64::MAX, 5).expect("samples");
+    for (k, s) in samples.iter().enumerate() {
+        let want = warpscope::sampling::rng::rng_xi(first + k as u64, 0, 5);
+        assert_eq!(s[1].to_bits(), want.to_bits(), "index {}", first + k as u64);
+    }
+}
+
+#[test]
+fn samples_do_not_depend_on_the_batching() {
+    let Some(gpu) = gpu() else { return };
+    let warp = Warp::Exponential { lambda: 3.0 };
+    let pipeline = SamplePipeline::new(&gpu, &warp, Sampler::Sobol).expect("pipeline");
+    let n = 10_000u32;
+    let whole = pipeline.generate(&gpu, 0, n, n as u64, 1).expect("samples");
+    let mut pieces = pipeline.generate(&gpu, 0, 3_333, n as u64, 1).expect("samples");
+    pieces.extend(pipeline.generate(&gpu, 3_333, n - 3_333, n as u64, 1).expect("samples"));
+    assert_eq!(bytemuck::cast_slice::<_, u32>(&whole), bytemuck::cast_slice::<_, u32>(&pieces));
+}
+
+#[test]
+fn every_warp_matches_the_cpu_mirror() {
+    let Some(gpu) = gpu() else { return };
+    let n = 1 << 16;
+    let mut report = Vec::new();
+    for case in default_cases() {
+        let warp = &case.warp;
+        let table = warp.table().unwrap_or_default();
+        let pipeline = SamplePipeline::new(&gpu, warp, Sampler::Independent).expect("pipeline");
+        let samples = pipeline.generate(&gpu, 0, n, n as u64, 3).expect("samples");
+        let cpu =
+            CpuSampler::new(Sampler::Independent, SamplerConfig::new(3, n as u64, warp.canonical_dims()));
+        let mut worst = [0.0f32; 4];
+        for (i, s) in samples.iter().enumerate() {
+            let want = mirror::sample(warp, &table, cpu.point(i as u64, warp.canonical_dims()));
+            for c in 0..4 {
+                let ulps = unit_ulps(s[c], want[c]);
+                worst[c] = worst[c].max(ulps);
+                if matches!(warp, Warp::Discrete { .. }) {
+                    assert_eq!(s[c], want[c], "{}: discrete outcomes are exact (sample {i})", case.label);
+                }
+            }
+        }
+        report.push(format!(
+            "{:<28} x {:>5.1} y {:>5.1} z {:>5.1} pdf {:>5.1}",
+            case.label, worst[0], worst[1], worst[2], worst[3]
+        ));
+        assert!(
+            worst.iter().all(|w| *w <= WARP_UNIT_ULPS),
+            "{} exceeds {WARP_UNIT_ULPS} unit ulps:\n{}",
+            case.label,
+            report.join("\n")
+        );
+    }
+    eprintln!("worst GPU-CPU differences (f32 epsilons at max(1, |x|)):\n{}", report.join("\n"));
+}

@@ -1,0 +1,86 @@
+//! Every shader file validates with naga once its imports are resolved (with the
+//! per-scene generated functions where a kernel needs them), for every warp and sampler.
+
+use warpscope::check::default_cases;
+use warpscope::gpu::compose::{
+    NEEDS_GENERATED, SHADER_FILES, canonical_point_fn, resolve_imports, sample_kernel_source,
+    sweep_kernel_source, validate,
+};
+use warpscope::sampling::Sampler;
+use warpscope::sampling::sobol::sobol_matrices_wgsl;
+
+#[test]
+fn every_shader_file_is_embedded() {
+    let mut on_disk: Vec<String> = std::fs::read_dir(concat!(env!("CARGO_MANIFEST_DIR"), "/shaders"))
+        .expect("shaders/ exists")
+        .map(|e| e.expect("readable").path())
+        .filter(|p| p.extension().is_some_and(|e| e == "wgsl"))
+        .map(|p| p.file_stem().unwrap().to_string_lossy().into_owned())
+        .collect();
+    on_disk.sort();
+    let mut embedded: Vec<String> = SHADER_FILES.iter().map(|(n, _)| n.to_string()).collect();
+    embedded.sort();
+    assert_eq!(on_disk, embedded, "shaders/ and SHADER_FILES disagree");
+}
+
+#[test]
+fn every_shader_file_validates() {
+    let warp = &default_cases()[2].warp;
+    let mut failures = Vec::new();
+    for (name, _) in SHADER_FILES {
+        let mut source = resolve_imports(name).expect("imports resolve");
+        if NEEDS_GENERATED.contains(name) {
+            // Kernels call the functions generated per scene; give them one warp's.
+            source += &warp.wgsl_warp_fn();
+            if *name == "sample" {
+                source += &canonical_point_fn(Sampler::Independent, 1);
+            }
+        }
+        if let Err(e) = validate(name, &source) {
+            failures.push(e.to_string());
+        }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n\n"));
+}
+
+#[test]
+fn every_warp_and_sampler_composes_into_a_valid_kernel() {
+    let mut failures = Vec::new();
+    for case in default_cases() {
+        for sampler in Sampler::ALL {
+            let source = sample_kernel_source(&case.warp, sampler).expect("composes");
+            if let Err(e) = validate(&case.label, &source) {
+                failures.push(format!("{} / {}: {e}", case.label, sampler.name()));
+            }
+        }
+        if case.warp.is_1d() {
+            let source = sweep_kernel_source(&case.warp).expect("composes");
+            if let Err(e) = validate(&case.label, &source) {
+                failures.push(format!("sweep {}: {e}", case.label));
+            }
+        }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n\n"));
+}
+
+#[test]
+fn a_broken_shader_is_reported_with_its_line() {
+    let source = "fn f() -> f32 {\n    return 1.0 +;\n}\n";
+    let syntax = validate("broken.wgsl", source).unwrap_err().to_string();
+    assert!(syntax.contains("broken.wgsl:2:"), "no line and column in: {syntax}");
+    let source = "fn f() -> f32 {\n    return 1u;\n}\n";
+    let types = validate("typed.wgsl", source).unwrap_err().to_string();
+    assert!(types.contains("typed.wgsl:1:1") && types.contains("does not match"), "{types}");
+}
+
+#[test]
+fn sobol_matrices_wgsl_is_generated_from_the_table() {
+    let on_disk =
+        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/shaders/sobol_matrices.wgsl"))
+            .expect("readable");
+    assert_eq!(
+        on_disk,
+        sobol_matrices_wgsl(),
+        "regenerate with: cargo run --release -- list --sobol-wgsl > shaders/sobol_matrices.wgsl"
+    );
+}

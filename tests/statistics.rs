@@ -1,0 +1,159 @@
+//! The statistical suite: every warp passes on the GPU (with every sampler), and the suite
+//! has the power to reject deliberately wrong warps at modest N.
+//! Significance: 0.01 family-wise over the suite's tests, split by Sidak's correction.
+
+mod common;
+
+use common::gpu;
+use warpscope::check::{check_warp, default_cases, run_suite, test_count};
+use warpscope::sampling::Sampler;
+use warpscope::sampling::sampler::CpuSampler;
+use warpscope::sampling::{SamplerConfig, rng::rng_xi};
+use warpscope::stats::chi2::sidak;
+use warpscope::stats::suite::{ALPHA, Report, evaluate};
+use warpscope::warp::{Warp, mirror};
+
+#[test]
+fn every_warp_passes_and_the_unnormalised_range_is_rejected() {
+    let Some(gpu) = gpu() else { return };
+    let rows =
+        run_suite(&gpu, default_cases(), Sampler::Independent, 1 << 19, 2024, |_| {}).expect("suite runs");
+    let wrong: Vec<String> = rows
+        .iter()
+        .filter(|r| !r.as_required())
+        .map(|r| format!("{}: {:?}", r.case.label, r.report.problems))
+        .collect();
+    assert!(wrong.is_empty(), "{}", wrong.join("\n"));
+    let broken = rows.iter().find(|r| r.case.must_fail).expect("the failure case runs");
+    let problems = broken.report.problems.join("; ");
+    assert!(problems.contains("outside the domain"), "{problems}");
+    assert!(problems.contains("not normalised"), "{problems}");
+    // Every 1D warp went through the exhaustive sweep.
+    for row in rows.iter().filter(|r| r.case.warp.is_1d() && !r.case.must_fail) {
+        let sweep = row.report.sweep.as_ref().expect("1D warps are swept");
+        assert!(sweep.passed(), "{}: {}", row.case.label, sweep.summary());
+        let (lo, hi) = row.case.warp.domain().bounds();
+        assert!(sweep.min as f64 >= lo - 1e-6 && sweep.max as f64 <= hi + 1e-6, "{}", row.case.label);
+    }
+}
+
+#[test]
+fn every_warp_passes_with_every_sampler() {
+    let Some(gpu) = gpu() else { return };
+    let cases: Vec<_> = default_cases().into_iter().filter(|c| !c.must_fail).collect();
+    let samplers = [Sampler::Stratified, Sampler::LatinHypercube, Sampler::Halton, Sampler::Sobol];
+    let alpha = sidak(ALPHA, test_count(&cases) * samplers.len());
+    for sampler in samplers {
+        for case in &cases {
+            let report = check_warp(&gpu, &case.warp, sampler, 1 << 16, 77, alpha).expect("check runs");
+            assert!(report.passed(), "{} with {}: {:?}", case.label, sampler.name(), report.problems);
+        }
+    }
+}
+
+/// Grid points are not random, so a chi-square p-value means nothing for them (a lattice
+/// aliases against the test's cells); their cell frequencies must still converge: total
+/// variation distance below 2% at 2^20 points. (A 1024-line lattice against at most 32
+/// cells per axis puts k or k + 1 lines in a cell: about 32 / (2 * 1024) = 1.6%.)
+#[test]
+fn grid_points_converge_to_every_pdf() {
+    let Some(gpu) = gpu() else { return };
+    for case in default_cases().into_iter().filter(|c| !c.must_fail) {
+        let report = check_warp(&gpu, &case.warp, Sampler::Grid, 1 << 20, 0, ALPHA).expect("check runs");
+        assert!(report.outside == 0 && report.nonfinite == 0, "{}: {:?}", case.label, report.problems);
+        assert!(report.total_variation < 0.02, "{}: total variation {}", case.label, report.total_variation);
+    }
+}
+
+/// Runs the suite on CPU-made samples `sample(xi)` claimed to follow `warp`'s pdf scaled.
+fn judge(warp: &Warp, n: u64, sample: impl Fn(f32) -> f32, pdf_scale: f64) -> Report {
+    let table = warp.table().unwrap_or_default();
+    let xi: Vec<[f32; 3]> = (0..n).map(|i| [rng_xi(i, 0, 99), 0.0, 0.0]).collect();
+    let samples: Vec<[f32; 4]> = xi.iter().map(|u| [sample(u[0]), u[0], 0.0, 1.0]).collect();
+    evaluate(warp, &table, &samples, &xi, &|p| pdf_scale * mirror::pdf(warp, &table, p), ALPHA)
+}
+
+const MODEST_N: u64 = 20_000;
+
+#[test]
+fn the_correct_inverse_passes_at_modest_n() {
+    let warp = Warp::Linear { a: 2.0, b: 4.0, normalized: true };
+    let report = judge(&warp, MODEST_N, |u| 2.0 * (3.0 * u + 1.0).sqrt(), 1.0);
+    assert!(report.passed(), "{:?}", report.problems);
+}
+
+#[test]
+fn a_pdf_off_by_a_factor_of_two_is_rejected() {
+    let warp = Warp::Exponential { lambda: 2.0 };
+    let report = judge(&warp, MODEST_N, |u| -(1.0 - u).ln() / 2.0, 2.0);
+    assert!(!report.passed());
+    assert!(report.problems.iter().any(|p| p.contains("not normalised")), "{:?}", report.problems);
+    assert!(report.chi2.p_value < 1e-10, "chi-square alone rejects it too: p = {}", report.chi2.p_value);
+}
+
+/// p(x) = 3x^2/8 on [0, 2]: the inverse is (8 xi)^(1/3), not 8 xi^(1/3).
+#[test]
+fn a_wrong_inverse_is_rejected() {
+    let warp = Warp::Tabulated { function: warpscope::warp::Function::Square, a: 0.0, b: 2.0, bins: 4096 };
+    let right = judge(&warp, MODEST_N, |u| (8.0 * u).cbrt(), 1.0);
+    assert!(right.passed(), "the right inverse: {:?}", right.problems);
+    let wrong = judge(&warp, MODEST_N, |u| 8.0 * u.cbrt(), 1.0);
+    assert!(wrong.problems.iter().any(|p| p.contains("outside the domain")), "{:?}", wrong.problems);
+    assert!(wrong.chi2.p_value < 1e-10);
+}
+
+/// A wrong shape that stays inside the domain: only the statistics can catch it.
+#[test]
+fn a_wrong_shape_inside_the_domain_is_rejected() {
+    let warp = Warp::Linear { a: 2.0, b: 4.0, normalized: true };
+    let report = judge(&warp, MODEST_N, |u| 2.0 + 2.0 * u.sqrt(), 1.0);
+    assert_eq!(report.outside, 0);
+    assert!(report.chi2.p_value < 1e-6, "chi-square p = {}", report.chi2.p_value);
+    assert!(report.ks.as_ref().expect("1D").p_value < 1e-6);
+    assert!(!report.passed());
+}
+
+/// A 10% wrong rate: a subtle error, still rejected at modest N.
+#[test]
+fn a_slightly_wrong_rate_is_rejected() {
+    let warp = Warp::Exponential { lambda: 2.0 };
+    let report = judge(&warp, MODEST_N, |u| -(1.0 - u).ln() / 2.2, 1.0);
+    assert!(report.ks.as_ref().expect("1D").p_value < 1e-4, "{:?}", report.ks);
+    assert!(!report.passed());
+}
+
+#[test]
+fn the_forgotten_offset_is_rejected() {
+    // c = 12 but no -P(a): sqrt(12 xi) lands in [0, 3.46], mostly outside [2, 4].
+    let warp = Warp::Linear { a: 2.0, b: 4.0, normalized: true };
+    let report = judge(&warp, MODEST_N, |u| (12.0 * u).sqrt(), 1.0);
+    assert!(report.outside > 0 && !report.passed());
+}
+
+#[test]
+fn nan_samples_fail_immediately() {
+    let warp = Warp::Uniform { a: 0.0, b: 1.0 };
+    let report = judge(&warp, 1000, |u| if u > 0.99 { f32::NAN } else { u }, 1.0);
+    assert!(report.nonfinite > 0);
+    assert!(report.problems.iter().any(|p| p.contains("NaN")), "{:?}", report.problems);
+}
+
+/// Chi-square at 0.01 rejects a correct warp about 1% of the time: over 200 seeds the
+/// rejections must stay within a binomial 5-sigma band of 2.
+#[test]
+fn false_rejection_rate_matches_the_significance() {
+    let warp = Warp::Cosine;
+    let table = Vec::new();
+    let n = 2000u64;
+    let mut rejected = 0;
+    for seed in 0..200 {
+        let cpu = CpuSampler::new(Sampler::Independent, SamplerConfig::new(seed, n, 1));
+        let xi: Vec<[f32; 3]> = (0..n).map(|i| cpu.point(i, 1)).collect();
+        let samples: Vec<[f32; 4]> = xi.iter().map(|u| mirror::sample(&warp, &table, *u)).collect();
+        let report = evaluate(&warp, &table, &samples, &xi, &|p| mirror::pdf(&warp, &table, p), 0.01);
+        if report.chi2.p_value < 0.01 {
+            rejected += 1;
+        }
+    }
+    assert!(rejected <= 9, "{rejected} of 200 correct runs rejected at 0.01");
+}
