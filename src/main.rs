@@ -110,6 +110,10 @@ fn parse_count(text: &str) -> Result<u64, String> {
 }
 
 fn main() -> ExitCode {
+    if std::env::var_os("XDG_RUNTIME_DIR").is_none() {
+        // SAFETY: nothing else runs yet; this only quiets the Vulkan loader's warning.
+        unsafe { std::env::set_var("XDG_RUNTIME_DIR", std::env::temp_dir()) };
+    }
     let cli = Cli::parse();
     match run(cli) {
         Ok(code) => code,

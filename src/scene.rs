@@ -2,7 +2,7 @@
 //! names only what it uses; everything else takes its default.
 
 use crate::sampling::Sampler;
-use crate::warp::Warp;
+use crate::warp::{Warp, WarpError};
 use serde::Deserialize;
 use std::path::Path;
 use thiserror::Error;
@@ -96,6 +96,23 @@ fn line_column(text: &str, offset: usize) -> (usize, usize) {
     (line, column)
 }
 
+/// Byte offset of the first `name =` at or after `from` (a parameter inside [warp]).
+fn key_offset(text: &str, from: usize, name: &str) -> Option<usize> {
+    let key = name.rsplit('.').next().unwrap_or(name);
+    let rest = &text[from.min(text.len())..];
+    let mut search = 0;
+    while let Some(i) = rest[search..].find(key) {
+        let at = search + i;
+        let before_ok = at == 0 || !rest[..at].ends_with(|c: char| c.is_alphanumeric() || c == '_' || c == '-');
+        let after = rest[at + key.len()..].trim_start();
+        if before_ok && after.starts_with('=') {
+            return Some(from + at);
+        }
+        search = at + key.len();
+    }
+    None
+}
+
 impl Scene {
     /// Parses scene text; `path` names it in error messages.
     pub fn parse(path: &str, text: &str) -> Result<Scene, SceneError> {
@@ -115,8 +132,15 @@ impl Scene {
                 return Err(error_at(warp_offset, "[warp] needs distribution = \"NAME\"".into()));
             }
         };
-        let warp =
-            Warp::from_params(&distribution, &table).map_err(|e| error_at(warp_offset, e.to_string()))?;
+        let warp = Warp::from_params(&distribution, &table).map_err(|e| {
+            let at = match &e {
+                WarpError::BadParam { name, .. } | WarpError::UnknownParam { name, .. } => {
+                    key_offset(text, warp_offset, name).unwrap_or(warp_offset)
+                }
+                _ => warp_offset,
+            };
+            error_at(at, e.to_string())
+        })?;
         let sampler = file.sampler.unwrap_or(Sampler::Independent);
         let n = file.n.unwrap_or(100_000);
         if n == 0 || n > MAX_SCENE_SAMPLES {
@@ -195,7 +219,7 @@ mod tests {
         let err = Scene::parse("s.toml", "n = 10\n[warp]\ndistribution = \"exponential\"\nlambda = -1\n")
             .unwrap_err()
             .to_string();
-        assert!(err.starts_with("s.toml:2:1:"), "{err}");
+        assert!(err.starts_with("s.toml:4:1:"), "{err}");
         assert!(err.contains("lambda"), "{err}");
         let err = Scene::parse("s.toml", "n = 10\nbogus = 1\n[warp]\ndistribution = \"uniform\"\n")
             .unwrap_err()

@@ -147,8 +147,9 @@ mod tests {
 
     #[test]
     fn small_cells_are_pooled() {
-        let r = chi_square(&[1.0, 2.0, 100.0, 97.0], &[1.5, 1.5, 98.5, 98.5]);
-        assert_eq!(r.pooled_cells, 2);
+        // 1.5 + 1.5 + 2.5 reaches 5 and forms one term; with the two large cells, dof = 2.
+        let r = chi_square(&[1.0, 2.0, 3.0, 100.0, 97.0], &[1.5, 1.5, 2.5, 98.5, 98.5]);
+        assert_eq!(r.pooled_cells, 3);
         assert_eq!(r.dof, 2);
     }
 

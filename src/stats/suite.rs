@@ -143,8 +143,6 @@ pub fn evaluate(
     let chi2 = chi_square(&observed, &expected);
     let total_variation =
         observed.iter().zip(&expected).map(|(o, e)| (o - e).abs()).sum::<f64>() / (2.0 * n.max(1) as f64);
-    let total_variation =
-        observed.iter().zip(&expected).map(|(o, e)| (o - e).abs()).sum::<f64>() / (2.0 * n.max(1) as f64);
     if let Some(f) = &chi2.failure {
         problems.push(f.clone());
     } else if chi2.p_value < alpha {

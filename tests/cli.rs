@@ -1,0 +1,231 @@
+//! The command line as a user runs it: exports load back, bad input gets a clear message
+//! and a non-zero exit, never a panic.
+
+use std::path::PathBuf;
+use std::process::{Command, Output};
+
+fn warpscope(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_warpscope"))
+        .args(args)
+        .env("XDG_RUNTIME_DIR", std::env::temp_dir())
+        .output()
+        .expect("the binary runs")
+}
+
+fn temp(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("warpscope-cli-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir.join(name)
+}
+
+fn text(out: &Output) -> String {
+    format!("{}{}", String::from_utf8_lossy(&out.stdout), String::from_utf8_lossy(&out.stderr))
+}
+
+/// Fails with exit code 1 (not a panic's 101) and a message containing `needle`.
+fn fails_with(args: &[&str], needle: &str) {
+    let out = warpscope(args);
+    let all = text(&out);
+    assert_eq!(out.status.code(), Some(1), "{args:?} should fail cleanly:\n{all}");
+    assert!(!all.contains("panicked"), "{args:?} panicked:\n{all}");
+    assert!(all.contains(needle), "{args:?}: expected '{needle}' in:\n{all}");
+}
+
+fn gpu_available() -> bool {
+    match warpscope::gpu::Gpu::new() {
+        Ok(_) => true,
+        Err(e) if std::env::var("CI").is_ok_and(|v| v == "true" || v == "1") => {
+            panic!("CI=true and no GPU: {e}")
+        }
+        Err(e) => {
+            eprintln!("skipping GPU test: {e}");
+            false
+        }
+    }
+}
+
+#[test]
+fn bad_distributions_and_parameters_are_explained() {
+    fails_with(&["sample", "gamma", "--out", "x.npy"], "valid distributions: uniform, exponential");
+    fails_with(&["sample", "exponential", "-p", "lambda=0", "--out", "x.npy"], "must be > 0");
+    fails_with(&["sample", "exponential", "-p", "lambda=nan", "--out", "x.npy"], "finite");
+    fails_with(&["sample", "exponential", "-p", "rate=2", "--out", "x.npy"], "its parameters: lambda");
+    fails_with(&["sample", "linear", "-p", "a=4", "-p", "b=2", "--out", "x.npy"], "greater than a");
+    fails_with(&["sample", "discrete", "-p", "weights=1,-2,3", "--out", "x.npy"], "entry 1 is -2");
+    fails_with(&["sample", "discrete", "-p", "weights=0,0", "--out", "x.npy"], "all zero");
+    fails_with(&["sample", "uniform", "--out", "x.txt"], "name it .npy or .csv");
+    fails_with(&["sample", "uniform", "--sampler", "grid", "-n", "1e10", "--out", "x.npy"], "32-bit");
+    let out = warpscope(&["sample", "uniform", "-n", "lots", "--out", "x.npy"]);
+    assert_eq!(out.status.code(), Some(2), "clap rejects the count: {}", text(&out));
+}
+
+#[test]
+fn malformed_scene_files_report_file_line_column() {
+    let path = temp("broken.toml");
+    std::fs::write(
+        &path,
+        "title = \"t\"\nn = 100\n[warp]\ndistribution = \"exponential\"\nlambda = \"fast\"\n",
+    )
+    .unwrap();
+    let p = path.to_str().unwrap();
+    fails_with(&["render", p, "--out", "x.png"], &format!("{p}:5:1:"));
+    std::fs::write(&path, "title = \"t\"\nn = 100\nwarp = [\n").unwrap();
+    fails_with(&["render", p, "--out", "x.png"], &format!("{p}:"));
+    std::fs::write(&path, "title = \"t\"\nviews = [\"pie\"]\n[warp]\ndistribution = \"uniform\"\n").unwrap();
+    fails_with(&["render", p, "--out", "x.png"], &format!("{p}:2:"));
+    fails_with(&["render", "no-such-scene", "--out", "x.png"], "built-in scenes: exponential");
+    fails_with(&["render", "/nonexistent/scene.toml", "--out", "x.png"], "cannot read scene");
+}
+
+#[test]
+fn unwritable_outputs_are_reported() {
+    if !gpu_available() {
+        return;
+    }
+    fails_with(
+        &["sample", "uniform", "-n", "10", "--out", "/nonexistent/dir/x.npy"],
+        "cannot write /nonexistent/dir/x.npy",
+    );
+    fails_with(
+        &["render", "exponential", "--out", "/nonexistent/dir/x.png"],
+        "cannot write /nonexistent/dir/x.png",
+    );
+    fails_with(&["render", "exponential", "--out", "x.png", "--width", "10"], "from 64 to 8192");
+}
+
+#[test]
+fn npy_export_loads_back_with_the_right_shape_and_values() {
+    if !gpu_available() {
+        return;
+    }
+    let path = temp("exp.npy");
+    let out = warpscope(&[
+        "sample",
+        "exponential",
+        "--param",
+        "lambda=2",
+        "--n",
+        "1000",
+        "--seed",
+        "7",
+        "--out",
+        path.to_str().unwrap(),
+    ]);
+    assert!(out.status.success(), "{}", text(&out));
+    let bytes = std::fs::read(&path).unwrap();
+    let npy = npyz::NpyFile::new(&bytes[..]).expect("a valid .npy");
+    assert_eq!(npy.shape(), &[1000]);
+    let values: Vec<f32> = npy.into_vec().expect("float32");
+    for (i, x) in values.iter().enumerate() {
+        let u = warpscope::sampling::rng::rng_xi(i as u64, 0, 7);
+        let want = -(1.0 - u as f64).ln() / 2.0;
+        assert!((*x as f64 - want).abs() <= 1e-6 * want.max(1.0), "sample {i}: {x} vs {want}");
+    }
+
+    let path = temp("dirs.npy");
+    let out = warpscope(&[
+        "sample",
+        "--scene",
+        "assets/scenes/cosine-hemisphere.toml",
+        "--out",
+        path.to_str().unwrap(),
+    ]);
+    assert!(out.status.success(), "{}", text(&out));
+    let bytes = std::fs::read(&path).unwrap();
+    let npy = npyz::NpyFile::new(&bytes[..]).unwrap();
+    assert_eq!(npy.shape(), &[20000, 3]);
+    let values: Vec<f32> = npy.into_vec().unwrap();
+    for w in values.chunks(3) {
+        let norm = (w[0] * w[0] + w[1] * w[1] + w[2] * w[2]).sqrt();
+        assert!((norm - 1.0).abs() < 1e-5 && w[2] >= 0.0, "{w:?}");
+    }
+}
+
+#[test]
+fn csv_export_has_a_header_and_n_rows() {
+    if !gpu_available() {
+        return;
+    }
+    let path = temp("lin.csv");
+    let out = warpscope(&[
+        "sample",
+        "linear",
+        "--param",
+        "a=2",
+        "--param",
+        "b=4",
+        "--n",
+        "5000",
+        "--out",
+        path.to_str().unwrap(),
+    ]);
+    assert!(out.status.success(), "{}", text(&out));
+    let csv = std::fs::read_to_string(&path).unwrap();
+    let mut lines = csv.lines();
+    assert_eq!(lines.next(), Some("x"));
+    let values: Vec<f64> = lines.map(|l| l.parse().expect("a number per row")).collect();
+    assert_eq!(values.len(), 5000);
+    assert!(values.iter().all(|x| (2.0..=4.0).contains(x)));
+}
+
+#[test]
+fn list_names_every_distribution_sampler_and_scene() {
+    let out = warpscope(&["list"]);
+    assert!(out.status.success());
+    let all = text(&out);
+    for (name, _, _) in warpscope::warp::distribution_specs() {
+        assert!(all.contains(name), "{name} missing");
+    }
+    for s in warpscope::sampling::Sampler::ALL {
+        assert!(all.contains(s.name()), "{} missing", s.name());
+    }
+    for (name, _) in warpscope::scene::BUILTIN_SCENES {
+        assert!(all.contains(name), "{name} missing");
+    }
+}
+
+#[test]
+fn check_passes_and_prints_a_row_per_warp() {
+    if !gpu_available() {
+        return;
+    }
+    let out = warpscope(&["check", "-n", "200000"]);
+    let all = text(&out);
+    assert!(out.status.success(), "{all}");
+    assert!(all.contains("REJECTED as it must"), "{all}");
+    assert_eq!(
+        all.lines().filter(|l| l.contains(" PASS")).count(),
+        warpscope::check::default_cases().len() - 1
+    );
+}
+
+#[test]
+fn render_writes_a_png_and_the_default_command_renders_the_default_scene() {
+    if !gpu_available() {
+        return;
+    }
+    let path = temp("exponential.png");
+    let out = warpscope(&[
+        "render",
+        "assets/scenes/exponential.toml",
+        "--out",
+        path.to_str().unwrap(),
+        "--width",
+        "800",
+        "--height",
+        "450",
+    ]);
+    assert!(out.status.success(), "{}", text(&out));
+    assert!(std::fs::read(&path).unwrap().starts_with(b"\x89PNG"));
+
+    let dir = temp("default");
+    std::fs::create_dir_all(&dir).unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_warpscope"))
+        .current_dir(&dir)
+        .env("XDG_RUNTIME_DIR", std::env::temp_dir())
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", text(&out));
+    assert!(text(&out).contains("warpscope-default.png"));
+    assert!(dir.join("warpscope-default.png").exists());
+}

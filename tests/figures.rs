@@ -1,0 +1,85 @@
+//! Headless figures: every built-in scene renders, the same scene, seed and size give the
+//! same PNG bytes, the PNG carries its metadata, and the points drawn on the GPU show.
+
+mod common;
+
+use common::gpu;
+use warpscope::figure::render::write_png;
+use warpscope::figure::render_scene;
+use warpscope::scene::{BUILTIN_SCENES, Scene};
+
+fn png_bytes(gpu: &warpscope::gpu::Gpu, scene: &Scene, w: u32, h: u32) -> Vec<u8> {
+    let fig = render_scene(gpu, scene, w, h).expect("renders");
+    let dir = std::env::temp_dir().join(format!("warpscope-fig-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join(format!("{}-{w}x{h}.png", scene.name));
+    write_png(&path, &fig, scene, "test adapter").expect("writes");
+    std::fs::read(&path).unwrap()
+}
+
+#[test]
+fn every_builtin_scene_renders_something() {
+    let Some(gpu) = gpu() else { return };
+    for (name, _) in BUILTIN_SCENES {
+        let scene = Scene::builtin(name).unwrap();
+        let fig = render_scene(&gpu, &scene, 480, 270).unwrap_or_else(|e| panic!("{name}: {e:#}"));
+        assert_eq!(fig.rgba.len(), 480 * 270 * 4);
+        let dark = fig.rgba.chunks(4).filter(|p| p[0] < 128 && p[1] < 128).count();
+        assert!(dark > 500, "{name}: only {dark} dark pixels: the figure looks blank");
+    }
+}
+
+#[test]
+fn same_scene_seed_and_size_give_identical_png_bytes() {
+    let Some(gpu) = gpu() else { return };
+    let scene = Scene::builtin("asin-2d").unwrap();
+    let a = png_bytes(&gpu, &scene, 800, 450);
+    let b = png_bytes(&gpu, &scene, 800, 450);
+    assert!(a == b, "two renders differ");
+    let mut other = scene.clone();
+    other.seed += 1;
+    assert!(png_bytes(&gpu, &other, 800, 450) != a, "a different seed drew the same figure");
+}
+
+#[test]
+fn png_carries_seed_n_sampler_and_version() {
+    let Some(gpu) = gpu() else { return };
+    let scene = Scene::builtin("exponential").unwrap();
+    let bytes = png_bytes(&gpu, &scene, 640, 360);
+    let decoder = png::Decoder::new(std::io::Cursor::new(bytes));
+    let reader = decoder.read_info().expect("valid PNG");
+    let info = reader.info();
+    assert_eq!((info.width, info.height), (640, 360));
+    let text: std::collections::HashMap<String, String> =
+        info.uncompressed_latin1_text.iter().map(|t| (t.keyword.clone(), t.text.clone())).collect();
+    assert_eq!(text["warpscope:seed"], scene.seed.to_string());
+    assert_eq!(text["warpscope:n"], scene.n.to_string());
+    assert_eq!(text["warpscope:sampler"], "independent");
+    assert_eq!(text["Software"], format!("warpscope {}", warpscope::VERSION));
+}
+
+/// The point cloud is drawn by the wgpu paint callback: the points panel of a 2D scene
+/// must hold many pixels of the point colour, which nothing else in the figure uses.
+#[test]
+fn points_from_the_gpu_buffer_are_drawn() {
+    let Some(gpu) = gpu() else { return };
+    let scene = Scene::builtin("cosine-hemisphere").unwrap();
+    let fig = render_scene(&gpu, &scene, 640, 640).unwrap();
+    let blue =
+        fig.rgba.chunks(4).filter(|p| p[2] > 120 && p[0] < 110 && p[2] as i32 - p[0] as i32 > 60).count();
+    assert!(blue > 5_000, "{blue} point-coloured pixels");
+}
+
+#[test]
+fn the_figure_states_the_warnings_of_the_unnormalised_range() {
+    let Some(gpu) = gpu() else { return };
+    let scene = Scene::builtin("range-unnormalized").unwrap();
+    let fig = render_scene(&gpu, &scene, 640, 360).unwrap();
+    assert!(
+        fig.figure.warnings.iter().any(|w| w.contains("outside the domain")),
+        "{:?}",
+        fig.figure.warnings
+    );
+    let fixed = render_scene(&gpu, &Scene::builtin("range-normalized").unwrap(), 640, 360).unwrap();
+    assert!(fixed.figure.warnings.is_empty(), "{:?}", fixed.figure.warnings);
+}
