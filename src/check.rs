@@ -1,7 +1,7 @@
 //! `warpscope check`: the statistical suite over every warp, run on the GPU.
 
 use crate::gpu::Gpu;
-use crate::gpu::sampling::SamplePipeline;
+use crate::gpu::sampling::{Batch, SamplePipeline};
 use crate::gpu::sweep::sweep;
 use crate::sampling::sampler::CpuSampler;
 use crate::sampling::{Sampler, SamplerConfig};
@@ -70,7 +70,7 @@ pub fn check_warp(
     alpha: f64,
 ) -> anyhow::Result<Report> {
     let pipeline = SamplePipeline::new(gpu, warp, sampler)?;
-    let samples = pipeline.generate(gpu, 0, n, n as u64, seed)?;
+    let samples = pipeline.generate(gpu, Batch::whole(n, seed))?;
     let cpu = CpuSampler::new(sampler, SamplerConfig::new(seed, n as u64, warp.canonical_dims()));
     let xi: Vec<[f32; 3]> = (0..n as u64).map(|i| cpu.point(i, warp.canonical_dims())).collect();
     let table = warp.table().unwrap_or_default();

@@ -29,6 +29,8 @@ enum Command {
     Render(RenderArgs),
     /// Run the statistical suite over every warp; exit code 0 only if all pass.
     Check(CheckArgs),
+    /// Measure warp throughput (samples/s) on the GPU against a rand + rayon CPU baseline.
+    Bench(BenchArgs),
     /// List distributions, samplers and scenes with their parameters.
     List {
         /// Print the generated shaders/sobol_matrices.wgsl instead.
@@ -82,6 +84,18 @@ struct RenderArgs {
 }
 
 #[derive(clap::Args)]
+struct BenchArgs {
+    #[arg(long, value_enum, default_value = "independent")]
+    sampler: Sampler,
+    /// Seconds spent timing each side of each warp.
+    #[arg(long, default_value_t = 1.0)]
+    seconds: f64,
+    /// Print the rows as JSON.
+    #[arg(long)]
+    json: bool,
+}
+
+#[derive(clap::Args)]
 struct CheckArgs {
     /// Samples per warp.
     #[arg(long, short = 'n', default_value = "1000000", value_parser = parse_count)]
@@ -130,6 +144,7 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
         Some(Command::Sample(args)) => sample(args),
         Some(Command::Render(args)) => render(args),
         Some(Command::Check(args)) => check(args),
+        Some(Command::Bench(args)) => bench(args),
         Some(Command::List { sobol_wgsl }) => {
             if sobol_wgsl {
                 print!("{}", warpscope::sampling::sobol::sobol_matrices_wgsl());
@@ -271,6 +286,38 @@ fn check(args: CheckArgs) -> anyhow::Result<ExitCode> {
         println!("{failed} of {} warps failed", rows.len());
         Ok(ExitCode::FAILURE)
     }
+}
+
+fn bench(args: BenchArgs) -> anyhow::Result<ExitCode> {
+    if !(args.seconds > 0.0 && args.seconds <= 600.0) {
+        bail!("--seconds must be from 0 to 600");
+    }
+    let gpu = Gpu::new()?;
+    let budget = std::time::Duration::from_secs_f64(args.seconds);
+    if !args.json {
+        println!("adapter: {}", gpu.describe());
+        println!(
+            "batch: {} samples per dispatch; CPU baseline: rand + rand_distr on {} rayon threads",
+            warpscope::gpu::sampling::max_batch(&gpu).min(1 << 24),
+            rayon::current_num_threads()
+        );
+        println!("{:<20} {:>16} {:>16} {:>9}", "warp", "GPU samples/s", "CPU samples/s", "GPU/CPU");
+    }
+    let rows = warpscope::bench::run(&gpu, args.sampler, budget, |r| {
+        if !args.json {
+            println!(
+                "{:<20} {:>16.3e} {:>16.3e} {:>8.2}x",
+                r.warp, r.gpu_samples_per_s, r.cpu_samples_per_s, r.ratio
+            );
+        }
+    })?;
+    if args.json {
+        println!(
+            "{}",
+            serde_json::to_string_pretty(&serde_json::json!({ "adapter": gpu.describe(), "rows": rows }))?
+        );
+    }
+    Ok(ExitCode::SUCCESS)
 }
 
 fn list() {

@@ -103,7 +103,8 @@ fn key_offset(text: &str, from: usize, name: &str) -> Option<usize> {
     let mut search = 0;
     while let Some(i) = rest[search..].find(key) {
         let at = search + i;
-        let before_ok = at == 0 || !rest[..at].ends_with(|c: char| c.is_alphanumeric() || c == '_' || c == '-');
+        let before_ok =
+            at == 0 || !rest[..at].ends_with(|c: char| c.is_alphanumeric() || c == '_' || c == '-');
         let after = rest[at + key.len()..].trim_start();
         if before_ok && after.starts_with('=') {
             return Some(from + at);

@@ -6,7 +6,7 @@ mod common;
 
 use common::{gpu, unit_ulps};
 use warpscope::check::default_cases;
-use warpscope::gpu::sampling::SamplePipeline;
+use warpscope::gpu::sampling::{Batch, SamplePipeline};
 use warpscope::sampling::sampler::CpuSampler;
 use warpscope::sampling::{Sampler, SamplerConfig};
 use warpscope::warp::{Warp, mirror};
@@ -30,7 +30,7 @@ fn canonical_numbers_match_the_cpu_mirror() {
     for sampler in Sampler::ALL {
         // A 1D warp keeps its canonical xi in the y slot.
         let pipeline = SamplePipeline::new(&gpu, &uniform01(), sampler).expect("pipeline");
-        let samples = pipeline.generate(&gpu, 0, n, n as u64, 42).expect("samples");
+        let samples = pipeline.generate(&gpu, Batch::whole(n, 42)).expect("samples");
         let cpu = CpuSampler::new(sampler, SamplerConfig::new(42, n as u64, 1));
         let mut worst = 0.0f32;
         for (i, s) in samples.iter().enumerate() {
@@ -52,7 +52,7 @@ fn two_dimensional_canonical_points_match() {
     let warp = Warp::Product(Box::new(uniform01()), Box::new(uniform01()));
     for sampler in Sampler::ALL {
         let pipeline = SamplePipeline::new(&gpu, &warp, sampler).expect("pipeline");
-        let samples = pipeline.generate(&gpu, 0, n, n as u64, 9).expect("samples");
+        let samples = pipeline.generate(&gpu, Batch::whole(n, 9)).expect("samples");
         let cpu = CpuSampler::new(sampler, SamplerConfig::new(9, n as u64, 2));
         for (i, s) in samples.iter().enumerate() {
             let want = cpu.point(i as u64, 2);
@@ -73,7 +73,8 @@ fn the_64_bit_index_carries_across_the_word_boundary() {
     let Some(gpu) = gpu() else { return };
     let pipeline = SamplePipeline::new(&gpu, &uniform01(), Sampler::Independent).expect("pipeline");
     let first = (1u64 << 32) - 100;
-    let samples = pipeline.generate(&gpu, first, 200, u64::MAX, 5).expect("samples");
+    let samples =
+        pipeline.generate(&gpu, Batch { first, count: 200, total: u64::MAX, seed: 5 }).expect("samples");
     for (k, s) in samples.iter().enumerate() {
         let want = warpscope::sampling::rng::rng_xi(first + k as u64, 0, 5);
         assert_eq!(s[1].to_bits(), want.to_bits(), "index {}", first + k as u64);
@@ -86,9 +87,14 @@ fn samples_do_not_depend_on_the_batching() {
     let warp = Warp::Exponential { lambda: 3.0 };
     let pipeline = SamplePipeline::new(&gpu, &warp, Sampler::Sobol).expect("pipeline");
     let n = 10_000u32;
-    let whole = pipeline.generate(&gpu, 0, n, n as u64, 1).expect("samples");
-    let mut pieces = pipeline.generate(&gpu, 0, 3_333, n as u64, 1).expect("samples");
-    pieces.extend(pipeline.generate(&gpu, 3_333, n - 3_333, n as u64, 1).expect("samples"));
+    let whole = pipeline.generate(&gpu, Batch::whole(n, 1)).expect("samples");
+    let mut pieces =
+        pipeline.generate(&gpu, Batch { first: 0, count: 3_333, total: n as u64, seed: 1 }).expect("samples");
+    pieces.extend(
+        pipeline
+            .generate(&gpu, Batch { first: 3_333, count: n - 3_333, total: n as u64, seed: 1 })
+            .expect("samples"),
+    );
     assert_eq!(bytemuck::cast_slice::<_, u32>(&whole), bytemuck::cast_slice::<_, u32>(&pieces));
 }
 
@@ -101,7 +107,7 @@ fn every_warp_matches_the_cpu_mirror() {
         let warp = &case.warp;
         let table = warp.table().unwrap_or_default();
         let pipeline = SamplePipeline::new(&gpu, warp, Sampler::Independent).expect("pipeline");
-        let samples = pipeline.generate(&gpu, 0, n, n as u64, 3).expect("samples");
+        let samples = pipeline.generate(&gpu, Batch::whole(n, 3)).expect("samples");
         let cpu =
             CpuSampler::new(Sampler::Independent, SamplerConfig::new(3, n as u64, warp.canonical_dims()));
         let mut worst = [0.0f32; 4];

@@ -79,7 +79,7 @@ impl Axes {
     }
 
     /// Clips a screen-space painter to the plot area.
-    pub fn painter<'a>(&self, painter: &'a Painter) -> Painter {
+    pub fn painter(&self, painter: &Painter) -> Painter {
         painter.with_clip_rect(self.rect)
     }
 }

@@ -7,7 +7,7 @@ use super::points::PointCloudResources;
 use super::view::figure_ui;
 use crate::gpu::Gpu;
 use crate::gpu::readback::map_and_read;
-use crate::gpu::sampling::{SampleBuffer, SamplePipeline};
+use crate::gpu::sampling::{Batch, SampleBuffer, SamplePipeline};
 use crate::scene::Scene;
 use crate::stats::suite::Report;
 use anyhow::{Context, bail};
@@ -35,7 +35,7 @@ pub fn render_scene(gpu: &Gpu, scene: &Scene, width: u32, height: u32) -> anyhow
     let n = u32::try_from(scene.n).context("too many samples for one figure")?;
     let pipeline = SamplePipeline::new(gpu, &scene.warp, scene.sampler)?;
     let samples = SampleBuffer::new(gpu, n);
-    gpu.checked(|| pipeline.run(gpu, &samples, 0, n, n as u64, scene.seed))?;
+    gpu.checked(|| pipeline.run(gpu, &samples, Batch::whole(n, scene.seed)))?;
     let values: Vec<[f32; 4]> = bytemuck::cast_slice(&crate::gpu::readback::read_buffer(
         gpu,
         &samples.buffer,

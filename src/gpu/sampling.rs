@@ -24,6 +24,23 @@ pub const SAMPLES_PER_INVOCATION: u32 = 8;
 /// Bytes per sample in the output buffer: vec4<f32>.
 pub const SAMPLE_BYTES: u64 = 16;
 
+/// Samples first..first + count of an N = `total` sample run (grid, stratified and Latin
+/// hypercube points depend on N), drawn with `seed`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Batch {
+    pub first: u64,
+    pub count: u32,
+    pub total: u64,
+    pub seed: u32,
+}
+
+impl Batch {
+    /// All of an n-sample run in one batch.
+    pub fn whole(n: u32, seed: u32) -> Batch {
+        Batch { first: 0, count: n, total: n as u64, seed }
+    }
+}
+
 /// A storage buffer of samples, reusable across batches.
 pub struct SampleBuffer {
     pub buffer: wgpu::Buffer,
@@ -54,7 +71,7 @@ pub struct SamplePipeline {
 
 /// Largest batch one dispatch may write, given the device limits.
 pub fn max_batch(gpu: &Gpu) -> u32 {
-    let by_binding = gpu.limits.max_storage_buffer_binding_size as u64 / SAMPLE_BYTES;
+    let by_binding = gpu.limits.max_storage_buffer_binding_size / SAMPLE_BYTES;
     let by_groups = gpu.limits.max_compute_workgroups_per_dimension as u64
         * (WORKGROUP_SIZE * SAMPLES_PER_INVOCATION) as u64;
     by_binding.min(by_groups).min(1 << 24) as u32
@@ -100,16 +117,8 @@ impl SamplePipeline {
 
     /// Records one dispatch writing samples first..first+count of an N-sample run into `out`.
     /// The parameters are written at once, so submit before the next call.
-    pub fn encode(
-        &self,
-        gpu: &Gpu,
-        encoder: &mut wgpu::CommandEncoder,
-        out: &SampleBuffer,
-        first: u64,
-        count: u32,
-        total: u64,
-        seed: u32,
-    ) {
+    pub fn encode(&self, gpu: &Gpu, encoder: &mut wgpu::CommandEncoder, out: &SampleBuffer, batch: Batch) {
+        let Batch { first, count, total, seed } = batch;
         assert!(count <= out.capacity, "batch larger than its buffer");
         let params = SampleParams {
             sampler: SamplerConfig::new(seed, total, self.warp.canonical_dims()),
@@ -136,24 +145,17 @@ impl SamplePipeline {
     }
 
     /// Runs one batch and submits it.
-    pub fn run(&self, gpu: &Gpu, out: &SampleBuffer, first: u64, count: u32, total: u64, seed: u32) {
+    pub fn run(&self, gpu: &Gpu, out: &SampleBuffer, batch: Batch) {
         let mut encoder = gpu.device.create_command_encoder(&Default::default());
-        self.encode(gpu, &mut encoder, out, first, count, total, seed);
+        self.encode(gpu, &mut encoder, out, batch);
         gpu.queue.submit([encoder.finish()]);
     }
 
     /// Generates samples first..first+count and reads them back.
-    pub fn generate(
-        &self,
-        gpu: &Gpu,
-        first: u64,
-        count: u32,
-        total: u64,
-        seed: u32,
-    ) -> Result<Vec<[f32; 4]>, GpuError> {
-        let out = SampleBuffer::new(gpu, count);
-        gpu.checked(|| self.run(gpu, &out, first, count, total, seed))?;
-        let bytes = read_buffer(gpu, &out.buffer, count as u64 * SAMPLE_BYTES)?;
+    pub fn generate(&self, gpu: &Gpu, batch: Batch) -> Result<Vec<[f32; 4]>, GpuError> {
+        let out = SampleBuffer::new(gpu, batch.count);
+        gpu.checked(|| self.run(gpu, &out, batch))?;
+        let bytes = read_buffer(gpu, &out.buffer, batch.count as u64 * SAMPLE_BYTES)?;
         Ok(bytemuck::cast_slice(&bytes).to_vec())
     }
 
@@ -170,7 +172,7 @@ impl SamplePipeline {
         let mut first = 0u64;
         while first < total {
             let count = (total - first).min(batch as u64) as u32;
-            gpu.checked(|| self.run(gpu, &out, first, count, total, seed))?;
+            gpu.checked(|| self.run(gpu, &out, Batch { first, count, total, seed }))?;
             let bytes = read_buffer(gpu, &out.buffer, count as u64 * SAMPLE_BYTES)?;
             sink(first, bytemuck::cast_slice(&bytes))?;
             first += count as u64;

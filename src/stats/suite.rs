@@ -162,7 +162,7 @@ pub fn evaluate(
 
     let round_trip = round_trip_error(warp, table, samples, xi);
     if let Some(err) = round_trip
-        && !(err <= ROUND_TRIP_TOLERANCE)
+        && (err.is_nan() || err > ROUND_TRIP_TOLERANCE)
     {
         problems
             .push(format!("CDF(sample(xi)) misses xi by {err:.3e} (tolerance {ROUND_TRIP_TOLERANCE:.0e})"));

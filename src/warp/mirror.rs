@@ -4,7 +4,8 @@
 use super::{Domain, Warp};
 use std::f64::consts::PI;
 
-const HALF_PI_BELOW: f32 = 1.570_796_3;
+/// The largest f32 below pi/2 (f32(pi/2) rounds up).
+const HALF_PI_BELOW: f32 = f32::from_bits(0x3fc9_0fda);
 const TWO_PI: f32 = 6.283_185_5;
 const INV_PI: f32 = 0.318_309_87;
 

@@ -1,0 +1,186 @@
+//! `warpscope bench`: warp throughput on the GPU in samples/s, against a CPU baseline
+//! written as a Rust user would (rand + rand_distr + rayon), measured in the same run.
+
+use crate::gpu::Gpu;
+use crate::gpu::sampling::{Batch, SampleBuffer, SamplePipeline, max_batch};
+use crate::sampling::Sampler;
+use crate::warp::Warp;
+use rand::{Rng, SeedableRng};
+use rand_distr::Distribution;
+use rayon::prelude::*;
+use std::time::{Duration, Instant};
+
+/// One row of the benchmark.
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct BenchRow {
+    pub warp: String,
+    pub sampler: String,
+    pub gpu_samples_per_s: f64,
+    pub cpu_samples_per_s: f64,
+    /// GPU throughput over the CPU baseline's.
+    pub ratio: f64,
+}
+
+/// Warps benchmarked, one per family.
+pub fn bench_warps() -> Vec<(&'static str, Warp)> {
+    let w = |d: &str, p: &[&str]| {
+        let pairs: Vec<String> = p.iter().map(|s| s.to_string()).collect();
+        Warp::from_cli(d, &pairs).expect("benchmark warps are valid")
+    };
+    vec![
+        ("uniform", w("uniform", &[])),
+        ("exponential", w("exponential", &["lambda=2"])),
+        ("linear [2,4]", w("linear", &["a=2", "b=4"])),
+        ("cosine", w("cosine", &[])),
+        ("discrete die", w("discrete", &["weights=1,1,1,1,1,5", "first=1"])),
+        ("tabulated gaussian", w("tabulated", &[])),
+        ("disk-concentric", w("disk-concentric", &[])),
+        ("sphere", w("sphere", &[])),
+        ("cosine-hemisphere", w("cosine-hemisphere", &[])),
+    ]
+}
+
+/// Runs `f` until `budget` has passed (at least twice), returning the best seconds per run.
+fn best_time(budget: Duration, mut f: impl FnMut()) -> f64 {
+    f();
+    let start = Instant::now();
+    let mut best = f64::INFINITY;
+    let mut runs = 0;
+    while runs < 2 || start.elapsed() < budget {
+        let t = Instant::now();
+        f();
+        best = best.min(t.elapsed().as_secs_f64());
+        runs += 1;
+    }
+    best
+}
+
+/// GPU samples/s: one batch per submission, waited on, nothing read back.
+pub fn gpu_throughput(
+    gpu: &Gpu,
+    warp: &Warp,
+    sampler: Sampler,
+    batch: u32,
+    budget: Duration,
+) -> anyhow::Result<f64> {
+    let pipeline = SamplePipeline::new(gpu, warp, sampler)?;
+    let out = SampleBuffer::new(gpu, batch);
+    let mut first = 0u64;
+    let seconds = best_time(budget, || {
+        pipeline.run(gpu, &out, Batch { first, count: batch, total: u32::MAX as u64, seed: 1 });
+        let _ = gpu.device.poll(wgpu::PollType::wait_indefinitely());
+        first += batch as u64;
+    });
+    Ok(batch as f64 / seconds)
+}
+
+/// The same distribution drawn on the CPU into (x, y, z, pdf) records with rayon, each
+/// chunk with its own seeded SmallRng, through rand_distr where it has the distribution.
+fn cpu_fill(warp: &Warp, out: &mut [[f32; 4]]) {
+    const CHUNK: usize = 1 << 16;
+    out.par_chunks_mut(CHUNK).enumerate().for_each(|(c, chunk)| {
+        let mut rng = rand::rngs::SmallRng::seed_from_u64(c as u64);
+        match warp {
+            Warp::Uniform { a, b } => {
+                let d = rand_distr::Uniform::new(*a as f32, *b as f32).expect("a < b");
+                let p = 1.0 / (*b - *a) as f32;
+                chunk.iter_mut().for_each(|s| *s = [d.sample(&mut rng), 0.0, 0.0, p]);
+            }
+            Warp::Exponential { lambda } => {
+                let l = *lambda as f32;
+                let d = rand_distr::Exp::new(l).expect("lambda > 0");
+                chunk.iter_mut().for_each(|s| {
+                    let x = d.sample(&mut rng);
+                    *s = [x, 0.0, 0.0, l * (-l * x).exp()]
+                });
+            }
+            Warp::Linear { a, b, .. } => {
+                let (a2, range) = ((a * a) as f32, (b * b - a * a) as f32);
+                chunk.iter_mut().for_each(|s| {
+                    let x = (a2 + rng.random::<f32>() * range).sqrt();
+                    *s = [x, 0.0, 0.0, 2.0 * x / range]
+                });
+            }
+            Warp::Cosine => chunk.iter_mut().for_each(|s| {
+                let x = rng.random::<f32>().asin();
+                *s = [x, 0.0, 0.0, x.cos()]
+            }),
+            Warp::Discrete { weights, first } => {
+                let d = rand_distr::weighted::WeightedIndex::new(weights).expect("valid weights");
+                let total: f64 = weights.iter().sum();
+                chunk.iter_mut().for_each(|s| {
+                    let k = d.sample(&mut rng);
+                    *s = [k as f32 + *first as f32, 0.0, 0.0, (weights[k] / total) as f32]
+                });
+            }
+            Warp::Tabulated { .. } => {
+                // A user would tabulate once and search: WeightedIndex over the bin masses.
+                let masses = warp_masses(warp);
+                let d = rand_distr::weighted::WeightedIndex::new(&masses).expect("valid table");
+                let Warp::Tabulated { a, b, bins, .. } = warp else { unreachable!() };
+                let width = ((b - a) / *bins as f64) as f32;
+                chunk.iter_mut().for_each(|s| {
+                    let k = d.sample(&mut rng);
+                    let x = *a as f32 + (k as f32 + rng.random::<f32>()) * width;
+                    *s = [x, 0.0, 0.0, masses[k] as f32 / width]
+                });
+            }
+            Warp::DiskConcentric | Warp::DiskPolar => chunk.iter_mut().for_each(|s| {
+                let [x, y]: [f32; 2] = rand_distr::UnitDisc.sample(&mut rng);
+                *s = [x, y, 0.0, std::f32::consts::FRAC_1_PI]
+            }),
+            Warp::Sphere | Warp::Hemisphere => chunk.iter_mut().for_each(|s| {
+                let [x, y, z]: [f32; 3] = rand_distr::UnitSphere.sample(&mut rng);
+                *s = [x, y, z, 0.25 * std::f32::consts::FRAC_1_PI]
+            }),
+            Warp::CosineHemisphere => chunk.iter_mut().for_each(|s| {
+                let [x, y]: [f32; 2] = rand_distr::UnitDisc.sample(&mut rng);
+                let z = (1.0 - x * x - y * y).max(0.0).sqrt();
+                *s = [x, y, z, z * std::f32::consts::FRAC_1_PI]
+            }),
+            Warp::Product(..) => unreachable!("not benchmarked"),
+        }
+    });
+}
+
+fn warp_masses(warp: &Warp) -> Vec<f64> {
+    match warp {
+        Warp::Tabulated { function, a, b, bins } => {
+            crate::warp::tabulate(*function, *a, *b, *bins).expect("validated warp")
+        }
+        _ => unreachable!("tables only"),
+    }
+}
+
+/// CPU samples/s for the baseline.
+pub fn cpu_throughput(warp: &Warp, n: usize, budget: Duration) -> f64 {
+    let mut out = vec![[0.0f32; 4]; n];
+    let seconds = best_time(budget, || cpu_fill(warp, &mut out));
+    std::hint::black_box(&out);
+    n as f64 / seconds
+}
+
+/// Benchmarks every warp with `sampler`; `progress` hears each row.
+pub fn run(
+    gpu: &Gpu,
+    sampler: Sampler,
+    budget: Duration,
+    mut progress: impl FnMut(&BenchRow),
+) -> anyhow::Result<Vec<BenchRow>> {
+    let batch = max_batch(gpu).min(1 << 24);
+    let mut rows = Vec::new();
+    for (name, warp) in bench_warps() {
+        let gpu_rate = gpu_throughput(gpu, &warp, sampler, batch, budget)?;
+        let cpu_rate = cpu_throughput(&warp, batch as usize, budget);
+        let row = BenchRow {
+            warp: name.into(),
+            sampler: sampler.name().into(),
+            gpu_samples_per_s: gpu_rate,
+            cpu_samples_per_s: cpu_rate,
+            ratio: gpu_rate / cpu_rate,
+        };
+        progress(&row);
+        rows.push(row);
+    }
+    Ok(rows)
+}
