@@ -7,7 +7,7 @@ use super::points::PointCloudResources;
 use super::view::figure_ui;
 use crate::gpu::Gpu;
 use crate::gpu::readback::map_and_read;
-use crate::gpu::sampling::{Batch, SampleBuffer, SamplePipeline};
+use crate::gpu::sampling::{Batch, SampleBuffer, SamplePipeline, max_batch};
 use crate::scene::Scene;
 use crate::stats::suite::Report;
 use anyhow::{Context, bail};
@@ -32,7 +32,9 @@ pub fn render_scene(gpu: &Gpu, scene: &Scene, width: u32, height: u32) -> anyhow
     if !(64..=MAX_SIDE).contains(&width) || !(64..=MAX_SIDE).contains(&height) {
         bail!("figure size {width}x{height}: each side must be from 64 to {MAX_SIDE} pixels");
     }
-    let n = u32::try_from(scene.n).context("too many samples for one figure")?;
+    let n = u32::try_from(scene.n).ok().filter(|n| *n <= max_batch(gpu)).with_context(|| {
+        format!("N = {}: this adapter draws at most {} samples in one figure", scene.n, max_batch(gpu))
+    })?;
     let pipeline = SamplePipeline::new(gpu, &scene.warp, scene.sampler)?;
     let samples = SampleBuffer::new(gpu, n);
     gpu.checked(|| pipeline.run(gpu, &samples, Batch::whole(n, scene.seed)))?;
@@ -46,14 +48,14 @@ pub fn render_scene(gpu: &Gpu, scene: &Scene, width: u32, height: u32) -> anyhow
 
     let mut renderer =
         egui_wgpu::Renderer::new(&gpu.device, FIGURE_FORMAT, egui_wgpu::RendererOptions::PREDICTABLE);
-    let mut points = PointCloudResources::new(gpu, FIGURE_FORMAT)?;
-    let slots: Vec<usize> = figure
-        .panels
-        .iter()
-        .filter(|p| matches!(p, Panel::Points(_)))
-        .map(|_| points.add_view(gpu, &samples.buffer))
-        .collect();
-    renderer.callback_resources.insert(points);
+    // The point pipeline is built only when the figure has a point view.
+    let point_views = figure.panels.iter().filter(|p| matches!(p, Panel::Points(_))).count();
+    let mut slots = Vec::new();
+    if point_views > 0 {
+        let mut points = PointCloudResources::new(gpu, FIGURE_FORMAT)?;
+        slots = (0..point_views).map(|_| points.add_view(gpu, &samples.buffer)).collect();
+        renderer.callback_resources.insert(points);
+    }
 
     let pixels_per_point = (width as f32 / 1280.0).clamp(0.5, 4.0);
     let ctx = egui::Context::default();
