@@ -6,6 +6,7 @@ pub mod check;
 pub mod export;
 pub mod figure;
 pub mod gpu;
+pub mod integrate;
 pub mod sampling;
 pub mod scene;
 pub mod stats;

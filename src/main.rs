@@ -10,6 +10,8 @@ use warpscope::figure::render::write_png;
 use warpscope::figure::render_scene;
 use warpscope::gpu::Gpu;
 use warpscope::gpu::sampling::SamplePipeline;
+use warpscope::integrate::integrand::Integrand;
+use warpscope::integrate::method::{Estimator, Method};
 use warpscope::sampling::Sampler;
 use warpscope::scene::{BUILTIN_SCENES, Scene};
 use warpscope::warp::{Function, Warp, distribution_specs};
@@ -27,6 +29,8 @@ enum Command {
     Sample(SampleArgs),
     /// Render a scene's figure to PNG (a scene file, or a built-in scene's name).
     Render(RenderArgs),
+    /// Estimate an integral on the GPU, with its error bar and diagnostics.
+    Integrate(IntegrateArgs),
     /// Run the statistical suite over every warp; exit code 0 only if all pass.
     Check(CheckArgs),
     /// Measure warp throughput (samples/s) on the GPU against a rand + rayon CPU baseline.
@@ -81,6 +85,41 @@ struct RenderArgs {
     /// Override the scene's sampler.
     #[arg(long, value_enum)]
     sampler: Option<Sampler>,
+}
+
+#[derive(clap::Args)]
+struct IntegrateArgs {
+    /// Integrand (see `warpscope list`).
+    #[arg(long)]
+    integrand: String,
+    /// Dimension of product-cos.
+    #[arg(long)]
+    dim: Option<u32>,
+    #[arg(long, value_enum, default_value = "uniform")]
+    estimator: Estimator,
+    /// The pdf importance sampling draws from: any 1D warp for intervals, a direction warp
+    /// (hemisphere, cosine-hemisphere, sphere) for the hemisphere.
+    #[arg(long)]
+    pdf: Option<String>,
+    /// Parameter of the pdf as name=value (repeatable).
+    #[arg(long = "param", short = 'p', value_name = "NAME=VALUE")]
+    params: Vec<String>,
+    /// Divide by this multiple of the pdf: the unnormalised-pdf mistake, on purpose.
+    #[arg(long, default_value_t = 1.0)]
+    pdf_scale: f64,
+    #[arg(long, value_enum, default_value = "independent")]
+    sampler: Sampler,
+    /// Samples (quadrature: about this many grid points). Accepts 1e8.
+    #[arg(long, short = 'n', default_value = "1000000", value_parser = parse_count)]
+    samples: u64,
+    #[arg(long, default_value_t = 0)]
+    seed: u32,
+    /// Samples per GPU batch.
+    #[arg(long, default_value = "16777216", value_parser = parse_count)]
+    batch: u64,
+    /// Print the result as JSON.
+    #[arg(long)]
+    json: bool,
 }
 
 #[derive(clap::Args)]
@@ -144,6 +183,7 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
         Some(Command::Sample(args)) => sample(args),
         Some(Command::Render(args)) => render(args),
         Some(Command::Check(args)) => check(args),
+        Some(Command::Integrate(args)) => integrate(args),
         Some(Command::Bench(args)) => bench(args),
         Some(Command::List { sobol_wgsl }) => {
             if sobol_wgsl {
@@ -288,6 +328,74 @@ fn check(args: CheckArgs) -> anyhow::Result<ExitCode> {
     }
 }
 
+fn integrate(args: IntegrateArgs) -> anyhow::Result<ExitCode> {
+    let integrand = Integrand::from_name(&args.integrand, args.dim).map_err(anyhow::Error::msg)?;
+    let pdf = match &args.pdf {
+        Some(name) => Some(Warp::from_cli(name, &args.params)?),
+        None if !args.params.is_empty() => {
+            bail!("--param sets the parameters of --pdf, and no --pdf is given")
+        }
+        None => None,
+    };
+    let method = Method::new(integrand, args.estimator, pdf, args.sampler, args.pdf_scale)
+        .map_err(anyhow::Error::msg)?;
+    if args.samples < 2 {
+        bail!("--samples must be at least 2");
+    }
+    if args.samples > args.sampler.max_count() && !args.estimator.is_quadrature() {
+        bail!(
+            "the {} sampler indexes 32-bit: --samples must be at most {}",
+            args.sampler.name(),
+            args.sampler.max_count()
+        );
+    }
+    if args.batch == 0 {
+        bail!("--batch must be at least 1");
+    }
+    let gpu = Gpu::new()?;
+    let loud = !args.json && args.samples >= 1 << 28;
+    let r = warpscope::integrate::integrate(
+        &gpu,
+        &method,
+        args.samples,
+        args.seed,
+        args.batch,
+        |done, total| {
+            if loud {
+                eprint!("\r{:.0}% of {total} samples", 100.0 * done as f64 / total as f64);
+            }
+        },
+    )?;
+    if loud {
+        eprintln!();
+    }
+    if args.json {
+        println!("{}", serde_json::to_string_pretty(&r)?);
+        return Ok(ExitCode::SUCCESS);
+    }
+    println!("integrand      {} = {}", r.integrand, integrand.formula());
+    println!("method         {}", r.method);
+    println!("estimate       {:.10}", r.estimate);
+    println!("std error      {:.3e}", r.standard_error);
+    println!("95% interval   [{:.10}, {:.10}]", r.interval_95[0], r.interval_95[1]);
+    println!("reference      {:.10}", r.reference);
+    println!("error          {:.3e} absolute, {:.3e} relative", r.absolute_error, r.relative_error);
+    println!("samples        {} in {:.3} s ({:.3e} samples/s)", r.samples, r.seconds, r.samples_per_second);
+    let d = &r.diagnostics;
+    if let Some(inv) = d.mean_inverse_pdf {
+        println!("E[1/p] in D    {inv:.6} (Vol(D) = {:.6})", d.domain_volume);
+    }
+    println!("largest weight {:.3e} of the sum", d.max_weight_share);
+    if let Some(bm) = d.batch_means_error {
+        println!("batch means    std error {bm:.3e}");
+    }
+    println!("NaN/Inf, p=0   {}, {}", d.nonfinite_weights, d.zero_pdf_samples);
+    for w in &d.warnings {
+        println!("warning: {w}");
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
 fn bench(args: BenchArgs) -> anyhow::Result<ExitCode> {
     if !(args.seconds > 0.0 && args.seconds <= 600.0) {
         bail!("--seconds must be from 0 to 600");
@@ -331,6 +439,10 @@ fn list() {
     println!("\nfunctions for `tabulated` (--param function=NAME):");
     for f in Function::ALL {
         println!("  {:<18} {}", f.name(), f.formula());
+    }
+    println!("\nintegrands (warpscope integrate --integrand NAME), with exact values:");
+    for (name, formula, value) in warpscope::integrate::integrand_table() {
+        println!("  {name:<18} {value:<20.15} {formula}");
     }
     println!("\nsamplers (--sampler NAME):");
     for s in Sampler::ALL {

@@ -6,6 +6,8 @@ use warpscope::gpu::compose::{
     NEEDS_GENERATED, SHADER_FILES, canonical_point_fn, resolve_imports, sample_kernel_source,
     sweep_kernel_source, validate,
 };
+use warpscope::integrate::integrand::Integrand;
+use warpscope::integrate::method::{Estimator, Method};
 use warpscope::sampling::Sampler;
 use warpscope::sampling::sobol::sobol_matrices_wgsl;
 
@@ -29,7 +31,12 @@ fn every_shader_file_validates() {
     let mut failures = Vec::new();
     for (name, _) in SHADER_FILES {
         let mut source = resolve_imports(name).expect("imports resolve");
-        if NEEDS_GENERATED.contains(name) {
+        if *name == "integrate" {
+            // The integration kernel calls the point_value its method generates.
+            let method =
+                Method::new(Integrand::QuarterCircle, Estimator::Uniform, None, Sampler::Sobol, 1.0).unwrap();
+            source += &method.wgsl();
+        } else if NEEDS_GENERATED.contains(name) {
             // Kernels call the functions generated per scene; give them one warp's.
             source += &warp.wgsl_warp_fn();
             if *name == "sample" {
@@ -83,4 +90,47 @@ fn sobol_matrices_wgsl_is_generated_from_the_table() {
         sobol_matrices_wgsl(),
         "regenerate with: cargo run --release -- list --sobol-wgsl > shaders/sobol_matrices.wgsl"
     );
+}
+
+#[test]
+fn every_integration_method_composes_into_a_valid_kernel() {
+    use warpscope::gpu::integration::integrate_kernel_source;
+    use warpscope::warp::Warp;
+    let mut failures = Vec::new();
+    let mut count = 0;
+    for integrand in Integrand::NAMED {
+        let pdfs: Vec<Option<Warp>> = match integrand.domain() {
+            warpscope::integrate::integrand::IntegrationDomain::Hemisphere => {
+                vec![Some(Warp::CosineHemisphere), Some(Warp::Sphere)]
+            }
+            warpscope::integrate::integrand::IntegrationDomain::Interval { .. } => {
+                vec![
+                    Some(Warp::Linear { a: 0.0, b: 1.0, normalized: true }),
+                    Some(Warp::Tabulated {
+                        function: warpscope::warp::Function::Cos,
+                        a: 0.0,
+                        b: 1.5,
+                        bins: 64,
+                    }),
+                ]
+            }
+            _ => vec![],
+        };
+        let mut methods = Vec::new();
+        for e in [Estimator::Uniform, Estimator::Left, Estimator::Midpoint, Estimator::Trapezoid] {
+            methods.extend(Method::new(integrand, e, None, Sampler::Halton, 1.0).ok());
+        }
+        for pdf in pdfs {
+            methods.extend(Method::new(integrand, Estimator::Importance, pdf, Sampler::Sobol, 2.0).ok());
+        }
+        for method in methods {
+            count += 1;
+            let source = integrate_kernel_source(&method).expect("composes");
+            if let Err(e) = validate(&method.label(), &source) {
+                failures.push(format!("{} / {}: {e}", integrand.name(), method.label()));
+            }
+        }
+    }
+    assert!(count > 40, "only {count} methods composed");
+    assert!(failures.is_empty(), "{}", failures.join("\n\n"));
 }

@@ -14,10 +14,12 @@ pub const SHADER_FILES: &[(&str, &str)] = &[
     ("sample", include_str!("../../shaders/sample.wgsl")),
     ("sweep", include_str!("../../shaders/sweep.wgsl")),
     ("points", include_str!("../../shaders/points.wgsl")),
+    ("integrands", include_str!("../../shaders/integrands.wgsl")),
+    ("integrate", include_str!("../../shaders/integrate.wgsl")),
 ];
 
 /// Entry shaders that call per-scene generated functions (`warp`, `canonical_point`).
-pub const NEEDS_GENERATED: &[&str] = &["sample", "sweep"];
+pub const NEEDS_GENERATED: &[&str] = &["sample", "sweep", "integrate"];
 
 pub fn shader_text(name: &str) -> Result<&'static str, GpuError> {
     SHADER_FILES

@@ -1,0 +1,282 @@
+//! The integration kernel and the progressive integrator that drives it: batches are
+//! submitted without waiting, their workgroup partials read back asynchronously and merged
+//! on the CPU in f64, so a frame can add a batch without stalling.
+
+use super::compose::{create_shader_module, resolve_imports, warp_kernel_layout};
+use super::sampling::table_buffer;
+use super::{Gpu, GpuError};
+use crate::integrate::estimate::{Accumulator, Partial};
+use crate::integrate::method::Method;
+use crate::sampling::SamplerConfig;
+use std::collections::VecDeque;
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
+
+/// Kept in sync with `IntegrateParams` in shaders/integrate.wgsl.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, bytemuck::Pod, bytemuck::Zeroable)]
+struct IntegrateParams {
+    sampler: SamplerConfig,
+    first_index: [u32; 2],
+    count: u32,
+    table_len: u32,
+    warp: [f32; 8],
+    shift: f32,
+    nodes_per_axis: u32,
+    rule: u32,
+    _pad: u32,
+}
+const _: () = assert!(std::mem::size_of::<IntegrateParams>() == 80);
+
+pub const WORKGROUP_SIZE: u32 = 64;
+pub const SAMPLES_PER_INVOCATION: u32 = 1024;
+pub const SAMPLES_PER_WORKGROUP: u64 = (WORKGROUP_SIZE * SAMPLES_PER_INVOCATION) as u64;
+/// Partials a dispatch of `groups` workgroups writes: one per invocation.
+fn partial_count(groups: u32) -> u64 {
+    groups as u64 * WORKGROUP_SIZE as u64
+}
+
+/// Full source of the integration kernel for a method.
+pub fn integrate_kernel_source(method: &Method) -> Result<String, GpuError> {
+    Ok(format!(
+        "{}\n// ---- generated for this method ----\n{}",
+        resolve_imports("integrate")?,
+        method.wgsl()
+    ))
+}
+
+/// The compiled kernel for one method.
+pub struct IntegrationPipeline {
+    pub method: Method,
+    pipeline: wgpu::ComputePipeline,
+    params: wgpu::Buffer,
+    table: wgpu::Buffer,
+    table_len: u32,
+}
+
+impl IntegrationPipeline {
+    pub fn new(gpu: &Gpu, method: &Method) -> Result<IntegrationPipeline, GpuError> {
+        let source = integrate_kernel_source(method)?;
+        let label = format!("integrate {}", method.label());
+        let module = create_shader_module(gpu, &label, &source)?;
+        let layout = warp_kernel_layout(gpu);
+        let pipeline = gpu.checked(|| {
+            gpu.device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
+                label: Some(&label),
+                layout: Some(&layout),
+                module: &module,
+                entry_point: Some("main"),
+                compilation_options: Default::default(),
+                cache: None,
+            })
+        })?;
+        let params = gpu.device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("integrate params"),
+            size: std::mem::size_of::<IntegrateParams>() as u64,
+            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        let fallback = crate::warp::Warp::Uniform { a: 0.0, b: 1.0 };
+        let (table, table_len) = table_buffer(gpu, method.pdf.as_ref().unwrap_or(&fallback));
+        Ok(IntegrationPipeline { method: method.clone(), pipeline, params, table, table_len })
+    }
+}
+
+struct InFlight {
+    /// Kept alive until the GPU has written it.
+    _partials: wgpu::Buffer,
+    staging: wgpu::Buffer,
+    groups: u32,
+    shift: f64,
+    ready: Arc<AtomicBool>,
+}
+
+/// A progressive integration: N planned samples (grid-like samplers and quadrature need
+/// N), added batch by batch.
+pub struct Integrator {
+    pub pipeline: IntegrationPipeline,
+    pub acc: Accumulator,
+    pub seed: u32,
+    pub total: u64,
+    /// Quadrature nodes per axis (0 for Monte Carlo).
+    pub nodes_per_axis: u32,
+    pub next_index: u64,
+    shift: f64,
+    in_flight: VecDeque<InFlight>,
+}
+
+impl Integrator {
+    /// Prepares an integration of `total` samples; a small pilot batch sets the shift that
+    /// keeps the sums of squares well conditioned.
+    pub fn new(gpu: &Gpu, method: &Method, total: u64, seed: u32) -> Result<Integrator, GpuError> {
+        let pipeline = IntegrationPipeline::new(gpu, method)?;
+        let dims = method.dims();
+        let nodes_per_axis = if method.estimator.is_quadrature() {
+            crate::sampling::sampler::cells_per_axis(total, dims).max(2)
+        } else {
+            0
+        };
+        let total = if nodes_per_axis > 0 { (nodes_per_axis as u64).pow(dims) } else { total };
+        let mut it = Integrator {
+            pipeline,
+            acc: Accumulator::default(),
+            seed,
+            total,
+            nodes_per_axis,
+            next_index: 0,
+            shift: 0.0,
+            in_flight: VecDeque::new(),
+        };
+        let mut pilot = Accumulator::default();
+        let count = total.min(1024) as u32;
+        it.submit_range(gpu, 0, count)?;
+        let batch = it.in_flight.pop_front().expect("just submitted");
+        pilot.add_batch(&Self::wait_read(gpu, &batch)?, 0.0);
+        let mean = pilot.estimate();
+        it.shift = if mean.is_finite() { mean } else { 0.0 };
+        Ok(it)
+    }
+
+    pub fn remaining(&self) -> u64 {
+        self.total - self.next_index
+    }
+
+    pub fn in_flight(&self) -> usize {
+        self.in_flight.len()
+    }
+
+    fn submit_range(&mut self, gpu: &Gpu, first: u64, count: u32) -> Result<(), GpuError> {
+        let p = &self.pipeline;
+        let method = &p.method;
+        let params = IntegrateParams {
+            sampler: SamplerConfig::new(self.seed, self.total, method.dims()),
+            first_index: crate::sampling::rng::split_index(first),
+            count,
+            table_len: p.table_len,
+            warp: method.pdf.as_ref().map(|w| w.gpu_params()).unwrap_or_default(),
+            shift: self.shift as f32,
+            nodes_per_axis: self.nodes_per_axis.max(1),
+            rule: method.estimator.rule(),
+            _pad: 0,
+        };
+        let groups = (count as u64).div_ceil(SAMPLES_PER_WORKGROUP).max(1) as u32;
+        let size = partial_count(groups) * std::mem::size_of::<Partial>() as u64;
+        let shift = params.shift as f64;
+        let batch = gpu.checked(|| {
+            gpu.queue.write_buffer(&p.params, 0, bytemuck::bytes_of(&params));
+            let partials = gpu.device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some("partials"),
+                size,
+                usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC,
+                mapped_at_creation: false,
+            });
+            let staging = gpu.device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some("partials readback"),
+                size,
+                usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
+                mapped_at_creation: false,
+            });
+            let bind_group = gpu.device.create_bind_group(&wgpu::BindGroupDescriptor {
+                label: Some("integrate bindings"),
+                layout: &p.pipeline.get_bind_group_layout(0),
+                entries: &[
+                    wgpu::BindGroupEntry { binding: 0, resource: p.params.as_entire_binding() },
+                    wgpu::BindGroupEntry { binding: 1, resource: partials.as_entire_binding() },
+                    wgpu::BindGroupEntry { binding: 2, resource: p.table.as_entire_binding() },
+                ],
+            });
+            let mut encoder = gpu.device.create_command_encoder(&Default::default());
+            {
+                let mut pass = encoder.begin_compute_pass(&Default::default());
+                pass.set_pipeline(&p.pipeline);
+                pass.set_bind_group(0, &bind_group, &[]);
+                pass.dispatch_workgroups(groups, 1, 1);
+            }
+            encoder.copy_buffer_to_buffer(&partials, 0, &staging, 0, size);
+            gpu.queue.submit([encoder.finish()]);
+            let ready = Arc::new(AtomicBool::new(false));
+            let flag = ready.clone();
+            staging.map_async(wgpu::MapMode::Read, .., move |r| flag.store(r.is_ok(), Ordering::Release));
+            InFlight { _partials: partials, staging, groups, shift, ready }
+        })?;
+        self.in_flight.push_back(batch);
+        Ok(())
+    }
+
+    /// Queues the next `count` samples (fewer if fewer remain); returns how many.
+    pub fn submit(&mut self, gpu: &Gpu, count: u64) -> Result<u64, GpuError> {
+        let max = gpu.limits.max_compute_workgroups_per_dimension as u64 * SAMPLES_PER_WORKGROUP;
+        let count = count.min(self.remaining()).min(max).min(u32::MAX as u64);
+        if count == 0 {
+            return Ok(0);
+        }
+        self.submit_range(gpu, self.next_index, count as u32)?;
+        self.next_index += count;
+        Ok(count)
+    }
+
+    fn wait_read(gpu: &Gpu, batch: &InFlight) -> Result<Vec<Partial>, GpuError> {
+        while !batch.ready.load(Ordering::Acquire) {
+            gpu.device
+                .poll(wgpu::PollType::wait_indefinitely())
+                .map_err(|e| GpuError::Readback(e.to_string()))?;
+        }
+        Self::read(batch)
+    }
+
+    fn read(batch: &InFlight) -> Result<Vec<Partial>, GpuError> {
+        let view = batch.staging.get_mapped_range(..).map_err(|e| GpuError::Readback(e.to_string()))?;
+        let partials: Vec<Partial> =
+            bytemuck::cast_slice(&view)[..partial_count(batch.groups) as usize].to_vec();
+        drop(view);
+        batch.staging.unmap();
+        Ok(partials)
+    }
+
+    /// Waits for the oldest batch in flight and merges it.
+    fn merge_front(&mut self, gpu: &Gpu) -> Result<(), GpuError> {
+        let Some(front) = self.in_flight.pop_front() else { return Ok(()) };
+        let partials = Self::wait_read(gpu, &front)?;
+        self.acc.add_batch(&partials, front.shift);
+        // Re-centre on the running estimate for the batches still to come.
+        if self.acc.estimate().is_finite() {
+            self.shift = self.acc.estimate();
+        }
+        Ok(())
+    }
+
+    /// Merges the batches that have finished, in order; with `wait`, all of them.
+    /// Returns the number merged.
+    pub fn collect(&mut self, gpu: &Gpu, wait: bool) -> Result<usize, GpuError> {
+        let _ = gpu.device.poll(wgpu::PollType::Poll);
+        let mut merged = 0;
+        while let Some(front) = self.in_flight.front() {
+            if !wait && !front.ready.load(Ordering::Acquire) {
+                break;
+            }
+            self.merge_front(gpu)?;
+            merged += 1;
+        }
+        Ok(merged)
+    }
+
+    /// Runs every remaining sample in batches of `batch`, keeping two in flight;
+    /// `progress` hears (samples merged, total) after each merge.
+    pub fn run_to_end(
+        &mut self,
+        gpu: &Gpu,
+        batch: u64,
+        mut progress: impl FnMut(u64, u64),
+    ) -> Result<(), GpuError> {
+        while self.remaining() > 0 || self.in_flight() > 0 {
+            while self.in_flight() < 2 && self.remaining() > 0 {
+                self.submit(gpu, batch)?;
+            }
+            if self.collect(gpu, false)? == 0 {
+                self.merge_front(gpu)?;
+            }
+            progress(self.acc.samples, self.total);
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,233 @@
+//! Merging GPU partial sums into a running estimate without loss (f64, Chan's merge), with
+//! its standard error, interval, batch-means error and the diagnostics of failing methods.
+
+use serde::Serialize;
+
+/// Kept in sync with `Partial` in shaders/integrate.wgsl.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, bytemuck::Pod, bytemuck::Zeroable)]
+pub struct Partial {
+    pub sum: f32,
+    pub sum_sq: f32,
+    pub weight: f32,
+    pub inv_pdf: f32,
+    pub max_value: f32,
+    pub nonfinite: u32,
+    pub zero_pdf: u32,
+    pub count: u32,
+}
+
+/// Weighted mean and sum of squared deviations of a set of values.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Moments {
+    pub weight: f64,
+    pub mean: f64,
+    pub m2: f64,
+}
+
+impl Moments {
+    /// From sums of c (v - shift) and c (v - shift)^2 over total weight c.
+    pub fn from_shifted_sums(shift: f64, sum: f64, sum_sq: f64, weight: f64) -> Moments {
+        if weight <= 0.0 {
+            return Moments::default();
+        }
+        let mean_shifted = sum / weight;
+        Moments { weight, mean: shift + mean_shifted, m2: (sum_sq - sum * mean_shifted).max(0.0) }
+    }
+
+    /// Chan, Golub and LeVeque's pairwise merge.
+    pub fn merge(self, other: Moments) -> Moments {
+        if self.weight == 0.0 {
+            return other;
+        }
+        if other.weight == 0.0 {
+            return self;
+        }
+        let weight = self.weight + other.weight;
+        let delta = other.mean - self.mean;
+        Moments {
+            weight,
+            mean: self.mean + delta * other.weight / weight,
+            m2: self.m2 + other.m2 + delta * delta * self.weight * other.weight / weight,
+        }
+    }
+}
+
+/// The running state of one integration.
+#[derive(Clone, Debug, Default)]
+pub struct Accumulator {
+    pub moments: Moments,
+    /// Samples drawn, including those left out as NaN or Inf.
+    pub samples: u64,
+    pub inv_pdf_sum: f64,
+    pub max_value: f64,
+    pub nonfinite: u64,
+    pub zero_pdf: u64,
+    /// (weight, mean) of each batch, for batch-means errors.
+    pub batches: Vec<(f64, f64)>,
+    /// (samples, standard error) after each batch.
+    pub history: Vec<(u64, f64)>,
+}
+
+impl Accumulator {
+    /// Merges one batch's workgroup partials, summed with the given shift.
+    pub fn add_batch(&mut self, partials: &[Partial], shift: f64) {
+        let mut batch = Moments::default();
+        for p in partials.iter().filter(|p| p.count > 0) {
+            let m = Moments::from_shifted_sums(shift, p.sum as f64, p.sum_sq as f64, p.weight as f64);
+            batch = batch.merge(m);
+            self.samples += p.count as u64;
+            self.inv_pdf_sum += p.inv_pdf as f64;
+            self.max_value = self.max_value.max(p.max_value as f64);
+            self.nonfinite += p.nonfinite as u64;
+            self.zero_pdf += p.zero_pdf as u64;
+        }
+        if batch.weight > 0.0 {
+            self.batches.push((batch.weight, batch.mean));
+        }
+        self.moments = self.moments.merge(batch);
+        self.history.push((self.samples, self.standard_error()));
+    }
+
+    pub fn estimate(&self) -> f64 {
+        self.moments.mean
+    }
+
+    pub fn variance(&self) -> f64 {
+        if self.moments.weight > 1.0 { self.moments.m2 / (self.moments.weight - 1.0) } else { f64::NAN }
+    }
+
+    pub fn standard_error(&self) -> f64 {
+        (self.variance() / self.moments.weight).sqrt()
+    }
+
+    /// Standard error from the spread of batch means (needs 8 or more batches).
+    pub fn batch_means_error(&self) -> Option<f64> {
+        if self.batches.len() < 8 {
+            return None;
+        }
+        let total: f64 = self.batches.iter().map(|b| b.0).sum();
+        let mean = self.estimate();
+        let k = self.batches.len() as f64;
+        let spread: f64 =
+            self.batches.iter().map(|(w, m)| w / total * k * (m - mean).powi(2)).sum::<f64>() / (k - 1.0);
+        Some((spread / k).sqrt())
+    }
+
+    /// The largest |value|'s share of |sum of values|.
+    pub fn max_share(&self) -> f64 {
+        let sum = (self.moments.mean * self.moments.weight).abs();
+        if sum > 0.0 { self.max_value / sum } else { 0.0 }
+    }
+}
+
+/// What went wrong, or might have.
+#[derive(Clone, Debug, Default, Serialize)]
+pub struct Diagnostics {
+    pub nonfinite_weights: u64,
+    pub zero_pdf_samples: u64,
+    pub max_weight_share: f64,
+    /// E[1/p] over samples in D, which estimates Vol(D) for a normalised pdf covering D.
+    pub mean_inverse_pdf: Option<f64>,
+    pub domain_volume: f64,
+    pub batch_means_error: Option<f64>,
+    pub warnings: Vec<String>,
+}
+
+/// Max-weight share times sqrt(N) above this suggests a tail index of 2 or less: weights
+/// with infinite variance (for bounded weights it falls like 1/sqrt(N)).
+pub const HEAVY_TAIL_THRESHOLD: f64 = 0.1;
+
+impl Diagnostics {
+    pub fn new(
+        acc: &Accumulator,
+        volume: f64,
+        monte_carlo: bool,
+        pdf_mass: Option<f64>,
+        uncovered: Option<String>,
+    ) -> Diagnostics {
+        let mut d = Diagnostics {
+            nonfinite_weights: acc.nonfinite,
+            zero_pdf_samples: acc.zero_pdf,
+            max_weight_share: acc.max_share(),
+            mean_inverse_pdf: monte_carlo.then(|| acc.inv_pdf_sum / acc.samples.max(1) as f64),
+            domain_volume: volume,
+            batch_means_error: if monte_carlo { acc.batch_means_error() } else { None },
+            warnings: Vec::new(),
+        };
+        if acc.nonfinite > 0 {
+            d.warnings.push(format!("{} weights f/p were NaN or Inf and were left out", acc.nonfinite));
+        }
+        if acc.zero_pdf > 0 {
+            d.warnings.push(format!("{} samples had p = 0 but f != 0: the estimate is biased", acc.zero_pdf));
+        }
+        if let Some(gap) = uncovered {
+            d.warnings.push(gap);
+        }
+        if let Some(mass) = pdf_mass
+            && (mass - 1.0).abs() > 1e-3
+        {
+            d.warnings.push(format!(
+                "the pdf integrates to {mass:.4}, not 1: unnormalised, the estimate is off by that factor (E[1/p] = {:.4} against Vol(D) = {volume:.4})",
+                d.mean_inverse_pdf.unwrap_or(f64::NAN)
+            ));
+        }
+        if monte_carlo {
+            let n = acc.samples as f64;
+            if d.max_weight_share * n.sqrt() > HEAVY_TAIL_THRESHOLD && acc.samples >= 1000 {
+                d.warnings.push(format!(
+                    "heavy tail: the largest weight is {:.2e} of the sum (x sqrt(N) = {:.2}): the variance may be infinite and the error bar unreliable",
+                    d.max_weight_share,
+                    d.max_weight_share * n.sqrt()
+                ));
+            }
+            if let Some(bm) = d.batch_means_error {
+                let se = acc.standard_error();
+                if se > 0.0 && (bm / se > 2.0 || se / bm > 2.0) {
+                    d.warnings.push(format!(
+                        "batch means give a standard error of {bm:.3e}, the samples {se:.3e}: trust neither"
+                    ));
+                }
+            }
+            // The standard error times sqrt(N) should settle; growth means it is not
+            // shrinking like N^-1/2.
+            if let (Some(&(n0, e0)), Some(&(n1, e1))) =
+                (acc.history.iter().find(|(n, _)| *n as f64 >= acc.samples as f64 / 16.0), acc.history.last())
+                && n1 >= 16 * n0.max(1)
+                && e0 > 0.0
+                && e1 * (n1 as f64).sqrt() > 1.5 * e0 * (n0 as f64).sqrt()
+            {
+                d.warnings.push(format!(
+                    "the standard error is not shrinking like N^-1/2: sqrt(N) x error grew from {:.3e} to {:.3e}",
+                    e0 * (n0 as f64).sqrt(),
+                    e1 * (n1 as f64).sqrt()
+                ));
+            }
+        }
+        d
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn chan_merge_equals_the_two_pass_answer() {
+        let xs: Vec<f64> = (0..1000).map(|i| ((i * 37) % 101) as f64 * 0.01 + 5.0).collect();
+        let moments = |v: &[f64]| {
+            let mean = v.iter().sum::<f64>() / v.len() as f64;
+            Moments { weight: v.len() as f64, mean, m2: v.iter().map(|x| (x - mean).powi(2)).sum() }
+        };
+        let whole = moments(&xs);
+        let merged = moments(&xs[..313]).merge(moments(&xs[313..]));
+        assert!((whole.mean - merged.mean).abs() < 1e-12);
+        assert!((whole.m2 - merged.m2).abs() < 1e-9 * whole.m2);
+    }
+
+    #[test]
+    fn shifted_sums_keep_zero_variance_exact() {
+        let m = Moments::from_shifted_sums(0.5, 0.0, 0.0, 1e6);
+        assert_eq!((m.mean, m.m2), (0.5, 0.0));
+    }
+}

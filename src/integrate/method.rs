@@ -1,0 +1,230 @@
+//! Integration methods: an estimator (uniform or importance-sampled Monte Carlo, or a
+//! quadrature rule), the pdf it samples, and the sampler behind it; and the WGSL
+//! `point_value` each one generates.
+
+use super::integrand::{Integrand, IntegrationDomain};
+use crate::sampling::Sampler;
+use crate::warp::{Domain, Warp};
+use serde::{Deserialize, Serialize};
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum)]
+#[serde(rename_all = "kebab-case")]
+pub enum Estimator {
+    /// Vol(D)/N sum f(X_i), X uniform on D.
+    Uniform,
+    /// 1/N sum f(X_i)/p(X_i), X drawn from a warp's pdf.
+    Importance,
+    /// Left Riemann sum on a regular grid, N^d points.
+    Left,
+    /// Midpoint rule on a regular grid.
+    Midpoint,
+    /// Trapezoid rule on a regular grid (N nodes per axis, ends included).
+    Trapezoid,
+}
+
+impl Estimator {
+    pub fn name(self) -> &'static str {
+        match self {
+            Estimator::Uniform => "uniform",
+            Estimator::Importance => "importance",
+            Estimator::Left => "left",
+            Estimator::Midpoint => "midpoint",
+            Estimator::Trapezoid => "trapezoid",
+        }
+    }
+
+    pub fn is_quadrature(self) -> bool {
+        matches!(self, Estimator::Left | Estimator::Midpoint | Estimator::Trapezoid)
+    }
+
+    /// The `rule` the kernel's quadrature_node reads.
+    pub fn rule(self) -> u32 {
+        match self {
+            Estimator::Left => 0,
+            Estimator::Trapezoid => 2,
+            _ => 1,
+        }
+    }
+}
+
+/// A fully specified way to estimate an integral.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Method {
+    pub integrand: Integrand,
+    pub estimator: Estimator,
+    /// The density sampled (Monte Carlo); None for quadrature and uniform cubes.
+    pub pdf: Option<Warp>,
+    /// Deliberate mistakes: the pdf the estimator divides by is `pdf_scale` times the true one.
+    pub pdf_scale: f64,
+    pub sampler: Sampler,
+}
+
+impl Method {
+    /// Checks that the pieces fit, choosing the uniform pdf where none is given.
+    pub fn new(
+        integrand: Integrand,
+        estimator: Estimator,
+        pdf: Option<Warp>,
+        sampler: Sampler,
+        pdf_scale: f64,
+    ) -> Result<Method, String> {
+        if !(pdf_scale.is_finite() && pdf_scale > 0.0) {
+            return Err(format!("--pdf-scale must be finite and > 0, got {pdf_scale}"));
+        }
+        let domain = integrand.domain();
+        let pdf = match (estimator, pdf) {
+            (e, Some(_)) if e.is_quadrature() => {
+                return Err(format!("the {} rule samples a grid, not a pdf: drop --pdf", e.name()));
+            }
+            (e, None) if e.is_quadrature() => {
+                if domain == IntegrationDomain::Hemisphere {
+                    return Err(format!(
+                        "the {} rule works on intervals and cubes, not the hemisphere",
+                        e.name()
+                    ));
+                }
+                None
+            }
+            (Estimator::Uniform, Some(w)) => {
+                return Err(format!(
+                    "the uniform estimator samples D uniformly; use --estimator importance with --pdf {}",
+                    w.name()
+                ));
+            }
+            (Estimator::Uniform, None) => match domain {
+                IntegrationDomain::Interval { a, b } => Some(Warp::Uniform { a, b }),
+                IntegrationDomain::Hemisphere => Some(Warp::Hemisphere),
+                IntegrationDomain::Cube { .. } => None,
+            },
+            (Estimator::Importance, None) => return Err("the importance estimator needs --pdf NAME".into()),
+            (Estimator::Importance, Some(w)) => {
+                let fits = match domain {
+                    IntegrationDomain::Interval { .. } => w.is_1d(),
+                    IntegrationDomain::Hemisphere => w.dims() == 3,
+                    IntegrationDomain::Cube { .. } => false,
+                };
+                if !fits {
+                    return Err(format!(
+                        "a {} pdf cannot sample {}: it needs a {} warp",
+                        w.name(),
+                        integrand.name(),
+                        match domain {
+                            IntegrationDomain::Interval { .. } => "1D".to_string(),
+                            IntegrationDomain::Hemisphere => "3D (direction)".to_string(),
+                            IntegrationDomain::Cube { dim } =>
+                                format!("{dim}D uniform (importance sampling of cubes is not modelled)"),
+                        }
+                    ));
+                }
+                if matches!(w, Warp::Discrete { .. }) {
+                    return Err("a discrete pdf has no density to divide by".into());
+                }
+                Some(w)
+            }
+            _ => unreachable!("all estimator and pdf combinations are covered"),
+        };
+        if let IntegrationDomain::Cube { dim } = domain
+            && dim > sampler.max_dims()
+        {
+            return Err(format!(
+                "the {} sampler has at most {} dimensions",
+                sampler.name(),
+                sampler.max_dims()
+            ));
+        }
+        Ok(Method { integrand, estimator, pdf, pdf_scale, sampler })
+    }
+
+    /// Canonical dimensions the sampler must provide.
+    pub fn dims(&self) -> u32 {
+        match (&self.pdf, self.integrand.domain()) {
+            (Some(w), _) => w.canonical_dims(),
+            (None, IntegrationDomain::Cube { dim }) => dim,
+            (None, _) => 1,
+        }
+    }
+
+    /// A short label such as `importance(cosine-hemisphere), sobol`.
+    pub fn label(&self) -> String {
+        let scale = if self.pdf_scale != 1.0 { format!(" x{}", self.pdf_scale) } else { String::new() };
+        match (&self.pdf, self.estimator) {
+            (_, e) if e.is_quadrature() => e.name().to_string(),
+            (Some(w), Estimator::Importance) => {
+                format!("importance({}{scale}), {}", w.describe(), self.sampler.name())
+            }
+            _ => format!("uniform{scale}, {}", self.sampler.name()),
+        }
+    }
+
+    /// The generated WGSL: `fn point_value(index) -> PointValue`, with the warp and
+    /// canonical_point it calls.
+    pub fn wgsl(&self) -> String {
+        let f = self.integrand.wgsl_fn();
+        let scale = format!("{:?}", self.pdf_scale as f32);
+        let domain = self.integrand.domain();
+        if self.estimator.is_quadrature() {
+            let body = match domain {
+                IntegrationDomain::Interval { a, b } => format!(
+                    "    let q = quadrature_node(index.x, 0u);\n    let width = f32({b:?}) - f32({a:?});\n    \
+                     let x = f32({a:?}) + width * q.x;\n    var out: PointValue;\n    out.value = width * {f}(x);\n    \
+                     out.weight = q.y;\n    return out;\n"
+                ),
+                IntegrationDomain::Cube { dim } => format!(
+                    "    var out: PointValue;\n    out.value = 1.0;\n    out.weight = 1.0;\n    \
+                     for (var d = 0u; d < {dim}u; d++) {{\n        let q = quadrature_node(index.x, d);\n        \
+                     out.value *= {f}(q.x);\n        out.weight *= q.y;\n    }}\n    return out;\n"
+                ),
+                IntegrationDomain::Hemisphere => unreachable!("rejected in Method::new"),
+            };
+            return format!("fn point_value(index: vec2<u32>) -> PointValue {{\n{body}}}\n");
+        }
+        let Some(warp) = &self.pdf else {
+            let IntegrationDomain::Cube { dim } = domain else { unreachable!("only cubes go without a pdf") };
+            let sample = self.sampler.wgsl_fn();
+            return format!(
+                "fn point_value(index: vec2<u32>) -> PointValue {{\n    let cfg = params.sampler;\n    var f = 1.0;\n    \
+                 for (var d = 0u; d < {dim}u; d++) {{\n        f *= {f}({sample}(index, d, cfg));\n    }}\n    \
+                 return mc_value(f, {scale}, true);\n}}\n"
+            );
+        };
+        let (arg, inside) = match domain {
+            IntegrationDomain::Interval { a, b } => {
+                ("s.x".to_string(), format!("s.x >= f32({a:?}) && s.x <= f32({b:?})"))
+            }
+            IntegrationDomain::Hemisphere => ("s.xyz".to_string(), "s.z >= 0.0".to_string()),
+            IntegrationDomain::Cube { .. } => unreachable!("cubes have no pdf"),
+        };
+        format!(
+            "{}\n{}\nfn point_value(index: vec2<u32>) -> PointValue {{\n    let s = warp(canonical_point(index));\n    \
+             return mc_value({f}({arg}), s.w * {scale}, {inside});\n}}\n",
+            crate::gpu::compose::canonical_point_fn(self.sampler, warp.canonical_dims()),
+            warp.wgsl_warp_fn(),
+        )
+    }
+
+    /// Where p = 0 while f != 0 on the integrand's domain (the estimator is then biased),
+    /// found by checking the pdf's domain against the integrand's; None when p covers D.
+    pub fn uncovered(&self) -> Option<String> {
+        let warp = self.pdf.as_ref()?;
+        match (self.integrand.domain(), warp.domain()) {
+            (IntegrationDomain::Interval { a, b }, d) => {
+                let (lo, hi) = d.bounds();
+                let (lo, hi) = match d {
+                    Domain::Interval { .. } | Domain::HalfLine { .. } => (lo, hi),
+                    _ => return None,
+                };
+                let gaps: Vec<String> = [(a, lo.min(b)), (hi.max(a), b)]
+                    .into_iter()
+                    .filter(|(x, y)| y - x > 1e-9 * (b - a))
+                    .filter(|(x, y)| {
+                        (0..64).any(|k| self.integrand.eval(&[x + (y - x) * (k as f64 + 0.5) / 64.0]) != 0.0)
+                    })
+                    .map(|(x, y)| format!("[{x:.4}, {y:.4}]"))
+                    .collect();
+                (!gaps.is_empty())
+                    .then(|| format!("p = 0 on {} where f != 0: the estimate is biased", gaps.join(" and ")))
+            }
+            _ => None,
+        }
+    }
+}
