@@ -386,6 +386,9 @@ fn integrate(args: IntegrateArgs) -> anyhow::Result<ExitCode> {
         println!("E[1/p] in D    {inv:.6} (Vol(D) = {:.6})", d.domain_volume);
     }
     println!("largest weight {:.3e} of the sum", d.max_weight_share);
+    if let Some(alpha) = d.tail_index {
+        println!("tail index     {alpha:.2} (Hill, on block maxima; <= 2: infinite variance)");
+    }
     if let Some(bm) = d.batch_means_error {
         println!("batch means    std error {bm:.3e}");
     }

@@ -48,6 +48,9 @@ pub fn integrate_kernel_source(method: &Method) -> Result<String, GpuError> {
 /// The compiled kernel for one method.
 pub struct IntegrationPipeline {
     pub method: Method,
+    /// A rough mean of the values from an earlier run's pilot batch: later runs (other
+    /// seeds) shift by it and skip their own pilot.
+    shift_hint: std::sync::Mutex<Option<f64>>,
     pipeline: wgpu::ComputePipeline,
     params: wgpu::Buffer,
     table: wgpu::Buffer,
@@ -78,7 +81,14 @@ impl IntegrationPipeline {
         });
         let fallback = crate::warp::Warp::Uniform { a: 0.0, b: 1.0 };
         let (table, table_len) = table_buffer(gpu, method.pdf.as_ref().unwrap_or(&fallback));
-        Ok(IntegrationPipeline { method: method.clone(), pipeline, params, table, table_len })
+        Ok(IntegrationPipeline {
+            method: method.clone(),
+            shift_hint: Default::default(),
+            pipeline,
+            params,
+            table,
+            table_len,
+        })
     }
 }
 
@@ -94,7 +104,7 @@ struct InFlight {
 /// A progressive integration: N planned samples (grid-like samplers and quadrature need
 /// N), added batch by batch.
 pub struct Integrator {
-    pub pipeline: IntegrationPipeline,
+    pub pipeline: Arc<IntegrationPipeline>,
     pub acc: Accumulator,
     pub seed: u32,
     pub total: u64,
@@ -109,7 +119,17 @@ impl Integrator {
     /// Prepares an integration of `total` samples; a small pilot batch sets the shift that
     /// keeps the sums of squares well conditioned.
     pub fn new(gpu: &Gpu, method: &Method, total: u64, seed: u32) -> Result<Integrator, GpuError> {
-        let pipeline = IntegrationPipeline::new(gpu, method)?;
+        Self::with_pipeline(gpu, Arc::new(IntegrationPipeline::new(gpu, method)?), total, seed)
+    }
+
+    /// As [`Integrator::new`], reusing a compiled pipeline (many seeds, one method).
+    pub fn with_pipeline(
+        gpu: &Gpu,
+        pipeline: Arc<IntegrationPipeline>,
+        total: u64,
+        seed: u32,
+    ) -> Result<Integrator, GpuError> {
+        let method = &pipeline.method;
         let dims = method.dims();
         let nodes_per_axis = if method.estimator.is_quadrature() {
             crate::sampling::sampler::cells_per_axis(total, dims).max(2)
@@ -127,13 +147,20 @@ impl Integrator {
             shift: 0.0,
             in_flight: VecDeque::new(),
         };
-        let mut pilot = Accumulator::default();
-        let count = total.min(1024) as u32;
-        it.submit_range(gpu, 0, count)?;
-        let batch = it.in_flight.pop_front().expect("just submitted");
-        pilot.add_batch(&Self::wait_read(gpu, &batch)?, 0.0);
-        let mean = pilot.estimate();
-        it.shift = if mean.is_finite() { mean } else { 0.0 };
+        let known = *it.pipeline.shift_hint.lock().expect("not poisoned");
+        it.shift = match known {
+            Some(shift) => shift,
+            None => {
+                let mut pilot = Accumulator::default();
+                it.submit_range(gpu, 0, total.min(1024) as u32)?;
+                let batch = it.in_flight.pop_front().expect("just submitted");
+                pilot.add_batch(&Self::wait_read(gpu, &batch)?, 0.0);
+                let mean = pilot.estimate();
+                let shift = if mean.is_finite() { mean } else { 0.0 };
+                *it.pipeline.shift_hint.lock().expect("not poisoned") = Some(shift);
+                shift
+            }
+        };
         Ok(it)
     }
 

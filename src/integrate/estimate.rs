@@ -67,7 +67,14 @@ pub struct Accumulator {
     pub batches: Vec<(f64, f64)>,
     /// (samples, standard error) after each batch.
     pub history: Vec<(u64, f64)>,
+    /// The largest per-invocation maxima of |v| (as f64 bits, which order like the values),
+    /// for the tail-index estimate, and how many invocation blocks there were.
+    top_block_maxima: std::collections::BinaryHeap<std::cmp::Reverse<u64>>,
+    pub blocks: u64,
 }
+
+/// Block maxima kept for the tail-index estimate.
+const TOP_BLOCKS: usize = 1024;
 
 impl Accumulator {
     /// Merges one batch's workgroup partials, summed with the given shift.
@@ -81,6 +88,14 @@ impl Accumulator {
             self.max_value = self.max_value.max(p.max_value as f64);
             self.nonfinite += p.nonfinite as u64;
             self.zero_pdf += p.zero_pdf as u64;
+            self.blocks += 1;
+            let bits = (p.max_value as f64).to_bits();
+            if self.top_block_maxima.len() < TOP_BLOCKS {
+                self.top_block_maxima.push(std::cmp::Reverse(bits));
+            } else if self.top_block_maxima.peek().is_some_and(|m| m.0 < bits) {
+                self.top_block_maxima.pop();
+                self.top_block_maxima.push(std::cmp::Reverse(bits));
+            }
         }
         if batch.weight > 0.0 {
             self.batches.push((batch.weight, batch.mean));
@@ -114,6 +129,24 @@ impl Accumulator {
         Some((spread / k).sqrt())
     }
 
+    /// Hill's estimate of the tail index of |v| from the top block maxima (the maxima of
+    /// blocks share the tail index of the values). Below 2 the variance is infinite.
+    /// None with fewer than 256 blocks; infinite for bounded, equal maxima.
+    pub fn tail_index(&self) -> Option<f64> {
+        if self.blocks < 256 {
+            return None;
+        }
+        let k = ((self.blocks / 8) as usize).min(TOP_BLOCKS);
+        let mut top: Vec<f64> = self.top_block_maxima.iter().map(|r| f64::from_bits(r.0)).collect();
+        top.sort_by(|a, b| b.total_cmp(a));
+        let threshold = top[k - 1];
+        if !(threshold > 0.0) {
+            return None;
+        }
+        let sum: f64 = top[..k - 1].iter().map(|m| (m / threshold).ln()).sum();
+        Some(if sum > 0.0 { (k - 1) as f64 / sum } else { f64::INFINITY })
+    }
+
     /// The largest |value|'s share of |sum of values|.
     pub fn max_share(&self) -> f64 {
         let sum = (self.moments.mean * self.moments.weight).abs();
@@ -127,6 +160,8 @@ pub struct Diagnostics {
     pub nonfinite_weights: u64,
     pub zero_pdf_samples: u64,
     pub max_weight_share: f64,
+    /// Hill's tail index of the weights: at or below 2, their variance is infinite.
+    pub tail_index: Option<f64>,
     /// E[1/p] over samples in D, which estimates Vol(D) for a normalised pdf covering D.
     pub mean_inverse_pdf: Option<f64>,
     pub domain_volume: f64,
@@ -134,9 +169,9 @@ pub struct Diagnostics {
     pub warnings: Vec<String>,
 }
 
-/// Max-weight share times sqrt(N) above this suggests a tail index of 2 or less: weights
-/// with infinite variance (for bounded weights it falls like 1/sqrt(N)).
-pub const HEAVY_TAIL_THRESHOLD: f64 = 0.1;
+/// A tail index below this flags infinite variance (2, plus room for the estimate's
+/// standard error of about alpha / sqrt(k) with k up to 1024 maxima).
+pub const HEAVY_TAIL_INDEX: f64 = 2.3;
 
 impl Diagnostics {
     pub fn new(
@@ -150,6 +185,7 @@ impl Diagnostics {
             nonfinite_weights: acc.nonfinite,
             zero_pdf_samples: acc.zero_pdf,
             max_weight_share: acc.max_share(),
+            tail_index: if monte_carlo { acc.tail_index().filter(|a| a.is_finite()) } else { None },
             mean_inverse_pdf: monte_carlo.then(|| acc.inv_pdf_sum / acc.samples.max(1) as f64),
             domain_volume: volume,
             batch_means_error: if monte_carlo { acc.batch_means_error() } else { None },
@@ -173,12 +209,12 @@ impl Diagnostics {
             ));
         }
         if monte_carlo {
-            let n = acc.samples as f64;
-            if d.max_weight_share * n.sqrt() > HEAVY_TAIL_THRESHOLD && acc.samples >= 1000 {
+            if let Some(alpha) = d.tail_index
+                && alpha < HEAVY_TAIL_INDEX
+            {
                 d.warnings.push(format!(
-                    "heavy tail: the largest weight is {:.2e} of the sum (x sqrt(N) = {:.2}): the variance may be infinite and the error bar unreliable",
-                    d.max_weight_share,
-                    d.max_weight_share * n.sqrt()
+                    "heavy tail: the weights' tail index is about {alpha:.2} (the largest is {:.2e} of the sum): at 2 or below the variance is infinite and the error bar is not to be trusted",
+                    d.max_weight_share
                 ));
             }
             if let Some(bm) = d.batch_means_error {

@@ -6,11 +6,12 @@ pub mod integrand;
 pub mod method;
 
 use crate::gpu::Gpu;
-use crate::gpu::integration::Integrator;
+use crate::gpu::integration::{IntegrationPipeline, Integrator};
 use estimate::Diagnostics;
 use integrand::Integrand;
 use method::Method;
 use serde::Serialize;
+use std::sync::Arc;
 
 /// The outcome of one integration, as `warpscope integrate --json` prints it.
 #[derive(Clone, Debug, Serialize)]
@@ -42,11 +43,24 @@ pub fn integrate(
     batch: u64,
     progress: impl FnMut(u64, u64),
 ) -> anyhow::Result<IntegrationResult> {
+    let pipeline = Arc::new(IntegrationPipeline::new(gpu, method)?);
+    integrate_with(gpu, &pipeline, n, seed, batch, progress)
+}
+
+/// As [`integrate`], with a compiled pipeline; the time counted starts after compilation.
+pub fn integrate_with(
+    gpu: &Gpu,
+    pipeline: &Arc<IntegrationPipeline>,
+    n: u64,
+    seed: u32,
+    batch: u64,
+    progress: impl FnMut(u64, u64),
+) -> anyhow::Result<IntegrationResult> {
     let start = std::time::Instant::now();
-    let mut it = Integrator::new(gpu, method, n, seed)?;
+    let mut it = Integrator::with_pipeline(gpu, pipeline.clone(), n, seed)?;
     it.run_to_end(gpu, batch, progress)?;
     let seconds = start.elapsed().as_secs_f64();
-    Ok(result(method, &it, seed, seconds))
+    Ok(result(&pipeline.method, &it, seed, seconds))
 }
 
 /// Summarises an integrator's state.
