@@ -97,22 +97,8 @@ fn sample_halton(index: vec2<u32>, dim: u32, cfg: SamplerConfig) -> f32 {
 }
 
 // Owen-scrambled Sobol (Burley, "Practical Hash-based Owen Scrambling", JCGT 2020).
-// SOBOL_MATRICES (32 direction numbers per dimension, Joe and Kuo) is generated from
-// src/sampling/sobol.rs into sobol_matrices.wgsl (a test keeps the two in step).
-fn sobol_u32(index: u32, dim: u32) -> u32 {
-    var x = 0u;
-    var i = index;
-    var bit = 0u;
-    while i != 0u {
-        if (i & 1u) != 0u {
-            x ^= SOBOL_MATRICES[dim * 32u + bit];
-        }
-        i >>= 1u;
-        bit += 1u;
-    }
-    return x;
-}
-
+// sobol_u32 (Joe and Kuo's direction numbers) is generated from src/sampling/sobol.rs into
+// sobol_matrices.wgsl (a test keeps the two in step).
 fn laine_karras_permutation(x_in: u32, seed: u32) -> u32 {
     var x = x_in + seed;
     x ^= x * 0x6c50b47cu;

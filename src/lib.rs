@@ -2,6 +2,7 @@
 //! through inverse CDFs on the GPU, validated statistically, drawn and exported.
 
 pub mod bench;
+pub mod chart;
 pub mod check;
 pub mod export;
 pub mod figure;

@@ -6,14 +6,14 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 use warpscope::check::{default_cases, run_suite, table_header, table_row};
 use warpscope::export::SampleWriter;
-use warpscope::figure::render::write_png;
+use warpscope::figure::render::{scene_metadata, write_png};
 use warpscope::figure::render_scene;
 use warpscope::gpu::Gpu;
 use warpscope::gpu::sampling::SamplePipeline;
 use warpscope::integrate::integrand::Integrand;
 use warpscope::integrate::method::{Estimator, Method};
 use warpscope::sampling::Sampler;
-use warpscope::scene::{BUILTIN_SCENES, Scene};
+use warpscope::scene::{BUILTIN_SCENES, IntegrationSpec, Scene};
 use warpscope::warp::{Function, Warp, distribution_specs};
 
 #[derive(Parser)]
@@ -33,6 +33,10 @@ enum Command {
     Integrate(IntegrateArgs),
     /// Run the statistical suite over every warp; exit code 0 only if all pass.
     Check(CheckArgs),
+    /// Chart speed against accuracy: convergence of a scene's methods, or the curse of
+    /// dimensionality. Writes a PNG and the data behind it as CSV.
+    #[command(subcommand)]
+    Chart(ChartCommand),
     /// Measure warp throughput (samples/s) on the GPU against a rand + rayon CPU baseline.
     Bench(BenchArgs),
     /// List distributions, samplers and scenes with their parameters.
@@ -87,11 +91,53 @@ struct RenderArgs {
     sampler: Option<Sampler>,
 }
 
+#[derive(Subcommand)]
+enum ChartCommand {
+    /// |error| against N and time, estimate with its interval, efficiency, for every method.
+    Convergence {
+        /// Scene with an [integrate] section (file or built-in name).
+        #[arg(long)]
+        scene: String,
+        #[arg(long, short = 'o')]
+        out: PathBuf,
+        /// Override the scene's seeds per point.
+        #[arg(long)]
+        seeds: Option<u32>,
+        /// Override the scene's largest N.
+        #[arg(long, value_parser = parse_count)]
+        samples: Option<u64>,
+        #[arg(long, default_value_t = 1600)]
+        width: u32,
+        #[arg(long, default_value_t = 900)]
+        height: u32,
+    },
+    /// Error against dimension at a fixed budget: grid quadrature, Monte Carlo, QMC.
+    Dimensions {
+        #[arg(long, default_value = "product-cos")]
+        integrand: String,
+        #[arg(long, default_value_t = 8)]
+        max_dim: u32,
+        #[arg(long, default_value = "1000000", value_parser = parse_count)]
+        budget: u64,
+        #[arg(long, default_value_t = 8)]
+        seeds: u32,
+        #[arg(long, short = 'o')]
+        out: PathBuf,
+        #[arg(long, default_value_t = 1600)]
+        width: u32,
+        #[arg(long, default_value_t = 900)]
+        height: u32,
+    },
+}
+
 #[derive(clap::Args)]
 struct IntegrateArgs {
     /// Integrand (see `warpscope list`).
-    #[arg(long)]
-    integrand: String,
+    #[arg(long, required_unless_present = "scene")]
+    integrand: Option<String>,
+    /// Integrate every method of a scene's [integrate] section instead.
+    #[arg(long, conflicts_with_all = ["integrand", "pdf"])]
+    scene: Option<String>,
     /// Dimension of product-cos.
     #[arg(long)]
     dim: Option<u32>,
@@ -184,6 +230,7 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
         Some(Command::Render(args)) => render(args),
         Some(Command::Check(args)) => check(args),
         Some(Command::Integrate(args)) => integrate(args),
+        Some(Command::Chart(chart)) => chart_command(chart),
         Some(Command::Bench(args)) => bench(args),
         Some(Command::List { sobol_wgsl }) => {
             if sobol_wgsl {
@@ -252,7 +299,13 @@ fn render(args: RenderArgs) -> anyhow::Result<ExitCode> {
     }
     let gpu = Gpu::new()?;
     let figure = render_scene(&gpu, &scene, args.width, args.height)?;
-    write_png(&args.out, &figure, &scene, &gpu.describe())?;
+    write_png(
+        &args.out,
+        figure.width,
+        figure.height,
+        &figure.rgba,
+        &scene_metadata(&scene, &gpu.describe()),
+    )?;
     for warning in &figure.figure.warnings {
         eprintln!("warning: {warning}");
     }
@@ -328,8 +381,148 @@ fn check(args: CheckArgs) -> anyhow::Result<ExitCode> {
     }
 }
 
+fn integration_of(scene: &str) -> anyhow::Result<(Scene, IntegrationSpec)> {
+    let scene = Scene::load(scene)?;
+    let spec = scene
+        .integration
+        .clone()
+        .with_context(|| format!("scene {} has no [integrate] section", scene.name))?;
+    Ok((scene, spec))
+}
+
+fn check_png(out: &std::path::Path) -> anyhow::Result<PathBuf> {
+    if out.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase).as_deref() != Some("png") {
+        bail!("--out {}: charts are written as .png", out.display());
+    }
+    Ok(out.with_extension("csv"))
+}
+
+fn chart_command(chart: ChartCommand) -> anyhow::Result<ExitCode> {
+    let text = |kind: &str| {
+        vec![
+            ("Software".to_string(), format!("warpscope {}", warpscope::VERSION)),
+            ("warpscope:chart".to_string(), kind.to_string()),
+        ]
+    };
+    match chart {
+        ChartCommand::Convergence { scene, out, seeds, samples, width, height } => {
+            let csv = check_png(&out)?;
+            let (scene, mut spec) = integration_of(&scene)?;
+            if let Some(s) = seeds {
+                if !(1..=1000).contains(&s) {
+                    bail!("--seeds must be from 1 to 1000");
+                }
+                spec.seeds = s;
+            }
+            if let Some(n) = samples {
+                if n < 64 {
+                    bail!("--samples must be at least 64");
+                }
+                spec.samples = n;
+            }
+            let gpu = Gpu::new()?;
+            let runs = warpscope::chart::convergence_runs(&gpu, &spec, |done, total| {
+                eprint!("\r{done} of {total} runs");
+            })?;
+            eprintln!();
+            let figure = warpscope::chart::convergence_figure(&scene, &spec, &runs);
+            let rgba = warpscope::figure::render::render_figure(&gpu, &figure, None, width, height)?;
+            let mut meta = text("convergence");
+            meta.push(("warpscope:scene".into(), scene.name.clone()));
+            meta.push(("warpscope:seeds".into(), spec.seeds.to_string()));
+            write_png(&out, width, height, &rgba, &meta)?;
+            warpscope::chart::write_runs_csv(&csv, &runs)?;
+            eprintln!("wrote {} and {} ({} runs)", out.display(), csv.display(), runs.len());
+        }
+        ChartCommand::Dimensions { integrand, max_dim, budget, seeds, out, width, height } => {
+            let csv = check_png(&out)?;
+            if integrand != "product-cos" {
+                bail!(
+                    "--integrand {integrand}: the dimension chart needs an n-dimensional integrand (product-cos)"
+                );
+            }
+            if !(1..=8).contains(&max_dim) {
+                bail!("--max-dim must be from 1 to 8");
+            }
+            if !(16..=1 << 32).contains(&budget) || !(1..=1000).contains(&seeds) {
+                bail!("--budget must be from 16 to 2^32 and --seeds from 1 to 1000");
+            }
+            let gpu = Gpu::new()?;
+            let runs = warpscope::chart::dimension_runs(
+                &gpu,
+                |dim| Integrand::ProductCos { dim },
+                max_dim,
+                budget,
+                seeds,
+                |d| {
+                    eprint!("\rdimension {d} of {max_dim}");
+                },
+            )?;
+            eprintln!();
+            let figure =
+                warpscope::chart::dimensions_figure(Integrand::ProductCos { dim: 2 }, budget, seeds, &runs);
+            let rgba = warpscope::figure::render::render_figure(&gpu, &figure, None, width, height)?;
+            write_png(&out, width, height, &rgba, &text("dimensions"))?;
+            warpscope::chart::write_runs_csv(&csv, &runs)?;
+            eprintln!("wrote {} and {}", out.display(), csv.display());
+        }
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+fn print_result(r: &warpscope::integrate::IntegrationResult, formula: &str) {
+    println!("integrand      {} = {}", r.integrand, formula);
+    println!("method         {}", r.method);
+    println!("estimate       {:.10}", r.estimate);
+    println!("std error      {:.3e}", r.standard_error);
+    println!("95% interval   [{:.10}, {:.10}]", r.interval_95[0], r.interval_95[1]);
+    println!("reference      {:.10}", r.reference);
+    println!("error          {:.3e} absolute, {:.3e} relative", r.absolute_error, r.relative_error);
+    println!("samples        {} in {:.3} s ({:.3e} samples/s)", r.samples, r.seconds, r.samples_per_second);
+    let d = &r.diagnostics;
+    if let Some(inv) = d.mean_inverse_pdf {
+        println!("E[1/p] in D    {inv:.6} (Vol(D) = {:.6})", d.domain_volume);
+    }
+    println!("largest weight {:.3e} of the sum", d.max_weight_share);
+    if let Some(alpha) = d.tail_index {
+        println!("tail index     {alpha:.2} (Hill, on block maxima; <= 2: infinite variance)");
+    }
+    if let Some(bm) = d.batch_means_error {
+        println!("batch means    std error {bm:.3e}");
+    }
+    println!("NaN/Inf, p=0   {}, {}", d.nonfinite_weights, d.zero_pdf_samples);
+    for w in &d.warnings {
+        println!("warning: {w}");
+    }
+}
+
 fn integrate(args: IntegrateArgs) -> anyhow::Result<ExitCode> {
-    let integrand = Integrand::from_name(&args.integrand, args.dim).map_err(anyhow::Error::msg)?;
+    if let Some(scene) = &args.scene {
+        let (_, spec) = integration_of(scene)?;
+        let gpu = Gpu::new()?;
+        let mut results = Vec::new();
+        for method in &spec.methods {
+            let r = warpscope::integrate::integrate(
+                &gpu,
+                method,
+                spec.samples,
+                args.seed,
+                args.batch,
+                |_, _| {},
+            )?;
+            if !args.json {
+                print_result(&r, &spec.integrand.formula());
+                println!();
+            }
+            results.push(r);
+        }
+        if args.json {
+            println!("{}", serde_json::to_string_pretty(&results)?);
+        }
+        return Ok(ExitCode::SUCCESS);
+    }
+    let name = args.integrand.as_deref().context("name an --integrand or a --scene")?;
+    let integrand = Integrand::from_name(name, args.dim).map_err(anyhow::Error::msg)?;
     let pdf = match &args.pdf {
         Some(name) => Some(Warp::from_cli(name, &args.params)?),
         None if !args.params.is_empty() => {
@@ -373,29 +566,7 @@ fn integrate(args: IntegrateArgs) -> anyhow::Result<ExitCode> {
         println!("{}", serde_json::to_string_pretty(&r)?);
         return Ok(ExitCode::SUCCESS);
     }
-    println!("integrand      {} = {}", r.integrand, integrand.formula());
-    println!("method         {}", r.method);
-    println!("estimate       {:.10}", r.estimate);
-    println!("std error      {:.3e}", r.standard_error);
-    println!("95% interval   [{:.10}, {:.10}]", r.interval_95[0], r.interval_95[1]);
-    println!("reference      {:.10}", r.reference);
-    println!("error          {:.3e} absolute, {:.3e} relative", r.absolute_error, r.relative_error);
-    println!("samples        {} in {:.3} s ({:.3e} samples/s)", r.samples, r.seconds, r.samples_per_second);
-    let d = &r.diagnostics;
-    if let Some(inv) = d.mean_inverse_pdf {
-        println!("E[1/p] in D    {inv:.6} (Vol(D) = {:.6})", d.domain_volume);
-    }
-    println!("largest weight {:.3e} of the sum", d.max_weight_share);
-    if let Some(alpha) = d.tail_index {
-        println!("tail index     {alpha:.2} (Hill, on block maxima; <= 2: infinite variance)");
-    }
-    if let Some(bm) = d.batch_means_error {
-        println!("batch means    std error {bm:.3e}");
-    }
-    println!("NaN/Inf, p=0   {}, {}", d.nonfinite_weights, d.zero_pdf_samples);
-    for w in &d.warnings {
-        println!("warning: {w}");
-    }
+    print_result(&r, &integrand.formula());
     Ok(ExitCode::SUCCESS)
 }
 

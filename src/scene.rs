@@ -1,6 +1,8 @@
 //! Scene files (`assets/scenes/*.toml`): what to sample and which views to draw. A scene
 //! names only what it uses; everything else takes its default.
 
+use crate::integrate::integrand::Integrand;
+use crate::integrate::method::{Estimator, Method};
 use crate::sampling::Sampler;
 use crate::warp::{Warp, WarpError};
 use serde::Deserialize;
@@ -20,6 +22,10 @@ pub const BUILTIN_SCENES: &[(&str, &str)] = &[
     ("dice", include_str!("../assets/scenes/dice.toml")),
     ("disk", include_str!("../assets/scenes/disk.toml")),
     ("cosine-hemisphere", include_str!("../assets/scenes/cosine-hemisphere.toml")),
+    ("quarter-circle", include_str!("../assets/scenes/quarter-circle.toml")),
+    ("importance", include_str!("../assets/scenes/importance.toml")),
+    ("hard-shadow", include_str!("../assets/scenes/hard-shadow.toml")),
+    ("importance-1d", include_str!("../assets/scenes/importance-1d.toml")),
 ];
 
 /// The scene `cargo run --release` shows.
@@ -60,7 +66,38 @@ struct SceneFile {
     seed: Option<u32>,
     sampler: Option<Sampler>,
     views: Option<Vec<View>>,
-    warp: toml::Spanned<toml::Table>,
+    warp: Option<toml::Spanned<toml::Table>>,
+    integrate: Option<toml::Spanned<IntegrateSection>>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct IntegrateSection {
+    integrand: String,
+    dim: Option<u32>,
+    samples: Option<u64>,
+    seeds: Option<u32>,
+    methods: Vec<MethodEntry>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct MethodEntry {
+    estimator: Estimator,
+    pdf: Option<toml::Table>,
+    sampler: Option<Sampler>,
+    pdf_scale: Option<f64>,
+}
+
+/// The integration a scene sets up: one integrand, the methods compared on it.
+#[derive(Clone, Debug)]
+pub struct IntegrationSpec {
+    pub integrand: Integrand,
+    /// Largest N: `integrate` uses it, convergence charts go up to it.
+    pub samples: u64,
+    /// Independent seeds behind each point of a convergence chart.
+    pub seeds: u32,
+    pub methods: Vec<Method>,
 }
 
 /// A validated scene.
@@ -74,6 +111,7 @@ pub struct Scene {
     pub sampler: Sampler,
     pub views: Vec<View>,
     pub warp: Warp,
+    pub integration: Option<IntegrationSpec>,
 }
 
 #[derive(Debug, Error)]
@@ -114,6 +152,38 @@ fn key_offset(text: &str, from: usize, name: &str) -> Option<usize> {
     None
 }
 
+fn integration_spec(section: IntegrateSection) -> Result<IntegrationSpec, String> {
+    let integrand = Integrand::from_name(&section.integrand, section.dim)?;
+    if section.methods.is_empty() {
+        return Err("[integrate] needs at least one [[integrate.methods]]".into());
+    }
+    let mut methods = Vec::new();
+    for (i, entry) in section.methods.into_iter().enumerate() {
+        let pdf = match entry.pdf {
+            None => None,
+            Some(mut table) => {
+                let Some(toml::Value::String(d)) = table.remove("distribution") else {
+                    return Err(format!("method {}: pdf needs distribution = \"NAME\"", i + 1));
+                };
+                Some(Warp::from_params(&d, &table).map_err(|e| format!("method {}: {e}", i + 1))?)
+            }
+        };
+        let sampler = entry.sampler.unwrap_or(Sampler::Independent);
+        let method = Method::new(integrand, entry.estimator, pdf, sampler, entry.pdf_scale.unwrap_or(1.0))
+            .map_err(|e| format!("method {}: {e}", i + 1))?;
+        methods.push(method);
+    }
+    let samples = section.samples.unwrap_or(1 << 20);
+    if !(64..=1 << 40).contains(&samples) {
+        return Err(format!("samples = {samples}: use 64 to 2^40"));
+    }
+    let seeds = section.seeds.unwrap_or(16);
+    if !(1..=1000).contains(&seeds) {
+        return Err(format!("seeds = {seeds}: use 1 to 1000"));
+    }
+    Ok(IntegrationSpec { integrand, samples, seeds, methods })
+}
+
 impl Scene {
     /// Parses scene text; `path` names it in error messages.
     pub fn parse(path: &str, text: &str) -> Result<Scene, SceneError> {
@@ -125,23 +195,39 @@ impl Scene {
             let offset = e.span().map_or(0, |s| s.start);
             error_at(offset, e.message().trim().to_string())
         })?;
-        let warp_offset = file.warp.span().start;
-        let mut table = file.warp.into_inner();
-        let distribution = match table.remove("distribution") {
-            Some(toml::Value::String(d)) => d,
-            _ => {
-                return Err(error_at(warp_offset, "[warp] needs distribution = \"NAME\"".into()));
+        let integration = match file.integrate {
+            None => None,
+            Some(section) => {
+                let at = section.span().start;
+                Some(integration_spec(section.into_inner()).map_err(|e| error_at(at, e))?)
             }
         };
-        let warp = Warp::from_params(&distribution, &table).map_err(|e| {
-            let at = match &e {
-                WarpError::BadParam { name, .. } | WarpError::UnknownParam { name, .. } => {
-                    key_offset(text, warp_offset, name).unwrap_or(warp_offset)
-                }
-                _ => warp_offset,
-            };
-            error_at(at, e.to_string())
-        })?;
+        let warp = match (file.warp, &integration) {
+            (Some(spanned), _) => {
+                let warp_offset = spanned.span().start;
+                let mut table = spanned.into_inner();
+                let distribution = match table.remove("distribution") {
+                    Some(toml::Value::String(d)) => d,
+                    _ => return Err(error_at(warp_offset, "[warp] needs distribution = \"NAME\"".into())),
+                };
+                Warp::from_params(&distribution, &table).map_err(|e| {
+                    let at = match &e {
+                        WarpError::BadParam { name, .. } | WarpError::UnknownParam { name, .. } => {
+                            key_offset(text, warp_offset, name).unwrap_or(warp_offset)
+                        }
+                        _ => warp_offset,
+                    };
+                    error_at(at, e.to_string())
+                })?
+            }
+            // An integration scene draws the pdf of its first method that samples one.
+            (None, Some(spec)) => {
+                spec.methods.iter().find_map(|m| m.pdf.clone()).unwrap_or(Warp::Uniform { a: 0.0, b: 1.0 })
+            }
+            (None, None) => {
+                return Err(error_at(0, "a scene needs a [warp] or an [integrate] section".into()));
+            }
+        };
         let sampler = file.sampler.unwrap_or(Sampler::Independent);
         let n = file.n.unwrap_or(100_000);
         if n == 0 || n > MAX_SCENE_SAMPLES {
@@ -181,6 +267,7 @@ impl Scene {
             sampler,
             views,
             warp,
+            integration,
         })
     }
 

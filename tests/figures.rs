@@ -4,7 +4,7 @@
 mod common;
 
 use common::gpu;
-use warpscope::figure::render::write_png;
+use warpscope::figure::render::{scene_metadata, write_png};
 use warpscope::figure::render_scene;
 use warpscope::scene::{BUILTIN_SCENES, Scene};
 
@@ -13,7 +13,8 @@ fn png_bytes(gpu: &warpscope::gpu::Gpu, scene: &Scene, w: u32, h: u32) -> Vec<u8
     let dir = std::env::temp_dir().join(format!("warpscope-fig-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let path = dir.join(format!("{}-{w}x{h}.png", scene.name));
-    write_png(&path, &fig, scene, "test adapter").expect("writes");
+    write_png(&path, fig.width, fig.height, &fig.rgba, &scene_metadata(scene, "test adapter"))
+        .expect("writes");
     std::fs::read(&path).unwrap()
 }
 

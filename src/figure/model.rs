@@ -15,6 +15,28 @@ pub enum Panel {
     Histogram(Histogram),
     Points(PointView),
     Grid(GridView),
+    Lines(LineChart),
+}
+
+/// Curves against a common x axis, either axis optionally logarithmic.
+#[derive(Clone, Debug)]
+pub struct LineChart {
+    pub title: String,
+    pub x_label: String,
+    pub y_label: String,
+    pub log_x: bool,
+    pub log_y: bool,
+    pub series: Vec<Series>,
+}
+
+#[derive(Clone, Debug)]
+pub struct Series {
+    pub name: String,
+    pub points: Vec<[f64; 2]>,
+    /// Index into the chart palette; reference lines use `None` (drawn grey and dashed).
+    pub color: Option<usize>,
+    /// (x, low, high) of a shaded band, such as a 95% interval.
+    pub band: Vec<[f64; 3]>,
 }
 
 #[derive(Clone, Debug)]

@@ -45,15 +45,30 @@ pub fn render_scene(gpu: &Gpu, scene: &Scene, width: u32, height: u32) -> anyhow
     )?)
     .to_vec();
     let (figure, report) = Figure::new(scene, &values, "");
+    let rgba = render_figure(gpu, &figure, Some(&samples.buffer), width, height)?;
+    Ok(RenderedFigure { width, height, rgba, report, figure })
+}
 
+/// Draws a figure offscreen at `width` x `height` pixels and returns its RGBA8 pixels.
+/// Point views draw from `points` (a buffer of vec4 samples).
+pub fn render_figure(
+    gpu: &Gpu,
+    figure: &Figure,
+    points: Option<&wgpu::Buffer>,
+    width: u32,
+    height: u32,
+) -> anyhow::Result<Vec<u8>> {
+    if !(64..=MAX_SIDE).contains(&width) || !(64..=MAX_SIDE).contains(&height) {
+        bail!("figure size {width}x{height}: each side must be from 64 to {MAX_SIDE} pixels");
+    }
     let mut renderer =
         egui_wgpu::Renderer::new(&gpu.device, FIGURE_FORMAT, egui_wgpu::RendererOptions::PREDICTABLE);
     // The point pipeline is built only when the figure has a point view.
     let point_views = figure.panels.iter().filter(|p| matches!(p, Panel::Points(_))).count();
     let mut slots = Vec::new();
-    if point_views > 0 {
+    if let Some(buffer) = points.filter(|_| point_views > 0) {
         let mut points = PointCloudResources::new(gpu, FIGURE_FORMAT)?;
-        slots = (0..point_views).map(|_| points.add_view(gpu, &samples.buffer)).collect();
+        slots = (0..point_views).map(|_| points.add_view(gpu, buffer)).collect();
         renderer.callback_resources.insert(points);
     }
 
@@ -77,7 +92,7 @@ pub fn render_scene(gpu: &Gpu, scene: &Scene, width: u32, height: u32) -> anyhow
     for _ in 0..2 {
         let out = ctx.run_ui(input.clone(), |ui| {
             let rect = ui.max_rect();
-            figure_ui(ui, rect, &figure, &style, &slots);
+            figure_ui(ui, rect, figure, &style, &slots);
         });
         textures.append(out.textures_delta.clone());
         output = Some(out);
@@ -159,36 +174,41 @@ pub fn render_scene(gpu: &Gpu, scene: &Scene, width: u32, height: u32) -> anyhow
     for id in &textures.free {
         renderer.free_texture(id);
     }
-    Ok(RenderedFigure { width, height, rgba, report, figure })
+    Ok(rgba)
 }
 
-/// Writes the figure as PNG, with the scene, seed, N, sampler and version as text chunks.
+/// The PNG text chunks of a scene's figure: scene, warp, N, seed, sampler, version, adapter.
+pub fn scene_metadata(scene: &Scene, adapter: &str) -> Vec<(String, String)> {
+    vec![
+        ("Software".into(), format!("warpscope {}", crate::VERSION)),
+        ("Title".into(), scene.title.clone()),
+        ("warpscope:scene".into(), scene.name.clone()),
+        ("warpscope:warp".into(), scene.warp.describe()),
+        ("warpscope:n".into(), scene.n.to_string()),
+        ("warpscope:seed".into(), scene.seed.to_string()),
+        ("warpscope:sampler".into(), scene.sampler.name().to_string()),
+        ("warpscope:adapter".into(), adapter.to_string()),
+    ]
+}
+
+/// Writes RGBA8 pixels as PNG with the given text chunks.
 pub fn write_png(
     path: &std::path::Path,
-    fig: &RenderedFigure,
-    scene: &Scene,
-    adapter: &str,
+    width: u32,
+    height: u32,
+    rgba: &[u8],
+    text: &[(String, String)],
 ) -> anyhow::Result<()> {
     let file = std::fs::File::create(path).with_context(|| format!("cannot write {}", path.display()))?;
-    let mut encoder = png::Encoder::new(std::io::BufWriter::new(file), fig.width, fig.height);
+    let mut encoder = png::Encoder::new(std::io::BufWriter::new(file), width, height);
     encoder.set_color(png::ColorType::Rgba);
     encoder.set_depth(png::BitDepth::Eight);
     encoder.set_compression(png::Compression::Balanced);
-    let text = [
-        ("Software", format!("warpscope {}", crate::VERSION)),
-        ("Title", scene.title.clone()),
-        ("warpscope:scene", scene.name.clone()),
-        ("warpscope:warp", scene.warp.describe()),
-        ("warpscope:n", scene.n.to_string()),
-        ("warpscope:seed", scene.seed.to_string()),
-        ("warpscope:sampler", scene.sampler.name().to_string()),
-        ("warpscope:adapter", adapter.to_string()),
-    ];
     for (key, value) in text {
-        encoder.add_text_chunk(key.to_string(), value).context("PNG metadata")?;
+        encoder.add_text_chunk(key.clone(), value.clone()).context("PNG metadata")?;
     }
     let mut writer = encoder.write_header().with_context(|| format!("writing {}", path.display()))?;
-    writer.write_image_data(&fig.rgba).with_context(|| format!("writing {}", path.display()))?;
+    writer.write_image_data(rgba).with_context(|| format!("writing {}", path.display()))?;
     writer.finish().with_context(|| format!("writing {}", path.display()))?;
     Ok(())
 }

@@ -1,7 +1,7 @@
 //! Drawing a [`Figure`] into an egui `Ui`: the one drawing path for the window, the PNG
 //! figures and the projector.
 
-use super::model::{Figure, GridView, Histogram, Panel, PointView};
+use super::model::{Figure, GridView, Histogram, LineChart, Panel, PointView};
 use super::plot::{Axes, PlotStyle};
 use super::points::{PointCloudCallback, PointUniforms};
 use egui::{Align2, Color32, FontId, Pos2, Rect, Shape, Stroke, pos2, vec2};
@@ -61,17 +61,22 @@ pub fn figure_ui(
 
     let area =
         Rect::from_min_max(pos2(rect.left() + margin, top + 16.0), pos2(rect.right() - margin, bottom - 8.0));
-    let count = figure.panels.len().max(1) as f32;
+    let count = figure.panels.len().max(1);
+    let rows = if count > 3 { 2 } else { 1 };
+    let cols = count.div_ceil(rows);
     let gap = 28.0;
-    let width = (area.width() - gap * (count - 1.0)) / count;
+    let width = (area.width() - gap * (cols as f32 - 1.0)) / cols as f32;
+    let height = (area.height() - gap * (rows as f32 - 1.0)) / rows as f32;
     let mut point_index = 0;
     for (i, panel) in figure.panels.iter().enumerate() {
-        let left = area.left() + i as f32 * (width + gap);
-        let cell = Rect::from_min_size(pos2(left, area.top()), vec2(width, area.height()));
+        let (row, col) = (i / cols, i % cols);
+        let origin = pos2(area.left() + col as f32 * (width + gap), area.top() + row as f32 * (height + gap));
+        let cell = Rect::from_min_size(origin, vec2(width, height));
         let title = match panel {
             Panel::Histogram(h) => &h.title,
             Panel::Points(p) => &p.title,
             Panel::Grid(g) => &g.title,
+            Panel::Lines(l) => &l.title,
         };
         painter.text(
             pos2(cell.left(), cell.top()),
@@ -84,8 +89,9 @@ pub fn figure_ui(
             pos2(cell.left() + 52.0, cell.top() + style.label_size + 30.0),
             pos2(cell.right() - 8.0, cell.bottom() - 2.0 * style.tick_size - 20.0),
         );
-        let plot = square_if(plot, !matches!(panel, Panel::Histogram(_)));
+        let plot = square_if(plot, matches!(panel, Panel::Points(_) | Panel::Grid(_)));
         match panel {
+            Panel::Lines(l) => lines_ui(&painter, plot, l, style),
             Panel::Histogram(h) => histogram_ui(&painter, plot, h, style),
             Panel::Grid(g) => grid_ui(&painter, plot, g, style),
             Panel::Points(p) => {
@@ -220,4 +226,145 @@ fn points_ui(
             PointCloudCallback { slot, count: p.count, uniforms },
         ));
     }
+}
+
+/// Distinct colours for chart series, readable on white and on a projector.
+pub const PALETTE: [Color32; 6] = [
+    Color32::from_rgb(31, 90, 180),
+    Color32::from_rgb(210, 80, 20),
+    Color32::from_rgb(30, 140, 60),
+    Color32::from_rgb(150, 40, 160),
+    Color32::from_rgb(200, 30, 60),
+    Color32::from_rgb(20, 150, 160),
+];
+
+fn lines_ui(painter: &egui::Painter, rect: Rect, chart: &LineChart, style: &PlotStyle) {
+    let tx = |x: f64| if chart.log_x { x.log10() } else { x };
+    let ty = |y: f64| if chart.log_y { y.log10() } else { y };
+    let usable = |p: &[f64; 2]| {
+        p[0].is_finite() && p[1].is_finite() && (!chart.log_x || p[0] > 0.0) && (!chart.log_y || p[1] > 0.0)
+    };
+    let (mut x0, mut x1, mut y0, mut y1) =
+        (f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY, f64::NEG_INFINITY);
+    for s in chart.series.iter().filter(|s| s.color.is_some()) {
+        for p in s.points.iter().filter(|p| usable(p)) {
+            x0 = x0.min(tx(p[0]));
+            x1 = x1.max(tx(p[0]));
+            y0 = y0.min(ty(p[1]));
+            y1 = y1.max(ty(p[1]));
+        }
+        for b in &s.band {
+            for y in [b[1], b[2]] {
+                if usable(&[b[0], y]) {
+                    y0 = y0.min(ty(y));
+                    y1 = y1.max(ty(y));
+                }
+            }
+        }
+    }
+    if !(x0.is_finite() && y0.is_finite()) {
+        painter.text(
+            rect.center(),
+            Align2::CENTER_CENTER,
+            "no data",
+            FontId::proportional(style.label_size),
+            style.text,
+        );
+        return;
+    }
+    let pad = |lo: f64, hi: f64| {
+        let m = if hi > lo { 0.05 * (hi - lo) } else { 0.5 };
+        (lo - m, hi + m)
+    };
+    let axes = Axes { rect, x: pad(x0, x1), y: pad(y0, y1) };
+    let clip = axes.painter(painter);
+    for s in &chart.series {
+        let color = s.color.map_or(style.axis, |i| PALETTE[i % PALETTE.len()]);
+        if !s.band.is_empty() {
+            let fill = Color32::from_rgba_unmultiplied(color.r(), color.g(), color.b(), 50);
+            for w in s.band.windows(2) {
+                let quad = vec![
+                    axes.to_screen(tx(w[0][0]), ty(w[0][1])),
+                    axes.to_screen(tx(w[1][0]), ty(w[1][1])),
+                    axes.to_screen(tx(w[1][0]), ty(w[1][2])),
+                    axes.to_screen(tx(w[0][0]), ty(w[0][2])),
+                ];
+                clip.add(Shape::convex_polygon(quad, fill, Stroke::NONE));
+            }
+        }
+        let line: Vec<Pos2> =
+            s.points.iter().filter(|p| usable(p)).map(|p| axes.to_screen(tx(p[0]), ty(p[1]))).collect();
+        if s.color.is_none() {
+            clip.extend(Shape::dashed_line(&line, Stroke::new(1.5, color), 8.0, 6.0));
+        } else {
+            for p in &line {
+                clip.circle_filled(*p, 3.0, color);
+            }
+            clip.add(Shape::line(line, Stroke::new(2.0, color)));
+        }
+    }
+    draw_chart_axes(painter, &axes, chart, style);
+    // Legend, top right inside the plot.
+    let mut y = rect.top() + 8.0;
+    for s in chart.series.iter() {
+        let color = s.color.map_or(style.axis, |i| PALETTE[i % PALETTE.len()]);
+        let galley =
+            painter.layout_no_wrap(s.name.clone(), FontId::proportional(style.tick_size), style.text);
+        let x = rect.right() - 10.0 - galley.size().x;
+        painter.rect_filled(
+            Rect::from_min_size(pos2(x - 30.0, y), vec2(galley.size().x + 34.0, galley.size().y)),
+            2.0,
+            Color32::from_rgba_unmultiplied(255, 255, 255, 220),
+        );
+        painter.line_segment(
+            [pos2(x - 26.0, y + galley.size().y / 2.0), pos2(x - 6.0, y + galley.size().y / 2.0)],
+            Stroke::new(2.5, color),
+        );
+        painter.galley(pos2(x, y), galley, style.text);
+        y += style.tick_size + 6.0;
+    }
+}
+
+/// Frame and ticks of a chart; logarithmic axes are labelled at powers of ten.
+fn draw_chart_axes(painter: &egui::Painter, axes: &Axes, chart: &LineChart, style: &PlotStyle) {
+    let stroke = Stroke::new(1.0, style.axis);
+    painter.rect_stroke(axes.rect, 0.0, stroke, egui::StrokeKind::Middle);
+    let font = FontId::proportional(style.tick_size);
+    let ticks = |lo: f64, hi: f64, log: bool, count: usize| -> Vec<(f64, String)> {
+        if log {
+            let (a, b) = (lo.ceil() as i32, hi.floor() as i32);
+            let step = ((b - a) / count as i32).max(1);
+            (a..=b).step_by(step as usize).map(|e| (e as f64, format!("1e{e}"))).collect()
+        } else {
+            super::plot::nice_ticks(lo, hi, count)
+                .into_iter()
+                .map(|t| (t, super::plot::format_tick(t)))
+                .collect()
+        }
+    };
+    for (t, label) in ticks(axes.x.0, axes.x.1, chart.log_x, 6) {
+        let p = axes.to_screen(t, axes.y.0);
+        painter.line_segment([p, p + vec2(0.0, 5.0)], stroke);
+        painter.text(p + vec2(0.0, 7.0), Align2::CENTER_TOP, label, font.clone(), style.text);
+    }
+    for (t, label) in ticks(axes.y.0, axes.y.1, chart.log_y, 5) {
+        let p = axes.to_screen(axes.x.0, t);
+        painter.line_segment([p, p - vec2(5.0, 0.0)], stroke);
+        painter.text(p - vec2(7.0, 0.0), Align2::RIGHT_CENTER, label, font.clone(), style.text);
+    }
+    let label = FontId::proportional(style.label_size);
+    painter.text(
+        pos2(axes.rect.center().x, axes.rect.bottom() + style.tick_size + 12.0),
+        Align2::CENTER_TOP,
+        &chart.x_label,
+        label.clone(),
+        style.text,
+    );
+    painter.text(
+        axes.rect.left_top() - vec2(0.0, 6.0),
+        Align2::LEFT_BOTTOM,
+        &chart.y_label,
+        label,
+        style.text,
+    );
 }

@@ -140,7 +140,7 @@ impl Accumulator {
         let mut top: Vec<f64> = self.top_block_maxima.iter().map(|r| f64::from_bits(r.0)).collect();
         top.sort_by(|a, b| b.total_cmp(a));
         let threshold = top[k - 1];
-        if !(threshold > 0.0) {
+        if threshold.is_nan() || threshold <= 0.0 {
             return None;
         }
         let sum: f64 = top[..k - 1].iter().map(|m| (m / threshold).ln()).sum();

@@ -169,11 +169,18 @@ impl Method {
                      let x = f32({a:?}) + width * q.x;\n    var out: PointValue;\n    out.value = width * {f}(x);\n    \
                      out.weight = q.y;\n    return out;\n"
                 ),
-                IntegrationDomain::Cube { dim } => format!(
-                    "    var out: PointValue;\n    out.value = 1.0;\n    out.weight = 1.0;\n    \
-                     for (var d = 0u; d < {dim}u; d++) {{\n        let q = quadrature_node(index.x, d);\n        \
-                     out.value *= {f}(q.x);\n        out.weight *= q.y;\n    }}\n    return out;\n"
-                ),
+                // One line per dimension, with literal dimensions the driver can fold.
+                IntegrationDomain::Cube { dim } => {
+                    let mut body = String::from(
+                        "    var out: PointValue;\n    out.value = 1.0;\n    out.weight = 1.0;\n",
+                    );
+                    for d in 0..dim {
+                        body += &format!(
+                            "    let q{d} = quadrature_node(index.x, {d}u);\n    out.value *= {f}(q{d}.x);\n    out.weight *= q{d}.y;\n"
+                        );
+                    }
+                    body + "    return out;\n"
+                }
                 IntegrationDomain::Hemisphere => unreachable!("rejected in Method::new"),
             };
             return format!("fn point_value(index: vec2<u32>) -> PointValue {{\n{body}}}\n");
@@ -181,10 +188,11 @@ impl Method {
         let Some(warp) = &self.pdf else {
             let IntegrationDomain::Cube { dim } = domain else { unreachable!("only cubes go without a pdf") };
             let sample = self.sampler.wgsl_fn();
+            let factors: String =
+                (0..dim).map(|d| format!("    f *= {f}({sample}(index, {d}u, cfg));\n")).collect();
             return format!(
-                "fn point_value(index: vec2<u32>) -> PointValue {{\n    let cfg = params.sampler;\n    var f = 1.0;\n    \
-                 for (var d = 0u; d < {dim}u; d++) {{\n        f *= {f}({sample}(index, d, cfg));\n    }}\n    \
-                 return mc_value(f, {scale}, true);\n}}\n"
+                "fn point_value(index: vec2<u32>) -> PointValue {{\n    let cfg = params.sampler;\n    var f = 1.0;\n\
+                 {factors}    return mc_value(f, {scale}, true);\n}}\n"
             );
         };
         let (arg, inside) = match domain {

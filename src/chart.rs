@@ -1,0 +1,272 @@
+//! `warpscope chart`: speed against accuracy. Convergence of every method of a scene
+//! (|error| against N and against time, estimate with its interval, efficiency), and the
+//! curse of dimensionality (error against dimension at a fixed budget). Each chart is a
+//! figure drawn like every other, with its data written as CSV beside it.
+
+use crate::figure::Figure;
+use crate::figure::model::{LineChart, Panel, Series};
+use crate::gpu::Gpu;
+use crate::gpu::integration::IntegrationPipeline;
+use crate::integrate::integrand::Integrand;
+use crate::integrate::method::{Estimator, Method};
+use crate::integrate::{DEFAULT_BATCH, integrate_with};
+use crate::sampling::Sampler;
+use crate::scene::{IntegrationSpec, Scene};
+use std::sync::Arc;
+
+/// One integration behind a chart.
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct Run {
+    pub method: String,
+    pub samples: u64,
+    pub seed: u32,
+    pub estimate: f64,
+    pub standard_error: f64,
+    pub absolute_error: f64,
+    pub seconds: f64,
+}
+
+/// N = 2^6, 2^8, ... up to `max` (and `max` itself).
+pub fn sample_counts(max: u64) -> Vec<u64> {
+    let mut counts: Vec<u64> = (6..40).step_by(2).map(|k| 1u64 << k).take_while(|n| *n < max).collect();
+    counts.push(max);
+    counts
+}
+
+/// Runs every method at every N over the scene's seeds (quadrature once: it has no seed).
+pub fn convergence_runs(
+    gpu: &Gpu,
+    spec: &IntegrationSpec,
+    mut progress: impl FnMut(usize, usize),
+) -> anyhow::Result<Vec<Run>> {
+    let counts = sample_counts(spec.samples);
+    let total: usize = spec.methods.iter().map(|m| counts.len() * seeds_for(m, spec.seeds) as usize).sum();
+    let mut runs = Vec::new();
+    for method in &spec.methods {
+        let pipeline = Arc::new(IntegrationPipeline::new(gpu, method)?);
+        for &n in &counts {
+            for seed in 0..seeds_for(method, spec.seeds) {
+                let r = integrate_with(gpu, &pipeline, n, seed, DEFAULT_BATCH, |_, _| {})?;
+                runs.push(Run {
+                    method: method.label(),
+                    samples: r.samples,
+                    seed,
+                    estimate: r.estimate,
+                    standard_error: r.standard_error,
+                    absolute_error: r.absolute_error,
+                    seconds: r.seconds,
+                });
+                progress(runs.len(), total);
+            }
+        }
+    }
+    Ok(runs)
+}
+
+fn seeds_for(method: &Method, seeds: u32) -> u32 {
+    if method.estimator.is_quadrature() { 1 } else { seeds }
+}
+
+/// (N, RMSE over seeds, mean seconds, seed-0 run) per sample count, for one method.
+fn summarise<'a>(runs: &'a [Run], method: &str) -> Vec<(u64, f64, f64, &'a Run)> {
+    let mut counts: Vec<u64> = runs.iter().filter(|r| r.method == method).map(|r| r.samples).collect();
+    counts.dedup();
+    counts
+        .into_iter()
+        .map(|n| {
+            let at: Vec<&Run> = runs.iter().filter(|r| r.method == method && r.samples == n).collect();
+            let rmse = (at.iter().map(|r| r.absolute_error.powi(2)).sum::<f64>() / at.len() as f64).sqrt();
+            let seconds = at.iter().map(|r| r.seconds).sum::<f64>() / at.len() as f64;
+            (n, rmse, seconds, at[0])
+        })
+        .collect()
+}
+
+fn reference_line(name: &str, anchor: (f64, f64), xs: &[f64], power: f64) -> Series {
+    Series {
+        name: name.into(),
+        points: xs.iter().map(|&x| [x, anchor.1 * (x / anchor.0).powf(power)]).collect(),
+        color: None,
+        band: Vec::new(),
+    }
+}
+
+/// The convergence figure of a scene's integration.
+pub fn convergence_figure(scene: &Scene, spec: &IntegrationSpec, runs: &[Run]) -> Figure {
+    let methods: Vec<String> = spec.methods.iter().map(|m| m.label()).collect();
+    let mut by_n = Vec::new();
+    let mut by_time = Vec::new();
+    let mut estimates = Vec::new();
+    let mut efficiency = Vec::new();
+    let mut all_n = Vec::new();
+    for (i, name) in methods.iter().enumerate() {
+        let rows = summarise(runs, name);
+        all_n.extend(rows.iter().map(|r| r.0 as f64));
+        let series =
+            |points: Vec<[f64; 2]>| Series { name: name.clone(), points, color: Some(i), band: Vec::new() };
+        by_n.push(series(rows.iter().map(|r| [r.0 as f64, r.1]).collect()));
+        by_time.push(series(rows.iter().map(|r| [r.2, r.1]).collect()));
+        efficiency.push(series(rows.iter().map(|r| [r.0 as f64, 1.0 / (r.1 * r.1 * r.2)]).collect()));
+        let mut e = series(rows.iter().map(|r| [r.0 as f64, r.3.estimate]).collect());
+        e.band = rows
+            .iter()
+            .map(|r| {
+                [
+                    r.0 as f64,
+                    r.3.estimate - 1.96 * r.3.standard_error,
+                    r.3.estimate + 1.96 * r.3.standard_error,
+                ]
+            })
+            .collect();
+        estimates.push(e);
+    }
+    all_n.sort_by(f64::total_cmp);
+    all_n.dedup();
+    if let Some(anchor) = by_n.first().and_then(|s| s.points.first()).map(|p| (p[0], p[1]))
+        && anchor.1 > 0.0
+    {
+        by_n.push(reference_line("N^-1/2", anchor, &all_n, -0.5));
+        by_n.push(reference_line("N^-1", anchor, &all_n, -1.0));
+    }
+    let reference = spec.integrand.reference();
+    estimates.push(Series {
+        name: format!("exact {reference:.6}"),
+        points: all_n.iter().map(|&n| [n, reference]).collect(),
+        color: None,
+        band: Vec::new(),
+    });
+    let chart = |title: &str, x: &str, y: &str, log_y: bool, series: Vec<Series>| {
+        Panel::Lines(LineChart {
+            title: title.into(),
+            x_label: x.into(),
+            y_label: y.into(),
+            log_x: true,
+            log_y,
+            series,
+        })
+    };
+    let seeds = spec.seeds;
+    Figure {
+        title: scene.title.clone(),
+        caption: scene.caption.clone(),
+        footer: format!(
+            "{} = {}  ·  exact {reference}  ·  RMSE over {seeds} seeds (quadrature: one run)  ·  warpscope {}",
+            spec.integrand.name(),
+            spec.integrand.formula(),
+            crate::VERSION
+        ),
+        warnings: Vec::new(),
+        panels: vec![
+            chart("|error| against N (RMSE)", "N", "RMSE", true, by_n),
+            chart("|error| against time", "seconds per run", "RMSE", true, by_time),
+            chart("estimate and 95% interval (seed 0)", "N", "estimate", false, estimates),
+            chart("efficiency 1 / (MSE x time)", "N", "1/(MSE s)", true, efficiency),
+        ],
+    }
+}
+
+/// Writes runs as CSV.
+pub fn write_runs_csv(path: &std::path::Path, runs: &[Run]) -> anyhow::Result<()> {
+    use anyhow::Context;
+    let mut out = String::from("method,samples,seed,estimate,standard_error,absolute_error,seconds\n");
+    for r in runs {
+        out += &format!(
+            "\"{}\",{},{},{:e},{:e},{:e},{:e}\n",
+            r.method, r.samples, r.seed, r.estimate, r.standard_error, r.absolute_error, r.seconds
+        );
+    }
+    std::fs::write(path, out).with_context(|| format!("cannot write {}", path.display()))
+}
+
+/// Error against dimension at a fixed budget: midpoint grids of floor(B^(1/d))^d points
+/// against B independent and B scrambled-Sobol samples (RMSE over seeds).
+pub fn dimension_runs(
+    gpu: &Gpu,
+    integrand: impl Fn(u32) -> Integrand,
+    max_dim: u32,
+    budget: u64,
+    seeds: u32,
+    mut progress: impl FnMut(u32),
+) -> anyhow::Result<Vec<Run>> {
+    let mut runs = Vec::new();
+    for dim in 1..=max_dim {
+        let f = integrand(dim);
+        let methods = [
+            (Estimator::Midpoint, Sampler::Independent, 1),
+            (Estimator::Uniform, Sampler::Independent, seeds),
+            (Estimator::Uniform, Sampler::Sobol, seeds),
+        ];
+        for (estimator, sampler, seeds) in methods {
+            let method = Method::new(f, estimator, None, sampler, 1.0).map_err(anyhow::Error::msg)?;
+            let pipeline = Arc::new(IntegrationPipeline::new(gpu, &method)?);
+            for seed in 0..seeds {
+                let r = integrate_with(gpu, &pipeline, budget, seed, DEFAULT_BATCH, |_, _| {})?;
+                runs.push(Run {
+                    method: format!("{}|{dim}", method.label()),
+                    samples: r.samples,
+                    seed,
+                    estimate: r.estimate,
+                    standard_error: r.standard_error,
+                    absolute_error: r.absolute_error,
+                    seconds: r.seconds,
+                });
+            }
+        }
+        progress(dim);
+    }
+    Ok(runs)
+}
+
+/// The curse-of-dimensionality figure.
+pub fn dimensions_figure(integrand: Integrand, budget: u64, seeds: u32, runs: &[Run]) -> Figure {
+    let mut names: Vec<String> = Vec::new();
+    for r in runs {
+        let name = r.method.split('|').next().unwrap_or("").to_string();
+        if !names.contains(&name) {
+            names.push(name);
+        }
+    }
+    let series: Vec<Series> = names
+        .iter()
+        .enumerate()
+        .map(|(i, name)| {
+            let mut dims: Vec<u32> = runs
+                .iter()
+                .filter_map(|r| {
+                    r.method.split_once('|').filter(|(n, _)| n == name).and_then(|(_, d)| d.parse().ok())
+                })
+                .collect();
+            dims.dedup();
+            let points = dims
+                .iter()
+                .map(|d| {
+                    let at: Vec<&Run> = runs.iter().filter(|r| r.method == format!("{name}|{d}")).collect();
+                    let rmse =
+                        (at.iter().map(|r| r.absolute_error.powi(2)).sum::<f64>() / at.len() as f64).sqrt();
+                    [*d as f64, rmse]
+                })
+                .collect();
+            Series { name: name.clone(), points, color: Some(i), band: Vec::new() }
+        })
+        .collect();
+    Figure {
+        title: "The curse of dimensionality".into(),
+        caption: format!(
+            "{} at a budget of {budget} points: a grid gets floor(B^(1/d)) points per axis, Monte Carlo keeps N^-1/2 in every dimension",
+            integrand.formula().replace("^2", "^d")
+        ),
+        footer: format!(
+            "RMSE over {seeds} seeds for Monte Carlo and scrambled Sobol; one midpoint grid  ·  warpscope {}",
+            crate::VERSION
+        ),
+        warnings: Vec::new(),
+        panels: vec![Panel::Lines(LineChart {
+            title: "|error| against dimension".into(),
+            x_label: "dimension d".into(),
+            y_label: "RMSE".into(),
+            log_x: false,
+            log_y: true,
+            series,
+        })],
+    }
+}
