@@ -184,3 +184,110 @@ pub fn run(
     }
     Ok(rows)
 }
+
+/// One row of the integration benchmark.
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct IntegrationBenchRow {
+    pub method: String,
+    pub samples: u64,
+    pub gpu_samples_per_s: f64,
+    pub cpu_samples_per_s: f64,
+    pub ratio: f64,
+}
+
+/// The CPU baseline of an integration: rayon over chunks, each with its own SmallRng,
+/// summing f/p in f64, as a Rust user would write it.
+fn cpu_integrate(method: &crate::integrate::method::Method, n: u64) -> f64 {
+    use crate::integrate::integrand::IntegrationDomain;
+    const CHUNK: u64 = 1 << 16;
+    let integrand = method.integrand;
+    let chunks = n.div_ceil(CHUNK);
+    let sum: f64 = (0..chunks)
+        .into_par_iter()
+        .map(|c| {
+            let mut rng = rand::rngs::SmallRng::seed_from_u64(c);
+            let count = CHUNK.min(n - c * CHUNK);
+            let mut sum = 0.0f64;
+            match (integrand.domain(), &method.pdf) {
+                (IntegrationDomain::Interval { a, b }, _) => {
+                    for _ in 0..count {
+                        let x = a + (b - a) * rng.random::<f64>();
+                        sum += (b - a) * integrand.eval(&[x]);
+                    }
+                }
+                (IntegrationDomain::Hemisphere, _) => {
+                    // Malley's method, pdf cos(theta)/pi.
+                    for _ in 0..count {
+                        let [x, y]: [f64; 2] = rand_distr::UnitDisc.sample(&mut rng);
+                        let z = (1.0 - x * x - y * y).max(0.0).sqrt();
+                        if z > 0.0 {
+                            sum += integrand.eval(&[x, y, z]) * std::f64::consts::PI / z;
+                        }
+                    }
+                }
+                (IntegrationDomain::Cube { dim }, _) => {
+                    let mut p = [0.0; 8];
+                    for _ in 0..count {
+                        for v in p.iter_mut().take(dim as usize) {
+                            *v = rng.random::<f64>();
+                        }
+                        sum += integrand.eval(&p);
+                    }
+                }
+            }
+            sum
+        })
+        .sum();
+    sum / n as f64
+}
+
+/// Integration kernels: GPU samples/s (compiled pipeline, best of two runs) against the
+/// rand + rayon baseline in the same run.
+pub fn run_integration(
+    gpu: &Gpu,
+    budget: Duration,
+    mut progress: impl FnMut(&IntegrationBenchRow),
+) -> anyhow::Result<Vec<IntegrationBenchRow>> {
+    use crate::integrate::integrand::Integrand;
+    use crate::integrate::method::{Estimator, Method};
+    let methods = [
+        Method::new(Integrand::QuarterCircle, Estimator::Uniform, None, Sampler::Independent, 1.0),
+        Method::new(Integrand::QuarterCircle, Estimator::Uniform, None, Sampler::Sobol, 1.0),
+        Method::new(
+            Integrand::HemisphereSun,
+            Estimator::Importance,
+            Some(Warp::CosineHemisphere),
+            Sampler::Independent,
+            1.0,
+        ),
+        Method::new(Integrand::ProductCos { dim: 4 }, Estimator::Uniform, None, Sampler::Independent, 1.0),
+    ];
+    let mut rows = Vec::new();
+    for method in methods {
+        let method = method.map_err(anyhow::Error::msg)?;
+        let pipeline = std::sync::Arc::new(crate::gpu::integration::IntegrationPipeline::new(gpu, &method)?);
+        // Size the run to about the time budget from a first measurement.
+        let probe = crate::integrate::integrate_with(gpu, &pipeline, 1 << 24, 0, 1 << 24, |_, _| {})?;
+        let n = ((probe.samples_per_second * budget.as_secs_f64()) as u64).clamp(1 << 24, 1 << 34);
+        let mut gpu_rate: f64 = 0.0;
+        for seed in 0..2 {
+            let r = crate::integrate::integrate_with(gpu, &pipeline, n, seed, 1 << 28, |_, _| {})?;
+            gpu_rate = gpu_rate.max(r.samples_per_second);
+        }
+        let cpu_n = 1u64 << 24;
+        let seconds = best_time(budget, || {
+            std::hint::black_box(cpu_integrate(&method, cpu_n));
+        });
+        let cpu_rate = cpu_n as f64 / seconds;
+        let row = IntegrationBenchRow {
+            method: format!("{} / {}", method.integrand.name(), method.label()),
+            samples: n,
+            gpu_samples_per_s: gpu_rate,
+            cpu_samples_per_s: cpu_rate,
+            ratio: gpu_rate / cpu_rate,
+        };
+        progress(&row);
+        rows.push(row);
+    }
+    Ok(rows)
+}

@@ -593,11 +593,22 @@ fn bench(args: BenchArgs) -> anyhow::Result<ExitCode> {
             );
         }
     })?;
+    if !args.json {
+        println!("\nintegration kernels (sum of f/p, nothing written per sample):");
+        println!("{:<58} {:>12} {:>12} {:>9}", "integrand / method", "GPU samp/s", "CPU samp/s", "GPU/CPU");
+    }
+    let integration = warpscope::bench::run_integration(&gpu, budget, |r| {
+        if !args.json {
+            println!(
+                "{:<58} {:>12.3e} {:>12.3e} {:>8.2}x",
+                r.method, r.gpu_samples_per_s, r.cpu_samples_per_s, r.ratio
+            );
+        }
+    })?;
     if args.json {
-        println!(
-            "{}",
-            serde_json::to_string_pretty(&serde_json::json!({ "adapter": gpu.describe(), "rows": rows }))?
-        );
+        let json =
+            serde_json::json!({ "adapter": gpu.describe(), "warps": rows, "integration": integration });
+        println!("{}", serde_json::to_string_pretty(&json)?);
     }
     Ok(ExitCode::SUCCESS)
 }
