@@ -1,6 +1,7 @@
 //! warpscope: see and measure Monte Carlo sampling. Canonical random numbers are warped
 //! through inverse CDFs on the GPU, validated statistically, drawn and exported.
 
+pub mod app;
 pub mod bench;
 pub mod chart;
 pub mod check;

@@ -27,6 +27,10 @@ struct Cli {
 enum Command {
     /// Draw samples from a distribution or a scene and write them as .npy or .csv.
     Sample(SampleArgs),
+    /// Open the window on a scene: a panel steering every parameter, live GPU views.
+    Window(WindowArgs),
+    /// Lecture mode: a deck of scenes, full screen, stepped with the keyboard.
+    Present(PresentArgs),
     /// Render a scene's figure to PNG (a scene file, or a built-in scene's name).
     Render(RenderArgs),
     /// Estimate an integral on the GPU, with its error bar and diagnostics.
@@ -67,6 +71,39 @@ struct SampleArgs {
     /// Output file: .npy or .csv.
     #[arg(long, short = 'o')]
     out: PathBuf,
+}
+
+#[derive(clap::Args)]
+struct WindowArgs {
+    /// Scene file (.toml) or built-in scene name.
+    #[arg(default_value = "exponential")]
+    scene: String,
+    /// UI scale factor.
+    #[arg(long, default_value_t = 1.0)]
+    scale: f32,
+    /// Quit after this many frames and print the frame rate (a timing mode).
+    #[arg(long)]
+    frames: Option<u32>,
+    /// Samples to draw (overrides the scene).
+    #[arg(long, short = 'n', value_parser = parse_count)]
+    n: Option<u64>,
+    /// Save a screenshot of the window to this PNG (then quit, after --frames if given).
+    #[arg(long)]
+    screenshot: Option<PathBuf>,
+}
+
+#[derive(clap::Args)]
+struct PresentArgs {
+    /// Deck file (.toml); the built-in lecture deck when omitted.
+    deck: Option<String>,
+    /// A window instead of full screen.
+    #[arg(long)]
+    windowed: bool,
+    /// Type scale for the projector.
+    #[arg(long, default_value_t = 1.5)]
+    scale: f32,
+    #[arg(long)]
+    frames: Option<u32>,
 }
 
 #[derive(clap::Args)]
@@ -228,6 +265,8 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
         None => default_scene(),
         Some(Command::Sample(args)) => sample(args),
         Some(Command::Render(args)) => render(args),
+        Some(Command::Window(args)) => window(args),
+        Some(Command::Present(args)) => present(args),
         Some(Command::Check(args)) => check(args),
         Some(Command::Integrate(args)) => integrate(args),
         Some(Command::Chart(chart)) => chart_command(chart),
@@ -264,8 +303,70 @@ fn sample(args: SampleArgs) -> anyhow::Result<ExitCode> {
     Ok(ExitCode::SUCCESS)
 }
 
-/// With no command: render the default scene and say where it went.
+fn has_display() -> bool {
+    std::env::var_os("DISPLAY").is_some() || std::env::var_os("WAYLAND_DISPLAY").is_some()
+}
+
+fn check_scale(scale: f32) -> anyhow::Result<()> {
+    if !(0.25..=8.0).contains(&scale) {
+        bail!("--scale must be from 0.25 to 8");
+    }
+    Ok(())
+}
+
+fn window(args: WindowArgs) -> anyhow::Result<ExitCode> {
+    check_scale(args.scale)?;
+    Scene::load(&args.scene)?;
+    if !has_display() {
+        bail!(
+            "no display (DISPLAY and WAYLAND_DISPLAY are unset): use `warpscope render` for figures, or run under Xvfb"
+        );
+    }
+    warpscope::app::run(
+        warpscope::app::Options {
+            scene: args.scene,
+            deck: None,
+            scale: args.scale,
+            frames: args.frames.or(args.screenshot.as_ref().map(|_| 10)),
+            n: args.n,
+            screenshot: args.screenshot,
+        },
+        false,
+    )?;
+    Ok(ExitCode::SUCCESS)
+}
+
+fn present(args: PresentArgs) -> anyhow::Result<ExitCode> {
+    check_scale(args.scale)?;
+    let deck = warpscope::app::deck::Deck::load(args.deck.as_deref()).map_err(anyhow::Error::msg)?;
+    if !has_display() {
+        bail!("no display (DISPLAY and WAYLAND_DISPLAY are unset): lecture mode needs a screen");
+    }
+    let options = warpscope::app::Options {
+        scene: deck.slides[0].scene.clone(),
+        deck: Some(deck),
+        scale: args.scale,
+        frames: args.frames,
+        n: None,
+        screenshot: None,
+    };
+    warpscope::app::run(options, !args.windowed)?;
+    Ok(ExitCode::SUCCESS)
+}
+
+/// With no command: the window on the default scene where there is a display; otherwise
+/// render the default scene to a PNG and say where it went.
 fn default_scene() -> anyhow::Result<ExitCode> {
+    if has_display() {
+        return window(WindowArgs {
+            scene: warpscope::scene::DEFAULT_SCENE.into(),
+            scale: 1.0,
+            frames: None,
+            n: None,
+            screenshot: None,
+        });
+    }
+    eprintln!("no display: rendering the default scene instead of opening the window");
     let out = PathBuf::from("warpscope-default.png");
     render(RenderArgs {
         scene: warpscope::scene::DEFAULT_SCENE.into(),

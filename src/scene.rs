@@ -26,6 +26,7 @@ pub const BUILTIN_SCENES: &[(&str, &str)] = &[
     ("importance", include_str!("../assets/scenes/importance.toml")),
     ("hard-shadow", include_str!("../assets/scenes/hard-shadow.toml")),
     ("importance-1d", include_str!("../assets/scenes/importance-1d.toml")),
+    ("curse", include_str!("../assets/scenes/curse.toml")),
 ];
 
 /// The scene `cargo run --release` shows.

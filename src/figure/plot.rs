@@ -117,6 +117,24 @@ impl PlotStyle {
     }
 }
 
+impl PlotStyle {
+    /// Dark style for the window and dim rooms.
+    pub fn dark() -> PlotStyle {
+        PlotStyle {
+            background: Color32::from_gray(18),
+            text: Color32::from_gray(230),
+            axis: Color32::from_gray(170),
+            bar: Color32::from_rgb(70, 110, 170),
+            curve: Color32::from_rgb(255, 120, 90),
+            points: Color32::from_rgba_unmultiplied(120, 190, 255, 150),
+            warning: Color32::from_rgb(255, 110, 110),
+            title_size: 26.0,
+            label_size: 15.0,
+            tick_size: 13.0,
+        }
+    }
+}
+
 /// About `count` round tick positions covering [lo, hi].
 pub fn nice_ticks(lo: f64, hi: f64, count: usize) -> Vec<f64> {
     let span = hi - lo;

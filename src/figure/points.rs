@@ -93,6 +93,11 @@ impl PointCloudResources {
         Ok(Self { pipeline, layout, slots: Vec::new() })
     }
 
+    /// Forgets every view (their buffers are released with them).
+    pub fn clear_views(&mut self) {
+        self.slots.clear();
+    }
+
     /// Adds a view of `samples` (a buffer of vec4 samples); returns its slot for callbacks.
     pub fn add_view(&mut self, gpu: &Gpu, samples: &wgpu::Buffer) -> usize {
         let uniforms = gpu.device.create_buffer(&wgpu::BufferDescriptor {

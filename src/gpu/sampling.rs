@@ -23,6 +23,8 @@ pub const WORKGROUP_SIZE: u32 = 256;
 pub const SAMPLES_PER_INVOCATION: u32 = 8;
 /// Bytes per sample in the output buffer: vec4<f32>.
 pub const SAMPLE_BYTES: u64 = 16;
+/// Sample offsets into a buffer are multiples of this (256-byte binding alignment).
+pub const OFFSET_ALIGNMENT: u32 = 16;
 
 /// Samples first..first + count of an N = `total` sample run (grid, stratified and Latin
 /// hypercube points depend on N), drawn with `seed`.
@@ -118,8 +120,22 @@ impl SamplePipeline {
     /// Records one dispatch writing samples first..first+count of an N-sample run into `out`.
     /// The parameters are written at once, so submit before the next call.
     pub fn encode(&self, gpu: &Gpu, encoder: &mut wgpu::CommandEncoder, out: &SampleBuffer, batch: Batch) {
+        self.encode_at(gpu, encoder, out, 0, batch);
+    }
+
+    /// As [`SamplePipeline::encode`], writing from sample `offset` of `out` on; the offset
+    /// must be a multiple of [`OFFSET_ALIGNMENT`] samples.
+    pub fn encode_at(
+        &self,
+        gpu: &Gpu,
+        encoder: &mut wgpu::CommandEncoder,
+        out: &SampleBuffer,
+        offset: u32,
+        batch: Batch,
+    ) {
         let Batch { first, count, total, seed } = batch;
-        assert!(count <= out.capacity, "batch larger than its buffer");
+        assert!(offset.is_multiple_of(OFFSET_ALIGNMENT), "sample offset not aligned");
+        assert!(offset as u64 + count as u64 <= out.capacity as u64, "batch larger than its buffer");
         let params = SampleParams {
             sampler: SamplerConfig::new(seed, total, self.warp.canonical_dims()),
             first_index: crate::sampling::rng::split_index(first),
@@ -133,7 +149,14 @@ impl SamplePipeline {
             layout: &self.pipeline.get_bind_group_layout(0),
             entries: &[
                 wgpu::BindGroupEntry { binding: 0, resource: self.params.as_entire_binding() },
-                wgpu::BindGroupEntry { binding: 1, resource: out.buffer.as_entire_binding() },
+                wgpu::BindGroupEntry {
+                    binding: 1,
+                    resource: wgpu::BindingResource::Buffer(wgpu::BufferBinding {
+                        buffer: &out.buffer,
+                        offset: offset as u64 * SAMPLE_BYTES,
+                        size: std::num::NonZeroU64::new(count.max(1) as u64 * SAMPLE_BYTES),
+                    }),
+                },
                 wgpu::BindGroupEntry { binding: 2, resource: self.table.as_entire_binding() },
             ],
         });

@@ -1,0 +1,242 @@
+//! The side panel: every parameter of the current scene, as plain state and a `controls_ui`
+//! function over it (so it runs headless in tests). Invalid values show their reason beside
+//! the field and leave the last valid scene in place.
+
+use crate::sampling::Sampler;
+use crate::scene::{BUILTIN_SCENES, Scene, View};
+use crate::warp::{Warp, distribution_specs};
+use serde::{Deserialize, Serialize};
+
+/// What the user has set; saved between runs.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct Controls {
+    /// Built-in scene name or scene file path last loaded.
+    pub scene: String,
+    pub distribution: String,
+    /// (name, typed text) for each parameter of the distribution.
+    pub params: Vec<(String, String)>,
+    pub sampler: Sampler,
+    pub n: u64,
+    pub seed: u32,
+    pub views: Vec<String>,
+    pub progressive: bool,
+    /// Samples added per frame while progressive.
+    pub rate: u64,
+    pub dark: bool,
+}
+
+/// What a frame of the panel asks the app to do.
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct PanelActions {
+    /// The sampled scene changed: restart sampling.
+    pub restart: bool,
+    pub export_png: bool,
+    pub export_npy: bool,
+    /// A scene to load (its name or path).
+    pub load: Option<String>,
+}
+
+/// Largest N the window samples.
+pub const MAX_WINDOW_SAMPLES: u64 = 1 << 22;
+
+impl Controls {
+    pub fn from_scene(scene: &Scene, source: &str) -> Controls {
+        let (distribution, params) = warp_fields(&scene.warp);
+        Controls {
+            scene: source.to_string(),
+            distribution,
+            params,
+            sampler: scene.sampler,
+            n: scene.n.min(MAX_WINDOW_SAMPLES),
+            seed: scene.seed,
+            views: scene.views.iter().map(|v| v.name().to_string()).collect(),
+            progressive: true,
+            rate: 50_000,
+            dark: false,
+        }
+    }
+
+    /// The warp the fields describe, or why they do not.
+    pub fn warp(&self) -> Result<Warp, String> {
+        let pairs: Vec<String> = self
+            .params
+            .iter()
+            .filter(|(_, v)| !v.trim().is_empty())
+            .map(|(k, v)| format!("{k}={}", v.trim()))
+            .collect();
+        Warp::from_cli(&self.distribution, &pairs).map_err(|e| e.to_string())
+    }
+
+    /// The reason a single field is invalid, if it is the one the warp rejects.
+    pub fn field_error(&self, name: &str) -> Option<String> {
+        let err = self.warp().err()?;
+        err.contains(&format!("'{name}'")).then_some(err)
+    }
+
+    /// The scene these controls describe, when they are valid.
+    pub fn scene(&self, base: &Scene) -> Result<Scene, String> {
+        let warp = self.warp()?;
+        let mut scene = base.clone();
+        let views: Vec<View> = View::ALL
+            .into_iter()
+            .filter(|v| self.views.iter().any(|n| n == v.name()))
+            .filter(|v| view_fits(*v, &warp))
+            .collect();
+        scene.views = if views.is_empty() {
+            vec![if warp.is_1d() { View::Histogram } else { View::Points }]
+        } else {
+            views
+        };
+        scene.warp = warp;
+        scene.sampler = self.sampler;
+        scene.n = self.n.clamp(1, MAX_WINDOW_SAMPLES);
+        scene.seed = self.seed;
+        Ok(scene)
+    }
+}
+
+/// Whether a view can draw a warp.
+pub fn view_fits(view: View, warp: &Warp) -> bool {
+    match view {
+        View::Histogram | View::Histograms => warp.is_1d(),
+        View::Grid => warp.dims() < 3,
+        View::Points => true,
+    }
+}
+
+/// The distribution name and typed parameter fields of a warp.
+pub fn warp_fields(warp: &Warp) -> (String, Vec<(String, String)>) {
+    let name = warp.name().to_string();
+    let specs = distribution_specs();
+    let spec = specs.iter().find(|(n, _, _)| *n == name).map(|(_, _, p)| p.clone()).unwrap_or_default();
+    let value = |p: &str| -> String {
+        match (warp, p) {
+            (Warp::Uniform { a, .. }, "a")
+            | (Warp::Linear { a, .. }, "a")
+            | (Warp::Tabulated { a, .. }, "a") => a.to_string(),
+            (Warp::Uniform { b, .. }, "b")
+            | (Warp::Linear { b, .. }, "b")
+            | (Warp::Tabulated { b, .. }, "b") => b.to_string(),
+            (Warp::Exponential { lambda }, "lambda") => lambda.to_string(),
+            (Warp::Linear { normalized, .. }, "normalized") => normalized.to_string(),
+            (Warp::Discrete { weights, .. }, "weights") => {
+                weights.iter().map(|w| w.to_string()).collect::<Vec<_>>().join(",")
+            }
+            (Warp::Discrete { first, .. }, "first") => first.to_string(),
+            (Warp::Tabulated { function, .. }, "function") => function.name().to_string(),
+            (Warp::Tabulated { bins, .. }, "bins") => bins.to_string(),
+            (Warp::Product(x, _), "x") => x.name().to_string(),
+            (Warp::Product(_, y), "y") => y.name().to_string(),
+            _ => String::new(),
+        }
+    };
+    (name, spec.iter().map(|p| (p.name.to_string(), value(p.name))).collect())
+}
+
+/// Fields for a newly picked distribution: its parameters, empty (defaults apply).
+fn default_fields(distribution: &str) -> Vec<(String, String)> {
+    distribution_specs()
+        .into_iter()
+        .find(|(n, _, _)| *n == distribution)
+        .map(|(_, _, p)| p.iter().map(|p| (p.name.to_string(), String::new())).collect())
+        .unwrap_or_default()
+}
+
+/// The side panel. Returns what the app must do.
+pub fn controls_ui(ui: &mut egui::Ui, c: &mut Controls) -> PanelActions {
+    let mut actions = PanelActions::default();
+    ui.heading("warpscope");
+    ui.add_space(4.0);
+    egui::ComboBox::from_label("scene").selected_text(&c.scene).show_ui(ui, |ui| {
+        for (name, _) in BUILTIN_SCENES {
+            if ui.selectable_label(c.scene == *name, *name).clicked() {
+                actions.load = Some(name.to_string());
+            }
+        }
+    });
+    ui.separator();
+    let before = c.warp().ok();
+    let mut distribution = c.distribution.clone();
+    egui::ComboBox::from_label("distribution").selected_text(&distribution).show_ui(ui, |ui| {
+        for (name, about, _) in distribution_specs() {
+            ui.selectable_value(&mut distribution, name.to_string(), name).on_hover_text(about);
+        }
+    });
+    if distribution != c.distribution {
+        c.distribution = distribution;
+        c.params = default_fields(&c.distribution);
+    }
+    let specs = distribution_specs();
+    let spec =
+        specs.iter().find(|(n, _, _)| *n == c.distribution).map(|(_, _, p)| p.clone()).unwrap_or_default();
+    for (name, text) in c.params.iter_mut() {
+        ui.horizontal(|ui| {
+            let label = ui.label(name.as_str());
+            let hint = spec.iter().find(|p| p.name == name).map(|p| format!("{} ({})", p.default, p.range));
+            ui.add(egui::TextEdit::singleline(text).hint_text(hint.unwrap_or_default()).desired_width(110.0))
+                .labelled_by(label.id);
+        });
+    }
+    match c.warp() {
+        Ok(_) => {}
+        Err(reason) => {
+            ui.colored_label(egui::Color32::from_rgb(200, 30, 30), format!("invalid: {reason}"));
+        }
+    }
+    if c.warp().ok() != before && c.warp().is_ok() {
+        actions.restart = true;
+    }
+    ui.separator();
+    let sampler = c.sampler;
+    egui::ComboBox::from_label("sampler").selected_text(c.sampler.name()).show_ui(ui, |ui| {
+        for s in Sampler::ALL {
+            ui.selectable_value(&mut c.sampler, s, s.name());
+        }
+    });
+    let (n, seed) = (c.n, c.seed);
+    ui.horizontal(|ui| {
+        let label = ui.label("N");
+        ui.add(egui::DragValue::new(&mut c.n).range(1..=MAX_WINDOW_SAMPLES).speed(100.0))
+            .labelled_by(label.id);
+    });
+    ui.horizontal(|ui| {
+        let label = ui.label("seed");
+        ui.add(egui::DragValue::new(&mut c.seed)).labelled_by(label.id);
+    });
+    if c.sampler != sampler || c.n != n || c.seed != seed {
+        actions.restart = true;
+    }
+    ui.checkbox(&mut c.progressive, "progressive");
+    ui.horizontal(|ui| {
+        let label = ui.label("samples per frame");
+        ui.add(egui::DragValue::new(&mut c.rate).range(1000..=4_000_000).speed(1000.0)).labelled_by(label.id);
+    });
+    ui.separator();
+    ui.label("views");
+    let warp = c.warp().ok();
+    for view in View::ALL {
+        let fits = warp.as_ref().is_some_and(|w| view_fits(view, w));
+        let mut on = c.views.iter().any(|v| v == view.name());
+        if ui.add_enabled(fits, egui::Checkbox::new(&mut on, view.name())).changed() {
+            c.views.retain(|v| v != view.name());
+            if on {
+                c.views.push(view.name().to_string());
+            }
+            actions.restart = true;
+        }
+    }
+    ui.separator();
+    ui.horizontal(|ui| {
+        if ui.button("reset").clicked() {
+            actions.load = Some(c.scene.clone());
+        }
+        if ui.button("export PNG").clicked() {
+            actions.export_png = true;
+        }
+        if ui.button("export .npy").clicked() {
+            actions.export_npy = true;
+        }
+    });
+    ui.checkbox(&mut c.dark, "dark theme");
+    actions
+}

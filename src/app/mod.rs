@@ -1,0 +1,429 @@
+//! The desktop window and lecture mode: an egui side panel steering the scene, the figure
+//! drawn live from the GPU sample buffer, and a deck stepped with presentation keys.
+
+pub mod controls;
+pub mod deck;
+
+use crate::figure::Figure;
+use crate::figure::model::Panel;
+use crate::figure::plot::PlotStyle;
+use crate::figure::points::PointCloudResources;
+use crate::figure::view::figure_ui;
+use crate::gpu::Gpu;
+use crate::gpu::sampling::{Batch, OFFSET_ALIGNMENT, SAMPLE_BYTES, SampleBuffer, SamplePipeline};
+use crate::scene::Scene;
+use controls::{Controls, PanelActions, controls_ui};
+use deck::{Deck, DeckState, SHORTCUTS};
+
+/// How the window was started.
+#[derive(Clone, Debug)]
+pub struct Options {
+    pub scene: String,
+    pub deck: Option<Deck>,
+    pub scale: f32,
+    /// Quit after this many frames and print the frame rate.
+    pub frames: Option<u32>,
+    /// Override the sample count (for timing runs).
+    pub n: Option<u64>,
+    /// Save a screenshot of the window here (after a few frames) before quitting.
+    pub screenshot: Option<std::path::PathBuf>,
+}
+
+/// A screenshot on its way from the renderer.
+type PendingShot = std::sync::Arc<std::sync::Mutex<Option<std::sync::Arc<egui::ColorImage>>>>;
+
+/// The sampled state of the current scene: the GPU buffer the points are drawn from and a
+/// CPU copy for the histograms and statistics.
+struct Live {
+    scene: Scene,
+    pipeline: SamplePipeline,
+    buffer: SampleBuffer,
+    count: u32,
+    cpu: Vec<[f32; 4]>,
+    figure: Figure,
+    slots: Vec<usize>,
+    stale_frames: u32,
+}
+
+pub struct WarpscopeApp {
+    gpu: Gpu,
+    controls: Controls,
+    base: Scene,
+    live: Option<Live>,
+    deck: Option<(Deck, DeckState)>,
+    options: Options,
+    status: String,
+    frame: u32,
+    started: Option<std::time::Instant>,
+    shot: PendingShot,
+    shot_saved: bool,
+    reported: bool,
+}
+
+const STORAGE_KEY: &str = "warpscope-controls";
+
+impl WarpscopeApp {
+    pub fn new(cc: &eframe::CreationContext<'_>, options: Options) -> anyhow::Result<WarpscopeApp> {
+        let rs = cc
+            .wgpu_render_state
+            .as_ref()
+            .ok_or_else(|| anyhow::anyhow!("the window needs the wgpu renderer"))?;
+        let gpu = Gpu {
+            device: rs.device.clone(),
+            queue: rs.queue.clone(),
+            info: rs.adapter.get_info(),
+            limits: rs.device.limits(),
+        };
+        let points = PointCloudResources::new(&gpu, rs.target_format)?;
+        rs.renderer.write().callback_resources.insert(points);
+        cc.egui_ctx.set_zoom_factor(options.scale);
+        let deck = options.deck.clone().map(|d| {
+            let state = DeckState::new(d.slides.len());
+            (d, state)
+        });
+        let first = deck.as_ref().map_or(options.scene.clone(), |(d, _)| d.slides[0].scene.clone());
+        let base = Scene::load(&first)?;
+        // Settings persist between runs of the window (not of a deck, which sets its own).
+        let saved: Option<Controls> = if deck.is_none() {
+            cc.storage.and_then(|s| eframe::get_value(s, STORAGE_KEY)).filter(|c: &Controls| c.scene == first)
+        } else {
+            None
+        };
+        let mut controls = saved.unwrap_or_else(|| Controls::from_scene(&base, &first));
+        if let Some(n) = options.n {
+            controls.n = n.min(controls::MAX_WINDOW_SAMPLES);
+        }
+        let mut app = WarpscopeApp {
+            gpu,
+            controls,
+            base,
+            live: None,
+            deck,
+            options,
+            status: String::new(),
+            frame: 0,
+            started: None,
+            shot: Default::default(),
+            shot_saved: false,
+            reported: false,
+        };
+        app.restart(rs);
+        Ok(app)
+    }
+
+    fn load(&mut self, source: &str, rs: &egui_wgpu::RenderState) {
+        match Scene::load(source) {
+            Ok(scene) => {
+                let rate = self.controls.rate;
+                let dark = self.controls.dark;
+                self.controls = Controls::from_scene(&scene, source);
+                self.controls.rate = rate;
+                self.controls.dark = dark;
+                if let Some(n) = self.options.n {
+                    self.controls.n = n.min(controls::MAX_WINDOW_SAMPLES);
+                }
+                self.base = scene;
+                self.restart(rs);
+            }
+            Err(e) => self.status = e.to_string(),
+        }
+    }
+
+    /// Starts sampling the scene the controls describe from sample 0.
+    fn restart(&mut self, rs: &egui_wgpu::RenderState) {
+        let scene = match self.controls.scene(&self.base) {
+            Ok(s) => s,
+            Err(e) => {
+                self.status = e;
+                return;
+            }
+        };
+        let result = (|| -> anyhow::Result<Live> {
+            let pipeline = SamplePipeline::new(&self.gpu, &scene.warp, scene.sampler)?;
+            let buffer = SampleBuffer::new(&self.gpu, scene.n as u32);
+            let (figure, _) = Figure::new(&scene, &[], "");
+            let mut renderer = rs.renderer.write();
+            let points =
+                renderer.callback_resources.get_mut::<PointCloudResources>().expect("inserted at start");
+            points.clear_views();
+            let views = figure.panels.iter().filter(|p| matches!(p, Panel::Points(_))).count();
+            let slots = (0..views).map(|_| points.add_view(&self.gpu, &buffer.buffer)).collect();
+            Ok(Live { scene, pipeline, buffer, count: 0, cpu: Vec::new(), figure, slots, stale_frames: 0 })
+        })();
+        match result {
+            Ok(live) => {
+                self.live = Some(live);
+                self.status.clear();
+            }
+            Err(e) => self.status = format!("{e:#}"),
+        }
+    }
+
+    /// Adds this frame's batch of samples; returns whether sampling goes on.
+    fn step(&mut self, speed: f32, paused: bool) -> bool {
+        let Some(live) = self.live.as_mut() else { return false };
+        let n = live.scene.n as u32;
+        if live.count >= n {
+            return false;
+        }
+        if paused {
+            return true;
+        }
+        let rate = if self.controls.progressive { (self.controls.rate as f32 * speed) as u32 } else { n };
+        let batch = rate.max(OFFSET_ALIGNMENT).min(n - live.count);
+        let batch = if live.count + batch < n { batch / OFFSET_ALIGNMENT * OFFSET_ALIGNMENT } else { batch };
+        let gpu = &self.gpu;
+        let first = live.count;
+        let done = gpu.checked(|| {
+            let mut encoder = gpu.device.create_command_encoder(&Default::default());
+            live.pipeline.encode_at(
+                gpu,
+                &mut encoder,
+                &live.buffer,
+                first,
+                Batch { first: first as u64, count: batch, total: n as u64, seed: live.scene.seed },
+            );
+            gpu.queue.submit([encoder.finish()]);
+        });
+        if let Err(e) = done {
+            self.status = e.to_string();
+            return false;
+        }
+        // The CPU copy feeds histograms and statistics; the points draw from the GPU buffer.
+        match read_range(gpu, &live.buffer.buffer, first, batch) {
+            Ok(values) => live.cpu.extend_from_slice(&values),
+            Err(e) => {
+                self.status = e.to_string();
+                return false;
+            }
+        }
+        live.count += batch;
+        live.stale_frames += 1;
+        if live.stale_frames >= 10 || live.count == n {
+            live.figure = Figure::new(&live.scene, &live.cpu, "").0;
+            live.stale_frames = 0;
+        }
+        for panel in &mut live.figure.panels {
+            if let Panel::Points(p) = panel {
+                p.count = live.count;
+            }
+        }
+        live.count < n
+    }
+
+    /// Asks for a screenshot at frame 5 and writes it once it arrives.
+    fn screenshot_step(&mut self, ctx: &egui::Context) {
+        let Some(path) = self.options.screenshot.clone() else { return };
+        if self.frame == 5 {
+            let pending = self.shot.clone();
+            ctx.request_screenshot(move |image| {
+                *pending.lock().expect("not poisoned") = Some(image);
+            });
+        }
+        let image = self.shot.lock().expect("not poisoned").take();
+        if let Some(image) = image {
+            let rgba: Vec<u8> = image.pixels.iter().flat_map(|c| c.to_array()).collect();
+            let [w, h] = image.size;
+            let meta = vec![("Software".to_string(), format!("warpscope {}", crate::VERSION))];
+            self.status = match crate::figure::render::write_png(&path, w as u32, h as u32, &rgba, &meta) {
+                Ok(()) => format!("wrote {}", path.display()),
+                Err(e) => format!("screenshot failed: {e:#}"),
+            };
+            eprintln!("{}", self.status);
+            self.shot_saved = true;
+        }
+    }
+
+    fn export(&mut self, png: bool) {
+        let Some(live) = &self.live else { return };
+        let scene = &live.scene;
+        let result = if png {
+            let path = std::path::PathBuf::from(format!("warpscope-{}.png", scene.name));
+            crate::figure::render_scene(&self.gpu, scene, 1600, 900).and_then(|fig| {
+                let meta = crate::figure::render::scene_metadata(scene, &self.gpu.describe());
+                crate::figure::render::write_png(&path, fig.width, fig.height, &fig.rgba, &meta)?;
+                Ok(path)
+            })
+        } else {
+            let path = std::path::PathBuf::from(format!("warpscope-{}.npy", scene.name));
+            crate::export::SampleWriter::create(&path, live.count as u64, scene.warp.dims() as usize)
+                .and_then(|mut w| {
+                    w.write(&live.cpu)?;
+                    w.finish()?;
+                    Ok(path)
+                })
+        };
+        self.status = match result {
+            Ok(path) => format!("wrote {}", path.display()),
+            Err(e) => format!("export failed: {e:#}"),
+        };
+    }
+}
+
+fn read_range(
+    gpu: &Gpu,
+    buffer: &wgpu::Buffer,
+    first: u32,
+    count: u32,
+) -> Result<Vec<[f32; 4]>, crate::gpu::GpuError> {
+    let size = count as u64 * SAMPLE_BYTES;
+    let staging = gpu.device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some("window readback"),
+        size,
+        usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
+        mapped_at_creation: false,
+    });
+    let mut encoder = gpu.device.create_command_encoder(&Default::default());
+    encoder.copy_buffer_to_buffer(buffer, first as u64 * SAMPLE_BYTES, &staging, 0, size);
+    gpu.queue.submit([encoder.finish()]);
+    let bytes = crate::gpu::readback::map_and_read(gpu, &staging)?;
+    Ok(bytemuck::cast_slice(&bytes).to_vec())
+}
+
+/// The help overlay listing the shortcuts.
+pub fn help_ui(ctx: &egui::Context) {
+    egui::Window::new("keyboard")
+        .collapsible(false)
+        .resizable(false)
+        .anchor(egui::Align2::CENTER_CENTER, [0.0, 0.0])
+        .show(ctx, |ui| {
+            egui::Grid::new("shortcuts").striped(true).show(ui, |ui| {
+                for (keys, what) in SHORTCUTS {
+                    ui.strong(*keys);
+                    ui.label(*what);
+                    ui.end_row();
+                }
+            });
+        });
+}
+
+impl eframe::App for WarpscopeApp {
+    fn ui(&mut self, ui: &mut egui::Ui, frame: &mut eframe::Frame) {
+        let ctx = ui.ctx().clone();
+        let Some(rs) = frame.wgpu_render_state().cloned() else { return };
+        self.frame += 1;
+        if self.frame == 2 {
+            self.started = Some(std::time::Instant::now());
+        }
+        self.screenshot_step(&ctx);
+        if let Some(limit) = self.options.frames
+            && self.frame > limit
+            && !self.reported
+        {
+            if let Some(t) = self.started {
+                let seconds = t.elapsed().as_secs_f64();
+                let points = self.live.as_ref().map_or(0, |l| l.count);
+                let size = ctx.content_rect().size() * ctx.pixels_per_point();
+                println!(
+                    "{} frames in {seconds:.3} s: {:.1} frames/s ({points} points, {}x{} pixels)",
+                    limit - 1,
+                    (limit - 1) as f64 / seconds,
+                    size.x.round(),
+                    size.y.round()
+                );
+            }
+            self.reported = true;
+        }
+        if self.reported && (self.options.screenshot.is_none() || self.shot_saved) {
+            ctx.send_viewport_cmd(egui::ViewportCommand::Close);
+        }
+        if ctx.input(|i| i.key_pressed(egui::Key::Escape)) {
+            ctx.send_viewport_cmd(egui::ViewportCommand::Close);
+        }
+        let mut slide = None;
+        let (speed, paused, blank, panel_hidden, help) = match self.deck.as_mut() {
+            Some((deck, state)) => {
+                if ctx.input(|i| state.handle_keys(i)) {
+                    slide = Some(deck.slides[state.index].scene.clone());
+                }
+                (state.speed, state.paused, state.blank, state.panel_hidden, state.help)
+            }
+            None => (1.0, false, false, false, ctx.input(|i| i.key_down(egui::Key::F1))),
+        };
+        if let Some(scene) = slide {
+            self.load(&scene, &rs);
+        }
+        if blank {
+            egui::CentralPanel::default()
+                .frame(egui::Frame::new().fill(egui::Color32::BLACK))
+                .show(ui, |_| {});
+            return;
+        }
+        let mut actions = PanelActions::default();
+        if !panel_hidden {
+            egui::Panel::left("controls").resizable(true).default_size(260.0).show(ui, |ui| {
+                egui::ScrollArea::vertical().show(ui, |ui| {
+                    actions = controls_ui(ui, &mut self.controls);
+                    if !self.status.is_empty() {
+                        ui.separator();
+                        ui.label(&self.status);
+                    }
+                });
+            });
+        }
+        if let Some(source) = actions.load.take() {
+            self.load(&source, &rs);
+        } else if actions.restart {
+            self.restart(&rs);
+        }
+        if actions.export_png {
+            self.export(true);
+        }
+        if actions.export_npy {
+            self.export(false);
+        }
+        let sampling = self.step(speed, paused);
+        let style = if self.controls.dark { PlotStyle::dark() } else { PlotStyle::light() };
+        egui::CentralPanel::default().frame(egui::Frame::new().fill(style.background)).show(ui, |ui| {
+            let rect = ui.max_rect();
+            if let Some(live) = &self.live {
+                let mut figure = live.figure.clone();
+                if let Some((deck, state)) = &self.deck {
+                    let s = &deck.slides[state.index];
+                    figure.title = format!("{}   ({}/{})", s.title, state.index + 1, state.len);
+                    figure.caption = s.caption.clone();
+                }
+                figure_ui(ui, rect, &figure, &style, &live.slots);
+            } else {
+                ui.colored_label(style.warning, &self.status);
+            }
+        });
+        if help {
+            help_ui(&ctx);
+        }
+        if sampling || self.options.frames.is_some() || self.options.screenshot.is_some() {
+            ctx.request_repaint();
+        }
+    }
+
+    fn save(&mut self, storage: &mut dyn eframe::Storage) {
+        if self.deck.is_none() {
+            eframe::set_value(storage, STORAGE_KEY, &self.controls);
+        }
+    }
+}
+
+/// Opens the window (or the full-screen presentation) and runs until it closes.
+pub fn run(options: Options, fullscreen: bool) -> anyhow::Result<()> {
+    let title = match &options.deck {
+        Some(d) => format!("warpscope: {}", d.title),
+        None => "warpscope".to_string(),
+    };
+    let native = eframe::NativeOptions {
+        viewport: egui::ViewportBuilder::default()
+            .with_inner_size([1280.0, 720.0])
+            .with_fullscreen(fullscreen),
+        renderer: eframe::Renderer::Wgpu,
+        ..Default::default()
+    };
+    eframe::run_native(
+        &title,
+        native,
+        Box::new(move |cc| {
+            let app = WarpscopeApp::new(cc, options)
+                .map_err(|e| -> Box<dyn std::error::Error + Send + Sync> { e.into() })?;
+            Ok(Box::new(app))
+        }),
+    )
+    .map_err(|e| anyhow::anyhow!("the window failed: {e}"))
+}

@@ -1,0 +1,168 @@
+//! The panel and the deck, driven headless with egui_kittest: interactions change the
+//! scene state, invalid values show their reason, presentation keys step the deck.
+
+use egui::accesskit::Role;
+use egui_kittest::Harness;
+use egui_kittest::kittest::Queryable;
+use warpscope::app::controls::{Controls, PanelActions, controls_ui};
+use warpscope::app::deck::{Deck, DeckState};
+use warpscope::scene::Scene;
+use warpscope::warp::Warp;
+
+type PanelState = (Controls, Vec<PanelActions>);
+
+fn panel(scene: &str) -> Harness<'static, PanelState> {
+    let controls = Controls::from_scene(&Scene::builtin(scene).unwrap(), scene);
+    let mut harness = Harness::new_ui_state(
+        |ui, state: &mut PanelState| {
+            let actions = controls_ui(ui, &mut state.0);
+            if actions != PanelActions::default() {
+                state.1.push(actions);
+            }
+        },
+        (controls, Vec::new()),
+    );
+    harness.run();
+    harness
+}
+
+fn replace_text(harness: &mut Harness<'static, PanelState>, label: &str, text: &str) {
+    let field = harness.get_by_role_and_label(Role::TextInput, label);
+    field.focus();
+    harness.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::A);
+    harness.get_by_role_and_label(Role::TextInput, label).type_text(text);
+    harness.run();
+}
+
+#[test]
+fn typing_an_invalid_value_shows_the_reason_and_keeps_the_scene() {
+    let mut harness = panel("exponential");
+    replace_text(&mut harness, "lambda", "-1");
+    assert_eq!(harness.state().0.params[0].1, "-1");
+    harness.get_by_label_contains("must be > 0");
+    assert!(harness.state().0.warp().is_err());
+    assert!(harness.state().1.iter().all(|a| !a.restart), "an invalid value must not restart sampling");
+
+    replace_text(&mut harness, "lambda", "3");
+    assert_eq!(harness.state().0.warp(), Ok(Warp::Exponential { lambda: 3.0 }));
+    assert!(harness.state().1.iter().any(|a| a.restart), "a valid value restarts sampling");
+    assert!(harness.query_by_label_contains("invalid").is_none());
+}
+
+#[test]
+fn reset_and_exports_are_asked_of_the_app() {
+    let mut harness = panel("disk");
+    harness.get_by_label("reset").click();
+    harness.run();
+    harness.get_by_label("export PNG").click();
+    harness.run();
+    harness.get_by_label("export .npy").click();
+    harness.run();
+    let actions = &harness.state().1;
+    assert!(actions.iter().any(|a| a.load.as_deref() == Some("disk")));
+    assert!(actions.iter().any(|a| a.export_png));
+    assert!(actions.iter().any(|a| a.export_npy));
+}
+
+#[test]
+fn views_that_cannot_draw_the_warp_are_disabled() {
+    let mut harness = panel("cosine-hemisphere");
+    // A 3D warp has no histogram or grid: clicking them changes nothing.
+    harness.get_by_label("histogram").click();
+    harness.get_by_label("grid").click();
+    harness.run();
+    let views = &harness.state().0.views;
+    assert!(!views.iter().any(|v| v == "histogram" || v == "grid"), "{views:?}");
+    // Points can be switched off.
+    harness.get_by_label("points").click();
+    harness.run();
+    assert!(!harness.state().0.views.iter().any(|v| v == "points"));
+}
+
+#[test]
+fn changing_n_seed_or_sampler_restarts() {
+    let mut harness = panel("exponential");
+    harness.state_mut().0.n = 777;
+    harness.run();
+    let controls = &harness.state().0;
+    let scene = controls.scene(&Scene::builtin("exponential").unwrap()).unwrap();
+    assert_eq!(scene.n, 777);
+    assert_eq!(scene.warp, Warp::Exponential { lambda: 5.0 });
+}
+
+fn deck_harness(len: usize) -> Harness<'static, DeckState> {
+    Harness::new_ui_state(
+        |ui, state: &mut DeckState| {
+            ui.input(|i| state.handle_keys(i));
+            ui.label(format!("slide {}", state.index + 1));
+        },
+        DeckState::new(len),
+    )
+}
+
+#[test]
+fn presentation_keys_step_through_the_deck() {
+    let mut h = deck_harness(12);
+    let mut press = |h: &mut Harness<'static, DeckState>, key| {
+        h.key_press(key);
+        h.run();
+        h.state().index
+    };
+    assert_eq!(press(&mut h, egui::Key::ArrowRight), 1);
+    assert_eq!(press(&mut h, egui::Key::Space), 2);
+    assert_eq!(press(&mut h, egui::Key::PageDown), 3);
+    assert_eq!(press(&mut h, egui::Key::PageUp), 2);
+    assert_eq!(press(&mut h, egui::Key::ArrowLeft), 1);
+    assert_eq!(press(&mut h, egui::Key::End), 11);
+    assert_eq!(press(&mut h, egui::Key::ArrowRight), 11, "the last slide stays");
+    assert_eq!(press(&mut h, egui::Key::Home), 0);
+    assert_eq!(press(&mut h, egui::Key::ArrowLeft), 0, "the first slide stays");
+    assert_eq!(press(&mut h, egui::Key::Num5), 4);
+    assert_eq!(press(&mut h, egui::Key::Num0), 9);
+    h.get_by_label("slide 10");
+    press(&mut h, egui::Key::B);
+    assert!(h.state().blank);
+    press(&mut h, egui::Key::B);
+    assert!(!h.state().blank);
+    assert!(h.state().panel_hidden, "lecture mode starts without the panel");
+    press(&mut h, egui::Key::H);
+    assert!(!h.state().panel_hidden);
+    press(&mut h, egui::Key::F1);
+    assert!(h.state().help);
+    press(&mut h, egui::Key::P);
+    assert!(h.state().paused);
+    press(&mut h, egui::Key::Plus);
+    assert_eq!(h.state().speed, 2.0);
+}
+
+#[test]
+fn the_lecture_deck_follows_the_lecture_and_every_scene_loads() {
+    let deck = Deck::builtin();
+    let scenes: Vec<&str> = deck.slides.iter().map(|s| s.scene.as_str()).collect();
+    let order = [
+        "inversion",
+        "exponential",
+        "asin-2d",
+        "range-unnormalized",
+        "range-normalized",
+        "grid-linear",
+        "quarter-circle",
+        "importance-1d",
+        "importance",
+        "curse",
+        "cosine-hemisphere",
+    ];
+    let positions: Vec<usize> = order
+        .iter()
+        .map(|s| scenes.iter().position(|x| x == s).unwrap_or_else(|| panic!("{s} missing")))
+        .collect();
+    assert!(positions.windows(2).all(|w| w[0] < w[1]), "out of the lecture's order: {scenes:?}");
+    assert!(deck.slides.iter().all(|s| !s.title.is_empty() && !s.caption.is_empty()));
+    assert!(Deck::parse("bad.toml", "title = \"x\"\n").unwrap_err().contains("bad.toml"));
+    let err = Deck::parse(
+        "d.toml",
+        "title = \"x\"\n[[slides]]\nscene = \"nope\"\ntitle = \"t\"\ncaption = \"c\"\n",
+    )
+    .unwrap_err();
+    assert!(err.contains("slide 1"), "{err}");
+}

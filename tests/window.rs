@@ -1,0 +1,48 @@
+//! A smoke test of the real window under Xvfb: it starts, draws frames, saves a screenshot
+//! that is not blank, and quits cleanly. In CI (CI=true) a missing Xvfb fails the test.
+
+use std::process::Command;
+
+fn xvfb_run() -> Option<&'static str> {
+    let found =
+        Command::new("sh").args(["-c", "command -v xvfb-run"]).output().is_ok_and(|o| o.status.success());
+    if found {
+        return Some("xvfb-run");
+    }
+    if std::env::var("CI").is_ok_and(|v| v == "true" || v == "1") {
+        panic!("CI=true and xvfb-run is missing: install the xvfb package");
+    }
+    eprintln!("skipping the window smoke test: no xvfb-run");
+    None
+}
+
+#[test]
+fn the_window_draws_frames_and_quits_cleanly_under_xvfb() {
+    let Some(xvfb) = xvfb_run() else { return };
+    let shot = std::env::temp_dir().join(format!("warpscope-window-{}.png", std::process::id()));
+    let out = Command::new(xvfb)
+        .args(["-a", "-s", "-screen 0 1280x800x24"])
+        .arg(env!("CARGO_BIN_EXE_warpscope"))
+        .args(["window", "grid-linear", "--frames", "20", "--screenshot"])
+        .arg(&shot)
+        .env("XDG_RUNTIME_DIR", std::env::temp_dir())
+        .output()
+        .expect("xvfb-run runs");
+    let log = format!("{}{}", String::from_utf8_lossy(&out.stdout), String::from_utf8_lossy(&out.stderr));
+    assert!(out.status.success(), "the window failed:\n{log}");
+    assert!(log.contains("frames/s"), "{log}");
+    let decoder =
+        png::Decoder::new(std::io::BufReader::new(std::fs::File::open(&shot).expect("a screenshot")));
+    let mut reader = decoder.read_info().unwrap();
+    let mut buf = vec![0; reader.output_buffer_size().unwrap()];
+    let info = reader.next_frame(&mut buf).unwrap();
+    let pixels = &buf[..info.buffer_size()];
+    let mut colours = std::collections::HashSet::new();
+    for p in pixels.chunks(4) {
+        colours.insert([p[0], p[1], p[2]]);
+    }
+    assert!(colours.len() > 50, "the screenshot has {} colours: blank", colours.len());
+    // The point cloud's blue, drawn by the wgpu callback, is on screen.
+    let blue = pixels.chunks(4).filter(|p| p[2] > 120 && p[2] as i32 - p[0] as i32 > 60).count();
+    assert!(blue > 1000, "{blue} point-coloured pixels");
+}
