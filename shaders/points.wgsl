@@ -40,6 +40,21 @@ fn vs_main(@builtin(vertex_index) vertex: u32, @builtin(instance_index) instance
     return out;
 }
 
+// Dense clouds: one pixel per sample, no quad (six times fewer vertices).
+@vertex
+fn vs_pixel(@builtin(vertex_index) vertex: u32) -> VertexOut {
+    let s = samples[vertex];
+    var p = vec4<f32>(s.xy, 0.0, 1.0);
+    if uniforms.dims == 3u {
+        p = vec4<f32>(s.xyz, 1.0);
+    }
+    let clip = uniforms.clip_from_data * p;
+    var out: VertexOut;
+    out.position = vec4<f32>(clip.xy / clip.w, 0.5, 1.0);
+    out.color = uniforms.color;
+    return out;
+}
+
 @fragment
 fn fs_main(in: VertexOut) -> @location(0) vec4<f32> {
     return in.color;

@@ -103,7 +103,7 @@ fn deck_harness(len: usize) -> Harness<'static, DeckState> {
 #[test]
 fn presentation_keys_step_through_the_deck() {
     let mut h = deck_harness(12);
-    let mut press = |h: &mut Harness<'static, DeckState>, key| {
+    let press = |h: &mut Harness<'static, DeckState>, key| {
         h.key_press(key);
         h.run();
         h.state().index

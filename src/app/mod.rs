@@ -199,7 +199,8 @@ impl WarpscopeApp {
         }
         live.count += batch;
         live.stale_frames += 1;
-        if live.stale_frames >= 10 || live.count == n {
+        // Statistics over every sample so far: refreshed now and then, and at the end.
+        if (live.stale_frames >= 30 && live.cpu.len() < 1 << 18) || live.count == n {
             live.figure = Figure::new(&live.scene, &live.cpu, "").0;
             live.stale_frames = 0;
         }
@@ -207,6 +208,13 @@ impl WarpscopeApp {
             if let Panel::Points(p) = panel {
                 p.count = live.count;
             }
+        }
+        if live.count < n && live.stale_frames > 0 {
+            live.figure.footer = format!(
+                "{}  ·  sampling: {} of {n} on the GPU, statistics refresh as they arrive",
+                live.scene.warp.describe(),
+                live.count
+            );
         }
         live.count < n
     }
@@ -376,14 +384,13 @@ impl eframe::App for WarpscopeApp {
         let style = if self.controls.dark { PlotStyle::dark() } else { PlotStyle::light() };
         egui::CentralPanel::default().frame(egui::Frame::new().fill(style.background)).show(ui, |ui| {
             let rect = ui.max_rect();
-            if let Some(live) = &self.live {
-                let mut figure = live.figure.clone();
+            if let Some(live) = &mut self.live {
                 if let Some((deck, state)) = &self.deck {
                     let s = &deck.slides[state.index];
-                    figure.title = format!("{}   ({}/{})", s.title, state.index + 1, state.len);
-                    figure.caption = s.caption.clone();
+                    live.figure.title = format!("{}   ({}/{})", s.title, state.index + 1, state.len);
+                    live.figure.caption = s.caption.clone();
                 }
-                figure_ui(ui, rect, &figure, &style, &live.slots);
+                figure_ui(ui, rect, &live.figure, &style, &live.slots);
             } else {
                 ui.colored_label(style.warning, &self.status);
             }

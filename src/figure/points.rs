@@ -25,6 +25,7 @@ struct Slot {
 /// GPU state of the point views, kept in egui-wgpu's callback resources.
 pub struct PointCloudResources {
     pipeline: wgpu::RenderPipeline,
+    pixel_pipeline: wgpu::RenderPipeline,
     layout: wgpu::BindGroupLayout,
     slots: Vec<Slot>,
 }
@@ -63,34 +64,38 @@ impl PointCloudResources {
             bind_group_layouts: &[Some(&layout)],
             immediate_size: 0,
         });
-        let pipeline = gpu.checked(|| {
-            gpu.device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-                label: Some("points"),
-                layout: Some(&pipeline_layout),
-                vertex: wgpu::VertexState {
-                    module: &module,
-                    entry_point: Some("vs_main"),
-                    compilation_options: Default::default(),
-                    buffers: &[],
-                },
-                fragment: Some(wgpu::FragmentState {
-                    module: &module,
-                    entry_point: Some("fs_main"),
-                    compilation_options: Default::default(),
-                    targets: &[Some(wgpu::ColorTargetState {
-                        format: target,
-                        blend: Some(wgpu::BlendState::PREMULTIPLIED_ALPHA_BLENDING),
-                        write_mask: wgpu::ColorWrites::ALL,
-                    })],
-                }),
-                primitive: Default::default(),
-                depth_stencil: None,
-                multisample: Default::default(),
-                multiview_mask: None,
-                cache: None,
+        let make = |entry: &str, topology: wgpu::PrimitiveTopology| {
+            gpu.checked(|| {
+                gpu.device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+                    label: Some("points"),
+                    layout: Some(&pipeline_layout),
+                    vertex: wgpu::VertexState {
+                        module: &module,
+                        entry_point: Some(entry),
+                        compilation_options: Default::default(),
+                        buffers: &[],
+                    },
+                    fragment: Some(wgpu::FragmentState {
+                        module: &module,
+                        entry_point: Some("fs_main"),
+                        compilation_options: Default::default(),
+                        targets: &[Some(wgpu::ColorTargetState {
+                            format: target,
+                            blend: Some(wgpu::BlendState::PREMULTIPLIED_ALPHA_BLENDING),
+                            write_mask: wgpu::ColorWrites::ALL,
+                        })],
+                    }),
+                    primitive: wgpu::PrimitiveState { topology, ..Default::default() },
+                    depth_stencil: None,
+                    multisample: Default::default(),
+                    multiview_mask: None,
+                    cache: None,
+                })
             })
-        })?;
-        Ok(Self { pipeline, layout, slots: Vec::new() })
+        };
+        let pipeline = make("vs_main", wgpu::PrimitiveTopology::TriangleList)?;
+        let pixel_pipeline = make("vs_pixel", wgpu::PrimitiveTopology::PointList)?;
+        Ok(Self { pipeline, pixel_pipeline, layout, slots: Vec::new() })
     }
 
     /// Forgets every view (their buffers are released with them).
@@ -118,6 +123,9 @@ impl PointCloudResources {
         self.slots.len() - 1
     }
 }
+
+/// Above this many samples, points are drawn one pixel each: denser clouds need no quads.
+pub const PIXEL_POINTS_ABOVE: u32 = 200_000;
 
 /// One frame's draw of a point view.
 pub struct PointCloudCallback {
@@ -155,8 +163,13 @@ impl CallbackTrait for PointCloudCallback {
         let Some(slot) = points.slots.get(self.slot) else {
             return;
         };
-        pass.set_pipeline(&points.pipeline);
         pass.set_bind_group(0, &slot.bind_group, &[]);
-        pass.draw(0..6, 0..self.count);
+        if self.count > PIXEL_POINTS_ABOVE {
+            pass.set_pipeline(&points.pixel_pipeline);
+            pass.draw(0..self.count, 0..1);
+        } else {
+            pass.set_pipeline(&points.pipeline);
+            pass.draw(0..6, 0..self.count);
+        }
     }
 }
