@@ -24,6 +24,9 @@ pub struct Run {
     pub standard_error: f64,
     pub absolute_error: f64,
     pub seconds: f64,
+    /// The diagnostics' warnings for this run.
+    #[serde(skip)]
+    pub warnings: Vec<String>,
 }
 
 /// N = 2^6, 2^8, ... up to `max` (and `max` itself).
@@ -55,6 +58,7 @@ pub fn convergence_runs(
                     standard_error: r.standard_error,
                     absolute_error: r.absolute_error,
                     seconds: r.seconds,
+                    warnings: r.diagnostics.warnings.clone(),
                 });
                 progress(runs.len(), total);
             }
@@ -155,7 +159,7 @@ pub fn convergence_figure(scene: &Scene, spec: &IntegrationSpec, runs: &[Run]) -
             spec.integrand.formula(),
             crate::VERSION
         ),
-        warnings: Vec::new(),
+        warnings: largest_run_warnings(runs),
         panels: vec![
             chart("|error| against N (RMSE)", "N", "RMSE", true, by_n),
             chart("|error| against time", "seconds per run", "RMSE", true, by_time),
@@ -163,6 +167,20 @@ pub fn convergence_figure(scene: &Scene, spec: &IntegrationSpec, runs: &[Run]) -
             chart("efficiency 1 / (MSE x time)", "N", "1/(MSE s)", true, efficiency),
         ],
     }
+}
+
+/// The diagnostics of each method's largest seed-0 run, as figure warnings.
+fn largest_run_warnings(runs: &[Run]) -> Vec<String> {
+    let mut out: Vec<String> = Vec::new();
+    let mut methods: Vec<&str> = runs.iter().map(|r| r.method.as_str()).collect();
+    methods.dedup();
+    for method in methods {
+        let largest = runs.iter().filter(|r| r.method == method && r.seed == 0).max_by_key(|r| r.samples);
+        for w in largest.map(|r| r.warnings.clone()).unwrap_or_default() {
+            out.push(format!("{method}: {w}"));
+        }
+    }
+    out
 }
 
 /// Writes runs as CSV.
@@ -209,6 +227,7 @@ pub fn dimension_runs(
                     standard_error: r.standard_error,
                     absolute_error: r.absolute_error,
                     seconds: r.seconds,
+                    warnings: r.diagnostics.warnings.clone(),
                 });
             }
         }

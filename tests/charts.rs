@@ -49,6 +49,22 @@ fn monte_carlo_converges_like_n_to_the_minus_half_and_sobol_faster() {
 }
 
 #[test]
+fn chart_figures_carry_the_diagnostics_of_failing_methods() {
+    let Some(gpu) = gpu() else { return };
+    let scene = Scene::builtin("importance-1d").unwrap();
+    let mut spec = scene.integration.clone().unwrap();
+    spec.samples = 1 << 14;
+    spec.seeds = 2;
+    let runs = convergence_runs(&gpu, &spec, |_, _| {}).expect("runs");
+    let figure = warpscope::chart::convergence_figure(&scene, &spec, &runs);
+    assert!(
+        figure.warnings.iter().any(|w| w.contains("x2") && w.contains("unnormalised")),
+        "{:?}",
+        figure.warnings
+    );
+}
+
+#[test]
 fn grid_quadrature_degrades_with_dimension_and_monte_carlo_does_not() {
     let Some(gpu) = gpu() else { return };
     let runs =
