@@ -58,6 +58,8 @@ pub struct WarpscopeApp {
     shot: PendingShot,
     shot_saved: bool,
     reported: bool,
+    /// Azimuth and elevation of the 3D views, dragged with the pointer.
+    orbit: (f32, f32),
 }
 
 const STORAGE_KEY: &str = "warpscope-controls";
@@ -106,6 +108,7 @@ impl WarpscopeApp {
             shot: Default::default(),
             shot_saved: false,
             reported: false,
+            orbit: crate::figure::model::DEFAULT_ORBIT,
         };
         app.restart(rs);
         Ok(app)
@@ -390,7 +393,17 @@ impl eframe::App for WarpscopeApp {
                     live.figure.title = format!("{}   ({}/{})", s.title, state.index + 1, state.len);
                     live.figure.caption = s.caption.clone();
                 }
-                figure_ui(ui, rect, &live.figure, &style, &live.slots);
+                let orbit = self.orbit;
+                for panel in &mut live.figure.panels {
+                    if let Panel::Points(p) = panel
+                        && p.dims == 3
+                    {
+                        p.view_from_world = Some(crate::figure::model::sphere_view_at(orbit.0, orbit.1));
+                    }
+                }
+                let drag = figure_ui(ui, rect, &live.figure, &style, &live.slots);
+                self.orbit.0 -= drag.x * 0.01;
+                self.orbit.1 = (self.orbit.1 + drag.y * 0.01).clamp(-1.5, 1.5);
             } else {
                 ui.colored_label(style.warning, &self.status);
             }

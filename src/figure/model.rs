@@ -91,9 +91,18 @@ pub struct Figure {
     pub panels: Vec<Panel>,
 }
 
-/// Orthographic view used for sphere and hemisphere point clouds: elevation 25 degrees.
+/// Default orbit of sphere and hemisphere point clouds: azimuth and elevation in radians.
+pub const DEFAULT_ORBIT: (f32, f32) = (0.43, 0.43);
+
+/// Orthographic view used for sphere and hemisphere point clouds.
 pub fn sphere_view() -> glam::Mat4 {
-    let eye = glam::Vec3::new(3.0 * 0.82, 3.0 * 0.38, 3.0 * 0.42);
+    sphere_view_at(DEFAULT_ORBIT.0, DEFAULT_ORBIT.1)
+}
+
+/// Orthographic view from azimuth `yaw` and elevation `pitch` (radians), z up.
+pub fn sphere_view_at(yaw: f32, pitch: f32) -> glam::Mat4 {
+    let pitch = pitch.clamp(-1.5, 1.5);
+    let eye = 3.0 * glam::Vec3::new(pitch.cos() * yaw.cos(), pitch.cos() * yaw.sin(), pitch.sin());
     let view = glam::Mat4::look_at_rh(eye, glam::Vec3::ZERO, glam::Vec3::Z);
     glam::Mat4::orthographic_rh(-1.3, 1.3, -1.3, 1.3, 0.1, 10.0) * view
 }

@@ -9,14 +9,16 @@ use egui::{Align2, Color32, FontId, Pos2, Rect, Shape, Stroke, pos2, vec2};
 /// Where the points of the i-th point panel live in the point-cloud resources.
 pub type PointSlots = Vec<usize>;
 
-/// Draws the whole figure into `rect`.
+/// Draws the whole figure into `rect`. Returns how far the pointer dragged across a 3D
+/// point view this frame (the window orbits its camera with it).
 pub fn figure_ui(
     ui: &mut egui::Ui,
     rect: Rect,
     figure: &Figure,
     style: &PlotStyle,
     point_slots: &PointSlots,
-) {
+) -> egui::Vec2 {
+    let mut orbit = egui::Vec2::ZERO;
     let painter = ui.painter_at(rect);
     painter.rect_filled(rect, 0.0, style.background);
     let margin = 24.0;
@@ -97,10 +99,15 @@ pub fn figure_ui(
             Panel::Points(p) => {
                 let slot = point_slots.get(point_index).copied();
                 point_index += 1;
+                if p.dims == 3 {
+                    let id = ui.scope_id().with(("orbit", i));
+                    orbit += ui.interact(plot, id, egui::Sense::drag()).drag_delta();
+                }
                 points_ui(ui, &painter, plot, p, style, slot);
             }
         }
     }
+    orbit
 }
 
 fn square_if(rect: Rect, square: bool) -> Rect {
