@@ -29,6 +29,21 @@ pub struct Run {
     pub warnings: Vec<String>,
 }
 
+impl Run {
+    fn new(method: String, seed: u32, r: &crate::integrate::IntegrationResult) -> Run {
+        Run {
+            method,
+            samples: r.samples,
+            seed,
+            estimate: r.estimate,
+            standard_error: r.standard_error,
+            absolute_error: r.absolute_error,
+            seconds: r.seconds,
+            warnings: r.diagnostics.warnings.clone(),
+        }
+    }
+}
+
 /// N = 2^6, 2^8, ... up to `max` (and `max` itself).
 pub fn sample_counts(max: u64) -> Vec<u64> {
     let mut counts: Vec<u64> = (6..40).step_by(2).map(|k| 1u64 << k).take_while(|n| *n < max).collect();
@@ -50,16 +65,7 @@ pub fn convergence_runs(
         for &n in &counts {
             for seed in 0..seeds_for(method, spec.seeds) {
                 let r = integrate_with(gpu, &pipeline, n, seed, DEFAULT_BATCH, |_, _| {})?;
-                runs.push(Run {
-                    method: method.label(),
-                    samples: r.samples,
-                    seed,
-                    estimate: r.estimate,
-                    standard_error: r.standard_error,
-                    absolute_error: r.absolute_error,
-                    seconds: r.seconds,
-                    warnings: r.diagnostics.warnings.clone(),
-                });
+                runs.push(Run::new(method.label(), seed, &r));
                 progress(runs.len(), total);
             }
         }
@@ -219,16 +225,7 @@ pub fn dimension_runs(
             let pipeline = Arc::new(IntegrationPipeline::new(gpu, &method)?);
             for seed in 0..seeds {
                 let r = integrate_with(gpu, &pipeline, budget, seed, DEFAULT_BATCH, |_, _| {})?;
-                runs.push(Run {
-                    method: format!("{}|{dim}", method.label()),
-                    samples: r.samples,
-                    seed,
-                    estimate: r.estimate,
-                    standard_error: r.standard_error,
-                    absolute_error: r.absolute_error,
-                    seconds: r.seconds,
-                    warnings: r.diagnostics.warnings.clone(),
-                });
+                runs.push(Run::new(format!("{}|{dim}", method.label()), seed, &r));
             }
         }
         progress(dim);

@@ -277,17 +277,12 @@ fn read_range(
     first: u32,
     count: u32,
 ) -> Result<Vec<[f32; 4]>, crate::gpu::GpuError> {
-    let size = count as u64 * SAMPLE_BYTES;
-    let staging = gpu.device.create_buffer(&wgpu::BufferDescriptor {
-        label: Some("window readback"),
-        size,
-        usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
-        mapped_at_creation: false,
-    });
-    let mut encoder = gpu.device.create_command_encoder(&Default::default());
-    encoder.copy_buffer_to_buffer(buffer, first as u64 * SAMPLE_BYTES, &staging, 0, size);
-    gpu.queue.submit([encoder.finish()]);
-    let bytes = crate::gpu::readback::map_and_read(gpu, &staging)?;
+    let bytes = crate::gpu::readback::read_buffer_range(
+        gpu,
+        buffer,
+        first as u64 * SAMPLE_BYTES,
+        count as u64 * SAMPLE_BYTES,
+    )?;
     Ok(bytemuck::cast_slice(&bytes).to_vec())
 }
 

@@ -141,3 +141,20 @@ pub fn warp_kernel_layout(gpu: &Gpu) -> wgpu::PipelineLayout {
         immediate_size: 0,
     })
 }
+
+/// A warp kernel's compute pipeline (entry `main`, the shared layout), from WGSL that
+/// naga has validated.
+pub fn warp_kernel_pipeline(gpu: &Gpu, label: &str, source: &str) -> Result<wgpu::ComputePipeline, GpuError> {
+    let module = create_shader_module(gpu, label, source)?;
+    let layout = warp_kernel_layout(gpu);
+    gpu.checked(|| {
+        gpu.device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
+            label: Some(label),
+            layout: Some(&layout),
+            module: &module,
+            entry_point: Some("main"),
+            compilation_options: Default::default(),
+            cache: None,
+        })
+    })
+}

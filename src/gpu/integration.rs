@@ -2,7 +2,7 @@
 //! submitted without waiting, their workgroup partials read back asynchronously and merged
 //! on the CPU in f64, so a frame can add a batch without stalling.
 
-use super::compose::{create_shader_module, resolve_imports, warp_kernel_layout};
+use super::compose::{resolve_imports, warp_kernel_pipeline};
 use super::sampling::table_buffer;
 use super::{Gpu, GpuError};
 use crate::integrate::estimate::{Accumulator, Partial};
@@ -61,18 +61,7 @@ impl IntegrationPipeline {
     pub fn new(gpu: &Gpu, method: &Method) -> Result<IntegrationPipeline, GpuError> {
         let source = integrate_kernel_source(method)?;
         let label = format!("integrate {}", method.label());
-        let module = create_shader_module(gpu, &label, &source)?;
-        let layout = warp_kernel_layout(gpu);
-        let pipeline = gpu.checked(|| {
-            gpu.device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
-                label: Some(&label),
-                layout: Some(&layout),
-                module: &module,
-                entry_point: Some("main"),
-                compilation_options: Default::default(),
-                cache: None,
-            })
-        })?;
+        let pipeline = warp_kernel_pipeline(gpu, &label, &source)?;
         let params = gpu.device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("integrate params"),
             size: std::mem::size_of::<IntegrateParams>() as u64,

@@ -4,6 +4,16 @@ use super::{Gpu, GpuError};
 
 /// Reads `size` bytes of `buffer` (which needs COPY_SRC) into a Vec.
 pub fn read_buffer(gpu: &Gpu, buffer: &wgpu::Buffer, size: u64) -> Result<Vec<u8>, GpuError> {
+    read_buffer_range(gpu, buffer, 0, size)
+}
+
+/// Reads `size` bytes of `buffer` from byte `offset` on.
+pub fn read_buffer_range(
+    gpu: &Gpu,
+    buffer: &wgpu::Buffer,
+    offset: u64,
+    size: u64,
+) -> Result<Vec<u8>, GpuError> {
     let staging = gpu.device.create_buffer(&wgpu::BufferDescriptor {
         label: Some("readback"),
         size,
@@ -11,7 +21,7 @@ pub fn read_buffer(gpu: &Gpu, buffer: &wgpu::Buffer, size: u64) -> Result<Vec<u8
         mapped_at_creation: false,
     });
     let mut encoder = gpu.device.create_command_encoder(&Default::default());
-    encoder.copy_buffer_to_buffer(buffer, 0, &staging, 0, size);
+    encoder.copy_buffer_to_buffer(buffer, offset, &staging, 0, size);
     gpu.queue.submit([encoder.finish()]);
     map_and_read(gpu, &staging)
 }

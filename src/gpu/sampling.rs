@@ -1,7 +1,7 @@
 //! The sampling kernel: canonical points from a sampler, warped, written as (x, y, z, pdf)
 //! per sample into a storage buffer. Many samples per invocation, no per-sample readback.
 
-use super::compose::{create_shader_module, sample_kernel_source, warp_kernel_layout};
+use super::compose::{sample_kernel_source, warp_kernel_pipeline};
 use super::readback::read_buffer;
 use super::{Gpu, GpuError};
 use crate::sampling::{Sampler, SamplerConfig};
@@ -95,18 +95,7 @@ impl SamplePipeline {
     pub fn new(gpu: &Gpu, warp: &Warp, sampler: Sampler) -> Result<SamplePipeline, GpuError> {
         let source = sample_kernel_source(warp, sampler)?;
         let label = format!("sample {} / {}", warp.name(), sampler.name());
-        let module = create_shader_module(gpu, &label, &source)?;
-        let layout = warp_kernel_layout(gpu);
-        let pipeline = gpu.checked(|| {
-            gpu.device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
-                label: Some(&label),
-                layout: Some(&layout),
-                module: &module,
-                entry_point: Some("main"),
-                compilation_options: Default::default(),
-                cache: None,
-            })
-        })?;
+        let pipeline = warp_kernel_pipeline(gpu, &label, &source)?;
         let params = gpu.device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("sample params"),
             size: std::mem::size_of::<SampleParams>() as u64,

@@ -1,6 +1,6 @@
 //! The exhaustive sweep: all 2^24 canonical values through a 1D warp on the GPU.
 
-use super::compose::{create_shader_module, sweep_kernel_source, warp_kernel_layout};
+use super::compose::{sweep_kernel_source, warp_kernel_pipeline};
 use super::readback::read_buffer;
 use super::sampling::table_buffer;
 use super::{Gpu, GpuError};
@@ -82,7 +82,7 @@ fn from_key(key: u32) -> f32 {
 pub fn sweep(gpu: &Gpu, warp: &Warp) -> Result<SweepReport, GpuError> {
     assert!(warp.is_1d(), "the sweep covers 1D warps");
     let source = sweep_kernel_source(warp)?;
-    let module = create_shader_module(gpu, &format!("sweep {}", warp.name()), &source)?;
+    let pipeline = warp_kernel_pipeline(gpu, &format!("sweep {}", warp.name()), &source)?;
     let (lo, hi) = warp.domain().bounds();
     let (table, table_len) = table_buffer(gpu, warp);
     let params = SweepParams {
@@ -93,7 +93,6 @@ pub fn sweep(gpu: &Gpu, warp: &Warp) -> Result<SweepReport, GpuError> {
         warp: warp.gpu_params(),
     };
     let initial = SweepCounts { first_failure: u32::MAX, min_key: u32::MAX, ..bytemuck::Zeroable::zeroed() };
-    let layout = warp_kernel_layout(gpu);
     gpu.checked(|| {
         let params = gpu.device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
             label: Some("sweep params"),
@@ -104,14 +103,6 @@ pub fn sweep(gpu: &Gpu, warp: &Warp) -> Result<SweepReport, GpuError> {
             label: Some("sweep counts"),
             contents: bytemuck::bytes_of(&initial),
             usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC,
-        });
-        let pipeline = gpu.device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
-            label: Some("sweep"),
-            layout: Some(&layout),
-            module: &module,
-            entry_point: Some("main"),
-            compilation_options: Default::default(),
-            cache: None,
         });
         let bind_group = gpu.device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("sweep bindings"),
