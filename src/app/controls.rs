@@ -23,6 +23,9 @@ pub struct Controls {
     /// Samples added per frame while progressive.
     pub rate: u64,
     pub dark: bool,
+    /// A scene file path typed into the panel.
+    #[serde(default)]
+    pub open_path: String,
 }
 
 /// What a frame of the panel asks the app to do.
@@ -53,6 +56,7 @@ impl Controls {
             progressive: true,
             rate: 50_000,
             dark: false,
+            open_path: String::new(),
         }
     }
 
@@ -152,6 +156,18 @@ pub fn controls_ui(ui: &mut egui::Ui, c: &mut Controls) -> PanelActions {
             if ui.selectable_label(c.scene == *name, *name).clicked() {
                 actions.load = Some(name.to_string());
             }
+        }
+    });
+    ui.horizontal(|ui| {
+        let label = ui.label("file");
+        ui.add(
+            egui::TextEdit::singleline(&mut c.open_path)
+                .hint_text("scene.toml (or drop one)")
+                .desired_width(130.0),
+        )
+        .labelled_by(label.id);
+        if ui.button("open").clicked() && !c.open_path.trim().is_empty() {
+            actions.load = Some(c.open_path.trim().to_string());
         }
     });
     ui.separator();

@@ -128,7 +128,7 @@ impl WarpscopeApp {
                 self.base = scene;
                 self.restart(rs);
             }
-            Err(e) => self.status = e.to_string(),
+            Err(e) => self.status = format!("cannot open {source}: {e}"),
         }
     }
 
@@ -348,6 +348,13 @@ impl eframe::App for WarpscopeApp {
         };
         if let Some(scene) = slide {
             self.load(&scene, &rs);
+        }
+        // A scene file dropped on the window opens.
+        let dropped = ctx.input(|i| {
+            i.raw.dropped_files.iter().map(|f| f.path().to_path_buf()).find(|p| !p.as_os_str().is_empty())
+        });
+        if let Some(path) = dropped {
+            self.load(&path.display().to_string(), &rs);
         }
         if blank {
             egui::CentralPanel::default()

@@ -66,6 +66,8 @@ pub struct PointView {
     /// 2: draw (x, y); 3: project (x, y, z) with `view_from_world`.
     pub dims: u32,
     pub view_from_world: Option<glam::Mat4>,
+    /// The CDF drawn over the (X, xi) points of a 1D warp: the inversion diagram.
+    pub cdf: Vec<[f64; 2]>,
 }
 
 #[derive(Clone, Debug)]
@@ -356,12 +358,35 @@ impl Figure {
     }
 }
 
+/// The CDF of a 1D warp over its display range (a staircase for discrete warps).
+fn cdf_curve(warp: &Warp) -> Vec<[f64; 2]> {
+    let table = warp.table().unwrap_or_default();
+    let (lo, hi) = warp.domain().display_range();
+    if let Warp::Discrete { first, .. } = warp {
+        let mut curve = vec![[lo, 0.0]];
+        for (k, c) in table.iter().enumerate() {
+            let x = first + k as f64;
+            let before = curve.last().map_or(0.0, |p| p[1]);
+            curve.push([x, before]);
+            curve.push([x, *c as f64]);
+        }
+        curve.push([hi, 1.0]);
+        return curve;
+    }
+    (0..=400)
+        .filter_map(|i| {
+            let x = lo + (hi - lo) * i as f64 / 400.0;
+            mirror::cdf(warp, &table, x).map(|c| [x, c])
+        })
+        .collect()
+}
+
 fn point_view(warp: &Warp, samples: &[[f32; 4]]) -> PointView {
     let domain = warp.domain();
     let count = samples.len() as u32;
     match warp.dims() {
         1 => PointView {
-            title: "(X, xi): each xi maps to X = P^-1(xi)".into(),
+            title: "(X, xi) on the CDF: each xi maps to X = P^-1(xi)".into(),
             x_label: axis_name(warp),
             y_label: "xi".into(),
             x: pad(union(domain.display_range(), samples.iter().map(|s| s[0] as f64))),
@@ -369,6 +394,7 @@ fn point_view(warp: &Warp, samples: &[[f32; 4]]) -> PointView {
             count,
             dims: 2,
             view_from_world: None,
+            cdf: cdf_curve(warp),
         },
         2 => {
             let (x, y) = match &domain {
@@ -392,6 +418,7 @@ fn point_view(warp: &Warp, samples: &[[f32; 4]]) -> PointView {
                 count,
                 dims: 2,
                 view_from_world: None,
+                cdf: Vec::new(),
             }
         }
         _ => PointView {
@@ -403,6 +430,7 @@ fn point_view(warp: &Warp, samples: &[[f32; 4]]) -> PointView {
             count,
             dims: 3,
             view_from_world: Some(sphere_view()),
+            cdf: Vec::new(),
         },
     }
 }

@@ -216,6 +216,10 @@ fn points_ui(
     } else {
         axes.draw(painter, style, &p.x_label, &p.y_label);
     }
+    if p.cdf.len() > 1 {
+        let line: Vec<Pos2> = p.cdf.iter().map(|[x, y]| axes.to_screen(*x, *y)).collect();
+        axes.painter(painter).add(Shape::line(line, Stroke::new(2.0, style.curve)));
+    }
     if let Some(slot) = slot {
         let ppp = ui.ctx().pixels_per_point();
         let radius_px = 1.6 * ppp;
