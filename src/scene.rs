@@ -43,10 +43,13 @@ pub enum View {
     Histograms,
     /// A regular grid of xi warped, cells shaded by the area change 1/p.
     Grid,
+    /// An integration scene's 1D integrand with samples marked at (x, f(x)), coloured by
+    /// their weight 1/p: the rationale behind dividing by p.
+    Weights,
 }
 
 impl View {
-    pub const ALL: [View; 4] = [View::Points, View::Histogram, View::Histograms, View::Grid];
+    pub const ALL: [View; 5] = [View::Points, View::Histogram, View::Histograms, View::Grid, View::Weights];
 
     pub fn name(self) -> &'static str {
         match self {
@@ -54,6 +57,7 @@ impl View {
             View::Histogram => "histogram",
             View::Histograms => "histograms",
             View::Grid => "grid",
+            View::Weights => "weights",
         }
     }
 }
@@ -252,6 +256,18 @@ impl Scene {
                         warp.name(),
                         warp.dims()
                     ),
+                ));
+            }
+            let one_d_integrand = integration.as_ref().is_some_and(|i| {
+                matches!(
+                    i.integrand.domain(),
+                    crate::integrate::integrand::IntegrationDomain::Interval { .. }
+                )
+            });
+            if *view == View::Weights && !(one_d_integrand && warp.is_1d()) {
+                return Err(error_at(
+                    0,
+                    "the weights view needs an [integrate] section with a 1D integrand and pdf".into(),
                 ));
             }
             if *view == View::Grid && warp.dims() == 3 {

@@ -105,6 +105,7 @@ pub fn view_fits(view: View, warp: &Warp) -> bool {
         View::Histogram | View::Histograms => warp.is_1d(),
         View::Grid => warp.dims() < 3,
         View::Points => true,
+        View::Weights => false,
     }
 }
 

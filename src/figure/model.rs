@@ -16,6 +16,18 @@ pub enum Panel {
     Points(PointView),
     Grid(GridView),
     Lines(LineChart),
+    Weights(WeightView),
+}
+
+/// Samples of a pdf on the curve of the integrand, coloured by their weight 1/p.
+#[derive(Clone, Debug)]
+pub struct WeightView {
+    pub title: String,
+    pub x: (f64, f64),
+    pub y: (f64, f64),
+    pub curve: Vec<[f64; 2]>,
+    /// (x, f(x), 1/p(x)) of the first samples.
+    pub marks: Vec<[f64; 3]>,
 }
 
 /// Curves against a common x axis, either axis optionally logarithmic.
@@ -291,6 +303,11 @@ impl Figure {
                     panels.push(Panel::Histogram(h));
                 }
                 View::Points => panels.push(Panel::Points(point_view(warp, samples))),
+                View::Weights => {
+                    if let Some(spec) = &scene.integration {
+                        panels.push(Panel::Weights(weight_view(spec.integrand, warp, &table, samples)));
+                    }
+                }
                 View::Grid => {
                     let map = |u: [f32; 2]| -> [f32; 4] {
                         if warp.is_1d() {
@@ -355,6 +372,40 @@ impl Figure {
             panels,
         };
         (figure, report)
+    }
+}
+
+/// Marks this many samples on the integrand in the weights view.
+const WEIGHT_MARKS: usize = 400;
+
+fn weight_view(
+    integrand: crate::integrate::integrand::Integrand,
+    warp: &Warp,
+    table: &[f32],
+    samples: &[[f32; 4]],
+) -> WeightView {
+    let (a, b) = match integrand.domain() {
+        crate::integrate::integrand::IntegrationDomain::Interval { a, b } => (a, b),
+        _ => (0.0, 1.0),
+    };
+    let curve: Vec<[f64; 2]> =
+        (0..=400).map(|i| a + (b - a) * i as f64 / 400.0).map(|x| [x, integrand.eval(&[x])]).collect();
+    let marks: Vec<[f64; 3]> = samples
+        .iter()
+        .take(WEIGHT_MARKS)
+        .map(|s| {
+            let x = s[0] as f64;
+            let p = mirror::pdf(warp, table, [x, 0.0, 0.0]);
+            [x, integrand.eval(&[x]), if p > 0.0 { 1.0 / p } else { f64::INFINITY }]
+        })
+        .collect();
+    let top = curve.iter().map(|c| c[1]).fold(0.0f64, f64::max).max(1e-9);
+    WeightView {
+        title: "f(x) with samples of p, coloured by their weight 1/p".into(),
+        x: pad((a, b)),
+        y: pad((0.0, top)),
+        curve,
+        marks,
     }
 }
 

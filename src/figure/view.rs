@@ -1,7 +1,7 @@
 //! Drawing a [`Figure`] into an egui `Ui`: the one drawing path for the window, the PNG
 //! figures and the projector.
 
-use super::model::{Figure, GridView, Histogram, LineChart, Panel, PointView};
+use super::model::{Figure, GridView, Histogram, LineChart, Panel, PointView, WeightView};
 use super::plot::{Axes, PlotStyle};
 use super::points::{PointCloudCallback, PointUniforms};
 use egui::{Align2, Color32, FontId, Pos2, Rect, Shape, Stroke, pos2, vec2};
@@ -79,6 +79,7 @@ pub fn figure_ui(
             Panel::Points(p) => &p.title,
             Panel::Grid(g) => &g.title,
             Panel::Lines(l) => &l.title,
+            Panel::Weights(w) => &w.title,
         };
         painter.text(
             pos2(cell.left(), cell.top()),
@@ -94,6 +95,7 @@ pub fn figure_ui(
         let plot = square_if(plot, matches!(panel, Panel::Points(_) | Panel::Grid(_)));
         match panel {
             Panel::Lines(l) => lines_ui(&painter, plot, l, style),
+            Panel::Weights(w) => weights_ui(&painter, plot, w, style),
             Panel::Histogram(h) => histogram_ui(&painter, plot, h, style),
             Panel::Grid(g) => grid_ui(&painter, plot, g, style),
             Panel::Points(p) => {
@@ -376,6 +378,36 @@ fn draw_chart_axes(painter: &egui::Painter, axes: &Axes, chart: &LineChart, styl
         Align2::LEFT_BOTTOM,
         &chart.y_label,
         label,
+        style.text,
+    );
+}
+
+/// Marks coloured from light (small weight 1/p: where p is high) to dark red (large weight).
+fn weights_ui(painter: &egui::Painter, rect: Rect, w: &WeightView, style: &PlotStyle) {
+    let axes = Axes { rect, x: w.x, y: w.y };
+    let clip = axes.painter(painter);
+    let line: Vec<Pos2> = w.curve.iter().map(|[x, y]| axes.to_screen(*x, *y)).collect();
+    clip.add(Shape::line(line, Stroke::new(2.0, style.axis)));
+    let finite: Vec<f64> = w.marks.iter().map(|m| m[2]).filter(|v| v.is_finite() && *v > 0.0).collect();
+    let (lo, hi) = finite.iter().fold((f64::INFINITY, 0.0f64), |(l, h), v| (l.min(v.ln()), h.max(v.ln())));
+    for m in &w.marks {
+        let t = match (m[2].is_finite(), hi > lo) {
+            (false, _) => 1.0,
+            (true, true) => ((m[2].ln() - lo) / (hi - lo)) as f32,
+            (true, false) => 0.5,
+        };
+        let color = lerp_color(Color32::from_rgb(250, 200, 90), Color32::from_rgb(170, 20, 40), t);
+        let base = axes.to_screen(m[0], 0.0);
+        let top = axes.to_screen(m[0], m[1]);
+        clip.line_segment([base, top], Stroke::new(1.0, color.gamma_multiply(0.5)));
+        clip.circle_filled(top, 2.5 + 3.0 * t, color);
+    }
+    axes.draw(painter, style, "x", "f(x)");
+    painter.text(
+        rect.right_top() + vec2(-6.0, 6.0),
+        Align2::RIGHT_TOP,
+        format!("1/p from {:.3} (light) to {:.3} (dark)", lo.exp(), hi.exp()),
+        FontId::proportional(style.tick_size),
         style.text,
     );
 }
