@@ -43,6 +43,16 @@ struct Live {
     figure: Figure,
     slots: Vec<usize>,
     stale_frames: u32,
+    /// The scene's integrations, advancing a batch a frame while they have samples left.
+    integrations: Vec<LiveIntegration>,
+}
+
+/// One method of an integration scene, progressing on the GPU.
+struct LiveIntegration {
+    integrator: crate::gpu::integration::Integrator,
+    /// (samples, estimate, standard error) after each merged batch.
+    history: Vec<(u64, f64, f64)>,
+    warnings: Vec<String>,
 }
 
 pub struct WarpscopeApp {
@@ -151,7 +161,33 @@ impl WarpscopeApp {
             points.clear_views();
             let views = figure.panels.iter().filter(|p| matches!(p, Panel::Points(_))).count();
             let slots = (0..views).map(|_| points.add_view(&self.gpu, &buffer.buffer)).collect();
-            Ok(Live { scene, pipeline, buffer, count: 0, cpu: Vec::new(), figure, slots, stale_frames: 0 })
+            let mut integrations = Vec::new();
+            if let Some(spec) = &scene.integration {
+                for method in &spec.methods {
+                    let integrator = crate::gpu::integration::Integrator::new(
+                        &self.gpu,
+                        method,
+                        spec.samples,
+                        scene.seed,
+                    )?;
+                    integrations.push(LiveIntegration {
+                        integrator,
+                        history: Vec::new(),
+                        warnings: Vec::new(),
+                    });
+                }
+            }
+            Ok(Live {
+                scene,
+                pipeline,
+                buffer,
+                count: 0,
+                cpu: Vec::new(),
+                figure,
+                slots,
+                stale_frames: 0,
+                integrations,
+            })
         })();
         match result {
             Ok(live) => {
@@ -160,6 +196,44 @@ impl WarpscopeApp {
             }
             Err(e) => self.status = format!("{e:#}"),
         }
+    }
+
+    /// Advances the scene's integrations: one batch each in flight, doubling in size, merged
+    /// as they finish without waiting. Returns whether any goes on.
+    fn step_integrations(&mut self, paused: bool) -> bool {
+        let Some(live) = self.live.as_mut() else { return false };
+        let mut going = false;
+        for li in &mut live.integrations {
+            let it = &mut li.integrator;
+            if !paused && it.in_flight() == 0 && it.remaining() > 0 {
+                let next = it.acc.samples.max(1024);
+                if let Err(e) = it.submit(&self.gpu, next) {
+                    self.status = e.to_string();
+                }
+            }
+            match it.collect(&self.gpu, false) {
+                Ok(merged) if merged > 0 => {
+                    li.history.push((it.acc.samples, it.acc.estimate(), it.acc.standard_error()));
+                    let r = crate::integrate::result(&it.pipeline.method, it, it.seed, 0.0);
+                    li.warnings = r.diagnostics.warnings;
+                }
+                Ok(_) => {}
+                Err(e) => self.status = e.to_string(),
+            }
+            going |= it.remaining() > 0 || it.in_flight() > 0;
+        }
+        if !live.integrations.is_empty() {
+            live.figure.panels.retain(|p| !matches!(p, Panel::Lines(_)));
+            live.figure.panels.extend(integration_panels(&live.scene, &live.integrations));
+            live.figure.warnings = live
+                .integrations
+                .iter()
+                .flat_map(|li| {
+                    li.warnings.iter().map(|w| format!("{}: {w}", li.integrator.pipeline.method.label()))
+                })
+                .collect();
+        }
+        going
     }
 
     /// Adds this frame's batch of samples; returns whether sampling goes on.
@@ -269,6 +343,57 @@ impl WarpscopeApp {
             Err(e) => format!("export failed: {e:#}"),
         };
     }
+}
+
+/// The live integration charts: estimate with its 95% interval, and |error| against N.
+fn integration_panels(scene: &Scene, integrations: &[LiveIntegration]) -> Vec<Panel> {
+    use crate::figure::model::{LineChart, Series};
+    let reference = scene.integration.as_ref().map_or(0.0, |s| s.integrand.reference());
+    let mut estimates = Vec::new();
+    let mut errors = Vec::new();
+    for (i, li) in integrations.iter().enumerate() {
+        let name = li.integrator.pipeline.method.label();
+        estimates.push(Series {
+            name: name.clone(),
+            points: li.history.iter().map(|h| [h.0 as f64, h.1]).collect(),
+            color: Some(i),
+            band: li.history.iter().map(|h| [h.0 as f64, h.1 - 1.96 * h.2, h.1 + 1.96 * h.2]).collect(),
+        });
+        errors.push(Series {
+            name,
+            points: li.history.iter().map(|h| [h.0 as f64, (h.1 - reference).abs()]).collect(),
+            color: Some(i),
+            band: Vec::new(),
+        });
+    }
+    let xs: Vec<f64> = integrations.iter().flat_map(|li| li.history.iter().map(|h| h.0 as f64)).collect();
+    let (lo, hi) = xs.iter().fold((f64::INFINITY, 0.0f64), |(l, h), x| (l.min(*x), h.max(*x)));
+    if hi > lo {
+        estimates.push(Series {
+            name: format!("exact {reference:.6}"),
+            points: vec![[lo, reference], [hi, reference]],
+            color: None,
+            band: Vec::new(),
+        });
+    }
+    vec![
+        Panel::Lines(LineChart {
+            title: "estimate and 95% interval, live".into(),
+            x_label: "N".into(),
+            y_label: "estimate".into(),
+            log_x: true,
+            log_y: false,
+            series: estimates,
+        }),
+        Panel::Lines(LineChart {
+            title: "|error| against N, live".into(),
+            x_label: "N".into(),
+            y_label: "|error|".into(),
+            log_x: true,
+            log_y: true,
+            series: errors,
+        }),
+    ]
 }
 
 fn read_range(
@@ -385,7 +510,7 @@ impl eframe::App for WarpscopeApp {
         if actions.export_npy {
             self.export(false);
         }
-        let sampling = self.step(speed, paused);
+        let sampling = self.step(speed, paused) | self.step_integrations(paused);
         let style = if self.controls.dark { PlotStyle::dark() } else { PlotStyle::light() };
         egui::CentralPanel::default().frame(egui::Frame::new().fill(style.background)).show(ui, |ui| {
             let rect = ui.max_rect();
