@@ -1,6 +1,6 @@
 //! Samplers: where canonical points come from. Mirror of `shaders/samplers.wgsl`.
 
-use super::rng::{ONE_MINUS_EPSILON, hash_u32, rng_xi, split_index, xi_from_bits};
+use super::rng::{ONE_MINUS_EPSILON, hash_u32, rng_xi, xi_from_bits};
 use super::sobol::{SOBOL_DIMS, sobol_matrices};
 use serde::{Deserialize, Serialize};
 
@@ -57,11 +57,6 @@ impl Sampler {
             Sampler::Halton => "sample_halton",
             Sampler::Sobol => "sample_sobol",
         }
-    }
-
-    /// Whether sample `i` depends on the total count N (so N must fit the 32-bit index).
-    pub fn depends_on_count(self) -> bool {
-        matches!(self, Sampler::Grid | Sampler::Stratified | Sampler::LatinHypercube)
     }
 
     /// Samplers that index with the low 32 bits of the sample index.
@@ -239,11 +234,6 @@ impl CpuSampler {
         }
         p
     }
-}
-
-/// Exposed for the shaders' split of the sample index.
-pub fn index_words(index: u64) -> [u32; 2] {
-    split_index(index)
 }
 
 #[cfg(test)]

@@ -168,22 +168,6 @@ impl Warp {
         }
     }
 
-    /// Volume of the domain (length, area, solid angle); infinite for half-lines.
-    pub fn volume(&self) -> f64 {
-        match self.domain() {
-            Domain::Interval { lo, hi } => hi - lo,
-            Domain::HalfLine { .. } => f64::INFINITY,
-            Domain::Discrete { count, .. } => count as f64,
-            Domain::Rect(..) => match self {
-                Warp::Product(x, y) => x.volume() * y.volume(),
-                _ => unreachable!("only products have rectangular domains"),
-            },
-            Domain::Disk => PI,
-            Domain::Sphere => 4.0 * PI,
-            Domain::Hemisphere => 2.0 * PI,
-        }
-    }
-
     /// The CDF table a discrete or tabulated warp searches (f32, last entry exactly 1).
     pub fn table(&self) -> Option<Vec<f32>> {
         let masses: Vec<f64> = match self {
