@@ -520,6 +520,7 @@ fn chart_command(chart: ChartCommand) -> anyhow::Result<ExitCode> {
                     bail!("--samples must be at least 64");
                 }
                 spec.samples = n;
+                spec.check_samples().map_err(anyhow::Error::msg)?;
             }
             let gpu = Gpu::new()?;
             let runs = warpscope::chart::convergence_runs(&gpu, &spec, |done, total| {

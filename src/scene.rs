@@ -186,7 +186,28 @@ fn integration_spec(section: IntegrateSection) -> Result<IntegrationSpec, String
     if !(1..=1000).contains(&seeds) {
         return Err(format!("seeds = {seeds}: use 1 to 1000"));
     }
-    Ok(IntegrationSpec { integrand, samples, seeds, methods })
+    let spec = IntegrationSpec { integrand, samples, seeds, methods };
+    spec.check_samples()?;
+    Ok(spec)
+}
+
+impl IntegrationSpec {
+    /// Every method's sampler can index `samples` samples.
+    pub fn check_samples(&self) -> Result<(), String> {
+        match self
+            .methods
+            .iter()
+            .find(|m| !m.estimator.is_quadrature() && self.samples > m.sampler.max_count())
+        {
+            Some(m) => Err(format!(
+                "samples = {}: the {} sampler indexes 32-bit, at most {}",
+                self.samples,
+                m.sampler.name(),
+                m.sampler.max_count()
+            )),
+            None => Ok(()),
+        }
+    }
 }
 
 impl Scene {
@@ -330,6 +351,9 @@ mod tests {
             .unwrap_err()
             .to_string();
         assert!(err.starts_with("s.toml:2:1:"), "{err}");
+        let big = "[integrate]\nintegrand = \"cos\"\nsamples = 8589934592\n[[integrate.methods]]\nestimator = \"uniform\"\nsampler = \"sobol\"\n";
+        let err = Scene::parse("s.toml", big).unwrap_err().to_string();
+        assert!(err.contains("32-bit"), "{err}");
         let err = Scene::parse("s.toml", "n = [\n").unwrap_err().to_string();
         assert!(err.starts_with("s.toml:"), "{err}");
     }
