@@ -211,7 +211,7 @@ fn discrete_histogram(warp: &Warp, table: &[f32], values: &[f64]) -> Histogram {
     }
 }
 
-/// Cells of a regular grid in xi, warped (or left as they are with `warp = None`).
+/// Cells of a regular grid in xi mapped through `map` (x, y, z, pdf), with 1/p at each centre.
 fn grid_cells(map: &dyn Fn([f32; 2]) -> [f32; 4]) -> (Vec<Vec<[f64; 2]>>, Vec<f64>) {
     let mut cells = Vec::new();
     let mut inverse_pdf = Vec::new();
