@@ -214,7 +214,7 @@ impl WarpscopeApp {
             match it.collect(&self.gpu, false) {
                 Ok(merged) if merged > 0 => {
                     li.history.push((it.acc.samples, it.acc.estimate(), it.acc.standard_error()));
-                    let r = crate::integrate::result(&it.pipeline.method, it, it.seed, 0.0);
+                    let r = crate::integrate::result(it, 0.0);
                     li.warnings = r.diagnostics.warnings;
                 }
                 Ok(_) => {}

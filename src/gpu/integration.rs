@@ -48,6 +48,9 @@ pub fn integrate_kernel_source(method: &Method) -> Result<String, GpuError> {
 /// The compiled kernel for one method.
 pub struct IntegrationPipeline {
     pub method: Method,
+    /// The total mass of the pdf the estimator divides by (pdf_scale included), computed
+    /// once: 1 for a normalised density, None without one.
+    pub pdf_mass: Option<f64>,
     /// A rough mean of the values from an earlier run's pilot batch: later runs (other
     /// seeds) shift by it and skip their own pilot.
     shift_hint: std::sync::Mutex<Option<f64>>,
@@ -70,8 +73,13 @@ impl IntegrationPipeline {
         });
         let fallback = crate::warp::Warp::Uniform { a: 0.0, b: 1.0 };
         let (table, table_len) = table_buffer(gpu, method.pdf.as_ref().unwrap_or(&fallback));
+        let pdf_mass = method.pdf.as_ref().map(|w| {
+            let table = w.table().unwrap_or_default();
+            method.pdf_scale * crate::warp::mirror::total_mass(w, &table)
+        });
         Ok(IntegrationPipeline {
             method: method.clone(),
+            pdf_mass,
             shift_hint: Default::default(),
             pipeline,
             params,

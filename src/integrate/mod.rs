@@ -60,22 +60,25 @@ pub fn integrate_with(
     let mut it = Integrator::with_pipeline(gpu, pipeline.clone(), n, seed)?;
     it.run_to_end(gpu, batch, progress)?;
     let seconds = start.elapsed().as_secs_f64();
-    Ok(result(&pipeline.method, &it, seed, seconds))
+    Ok(result(&it, seconds))
 }
 
 /// Summarises an integrator's state.
-pub fn result(method: &Method, it: &Integrator, seed: u32, seconds: f64) -> IntegrationResult {
+pub fn result(it: &Integrator, seconds: f64) -> IntegrationResult {
+    let method = &it.pipeline.method;
+    let seed = it.seed;
     let acc = &it.acc;
     let estimate = acc.estimate();
     let quadrature = method.estimator.is_quadrature();
     let se = if quadrature { 0.0 } else { acc.standard_error() };
     let reference = method.integrand.reference();
-    let mass = method.pdf.as_ref().map(|w| {
-        let table = w.table().unwrap_or_default();
-        method.pdf_scale * crate::warp::mirror::total_mass(w, &table)
-    });
-    let diagnostics =
-        Diagnostics::new(acc, method.integrand.domain().volume(), !quadrature, mass, method.uncovered());
+    let diagnostics = Diagnostics::new(
+        acc,
+        method.integrand.domain().volume(),
+        !quadrature,
+        it.pipeline.pdf_mass,
+        method.uncovered(),
+    );
     IntegrationResult {
         integrand: method.integrand.name().into(),
         method: method.label(),
