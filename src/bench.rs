@@ -145,9 +145,10 @@ fn cpu_fill(warp: &Warp, out: &mut [[f32; 4]]) {
 
 fn warp_masses(warp: &Warp) -> Vec<f64> {
     match warp {
-        Warp::Tabulated { function, a, b, bins } => {
-            crate::warp::tabulate(*function, *a, *b, *bins).expect("validated warp")
+        Warp::Tabulated { density: crate::warp::Density::Builtin(f), a, b, bins } => {
+            crate::warp::tabulate(*f, *a, *b, *bins).expect("validated warp")
         }
+        Warp::Tabulated { density: crate::warp::Density::Typed(t), .. } => t.masses.clone(),
         _ => unreachable!("tables only"),
     }
 }
@@ -200,7 +201,7 @@ pub struct IntegrationBenchRow {
 fn cpu_integrate(method: &crate::integrate::method::Method, n: u64) -> f64 {
     use crate::integrate::integrand::IntegrationDomain;
     const CHUNK: u64 = 1 << 16;
-    let integrand = method.integrand;
+    let integrand = &method.integrand;
     let chunks = n.div_ceil(CHUNK);
     let sum: f64 = (0..chunks)
         .into_par_iter()

@@ -221,7 +221,7 @@ pub fn dimension_runs(
             (Estimator::Uniform, Sampler::Sobol, seeds),
         ];
         for (estimator, sampler, seeds) in methods {
-            let method = Method::new(f, estimator, None, sampler, 1.0).map_err(anyhow::Error::msg)?;
+            let method = Method::new(f.clone(), estimator, None, sampler, 1.0).map_err(anyhow::Error::msg)?;
             let pipeline = Arc::new(IntegrationPipeline::new(gpu, &method)?);
             for seed in 0..seeds {
                 let r = integrate_with(gpu, &pipeline, budget, seed, DEFAULT_BATCH, |_, _| {})?;

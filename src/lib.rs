@@ -12,6 +12,7 @@ pub mod integrate;
 pub mod sampling;
 pub mod scene;
 pub mod stats;
+pub mod typed;
 pub mod warp;
 
 pub const VERSION: &str = env!("CARGO_PKG_VERSION");

@@ -51,6 +51,67 @@ enum Command {
     },
 }
 
+/// Your own function, typed as WGSL.
+#[derive(clap::Args)]
+struct TypedArgs {
+    /// Your own f as WGSL, `fn f(x: f32) -> f32 { ... }` (or @FILE to read it from a file).
+    #[arg(long, value_name = "WGSL")]
+    expr: Option<String>,
+    /// The range of --expr as A,B (e.g. 2,4 or -3,3; `pi` is understood).
+    #[arg(long, value_name = "A,B", allow_hyphen_values = true, value_parser = parse_range, requires = "expr")]
+    range: Option<(f64, f64)>,
+    /// Bins --expr is tabulated in (a density).
+    #[arg(long, requires = "expr")]
+    bins: Option<u32>,
+}
+
+impl TypedArgs {
+    /// The typed density as a warp, or None without --expr.
+    fn warp(&self) -> anyhow::Result<Option<Warp>> {
+        let Some(expr) = &self.expr else { return Ok(None) };
+        let (a, b) = self.range.context("--expr needs --range A,B")?;
+        let mut table = toml::Table::new();
+        table.insert("f".into(), toml::Value::String(read_snippet(expr)?));
+        table.insert("range".into(), toml::Value::Array(vec![a.into(), b.into()]));
+        if let Some(bins) = self.bins {
+            table.insert("bins".into(), toml::Value::Integer(bins as i64));
+        }
+        Ok(Some(Warp::from_params("typed", &table)?))
+    }
+}
+
+/// A snippet given on the command line: the text itself, or @FILE.
+fn read_snippet(text: &str) -> anyhow::Result<String> {
+    match text.strip_prefix('@') {
+        Some(path) => std::fs::read_to_string(path).with_context(|| format!("reading {path}")),
+        None => Ok(text.to_string()),
+    }
+}
+
+/// Parses A,B where each end is a number or a multiple or fraction of pi (`pi`, `pi/2`, `2pi`).
+fn parse_range(text: &str) -> Result<(f64, f64), String> {
+    fn end(s: &str) -> Result<f64, String> {
+        let s = s.trim();
+        if let Ok(x) = s.parse() {
+            return Ok(x);
+        }
+        let bad = || format!("'{s}' is not a number (nor a multiple of pi such as 2pi or pi/2)");
+        let (num, den) = match s.split_once('/') {
+            Some((n, d)) => (n, d.trim().parse::<f64>().map_err(|_| bad())?),
+            None => (s, 1.0),
+        };
+        let k = num.trim().strip_suffix("pi").ok_or_else(bad)?.trim_end_matches('*').trim();
+        let k = match k {
+            "" => 1.0,
+            "-" => -1.0,
+            k => k.parse().map_err(|_| bad())?,
+        };
+        Ok(k * std::f64::consts::PI / den)
+    }
+    let (a, b) = text.split_once(',').ok_or_else(|| format!("'{text}': write the range as A,B"))?;
+    Ok((end(a)?, end(b)?))
+}
+
 #[derive(clap::Args)]
 struct SampleArgs {
     /// Distribution name (see `warpscope list`).
@@ -58,6 +119,8 @@ struct SampleArgs {
     /// Take the distribution, N, seed and sampler from a scene (flags override it).
     #[arg(long, conflicts_with = "distribution")]
     scene: Option<String>,
+    #[command(flatten)]
+    typed: TypedArgs,
     /// Distribution parameter as name=value (repeatable).
     #[arg(long = "param", short = 'p', value_name = "NAME=VALUE")]
     params: Vec<String>,
@@ -170,8 +233,17 @@ enum ChartCommand {
 #[derive(clap::Args)]
 struct IntegrateArgs {
     /// Integrand (see `warpscope list`).
-    #[arg(long, required_unless_present = "scene")]
+    #[arg(long, required_unless_present_any = ["scene", "expr"], conflicts_with = "expr")]
     integrand: Option<String>,
+    /// Your own integrand as WGSL, `fn f(x: f32) -> f32 { ... }` (or @FILE).
+    #[arg(long, value_name = "WGSL", requires = "range", conflicts_with = "scene")]
+    expr: Option<String>,
+    /// The range of --expr as A,B.
+    #[arg(long, value_name = "A,B", allow_hyphen_values = true, value_parser = parse_range, requires = "expr")]
+    range: Option<(f64, f64)>,
+    /// The exact value of the integral of --expr, if you know it (else quadrature is the reference).
+    #[arg(long, requires = "expr", allow_hyphen_values = true)]
+    exact: Option<f64>,
     /// Integrate every method of a scene's [integrate] section instead.
     #[arg(long, conflicts_with_all = ["integrand", "pdf"])]
     scene: Option<String>,
@@ -219,6 +291,15 @@ struct BenchArgs {
 
 #[derive(clap::Args)]
 struct CheckArgs {
+    /// Check your own density instead of the built-in warps.
+    #[command(flatten)]
+    typed: TypedArgs,
+    /// Your hand-derived inverse CDF of --expr, `fn inv(u: f32) -> f32 { ... }` (or @FILE).
+    #[arg(long, value_name = "WGSL", requires = "expr")]
+    inverse: Option<String>,
+    /// Draw the inverse against the numerical one to this PNG.
+    #[arg(long, value_name = "PNG", requires = "inverse")]
+    figure: Option<PathBuf>,
     /// Samples per warp.
     #[arg(long, short = 'n', default_value = "1000000", value_parser = parse_count)]
     n: u64,
@@ -283,7 +364,14 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
 }
 
 fn sample(args: SampleArgs) -> anyhow::Result<ExitCode> {
+    let typed = args.typed.warp()?;
     let (warp, n, seed, sampler) = match (&args.scene, &args.distribution) {
+        _ if typed.is_some() => {
+            if args.scene.is_some() || args.distribution.is_some() {
+                bail!("--expr is the distribution: drop the distribution name or --scene");
+            }
+            (typed.expect("checked"), 100_000, 0, Sampler::Independent)
+        }
         (Some(path), _) => {
             if !args.params.is_empty() {
                 bail!("--param sets a named distribution's parameters; a scene names its own in [warp]");
@@ -462,6 +550,9 @@ fn write_samples(
 
 fn check(args: CheckArgs) -> anyhow::Result<ExitCode> {
     let n = u32::try_from(args.n).ok().filter(|n| *n >= 100).context("--n must be from 100 to 4294967295")?;
+    if let Some(warp) = args.typed.warp()? {
+        return check_typed(&args, warp, n);
+    }
     let gpu = Gpu::new()?;
     println!("adapter: {}", gpu.describe());
     println!(
@@ -480,6 +571,46 @@ fn check(args: CheckArgs) -> anyhow::Result<ExitCode> {
         println!("{failed} of {} warps failed", rows.len());
         Ok(ExitCode::FAILURE)
     }
+}
+
+/// `check --expr`: the suite on the typed density, then the derivation checker on --inverse.
+fn check_typed(args: &CheckArgs, warp: Warp, n: u32) -> anyhow::Result<ExitCode> {
+    use warpscope::warp::Density;
+    let Warp::Tabulated { density: Density::Typed(pdf), a, b, bins } = &warp else { unreachable!("typed") };
+    let gpu = Gpu::new()?;
+    println!("adapter: {}", gpu.describe());
+    println!(
+        "f on [{a}, {b}]: c = int_a^b f(x) dx = {:.9} ({bins} bins, 8 Gauss-Legendre nodes each)",
+        pdf.c
+    );
+    println!("{}", table_header());
+    let case = warpscope::check::Case { label: "typed f".into(), warp: warp.clone(), must_fail: false };
+    let rows = run_suite(&gpu, vec![case], args.sampler, n, args.seed, |row| println!("{}", table_row(row)))?;
+    let mut ok = rows.iter().all(|r| r.as_required());
+    if let Some(inverse) = &args.inverse {
+        let check = warpscope::typed::inverse::check_inverse(
+            pdf,
+            *a,
+            *b,
+            &read_snippet(inverse)?,
+            n as usize,
+            args.seed,
+        )?;
+        println!("\ninverse: {}", if check.passed { "correct" } else { "WRONG" });
+        for finding in &check.findings {
+            println!("  - {finding}");
+        }
+        if let Some(path) = &args.figure {
+            check_png(path)?;
+            let figure = warpscope::typed::inverse::figure(&check);
+            let rgba = warpscope::figure::render::render_figure(&gpu, &figure, None, 1600, 900)?;
+            let meta = vec![("Software".to_string(), format!("warpscope {}", warpscope::VERSION))];
+            write_png(path, 1600, 900, &rgba, &meta)?;
+            eprintln!("wrote {}", path.display());
+        }
+        ok &= check.passed;
+    }
+    Ok(if ok { ExitCode::SUCCESS } else { ExitCode::FAILURE })
 }
 
 fn integration_of(scene: &str) -> anyhow::Result<(Scene, IntegrationSpec)> {
@@ -623,16 +754,26 @@ fn integrate(args: IntegrateArgs) -> anyhow::Result<ExitCode> {
         }
         return Ok(ExitCode::SUCCESS);
     }
-    let name = args.integrand.as_deref().context("name an --integrand or a --scene")?;
-    let integrand = Integrand::from_name(name, args.dim).map_err(anyhow::Error::msg)?;
+    let integrand = match &args.expr {
+        Some(expr) => {
+            let (a, b) = args.range.context("--expr needs --range A,B")?;
+            let typed = warpscope::typed::TypedIntegrand::new(&read_snippet(expr)?, a, b, args.exact)?;
+            eprintln!("{}", typed.reference_note());
+            Integrand::Typed(std::sync::Arc::new(typed))
+        }
+        None => {
+            let name = args.integrand.as_deref().context("name an --integrand, an --expr or a --scene")?;
+            Integrand::from_name(name, args.dim).map_err(anyhow::Error::msg)?
+        }
+    };
     let pdf = match &args.pdf {
-        Some(name) => Some(Warp::from_cli(name, &args.params)?),
+        Some(name) => Some(Warp::from_cli(name, &with_integrand_range(name, &args.params, &integrand))?),
         None if !args.params.is_empty() => {
             bail!("--param sets the parameters of --pdf, and no --pdf is given")
         }
         None => None,
     };
-    let method = Method::new(integrand, args.estimator, pdf, args.sampler, args.pdf_scale)
+    let method = Method::new(integrand.clone(), args.estimator, pdf, args.sampler, args.pdf_scale)
         .map_err(anyhow::Error::msg)?;
     if args.samples < 2 {
         bail!("--samples must be at least 2");
@@ -670,6 +811,24 @@ fn integrate(args: IntegrateArgs) -> anyhow::Result<ExitCode> {
     }
     print_result(&r, &integrand.formula());
     Ok(ExitCode::SUCCESS)
+}
+
+/// A pdf with a range (a, b) that the user left unset takes the integrand's interval.
+fn with_integrand_range(distribution: &str, params: &[String], integrand: &Integrand) -> Vec<String> {
+    let mut params = params.to_vec();
+    let warpscope::integrate::integrand::IntegrationDomain::Interval { a, b } = integrand.domain() else {
+        return params;
+    };
+    let specs = distribution_specs();
+    let Some((_, _, spec)) = specs.iter().find(|(n, _, _)| *n == distribution) else { return params };
+    let unset = |name: &str| !params.iter().any(|p| p.split('=').next().map(str::trim) == Some(name));
+    if spec.iter().any(|p| p.name == "range") && unset("range") {
+        params.push(format!("range=[{a:?},{b:?}]"));
+    } else if spec.iter().any(|p| p.name == "a") && unset("a") && unset("b") {
+        params.push(format!("a={a:?}"));
+        params.push(format!("b={b:?}"));
+    }
+    params
 }
 
 fn bench(args: BenchArgs) -> anyhow::Result<ExitCode> {

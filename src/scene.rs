@@ -174,8 +174,9 @@ fn integration_spec(section: IntegrateSection) -> Result<IntegrationSpec, String
             }
         };
         let sampler = entry.sampler.unwrap_or(Sampler::Independent);
-        let method = Method::new(integrand, entry.estimator, pdf, sampler, entry.pdf_scale.unwrap_or(1.0))
-            .map_err(|e| format!("method {}: {e}", i + 1))?;
+        let method =
+            Method::new(integrand.clone(), entry.estimator, pdf, sampler, entry.pdf_scale.unwrap_or(1.0))
+                .map_err(|e| format!("method {}: {e}", i + 1))?;
         methods.push(method);
     }
     let samples = section.samples.unwrap_or(1 << 20);

@@ -17,8 +17,8 @@ fn run(gpu: &Gpu, method: &Method, n: u64, seed: u32) -> IntegrationResult {
     integrate(gpu, method, n, seed, 1 << 22, |_, _| {}).expect("integration runs")
 }
 
-fn method(integrand: Integrand, estimator: Estimator, pdf: Option<Warp>, sampler: Sampler) -> Method {
-    Method::new(integrand, estimator, pdf, sampler, 1.0).expect("valid method")
+fn method(integrand: &Integrand, estimator: Estimator, pdf: Option<Warp>, sampler: Sampler) -> Method {
+    Method::new(integrand.clone(), estimator, pdf, sampler, 1.0).expect("valid method")
 }
 
 /// Every finite-variance integrand with uniform sampling, and the importance pairs.
@@ -26,17 +26,17 @@ fn finite_variance_methods() -> Vec<Method> {
     let mut methods = Vec::new();
     for integrand in Integrand::NAMED.into_iter().filter(|i| i.finite_variance()) {
         for sampler in [Sampler::Independent, Sampler::Stratified, Sampler::Sobol] {
-            methods.push(method(integrand, Estimator::Uniform, None, sampler));
+            methods.push(method(&integrand, Estimator::Uniform, None, sampler));
         }
         // Pairs whose weights f/p stay within a few times their mean.
-        let pdf = match integrand {
+        let pdf = match &integrand {
             Integrand::Linear | Integrand::Cubic => Some(Warp::Linear { a: 0.0, b: 1.0, normalized: true }),
             Integrand::Cos => Some(Warp::Cosine),
             i if i.domain() == IntegrationDomain::Hemisphere => Some(Warp::CosineHemisphere),
             _ => None,
         };
         if let Some(pdf) = pdf {
-            methods.push(method(integrand, Estimator::Importance, Some(pdf), Sampler::Independent));
+            methods.push(method(&integrand, Estimator::Importance, Some(pdf), Sampler::Independent));
         }
     }
     methods
@@ -70,9 +70,9 @@ fn estimates_lie_within_four_sigma_of_the_reference() {
 fn the_95_percent_interval_covers_the_reference_95_percent_of_the_time() {
     let Some(gpu) = gpu() else { return };
     for m in [
-        method(Integrand::QuarterCircle, Estimator::Uniform, None, Sampler::Independent),
+        method(&Integrand::QuarterCircle, Estimator::Uniform, None, Sampler::Independent),
         method(
-            Integrand::HemisphereSun,
+            &Integrand::HemisphereSun,
             Estimator::Importance,
             Some(Warp::CosineHemisphere),
             Sampler::Independent,
@@ -99,13 +99,13 @@ fn importance_sampling_with_p_proportional_to_f_has_zero_variance() {
         (Integrand::Linear, Warp::Linear { a: 0.0, b: 1.0, normalized: true }),
         (Integrand::ConstantSky, Warp::CosineHemisphere),
     ] {
-        let m = method(integrand, Estimator::Importance, Some(pdf), Sampler::Independent);
+        let m = method(&integrand, Estimator::Importance, Some(pdf), Sampler::Independent);
         let r = run(&gpu, &m, 1 << 20, 5);
         // f/p is constant up to f32 rounding (and measure-zero points where f = p = 0).
         assert!(r.relative_error < 1e-6, "{}: {} vs {}", r.method, r.estimate, r.reference);
         assert!(r.standard_error < 1e-6 * r.reference, "{}: se {}", r.method, r.standard_error);
         let uniform =
-            run(&gpu, &method(integrand, Estimator::Uniform, None, Sampler::Independent), 1 << 20, 5);
+            run(&gpu, &method(&integrand, Estimator::Uniform, None, Sampler::Independent), 1 << 20, 5);
         assert!(uniform.standard_error > 1e3 * r.standard_error.max(1e-12));
     }
 }
@@ -114,7 +114,7 @@ fn importance_sampling_with_p_proportional_to_f_has_zero_variance() {
 fn a_pdf_that_is_zero_where_f_is_not_is_flagged_as_biased() {
     let Some(gpu) = gpu() else { return };
     let m = method(
-        Integrand::Cos,
+        &Integrand::Cos,
         Estimator::Importance,
         Some(Warp::Uniform { a: 0.0, b: 1.0 }),
         Sampler::Independent,
@@ -129,12 +129,16 @@ fn a_pdf_that_is_zero_where_f_is_not_is_flagged_as_biased() {
 #[test]
 fn infinite_variance_is_flagged() {
     let Some(gpu) = gpu() else { return };
-    let m = method(Integrand::InverseSqrt, Estimator::Uniform, None, Sampler::Independent);
+    let m = method(&Integrand::InverseSqrt, Estimator::Uniform, None, Sampler::Independent);
     let r = run(&gpu, &m, 1 << 22, 2);
     assert!(r.diagnostics.warnings.iter().any(|w| w.contains("heavy tail")), "{:?}", r.diagnostics.warnings);
     // A finite-variance integrand of the same size is not flagged.
-    let ok =
-        run(&gpu, &method(Integrand::Polynomial, Estimator::Uniform, None, Sampler::Independent), 1 << 22, 2);
+    let ok = run(
+        &gpu,
+        &method(&Integrand::Polynomial, Estimator::Uniform, None, Sampler::Independent),
+        1 << 22,
+        2,
+    );
     assert!(ok.diagnostics.warnings.is_empty(), "{:?}", ok.diagnostics.warnings);
 }
 
@@ -161,14 +165,14 @@ fn quadrature_error_orders() {
     for (estimator, order) in
         [(Estimator::Midpoint, 2.0), (Estimator::Trapezoid, 2.0), (Estimator::Left, 1.0)]
     {
-        let m = method(Integrand::Cubic, estimator, None, Sampler::Independent);
+        let m = method(&Integrand::Cubic, estimator, None, Sampler::Independent);
         let coarse = run(&gpu, &m, 64, 0).absolute_error;
         let fine = run(&gpu, &m, 128, 0).absolute_error;
         let observed = (coarse / fine).log2();
         assert!((observed - order).abs() < 0.1, "{}: order {observed}", estimator.name());
     }
     // In 2D, N^2 points: the midpoint rule on the separable product still converges as h^2.
-    let m = method(Integrand::ProductCos { dim: 2 }, Estimator::Midpoint, None, Sampler::Independent);
+    let m = method(&Integrand::ProductCos { dim: 2 }, Estimator::Midpoint, None, Sampler::Independent);
     let coarse = run(&gpu, &m, 32 * 32, 0);
     let fine = run(&gpu, &m, 64 * 64, 0);
     assert_eq!((coarse.samples, fine.samples), (1024, 4096));
@@ -179,11 +183,11 @@ fn quadrature_error_orders() {
 fn a_regular_grid_aliases_on_the_high_frequency_sine() {
     let Some(gpu) = gpu() else { return };
     // 64 midpoints land on the zeros of sin^2(128 pi x): the estimate is 0, not 1/2.
-    let m = method(Integrand::HighFrequency, Estimator::Midpoint, None, Sampler::Independent);
+    let m = method(&Integrand::HighFrequency, Estimator::Midpoint, None, Sampler::Independent);
     let r = run(&gpu, &m, 64, 0);
     assert!(r.estimate.abs() < 1e-6, "{}", r.estimate);
     let mc =
-        run(&gpu, &method(Integrand::HighFrequency, Estimator::Uniform, None, Sampler::Independent), 64, 0);
+        run(&gpu, &method(&Integrand::HighFrequency, Estimator::Uniform, None, Sampler::Independent), 64, 0);
     assert!(mc.absolute_error < 5.0 * mc.standard_error);
 }
 
@@ -192,7 +196,7 @@ fn a_regular_grid_aliases_on_the_high_frequency_sine() {
 #[test]
 fn a_constant_summed_over_2_pow_36_samples_is_exact() {
     let Some(gpu) = gpu() else { return };
-    let m = method(Integrand::Constant, Estimator::Uniform, None, Sampler::Independent);
+    let m = method(&Integrand::Constant, Estimator::Uniform, None, Sampler::Independent);
     let n = 1u64 << 36;
     let r = integrate(&gpu, &m, n, 9, 1 << 30, |_, _| {}).expect("runs");
     assert_eq!(r.samples, n);
@@ -208,15 +212,15 @@ fn gpu_estimate_equals_the_cpu_mirror() {
     let Some(gpu) = gpu() else { return };
     let n = 1u64 << 16;
     for m in [
-        method(Integrand::QuarterCircle, Estimator::Uniform, None, Sampler::Sobol),
+        method(&Integrand::QuarterCircle, Estimator::Uniform, None, Sampler::Sobol),
         method(
-            Integrand::HemisphereSun,
+            &Integrand::HemisphereSun,
             Estimator::Importance,
             Some(Warp::CosineHemisphere),
             Sampler::Independent,
         ),
         method(
-            Integrand::Step,
+            &Integrand::Step,
             Estimator::Importance,
             Some(Warp::Linear { a: 0.0, b: 1.0, normalized: true }),
             Sampler::Halton,

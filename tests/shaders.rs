@@ -107,7 +107,7 @@ fn every_integration_method_composes_into_a_valid_kernel() {
                 vec![
                     Some(Warp::Linear { a: 0.0, b: 1.0, normalized: true }),
                     Some(Warp::Tabulated {
-                        function: warpscope::warp::Function::Cos,
+                        density: warpscope::warp::Density::Builtin(warpscope::warp::Function::Cos),
                         a: 0.0,
                         b: 1.5,
                         bins: 64,
@@ -118,10 +118,11 @@ fn every_integration_method_composes_into_a_valid_kernel() {
         };
         let mut methods = Vec::new();
         for e in [Estimator::Uniform, Estimator::Left, Estimator::Midpoint, Estimator::Trapezoid] {
-            methods.extend(Method::new(integrand, e, None, Sampler::Halton, 1.0).ok());
+            methods.extend(Method::new(integrand.clone(), e, None, Sampler::Halton, 1.0).ok());
         }
         for pdf in pdfs {
-            methods.extend(Method::new(integrand, Estimator::Importance, pdf, Sampler::Sobol, 2.0).ok());
+            methods
+                .extend(Method::new(integrand.clone(), Estimator::Importance, pdf, Sampler::Sobol, 2.0).ok());
         }
         for method in methods {
             count += 1;

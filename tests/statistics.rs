@@ -94,7 +94,12 @@ fn a_pdf_off_by_a_factor_of_two_is_rejected() {
 /// p(x) = 3x^2/8 on [0, 2]: the inverse is (8 xi)^(1/3), not 8 xi^(1/3).
 #[test]
 fn a_wrong_inverse_is_rejected() {
-    let warp = Warp::Tabulated { function: warpscope::warp::Function::Square, a: 0.0, b: 2.0, bins: 4096 };
+    let warp = Warp::Tabulated {
+        density: warpscope::warp::Density::Builtin(warpscope::warp::Function::Square),
+        a: 0.0,
+        b: 2.0,
+        bins: 4096,
+    };
     let right = judge(&warp, MODEST_N, |u| (8.0 * u).cbrt(), 1.0);
     assert!(right.passed(), "the right inverse: {:?}", right.problems);
     let wrong = judge(&warp, MODEST_N, |u| 8.0 * u.cbrt(), 1.0);

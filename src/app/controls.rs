@@ -4,7 +4,7 @@
 
 use crate::sampling::Sampler;
 use crate::scene::{BUILTIN_SCENES, Scene, View};
-use crate::warp::{Warp, distribution_specs};
+use crate::warp::{Density, Warp, distribution_specs};
 use serde::{Deserialize, Serialize};
 
 /// What the user has set; saved between runs.
@@ -128,7 +128,9 @@ pub fn warp_fields(warp: &Warp) -> (String, Vec<(String, String)>) {
                 weights.iter().map(|w| w.to_string()).collect::<Vec<_>>().join(",")
             }
             (Warp::Discrete { first, .. }, "first") => first.to_string(),
-            (Warp::Tabulated { function, .. }, "function") => function.name().to_string(),
+            (Warp::Tabulated { density: Density::Builtin(f), .. }, "function") => f.name().to_string(),
+            (Warp::Tabulated { density: Density::Typed(t), .. }, "f") => t.f.source.clone(),
+            (Warp::Tabulated { a, b, .. }, "range") => format!("{a},{b}"),
             (Warp::Tabulated { bins, .. }, "bins") => bins.to_string(),
             (Warp::Product(x, _), "x") => x.name().to_string(),
             (Warp::Product(_, y), "y") => y.name().to_string(),

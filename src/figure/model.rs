@@ -305,7 +305,7 @@ impl Figure {
                 View::Points => panels.push(Panel::Points(point_view(warp, samples))),
                 View::Weights => {
                     if let Some(spec) = &scene.integration {
-                        panels.push(Panel::Weights(weight_view(spec.integrand, warp, &table, samples)));
+                        panels.push(Panel::Weights(weight_view(&spec.integrand, warp, &table, samples)));
                     }
                 }
                 View::Grid => {
@@ -379,7 +379,7 @@ impl Figure {
 const WEIGHT_MARKS: usize = 400;
 
 fn weight_view(
-    integrand: crate::integrate::integrand::Integrand,
+    integrand: &crate::integrate::integrand::Integrand,
     warp: &Warp,
     table: &[f32],
     samples: &[[f32; 4]],

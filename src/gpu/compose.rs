@@ -16,10 +16,11 @@ pub const SHADER_FILES: &[(&str, &str)] = &[
     ("points", include_str!("../../shaders/points.wgsl")),
     ("integrands", include_str!("../../shaders/integrands.wgsl")),
     ("integrate", include_str!("../../shaders/integrate.wgsl")),
+    ("evaluate", include_str!("../../shaders/evaluate.wgsl")),
 ];
 
 /// Entry shaders that call per-scene generated functions (`warp`, `canonical_point`).
-pub const NEEDS_GENERATED: &[&str] = &["sample", "sweep", "integrate"];
+pub const NEEDS_GENERATED: &[&str] = &["sample", "sweep", "integrate", "evaluate"];
 
 pub fn shader_text(name: &str) -> Result<&'static str, GpuError> {
     SHADER_FILES

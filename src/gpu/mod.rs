@@ -2,6 +2,7 @@
 //! [`Gpu`] (device and queue) and never create their own, so tests and the window share one.
 
 pub mod compose;
+pub mod evaluate;
 pub mod integration;
 pub mod readback;
 pub mod sampling;

@@ -1,6 +1,8 @@
 //! Integrands with exact reference values, mirrored from `shaders/integrands.wgsl`.
 
+use crate::typed::TypedIntegrand;
 use std::f64::consts::PI;
+use std::sync::Arc;
 
 /// Sun and sky of the hemisphere integrands (kept in sync with shaders/integrands.wgsl).
 pub const SUN_ZENITH: f64 = 0.6;
@@ -9,7 +11,7 @@ pub const SUN_COS_HALF_ANGLE: f64 = 0.968_912_42;
 pub const SUN_RADIANCE: f64 = 20.0;
 pub const SKY_RADIANCE: f64 = 1.0;
 
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Debug, PartialEq)]
 pub enum Integrand {
     Constant,
     QuarterCircle,
@@ -20,10 +22,14 @@ pub enum Integrand {
     Step,
     HighFrequency,
     InverseSqrt,
-    ProductCos { dim: u32 },
+    ProductCos {
+        dim: u32,
+    },
     ConstantSky,
     HemisphereSun,
     HemisphereShadow,
+    /// f typed by the user as WGSL, on a range they choose.
+    Typed(Arc<TypedIntegrand>),
 }
 
 /// Where an integrand lives.
@@ -77,8 +83,9 @@ impl Integrand {
         Integrand::HemisphereShadow,
     ];
 
-    pub fn name(self) -> &'static str {
+    pub fn name(&self) -> &'static str {
         match self {
+            Integrand::Typed(_) => "typed",
             Integrand::Constant => "constant",
             Integrand::QuarterCircle => "quarter-circle",
             Integrand::Linear => "linear",
@@ -113,8 +120,11 @@ impl Integrand {
         }
     }
 
-    pub fn formula(self) -> String {
+    pub fn formula(&self) -> String {
         match self {
+            Integrand::Typed(t) => {
+                format!("{} on [{}, {}]", crate::typed::one_line(&t.f.source, 70), t.a, t.b)
+            }
             Integrand::Constant => "1 on [0,1]".into(),
             Integrand::QuarterCircle => "sqrt(1 - x^2) on [0,1]".into(),
             Integrand::Linear => "x on [0,1]".into(),
@@ -133,10 +143,11 @@ impl Integrand {
         }
     }
 
-    pub fn domain(self) -> IntegrationDomain {
+    pub fn domain(&self) -> IntegrationDomain {
         match self {
+            Integrand::Typed(t) => IntegrationDomain::Interval { a: t.a, b: t.b },
             Integrand::Cos => IntegrationDomain::Interval { a: 0.0, b: PI / 2.0 },
-            Integrand::ProductCos { dim } => IntegrationDomain::Cube { dim },
+            Integrand::ProductCos { dim } => IntegrationDomain::Cube { dim: *dim },
             Integrand::ConstantSky | Integrand::HemisphereSun | Integrand::HemisphereShadow => {
                 IntegrationDomain::Hemisphere
             }
@@ -144,10 +155,11 @@ impl Integrand {
         }
     }
 
-    /// The exact value of the integral.
-    pub fn reference(self) -> f64 {
+    /// The exact value of the integral (for a typed f: the stated value, else quadrature).
+    pub fn reference(&self) -> f64 {
         let sun = (SUN_RADIANCE - SKY_RADIANCE) * cap_projected_solid_angle(SUN_COS_HALF_ANGLE, SUN_ZENITH);
         match self {
+            Integrand::Typed(t) => t.reference(),
             Integrand::Constant => 1.0,
             // F(x) = (x sqrt(1 - x^2) + asin x) / 2, F(1) - F(0) = pi/4 (the lecture's slide 12).
             Integrand::QuarterCircle => PI / 4.0,
@@ -173,14 +185,15 @@ impl Integrand {
     }
 
     /// Whether f^2 is integrable (uniform sampling has finite variance).
-    pub fn finite_variance(self) -> bool {
+    pub fn finite_variance(&self) -> bool {
         !matches!(self, Integrand::InverseSqrt)
     }
 
     /// WGSL function evaluating f: a scalar for intervals, a factor for cubes, a direction
     /// for the hemisphere.
-    pub fn wgsl_fn(self) -> &'static str {
+    pub fn wgsl_fn(&self) -> &'static str {
         match self {
+            Integrand::Typed(_) => "f_typed",
             Integrand::Constant => "f_constant",
             Integrand::QuarterCircle => "f_quarter_circle",
             Integrand::Linear => "f_linear",
@@ -197,12 +210,29 @@ impl Integrand {
         }
     }
 
+    /// WGSL a kernel needs beyond shaders/integrands.wgsl: for a typed f, the user's
+    /// snippet with its loop guard and `f_typed`, which is 0 outside [a, b] and NaN (counted
+    /// as a non-finite weight) where the guard tripped.
+    pub fn wgsl_definitions(&self) -> String {
+        let Integrand::Typed(t) = self else { return String::new() };
+        format!(
+            "{}var<private> ws_nan_bits: u32 = 0x7fc00000u;\n\
+             fn f_typed(x: f32) -> f32 {{\n    let r = user_fn(x);\n    \
+             let value = select(r.x, bitcast<f32>(ws_nan_bits), r.y != 0.0);\n    \
+             return select(0.0, value, x >= f32({:?}) && x <= f32({:?}));\n}}\n",
+            t.f.wgsl("user_fn"),
+            t.a,
+            t.b
+        )
+    }
+
     /// f at a point (f64 mirror of the shader; cubes take p[..dim], the hemisphere p[..3]).
-    pub fn eval(self, p: &[f64]) -> f64 {
+    pub fn eval(&self, p: &[f64]) -> f64 {
         let x = p[0];
         let unit = (0.0..=1.0).contains(&x);
         let on = |v: f64| if unit { v } else { 0.0 };
         match self {
+            Integrand::Typed(t) => t.eval(x),
             Integrand::Constant => on(1.0),
             Integrand::QuarterCircle => on(((1.0 - x) * (1.0 + x)).max(0.0).sqrt()),
             Integrand::Linear => on(x),
@@ -218,7 +248,7 @@ impl Integrand {
             Integrand::Step => on(if x < 0.5 { 1.0 } else { 0.25 }),
             Integrand::HighFrequency => on((2.0 * PI * (64.0 * x).fract()).sin().powi(2)),
             Integrand::InverseSqrt => on(1.0 / x.sqrt()),
-            Integrand::ProductCos { dim } => p[..dim as usize]
+            Integrand::ProductCos { dim } => p[..*dim as usize]
                 .iter()
                 .map(|&x| if (0.0..=1.0).contains(&x) { 0.5 * PI * (0.5 * PI * x).cos() } else { 0.0 })
                 .product(),
@@ -228,10 +258,10 @@ impl Integrand {
                 if w[2] < 0.0 || (norm2 - 1.0).abs() > 1e-4 {
                     return 0.0;
                 }
-                if self == Integrand::ConstantSky {
+                if *self == Integrand::ConstantSky {
                     return SKY_RADIANCE * w[2];
                 }
-                if self == Integrand::HemisphereShadow && w[1] > 0.0 {
+                if *self == Integrand::HemisphereShadow && w[1] > 0.0 {
                     return 0.0;
                 }
                 let sun = [SUN_ZENITH.sin(), 0.0, SUN_ZENITH.cos()];

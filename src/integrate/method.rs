@@ -159,6 +159,10 @@ impl Method {
     /// The generated WGSL: `fn point_value(index) -> PointValue`, with the warp and
     /// canonical_point it calls.
     pub fn wgsl(&self) -> String {
+        format!("{}{}", self.integrand.wgsl_definitions(), self.point_value_wgsl())
+    }
+
+    fn point_value_wgsl(&self) -> String {
         let f = self.integrand.wgsl_fn();
         let scale = format!("{:?}", self.pdf_scale as f32);
         let domain = self.integrand.domain();

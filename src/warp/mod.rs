@@ -7,9 +7,11 @@ pub mod mirror;
 mod params;
 
 pub use functions::Function;
-pub use params::{ParamSpec, WarpError, distribution_specs};
+pub use params::{DEFAULT_TYPED_F, ParamSpec, WarpError, distribution_specs};
 
+use crate::typed::TypedPdf;
 use std::f64::consts::PI;
+use std::sync::Arc;
 
 /// A validated warp with its parameters.
 #[derive(Clone, Debug, PartialEq)]
@@ -33,7 +35,7 @@ pub enum Warp {
         first: f64,
     },
     Tabulated {
-        function: Function,
+        density: Density,
         a: f64,
         b: f64,
         bins: u32,
@@ -44,6 +46,23 @@ pub enum Warp {
     Sphere,
     Hemisphere,
     CosineHemisphere,
+}
+
+/// What a tabulated warp normalises: a built-in f, or one the user typed as WGSL
+/// (tabulated on the GPU when it was checked).
+#[derive(Clone, Debug, PartialEq)]
+pub enum Density {
+    Builtin(Function),
+    Typed(Arc<TypedPdf>),
+}
+
+impl Density {
+    pub fn formula(&self) -> String {
+        match self {
+            Density::Builtin(f) => f.formula().into(),
+            Density::Typed(t) => crate::typed::one_line(&t.f.source, 60),
+        }
+    }
 }
 
 /// Where a warp's samples live, and how the statistical tests chart it into cells.
@@ -100,6 +119,7 @@ impl Warp {
             Warp::Linear { .. } => "linear",
             Warp::Cosine => "cosine",
             Warp::Discrete { .. } => "discrete",
+            Warp::Tabulated { density: Density::Typed(_), .. } => "typed",
             Warp::Tabulated { .. } => "tabulated",
             Warp::Product(..) => "product",
             Warp::DiskPolar => "disk-polar",
@@ -127,8 +147,9 @@ impl Warp {
                 let w: Vec<String> = weights.iter().map(|w| num(*w)).collect();
                 format!("discrete(weights=[{}], first={})", w.join(","), num(*first))
             }
-            Warp::Tabulated { function, a, b, bins } => {
-                format!("tabulated({} on [{}, {}], {} bins)", function.formula(), num(*a), num(*b), bins)
+            Warp::Tabulated { density, a, b, bins } => {
+                let kind = if matches!(density, Density::Typed(_)) { "typed" } else { "tabulated" };
+                format!("{kind}({} on [{}, {}], {} bins)", density.formula(), num(*a), num(*b), bins)
             }
             Warp::Product(x, y) => format!("product(x={}, y={})", x.describe(), y.describe()),
             other => other.name().into(),
@@ -172,7 +193,10 @@ impl Warp {
     pub fn table(&self) -> Option<Vec<f32>> {
         let masses: Vec<f64> = match self {
             Warp::Discrete { weights, .. } => weights.clone(),
-            Warp::Tabulated { function, a, b, bins } => tabulate(*function, *a, *b, *bins).ok()?,
+            Warp::Tabulated { density: Density::Builtin(f), a, b, bins } => {
+                tabulate(*f, *a, *b, *bins).ok()?
+            }
+            Warp::Tabulated { density: Density::Typed(t), .. } => t.masses.clone(),
             _ => return None,
         };
         let total: f64 = masses.iter().sum();

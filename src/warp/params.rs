@@ -1,7 +1,7 @@
 //! Building a [`Warp`] from named parameters (command line or scene file), with the reason
 //! for every rejection.
 
-use super::{Function, Warp};
+use super::{Density, Function, Warp};
 use thiserror::Error;
 use toml::{Table, Value};
 
@@ -17,7 +17,12 @@ pub enum WarpError {
     BadFunction { function: String, x: f64, value: f64 },
     #[error("f(x) = {function} is zero everywhere on [{a}, {b}]: nothing to normalise")]
     ZeroFunction { function: String, a: f64, b: f64 },
+    #[error("typed: {0}")]
+    Typed(#[from] crate::typed::TypedError),
 }
+
+/// The density a `typed` warp starts from when none is given.
+pub const DEFAULT_TYPED_F: &str = "fn f(x: f32) -> f32 { return exp(-x * x); }";
 
 /// One parameter of a distribution, as `warpscope list` shows it.
 #[derive(Clone, Debug)]
@@ -66,6 +71,19 @@ pub fn distribution_specs() -> Vec<(&'static str, &'static str, Vec<ParamSpec>)>
                 param("a", "-3", "finite"),
                 param("b", "3", "> a"),
                 param("bins", "1024", "1 to 1048576"),
+            ],
+        ),
+        (
+            "typed",
+            "your own f as WGSL, tabulated on the GPU, normalised by c = int_a^b f, by CDF search",
+            vec![
+                param(
+                    "f",
+                    "fn f(x: f32) -> f32 { return exp(-x * x); }",
+                    "WGSL defining fn f(x: f32) -> f32, >= 0",
+                ),
+                param("range", "[-3, 3]", "[a, b], finite, a < b"),
+                param("bins", "4096", "1 to 1048576"),
             ],
         ),
         (
@@ -220,7 +238,36 @@ impl Warp {
                     );
                 }
                 super::tabulate(function, a, b, bins as u32)?;
-                Warp::Tabulated { function, a, b, bins: bins as u32 }
+                Warp::Tabulated { density: Density::Builtin(function), a, b, bins: bins as u32 }
+            }
+            "typed" => {
+                let f = match table.get("f") {
+                    None => DEFAULT_TYPED_F,
+                    Some(Value::String(s)) => s.as_str(),
+                    Some(other) => {
+                        return Err(p.bad("f", format!("must be WGSL text, not {other}")));
+                    }
+                };
+                let (a, b) = match table.get("range") {
+                    None => (-3.0, 3.0),
+                    Some(Value::Array(items)) if items.len() == 2 => {
+                        let end = |v: &Value| match v {
+                            Value::Float(x) => Ok(*x),
+                            Value::Integer(i) => Ok(*i as f64),
+                            other => Err(p.bad("range", format!("must hold numbers, not {other}"))),
+                        };
+                        (end(&items[0])?, end(&items[1])?)
+                    }
+                    Some(other) => return Err(p.bad("range", format!("must be [a, b], not {other}"))),
+                };
+                let bins = p.number("bins", crate::typed::pdf::DEFAULT_BINS as f64)?;
+                if bins.fract() != 0.0 || !(1.0..=1_048_576.0).contains(&bins) {
+                    return Err(
+                        p.bad("bins", format!("must be a whole number from 1 to 1048576, got {bins}"))
+                    );
+                }
+                let pdf = crate::typed::TypedPdf::new(f, a, b, bins as u32)?;
+                Warp::Tabulated { density: Density::Typed(std::sync::Arc::new(pdf)), a, b, bins: bins as u32 }
             }
             "product" => {
                 let axis = |name: &str| -> Result<Warp, WarpError> {
@@ -283,7 +330,12 @@ impl Warp {
                     reason: "must be written name=value".into(),
                 });
             };
-            let value = parse_cli_value(text.trim());
+            // WGSL is taken verbatim (its commas are not list separators).
+            let value = if WGSL_PARAMS.contains(&name.trim()) {
+                Value::String(text.to_string())
+            } else {
+                parse_cli_value(text.trim())
+            };
             let mut path: Vec<&str> = name.trim().split('.').collect();
             let last = path.pop().unwrap_or_default();
             let mut slot = &mut table;
@@ -309,6 +361,9 @@ impl Warp {
         Warp::from_params(distribution, &table)
     }
 }
+
+/// Parameters whose values are WGSL text.
+pub const WGSL_PARAMS: &[&str] = &["f"];
 
 fn parse_cli_value(text: &str) -> Value {
     if let Ok(t) = format!("v = {text}").parse::<Table>()

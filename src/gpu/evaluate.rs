@@ -1,0 +1,112 @@
+//! Evaluating a typed function on the GPU at points the CPU chooses.
+
+use super::compose::{create_shader_module, resolve_imports};
+use super::readback::read_buffer;
+use super::{Gpu, GpuError};
+use crate::typed::Snippet;
+use wgpu::util::DeviceExt;
+
+/// Kept in sync with `EvaluateParams` in shaders/evaluate.wgsl.
+#[repr(C)]
+#[derive(Clone, Copy, bytemuck::Pod, bytemuck::Zeroable)]
+struct EvaluateParams {
+    count: u32,
+    row: u32,
+    _pad: [u32; 2],
+}
+
+const WORKGROUP_SIZE: u32 = 64;
+/// Points per dispatch; larger inputs are evaluated in chunks.
+const CHUNK: usize = 1 << 22;
+
+/// One evaluation: the value, and whether the snippet's loops ran past their guard.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Evaluation {
+    pub value: f32,
+    pub looped: bool,
+}
+
+/// Full source of the evaluation kernel for a snippet.
+pub fn evaluate_kernel_source(snippet: &Snippet) -> Result<String, GpuError> {
+    Ok(format!("{}\n{}", resolve_imports("evaluate")?, snippet.wgsl("user_fn")))
+}
+
+/// A compiled evaluation kernel for one snippet.
+pub struct Evaluator {
+    pipeline: wgpu::ComputePipeline,
+}
+
+impl Evaluator {
+    pub fn new(gpu: &Gpu, snippet: &Snippet) -> Result<Evaluator, GpuError> {
+        let source = evaluate_kernel_source(snippet)?;
+        let module = create_shader_module(gpu, "evaluate", &source)?;
+        let pipeline = gpu.checked(|| {
+            gpu.device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
+                label: Some("evaluate"),
+                layout: None,
+                module: &module,
+                entry_point: Some("main"),
+                compilation_options: Default::default(),
+                cache: None,
+            })
+        })?;
+        Ok(Evaluator { pipeline })
+    }
+
+    /// g(x) at every input.
+    pub fn run(&self, gpu: &Gpu, inputs: &[f32]) -> Result<Vec<Evaluation>, GpuError> {
+        let mut out = Vec::with_capacity(inputs.len());
+        for chunk in inputs.chunks(CHUNK) {
+            out.extend(self.run_chunk(gpu, chunk)?);
+        }
+        Ok(out)
+    }
+
+    fn run_chunk(&self, gpu: &Gpu, inputs: &[f32]) -> Result<Vec<Evaluation>, GpuError> {
+        if inputs.is_empty() {
+            return Ok(Vec::new());
+        }
+        let groups = (inputs.len() as u32).div_ceil(WORKGROUP_SIZE);
+        let (gx, gy) = if groups <= 65535 { (groups, 1) } else { (65535, groups.div_ceil(65535)) };
+        let params = EvaluateParams { count: inputs.len() as u32, row: gx * WORKGROUP_SIZE, _pad: [0; 2] };
+        let uniform = gpu.device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some("evaluate params"),
+            contents: bytemuck::bytes_of(&params),
+            usage: wgpu::BufferUsages::UNIFORM,
+        });
+        let input = gpu.device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some("evaluate inputs"),
+            contents: bytemuck::cast_slice(inputs),
+            usage: wgpu::BufferUsages::STORAGE,
+        });
+        let size = inputs.len() as u64 * 8;
+        let output = gpu.device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("evaluate outputs"),
+            size,
+            usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC,
+            mapped_at_creation: false,
+        });
+        let bind_group = gpu.checked(|| {
+            gpu.device.create_bind_group(&wgpu::BindGroupDescriptor {
+                label: Some("evaluate"),
+                layout: &self.pipeline.get_bind_group_layout(0),
+                entries: &[
+                    wgpu::BindGroupEntry { binding: 0, resource: uniform.as_entire_binding() },
+                    wgpu::BindGroupEntry { binding: 1, resource: input.as_entire_binding() },
+                    wgpu::BindGroupEntry { binding: 2, resource: output.as_entire_binding() },
+                ],
+            })
+        })?;
+        let mut encoder = gpu.device.create_command_encoder(&Default::default());
+        {
+            let mut pass = encoder.begin_compute_pass(&Default::default());
+            pass.set_pipeline(&self.pipeline);
+            pass.set_bind_group(0, &bind_group, &[]);
+            pass.dispatch_workgroups(gx, gy, 1);
+        }
+        gpu.queue.submit([encoder.finish()]);
+        let bytes = read_buffer(gpu, &output, size)?;
+        let values: &[[f32; 2]] = bytemuck::cast_slice(&bytes);
+        Ok(values.iter().map(|v| Evaluation { value: v[0], looped: v[1] != 0.0 }).collect())
+    }
+}

@@ -1,0 +1,126 @@
+//! Functions a user types as WGSL: a density to normalise and sample, an integrand, and a
+//! hand-derived inverse CDF to check. Each is checked by naga ([`Snippet`]), then evaluated
+//! on the GPU, the only place user code runs.
+//!
+//! Typed functions are evaluated on one compute device opened per process
+//! ([`shared_gpu`]), so a scene or a panel edit can be validated (f >= 0, finite, not all
+//! zero) as it is parsed, like every built-in parameter.
+
+pub mod integrand;
+pub mod inverse;
+pub mod pdf;
+mod snippet;
+
+pub use integrand::TypedIntegrand;
+pub use pdf::TypedPdf;
+pub use snippet::{LOOP_GUARD_LIMIT, Location, MAX_SNIPPET_BYTES, Role, Snippet, SnippetError};
+
+use crate::gpu::Gpu;
+use crate::gpu::evaluate::{Evaluation, Evaluator};
+use std::sync::OnceLock;
+use thiserror::Error;
+
+#[derive(Clone, Debug, Error, PartialEq)]
+pub enum TypedError {
+    #[error("{0}")]
+    Snippet(#[from] SnippetError),
+    #[error("typed functions run on the GPU: {0}")]
+    Gpu(String),
+    #[error("the range [{a}, {b}] is {reason}")]
+    Range { a: f64, b: f64, reason: String },
+    #[error("{what}({x}) = {value}: {reason}")]
+    Value { what: String, x: f64, value: f64, reason: String },
+    #[error(
+        "{what} did not finish at x = {x}: its loops ran past {LOOP_GUARD_LIMIT} iterations \
+         (does a loop never end?)"
+    )]
+    Looped { what: String, x: f64 },
+    #[error("f is zero everywhere on [{a}, {b}]: there is nothing to normalise")]
+    AllZero { a: f64, b: f64 },
+    #[error("bins must be a whole number from 1 to {max}, got {got}")]
+    Bins { got: f64, max: u32 },
+}
+
+impl From<crate::gpu::GpuError> for TypedError {
+    fn from(e: crate::gpu::GpuError) -> TypedError {
+        TypedError::Gpu(e.to_string())
+    }
+}
+
+/// The device typed functions are evaluated on, opened on first use.
+pub fn shared_gpu() -> Result<&'static Gpu, TypedError> {
+    static GPU: OnceLock<Result<Gpu, String>> = OnceLock::new();
+    GPU.get_or_init(|| Gpu::new().map_err(|e| e.to_string())).as_ref().map_err(|e| TypedError::Gpu(e.clone()))
+}
+
+/// Checks a range a user typed: finite, a < b, and wide enough that `bins` equal bins
+/// have distinct f32 edges.
+pub fn check_range(a: f64, b: f64, bins: u32) -> Result<(), TypedError> {
+    let bad = |reason: &str| Err(TypedError::Range { a, b, reason: reason.into() });
+    if !(a.is_finite() && b.is_finite()) {
+        return bad("not finite");
+    }
+    if b <= a {
+        return bad("empty: b must be greater than a");
+    }
+    if a.abs().max(b.abs()) > 1e30 {
+        return bad("too large for f32 evaluation (|a|, |b| must stay below 1e30)");
+    }
+    let width = (b - a) / bins as f64;
+    let edge_ulp = f32::EPSILON as f64 * a.abs().max(b.abs()).max(f32::MIN_POSITIVE as f64);
+    if width < 4.0 * edge_ulp {
+        return bad(&format!("too narrow for {bins} bins at f32 precision"));
+    }
+    Ok(())
+}
+
+/// Evaluates `snippet` at `points` (f64, rounded to f32) on the shared device, probing
+/// a few points first so a loop that never ends is found quickly.
+pub fn evaluate(snippet: &Snippet, points: &[f64]) -> Result<Vec<Evaluation>, TypedError> {
+    let gpu = shared_gpu()?;
+    let evaluator = Evaluator::new(gpu, snippet)?;
+    let inputs: Vec<f32> = points.iter().map(|&x| x as f32).collect();
+    let step = (inputs.len() / 32).max(1);
+    let probe: Vec<f32> = inputs.iter().step_by(step).copied().collect();
+    if let Some(i) = evaluator.run(gpu, &probe)?.iter().position(|e| e.looped) {
+        return Err(TypedError::Looped { what: snippet.role.function().into(), x: probe[i] as f64 });
+    }
+    Ok(evaluator.run(gpu, &inputs)?)
+}
+
+/// The first evaluation that is not a finite value (>= 0 where `non_negative`), as an error.
+pub fn first_bad_value(
+    what: &str,
+    points: &[f64],
+    values: &[Evaluation],
+    non_negative: bool,
+) -> Result<(), TypedError> {
+    for (x, e) in points.iter().zip(values) {
+        let x = *x as f32 as f64;
+        if e.looped {
+            return Err(TypedError::Looped { what: what.into(), x });
+        }
+        let v = e.value as f64;
+        let reason = if v.is_nan() {
+            "not a number (a square root or log of a negative number, or 0/0?)"
+        } else if v.is_infinite() {
+            "infinite (a division by zero, or a value past f32's 3.4e38?)"
+        } else if non_negative && v < 0.0 {
+            "negative, and a density must be >= 0 everywhere on the range"
+        } else {
+            continue;
+        };
+        return Err(TypedError::Value { what: what.into(), x, value: v, reason: reason.into() });
+    }
+    Ok(())
+}
+
+/// The source on one line, shortened to `max` characters, for labels.
+pub fn one_line(source: &str, max: usize) -> String {
+    let joined = source.split_whitespace().collect::<Vec<_>>().join(" ");
+    if joined.chars().count() <= max {
+        return joined;
+    }
+    let cut: String = joined.chars().take(max.saturating_sub(1)).collect();
+    format!("{cut}…")
+}

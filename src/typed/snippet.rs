@@ -1,0 +1,440 @@
+//! A WGSL function typed by a user, checked by naga before anything reaches the GPU: it must
+//! parse, validate, define `fn NAME(x: f32) -> f32`, declare no bindings or entry points,
+//! and not reuse a name the shader library defines. Errors carry the line and column in the
+//! user's own text.
+//!
+//! Loops are bounded: every loop body in the snippet starts with a call that counts
+//! iterations per evaluation, and breaks out once [`LOOP_GUARD_LIMIT`] is passed; the
+//! evaluation is then reported as not terminating (the GPU never runs unbounded work).
+
+use std::fmt;
+use std::sync::OnceLock;
+
+/// Total loop iterations one evaluation of a snippet may take (all loops together).
+pub const LOOP_GUARD_LIMIT: u32 = 1 << 16;
+/// Longest snippet accepted, in bytes.
+pub const MAX_SNIPPET_BYTES: usize = 16 * 1024;
+
+/// The role a snippet plays, which fixes the function it must define.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Role {
+    /// A density (or any f >= 0) to normalise and sample: `fn f(x: f32) -> f32`.
+    Density,
+    /// An integrand: `fn f(x: f32) -> f32`.
+    Integrand,
+    /// A hand-derived inverse CDF: `fn inv(u: f32) -> f32`.
+    Inverse,
+}
+
+impl Role {
+    pub fn function(self) -> &'static str {
+        match self {
+            Role::Density | Role::Integrand => "f",
+            Role::Inverse => "inv",
+        }
+    }
+
+    fn signature(self) -> String {
+        let arg = if self == Role::Inverse { "u" } else { "x" };
+        format!("fn {}({arg}: f32) -> f32", self.function())
+    }
+}
+
+/// Where in the user's text an error points (1-based line and column, byte span).
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Location {
+    pub line: u32,
+    pub column: u32,
+    pub offset: usize,
+    pub length: usize,
+}
+
+/// A snippet that failed to check: naga's message, where, and the rendered report with the
+/// offending line and a caret under the span.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct SnippetError {
+    pub role: Role,
+    pub message: String,
+    pub location: Option<Location>,
+    pub report: String,
+}
+
+impl fmt::Display for SnippetError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let name = self.role.function();
+        match &self.location {
+            Some(l) => write!(f, "in `{name}` at line {}, column {}: {}", l.line, l.column, self.message)?,
+            None => write!(f, "in `{name}`: {}", self.message)?,
+        }
+        if !self.report.is_empty() {
+            write!(f, "\n{}", self.report.trim_end())?;
+        }
+        Ok(())
+    }
+}
+
+impl std::error::Error for SnippetError {}
+
+/// A checked snippet: the user's text and the loop-guarded text spliced into kernels.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Snippet {
+    pub role: Role,
+    pub source: String,
+    guarded: String,
+}
+
+impl Snippet {
+    /// Checks `source` for `role`.
+    ///
+    /// ```
+    /// use warpscope::typed::{Role, Snippet};
+    /// assert!(Snippet::new(Role::Density, "fn f(x: f32) -> f32 { return exp(-x * x); }").is_ok());
+    /// let err = Snippet::new(Role::Density, "fn f(x: f32) -> f32 { return y; }").unwrap_err();
+    /// assert_eq!(err.location.unwrap().column, 30);
+    /// assert!(err.message.contains("`y`"));
+    /// ```
+    pub fn new(role: Role, source: &str) -> Result<Snippet, SnippetError> {
+        let error = |message: String, span: Option<naga::Span>| {
+            let location = span.filter(|s| s.is_defined()).map(|s| location(source, s));
+            let report = location.as_ref().map(|l| caret_report(source, l)).unwrap_or_default();
+            SnippetError { role, message, location, report }
+        };
+        if source.len() > MAX_SNIPPET_BYTES {
+            return Err(error(
+                format!("is {} bytes; snippets are limited to {MAX_SNIPPET_BYTES}", source.len()),
+                None,
+            ));
+        }
+        if source.trim().is_empty() {
+            return Err(error(format!("is empty; write `{} {{ ... }}`", role.signature()), None));
+        }
+        let module = naga::front::wgsl::parse_str(source).map_err(|e| SnippetError {
+            role,
+            message: e.message().to_string(),
+            location: e.location(source).map(|l| Location {
+                line: l.line_number,
+                column: l.line_position,
+                offset: l.offset as usize,
+                length: l.length as usize,
+            }),
+            report: e.emit_to_string_with_path(source, role.function()),
+        })?;
+        naga::valid::Validator::new(
+            naga::valid::ValidationFlags::all(),
+            naga::valid::Capabilities::default(),
+        )
+        .validate(&module)
+        .map_err(|e| {
+            let mut message = e.as_inner().to_string();
+            let mut cause: Option<&dyn std::error::Error> = std::error::Error::source(e.as_inner());
+            while let Some(c) = cause {
+                message = format!("{message}: {c}");
+                cause = c.source();
+            }
+            SnippetError {
+                role,
+                message,
+                location: e.location(source).map(|l| Location {
+                    line: l.line_number,
+                    column: l.line_position,
+                    offset: l.offset as usize,
+                    length: l.length as usize,
+                }),
+                report: e.emit_to_string_with_path(source, role.function()),
+            }
+        })?;
+        check_shape(role, &module).map_err(|(message, span)| error(message, span))?;
+        let guarded = guard_loops(source, &module);
+        Ok(Snippet { role, source: source.to_string(), guarded })
+    }
+
+    /// WGSL to splice into a kernel: the guard, the user's functions with guarded loops,
+    /// and `fn <wrapper>(x: f32) -> vec2<f32>` returning (value, 1 if the guard tripped).
+    pub fn wgsl(&self, wrapper: &str) -> String {
+        let name = self.role.function();
+        format!(
+            "// ---- typed by the user ({name}), loops guarded ----\n\
+             var<private> ws_guard: u32;\n\
+             fn ws_guard_tripped() -> bool {{\n    ws_guard += 1u;\n    return ws_guard > {LOOP_GUARD_LIMIT}u;\n}}\n\
+             {}\n\
+             fn {wrapper}(x: f32) -> vec2<f32> {{\n    ws_guard = 0u;\n    let y = {name}(x);\n    \
+             return vec2<f32>(y, select(0.0, 1.0, ws_guard > {LOOP_GUARD_LIMIT}u));\n}}\n",
+            self.guarded
+        )
+    }
+}
+
+fn location(source: &str, span: naga::Span) -> Location {
+    let l = span.location(source);
+    Location {
+        line: l.line_number,
+        column: l.line_position,
+        offset: l.offset as usize,
+        length: l.length as usize,
+    }
+}
+
+/// The offending line with a caret under the span, as naga renders its own errors.
+fn caret_report(source: &str, l: &Location) -> String {
+    let line = source.lines().nth(l.line as usize - 1).unwrap_or_default();
+    let width = l.length.clamp(1, line.len().saturating_sub(l.column as usize - 1).max(1));
+    format!("{:>4} | {line}\n     | {}{}", l.line, " ".repeat(l.column as usize - 1), "^".repeat(width))
+}
+
+/// Names the shader library defines at global scope, which a snippet may not reuse.
+fn reserved_names() -> &'static Vec<String> {
+    static NAMES: OnceLock<Vec<String>> = OnceLock::new();
+    NAMES.get_or_init(|| {
+        use crate::integrate::integrand::Integrand;
+        use crate::integrate::method::{Estimator, Method};
+        use crate::sampling::Sampler;
+        let sampler = Sampler::Independent;
+        let mut sources: Vec<String> = Vec::new();
+        let warp = crate::warp::Warp::Uniform { a: 0.0, b: 1.0 };
+        sources.extend(crate::gpu::compose::sample_kernel_source(&warp, sampler).ok());
+        sources.extend(crate::gpu::compose::sweep_kernel_source(&warp).ok());
+        if let Ok(method) = Method::new(Integrand::QuarterCircle, Estimator::Uniform, None, sampler, 1.0) {
+            sources.extend(crate::gpu::integration::integrate_kernel_source(&method).ok());
+        }
+        sources.extend(
+            crate::gpu::compose::resolve_imports("evaluate")
+                .ok()
+                .map(|s| s + "fn user_fn(x: f32) -> vec2<f32> { return vec2<f32>(x); }\n"),
+        );
+        let mut names: Vec<String> =
+            ["ws_guard", "ws_guard_tripped", "user_fn", "f_typed", "main"].map(String::from).to_vec();
+        for source in sources {
+            let Ok(module) = naga::front::wgsl::parse_str(&source) else { continue };
+            names.extend(module.functions.iter().filter_map(|(_, f)| f.name.clone()));
+            names.extend(module.global_variables.iter().filter_map(|(_, g)| g.name.clone()));
+            names.extend(module.constants.iter().filter_map(|(_, c)| c.name.clone()));
+            names.extend(module.types.iter().filter_map(|(_, t)| t.name.clone()));
+        }
+        names.sort();
+        names.dedup();
+        names
+    })
+}
+
+type ShapeError = (String, Option<naga::Span>);
+
+/// The function the role needs, with the right signature, and nothing a kernel would clash with.
+fn check_shape(role: Role, module: &naga::Module) -> Result<(), ShapeError> {
+    if let Some(entry) = module.entry_points.first() {
+        return Err((
+            format!("declares the entry point `{}`; a snippet defines functions only", entry.name),
+            None,
+        ));
+    }
+    for (handle, global) in module.global_variables.iter() {
+        let span = Some(module.global_variables.get_span(handle));
+        if global.binding.is_some() || global.space != naga::AddressSpace::Private {
+            return Err((
+                format!(
+                    "declares the global `{}` in {:?} space; only private variables and constants are allowed",
+                    global.name.as_deref().unwrap_or("?"),
+                    global.space
+                ),
+                span,
+            ));
+        }
+    }
+    let reserved = reserved_names();
+    let named = module
+        .functions
+        .iter()
+        .map(|(h, f)| (f.name.clone(), module.functions.get_span(h)))
+        .chain(
+            module
+                .global_variables
+                .iter()
+                .map(|(h, g)| (g.name.clone(), module.global_variables.get_span(h))),
+        )
+        .chain(module.constants.iter().map(|(h, c)| (c.name.clone(), module.constants.get_span(h))))
+        .chain(module.types.iter().map(|(h, t)| (t.name.clone(), module.types.get_span(h))));
+    for (name, span) in named {
+        if let Some(name) = name
+            && reserved.binary_search(&name).is_ok()
+        {
+            return Err((
+                format!("`{name}` is already defined by warpscope's shaders; give it another name"),
+                Some(span),
+            ));
+        }
+    }
+    let wanted = role.function();
+    let Some((handle, function)) = module.functions.iter().find(|(_, f)| f.name.as_deref() == Some(wanted))
+    else {
+        let defined: Vec<String> = module.functions.iter().filter_map(|(_, f)| f.name.clone()).collect();
+        let found = if defined.is_empty() {
+            "no function".to_string()
+        } else {
+            format!("only {}", defined.iter().map(|n| format!("`{n}`")).collect::<Vec<_>>().join(", "))
+        };
+        return Err((format!("defines {found}; it must define `{}`", role.signature()), None));
+    };
+    let is_f32 = |ty: naga::Handle<naga::Type>| {
+        matches!(module.types[ty].inner, naga::TypeInner::Scalar(naga::Scalar::F32))
+    };
+    let type_name = |ty: naga::Handle<naga::Type>| {
+        module.types[ty].name.clone().unwrap_or_else(|| describe_type(&module.types[ty].inner))
+    };
+    let args: Vec<String> = function.arguments.iter().map(|a| type_name(a.ty)).collect();
+    let result = function.result.as_ref().map(|r| type_name(r.ty)).unwrap_or_else(|| "nothing".into());
+    let args_ok = function.arguments.len() == 1 && is_f32(function.arguments[0].ty);
+    let result_ok = function.result.as_ref().is_some_and(|r| is_f32(r.ty));
+    if !(args_ok && result_ok) {
+        return Err((
+            format!(
+                "`{wanted}` takes ({}) and returns {result}; it must be `{}`",
+                args.join(", "),
+                role.signature()
+            ),
+            Some(module.functions.get_span(handle)),
+        ));
+    }
+    Ok(())
+}
+
+fn describe_type(inner: &naga::TypeInner) -> String {
+    let scalar = |s: &naga::Scalar| match (s.kind, s.width) {
+        (naga::ScalarKind::Float, 4) => "f32".to_string(),
+        (naga::ScalarKind::Float, 2) => "f16".to_string(),
+        (naga::ScalarKind::Sint, 4) => "i32".to_string(),
+        (naga::ScalarKind::Uint, 4) => "u32".to_string(),
+        (naga::ScalarKind::Bool, _) => "bool".to_string(),
+        (kind, width) => format!("{kind:?}{}", width * 8),
+    };
+    match inner {
+        naga::TypeInner::Scalar(s) => scalar(s),
+        naga::TypeInner::Vector { size, scalar: s } => format!("vec{}<{}>", *size as u8, scalar(s)),
+        naga::TypeInner::Matrix { columns, rows, scalar: s } => {
+            format!("mat{}x{}<{}>", *columns as u8, *rows as u8, scalar(s))
+        }
+        naga::TypeInner::Array { .. } => "an array".into(),
+        naga::TypeInner::Struct { .. } => "a struct".into(),
+        naga::TypeInner::Pointer { .. } => "a pointer".into(),
+        other => format!("{other:?}"),
+    }
+}
+
+/// Inserts `if ws_guard_tripped() { break; }` at the start of every loop body. naga's spans
+/// put each loop at its keyword (`for`, `while`, `loop`); its body opens at the first `{`
+/// after it outside comments, since loop headers hold no braces.
+fn guard_loops(source: &str, module: &naga::Module) -> String {
+    fn collect(block: &naga::Block, out: &mut Vec<usize>) {
+        for (statement, span) in block.span_iter() {
+            match statement {
+                naga::Statement::Loop { body, continuing, .. } => {
+                    if let Some(range) = span.to_range() {
+                        out.push(range.start);
+                    }
+                    collect(body, out);
+                    collect(continuing, out);
+                }
+                naga::Statement::Block(b) => collect(b, out),
+                naga::Statement::If { accept, reject, .. } => {
+                    collect(accept, out);
+                    collect(reject, out);
+                }
+                naga::Statement::Switch { cases, .. } => cases.iter().for_each(|c| collect(&c.body, out)),
+                _ => {}
+            }
+        }
+    }
+    let mut starts = Vec::new();
+    for (_, function) in module.functions.iter() {
+        collect(&function.body, &mut starts);
+    }
+    let mut inserts: Vec<usize> = starts.into_iter().filter_map(|s| body_open(source, s)).collect();
+    inserts.sort_unstable();
+    inserts.dedup();
+    let mut out = source.to_string();
+    for at in inserts.into_iter().rev() {
+        out.insert_str(at + 1, " if ws_guard_tripped() { break; }");
+    }
+    out
+}
+
+/// Byte offset of the first `{` at or after `from`, skipping comments.
+fn body_open(source: &str, from: usize) -> Option<usize> {
+    let bytes = source.as_bytes();
+    let mut i = from;
+    while i < bytes.len() {
+        match bytes[i] {
+            b'{' => return Some(i),
+            b'/' if bytes.get(i + 1) == Some(&b'/') => {
+                i = source[i..].find('\n').map_or(bytes.len(), |n| i + n);
+            }
+            b'/' if bytes.get(i + 1) == Some(&b'*') => {
+                i = source[i + 2..].find("*/").map_or(bytes.len(), |n| i + 2 + n + 2);
+            }
+            _ => i += 1,
+        }
+    }
+    None
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn err(role: Role, source: &str) -> SnippetError {
+        Snippet::new(role, source).unwrap_err()
+    }
+
+    #[test]
+    fn syntax_and_type_errors_point_into_the_users_text() {
+        let e = err(Role::Density, "fn f(x: f32) -> f32 {\n    return x +* 2.0;\n}");
+        assert_eq!(e.location.as_ref().map(|l| l.line), Some(2), "{e}");
+        assert!(e.report.contains("return x +* 2.0"), "{e}");
+        let e = err(Role::Density, "fn f(x: f32) -> f32 {\n  let a: i32 = x;\n  return 1.0;\n}");
+        assert_eq!(e.location.as_ref().map(|l| (l.line, l.column)), Some((2, 7)), "{e}");
+        assert!(e.message.contains("i32"), "{e}");
+        let e = err(Role::Density, "fn f(x: f32) -> f32 { }");
+        assert!(e.message.contains("return"), "{e}");
+    }
+
+    #[test]
+    fn the_function_and_its_signature_are_required() {
+        let e = err(Role::Density, "fn g(x: f32) -> f32 { return x; }");
+        assert!(e.message.contains("only `g`") && e.message.contains("fn f(x: f32) -> f32"), "{e}");
+        let e = err(Role::Density, "fn f(x: i32) -> vec2<f32> { return vec2<f32>(1.0); }");
+        assert!(e.message.contains("takes (i32) and returns vec2<f32>"), "{e}");
+        let e = err(Role::Inverse, "fn f(x: f32) -> f32 { return x; }");
+        assert!(e.message.contains("fn inv(u: f32) -> f32"), "{e}");
+        let e = err(Role::Density, "  \n");
+        assert!(e.message.contains("empty"), "{e}");
+        let e = err(Role::Density, &"// padding\n".repeat(2000));
+        assert!(e.message.contains("limited to"), "{e}");
+    }
+
+    #[test]
+    fn bindings_entry_points_and_library_names_are_refused() {
+        let e = err(
+            Role::Density,
+            "@group(0) @binding(0) var<storage, read_write> b: array<f32>;\nfn f(x: f32) -> f32 { return x; }",
+        );
+        assert!(e.message.contains("only private variables"), "{e}");
+        let e =
+            err(Role::Density, "@compute @workgroup_size(1) fn main() {}\nfn f(x: f32) -> f32 { return x; }");
+        assert!(e.message.contains("entry point"), "{e}");
+        let e = err(
+            Role::Density,
+            "fn neg_log1m(u: f32) -> f32 { return u; }\nfn f(x: f32) -> f32 { return x; }",
+        );
+        assert!(e.message.contains("`neg_log1m` is already defined"), "{e}");
+        assert_eq!(e.location.map(|l| l.line), Some(1));
+    }
+
+    #[test]
+    fn every_loop_body_is_guarded() {
+        let source = "fn f(x: f32) -> f32 {\n  var s = 0.0;\n  for (var i = 0; i < 10; i++) { s += x; }\n  \
+                      while s > 0.0 /* { */ { s -= 1.0; }\n  loop { if s > 3.0 { break; } s += 1.0; }\n  return s;\n}\n";
+        let snippet = Snippet::new(Role::Density, source).unwrap();
+        assert_eq!(snippet.guarded.matches("if ws_guard_tripped() { break; }").count(), 3);
+        assert!(snippet.guarded.contains("/* { */ { if ws_guard_tripped()"));
+        let kernel = format!("{}\n", snippet.wgsl("user_f"));
+        crate::gpu::compose::validate("guarded", &kernel).unwrap();
+    }
+}
