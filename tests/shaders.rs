@@ -36,6 +36,14 @@ fn every_shader_file_validates() {
             let method =
                 Method::new(Integrand::QuarterCircle, Estimator::Uniform, None, Sampler::Sobol, 1.0).unwrap();
             source += &method.wgsl();
+        } else if *name == "evaluate" {
+            // The evaluation kernel calls the wrapper of a typed snippet.
+            let snippet = warpscope::typed::Snippet::new(
+                warpscope::typed::Role::Density,
+                "fn f(x: f32) -> f32 { var s = 0.0; for (var i = 0; i < 4; i++) { s += x; } return s; }",
+            )
+            .unwrap();
+            source += &snippet.wgsl("user_fn");
         } else if NEEDS_GENERATED.contains(name) {
             // Kernels call the functions generated per scene; give them one warp's.
             source += &warp.wgsl_warp_fn();

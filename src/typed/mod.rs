@@ -83,7 +83,11 @@ pub fn evaluate(snippet: &Snippet, points: &[f64]) -> Result<Vec<Evaluation>, Ty
     let step = (inputs.len() / 32).max(1);
     let probe: Vec<f32> = inputs.iter().step_by(step).copied().collect();
     if let Some(i) = evaluator.run(gpu, &probe)?.iter().position(|e| e.looped) {
-        return Err(TypedError::Looped { what: snippet.role.function().into(), x: probe[i] as f64 });
+        // The first looping point after the last probe that finished.
+        let from = i.saturating_sub(1) * step;
+        let window = &inputs[from..=i * step];
+        let first = evaluator.run(gpu, window)?.iter().position(|e| e.looped).unwrap_or(window.len() - 1);
+        return Err(TypedError::Looped { what: snippet.role.function().into(), x: window[first] as f64 });
     }
     Ok(evaluator.run(gpu, &inputs)?)
 }

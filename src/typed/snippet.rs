@@ -10,8 +10,9 @@
 use std::fmt;
 use std::sync::OnceLock;
 
-/// Total loop iterations one evaluation of a snippet may take (all loops together).
-pub const LOOP_GUARD_LIMIT: u32 = 1 << 16;
+/// Total loop iterations one evaluation of a snippet may take (all loops together). Kept
+/// below llvmpipe's own cap of 65535 iterations a loop, which ends longer loops silently.
+pub const LOOP_GUARD_LIMIT: u32 = 1 << 15;
 /// Longest snippet accepted, in bytes.
 pub const MAX_SNIPPET_BYTES: usize = 16 * 1024;
 
