@@ -27,6 +27,8 @@ pub const BUILTIN_SCENES: &[(&str, &str)] = &[
     ("hard-shadow", include_str!("../assets/scenes/hard-shadow.toml")),
     ("importance-1d", include_str!("../assets/scenes/importance-1d.toml")),
     ("curse", include_str!("../assets/scenes/curse.toml")),
+    ("derive-inverse", include_str!("../assets/scenes/derive-inverse.toml")),
+    ("typed-integrand", include_str!("../assets/scenes/typed-integrand.toml")),
 ];
 
 /// The scene `cargo run --release` shows.
@@ -46,10 +48,13 @@ pub enum View {
     /// An integration scene's 1D integrand with samples marked at (x, f(x)), coloured by
     /// their weight 1/p: the rationale behind dividing by p.
     Weights,
+    /// A typed density's hand-derived inverse CDF against the numerical one, checked.
+    Inverse,
 }
 
 impl View {
-    pub const ALL: [View; 5] = [View::Points, View::Histogram, View::Histograms, View::Grid, View::Weights];
+    pub const ALL: [View; 6] =
+        [View::Points, View::Histogram, View::Histograms, View::Grid, View::Weights, View::Inverse];
 
     pub fn name(self) -> &'static str {
         match self {
@@ -58,6 +63,7 @@ impl View {
             View::Histograms => "histograms",
             View::Grid => "grid",
             View::Weights => "weights",
+            View::Inverse => "inverse",
         }
     }
 }
@@ -80,6 +86,10 @@ struct SceneFile {
 struct IntegrateSection {
     integrand: String,
     dim: Option<u32>,
+    /// A typed integrand (integrand = "typed"): WGSL, its range, and optionally its value.
+    f: Option<String>,
+    range: Option<[f64; 2]>,
+    exact: Option<f64>,
     samples: Option<u64>,
     seeds: Option<u32>,
     methods: Vec<MethodEntry>,
@@ -116,6 +126,8 @@ pub struct Scene {
     pub sampler: Sampler,
     pub views: Vec<View>,
     pub warp: Warp,
+    /// A hand-derived inverse CDF of a typed warp (WGSL), checked by the inverse view.
+    pub inverse: Option<String>,
     pub integration: Option<IntegrationSpec>,
 }
 
@@ -139,6 +151,23 @@ fn line_column(text: &str, offset: usize) -> (usize, usize) {
     (line, column)
 }
 
+/// A snippet error placed in the scene file: the snippet's line and column become the
+/// file's where the snippet appears verbatim (a literal string), else its [warp] table's.
+fn snippet_error(
+    text: &str,
+    snippet: &str,
+    e: &crate::typed::SnippetError,
+    fallback: usize,
+    error_at: &dyn Fn(usize, String) -> SceneError,
+) -> SceneError {
+    let at = match (text.find(snippet), &e.location) {
+        (Some(start), Some(l)) if !snippet.is_empty() => start + l.offset,
+        (Some(start), None) if !snippet.is_empty() => start,
+        _ => fallback,
+    };
+    error_at(at, e.to_string())
+}
+
 /// Byte offset of the first `name =` at or after `from` (a parameter inside [warp]).
 fn key_offset(text: &str, from: usize, name: &str) -> Option<usize> {
     let key = name.rsplit('.').next().unwrap_or(name);
@@ -158,7 +187,23 @@ fn key_offset(text: &str, from: usize, name: &str) -> Option<usize> {
 }
 
 fn integration_spec(section: IntegrateSection) -> Result<IntegrationSpec, String> {
-    let integrand = Integrand::from_name(&section.integrand, section.dim)?;
+    let integrand = match (section.integrand.as_str(), &section.f) {
+        ("typed", Some(f)) => {
+            let [a, b] = section.range.ok_or("a typed integrand needs range = [a, b]")?;
+            let typed =
+                crate::typed::TypedIntegrand::new(f, a, b, section.exact).map_err(|e| e.to_string())?;
+            Integrand::Typed(std::sync::Arc::new(typed))
+        }
+        ("typed", None) => {
+            return Err("integrand = \"typed\" needs f = \"fn f(x: f32) -> f32 { ... }\"".into());
+        }
+        (_, Some(_)) | (_, None)
+            if section.range.is_some() || section.exact.is_some() || section.f.is_some() =>
+        {
+            return Err("f, range and exact belong to integrand = \"typed\"".into());
+        }
+        (name, _) => Integrand::from_name(name, section.dim)?,
+    };
     if section.methods.is_empty() {
         return Err("[integrate] needs at least one [[integrate.methods]]".into());
     }
@@ -229,6 +274,7 @@ impl Scene {
                 Some(integration_spec(section.into_inner()).map_err(|e| error_at(at, e))?)
             }
         };
+        let mut inverse = None;
         let warp = match (file.warp, &integration) {
             (Some(spanned), _) => {
                 let warp_offset = spanned.span().start;
@@ -237,14 +283,30 @@ impl Scene {
                     Some(toml::Value::String(d)) => d,
                     _ => return Err(error_at(warp_offset, "[warp] needs distribution = \"NAME\"".into())),
                 };
-                Warp::from_params(&distribution, &table).map_err(|e| {
-                    let at = match &e {
-                        WarpError::BadParam { name, .. } | WarpError::UnknownParam { name, .. } => {
-                            key_offset(text, warp_offset, name).unwrap_or(warp_offset)
+                inverse = match table.remove("inverse") {
+                    None => None,
+                    Some(toml::Value::String(s)) if distribution == "typed" => {
+                        if let Err(e) = crate::typed::Snippet::new(crate::typed::Role::Inverse, &s) {
+                            return Err(snippet_error(text, &s, &e, warp_offset, &error_at));
                         }
-                        _ => warp_offset,
-                    };
-                    error_at(at, e.to_string())
+                        Some(s)
+                    }
+                    Some(_) => {
+                        let at = key_offset(text, warp_offset, "inverse").unwrap_or(warp_offset);
+                        return Err(error_at(
+                            at,
+                            "inverse = \"fn inv(u: f32) -> f32 { ... }\" belongs to a typed warp".into(),
+                        ));
+                    }
+                };
+                Warp::from_params(&distribution, &table).map_err(|e| match &e {
+                    WarpError::Typed(crate::typed::TypedError::Snippet(s)) => {
+                        snippet_error(text, &s.source_text, s, warp_offset, &error_at)
+                    }
+                    WarpError::BadParam { name, .. } | WarpError::UnknownParam { name, .. } => {
+                        error_at(key_offset(text, warp_offset, name).unwrap_or(warp_offset), e.to_string())
+                    }
+                    _ => error_at(warp_offset, e.to_string()),
                 })?
             }
             // An integration scene draws the pdf of its first method that samples one.
@@ -306,8 +368,67 @@ impl Scene {
             sampler,
             views,
             warp,
+            inverse,
             integration,
         })
+    }
+
+    /// The scene as a scene file, typed snippets included; [`Scene::parse`] reads it back.
+    pub fn to_toml(&self) -> String {
+        use toml::Value;
+        let mut root = toml::Table::new();
+        root.insert("title".into(), Value::String(self.title.clone()));
+        if !self.caption.is_empty() {
+            root.insert("caption".into(), Value::String(self.caption.clone()));
+        }
+        root.insert("n".into(), Value::Integer(self.n as i64));
+        root.insert("seed".into(), Value::Integer(self.seed as i64));
+        root.insert("sampler".into(), Value::String(self.sampler.name().into()));
+        let views = self.views.iter().map(|v| Value::String(v.name().into())).collect();
+        root.insert("views".into(), Value::Array(views));
+        let mut warp = self.warp.to_table();
+        if let Some(inverse) = &self.inverse {
+            warp.insert("inverse".into(), Value::String(inverse.clone()));
+        }
+        root.insert("warp".into(), Value::Table(warp));
+        if let Some(spec) = &self.integration {
+            let mut section = toml::Table::new();
+            section.insert("integrand".into(), Value::String(spec.integrand.name().into()));
+            match &spec.integrand {
+                Integrand::ProductCos { dim } => {
+                    section.insert("dim".into(), Value::Integer(*dim as i64));
+                }
+                Integrand::Typed(t) => {
+                    section.insert("f".into(), Value::String(t.f.source.clone()));
+                    section.insert("range".into(), Value::Array(vec![Value::Float(t.a), Value::Float(t.b)]));
+                    if let Some(exact) = t.exact {
+                        section.insert("exact".into(), Value::Float(exact));
+                    }
+                }
+                _ => {}
+            }
+            section.insert("samples".into(), Value::Integer(spec.samples as i64));
+            section.insert("seeds".into(), Value::Integer(spec.seeds as i64));
+            let methods = spec
+                .methods
+                .iter()
+                .map(|m| {
+                    let mut t = toml::Table::new();
+                    t.insert("estimator".into(), Value::String(m.estimator.name().into()));
+                    t.insert("sampler".into(), Value::String(m.sampler.name().into()));
+                    if let Some(pdf) = m.pdf.as_ref().filter(|_| m.estimator == Estimator::Importance) {
+                        t.insert("pdf".into(), Value::Table(pdf.to_table()));
+                    }
+                    if m.pdf_scale != 1.0 {
+                        t.insert("pdf_scale".into(), Value::Float(m.pdf_scale));
+                    }
+                    Value::Table(t)
+                })
+                .collect();
+            section.insert("methods".into(), Value::Array(methods));
+            root.insert("integrate".into(), Value::Table(section));
+        }
+        toml::to_string_pretty(&root).unwrap_or_else(|e| format!("# could not write the scene: {e}\n"))
     }
 
     /// Loads a scene file, or a built-in scene by name.
@@ -336,7 +457,8 @@ mod tests {
 
     #[test]
     fn every_builtin_scene_parses() {
-        for (name, _) in BUILTIN_SCENES {
+        // Typed scenes evaluate their WGSL on the GPU: tests/typed.rs parses them.
+        for (name, _) in BUILTIN_SCENES.iter().filter(|(_, text)| !text.contains("\"typed\"")) {
             Scene::builtin(name).unwrap_or_else(|e| panic!("{name}: {e}"));
         }
     }

@@ -211,3 +211,41 @@ fn typed_integrands_converge_within_four_sigma() {
     let e = TypedIntegrand::new("fn f(x: f32) -> f32 { return 1e35; }", 0.0, 1.0, None).unwrap_err();
     assert!(e.to_string().contains("overflow"), "{e}");
 }
+
+#[test]
+fn every_builtin_scene_round_trips_through_its_file() {
+    if gpu().is_none() {
+        return;
+    }
+    use warpscope::scene::{BUILTIN_SCENES, Scene};
+    for (name, _) in BUILTIN_SCENES {
+        let scene = Scene::builtin(name).unwrap_or_else(|e| panic!("{name}: {e}"));
+        let text = scene.to_toml();
+        let again =
+            Scene::parse(&format!("{name}.toml"), &text).unwrap_or_else(|e| panic!("{name}: {e}\n{text}"));
+        assert_eq!(again.warp, scene.warp, "{name}");
+        assert_eq!(again.inverse, scene.inverse, "{name}");
+        assert_eq!(again.views, scene.views, "{name}");
+        assert_eq!((again.n, again.seed, again.sampler), (scene.n, scene.seed, scene.sampler), "{name}");
+        assert_eq!((&again.title, &again.caption), (&scene.title, &scene.caption), "{name}");
+        let methods = |s: &Scene| s.integration.as_ref().map(|i| i.methods.clone());
+        assert_eq!(methods(&again), methods(&scene), "{name}");
+        assert_eq!(again.to_toml(), text, "{name}: writing is stable");
+    }
+    // The snippets stay readable: one line of WGSL per line of the file.
+    let text = Scene::builtin("derive-inverse").unwrap().to_toml();
+    assert!(text.contains("    return 2.0 * sqrt(3.0 * u + 1.0);\n"), "{text}");
+}
+
+#[test]
+fn snippet_errors_in_a_scene_file_point_at_the_file() {
+    use warpscope::scene::Scene;
+    let text = "n = 1000\n[warp]\ndistribution = \"typed\"\nrange = [2.0, 4.0]\nf = '''\nfn f(x: f32) -> f32 {\n    return 2.0 * y;\n}\n'''\n";
+    let e = Scene::parse("mine.toml", text).unwrap_err().to_string();
+    assert!(e.starts_with("mine.toml:7:18:"), "the `y` on line 7 of the file: {e}");
+    assert!(e.contains("`y`"), "{e}");
+    let text =
+        "n = 1000\n[warp]\ndistribution = \"uniform\"\ninverse = \"fn inv(u: f32) -> f32 { return u; }\"\n";
+    let e = Scene::parse("mine.toml", text).unwrap_err().to_string();
+    assert!(e.contains("belongs to a typed warp"), "{e}");
+}

@@ -106,6 +106,7 @@ pub fn view_fits(view: View, warp: &Warp) -> bool {
         View::Grid => warp.dims() < 3,
         View::Points => true,
         View::Weights => false,
+        View::Inverse => matches!(warp, Warp::Tabulated { density: Density::Typed(_), .. }),
     }
 }
 

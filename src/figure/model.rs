@@ -5,7 +5,7 @@ use crate::sampling::sampler::CpuSampler;
 use crate::sampling::{Sampler, SamplerConfig};
 use crate::scene::{Scene, View};
 use crate::stats::suite::{Report, evaluate};
-use crate::warp::{Domain, Warp, mirror};
+use crate::warp::{Density, Domain, Warp, mirror};
 use rand::SeedableRng;
 use rand_distr::Distribution;
 
@@ -271,8 +271,29 @@ impl Figure {
         let xs: Vec<f64> = samples.iter().map(|s| s[0] as f64).collect();
         let domain = warp.domain();
         let mut panels = Vec::new();
+        let mut warnings = report.problems.clone();
+        let mut caption = scene.caption.clone();
         for view in &scene.views {
             match view {
+                View::Inverse => match (&scene.inverse, warp) {
+                    (Some(inverse), Warp::Tabulated { density: Density::Typed(pdf), a, b, .. }) => {
+                        let n = scene.n.clamp(1000, 1_000_000) as usize;
+                        match crate::typed::inverse::check_inverse_cached(pdf, *a, *b, inverse, n, scene.seed)
+                        {
+                            Ok(check) => {
+                                panels.extend(crate::typed::inverse::figure(&check).panels);
+                                if check.passed {
+                                    caption =
+                                        format!("{caption}  Your inverse is correct.").trim().to_string();
+                                } else {
+                                    warnings.extend(check.findings.iter().map(|f| format!("inverse: {f}")));
+                                }
+                            }
+                            Err(e) => warnings.push(format!("inverse: {e}")),
+                        }
+                    }
+                    _ => warnings.push("the inverse view needs a typed warp with an inverse".into()),
+                },
                 View::Histogram if matches!(warp, Warp::Discrete { .. }) => {
                     panels.push(Panel::Histogram(discrete_histogram(warp, &table, &xs)))
                 }
@@ -364,13 +385,7 @@ impl Figure {
             crate::VERSION,
             if adapter.is_empty() { String::new() } else { format!("  ·  {adapter}") }
         );
-        let figure = Figure {
-            title: scene.title.clone(),
-            caption: scene.caption.clone(),
-            footer,
-            warnings: report.problems.clone(),
-            panels,
-        };
+        let figure = Figure { title: scene.title.clone(), caption, footer, warnings, panels };
         (figure, report)
     }
 }

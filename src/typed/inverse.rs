@@ -12,6 +12,7 @@ use super::{Role, Snippet, TypedError, evaluate};
 use crate::sampling::rng::rng_xi;
 use crate::stats::chi2::{ChiSquare, chi_square};
 use crate::stats::quadrature::GAUSS_LEGENDRE_8;
+use std::sync::{Arc, Mutex};
 
 /// Significance of the chi-square test.
 pub const ALPHA: f64 = 0.01;
@@ -146,6 +147,40 @@ pub fn check_inverse(
         findings,
         passed,
     })
+}
+
+/// [`check_inverse`], remembering the last few checks: figures are rebuilt as samples
+/// arrive, and the check depends only on its inputs.
+pub fn check_inverse_cached(
+    pdf: &TypedPdf,
+    a: f64,
+    b: f64,
+    source: &str,
+    samples: usize,
+    seed: u32,
+) -> Result<Arc<InverseCheck>, TypedError> {
+    type Key = (String, u32, u64, u64, String, usize, u32);
+    static CACHE: Mutex<Vec<(Key, Result<Arc<InverseCheck>, TypedError>)>> = Mutex::new(Vec::new());
+    let key = (
+        pdf.f.source.clone(),
+        pdf.masses.len() as u32,
+        a.to_bits(),
+        b.to_bits(),
+        source.to_string(),
+        samples,
+        seed,
+    );
+    if let Some((_, hit)) = CACHE.lock().ok().and_then(|c| c.iter().find(|(k, _)| *k == key).cloned()) {
+        return hit;
+    }
+    let result = check_inverse(pdf, a, b, source, samples, seed).map(Arc::new);
+    if let Ok(mut cache) = CACHE.lock() {
+        if cache.len() >= 8 {
+            cache.drain(..1);
+        }
+        cache.push((key, result.clone()));
+    }
+    result
 }
 
 /// CDF at the left edge of every bin, and 1 at the end (f64).

@@ -55,6 +55,8 @@ pub struct Location {
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct SnippetError {
     pub role: Role,
+    /// The text that was checked.
+    pub source_text: String,
     pub message: String,
     pub location: Option<Location>,
     pub report: String,
@@ -98,7 +100,7 @@ impl Snippet {
         let error = |message: String, span: Option<naga::Span>| {
             let location = span.filter(|s| s.is_defined()).map(|s| location(source, s));
             let report = location.as_ref().map(|l| caret_report(source, l)).unwrap_or_default();
-            SnippetError { role, message, location, report }
+            SnippetError { role, source_text: source.to_string(), message, location, report }
         };
         if source.len() > MAX_SNIPPET_BYTES {
             return Err(error(
@@ -111,6 +113,7 @@ impl Snippet {
         }
         let module = naga::front::wgsl::parse_str(source).map_err(|e| SnippetError {
             role,
+            source_text: source.to_string(),
             message: e.message().to_string(),
             location: e.location(source).map(|l| Location {
                 line: l.line_number,
@@ -134,6 +137,7 @@ impl Snippet {
             }
             SnippetError {
                 role,
+                source_text: source.to_string(),
                 message,
                 location: e.location(source).map(|l| Location {
                     line: l.line_number,

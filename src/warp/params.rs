@@ -266,8 +266,8 @@ impl Warp {
                         p.bad("bins", format!("must be a whole number from 1 to 1048576, got {bins}"))
                     );
                 }
-                let pdf = crate::typed::TypedPdf::new(f, a, b, bins as u32)?;
-                Warp::Tabulated { density: Density::Typed(std::sync::Arc::new(pdf)), a, b, bins: bins as u32 }
+                let pdf = crate::typed::TypedPdf::cached(f, a, b, bins as u32)?;
+                Warp::Tabulated { density: Density::Typed(pdf), a, b, bins: bins as u32 }
             }
             "product" => {
                 let axis = |name: &str| -> Result<Warp, WarpError> {
@@ -359,6 +359,55 @@ impl Warp {
             }
         }
         Warp::from_params(distribution, &table)
+    }
+}
+
+impl Warp {
+    /// The warp as a scene file's [warp] table, which [`Warp::from_params`] reads back.
+    pub fn to_table(&self) -> Table {
+        let mut t = Table::new();
+        t.insert("distribution".into(), Value::String(self.name().into()));
+        let mut put = |k: &str, v: Value| {
+            t.insert(k.into(), v);
+        };
+        match self {
+            Warp::Uniform { a, b } => {
+                put("a", Value::Float(*a));
+                put("b", Value::Float(*b));
+            }
+            Warp::Exponential { lambda } => put("lambda", Value::Float(*lambda)),
+            Warp::Linear { a, b, normalized } => {
+                put("a", Value::Float(*a));
+                put("b", Value::Float(*b));
+                put("normalized", Value::Boolean(*normalized));
+            }
+            Warp::Discrete { weights, first } => {
+                put("weights", Value::Array(weights.iter().map(|w| Value::Float(*w)).collect()));
+                put("first", Value::Float(*first));
+            }
+            Warp::Tabulated { density: Density::Builtin(f), a, b, bins } => {
+                put("function", Value::String(f.name().into()));
+                put("a", Value::Float(*a));
+                put("b", Value::Float(*b));
+                put("bins", Value::Integer(*bins as i64));
+            }
+            Warp::Tabulated { density: Density::Typed(pdf), a, b, bins } => {
+                put("f", Value::String(pdf.f.source.clone()));
+                put("range", Value::Array(vec![Value::Float(*a), Value::Float(*b)]));
+                put("bins", Value::Integer(*bins as i64));
+            }
+            Warp::Product(x, y) => {
+                put("x", Value::Table(x.to_table()));
+                put("y", Value::Table(y.to_table()));
+            }
+            Warp::Cosine
+            | Warp::DiskPolar
+            | Warp::DiskConcentric
+            | Warp::Sphere
+            | Warp::Hemisphere
+            | Warp::CosineHemisphere => {}
+        }
+        t
     }
 }
 
