@@ -1,6 +1,8 @@
 //! The panel and the deck, driven headless with egui_kittest: interactions change the
 //! scene state, invalid values show their reason, presentation keys step the deck.
 
+mod common;
+
 use egui::accesskit::Role;
 use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
@@ -13,7 +15,8 @@ type PanelState = (Controls, Vec<PanelActions>);
 
 fn panel(scene: &str) -> Harness<'static, PanelState> {
     let controls = Controls::from_scene(&Scene::builtin(scene).unwrap(), scene);
-    let mut harness = Harness::new_ui_state(
+    // Tall enough for the longest panel (a typed warp's code boxes).
+    let mut harness = Harness::builder().with_size(egui::vec2(420.0, 1200.0)).build_ui_state(
         |ui, state: &mut PanelState| {
             let actions = controls_ui(ui, &mut state.0);
             if actions != PanelActions::default() {
@@ -27,10 +30,14 @@ fn panel(scene: &str) -> Harness<'static, PanelState> {
 }
 
 fn replace_text(harness: &mut Harness<'static, PanelState>, label: &str, text: &str) {
-    let field = harness.get_by_role_and_label(Role::TextInput, label);
-    field.focus();
+    let role = if harness.query_by_role_and_label(Role::TextInput, label).is_some() {
+        Role::TextInput
+    } else {
+        Role::MultilineTextInput
+    };
+    harness.get_by_role_and_label(role, label).focus();
     harness.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::A);
-    harness.get_by_role_and_label(Role::TextInput, label).type_text(text);
+    harness.get_by_role_and_label(role, label).type_text(text);
     harness.run();
 }
 
@@ -165,4 +172,41 @@ fn the_lecture_deck_follows_the_lecture_and_every_scene_loads() {
     )
     .unwrap_err();
     assert!(err.contains("slide 1"), "{err}");
+}
+
+#[test]
+fn typed_snippets_are_edited_checked_and_saved() {
+    // Typed densities are tabulated on the GPU as they are validated.
+    if common::gpu().is_none() {
+        return;
+    }
+    let mut harness = panel("derive-inverse");
+    assert!(harness.state().0.inverse.contains("sqrt(3.0 * u + 1.0)"));
+    harness.get_by_label_contains("c = integral of f over the range = 12.0000");
+
+    replace_text(&mut harness, "f", "fn f(x: f32) -> f32 { return 2.0 * y; }");
+    harness.get_by_label_contains("line 1, column 36");
+    assert!(harness.state().0.warp().is_err());
+    assert!(harness.state().1.iter().all(|a| !a.restart), "a bad snippet must not restart sampling");
+
+    replace_text(&mut harness, "f", "fn f(x: f32) -> f32 { return x; }");
+    assert!(harness.state().0.warp().is_ok());
+    assert!(harness.state().1.iter().any(|a| a.restart));
+
+    replace_text(&mut harness, "inverse (optional)", "fn inv(u: f32) -> f32 { return sqrt(u) }");
+    harness.get_by_label_contains("expected `;`");
+    replace_text(&mut harness, "inverse (optional)", "fn inv(u: f32) -> f32 { return sqrt(u); }");
+    assert!(harness.query_by_label_contains("invalid").is_none());
+    let base = Scene::builtin("derive-inverse").unwrap();
+    let scene = harness.state().0.scene(&base).unwrap();
+    assert_eq!(scene.inverse.as_deref(), Some("fn inv(u: f32) -> f32 { return sqrt(u); }"));
+
+    replace_text(&mut harness, "save as", "mine.toml");
+    harness.get_by_label("save scene").click();
+    harness.run();
+    assert!(harness.state().1.iter().any(|a| a.save.as_deref() == Some("mine.toml")));
+    // What the app writes reads back with both snippets.
+    let again = Scene::parse("mine.toml", &scene.to_toml()).unwrap();
+    assert_eq!(again.inverse, scene.inverse);
+    assert_eq!(again.warp, scene.warp);
 }

@@ -4,7 +4,7 @@
 
 use crate::sampling::Sampler;
 use crate::scene::{BUILTIN_SCENES, Scene, View};
-use crate::warp::{Density, Warp, distribution_specs};
+use crate::warp::{Density, Warp, WGSL_PARAMS, distribution_specs};
 use serde::{Deserialize, Serialize};
 
 /// What the user has set; saved between runs.
@@ -26,6 +26,12 @@ pub struct Controls {
     /// A scene file path typed into the panel.
     #[serde(default)]
     pub open_path: String,
+    /// A typed warp's hand-derived inverse CDF (WGSL), empty when none.
+    #[serde(default)]
+    pub inverse: String,
+    /// Where "save scene" writes.
+    #[serde(default)]
+    pub save_path: String,
 }
 
 /// What a frame of the panel asks the app to do.
@@ -37,6 +43,8 @@ pub struct PanelActions {
     pub export_npy: bool,
     /// A scene to load (its name or path).
     pub load: Option<String>,
+    /// Write the current scene, typed snippets included, to this path.
+    pub save: Option<String>,
 }
 
 /// Largest N the window samples.
@@ -57,6 +65,8 @@ impl Controls {
             rate: 50_000,
             dark: false,
             open_path: String::new(),
+            inverse: scene.inverse.clone().unwrap_or_default(),
+            save_path: String::new(),
         }
     }
 
@@ -77,15 +87,30 @@ impl Controls {
         err.contains(&format!("'{name}'")).then_some(err)
     }
 
+    /// The typed inverse, checked, or why it is invalid (None when the box is empty or the
+    /// warp is not typed).
+    pub fn inverse(&self) -> Result<Option<String>, String> {
+        if self.distribution != "typed" || self.inverse.trim().is_empty() {
+            return Ok(None);
+        }
+        crate::typed::Snippet::new(crate::typed::Role::Inverse, &self.inverse)
+            .map(|_| Some(self.inverse.clone()))
+            .map_err(|e| e.to_string())
+    }
+
     /// The scene these controls describe, when they are valid.
     pub fn scene(&self, base: &Scene) -> Result<Scene, String> {
         let warp = self.warp()?;
+        let inverse = self.inverse()?;
         let mut scene = base.clone();
+        scene.inverse = inverse;
         let views: Vec<View> = View::ALL
             .into_iter()
             .filter(|v| self.views.iter().any(|n| n == v.name()))
             .filter(|v| view_fits(*v, &warp))
             .collect();
+        let views: Vec<View> =
+            views.into_iter().filter(|v| *v != View::Inverse || scene.inverse.is_some()).collect();
         scene.views = if views.is_empty() {
             vec![if warp.is_1d() { View::Histogram } else { View::Points }]
         } else {
@@ -97,6 +122,17 @@ impl Controls {
         scene.seed = self.seed;
         Ok(scene)
     }
+}
+
+/// A multi-line, monospace box for WGSL.
+fn code_editor(text: &mut String) -> egui::TextEdit<'_> {
+    egui::TextEdit::multiline(text).code_editor().desired_rows(3).desired_width(f32::INFINITY)
+}
+
+/// The reason a field is invalid, in red; monospace when it quotes the user's code.
+fn invalid_label(ui: &mut egui::Ui, reason: &str) {
+    let text = egui::RichText::new(format!("invalid: {reason}")).color(egui::Color32::from_rgb(200, 30, 30));
+    ui.label(if reason.contains('\n') { text.monospace() } else { text });
 }
 
 /// Whether a view can draw a warp.
@@ -190,20 +226,34 @@ pub fn controls_ui(ui: &mut egui::Ui, c: &mut Controls) -> PanelActions {
     let spec =
         specs.iter().find(|(n, _, _)| *n == c.distribution).map(|(_, _, p)| p.clone()).unwrap_or_default();
     for (name, text) in c.params.iter_mut() {
+        let hint = spec.iter().find(|p| p.name == name).map(|p| format!("{} ({})", p.default, p.range));
+        if WGSL_PARAMS.contains(&name.as_str()) {
+            let label = ui.label(name.as_str());
+            ui.add(code_editor(text).hint_text(hint.unwrap_or_default())).labelled_by(label.id);
+            continue;
+        }
         ui.horizontal(|ui| {
             let label = ui.label(name.as_str());
-            let hint = spec.iter().find(|p| p.name == name).map(|p| format!("{} ({})", p.default, p.range));
             ui.add(egui::TextEdit::singleline(text).hint_text(hint.unwrap_or_default()).desired_width(110.0))
                 .labelled_by(label.id);
         });
     }
-    match c.warp() {
-        Ok(_) => {}
-        Err(reason) => {
-            ui.colored_label(egui::Color32::from_rgb(200, 30, 30), format!("invalid: {reason}"));
+    let warp = c.warp();
+    if let Err(reason) = &warp {
+        invalid_label(ui, reason);
+    }
+    let before_inverse = c.inverse().ok();
+    if c.distribution == "typed" {
+        let label = ui.label("inverse (optional)");
+        ui.add(code_editor(&mut c.inverse).hint_text("fn inv(u: f32) -> f32 { ... }")).labelled_by(label.id);
+        if let Err(reason) = c.inverse() {
+            invalid_label(ui, &reason);
+        }
+        if let Ok(Warp::Tabulated { density: Density::Typed(pdf), .. }) = &warp {
+            ui.label(format!("c = integral of f over the range = {:.6}", pdf.c));
         }
     }
-    if c.warp().ok() != before && c.warp().is_ok() {
+    if warp.is_ok() && (warp.ok() != before || (c.inverse().ok() != before_inverse && c.inverse().is_ok())) {
         actions.restart = true;
     }
     ui.separator();
@@ -255,6 +305,15 @@ pub fn controls_ui(ui: &mut egui::Ui, c: &mut Controls) -> PanelActions {
         }
         if ui.button("export .npy").clicked() {
             actions.export_npy = true;
+        }
+    });
+    ui.horizontal(|ui| {
+        let label = ui.label("save as");
+        ui.add(egui::TextEdit::singleline(&mut c.save_path).hint_text("my-scene.toml").desired_width(110.0))
+            .labelled_by(label.id);
+        if ui.button("save scene").clicked() {
+            let path = c.save_path.trim();
+            actions.save = Some(if path.is_empty() { "warpscope-scene.toml".into() } else { path.into() });
         }
     });
     ui.checkbox(&mut c.dark, "dark theme");

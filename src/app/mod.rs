@@ -319,6 +319,18 @@ impl WarpscopeApp {
         }
     }
 
+    /// Writes the scene the panel describes, typed snippets included.
+    fn save_scene(&mut self, path: &str) {
+        let Some(live) = &self.live else { return };
+        self.status = match self.controls.scene(&live.scene) {
+            Ok(scene) => match std::fs::write(path, scene.to_toml()) {
+                Ok(()) => format!("wrote {path}"),
+                Err(e) => format!("saving {path} failed: {e}"),
+            },
+            Err(e) => format!("not saved: {e}"),
+        };
+    }
+
     fn export(&mut self, png: bool) {
         let Some(live) = &self.live else { return };
         let scene = &live.scene;
@@ -509,6 +521,9 @@ impl eframe::App for WarpscopeApp {
         }
         if actions.export_npy {
             self.export(false);
+        }
+        if let Some(path) = actions.save.take() {
+            self.save_scene(&path);
         }
         let sampling = self.step(speed, paused) | self.step_integrations(paused);
         let style = if self.controls.dark { PlotStyle::dark() } else { PlotStyle::light() };

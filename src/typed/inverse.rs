@@ -8,11 +8,11 @@
 //! means P(a) != 0 (the offset k = -P(a) is missing, as when integrating from 0, not a).
 
 use super::pdf::{TypedPdf, nodes};
-use super::{Role, Snippet, TypedError, evaluate};
+use super::{Recent, Role, Snippet, TypedError, evaluate};
 use crate::sampling::rng::rng_xi;
 use crate::stats::chi2::{ChiSquare, chi_square};
 use crate::stats::quadrature::GAUSS_LEGENDRE_8;
-use std::sync::{Arc, Mutex};
+use std::sync::Arc;
 
 /// Significance of the chi-square test.
 pub const ALPHA: f64 = 0.01;
@@ -160,27 +160,10 @@ pub fn check_inverse_cached(
     seed: u32,
 ) -> Result<Arc<InverseCheck>, TypedError> {
     type Key = (String, u32, u64, u64, String, usize, u32);
-    static CACHE: Mutex<Vec<(Key, Result<Arc<InverseCheck>, TypedError>)>> = Mutex::new(Vec::new());
-    let key = (
-        pdf.f.source.clone(),
-        pdf.masses.len() as u32,
-        a.to_bits(),
-        b.to_bits(),
-        source.to_string(),
-        samples,
-        seed,
-    );
-    if let Some((_, hit)) = CACHE.lock().ok().and_then(|c| c.iter().find(|(k, _)| *k == key).cloned()) {
-        return hit;
-    }
-    let result = check_inverse(pdf, a, b, source, samples, seed).map(Arc::new);
-    if let Ok(mut cache) = CACHE.lock() {
-        if cache.len() >= 8 {
-            cache.drain(..1);
-        }
-        cache.push((key, result.clone()));
-    }
-    result
+    static RECENT: Recent<Key, Result<Arc<InverseCheck>, TypedError>> = Recent::new(8);
+    let bins = pdf.masses.len() as u32;
+    let key = (pdf.f.source.clone(), bins, a.to_bits(), b.to_bits(), source.to_string(), samples, seed);
+    RECENT.get_or(key, || check_inverse(pdf, a, b, source, samples, seed).map(Arc::new))
 }
 
 /// CDF at the left edge of every bin, and 1 at the end (f64).

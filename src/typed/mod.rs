@@ -17,7 +17,7 @@ pub use snippet::{LOOP_GUARD_LIMIT, Location, MAX_SNIPPET_BYTES, Role, Snippet, 
 
 use crate::gpu::Gpu;
 use crate::gpu::evaluate::{Evaluation, Evaluator};
-use std::sync::OnceLock;
+use std::sync::{Mutex, OnceLock};
 use thiserror::Error;
 
 #[derive(Clone, Debug, Error, PartialEq)]
@@ -117,6 +117,36 @@ pub fn first_bad_value(
         return Err(TypedError::Value { what: what.into(), x, value: v, reason: reason.into() });
     }
     Ok(())
+}
+
+/// The last few results of a costly function, by key, newest last: a panel re-validates
+/// its fields every frame and figures are rebuilt as samples arrive, and neither should
+/// evaluate the same snippet twice.
+pub struct Recent<K, V> {
+    entries: Mutex<Vec<(K, V)>>,
+    capacity: usize,
+}
+
+impl<K: PartialEq, V: Clone> Recent<K, V> {
+    pub const fn new(capacity: usize) -> Self {
+        Recent { entries: Mutex::new(Vec::new()), capacity }
+    }
+
+    pub fn get_or(&self, key: K, make: impl FnOnce() -> V) -> V {
+        if let Some(hit) =
+            self.entries.lock().ok().and_then(|e| e.iter().find(|(k, _)| *k == key).map(|(_, v)| v.clone()))
+        {
+            return hit;
+        }
+        let value = make();
+        if let Ok(mut entries) = self.entries.lock() {
+            if entries.len() >= self.capacity {
+                entries.remove(0);
+            }
+            entries.push((key, value.clone()));
+        }
+        value
+    }
 }
 
 /// The source on one line, shortened to `max` characters, for labels.

@@ -2,9 +2,9 @@
 //! equal bins of [a, b], the bin masses summed in f64, normalised by c = the integral of f
 //! over [a, b], and sampled by CDF search like a built-in tabulated warp.
 
-use super::{Role, Snippet, TypedError, check_range, evaluate, first_bad_value};
+use super::{Recent, Role, Snippet, TypedError, check_range, evaluate, first_bad_value};
 use crate::stats::quadrature::GAUSS_LEGENDRE_8;
-use std::sync::{Arc, Mutex};
+use std::sync::Arc;
 
 /// Bins when none are given: fine enough for a smooth f to pass chi-square at 10^6 samples.
 pub const DEFAULT_BINS: u32 = 4096;
@@ -48,28 +48,14 @@ impl TypedPdf {
     }
 }
 
-/// Densities checked recently, newest last: a panel re-validates its fields every frame
-/// and a deck reloads its scenes, and neither should tabulate the same f twice.
-const CACHE_ENTRIES: usize = 16;
-
 type CacheKey = (String, u64, u64, u32);
 
 impl TypedPdf {
     /// [`TypedPdf::new`], remembering the last few results (errors included).
     pub fn cached(source: &str, a: f64, b: f64, bins: u32) -> Result<Arc<TypedPdf>, TypedError> {
-        static CACHE: Mutex<Vec<(CacheKey, Result<Arc<TypedPdf>, TypedError>)>> = Mutex::new(Vec::new());
+        static RECENT: Recent<CacheKey, Result<Arc<TypedPdf>, TypedError>> = Recent::new(16);
         let key = (source.to_string(), a.to_bits(), b.to_bits(), bins);
-        if let Some((_, hit)) = CACHE.lock().ok().and_then(|c| c.iter().find(|(k, _)| *k == key).cloned()) {
-            return hit;
-        }
-        let result = TypedPdf::new(source, a, b, bins).map(Arc::new);
-        if let Ok(mut cache) = CACHE.lock() {
-            if cache.len() >= CACHE_ENTRIES {
-                cache.drain(..1);
-            }
-            cache.push((key, result.clone()));
-        }
-        result
+        RECENT.get_or(key, || TypedPdf::new(source, a, b, bins).map(Arc::new))
     }
 }
 
