@@ -229,3 +229,97 @@ fn render_writes_a_png_and_the_default_command_renders_the_default_scene() {
     assert!(text(&out).contains("warpscope-default.png"));
     assert!(dir.join("warpscope-default.png").exists());
 }
+
+const GAUSSIAN: &str = "fn f(x: f32) -> f32 { return exp(-x * x); }";
+const TWO_X: &str = "fn f(x: f32) -> f32 { return 2.0 * x; }";
+
+#[test]
+fn typed_functions_from_the_command_line() {
+    // Errors in the snippet come before any GPU work: line, column, the offending text.
+    fails_with(
+        &["sample", "--expr", "fn f(x: f32) -> f32 { return x +; }", "--range", "0,1", "--out", "x.npy"],
+        "line 1, column",
+    );
+    fails_with(&["sample", "--expr", GAUSSIAN, "--out", "x.npy"], "--range");
+    let usage = warpscope(&["sample", "--expr", GAUSSIAN, "--range", "3", "--out", "x.npy"]);
+    assert_eq!(usage.status.code(), Some(2), "a usage error: {}", text(&usage));
+    assert!(text(&usage).contains("write the range as A,B"));
+    fails_with(
+        &["integrate", "--expr", "fn g(x: f32) -> f32 { return x; }", "--range", "0,1"],
+        "it must define `fn f(x: f32) -> f32`",
+    );
+    if !gpu_available() {
+        return;
+    }
+    fails_with(&["sample", "--expr", GAUSSIAN, "--range", "1,-1", "--out", "x.npy"], "empty");
+    fails_with(
+        &["sample", "--expr", "fn f(x: f32) -> f32 { return x; }", "--range", "-1,1", "--out", "x.npy"],
+        "negative",
+    );
+
+    let out = temp("gaussian.npy");
+    let run = warpscope(&[
+        "sample",
+        "--expr",
+        GAUSSIAN,
+        "--range",
+        "-3,3",
+        "-n",
+        "100000",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(run.status.success(), "{}", text(&run));
+    let bytes = std::fs::read(&out).unwrap();
+    let npy = npyz::NpyFile::new(&bytes[..]).unwrap();
+    assert_eq!(npy.shape(), &[100000]);
+    let xs: Vec<f32> = npy.into_vec().unwrap();
+    let mean = xs.iter().map(|&x| x as f64).sum::<f64>() / xs.len() as f64;
+    let var = xs.iter().map(|&x| (x as f64 - mean).powi(2)).sum::<f64>() / xs.len() as f64;
+    // exp(-x^2) is a normal with variance 1/2; cut at +-3 (4.2 sigma) it loses almost nothing.
+    assert!(mean.abs() < 0.01 && (var - 0.5).abs() < 0.01, "mean {mean}, variance {var}");
+
+    let inverse = "fn inv(u: f32) -> f32 { return 2.0 * sqrt(3.0 * u + 1.0); }";
+    let right = warpscope(&["check", "--expr", TWO_X, "--range", "2,4", "--inverse", inverse]);
+    assert!(right.status.success(), "{}", text(&right));
+    assert!(text(&right).contains("inverse: correct"));
+    let figure = temp("inverse.png");
+    let wrong = warpscope(&[
+        "check",
+        "--expr",
+        TWO_X,
+        "--range",
+        "2,4",
+        "--inverse",
+        "fn inv(u: f32) -> f32 { return sqrt(u); }",
+        "--figure",
+        figure.to_str().unwrap(),
+    ]);
+    assert_eq!(wrong.status.code(), Some(1), "{}", text(&wrong));
+    assert!(text(&wrong).contains("not normalised"), "{}", text(&wrong));
+    assert!(std::fs::metadata(&figure).unwrap().len() > 10_000);
+
+    let json = warpscope(&[
+        "integrate",
+        "--expr",
+        "fn f(x: f32) -> f32 { return sin(x) * sin(x); }",
+        "--range",
+        "0,pi",
+        "--estimator",
+        "importance",
+        "--pdf",
+        "linear",
+        "--samples",
+        "1e6",
+        "--json",
+    ]);
+    assert!(json.status.success(), "{}", text(&json));
+    let r: serde_json::Value = serde_json::from_slice(&json.stdout).unwrap();
+    let (estimate, se) = (r["estimate"].as_f64().unwrap(), r["standard_error"].as_f64().unwrap());
+    let half_pi = std::f64::consts::FRAC_PI_2;
+    assert!((estimate - half_pi).abs() < 4.0 * se, "{estimate} +- {se}");
+    assert!(
+        r["method"].as_str().unwrap().contains("linear(a=0, b=3.14159"),
+        "the pdf takes the integrand's range"
+    );
+}

@@ -144,7 +144,10 @@ fn presentation_keys_step_through_the_deck() {
 
 #[test]
 fn the_lecture_deck_follows_the_lecture_and_every_scene_loads() {
-    let deck = Deck::builtin();
+    if common::gpu().is_none() {
+        return;
+    }
+    let deck = Deck::builtin().unwrap();
     let scenes: Vec<&str> = deck.slides.iter().map(|s| s.scene.as_str()).collect();
     let order = [
         "inversion",
@@ -152,6 +155,7 @@ fn the_lecture_deck_follows_the_lecture_and_every_scene_loads() {
         "asin-2d",
         "range-unnormalized",
         "range-normalized",
+        "derive-inverse",
         "grid-linear",
         "quarter-circle",
         "importance-1d",

@@ -4,7 +4,7 @@
 
 use crate::sampling::Sampler;
 use crate::scene::{BUILTIN_SCENES, Scene, View};
-use crate::warp::{Density, Warp, WGSL_PARAMS, distribution_specs};
+use crate::warp::{Density, WGSL_PARAMS, Warp, distribution_specs};
 use serde::{Deserialize, Serialize};
 
 /// What the user has set; saved between runs.

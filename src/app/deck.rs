@@ -34,13 +34,14 @@ impl Deck {
         Ok(deck)
     }
 
-    pub fn builtin() -> Deck {
-        Deck::parse("assets/decks/lecture.toml", BUILTIN_DECK).expect("the built-in deck is valid")
+    /// The lecture deck (its typed scene needs the GPU to load).
+    pub fn builtin() -> Result<Deck, String> {
+        Deck::parse("assets/decks/lecture.toml", BUILTIN_DECK)
     }
 
     pub fn load(path: Option<&str>) -> Result<Deck, String> {
         match path {
-            None => Ok(Deck::builtin()),
+            None => Deck::builtin(),
             Some(p) => {
                 let text = std::fs::read_to_string(p).map_err(|e| format!("cannot read deck {p}: {e}"))?;
                 Deck::parse(p, &text)

@@ -383,11 +383,13 @@ pub fn figure(check: &InverseCheck) -> crate::figure::model::Figure {
     let yours: Vec<[f64; 2]> =
         check.curve.iter().filter(|(_, y, _)| y.is_finite()).map(|(u, y, _)| [*u, *y]).collect();
     let numerical: Vec<[f64; 2]> = check.curve.iter().map(|(u, _, n)| [*u, *n]).collect();
+    // Differences below f32's resolution at the range are drawn at that resolution.
+    let floor = 0.5 * f32::EPSILON as f64 * check.a.abs().max(check.b.abs()).max(1.0);
     let difference: Vec<[f64; 2]> = check
         .curve
         .iter()
         .filter(|(_, y, _)| y.is_finite())
-        .map(|(u, y, n)| [*u, (y - n).abs().max(1e-12)])
+        .map(|(u, y, n)| [*u, (y - n).abs().max(floor)])
         .collect();
     let ends = |v: f64| vec![[0.0, v], [1.0, v]];
     let inverses = LineChart {
