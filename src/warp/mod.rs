@@ -147,9 +147,16 @@ impl Warp {
                 let w: Vec<String> = weights.iter().map(|w| num(*w)).collect();
                 format!("discrete(weights=[{}], first={})", w.join(","), num(*first))
             }
+            Warp::Tabulated { density: Density::Typed(t), a, b, bins } => format!(
+                "typed({} on [{}, {}], {} bins, c = {:.6})",
+                crate::typed::one_line(&t.f.source, 60),
+                num(*a),
+                num(*b),
+                bins,
+                t.c
+            ),
             Warp::Tabulated { density, a, b, bins } => {
-                let kind = if matches!(density, Density::Typed(_)) { "typed" } else { "tabulated" };
-                format!("{kind}({} on [{}, {}], {} bins)", density.formula(), num(*a), num(*b), bins)
+                format!("tabulated({} on [{}, {}], {} bins)", density.formula(), num(*a), num(*b), bins)
             }
             Warp::Product(x, y) => format!("product(x={}, y={})", x.describe(), y.describe()),
             other => other.name().into(),
