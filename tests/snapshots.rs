@@ -54,6 +54,8 @@ fn figure_snapshot(name: &str) {
     let (figure, _) = Figure::new(&scene, &mirror_samples(&scene), "");
     let mut harness = Harness::builder().with_size(egui::vec2(960.0, 540.0)).build_ui(|ui| {
         let rect = ui.max_rect();
+        // The window and `render` clear to the background; the harness does not.
+        ui.painter().rect_filled(rect, 0.0, PlotStyle::light().background);
         figure_ui(ui, rect, &figure, &PlotStyle::light(), &Vec::new());
     });
     harness.run();

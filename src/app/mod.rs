@@ -494,9 +494,7 @@ impl eframe::App for WarpscopeApp {
             self.load(&path.display().to_string(), &rs);
         }
         if blank {
-            egui::CentralPanel::default()
-                .frame(egui::Frame::new().fill(egui::Color32::BLACK))
-                .show(ui, |_| {});
+            egui::CentralPanel::default().frame(egui::Frame::NONE).show(ui, |_| {});
             return;
         }
         let mut actions = PanelActions::default();
@@ -527,7 +525,8 @@ impl eframe::App for WarpscopeApp {
         }
         let sampling = self.step(speed, paused) | self.step_integrations(paused);
         let style = if self.controls.dark { PlotStyle::dark() } else { PlotStyle::light() };
-        egui::CentralPanel::default().frame(egui::Frame::new().fill(style.background)).show(ui, |ui| {
+        // No fill: the background is the clear colour (see `clear_color`).
+        egui::CentralPanel::default().frame(egui::Frame::NONE).show(ui, |ui| {
             let rect = ui.max_rect();
             if let Some(live) = &mut self.live {
                 if let Some((deck, state)) = &self.deck {
@@ -556,6 +555,14 @@ impl eframe::App for WarpscopeApp {
         if sampling || self.options.frames.is_some() || self.options.screenshot.is_some() {
             ctx.request_repaint();
         }
+    }
+
+    fn clear_color(&self, _visuals: &egui::Visuals) -> [f32; 4] {
+        let style = if self.controls.dark { PlotStyle::dark() } else { PlotStyle::light() };
+        if self.deck.as_ref().is_some_and(|(_, s)| s.blank) {
+            return [0.0, 0.0, 0.0, 1.0];
+        }
+        style.background.to_normalized_gamma_f32()
     }
 
     fn save(&mut self, storage: &mut dyn eframe::Storage) {

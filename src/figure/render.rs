@@ -49,6 +49,12 @@ pub fn render_scene(gpu: &Gpu, scene: &Scene, width: u32, height: u32) -> anyhow
     Ok(RenderedFigure { width, height, rgba, report, figure })
 }
 
+/// The style's background as a render pass clear colour (gamma-encoded, as egui blends).
+pub fn clear_color(style: &PlotStyle) -> wgpu::Color {
+    let [r, g, b, a] = style.background.to_normalized_gamma_f32().map(f64::from);
+    wgpu::Color { r, g, b, a }
+}
+
 /// Draws a figure offscreen at `width` x `height` pixels and returns its RGBA8 pixels.
 /// Point views draw from `points` (a buffer of vec4 samples).
 pub fn render_figure(
@@ -131,7 +137,7 @@ pub fn render_figure(
                     depth_slice: None,
                     resolve_target: None,
                     ops: wgpu::Operations {
-                        load: wgpu::LoadOp::Clear(wgpu::Color::WHITE),
+                        load: wgpu::LoadOp::Clear(clear_color(&style)),
                         store: wgpu::StoreOp::Store,
                     },
                 })],

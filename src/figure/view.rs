@@ -19,8 +19,9 @@ pub fn figure_ui(
     point_slots: &PointSlots,
 ) -> egui::Vec2 {
     let mut orbit = egui::Vec2::ZERO;
+    // The background is the render pass's clear colour (`style.background`): a filled rect
+    // would shade every pixel once more, the largest cost of a frame on a software rasteriser.
     let painter = ui.painter_at(rect);
-    painter.rect_filled(rect, 0.0, style.background);
     let margin = 24.0;
     let mut top = rect.top() + margin;
     let title = painter.text(
