@@ -84,3 +84,55 @@ fn the_figure_states_the_warnings_of_the_unnormalised_range() {
     let fixed = render_scene(&gpu, &Scene::builtin("range-normalized").unwrap(), 640, 360).unwrap();
     assert!(fixed.figure.warnings.is_empty(), "{:?}", fixed.figure.warnings);
 }
+
+/// Dense clouds are splatted into counts per pixel on the GPU: the counts equal a CPU
+/// projection of the same samples, and splatting in batches equals splatting at once.
+#[test]
+fn splatted_point_counts_match_the_cpu_projection() {
+    use warpscope::figure::points::{PointCloudResources, PointUniforms};
+    use warpscope::gpu::sampling::{Batch, SampleBuffer, SamplePipeline};
+    use warpscope::sampling::Sampler;
+    use warpscope::warp::Warp;
+    let Some(gpu) = gpu() else { return };
+    let n = 300_000u32;
+    let pipeline = SamplePipeline::new(&gpu, &Warp::DiskConcentric, Sampler::Independent).unwrap();
+    let buffer = SampleBuffer::new(&gpu, n);
+    pipeline.run(&gpu, &buffer, Batch::whole(n, 9));
+    let samples = pipeline.generate(&gpu, Batch::whole(n, 9)).unwrap();
+    let mut points = PointCloudResources::new(&gpu, wgpu::TextureFormat::Rgba8Unorm).unwrap();
+    // Data [-1.1, 1.1]^2 onto a 300 x 200 view.
+    let s = 2.0 / 2.2;
+    let uniforms = PointUniforms {
+        clip_from_data: [[s, 0.0, 0.0, 0.0], [0.0, s, 0.0, 0.0], [0.0, 0.0, 1.0, 0.0], [0.0, 0.0, 0.0, 1.0]],
+        color: [0.1, 0.2, 0.5, 0.5],
+        half_size: [0.0; 2],
+        dims: 1,
+        _pad: 0,
+    };
+    let size = [300u32, 200u32];
+    let splat = |points: &mut PointCloudResources, slot: usize, counts: &[u32]| {
+        for &count in counts {
+            let mut encoder = gpu.device.create_command_encoder(&Default::default());
+            points.splat(&gpu.device, &gpu.queue, &mut encoder, slot, count, &uniforms, size);
+            gpu.queue.submit([encoder.finish()]);
+        }
+        points.read_density(&gpu, slot).unwrap().unwrap()
+    };
+    let at_once = points.add_view(&gpu, &buffer.buffer);
+    let whole = splat(&mut points, at_once, &[n]);
+    let in_batches = points.add_view(&gpu, &buffer.buffer);
+    let batched = splat(&mut points, in_batches, &[1000, 50_000, 200_001, n]);
+    assert_eq!(whole, batched, "splatting in batches changed the counts");
+
+    let mut cpu = vec![0u32; (size[0] * size[1]) as usize];
+    for p in &samples {
+        let (px, py) = ((p[0] * s * 0.5 + 0.5) * size[0] as f32, (0.5 - p[1] * s * 0.5) * size[1] as f32);
+        if px >= 0.0 && py >= 0.0 && px < size[0] as f32 && py < size[1] as f32 {
+            cpu[py as usize * size[0] as usize + px as usize] += 1;
+        }
+    }
+    assert_eq!(whole.iter().sum::<u32>(), n, "every sample lands in the view");
+    // Rounding of the projection (fused multiply-adds) may move a sample on a pixel edge.
+    let moved: u32 = whole.iter().zip(&cpu).map(|(g, c)| g.abs_diff(*c)).sum();
+    assert!(moved <= n / 10_000, "{moved} of {n} samples in other pixels than the CPU's");
+}

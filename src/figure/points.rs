@@ -1,5 +1,7 @@
-//! The point-cloud view: a wgpu pipeline drawing every sample straight from the sample
-//! buffer as a small quad, inside egui through a paint callback (window and figures alike).
+//! The point-cloud view, drawn straight from the sample buffer inside egui through a paint
+//! callback (window and figures alike): small quads for sparse clouds; for dense ones a
+//! compute pass splats samples into a count per pixel, and one pass over the view's pixels
+//! draws the counts (shaders/splat.wgsl).
 
 use crate::gpu::compose::{create_shader_module, resolve_imports};
 use crate::gpu::{Gpu, GpuError};
@@ -17,16 +19,46 @@ pub struct PointUniforms {
 }
 const _: () = assert!(std::mem::size_of::<PointUniforms>() == 96);
 
+/// Kept in sync with `SplatUniforms` in shaders/splat.wgsl.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, bytemuck::Pod, bytemuck::Zeroable)]
+struct SplatUniforms {
+    clip_from_data: [[f32; 4]; 4],
+    color: [f32; 4],
+    size: [u32; 2],
+    first: u32,
+    count: u32,
+    row: u32,
+    dims: u32,
+    _pad: [u32; 2],
+}
+const _: () = assert!(std::mem::size_of::<SplatUniforms>() == 112);
+
+/// A dense view's counts per pixel, valid for one view transform and size.
+struct Density {
+    buffer: wgpu::Buffer,
+    uniforms: wgpu::Buffer,
+    bind_group: wgpu::BindGroup,
+    /// What the counts were splatted for: size in pixels, transform, dims.
+    key: ([u32; 2], [[f32; 4]; 4], u32),
+    /// Samples splatted so far.
+    splatted: u32,
+}
+
 struct Slot {
     uniforms: wgpu::Buffer,
     bind_group: wgpu::BindGroup,
+    samples: wgpu::Buffer,
+    density: Option<Density>,
 }
 
 /// GPU state of the point views, kept in egui-wgpu's callback resources.
 pub struct PointCloudResources {
     pipeline: wgpu::RenderPipeline,
-    pixel_pipeline: wgpu::RenderPipeline,
     layout: wgpu::BindGroupLayout,
+    splat_layout: wgpu::BindGroupLayout,
+    splat_pipeline: wgpu::ComputePipeline,
+    density_pipeline: wgpu::RenderPipeline,
     slots: Vec<Slot>,
 }
 
@@ -94,8 +126,75 @@ impl PointCloudResources {
             })
         };
         let pipeline = make("vs_main", wgpu::PrimitiveTopology::TriangleList)?;
-        let pixel_pipeline = make("vs_pixel", wgpu::PrimitiveTopology::PointList)?;
-        Ok(Self { pipeline, pixel_pipeline, layout, slots: Vec::new() })
+
+        let splat_module = create_shader_module(gpu, "splat", &resolve_imports("splat")?)?;
+        let entry =
+            |binding, visibility, ty| wgpu::BindGroupLayoutEntry { binding, visibility, ty, count: None };
+        let storage = |read_only| wgpu::BindingType::Buffer {
+            ty: wgpu::BufferBindingType::Storage { read_only },
+            has_dynamic_offset: false,
+            min_binding_size: None,
+        };
+        let both = wgpu::ShaderStages::COMPUTE | wgpu::ShaderStages::FRAGMENT;
+        let splat_layout = gpu.device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("splat"),
+            entries: &[
+                entry(
+                    0,
+                    both,
+                    wgpu::BindingType::Buffer {
+                        ty: wgpu::BufferBindingType::Uniform,
+                        has_dynamic_offset: false,
+                        min_binding_size: None,
+                    },
+                ),
+                entry(1, wgpu::ShaderStages::COMPUTE, storage(true)),
+                entry(2, both, storage(false)),
+            ],
+        });
+        let splat_pipeline_layout = gpu.device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("splat"),
+            bind_group_layouts: &[Some(&splat_layout)],
+            immediate_size: 0,
+        });
+        let splat_pipeline = gpu.checked(|| {
+            gpu.device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
+                label: Some("splat"),
+                layout: Some(&splat_pipeline_layout),
+                module: &splat_module,
+                entry_point: Some("splat_main"),
+                compilation_options: Default::default(),
+                cache: None,
+            })
+        })?;
+        let density_pipeline = gpu.checked(|| {
+            gpu.device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+                label: Some("density"),
+                layout: Some(&splat_pipeline_layout),
+                vertex: wgpu::VertexState {
+                    module: &splat_module,
+                    entry_point: Some("vs_density"),
+                    compilation_options: Default::default(),
+                    buffers: &[],
+                },
+                fragment: Some(wgpu::FragmentState {
+                    module: &splat_module,
+                    entry_point: Some("fs_density"),
+                    compilation_options: Default::default(),
+                    targets: &[Some(wgpu::ColorTargetState {
+                        format: target,
+                        blend: Some(wgpu::BlendState::PREMULTIPLIED_ALPHA_BLENDING),
+                        write_mask: wgpu::ColorWrites::ALL,
+                    })],
+                }),
+                primitive: Default::default(),
+                depth_stencil: None,
+                multisample: Default::default(),
+                multiview_mask: None,
+                cache: None,
+            })
+        })?;
+        Ok(Self { pipeline, layout, splat_layout, splat_pipeline, density_pipeline, slots: Vec::new() })
     }
 
     /// Forgets every view (their buffers are released with them).
@@ -119,12 +218,104 @@ impl PointCloudResources {
                 wgpu::BindGroupEntry { binding: 1, resource: samples.as_entire_binding() },
             ],
         });
-        self.slots.push(Slot { uniforms, bind_group });
+        self.slots.push(Slot { uniforms, bind_group, samples: samples.clone(), density: None });
         self.slots.len() - 1
+    }
+
+    /// A dense view's counts per pixel (row-major, y down), read back: what the next
+    /// frame draws. None before the view was splatted.
+    pub fn read_density(&self, gpu: &Gpu, slot: usize) -> Option<Result<Vec<u32>, GpuError>> {
+        let d = self.slots.get(slot)?.density.as_ref()?;
+        let size = d.key.0[0] as u64 * d.key.0[1] as u64 * 4;
+        Some(
+            crate::gpu::readback::read_buffer(gpu, &d.buffer, size)
+                .map(|bytes| bytemuck::cast_slice(&bytes).to_vec()),
+        )
+    }
+
+    /// Brings a dense view's counts up to `count` samples for this transform and size
+    /// (pixels): only new samples are splatted unless the view changed.
+    #[allow(clippy::too_many_arguments)]
+    pub fn splat(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        encoder: &mut wgpu::CommandEncoder,
+        slot: usize,
+        count: u32,
+        uniforms: &PointUniforms,
+        size: [u32; 2],
+    ) {
+        let Some(s) = self.slots.get_mut(slot) else { return };
+        let key = (size, uniforms.clip_from_data, uniforms.dims);
+        let pixels = size[0] as u64 * size[1] as u64;
+        if pixels == 0 {
+            return;
+        }
+        let fresh = match &s.density {
+            Some(d) => d.key.0 != size || d.key != key || count < d.splatted,
+            None => true,
+        };
+        if fresh {
+            let reuse = s.density.take().filter(|d| d.key.0 == size);
+            let (buffer, uniforms_buffer) = match reuse {
+                Some(d) => (d.buffer, d.uniforms),
+                None => (
+                    device.create_buffer(&wgpu::BufferDescriptor {
+                        label: Some("point density"),
+                        size: pixels * 4,
+                        usage: wgpu::BufferUsages::STORAGE
+                            | wgpu::BufferUsages::COPY_DST
+                            | wgpu::BufferUsages::COPY_SRC,
+                        mapped_at_creation: false,
+                    }),
+                    device.create_buffer(&wgpu::BufferDescriptor {
+                        label: Some("splat uniforms"),
+                        size: std::mem::size_of::<SplatUniforms>() as u64,
+                        usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+                        mapped_at_creation: false,
+                    }),
+                ),
+            };
+            encoder.clear_buffer(&buffer, 0, None);
+            let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+                label: Some("splat"),
+                layout: &self.splat_layout,
+                entries: &[
+                    wgpu::BindGroupEntry { binding: 0, resource: uniforms_buffer.as_entire_binding() },
+                    wgpu::BindGroupEntry { binding: 1, resource: s.samples.as_entire_binding() },
+                    wgpu::BindGroupEntry { binding: 2, resource: buffer.as_entire_binding() },
+                ],
+            });
+            s.density = Some(Density { buffer, uniforms: uniforms_buffer, bind_group, key, splatted: 0 });
+        }
+        let d = s.density.as_mut().expect("made above");
+        let new = count - d.splatted;
+        let groups = new.div_ceil(64);
+        let (gx, gy) = if groups <= 65535 { (groups, 1) } else { (65535, groups.div_ceil(65535)) };
+        let splat = SplatUniforms {
+            clip_from_data: uniforms.clip_from_data,
+            color: uniforms.color,
+            size,
+            first: d.splatted,
+            count: new,
+            row: gx * 64,
+            dims: uniforms.dims,
+            _pad: [0; 2],
+        };
+        queue.write_buffer(&d.uniforms, 0, bytemuck::bytes_of(&splat));
+        if new > 0 {
+            let mut pass = encoder.begin_compute_pass(&Default::default());
+            pass.set_pipeline(&self.splat_pipeline);
+            pass.set_bind_group(0, &d.bind_group, &[]);
+            pass.dispatch_workgroups(gx, gy, 1);
+        }
+        d.splatted = count;
     }
 }
 
-/// Above this many samples, points are drawn one pixel each: denser clouds need no quads.
+/// Above this many samples, points are drawn one pixel each, splatted: denser clouds need
+/// no quads.
 pub const PIXEL_POINTS_ABOVE: u32 = 200_000;
 
 /// One frame's draw of a point view.
@@ -132,20 +323,30 @@ pub struct PointCloudCallback {
     pub slot: usize,
     pub count: u32,
     pub uniforms: PointUniforms,
+    /// The view, in points (as the callback's rect).
+    pub rect: egui::Rect,
 }
 
 impl CallbackTrait for PointCloudCallback {
     fn prepare(
         &self,
-        _device: &wgpu::Device,
+        device: &wgpu::Device,
         queue: &wgpu::Queue,
-        _screen: &egui_wgpu::ScreenDescriptor,
-        _encoder: &mut wgpu::CommandEncoder,
+        screen: &egui_wgpu::ScreenDescriptor,
+        encoder: &mut wgpu::CommandEncoder,
         resources: &mut egui_wgpu::CallbackResources,
     ) -> Vec<wgpu::CommandBuffer> {
-        if let Some(points) = resources.get::<PointCloudResources>()
-            && let Some(slot) = points.slots.get(self.slot)
-        {
+        let Some(points) = resources.get_mut::<PointCloudResources>() else { return Vec::new() };
+        if self.count > PIXEL_POINTS_ABOVE {
+            // The viewport egui-wgpu will set for this callback.
+            let v = egui::epaint::ViewportInPixels::from_points(
+                &self.rect,
+                screen.pixels_per_point,
+                screen.size_in_pixels,
+            );
+            let size = [v.width_px.max(0) as u32, v.height_px.max(0) as u32];
+            points.splat(device, queue, encoder, self.slot, self.count, &self.uniforms, size);
+        } else if let Some(slot) = points.slots.get(self.slot) {
             queue.write_buffer(&slot.uniforms, 0, bytemuck::bytes_of(&self.uniforms));
         }
         Vec::new()
@@ -163,13 +364,18 @@ impl CallbackTrait for PointCloudCallback {
         let Some(slot) = points.slots.get(self.slot) else {
             return;
         };
-        pass.set_bind_group(0, &slot.bind_group, &[]);
-        if self.count > PIXEL_POINTS_ABOVE {
-            pass.set_pipeline(&points.pixel_pipeline);
-            pass.draw(0..self.count, 0..1);
-        } else {
-            pass.set_pipeline(&points.pipeline);
-            pass.draw(0..6, 0..self.count);
+        match (&slot.density, self.count > PIXEL_POINTS_ABOVE) {
+            (Some(d), true) => {
+                pass.set_pipeline(&points.density_pipeline);
+                pass.set_bind_group(0, &d.bind_group, &[]);
+                pass.draw(0..3, 0..1);
+            }
+            (_, true) => {}
+            _ => {
+                pass.set_pipeline(&points.pipeline);
+                pass.set_bind_group(0, &slot.bind_group, &[]);
+                pass.draw(0..6, 0..self.count);
+            }
         }
     }
 }

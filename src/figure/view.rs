@@ -237,7 +237,7 @@ fn points_ui(
         };
         axes.painter(painter).add(egui_wgpu::Callback::new_paint_callback(
             rect,
-            PointCloudCallback { slot, count: p.count, uniforms },
+            PointCloudCallback { slot, count: p.count, uniforms, rect },
         ));
     }
 }

@@ -14,6 +14,7 @@ pub const SHADER_FILES: &[(&str, &str)] = &[
     ("sample", include_str!("../../shaders/sample.wgsl")),
     ("sweep", include_str!("../../shaders/sweep.wgsl")),
     ("points", include_str!("../../shaders/points.wgsl")),
+    ("splat", include_str!("../../shaders/splat.wgsl")),
     ("integrands", include_str!("../../shaders/integrands.wgsl")),
     ("integrate", include_str!("../../shaders/integrate.wgsl")),
     ("evaluate", include_str!("../../shaders/evaluate.wgsl")),
