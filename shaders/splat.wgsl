@@ -1,5 +1,6 @@
-// Dense point clouds: every sample is splatted into a count per pixel (compute), and each
-// pixel is then drawn as the colour of that many overlapping one-pixel points (fragment).
+// Point clouds: every sample is splatted into a count per pixel (compute), one pixel or a
+// 2 x 2 block around it, and each pixel is then drawn as the colour of that many overlapping
+// points (fragment).
 // Only new samples are splatted while a view stands still, so a frame costs one pass over
 // the view's pixels, not one vertex per sample.
 
@@ -18,7 +19,9 @@ struct SplatUniforms {
     row: u32,
     // 1: plot (x, y); 3: project (x, y, z).
     dims: u32,
-    _pad: vec2<u32>,
+    // Side of the square of pixels a sample covers: 1 or 2.
+    footprint: u32,
+    _pad: u32,
 }
 
 @group(0) @binding(0) var<uniform> splat: SplatUniforms;
@@ -38,13 +41,20 @@ fn splat_main(@builtin(global_invocation_id) gid: vec3<u32>) {
     }
     let clip = splat.clip_from_data * p;
     let ndc = clip.xy / clip.w;
-    // The pixel a one-pixel point at this position covers (y down).
-    let px = (ndc.x * 0.5 + 0.5) * f32(splat.size.x);
-    let py = (0.5 - ndc.y * 0.5) * f32(splat.size.y);
-    if !(px >= 0.0 && py >= 0.0 && px < f32(splat.size.x) && py < f32(splat.size.y)) {
-        return;
+    // The pixel a one-pixel point at this position covers (y down); a 2 x 2 footprint
+    // takes the block whose centre is nearest.
+    let offset = 0.5 * f32(splat.footprint - 1u);
+    let px = (ndc.x * 0.5 + 0.5) * f32(splat.size.x) - offset;
+    let py = (0.5 - ndc.y * 0.5) * f32(splat.size.y) - offset;
+    for (var dy = 0u; dy < splat.footprint; dy++) {
+        for (var dx = 0u; dx < splat.footprint; dx++) {
+            let x = px + f32(dx);
+            let y = py + f32(dy);
+            if x >= 0.0 && y >= 0.0 && x < f32(splat.size.x) && y < f32(splat.size.y) {
+                atomicAdd(&density[u32(y) * splat.size.x + u32(x)], 1u);
+            }
+        }
     }
-    atomicAdd(&density[u32(py) * splat.size.x + u32(px)], 1u);
 }
 
 struct DensityOut {

@@ -89,7 +89,7 @@ fn the_figure_states_the_warnings_of_the_unnormalised_range() {
 /// projection of the same samples, and splatting in batches equals splatting at once.
 #[test]
 fn splatted_point_counts_match_the_cpu_projection() {
-    use warpscope::figure::points::{PointCloudResources, PointUniforms};
+    use warpscope::figure::points::{PointCloudResources, PointStyle};
     use warpscope::gpu::sampling::{Batch, SampleBuffer, SamplePipeline};
     use warpscope::sampling::Sampler;
     use warpscope::warp::Warp;
@@ -102,27 +102,30 @@ fn splatted_point_counts_match_the_cpu_projection() {
     let mut points = PointCloudResources::new(&gpu, wgpu::TextureFormat::Rgba8Unorm).unwrap();
     // Data [-1.1, 1.1]^2 onto a 300 x 200 view.
     let s = 2.0 / 2.2;
-    let uniforms = PointUniforms {
+    let style = PointStyle {
         clip_from_data: [[s, 0.0, 0.0, 0.0], [0.0, s, 0.0, 0.0], [0.0, 0.0, 1.0, 0.0], [0.0, 0.0, 0.0, 1.0]],
         color: [0.1, 0.2, 0.5, 0.5],
-        half_size: [0.0; 2],
         dims: 1,
-        _pad: 0,
     };
     let size = [300u32, 200u32];
     let splat = |points: &mut PointCloudResources, slot: usize, counts: &[u32]| {
         for &count in counts {
             let mut encoder = gpu.device.create_command_encoder(&Default::default());
-            points.splat(&gpu.device, &gpu.queue, &mut encoder, slot, count, &uniforms, size);
+            points.splat(&gpu.device, &gpu.queue, &mut encoder, slot, count, &style, size);
             gpu.queue.submit([encoder.finish()]);
         }
         points.read_density(&gpu, slot).unwrap().unwrap()
     };
-    let at_once = points.add_view(&gpu, &buffer.buffer);
+    // Above PIXEL_POINTS_ABOVE samples each covers one pixel; batches below it cover 2 x 2
+    // and are splatted again once the cloud grows past it.
+    let at_once = points.add_view(&buffer.buffer);
     let whole = splat(&mut points, at_once, &[n]);
-    let in_batches = points.add_view(&gpu, &buffer.buffer);
-    let batched = splat(&mut points, in_batches, &[1000, 50_000, 200_001, n]);
+    let in_batches = points.add_view(&buffer.buffer);
+    let batched = splat(&mut points, in_batches, &[1000, 50_000, 200_001, 250_000, n]);
     assert_eq!(whole, batched, "splatting in batches changed the counts");
+    let small = points.add_view(&buffer.buffer);
+    let blocks = splat(&mut points, small, &[1000]);
+    assert_eq!(blocks.iter().sum::<u32>(), 4000, "a sparse cloud covers 2 x 2 pixels a sample");
 
     let mut cpu = vec![0u32; (size[0] * size[1]) as usize];
     for p in &samples {

@@ -134,3 +134,73 @@ fn every_warp_matches_the_cpu_mirror() {
     }
     eprintln!("worst GPU-CPU differences (f32 epsilons at max(1, |x|)):\n{}", report.join("\n"));
 }
+
+/// The window's histogram is binned on the GPU: its counts equal the same binning done on
+/// the CPU, batch by batch or at once, and its chi-square test accepts the exponential and
+/// rejects the lecture's unnormalised [2, 4] warp.
+#[test]
+fn gpu_histogram_counts_match_cpu_binning() {
+    use warpscope::gpu::histogram::GpuHistogram;
+    use warpscope::gpu::sampling::SampleBuffer;
+    let Some(gpu) = gpu() else { return };
+    let n = 200_000u32;
+    for (warp, passes) in [
+        (Warp::Exponential { lambda: 2.0 }, true),
+        (Warp::Linear { a: 2.0, b: 4.0, normalized: false }, false),
+    ] {
+        let pipeline = SamplePipeline::new(&gpu, &warp, Sampler::Independent).unwrap();
+        let buffer = SampleBuffer::new(&gpu, n);
+        pipeline.run(&gpu, &buffer, Batch::whole(n, 3));
+        let samples = pipeline.generate(&gpu, Batch::whole(n, 3)).unwrap();
+        let (lo, hi) = warp.domain().display_range();
+        let bins = 80u32;
+        let mut histogram = GpuHistogram::new(&gpu, lo as f32, hi as f32, bins).unwrap();
+        let counts = histogram.count_all(&gpu, &buffer.buffer, n).unwrap();
+
+        let mut cpu = vec![0u32; bins as usize + 2];
+        for s in &samples {
+            let (x, lo, hi) = (s[0], lo as f32, hi as f32);
+            let k = if x < lo {
+                bins as usize
+            } else if x <= hi {
+                (((x - lo) / (hi - lo) * bins as f32) as usize).min(bins as usize - 1)
+            } else {
+                bins as usize + 1
+            };
+            cpu[k] += 1;
+        }
+        assert_eq!(counts.bins, cpu[..bins as usize], "{}", warp.describe());
+        assert_eq!((counts.below, counts.above), (cpu[bins as usize], cpu[bins as usize + 1]));
+        assert_eq!(counts.total(), n as u64);
+
+        // Batches accumulate to the same counts.
+        let mut batched = GpuHistogram::new(&gpu, lo as f32, hi as f32, bins).unwrap();
+        let mut encoder = gpu.device.create_command_encoder(&Default::default());
+        for (first, count) in [(0, 1000), (1000, 99_000), (100_000, 100_000)] {
+            batched.add(&gpu, &mut encoder, &buffer.buffer, first, count);
+        }
+        assert!(batched.encode_read(&mut encoder));
+        gpu.queue.submit([encoder.finish()]);
+        batched.start_read();
+        let read = loop {
+            if let Some(read) = batched.try_read(&gpu).unwrap() {
+                break read;
+            }
+            std::thread::sleep(std::time::Duration::from_millis(1));
+        };
+        assert_eq!(read, (counts.clone(), n as u64));
+
+        let scene = warpscope::scene::Scene::parse(
+            "h.toml",
+            &format!(
+                "n = {n}\nviews = [\"histogram\"]\n[warp]\n{}",
+                toml::to_string(&warp.to_table()).unwrap()
+            ),
+        )
+        .unwrap();
+        let (mut figure, _) = warpscope::figure::Figure::new(&scene, &samples[..1000], "");
+        let chi2 = figure.use_gpu_histogram(&scene, &counts).expect("a continuous warp");
+        let accepted = chi2.failure.is_none() && chi2.p_value >= 0.01;
+        assert_eq!(accepted, passes, "{}: {chi2:?}", warp.describe());
+    }
+}

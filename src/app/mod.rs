@@ -32,15 +32,24 @@ pub struct Options {
 /// A screenshot on its way from the renderer.
 type PendingShot = std::sync::Arc<std::sync::Mutex<Option<std::sync::Arc<egui::ColorImage>>>>;
 
-/// The sampled state of the current scene: the GPU buffer the points are drawn from and a
-/// CPU copy for the histograms and statistics.
+/// Samples copied to the CPU for the statistics and the views drawn on the CPU; the
+/// points and the histogram of the warp's samples come from the GPU for every sample.
+const CPU_SAMPLES: u32 = 1 << 16;
+
+/// The sampled state of the current scene: the GPU buffer the points are drawn from, the
+/// histogram binned on the GPU, and a CPU copy of the first samples for the statistics.
 struct Live {
     scene: Scene,
     pipeline: SamplePipeline,
     buffer: SampleBuffer,
     count: u32,
     cpu: Vec<[f32; 4]>,
+    histogram: Option<crate::gpu::histogram::GpuHistogram>,
+    /// The last counts read back from `histogram`, and the samples they hold.
+    counts: Option<(crate::gpu::histogram::HistogramCounts, u64)>,
     figure: Figure,
+    /// Panels of `figure` built from the scene (the integration charts follow them).
+    scene_panels: usize,
     slots: Vec<usize>,
     stale_frames: u32,
     /// The scene's integrations, advancing a batch a frame while they have samples left.
@@ -155,12 +164,22 @@ impl WarpscopeApp {
             let pipeline = SamplePipeline::new(&self.gpu, &scene.warp, scene.sampler)?;
             let buffer = SampleBuffer::new(&self.gpu, scene.n as u32);
             let (figure, _) = Figure::new(&scene, &[], "");
+            let scene_panels = figure.panels.len();
+            let histogram =
+                match figure.panels.iter().any(|p| matches!(p, Panel::Histogram(h) if h.of_samples)) {
+                    true if !matches!(scene.warp, crate::warp::Warp::Discrete { .. }) => {
+                        let (lo, hi) = scene.warp.domain().display_range();
+                        let bins = crate::figure::model::MAX_HISTOGRAM_BINS as u32;
+                        Some(crate::gpu::histogram::GpuHistogram::new(&self.gpu, lo as f32, hi as f32, bins)?)
+                    }
+                    _ => None,
+                };
             let mut renderer = rs.renderer.write();
             let points =
                 renderer.callback_resources.get_mut::<PointCloudResources>().expect("inserted at start");
             points.clear_views();
             let views = figure.panels.iter().filter(|p| matches!(p, Panel::Points(_))).count();
-            let slots = (0..views).map(|_| points.add_view(&self.gpu, &buffer.buffer)).collect();
+            let slots = (0..views).map(|_| points.add_view(&buffer.buffer)).collect();
             let mut integrations = Vec::new();
             if let Some(spec) = &scene.integration {
                 for method in &spec.methods {
@@ -183,7 +202,10 @@ impl WarpscopeApp {
                 buffer,
                 count: 0,
                 cpu: Vec::new(),
+                histogram,
+                counts: None,
                 figure,
+                scene_panels,
                 slots,
                 stale_frames: 0,
                 integrations,
@@ -223,7 +245,7 @@ impl WarpscopeApp {
             going |= it.remaining() > 0 || it.in_flight() > 0;
         }
         if !live.integrations.is_empty() {
-            live.figure.panels.retain(|p| !matches!(p, Panel::Lines(_)));
+            live.figure.panels.truncate(live.scene_panels);
             live.figure.panels.extend(integration_panels(&live.scene, &live.integrations));
             live.figure.warnings = live
                 .integrations
@@ -236,57 +258,112 @@ impl WarpscopeApp {
         going
     }
 
-    /// Adds this frame's batch of samples; returns whether sampling goes on.
+    /// Adds this frame's batch of samples (binned into the GPU histogram in the same
+    /// submission) and takes in histogram counts that have arrived; returns whether
+    /// sampling goes on.
     fn step(&mut self, speed: f32, paused: bool) -> bool {
         let Some(live) = self.live.as_mut() else { return false };
         let n = live.scene.n as u32;
-        if live.count >= n {
-            return false;
-        }
-        if paused {
-            return true;
-        }
-        let rate = if self.controls.progressive { (self.controls.rate as f32 * speed) as u32 } else { n };
-        let batch = rate.max(OFFSET_ALIGNMENT).min(n - live.count);
-        let batch = if live.count + batch < n { batch / OFFSET_ALIGNMENT * OFFSET_ALIGNMENT } else { batch };
         let gpu = &self.gpu;
-        let first = live.count;
-        let done = gpu.checked(|| {
-            let mut encoder = gpu.device.create_command_encoder(&Default::default());
-            live.pipeline.encode_at(
-                gpu,
-                &mut encoder,
-                &live.buffer,
-                first,
-                Batch { first: first as u64, count: batch, total: n as u64, seed: live.scene.seed },
-            );
-            gpu.queue.submit([encoder.finish()]);
-        });
-        if let Err(e) = done {
-            self.status = e.to_string();
-            return false;
-        }
-        // The CPU copy feeds histograms and statistics; the points draw from the GPU buffer.
-        match read_range(gpu, &live.buffer.buffer, first, batch) {
-            Ok(values) => live.cpu.extend_from_slice(&values),
-            Err(e) => {
+        let mut refreshed = false;
+        if live.count < n && !paused {
+            let rate = if self.controls.progressive { (self.controls.rate as f32 * speed) as u32 } else { n };
+            let batch = rate.max(OFFSET_ALIGNMENT).min(n - live.count);
+            let batch =
+                if live.count + batch < n { batch / OFFSET_ALIGNMENT * OFFSET_ALIGNMENT } else { batch };
+            let first = live.count;
+            let done = gpu.checked(|| {
+                let mut encoder = gpu.device.create_command_encoder(&Default::default());
+                live.pipeline.encode_at(
+                    gpu,
+                    &mut encoder,
+                    &live.buffer,
+                    first,
+                    Batch { first: first as u64, count: batch, total: n as u64, seed: live.scene.seed },
+                );
+                let read = live.histogram.as_mut().map(|h| {
+                    h.add(gpu, &mut encoder, &live.buffer.buffer, first, batch);
+                    h.encode_read(&mut encoder)
+                });
+                gpu.queue.submit([encoder.finish()]);
+                if let (Some(h), Some(true)) = (live.histogram.as_mut(), read) {
+                    h.start_read();
+                }
+            });
+            if let Err(e) = done {
                 self.status = e.to_string();
                 return false;
             }
+            // The first samples are copied for the statistics and the CPU-drawn views.
+            let wanted = (CPU_SAMPLES.min(n)).saturating_sub(live.cpu.len() as u32).min(batch);
+            if wanted > 0 {
+                match read_range(gpu, &live.buffer.buffer, first, wanted) {
+                    Ok(values) => live.cpu.extend_from_slice(&values),
+                    Err(e) => {
+                        self.status = e.to_string();
+                        return false;
+                    }
+                }
+            }
+            live.count += batch;
+            live.stale_frames += 1;
+            // Statistics over the copied samples: refreshed now and then, and at the end.
+            if live.stale_frames >= 30 || live.count == n || live.cpu.len() as u32 == live.count {
+                live.figure = Figure::new(&live.scene, &live.cpu, "").0;
+                if (live.cpu.len() as u32) < live.count {
+                    let s = &live.scene;
+                    live.figure.footer = format!(
+                        "{}  ·  N = {} on the GPU, statistics on the first {}  ·  seed {}  ·  sampler {}",
+                        s.warp.describe(),
+                        live.count,
+                        live.cpu.len(),
+                        s.seed,
+                        s.sampler.name()
+                    );
+                }
+                live.stale_frames = 0;
+                refreshed = true;
+            }
         }
-        live.count += batch;
-        live.stale_frames += 1;
-        // Statistics over every sample so far: refreshed now and then, and at the end.
-        if (live.stale_frames >= 30 && live.cpu.len() < 1 << 18) || live.count == n {
-            live.figure = Figure::new(&live.scene, &live.cpu, "").0;
-            live.stale_frames = 0;
+        // Histogram counts arrive without waiting; the last ones stay drawn.
+        if let Some(h) = live.histogram.as_mut() {
+            match h.try_read(gpu) {
+                Ok(Some(counts)) => {
+                    live.counts = Some(counts);
+                    refreshed = true;
+                }
+                Ok(None) => {}
+                Err(e) => self.status = e.to_string(),
+            }
+            // Counts still to come once sampling has stopped: ask again.
+            if live.counts.as_ref().is_none_or(|(_, binned)| *binned < live.count as u64) {
+                let mut encoder = gpu.device.create_command_encoder(&Default::default());
+                if h.encode_read(&mut encoder) {
+                    gpu.queue.submit([encoder.finish()]);
+                    h.start_read();
+                }
+            }
+        }
+        if refreshed && let Some((counts, binned)) = &live.counts {
+            let chi2 = live.figure.use_gpu_histogram(&live.scene, counts);
+            if let Some(c) = chi2 {
+                let test = match &c.failure {
+                    Some(f) => format!("chi-square: {f}"),
+                    None => format!("chi-square p = {:.3} ({} dof)", c.p_value, c.dof),
+                };
+                live.figure.footer = format!(
+                    "{}  ·  histogram of {binned} samples binned on the GPU: {test}  ·  statistics on the first {}",
+                    live.scene.warp.describe(),
+                    live.cpu.len()
+                );
+            }
         }
         for panel in &mut live.figure.panels {
             if let Panel::Points(p) = panel {
                 p.count = live.count;
             }
         }
-        if live.count < n && live.stale_frames > 0 {
+        if live.count < n && live.counts.is_none() && live.stale_frames > 0 {
             live.figure.footer = format!(
                 "{}  ·  sampling: {} of {n} on the GPU, statistics refresh as they arrive",
                 live.scene.warp.describe(),
@@ -294,6 +371,10 @@ impl WarpscopeApp {
             );
         }
         live.count < n
+            || live
+                .histogram
+                .as_ref()
+                .is_some_and(|_| live.counts.as_ref().is_none_or(|(_, binned)| *binned < live.count as u64))
     }
 
     /// Asks for a screenshot at frame 5 and writes it once it arrives.
@@ -342,13 +423,20 @@ impl WarpscopeApp {
                 Ok(path)
             })
         } else {
+            // Every sample drawn so far, read from the GPU buffer once, on request.
             let path = std::path::PathBuf::from(format!("warpscope-{}.npy", scene.name));
-            crate::export::SampleWriter::create(&path, live.count as u64, scene.warp.dims() as usize)
-                .and_then(|mut w| {
-                    w.write(&live.cpu)?;
+            read_range(&self.gpu, &live.buffer.buffer, 0, live.count).map_err(anyhow::Error::from).and_then(
+                |samples| {
+                    let mut w = crate::export::SampleWriter::create(
+                        &path,
+                        live.count as u64,
+                        scene.warp.dims() as usize,
+                    )?;
+                    w.write(&samples)?;
                     w.finish()?;
                     Ok(path)
-                })
+                },
+            )
         };
         self.status = match result {
             Ok(path) => format!("wrote {}", path.display()),

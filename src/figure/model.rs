@@ -65,6 +65,41 @@ pub struct Histogram {
     pub y_max: f64,
     /// Samples outside the drawn range.
     pub outside: usize,
+    /// Whether the bars count the warp's own samples (which the window bins on the GPU).
+    pub of_samples: bool,
+}
+
+impl Histogram {
+    /// A histogram of `total` values from its counts on equal bins of `range`.
+    pub fn from_counts(
+        title: &str,
+        counts: &[u64],
+        outside: usize,
+        total: usize,
+        range: (f64, f64),
+        density: &dyn Fn(f64) -> f64,
+    ) -> Histogram {
+        let width = (range.1 - range.0) / counts.len() as f64;
+        let bars: Vec<f64> = counts.iter().map(|c| *c as f64 / (total.max(1) as f64 * width)).collect();
+        let curve: Vec<[f64; 2]> = (0..=400)
+            .map(|i| {
+                let x = range.0 + (range.1 - range.0) * i as f64 / 400.0;
+                [x, density(x)]
+            })
+            .collect();
+        let y_max = bars.iter().chain(curve.iter().map(|c| &c[1])).fold(0.0f64, |m, v| m.max(*v)) * 1.1;
+        Histogram {
+            title: title.into(),
+            x_label: "x".into(),
+            range,
+            bars,
+            centers: None,
+            curve,
+            y_max: if y_max > 0.0 { y_max } else { 1.0 },
+            outside,
+            of_samples: false,
+        }
+    }
 }
 
 #[derive(Clone, Debug)]
@@ -146,11 +181,16 @@ fn axis_name(warp: &Warp) -> String {
 }
 
 /// Histogram of 1D values with an overlaid density.
+/// Bins of a histogram of `n` values: about sqrt(n), from 20 to [`MAX_HISTOGRAM_BINS`].
+pub fn histogram_bins(n: usize) -> usize {
+    ((n as f64).sqrt() as usize).clamp(20, MAX_HISTOGRAM_BINS)
+}
+pub const MAX_HISTOGRAM_BINS: usize = 80;
+
 fn histogram(title: &str, values: &[f64], range: (f64, f64), density: &dyn Fn(f64) -> f64) -> Histogram {
-    let n = values.len();
-    let bins = ((n as f64).sqrt() as usize).clamp(20, 80);
+    let bins = histogram_bins(values.len());
     let width = (range.1 - range.0) / bins as f64;
-    let mut counts = vec![0usize; bins];
+    let mut counts = vec![0u64; bins];
     let mut outside = 0;
     for &v in values {
         let t = (v - range.0) / width;
@@ -162,24 +202,7 @@ fn histogram(title: &str, values: &[f64], range: (f64, f64), density: &dyn Fn(f6
             outside += 1;
         }
     }
-    let bars: Vec<f64> = counts.iter().map(|c| *c as f64 / (n as f64 * width)).collect();
-    let curve: Vec<[f64; 2]> = (0..=400)
-        .map(|i| {
-            let x = range.0 + (range.1 - range.0) * i as f64 / 400.0;
-            [x, density(x)]
-        })
-        .collect();
-    let y_max = bars.iter().chain(curve.iter().map(|c| &c[1])).fold(0.0f64, |m, v| m.max(*v)) * 1.1;
-    Histogram {
-        title: title.into(),
-        x_label: "x".into(),
-        range,
-        bars,
-        centers: None,
-        curve,
-        y_max: if y_max > 0.0 { y_max } else { 1.0 },
-        outside,
-    }
+    Histogram::from_counts(title, &counts, outside, values.len(), range, density)
 }
 
 fn discrete_histogram(warp: &Warp, table: &[f32], values: &[f64]) -> Histogram {
@@ -208,6 +231,7 @@ fn discrete_histogram(warp: &Warp, table: &[f32], values: &[f64]) -> Histogram {
         curve,
         y_max,
         outside,
+        of_samples: true,
     }
 }
 
@@ -302,6 +326,7 @@ impl Figure {
                         mirror::pdf(warp, &table, [x, 0.0, 0.0])
                     });
                     h.x_label = axis_name(warp);
+                    h.of_samples = true;
                     panels.push(Panel::Histogram(h));
                 }
                 View::Histograms => {
@@ -318,9 +343,10 @@ impl Figure {
                         );
                         panels.push(Panel::Histogram(h));
                     }
-                    let h = histogram("X = P^-1(xi): warped", &xs, domain.display_range(), &|x| {
+                    let mut h = histogram("X = P^-1(xi): warped", &xs, domain.display_range(), &|x| {
                         mirror::pdf(warp, &table, [x, 0.0, 0.0])
                     });
+                    h.of_samples = true;
                     panels.push(Panel::Histogram(h));
                 }
                 View::Points => panels.push(Panel::Points(point_view(warp, samples))),
@@ -387,6 +413,51 @@ impl Figure {
         );
         let figure = Figure { title: scene.title.clone(), caption, footer, warnings, panels };
         (figure, report)
+    }
+}
+
+impl Figure {
+    /// Redraws the histograms of the warp's samples from counts of every sample binned on
+    /// the GPU (on `scene`'s display range), with their chi-square test against the pdf.
+    /// Returns the test, None for warps without a closed-form CDF (they keep CPU bins).
+    pub fn use_gpu_histogram(
+        &mut self,
+        scene: &Scene,
+        counts: &crate::gpu::histogram::HistogramCounts,
+    ) -> Option<crate::stats::chi2::ChiSquare> {
+        let warp = &scene.warp;
+        let table = warp.table().unwrap_or_default();
+        let range = warp.domain().display_range();
+        let cdf = |x: f64| mirror::cdf(warp, &table, x);
+        cdf(range.0)?;
+        let total = counts.total();
+        let wide: Vec<u64> = counts.bins.iter().map(|&c| c as u64).collect();
+        let outside = (counts.below + counts.above) as usize;
+        for panel in &mut self.panels {
+            if let Panel::Histogram(h) = panel
+                && h.of_samples
+            {
+                let mut fresh =
+                    Histogram::from_counts(&h.title, &wide, outside, total as usize, range, &|x| {
+                        mirror::pdf(warp, &table, [x, 0.0, 0.0])
+                    });
+                fresh.x_label = h.x_label.clone();
+                fresh.of_samples = true;
+                *h = fresh;
+            }
+        }
+        // Expected counts per bin from the CDF, plus below and above the range.
+        let bins = counts.bins.len();
+        let edge = |k: usize| range.0 + (range.1 - range.0) * k as f64 / bins as f64;
+        let mut expected: Vec<f64> =
+            (0..bins).map(|k| Some(cdf(edge(k + 1))? - cdf(edge(k))?)).collect::<Option<Vec<f64>>>()?;
+        expected.push(cdf(range.0)?);
+        expected.push(1.0 - cdf(range.1)?);
+        let expected: Vec<f64> = expected.iter().map(|p| p.max(0.0) * total as f64).collect();
+        let mut observed: Vec<f64> = counts.bins.iter().map(|&c| c as f64).collect();
+        observed.push(counts.below as f64);
+        observed.push(counts.above as f64);
+        Some(crate::stats::chi2::chi_square(&observed, &expected))
     }
 }
 

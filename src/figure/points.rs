@@ -1,23 +1,22 @@
 //! The point-cloud view, drawn straight from the sample buffer inside egui through a paint
-//! callback (window and figures alike): small quads for sparse clouds; for dense ones a
-//! compute pass splats samples into a count per pixel, and one pass over the view's pixels
-//! draws the counts (shaders/splat.wgsl).
+//! callback (window and figures alike): a compute pass splats samples into a count per
+//! pixel, and one pass over the view's pixels draws the counts (shaders/splat.wgsl). While
+//! a view stands still only new samples are splatted, so a frame's cost does not grow with N.
 
 use crate::gpu::compose::{create_shader_module, resolve_imports};
 use crate::gpu::{Gpu, GpuError};
 use egui_wgpu::CallbackTrait;
 
-/// Kept in sync with `PointUniforms` in shaders/points.wgsl.
-#[repr(C)]
-#[derive(Clone, Copy, Debug, bytemuck::Pod, bytemuck::Zeroable)]
-pub struct PointUniforms {
+/// How a point view projects and colours its samples.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PointStyle {
+    /// Data space (x, y, z) to the view's clip space, column-major.
     pub clip_from_data: [[f32; 4]; 4],
+    /// Premultiplied colour of one point.
     pub color: [f32; 4],
-    pub half_size: [f32; 2],
+    /// 1: plot (x, y); 3: project (x, y, z).
     pub dims: u32,
-    pub _pad: u32,
 }
-const _: () = assert!(std::mem::size_of::<PointUniforms>() == 96);
 
 /// Kept in sync with `SplatUniforms` in shaders/splat.wgsl.
 #[repr(C)]
@@ -30,7 +29,8 @@ struct SplatUniforms {
     count: u32,
     row: u32,
     dims: u32,
-    _pad: [u32; 2],
+    footprint: u32,
+    _pad: u32,
 }
 const _: () = assert!(std::mem::size_of::<SplatUniforms>() == 112);
 
@@ -39,23 +39,19 @@ struct Density {
     buffer: wgpu::Buffer,
     uniforms: wgpu::Buffer,
     bind_group: wgpu::BindGroup,
-    /// What the counts were splatted for: size in pixels, transform, dims.
-    key: ([u32; 2], [[f32; 4]; 4], u32),
+    /// What the counts were splatted for: size in pixels, transform, dims, footprint.
+    key: ([u32; 2], [[f32; 4]; 4], u32, u32),
     /// Samples splatted so far.
     splatted: u32,
 }
 
 struct Slot {
-    uniforms: wgpu::Buffer,
-    bind_group: wgpu::BindGroup,
     samples: wgpu::Buffer,
     density: Option<Density>,
 }
 
 /// GPU state of the point views, kept in egui-wgpu's callback resources.
 pub struct PointCloudResources {
-    pipeline: wgpu::RenderPipeline,
-    layout: wgpu::BindGroupLayout,
     splat_layout: wgpu::BindGroupLayout,
     splat_pipeline: wgpu::ComputePipeline,
     density_pipeline: wgpu::RenderPipeline,
@@ -64,69 +60,6 @@ pub struct PointCloudResources {
 
 impl PointCloudResources {
     pub fn new(gpu: &Gpu, target: wgpu::TextureFormat) -> Result<Self, GpuError> {
-        let source = resolve_imports("points")?;
-        let module = create_shader_module(gpu, "points", &source)?;
-        let layout = gpu.device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some("points"),
-            entries: &[
-                wgpu::BindGroupLayoutEntry {
-                    binding: 0,
-                    visibility: wgpu::ShaderStages::VERTEX,
-                    ty: wgpu::BindingType::Buffer {
-                        ty: wgpu::BufferBindingType::Uniform,
-                        has_dynamic_offset: false,
-                        min_binding_size: None,
-                    },
-                    count: None,
-                },
-                wgpu::BindGroupLayoutEntry {
-                    binding: 1,
-                    visibility: wgpu::ShaderStages::VERTEX,
-                    ty: wgpu::BindingType::Buffer {
-                        ty: wgpu::BufferBindingType::Storage { read_only: true },
-                        has_dynamic_offset: false,
-                        min_binding_size: None,
-                    },
-                    count: None,
-                },
-            ],
-        });
-        let pipeline_layout = gpu.device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-            label: Some("points"),
-            bind_group_layouts: &[Some(&layout)],
-            immediate_size: 0,
-        });
-        let make = |entry: &str, topology: wgpu::PrimitiveTopology| {
-            gpu.checked(|| {
-                gpu.device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-                    label: Some("points"),
-                    layout: Some(&pipeline_layout),
-                    vertex: wgpu::VertexState {
-                        module: &module,
-                        entry_point: Some(entry),
-                        compilation_options: Default::default(),
-                        buffers: &[],
-                    },
-                    fragment: Some(wgpu::FragmentState {
-                        module: &module,
-                        entry_point: Some("fs_main"),
-                        compilation_options: Default::default(),
-                        targets: &[Some(wgpu::ColorTargetState {
-                            format: target,
-                            blend: Some(wgpu::BlendState::PREMULTIPLIED_ALPHA_BLENDING),
-                            write_mask: wgpu::ColorWrites::ALL,
-                        })],
-                    }),
-                    primitive: wgpu::PrimitiveState { topology, ..Default::default() },
-                    depth_stencil: None,
-                    multisample: Default::default(),
-                    multiview_mask: None,
-                    cache: None,
-                })
-            })
-        };
-        let pipeline = make("vs_main", wgpu::PrimitiveTopology::TriangleList)?;
-
         let splat_module = create_shader_module(gpu, "splat", &resolve_imports("splat")?)?;
         let entry =
             |binding, visibility, ty| wgpu::BindGroupLayoutEntry { binding, visibility, ty, count: None };
@@ -194,7 +127,7 @@ impl PointCloudResources {
                 cache: None,
             })
         })?;
-        Ok(Self { pipeline, layout, splat_layout, splat_pipeline, density_pipeline, slots: Vec::new() })
+        Ok(Self { splat_layout, splat_pipeline, density_pipeline, slots: Vec::new() })
     }
 
     /// Forgets every view (their buffers are released with them).
@@ -203,27 +136,13 @@ impl PointCloudResources {
     }
 
     /// Adds a view of `samples` (a buffer of vec4 samples); returns its slot for callbacks.
-    pub fn add_view(&mut self, gpu: &Gpu, samples: &wgpu::Buffer) -> usize {
-        let uniforms = gpu.device.create_buffer(&wgpu::BufferDescriptor {
-            label: Some("point uniforms"),
-            size: std::mem::size_of::<PointUniforms>() as u64,
-            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
-            mapped_at_creation: false,
-        });
-        let bind_group = gpu.device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("points"),
-            layout: &self.layout,
-            entries: &[
-                wgpu::BindGroupEntry { binding: 0, resource: uniforms.as_entire_binding() },
-                wgpu::BindGroupEntry { binding: 1, resource: samples.as_entire_binding() },
-            ],
-        });
-        self.slots.push(Slot { uniforms, bind_group, samples: samples.clone(), density: None });
+    pub fn add_view(&mut self, samples: &wgpu::Buffer) -> usize {
+        self.slots.push(Slot { samples: samples.clone(), density: None });
         self.slots.len() - 1
     }
 
-    /// A dense view's counts per pixel (row-major, y down), read back: what the next
-    /// frame draws. None before the view was splatted.
+    /// A view's counts per pixel (row-major, y down), read back: what the next frame
+    /// draws. None before the view was splatted.
     pub fn read_density(&self, gpu: &Gpu, slot: usize) -> Option<Result<Vec<u32>, GpuError>> {
         let d = self.slots.get(slot)?.density.as_ref()?;
         let size = d.key.0[0] as u64 * d.key.0[1] as u64 * 4;
@@ -233,8 +152,9 @@ impl PointCloudResources {
         )
     }
 
-    /// Brings a dense view's counts up to `count` samples for this transform and size
-    /// (pixels): only new samples are splatted unless the view changed.
+    /// Brings a view's counts up to `count` samples for this style and size (pixels):
+    /// only new samples are splatted unless the view changed. Clouds of up to
+    /// [`PIXEL_POINTS_ABOVE`] samples cover 2 x 2 pixels a sample, denser ones one.
     #[allow(clippy::too_many_arguments)]
     pub fn splat(
         &mut self,
@@ -243,11 +163,12 @@ impl PointCloudResources {
         encoder: &mut wgpu::CommandEncoder,
         slot: usize,
         count: u32,
-        uniforms: &PointUniforms,
+        style: &PointStyle,
         size: [u32; 2],
     ) {
         let Some(s) = self.slots.get_mut(slot) else { return };
-        let key = (size, uniforms.clip_from_data, uniforms.dims);
+        let footprint = if count > PIXEL_POINTS_ABOVE { 1 } else { 2 };
+        let key = (size, style.clip_from_data, style.dims, footprint);
         let pixels = size[0] as u64 * size[1] as u64;
         if pixels == 0 {
             return;
@@ -294,14 +215,15 @@ impl PointCloudResources {
         let groups = new.div_ceil(64);
         let (gx, gy) = if groups <= 65535 { (groups, 1) } else { (65535, groups.div_ceil(65535)) };
         let splat = SplatUniforms {
-            clip_from_data: uniforms.clip_from_data,
-            color: uniforms.color,
+            clip_from_data: style.clip_from_data,
+            color: style.color,
             size,
             first: d.splatted,
             count: new,
             row: gx * 64,
-            dims: uniforms.dims,
-            _pad: [0; 2],
+            dims: style.dims,
+            footprint,
+            _pad: 0,
         };
         queue.write_buffer(&d.uniforms, 0, bytemuck::bytes_of(&splat));
         if new > 0 {
@@ -314,15 +236,14 @@ impl PointCloudResources {
     }
 }
 
-/// Above this many samples, points are drawn one pixel each, splatted: denser clouds need
-/// no quads.
+/// Above this many samples, points cover one pixel each rather than 2 x 2.
 pub const PIXEL_POINTS_ABOVE: u32 = 200_000;
 
 /// One frame's draw of a point view.
 pub struct PointCloudCallback {
     pub slot: usize,
     pub count: u32,
-    pub uniforms: PointUniforms,
+    pub style: PointStyle,
     /// The view, in points (as the callback's rect).
     pub rect: egui::Rect,
 }
@@ -337,18 +258,14 @@ impl CallbackTrait for PointCloudCallback {
         resources: &mut egui_wgpu::CallbackResources,
     ) -> Vec<wgpu::CommandBuffer> {
         let Some(points) = resources.get_mut::<PointCloudResources>() else { return Vec::new() };
-        if self.count > PIXEL_POINTS_ABOVE {
-            // The viewport egui-wgpu will set for this callback.
-            let v = egui::epaint::ViewportInPixels::from_points(
-                &self.rect,
-                screen.pixels_per_point,
-                screen.size_in_pixels,
-            );
-            let size = [v.width_px.max(0) as u32, v.height_px.max(0) as u32];
-            points.splat(device, queue, encoder, self.slot, self.count, &self.uniforms, size);
-        } else if let Some(slot) = points.slots.get(self.slot) {
-            queue.write_buffer(&slot.uniforms, 0, bytemuck::bytes_of(&self.uniforms));
-        }
+        // The viewport egui-wgpu will set for this callback.
+        let v = egui::epaint::ViewportInPixels::from_points(
+            &self.rect,
+            screen.pixels_per_point,
+            screen.size_in_pixels,
+        );
+        let size = [v.width_px.max(0) as u32, v.height_px.max(0) as u32];
+        points.splat(device, queue, encoder, self.slot, self.count, &self.style, size);
         Vec::new()
     }
 
@@ -364,18 +281,10 @@ impl CallbackTrait for PointCloudCallback {
         let Some(slot) = points.slots.get(self.slot) else {
             return;
         };
-        match (&slot.density, self.count > PIXEL_POINTS_ABOVE) {
-            (Some(d), true) => {
-                pass.set_pipeline(&points.density_pipeline);
-                pass.set_bind_group(0, &d.bind_group, &[]);
-                pass.draw(0..3, 0..1);
-            }
-            (_, true) => {}
-            _ => {
-                pass.set_pipeline(&points.pipeline);
-                pass.set_bind_group(0, &slot.bind_group, &[]);
-                pass.draw(0..6, 0..self.count);
-            }
+        if let Some(d) = &slot.density {
+            pass.set_pipeline(&points.density_pipeline);
+            pass.set_bind_group(0, &d.bind_group, &[]);
+            pass.draw(0..3, 0..1);
         }
     }
 }

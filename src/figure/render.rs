@@ -74,7 +74,7 @@ pub fn render_figure(
     let mut slots = Vec::new();
     if let Some(buffer) = points.filter(|_| point_views > 0) {
         let mut points = PointCloudResources::new(gpu, FIGURE_FORMAT)?;
-        slots = (0..point_views).map(|_| points.add_view(gpu, buffer)).collect();
+        slots = (0..point_views).map(|_| points.add_view(buffer)).collect();
         renderer.callback_resources.insert(points);
     }
 

@@ -3,7 +3,7 @@
 
 use super::model::{Figure, GridView, Histogram, LineChart, Panel, PointView, WeightView};
 use super::plot::{Axes, PlotStyle};
-use super::points::{PointCloudCallback, PointUniforms};
+use super::points::{PointCloudCallback, PointStyle};
 use egui::{Align2, Color32, FontId, Pos2, Rect, Shape, Stroke, pos2, vec2};
 
 /// Where the points of the i-th point panel live in the point-cloud resources.
@@ -106,7 +106,7 @@ pub fn figure_ui(
                     let id = ui.scope_id().with(("orbit", i));
                     orbit += ui.interact(plot, id, egui::Sense::drag()).drag_delta();
                 }
-                points_ui(ui, &painter, plot, p, style, slot);
+                points_ui(&painter, plot, p, style, slot);
             }
         }
     }
@@ -179,14 +179,7 @@ fn lerp_color(a: Color32, b: Color32, t: f32) -> Color32 {
     Color32::from_rgb(mix(a.r(), b.r()), mix(a.g(), b.g()), mix(a.b(), b.b()))
 }
 
-fn points_ui(
-    ui: &egui::Ui,
-    painter: &egui::Painter,
-    rect: Rect,
-    p: &PointView,
-    style: &PlotStyle,
-    slot: Option<usize>,
-) {
+fn points_ui(painter: &egui::Painter, rect: Rect, p: &PointView, style: &PlotStyle, slot: Option<usize>) {
     let axes = Axes { rect, x: p.x, y: p.y };
     let clip_from_data = match p.view_from_world {
         Some(m) => m.to_cols_array_2d(),
@@ -224,20 +217,12 @@ fn points_ui(
         axes.painter(painter).add(Shape::line(line, Stroke::new(2.0, style.curve)));
     }
     if let Some(slot) = slot {
-        let ppp = ui.ctx().pixels_per_point();
-        let radius_px = 1.6 * ppp;
         // Premultiplied and gamma-encoded, as egui writes into a non-sRGB target.
-        let c = style.points.to_array().map(|v| v as f32 / 255.0);
-        let uniforms = PointUniforms {
-            clip_from_data,
-            color: c,
-            half_size: [2.0 * radius_px / (rect.width() * ppp), 2.0 * radius_px / (rect.height() * ppp)],
-            dims: if p.dims == 3 { 3 } else { 1 },
-            _pad: 0,
-        };
+        let color = style.points.to_array().map(|v| v as f32 / 255.0);
+        let point_style = PointStyle { clip_from_data, color, dims: if p.dims == 3 { 3 } else { 1 } };
         axes.painter(painter).add(egui_wgpu::Callback::new_paint_callback(
             rect,
-            PointCloudCallback { slot, count: p.count, uniforms, rect },
+            PointCloudCallback { slot, count: p.count, style: point_style, rect },
         ));
     }
 }

@@ -1,0 +1,189 @@
+//! Histograms binned on the GPU as samples arrive, read back without waiting: the window's
+//! histogram of every sample, with no copy of the samples through the CPU.
+
+use super::compose::{create_shader_module, resolve_imports};
+use super::{Gpu, GpuError};
+
+/// Kept in sync with `HistogramParams` in shaders/histogram.wgsl.
+#[repr(C)]
+#[derive(Clone, Copy, bytemuck::Pod, bytemuck::Zeroable)]
+struct HistogramParams {
+    lo: f32,
+    hi: f32,
+    bins: u32,
+    first: u32,
+    count: u32,
+    row: u32,
+    _pad: [u32; 2],
+}
+
+/// Counts per bin, then below the range, then above it or not finite.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct HistogramCounts {
+    pub bins: Vec<u32>,
+    pub below: u32,
+    pub above: u32,
+}
+
+impl HistogramCounts {
+    pub fn total(&self) -> u64 {
+        self.bins.iter().map(|&c| c as u64).sum::<u64>() + self.below as u64 + self.above as u64
+    }
+}
+
+/// A histogram on [lo, hi] that samples are added to batch by batch.
+pub struct GpuHistogram {
+    pub lo: f32,
+    pub hi: f32,
+    pub bins: u32,
+    pipeline: wgpu::ComputePipeline,
+    counts: wgpu::Buffer,
+    staging: wgpu::Buffer,
+    /// The read on its way, if any.
+    reading: Option<std::sync::mpsc::Receiver<Result<(), wgpu::BufferAsyncError>>>,
+    /// Samples binned in the counts the pending read will return.
+    binned: u64,
+    read_binned: u64,
+}
+
+impl GpuHistogram {
+    pub fn new(gpu: &Gpu, lo: f32, hi: f32, bins: u32) -> Result<GpuHistogram, GpuError> {
+        let module = create_shader_module(gpu, "histogram", &resolve_imports("histogram")?)?;
+        let pipeline = gpu.checked(|| {
+            gpu.device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
+                label: Some("histogram"),
+                layout: None,
+                module: &module,
+                entry_point: Some("main"),
+                compilation_options: Default::default(),
+                cache: None,
+            })
+        })?;
+        let size = (bins as u64 + 2) * 4;
+        let counts = gpu.device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("histogram counts"),
+            size,
+            usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        let staging = gpu.device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("histogram readback"),
+            size,
+            usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
+            mapped_at_creation: false,
+        });
+        Ok(GpuHistogram { lo, hi, bins, pipeline, counts, staging, reading: None, binned: 0, read_binned: 0 })
+    }
+
+    /// Bins samples `first .. first + count` of `samples` (vec4 records).
+    pub fn add(
+        &mut self,
+        gpu: &Gpu,
+        encoder: &mut wgpu::CommandEncoder,
+        samples: &wgpu::Buffer,
+        first: u32,
+        count: u32,
+    ) {
+        if count == 0 {
+            return;
+        }
+        let groups = count.div_ceil(64);
+        let (gx, gy) = if groups <= 65535 { (groups, 1) } else { (65535, groups.div_ceil(65535)) };
+        let params = HistogramParams {
+            lo: self.lo,
+            hi: self.hi,
+            bins: self.bins,
+            first,
+            count,
+            row: gx * 64,
+            _pad: [0; 2],
+        };
+        let uniform = wgpu::util::DeviceExt::create_buffer_init(
+            &gpu.device,
+            &wgpu::util::BufferInitDescriptor {
+                label: Some("histogram params"),
+                contents: bytemuck::bytes_of(&params),
+                usage: wgpu::BufferUsages::UNIFORM,
+            },
+        );
+        let bind_group = gpu.device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("histogram"),
+            layout: &self.pipeline.get_bind_group_layout(0),
+            entries: &[
+                wgpu::BindGroupEntry { binding: 0, resource: uniform.as_entire_binding() },
+                wgpu::BindGroupEntry { binding: 1, resource: samples.as_entire_binding() },
+                wgpu::BindGroupEntry { binding: 2, resource: self.counts.as_entire_binding() },
+            ],
+        });
+        let mut pass = encoder.begin_compute_pass(&Default::default());
+        pass.set_pipeline(&self.pipeline);
+        pass.set_bind_group(0, &bind_group, &[]);
+        pass.dispatch_workgroups(gx, gy, 1);
+        self.binned += count as u64;
+    }
+
+    /// Copies the counts for reading, unless a read is already on its way; call
+    /// [`GpuHistogram::start_read`] after submitting the encoder.
+    pub fn encode_read(&mut self, encoder: &mut wgpu::CommandEncoder) -> bool {
+        if self.reading.is_some() {
+            return false;
+        }
+        encoder.copy_buffer_to_buffer(&self.counts, 0, &self.staging, 0, None);
+        self.read_binned = self.binned;
+        true
+    }
+
+    /// Maps the staging copy once the submitted work is done.
+    pub fn start_read(&mut self) {
+        let (tx, rx) = std::sync::mpsc::channel();
+        self.staging.map_async(wgpu::MapMode::Read, .., move |r| {
+            let _ = tx.send(r);
+        });
+        self.reading = Some(rx);
+    }
+
+    /// The counts of the last read, if it has arrived (never waits), with the samples they hold.
+    pub fn try_read(&mut self, gpu: &Gpu) -> Result<Option<(HistogramCounts, u64)>, GpuError> {
+        let Some(rx) = &self.reading else { return Ok(None) };
+        let _ = gpu.device.poll(wgpu::PollType::Poll);
+        match rx.try_recv() {
+            Err(std::sync::mpsc::TryRecvError::Empty) => Ok(None),
+            Err(e) => Err(GpuError::Readback(e.to_string())),
+            Ok(result) => {
+                self.reading = None;
+                result.map_err(|e| GpuError::Readback(e.to_string()))?;
+                let counts: Vec<u32> = {
+                    let view =
+                        self.staging.get_mapped_range(..).map_err(|e| GpuError::Readback(e.to_string()))?;
+                    bytemuck::cast_slice(&view).to_vec()
+                };
+                self.staging.unmap();
+                let n = self.bins as usize;
+                Ok(Some((
+                    HistogramCounts { bins: counts[..n].to_vec(), below: counts[n], above: counts[n + 1] },
+                    self.read_binned,
+                )))
+            }
+        }
+    }
+
+    /// Adds every sample of `samples` and waits for the counts (figures and tests).
+    pub fn count_all(
+        &mut self,
+        gpu: &Gpu,
+        samples: &wgpu::Buffer,
+        count: u32,
+    ) -> Result<HistogramCounts, GpuError> {
+        let mut encoder = gpu.device.create_command_encoder(&Default::default());
+        encoder.clear_buffer(&self.counts, 0, None);
+        self.binned = 0;
+        self.add(gpu, &mut encoder, samples, 0, count);
+        let bytes = {
+            gpu.queue.submit([encoder.finish()]);
+            super::readback::read_buffer(gpu, &self.counts, (self.bins as u64 + 2) * 4)?
+        };
+        let counts: &[u32] = bytemuck::cast_slice(&bytes);
+        let n = self.bins as usize;
+        Ok(HistogramCounts { bins: counts[..n].to_vec(), below: counts[n], above: counts[n + 1] })
+    }
+}
