@@ -82,20 +82,27 @@ pub fn figure_ui(
             Panel::Lines(l) => &l.title,
             Panel::Weights(w) => &w.title,
         };
-        painter.text(
-            pos2(cell.left(), cell.top()),
-            Align2::LEFT_TOP,
-            title,
-            FontId::proportional(style.label_size + 1.0),
-            style.text,
+        // Titles are cut with an ellipsis at their cell's width rather than run into the next.
+        let mut job = egui::text::LayoutJob::single_section(
+            title.to_string(),
+            egui::TextFormat::simple(FontId::proportional(style.label_size + 1.0), style.text),
         );
+        job.wrap = egui::text::TextWrapping::truncate_at_width(cell.width());
+        painter.galley(cell.left_top(), painter.layout_job(job), style.text);
         let plot = Rect::from_min_max(
             pos2(cell.left() + 52.0, cell.top() + style.label_size + 30.0),
             pos2(cell.right() - 8.0, cell.bottom() - 2.0 * style.tick_size - 20.0),
         );
         let plot = square_if(plot, matches!(panel, Panel::Points(_) | Panel::Grid(_)));
+        // egui_plot lays out its own axes inside its rect.
+        let plot = match panel {
+            Panel::Lines(_) => {
+                Rect::from_min_max(pos2(cell.left(), cell.top() + style.label_size + 14.0), cell.max)
+            }
+            _ => plot,
+        };
         match panel {
-            Panel::Lines(l) => lines_ui(&painter, plot, l, style),
+            Panel::Lines(l) => lines_ui(ui, plot, l, style, i),
             Panel::Weights(w) => weights_ui(&painter, plot, w, style),
             Panel::Histogram(h) => histogram_ui(&painter, plot, h, style),
             Panel::Grid(g) => grid_ui(&painter, plot, g, style),
@@ -237,135 +244,89 @@ pub const PALETTE: [Color32; 6] = [
     Color32::from_rgb(20, 150, 160),
 ];
 
-fn lines_ui(painter: &egui::Painter, rect: Rect, chart: &LineChart, style: &PlotStyle) {
-    let tx = |x: f64| if chart.log_x { x.log10() } else { x };
-    let ty = |y: f64| if chart.log_y { y.log10() } else { y };
-    let usable = |p: &[f64; 2]| {
-        p[0].is_finite() && p[1].is_finite() && (!chart.log_x || p[0] > 0.0) && (!chart.log_y || p[1] > 0.0)
+/// A line chart drawn with egui_plot (the window can zoom, pan and hover it; figures draw it
+/// the same way headless). Logarithmic axes plot log10 values, labelled at powers of ten.
+fn lines_ui(ui: &mut egui::Ui, rect: Rect, chart: &LineChart, style: &PlotStyle, index: usize) {
+    use egui_plot::{
+        ColorConflictHandling, Corner, FilledArea, Legend, Line, LineStyle, Plot, PlotPoints, Points,
     };
-    let (mut x0, mut x1, mut y0, mut y1) =
-        (f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY, f64::NEG_INFINITY);
-    for s in chart.series.iter().filter(|s| s.color.is_some()) {
-        for p in s.points.iter().filter(|p| usable(p)) {
-            x0 = x0.min(tx(p[0]));
-            x1 = x1.max(tx(p[0]));
-            y0 = y0.min(ty(p[1]));
-            y1 = y1.max(ty(p[1]));
+    let (log_x, log_y) = (chart.log_x, chart.log_y);
+    let tx = move |x: f64| if log_x { x.log10() } else { x };
+    let ty = move |y: f64| if log_y { y.log10() } else { y };
+    let usable =
+        |x: f64, y: f64| x.is_finite() && y.is_finite() && (!log_x || x > 0.0) && (!log_y || y > 0.0);
+    let tick = |v: f64, log: bool| {
+        if !log {
+            super::plot::format_tick(v)
+        } else if (v - v.round()).abs() < 1e-9 {
+            format!("1e{}", v.round() as i64)
+        } else {
+            String::new()
         }
-        for b in &s.band {
-            for y in [b[1], b[2]] {
-                if usable(&[b[0], y]) {
-                    y0 = y0.min(ty(y));
-                    y1 = y1.max(ty(y));
+    };
+    let mut child = ui.new_child(egui::UiBuilder::new().max_rect(rect));
+    let light = style.background.r() as u32 + style.background.g() as u32 + style.background.b() as u32 > 384;
+    let mut visuals = if light { egui::Visuals::light() } else { egui::Visuals::dark() };
+    visuals.override_text_color = Some(style.text);
+    *child.visuals_mut() = visuals;
+    for text_style in [egui::TextStyle::Body, egui::TextStyle::Small, egui::TextStyle::Button] {
+        child.style_mut().text_styles.insert(text_style, FontId::proportional(style.tick_size));
+    }
+    let x_label = chart.x_label.clone();
+    let y_label = chart.y_label.clone();
+    Plot::new(("line-chart", index))
+        .width(rect.width())
+        .height(rect.height())
+        .show_background(false)
+        .grid_color(style.axis.gamma_multiply(0.35))
+        .legend(
+            Legend::default()
+                .position(Corner::RightTop)
+                .color_conflict_handling(ColorConflictHandling::PickFirst),
+        )
+        .x_axis_label(chart.x_label.clone())
+        .y_axis_label(chart.y_label.clone())
+        .x_axis_formatter(move |mark, _| tick(mark.value, log_x))
+        .y_axis_formatter(move |mark, _| tick(mark.value, log_y))
+        .label_formatter(move |hover| {
+            let (name, p) = match hover {
+                egui_plot::HoverPosition::NearDataPoint { plot_name, position, .. } => {
+                    (*plot_name, *position)
+                }
+                egui_plot::HoverPosition::Elsewhere { position } => ("", *position),
+            };
+            let x = if log_x { 10f64.powf(p.x) } else { p.x };
+            let y = if log_y { 10f64.powf(p.y) } else { p.y };
+            Some(format!("{name}\n{x_label} = {x:.4e}\n{y_label} = {y:.4e}").trim_start().to_string())
+        })
+        .show(&mut child, |plot| {
+            for s in &chart.series {
+                let color = s.color.map_or(style.axis, |i| PALETTE[i % PALETTE.len()]);
+                let band: Vec<[f64; 3]> =
+                    s.band.iter().filter(|b| usable(b[0], b[1]) && usable(b[0], b[2])).copied().collect();
+                let points: Vec<[f64; 2]> =
+                    s.points.iter().filter(|p| usable(p[0], p[1])).map(|p| [tx(p[0]), ty(p[1])]).collect();
+                // The line first: the legend takes the colour of a name's first item.
+                if s.color.is_none() {
+                    let line = Line::new(s.name.clone(), PlotPoints::from(points)).color(color).width(1.5);
+                    plot.line(line.style(LineStyle::dashed_loose()));
+                } else {
+                    plot.line(
+                        Line::new(s.name.clone(), PlotPoints::from(points.clone())).color(color).width(2.0),
+                    );
+                    plot.points(
+                        Points::new(s.name.clone(), PlotPoints::from(points)).radius(3.0).color(color),
+                    );
+                }
+                if !band.is_empty() {
+                    let xs: Vec<f64> = band.iter().map(|b| tx(b[0])).collect();
+                    let lo: Vec<f64> = band.iter().map(|b| ty(b[1])).collect();
+                    let hi: Vec<f64> = band.iter().map(|b| ty(b[2])).collect();
+                    let fill = Color32::from_rgba_unmultiplied(color.r(), color.g(), color.b(), 50);
+                    plot.add(FilledArea::new(s.name.clone(), &xs, &lo, &hi).fill_color(fill));
                 }
             }
-        }
-    }
-    if !(x0.is_finite() && y0.is_finite()) {
-        painter.text(
-            rect.center(),
-            Align2::CENTER_CENTER,
-            "no data",
-            FontId::proportional(style.label_size),
-            style.text,
-        );
-        return;
-    }
-    let pad = |lo: f64, hi: f64| {
-        let m = if hi > lo { 0.05 * (hi - lo) } else { 0.5 };
-        (lo - m, hi + m)
-    };
-    let axes = Axes { rect, x: pad(x0, x1), y: pad(y0, y1) };
-    let clip = axes.painter(painter);
-    for s in &chart.series {
-        let color = s.color.map_or(style.axis, |i| PALETTE[i % PALETTE.len()]);
-        if !s.band.is_empty() {
-            let fill = Color32::from_rgba_unmultiplied(color.r(), color.g(), color.b(), 50);
-            for w in s.band.windows(2) {
-                let quad = vec![
-                    axes.to_screen(tx(w[0][0]), ty(w[0][1])),
-                    axes.to_screen(tx(w[1][0]), ty(w[1][1])),
-                    axes.to_screen(tx(w[1][0]), ty(w[1][2])),
-                    axes.to_screen(tx(w[0][0]), ty(w[0][2])),
-                ];
-                clip.add(Shape::convex_polygon(quad, fill, Stroke::NONE));
-            }
-        }
-        let line: Vec<Pos2> =
-            s.points.iter().filter(|p| usable(p)).map(|p| axes.to_screen(tx(p[0]), ty(p[1]))).collect();
-        if s.color.is_none() {
-            clip.extend(Shape::dashed_line(&line, Stroke::new(1.5, color), 8.0, 6.0));
-        } else {
-            for p in &line {
-                clip.circle_filled(*p, 3.0, color);
-            }
-            clip.add(Shape::line(line, Stroke::new(2.0, color)));
-        }
-    }
-    draw_chart_axes(painter, &axes, chart, style);
-    // Legend, top right inside the plot.
-    let mut y = rect.top() + 8.0;
-    for s in chart.series.iter() {
-        let color = s.color.map_or(style.axis, |i| PALETTE[i % PALETTE.len()]);
-        let galley =
-            painter.layout_no_wrap(s.name.clone(), FontId::proportional(style.tick_size), style.text);
-        let x = rect.right() - 10.0 - galley.size().x;
-        painter.rect_filled(
-            Rect::from_min_size(pos2(x - 30.0, y), vec2(galley.size().x + 34.0, galley.size().y)),
-            2.0,
-            Color32::from_rgba_unmultiplied(255, 255, 255, 220),
-        );
-        painter.line_segment(
-            [pos2(x - 26.0, y + galley.size().y / 2.0), pos2(x - 6.0, y + galley.size().y / 2.0)],
-            Stroke::new(2.5, color),
-        );
-        painter.galley(pos2(x, y), galley, style.text);
-        y += style.tick_size + 6.0;
-    }
-}
-
-/// Frame and ticks of a chart; logarithmic axes are labelled at powers of ten.
-fn draw_chart_axes(painter: &egui::Painter, axes: &Axes, chart: &LineChart, style: &PlotStyle) {
-    let stroke = Stroke::new(1.0, style.axis);
-    painter.rect_stroke(axes.rect, 0.0, stroke, egui::StrokeKind::Middle);
-    let font = FontId::proportional(style.tick_size);
-    let ticks = |lo: f64, hi: f64, log: bool, count: usize| -> Vec<(f64, String)> {
-        if log {
-            let (a, b) = (lo.ceil() as i32, hi.floor() as i32);
-            let step = ((b - a) / count as i32).max(1);
-            (a..=b).step_by(step as usize).map(|e| (e as f64, format!("1e{e}"))).collect()
-        } else {
-            super::plot::nice_ticks(lo, hi, count)
-                .into_iter()
-                .map(|t| (t, super::plot::format_tick(t)))
-                .collect()
-        }
-    };
-    for (t, label) in ticks(axes.x.0, axes.x.1, chart.log_x, 6) {
-        let p = axes.to_screen(t, axes.y.0);
-        painter.line_segment([p, p + vec2(0.0, 5.0)], stroke);
-        painter.text(p + vec2(0.0, 7.0), Align2::CENTER_TOP, label, font.clone(), style.text);
-    }
-    for (t, label) in ticks(axes.y.0, axes.y.1, chart.log_y, 5) {
-        let p = axes.to_screen(axes.x.0, t);
-        painter.line_segment([p, p - vec2(5.0, 0.0)], stroke);
-        painter.text(p - vec2(7.0, 0.0), Align2::RIGHT_CENTER, label, font.clone(), style.text);
-    }
-    let label = FontId::proportional(style.label_size);
-    painter.text(
-        pos2(axes.rect.center().x, axes.rect.bottom() + style.tick_size + 12.0),
-        Align2::CENTER_TOP,
-        &chart.x_label,
-        label.clone(),
-        style.text,
-    );
-    painter.text(
-        axes.rect.left_top() - vec2(0.0, 6.0),
-        Align2::LEFT_BOTTOM,
-        &chart.y_label,
-        label,
-        style.text,
-    );
+        });
 }
 
 /// Marks coloured from light (small weight 1/p: where p is high) to dark red (large weight).
