@@ -62,6 +62,8 @@ struct LiveIntegration {
     /// (samples, estimate, standard error) after each merged batch.
     history: Vec<(u64, f64, f64)>,
     warnings: Vec<String>,
+    /// Samples a batch takes: its share of a frame's GPU time.
+    batch: u64,
 }
 
 pub struct WarpscopeApp {
@@ -80,6 +82,15 @@ pub struct WarpscopeApp {
     /// Azimuth and elevation of the 3D views, dragged with the pointer.
     orbit: (f32, f32),
 }
+
+/// GPU time a frame gives the scene's integrations, all methods together: each batch is
+/// sized from its method's throughput, measured on a first batch that is waited for, so a
+/// long integration never holds the GPU (on a software rasteriser, the CPU) longer than a
+/// frame can spare.
+const INTEGRATION_SECONDS_PER_FRAME: f64 = 0.003;
+const CALIBRATION_BATCH: u64 = 1 << 16;
+const MIN_INTEGRATION_BATCH: u64 = 1024;
+const MAX_INTEGRATION_BATCH: u64 = 1 << 28;
 
 const STORAGE_KEY: &str = "warpscope-controls";
 
@@ -182,17 +193,24 @@ impl WarpscopeApp {
             let slots = (0..views).map(|_| points.add_view(&buffer.buffer)).collect();
             let mut integrations = Vec::new();
             if let Some(spec) = &scene.integration {
+                let share = INTEGRATION_SECONDS_PER_FRAME / spec.methods.len() as f64;
                 for method in &spec.methods {
-                    let integrator = crate::gpu::integration::Integrator::new(
+                    let mut integrator = crate::gpu::integration::Integrator::new(
                         &self.gpu,
                         method,
                         spec.samples,
                         scene.seed,
                     )?;
+                    let started = std::time::Instant::now();
+                    let first = integrator.submit(&self.gpu, CALIBRATION_BATCH)?;
+                    integrator.collect(&self.gpu, true)?;
+                    let rate = first as f64 / started.elapsed().as_secs_f64().max(1e-6);
+                    let batch = ((rate * share) as u64).clamp(MIN_INTEGRATION_BATCH, MAX_INTEGRATION_BATCH);
                     integrations.push(LiveIntegration {
                         integrator,
                         history: Vec::new(),
                         warnings: Vec::new(),
+                        batch,
                     });
                 }
             }
@@ -227,20 +245,27 @@ impl WarpscopeApp {
         let mut going = false;
         for li in &mut live.integrations {
             let it = &mut li.integrator;
-            if !paused && it.in_flight() == 0 && it.remaining() > 0 {
-                let next = it.acc.samples.max(1024);
-                if let Err(e) = it.submit(&self.gpu, next) {
-                    self.status = e.to_string();
-                }
-            }
             match it.collect(&self.gpu, false) {
                 Ok(merged) if merged > 0 => {
-                    li.history.push((it.acc.samples, it.acc.estimate(), it.acc.standard_error()));
+                    // Log-spaced history: a point replaces the last unless N grew by 5%.
+                    let point = (it.acc.samples, it.acc.estimate(), it.acc.standard_error());
+                    let keep_last = li.history.len() < 2
+                        || li.history.last().is_some_and(|last| point.0 as f64 >= 1.05 * last.0 as f64);
+                    if !keep_last {
+                        li.history.pop();
+                    }
+                    li.history.push(point);
                     let r = crate::integrate::result(it, 0.0);
                     li.warnings = r.diagnostics.warnings;
                 }
                 Ok(_) => {}
                 Err(e) => self.status = e.to_string(),
+            }
+            // The next batch goes out as soon as the last is in.
+            if !paused && it.in_flight() == 0 && it.remaining() > 0 {
+                if let Err(e) = it.submit(&self.gpu, li.batch) {
+                    self.status = e.to_string();
+                }
             }
             going |= it.remaining() > 0 || it.in_flight() > 0;
         }
@@ -545,8 +570,22 @@ impl eframe::App for WarpscopeApp {
                 let seconds = t.elapsed().as_secs_f64();
                 let points = self.live.as_ref().map_or(0, |l| l.count);
                 let size = ctx.content_rect().size() * ctx.pixels_per_point();
+                let integrated: u64 = self
+                    .live
+                    .as_ref()
+                    .map_or(0, |l| l.integrations.iter().map(|i| i.integrator.acc.samples).sum());
+                let batches: Vec<String> = self
+                    .live
+                    .as_ref()
+                    .map(|l| l.integrations.iter().map(|i| i.batch.to_string()).collect())
+                    .unwrap_or_default();
+                let integration = if integrated > 0 {
+                    format!(", {integrated} integration samples merged, batches of {}", batches.join("/"))
+                } else {
+                    String::new()
+                };
                 println!(
-                    "{} frames in {seconds:.3} s: {:.1} frames/s ({points} points, {}x{} pixels)",
+                    "{} frames in {seconds:.3} s: {:.1} frames/s ({points} points, {}x{} pixels{integration})",
                     limit - 1,
                     (limit - 1) as f64 / seconds,
                     size.x.round(),
