@@ -262,10 +262,12 @@ impl WarpscopeApp {
                 Err(e) => self.status = e.to_string(),
             }
             // The next batch goes out as soon as the last is in.
-            if !paused && it.in_flight() == 0 && it.remaining() > 0 {
-                if let Err(e) = it.submit(&self.gpu, li.batch) {
-                    self.status = e.to_string();
-                }
+            if !paused
+                && it.in_flight() == 0
+                && it.remaining() > 0
+                && let Err(e) = it.submit(&self.gpu, li.batch)
+            {
+                self.status = e.to_string();
             }
             going |= it.remaining() > 0 || it.in_flight() > 0;
         }
