@@ -214,3 +214,47 @@ fn typed_snippets_are_edited_checked_and_saved() {
     assert_eq!(again.inverse, scene.inverse);
     assert_eq!(again.warp, scene.warp);
 }
+
+#[test]
+fn the_integration_section_edits_integrand_and_methods() {
+    use warpscope::app::integration_panel::IntegrationControls;
+    // Every built-in integration scene reads back through the panel's fields unchanged.
+    for (name, text) in warpscope::scene::BUILTIN_SCENES {
+        if text.contains("\"typed\"") && common::gpu().is_none() {
+            continue;
+        }
+        let scene = Scene::builtin(name).unwrap();
+        if let Some(spec) = &scene.integration {
+            let again = IntegrationControls::from_spec(spec).spec().unwrap_or_else(|e| panic!("{name}: {e}"));
+            assert_eq!(again.methods, spec.methods, "{name}");
+        }
+    }
+
+    let mut harness = panel("importance-1d");
+    let methods = |h: &Harness<'static, PanelState>| h.state().0.integration.as_ref().unwrap().methods.len();
+    assert_eq!(methods(&harness), 4);
+    harness.get_by_label("add method").click();
+    harness.run();
+    assert_eq!(methods(&harness), 5);
+    assert!(harness.state().1.iter().any(|a| a.restart), "a new method restarts the integration");
+
+    // A bad pdf names the method and the reason, and does not restart.
+    let restarts = harness.state().1.iter().filter(|a| a.restart).count();
+    let field = harness.query_all_by_role_and_label(Role::TextInput, "pdf").next().unwrap();
+    field.focus();
+    harness.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::A);
+    harness
+        .query_all_by_role_and_label(Role::TextInput, "pdf")
+        .next()
+        .unwrap()
+        .type_text("{ distribution = \"linear\", a = -1.0 }");
+    harness.run();
+    harness.get_by_label_contains("method 2: linear: parameter 'a' must be >= 0");
+    assert_eq!(harness.state().1.iter().filter(|a| a.restart).count(), restarts);
+    let base = Scene::builtin("importance-1d").unwrap();
+    assert!(harness.state().0.scene(&base).is_err());
+
+    harness.query_all_by_label("remove").next().unwrap().click();
+    harness.run();
+    assert_eq!(methods(&harness), 4);
+}

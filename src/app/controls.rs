@@ -2,6 +2,7 @@
 //! function over it (so it runs headless in tests). Invalid values show their reason beside
 //! the field and leave the last valid scene in place.
 
+use super::integration_panel::{IntegrationControls, integration_ui};
 use crate::sampling::Sampler;
 use crate::scene::{BUILTIN_SCENES, Scene, View};
 use crate::warp::{Density, WGSL_PARAMS, Warp, distribution_specs};
@@ -32,6 +33,9 @@ pub struct Controls {
     /// Where "save scene" writes.
     #[serde(default)]
     pub save_path: String,
+    /// The scene's integration, when it has one.
+    #[serde(default)]
+    pub integration: Option<IntegrationControls>,
 }
 
 /// What a frame of the panel asks the app to do.
@@ -67,6 +71,7 @@ impl Controls {
             open_path: String::new(),
             inverse: scene.inverse.clone().unwrap_or_default(),
             save_path: String::new(),
+            integration: scene.integration.as_ref().map(IntegrationControls::from_spec),
         }
     }
 
@@ -104,6 +109,9 @@ impl Controls {
         let inverse = self.inverse()?;
         let mut scene = base.clone();
         scene.inverse = inverse;
+        if let Some(integration) = &self.integration {
+            scene.integration = Some(integration.spec()?);
+        }
         let views: Vec<View> = View::ALL
             .into_iter()
             .filter(|v| self.views.iter().any(|n| n == v.name()))
@@ -281,6 +289,12 @@ pub fn controls_ui(ui: &mut egui::Ui, c: &mut Controls) -> PanelActions {
         let label = ui.label("samples per frame");
         ui.add(egui::DragValue::new(&mut c.rate).range(1000..=4_000_000).speed(1000.0)).labelled_by(label.id);
     });
+    if let Some(integration) = c.integration.as_mut() {
+        ui.separator();
+        if integration_ui(ui, integration) && integration.spec().is_ok() {
+            actions.restart = true;
+        }
+    }
     ui.separator();
     ui.label("views");
     let warp = c.warp().ok();

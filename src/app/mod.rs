@@ -3,6 +3,7 @@
 
 pub mod controls;
 pub mod deck;
+pub mod integration_panel;
 
 use crate::figure::Figure;
 use crate::figure::model::Panel;

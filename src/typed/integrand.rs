@@ -3,8 +3,9 @@
 //! for a reference when the user states no exact value.
 
 use super::pdf::{DEFAULT_BINS, nodes};
-use super::{Role, Snippet, TypedError, check_range, evaluate, first_bad_value};
+use super::{Recent, Role, Snippet, TypedError, check_range, evaluate, first_bad_value};
 use crate::stats::quadrature::GAUSS_LEGENDRE_8;
+use std::sync::Arc;
 
 /// The largest |f| accepted: the integration kernel sums 1024 values f/p in f32.
 pub const MAX_ABS_VALUE: f64 = 1e30;
@@ -55,6 +56,19 @@ impl TypedIntegrand {
         let quadrature = values.iter().zip(weights).map(|(e, (_, w))| 0.5 * width * w * e.value as f64).sum();
         let scan = points.iter().zip(&values).map(|(x, e)| (*x, e.value as f64)).collect();
         Ok(TypedIntegrand { f, a, b, exact, quadrature, scan })
+    }
+
+    /// [`TypedIntegrand::new`], remembering the last few results (errors included).
+    pub fn cached(
+        source: &str,
+        a: f64,
+        b: f64,
+        exact: Option<f64>,
+    ) -> Result<Arc<TypedIntegrand>, TypedError> {
+        type Key = (String, u64, u64, Option<u64>);
+        static RECENT: Recent<Key, Result<Arc<TypedIntegrand>, TypedError>> = Recent::new(8);
+        let key = (source.to_string(), a.to_bits(), b.to_bits(), exact.map(f64::to_bits));
+        RECENT.get_or(key, || TypedIntegrand::new(source, a, b, exact).map(Arc::new))
     }
 
     /// The reference the error is measured against: the stated value, else the quadrature.
