@@ -138,7 +138,7 @@ fn code_editor(text: &mut String) -> egui::TextEdit<'_> {
 }
 
 /// The reason a field is invalid, in red; monospace when it quotes the user's code.
-fn invalid_label(ui: &mut egui::Ui, reason: &str) {
+pub fn invalid_label(ui: &mut egui::Ui, reason: &str) {
     let text = egui::RichText::new(format!("invalid: {reason}")).color(egui::Color32::from_rgb(200, 30, 30));
     ui.label(if reason.contains('\n') { text.monospace() } else { text });
 }

@@ -237,9 +237,7 @@ pub fn integration_ui(ui: &mut egui::Ui, c: &mut IntegrationControls) -> bool {
         });
     }
     if let Err(reason) = c.spec() {
-        let text =
-            egui::RichText::new(format!("invalid: {reason}")).color(egui::Color32::from_rgb(200, 30, 30));
-        ui.label(if reason.contains('\n') { text.monospace() } else { text });
+        super::controls::invalid_label(ui, &reason);
     }
     *c != before
 }

@@ -212,15 +212,14 @@ impl PointCloudResources {
         }
         let d = s.density.as_mut().expect("made above");
         let new = count - d.splatted;
-        let groups = new.div_ceil(64);
-        let (gx, gy) = if groups <= 65535 { (groups, 1) } else { (65535, groups.div_ceil(65535)) };
+        let (gx, gy, row) = crate::gpu::dispatch_2d(new, 64);
         let splat = SplatUniforms {
             clip_from_data: style.clip_from_data,
             color: style.color,
             size,
             first: d.splatted,
             count: new,
-            row: gx * 64,
+            row,
             dims: style.dims,
             footprint,
             _pad: 0,

@@ -2,7 +2,7 @@
 
 use super::compose::{create_shader_module, resolve_imports};
 use super::readback::read_buffer;
-use super::{Gpu, GpuError};
+use super::{Gpu, GpuError, compute_pipeline, dispatch_2d};
 use crate::typed::Snippet;
 use wgpu::util::DeviceExt;
 
@@ -40,16 +40,7 @@ impl Evaluator {
     pub fn new(gpu: &Gpu, snippet: &Snippet) -> Result<Evaluator, GpuError> {
         let source = evaluate_kernel_source(snippet)?;
         let module = create_shader_module(gpu, "evaluate", &source)?;
-        let pipeline = gpu.checked(|| {
-            gpu.device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
-                label: Some("evaluate"),
-                layout: None,
-                module: &module,
-                entry_point: Some("main"),
-                compilation_options: Default::default(),
-                cache: None,
-            })
-        })?;
+        let pipeline = compute_pipeline(gpu, "evaluate", &module, "main")?;
         Ok(Evaluator { pipeline })
     }
 
@@ -66,9 +57,8 @@ impl Evaluator {
         if inputs.is_empty() {
             return Ok(Vec::new());
         }
-        let groups = (inputs.len() as u32).div_ceil(WORKGROUP_SIZE);
-        let (gx, gy) = if groups <= 65535 { (groups, 1) } else { (65535, groups.div_ceil(65535)) };
-        let params = EvaluateParams { count: inputs.len() as u32, row: gx * WORKGROUP_SIZE, _pad: [0; 2] };
+        let (gx, gy, row) = dispatch_2d(inputs.len() as u32, WORKGROUP_SIZE);
+        let params = EvaluateParams { count: inputs.len() as u32, row, _pad: [0; 2] };
         let uniform = gpu.device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
             label: Some("evaluate params"),
             contents: bytemuck::bytes_of(&params),

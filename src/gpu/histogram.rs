@@ -2,7 +2,7 @@
 //! histogram of every sample, with no copy of the samples through the CPU.
 
 use super::compose::{create_shader_module, resolve_imports};
-use super::{Gpu, GpuError};
+use super::{Gpu, GpuError, compute_pipeline, dispatch_2d};
 
 /// Kept in sync with `HistogramParams` in shaders/histogram.wgsl.
 #[repr(C)]
@@ -49,16 +49,7 @@ pub struct GpuHistogram {
 impl GpuHistogram {
     pub fn new(gpu: &Gpu, lo: f32, hi: f32, bins: u32) -> Result<GpuHistogram, GpuError> {
         let module = create_shader_module(gpu, "histogram", &resolve_imports("histogram")?)?;
-        let pipeline = gpu.checked(|| {
-            gpu.device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
-                label: Some("histogram"),
-                layout: None,
-                module: &module,
-                entry_point: Some("main"),
-                compilation_options: Default::default(),
-                cache: None,
-            })
-        })?;
+        let pipeline = compute_pipeline(gpu, "histogram", &module, "main")?;
         let size = (bins as u64 + 2) * 4;
         let counts = gpu.device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("histogram counts"),
@@ -87,17 +78,9 @@ impl GpuHistogram {
         if count == 0 {
             return;
         }
-        let groups = count.div_ceil(64);
-        let (gx, gy) = if groups <= 65535 { (groups, 1) } else { (65535, groups.div_ceil(65535)) };
-        let params = HistogramParams {
-            lo: self.lo,
-            hi: self.hi,
-            bins: self.bins,
-            first,
-            count,
-            row: gx * 64,
-            _pad: [0; 2],
-        };
+        let (gx, gy, row) = dispatch_2d(count, 64);
+        let params =
+            HistogramParams { lo: self.lo, hi: self.hi, bins: self.bins, first, count, row, _pad: [0; 2] };
         let uniform = wgpu::util::DeviceExt::create_buffer_init(
             &gpu.device,
             &wgpu::util::BufferInitDescriptor {

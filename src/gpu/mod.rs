@@ -27,6 +27,33 @@ pub enum GpuError {
     Readback(String),
 }
 
+/// Workgroups for `invocations` in groups of `workgroup_size`, as a 2D dispatch once they
+/// pass the 65535 a dimension allows: (x, y, invocations per row).
+pub fn dispatch_2d(invocations: u32, workgroup_size: u32) -> (u32, u32, u32) {
+    let groups = invocations.div_ceil(workgroup_size);
+    let (x, y) = if groups <= 65535 { (groups, 1) } else { (65535, groups.div_ceil(65535)) };
+    (x, y, x * workgroup_size)
+}
+
+/// A compute pipeline with the layout naga derives from the shader.
+pub fn compute_pipeline(
+    gpu: &Gpu,
+    label: &str,
+    module: &wgpu::ShaderModule,
+    entry: &str,
+) -> Result<wgpu::ComputePipeline, GpuError> {
+    gpu.checked(|| {
+        gpu.device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
+            label: Some(label),
+            layout: None,
+            module,
+            entry_point: Some(entry),
+            compilation_options: Default::default(),
+            cache: None,
+        })
+    })
+}
+
 /// A device and queue with the adapter that made them.
 pub struct Gpu {
     pub device: wgpu::Device,

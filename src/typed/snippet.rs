@@ -111,17 +111,25 @@ impl Snippet {
         if source.trim().is_empty() {
             return Err(error(format!("is empty; write `{} {{ ... }}`", role.signature()), None));
         }
-        let module = naga::front::wgsl::parse_str(source).map_err(|e| SnippetError {
+        // naga's own report: its message, where, and the line with carets.
+        let naga_error = |message: String, at: Option<naga::SourceLocation>, report: String| SnippetError {
             role,
             source_text: source.to_string(),
-            message: e.message().to_string(),
-            location: e.location(source).map(|l| Location {
+            message,
+            location: at.map(|l| Location {
                 line: l.line_number,
                 column: l.line_position,
                 offset: l.offset as usize,
                 length: l.length as usize,
             }),
-            report: e.emit_to_string_with_path(source, role.function()),
+            report,
+        };
+        let module = naga::front::wgsl::parse_str(source).map_err(|e| {
+            naga_error(
+                e.message().to_string(),
+                e.location(source),
+                e.emit_to_string_with_path(source, role.function()),
+            )
         })?;
         naga::valid::Validator::new(
             naga::valid::ValidationFlags::all(),
@@ -135,18 +143,7 @@ impl Snippet {
                 message = format!("{message}: {c}");
                 cause = c.source();
             }
-            SnippetError {
-                role,
-                source_text: source.to_string(),
-                message,
-                location: e.location(source).map(|l| Location {
-                    line: l.line_number,
-                    column: l.line_position,
-                    offset: l.offset as usize,
-                    length: l.length as usize,
-                }),
-                report: e.emit_to_string_with_path(source, role.function()),
-            }
+            naga_error(message, e.location(source), e.emit_to_string_with_path(source, role.function()))
         })?;
         check_shape(role, &module).map_err(|(message, span)| error(message, span))?;
         let guarded = guard_loops(source, &module);
