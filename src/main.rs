@@ -890,6 +890,10 @@ fn list() {
     for (name, formula, value) in warpscope::integrate::integrand_table() {
         println!("  {name:<18} {value:<20.15} {formula}");
     }
+    println!(
+        "  {:<18} {:<20} your own f: --expr 'fn f(x: f32) -> f32 {{ ... }}' --range A,B [--exact V]",
+        "typed", "stated or quadrature"
+    );
     println!("\nsamplers (--sampler NAME):");
     for s in Sampler::ALL {
         println!("  {:<18} {}", s.name(), s.description());
