@@ -265,6 +265,8 @@ fn lines_ui(ui: &mut egui::Ui, rect: Rect, chart: &LineChart, style: &PlotStyle,
         }
     };
     let mut child = ui.new_child(egui::UiBuilder::new().max_rect(rect));
+    // A legend wider than the plot is cut at its edge, not drawn over the next panel.
+    child.set_clip_rect(rect.expand(2.0));
     let light = style.background.r() as u32 + style.background.g() as u32 + style.background.b() as u32 > 384;
     let mut visuals = if light { egui::Visuals::light() } else { egui::Visuals::dark() };
     visuals.override_text_color = Some(style.text);

@@ -150,7 +150,7 @@ impl Method {
         match (&self.pdf, self.estimator) {
             (_, e) if e.is_quadrature() => e.name().to_string(),
             (Some(w), Estimator::Importance) => {
-                format!("importance({}{scale}), {}", w.describe(), self.sampler.name())
+                format!("importance({}{scale}), {}", w.label(), self.sampler.name())
             }
             _ => format!("uniform{scale}, {}", self.sampler.name()),
         }

@@ -149,6 +149,17 @@ impl<K: PartialEq, V: Clone> Recent<K, V> {
     }
 }
 
+/// A snippet in a few words for legends: the expression of a lone `return`, else its
+/// first characters.
+pub fn short_form(source: &str) -> String {
+    let one = one_line(source, usize::MAX);
+    let lone_return = one.matches("return ").count() == 1;
+    match one.split_once("return ").and_then(|(_, rest)| rest.split_once(';')) {
+        Some((expression, _)) if lone_return => one_line(expression, 28),
+        _ => one_line(source, 28),
+    }
+}
+
 /// The source on one line, shortened to `max` characters, for labels.
 pub fn one_line(source: &str, max: usize) -> String {
     let joined = source.split_whitespace().collect::<Vec<_>>().join(" ");

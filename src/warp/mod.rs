@@ -163,6 +163,16 @@ impl Warp {
         }
     }
 
+    /// A short form for chart legends: [`Warp::describe`], with a typed f cut short.
+    pub fn label(&self) -> String {
+        match self {
+            Warp::Tabulated { density: Density::Typed(t), a, b, .. } => {
+                format!("typed({} on [{a}, {b}])", crate::typed::short_form(&t.f.source))
+            }
+            other => other.describe(),
+        }
+    }
+
     /// Dimension of the samples (1, 2 or 3).
     pub fn dims(&self) -> u32 {
         match self {
