@@ -483,9 +483,7 @@ fn render(args: RenderArgs) -> anyhow::Result<ExitCode> {
     if let Some(sampler) = args.sampler {
         scene.sampler = sampler;
     }
-    if args.out.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase).as_deref() != Some("png") {
-        bail!("--out {}: figures are written as .png", args.out.display());
-    }
+    require_png("--out", &args.out, "figures")?;
     let gpu = Gpu::new()?;
     let figure = render_scene(&gpu, &scene, args.width, args.height)?;
     write_png(
@@ -577,6 +575,9 @@ fn check(args: CheckArgs) -> anyhow::Result<ExitCode> {
 fn check_typed(args: &CheckArgs, warp: Warp, n: u32) -> anyhow::Result<ExitCode> {
     use warpscope::warp::Density;
     let Warp::Tabulated { density: Density::Typed(pdf), a, b, bins } = &warp else { unreachable!("typed") };
+    if let Some(path) = &args.figure {
+        require_png("--figure", path, "figures")?;
+    }
     let gpu = Gpu::new()?;
     println!("adapter: {}", gpu.describe());
     println!(
@@ -601,7 +602,6 @@ fn check_typed(args: &CheckArgs, warp: Warp, n: u32) -> anyhow::Result<ExitCode>
             println!("  - {finding}");
         }
         if let Some(path) = &args.figure {
-            check_png(path)?;
             let figure = warpscope::typed::inverse::figure(&check);
             let rgba = warpscope::figure::render::render_figure(&gpu, &figure, None, 1600, 900)?;
             let meta = vec![("Software".to_string(), format!("warpscope {}", warpscope::VERSION))];
@@ -622,10 +622,17 @@ fn integration_of(scene: &str) -> anyhow::Result<(Scene, IntegrationSpec)> {
     Ok((scene, spec))
 }
 
-fn check_png(out: &std::path::Path) -> anyhow::Result<PathBuf> {
+/// Refuses an output path that is not a .png, naming the flag and what is written.
+fn require_png(flag: &str, out: &std::path::Path, what: &str) -> anyhow::Result<()> {
     if out.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase).as_deref() != Some("png") {
-        bail!("--out {}: charts are written as .png", out.display());
+        bail!("{flag} {}: {what} are written as .png", out.display());
     }
+    Ok(())
+}
+
+/// A chart's PNG path, checked, and the CSV written beside it.
+fn check_png(out: &std::path::Path) -> anyhow::Result<PathBuf> {
+    require_png("--out", out, "charts")?;
     Ok(out.with_extension("csv"))
 }
 

@@ -250,18 +250,21 @@ pub fn controls_ui(ui: &mut egui::Ui, c: &mut Controls) -> PanelActions {
     if let Err(reason) = &warp {
         invalid_label(ui, reason);
     }
-    let before_inverse = c.inverse().ok();
+    let inverse_before = c.inverse.clone();
     if c.distribution == "typed" {
         let label = ui.label("inverse (optional)");
         ui.add(code_editor(&mut c.inverse).hint_text("fn inv(u: f32) -> f32 { ... }")).labelled_by(label.id);
-        if let Err(reason) = c.inverse() {
-            invalid_label(ui, &reason);
-        }
         if let Ok(Warp::Tabulated { density: Density::Typed(pdf), .. }) = &warp {
             ui.label(format!("c = integral of f over the range = {:.6}", pdf.c));
         }
     }
-    if warp.is_ok() && (warp.ok() != before || (c.inverse().ok() != before_inverse && c.inverse().is_ok())) {
+    let inverse = c.inverse();
+    if let Err(reason) = &inverse {
+        invalid_label(ui, reason);
+    }
+    let warp = warp.ok();
+    let inverse_edited = c.inverse != inverse_before && inverse.is_ok();
+    if warp.is_some() && (warp != before || inverse_edited) {
         actions.restart = true;
     }
     ui.separator();
@@ -291,13 +294,10 @@ pub fn controls_ui(ui: &mut egui::Ui, c: &mut Controls) -> PanelActions {
     });
     if let Some(integration) = c.integration.as_mut() {
         ui.separator();
-        if integration_ui(ui, integration) && integration.spec().is_ok() {
-            actions.restart = true;
-        }
+        actions.restart |= integration_ui(ui, integration);
     }
     ui.separator();
     ui.label("views");
-    let warp = c.warp().ok();
     for view in View::ALL {
         let fits = warp.as_ref().is_some_and(|w| view_fits(view, w));
         let mut on = c.views.iter().any(|v| v == view.name());

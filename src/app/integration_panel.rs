@@ -141,7 +141,7 @@ fn parse_pdf(text: &str) -> Result<Option<Warp>, String> {
     Warp::from_params(&d, &table).map(Some).map_err(|e| e.to_string())
 }
 
-/// The integration section of the panel; returns whether the integration changed.
+/// The integration section of the panel; returns whether it changed into a valid one.
 pub fn integration_ui(ui: &mut egui::Ui, c: &mut IntegrationControls) -> bool {
     let before = c.clone();
     ui.label("integration");
@@ -236,8 +236,9 @@ pub fn integration_ui(ui: &mut egui::Ui, c: &mut IntegrationControls) -> bool {
             pdf_scale: 1.0,
         });
     }
-    if let Err(reason) = c.spec() {
-        super::controls::invalid_label(ui, &reason);
+    let valid = c.spec();
+    if let Err(reason) = &valid {
+        super::controls::invalid_label(ui, reason);
     }
-    *c != before
+    *c != before && valid.is_ok()
 }

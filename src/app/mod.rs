@@ -57,6 +57,13 @@ struct Live {
     integrations: Vec<LiveIntegration>,
 }
 
+impl Live {
+    /// Whether the GPU histogram holds samples its last counts read back do not.
+    fn counts_pending(&self) -> bool {
+        self.histogram.is_some() && self.counts.as_ref().is_none_or(|(_, binned)| *binned < self.count as u64)
+    }
+}
+
 /// One method of an integration scene, progressing on the GPU.
 struct LiveIntegration {
     integrator: crate::gpu::integration::Integrator,
@@ -177,15 +184,17 @@ impl WarpscopeApp {
             let buffer = SampleBuffer::new(&self.gpu, scene.n as u32);
             let (figure, _) = Figure::new(&scene, &[], "");
             let scene_panels = figure.panels.len();
-            let histogram =
-                match figure.panels.iter().any(|p| matches!(p, Panel::Histogram(h) if h.of_samples)) {
-                    true if !matches!(scene.warp, crate::warp::Warp::Discrete { .. }) => {
-                        let (lo, hi) = scene.warp.domain().display_range();
-                        let bins = crate::figure::model::MAX_HISTOGRAM_BINS as u32;
-                        Some(crate::gpu::histogram::GpuHistogram::new(&self.gpu, lo as f32, hi as f32, bins)?)
-                    }
-                    _ => None,
-                };
+            // Discrete warps keep their CPU bars (one per outcome).
+            let binned_on_gpu =
+                figure.panels.iter().any(|p| matches!(p, Panel::Histogram(h) if h.of_samples))
+                    && !matches!(scene.warp, crate::warp::Warp::Discrete { .. });
+            let histogram = if binned_on_gpu {
+                let (lo, hi) = scene.warp.domain().display_range();
+                let bins = crate::figure::model::MAX_HISTOGRAM_BINS as u32;
+                Some(crate::gpu::histogram::GpuHistogram::new(&self.gpu, lo as f32, hi as f32, bins)?)
+            } else {
+                None
+            };
             let mut renderer = rs.renderer.write();
             let points =
                 renderer.callback_resources.get_mut::<PointCloudResources>().expect("inserted at start");
@@ -363,13 +372,15 @@ impl WarpscopeApp {
                 Ok(None) => {}
                 Err(e) => self.status = e.to_string(),
             }
-            // Counts still to come once sampling has stopped: ask again.
-            if live.counts.as_ref().is_none_or(|(_, binned)| *binned < live.count as u64) {
-                let mut encoder = gpu.device.create_command_encoder(&Default::default());
-                if h.encode_read(&mut encoder) {
-                    gpu.queue.submit([encoder.finish()]);
-                    h.start_read();
-                }
+        }
+        // Counts still to come once sampling has stopped: ask again.
+        if live.counts_pending()
+            && let Some(h) = live.histogram.as_mut()
+        {
+            let mut encoder = gpu.device.create_command_encoder(&Default::default());
+            if h.encode_read(&mut encoder) {
+                gpu.queue.submit([encoder.finish()]);
+                h.start_read();
             }
         }
         if refreshed && let Some((counts, binned)) = &live.counts {
@@ -398,11 +409,7 @@ impl WarpscopeApp {
                 live.count
             );
         }
-        live.count < n
-            || live
-                .histogram
-                .as_ref()
-                .is_some_and(|_| live.counts.as_ref().is_none_or(|(_, binned)| *binned < live.count as u64))
+        live.count < n || live.counts_pending()
     }
 
     /// Asks for a screenshot at frame 5 and writes it once it arrives.

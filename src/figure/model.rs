@@ -182,7 +182,7 @@ fn axis_name(warp: &Warp) -> String {
 
 /// Histogram of 1D values with an overlaid density.
 /// Bins of a histogram of `n` values: about sqrt(n), from 20 to [`MAX_HISTOGRAM_BINS`].
-pub fn histogram_bins(n: usize) -> usize {
+fn histogram_bins(n: usize) -> usize {
     ((n as f64).sqrt() as usize).clamp(20, MAX_HISTOGRAM_BINS)
 }
 pub const MAX_HISTOGRAM_BINS: usize = 80;

@@ -173,42 +173,42 @@ impl PointCloudResources {
         if pixels == 0 {
             return;
         }
-        let fresh = match &s.density {
-            Some(d) => d.key.0 != size || d.key != key || count < d.splatted,
-            None => true,
-        };
-        if fresh {
-            let reuse = s.density.take().filter(|d| d.key.0 == size);
-            let (buffer, uniforms_buffer) = match reuse {
-                Some(d) => (d.buffer, d.uniforms),
-                None => (
-                    device.create_buffer(&wgpu::BufferDescriptor {
-                        label: Some("point density"),
-                        size: pixels * 4,
-                        usage: wgpu::BufferUsages::STORAGE
-                            | wgpu::BufferUsages::COPY_DST
-                            | wgpu::BufferUsages::COPY_SRC,
-                        mapped_at_creation: false,
-                    }),
-                    device.create_buffer(&wgpu::BufferDescriptor {
-                        label: Some("splat uniforms"),
-                        size: std::mem::size_of::<SplatUniforms>() as u64,
-                        usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
-                        mapped_at_creation: false,
-                    }),
-                ),
-            };
-            encoder.clear_buffer(&buffer, 0, None);
-            let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
-                label: Some("splat"),
-                layout: &self.splat_layout,
-                entries: &[
-                    wgpu::BindGroupEntry { binding: 0, resource: uniforms_buffer.as_entire_binding() },
-                    wgpu::BindGroupEntry { binding: 1, resource: s.samples.as_entire_binding() },
-                    wgpu::BindGroupEntry { binding: 2, resource: buffer.as_entire_binding() },
-                ],
-            });
-            s.density = Some(Density { buffer, uniforms: uniforms_buffer, bind_group, key, splatted: 0 });
+        let stale = s.density.as_ref().is_none_or(|d| d.key != key || count < d.splatted);
+        match s.density.as_mut() {
+            _ if !stale => {}
+            // Same size: the same buffers and bind group, counted from zero again.
+            Some(d) if d.key.0 == size => {
+                encoder.clear_buffer(&d.buffer, 0, None);
+                d.key = key;
+                d.splatted = 0;
+            }
+            _ => {
+                // New buffers start zeroed.
+                let buffer = device.create_buffer(&wgpu::BufferDescriptor {
+                    label: Some("point density"),
+                    size: pixels * 4,
+                    usage: wgpu::BufferUsages::STORAGE
+                        | wgpu::BufferUsages::COPY_DST
+                        | wgpu::BufferUsages::COPY_SRC,
+                    mapped_at_creation: false,
+                });
+                let uniforms = device.create_buffer(&wgpu::BufferDescriptor {
+                    label: Some("splat uniforms"),
+                    size: std::mem::size_of::<SplatUniforms>() as u64,
+                    usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+                    mapped_at_creation: false,
+                });
+                let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+                    label: Some("splat"),
+                    layout: &self.splat_layout,
+                    entries: &[
+                        wgpu::BindGroupEntry { binding: 0, resource: uniforms.as_entire_binding() },
+                        wgpu::BindGroupEntry { binding: 1, resource: s.samples.as_entire_binding() },
+                        wgpu::BindGroupEntry { binding: 2, resource: buffer.as_entire_binding() },
+                    ],
+                });
+                s.density = Some(Density { buffer, uniforms, bind_group, key, splatted: 0 });
+            }
         }
         let d = s.density.as_mut().expect("made above");
         let new = count - d.splatted;

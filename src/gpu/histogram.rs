@@ -2,6 +2,7 @@
 //! histogram of every sample, with no copy of the samples through the CPU.
 
 use super::compose::{create_shader_module, resolve_imports};
+use super::readback::PendingMap;
 use super::{Gpu, GpuError, compute_pipeline, dispatch_2d};
 
 /// Kept in sync with `HistogramParams` in shaders/histogram.wgsl.
@@ -40,7 +41,7 @@ pub struct GpuHistogram {
     counts: wgpu::Buffer,
     staging: wgpu::Buffer,
     /// The read on its way, if any.
-    reading: Option<std::sync::mpsc::Receiver<Result<(), wgpu::BufferAsyncError>>>,
+    reading: Option<PendingMap>,
     /// Samples binned in the counts the pending read will return.
     binned: u64,
     read_binned: u64,
@@ -118,36 +119,20 @@ impl GpuHistogram {
 
     /// Maps the staging copy once the submitted work is done.
     pub fn start_read(&mut self) {
-        let (tx, rx) = std::sync::mpsc::channel();
-        self.staging.map_async(wgpu::MapMode::Read, .., move |r| {
-            let _ = tx.send(r);
-        });
-        self.reading = Some(rx);
+        self.reading = Some(PendingMap::start(&self.staging));
     }
 
     /// The counts of the last read, if it has arrived (never waits), with the samples they hold.
     pub fn try_read(&mut self, gpu: &Gpu) -> Result<Option<(HistogramCounts, u64)>, GpuError> {
-        let Some(rx) = &self.reading else { return Ok(None) };
         let _ = gpu.device.poll(wgpu::PollType::Poll);
-        match rx.try_recv() {
-            Err(std::sync::mpsc::TryRecvError::Empty) => Ok(None),
-            Err(e) => Err(GpuError::Readback(e.to_string())),
-            Ok(result) => {
-                self.reading = None;
-                result.map_err(|e| GpuError::Readback(e.to_string()))?;
-                let counts: Vec<u32> = {
-                    let view =
-                        self.staging.get_mapped_range(..).map_err(|e| GpuError::Readback(e.to_string()))?;
-                    bytemuck::cast_slice(&view).to_vec()
-                };
-                self.staging.unmap();
-                let n = self.bins as usize;
-                Ok(Some((
-                    HistogramCounts { bins: counts[..n].to_vec(), below: counts[n], above: counts[n + 1] },
-                    self.read_binned,
-                )))
-            }
-        }
+        let Some(reading) = self.reading.take_if(|r| r.is_done()) else { return Ok(None) };
+        Ok(Some((self.unpack(&reading.wait(gpu)?), self.read_binned)))
+    }
+
+    fn unpack(&self, bytes: &[u8]) -> HistogramCounts {
+        let counts: Vec<u32> = bytemuck::pod_collect_to_vec(bytes);
+        let n = self.bins as usize;
+        HistogramCounts { bins: counts[..n].to_vec(), below: counts[n], above: counts[n + 1] }
     }
 
     /// Adds every sample of `samples` and waits for the counts (figures and tests).
@@ -161,12 +146,8 @@ impl GpuHistogram {
         encoder.clear_buffer(&self.counts, 0, None);
         self.binned = 0;
         self.add(gpu, &mut encoder, samples, 0, count);
-        let bytes = {
-            gpu.queue.submit([encoder.finish()]);
-            super::readback::read_buffer(gpu, &self.counts, (self.bins as u64 + 2) * 4)?
-        };
-        let counts: &[u32] = bytemuck::cast_slice(&bytes);
-        let n = self.bins as usize;
-        Ok(HistogramCounts { bins: counts[..n].to_vec(), below: counts[n], above: counts[n + 1] })
+        gpu.queue.submit([encoder.finish()]);
+        let bytes = super::readback::read_buffer(gpu, &self.counts, (self.bins as u64 + 2) * 4)?;
+        Ok(self.unpack(&bytes))
     }
 }

@@ -3,6 +3,7 @@
 //! on the CPU in f64, so a frame can add a batch without stalling.
 
 use super::compose::{resolve_imports, warp_kernel_pipeline};
+use super::readback::PendingMap;
 use super::sampling::table_buffer;
 use super::{Gpu, GpuError};
 use crate::integrate::estimate::{Accumulator, Partial};
@@ -10,7 +11,6 @@ use crate::integrate::method::Method;
 use crate::sampling::SamplerConfig;
 use std::collections::VecDeque;
 use std::sync::Arc;
-use std::sync::atomic::{AtomicBool, Ordering};
 
 /// Kept in sync with `IntegrateParams` in shaders/integrate.wgsl.
 #[repr(C)]
@@ -92,10 +92,9 @@ impl IntegrationPipeline {
 struct InFlight {
     /// Kept alive until the GPU has written it.
     _partials: wgpu::Buffer,
-    staging: wgpu::Buffer,
+    staging: PendingMap,
     groups: u32,
     shift: f64,
-    ready: Arc<AtomicBool>,
 }
 
 /// A progressive integration: N planned samples (grid-like samplers and quadrature need
@@ -218,10 +217,7 @@ impl Integrator {
             }
             encoder.copy_buffer_to_buffer(&partials, 0, &staging, 0, size);
             gpu.queue.submit([encoder.finish()]);
-            let ready = Arc::new(AtomicBool::new(false));
-            let flag = ready.clone();
-            staging.map_async(wgpu::MapMode::Read, .., move |r| flag.store(r.is_ok(), Ordering::Release));
-            InFlight { _partials: partials, staging, groups, shift, ready }
+            InFlight { _partials: partials, staging: PendingMap::start(&staging), groups, shift }
         })?;
         self.in_flight.push_back(batch);
         Ok(())
@@ -240,20 +236,8 @@ impl Integrator {
     }
 
     fn wait_read(gpu: &Gpu, batch: &InFlight) -> Result<Vec<Partial>, GpuError> {
-        while !batch.ready.load(Ordering::Acquire) {
-            gpu.device
-                .poll(wgpu::PollType::wait_indefinitely())
-                .map_err(|e| GpuError::Readback(e.to_string()))?;
-        }
-        Self::read(batch)
-    }
-
-    fn read(batch: &InFlight) -> Result<Vec<Partial>, GpuError> {
-        let view = batch.staging.get_mapped_range(..).map_err(|e| GpuError::Readback(e.to_string()))?;
-        let partials: Vec<Partial> =
-            bytemuck::cast_slice(&view)[..partial_count(batch.groups) as usize].to_vec();
-        drop(view);
-        batch.staging.unmap();
+        let mut partials: Vec<Partial> = bytemuck::pod_collect_to_vec(&batch.staging.wait(gpu)?);
+        partials.truncate(partial_count(batch.groups) as usize);
         Ok(partials)
     }
 
@@ -275,7 +259,7 @@ impl Integrator {
         let _ = gpu.device.poll(wgpu::PollType::Poll);
         let mut merged = 0;
         while let Some(front) = self.in_flight.front() {
-            if !wait && !front.ready.load(Ordering::Acquire) {
+            if !wait && !front.staging.is_done() {
                 break;
             }
             self.merge_front(gpu)?;

@@ -1,6 +1,7 @@
 //! Copying GPU buffers back to the CPU.
 
 use super::{Gpu, GpuError};
+use std::sync::{Arc, Mutex};
 
 /// Reads `size` bytes of `buffer` (which needs COPY_SRC) into a Vec.
 pub fn read_buffer(gpu: &Gpu, buffer: &wgpu::Buffer, size: u64) -> Result<Vec<u8>, GpuError> {
@@ -28,15 +29,46 @@ pub fn read_buffer_range(
 
 /// Maps a MAP_READ buffer, waits, and copies its contents out.
 pub fn map_and_read(gpu: &Gpu, staging: &wgpu::Buffer) -> Result<Vec<u8>, GpuError> {
-    let (tx, rx) = std::sync::mpsc::channel();
-    staging.map_async(wgpu::MapMode::Read, .., move |r| {
-        let _ = tx.send(r);
-    });
-    gpu.device.poll(wgpu::PollType::wait_indefinitely()).map_err(|e| GpuError::Readback(e.to_string()))?;
-    rx.recv()
-        .map_err(|e| GpuError::Readback(e.to_string()))?
-        .map_err(|e| GpuError::Readback(e.to_string()))?;
-    let bytes = staging.get_mapped_range(..).map_err(|e| GpuError::Readback(e.to_string()))?.to_vec();
-    staging.unmap();
-    Ok(bytes)
+    PendingMap::start(staging).wait(gpu)
+}
+
+/// A MAP_READ buffer on its way to the CPU, whose copy has been submitted: checked each
+/// frame without waiting, or waited for.
+pub struct PendingMap {
+    buffer: wgpu::Buffer,
+    result: Arc<Mutex<Option<Result<(), wgpu::BufferAsyncError>>>>,
+}
+
+impl PendingMap {
+    pub fn start(buffer: &wgpu::Buffer) -> PendingMap {
+        let result = Arc::new(Mutex::new(None));
+        let slot = result.clone();
+        buffer.map_async(wgpu::MapMode::Read, .., move |r| {
+            if let Ok(mut slot) = slot.lock() {
+                *slot = Some(r);
+            }
+        });
+        PendingMap { buffer: buffer.clone(), result }
+    }
+
+    /// Whether the mapping has finished (or failed); the device must have been polled.
+    pub fn is_done(&self) -> bool {
+        self.result.lock().map_or(true, |r| r.is_some())
+    }
+
+    /// Waits for the mapping, then copies the contents out and unmaps.
+    pub fn wait(&self, gpu: &Gpu) -> Result<Vec<u8>, GpuError> {
+        while !self.is_done() {
+            gpu.device
+                .poll(wgpu::PollType::wait_indefinitely())
+                .map_err(|e| GpuError::Readback(e.to_string()))?;
+        }
+        let result = self.result.lock().map_err(|e| GpuError::Readback(e.to_string()))?.take();
+        result
+            .ok_or_else(|| GpuError::Readback("the mapping was already read".into()))?
+            .map_err(|e| GpuError::Readback(e.to_string()))?;
+        let bytes = self.buffer.get_mapped_range(..).map_err(|e| GpuError::Readback(e.to_string()))?.to_vec();
+        self.buffer.unmap();
+        Ok(bytes)
+    }
 }

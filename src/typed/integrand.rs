@@ -2,9 +2,8 @@
 //! small enough for f32 sums), and integrated by Gauss-Legendre quadrature on the same scan
 //! for a reference when the user states no exact value.
 
-use super::pdf::{DEFAULT_BINS, nodes};
+use super::pdf::{DEFAULT_BINS, bin_masses, nodes};
 use super::{Recent, Role, Snippet, TypedError, check_range, evaluate, first_bad_value};
-use crate::stats::quadrature::GAUSS_LEGENDRE_8;
 use std::sync::Arc;
 
 /// The largest |f| accepted: the integration kernel sums 1024 values f/p in f32.
@@ -51,9 +50,7 @@ impl TypedIntegrand {
                 ),
             });
         }
-        let width = (b - a) / DEFAULT_BINS as f64;
-        let weights = GAUSS_LEGENDRE_8.iter().cycle();
-        let quadrature = values.iter().zip(weights).map(|(e, (_, w))| 0.5 * width * w * e.value as f64).sum();
+        let quadrature = bin_masses(&values, (b - a) / DEFAULT_BINS as f64).iter().sum();
         let scan = points.iter().zip(&values).map(|(x, e)| (*x, e.value as f64)).collect();
         Ok(TypedIntegrand { f, a, b, exact, quadrature, scan })
     }

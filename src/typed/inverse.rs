@@ -7,11 +7,10 @@
 //! beta != c means the constant c was not divided out (not normalised), and alpha != 0
 //! means P(a) != 0 (the offset k = -P(a) is missing, as when integrating from 0, not a).
 
-use super::pdf::{TypedPdf, nodes};
+use super::pdf::{TypedPdf, bin_masses, nodes};
 use super::{Recent, Role, Snippet, TypedError, evaluate};
 use crate::sampling::rng::rng_xi;
 use crate::stats::chi2::{ChiSquare, chi_square};
-use crate::stats::quadrature::GAUSS_LEGENDRE_8;
 use std::sync::Arc;
 
 /// Significance of the chi-square test.
@@ -206,15 +205,8 @@ fn fit_antiderivative(
     let width = (hi - lo) / BINS as f64;
     let points = nodes(lo, hi, BINS);
     let values = evaluate(f, &points).ok()?;
-    let masses: Vec<Option<f64>> = values
-        .chunks(GAUSS_LEGENDRE_8.len())
-        .map(|bin| {
-            let ok = bin.iter().all(|e| e.value.is_finite() && !e.looped);
-            ok.then(|| {
-                bin.iter().zip(GAUSS_LEGENDRE_8).map(|(e, (_, w))| 0.5 * width * w * e.value as f64).sum()
-            })
-        })
-        .collect();
+    let masses: Vec<Option<f64>> =
+        bin_masses(&values, width).into_iter().map(|m| m.is_finite().then_some(m)).collect();
     // Cumulative F from lo, valid on the longest run of finite bins around a.
     let mut cumulative = vec![Some(0.0)];
     for m in &masses {

@@ -3,6 +3,7 @@
 //! over [a, b], and sampled by CDF search like a built-in tabulated warp.
 
 use super::{Recent, Role, Snippet, TypedError, check_range, evaluate, first_bad_value};
+use crate::gpu::evaluate::Evaluation;
 use crate::stats::quadrature::GAUSS_LEGENDRE_8;
 use std::sync::Arc;
 
@@ -33,13 +34,7 @@ impl TypedPdf {
         let points = nodes(a, b, bins);
         let values = evaluate(&f, &points)?;
         first_bad_value("f", &points, &values, true)?;
-        let width = (b - a) / bins as f64;
-        let masses: Vec<f64> = values
-            .chunks(GAUSS_LEGENDRE_8.len())
-            .map(|bin| {
-                bin.iter().zip(GAUSS_LEGENDRE_8).map(|(e, (_, w))| 0.5 * width * w * e.value as f64).sum()
-            })
-            .collect();
+        let masses = bin_masses(&values, (b - a) / bins as f64);
         let c: f64 = masses.iter().sum();
         if c == 0.0 {
             return Err(TypedError::AllZero { a, b });
@@ -57,6 +52,21 @@ impl TypedPdf {
         let key = (source.to_string(), a.to_bits(), b.to_bits(), bins);
         RECENT.get_or(key, || TypedPdf::new(source, a, b, bins).map(Arc::new))
     }
+}
+
+/// The integral of f over each bin of `width` from its values at [`nodes`]; NaN for a bin
+/// with a value that is not finite or did not finish.
+pub fn bin_masses(values: &[Evaluation], width: f64) -> Vec<f64> {
+    values
+        .chunks(GAUSS_LEGENDRE_8.len())
+        .map(|bin| {
+            let weighted = bin
+                .iter()
+                .zip(GAUSS_LEGENDRE_8)
+                .map(|(e, (_, w))| if e.looped { f64::NAN } else { 0.5 * width * w * e.value as f64 });
+            weighted.sum()
+        })
+        .collect()
 }
 
 /// The Gauss-Legendre nodes of every bin, bin by bin.

@@ -77,11 +77,7 @@ pub fn distribution_specs() -> Vec<(&'static str, &'static str, Vec<ParamSpec>)>
             "typed",
             "your own f as WGSL, tabulated on the GPU, normalised by c = int_a^b f, by CDF search",
             vec![
-                param(
-                    "f",
-                    "fn f(x: f32) -> f32 { return exp(-x * x); }",
-                    "WGSL defining fn f(x: f32) -> f32, >= 0",
-                ),
+                param("f", DEFAULT_TYPED_F, "WGSL defining fn f(x: f32) -> f32, >= 0"),
                 param("range", "[-3, 3]", "[a, b], finite, a < b"),
                 param("bins", "4096", "1 to 1048576"),
             ],
