@@ -1,7 +1,7 @@
 // Progressive integration kernel. Each invocation accumulates many weighted samples
 // v = f(X)/p(X) (Monte Carlo) or quadrature terms in registers, shifted by the running
 // estimate so the sums of squares do not cancel, and writes one partial; the partials are
-// merged without loss in f64 on the CPU (Chan's merge). No workgroup barriers: on a
+// merged in f64 on the CPU (Chan's merge). No workgroup barriers: on a
 // software rasteriser they cost more than the samples.
 // `point_value` is generated per method (src/integrate/method.rs).
 #import rng
@@ -11,23 +11,38 @@
 
 // Kept in sync with `IntegrateParams` in src/gpu/integration.rs.
 struct IntegrateParams {
+    // Replicate 0's sampler; its count is the smaller replicates' floor(N / R).
     sampler: SamplerConfig,
+    // The first point of this batch within each replicate (64-bit).
     first_index: vec2<u32>,
+    // Points in this batch, all replicates together: point j of the batch is point
+    // first_index + j / R of replicate j mod R.
     count: u32,
     table_len: u32,
     warp: array<vec4<f32>, 2>,
     // Subtracted from every value before it is summed: the running estimate.
     shift: f32,
-    // Quadrature: nodes per axis, and 0 left / 1 midpoint / 2 trapezoid.
+    // Quadrature on cubes: nodes per axis; the rule, 0 left / 1 midpoint / 2 trapezoid.
     nodes_per_axis: u32,
     rule: u32,
-    _pad: u32,
+    // R independent randomisations of the sampler (1 for independent points).
+    replicates: u32,
+    // Replicates below this have one point more than sampler.count.
+    remainder: u32,
+    // 1.0 compensates the sums (Kahan), 0.0 sums plainly (tests compare the two). Read
+    // from a buffer, so no compiler can fold the compensation away (Mesa's does, else).
+    compensate: f32,
+    // Nodes of a 1D rule (64-bit).
+    nodes: vec2<u32>,
 }
 
-// Kept in sync with `Partial` in src/gpu/integration.rs.
+// Kept in sync with `Partial` in src/integrate/estimate.rs.
 struct Partial {
-    // Sums of c (v - shift), c (v - shift)^2 and c, with c the quadrature weight (1 for MC).
+    // Sum of c (v - shift) with c the quadrature weight (1 for MC), and the Kahan
+    // compensation: the sum is sum - compensation.
     sum: f32,
+    compensation: f32,
+    // Sums of c (v - shift)^2 and c.
     sum_sq: f32,
     weight: f32,
     // Sum of 1/p over samples inside the integrand's domain: estimates Vol(D) when p is a
@@ -87,13 +102,55 @@ fn quadrature_node(index: u32, dim: u32) -> vec2<f32> {
     return vec2<f32>(f32(k) / (n - 1.0), select(1.0, 0.5, ends));
 }
 
+// A 64-bit integer (low, high word) as the nearest f32: the top 32 bits with a sticky bit
+// for the rest are converted once, so the result is rounded once.
+fn u64_to_f32(v: vec2<u32>) -> f32 {
+    if v.y == 0u {
+        return f32(v.x);
+    }
+    let shift = 32u - countLeadingZeros(v.y);
+    if shift == 32u {
+        return ldexp(f32(v.y | select(0u, 1u, v.x != 0u)), 32);
+    }
+    let top = (v.y << (32u - shift)) | (v.x >> shift);
+    let sticky = select(0u, 1u, (v.x << (32u - shift)) != 0u);
+    return ldexp(f32(top | sticky), i32(shift));
+}
+
+// Node `index` of a 1D rule with params.nodes nodes (both 64-bit): (x in [0,1], weight).
+// The midpoint (2k + 1) / 2n is rounded once per term, so for n a power of two the nodes'
+// rounding errors cancel in pairs.
+fn quadrature_node_1d(index: vec2<u32>) -> vec2<f32> {
+    let n = params.nodes;
+    if params.rule == 1u {
+        let odd = vec2<u32>((index.x << 1u) | 1u, (index.y << 1u) | (index.x >> 31u));
+        let twice_n = vec2<u32>(n.x << 1u, (n.y << 1u) | (n.x >> 31u));
+        return vec2<f32>(u64_to_f32(odd) / u64_to_f32(twice_n), 1.0);
+    }
+    if params.rule == 0u {
+        return vec2<f32>(u64_to_f32(index) / u64_to_f32(n), 1.0);
+    }
+    let last = vec2<u32>(n.x - 1u, n.y - select(0u, 1u, n.x == 0u));
+    let ends = all(index == vec2<u32>(0u)) || all(index == last);
+    return vec2<f32>(u64_to_f32(index) / u64_to_f32(last), select(1.0, 0.5, ends));
+}
+
 fn finite(x: f32) -> bool {
     return (bitcast<u32>(x) & 0x7f800000u) != 0x7f800000u;
 }
 
 @compute @workgroup_size(64)
 fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) groups: vec3<u32>) {
+    // The stride is a multiple of R (the host rounds the workgroups up), so every point an
+    // invocation visits belongs to one replicate, and its partial to that replicate.
     let stride = groups.x * WORKGROUP_SIZE;
+    let replicates = params.replicates;
+    let replicate = gid.x % replicates;
+    var cfg = params.sampler;
+    cfg.seed = replicate_seed(params.sampler.seed, replicate, replicates);
+    cfg.count = params.sampler.count + select(0u, 1u, replicate < params.remainder);
+    let first = add_u64(params.first_index, gid.x / replicates);
+    let point_stride = stride / replicates;
     // Kahan-compensated sum of c (v - shift); plain sums for the rest.
     var sum = 0.0;
     var compensation = 0.0;
@@ -103,7 +160,7 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) 
     var max_value = 0.0;
     var nonfinite = 0u;
     var zero_pdf = 0u;
-    // Samples gid, gid + stride, ... below count: at most SAMPLES_PER_INVOCATION.
+    // Points gid, gid + stride, ... of the batch below count: at most SAMPLES_PER_INVOCATION.
     var steps = 0u;
     if gid.x < params.count {
         steps = min(SAMPLES_PER_INVOCATION, (params.count - gid.x - 1u) / stride + 1u);
@@ -113,16 +170,19 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) 
     for (var k = 0u; k < steps; k += 4u) {
         for (var j = 0u; j < 4u; j++) {
             let valid = k + j < steps;
-            let index = add_u64(params.first_index, gid.x + (k + j) * stride);
-            let p = point_value(index);
+            let index = add_u64(first, (k + j) * point_stride);
+            let p = point_value(index, cfg);
             let ok = valid && finite(p.value) && finite(p.inv_pdf);
             nonfinite += select(0u, 1u, valid && !ok);
             zero_pdf += select(0u, 1u, valid && p.zero_pdf);
             let c = select(0.0, p.weight, ok);
             let d = select(0.0, p.value - params.shift, ok);
+            // Kahan's step. t - sum - y is 0 in exact arithmetic, and Mesa's optimiser folds
+            // it to 0 (plain summation, bit for bit) unless t passes through a factor it
+            // cannot see: the uniform `compensate`, 1.0 (or 0.0 to sum plainly).
             let y = c * d - compensation;
             let t = sum + y;
-            compensation = (t - sum) - y;
+            compensation = ((t * params.compensate - sum) - y) * params.compensate;
             sum = t;
             sum_sq += c * d * d;
             weight += c;
@@ -130,15 +190,15 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) 
             max_value = max(max_value, select(0.0, abs(p.value), ok));
         }
     }
-    let count = steps;
     var out: Partial;
     out.sum = sum;
+    out.compensation = compensation;
     out.sum_sq = sum_sq;
     out.weight = weight;
     out.inv_pdf = inv_pdf;
     out.max_value = max_value;
     out.nonfinite = nonfinite;
     out.zero_pdf = zero_pdf;
-    out.count = count;
+    out.count = steps;
     partials[gid.x] = out;
 }

@@ -30,6 +30,6 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) 
             return;
         }
         let index = add_u64(params.first_index, local);
-        samples[local] = warp(canonical_point(index));
+        samples[local] = warp(canonical_point(index, params.sampler));
     }
 }

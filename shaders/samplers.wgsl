@@ -2,15 +2,26 @@
 // Mirrored by src/sampling/sampler.rs (integer outputs bit for bit, floats within ulps).
 #import rng
 #import sobol_matrices
+#import halton_digits
 
 // Kept in sync with `SamplerConfig` in src/sampling/sampler.rs.
+// One randomisation of a point set: replicated estimators run several, each with its own
+// seed (replicate_seed) and its own count.
 struct SamplerConfig {
     seed: u32,
-    // Total number of samples N (grid, stratified and Latin hypercube need it).
+    // Points in this randomisation (Latin hypercube strata per axis).
     count: u32,
-    // Cells per axis for grid and stratified sampling: floor(N^(1/dims)).
+    // Grid and stratified: k = floor(count^(1/dims)) cells per axis, and k^dims strata.
     cells_per_axis: u32,
-    dims: u32,
+    strata: u32,
+}
+
+// The seed of replicate r of R: R = 1 keeps the seed itself.
+fn replicate_seed(seed: u32, replicate: u32, replicates: u32) -> u32 {
+    if replicates <= 1u {
+        return seed;
+    }
+    return hash_u32(vec2<u32>(replicate, 0x52455053u), 0xfffffffeu, seed);
 }
 
 // Digit `dim` of the cell holding sample `index` on an axis-aligned grid, cells_per_axis^dims cells.
@@ -26,19 +37,27 @@ fn sample_independent(index: vec2<u32>, dim: u32, cfg: SamplerConfig) -> f32 {
     return rng_xi(index, dim, cfg.seed);
 }
 
+// Cell centres. The grid has k^d points; callers round N down to that (the points past it
+// would repeat the first ones).
 fn sample_grid(index: vec2<u32>, dim: u32, cfg: SamplerConfig) -> f32 {
-    let cell = grid_cell(index.x, dim, cfg);
+    let cell = grid_cell(index.x % cfg.strata, dim, cfg);
     return min((f32(cell) + 0.5) / f32(cfg.cells_per_axis), ONE_MINUS_EPSILON);
 }
 
+// One jittered point in each of the k^d strata; the N - k^d points past them are
+// independent and uniform, so the mean of all N stays unbiased for every N.
 fn sample_stratified(index: vec2<u32>, dim: u32, cfg: SamplerConfig) -> f32 {
-    let cell = grid_cell(index.x, dim, cfg);
     let jitter = rng_xi(index, dim, cfg.seed);
+    if index.y != 0u || index.x >= cfg.strata {
+        return jitter;
+    }
+    let cell = grid_cell(index.x, dim, cfg);
     return min((f32(cell) + jitter) / f32(cfg.cells_per_axis), ONE_MINUS_EPSILON);
 }
 
 // Kensler's hash-based permutation of [0, n) ("Correlated Multi-Jittered Sampling", 2013),
-// cycle-walking until the value falls inside [0, n).
+// cycle-walking until the value falls inside [0, n), then rotated by p mod n (added modulo
+// n without overflowing 32 bits).
 fn permute(i_in: u32, n: u32, p: u32) -> u32 {
     var w = n - 1u;
     w |= w >> 1u;
@@ -70,7 +89,8 @@ fn permute(i_in: u32, n: u32, p: u32) -> u32 {
             break;
         }
     }
-    return (i + p) % n;
+    let rotation = p % n;
+    return select(i + rotation, i + rotation - n, i >= n - rotation);
 }
 
 fn sample_latin_hypercube(index: vec2<u32>, dim: u32, cfg: SamplerConfig) -> f32 {
@@ -79,21 +99,16 @@ fn sample_latin_hypercube(index: vec2<u32>, dim: u32, cfg: SamplerConfig) -> f32
     return min((f32(stratum) + jitter) / f32(cfg.count), ONE_MINUS_EPSILON);
 }
 
-const HALTON_BASES: array<u32, 8> = array<u32, 8>(2u, 3u, 5u, 7u, 11u, 13u, 17u, 19u);
-
-// Radical inverse of the low 32 bits of the index in the dim-th prime base.
+// Scrambled Halton (src/sampling/halton.rs): base 2 is the nested uniform scramble of the
+// reversed bits, as for Sobol; bases 3 to 19 permute each of their m digits with a
+// permutation hashed from the seed, the digit's place and the digits above it (nested, as
+// Owen's scramble), generated straight-line in halton_digits.wgsl.
 fn sample_halton(index: vec2<u32>, dim: u32, cfg: SamplerConfig) -> f32 {
-    let base = HALTON_BASES[dim];
-    let inv_base = 1.0 / f32(base);
-    var i = index.x;
-    var value = 0.0;
-    var scale = inv_base;
-    while i != 0u {
-        value += f32(i % base) * scale;
-        i /= base;
-        scale *= inv_base;
+    let seed = hash_u32(vec2<u32>(dim, 0x48414cu), 0u, cfg.seed);
+    if dim == 0u {
+        return xi_from_bits(nested_uniform_scramble(reverseBits(index.x), seed));
     }
-    return min(value, ONE_MINUS_EPSILON);
+    return halton_digits(index.x, dim, seed);
 }
 
 // Owen-scrambled Sobol (Burley, "Practical Hash-based Owen Scrambling", JCGT 2020).

@@ -22,10 +22,18 @@ fn uniform_cdf(x: f32, a: f32, b: f32) -> f32 {
 }
 
 // ---- 1D: exponential with rate lambda, p(x) = lambda exp(-lambda x) on [0, inf) ----
-// -log(1 - u): a short series below 1/64, where log(1 - u) would lose its relative accuracy.
+// -log(1 - u). Below 1/2 as 2 atanh(z) with z = u / (2 - u) <= 1/3, by the odd series
+// 2 z (1 + z^2/3 + z^4/5 + ... + z^14/15) (the next term is below 2^-26 of the sum): a
+// driver's log loses relative accuracy as its result nears 0 (lavapipe's: 65 ulps at
+// u = 0.023, millions at u = 2^-24). Above 1/2, 1 - u <= 1/2 is exact and log(1 - u) is
+// at least log 2 in size, where the driver's log keeps its relative accuracy.
 fn neg_log1m(u: f32) -> f32 {
-    if u < 0.015625 {
-        return u * (1.0 + u * (0.5 + u * (0.33333334 + u * 0.25)));
+    if u < 0.5 {
+        let z = u / (2.0 - u);
+        let z2 = z * z;
+        let s = 1.0 + z2 * (0.33333334 + z2 * (0.2 + z2 * (0.14285715 + z2 * (0.11111111
+            + z2 * (0.09090909 + z2 * (0.07692308 + z2 * 0.06666667))))));
+        return 2.0 * z * s;
     }
     return -log(1.0 - u);
 }
@@ -159,9 +167,11 @@ fn disk_pdf(x: vec2<f32>) -> f32 {
 }
 
 // ---- 3D: sphere and hemispheres (z up) ----
+// sin(theta) = sqrt(1 - z^2) as sqrt((1 - z)(1 + z)): both factors are exact for canonical
+// xi, so it is rounded once; 1 - z * z cancels near the poles (the stability ladder).
 fn sphere_sample(u: vec2<f32>) -> vec3<f32> {
     let z = 1.0 - 2.0 * u.x;
-    let r = sqrt(max(0.0, 1.0 - z * z));
+    let r = sqrt(max(0.0, (1.0 - z) * (1.0 + z)));
     let phi = TWO_PI * u.y;
     return vec3<f32>(r * cos(phi), r * sin(phi), z);
 }
@@ -170,7 +180,7 @@ fn sphere_pdf() -> f32 {
 }
 fn hemisphere_sample(u: vec2<f32>) -> vec3<f32> {
     let z = 1.0 - u.x;
-    let r = sqrt(max(0.0, 1.0 - z * z));
+    let r = sqrt(max(0.0, (1.0 - z) * (1.0 + z)));
     let phi = TWO_PI * u.y;
     return vec3<f32>(r * cos(phi), r * sin(phi), z);
 }

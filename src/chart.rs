@@ -22,6 +22,8 @@ pub struct Run {
     pub seed: u32,
     pub estimate: f64,
     pub standard_error: f64,
+    /// The 95% interval, by the run's error model.
+    pub interval_95: [f64; 2],
     pub absolute_error: f64,
     pub seconds: f64,
     /// The diagnostics' warnings for this run.
@@ -37,6 +39,7 @@ impl Run {
             seed,
             estimate: r.estimate,
             standard_error: r.standard_error,
+            interval_95: r.interval_95,
             absolute_error: r.absolute_error,
             seconds: r.seconds,
             warnings: r.diagnostics.warnings.clone(),
@@ -118,16 +121,7 @@ pub fn convergence_figure(scene: &Scene, spec: &IntegrationSpec, runs: &[Run]) -
         by_time.push(series(rows.iter().map(|r| [r.2, r.1]).collect()));
         efficiency.push(series(rows.iter().map(|r| [r.0 as f64, 1.0 / (r.1 * r.1 * r.2)]).collect()));
         let mut e = series(rows.iter().map(|r| [r.0 as f64, r.3.estimate]).collect());
-        e.band = rows
-            .iter()
-            .map(|r| {
-                [
-                    r.0 as f64,
-                    r.3.estimate - 1.96 * r.3.standard_error,
-                    r.3.estimate + 1.96 * r.3.standard_error,
-                ]
-            })
-            .collect();
+        e.band = rows.iter().map(|r| [r.0 as f64, r.3.interval_95[0], r.3.interval_95[1]]).collect();
         estimates.push(e);
     }
     all_n.sort_by(f64::total_cmp);

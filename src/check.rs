@@ -100,6 +100,9 @@ pub fn sweep_warp(gpu: &Gpu, warp: &Warp, report: &mut Report) -> anyhow::Result
 pub struct Row {
     pub case: Case,
     pub report: Report,
+    /// The warp's f32 samples at every xi = k 2^-24 against its inverse CDF in f64 (None
+    /// for warps of more dimensions, whose maps have no inverse CDF in one variable).
+    pub worst_ulps: Option<crate::stability::Errors>,
 }
 
 impl Row {
@@ -123,7 +126,8 @@ pub fn run_suite(
     for case in cases {
         let mut report = check_warp(gpu, &case.warp, sampler, n, seed, alpha)?;
         sweep_warp(gpu, &case.warp, &mut report)?;
-        let row = Row { case, report };
+        let worst_ulps = crate::stability::worst_ulps(gpu, &case.warp)?;
+        let row = Row { case, report, worst_ulps };
         progress(&row);
         rows.push(row);
     }
@@ -132,8 +136,8 @@ pub fn run_suite(
 
 pub fn table_header() -> String {
     format!(
-        "{:<27} {:>8} {:>10} {:>5} {:>9} {:>9} {:>9} {:>6} {}",
-        "warp", "N", "chi2", "dof", "p", "KS p", "trip err", "sweep", "verdict"
+        "{:<27} {:>8} {:>10} {:>5} {:>9} {:>9} {:>9} {:>6} {:>10} {}",
+        "warp", "N", "chi2", "dof", "p", "KS p", "trip err", "sweep", "worst ulps", "verdict"
     )
 }
 
@@ -147,7 +151,7 @@ pub fn table_row(row: &Row) -> String {
         (false, false) => format!("FAIL: {}", r.problems.join("; ")),
     };
     format!(
-        "{:<27} {:>8} {:>10.2} {:>5} {:>9.3e} {:>9} {:>9} {:>6} {}",
+        "{:<27} {:>8} {:>10.2} {:>5} {:>9.3e} {:>9} {:>9} {:>6} {:>10} {}",
         row.case.label,
         r.n,
         r.chi2.statistic,
@@ -156,6 +160,10 @@ pub fn table_row(row: &Row) -> String {
         opt(r.ks.as_ref().map(|k| k.p_value), &|p| format!("{p:.3e}")),
         opt(r.round_trip, &|e| format!("{e:.1e}")),
         r.sweep.as_ref().map(|s| if s.passed() { "ok" } else { "FAIL" }).unwrap_or("-"),
+        row.worst_ulps
+            .as_ref()
+            .map(|e| crate::stability::format_ulps(e.worst_ulps))
+            .unwrap_or_else(|| "-".into()),
         verdict
     )
 }

@@ -11,6 +11,7 @@ pub mod gpu;
 pub mod integrate;
 pub mod sampling;
 pub mod scene;
+pub mod stability;
 pub mod stats;
 pub mod typed;
 pub mod warp;

@@ -43,11 +43,17 @@ enum Command {
     Chart(ChartCommand),
     /// Measure warp throughput (samples/s) on the GPU against a rand + rayon CPU baseline.
     Bench(BenchArgs),
+    /// The stability ladder: each form of a warp's formula in f32 on the GPU, at every
+    /// xi = k 2^-24, against f64: the largest error in ulps and where, NaN and Inf.
+    Stability(StabilityArgs),
     /// List distributions, samplers and scenes with their parameters.
     List {
         /// Print the generated shaders/sobol_matrices.wgsl instead.
         #[arg(long, hide = true)]
         sobol_wgsl: bool,
+        /// Print the generated shaders/halton_digits.wgsl instead.
+        #[arg(long, hide = true)]
+        halton_wgsl: bool,
     },
 }
 
@@ -264,6 +270,10 @@ struct IntegrateArgs {
     pdf_scale: f64,
     #[arg(long, value_enum, default_value = "independent")]
     sampler: Sampler,
+    /// Independent randomisations for samplers whose points are not independent
+    /// (stratified, latin-hypercube, halton, sobol): the error bar is their spread.
+    #[arg(long, default_value_t = warpscope::gpu::integration::DEFAULT_REPLICATES)]
+    replicates: u32,
     /// Samples (quadrature: about this many grid points). Accepts 1e8.
     #[arg(long, short = 'n', default_value = "1000000", value_parser = parse_count)]
     samples: u64,
@@ -285,6 +295,22 @@ struct BenchArgs {
     #[arg(long, default_value_t = 1.0)]
     seconds: f64,
     /// Print the rows as JSON.
+    #[arg(long)]
+    json: bool,
+}
+
+#[derive(clap::Args)]
+struct StabilityArgs {
+    /// The warp: exponential, cosine, sphere, hemisphere or linear.
+    warp: String,
+    /// Draw the error maps (near xi = 0 and near xi = 1) to this PNG.
+    #[arg(long, short = 'o')]
+    out: Option<PathBuf>,
+    #[arg(long, default_value_t = 1600)]
+    width: u32,
+    #[arg(long, default_value_t = 900)]
+    height: u32,
+    /// Print the ladder as JSON.
     #[arg(long)]
     json: bool,
 }
@@ -352,8 +378,11 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
         Some(Command::Integrate(args)) => integrate(args),
         Some(Command::Chart(chart)) => chart_command(chart),
         Some(Command::Bench(args)) => bench(args),
-        Some(Command::List { sobol_wgsl }) => {
-            if sobol_wgsl {
+        Some(Command::Stability(args)) => stability(args),
+        Some(Command::List { sobol_wgsl, halton_wgsl }) => {
+            if halton_wgsl {
+                print!("{}", warpscope::sampling::halton::halton_digits_wgsl());
+            } else if sobol_wgsl {
                 print!("{}", warpscope::sampling::sobol::sobol_matrices_wgsl());
             } else {
                 list();
@@ -711,11 +740,22 @@ fn chart_command(chart: ChartCommand) -> anyhow::Result<ExitCode> {
 }
 
 fn print_result(r: &warpscope::integrate::IntegrationResult, formula: &str) {
+    use warpscope::integrate::estimate::ErrorModel;
     println!("integrand      {} = {}", r.integrand, formula);
     println!("method         {}", r.method);
+    for note in &r.notes {
+        println!("points         {note}");
+    }
     println!("estimate       {:.10}", r.estimate);
+    println!("error model    {}", r.error_model.describe());
     println!("std error      {:.3e}", r.standard_error);
     println!("95% interval   [{:.10}, {:.10}]", r.interval_95[0], r.interval_95[1]);
+    if matches!(r.error_model, ErrorModel::Replicates { .. }) {
+        println!(
+            "s / sqrt(N)    {:.3e} (the independent-sample formula, which these points do not obey)",
+            r.independent_formula_error
+        );
+    }
     println!("reference      {:.10}", r.reference);
     println!("error          {:.3e} absolute, {:.3e} relative", r.absolute_error, r.relative_error);
     println!("samples        {} in {:.3} s ({:.3e} samples/s)", r.samples, r.seconds, r.samples_per_second);
@@ -736,16 +776,29 @@ fn print_result(r: &warpscope::integrate::IntegrationResult, formula: &str) {
     }
 }
 
+/// Refuses a replicate count outside 2 to the most the kernel takes.
+fn check_replicates(replicates: u32) -> anyhow::Result<()> {
+    let max = warpscope::gpu::integration::MAX_REPLICATES;
+    if !(2..=max).contains(&replicates) {
+        bail!("--replicates must be from 2 to {max}");
+    }
+    Ok(())
+}
+
 fn integrate(args: IntegrateArgs) -> anyhow::Result<ExitCode> {
     if let Some(scene) = &args.scene {
         let (_, spec) = integration_of(scene)?;
+        check_replicates(args.replicates)?;
         let gpu = Gpu::new()?;
         let mut results = Vec::new();
         for method in &spec.methods {
-            let r = warpscope::integrate::integrate(
+            let pipeline =
+                std::sync::Arc::new(warpscope::gpu::integration::IntegrationPipeline::new(&gpu, method)?);
+            let plan = warpscope::gpu::integration::Plan::new(method, spec.samples, args.replicates);
+            let r = warpscope::integrate::integrate_planned(
                 &gpu,
-                method,
-                spec.samples,
+                &pipeline,
+                plan,
                 args.seed,
                 args.batch,
                 |_, _| {},
@@ -795,12 +848,15 @@ fn integrate(args: IntegrateArgs) -> anyhow::Result<ExitCode> {
     if args.batch == 0 {
         bail!("--batch must be at least 1");
     }
+    check_replicates(args.replicates)?;
     let gpu = Gpu::new()?;
     let loud = !args.json && args.samples >= 1 << 28;
-    let r = warpscope::integrate::integrate(
+    let pipeline = std::sync::Arc::new(warpscope::gpu::integration::IntegrationPipeline::new(&gpu, &method)?);
+    let plan = warpscope::gpu::integration::Plan::new(&method, args.samples, args.replicates);
+    let r = warpscope::integrate::integrate_planned(
         &gpu,
-        &method,
-        args.samples,
+        &pipeline,
+        plan,
         args.seed,
         args.batch,
         |done, total| {
@@ -877,6 +933,42 @@ fn bench(args: BenchArgs) -> anyhow::Result<ExitCode> {
         let json =
             serde_json::json!({ "adapter": gpu.describe(), "warps": rows, "integration": integration });
         println!("{}", serde_json::to_string_pretty(&json)?);
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+fn stability(args: StabilityArgs) -> anyhow::Result<ExitCode> {
+    use warpscope::stability::{LADDER_WARPS, ladder, ladder_figure, ladder_table, measure_ladder};
+    let ladder = ladder(&args.warp).with_context(|| {
+        format!("no stability ladder for '{}': the ladders are {}", args.warp, LADDER_WARPS.join(", "))
+    })?;
+    if let Some(out) = &args.out {
+        require_png("--out", out, "figures")?;
+    }
+    let gpu = Gpu::new()?;
+    let report = measure_ladder(&gpu, &ladder)?;
+    if args.json {
+        let json = serde_json::json!({ "adapter": gpu.describe(), "ladder": report });
+        println!("{}", serde_json::to_string_pretty(&json)?);
+    } else {
+        println!("adapter: {}", gpu.describe());
+        println!(
+            "{}: every xi = k 2^-24, k < 2^24, in f32 against f64 (* marks the form warpscope uses)",
+            report.title
+        );
+        for row in ladder_table(&report) {
+            println!("{row}");
+        }
+    }
+    if let Some(out) = &args.out {
+        let figure = ladder_figure(&report);
+        let rgba = warpscope::figure::render::render_figure(&gpu, &figure, None, args.width, args.height)?;
+        let meta = vec![
+            ("Software".to_string(), format!("warpscope {}", warpscope::VERSION)),
+            ("warpscope:stability".to_string(), report.warp.clone()),
+        ];
+        write_png(out, args.width, args.height, &rgba, &meta)?;
+        eprintln!("wrote {}", out.display());
     }
     Ok(ExitCode::SUCCESS)
 }

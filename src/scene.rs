@@ -29,6 +29,7 @@ pub const BUILTIN_SCENES: &[(&str, &str)] = &[
     ("curse", include_str!("../assets/scenes/curse.toml")),
     ("derive-inverse", include_str!("../assets/scenes/derive-inverse.toml")),
     ("typed-integrand", include_str!("../assets/scenes/typed-integrand.toml")),
+    ("stability", include_str!("../assets/scenes/stability.toml")),
 ];
 
 /// The scene `cargo run --release` shows.
@@ -50,11 +51,21 @@ pub enum View {
     Weights,
     /// A typed density's hand-derived inverse CDF against the numerical one, checked.
     Inverse,
+    /// The stability ladder of the warp's formula: each of its forms in f32 against f64,
+    /// near xi = 0 and near xi = 1.
+    Stability,
 }
 
 impl View {
-    pub const ALL: [View; 6] =
-        [View::Points, View::Histogram, View::Histograms, View::Grid, View::Weights, View::Inverse];
+    pub const ALL: [View; 7] = [
+        View::Points,
+        View::Histogram,
+        View::Histograms,
+        View::Grid,
+        View::Weights,
+        View::Inverse,
+        View::Stability,
+    ];
 
     pub fn name(self) -> &'static str {
         match self {
@@ -64,6 +75,7 @@ impl View {
             View::Grid => "grid",
             View::Weights => "weights",
             View::Inverse => "inverse",
+            View::Stability => "stability",
         }
     }
 }
@@ -356,6 +368,16 @@ impl Scene {
             }
             if *view == View::Grid && warp.dims() == 3 {
                 return Err(error_at(0, format!("the grid view draws 1D and 2D warps, not {}", warp.name())));
+            }
+            if *view == View::Stability && crate::stability::ladder_for(&warp).is_none() {
+                return Err(error_at(
+                    0,
+                    format!(
+                        "the stability view has ladders for {}, not {}",
+                        crate::stability::LADDER_WARPS.join(", "),
+                        warp.describe()
+                    ),
+                ));
             }
         }
         let name = Path::new(path).file_stem().and_then(|s| s.to_str()).unwrap_or(path).to_string();

@@ -156,12 +156,31 @@ fn integrate_prints_json_with_every_field() {
         "samples",
         "seconds",
         "samples_per_second",
+        "error_model",
+        "independent_formula_error",
         "diagnostics",
     ] {
         assert!(v.get(key).is_some(), "{key} missing");
     }
     assert_eq!(v["samples"], 1_000_000);
+    assert_eq!(v["error_model"]["kind"], "independent");
     assert!((v["reference"].as_f64().unwrap() - std::f64::consts::FRAC_PI_4).abs() < 1e-15);
+
+    // A dependent sampler says how its error is known, and from what.
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_warpscope"))
+        .args(["integrate", "--integrand", "cos", "--sampler", "sobol", "--replicates", "8", "--json"])
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).expect("JSON");
+    assert_eq!(v["error_model"]["kind"], "replicates");
+    assert_eq!(v["error_model"]["replicates"], 8);
+    assert_eq!(v["replicate_estimates"].as_array().map(|a| a.len()), Some(8));
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_warpscope"))
+        .args(["integrate", "--integrand", "cos", "--sampler", "sobol", "--replicates", "1"])
+        .output()
+        .unwrap();
+    assert!(String::from_utf8_lossy(&out.stderr).contains("--replicates must be from 2"));
 
     let out = std::process::Command::new(env!("CARGO_BIN_EXE_warpscope"))
         .args(["integrate", "--scene", "importance", "--json"])

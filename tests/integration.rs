@@ -9,7 +9,7 @@ use warpscope::gpu::Gpu;
 use warpscope::gpu::integration::IntegrationPipeline;
 use warpscope::integrate::integrand::{Integrand, IntegrationDomain};
 use warpscope::integrate::method::{Estimator, Method};
-use warpscope::integrate::{IntegrationResult, integrate, integrate_with};
+use warpscope::integrate::{IntegrationResult, integrate};
 use warpscope::sampling::Sampler;
 use warpscope::warp::Warp;
 
@@ -62,33 +62,6 @@ fn estimates_lie_within_four_sigma_of_the_reference() {
         }
     }
     assert!(failures.is_empty(), "{}", failures.join("\n"));
-}
-
-/// Over 1000 seeds the 95% interval covers the exact value 93% to 97% of the time
-/// (a binomial standard deviation is 0.7%).
-#[test]
-fn the_95_percent_interval_covers_the_reference_95_percent_of_the_time() {
-    let Some(gpu) = gpu() else { return };
-    for m in [
-        method(&Integrand::QuarterCircle, Estimator::Uniform, None, Sampler::Independent),
-        method(
-            &Integrand::HemisphereSun,
-            Estimator::Importance,
-            Some(Warp::CosineHemisphere),
-            Sampler::Independent,
-        ),
-    ] {
-        let seeds = 1000;
-        let pipeline = std::sync::Arc::new(IntegrationPipeline::new(&gpu, &m).unwrap());
-        let covered = (0..seeds)
-            .filter(|&seed| {
-                let r = integrate_with(&gpu, &pipeline, 4096, seed, 4096, |_, _| {}).unwrap();
-                r.interval_95[0] <= r.reference && r.reference <= r.interval_95[1]
-            })
-            .count();
-        let rate = covered as f64 / seeds as f64;
-        assert!((0.93..=0.97).contains(&rate), "{}: coverage {rate}", m.label());
-    }
 }
 
 #[test]
@@ -191,59 +164,67 @@ fn a_regular_grid_aliases_on_the_high_frequency_sine() {
     assert!(mc.absolute_error < 5.0 * mc.standard_error);
 }
 
-/// 2^36 samples of a constant: every sample counted once across the 64-bit index, the sum
-/// exact, so the estimate is 1 to 1e-12.
+/// Compensated summation survives the driver and is what keeps sums of billions of f32
+/// values exact; the same kernel summing plainly is measurably worse. (Mesa's optimiser
+/// folds Kahan's (t - sum) - y to 0 unless t passes through a factor it cannot see; before
+/// that the two sums were equal bit for bit.)
+///
+/// Two sums with references known to f64 precision:
+/// - f = x by the midpoint rule on n = 2^34 nodes: the nodes (2k + 1) / 2n are each
+///   rounded once to f32, and in pairs k, n - 1 - k (and within each binade) those roundings
+///   cancel, so the f32 nodes sum to n / 2 up to O(1e-16) relative;
+/// - the quarter circle with scrambled Sobol over 2^32 points (16 replicates of 2^28): each
+///   replicate is a (0, 28, 1)-net, so every 2^-23 cell of the canonical grid gets exactly
+///   2^5 of its points, and the estimate is the mean of f32 f over the 2^23 canonical
+///   numbers, whatever the seed, which the CPU forms in f64.
+///
+/// The bound on the compensated result: the partials are merged in f64 one by one
+/// (P = N / 1024 merges, each rounding by at most 2^-53 |I|, a random walk of sqrt(P) steps,
+/// taken at 8 of its standard deviations), plus Kahan's residual, O(u^2) relative per
+/// value for u = 2^-24 over 1024 values an invocation:
+///   8 2^-53 sqrt(P) |I| + 1024 u^2 |I|, about 2e-12 for 2^34 values of size 1/2.
+/// Plain summation rounds the running sum of 1024 values at every step, u |S| each, which
+/// over 2^24 invocations leaves an error that must exceed this bound.
 #[test]
-fn a_constant_summed_over_2_pow_36_samples_is_exact() {
+fn compensated_sums_stay_exact_over_billions_of_samples_and_plain_sums_do_not() {
+    use warpscope::gpu::integration::{Plan, Summation};
+    use warpscope::integrate::integrate_planned;
     let Some(gpu) = gpu() else { return };
-    let m = method(&Integrand::Constant, Estimator::Uniform, None, Sampler::Independent);
-    let n = 1u64 << 36;
-    let r = integrate(&gpu, &m, n, 9, 1 << 30, |_, _| {}).expect("runs");
-    assert_eq!(r.samples, n);
-    assert!((r.estimate - 1.0).abs() < 1e-12, "{}", r.estimate);
-    assert_eq!(r.standard_error, 0.0);
-}
-
-/// The GPU estimate equals the same sum formed on the CPU from the mirrors, in f64.
-#[test]
-fn gpu_estimate_equals_the_cpu_mirror() {
-    use warpscope::sampling::SamplerConfig;
-    use warpscope::sampling::sampler::CpuSampler;
-    let Some(gpu) = gpu() else { return };
-    let n = 1u64 << 16;
-    for m in [
-        method(&Integrand::QuarterCircle, Estimator::Uniform, None, Sampler::Sobol),
-        method(
-            &Integrand::HemisphereSun,
-            Estimator::Importance,
-            Some(Warp::CosineHemisphere),
-            Sampler::Independent,
+    let quarter_circle_f32 = {
+        let sum: f64 = (0u32..1 << 23)
+            .map(|k| {
+                let x = ((2 * k + 1) as f32) * 2f32.powi(-24);
+                ((1.0 - x) * (1.0 + x)).max(0.0).sqrt() as f64
+            })
+            .sum();
+        sum / (1u64 << 23) as f64
+    };
+    let cases = [
+        (method(&Integrand::Linear, Estimator::Midpoint, None, Sampler::Independent), 1u64 << 34, 0.5),
+        (
+            method(&Integrand::QuarterCircle, Estimator::Uniform, None, Sampler::Sobol),
+            1 << 32,
+            quarter_circle_f32,
         ),
-        method(
-            &Integrand::Step,
-            Estimator::Importance,
-            Some(Warp::Linear { a: 0.0, b: 1.0, normalized: true }),
-            Sampler::Halton,
-        ),
-    ] {
-        let r = run(&gpu, &m, n, 4);
-        let warp = m.pdf.as_ref().unwrap();
-        let cpu = CpuSampler::new(m.sampler, SamplerConfig::new(4, n, warp.canonical_dims()));
-        let mut sum = 0.0;
-        for i in 0..n {
-            let s = warpscope::warp::mirror::sample(warp, &[], cpu.point(i, warp.canonical_dims()));
-            let f = m.integrand.eval(&[s[0] as f64, s[1] as f64, s[2] as f64]);
-            if s[3] > 0.0 {
-                sum += f / s[3] as f64;
-            }
+    ];
+    let u = 2f64.powi(-24);
+    for (m, n, exact) in cases {
+        let blocks = (n / 1024) as f64;
+        let bound = (8.0 * 2f64.powi(-53) * blocks.sqrt() + 1024.0 * u * u) * exact;
+        let mut errors = Vec::new();
+        for summation in [Summation::Compensated, Summation::Plain] {
+            let p = std::sync::Arc::new(IntegrationPipeline::with_summation(&gpu, &m, summation).unwrap());
+            let r = integrate_planned(&gpu, &p, Plan::new(&m, n, 16), 3, 1 << 30, |_, _| {}).unwrap();
+            assert_eq!(r.samples, n);
+            errors.push((r.estimate - exact).abs());
         }
-        let cpu_estimate = sum / n as f64;
-        assert!(
-            (r.estimate - cpu_estimate).abs() < 1e-5 * cpu_estimate.abs(),
-            "{}: GPU {} CPU {cpu_estimate}",
-            m.label(),
-            r.estimate
+        let (compensated, plain) = (errors[0], errors[1]);
+        eprintln!(
+            "{}: N = {n}, compensated error {compensated:e}, plain {plain:e}, bound {bound:e}",
+            m.label()
         );
+        assert!(compensated <= bound, "{}: compensated error {compensated:e} > bound {bound:e}", m.label());
+        assert!(plain > bound, "{}: plain error {plain:e} within the bound {bound:e}", m.label());
     }
 }
 

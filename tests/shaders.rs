@@ -44,6 +44,9 @@ fn every_shader_file_validates() {
             )
             .unwrap();
             source += &snippet.wgsl("user_fn");
+        } else if *name == "stability" {
+            // The ladder's kernel evaluates one generated form.
+            source = warpscope::gpu::forms::form_kernel_source("form_neg_log(u)", None).unwrap();
         } else if NEEDS_GENERATED.contains(name) {
             // Kernels call the functions generated per scene; give them one warp's.
             source += &warp.wgsl_warp_fn();
@@ -86,6 +89,16 @@ fn a_broken_shader_is_reported_with_its_line() {
     let source = "fn f() -> f32 {\n    return 1u;\n}\n";
     let types = validate("typed.wgsl", source).unwrap_err().to_string();
     assert!(types.contains("typed.wgsl:1:1") && types.contains("does not match"), "{types}");
+}
+
+#[test]
+fn halton_digits_wgsl_is_generated_from_the_table() {
+    assert_eq!(
+        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/shaders/halton_digits.wgsl"))
+            .expect("the generated file exists"),
+        warpscope::sampling::halton::halton_digits_wgsl(),
+        "regenerate with: cargo run --release -- list --halton-wgsl > shaders/halton_digits.wgsl"
+    );
 }
 
 #[test]

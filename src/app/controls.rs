@@ -151,6 +151,7 @@ pub fn view_fits(view: View, warp: &Warp) -> bool {
         View::Points => true,
         View::Weights => false,
         View::Inverse => matches!(warp, Warp::Tabulated { density: Density::Typed(_), .. }),
+        View::Stability => crate::stability::ladder_for(warp).is_some(),
     }
 }
 

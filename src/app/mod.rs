@@ -55,6 +55,8 @@ struct Live {
     stale_frames: u32,
     /// The scene's integrations, advancing a batch a frame while they have samples left.
     integrations: Vec<LiveIntegration>,
+    /// The stability ladder of the warp, for the stability view.
+    ladder: Option<crate::stability::LadderReport>,
 }
 
 impl Live {
@@ -67,7 +69,7 @@ impl Live {
 /// One method of an integration scene, progressing on the GPU.
 struct LiveIntegration {
     integrator: crate::gpu::integration::Integrator,
-    /// (samples, estimate, standard error) after each merged batch.
+    /// (samples, estimate, 95% half-width by the error model) after each merged batch.
     history: Vec<(u64, f64, f64)>,
     warnings: Vec<String>,
     /// Samples a batch takes: its share of a frame's GPU time.
@@ -89,6 +91,8 @@ pub struct WarpscopeApp {
     reported: bool,
     /// Azimuth and elevation of the 3D views, dragged with the pointer.
     orbit: (f32, f32),
+    /// Stability ladders measured this session, by warp (they depend on nothing else).
+    ladders: std::collections::HashMap<&'static str, crate::stability::LadderReport>,
 }
 
 /// GPU time a frame gives the scene's integrations, all methods together: each batch is
@@ -147,6 +151,7 @@ impl WarpscopeApp {
             shot_saved: false,
             reported: false,
             orbit: crate::figure::model::DEFAULT_ORBIT,
+            ladders: Default::default(),
         };
         app.restart(rs);
         Ok(app)
@@ -182,7 +187,17 @@ impl WarpscopeApp {
         let result = (|| -> anyhow::Result<Live> {
             let pipeline = SamplePipeline::new(&self.gpu, &scene.warp, scene.sampler)?;
             let buffer = SampleBuffer::new(&self.gpu, scene.n as u32);
-            let (figure, _) = Figure::new(&scene, &[], "");
+            let ladder = match crate::stability::ladder_for(&scene.warp) {
+                Some(l) if scene.views.contains(&crate::scene::View::Stability) => {
+                    if !self.ladders.contains_key(l.warp) {
+                        let report = crate::stability::measure_ladder(&self.gpu, &l)?;
+                        self.ladders.insert(l.warp, report);
+                    }
+                    self.ladders.get(l.warp).cloned()
+                }
+                _ => None,
+            };
+            let (figure, _) = Figure::new(&scene, &[], ladder.as_ref());
             let scene_panels = figure.panels.len();
             // Discrete warps keep their CPU bars (one per outcome).
             let binned_on_gpu =
@@ -237,6 +252,7 @@ impl WarpscopeApp {
                 slots,
                 stale_frames: 0,
                 integrations,
+                ladder,
             })
         })();
         match result {
@@ -258,7 +274,8 @@ impl WarpscopeApp {
             match it.collect(&self.gpu, false) {
                 Ok(merged) if merged > 0 => {
                     // Log-spaced history: a point replaces the last unless N grew by 5%.
-                    let point = (it.acc.samples, it.acc.estimate(), it.acc.standard_error());
+                    let interval = it.acc.interval();
+                    let point = (it.acc.samples, interval.estimate, interval.half_width);
                     let keep_last = li.history.len() < 2
                         || li.history.last().is_some_and(|last| point.0 as f64 >= 1.05 * last.0 as f64);
                     if !keep_last {
@@ -346,7 +363,7 @@ impl WarpscopeApp {
             live.stale_frames += 1;
             // Statistics over the copied samples: refreshed now and then, and at the end.
             if live.stale_frames >= 30 || live.count == n || live.cpu.len() as u32 == live.count {
-                live.figure = Figure::new(&live.scene, &live.cpu, "").0;
+                live.figure = Figure::new(&live.scene, &live.cpu, live.ladder.as_ref()).0;
                 if (live.cpu.len() as u32) < live.count {
                     let s = &live.scene;
                     live.figure.footer = format!(
@@ -492,7 +509,7 @@ fn integration_panels(scene: &Scene, integrations: &[LiveIntegration]) -> Vec<Pa
             name: name.clone(),
             points: li.history.iter().map(|h| [h.0 as f64, h.1]).collect(),
             color: Some(i),
-            band: li.history.iter().map(|h| [h.0 as f64, h.1 - 1.96 * h.2, h.1 + 1.96 * h.2]).collect(),
+            band: li.history.iter().map(|h| [h.0 as f64, h.1 - h.2, h.1 + h.2]).collect(),
         });
         errors.push(Series {
             name,

@@ -286,8 +286,13 @@ pub fn canonical_points(sampler: Sampler, seed: u32, n: u64, dims: u32) -> Vec<[
 }
 
 impl Figure {
-    /// Builds the figure of `scene` from its samples (as the GPU wrote them).
-    pub fn new(scene: &Scene, samples: &[[f32; 4]], adapter: &str) -> (Figure, Report) {
+    /// Builds the figure of `scene` from its samples (as the GPU wrote them) and, for the
+    /// stability view, the ladder the GPU measured.
+    pub fn new(
+        scene: &Scene,
+        samples: &[[f32; 4]],
+        ladder: Option<&crate::stability::LadderReport>,
+    ) -> (Figure, Report) {
         let warp = &scene.warp;
         let table = warp.table().unwrap_or_default();
         let xi = canonical_points(scene.sampler, scene.seed, samples.len() as u64, warp.canonical_dims());
@@ -350,6 +355,10 @@ impl Figure {
                     panels.push(Panel::Histogram(h));
                 }
                 View::Points => panels.push(Panel::Points(point_view(warp, samples))),
+                View::Stability => match ladder {
+                    Some(report) => panels.extend(crate::stability::ladder_panels(report)),
+                    None => warnings.push("the stability view: the ladder has not been measured".into()),
+                },
                 View::Weights => {
                     if let Some(spec) = &scene.integration {
                         panels.push(Panel::Weights(weight_view(&spec.integrand, warp, &table, samples)));
@@ -402,14 +411,13 @@ impl Figure {
             format!("chi-square p = {:.3} ({} dof)", report.chi2.p_value, report.chi2.dof)
         };
         let footer = format!(
-            "{}  ·  N = {}  ·  seed {}  ·  sampler {}  ·  {}  ·  warpscope {}{}",
+            "{}  ·  N = {}  ·  seed {}  ·  sampler {}  ·  {}  ·  warpscope {}",
             warp.describe(),
             samples.len(),
             scene.seed,
             scene.sampler.name(),
             chi2,
             crate::VERSION,
-            if adapter.is_empty() { String::new() } else { format!("  ·  {adapter}") }
         );
         let figure = Figure { title: scene.title.clone(), caption, footer, warnings, panels };
         (figure, report)

@@ -9,6 +9,7 @@ use crate::warp::Warp;
 pub const SHADER_FILES: &[(&str, &str)] = &[
     ("rng", include_str!("../../shaders/rng.wgsl")),
     ("sobol_matrices", include_str!("../../shaders/sobol_matrices.wgsl")),
+    ("halton_digits", include_str!("../../shaders/halton_digits.wgsl")),
     ("samplers", include_str!("../../shaders/samplers.wgsl")),
     ("warps", include_str!("../../shaders/warps.wgsl")),
     ("sample", include_str!("../../shaders/sample.wgsl")),
@@ -18,10 +19,11 @@ pub const SHADER_FILES: &[(&str, &str)] = &[
     ("integrands", include_str!("../../shaders/integrands.wgsl")),
     ("integrate", include_str!("../../shaders/integrate.wgsl")),
     ("evaluate", include_str!("../../shaders/evaluate.wgsl")),
+    ("stability", include_str!("../../shaders/stability.wgsl")),
 ];
 
 /// Entry shaders that call per-scene generated functions (`warp`, `canonical_point`).
-pub const NEEDS_GENERATED: &[&str] = &["sample", "sweep", "integrate", "evaluate"];
+pub const NEEDS_GENERATED: &[&str] = &["sample", "sweep", "integrate", "evaluate", "stability"];
 
 pub fn shader_text(name: &str) -> Result<&'static str, GpuError> {
     SHADER_FILES
@@ -54,14 +56,15 @@ pub fn resolve_imports(entry: &str) -> Result<String, GpuError> {
     Ok(out)
 }
 
-/// The generated `canonical_point(index) -> vec3<f32>` for a sampler and dimension count.
+/// The generated `canonical_point(index, cfg) -> vec3<f32>` for a sampler and dimension
+/// count: point `index` of the randomisation `cfg`.
 pub fn canonical_point_fn(sampler: Sampler, dims: u32) -> String {
     let f = sampler.wgsl_fn();
     let coord = |d: u32| {
         if d < dims { format!("{f}(index, {d}u, cfg)") } else { "0.0".into() }
     };
     format!(
-        "fn canonical_point(index: vec2<u32>) -> vec3<f32> {{\n    let cfg = params.sampler;\n    \
+        "fn canonical_point(index: vec2<u32>, cfg: SamplerConfig) -> vec3<f32> {{\n    \
          return vec3<f32>({}, {}, {});\n}}\n",
         coord(0),
         coord(1),

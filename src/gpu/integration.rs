@@ -6,9 +6,10 @@ use super::compose::{resolve_imports, warp_kernel_pipeline};
 use super::readback::PendingMap;
 use super::sampling::table_buffer;
 use super::{Gpu, GpuError};
-use crate::integrate::estimate::{Accumulator, Partial};
+use crate::integrate::estimate::{Accumulator, ErrorModel, Partial};
 use crate::integrate::method::Method;
 use crate::sampling::SamplerConfig;
+use crate::sampling::sampler::cells_per_axis;
 use std::collections::VecDeque;
 use std::sync::Arc;
 
@@ -24,13 +25,20 @@ struct IntegrateParams {
     shift: f32,
     nodes_per_axis: u32,
     rule: u32,
-    _pad: u32,
+    replicates: u32,
+    remainder: u32,
+    compensate: f32,
+    nodes: [u32; 2],
 }
-const _: () = assert!(std::mem::size_of::<IntegrateParams>() == 80);
+const _: () = assert!(std::mem::size_of::<IntegrateParams>() == 96);
 
 pub const WORKGROUP_SIZE: u32 = 64;
 pub const SAMPLES_PER_INVOCATION: u32 = 1024;
 pub const SAMPLES_PER_WORKGROUP: u64 = (WORKGROUP_SIZE * SAMPLES_PER_INVOCATION) as u64;
+/// Replicates a replicated estimator runs unless told otherwise.
+pub const DEFAULT_REPLICATES: u32 = 16;
+/// The most replicates one integration may run.
+pub const MAX_REPLICATES: u32 = 1024;
 /// Partials a dispatch of `groups` workgroups writes: one per invocation.
 fn partial_count(groups: u32) -> u64 {
     groups as u64 * WORKGROUP_SIZE as u64
@@ -45,9 +53,19 @@ pub fn integrate_kernel_source(method: &Method) -> Result<String, GpuError> {
     ))
 }
 
+/// How each invocation sums its values in f32.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Summation {
+    /// Kahan's compensated sum, the compensation written out with the sum.
+    Compensated,
+    /// Plain recursive summation (for tests that show what the compensation buys).
+    Plain,
+}
+
 /// The compiled kernel for one method.
 pub struct IntegrationPipeline {
     pub method: Method,
+    pub summation: Summation,
     /// The total mass of the pdf the estimator divides by (pdf_scale included), computed
     /// once: 1 for a normalised density, None without one.
     pub pdf_mass: Option<f64>,
@@ -62,6 +80,15 @@ pub struct IntegrationPipeline {
 
 impl IntegrationPipeline {
     pub fn new(gpu: &Gpu, method: &Method) -> Result<IntegrationPipeline, GpuError> {
+        Self::with_summation(gpu, method, Summation::Compensated)
+    }
+
+    /// As [`IntegrationPipeline::new`], choosing how the kernel sums (tests compare).
+    pub fn with_summation(
+        gpu: &Gpu,
+        method: &Method,
+        summation: Summation,
+    ) -> Result<IntegrationPipeline, GpuError> {
         let source = integrate_kernel_source(method)?;
         let label = format!("integrate {}", method.label());
         let pipeline = warp_kernel_pipeline(gpu, &label, &source)?;
@@ -79,6 +106,7 @@ impl IntegrationPipeline {
         });
         Ok(IntegrationPipeline {
             method: method.clone(),
+            summation,
             pdf_mass,
             shift_hint: Default::default(),
             pipeline,
@@ -97,48 +125,103 @@ struct InFlight {
     shift: f64,
 }
 
+/// How an integration of N samples is laid out: its points, replicates and error model.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Plan {
+    /// Samples (or quadrature nodes) in all.
+    pub total: u64,
+    /// Independent randomisations; point j is point j / R of replicate j mod R.
+    pub replicates: u32,
+    /// Quadrature nodes per axis (0 for Monte Carlo).
+    pub nodes_per_axis: u64,
+    pub model: ErrorModel,
+    /// What was done with the N asked for, when it is not simply N samples.
+    pub notes: Vec<String>,
+}
+
+impl Plan {
+    /// The layout of `method` with `n` samples asked for and `replicates` for samplers whose
+    /// points are not independent.
+    pub fn new(method: &Method, n: u64, replicates: u32) -> Plan {
+        let dims = method.dims();
+        let mut notes = Vec::new();
+        if method.estimator.is_quadrature() {
+            let k = if dims == 1 { n.max(2) } else { cells_per_axis(n, dims).max(2) as u64 };
+            let total = k.pow(dims);
+            if total != n {
+                notes.push(format!("{}: {k}^{dims} = {total} nodes for N = {n}", method.estimator.name()));
+            }
+            return Plan { total, replicates: 1, nodes_per_axis: k, model: ErrorModel::Deterministic, notes };
+        }
+        let sampler = method.sampler;
+        if sampler.is_independent() {
+            return Plan {
+                total: n,
+                replicates: 1,
+                nodes_per_axis: 0,
+                model: ErrorModel::Independent,
+                notes,
+            };
+        }
+        if sampler.is_deterministic() {
+            let total = sampler.points_for(n, dims);
+            notes.extend(sampler.count_note(n, dims));
+            return Plan { total, replicates: 1, nodes_per_axis: 0, model: ErrorModel::Deterministic, notes };
+        }
+        let r = replicates.clamp(2, MAX_REPLICATES).min(n.max(2) as u32 / 2).max(2);
+        let per = n / r as u64;
+        let extra = n % r as u64;
+        notes.push(if extra == 0 {
+            format!("{r} randomisations of {per} {} points", sampler.name())
+        } else {
+            format!("{r} randomisations of {per} or {} {} points", per + 1, sampler.name())
+        });
+        notes.extend(sampler.count_note(per, dims).map(|n| format!("each replicate: {n}")));
+        Plan {
+            total: n,
+            replicates: r,
+            nodes_per_axis: 0,
+            model: ErrorModel::Replicates { replicates: r },
+            notes,
+        }
+    }
+}
+
 /// A progressive integration: N planned samples (grid-like samplers and quadrature need
 /// N), added batch by batch.
 pub struct Integrator {
     pub pipeline: Arc<IntegrationPipeline>,
     pub acc: Accumulator,
     pub seed: u32,
+    pub plan: Plan,
     pub total: u64,
-    /// Quadrature nodes per axis (0 for Monte Carlo).
-    pub nodes_per_axis: u32,
     pub next_index: u64,
     shift: f64,
     in_flight: VecDeque<InFlight>,
 }
 
 impl Integrator {
-    /// Prepares an integration of `total` samples; a small pilot batch sets the shift that
-    /// keeps the sums of squares well conditioned.
-    pub fn new(gpu: &Gpu, method: &Method, total: u64, seed: u32) -> Result<Integrator, GpuError> {
-        Self::with_pipeline(gpu, Arc::new(IntegrationPipeline::new(gpu, method)?), total, seed)
+    /// Prepares an integration of `n` samples (replicated samplers: the default number of
+    /// replicates); a small pilot batch sets the shift that keeps the sums of squares well
+    /// conditioned.
+    pub fn new(gpu: &Gpu, method: &Method, n: u64, seed: u32) -> Result<Integrator, GpuError> {
+        let plan = Plan::new(method, n, DEFAULT_REPLICATES);
+        Self::with_pipeline(gpu, Arc::new(IntegrationPipeline::new(gpu, method)?), plan, seed)
     }
 
     /// As [`Integrator::new`], reusing a compiled pipeline (many seeds, one method).
     pub fn with_pipeline(
         gpu: &Gpu,
         pipeline: Arc<IntegrationPipeline>,
-        total: u64,
+        plan: Plan,
         seed: u32,
     ) -> Result<Integrator, GpuError> {
-        let method = &pipeline.method;
-        let dims = method.dims();
-        let nodes_per_axis = if method.estimator.is_quadrature() {
-            crate::sampling::sampler::cells_per_axis(total, dims).max(2)
-        } else {
-            0
-        };
-        let total = if nodes_per_axis > 0 { (nodes_per_axis as u64).pow(dims) } else { total };
         let mut it = Integrator {
             pipeline,
-            acc: Accumulator::default(),
+            acc: Accumulator::new(plan.model),
             seed,
-            total,
-            nodes_per_axis,
+            total: plan.total,
+            plan,
             next_index: 0,
             shift: 0.0,
             in_flight: VecDeque::new(),
@@ -148,7 +231,7 @@ impl Integrator {
             Some(shift) => shift,
             None => {
                 let mut pilot = Accumulator::default();
-                it.submit_range(gpu, 0, total.min(1024) as u32)?;
+                it.submit_range(gpu, 0, it.total.min(1024) as u32)?;
                 let batch = it.in_flight.pop_front().expect("just submitted");
                 pilot.add_batch(&Self::wait_read(gpu, &batch)?, 0.0);
                 let mean = pilot.estimate();
@@ -168,21 +251,32 @@ impl Integrator {
         self.in_flight.len()
     }
 
+    /// Submits points first..first + count of the run (first a multiple of R).
     fn submit_range(&mut self, gpu: &Gpu, first: u64, count: u32) -> Result<(), GpuError> {
         let p = &self.pipeline;
         let method = &p.method;
+        let plan = &self.plan;
+        let r = plan.replicates.max(1);
+        debug_assert_eq!(first % r as u64, 0, "batches start at a multiple of R");
+        let per_replicate = self.total / r as u64;
         let params = IntegrateParams {
-            sampler: SamplerConfig::new(self.seed, self.total, method.dims()),
-            first_index: crate::sampling::rng::split_index(first),
+            sampler: SamplerConfig::new(self.seed, per_replicate, method.dims()),
+            first_index: crate::sampling::rng::split_index(first / r as u64),
             count,
             table_len: p.table_len,
             warp: method.pdf.as_ref().map(|w| w.gpu_params()).unwrap_or_default(),
             shift: self.shift as f32,
-            nodes_per_axis: self.nodes_per_axis.max(1),
+            nodes_per_axis: plan.nodes_per_axis.clamp(1, u32::MAX as u64) as u32,
             rule: method.estimator.rule(),
-            _pad: 0,
+            replicates: r,
+            remainder: (self.total % r as u64) as u32,
+            compensate: if p.summation == Summation::Compensated { 1.0 } else { 0.0 },
+            nodes: crate::sampling::rng::split_index(plan.nodes_per_axis.max(1)),
         };
+        // Enough workgroups for the points, rounded up so the stride is a multiple of R.
+        let groups_per_replicate_step = r / gcd(r, WORKGROUP_SIZE);
         let groups = (count as u64).div_ceil(SAMPLES_PER_WORKGROUP).max(1) as u32;
+        let groups = groups.div_ceil(groups_per_replicate_step) * groups_per_replicate_step;
         let size = partial_count(groups) * std::mem::size_of::<Partial>() as u64;
         let shift = params.shift as f64;
         let batch = gpu.checked(|| {
@@ -223,10 +317,18 @@ impl Integrator {
         Ok(())
     }
 
-    /// Queues the next `count` samples (fewer if fewer remain); returns how many.
+    /// Queues the next `count` samples (fewer if fewer remain; a multiple of R unless it
+    /// ends the run); returns how many.
     pub fn submit(&mut self, gpu: &Gpu, count: u64) -> Result<u64, GpuError> {
-        let max = gpu.limits.max_compute_workgroups_per_dimension as u64 * SAMPLES_PER_WORKGROUP;
-        let count = count.min(self.remaining()).min(max).min(u32::MAX as u64);
+        let r = self.plan.replicates.max(1);
+        let step = r / gcd(r, WORKGROUP_SIZE);
+        let max_groups = gpu.limits.max_compute_workgroups_per_dimension / step * step;
+        let r = r as u64;
+        let max = (max_groups as u64 * SAMPLES_PER_WORKGROUP).min(u32::MAX as u64) / r * r;
+        let mut count = count.max(r).min(self.remaining()).min(max);
+        if count < self.remaining() {
+            count -= count % r;
+        }
         if count == 0 {
             return Ok(0);
         }
@@ -287,4 +389,8 @@ impl Integrator {
         }
         Ok(())
     }
+}
+
+fn gcd(a: u32, b: u32) -> u32 {
+    if b == 0 { a } else { gcd(b, a % b) }
 }

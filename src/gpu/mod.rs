@@ -3,6 +3,7 @@
 
 pub mod compose;
 pub mod evaluate;
+pub mod forms;
 pub mod histogram;
 pub mod integration;
 pub mod readback;

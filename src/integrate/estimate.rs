@@ -1,5 +1,6 @@
-//! Merging GPU partial sums into a running estimate without loss (f64, Chan's merge), with
-//! its standard error, interval, batch-means error and the diagnostics of failing methods.
+//! Merging GPU partial sums into a running estimate (f64, Chan's merge), with its error
+//! model (independent samples, or independent replicates of a dependent point set), its
+//! interval, the batch-means error and the diagnostics of failing methods.
 
 use serde::Serialize;
 
@@ -7,7 +8,9 @@ use serde::Serialize;
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, bytemuck::Pod, bytemuck::Zeroable)]
 pub struct Partial {
+    /// The Kahan sum and its compensation: the sum is `sum - compensation`.
     pub sum: f32,
+    pub compensation: f32,
     pub sum_sq: f32,
     pub weight: f32,
     pub inv_pdf: f32,
@@ -53,10 +56,63 @@ impl Moments {
     }
 }
 
+/// How the error of an estimate is known.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize)]
+#[serde(tag = "kind", rename_all = "kebab-case")]
+pub enum ErrorModel {
+    /// Independent samples: s / sqrt(N), and 1.96 of it for the 95% interval.
+    #[default]
+    Independent,
+    /// R independent randomisations of a dependent point set (stratified, Latin hypercube,
+    /// scrambled Halton and Sobol): the spread of their R estimates, Student t with R - 1
+    /// degrees of freedom.
+    Replicates { replicates: u32 },
+    /// The same points for every seed (quadrature, the grid): no error bar.
+    Deterministic,
+}
+
+impl ErrorModel {
+    /// In words, for tables and captions.
+    pub fn describe(self) -> String {
+        match self {
+            ErrorModel::Independent => "independent samples: s / sqrt(N), 95% at 1.96 sigma".into(),
+            ErrorModel::Replicates { replicates } => format!(
+                "{replicates} independent randomisations: their spread / sqrt({replicates}), 95% at Student t ({} dof)",
+                replicates.saturating_sub(1)
+            ),
+            ErrorModel::Deterministic => "deterministic points: no error bar".into(),
+        }
+    }
+}
+
+/// The two-sided 95% quantile of Student's t with `dof` degrees of freedom (1.96 as dof
+/// grows): P(|T| <= t) = 1 - I_x(dof/2, 1/2) with x = dof / (dof + t^2).
+pub fn student_t_95(dof: u32) -> f64 {
+    if dof == 0 {
+        return f64::NAN;
+    }
+    let nu = dof as f64;
+    let x = puruspe::invbetai(0.05, nu / 2.0, 0.5);
+    (nu * (1.0 - x) / x).sqrt()
+}
+
+/// An estimate with its error, as the error model gives it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Interval {
+    pub estimate: f64,
+    pub standard_error: f64,
+    /// Half the width of the 95% interval.
+    pub half_width: f64,
+}
+
 /// The running state of one integration.
 #[derive(Clone, Debug, Default)]
 pub struct Accumulator {
+    pub model: ErrorModel,
+    /// Every sample together.
     pub moments: Moments,
+    /// Each replicate's own (one entry unless the model has replicates).
+    pub replicates: Vec<Moments>,
     /// Samples drawn, including those left out as NaN or Inf.
     pub samples: u64,
     pub inv_pdf_sum: f64,
@@ -77,12 +133,27 @@ pub struct Accumulator {
 const TOP_BLOCKS: usize = 1024;
 
 impl Accumulator {
-    /// Merges one batch's workgroup partials, summed with the given shift.
+    pub fn new(model: ErrorModel) -> Accumulator {
+        let r = match model {
+            ErrorModel::Replicates { replicates } => replicates.max(1) as usize,
+            _ => 1,
+        };
+        Accumulator { model, replicates: vec![Moments::default(); r], ..Default::default() }
+    }
+
+    /// Merges one batch's partials, summed with the given shift; partial i belongs to
+    /// replicate i mod R.
     pub fn add_batch(&mut self, partials: &[Partial], shift: f64) {
+        if self.replicates.is_empty() {
+            self.replicates.push(Moments::default());
+        }
+        let r = self.replicates.len();
         let mut batch = Moments::default();
-        for p in partials.iter().filter(|p| p.count > 0) {
-            let m = Moments::from_shifted_sums(shift, p.sum as f64, p.sum_sq as f64, p.weight as f64);
+        for (i, p) in partials.iter().enumerate().filter(|(_, p)| p.count > 0) {
+            let sum = p.sum as f64 - p.compensation as f64;
+            let m = Moments::from_shifted_sums(shift, sum, p.sum_sq as f64, p.weight as f64);
             batch = batch.merge(m);
+            self.replicates[i % r] = self.replicates[i % r].merge(m);
             self.samples += p.count as u64;
             self.inv_pdf_sum += p.inv_pdf as f64;
             self.max_value = self.max_value.max(p.max_value as f64);
@@ -104,25 +175,66 @@ impl Accumulator {
         self.history.push((self.samples, self.standard_error()));
     }
 
-    pub fn estimate(&self) -> f64 {
-        self.moments.mean
+    /// The replicates' means, of those that have samples.
+    pub fn replicate_means(&self) -> Vec<f64> {
+        self.replicates.iter().filter(|m| m.weight > 0.0).map(|m| m.mean).collect()
     }
 
+    /// The estimate: the mean of the samples, or with replicates the mean of their means.
+    pub fn estimate(&self) -> f64 {
+        match self.model {
+            ErrorModel::Replicates { .. } => {
+                let means = self.replicate_means();
+                if means.is_empty() { f64::NAN } else { means.iter().sum::<f64>() / means.len() as f64 }
+            }
+            _ => self.moments.mean,
+        }
+    }
+
+    /// The variance of one sample's value.
     pub fn variance(&self) -> f64 {
         if self.moments.weight > 1.0 { self.moments.m2 / (self.moments.weight - 1.0) } else { f64::NAN }
     }
 
-    pub fn standard_error(&self) -> f64 {
+    /// The standard error of the independent-sample formula, s / sqrt(N), whatever the model.
+    pub fn naive_standard_error(&self) -> f64 {
         (self.variance() / self.moments.weight).sqrt()
     }
 
-    /// Standard error from the spread of batch means (needs 8 or more batches).
+    /// The standard error the error model gives (0 for deterministic points, NaN while it
+    /// cannot be known: one sample, or fewer than two replicates with samples).
+    pub fn standard_error(&self) -> f64 {
+        self.interval().standard_error
+    }
+
+    /// The estimate with its standard error and 95% half-width, by the error model.
+    pub fn interval(&self) -> Interval {
+        let estimate = self.estimate();
+        let (standard_error, quantile) = match self.model {
+            ErrorModel::Independent => (self.naive_standard_error(), 1.96),
+            ErrorModel::Deterministic => (0.0, 0.0),
+            ErrorModel::Replicates { .. } => {
+                let means = self.replicate_means();
+                let r = means.len();
+                if r < 2 {
+                    (f64::NAN, f64::NAN)
+                } else {
+                    let spread = means.iter().map(|m| (m - estimate).powi(2)).sum::<f64>() / (r as f64 - 1.0);
+                    ((spread / r as f64).sqrt(), student_t_95(r as u32 - 1))
+                }
+            }
+        };
+        Interval { estimate, standard_error, half_width: quantile * standard_error }
+    }
+
+    /// Standard error from the spread of batch means (needs 8 or more batches, and
+    /// independent samples: batches of a dependent point set are not).
     pub fn batch_means_error(&self) -> Option<f64> {
-        if self.batches.len() < 8 {
+        if self.batches.len() < 8 || self.model != ErrorModel::Independent {
             return None;
         }
         let total: f64 = self.batches.iter().map(|b| b.0).sum();
-        let mean = self.estimate();
+        let mean = self.moments.mean;
         let k = self.batches.len() as f64;
         let spread: f64 =
             self.batches.iter().map(|(w, m)| w / total * k * (m - mean).powi(2)).sum::<f64>() / (k - 1.0);
@@ -259,6 +371,28 @@ mod tests {
         let merged = moments(&xs[..313]).merge(moments(&xs[313..]));
         assert!((whole.mean - merged.mean).abs() < 1e-12);
         assert!((whole.m2 - merged.m2).abs() < 1e-9 * whole.m2);
+    }
+
+    #[test]
+    fn student_t_quantiles_match_tables() {
+        for (dof, t) in [(1, 12.706), (2, 4.303), (15, 2.131), (30, 2.042), (1000, 1.962)] {
+            assert!((student_t_95(dof) - t).abs() < 1e-3, "dof {dof}: {}", student_t_95(dof));
+        }
+    }
+
+    /// Replicates: the estimate is the mean of their means, the error their spread.
+    #[test]
+    fn replicate_intervals_come_from_the_spread_of_the_replicates() {
+        let mut acc = Accumulator::new(ErrorModel::Replicates { replicates: 4 });
+        let part = |sum: f32| Partial { sum, weight: 2.0, count: 2, ..Default::default() };
+        // Replicate r sums 2 (r + 1) over 2 points: means 1, 2, 3, 4.
+        acc.add_batch(&[part(2.0), part(4.0), part(6.0), part(8.0)], 0.0);
+        let i = acc.interval();
+        assert_eq!(i.estimate, 2.5);
+        let se = (5.0f64 / 3.0 / 4.0).sqrt();
+        assert!((i.standard_error - se).abs() < 1e-12);
+        assert!((i.half_width - student_t_95(3) * se).abs() < 1e-12);
+        assert!(acc.batch_means_error().is_none());
     }
 
     #[test]

@@ -169,11 +169,15 @@ impl Method {
         if self.estimator.is_quadrature() {
             let body = match domain {
                 IntegrationDomain::Interval { a, b } => format!(
-                    "    let q = quadrature_node(index.x, 0u);\n    let width = f32({b:?}) - f32({a:?});\n    \
+                    "    let q = quadrature_node_1d(index);\n    let width = f32({b:?}) - f32({a:?});\n    \
                      let x = f32({a:?}) + width * q.x;\n    var out: PointValue;\n    out.value = width * {f}(x);\n    \
                      out.weight = q.y;\n    return out;\n"
                 ),
                 // One line per dimension, with literal dimensions the driver can fold.
+                IntegrationDomain::Cube { dim: 1 } => format!(
+                    "    let q = quadrature_node_1d(index);\n    var out: PointValue;\n    out.value = {f}(q.x);\n    \
+                     out.weight = q.y;\n    return out;\n"
+                ),
                 IntegrationDomain::Cube { dim } => {
                     let mut body = String::from(
                         "    var out: PointValue;\n    out.value = 1.0;\n    out.weight = 1.0;\n",
@@ -187,7 +191,9 @@ impl Method {
                 }
                 IntegrationDomain::Hemisphere => unreachable!("rejected in Method::new"),
             };
-            return format!("fn point_value(index: vec2<u32>) -> PointValue {{\n{body}}}\n");
+            return format!(
+                "fn point_value(index: vec2<u32>, cfg: SamplerConfig) -> PointValue {{\n{body}}}\n"
+            );
         }
         let Some(warp) = &self.pdf else {
             let IntegrationDomain::Cube { dim } = domain else { unreachable!("only cubes go without a pdf") };
@@ -195,7 +201,7 @@ impl Method {
             let factors: String =
                 (0..dim).map(|d| format!("    f *= {f}({sample}(index, {d}u, cfg));\n")).collect();
             return format!(
-                "fn point_value(index: vec2<u32>) -> PointValue {{\n    let cfg = params.sampler;\n    var f = 1.0;\n\
+                "fn point_value(index: vec2<u32>, cfg: SamplerConfig) -> PointValue {{\n    var f = 1.0;\n\
                  {factors}    return mc_value(f, {scale}, true);\n}}\n"
             );
         };
@@ -207,7 +213,7 @@ impl Method {
             IntegrationDomain::Cube { .. } => unreachable!("cubes have no pdf"),
         };
         format!(
-            "{}\n{}\nfn point_value(index: vec2<u32>) -> PointValue {{\n    let s = warp(canonical_point(index));\n    \
+            "{}\n{}\nfn point_value(index: vec2<u32>, cfg: SamplerConfig) -> PointValue {{\n    let s = warp(canonical_point(index, cfg));\n    \
              return mc_value({f}({arg}), s.w * {scale}, {inside});\n}}\n",
             crate::gpu::compose::canonical_point_fn(self.sampler, warp.canonical_dims()),
             warp.wgsl_warp_fn(),

@@ -6,8 +6,8 @@ pub mod integrand;
 pub mod method;
 
 use crate::gpu::Gpu;
-use crate::gpu::integration::{IntegrationPipeline, Integrator};
-use estimate::Diagnostics;
+use crate::gpu::integration::{DEFAULT_REPLICATES, IntegrationPipeline, Integrator, Plan};
+use estimate::{Diagnostics, ErrorModel};
 use integrand::Integrand;
 use method::Method;
 use serde::Serialize;
@@ -19,8 +19,16 @@ pub struct IntegrationResult {
     pub integrand: String,
     pub method: String,
     pub estimate: f64,
+    /// The standard error by `error_model` (0 for deterministic points).
     pub standard_error: f64,
     pub interval_95: [f64; 2],
+    /// How the error is known: independent samples, replicates, or deterministic points.
+    pub error_model: ErrorModel,
+    /// Each replicate's estimate (empty unless the error model has replicates).
+    pub replicate_estimates: Vec<f64>,
+    /// What s / sqrt(N) would claim if the samples were independent: for a dependent point
+    /// set it is not the error.
+    pub independent_formula_error: f64,
     pub reference: f64,
     pub absolute_error: f64,
     pub relative_error: f64,
@@ -28,6 +36,8 @@ pub struct IntegrationResult {
     pub seconds: f64,
     pub samples_per_second: f64,
     pub seed: u32,
+    /// What was done with the N asked for, when it is not simply N samples.
+    pub notes: Vec<String>,
     pub diagnostics: Diagnostics,
 }
 
@@ -56,8 +66,21 @@ pub fn integrate_with(
     batch: u64,
     progress: impl FnMut(u64, u64),
 ) -> anyhow::Result<IntegrationResult> {
+    let plan = Plan::new(&pipeline.method, n, DEFAULT_REPLICATES);
+    integrate_planned(gpu, pipeline, plan, seed, batch, progress)
+}
+
+/// As [`integrate_with`], laid out by a plan (`Plan::new` chooses the replicates).
+pub fn integrate_planned(
+    gpu: &Gpu,
+    pipeline: &Arc<IntegrationPipeline>,
+    plan: Plan,
+    seed: u32,
+    batch: u64,
+    progress: impl FnMut(u64, u64),
+) -> anyhow::Result<IntegrationResult> {
     let start = std::time::Instant::now();
-    let mut it = Integrator::with_pipeline(gpu, pipeline.clone(), n, seed)?;
+    let mut it = Integrator::with_pipeline(gpu, pipeline.clone(), plan, seed)?;
     it.run_to_end(gpu, batch, progress)?;
     let seconds = start.elapsed().as_secs_f64();
     Ok(result(&it, seconds))
@@ -68,9 +91,9 @@ pub fn result(it: &Integrator, seconds: f64) -> IntegrationResult {
     let method = &it.pipeline.method;
     let seed = it.seed;
     let acc = &it.acc;
-    let estimate = acc.estimate();
+    let interval = acc.interval();
+    let estimate = interval.estimate;
     let quadrature = method.estimator.is_quadrature();
-    let se = if quadrature { 0.0 } else { acc.standard_error() };
     let reference = method.integrand.reference();
     let diagnostics = Diagnostics::new(
         acc,
@@ -83,8 +106,14 @@ pub fn result(it: &Integrator, seconds: f64) -> IntegrationResult {
         integrand: method.integrand.name().into(),
         method: method.label(),
         estimate,
-        standard_error: se,
-        interval_95: [estimate - 1.96 * se, estimate + 1.96 * se],
+        standard_error: interval.standard_error,
+        interval_95: [estimate - interval.half_width, estimate + interval.half_width],
+        error_model: acc.model,
+        replicate_estimates: match acc.model {
+            ErrorModel::Replicates { .. } => acc.replicate_means(),
+            _ => Vec::new(),
+        },
+        independent_formula_error: if quadrature { 0.0 } else { acc.naive_standard_error() },
         reference,
         absolute_error: (estimate - reference).abs(),
         relative_error: (estimate - reference).abs() / reference.abs(),
@@ -92,6 +121,7 @@ pub fn result(it: &Integrator, seconds: f64) -> IntegrationResult {
         seconds,
         samples_per_second: acc.samples as f64 / seconds.max(1e-12),
         seed,
+        notes: it.plan.notes.clone(),
         diagnostics,
     }
 }

@@ -1,6 +1,7 @@
 //! Canonical random numbers in [0,1)^d: the counter-based generator and the samplers
 //! built on it. CPU mirrors of `shaders/rng.wgsl` and `shaders/samplers.wgsl`.
 
+pub mod halton;
 pub mod rng;
 pub mod sampler;
 pub mod sobol;

@@ -1,7 +1,8 @@
 //! Samplers: where canonical points come from. Mirror of `shaders/samplers.wgsl`.
 
+use super::halton::{HALTON_DIMS, halton};
 use super::rng::{ONE_MINUS_EPSILON, hash_u32, rng_xi, xi_from_bits};
-use super::sobol::{SOBOL_DIMS, sobol_matrices};
+use super::sobol::{SOBOL_DIMS, nested_uniform_scramble, sobol_matrices};
 use serde::{Deserialize, Serialize};
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize, clap::ValueEnum)]
@@ -39,10 +40,12 @@ impl Sampler {
     pub fn description(self) -> &'static str {
         match self {
             Sampler::Independent => "independent uniform xi from the counter-based hash",
-            Sampler::Grid => "cell centres of a regular grid, floor(N^(1/d)) cells per axis",
-            Sampler::Stratified => "one jittered sample per grid cell",
+            Sampler::Grid => {
+                "cell centres of a regular grid, floor(N^(1/d)) cells per axis (N rounded down to k^d)"
+            }
+            Sampler::Stratified => "one jittered sample in each of k^d <= N cells, the rest independent",
             Sampler::LatinHypercube => "one sample per 1/N slab in every dimension",
-            Sampler::Halton => "radical inverses in prime bases 2, 3, 5, ... (up to 8 dims)",
+            Sampler::Halton => "Owen-scrambled radical inverses in prime bases 2, 3, 5, ... (up to 8 dims)",
             Sampler::Sobol => "Owen-scrambled Sobol, hash-based (up to 8 dims)",
         }
     }
@@ -69,27 +72,87 @@ impl Sampler {
 
     pub fn max_dims(self) -> u32 {
         match self {
-            Sampler::Halton | Sampler::Sobol => SOBOL_DIMS as u32,
+            Sampler::Halton => HALTON_DIMS,
+            Sampler::Sobol => SOBOL_DIMS as u32,
             _ => 32,
+        }
+    }
+
+    /// Whether the points are independent: only then do error bars and tests built for
+    /// independent samples apply to one run.
+    pub fn is_independent(self) -> bool {
+        self == Sampler::Independent
+    }
+
+    /// Whether the points are the same for every seed (the grid).
+    pub fn is_deterministic(self) -> bool {
+        self == Sampler::Grid
+    }
+
+    /// The points this sampler draws when asked for `n` in `dims` dimensions: the grid has
+    /// k^d points, k = floor(n^(1/d)); every other sampler draws n.
+    pub fn points_for(self, n: u64, dims: u32) -> u64 {
+        match self {
+            Sampler::Grid => (cells_per_axis(n, dims) as u64).pow(dims.max(1)).min(n.max(1)),
+            _ => n,
+        }
+    }
+
+    /// What the sampler does with `n` points in `dims` dimensions, when that is not simply
+    /// n points: None otherwise.
+    pub fn count_note(self, n: u64, dims: u32) -> Option<String> {
+        let k = cells_per_axis(n, dims) as u64;
+        let strata = k.pow(dims.max(1));
+        match self {
+            Sampler::Grid if strata != n => {
+                Some(format!("grid: N = {n} rounded down to {k}^{dims} = {strata} points"))
+            }
+            Sampler::Stratified if strata != n => Some(format!(
+                "stratified: {k}^{dims} = {strata} strata, the other {} of {n} points independent",
+                n - strata
+            )),
+            _ => None,
         }
     }
 }
 
-/// Kept in sync with `SamplerConfig` in shaders/samplers.wgsl.
+/// One randomisation of a point set. Kept in sync with `SamplerConfig` in
+/// shaders/samplers.wgsl.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, PartialEq, bytemuck::Pod, bytemuck::Zeroable)]
 pub struct SamplerConfig {
     pub seed: u32,
+    /// Points in the set (Latin hypercube strata per axis).
     pub count: u32,
+    /// Grid and stratified: k = floor(count^(1/dims)) cells per axis, k^dims strata.
     pub cells_per_axis: u32,
-    pub dims: u32,
+    pub strata: u32,
 }
 
 impl SamplerConfig {
     pub fn new(seed: u32, count: u64, dims: u32) -> Self {
         let count32 = count.min(u32::MAX as u64) as u32;
-        Self { seed, count: count32.max(1), cells_per_axis: cells_per_axis(count, dims), dims }
+        let k = cells_per_axis(count, dims);
+        let strata = (k as u64).pow(dims.max(1)).min(u32::MAX as u64) as u32;
+        Self { seed, count: count32.max(1), cells_per_axis: k, strata: strata.max(1) }
     }
+
+    /// The configuration of replicate `r` of `replicates`: its own seed and count.
+    pub fn replicate(self, r: u32, replicates: u32, count: u64) -> Self {
+        Self {
+            seed: replicate_seed(self.seed, r, replicates),
+            count: count.clamp(1, u32::MAX as u64) as u32,
+            ..self
+        }
+    }
+}
+
+/// The seed of replicate r of R, as `replicate_seed` in the shader: R = 1 keeps the seed.
+pub fn replicate_seed(seed: u32, replicate: u32, replicates: u32) -> u32 {
+    if replicates <= 1 {
+        return seed;
+    }
+    hash_u32([replicate, 0x5245_5053], 0xffff_fffe, seed)
 }
 
 /// floor(N^(1/d)), exact for perfect powers, at least 1.
@@ -145,22 +208,8 @@ pub fn permute(i_in: u32, n: u32, p: u32) -> u32 {
             break;
         }
     }
-    i.wrapping_add(p) % n
-}
-
-const HALTON_BASES: [u32; 8] = [2, 3, 5, 7, 11, 13, 17, 19];
-
-fn laine_karras_permutation(x_in: u32, seed: u32) -> u32 {
-    let mut x = x_in.wrapping_add(seed);
-    x ^= x.wrapping_mul(0x6c50b47c);
-    x ^= x.wrapping_mul(0xb82f1e52);
-    x ^= x.wrapping_mul(0xc7afe638);
-    x ^= x.wrapping_mul(0x8d22f6e6);
-    x
-}
-
-fn nested_uniform_scramble(x: u32, seed: u32) -> u32 {
-    laine_karras_permutation(x.reverse_bits(), seed).reverse_bits()
+    let rotation = p % n;
+    if i >= n - rotation { i.wrapping_add(rotation).wrapping_sub(n) } else { i + rotation }
 }
 
 /// Evaluates samplers on the CPU, exactly as the shaders do.
@@ -198,12 +247,15 @@ impl CpuSampler {
         match self.sampler {
             Sampler::Independent => rng_xi(index, dim, cfg.seed),
             Sampler::Grid => {
-                let cell = grid_cell(low, dim, cfg);
+                let cell = grid_cell(low % cfg.strata, dim, cfg);
                 ((cell as f32 + 0.5) / cfg.cells_per_axis as f32).min(ONE_MINUS_EPSILON)
             }
             Sampler::Stratified => {
-                let cell = grid_cell(low, dim, cfg);
                 let jitter = rng_xi(index, dim, cfg.seed);
+                if index >= cfg.strata as u64 {
+                    return jitter;
+                }
+                let cell = grid_cell(low, dim, cfg);
                 ((cell as f32 + jitter) / cfg.cells_per_axis as f32).min(ONE_MINUS_EPSILON)
             }
             Sampler::LatinHypercube => {
@@ -212,17 +264,7 @@ impl CpuSampler {
                 let jitter = rng_xi(index, dim, cfg.seed);
                 ((stratum as f32 + jitter) / cfg.count as f32).min(ONE_MINUS_EPSILON)
             }
-            Sampler::Halton => {
-                let base = HALTON_BASES[dim as usize];
-                let inv_base = 1.0 / base as f32;
-                let (mut i, mut value, mut scale) = (low, 0.0f32, inv_base);
-                while i != 0 {
-                    value += (i % base) as f32 * scale;
-                    i /= base;
-                    scale *= inv_base;
-                }
-                value.min(ONE_MINUS_EPSILON)
-            }
+            Sampler::Halton => halton(low, dim, cfg.seed),
             Sampler::Sobol => xi_from_bits(self.sobol_bits(low, dim)),
         }
     }
@@ -249,15 +291,39 @@ mod tests {
     }
 
     #[test]
-    fn permute_is_a_permutation() {
-        for n in [1u32, 2, 7, 64, 1000] {
-            let mut seen = vec![false; n as usize];
-            for i in 0..n {
-                let j = permute(i, n, 0x1234_5678) as usize;
-                assert!(!seen[j], "n = {n}: {j} twice");
-                seen[j] = true;
+    fn permute_is_a_permutation_for_every_rotation() {
+        for n in [1u32, 2, 3, 7, 64, 1000, 65_537, 1_000_003] {
+            let near_top =
+                [u32::MAX, u32::MAX - 500, u32::MAX - n + 1, u32::MAX - n / 2, 0u32.wrapping_sub(n)];
+            for p in [0, 1, 0x1234_5678].into_iter().chain(near_top) {
+                let mut seen = vec![false; n as usize];
+                for i in 0..n {
+                    let j = permute(i, n, p) as usize;
+                    assert!(j < n as usize && !seen[j], "n = {n}, p = {p:#x}: {j} twice or outside");
+                    seen[j] = true;
+                }
             }
         }
+    }
+
+    /// The old rotation (i + p) % n wrapped at 2^32: n = 1000, p = 2^32 - 501 hit 704 strata.
+    #[test]
+    fn the_rotation_does_not_wrap_at_two_to_the_32() {
+        let n = 1000;
+        let p = 0u32.wrapping_sub(501);
+        let distinct: std::collections::HashSet<u32> = (0..n).map(|i| permute(i, n, p)).collect();
+        assert_eq!(distinct.len(), n as usize);
+    }
+
+    /// Stratified points past the k^d strata are independent, so none wraps into a stratum.
+    #[test]
+    fn stratified_points_past_the_strata_are_independent() {
+        let cfg = SamplerConfig::new(4, 10, 2);
+        assert_eq!((cfg.cells_per_axis, cfg.strata), (3, 9));
+        let s = CpuSampler::new(Sampler::Stratified, cfg);
+        assert_eq!(s.xi(9, 0), rng_xi(9, 0, 4));
+        assert_eq!(Sampler::Grid.points_for(10, 2), 9);
+        assert_eq!(Sampler::Stratified.points_for(10, 2), 10);
     }
 
     /// Each coordinate of the first 2^k scrambled Sobol points hits every 2^-k interval once.

@@ -1,6 +1,17 @@
 //! Sobol direction numbers (Joe and Kuo, new-joe-kuo-6.21201) for the first eight
 //! dimensions, and their WGSL form `shaders/sobol_matrices.wgsl`.
 
+/// Burley's nested uniform scramble ("Practical Hash-based Owen Scrambling", JCGT 2020):
+/// Laine and Karras' permutation of the reversed bits, as `nested_uniform_scramble`.
+pub fn nested_uniform_scramble(x: u32, seed: u32) -> u32 {
+    let mut x = x.reverse_bits().wrapping_add(seed);
+    x ^= x.wrapping_mul(0x6c50b47c);
+    x ^= x.wrapping_mul(0xb82f1e52);
+    x ^= x.wrapping_mul(0xc7afe638);
+    x ^= x.wrapping_mul(0x8d22f6e6);
+    x.reverse_bits()
+}
+
 /// Dimensions the Sobol sampler supports.
 pub const SOBOL_DIMS: usize = 8;
 

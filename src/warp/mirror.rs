@@ -9,9 +9,18 @@ const HALF_PI_BELOW: f32 = f32::from_bits(0x3fc9_0fda);
 const TWO_PI: f32 = 6.283_185_5;
 const INV_PI: f32 = 0.318_309_87;
 
-fn neg_log1m(u: f32) -> f32 {
-    if u < 0.015625 {
-        return u * (1.0 + u * (0.5 + u * (0.333_333_34 + u * 0.25)));
+/// Mirror of `neg_log1m` in warps.wgsl: -log(1 - u), by the atanh series below 1/2.
+pub fn neg_log1m(u: f32) -> f32 {
+    if u < 0.5 {
+        let z = u / (2.0 - u);
+        let z2 = z * z;
+        let s = 1.0
+            + z2 * (0.333_333_34
+                + z2 * (0.2
+                    + z2 * (0.142_857_15
+                        + z2 * (0.111_111_11
+                            + z2 * (0.090_909_09 + z2 * (0.076_923_08 + z2 * 0.066_666_67))))));
+        return 2.0 * z * s;
     }
     -(1.0 - u).ln()
 }
@@ -119,7 +128,7 @@ fn concentric(u: [f32; 2]) -> [f32; 2] {
 }
 
 fn sphere_point(z: f32, u1: f32) -> [f32; 3] {
-    let r = (1.0 - z * z).max(0.0).sqrt();
+    let r = ((1.0 - z) * (1.0 + z)).max(0.0).sqrt();
     let phi = TWO_PI * u1;
     [r * phi.cos(), r * phi.sin(), z]
 }
@@ -240,6 +249,37 @@ pub fn cdf(warp: &Warp, table: &[f32], x: f64) -> Option<f64> {
         1.0
     } else {
         c.clamp(0.0, 1.0)
+    })
+}
+
+/// The exact inverse CDF of a 1D warp at u, in f64, with the warp's parameters as the GPU
+/// holds them (f32) and its table read as the GPU reads it: the reference its f32 sample is
+/// measured against. None for warps without a closed form in one variable.
+pub fn inverse_cdf_f64(warp: &Warp, table: &[f32], u: f32) -> Option<f64> {
+    let f32_of = |x: f64| x as f32 as f64;
+    let u64 = u as f64;
+    Some(match warp {
+        Warp::Uniform { a, b } => {
+            let (a, b) = (f32_of(*a), f32_of(*b));
+            a + (b - a) * u64
+        }
+        Warp::Exponential { lambda } => -(-u64).ln_1p() / f32_of(*lambda),
+        Warp::Linear { normalized: false, .. } => u64.sqrt(),
+        Warp::Linear { a, b, .. } => {
+            let (a, b) = (f32_of(*a), f32_of(*b));
+            (a * a + u64 * (b * b - a * a)).sqrt()
+        }
+        Warp::Cosine => u64.asin(),
+        Warp::Discrete { first, .. } => cdf_search(table, u) as f64 + f32_of(*first),
+        Warp::Tabulated { a, b, .. } => {
+            let (a, b) = (f32_of(*a), f32_of(*b));
+            let k = cdf_search(table, u);
+            let lo = cdf_before(table, k) as f64;
+            let mass = table[k] as f64 - lo;
+            let t = ((u64 - lo) / mass).clamp(0.0, 1.0);
+            a + (k as f64 + t) * (b - a) / table.len() as f64
+        }
+        _ => return None,
     })
 }
 

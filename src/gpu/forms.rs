@@ -1,0 +1,88 @@
+//! Evaluating one form of a formula at every u = k 2^-24 on the GPU: the data behind the
+//! stability ladder and the worst-ulps column of `check`.
+
+use super::compose::{resolve_imports, warp_kernel_pipeline};
+use super::readback::read_buffer;
+use super::sampling::table_buffer;
+use super::{Gpu, GpuError};
+use crate::warp::Warp;
+use wgpu::util::DeviceExt;
+
+/// Kept in sync with `FormParams` in shaders/stability.wgsl.
+#[repr(C)]
+#[derive(Clone, Copy, bytemuck::Pod, bytemuck::Zeroable)]
+struct FormParams {
+    count: u32,
+    table_len: u32,
+    _pad: [u32; 2],
+    warp: [f32; 8],
+}
+const _: () = assert!(std::mem::size_of::<FormParams>() == 48);
+
+/// Grid points: every multiple of 2^-24 in [0, 1).
+pub const GRID_SIZE: u32 = 1 << 24;
+const FORMS_PER_INVOCATION: u32 = 16;
+const WORKGROUP_SIZE: u32 = 256;
+
+/// u of grid point k.
+pub fn grid_u(k: u32) -> f32 {
+    k as f32 * crate::sampling::rng::XI_SCALE
+}
+
+/// The kernel evaluating `expression` (WGSL in `u`), with a warp's generated functions
+/// when the expression calls `warp`.
+pub fn form_kernel_source(expression: &str, warp: Option<&Warp>) -> Result<String, GpuError> {
+    Ok(format!(
+        "{}\n// ---- generated for this form ----\n{}fn form(u: f32) -> f32 {{\n    return {expression};\n}}\n",
+        resolve_imports("stability")?,
+        warp.map(|w| w.wgsl_warp_fn()).unwrap_or_default(),
+    ))
+}
+
+/// `expression` at every u = k 2^-24, k < 2^24, in order. `warp` supplies the generated
+/// `warp` function and its table.
+pub fn evaluate_on_grid(gpu: &Gpu, expression: &str, warp: Option<&Warp>) -> Result<Vec<f32>, GpuError> {
+    let source = form_kernel_source(expression, warp)?;
+    let pipeline = warp_kernel_pipeline(gpu, &format!("form {expression}"), &source)?;
+    let fallback = Warp::Uniform { a: 0.0, b: 1.0 };
+    let (table, table_len) = table_buffer(gpu, warp.unwrap_or(&fallback));
+    let form_params = FormParams {
+        count: GRID_SIZE,
+        table_len,
+        _pad: [0; 2],
+        warp: warp.map(|w| w.gpu_params()).unwrap_or_default(),
+    };
+    let size = GRID_SIZE as u64 * 4;
+    let values = gpu.checked(|| {
+        let params = gpu.device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some("form params"),
+            contents: bytemuck::bytes_of(&form_params),
+            usage: wgpu::BufferUsages::UNIFORM,
+        });
+        let values = gpu.device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("form values"),
+            size,
+            usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC,
+            mapped_at_creation: false,
+        });
+        let bind_group = gpu.device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("form bindings"),
+            layout: &pipeline.get_bind_group_layout(0),
+            entries: &[
+                wgpu::BindGroupEntry { binding: 0, resource: params.as_entire_binding() },
+                wgpu::BindGroupEntry { binding: 1, resource: values.as_entire_binding() },
+                wgpu::BindGroupEntry { binding: 2, resource: table.as_entire_binding() },
+            ],
+        });
+        let mut encoder = gpu.device.create_command_encoder(&Default::default());
+        {
+            let mut pass = encoder.begin_compute_pass(&Default::default());
+            pass.set_pipeline(&pipeline);
+            pass.set_bind_group(0, &bind_group, &[]);
+            pass.dispatch_workgroups(GRID_SIZE / (WORKGROUP_SIZE * FORMS_PER_INVOCATION), 1, 1);
+        }
+        gpu.queue.submit([encoder.finish()]);
+        values
+    })?;
+    Ok(bytemuck::pod_collect_to_vec(&read_buffer(gpu, &values, size)?))
+}

@@ -1,0 +1,411 @@
+//! The stability ladder: the lecture's formulas have numerically different forms (the same
+//! function, or the same distribution, computed in other ways). Each form is evaluated in
+//! f32 on the GPU at every u = k 2^-24 and compared with f64, in units in the last place of
+//! the f64 value: the largest error and where, NaN and Inf counts, and the error map near
+//! u = 0 and near u = 1 where formulas fail. `warpscope stability WARP`, the `stability`
+//! view, and the worst-ulps column of `check`.
+
+use crate::figure::Figure;
+use crate::figure::model::{LineChart, Panel, Series};
+use crate::gpu::forms::{GRID_SIZE, evaluate_on_grid, grid_u};
+use crate::gpu::{Gpu, GpuError};
+use crate::warp::{Domain, Warp, mirror};
+use rayon::prelude::*;
+
+/// One way of computing a formula.
+#[derive(Clone, Copy, Debug)]
+pub struct Form {
+    pub label: &'static str,
+    /// WGSL in `u` (shaders/stability.wgsl and shaders/warps.wgsl define what it calls).
+    pub wgsl: &'static str,
+    /// The exact value at u, in f64.
+    pub reference: fn(f64) -> f64,
+    /// Whether warpscope's warp computes this form.
+    pub used: bool,
+}
+
+/// The forms of one warp's formula.
+#[derive(Clone, Debug)]
+pub struct Ladder {
+    pub warp: &'static str,
+    pub title: &'static str,
+    pub forms: Vec<Form>,
+}
+
+/// The warps with a ladder.
+pub const LADDER_WARPS: [&str; 5] = ["exponential", "cosine", "sphere", "hemisphere", "linear"];
+
+fn neg_log_one_minus(u: f64) -> f64 {
+    -(-u).ln_1p()
+}
+fn sphere_sin(u: f64) -> f64 {
+    2.0 * (u * (1.0 - u)).sqrt()
+}
+fn hemisphere_sin(u: f64) -> f64 {
+    (u * (2.0 - u)).sqrt()
+}
+
+/// The ladder of a scene's warp: the linear ladder is the lecture's range [2, 4].
+pub fn ladder_for(warp: &Warp) -> Option<Ladder> {
+    match warp {
+        Warp::Exponential { .. } => ladder("exponential"),
+        Warp::Cosine => ladder("cosine"),
+        Warp::Sphere => ladder("sphere"),
+        Warp::Hemisphere => ladder("hemisphere"),
+        Warp::Linear { normalized: true, .. } => ladder("linear"),
+        _ => None,
+    }
+}
+
+/// The ladder of `warp`, or None for a warp without one.
+pub fn ladder(warp: &str) -> Option<Ladder> {
+    let form = |label, wgsl, reference, used| Form { label, wgsl, reference, used };
+    let (title, forms) = match warp {
+        "exponential" => (
+            "exponential (lambda = 1): x = -log(1 - xi), three ways",
+            vec![
+                form(
+                    "-log(1 - xi), the driver's log",
+                    "form_neg_log_one_minus(u)",
+                    neg_log_one_minus as fn(f64) -> f64,
+                    false,
+                ),
+                form("-log(xi) (mirrored: same distribution)", "form_neg_log(u)", |u: f64| -u.ln(), false),
+                form(
+                    "2 atanh(xi / (2 - xi)) below 1/2, -log(1 - xi) above",
+                    "exponential_sample(u, 1.0)",
+                    neg_log_one_minus,
+                    true,
+                ),
+            ],
+        ),
+        "cosine" => (
+            "cosine: x = asin(xi)",
+            vec![
+                form("asin(xi), the driver's", "form_asin_builtin(u)", f64::asin, false),
+                form("Cephes' polynomial, through 1 - xi above 1/2", "cosine_sample(u)", f64::asin, true),
+            ],
+        ),
+        "sphere" => (
+            "sphere: sin(theta) = sqrt(1 - z^2), z = 1 - 2 xi",
+            vec![
+                form("sqrt(1 - z^2)", "form_sqrt_one_minus_square(1.0 - 2.0 * u)", sphere_sin, false),
+                form("sqrt((1 - z)(1 + z))", "sphere_sample(vec2<f32>(u, 0.0)).x", sphere_sin, true),
+                form("2 sqrt(xi (1 - xi))", "form_two_sqrt_u_one_minus_u(u)", sphere_sin, false),
+            ],
+        ),
+        "hemisphere" => (
+            "hemisphere: sin(theta) = sqrt(1 - z^2), z = 1 - xi",
+            vec![
+                form("sqrt(1 - z^2)", "form_sqrt_one_minus_square(1.0 - u)", hemisphere_sin, false),
+                form("sqrt((1 - z)(1 + z))", "hemisphere_sample(vec2<f32>(u, 0.0)).x", hemisphere_sin, true),
+                form("sqrt(xi (2 - xi))", "form_sqrt_u_two_minus_u(u)", hemisphere_sin, false),
+            ],
+        ),
+        "linear" => (
+            "linear on [2, 4]: x = 2 sqrt(3 xi + 1)",
+            vec![
+                form(
+                    "2 sqrt(3 xi + 1), the lecture's",
+                    "form_linear_lecture(u)",
+                    |u: f64| 2.0 * (3.0 * u + 1.0).sqrt(),
+                    false,
+                ),
+                form(
+                    "sqrt(a^2 + xi (b^2 - a^2))",
+                    "linear_sample(u, 2.0, 4.0, 1.0)",
+                    |u: f64| 2.0 * (3.0 * u + 1.0).sqrt(),
+                    true,
+                ),
+            ],
+        ),
+        _ => return None,
+    };
+    Some(Ladder { warp: LADDER_WARPS.iter().find(|w| **w == warp).copied()?, title, forms })
+}
+
+/// |got - reference| in units in the last place of an f32 at |reference|; magnitudes below
+/// `floor` count as `floor` (errors there are measured absolutely).
+pub fn ulps(got: f32, reference: f64, floor: f64) -> f64 {
+    let scale = reference.abs().max(floor).max(f32::MIN_POSITIVE as f64);
+    let ulp = 2f64.powi(scale.log2().floor() as i32 - 23);
+    (got as f64 - reference).abs() / ulp
+}
+
+/// Bins per octave of the error maps, and the octaves they cover (2^-24 to 1/2).
+const BINS_PER_OCTAVE: i32 = 4;
+const OCTAVES: i32 = 23;
+const BINS: usize = (BINS_PER_OCTAVE * OCTAVES) as usize;
+
+/// Bin of a distance d in [2^-24, 1/2] from an end of [0, 1).
+fn bin(d: f64) -> usize {
+    let b = ((d.log2() + 24.0) * BINS_PER_OCTAVE as f64).floor();
+    (b.max(0.0) as usize).min(BINS - 1)
+}
+
+/// The left edge of bin b.
+fn bin_start(b: usize) -> f64 {
+    2f64.powf(b as f64 / BINS_PER_OCTAVE as f64 - 24.0)
+}
+
+/// What one form's errors were over the grid.
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct Errors {
+    pub worst_ulps: f64,
+    /// The u of the worst error.
+    pub worst_at: f32,
+    pub nan: u32,
+    pub inf: u32,
+    /// Whether the value at u = 0 (not a canonical number: never drawn) was NaN or Inf.
+    pub nonfinite_at_zero: bool,
+    /// The largest error in log-spaced bins of u near 0 and of 1 - u near 1.
+    #[serde(skip)]
+    pub near_zero: Vec<f64>,
+    #[serde(skip)]
+    pub near_one: Vec<f64>,
+}
+
+impl Errors {
+    fn empty() -> Errors {
+        Errors {
+            worst_ulps: 0.0,
+            worst_at: 0.0,
+            nan: 0,
+            inf: 0,
+            nonfinite_at_zero: false,
+            near_zero: vec![0.0; BINS],
+            near_one: vec![0.0; BINS],
+        }
+    }
+
+    fn merge(mut self, other: Errors) -> Errors {
+        if other.worst_ulps > self.worst_ulps {
+            self.worst_ulps = other.worst_ulps;
+            self.worst_at = other.worst_at;
+        }
+        self.nan += other.nan;
+        self.inf += other.inf;
+        self.nonfinite_at_zero |= other.nonfinite_at_zero;
+        for (a, b) in self.near_zero.iter_mut().zip(&other.near_zero) {
+            *a = a.max(*b);
+        }
+        for (a, b) in self.near_one.iter_mut().zip(&other.near_one) {
+            *a = a.max(*b);
+        }
+        self
+    }
+
+    /// Compares `values` (at u = k 2^-24) with `reference(u)`.
+    pub fn measure(values: &[f32], reference: impl Fn(f32) -> f64 + Sync, floor: f64) -> Errors {
+        values
+            .par_chunks(1 << 16)
+            .enumerate()
+            .map(|(chunk, vs)| {
+                let mut e = Errors::empty();
+                for (j, &got) in vs.iter().enumerate() {
+                    let u = grid_u((chunk << 16 | j) as u32);
+                    if u == 0.0 && !got.is_finite() {
+                        e.nonfinite_at_zero = true;
+                    }
+                    if got.is_nan() {
+                        e.nan += 1;
+                        continue;
+                    }
+                    if got.is_infinite() {
+                        e.inf += 1;
+                        continue;
+                    }
+                    let want = reference(u);
+                    let err = if want.is_finite() { ulps(got, want, floor) } else { f64::INFINITY };
+                    if err > e.worst_ulps {
+                        e.worst_ulps = err;
+                        e.worst_at = u;
+                    }
+                    if u > 0.0 {
+                        let u = u as f64;
+                        if u <= 0.5 {
+                            e.near_zero[bin(u)] = e.near_zero[bin(u)].max(err);
+                        }
+                        if u >= 0.5 {
+                            e.near_one[bin(1.0 - u)] = e.near_one[bin(1.0 - u)].max(err);
+                        }
+                    }
+                }
+                e
+            })
+            .reduce(Errors::empty, Errors::merge)
+    }
+}
+
+/// One form's row of the ladder.
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct FormReport {
+    pub label: String,
+    pub wgsl: String,
+    pub used: bool,
+    #[serde(flatten)]
+    pub errors: Errors,
+}
+
+/// A ladder, measured.
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct LadderReport {
+    pub warp: String,
+    pub title: String,
+    pub forms: Vec<FormReport>,
+}
+
+/// Evaluates every form of `ladder` on the GPU and measures it against f64.
+pub fn measure_ladder(gpu: &Gpu, ladder: &Ladder) -> Result<LadderReport, GpuError> {
+    let mut forms = Vec::new();
+    for form in &ladder.forms {
+        let values = evaluate_on_grid(gpu, form.wgsl, None)?;
+        let errors = Errors::measure(&values, |u| (form.reference)(u as f64), 0.0);
+        forms.push(FormReport { label: form.label.into(), wgsl: form.wgsl.into(), used: form.used, errors });
+    }
+    Ok(LadderReport { warp: ladder.warp.into(), title: ladder.title.into(), forms })
+}
+
+/// The largest error of a 1D warp's sample x over every u = k 2^-24 against its exact
+/// inverse CDF in f64 (its parameters as the GPU holds them, in f32). On a range that
+/// straddles 0, x = a + (b - a) t cancels as it crosses 0, so errors there are counted in
+/// ulps of the range's larger end; elsewhere in ulps of x. Products take the worse of their
+/// two warps; None for warps of more dimensions.
+pub fn worst_ulps(gpu: &Gpu, warp: &Warp) -> Result<Option<Errors>, GpuError> {
+    if let Warp::Product(x, y) = warp {
+        let (ex, ey) = (worst_ulps(gpu, x)?, worst_ulps(gpu, y)?);
+        return Ok(match (ex, ey) {
+            (Some(a), Some(b)) => Some(a.merge(b)),
+            _ => None,
+        });
+    }
+    if !warp.is_1d() {
+        return Ok(None);
+    }
+    let table = warp.table().unwrap_or_default();
+    if mirror::inverse_cdf_f64(warp, &table, 0.5).is_none() {
+        return Ok(None);
+    }
+    let floor = match warp.domain() {
+        Domain::Interval { lo, hi } if lo < 0.0 && hi > 0.0 => lo.abs().max(hi.abs()),
+        Domain::Discrete { first, count } if first < 0.0 => first.abs().max((first + count as f64).abs()),
+        _ => 0.0,
+    };
+    let values = evaluate_on_grid(gpu, "warp(vec3<f32>(u, 0.5, 0.5)).x", Some(warp))?;
+    let reference = |u: f32| mirror::inverse_cdf_f64(warp, &table, u).unwrap_or(f64::NAN);
+    Ok(Some(Errors::measure(&values, reference, floor)))
+}
+
+/// The two error maps of a ladder: near xi = 0 and near xi = 1, one line a form.
+pub fn ladder_panels(report: &LadderReport) -> Vec<Panel> {
+    let series = |near_one: bool| -> Vec<Series> {
+        report
+            .forms
+            .iter()
+            .enumerate()
+            .map(|(i, f)| {
+                let bins = if near_one { &f.errors.near_one } else { &f.errors.near_zero };
+                Series {
+                    name: format!("{}{}", f.label, if f.used { " (warpscope)" } else { "" }),
+                    points: bins
+                        .iter()
+                        .enumerate()
+                        .map(|(b, &e)| [bin_start(b), e.max(ULPS_FLOOR)])
+                        .collect(),
+                    color: Some(i),
+                    band: Vec::new(),
+                }
+            })
+            .collect()
+    };
+    let chart = |title: &str, x_label: &str, near_one| {
+        Panel::Lines(LineChart {
+            title: title.into(),
+            x_label: x_label.into(),
+            y_label: "largest error (ulps)".into(),
+            log_x: true,
+            log_y: true,
+            series: series(near_one),
+        })
+    };
+    vec![chart("error near xi = 0", "xi", false), chart("error near xi = 1", "1 - xi", true)]
+}
+
+/// Errors below this are drawn at it (a log axis has no 0).
+pub const ULPS_FLOOR: f64 = 0.1;
+
+/// The ladder as a figure of its own (`warpscope stability WARP --out`).
+pub fn ladder_figure(report: &LadderReport) -> Figure {
+    Figure {
+        title: format!("Stability: {}", report.title),
+        caption: "Each form in f32 at every xi = k 2^-24 against f64, in ulps of the exact value: the largest error in each quarter octave of xi near 0 and of 1 - xi near 1."
+            .into(),
+        footer: format!(
+            "{GRID_SIZE} points  ·  errors below {ULPS_FLOOR} ulps drawn at {ULPS_FLOOR}  ·  warpscope {}",
+            crate::VERSION
+        ),
+        warnings: report
+            .forms
+            .iter()
+            .filter(|f| f.errors.nan + f.errors.inf > 0)
+            .map(|f| {
+                let at_zero =
+                    if f.errors.nonfinite_at_zero { " (one at xi = 0, which is never drawn)" } else { "" };
+                format!("{}: {} NaN, {} Inf{at_zero}", f.label, f.errors.nan, f.errors.inf)
+            })
+            .collect(),
+        panels: ladder_panels(report),
+    }
+}
+
+/// The table rows of a ladder.
+pub fn ladder_table(report: &LadderReport) -> Vec<String> {
+    let mut rows =
+        vec![format!("{:<56} {:>12} {:>14} {:>6} {:>6}", "form", "worst ulps", "at xi", "NaN", "Inf")];
+    for f in &report.forms {
+        rows.push(format!(
+            "{:<56} {:>12} {:>14.8e} {:>6} {:>6}",
+            format!("{}{}", f.label, if f.used { " *" } else { "" }),
+            format_ulps(f.errors.worst_ulps),
+            f.errors.worst_at,
+            f.errors.nan,
+            f.errors.inf
+        ));
+    }
+    rows
+}
+
+/// Ulps as a table shows them: one decimal below 100, else in e-notation.
+pub fn format_ulps(u: f64) -> String {
+    if u < 100.0 { format!("{u:.1}") } else { format!("{u:.2e}") }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn ulps_count_f32_spacings() {
+        assert_eq!(ulps(1.0, 1.0, 0.0), 0.0);
+        assert_eq!(ulps(1.0 + f32::EPSILON, 1.0, 0.0), 1.0);
+        assert_eq!(ulps(0.5, 0.5 + 2f64.powi(-25), 0.0), 0.5);
+        // Below the floor errors are absolute: 2^-30 off at 0 is 2^-30 / ulp(2^-24).
+        assert_eq!(ulps(2f32.powi(-30), 0.0, 2f64.powi(-24)), 2f64.powi(-30) / 2f64.powi(-47));
+    }
+
+    #[test]
+    fn bins_cover_both_ends() {
+        assert_eq!(bin(2f64.powi(-24)), 0);
+        assert_eq!(bin(0.5), BINS - 1);
+        assert!(bin_start(1) > bin_start(0));
+    }
+
+    #[test]
+    fn every_ladder_warp_has_a_ladder_with_its_used_form() {
+        for warp in LADDER_WARPS {
+            let l = ladder(warp).expect("ladder");
+            assert_eq!(l.forms.iter().filter(|f| f.used).count(), 1, "{warp}");
+        }
+        assert!(ladder("uniform").is_none());
+    }
+}

@@ -1,0 +1,267 @@
+//! Honest numbers for every sampler: unbiased estimates for every N and dimension, error
+//! bars that cover (independent samples: s / sqrt(N); dependent point sets: the spread of
+//! independent randomisations), seeded Halton, canonical numbers without a floor's bias,
+//! and the GPU's replicated sums equal to the CPU mirror's.
+
+mod common;
+
+use common::gpu;
+use std::sync::Arc;
+use warpscope::gpu::Gpu;
+use warpscope::gpu::integration::{DEFAULT_REPLICATES, IntegrationPipeline, Plan};
+use warpscope::integrate::estimate::ErrorModel;
+use warpscope::integrate::integrand::{Integrand, IntegrationDomain};
+use warpscope::integrate::method::{Estimator, Method};
+use warpscope::integrate::{IntegrationResult, integrate_planned};
+use warpscope::sampling::sampler::CpuSampler;
+use warpscope::sampling::{Sampler, SamplerConfig};
+use warpscope::warp::{Warp, mirror};
+
+fn method(integrand: Integrand, estimator: Estimator, pdf: Option<Warp>, sampler: Sampler) -> Method {
+    Method::new(integrand, estimator, pdf, sampler, 1.0).expect("valid method")
+}
+
+fn pipeline(gpu: &Gpu, m: &Method) -> Arc<IntegrationPipeline> {
+    Arc::new(IntegrationPipeline::new(gpu, m).expect("pipeline"))
+}
+
+fn run(gpu: &Gpu, p: &Arc<IntegrationPipeline>, n: u64, seed: u32) -> IntegrationResult {
+    let plan = Plan::new(&p.method, n, DEFAULT_REPLICATES);
+    integrate_planned(gpu, p, plan, seed, 1 << 22, |_, _| {}).expect("integration runs")
+}
+
+/// Mean and standard error of the mean of a set of estimates.
+fn mean_and_error(xs: &[f64]) -> (f64, f64) {
+    let n = xs.len() as f64;
+    let mean = xs.iter().sum::<f64>() / n;
+    let var = xs.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1.0);
+    (mean, (var / n).sqrt())
+}
+
+const RANDOMISED: [Sampler; 5] =
+    [Sampler::Independent, Sampler::Stratified, Sampler::LatinHypercube, Sampler::Halton, Sampler::Sobol];
+
+/// N = 10^4 + 7 is no perfect power and no multiple of the 16 replicates: over 200 seeds
+/// the mean estimate of product-cos lies within 4 standard errors of 1 in every dimension
+/// 1-8 for every randomised sampler. (The stratified wrap-around this replaces gave 1.053
+/// in 4D at N = 10^6.) A floor of 2e-7 on the error stands for the f32 evaluation of f, whose
+/// rounding is not averaged away by more seeds.
+#[test]
+fn every_sampler_is_unbiased_for_every_n_and_dimension() {
+    let Some(gpu) = gpu() else { return };
+    let n = 10_007;
+    let mut failures = Vec::new();
+    for dim in 1..=8 {
+        for sampler in RANDOMISED {
+            let m = method(Integrand::ProductCos { dim }, Estimator::Uniform, None, sampler);
+            let p = pipeline(&gpu, &m);
+            let estimates: Vec<f64> = (0..200).map(|seed| run(&gpu, &p, n, seed).estimate).collect();
+            let (mean, se) = mean_and_error(&estimates);
+            let sigma = se.max(2e-7);
+            if (mean - 1.0).abs() > 4.0 * sigma {
+                failures.push(format!(
+                    "d = {dim}, {}: mean {mean} is {:.1} standard errors ({se:.2e}) from 1",
+                    sampler.name(),
+                    (mean - 1.0).abs() / sigma
+                ));
+            }
+        }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
+/// The grid is deterministic: with N rounded down to k^d it is the midpoint rule with k
+/// nodes per axis, whose error for product-cos is known in closed form,
+/// M_k = (pi / 4k) / sin(pi / 4k) per axis. No wrap-around adds to it, and the result says
+/// which N it used.
+#[test]
+fn the_grid_sampler_is_the_midpoint_rule_on_the_largest_grid() {
+    let Some(gpu) = gpu() else { return };
+    let n = 10_007;
+    for dim in 1..=8 {
+        let m = method(Integrand::ProductCos { dim }, Estimator::Uniform, None, Sampler::Grid);
+        let r = run(&gpu, &pipeline(&gpu, &m), n, 0);
+        let k = warpscope::sampling::sampler::cells_per_axis(n, dim) as u64;
+        assert_eq!(r.samples, k.pow(dim), "d = {dim}");
+        assert_eq!(r.error_model, ErrorModel::Deterministic);
+        let h = std::f64::consts::PI / (4.0 * k as f64);
+        let midpoint = (h / h.sin()).powi(dim as i32);
+        assert!((r.estimate - midpoint).abs() < 1e-6, "d = {dim}: {} vs M_k^d = {midpoint}", r.estimate);
+        if k.pow(dim) != n {
+            assert!(r.notes.iter().any(|s| s.contains("rounded down")), "{:?}", r.notes);
+        }
+        let other_seed = run(&gpu, &pipeline(&gpu, &m), n, 7);
+        assert_eq!(other_seed.estimate, r.estimate, "d = {dim}: the grid does not depend on the seed");
+    }
+}
+
+/// Over 2000 seeds the 95% interval covers the exact value 93% to 97% of the time, for
+/// every randomised sampler and three integrands: smooth (product-cos in 2D), discontinuous
+/// (the step, drawn from an exponential pdf) and the hemisphere sun under cosine-weighted
+/// sampling. The binomial standard deviation of the rate is 0.5%, so the band is 4 of them
+/// each side of 95%.
+///
+/// Where a jump of f falls matters to a dependent sampler: sampled uniformly, the step's
+/// jump at 1/2 sits on a stratum edge and every replicate is exact (coverage 1, error 0).
+/// Drawn from exponential(1.5), the jumps fall at xi = 1 - e^-0.75 and 1 - e^-1.5, inside
+/// strata of 128 points (at 0.54 and 0.44 of the way through), so each replicate's error is
+/// the sum of two coin flips. Jumps near a stratum edge make those coins lopsided, and a
+/// t interval over 16 such replicates undercovers (exponential(1): 93% for Latin
+/// hypercube), a limit of the method that the README states.
+#[test]
+fn intervals_cover_for_every_sampler() {
+    let Some(gpu) = gpu() else { return };
+    let seeds = 2000;
+    let n = 2048;
+    let mut failures = Vec::new();
+    for sampler in RANDOMISED {
+        for (integrand, estimator, pdf) in [
+            (Integrand::ProductCos { dim: 2 }, Estimator::Uniform, None),
+            (Integrand::Step, Estimator::Importance, Some(Warp::Exponential { lambda: 1.5 })),
+            (Integrand::HemisphereSun, Estimator::Importance, Some(Warp::CosineHemisphere)),
+        ] {
+            let m = method(integrand, estimator, pdf, sampler);
+            let p = pipeline(&gpu, &m);
+            let covered = (0..seeds)
+                .filter(|&seed| {
+                    let r = run(&gpu, &p, n, seed);
+                    r.interval_95[0] <= r.reference && r.reference <= r.interval_95[1]
+                })
+                .count();
+            let rate = covered as f64 / seeds as f64;
+            eprintln!("{} / {}: coverage {rate}", m.integrand.name(), m.label());
+            if !(0.93..=0.97).contains(&rate) {
+                failures.push(format!("{} / {}: coverage {rate}", m.integrand.name(), m.label()));
+            }
+        }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
+/// Each sampler's error model, as the result states it; dependent point sets report what
+/// the independent formula would have claimed, which for scrambled Sobol on a smooth
+/// integrand is far larger than the error.
+#[test]
+fn results_name_their_error_model() {
+    let Some(gpu) = gpu() else { return };
+    for sampler in Sampler::ALL {
+        let m = method(Integrand::QuarterCircle, Estimator::Uniform, None, sampler);
+        let r = run(&gpu, &pipeline(&gpu, &m), 1 << 16, 1);
+        let want = match sampler {
+            Sampler::Independent => ErrorModel::Independent,
+            Sampler::Grid => ErrorModel::Deterministic,
+            _ => ErrorModel::Replicates { replicates: DEFAULT_REPLICATES },
+        };
+        assert_eq!(r.error_model, want, "{}", sampler.name());
+        if let ErrorModel::Replicates { replicates } = want {
+            assert_eq!(r.replicate_estimates.len(), replicates as usize);
+        }
+    }
+    let m = method(Integrand::QuarterCircle, Estimator::Uniform, None, Sampler::Sobol);
+    let r = run(&gpu, &pipeline(&gpu, &m), 1 << 20, 1);
+    assert!(r.independent_formula_error > 100.0 * r.standard_error, "{r:?}");
+    assert!(r.absolute_error < 5.0 * r.standard_error, "{r:?}");
+}
+
+/// Scrambled Halton is seeded: two seeds give two estimates, each covered by its interval.
+#[test]
+fn halton_depends_on_the_seed() {
+    let Some(gpu) = gpu() else { return };
+    let m = method(Integrand::QuarterCircle, Estimator::Uniform, None, Sampler::Halton);
+    let p = pipeline(&gpu, &m);
+    let (a, b) = (run(&gpu, &p, 1 << 16, 1), run(&gpu, &p, 1 << 16, 2));
+    assert_ne!(a.estimate, b.estimate);
+    assert_ne!(a.replicate_estimates, b.replicate_estimates);
+}
+
+/// Canonical numbers are midpoints of 2^-23 cells, so no floor biases the mean: scrambled
+/// Sobol on the quarter circle averages to within 3e-9 of pi/4 over 16 seeds at N = 2^22
+/// (a floor of the bits gave +2.96e-8 for every seed).
+#[test]
+fn scrambled_sobol_has_no_floor_bias() {
+    let Some(gpu) = gpu() else { return };
+    let m = method(Integrand::QuarterCircle, Estimator::Uniform, None, Sampler::Sobol);
+    let p = pipeline(&gpu, &m);
+    let errors: Vec<f64> =
+        (1..=16).map(|seed| run(&gpu, &p, 1 << 22, seed)).map(|r| r.estimate - r.reference).collect();
+    let (mean, _) = mean_and_error(&errors);
+    assert!(mean.abs() < 3e-9, "mean error {mean:e} over 16 seeds: {errors:?}");
+}
+
+/// The convergence chart's Sobol line keeps falling: its RMSE at 2^22 is well below that
+/// at 2^18 (a floor of the bits held both at 3e-8).
+#[test]
+fn the_sobol_convergence_line_keeps_falling() {
+    let Some(gpu) = gpu() else { return };
+    let m = method(Integrand::QuarterCircle, Estimator::Uniform, None, Sampler::Sobol);
+    let p = pipeline(&gpu, &m);
+    let rmse = |n: u64| {
+        let sq: f64 = (0..16).map(|seed| run(&gpu, &p, n, seed).absolute_error.powi(2)).sum();
+        (sq / 16.0).sqrt()
+    };
+    let (coarse, fine) = (rmse(1 << 18), rmse(1 << 22));
+    assert!(fine < coarse / 4.0, "RMSE {coarse:e} at 2^18, {fine:e} at 2^22");
+}
+
+/// The estimate a run would give, formed on the CPU from the mirrors in f64: replicate r
+/// takes points 0..n_r of its own randomisation, the estimate is the mean of their means.
+fn cpu_estimate(m: &Method, n: u64, seed: u32) -> f64 {
+    let plan = Plan::new(m, n, DEFAULT_REPLICATES);
+    let r = plan.replicates as u64;
+    let dims = m.dims();
+    let base = SamplerConfig::new(seed, plan.total / r, dims);
+    let table = m.pdf.as_ref().and_then(|w| w.table()).unwrap_or_default();
+    let mut means = Vec::new();
+    for rep in 0..r {
+        let count = plan.total / r + u64::from(rep < plan.total % r);
+        let cpu = CpuSampler::new(m.sampler, base.replicate(rep as u32, r as u32, count));
+        let mut sum = 0.0;
+        for i in 0..count {
+            let xi: Vec<f32> = (0..dims).map(|d| cpu.xi(i, d)).collect();
+            sum += match (&m.pdf, m.integrand.domain()) {
+                (None, IntegrationDomain::Cube { .. }) => {
+                    m.integrand.eval(&xi.iter().map(|&x| x as f64).collect::<Vec<_>>())
+                }
+                (Some(warp), _) => {
+                    let s = mirror::sample(warp, &table, [xi[0], *xi.get(1).unwrap_or(&0.0), 0.0]);
+                    let f = m.integrand.eval(&[s[0] as f64, s[1] as f64, s[2] as f64]);
+                    if s[3] > 0.0 { f / s[3] as f64 } else { 0.0 }
+                }
+                _ => unreachable!("every method here samples a pdf or a cube"),
+            };
+        }
+        means.push(sum / count as f64);
+    }
+    means.iter().sum::<f64>() / means.len() as f64
+}
+
+/// The GPU's replicated estimate equals the same sums formed on the CPU, for every sampler,
+/// with 1024 points an invocation in 8 dimensions (a driver that capped the loop iterations
+/// of the kernel's loop nest would silently cut the scrambled Halton digits short here).
+#[test]
+fn gpu_estimates_equal_the_cpu_mirror_for_every_sampler() {
+    let Some(gpu) = gpu() else { return };
+    let n = (1 << 16) + 5;
+    for sampler in Sampler::ALL {
+        for m in [
+            method(Integrand::ProductCos { dim: 8 }, Estimator::Uniform, None, sampler),
+            method(Integrand::QuarterCircle, Estimator::Uniform, None, sampler),
+            method(Integrand::HemisphereSun, Estimator::Importance, Some(Warp::CosineHemisphere), sampler),
+            method(
+                Integrand::Step,
+                Estimator::Importance,
+                Some(Warp::Linear { a: 0.0, b: 1.0, normalized: true }),
+                sampler,
+            ),
+        ] {
+            let gpu_estimate = run(&gpu, &pipeline(&gpu, &m), n, 4).estimate;
+            let cpu = cpu_estimate(&m, n, 4);
+            assert!(
+                (gpu_estimate - cpu).abs() < 2e-6 * cpu.abs(),
+                "{} / {}: GPU {gpu_estimate} CPU {cpu}",
+                m.integrand.name(),
+                m.label()
+            );
+        }
+    }
+}
