@@ -60,7 +60,9 @@ struct Partial {
 @group(0) @binding(1) var<storage, read_write> partials: array<Partial>;
 
 const WORKGROUP_SIZE: u32 = 64u;
-const SAMPLES_PER_INVOCATION: u32 = 1024u;
+// Set per pipeline: 1 when the integrand has loops of its own, since llvmpipe stops every
+// loop of an invocation once they have run 65535 iterations in all (src/gpu/integration.rs).
+override SAMPLES_PER_INVOCATION: u32 = 1024u;
 
 // What one sample contributes: (value v, quadrature weight c, 1/p inside D or 0, flags)
 // with flags bit 0: p = 0 while f != 0.
@@ -160,6 +162,8 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) 
     var max_value = 0.0;
     var nonfinite = 0u;
     var zero_pdf = 0u;
+    // Points summed, counted as they are: a driver that cut the loops short shows here.
+    var done = 0u;
     // Points gid, gid + stride, ... of the batch below count: at most SAMPLES_PER_INVOCATION.
     var steps = 0u;
     if gid.x < params.count {
@@ -173,6 +177,7 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) 
             let index = add_u64(first, (k + j) * point_stride);
             let p = point_value(index, cfg);
             let ok = valid && finite(p.value) && finite(p.inv_pdf);
+            done += select(0u, 1u, valid);
             nonfinite += select(0u, 1u, valid && !ok);
             zero_pdf += select(0u, 1u, valid && p.zero_pdf);
             let c = select(0.0, p.weight, ok);
@@ -199,6 +204,6 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) 
     out.max_value = max_value;
     out.nonfinite = nonfinite;
     out.zero_pdf = zero_pdf;
-    out.count = steps;
+    out.count = done;
     partials[gid.x] = out;
 }

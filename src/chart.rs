@@ -26,6 +26,8 @@ pub struct Run {
     pub interval_95: [f64; 2],
     pub absolute_error: f64,
     pub seconds: f64,
+    #[serde(skip)]
+    pub error_model: crate::integrate::estimate::ErrorModel,
     /// The diagnostics' warnings for this run.
     #[serde(skip)]
     pub warnings: Vec<String>,
@@ -42,6 +44,7 @@ impl Run {
             interval_95: r.interval_95,
             absolute_error: r.absolute_error,
             seconds: r.seconds,
+            error_model: r.error_model,
             warnings: r.diagnostics.warnings.clone(),
         }
     }
@@ -163,7 +166,16 @@ pub fn convergence_figure(scene: &Scene, spec: &IntegrationSpec, runs: &[Run]) -
         panels: vec![
             chart("|error| against N (RMSE)", "N", "RMSE", true, by_n),
             chart("|error| against time", "seconds per run", "RMSE", true, by_time),
-            chart("estimate and 95% interval (seed 0)", "N", "estimate", false, estimates),
+            chart(
+                &format!(
+                    "estimate, 95% interval (seed 0): {}",
+                    crate::integrate::estimate::interval_note(runs.iter().map(|r| r.error_model))
+                ),
+                "N",
+                "estimate",
+                false,
+                estimates,
+            ),
             chart("efficiency 1 / (MSE x time)", "N", "1/(MSE s)", true, efficiency),
         ],
     }

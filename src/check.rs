@@ -1,6 +1,7 @@
 //! `warpscope check`: the statistical suite over every warp, run on the GPU.
 
 use crate::gpu::Gpu;
+use crate::gpu::compose::Draw;
 use crate::gpu::sampling::{Batch, SamplePipeline};
 use crate::gpu::sweep::sweep;
 use crate::sampling::sampler::CpuSampler;
@@ -60,7 +61,28 @@ pub fn test_count(cases: &[Case]) -> usize {
     cases.iter().map(|c| if c.warp.is_1d() && !matches!(c.warp, Warp::Discrete { .. }) { 2 } else { 1 }).sum()
 }
 
-/// Samples a warp on the GPU and runs the suite on them (and the sweep, for 1D warps).
+/// Largest total variation distance between the cell frequencies of deterministic (grid)
+/// points and the pdf's cell masses that `check` accepts: a lattice of L lines against at
+/// most 32 cells an axis puts k or k + 1 lines in a cell, about 32 / (2L): 1.6% at 2^20.
+pub const GRID_TOTAL_VARIATION: f64 = 0.02;
+
+/// What the suite tests for a sampler, in words.
+pub fn what_is_tested(sampler: Sampler) -> &'static str {
+    match sampler {
+        Sampler::Independent => "chi-square and KS on N independent samples",
+        Sampler::Grid => {
+            "deterministic points: chi-square and KS do not apply; the cell frequencies' total variation from the pdf must stay below 2%"
+        }
+        _ => {
+            "chi-square and KS on one point, chosen at random, of each of N independent randomisations of N points (the points of one randomisation are not independent)"
+        }
+    }
+}
+
+/// Samples a warp on the GPU and runs the suite on them (and the sweep, for 1D warps):
+/// independent samples as they are; a dependent sampler through one point of each of n
+/// independent randomisations, for which chi-square and KS hold; the grid by total
+/// variation.
 pub fn check_warp(
     gpu: &Gpu,
     warp: &Warp,
@@ -69,12 +91,31 @@ pub fn check_warp(
     seed: u32,
     alpha: f64,
 ) -> anyhow::Result<Report> {
-    let pipeline = SamplePipeline::new(gpu, warp, sampler)?;
+    let dims = warp.canonical_dims();
+    let draw = if sampler.is_independent() || sampler.is_deterministic() {
+        Draw::PointSet
+    } else {
+        Draw::OnePerRandomisation
+    };
+    let pipeline = SamplePipeline::drawing(gpu, warp, sampler, draw)?;
     let samples = pipeline.generate(gpu, Batch::whole(n, seed))?;
-    let cpu = CpuSampler::new(sampler, SamplerConfig::new(seed, n as u64, warp.canonical_dims()));
-    let xi: Vec<[f32; 3]> = (0..n as u64).map(|i| cpu.point(i, warp.canonical_dims())).collect();
+    let cpu = CpuSampler::new(sampler, SamplerConfig::new(seed, n as u64, dims));
+    let xi: Vec<[f32; 3]> = match draw {
+        Draw::PointSet => (0..n as u64).map(|i| cpu.point(i, dims)).collect(),
+        Draw::OnePerRandomisation => (0..n as u64).map(|i| cpu.pick(i, dims)).collect(),
+    };
     let table = warp.table().unwrap_or_default();
-    Ok(evaluate(warp, &table, &samples, &xi, &|p| mirror::pdf(warp, &table, p), alpha))
+    let independent = !sampler.is_deterministic();
+    let mut report =
+        evaluate(warp, &table, &samples, &xi, &|p| mirror::pdf(warp, &table, p), alpha, independent);
+    if !independent && report.total_variation > GRID_TOTAL_VARIATION {
+        report.problems.push(format!(
+            "the cell frequencies are {:.2}% from the pdf in total variation (at most {:.0}% for a grid)",
+            100.0 * report.total_variation,
+            100.0 * GRID_TOTAL_VARIATION
+        ));
+    }
+    Ok(report)
 }
 
 /// Sweeps every 1D warp inside `warp` through all 2^24 canonical values, adding what fails

@@ -587,6 +587,8 @@ fn check(args: CheckArgs) -> anyhow::Result<ExitCode> {
         args.sampler.name(),
         args.seed
     );
+    println!("tests: {}", warpscope::check::what_is_tested(args.sampler));
+    println!("worst ulps: each 1D warp's f32 sample at every xi = k 2^-24 against its inverse CDF in f64");
     println!("{}", table_header());
     let rows =
         run_suite(&gpu, default_cases(), args.sampler, n, args.seed, |row| println!("{}", table_row(row)))?;

@@ -10,6 +10,7 @@ use warpscope::sampling::Sampler;
 use warpscope::sampling::sampler::CpuSampler;
 use warpscope::sampling::{SamplerConfig, rng::rng_xi};
 use warpscope::stats::chi2::sidak;
+use warpscope::stats::ks::kolmogorov_smirnov;
 use warpscope::stats::suite::{ALPHA, Report, evaluate};
 use warpscope::warp::{Warp, mirror};
 
@@ -70,7 +71,7 @@ fn judge(warp: &Warp, n: u64, sample: impl Fn(f32) -> f32, pdf_scale: f64) -> Re
     let table = warp.table().unwrap_or_default();
     let xi: Vec<[f32; 3]> = (0..n).map(|i| [rng_xi(i, 0, 99), 0.0, 0.0]).collect();
     let samples: Vec<[f32; 4]> = xi.iter().map(|u| [sample(u[0]), u[0], 0.0, 1.0]).collect();
-    evaluate(warp, &table, &samples, &xi, &|p| pdf_scale * mirror::pdf(warp, &table, p), ALPHA)
+    evaluate(warp, &table, &samples, &xi, &|p| pdf_scale * mirror::pdf(warp, &table, p), ALPHA, true)
 }
 
 const MODEST_N: u64 = 20_000;
@@ -143,22 +144,87 @@ fn nan_samples_fail_immediately() {
     assert!(report.problems.iter().any(|p| p.contains("NaN")), "{:?}", report.problems);
 }
 
-/// Chi-square at 0.01 rejects a correct warp about 1% of the time: over 200 seeds the
-/// rejections must stay within a binomial 5-sigma band of 2.
+/// For a correct warp the p-values over seeds are uniform: a KS test of the 400
+/// chi-square p-values and of the 400 KS p-values against U(0, 1) does not reject at 0.01,
+/// and chi-square at 0.01 rejects within a binomial 5-sigma band of 4.
 #[test]
-fn false_rejection_rate_matches_the_significance() {
+fn p_values_of_a_correct_warp_are_uniform() {
     let warp = Warp::Cosine;
     let table = Vec::new();
     let n = 2000u64;
-    let mut rejected = 0;
-    for seed in 0..200 {
+    let (mut chi2, mut ks) = (Vec::new(), Vec::new());
+    for seed in 0..400 {
         let cpu = CpuSampler::new(Sampler::Independent, SamplerConfig::new(seed, n, 1));
         let xi: Vec<[f32; 3]> = (0..n).map(|i| cpu.point(i, 1)).collect();
         let samples: Vec<[f32; 4]> = xi.iter().map(|u| mirror::sample(&warp, &table, *u)).collect();
-        let report = evaluate(&warp, &table, &samples, &xi, &|p| mirror::pdf(&warp, &table, p), 0.01);
-        if report.chi2.p_value < 0.01 {
-            rejected += 1;
-        }
+        let report = evaluate(&warp, &table, &samples, &xi, &|p| mirror::pdf(&warp, &table, p), 0.01, true);
+        chi2.push(report.chi2.p_value);
+        ks.push(report.ks.expect("a 1D warp has KS").p_value);
     }
-    assert!(rejected <= 9, "{rejected} of 200 correct runs rejected at 0.01");
+    let rejected = chi2.iter().filter(|p| **p < 0.01).count();
+    assert!(rejected <= 14, "{rejected} of 400 correct runs rejected at 0.01");
+    for (name, mut p) in [("chi-square", chi2), ("KS", ks)] {
+        let uniform = kolmogorov_smirnov(&mut p, |x| x.clamp(0.0, 1.0));
+        assert!(uniform.p_value > 0.01, "{name} p-values are not uniform: KS p = {}", uniform.p_value);
+    }
+}
+
+/// The uniformity test has power: p-values of a slightly wrong rate pile up near 0.
+#[test]
+fn p_values_of_a_wrong_warp_are_not_uniform() {
+    let warp = Warp::Exponential { lambda: 1.0 };
+    let wrong = Warp::Exponential { lambda: 1.05 };
+    let table = Vec::new();
+    let n = 2000u64;
+    let mut p: Vec<f64> = (0..100)
+        .map(|seed| {
+            let cpu = CpuSampler::new(Sampler::Independent, SamplerConfig::new(seed, n, 1));
+            let xi: Vec<[f32; 3]> = (0..n).map(|i| cpu.point(i, 1)).collect();
+            let samples: Vec<[f32; 4]> = xi.iter().map(|u| mirror::sample(&wrong, &table, *u)).collect();
+            evaluate(&warp, &table, &samples, &xi, &|q| mirror::pdf(&warp, &table, q), 0.01, true)
+                .ks
+                .unwrap()
+                .p_value
+        })
+        .collect();
+    assert!(kolmogorov_smirnov(&mut p, |x| x.clamp(0.0, 1.0)).p_value < 0.01);
+}
+
+/// Chi-square assumes independent samples. The points of one scrambled Sobol set are too
+/// even for it (its p-values pile up near 1), while one point from each of N independent
+/// randomisations is an independent sample: over 100 seeds its chi-square p-values are
+/// uniform (KS at 0.01), which is what `check` tests for dependent samplers.
+#[test]
+fn dependent_points_are_tested_one_per_randomisation() {
+    use warpscope::gpu::compose::Draw;
+    use warpscope::gpu::sampling::{Batch, SamplePipeline};
+    let Some(gpu) = gpu() else { return };
+    let warp = Warp::Cosine;
+    let table = Vec::new();
+    let n = 4096;
+    let p_values = |draw: Draw| -> Vec<f64> {
+        let pipeline = SamplePipeline::drawing(&gpu, &warp, Sampler::Sobol, draw).expect("pipeline");
+        (0..100)
+            .map(|seed| {
+                let samples = pipeline.generate(&gpu, Batch::whole(n, seed)).expect("samples");
+                let xi: Vec<[f32; 3]> = samples.iter().map(|s| [s[1], 0.0, 0.0]).collect();
+                evaluate(&warp, &table, &samples, &xi, &|p| mirror::pdf(&warp, &table, p), ALPHA, true)
+                    .chi2
+                    .p_value
+            })
+            .collect()
+    };
+    let mut picked = p_values(Draw::OnePerRandomisation);
+    let uniform = kolmogorov_smirnov(&mut picked, |x| x.clamp(0.0, 1.0));
+    assert!(
+        uniform.p_value > 0.01,
+        "picked points: chi-square p-values not uniform (KS p = {})",
+        uniform.p_value
+    );
+    let mut one_set = p_values(Draw::PointSet);
+    let median = {
+        one_set.sort_by(f64::total_cmp);
+        one_set[50]
+    };
+    assert!(median > 0.99, "one Sobol set: median chi-square p = {median}, not piled up near 1");
 }

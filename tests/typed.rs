@@ -204,6 +204,22 @@ fn typed_integrands_converge_within_four_sigma() {
         );
         assert_eq!(r.diagnostics.nonfinite_weights, 0);
     }
+    // An integrand with a loop of its own: llvmpipe stops all loops of an invocation after
+    // 65535 iterations together, which 1024 points of 200 iterations each would pass; every
+    // point is summed and the estimate stays within 4 sigma.
+    let looped = TypedIntegrand::new(
+        "fn f(x: f32) -> f32 { var s = 0.0; for (var i = 0; i < 200; i++) { s += x; } return s / 200.0; }",
+        0.0,
+        1.0,
+        Some(0.5),
+    )
+    .unwrap();
+    let method =
+        Method::new(Integrand::Typed(Arc::new(looped)), Estimator::Uniform, None, Sampler::Independent, 1.0)
+            .unwrap();
+    let r = integrate(&method, 1 << 20);
+    assert_eq!(r.samples, 1 << 20);
+    assert!((r.estimate - 0.5).abs() < 4.0 * r.standard_error, "{} +- {}", r.estimate, r.standard_error);
     // A wrong stated value is questioned.
     let wrong = TypedIntegrand::new("fn f(x: f32) -> f32 { return x; }", 0.0, 1.0, Some(1.0)).unwrap();
     assert!(wrong.reference_note().contains("is the stated value right?"), "{}", wrong.reference_note());

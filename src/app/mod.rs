@@ -530,7 +530,12 @@ fn integration_panels(scene: &Scene, integrations: &[LiveIntegration]) -> Vec<Pa
     }
     vec![
         Panel::Lines(LineChart {
-            title: "estimate and 95% interval, live".into(),
+            title: format!(
+                "estimate, 95% interval: {}",
+                crate::integrate::estimate::interval_note(
+                    integrations.iter().map(|li| li.integrator.acc.model)
+                )
+            ),
             x_label: "N".into(),
             y_label: "estimate".into(),
             log_x: true,

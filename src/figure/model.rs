@@ -296,7 +296,9 @@ impl Figure {
         let warp = &scene.warp;
         let table = warp.table().unwrap_or_default();
         let xi = canonical_points(scene.sampler, scene.seed, samples.len() as u64, warp.canonical_dims());
-        let report = evaluate(warp, &table, samples, &xi, &|p| mirror::pdf(warp, &table, p), 0.01);
+        let independent = scene.sampler.is_independent();
+        let report =
+            evaluate(warp, &table, samples, &xi, &|p| mirror::pdf(warp, &table, p), 0.01, independent);
         let xs: Vec<f64> = samples.iter().map(|s| s[0] as f64).collect();
         let domain = warp.domain();
         let mut panels = Vec::new();
@@ -407,6 +409,8 @@ impl Figure {
         }
         let chi2 = if let Some(f) = &report.chi2.failure {
             format!("chi-square: {f}")
+        } else if !independent {
+            format!("chi-square not applied: {} points are not independent", scene.sampler.name())
         } else {
             format!("chi-square p = {:.3} ({} dof)", report.chi2.p_value, report.chi2.dof)
         };

@@ -72,12 +72,51 @@ pub fn canonical_point_fn(sampler: Sampler, dims: u32) -> String {
     )
 }
 
+/// The generated `canonical_point(index, cfg)` that draws sample `index` as one point,
+/// chosen at random, of its own independent randomisation of the sampler's cfg.count
+/// points: samples that are independent whatever the sampler, each distributed as a point
+/// of the sampler is. Mirrored by `CpuSampler::pick`.
+pub fn picked_point_fn(sampler: Sampler, dims: u32) -> String {
+    let f = sampler.wgsl_fn();
+    let coord = |d: u32| {
+        if d < dims { format!("{f}(point, {d}u, cfg)") } else { "0.0".into() }
+    };
+    format!(
+        "fn canonical_point(index: vec2<u32>, base: SamplerConfig) -> vec3<f32> {{\n    \
+         var cfg = base;\n    cfg.seed = replicate_seed(base.seed, index.x, 0xffffffffu);\n    \
+         let point = vec2<u32>(hash_u32(index, 0x5049434bu, base.seed) % base.count, 0u);\n    \
+         return vec3<f32>({}, {}, {});\n}}\n",
+        coord(0),
+        coord(1),
+        coord(2)
+    )
+}
+
+/// How a sampling kernel draws its points.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Draw {
+    /// Points 0..N of one randomisation of the sampler.
+    PointSet,
+    /// Sample i is one point of randomisation i (independent samples, for the tests
+    /// built for them).
+    OnePerRandomisation,
+}
+
 /// Full source of the sampling kernel for a warp and sampler.
 pub fn sample_kernel_source(warp: &Warp, sampler: Sampler) -> Result<String, GpuError> {
+    sample_kernel_source_drawing(warp, sampler, Draw::PointSet)
+}
+
+/// As [`sample_kernel_source`], drawing as `draw` says.
+pub fn sample_kernel_source_drawing(warp: &Warp, sampler: Sampler, draw: Draw) -> Result<String, GpuError> {
+    let points = match draw {
+        Draw::PointSet => canonical_point_fn(sampler, warp.canonical_dims()),
+        Draw::OnePerRandomisation => picked_point_fn(sampler, warp.canonical_dims()),
+    };
     Ok(format!(
         "{}\n// ---- generated for this scene ----\n{}\n{}",
         resolve_imports("sample")?,
-        canonical_point_fn(sampler, warp.canonical_dims()),
+        points,
         warp.wgsl_warp_fn()
     ))
 }
@@ -150,6 +189,16 @@ pub fn warp_kernel_layout(gpu: &Gpu) -> wgpu::PipelineLayout {
 /// A warp kernel's compute pipeline (entry `main`, the shared layout), from WGSL that
 /// naga has validated.
 pub fn warp_kernel_pipeline(gpu: &Gpu, label: &str, source: &str) -> Result<wgpu::ComputePipeline, GpuError> {
+    warp_kernel_pipeline_with(gpu, label, source, &[])
+}
+
+/// As [`warp_kernel_pipeline`], setting the kernel's pipeline-overridable constants.
+pub fn warp_kernel_pipeline_with(
+    gpu: &Gpu,
+    label: &str,
+    source: &str,
+    constants: &[(&str, f64)],
+) -> Result<wgpu::ComputePipeline, GpuError> {
     let module = create_shader_module(gpu, label, source)?;
     let layout = warp_kernel_layout(gpu);
     gpu.checked(|| {
@@ -158,7 +207,7 @@ pub fn warp_kernel_pipeline(gpu: &Gpu, label: &str, source: &str) -> Result<wgpu
             layout: Some(&layout),
             module: &module,
             entry_point: Some("main"),
-            compilation_options: Default::default(),
+            compilation_options: wgpu::PipelineCompilationOptions { constants, ..Default::default() },
             cache: None,
         })
     })

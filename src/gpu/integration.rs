@@ -2,7 +2,7 @@
 //! submitted without waiting, their workgroup partials read back asynchronously and merged
 //! on the CPU in f64, so a frame can add a batch without stalling.
 
-use super::compose::{resolve_imports, warp_kernel_pipeline};
+use super::compose::{resolve_imports, warp_kernel_pipeline_with};
 use super::readback::PendingMap;
 use super::sampling::table_buffer;
 use super::{Gpu, GpuError};
@@ -33,8 +33,13 @@ struct IntegrateParams {
 const _: () = assert!(std::mem::size_of::<IntegrateParams>() == 96);
 
 pub const WORKGROUP_SIZE: u32 = 64;
+/// Points an invocation sums, unless the integrand has loops of its own.
 pub const SAMPLES_PER_INVOCATION: u32 = 1024;
-pub const SAMPLES_PER_WORKGROUP: u64 = (WORKGROUP_SIZE * SAMPLES_PER_INVOCATION) as u64;
+/// llvmpipe stops every loop of an invocation, silently, once all of them together have
+/// run 65535 iterations: an integrand with loops (a typed one, each evaluation guarded at
+/// 32768 iterations) takes one point an invocation, so no sum is cut short. Every partial
+/// also counts the points it summed, and a batch that comes back short is an error.
+pub const SAMPLES_PER_INVOCATION_WITH_LOOPS: u32 = 1;
 /// Replicates a replicated estimator runs unless told otherwise.
 pub const DEFAULT_REPLICATES: u32 = 16;
 /// The most replicates one integration may run.
@@ -66,6 +71,8 @@ pub enum Summation {
 pub struct IntegrationPipeline {
     pub method: Method,
     pub summation: Summation,
+    /// Points each invocation sums.
+    pub samples_per_invocation: u32,
     /// The total mass of the pdf the estimator divides by (pdf_scale included), computed
     /// once: 1 for a normalised density, None without one.
     pub pdf_mass: Option<f64>,
@@ -79,6 +86,11 @@ pub struct IntegrationPipeline {
 }
 
 impl IntegrationPipeline {
+    /// Points a workgroup sums.
+    pub fn samples_per_workgroup(&self) -> u64 {
+        (WORKGROUP_SIZE * self.samples_per_invocation) as u64
+    }
+
     pub fn new(gpu: &Gpu, method: &Method) -> Result<IntegrationPipeline, GpuError> {
         Self::with_summation(gpu, method, Summation::Compensated)
     }
@@ -91,7 +103,13 @@ impl IntegrationPipeline {
     ) -> Result<IntegrationPipeline, GpuError> {
         let source = integrate_kernel_source(method)?;
         let label = format!("integrate {}", method.label());
-        let pipeline = warp_kernel_pipeline(gpu, &label, &source)?;
+        let samples_per_invocation = if method.integrand.has_loops() {
+            SAMPLES_PER_INVOCATION_WITH_LOOPS
+        } else {
+            SAMPLES_PER_INVOCATION
+        };
+        let constants = [("SAMPLES_PER_INVOCATION", samples_per_invocation as f64)];
+        let pipeline = warp_kernel_pipeline_with(gpu, &label, &source, &constants)?;
         let params = gpu.device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("integrate params"),
             size: std::mem::size_of::<IntegrateParams>() as u64,
@@ -107,6 +125,7 @@ impl IntegrationPipeline {
         Ok(IntegrationPipeline {
             method: method.clone(),
             summation,
+            samples_per_invocation,
             pdf_mass,
             shift_hint: Default::default(),
             pipeline,
@@ -122,6 +141,8 @@ struct InFlight {
     _partials: wgpu::Buffer,
     staging: PendingMap,
     groups: u32,
+    /// Points the batch holds.
+    count: u32,
     shift: f64,
 }
 
@@ -275,7 +296,7 @@ impl Integrator {
         };
         // Enough workgroups for the points, rounded up so the stride is a multiple of R.
         let groups_per_replicate_step = r / gcd(r, WORKGROUP_SIZE);
-        let groups = (count as u64).div_ceil(SAMPLES_PER_WORKGROUP).max(1) as u32;
+        let groups = (count as u64).div_ceil(p.samples_per_workgroup()).max(1) as u32;
         let groups = groups.div_ceil(groups_per_replicate_step) * groups_per_replicate_step;
         let size = partial_count(groups) * std::mem::size_of::<Partial>() as u64;
         let shift = params.shift as f64;
@@ -311,7 +332,7 @@ impl Integrator {
             }
             encoder.copy_buffer_to_buffer(&partials, 0, &staging, 0, size);
             gpu.queue.submit([encoder.finish()]);
-            InFlight { _partials: partials, staging: PendingMap::start(&staging), groups, shift }
+            InFlight { _partials: partials, staging: PendingMap::start(&staging), groups, count, shift }
         })?;
         self.in_flight.push_back(batch);
         Ok(())
@@ -322,9 +343,13 @@ impl Integrator {
     pub fn submit(&mut self, gpu: &Gpu, count: u64) -> Result<u64, GpuError> {
         let r = self.plan.replicates.max(1);
         let step = r / gcd(r, WORKGROUP_SIZE);
-        let max_groups = gpu.limits.max_compute_workgroups_per_dimension / step * step;
+        // Workgroups a dispatch may have, and that its partials' buffer can bind.
+        let by_binding = gpu.limits.max_storage_buffer_binding_size
+            / (std::mem::size_of::<Partial>() as u64 * WORKGROUP_SIZE as u64);
+        let max_groups =
+            (gpu.limits.max_compute_workgroups_per_dimension as u64).min(by_binding) as u32 / step * step;
         let r = r as u64;
-        let max = (max_groups as u64 * SAMPLES_PER_WORKGROUP).min(u32::MAX as u64) / r * r;
+        let max = (max_groups as u64 * self.pipeline.samples_per_workgroup()).min(u32::MAX as u64) / r * r;
         let mut count = count.max(r).min(self.remaining()).min(max);
         if count < self.remaining() {
             count -= count % r;
@@ -347,6 +372,13 @@ impl Integrator {
     fn merge_front(&mut self, gpu: &Gpu) -> Result<(), GpuError> {
         let Some(front) = self.in_flight.pop_front() else { return Ok(()) };
         let partials = Self::wait_read(gpu, &front)?;
+        let summed: u64 = partials.iter().map(|p| p.count as u64).sum();
+        if summed != front.count as u64 {
+            return Err(GpuError::Validation(format!(
+                "the GPU summed {summed} of the batch's {} points: the driver cut the kernel's loops short",
+                front.count
+            )));
+        }
         self.acc.add_batch(&partials, front.shift);
         // Re-centre on the running estimate for the batches still to come.
         if self.acc.estimate().is_finite() {

@@ -1,7 +1,7 @@
 //! The sampling kernel: canonical points from a sampler, warped, written as (x, y, z, pdf)
 //! per sample into a storage buffer. Many samples per invocation, no per-sample readback.
 
-use super::compose::{sample_kernel_source, warp_kernel_pipeline};
+use super::compose::{Draw, sample_kernel_source_drawing, warp_kernel_pipeline};
 use super::readback::read_buffer;
 use super::{Gpu, GpuError};
 use crate::sampling::{Sampler, SamplerConfig};
@@ -93,7 +93,12 @@ pub fn table_buffer(gpu: &Gpu, warp: &Warp) -> (wgpu::Buffer, u32) {
 
 impl SamplePipeline {
     pub fn new(gpu: &Gpu, warp: &Warp, sampler: Sampler) -> Result<SamplePipeline, GpuError> {
-        let source = sample_kernel_source(warp, sampler)?;
+        Self::drawing(gpu, warp, sampler, Draw::PointSet)
+    }
+
+    /// As [`SamplePipeline::new`], drawing as `draw` says.
+    pub fn drawing(gpu: &Gpu, warp: &Warp, sampler: Sampler, draw: Draw) -> Result<SamplePipeline, GpuError> {
+        let source = sample_kernel_source_drawing(warp, sampler, draw)?;
         let label = format!("sample {} / {}", warp.name(), sampler.name());
         let pipeline = warp_kernel_pipeline(gpu, &label, &source)?;
         let params = gpu.device.create_buffer(&wgpu::BufferDescriptor {

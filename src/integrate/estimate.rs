@@ -85,6 +85,22 @@ impl ErrorModel {
     }
 }
 
+/// How the 95% intervals of a set of methods are formed, in a few words for a chart title.
+pub fn interval_note(models: impl IntoIterator<Item = ErrorModel>) -> String {
+    let mut parts: Vec<String> = Vec::new();
+    for model in models {
+        let part = match model {
+            ErrorModel::Independent => "s/sqrt(N)".to_string(),
+            ErrorModel::Replicates { replicates } => format!("t over {replicates} replicates"),
+            ErrorModel::Deterministic => "none on grids".to_string(),
+        };
+        if !parts.contains(&part) {
+            parts.push(part);
+        }
+    }
+    parts.join("; ")
+}
+
 /// The two-sided 95% quantile of Student's t with `dof` degrees of freedom (1.96 as dof
 /// grows): P(|T| <= t) = 1 - I_x(dof/2, 1/2) with x = dof / (dof + t^2).
 pub fn student_t_95(dof: u32) -> f64 {

@@ -226,6 +226,11 @@ impl Integrand {
         )
     }
 
+    /// Whether evaluating f runs loops (a typed integrand's own).
+    pub fn has_loops(&self) -> bool {
+        matches!(self, Integrand::Typed(t) if t.f.has_loops())
+    }
+
     /// f at a point (f64 mirror of the shader; cubes take p[..dim], the hemisphere p[..3]).
     pub fn eval(&self, p: &[f64]) -> f64 {
         let x = p[0];

@@ -226,7 +226,10 @@ impl CpuSampler {
 
     /// Integer bits of the Owen-scrambled Sobol point (top 24 become xi).
     pub fn sobol_bits(&self, index: u32, dim: u32) -> u32 {
-        let seed = self.cfg.seed;
+        self.sobol_bits_with(self.cfg.seed, index, dim)
+    }
+
+    fn sobol_bits_with(&self, seed: u32, index: u32, dim: u32) -> u32 {
         let shuffled = nested_uniform_scramble(index, hash_u32([0x50, 0], 0xffff_ffff, seed));
         let mut x = 0u32;
         let mut i = shuffled;
@@ -242,7 +245,11 @@ impl CpuSampler {
     }
 
     pub fn xi(&self, index: u64, dim: u32) -> f32 {
-        let cfg = &self.cfg;
+        self.xi_with(&self.cfg, index, dim)
+    }
+
+    /// Coordinate `dim` of point `index` of the randomisation `cfg`.
+    fn xi_with(&self, cfg: &SamplerConfig, index: u64, dim: u32) -> f32 {
         let low = index as u32;
         match self.sampler {
             Sampler::Independent => rng_xi(index, dim, cfg.seed),
@@ -265,8 +272,21 @@ impl CpuSampler {
                 ((stratum as f32 + jitter) / cfg.count as f32).min(ONE_MINUS_EPSILON)
             }
             Sampler::Halton => halton(low, dim, cfg.seed),
-            Sampler::Sobol => xi_from_bits(self.sobol_bits(low, dim)),
+            Sampler::Sobol => xi_from_bits(self.sobol_bits_with(cfg.seed, low, dim)),
         }
+    }
+
+    /// Sample `index` drawn as one point, chosen at random, of its own randomisation, as
+    /// `picked_point_fn` in src/gpu/compose.rs.
+    pub fn pick(&self, index: u64, dims: u32) -> [f32; 3] {
+        let base = self.cfg;
+        let cfg = SamplerConfig { seed: replicate_seed(base.seed, index as u32, u32::MAX), ..base };
+        let point = hash_u32(super::rng::split_index(index), 0x5049_434b, base.seed) % base.count;
+        let mut p = [0.0; 3];
+        for (d, slot) in p.iter_mut().enumerate().take(dims as usize) {
+            *slot = self.xi_with(&cfg, point as u64, d as u32);
+        }
+        p
     }
 
     pub fn point(&self, index: u64, dims: u32) -> [f32; 3] {

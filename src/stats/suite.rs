@@ -29,6 +29,8 @@ pub struct Report {
     pub ks: Option<KolmogorovSmirnov>,
     pub round_trip: Option<f64>,
     pub sweep: Option<SweepReport>,
+    /// Whether chi-square and KS decided: they assume independent samples.
+    pub independent: bool,
     /// Why the set failed, in words; empty when it passed.
     pub problems: Vec<String>,
 }
@@ -104,7 +106,8 @@ pub fn invert(warp: &Warp, table: &[f32], s: [f32; 4]) -> Option<[f64; 2]> {
 
 /// Runs the suite on `samples` of `warp`. `pdf` is the density claimed for them (the
 /// mirror's, or a deliberately wrong one in tests), `xi` the canonical points that made
-/// them, `alpha` the per-test significance.
+/// them, `alpha` the per-test significance. Chi-square and KS assume independent samples:
+/// for a dependent point set (`independent` false) they are computed but decide nothing.
 pub fn evaluate(
     warp: &Warp,
     table: &[f32],
@@ -112,6 +115,7 @@ pub fn evaluate(
     xi: &[[f32; 3]],
     pdf: &dyn Fn([f64; 3]) -> f64,
     alpha: f64,
+    independent: bool,
 ) -> Report {
     let domain = warp.domain();
     let n = samples.len();
@@ -145,7 +149,7 @@ pub fn evaluate(
         observed.iter().zip(&expected).map(|(o, e)| (o - e).abs()).sum::<f64>() / (2.0 * n.max(1) as f64);
     if let Some(f) = &chi2.failure {
         problems.push(f.clone());
-    } else if chi2.p_value < alpha {
+    } else if independent && chi2.p_value < alpha {
         problems.push(format!("chi-square rejects the pdf: p = {:.3e} < {alpha:.2e}", chi2.p_value));
     }
 
@@ -155,6 +159,7 @@ pub fn evaluate(
         kolmogorov_smirnov(&mut xs, |x| mirror::cdf(warp, table, x).unwrap_or(f64::NAN))
     });
     if let Some(ks) = &ks
+        && independent
         && ks.p_value < alpha
     {
         problems.push(format!("Kolmogorov-Smirnov rejects the CDF: p = {:.3e} < {alpha:.2e}", ks.p_value));
@@ -168,7 +173,19 @@ pub fn evaluate(
             .push(format!("CDF(sample(xi)) misses xi by {err:.3e} (tolerance {ROUND_TRIP_TOLERANCE:.0e})"));
     }
 
-    Report { n, nonfinite, outside, mass, total_variation, chi2, ks, round_trip, sweep: None, problems }
+    Report {
+        n,
+        nonfinite,
+        outside,
+        mass,
+        total_variation,
+        chi2,
+        ks,
+        round_trip,
+        sweep: None,
+        independent,
+        problems,
+    }
 }
 
 /// Largest |inverse(sample(xi)) - xi| over the samples (angles compared on the circle);

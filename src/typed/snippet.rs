@@ -150,6 +150,11 @@ impl Snippet {
         Ok(Snippet { role, source: source.to_string(), guarded })
     }
 
+    /// Whether the snippet has loops (each guarded).
+    pub fn has_loops(&self) -> bool {
+        self.guarded.contains("if ws_guard_tripped() { break; }")
+    }
+
     /// WGSL to splice into a kernel: the guard, the user's functions with guarded loops,
     /// and `fn <wrapper>(x: f32) -> vec2<f32>` returning (value, 1 if the guard tripped).
     pub fn wgsl(&self, wrapper: &str) -> String {
