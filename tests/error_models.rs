@@ -188,16 +188,21 @@ fn scrambled_sobol_has_no_floor_bias() {
     assert!(mean.abs() < 3e-9, "mean error {mean:e} over 16 seeds: {errors:?}");
 }
 
-/// The convergence chart's Sobol line keeps falling: its RMSE at 2^22 is well below that
-/// at 2^18 (a floor of the bits held both at 3e-8).
+/// The convergence chart's Sobol line keeps falling: the quarter-circle scene's chart,
+/// run to 2^22, has its scrambled Sobol RMSE at 2^22 well below that at 2^18 (a floor of
+/// the bits held both near 3e-8).
 #[test]
 fn the_sobol_convergence_line_keeps_falling() {
     let Some(gpu) = gpu() else { return };
-    let m = method(Integrand::QuarterCircle, Estimator::Uniform, None, Sampler::Sobol);
-    let p = pipeline(&gpu, &m);
+    let scene = warpscope::scene::Scene::builtin("quarter-circle").expect("built-in scene");
+    let mut spec = scene.integration.expect("an integration scene");
+    spec.methods.retain(|m| m.sampler == Sampler::Sobol);
+    spec.samples = 1 << 22;
+    let runs = warpscope::chart::convergence_runs(&gpu, &spec, |_, _| {}).expect("chart runs");
     let rmse = |n: u64| {
-        let sq: f64 = (0..16).map(|seed| run(&gpu, &p, n, seed).absolute_error.powi(2)).sum();
-        (sq / 16.0).sqrt()
+        let at: Vec<f64> = runs.iter().filter(|r| r.samples == n).map(|r| r.absolute_error.powi(2)).collect();
+        assert_eq!(at.len(), spec.seeds as usize, "N = {n}");
+        (at.iter().sum::<f64>() / at.len() as f64).sqrt()
     };
     let (coarse, fine) = (rmse(1 << 18), rmse(1 << 22));
     assert!(fine < coarse / 4.0, "RMSE {coarse:e} at 2^18, {fine:e} at 2^22");

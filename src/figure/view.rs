@@ -276,8 +276,14 @@ fn lines_ui(ui: &mut egui::Ui, rect: Rect, chart: &LineChart, style: &PlotStyle,
     }
     let x_label = chart.x_label.clone();
     let y_label = chart.y_label.clone();
-    Plot::new(("line-chart", index))
-        .width(rect.width())
+    let mut plot = Plot::new(("line-chart", index));
+    if log_x {
+        plot = plot.x_grid_spacer(|input| decades(input, 4.0));
+    }
+    if log_y {
+        plot = plot.y_grid_spacer(|input| decades(input, 8.0));
+    }
+    plot.width(rect.width())
         .height(rect.height())
         .show_background(false)
         .grid_color(style.axis.gamma_multiply(0.35))
@@ -329,6 +335,20 @@ fn lines_ui(ui: &mut egui::Ui, rect: Rect, chart: &LineChart, style: &PlotStyle,
                 }
             }
         });
+}
+
+/// Grid marks of a logarithmic axis (log10 values): whole decades, every k-th of them when
+/// more than `most` would show, so every mark keeps its label in a narrow plot (egui_plot
+/// drops x labels closer than 60 points).
+fn decades(input: egui_plot::GridInput, most: f64) -> Vec<egui_plot::GridMark> {
+    let (lo, hi) = input.bounds;
+    if !(lo.is_finite() && hi.is_finite() && hi > lo) {
+        return Vec::new();
+    }
+    let step = ((hi - lo) / most).ceil().max(1.0);
+    let first = (lo / step).ceil() as i64;
+    let last = (hi / step).floor() as i64;
+    (first..=last).map(|k| egui_plot::GridMark { value: k as f64 * step, step_size: step }).collect()
 }
 
 /// Marks coloured from light (small weight 1/p: where p is high) to dark red (large weight).
