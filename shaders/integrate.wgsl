@@ -1,6 +1,7 @@
 // Progressive integration kernel. Each invocation accumulates many weighted samples
-// v = f(X)/p(X) (Monte Carlo) or quadrature terms in registers, shifted by the running
-// estimate so the sums of squares do not cancel, and writes one partial; the partials are
+// v = f(X)/p(X) (Monte Carlo) or quadrature terms in registers (the values themselves,
+// compensated by two-sum, and their squares shifted by the running estimate so they do not
+// cancel), and writes one partial; the partials are
 // merged in f64 on the CPU (Chan's merge). No workgroup barriers: on a
 // software rasteriser they cost more than the samples.
 // `point_value` is generated per method (src/integrate/method.rs).
@@ -11,7 +12,8 @@
 
 // Kept in sync with `IntegrateParams` in src/gpu/integration.rs.
 struct IntegrateParams {
-    // Replicate 0's sampler; its count is the smaller replicates' floor(N / R).
+    // The sampler's base configuration: each replicate's seed is replicate_seed(seed, r),
+    // its count floor(N / R), one more below `remainder`.
     sampler: SamplerConfig,
     // The first point of this batch within each replicate (64-bit).
     first_index: vec2<u32>,
@@ -20,7 +22,7 @@ struct IntegrateParams {
     count: u32,
     table_len: u32,
     warp: array<vec4<f32>, 2>,
-    // Subtracted from every value before it is summed: the running estimate.
+    // Subtracted from every value before it is squared: the running estimate.
     shift: f32,
     // Quadrature on cubes: nodes per axis; the rule, 0 left / 1 midpoint / 2 trapezoid.
     nodes_per_axis: u32,
@@ -29,7 +31,7 @@ struct IntegrateParams {
     replicates: u32,
     // Replicates below this have one point more than sampler.count.
     remainder: u32,
-    // 1.0 compensates the sums (Kahan), 0.0 sums plainly (tests compare the two). Read
+    // 1.0 compensates the sums (two-sum), 0.0 sums plainly (tests compare the two). Read
     // from a buffer, so no compiler can fold the compensation away (Mesa's does, else).
     compensate: f32,
     // Nodes of a 1D rule (64-bit).
@@ -38,8 +40,8 @@ struct IntegrateParams {
 
 // Kept in sync with `Partial` in src/integrate/estimate.rs.
 struct Partial {
-    // Sum of c (v - shift) with c the quadrature weight (1 for MC), and the Kahan
-    // compensation: the sum is sum - compensation.
+    // Sum of c v with c the quadrature weight (1 for MC), and the sum of its rounding
+    // errors: the sum is sum + compensation.
     sum: f32,
     compensation: f32,
     // Sums of c (v - shift)^2 and c.
@@ -63,6 +65,8 @@ const WORKGROUP_SIZE: u32 = 64u;
 // Set per pipeline: 1 when the integrand has loops of its own, since llvmpipe stops every
 // loop of an invocation once they have run 65535 iterations in all (src/gpu/integration.rs).
 override SAMPLES_PER_INVOCATION: u32 = 1024u;
+// Samples a trip of the inner loop takes: four (an unrolled, masked block), or fewer.
+override LANES: u32 = min(4u, SAMPLES_PER_INVOCATION);
 
 // What one sample contributes: (value v, quadrature weight c, 1/p inside D or 0, flags)
 // with flags bit 0: p = 0 while f != 0.
@@ -153,7 +157,7 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) 
     cfg.count = params.sampler.count + select(0u, 1u, replicate < params.remainder);
     let first = add_u64(params.first_index, gid.x / replicates);
     let point_stride = stride / replicates;
-    // Kahan-compensated sum of c (v - shift); plain sums for the rest.
+    // Compensated (two-sum) sum of c v; plain sums for the rest.
     var sum = 0.0;
     var compensation = 0.0;
     var sum_sq = 0.0;
@@ -169,10 +173,10 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) 
     if gid.x < params.count {
         steps = min(SAMPLES_PER_INVOCATION, (params.count - gid.x - 1u) / stride + 1u);
     }
-    // Four samples per trip (a fixed inner loop the compiler unrolls), the last trip
+    // LANES samples per trip (a fixed inner loop the compiler unrolls), the last trip
     // masked: loop overhead is most of a sample's cost on a software rasteriser.
-    for (var k = 0u; k < steps; k += 4u) {
-        for (var j = 0u; j < 4u; j++) {
+    for (var k = 0u; k < steps; k += LANES) {
+        for (var j = 0u; j < LANES; j++) {
             let valid = k + j < steps;
             let index = add_u64(first, (k + j) * point_stride);
             let p = point_value(index, cfg);
@@ -181,13 +185,20 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) 
             nonfinite += select(0u, 1u, valid && !ok);
             zero_pdf += select(0u, 1u, valid && p.zero_pdf);
             let c = select(0.0, p.weight, ok);
-            let d = select(0.0, p.value - params.shift, ok);
-            // Kahan's step. t - sum - y is 0 in exact arithmetic, and Mesa's optimiser folds
-            // it to 0 (plain summation, bit for bit) unless t passes through a factor it
-            // cannot see: the uniform `compensate`, 1.0 (or 0.0 to sum plainly).
-            let y = c * d - compensation;
+            let v = select(0.0, p.value, ok);
+            // The shifted value is squared, not summed: its rounding stays out of the mean.
+            let d = v - params.shift;
+            // Knuth's two-sum: sum + y = t + e exactly, and the errors e are summed apart,
+            // so (sum, compensation) is the invocation's sum to about u^2 of it. In exact
+            // arithmetic e is 0, and Mesa's optimiser folds it to 0 (plain summation, bit for
+            // bit) unless t and z pass through a factor it cannot see: the uniform
+            // `compensate`, 1.0 (or 0.0 to sum plainly).
+            let y = c * v;
             let t = sum + y;
-            compensation = ((t * params.compensate - sum) - y) * params.compensate;
+            let t_seen = t * params.compensate;
+            let z = (t_seen - sum) * params.compensate;
+            let e = (sum - (t_seen - z)) + (y - z);
+            compensation += e * params.compensate;
             sum = t;
             sum_sq += c * d * d;
             weight += c;

@@ -45,13 +45,16 @@ fn sample_grid(index: vec2<u32>, dim: u32, cfg: SamplerConfig) -> f32 {
 }
 
 // One jittered point in each of the k^d strata; the N - k^d points past them are
-// independent and uniform, so the mean of all N stays unbiased for every N.
+// independent and uniform, so the mean of all N stays unbiased for every N. The strata are
+// visited in an order hashed from the seed, so the first m points are m strata drawn at
+// random: a run stopped early is unbiased too.
 fn sample_stratified(index: vec2<u32>, dim: u32, cfg: SamplerConfig) -> f32 {
     let jitter = rng_xi(index, dim, cfg.seed);
     if index.y != 0u || index.x >= cfg.strata {
         return jitter;
     }
-    let cell = grid_cell(index.x, dim, cfg);
+    let stratum = permute(index.x, cfg.strata, hash_u32(vec2<u32>(0x53545241u, 0u), 0u, cfg.seed));
+    let cell = grid_cell(stratum, dim, cfg);
     return min((f32(cell) + jitter) / f32(cfg.cells_per_axis), ONE_MINUS_EPSILON);
 }
 

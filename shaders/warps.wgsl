@@ -167,8 +167,9 @@ fn disk_pdf(x: vec2<f32>) -> f32 {
 }
 
 // ---- 3D: sphere and hemispheres (z up) ----
-// sin(theta) = sqrt(1 - z^2) as sqrt((1 - z)(1 + z)): both factors are exact for canonical
-// xi, so it is rounded once; 1 - z * z cancels near the poles (the stability ladder).
+// sin(theta) = sqrt(1 - z^2) as sqrt((1 - z)(1 + z)): for the sphere both factors are exact
+// for canonical xi (2 xi and 2 - 2 xi), for the hemisphere 1 + z = 2 - xi rounds once;
+// 1 - z * z cancels near the poles (the stability ladder).
 fn sphere_sample(u: vec2<f32>) -> vec3<f32> {
     let z = 1.0 - 2.0 * u.x;
     let r = sqrt(max(0.0, (1.0 - z) * (1.0 + z)));

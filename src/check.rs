@@ -61,17 +61,25 @@ pub fn test_count(cases: &[Case]) -> usize {
     cases.iter().map(|c| if c.warp.is_1d() && !matches!(c.warp, Warp::Discrete { .. }) { 2 } else { 1 }).sum()
 }
 
-/// Largest total variation distance between the cell frequencies of deterministic (grid)
-/// points and the pdf's cell masses that `check` accepts: a lattice of L lines against at
-/// most 32 cells an axis puts k or k + 1 lines in a cell, about 32 / (2L): 1.6% at 2^20.
-pub const GRID_TOTAL_VARIATION: f64 = 0.02;
+/// Largest total variation distance between the cell frequencies of grid points and the
+/// pdf's cell masses that `check` accepts. A lattice of L lines an axis against C chart
+/// cells an axis puts floor or ceil of L / C lines in a cell, so a cell's share is off by up
+/// to C / L of itself on each axis: the distance is at most about the sum over the axes of
+/// C / 2L (1.6% for 32 cells against 1024 lines), and at least 2% is allowed.
+pub fn grid_total_variation(warp: &Warp, n: u32) -> f64 {
+    let dims = warp.canonical_dims();
+    let lines = crate::sampling::sampler::cells_per_axis(n as u64, dims) as f64;
+    let (nx, ny) = crate::stats::suite::cells_per_axis(warp, n as usize);
+    let per_axis = |cells: usize| if cells > 1 { cells as f64 / (2.0 * lines) } else { 0.0 };
+    (per_axis(nx) + if dims > 1 { per_axis(ny) } else { 0.0 }).max(0.02)
+}
 
 /// What the suite tests for a sampler, in words.
 pub fn what_is_tested(sampler: Sampler) -> &'static str {
     match sampler {
         Sampler::Independent => "chi-square and KS on N independent samples",
         Sampler::Grid => {
-            "deterministic points: chi-square and KS do not apply; the cell frequencies' total variation from the pdf must stay below 2%"
+            "deterministic points: chi-square and KS do not apply; the cell frequencies must stay within the lattice's total variation from the pdf (2% at 2^20 points)"
         }
         _ => {
             "chi-square and KS on one point, chosen at random, of each of N independent randomisations of N points (the points of one randomisation are not independent)"
@@ -108,11 +116,12 @@ pub fn check_warp(
     let independent = !sampler.is_deterministic();
     let mut report =
         evaluate(warp, &table, &samples, &xi, &|p| mirror::pdf(warp, &table, p), alpha, independent);
-    if !independent && report.total_variation > GRID_TOTAL_VARIATION {
+    let tolerance = grid_total_variation(warp, n);
+    if !independent && report.total_variation > tolerance {
         report.problems.push(format!(
-            "the cell frequencies are {:.2}% from the pdf in total variation (at most {:.0}% for a grid)",
+            "the cell frequencies are {:.2}% from the pdf in total variation (at most {:.2}% for this grid)",
             100.0 * report.total_variation,
-            100.0 * GRID_TOTAL_VARIATION
+            100.0 * tolerance
         ));
     }
     Ok(report)

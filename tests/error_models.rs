@@ -208,10 +208,9 @@ fn the_sobol_convergence_line_keeps_falling() {
     assert!(fine < coarse / 4.0, "RMSE {coarse:e} at 2^18, {fine:e} at 2^22");
 }
 
-/// The estimate a run would give, formed on the CPU from the mirrors in f64: replicate r
-/// takes points 0..n_r of its own randomisation, the estimate is the mean of their means.
-fn cpu_estimate(m: &Method, n: u64, seed: u32) -> f64 {
-    let plan = Plan::new(m, n, DEFAULT_REPLICATES);
+/// Each replicate's estimate a run would give, formed on the CPU from the mirrors in f64:
+/// replicate r takes points 0..n_r of its own randomisation.
+fn cpu_replicate_means(m: &Method, plan: &Plan, seed: u32) -> Vec<f64> {
     let r = plan.replicates as u64;
     let dims = m.dims();
     let base = SamplerConfig::new(seed, plan.total / r, dims);
@@ -220,10 +219,10 @@ fn cpu_estimate(m: &Method, n: u64, seed: u32) -> f64 {
     for rep in 0..r {
         let count = plan.total / r + u64::from(rep < plan.total % r);
         let cpu = CpuSampler::new(m.sampler, base.replicate(rep as u32, r as u32, count));
-        let mut sum = 0.0;
+        let mut sum = warpscope::integrate::estimate::CompensatedSum::default();
         for i in 0..count {
             let xi: Vec<f32> = (0..dims).map(|d| cpu.xi(i, d)).collect();
-            sum += match (&m.pdf, m.integrand.domain()) {
+            sum.add(match (&m.pdf, m.integrand.domain()) {
                 (None, IntegrationDomain::Cube { .. }) => {
                     m.integrand.eval(&xi.iter().map(|&x| x as f64).collect::<Vec<_>>())
                 }
@@ -233,20 +232,40 @@ fn cpu_estimate(m: &Method, n: u64, seed: u32) -> f64 {
                     if s[3] > 0.0 { f / s[3] as f64 } else { 0.0 }
                 }
                 _ => unreachable!("every method here samples a pdf or a cube"),
-            };
+            });
         }
-        means.push(sum / count as f64);
+        means.push(sum.value() / count as f64);
     }
-    means.iter().sum::<f64>() / means.len() as f64
+    means
 }
 
-/// The GPU's replicated estimate equals the same sums formed on the CPU, for every sampler,
-/// with 1024 points an invocation in 8 dimensions (a driver that capped the loop iterations
-/// of the kernel's loop nest would silently cut the scrambled Halton digits short here).
+/// The GPU's estimate, replicate by replicate, equals the same sums formed on the CPU, for
+/// every sampler: with 1024 points an invocation in 8 dimensions (a driver that capped the
+/// loop iterations of the kernel's loop nest would silently cut the scrambled Halton digits
+/// short here), in batches of about a thousand points (later batches start inside every
+/// replicate, the last one short), and with 10 and 1000 replicates (whose workgroup counts
+/// are rounded up so each invocation stays in one replicate).
 #[test]
 fn gpu_estimates_equal_the_cpu_mirror_for_every_sampler() {
     let Some(gpu) = gpu() else { return };
     let n = (1 << 16) + 5;
+    let check = |m: &Method, replicates: u32, batch: u64| {
+        let p = pipeline(&gpu, m);
+        let plan = Plan::new(m, n, replicates);
+        let r = integrate_planned(&gpu, &p, plan.clone(), 4, batch, |_, _| {}).expect("integration runs");
+        let cpu = cpu_replicate_means(m, &plan, 4);
+        let gpu_means =
+            if r.replicate_estimates.is_empty() { vec![r.estimate] } else { r.replicate_estimates };
+        assert_eq!(gpu_means.len(), cpu.len(), "{}", m.label());
+        for (i, (g, c)) in gpu_means.iter().zip(&cpu).enumerate() {
+            assert!(
+                (g - c).abs() < 2e-6 * c.abs().max(1e-3),
+                "{} / {}, R = {replicates}, batch {batch}: replicate {i}: GPU {g} CPU {c}",
+                m.integrand.name(),
+                m.label()
+            );
+        }
+    };
     for sampler in Sampler::ALL {
         for m in [
             method(Integrand::ProductCos { dim: 8 }, Estimator::Uniform, None, sampler),
@@ -259,14 +278,11 @@ fn gpu_estimates_equal_the_cpu_mirror_for_every_sampler() {
                 sampler,
             ),
         ] {
-            let gpu_estimate = run(&gpu, &pipeline(&gpu, &m), n, 4).estimate;
-            let cpu = cpu_estimate(&m, n, 4);
-            assert!(
-                (gpu_estimate - cpu).abs() < 2e-6 * cpu.abs(),
-                "{} / {}: GPU {gpu_estimate} CPU {cpu}",
-                m.integrand.name(),
-                m.label()
-            );
+            check(&m, DEFAULT_REPLICATES, 1 << 22);
         }
+        let m = method(Integrand::QuarterCircle, Estimator::Uniform, None, sampler);
+        check(&m, DEFAULT_REPLICATES, 1000);
+        check(&m, 10, 1000);
+        check(&m, 1000, 3000);
     }
 }

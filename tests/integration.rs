@@ -166,8 +166,8 @@ fn a_regular_grid_aliases_on_the_high_frequency_sine() {
 
 /// Compensated summation survives the driver and is what keeps sums of billions of f32
 /// values exact; the same kernel summing plainly is measurably worse. (Mesa's optimiser
-/// folds Kahan's (t - sum) - y to 0 unless t passes through a factor it cannot see; before
-/// that the two sums were equal bit for bit.)
+/// folds the rounding error of two-sum, like Kahan's (t - sum) - y, to 0 unless t passes
+/// through a factor it cannot see; before that the two sums were equal bit for bit.)
 ///
 /// Two sums with references known to f64 precision:
 /// - f = x by the midpoint rule on n = 2^34 nodes: the nodes (2k + 1) / 2n are each
@@ -176,28 +176,33 @@ fn a_regular_grid_aliases_on_the_high_frequency_sine() {
 /// - the quarter circle with scrambled Sobol over 2^32 points (16 replicates of 2^28): each
 ///   replicate is a (0, 28, 1)-net, so every 2^-23 cell of the canonical grid gets exactly
 ///   2^5 of its points, and the estimate is the mean of f32 f over the 2^23 canonical
-///   numbers, whatever the seed, which the CPU forms in f64.
+///   numbers, whatever the seed: the GPU evaluates f at each of them (its own f32
+///   arithmetic), the CPU sums them with compensation.
 ///
-/// The bound on the compensated result: the partials are merged in f64 one by one
-/// (P = N / 1024 merges, each rounding by at most 2^-53 |I|, a random walk of sqrt(P) steps,
-/// taken at 8 of its standard deviations), plus Kahan's residual, O(u^2) relative per
-/// value for u = 2^-24 over 1024 values an invocation:
-///   8 2^-53 sqrt(P) |I| + 1024 u^2 |I|, about 2e-12 for 2^34 values of size 1/2.
-/// Plain summation rounds the running sum of 1024 values at every step, u |S| each, which
-/// over 2^24 invocations leaves an error that must exceed this bound.
+/// The bound on the compensated result. An invocation's two-sum holds its n = 1024 values'
+/// sum S exactly as t + (the sum of the errors e, |e| <= u |S| / 2, u = 2^-24); only that
+/// f32 sum of errors rounds, and only where the values span many binades (for f = x on
+/// the 2^-24 grid it is exact). Let the errors all have one sign, so the running error sum
+/// grows to k u |S| / 2 after k values, and model its roundings as independent and uniform:
+/// the invocation loses u / sqrt(12) sqrt(sum_k (k u |S| / 2)^2) = u^2 |S| sqrt(n^3 / 3) /
+/// (2 sqrt 12), about 1550 u^2 |S|, at one standard deviation, and the P = N / n
+/// invocations, independent, 1550 u^2 |I| / sqrt(P) of the estimate. The partials, the
+/// replicates' sums and their means are summed in f64 with Neumaier's compensation, within
+/// 2 roundings of their totals, and two divisions round once each: 4 2^-53 |I|. The bound
+/// takes both at 8 and 2 times: 8 1550 u^2 |I| / sqrt(P) + 8 2^-53 |I|, about 1e-14.
+/// Plain f32 summation rounds the running sum of 1024 values at every step, u |S| each, and
+/// must exceed it.
 #[test]
 fn compensated_sums_stay_exact_over_billions_of_samples_and_plain_sums_do_not() {
     use warpscope::gpu::integration::{Plan, Summation};
     use warpscope::integrate::integrate_planned;
     let Some(gpu) = gpu() else { return };
     let quarter_circle_f32 = {
-        let sum: f64 = (0u32..1 << 23)
-            .map(|k| {
-                let x = ((2 * k + 1) as f32) * 2f32.powi(-24);
-                ((1.0 - x) * (1.0 + x)).max(0.0).sqrt() as f64
-            })
-            .sum();
-        sum / (1u64 << 23) as f64
+        let values = warpscope::gpu::forms::evaluate_on_grid(&gpu, "f_quarter_circle(u)", None).unwrap();
+        // The canonical numbers are the odd multiples of 2^-24.
+        let mut sum = warpscope::integrate::estimate::CompensatedSum::default();
+        values.iter().skip(1).step_by(2).for_each(|&v| sum.add(v as f64));
+        sum.value() / (1u64 << 23) as f64
     };
     let cases = [
         (method(&Integrand::Linear, Estimator::Midpoint, None, Sampler::Independent), 1u64 << 34, 0.5),
@@ -209,8 +214,9 @@ fn compensated_sums_stay_exact_over_billions_of_samples_and_plain_sums_do_not() 
     ];
     let u = 2f64.powi(-24);
     for (m, n, exact) in cases {
-        let blocks = (n / 1024) as f64;
-        let bound = (8.0 * 2f64.powi(-53) * blocks.sqrt() + 1024.0 * u * u) * exact;
+        let invocations = (n / 1024) as f64;
+        let lost = u * u * (1024f64.powi(3) / 3.0).sqrt() / (2.0 * 12f64.sqrt());
+        let bound = (8.0 * lost / invocations.sqrt() + 8.0 * 2f64.powi(-53)) * exact;
         let mut errors = Vec::new();
         for summation in [Summation::Compensated, Summation::Plain] {
             let p = std::sync::Arc::new(IntegrationPipeline::with_summation(&gpu, &m, summation).unwrap());

@@ -44,16 +44,21 @@ fn the_forms_the_warps_use_are_accurate_over_every_xi() {
     assert!(failures.is_empty(), "{}", failures.join("\n"));
 }
 
-/// The ladder can tell a bad form from a good one: sqrt(1 - z^2) cancels near the poles
-/// whatever the driver (unless it fuses z * z into the subtraction), so it is at least 100
-/// ulps off there while sqrt((1 - z)(1 + z)) is not.
+/// The ladder can tell a bad form from a good one: sqrt(1 - z^2) cancels near the poles, so
+/// it is at least 100 ulps off there while sqrt((1 - z)(1 + z)) is not (llvmpipe: 512). A
+/// driver that fuses z * z into the subtraction computes 1 - z^2 almost exactly; there the
+/// naive form must then be as good as the product form, within 2 ulps.
 #[test]
 fn the_ladder_sees_cancellation_near_the_poles() {
     let Some(gpu) = gpu() else { return };
     let report = measure_ladder(&gpu, &ladder("sphere").unwrap()).expect("ladder runs");
     let naive = &report.forms[0];
     assert!(naive.label.starts_with("sqrt(1 - z^2)"));
-    assert!(naive.errors.worst_ulps > 100.0, "{:?}", naive.errors.worst_ulps);
+    if naive.errors.worst_ulps <= 100.0 {
+        eprintln!("the driver fuses 1 - z * z: sqrt(1 - z^2) is {} ulps off", naive.errors.worst_ulps);
+        assert!(naive.errors.worst_ulps <= 2.0, "{:?}", naive.errors);
+        return;
+    }
     let near_pole = naive.errors.worst_at.min(1.0 - naive.errors.worst_at);
     assert!(near_pole < 1e-2, "the worst error is near a pole, not at xi = {}", naive.errors.worst_at);
 }

@@ -183,7 +183,57 @@ pub fn warp_fields(warp: &Warp) -> (String, Vec<(String, String)>) {
             _ => String::new(),
         }
     };
-    (name, spec.iter().map(|p| (p.name.to_string(), value(p.name))).collect())
+    let mut fields = Vec::new();
+    for p in &spec {
+        fields.push((p.name.to_string(), value(p.name)));
+        // A product's axes keep their own parameters, as dotted fields (`x.a`).
+        if let (Warp::Product(x, y), "x" | "y") = (warp, p.name) {
+            let axis = if p.name == "x" { x } else { y };
+            let (_, axis_fields) = warp_fields(axis);
+            fields.extend(axis_fields.into_iter().map(|(k, v)| (format!("{}.{k}", p.name), v)));
+        }
+    }
+    (name, fields)
+}
+
+/// Keeps a product's dotted fields in step with its axes: when the distribution of `x` or
+/// `y` is retyped, that axis's fields become the new distribution's (empty: defaults).
+fn sync_product_fields(params: &mut Vec<(String, String)>) {
+    for axis in ["x", "y"] {
+        let Some(name) = params.iter().find(|(k, _)| k == axis).map(|(_, v)| v.trim().to_string()) else {
+            continue;
+        };
+        let prefix = format!("{axis}.");
+        let want: Vec<String> =
+            default_fields(&name).into_iter().map(|(k, _)| format!("{prefix}{k}")).collect();
+        let have: Vec<String> =
+            params.iter().filter(|(k, _)| k.starts_with(&prefix)).map(|(k, _)| k.clone()).collect();
+        if want == have {
+            continue;
+        }
+        params.retain(|(k, _)| !k.starts_with(&prefix));
+        let at = params.iter().position(|(k, _)| k == axis).map_or(params.len(), |i| i + 1);
+        for (i, key) in want.into_iter().enumerate() {
+            params.insert(at + i, (key, String::new()));
+        }
+    }
+}
+
+/// The hint of a field: its default and range; a product's dotted field takes its axis's.
+fn field_hint(distribution: &str, params: &[(String, String)], name: &str) -> String {
+    let (distribution, param) = match name.split_once('.') {
+        Some((axis, p)) => {
+            let axis_name = params.iter().find(|(k, _)| k == axis).map(|(_, v)| v.trim().to_string());
+            (axis_name.unwrap_or_default(), p.to_string())
+        }
+        None => (distribution.to_string(), name.to_string()),
+    };
+    distribution_specs()
+        .into_iter()
+        .find(|(n, _, _)| *n == distribution)
+        .and_then(|(_, _, spec)| spec.into_iter().find(|p| p.name == param))
+        .map(|p| format!("{} ({})", p.default, p.range))
+        .unwrap_or_default()
 }
 
 /// Fields for a newly picked distribution: its parameters, empty (defaults apply).
@@ -231,21 +281,22 @@ pub fn controls_ui(ui: &mut egui::Ui, c: &mut Controls) -> PanelActions {
         c.distribution = distribution;
         c.params = default_fields(&c.distribution);
     }
-    let specs = distribution_specs();
-    let spec =
-        specs.iter().find(|(n, _, _)| *n == c.distribution).map(|(_, _, p)| p.clone()).unwrap_or_default();
-    for (name, text) in c.params.iter_mut() {
-        let hint = spec.iter().find(|p| p.name == name).map(|p| format!("{} ({})", p.default, p.range));
-        if WGSL_PARAMS.contains(&name.as_str()) {
+    let hints: Vec<String> =
+        c.params.iter().map(|(name, _)| field_hint(&c.distribution, &c.params, name)).collect();
+    for ((name, text), hint) in c.params.iter_mut().zip(hints) {
+        if WGSL_PARAMS.contains(&name.rsplit('.').next().unwrap_or(name)) {
             let label = ui.label(name.as_str());
-            ui.add(code_editor(text).hint_text(hint.unwrap_or_default())).labelled_by(label.id);
+            ui.add(code_editor(text).hint_text(hint.clone())).labelled_by(label.id);
             continue;
         }
         ui.horizontal(|ui| {
             let label = ui.label(name.as_str());
-            ui.add(egui::TextEdit::singleline(text).hint_text(hint.unwrap_or_default()).desired_width(110.0))
+            ui.add(egui::TextEdit::singleline(text).hint_text(hint.clone()).desired_width(110.0))
                 .labelled_by(label.id);
         });
+    }
+    if c.distribution == "product" {
+        sync_product_fields(&mut c.params);
     }
     let warp = c.warp();
     if let Err(reason) = &warp {

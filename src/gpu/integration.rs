@@ -61,7 +61,7 @@ pub fn integrate_kernel_source(method: &Method) -> Result<String, GpuError> {
 /// How each invocation sums its values in f32.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Summation {
-    /// Kahan's compensated sum, the compensation written out with the sum.
+    /// Knuth's two-sum: the rounding errors are summed apart and written out with the sum.
     Compensated,
     /// Plain recursive summation (for tests that show what the compensation buys).
     Plain,
@@ -189,7 +189,9 @@ impl Plan {
             notes.extend(sampler.count_note(n, dims));
             return Plan { total, replicates: 1, nodes_per_axis: 0, model: ErrorModel::Deterministic, notes };
         }
-        let r = replicates.clamp(2, MAX_REPLICATES).min(n.max(2) as u32 / 2).max(2);
+        // At least two replicates of at least one point each.
+        let n = n.max(2);
+        let r = (replicates.clamp(2, MAX_REPLICATES) as u64).min(n / 2).max(2) as u32;
         let per = n / r as u64;
         let extra = n % r as u64;
         notes.push(if extra == 0 {
@@ -294,10 +296,7 @@ impl Integrator {
             compensate: if p.summation == Summation::Compensated { 1.0 } else { 0.0 },
             nodes: crate::sampling::rng::split_index(plan.nodes_per_axis.max(1)),
         };
-        // Enough workgroups for the points, rounded up so the stride is a multiple of R.
-        let groups_per_replicate_step = r / gcd(r, WORKGROUP_SIZE);
-        let groups = (count as u64).div_ceil(p.samples_per_workgroup()).max(1) as u32;
-        let groups = groups.div_ceil(groups_per_replicate_step) * groups_per_replicate_step;
+        let groups = workgroups(count, r, p.samples_per_workgroup());
         let size = partial_count(groups) * std::mem::size_of::<Partial>() as u64;
         let shift = params.shift as f64;
         let batch = gpu.checked(|| {
@@ -341,19 +340,13 @@ impl Integrator {
     /// Queues the next `count` samples (fewer if fewer remain; a multiple of R unless it
     /// ends the run); returns how many.
     pub fn submit(&mut self, gpu: &Gpu, count: u64) -> Result<u64, GpuError> {
-        let r = self.plan.replicates.max(1);
-        let step = r / gcd(r, WORKGROUP_SIZE);
-        // Workgroups a dispatch may have, and that its partials' buffer can bind.
-        let by_binding = gpu.limits.max_storage_buffer_binding_size
-            / (std::mem::size_of::<Partial>() as u64 * WORKGROUP_SIZE as u64);
-        let max_groups =
-            (gpu.limits.max_compute_workgroups_per_dimension as u64).min(by_binding) as u32 / step * step;
-        let r = r as u64;
-        let max = (max_groups as u64 * self.pipeline.samples_per_workgroup()).min(u32::MAX as u64) / r * r;
-        let mut count = count.max(r).min(self.remaining()).min(max);
-        if count < self.remaining() {
-            count -= count % r;
-        }
+        let count = batch_size(
+            count,
+            self.remaining(),
+            self.plan.replicates,
+            max_groups(gpu, self.plan.replicates),
+            self.pipeline.samples_per_workgroup(),
+        );
         if count == 0 {
             return Ok(0);
         }
@@ -425,4 +418,101 @@ impl Integrator {
 
 fn gcd(a: u32, b: u32) -> u32 {
     if b == 0 { a } else { gcd(b, a % b) }
+}
+
+/// Workgroups a dispatch grows in: a dispatch's stride, workgroups x 64 invocations, must
+/// be a multiple of R so that each invocation's points belong to one replicate.
+fn workgroup_step(replicates: u32) -> u32 {
+    let r = replicates.max(1);
+    r / gcd(r, WORKGROUP_SIZE)
+}
+
+/// Workgroups for a batch of `count` points: enough for them, rounded up to the step.
+fn workgroups(count: u32, replicates: u32, per_workgroup: u64) -> u32 {
+    let step = workgroup_step(replicates);
+    let groups = (count as u64).div_ceil(per_workgroup).max(1) as u32;
+    groups.div_ceil(step) * step
+}
+
+/// The most workgroups a dispatch may have: the device's limit, what the partials' buffer
+/// can bind, rounded down to the step.
+fn max_groups(gpu: &Gpu, replicates: u32) -> u32 {
+    let step = workgroup_step(replicates);
+    let by_binding = gpu.limits.max_storage_buffer_binding_size
+        / (std::mem::size_of::<Partial>() as u64 * WORKGROUP_SIZE as u64);
+    (gpu.limits.max_compute_workgroups_per_dimension as u64).min(by_binding) as u32 / step * step
+}
+
+/// Points the next batch takes when `requested` are asked for and `remaining` are left:
+/// at least R, at most a dispatch holds, a multiple of R unless it ends the run.
+fn batch_size(requested: u64, remaining: u64, replicates: u32, max_groups: u32, per_workgroup: u64) -> u64 {
+    let r = replicates.max(1) as u64;
+    let max = (max_groups as u64 * per_workgroup).min(u32::MAX as u64) / r * r;
+    let mut count = requested.max(r).min(remaining).min(max);
+    if count < remaining {
+        count -= count % r;
+    }
+    count
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::integrate::integrand::Integrand;
+    use crate::integrate::method::Estimator;
+    use crate::sampling::Sampler;
+
+    fn plan(sampler: Sampler, n: u64, replicates: u32) -> Plan {
+        let m = Method::new(Integrand::QuarterCircle, Estimator::Uniform, None, sampler, 1.0).unwrap();
+        Plan::new(&m, n, replicates)
+    }
+
+    #[test]
+    fn plans_choose_replicates_and_error_models() {
+        assert_eq!(plan(Sampler::Independent, 1000, 16).model, ErrorModel::Independent);
+        assert_eq!(plan(Sampler::Grid, 1000, 16).model, ErrorModel::Deterministic);
+        let p = plan(Sampler::Sobol, 10_007, 16);
+        assert_eq!((p.total, p.replicates), (10_007, 16));
+        assert_eq!(p.model, ErrorModel::Replicates { replicates: 16 });
+        // Past 2^32 the replicate count is not truncated to 32 bits.
+        assert_eq!(plan(Sampler::Sobol, 1 << 32, 16).replicates, 16);
+        assert_eq!(plan(Sampler::Sobol, (1 << 32) + 10, 16).replicates, 16);
+        // Tiny N: two replicates of at least one point.
+        for n in [1, 2, 3] {
+            let p = plan(Sampler::Sobol, n, 16);
+            assert_eq!(p.replicates, 2, "n = {n}");
+            assert!(p.total / 2 >= 1, "n = {n}");
+        }
+        assert_eq!(plan(Sampler::Halton, 100, 1000).replicates, 50);
+    }
+
+    #[test]
+    fn dispatch_strides_are_multiples_of_the_replicates() {
+        for r in [1u32, 2, 10, 16, 48, 1000, 1024] {
+            for count in [1u32, 63, 64, 1000, 65_536, 1 << 24] {
+                let groups = workgroups(count, r, 65_536);
+                assert_eq!(groups * WORKGROUP_SIZE % r, 0, "R = {r}, count = {count}");
+                assert!(groups as u64 * 65_536 >= count as u64);
+            }
+        }
+    }
+
+    #[test]
+    fn batches_are_multiples_of_the_replicates_until_the_last() {
+        let (r, max) = (10u32, 65_535 / 5 * 5);
+        let mut remaining = 1_000_003u64;
+        let mut first = 0u64;
+        while remaining > 0 {
+            let count = batch_size(4321, remaining, r, max, 65_536);
+            assert!(count > 0);
+            assert_eq!(first % r as u64, 0, "every batch starts at a multiple of R");
+            if count < remaining {
+                assert_eq!(count % r as u64, 0);
+            }
+            first += count;
+            remaining -= count;
+        }
+        assert_eq!(batch_size(5, 3, 16, 1000, 65_536), 3, "the last batch takes what is left");
+        assert!(batch_size(u64::MAX, u64::MAX, 1, u32::MAX, 65_536) <= u32::MAX as u64);
+    }
 }

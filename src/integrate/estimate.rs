@@ -8,7 +8,8 @@ use serde::Serialize;
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, bytemuck::Pod, bytemuck::Zeroable)]
 pub struct Partial {
-    /// The Kahan sum and its compensation: the sum is `sum - compensation`.
+    /// The f32 sum and the sum of its rounding errors (two-sum): the sum is
+    /// `sum + compensation`.
     pub sum: f32,
     pub compensation: f32,
     pub sum_sq: f32,
@@ -29,13 +30,13 @@ pub struct Moments {
 }
 
 impl Moments {
-    /// From sums of c (v - shift) and c (v - shift)^2 over total weight c.
-    pub fn from_shifted_sums(shift: f64, sum: f64, sum_sq: f64, weight: f64) -> Moments {
+    /// From the sums of c v and of c (v - shift)^2 over the total weight c.
+    pub fn from_sums(shift: f64, sum: f64, sum_sq_shifted: f64, weight: f64) -> Moments {
         if weight <= 0.0 {
             return Moments::default();
         }
-        let mean_shifted = sum / weight;
-        Moments { weight, mean: shift + mean_shifted, m2: (sum_sq - sum * mean_shifted).max(0.0) }
+        let shifted = sum - shift * weight;
+        Moments { weight, mean: sum / weight, m2: (sum_sq_shifted - shifted * shifted / weight).max(0.0) }
     }
 
     /// Chan, Golub and LeVeque's pairwise merge.
@@ -121,14 +122,57 @@ pub struct Interval {
     pub half_width: f64,
 }
 
+/// A sum of f64 values with Neumaier's compensation: exact to about one rounding of the
+/// total, however many values (a plain f64 sum of 2^24 partials could lose 2^24 roundings).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct CompensatedSum {
+    sum: f64,
+    compensation: f64,
+}
+
+impl CompensatedSum {
+    pub fn add(&mut self, x: f64) {
+        let t = self.sum + x;
+        self.compensation += if self.sum.abs() >= x.abs() { (self.sum - t) + x } else { (x - t) + self.sum };
+        self.sum = t;
+    }
+
+    pub fn value(&self) -> f64 {
+        self.sum + self.compensation
+    }
+}
+
+/// A sum of c v and of c, for a mean without the roundings of a running update.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct MeanSum {
+    pub sum: CompensatedSum,
+    pub weight: CompensatedSum,
+}
+
+impl MeanSum {
+    fn add(&mut self, sum: f64, weight: f64) {
+        self.sum.add(sum);
+        self.weight.add(weight);
+    }
+
+    /// The mean, NaN without weight.
+    pub fn mean(&self) -> f64 {
+        let w = self.weight.value();
+        if w > 0.0 { self.sum.value() / w } else { f64::NAN }
+    }
+}
+
 /// The running state of one integration.
 #[derive(Clone, Debug, Default)]
 pub struct Accumulator {
     pub model: ErrorModel,
-    /// Every sample together.
+    /// Every sample together: the moments (Chan's merge) for the variance, the sums for the
+    /// mean.
     pub moments: Moments,
+    pub sums: MeanSum,
     /// Each replicate's own (one entry unless the model has replicates).
     pub replicates: Vec<Moments>,
+    pub replicate_sums: Vec<MeanSum>,
     /// Samples drawn, including those left out as NaN or Inf.
     pub samples: u64,
     pub inv_pdf_sum: f64,
@@ -154,7 +198,12 @@ impl Accumulator {
             ErrorModel::Replicates { replicates } => replicates.max(1) as usize,
             _ => 1,
         };
-        Accumulator { model, replicates: vec![Moments::default(); r], ..Default::default() }
+        Accumulator {
+            model,
+            replicates: vec![Moments::default(); r],
+            replicate_sums: vec![MeanSum::default(); r],
+            ..Default::default()
+        }
     }
 
     /// Merges one batch's partials, summed with the given shift; partial i belongs to
@@ -162,14 +211,17 @@ impl Accumulator {
     pub fn add_batch(&mut self, partials: &[Partial], shift: f64) {
         if self.replicates.is_empty() {
             self.replicates.push(Moments::default());
+            self.replicate_sums.push(MeanSum::default());
         }
         let r = self.replicates.len();
         let mut batch = Moments::default();
         for (i, p) in partials.iter().enumerate().filter(|(_, p)| p.count > 0) {
-            let sum = p.sum as f64 - p.compensation as f64;
-            let m = Moments::from_shifted_sums(shift, sum, p.sum_sq as f64, p.weight as f64);
+            let sum = p.sum as f64 + p.compensation as f64;
+            let m = Moments::from_sums(shift, sum, p.sum_sq as f64, p.weight as f64);
             batch = batch.merge(m);
             self.replicates[i % r] = self.replicates[i % r].merge(m);
+            self.sums.add(sum, p.weight as f64);
+            self.replicate_sums[i % r].add(sum, p.weight as f64);
             self.samples += p.count as u64;
             self.inv_pdf_sum += p.inv_pdf as f64;
             self.max_value = self.max_value.max(p.max_value as f64);
@@ -193,16 +245,20 @@ impl Accumulator {
 
     /// The replicates' means, of those that have samples.
     pub fn replicate_means(&self) -> Vec<f64> {
-        self.replicates.iter().filter(|m| m.weight > 0.0).map(|m| m.mean).collect()
+        self.replicate_sums.iter().filter(|m| m.weight.value() > 0.0).map(|m| m.mean()).collect()
     }
 
-    /// The estimate: the mean of the samples, or with replicates the mean of their means.
+    /// The estimate: the mean of the samples, or with replicates the mean of their means,
+    /// both from compensated sums.
     pub fn estimate(&self) -> f64 {
         match self.model {
             ErrorModel::Replicates { .. } => {
                 let means = self.replicate_means();
-                if means.is_empty() { f64::NAN } else { means.iter().sum::<f64>() / means.len() as f64 }
+                let mut sum = CompensatedSum::default();
+                means.iter().for_each(|m| sum.add(*m));
+                if means.is_empty() { f64::NAN } else { sum.value() / means.len() as f64 }
             }
+            _ if self.sums.weight.value() > 0.0 => self.sums.mean(),
             _ => self.moments.mean,
         }
     }
@@ -389,6 +445,21 @@ mod tests {
         assert!((whole.m2 - merged.m2).abs() < 1e-9 * whole.m2);
     }
 
+    /// Neumaier's sum keeps what a plain sum loses: 1 + 1e-16 a million times.
+    #[test]
+    fn compensated_sums_keep_small_terms() {
+        let mut s = CompensatedSum::default();
+        let mut plain = 0.0f64;
+        s.add(1.0);
+        plain += 1.0;
+        for _ in 0..1_000_000 {
+            s.add(1e-16);
+            plain += 1e-16;
+        }
+        assert_eq!(plain, 1.0);
+        assert!((s.value() - (1.0 + 1e-10)).abs() < 1e-22);
+    }
+
     #[test]
     fn student_t_quantiles_match_tables() {
         for (dof, t) in [(1, 12.706), (2, 4.303), (15, 2.131), (30, 2.042), (1000, 1.962)] {
@@ -412,8 +483,11 @@ mod tests {
     }
 
     #[test]
-    fn shifted_sums_keep_zero_variance_exact() {
-        let m = Moments::from_shifted_sums(0.5, 0.0, 0.0, 1e6);
+    fn sums_keep_zero_variance_exact() {
+        let m = Moments::from_sums(0.5, 0.5e6, 0.0, 1e6);
         assert_eq!((m.mean, m.m2), (0.5, 0.0));
+        // Values 1 and 3 around a shift of 1.5: mean 2, m2 = 2 (two values, each 1 off).
+        let m = Moments::from_sums(1.5, 4.0, 0.25 + 2.25, 2.0);
+        assert_eq!((m.mean, m.m2), (2.0, 2.0));
     }
 }

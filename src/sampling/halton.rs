@@ -4,7 +4,10 @@
 //! Digit k of the radical inverse in base b is permuted by d -> (a d + c) mod b, with a
 //! and c hashed from the seed, k and the digits above it (a nested scramble, as Owen's:
 //! every digit is uniform given the ones above, so every point is uniform in [0,1)), for all
-//! m digits with b^m <= 2^28. The digits are written out straight-line: a software
+//! m digits with b^m <= 2^28. Higher digits of the index are dropped, so dimension d repeats
+//! with period b^m (the shortest: 17^6 = 2.4e7 points): a randomisation longer than that
+//! stays unbiased, and its error bars honest, but is no longer low-discrepancy there.
+//! The digits are written out straight-line: a software
 //! rasteriser caps the loop iterations of a whole loop nest at 65535, which 1024 samples an
 //! invocation of digit loops would pass.
 

@@ -43,7 +43,9 @@ impl Sampler {
             Sampler::Grid => {
                 "cell centres of a regular grid, floor(N^(1/d)) cells per axis (N rounded down to k^d)"
             }
-            Sampler::Stratified => "one jittered sample in each of k^d <= N cells, the rest independent",
+            Sampler::Stratified => {
+                "one jittered sample in each of k^d <= N cells (in a seeded random order), the rest independent"
+            }
             Sampler::LatinHypercube => "one sample per 1/N slab in every dimension",
             Sampler::Halton => "Owen-scrambled radical inverses in prime bases 2, 3, 5, ... (up to 8 dims)",
             Sampler::Sobol => "Owen-scrambled Sobol, hash-based (up to 8 dims)",
@@ -262,7 +264,8 @@ impl CpuSampler {
                 if index >= cfg.strata as u64 {
                     return jitter;
                 }
-                let cell = grid_cell(low, dim, cfg);
+                let stratum = permute(low, cfg.strata, hash_u32([0x5354_5241, 0], 0, cfg.seed));
+                let cell = grid_cell(stratum, dim, cfg);
                 ((cell as f32 + jitter) / cfg.cells_per_axis as f32).min(ONE_MINUS_EPSILON)
             }
             Sampler::LatinHypercube => {

@@ -327,7 +327,7 @@ impl Warp {
                 });
             };
             // WGSL is taken verbatim (its commas are not list separators).
-            let value = if WGSL_PARAMS.contains(&name.trim()) {
+            let value = if WGSL_PARAMS.contains(&name.trim().rsplit('.').next().unwrap_or_default()) {
                 Value::String(text.to_string())
             } else {
                 parse_cli_value(text.trim())
