@@ -57,6 +57,45 @@ pub enum View {
 }
 
 impl View {
+    /// Whether this view can draw a scene's warp (and its integration), or why not.
+    pub fn fits(self, warp: &Warp, integration: Option<&IntegrationSpec>) -> Result<(), String> {
+        match self {
+            View::Histogram | View::Histograms if !warp.is_1d() => Err(format!(
+                "the {} view needs a 1D warp, and {} is {}D",
+                self.name(),
+                warp.name(),
+                warp.dims()
+            )),
+            View::Weights => {
+                let one_d_integrand = integration.is_some_and(|i| {
+                    matches!(
+                        i.integrand.domain(),
+                        crate::integrate::integrand::IntegrationDomain::Interval { .. }
+                    )
+                });
+                if one_d_integrand && warp.is_1d() {
+                    Ok(())
+                } else {
+                    Err("the weights view needs an [integrate] section with a 1D integrand and pdf".into())
+                }
+            }
+            View::Grid if warp.dims() == 3 => {
+                Err(format!("the grid view draws 1D and 2D warps, not {}", warp.name()))
+            }
+            View::Inverse
+                if !matches!(warp, Warp::Tabulated { density: crate::warp::Density::Typed(_), .. }) =>
+            {
+                Err("the inverse view needs a typed warp (distribution = \"typed\")".into())
+            }
+            View::Stability if crate::stability::ladder_for(warp).is_none() => Err(format!(
+                "the stability view has ladders for {}, not {}",
+                crate::stability::LADDER_WARPS.join(", "),
+                warp.describe()
+            )),
+            _ => Ok(()),
+        }
+    }
+
     pub const ALL: [View; 7] = [
         View::Points,
         View::Histogram,
@@ -343,42 +382,7 @@ impl Scene {
             ));
         }
         for view in &views {
-            if matches!(view, View::Histogram | View::Histograms) && !warp.is_1d() {
-                return Err(error_at(
-                    0,
-                    format!(
-                        "the {} view needs a 1D warp, and {} is {}D",
-                        view.name(),
-                        warp.name(),
-                        warp.dims()
-                    ),
-                ));
-            }
-            let one_d_integrand = integration.as_ref().is_some_and(|i| {
-                matches!(
-                    i.integrand.domain(),
-                    crate::integrate::integrand::IntegrationDomain::Interval { .. }
-                )
-            });
-            if *view == View::Weights && !(one_d_integrand && warp.is_1d()) {
-                return Err(error_at(
-                    0,
-                    "the weights view needs an [integrate] section with a 1D integrand and pdf".into(),
-                ));
-            }
-            if *view == View::Grid && warp.dims() == 3 {
-                return Err(error_at(0, format!("the grid view draws 1D and 2D warps, not {}", warp.name())));
-            }
-            if *view == View::Stability && crate::stability::ladder_for(&warp).is_none() {
-                return Err(error_at(
-                    0,
-                    format!(
-                        "the stability view has ladders for {}, not {}",
-                        crate::stability::LADDER_WARPS.join(", "),
-                        warp.describe()
-                    ),
-                ));
-            }
+            view.fits(&warp, integration.as_ref()).map_err(|reason| error_at(0, reason))?;
         }
         let name = Path::new(path).file_stem().and_then(|s| s.to_str()).unwrap_or(path).to_string();
         Ok(Scene {

@@ -198,7 +198,7 @@ fn gpu_histogram_counts_match_cpu_binning() {
             ),
         )
         .unwrap();
-        let (mut figure, _) = warpscope::figure::Figure::new(&scene, &samples[..1000], None);
+        let (mut figure, _) = warpscope::figure::Figure::new(&scene, &samples[..1000], &Default::default());
         let chi2 = figure.use_gpu_histogram(&scene, &counts).expect("a continuous warp");
         let accepted = chi2.failure.is_none() && chi2.p_value >= 0.01;
         assert_eq!(accepted, passes, "{}: {chi2:?}", warp.describe());

@@ -51,7 +51,7 @@ fn figure_snapshot(name: &str) {
         return;
     }
     let scene = Scene::builtin(name).unwrap();
-    let (figure, _) = Figure::new(&scene, &mirror_samples(&scene), None);
+    let (figure, _) = Figure::new(&scene, &mirror_samples(&scene), &Default::default());
     let mut harness = Harness::builder().with_size(egui::vec2(960.0, 540.0)).build_ui(|ui| {
         let rect = ui.max_rect();
         // The window and `render` clear to the background; the harness does not.

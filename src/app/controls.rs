@@ -115,7 +115,7 @@ impl Controls {
         let views: Vec<View> = View::ALL
             .into_iter()
             .filter(|v| self.views.iter().any(|n| n == v.name()))
-            .filter(|v| view_fits(*v, &warp))
+            .filter(|v| v.fits(&warp, scene.integration.as_ref()).is_ok())
             .collect();
         let views: Vec<View> =
             views.into_iter().filter(|v| *v != View::Inverse || scene.inverse.is_some()).collect();
@@ -141,18 +141,6 @@ fn code_editor(text: &mut String) -> egui::TextEdit<'_> {
 pub fn invalid_label(ui: &mut egui::Ui, reason: &str) {
     let text = egui::RichText::new(format!("invalid: {reason}")).color(egui::Color32::from_rgb(200, 30, 30));
     ui.label(if reason.contains('\n') { text.monospace() } else { text });
-}
-
-/// Whether a view can draw a warp.
-pub fn view_fits(view: View, warp: &Warp) -> bool {
-    match view {
-        View::Histogram | View::Histograms => warp.is_1d(),
-        View::Grid => warp.dims() < 3,
-        View::Points => true,
-        View::Weights => false,
-        View::Inverse => matches!(warp, Warp::Tabulated { density: Density::Typed(_), .. }),
-        View::Stability => crate::stability::ladder_for(warp).is_some(),
-    }
 }
 
 /// The distribution name and typed parameter fields of a warp.
@@ -350,8 +338,9 @@ pub fn controls_ui(ui: &mut egui::Ui, c: &mut Controls) -> PanelActions {
     }
     ui.separator();
     ui.label("views");
+    let integration = c.integration.as_ref().and_then(|i| i.spec().ok());
     for view in View::ALL {
-        let fits = warp.as_ref().is_some_and(|w| view_fits(view, w));
+        let fits = warp.as_ref().is_some_and(|w| view.fits(w, integration.as_ref()).is_ok());
         let mut on = c.views.iter().any(|v| v == view.name());
         if ui.add_enabled(fits, egui::Checkbox::new(&mut on, view.name())).changed() {
             c.views.retain(|v| v != view.name());

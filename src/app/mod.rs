@@ -51,6 +51,8 @@ struct Live {
     figure: Figure,
     /// Panels of `figure` built from the scene (the integration charts follow them).
     scene_panels: usize,
+    /// The warnings of `figure` built from the scene (the integrations' follow them).
+    scene_warnings: Vec<String>,
     slots: Vec<usize>,
     stale_frames: u32,
     /// The scene's integrations, advancing a batch a frame while they have samples left.
@@ -60,21 +62,37 @@ struct Live {
 }
 
 impl Live {
+    /// Redraws the integration charts (the figure's last panels) and their warnings from
+    /// the traces so far, with the function `render` uses.
+    fn refresh_integration_panels(&mut self) {
+        let Some(spec) = &self.scene.integration else { return };
+        let traces: Vec<_> = self.integrations.iter().map(|li| li.trace.trace.clone()).collect();
+        self.figure.panels.truncate(self.scene_panels);
+        self.figure
+            .panels
+            .extend(crate::figure::model::integration_panels(spec.integrand.reference(), &traces));
+        self.figure.warnings = self.scene_warnings.clone();
+        self.figure.warnings.extend(crate::figure::model::trace_warnings(&traces));
+    }
+
     /// Whether the GPU histogram holds samples its last counts read back do not.
     fn counts_pending(&self) -> bool {
         self.histogram.is_some() && self.counts.as_ref().is_none_or(|(_, binned)| *binned < self.count as u64)
     }
 }
 
-/// One method of an integration scene, progressing on the GPU.
+/// One method of an integration scene, traced on the GPU a batch a frame.
 struct LiveIntegration {
-    integrator: crate::gpu::integration::Integrator,
-    /// (samples, estimate, 95% half-width by the error model) after each merged batch.
-    history: Vec<(u64, f64, f64)>,
-    warnings: Vec<String>,
-    /// Samples a batch takes: its share of a frame's GPU time.
+    trace: crate::integrate::trace::MethodTrace,
+    /// Samples a batch takes at most: its share of a frame's GPU time.
     batch: u64,
+    /// Samples a frame advances at speed 1: the whole trace in about FRAMES_TO_TRACE frames,
+    /// so its points arrive one by one on the projector.
+    pace: u64,
 }
+
+/// Frames a trace takes at speed 1 (about four seconds).
+const FRAMES_TO_TRACE: u64 = 120;
 
 pub struct WarpscopeApp {
     gpu: Gpu,
@@ -197,8 +215,11 @@ impl WarpscopeApp {
                 }
                 _ => None,
             };
-            let (figure, _) = Figure::new(&scene, &[], ladder.as_ref());
-            let scene_panels = figure.panels.len();
+            let views = crate::figure::model::GpuViews { ladder: ladder.clone(), traces: Vec::new() };
+            let (figure, _) = Figure::new(&scene, &[], &views);
+            let integration_charts = if scene.integration.is_some() { 2 } else { 0 };
+            let scene_panels = figure.panels.len() - integration_charts;
+            let scene_warnings = figure.warnings.clone();
             // Discrete warps keep their CPU bars (one per outcome).
             let binned_on_gpu =
                 figure.panels.iter().any(|p| matches!(p, Panel::Histogram(h) if h.of_samples))
@@ -220,23 +241,16 @@ impl WarpscopeApp {
             if let Some(spec) = &scene.integration {
                 let share = INTEGRATION_SECONDS_PER_FRAME / spec.methods.len() as f64;
                 for method in &spec.methods {
-                    let mut integrator = crate::gpu::integration::Integrator::new(
+                    let trace = crate::integrate::trace::MethodTrace::new(
                         &self.gpu,
                         method,
                         spec.samples,
                         scene.seed,
                     )?;
-                    let started = std::time::Instant::now();
-                    let first = integrator.submit(&self.gpu, CALIBRATION_BATCH)?;
-                    integrator.collect(&self.gpu, true)?;
-                    let rate = first as f64 / started.elapsed().as_secs_f64().max(1e-6);
+                    let rate = trace.calibrate(&self.gpu, CALIBRATION_BATCH)?;
                     let batch = ((rate * share) as u64).clamp(MIN_INTEGRATION_BATCH, MAX_INTEGRATION_BATCH);
-                    integrations.push(LiveIntegration {
-                        integrator,
-                        history: Vec::new(),
-                        warnings: Vec::new(),
-                        batch,
-                    });
+                    let pace = (trace.total_work() / FRAMES_TO_TRACE).max(crate::integrate::trace::FIRST_N);
+                    integrations.push(LiveIntegration { trace, batch, pace });
                 }
             }
             Ok(Live {
@@ -249,6 +263,7 @@ impl WarpscopeApp {
                 counts: None,
                 figure,
                 scene_panels,
+                scene_warnings,
                 slots,
                 stale_frames: 0,
                 integrations,
@@ -264,50 +279,28 @@ impl WarpscopeApp {
         }
     }
 
-    /// Advances the scene's integrations: one batch each in flight, doubling in size, merged
-    /// as they finish without waiting. Returns whether any goes on.
-    fn step_integrations(&mut self, paused: bool) -> bool {
+    /// Advances the scene's integrations: one batch each in flight, merged as they finish
+    /// without waiting, paced so the traces fill over a few seconds (faster with +).
+    /// Returns whether any goes on.
+    fn step_integrations(&mut self, speed: f32, paused: bool) -> bool {
         let Some(live) = self.live.as_mut() else { return false };
         let mut going = false;
+        let mut changed = false;
         for li in &mut live.integrations {
-            let it = &mut li.integrator;
-            match it.collect(&self.gpu, false) {
-                Ok(merged) if merged > 0 => {
-                    // Log-spaced history: a point replaces the last unless N grew by 5%.
-                    let interval = it.acc.interval();
-                    let point = (it.acc.samples, interval.estimate, interval.half_width);
-                    let keep_last = li.history.len() < 2
-                        || li.history.last().is_some_and(|last| point.0 as f64 >= 1.05 * last.0 as f64);
-                    if !keep_last {
-                        li.history.pop();
-                    }
-                    li.history.push(point);
-                    let r = crate::integrate::result(it, 0.0);
-                    li.warnings = r.diagnostics.warnings;
+            let before = li.trace.trace.points.len();
+            if !paused {
+                let budget = li.batch.min((li.pace as f64 * speed as f64) as u64);
+                match li.trace.step(&self.gpu, budget, false) {
+                    Ok(on) => going |= on,
+                    Err(e) => self.status = e.to_string(),
                 }
-                Ok(_) => {}
-                Err(e) => self.status = e.to_string(),
+            } else {
+                going |= !li.trace.trace.done;
             }
-            // The next batch goes out as soon as the last is in.
-            if !paused
-                && it.in_flight() == 0
-                && it.remaining() > 0
-                && let Err(e) = it.submit(&self.gpu, li.batch)
-            {
-                self.status = e.to_string();
-            }
-            going |= it.remaining() > 0 || it.in_flight() > 0;
+            changed |= li.trace.trace.points.len() != before;
         }
-        if !live.integrations.is_empty() {
-            live.figure.panels.truncate(live.scene_panels);
-            live.figure.panels.extend(integration_panels(&live.scene, &live.integrations));
-            live.figure.warnings = live
-                .integrations
-                .iter()
-                .flat_map(|li| {
-                    li.warnings.iter().map(|w| format!("{}: {w}", li.integrator.pipeline.method.label()))
-                })
-                .collect();
+        if changed {
+            live.refresh_integration_panels();
         }
         going
     }
@@ -363,7 +356,11 @@ impl WarpscopeApp {
             live.stale_frames += 1;
             // Statistics over the copied samples: refreshed now and then, and at the end.
             if live.stale_frames >= 30 || live.count == n || live.cpu.len() as u32 == live.count {
-                live.figure = Figure::new(&live.scene, &live.cpu, live.ladder.as_ref()).0;
+                let views =
+                    crate::figure::model::GpuViews { ladder: live.ladder.clone(), traces: Vec::new() };
+                live.figure = Figure::new(&live.scene, &live.cpu, &views).0;
+                live.scene_warnings = live.figure.warnings.clone();
+                live.refresh_integration_panels();
                 if (live.cpu.len() as u32) < live.count {
                     let s = &live.scene;
                     live.figure.footer = format!(
@@ -497,62 +494,6 @@ impl WarpscopeApp {
     }
 }
 
-/// The live integration charts: estimate with its 95% interval, and |error| against N.
-fn integration_panels(scene: &Scene, integrations: &[LiveIntegration]) -> Vec<Panel> {
-    use crate::figure::model::{LineChart, Series};
-    let reference = scene.integration.as_ref().map_or(0.0, |s| s.integrand.reference());
-    let mut estimates = Vec::new();
-    let mut errors = Vec::new();
-    for (i, li) in integrations.iter().enumerate() {
-        let name = li.integrator.pipeline.method.label();
-        estimates.push(Series {
-            name: name.clone(),
-            points: li.history.iter().map(|h| [h.0 as f64, h.1]).collect(),
-            color: Some(i),
-            band: li.history.iter().map(|h| [h.0 as f64, h.1 - h.2, h.1 + h.2]).collect(),
-        });
-        errors.push(Series {
-            name,
-            points: li.history.iter().map(|h| [h.0 as f64, (h.1 - reference).abs()]).collect(),
-            color: Some(i),
-            band: Vec::new(),
-        });
-    }
-    let xs: Vec<f64> = integrations.iter().flat_map(|li| li.history.iter().map(|h| h.0 as f64)).collect();
-    let (lo, hi) = xs.iter().fold((f64::INFINITY, 0.0f64), |(l, h), x| (l.min(*x), h.max(*x)));
-    if hi > lo {
-        estimates.push(Series {
-            name: format!("exact {reference:.6}"),
-            points: vec![[lo, reference], [hi, reference]],
-            color: None,
-            band: Vec::new(),
-        });
-    }
-    vec![
-        Panel::Lines(LineChart {
-            title: format!(
-                "estimate, 95% interval: {}",
-                crate::integrate::estimate::interval_note(
-                    integrations.iter().map(|li| li.integrator.acc.model)
-                )
-            ),
-            x_label: "N".into(),
-            y_label: "estimate".into(),
-            log_x: true,
-            log_y: false,
-            series: estimates,
-        }),
-        Panel::Lines(LineChart {
-            title: "|error| against N, live".into(),
-            x_label: "N".into(),
-            y_label: "|error|".into(),
-            log_x: true,
-            log_y: true,
-            series: errors,
-        }),
-    ]
-}
-
 fn read_range(
     gpu: &Gpu,
     buffer: &wgpu::Buffer,
@@ -602,10 +543,8 @@ impl eframe::App for WarpscopeApp {
                 let seconds = t.elapsed().as_secs_f64();
                 let points = self.live.as_ref().map_or(0, |l| l.count);
                 let size = ctx.content_rect().size() * ctx.pixels_per_point();
-                let integrated: u64 = self
-                    .live
-                    .as_ref()
-                    .map_or(0, |l| l.integrations.iter().map(|i| i.integrator.acc.samples).sum());
+                let integrated: u64 =
+                    self.live.as_ref().map_or(0, |l| l.integrations.iter().map(|i| i.trace.samples()).sum());
                 let batches: Vec<String> = self
                     .live
                     .as_ref()
@@ -682,7 +621,7 @@ impl eframe::App for WarpscopeApp {
         if let Some(path) = actions.save.take() {
             self.save_scene(&path);
         }
-        let sampling = self.step(speed, paused) | self.step_integrations(paused);
+        let sampling = self.step(speed, paused) | self.step_integrations(speed, paused);
         let style = if self.controls.dark { PlotStyle::dark() } else { PlotStyle::light() };
         // No fill: the background is the clear colour (see `clear_color`).
         egui::CentralPanel::default().frame(egui::Frame::NONE).show(ui, |ui| {

@@ -285,14 +285,110 @@ pub fn canonical_points(sampler: Sampler, seed: u32, n: u64, dims: u32) -> Vec<[
     (0..n).map(|i| cpu.point(i, dims)).collect()
 }
 
+/// What the GPU computes for a figure besides its samples: the stability ladder of the
+/// stability view, and an integration scene's traces.
+#[derive(Clone, Debug, Default)]
+pub struct GpuViews {
+    pub ladder: Option<crate::stability::LadderReport>,
+    pub traces: Vec<crate::integrate::trace::Trace>,
+}
+
+impl GpuViews {
+    /// Computes what the scene's views need, running integrations to their end.
+    pub fn compute(gpu: &crate::gpu::Gpu, scene: &Scene) -> Result<GpuViews, crate::gpu::GpuError> {
+        let ladder = match crate::stability::ladder_for(&scene.warp) {
+            Some(l) if scene.views.contains(&View::Stability) => {
+                Some(crate::stability::measure_ladder(gpu, &l)?)
+            }
+            _ => None,
+        };
+        let traces = match &scene.integration {
+            Some(spec) => crate::integrate::trace::run_traces(gpu, &spec.methods, spec.samples, scene.seed)?,
+            None => Vec::new(),
+        };
+        Ok(GpuViews { ladder, traces })
+    }
+}
+
+/// An integration's charts: each method's estimate with its 95% interval against N, and
+/// |error| against N with the N^-1/2 and N^-1 guides, every point a complete estimate.
+pub fn integration_panels(reference: f64, traces: &[crate::integrate::trace::Trace]) -> Vec<Panel> {
+    let mut estimates = Vec::new();
+    let mut errors = Vec::new();
+    for (i, t) in traces.iter().enumerate() {
+        let xs = |f: &dyn Fn(&crate::integrate::trace::TracePoint) -> f64| -> Vec<[f64; 2]> {
+            t.points.iter().map(|p| [p.samples as f64, f(p)]).collect()
+        };
+        estimates.push(Series {
+            name: t.label.clone(),
+            points: xs(&|p| p.estimate),
+            color: Some(i),
+            band: t
+                .points
+                .iter()
+                .filter(|p| p.half_width > 0.0)
+                .map(|p| [p.samples as f64, p.estimate - p.half_width, p.estimate + p.half_width])
+                .collect(),
+        });
+        errors.push(Series {
+            name: t.label.clone(),
+            points: xs(&|p| (p.estimate - reference).abs()),
+            color: Some(i),
+            band: Vec::new(),
+        });
+    }
+    let ns: Vec<f64> = traces.iter().flat_map(|t| t.points.iter().map(|p| p.samples as f64)).collect();
+    let (lo, hi) = ns.iter().fold((f64::INFINITY, 0.0f64), |(l, h), x| (l.min(*x), h.max(*x)));
+    if hi > lo {
+        estimates.push(Series {
+            name: format!("exact {reference:.6}"),
+            points: vec![[lo, reference], [hi, reference]],
+            color: None,
+            band: Vec::new(),
+        });
+        // Guides through the first method's first error, as the convergence chart draws them.
+        if let Some(first) = errors.iter().find_map(|s| s.points.first().copied()).filter(|p| p[1] > 0.0) {
+            for (name, power) in [("N^-1/2", -0.5), ("N^-1", -1.0)] {
+                errors.push(Series {
+                    name: name.into(),
+                    points: [lo, hi].iter().map(|&n| [n, first[1] * (n / first[0]).powf(power)]).collect(),
+                    color: None,
+                    band: Vec::new(),
+                });
+            }
+        }
+    }
+    let note = crate::integrate::estimate::interval_note(traces.iter().map(|t| t.model));
+    vec![
+        Panel::Lines(LineChart {
+            title: format!("estimate, 95% interval: {note}"),
+            x_label: "N".into(),
+            y_label: "estimate".into(),
+            log_x: true,
+            log_y: false,
+            series: estimates,
+        }),
+        Panel::Lines(LineChart {
+            title: "|error| against N".into(),
+            x_label: "N".into(),
+            y_label: "|error|".into(),
+            log_x: true,
+            log_y: true,
+            series: errors,
+        }),
+    ]
+}
+
+/// Each trace's warnings, named by its method.
+pub fn trace_warnings(traces: &[crate::integrate::trace::Trace]) -> Vec<String> {
+    traces.iter().flat_map(|t| t.warnings.iter().map(move |w| format!("{}: {w}", t.label))).collect()
+}
+
 impl Figure {
-    /// Builds the figure of `scene` from its samples (as the GPU wrote them) and, for the
-    /// stability view, the ladder the GPU measured.
-    pub fn new(
-        scene: &Scene,
-        samples: &[[f32; 4]],
-        ladder: Option<&crate::stability::LadderReport>,
-    ) -> (Figure, Report) {
+    /// Builds the figure of `scene` from its samples (as the GPU wrote them) and what the
+    /// GPU computed for its views: the figure `render` draws and the window shows.
+    pub fn new(scene: &Scene, samples: &[[f32; 4]], gpu: &GpuViews) -> (Figure, Report) {
+        let ladder = gpu.ladder.as_ref();
         let warp = &scene.warp;
         let table = warp.table().unwrap_or_default();
         let xi = canonical_points(scene.sampler, scene.seed, samples.len() as u64, warp.canonical_dims());
@@ -423,6 +519,10 @@ impl Figure {
             chi2,
             crate::VERSION,
         );
+        if let Some(spec) = &scene.integration {
+            panels.extend(integration_panels(spec.integrand.reference(), &gpu.traces));
+            warnings.extend(trace_warnings(&gpu.traces));
+        }
         let figure = Figure { title: scene.title.clone(), caption, footer, warnings, panels };
         (figure, report)
     }

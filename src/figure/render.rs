@@ -44,13 +44,8 @@ pub fn render_scene(gpu: &Gpu, scene: &Scene, width: u32, height: u32) -> anyhow
         n as u64 * crate::gpu::sampling::SAMPLE_BYTES,
     )?)
     .to_vec();
-    let ladder = match crate::stability::ladder_for(&scene.warp) {
-        Some(l) if scene.views.contains(&crate::scene::View::Stability) => {
-            Some(crate::stability::measure_ladder(gpu, &l)?)
-        }
-        _ => None,
-    };
-    let (figure, report) = Figure::new(scene, &values, ladder.as_ref());
+    let views = crate::figure::model::GpuViews::compute(gpu, scene)?;
+    let (figure, report) = Figure::new(scene, &values, &views);
     let rgba = render_figure(gpu, &figure, Some(&samples.buffer), width, height)?;
     Ok(RenderedFigure { width, height, rgba, report, figure })
 }

@@ -4,6 +4,7 @@
 pub mod estimate;
 pub mod integrand;
 pub mod method;
+pub mod trace;
 
 use crate::gpu::Gpu;
 use crate::gpu::integration::{DEFAULT_REPLICATES, IntegrationPipeline, Integrator, Plan};
