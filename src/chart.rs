@@ -104,6 +104,7 @@ fn reference_line(name: &str, anchor: (f64, f64), xs: &[f64], power: f64) -> Ser
         points: xs.iter().map(|&x| [x, anchor.1 * (x / anchor.0).powf(power)]).collect(),
         color: None,
         band: Vec::new(),
+        dotted: power == -1.0,
     }
 }
 
@@ -118,8 +119,13 @@ pub fn convergence_figure(scene: &Scene, spec: &IntegrationSpec, runs: &[Run]) -
     for (i, name) in methods.iter().enumerate() {
         let rows = summarise(runs, name);
         all_n.extend(rows.iter().map(|r| r.0 as f64));
-        let series =
-            |points: Vec<[f64; 2]>| Series { name: name.clone(), points, color: Some(i), band: Vec::new() };
+        let series = |points: Vec<[f64; 2]>| Series {
+            name: name.clone(),
+            points,
+            color: Some(i),
+            band: Vec::new(),
+            dotted: false,
+        };
         by_n.push(series(rows.iter().map(|r| [r.0 as f64, r.1]).collect()));
         by_time.push(series(rows.iter().map(|r| [r.2, r.1]).collect()));
         efficiency.push(series(rows.iter().map(|r| [r.0 as f64, 1.0 / (r.1 * r.1 * r.2)]).collect()));
@@ -141,6 +147,7 @@ pub fn convergence_figure(scene: &Scene, spec: &IntegrationSpec, runs: &[Run]) -
         points: all_n.iter().map(|&n| [n, reference]).collect(),
         color: None,
         band: Vec::new(),
+        dotted: false,
     });
     let chart = |title: &str, x: &str, y: &str, log_y: bool, series: Vec<Series>| {
         Panel::Lines(LineChart {
@@ -268,7 +275,7 @@ pub fn dimensions_figure(integrand: Integrand, budget: u64, seeds: u32, runs: &[
                     [*d as f64, rmse]
                 })
                 .collect();
-            Series { name: name.clone(), points, color: Some(i), band: Vec::new() }
+            Series { name: name.clone(), points, color: Some(i), band: Vec::new(), dotted: false }
         })
         .collect();
     Figure {

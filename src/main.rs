@@ -159,6 +159,9 @@ struct WindowArgs {
     /// Save a screenshot of the window to this PNG (then quit, after --frames if given).
     #[arg(long)]
     screenshot: Option<PathBuf>,
+    /// Where exports go when the panel names no file.
+    #[arg(long, value_name = "DIR")]
+    export_dir: Option<PathBuf>,
 }
 
 #[derive(clap::Args)]
@@ -173,6 +176,9 @@ struct PresentArgs {
     scale: f32,
     #[arg(long)]
     frames: Option<u32>,
+    /// Where exports go when the panel names no file.
+    #[arg(long, value_name = "DIR")]
+    export_dir: Option<PathBuf>,
 }
 
 #[derive(clap::Args)]
@@ -447,6 +453,7 @@ fn window(args: WindowArgs) -> anyhow::Result<ExitCode> {
             frames: args.frames.or(args.screenshot.as_ref().map(|_| 10)),
             n: args.n,
             screenshot: args.screenshot,
+            export_dir: args.export_dir,
         },
         false,
     )?;
@@ -466,6 +473,7 @@ fn present(args: PresentArgs) -> anyhow::Result<ExitCode> {
         frames: args.frames,
         n: None,
         screenshot: None,
+        export_dir: args.export_dir,
     };
     warpscope::app::run(options, !args.windowed)?;
     Ok(ExitCode::SUCCESS)
@@ -481,6 +489,7 @@ fn default_scene() -> anyhow::Result<ExitCode> {
             frames: None,
             n: None,
             screenshot: None,
+            export_dir: None,
         });
     }
     eprintln!("no display: rendering the default scene instead of opening the window");

@@ -23,6 +23,7 @@ pub const BUILTIN_SCENES: &[(&str, &str)] = &[
     ("disk", include_str!("../assets/scenes/disk.toml")),
     ("cosine-hemisphere", include_str!("../assets/scenes/cosine-hemisphere.toml")),
     ("quarter-circle", include_str!("../assets/scenes/quarter-circle.toml")),
+    ("importance-sky", include_str!("../assets/scenes/importance-sky.toml")),
     ("importance", include_str!("../assets/scenes/importance.toml")),
     ("hard-shadow", include_str!("../assets/scenes/hard-shadow.toml")),
     ("importance-1d", include_str!("../assets/scenes/importance-1d.toml")),
@@ -54,6 +55,8 @@ pub enum View {
     /// The stability ladder of the warp's formula: each of its forms in f32 against f64,
     /// near xi = 0 and near xi = 1.
     Stability,
+    /// A hemisphere integrand seen from above, shaded by L cos(theta), with the samples.
+    Radiance,
 }
 
 impl View {
@@ -87,6 +90,13 @@ impl View {
             {
                 Err("the inverse view needs a typed warp (distribution = \"typed\")".into())
             }
+            View::Radiance
+                if !integration.is_some_and(|i| {
+                    i.integrand.domain() == crate::integrate::integrand::IntegrationDomain::Hemisphere
+                }) =>
+            {
+                Err("the radiance view needs an [integrate] section over the hemisphere".into())
+            }
             View::Stability if crate::stability::ladder_for(warp).is_none() => Err(format!(
                 "the stability view has ladders for {}, not {}",
                 crate::stability::LADDER_WARPS.join(", "),
@@ -96,7 +106,7 @@ impl View {
         }
     }
 
-    pub const ALL: [View; 7] = [
+    pub const ALL: [View; 8] = [
         View::Points,
         View::Histogram,
         View::Histograms,
@@ -104,6 +114,7 @@ impl View {
         View::Weights,
         View::Inverse,
         View::Stability,
+        View::Radiance,
     ];
 
     pub fn name(self) -> &'static str {
@@ -115,6 +126,7 @@ impl View {
             View::Weights => "weights",
             View::Inverse => "inverse",
             View::Stability => "stability",
+            View::Radiance => "radiance",
         }
     }
 }

@@ -314,6 +314,7 @@ pub fn ladder_panels(report: &LadderReport) -> Vec<Panel> {
                         .collect(),
                     color: Some(i),
                     band: Vec::new(),
+                    dotted: false,
                 }
             })
             .collect()

@@ -124,9 +124,21 @@ fn presentation_keys_step_through_the_deck() {
     assert_eq!(press(&mut h, egui::Key::ArrowRight), 11, "the last slide stays");
     assert_eq!(press(&mut h, egui::Key::Home), 0);
     assert_eq!(press(&mut h, egui::Key::ArrowLeft), 0, "the first slide stays");
-    assert_eq!(press(&mut h, egui::Key::Num5), 4);
-    assert_eq!(press(&mut h, egui::Key::Num0), 9);
+    // Digits then Enter go to a slide, as presentation viewers do; a digit alone does not.
+    assert_eq!(press(&mut h, egui::Key::Num5), 0);
+    assert_eq!(press(&mut h, egui::Key::Enter), 4);
+    press(&mut h, egui::Key::Num1);
+    assert_eq!(press(&mut h, egui::Key::Num0), 4);
+    assert_eq!(h.state().typed, "10");
+    assert_eq!(press(&mut h, egui::Key::Enter), 9);
     h.get_by_label("slide 10");
+    // Backspace takes back a digit before it goes back a slide; a number past the deck stays.
+    press(&mut h, egui::Key::Num9);
+    assert_eq!(press(&mut h, egui::Key::Backspace), 9);
+    assert_eq!(h.state().typed, "");
+    press(&mut h, egui::Key::Num9);
+    press(&mut h, egui::Key::Num9);
+    assert_eq!(press(&mut h, egui::Key::Enter), 9);
     press(&mut h, egui::Key::B);
     assert!(h.state().blank);
     press(&mut h, egui::Key::B);
@@ -140,6 +152,43 @@ fn presentation_keys_step_through_the_deck() {
     assert!(h.state().paused);
     press(&mut h, egui::Key::Plus);
     assert_eq!(h.state().speed, 2.0);
+}
+
+/// Esc closes the help first, then asks; a second Esc (or Q) quits; any other key between
+/// the two Escs takes the question back.
+#[test]
+fn quitting_takes_a_second_esc() {
+    let mut h = Harness::new_ui_state(
+        |ui, state: &mut (DeckState, bool)| {
+            let keys = ui.input(|i| state.0.handle_keys(i));
+            state.1 |= keys.quit;
+        },
+        (DeckState::new(5), false),
+    );
+    let press = |h: &mut Harness<'static, (DeckState, bool)>, key| {
+        h.key_press(key);
+        h.run();
+    };
+    press(&mut h, egui::Key::F1);
+    press(&mut h, egui::Key::Escape);
+    assert!(!h.state().0.help && !h.state().1, "the first Esc closes the help");
+    press(&mut h, egui::Key::Escape);
+    assert!(h.state().0.quit_armed && !h.state().1, "the next asks");
+    press(&mut h, egui::Key::ArrowRight);
+    assert!(!h.state().0.quit_armed, "another key takes the question back");
+    press(&mut h, egui::Key::Escape);
+    press(&mut h, egui::Key::Escape);
+    assert!(h.state().1, "two Escs quit");
+    let mut q = Harness::new_ui_state(
+        |ui, state: &mut (DeckState, bool)| {
+            let keys = ui.input(|i| state.0.handle_keys(i));
+            state.1 |= keys.quit;
+        },
+        (DeckState::new(5), false),
+    );
+    q.key_press(egui::Key::Q);
+    q.run();
+    assert!(q.state().1, "Q quits");
 }
 
 #[test]

@@ -33,6 +33,9 @@ pub struct Controls {
     /// Where "save scene" writes.
     #[serde(default)]
     pub save_path: String,
+    /// The file exports write (empty: a name from the scene and seed); never overwritten.
+    #[serde(default)]
+    pub export_name: String,
     /// The scene's integration, when it has one.
     #[serde(default)]
     pub integration: Option<IntegrationControls>,
@@ -51,6 +54,15 @@ pub struct PanelActions {
     pub save: Option<String>,
 }
 
+/// Frames progressive sampling takes to draw a scene's N at the default rate: about four
+/// seconds, so the points visibly build.
+pub const FRAMES_TO_FILL: u64 = 120;
+
+/// Samples a frame adds by default: N over FRAMES_TO_FILL.
+pub fn default_rate(n: u64) -> u64 {
+    (n / FRAMES_TO_FILL).clamp(16, 4_000_000)
+}
+
 /// Largest N the window samples.
 pub const MAX_WINDOW_SAMPLES: u64 = 1 << 22;
 
@@ -66,11 +78,12 @@ impl Controls {
             seed: scene.seed,
             views: scene.views.iter().map(|v| v.name().to_string()).collect(),
             progressive: true,
-            rate: 50_000,
+            rate: default_rate(scene.n),
             dark: false,
             open_path: String::new(),
             inverse: scene.inverse.clone().unwrap_or_default(),
             save_path: String::new(),
+            export_name: String::new(),
             integration: scene.integration.as_ref().map(IntegrationControls::from_spec),
         }
     }
@@ -330,7 +343,7 @@ pub fn controls_ui(ui: &mut egui::Ui, c: &mut Controls) -> PanelActions {
     ui.checkbox(&mut c.progressive, "progressive");
     ui.horizontal(|ui| {
         let label = ui.label("samples per frame");
-        ui.add(egui::DragValue::new(&mut c.rate).range(1000..=4_000_000).speed(1000.0)).labelled_by(label.id);
+        ui.add(egui::DragValue::new(&mut c.rate).range(16..=4_000_000).speed(1000.0)).labelled_by(label.id);
     });
     if let Some(integration) = c.integration.as_mut() {
         ui.separator();
@@ -351,6 +364,15 @@ pub fn controls_ui(ui: &mut egui::Ui, c: &mut Controls) -> PanelActions {
         }
     }
     ui.separator();
+    ui.horizontal(|ui| {
+        let label = ui.label("export to");
+        ui.add(
+            egui::TextEdit::singleline(&mut c.export_name)
+                .hint_text("file name (never overwritten)")
+                .desired_width(150.0),
+        )
+        .labelled_by(label.id);
+    });
     ui.horizontal(|ui| {
         if ui.button("reset").clicked() {
             actions.load = Some(c.scene.clone());

@@ -61,18 +61,96 @@ pub struct DeckState {
     pub paused: bool,
     /// Multiplies the samples added per frame (keys + and -).
     pub speed: f32,
+    /// Digits typed toward a slide number; Enter goes there.
+    pub typed: String,
+    /// Esc was pressed once: a second Esc (or Q) quits.
+    pub quit_armed: bool,
 }
+
+/// What a frame's keys ask of the app.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct KeyOutcome {
+    pub slide_changed: bool,
+    pub quit: bool,
+}
+
+const DIGITS: [egui::Key; 10] = [
+    egui::Key::Num0,
+    egui::Key::Num1,
+    egui::Key::Num2,
+    egui::Key::Num3,
+    egui::Key::Num4,
+    egui::Key::Num5,
+    egui::Key::Num6,
+    egui::Key::Num7,
+    egui::Key::Num8,
+    egui::Key::Num9,
+];
 
 impl DeckState {
     pub fn new(len: usize) -> DeckState {
-        DeckState { index: 0, len, blank: false, panel_hidden: true, help: false, paused: false, speed: 1.0 }
+        DeckState {
+            index: 0,
+            len,
+            blank: false,
+            panel_hidden: true,
+            help: false,
+            paused: false,
+            speed: 1.0,
+            typed: String::new(),
+            quit_armed: false,
+        }
     }
 
-    /// Applies this frame's keys; returns whether the slide changed.
-    pub fn handle_keys(&mut self, input: &egui::InputState) -> bool {
+    /// Applies this frame's keys. The app calls it only while no widget has the keyboard:
+    /// a focused text field takes every key.
+    pub fn handle_keys(&mut self, input: &egui::InputState) -> KeyOutcome {
         use egui::Key;
         let before = self.index;
+        let mut out = KeyOutcome::default();
         let pressed = |k: Key| input.key_pressed(k);
+        // Esc closes the help, then drops a slide number being typed, then asks to quit.
+        if pressed(Key::Escape) {
+            if self.help {
+                self.help = false;
+            } else if !self.typed.is_empty() {
+                self.typed.clear();
+            } else if self.quit_armed {
+                out.quit = true;
+            } else {
+                self.quit_armed = true;
+            }
+            return out;
+        }
+        if pressed(Key::Q) {
+            out.quit = true;
+            return out;
+        }
+        if input.events.iter().any(|e| matches!(e, egui::Event::Key { pressed: true, .. })) {
+            self.quit_armed = false;
+        }
+        for (digit, k) in DIGITS.iter().enumerate() {
+            if pressed(*k) && self.typed.len() < 4 {
+                self.typed.push(char::from(b'0' + digit as u8));
+            }
+        }
+        if pressed(Key::Enter) && !self.typed.is_empty() {
+            if let Ok(n) = self.typed.parse::<usize>()
+                && (1..=self.len).contains(&n)
+            {
+                self.index = n - 1;
+            }
+            self.typed.clear();
+        }
+        if pressed(Key::Backspace) && !self.typed.is_empty() {
+            self.typed.pop();
+        } else if pressed(Key::ArrowLeft)
+            || pressed(Key::PageUp)
+            || pressed(Key::ArrowUp)
+            || pressed(Key::Backspace)
+        {
+            self.index = self.index.saturating_sub(1);
+        }
         if pressed(Key::ArrowRight)
             || pressed(Key::Space)
             || pressed(Key::PageDown)
@@ -80,34 +158,11 @@ impl DeckState {
         {
             self.index = (self.index + 1).min(self.len - 1);
         }
-        if pressed(Key::ArrowLeft) || pressed(Key::PageUp) || pressed(Key::ArrowUp) || pressed(Key::Backspace)
-        {
-            self.index = self.index.saturating_sub(1);
-        }
         if pressed(Key::Home) {
             self.index = 0;
         }
         if pressed(Key::End) {
             self.index = self.len - 1;
-        }
-        let digits = [
-            Key::Num1,
-            Key::Num2,
-            Key::Num3,
-            Key::Num4,
-            Key::Num5,
-            Key::Num6,
-            Key::Num7,
-            Key::Num8,
-            Key::Num9,
-        ];
-        for (i, k) in digits.iter().enumerate() {
-            if pressed(*k) && i < self.len {
-                self.index = i;
-            }
-        }
-        if pressed(Key::Num0) && self.len >= 10 {
-            self.index = 9;
         }
         if pressed(Key::B) {
             self.blank = !self.blank;
@@ -127,20 +182,21 @@ impl DeckState {
         if pressed(Key::Minus) {
             self.speed = (self.speed / 2.0).max(1.0 / 64.0);
         }
-        self.index != before
+        out.slide_changed = self.index != before;
+        out
     }
 }
 
 /// The keyboard shortcuts, as the help overlay lists them.
 pub const SHORTCUTS: &[(&str, &str)] = &[
-    ("Right, Space, PageDown", "next scene"),
-    ("Left, PageUp, Backspace", "previous scene"),
-    ("Home / End", "first / last scene"),
-    ("1 ... 9, 0", "jump to scene 1 ... 10"),
+    ("Right, Space, PageDown", "next slide"),
+    ("Left, PageUp, Backspace", "previous slide"),
+    ("Home / End", "first / last slide"),
+    ("digits, then Enter", "go to that slide (15 Enter)"),
     ("B", "blank the screen"),
     ("H", "hide or show the panel"),
-    ("P", "pause or resume sampling"),
-    ("+ / -", "sample faster / slower"),
-    ("F1 or ?", "this help"),
-    ("Esc", "quit"),
+    ("P", "pause or resume sampling and integration"),
+    ("+ / -", "sample and integrate faster / slower"),
+    ("F1 or ?", "this help (Esc closes it)"),
+    ("Esc twice, or Q", "quit"),
 ];

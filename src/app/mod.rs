@@ -28,6 +28,8 @@ pub struct Options {
     pub n: Option<u64>,
     /// Save a screenshot of the window here (after a few frames) before quitting.
     pub screenshot: Option<std::path::PathBuf>,
+    /// Where exports go when the panel names no file (the working directory otherwise).
+    pub export_dir: Option<std::path::PathBuf>,
 }
 
 /// A screenshot on its way from the renderer.
@@ -173,6 +175,33 @@ impl WarpscopeApp {
         };
         app.restart(rs);
         Ok(app)
+    }
+
+    /// The slide shown (lecture mode), counted from 0.
+    pub fn slide(&self) -> Option<usize> {
+        self.deck.as_ref().map(|(_, state)| state.index)
+    }
+
+    /// Whether the scene is still sampling or integrating.
+    pub fn is_busy(&self) -> bool {
+        self.live.as_ref().is_some_and(|l| {
+            l.count < l.scene.n as u32 || l.integrations.iter().any(|li| !li.trace.trace.done)
+        })
+    }
+
+    /// The scene shown, as the window built it.
+    pub fn scene(&self) -> Option<&Scene> {
+        self.live.as_ref().map(|l| &l.scene)
+    }
+
+    /// The figure shown.
+    pub fn figure(&self) -> Option<&Figure> {
+        self.live.as_ref().map(|l| &l.figure)
+    }
+
+    /// What went wrong last, if anything.
+    pub fn status(&self) -> &str {
+        &self.status
     }
 
     fn load(&mut self, source: &str, rs: &egui_wgpu::RenderState) {
@@ -461,11 +490,25 @@ impl WarpscopeApp {
         };
     }
 
+    /// Where an export goes: the panel's file name (its extension replaced), else
+    /// `warpscope-SCENE-seedS.EXT` in the export directory; a file already there is never
+    /// overwritten: the name gains -2, -3, ...
+    fn export_path(&self, scene: &Scene, ext: &str) -> std::path::PathBuf {
+        let named = self.controls.export_name.trim();
+        let base = if named.is_empty() {
+            let dir = self.options.export_dir.clone().unwrap_or_default();
+            dir.join(format!("warpscope-{}-seed{}.{ext}", scene.name, scene.seed))
+        } else {
+            std::path::PathBuf::from(named).with_extension(ext)
+        };
+        free_path(&base)
+    }
+
     fn export(&mut self, png: bool) {
         let Some(live) = &self.live else { return };
         let scene = &live.scene;
         let result = if png {
-            let path = std::path::PathBuf::from(format!("warpscope-{}.png", scene.name));
+            let path = self.export_path(scene, "png");
             crate::figure::render_scene(&self.gpu, scene, 1600, 900).and_then(|fig| {
                 let meta = crate::figure::render::scene_metadata(scene, &self.gpu.describe());
                 crate::figure::render::write_png(&path, fig.width, fig.height, &fig.rgba, &meta)?;
@@ -473,7 +516,7 @@ impl WarpscopeApp {
             })
         } else {
             // Every sample drawn so far, read from the GPU buffer once, on request.
-            let path = std::path::PathBuf::from(format!("warpscope-{}.npy", scene.name));
+            let path = self.export_path(scene, "npy");
             read_range(&self.gpu, &live.buffer.buffer, 0, live.count).map_err(anyhow::Error::from).and_then(
                 |samples| {
                     let mut w = crate::export::SampleWriter::create(
@@ -494,6 +537,19 @@ impl WarpscopeApp {
     }
 }
 
+/// `path`, or the first of path-2, path-3, ... that does not exist.
+pub fn free_path(path: &std::path::Path) -> std::path::PathBuf {
+    if !path.exists() {
+        return path.to_path_buf();
+    }
+    let stem = path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
+    let ext = path.extension().map(|e| format!(".{}", e.to_string_lossy())).unwrap_or_default();
+    (2..)
+        .map(|k| path.with_file_name(format!("{stem}-{k}{ext}")))
+        .find(|p| !p.exists())
+        .expect("some name is free")
+}
+
 fn read_range(
     gpu: &Gpu,
     buffer: &wgpu::Buffer,
@@ -507,6 +563,37 @@ fn read_range(
         count as u64 * SAMPLE_BYTES,
     )?;
     Ok(bytemuck::cast_slice(&bytes).to_vec())
+}
+
+/// What the deck shows over the slide: paused, a slide number being typed, the question
+/// before quitting.
+fn deck_marks_ui(ctx: &egui::Context, state: &DeckState) {
+    let mut marks = Vec::new();
+    if state.paused {
+        marks.push("paused (P resumes)".to_string());
+    }
+    if state.speed != 1.0 {
+        marks.push(format!("speed x{}", state.speed));
+    }
+    if !state.typed.is_empty() {
+        marks.push(format!("go to slide {}_ (Enter)", state.typed));
+    }
+    if state.quit_armed {
+        marks.push("press Esc again (or Q) to quit".to_string());
+    }
+    if marks.is_empty() {
+        return;
+    }
+    egui::Area::new(egui::Id::unique("deck marks")).anchor(egui::Align2::RIGHT_TOP, [-16.0, 12.0]).show(
+        ctx,
+        |ui| {
+            egui::Frame::popup(ui.style()).show(ui, |ui| {
+                for mark in marks {
+                    ui.strong(mark);
+                }
+            });
+        },
+    );
 }
 
 /// The help overlay listing the shortcuts.
@@ -568,18 +655,26 @@ impl eframe::App for WarpscopeApp {
         if self.reported && (self.options.screenshot.is_none() || self.shot_saved) {
             ctx.send_viewport_cmd(egui::ViewportCommand::Close);
         }
-        if ctx.input(|i| i.key_pressed(egui::Key::Escape)) {
-            ctx.send_viewport_cmd(egui::ViewportCommand::Close);
-        }
+        // A focused text field takes every key: the deck and Esc act only when none has it.
+        let typing = ctx.egui_wants_keyboard_input();
         let mut slide = None;
         let (speed, paused, blank, panel_hidden, help) = match self.deck.as_mut() {
             Some((deck, state)) => {
-                if ctx.input(|i| state.handle_keys(i)) {
+                let keys = if typing { Default::default() } else { ctx.input(|i| state.handle_keys(i)) };
+                if keys.quit {
+                    ctx.send_viewport_cmd(egui::ViewportCommand::Close);
+                }
+                if keys.slide_changed {
                     slide = Some(deck.slides[state.index].scene.clone());
                 }
                 (state.speed, state.paused, state.blank, state.panel_hidden, state.help)
             }
-            None => (1.0, false, false, false, ctx.input(|i| i.key_down(egui::Key::F1))),
+            None => {
+                if !typing && ctx.input(|i| i.key_pressed(egui::Key::Escape)) {
+                    ctx.send_viewport_cmd(egui::ViewportCommand::Close);
+                }
+                (1.0, false, false, false, ctx.input(|i| i.key_down(egui::Key::F1)))
+            }
         };
         if let Some(scene) = slide {
             self.load(&scene, &rs);
@@ -650,6 +745,9 @@ impl eframe::App for WarpscopeApp {
         if help {
             help_ui(&ctx);
         }
+        if let Some((_, state)) = &self.deck {
+            deck_marks_ui(&ctx, state);
+        }
         if sampling || self.options.frames.is_some() || self.options.screenshot.is_some() {
             ctx.request_repaint();
         }
@@ -664,7 +762,10 @@ impl eframe::App for WarpscopeApp {
     }
 
     fn save(&mut self, storage: &mut dyn eframe::Storage) {
-        if self.deck.is_none() {
+        // A deck sets its own scenes; a timing or screenshot run is not a user's choice.
+        let automated =
+            self.options.frames.is_some() || self.options.n.is_some() || self.options.screenshot.is_some();
+        if self.deck.is_none() && !automated {
             eframe::set_value(storage, STORAGE_KEY, &self.controls);
         }
     }

@@ -17,6 +17,36 @@ pub enum Panel {
     Grid(GridView),
     Lines(LineChart),
     Weights(WeightView),
+    Field(FieldView),
+}
+
+/// A hemisphere integrand seen from above: each direction (x, y, z >= 0) drawn at (x, y)
+/// and shaded by f there (radiance times cos theta), with sample directions marked.
+#[derive(Clone, Debug)]
+pub struct FieldView {
+    pub title: String,
+    /// Cells per side over [-1, 1]^2.
+    pub resolution: usize,
+    /// f per cell, row by row from y = -1 up; NaN outside the unit disk.
+    pub values: Vec<f64>,
+    pub max: f64,
+    /// (x, y) of the first sample directions.
+    pub marks: Vec<[f64; 2]>,
+    /// What the shades mean, for the line under the view.
+    pub legend: String,
+}
+
+impl Panel {
+    pub fn title(&self) -> &str {
+        match self {
+            Panel::Histogram(h) => &h.title,
+            Panel::Points(p) => &p.title,
+            Panel::Grid(g) => &g.title,
+            Panel::Lines(l) => &l.title,
+            Panel::Weights(w) => &w.title,
+            Panel::Field(f) => &f.title,
+        }
+    }
 }
 
 /// Samples of a pdf on the curve of the integrand, coloured by their weight 1/p.
@@ -49,6 +79,8 @@ pub struct Series {
     pub color: Option<usize>,
     /// (x, low, high) of a shaded band, such as a 95% interval.
     pub band: Vec<[f64; 3]>,
+    /// A reference line drawn dotted rather than dashed (a second guide).
+    pub dotted: bool,
 }
 
 #[derive(Clone, Debug)]
@@ -329,12 +361,14 @@ pub fn integration_panels(reference: f64, traces: &[crate::integrate::trace::Tra
                 .filter(|p| p.half_width > 0.0)
                 .map(|p| [p.samples as f64, p.estimate - p.half_width, p.estimate + p.half_width])
                 .collect(),
+            dotted: false,
         });
         errors.push(Series {
             name: t.label.clone(),
             points: xs(&|p| (p.estimate - reference).abs()),
             color: Some(i),
             band: Vec::new(),
+            dotted: false,
         });
     }
     let ns: Vec<f64> = traces.iter().flat_map(|t| t.points.iter().map(|p| p.samples as f64)).collect();
@@ -345,6 +379,7 @@ pub fn integration_panels(reference: f64, traces: &[crate::integrate::trace::Tra
             points: vec![[lo, reference], [hi, reference]],
             color: None,
             band: Vec::new(),
+            dotted: false,
         });
         // Guides through the first method's first error, as the convergence chart draws them.
         if let Some(first) = errors.iter().find_map(|s| s.points.first().copied()).filter(|p| p[1] > 0.0) {
@@ -354,6 +389,7 @@ pub fn integration_panels(reference: f64, traces: &[crate::integrate::trace::Tra
                     points: [lo, hi].iter().map(|&n| [n, first[1] * (n / first[0]).powf(power)]).collect(),
                     color: None,
                     band: Vec::new(),
+                    dotted: power == -1.0,
                 });
             }
         }
@@ -453,6 +489,10 @@ impl Figure {
                     panels.push(Panel::Histogram(h));
                 }
                 View::Points => panels.push(Panel::Points(point_view(warp, samples))),
+                View::Radiance => match &scene.integration {
+                    Some(spec) => panels.push(Panel::Field(radiance_view(&spec.integrand, warp, samples))),
+                    None => warnings.push("the radiance view needs an [integrate] section".into()),
+                },
                 View::Stability => match ladder {
                     Some(report) => panels.extend(crate::stability::ladder_panels(report)),
                     None => warnings.push("the stability view: the ladder has not been measured".into()),
@@ -575,6 +615,44 @@ impl Figure {
 
 /// Marks this many samples on the integrand in the weights view.
 const WEIGHT_MARKS: usize = 400;
+
+/// Sample directions a field view marks.
+const FIELD_MARKS: usize = 600;
+
+/// A hemisphere integrand from above, cells shaded by f, with the scene's samples.
+fn radiance_view(
+    integrand: &crate::integrate::integrand::Integrand,
+    warp: &Warp,
+    samples: &[[f32; 4]],
+) -> FieldView {
+    let resolution = 96;
+    let mut values = Vec::with_capacity(resolution * resolution);
+    for j in 0..resolution {
+        for i in 0..resolution {
+            let x = -1.0 + 2.0 * (i as f64 + 0.5) / resolution as f64;
+            let y = -1.0 + 2.0 * (j as f64 + 0.5) / resolution as f64;
+            let r2 = x * x + y * y;
+            values.push(if r2 < 1.0 { integrand.eval(&[x, y, (1.0 - r2).sqrt()]) } else { f64::NAN });
+        }
+    }
+    let max = values.iter().copied().filter(|v| v.is_finite()).fold(0.0f64, f64::max);
+    let marks = if warp.dims() == 3 {
+        samples.iter().filter(|s| s[2] >= 0.0).take(FIELD_MARKS).map(|s| [s[0] as f64, s[1] as f64]).collect()
+    } else {
+        Vec::new()
+    };
+    FieldView {
+        title: "what is integrated: L cos(theta) over the hemisphere, from above".into(),
+        resolution,
+        values,
+        max,
+        marks,
+        legend: format!(
+            "shade: L cos(theta), square-root scale, 0 (dark) to {max:.1} (light); x right, y up; dots: {} directions",
+            warp.name()
+        ),
+    }
+}
 
 fn weight_view(
     integrand: &crate::integrate::integrand::Integrand,

@@ -34,12 +34,28 @@ impl Axes {
         .to_cols_array_2d()
     }
 
-    /// Frame, ticks and tick labels.
+    /// Ticks an axis of this many points can label without their labels touching.
+    fn tick_count(length: f32, label: f32) -> usize {
+        ((length / label) as usize).clamp(2, 6)
+    }
+
+    /// The widest y tick label, in points: the room the labels need left of the frame.
+    pub fn y_label_width(painter: &Painter, y: (f64, f64), height: f32, style: &PlotStyle) -> f32 {
+        let font = FontId::proportional(style.tick_size);
+        nice_ticks(y.0, y.1, Self::tick_count(height, 2.5 * style.tick_size))
+            .iter()
+            .map(|t| painter.layout_no_wrap(format_tick(*t), font.clone(), style.text).size().x)
+            .fold(0.0, f32::max)
+    }
+
+    /// Frame, ticks and tick labels: the x labels below the frame (tick, then axis name),
+    /// the y labels left of it and the y axis name above it, as few ticks as fit.
     pub fn draw(&self, painter: &Painter, style: &PlotStyle, x_label: &str, y_label: &str) {
         let stroke = Stroke::new(1.0, style.axis);
         painter.rect_stroke(self.rect, 0.0, stroke, egui::StrokeKind::Middle);
         let font = FontId::proportional(style.tick_size);
-        for t in nice_ticks(self.x.0, self.x.1, 6) {
+        let x_ticks = Self::tick_count(self.rect.width(), 5.0 * style.tick_size);
+        for t in nice_ticks(self.x.0, self.x.1, x_ticks) {
             let p = self.to_screen(t, self.y.0);
             painter.line_segment([p, p + egui::vec2(0.0, 5.0)], stroke);
             painter.text(
@@ -50,7 +66,7 @@ impl Axes {
                 style.text,
             );
         }
-        for t in nice_ticks(self.y.0, self.y.1, 5) {
+        for t in nice_ticks(self.y.0, self.y.1, Self::tick_count(self.rect.height(), 2.5 * style.tick_size)) {
             let p = self.to_screen(self.x.0, t);
             painter.line_segment([p, p - egui::vec2(5.0, 0.0)], stroke);
             painter.text(
@@ -84,7 +100,9 @@ impl Axes {
     }
 }
 
-/// Colours and type sizes of a figure.
+/// Colours and type sizes of a figure. Sizes are in points: on a 1080-pixel projector at
+/// the presentation scale (1.5) the smallest, 18, is 27 pixels, 1/40 of the screen's
+/// height. Every text colour has a contrast of at least 4.5:1 with the background.
 #[derive(Clone, Debug)]
 pub struct PlotStyle {
     pub background: Color32,
@@ -95,6 +113,7 @@ pub struct PlotStyle {
     pub points: Color32,
     pub warning: Color32,
     pub title_size: f32,
+    pub caption_size: f32,
     pub label_size: f32,
     pub tick_size: f32,
 }
@@ -110,9 +129,10 @@ impl PlotStyle {
             curve: Color32::from_rgb(200, 40, 30),
             points: Color32::from_rgba_unmultiplied(25, 70, 150, 140),
             warning: Color32::from_rgb(190, 20, 20),
-            title_size: 26.0,
-            label_size: 15.0,
-            tick_size: 13.0,
+            title_size: 30.0,
+            caption_size: 20.0,
+            label_size: 19.0,
+            tick_size: 18.0,
         }
     }
 }
@@ -128,9 +148,10 @@ impl PlotStyle {
             curve: Color32::from_rgb(255, 120, 90),
             points: Color32::from_rgba_unmultiplied(120, 190, 255, 150),
             warning: Color32::from_rgb(255, 110, 110),
-            title_size: 26.0,
-            label_size: 15.0,
-            tick_size: 13.0,
+            title_size: 30.0,
+            caption_size: 20.0,
+            label_size: 19.0,
+            tick_size: 18.0,
         }
     }
 }

@@ -1,16 +1,99 @@
 //! Drawing a [`Figure`] into an egui `Ui`: the one drawing path for the window, the PNG
 //! figures and the projector.
 
-use super::model::{Figure, GridView, Histogram, LineChart, Panel, PointView, WeightView};
+use super::model::{FieldView, Figure, GridView, Histogram, LineChart, Panel, PointView, WeightView};
 use super::plot::{Axes, PlotStyle};
 use super::points::{PointCloudCallback, PointStyle};
-use egui::{Align2, Color32, FontId, Pos2, Rect, Shape, Stroke, pos2, vec2};
+use egui::{Color32, FontId, Pos2, Rect, Shape, Stroke, pos2, vec2};
 
 /// Where the points of the i-th point panel live in the point-cloud resources.
 pub type PointSlots = Vec<usize>;
 
-/// Draws the whole figure into `rect`. Returns how far the pointer dragged across a 3D
-/// point view this frame (the window orbits its camera with it).
+/// Where a figure was drawn: every panel's data area (tests check that no text covers one).
+#[derive(Clone, Debug, Default)]
+pub struct FigureLayout {
+    pub plots: Vec<Rect>,
+}
+
+/// The key under which `figure_ui` leaves the last frame's [`FigureLayout`] in egui's
+/// temporary data.
+pub fn layout_id() -> egui::Id {
+    egui::Id::unique("warpscope figure layout")
+}
+
+/// Space between blocks of a figure, in points.
+const GAP: f32 = 8.0;
+
+/// Text laid out to a width, wrapping.
+fn wrapped(
+    painter: &egui::Painter,
+    text: &str,
+    size: f32,
+    color: Color32,
+    width: f32,
+) -> std::sync::Arc<egui::Galley> {
+    painter.layout(text.to_string(), FontId::proportional(size), color, width.max(10.0))
+}
+
+/// One entry of a figure's legend: a series' name and how it is drawn.
+struct LegendEntry {
+    name: String,
+    color: Color32,
+    dashed: bool,
+    dotted: bool,
+}
+
+/// The legend of every line chart of a figure, each name once, in order.
+fn legend_entries(figure: &Figure, style: &PlotStyle) -> Vec<LegendEntry> {
+    let mut out: Vec<LegendEntry> = Vec::new();
+    for panel in &figure.panels {
+        if let Panel::Lines(chart) = panel {
+            for s in &chart.series {
+                if !out.iter().any(|e| e.name == s.name) {
+                    let color = s.color.map_or(style.axis, |i| PALETTE[i % PALETTE.len()]);
+                    out.push(LegendEntry {
+                        name: s.name.clone(),
+                        color,
+                        dashed: s.color.is_none(),
+                        dotted: s.dotted,
+                    });
+                }
+            }
+        }
+    }
+    out
+}
+
+/// Lays the legend out in rows across `width` (a swatch, then the name); returns each
+/// entry's galley and offset from the block's top left, and the block's height.
+fn layout_legend(
+    painter: &egui::Painter,
+    entries: &[LegendEntry],
+    style: &PlotStyle,
+    width: f32,
+) -> (Vec<(std::sync::Arc<egui::Galley>, egui::Vec2)>, f32) {
+    let swatch = 2.0 * style.tick_size;
+    let mut placed = Vec::new();
+    let (mut x, mut y, mut row) = (0.0f32, 0.0f32, 0.0f32);
+    for e in entries {
+        let galley = wrapped(painter, &e.name, style.tick_size, style.text, width - swatch - GAP);
+        let w = swatch + GAP + galley.size().x + 3.0 * GAP;
+        if x > 0.0 && x + w > width {
+            x = 0.0;
+            y += row + GAP / 2.0;
+            row = 0.0;
+        }
+        row = row.max(galley.size().y);
+        placed.push((galley, vec2(x, y)));
+        x += w;
+    }
+    (placed, if entries.is_empty() { 0.0 } else { y + row })
+}
+
+/// Draws the whole figure into `rect`: title and caption on top; footer, warnings and the
+/// legend of its line charts at the bottom; the panels between. All text is wrapped to
+/// its room, so nothing is clipped or overlaps at any scale. Returns how far the pointer
+/// dragged across a 3D point view this frame (the window orbits its camera with it).
 pub fn figure_ui(
     ui: &mut egui::Ui,
     rect: Rect,
@@ -19,93 +102,121 @@ pub fn figure_ui(
     point_slots: &PointSlots,
 ) -> egui::Vec2 {
     let mut orbit = egui::Vec2::ZERO;
+    let mut layout = FigureLayout::default();
     // The background is the render pass's clear colour (`style.background`): a filled rect
     // would shade every pixel once more, the largest cost of a frame on a software rasteriser.
     let painter = ui.painter_at(rect);
     let margin = 24.0;
-    let mut top = rect.top() + margin;
-    let title = painter.text(
-        pos2(rect.left() + margin, top),
-        Align2::LEFT_TOP,
-        &figure.title,
-        FontId::proportional(style.title_size),
-        style.text,
-    );
-    top = title.bottom() + 6.0;
+    let inner = rect.shrink(margin);
+    let width = inner.width();
+    // Type as large as the style asks, unless the title, caption, legend and footer would
+    // then leave the panels less than half the figure (a large scale on a small screen):
+    // then all of it smaller, in proportion, so nothing overlaps.
+    let style = &fitted(&painter, figure, style, inner);
+    let mut top = inner.top();
+    let title = wrapped(&painter, &figure.title, style.title_size, style.text, width);
+    top += title.size().y;
+    painter.galley(inner.left_top(), title, style.text);
     if !figure.caption.is_empty() {
-        let caption = painter.text(
-            pos2(rect.left() + margin, top),
-            Align2::LEFT_TOP,
-            &figure.caption,
-            FontId::proportional(style.label_size + 1.0),
-            style.text,
-        );
-        top = caption.bottom();
+        let caption = wrapped(&painter, &figure.caption, style.caption_size, style.text, width);
+        painter.galley(pos2(inner.left(), top + GAP / 2.0), caption.clone(), style.text);
+        top += GAP / 2.0 + caption.size().y;
     }
-    let mut bottom = rect.bottom() - margin;
-    let footer = painter.text(
-        pos2(rect.left() + margin, bottom),
-        Align2::LEFT_BOTTOM,
-        &figure.footer,
-        FontId::proportional(style.tick_size),
-        style.axis,
-    );
-    bottom = footer.top() - 6.0;
+    let mut bottom = inner.bottom();
+    let footer = wrapped(&painter, &figure.footer, style.tick_size, style.axis, width);
+    bottom -= footer.size().y;
+    painter.galley(pos2(inner.left(), bottom), footer, style.axis);
     for warning in figure.warnings.iter().rev() {
-        let w = painter.text(
-            pos2(rect.left() + margin, bottom),
-            Align2::LEFT_BOTTOM,
-            format!("warning: {warning}"),
-            FontId::proportional(style.label_size),
-            style.warning,
-        );
-        bottom = w.top() - 4.0;
+        let w = wrapped(&painter, &format!("warning: {warning}"), style.tick_size, style.warning, width);
+        bottom -= w.size().y + GAP / 2.0;
+        painter.galley(pos2(inner.left(), bottom), w, style.warning);
+    }
+    let entries = legend_entries(figure, style);
+    if !entries.is_empty() {
+        let (placed, height) = layout_legend(&painter, &entries, style, width);
+        bottom -= height + GAP;
+        let origin = pos2(inner.left(), bottom);
+        for ((galley, offset), e) in placed.into_iter().zip(&entries) {
+            let at = origin + offset;
+            let y = at.y + galley.size().y / 2.0;
+            let swatch = 2.0 * style.tick_size;
+            let stroke = Stroke::new(3.0, e.color);
+            if e.dotted {
+                painter.add(Shape::dotted_line(&[pos2(at.x, y), pos2(at.x + swatch, y)], e.color, 5.0, 1.5));
+            } else if e.dashed {
+                painter.add(Shape::dashed_line(&[pos2(at.x, y), pos2(at.x + swatch, y)], stroke, 5.0, 4.0));
+            } else {
+                painter.line_segment([pos2(at.x, y), pos2(at.x + swatch, y)], stroke);
+                painter.circle_filled(pos2(at.x + swatch / 2.0, y), 4.0, e.color);
+            }
+            painter.galley(pos2(at.x + swatch + GAP, at.y), galley, style.text);
+        }
     }
 
-    let area =
-        Rect::from_min_max(pos2(rect.left() + margin, top + 16.0), pos2(rect.right() - margin, bottom - 8.0));
+    let area = Rect::from_min_max(pos2(inner.left(), top + 2.0 * GAP), pos2(inner.right(), bottom - GAP));
     let count = figure.panels.len().max(1);
     let rows = if count > 3 { 2 } else { 1 };
     let cols = count.div_ceil(rows);
-    let gap = 28.0;
-    let width = (area.width() - gap * (cols as f32 - 1.0)) / cols as f32;
-    let height = (area.height() - gap * (rows as f32 - 1.0)) / rows as f32;
+    let gap = 2.0 * style.tick_size;
+    let cell_width = (area.width() - gap * (cols as f32 - 1.0)) / cols as f32;
+    let cell_height = (area.height() - gap * (rows as f32 - 1.0)) / rows as f32;
     let mut point_index = 0;
     for (i, panel) in figure.panels.iter().enumerate() {
         let (row, col) = (i / cols, i % cols);
-        let origin = pos2(area.left() + col as f32 * (width + gap), area.top() + row as f32 * (height + gap));
-        let cell = Rect::from_min_size(origin, vec2(width, height));
-        let title = match panel {
-            Panel::Histogram(h) => &h.title,
-            Panel::Points(p) => &p.title,
-            Panel::Grid(g) => &g.title,
-            Panel::Lines(l) => &l.title,
-            Panel::Weights(w) => &w.title,
-        };
-        // Titles are cut with an ellipsis at their cell's width rather than run into the next.
-        let mut job = egui::text::LayoutJob::single_section(
-            title.to_string(),
-            egui::TextFormat::simple(FontId::proportional(style.label_size + 1.0), style.text),
+        let origin = pos2(
+            area.left() + col as f32 * (cell_width + gap),
+            area.top() + row as f32 * (cell_height + gap),
         );
-        job.wrap = egui::text::TextWrapping::truncate_at_width(cell.width());
-        painter.galley(cell.left_top(), painter.layout_job(job), style.text);
-        let plot = Rect::from_min_max(
-            pos2(cell.left() + 52.0, cell.top() + style.label_size + 30.0),
-            pos2(cell.right() - 8.0, cell.bottom() - 2.0 * style.tick_size - 20.0),
-        );
-        let plot = square_if(plot, matches!(panel, Panel::Points(_) | Panel::Grid(_)));
-        // egui_plot lays out its own axes inside its rect.
-        let plot = match panel {
-            Panel::Lines(_) => {
-                Rect::from_min_max(pos2(cell.left(), cell.top() + style.label_size + 14.0), cell.max)
-            }
-            _ => plot,
+        let cell = Rect::from_min_size(origin, vec2(cell_width, cell_height));
+        let title = wrapped(&painter, panel.title(), style.label_size, style.text, cell.width());
+        let mut plot_top = cell.top() + title.size().y + GAP;
+        painter.galley(cell.left_top(), title, style.text);
+        // A note under the plot (what the shades mean, samples beyond the axis).
+        let mut plot_bottom = cell.bottom();
+        if let Some(note) = panel_note(panel) {
+            let galley = wrapped(&painter, &note, style.tick_size, style.text, cell.width());
+            plot_bottom -= galley.size().y;
+            painter.galley(pos2(cell.left(), plot_bottom), galley, style.text);
+            plot_bottom -= GAP;
+        }
+        if plot_bottom - plot_top < 4.0 * style.tick_size {
+            // No room for a plot at all: the title says what is missing.
+            continue;
+        }
+        if let Panel::Lines(l) = panel {
+            // egui_plot lays out its own axes inside its rect; the top y label is centred on
+            // the frame's edge, so half a label of room above it.
+            let plot = Rect::from_min_max(
+                pos2(cell.left(), plot_top + style.tick_size / 2.0),
+                pos2(cell.right(), plot_bottom),
+            );
+            layout.plots.push(lines_ui(ui, plot, l, style, i));
+            continue;
+        }
+        // Room for the axes drawn around the frame: y labels left, the y name above, x
+        // ticks and the x name below.
+        let axes_y = panel_y_range(panel);
+        if axes_y.is_some() {
+            plot_top += style.label_size + GAP;
+            plot_bottom -= style.tick_size + style.label_size + 3.0 * GAP;
+        }
+        let left = match axes_y {
+            Some(y) => Axes::y_label_width(&painter, y, plot_bottom - plot_top, style) + 2.0 * GAP,
+            None => 0.0,
         };
+        let plot =
+            Rect::from_min_max(pos2(cell.left() + left, plot_top), pos2(cell.right() - GAP, plot_bottom));
+        let plot = square_if(plot, matches!(panel, Panel::Points(_) | Panel::Grid(_) | Panel::Field(_)));
+        if plot.height() < 2.0 * style.tick_size || plot.width() < 2.0 * style.tick_size {
+            continue;
+        }
+        layout.plots.push(plot);
         match panel {
-            Panel::Lines(l) => lines_ui(ui, plot, l, style, i),
+            Panel::Lines(_) => unreachable!("drawn above"),
             Panel::Weights(w) => weights_ui(&painter, plot, w, style),
             Panel::Histogram(h) => histogram_ui(&painter, plot, h, style),
             Panel::Grid(g) => grid_ui(&painter, plot, g, style),
+            Panel::Field(f) => field_ui(&painter, plot, f, style),
             Panel::Points(p) => {
                 let slot = point_slots.get(point_index).copied();
                 point_index += 1;
@@ -117,7 +228,88 @@ pub fn figure_ui(
             }
         }
     }
+    ui.ctx().data_mut(|d| d.insert_temp(layout_id(), layout));
     orbit
+}
+
+/// The style's type scaled down so the text around the panels takes at most half of
+/// `inner`, and each panel keeps room for its title, axes and a plot.
+fn fitted(painter: &egui::Painter, figure: &Figure, style: &PlotStyle, inner: Rect) -> PlotStyle {
+    let scaled = |t: f32| {
+        let mut s = style.clone();
+        for size in [&mut s.title_size, &mut s.caption_size, &mut s.label_size, &mut s.tick_size] {
+            *size *= t;
+        }
+        s
+    };
+    let chrome = |s: &PlotStyle| {
+        let w = inner.width();
+        let mut h = wrapped(painter, &figure.title, s.title_size, s.text, w).size().y;
+        if !figure.caption.is_empty() {
+            h += wrapped(painter, &figure.caption, s.caption_size, s.text, w).size().y + GAP / 2.0;
+        }
+        h += wrapped(painter, &figure.footer, s.tick_size, s.axis, w).size().y;
+        for warning in &figure.warnings {
+            h += wrapped(painter, &format!("warning: {warning}"), s.tick_size, s.warning, w).size().y
+                + GAP / 2.0;
+        }
+        let entries = legend_entries(figure, s);
+        if !entries.is_empty() {
+            h += layout_legend(painter, &entries, s, w).1 + GAP;
+        }
+        // Each row of panels: the tallest of its panels' title, note and axes around a plot
+        // four ticks tall.
+        let count = figure.panels.len().max(1);
+        let rows = if count > 3 { 2 } else { 1 };
+        let cols = count.div_ceil(rows);
+        let gap = 2.0 * s.tick_size;
+        let cell_width = (w - gap * (cols as f32 - 1.0)) / cols as f32;
+        let mut panels = 0.0;
+        for row in figure.panels.chunks(cols) {
+            panels += row
+                .iter()
+                .map(|panel| {
+                    let title = wrapped(painter, panel.title(), s.label_size, s.text, cell_width).size().y;
+                    let note = panel_note(panel).map_or(0.0, |n| {
+                        wrapped(painter, &n, s.tick_size, s.text, cell_width).size().y + GAP
+                    });
+                    let axes = s.label_size + s.tick_size + s.label_size + 4.0 * GAP;
+                    title + GAP + note + axes + 4.0 * s.tick_size
+                })
+                .fold(0.0, f32::max);
+        }
+        h + 3.0 * GAP + panels + gap * (rows as f32 - 1.0)
+    };
+    let mut t = 1.0f32;
+    for _ in 0..6 {
+        let need = chrome(&scaled(t));
+        if need <= inner.height() {
+            break;
+        }
+        t *= (inner.height() / need).clamp(0.5, 0.95);
+    }
+    scaled(t.max(0.3))
+}
+
+/// The y range of a panel drawn with [`Axes`], None for panels without axes.
+fn panel_y_range(panel: &Panel) -> Option<(f64, f64)> {
+    match panel {
+        Panel::Histogram(h) => Some((0.0, h.y_max)),
+        Panel::Grid(g) => Some(g.y),
+        Panel::Weights(w) => Some(w.y),
+        Panel::Points(p) if p.view_from_world.is_none() => Some(p.y),
+        _ => None,
+    }
+}
+
+/// What a panel says under its plot.
+fn panel_note(panel: &Panel) -> Option<String> {
+    match panel {
+        Panel::Histogram(h) if h.outside > 0 => Some(format!("{} samples beyond the axis", h.outside)),
+        Panel::Weights(w) => Some(weights_note(w)),
+        Panel::Field(f) => Some(f.legend.clone()),
+        _ => None,
+    }
 }
 
 fn square_if(rect: Rect, square: bool) -> Rect {
@@ -155,15 +347,6 @@ fn histogram_ui(painter: &egui::Painter, rect: Rect, h: &Histogram, style: &Plot
     }
     let y_label = if h.centers.is_some() { "probability" } else { "density" };
     axes.draw(painter, style, &h.x_label, y_label);
-    if h.outside > 0 {
-        painter.text(
-            rect.right_top() + vec2(-6.0, 6.0),
-            Align2::RIGHT_TOP,
-            format!("{} samples beyond the axis", h.outside),
-            FontId::proportional(style.tick_size),
-            style.text,
-        );
-    }
 }
 
 fn grid_ui(painter: &egui::Painter, rect: Rect, g: &GridView, style: &PlotStyle) {
@@ -209,13 +392,6 @@ fn points_ui(painter: &egui::Painter, rect: Rect, p: &PointView, style: &PlotSty
             [to_screen(glam::Vec3::ZERO), to_screen(glam::Vec3::Z * 1.15)],
             Stroke::new(1.5, style.axis),
         );
-        painter.text(
-            to_screen(glam::Vec3::Z * 1.2),
-            Align2::CENTER_BOTTOM,
-            "z",
-            FontId::proportional(style.label_size),
-            style.text,
-        );
     } else {
         axes.draw(painter, style, &p.x_label, &p.y_label);
     }
@@ -246,10 +422,9 @@ pub const PALETTE: [Color32; 6] = [
 
 /// A line chart drawn with egui_plot (the window can zoom, pan and hover it; figures draw it
 /// the same way headless). Logarithmic axes plot log10 values, labelled at powers of ten.
-fn lines_ui(ui: &mut egui::Ui, rect: Rect, chart: &LineChart, style: &PlotStyle, index: usize) {
-    use egui_plot::{
-        ColorConflictHandling, Corner, FilledArea, Legend, Line, LineStyle, Plot, PlotPoints, Points,
-    };
+/// Its legend is the figure's, under the panels. Returns the data area's rect.
+fn lines_ui(ui: &mut egui::Ui, rect: Rect, chart: &LineChart, style: &PlotStyle, index: usize) -> Rect {
+    use egui_plot::{FilledArea, Line, LineStyle, Plot, PlotPoints, Points};
     let (log_x, log_y) = (chart.log_x, chart.log_y);
     let tx = move |x: f64| if log_x { x.log10() } else { x };
     let ty = move |y: f64| if log_y { y.log10() } else { y };
@@ -265,7 +440,6 @@ fn lines_ui(ui: &mut egui::Ui, rect: Rect, chart: &LineChart, style: &PlotStyle,
         }
     };
     let mut child = ui.new_child(egui::UiBuilder::new().max_rect(rect));
-    // A legend wider than the plot is cut at its edge, not drawn over the next panel.
     child.set_clip_rect(rect.expand(2.0));
     let light = style.background.r() as u32 + style.background.g() as u32 + style.background.b() as u32 > 384;
     let mut visuals = if light { egui::Visuals::light() } else { egui::Visuals::dark() };
@@ -276,24 +450,24 @@ fn lines_ui(ui: &mut egui::Ui, rect: Rect, chart: &LineChart, style: &PlotStyle,
     }
     let x_label = chart.x_label.clone();
     let y_label = chart.y_label.clone();
-    let mut plot = Plot::new(("line-chart", index));
-    if log_x {
-        plot = plot.x_grid_spacer(|input| decades(input, 4.0));
-    }
-    if log_y {
-        plot = plot.y_grid_spacer(|input| decades(input, 8.0));
-    }
-    plot.width(rect.width())
+    // Marks far enough apart that egui_plot draws every label at full strength: x labels
+    // need 80 points, y labels 30 (and each its own size).
+    let x_spacing = (5.0 * style.tick_size).max(84.0);
+    let y_spacing = (2.0 * style.tick_size).max(32.0);
+    let text_color = style.text;
+    let response = Plot::new(("line-chart", index))
+        .x_grid_spacer(move |input| marks(input, log_x, x_spacing))
+        .y_grid_spacer(move |input| marks(input, log_y, y_spacing))
+        .custom_x_axes(vec![
+            egui_plot::AxisHints::new_x().label(chart.x_label.clone()).tick_label_color(text_color),
+        ])
+        .custom_y_axes(vec![
+            egui_plot::AxisHints::new_y().label(chart.y_label.clone()).tick_label_color(text_color),
+        ])
+        .width(rect.width())
         .height(rect.height())
         .show_background(false)
         .grid_color(style.axis.gamma_multiply(0.35))
-        .legend(
-            Legend::default()
-                .position(Corner::RightTop)
-                .color_conflict_handling(ColorConflictHandling::PickFirst),
-        )
-        .x_axis_label(chart.x_label.clone())
-        .y_axis_label(chart.y_label.clone())
         .x_axis_formatter(move |mark, _| tick(mark.value, log_x))
         .y_axis_formatter(move |mark, _| tick(mark.value, log_y))
         .label_formatter(move |hover| {
@@ -317,7 +491,9 @@ fn lines_ui(ui: &mut egui::Ui, rect: Rect, chart: &LineChart, style: &PlotStyle,
                 // The line first: the legend takes the colour of a name's first item.
                 if s.color.is_none() {
                     let line = Line::new(s.name.clone(), PlotPoints::from(points)).color(color).width(1.5);
-                    plot.line(line.style(LineStyle::dashed_loose()));
+                    let pattern =
+                        if s.dotted { LineStyle::dotted_dense() } else { LineStyle::dashed_loose() };
+                    plot.line(line.style(pattern));
                 } else {
                     plot.line(
                         Line::new(s.name.clone(), PlotPoints::from(points.clone())).color(color).width(2.0),
@@ -335,20 +511,68 @@ fn lines_ui(ui: &mut egui::Ui, rect: Rect, chart: &LineChart, style: &PlotStyle,
                 }
             }
         });
+    response.transform.frame().to_owned()
 }
 
-/// Grid marks of a logarithmic axis (log10 values): whole decades, every k-th of them when
-/// more than `most` would show, so every mark keeps its label in a narrow plot (egui_plot
-/// drops x labels closer than 60 points).
-fn decades(input: egui_plot::GridInput, most: f64) -> Vec<egui_plot::GridMark> {
+/// Grid marks at least `spacing` points apart (egui_plot fades labels closer than 80
+/// points on x and 30 on y), at round values: whole decades on a log axis (log10 values),
+/// 1, 2 or 5 times a power of ten on a linear one.
+fn marks(input: egui_plot::GridInput, log: bool, spacing: f32) -> Vec<egui_plot::GridMark> {
     let (lo, hi) = input.bounds;
     if !(lo.is_finite() && hi.is_finite() && hi > lo) {
         return Vec::new();
     }
-    let step = ((hi - lo) / most).ceil().max(1.0);
+    // base_step_size is the value of egui_plot's 8-point minimum grid spacing.
+    let least = (input.base_step_size / 8.0 * spacing as f64).max(f64::MIN_POSITIVE);
+    let step = if log {
+        least.ceil().max(1.0)
+    } else {
+        let magnitude = 10f64.powf(least.log10().floor());
+        [1.0, 2.0, 5.0, 10.0].iter().map(|m| m * magnitude).find(|s| *s >= least).unwrap_or(10.0 * magnitude)
+    };
     let first = (lo / step).ceil() as i64;
     let last = (hi / step).floor() as i64;
     (first..=last).map(|k| egui_plot::GridMark { value: k as f64 * step, step_size: step }).collect()
+}
+
+/// The field's cells as one mesh, dark (0) to light (its largest value) through a
+/// sequential palette, the horizon drawn, the sample directions on top.
+fn field_ui(painter: &egui::Painter, rect: Rect, f: &FieldView, style: &PlotStyle) {
+    let mut mesh = egui::Mesh::default();
+    let n = f.resolution;
+    let cell = vec2(rect.width() / n as f32, rect.height() / n as f32);
+    for j in 0..n {
+        for i in 0..n {
+            let v = f.values[j * n + i];
+            if !v.is_finite() {
+                continue;
+            }
+            // A square-root scale, so a dim sky still shows beside a sun 20 times as bright.
+            let t = if f.max > 0.0 { (v / f.max).clamp(0.0, 1.0).sqrt() as f32 } else { 0.0 };
+            let min = pos2(rect.left() + i as f32 * cell.x, rect.bottom() - (j + 1) as f32 * cell.y);
+            mesh.add_colored_rect(Rect::from_min_size(min, cell), sequential(t));
+        }
+    }
+    painter.add(Shape::mesh(mesh));
+    painter.circle_stroke(rect.center(), rect.width() / 2.0, Stroke::new(1.5, style.axis));
+    let to_screen = |p: [f64; 2]| {
+        pos2(
+            rect.center().x + p[0] as f32 * rect.width() / 2.0,
+            rect.center().y - p[1] as f32 * rect.height() / 2.0,
+        )
+    };
+    let dot = Color32::from_rgb(230, 40, 90);
+    for m in &f.marks {
+        painter.circle_filled(to_screen(*m), 2.0, dot);
+    }
+}
+
+/// A dark-to-light sequential palette (dark blue, teal, yellow).
+fn sequential(t: f32) -> Color32 {
+    let stops = [(20.0, 25.0, 70.0), (30.0, 130.0, 140.0), (250.0, 230.0, 80.0)];
+    let (a, b, u) = if t < 0.5 { (stops[0], stops[1], t * 2.0) } else { (stops[1], stops[2], t * 2.0 - 1.0) };
+    let mix = |x: f32, y: f32| (x + (y - x) * u) as u8;
+    Color32::from_rgb(mix(a.0, b.0), mix(a.1, b.1), mix(a.2, b.2))
 }
 
 /// Marks coloured from light (small weight 1/p: where p is high) to dark red (large weight).
@@ -372,11 +596,14 @@ fn weights_ui(painter: &egui::Painter, rect: Rect, w: &WeightView, style: &PlotS
         clip.circle_filled(top, 2.5 + 3.0 * t, color);
     }
     axes.draw(painter, style, "x", "f(x)");
-    painter.text(
-        rect.right_top() + vec2(-6.0, 6.0),
-        Align2::RIGHT_TOP,
-        format!("1/p from {:.3} (light) to {:.3} (dark)", lo.exp(), hi.exp()),
-        FontId::proportional(style.tick_size),
-        style.text,
-    );
+}
+
+/// The range of a weights view's 1/p, for the line under it.
+fn weights_note(w: &WeightView) -> String {
+    let finite: Vec<f64> = w.marks.iter().map(|m| m[2]).filter(|v| v.is_finite() && *v > 0.0).collect();
+    let (lo, hi) = finite.iter().fold((f64::INFINITY, 0.0f64), |(l, h), v| (l.min(*v), h.max(*v)));
+    if finite.is_empty() {
+        return "no samples with p > 0".into();
+    }
+    format!("1/p from {lo:.3} (light) to {hi:.3} (dark)")
 }

@@ -203,12 +203,9 @@ impl MethodTrace {
 
     fn finish(&mut self) {
         self.trace.done = true;
+        // The final run's diagnostics say all the method's own warnings said, and more.
         if let Some(it) = &self.current {
-            for w in result(it, 0.0).diagnostics.warnings {
-                if !self.trace.warnings.contains(&w) {
-                    self.trace.warnings.push(w);
-                }
-            }
+            self.trace.warnings = result(it, 0.0).diagnostics.warnings;
         }
     }
 }

@@ -370,8 +370,13 @@ fn explain(e: &Explain) -> Vec<String> {
 /// The checker's figure: both inverses against u, and their difference.
 pub fn figure(check: &InverseCheck) -> crate::figure::model::Figure {
     use crate::figure::model::{Figure, LineChart, Panel, Series};
-    let series =
-        |name: &str, color, points: Vec<[f64; 2]>| Series { name: name.into(), points, color, band: vec![] };
+    let series = |name: &str, color, points: Vec<[f64; 2]>| Series {
+        name: name.into(),
+        points,
+        color,
+        band: vec![],
+        dotted: false,
+    };
     let yours: Vec<[f64; 2]> =
         check.curve.iter().filter(|(_, y, _)| y.is_finite()).map(|(u, y, _)| [*u, *y]).collect();
     let numerical: Vec<[f64; 2]> = check.curve.iter().map(|(u, _, n)| [*u, *n]).collect();
