@@ -179,6 +179,10 @@ struct PresentArgs {
     /// Where exports go when the panel names no file.
     #[arg(long, value_name = "DIR")]
     export_dir: Option<PathBuf>,
+    /// Step through every slide, save a screenshot of each once it has settled
+    /// (DIR/slide-01.png, ...), then quit.
+    #[arg(long, value_name = "DIR")]
+    screenshots: Option<PathBuf>,
 }
 
 #[derive(clap::Args)]
@@ -439,6 +443,7 @@ fn check_scale(scale: f32) -> anyhow::Result<()> {
 
 fn window(args: WindowArgs) -> anyhow::Result<ExitCode> {
     check_scale(args.scale)?;
+    check_dir("--export-dir", &args.export_dir)?;
     Scene::load(&args.scene)?;
     if !has_display() {
         bail!(
@@ -454,14 +459,27 @@ fn window(args: WindowArgs) -> anyhow::Result<ExitCode> {
             n: args.n,
             screenshot: args.screenshot,
             export_dir: args.export_dir,
+            screenshot_dir: None,
         },
         false,
     )?;
     Ok(ExitCode::SUCCESS)
 }
 
+/// Refuses a directory option that names no directory.
+fn check_dir(flag: &str, dir: &Option<PathBuf>) -> anyhow::Result<()> {
+    if let Some(d) = dir
+        && !d.is_dir()
+    {
+        bail!("{flag} {}: not a directory", d.display());
+    }
+    Ok(())
+}
+
 fn present(args: PresentArgs) -> anyhow::Result<ExitCode> {
     check_scale(args.scale)?;
+    check_dir("--export-dir", &args.export_dir)?;
+    check_dir("--screenshots", &args.screenshots)?;
     let deck = warpscope::app::deck::Deck::load(args.deck.as_deref()).map_err(anyhow::Error::msg)?;
     if !has_display() {
         bail!("no display (DISPLAY and WAYLAND_DISPLAY are unset): lecture mode needs a screen");
@@ -474,6 +492,7 @@ fn present(args: PresentArgs) -> anyhow::Result<ExitCode> {
         n: None,
         screenshot: None,
         export_dir: args.export_dir,
+        screenshot_dir: args.screenshots,
     };
     warpscope::app::run(options, !args.windowed)?;
     Ok(ExitCode::SUCCESS)

@@ -57,6 +57,9 @@ pub enum View {
     Stability,
     /// A hemisphere integrand seen from above, shaded by L cos(theta), with the samples.
     Radiance,
+    /// The curse of dimensionality: error against dimension at a fixed budget for a grid,
+    /// Monte Carlo and quasi-Monte Carlo (product-cos integrands).
+    Dimensions,
 }
 
 impl View {
@@ -97,6 +100,14 @@ impl View {
             {
                 Err("the radiance view needs an [integrate] section over the hemisphere".into())
             }
+            View::Dimensions
+                if !integration.is_some_and(|i| {
+                    matches!(i.integrand, crate::integrate::integrand::Integrand::ProductCos { .. })
+                }) =>
+            {
+                Err("the dimensions view needs an [integrate] section with integrand = \"product-cos\""
+                    .into())
+            }
             View::Stability if crate::stability::ladder_for(warp).is_none() => Err(format!(
                 "the stability view has ladders for {}, not {}",
                 crate::stability::LADDER_WARPS.join(", "),
@@ -106,7 +117,7 @@ impl View {
         }
     }
 
-    pub const ALL: [View; 8] = [
+    pub const ALL: [View; 9] = [
         View::Points,
         View::Histogram,
         View::Histograms,
@@ -115,6 +126,7 @@ impl View {
         View::Inverse,
         View::Stability,
         View::Radiance,
+        View::Dimensions,
     ];
 
     pub fn name(self) -> &'static str {
@@ -127,6 +139,7 @@ impl View {
             View::Inverse => "inverse",
             View::Stability => "stability",
             View::Radiance => "radiance",
+            View::Dimensions => "dimensions",
         }
     }
 }

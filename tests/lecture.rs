@@ -25,6 +25,7 @@ fn lecture(scale: f32) -> Harness<'static, WarpscopeApp> {
         n: None,
         screenshot: None,
         export_dir: None,
+        screenshot_dir: None,
     };
     let mut h = Harness::builder()
         .with_size(egui::vec2(1920.0, 1080.0) / scale)

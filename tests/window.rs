@@ -46,3 +46,38 @@ fn the_window_draws_frames_and_quits_cleanly_under_xvfb() {
     let blue = pixels.chunks(4).filter(|p| p[2] > 120 && p[2] as i32 - p[0] as i32 > 60).count();
     assert!(blue > 1000, "{blue} point-coloured pixels");
 }
+
+/// The lecture under Xvfb at 1920 x 1080, stepped through every slide: each is saved as a
+/// screenshot under target/slides (slide-01.png, ...) once it has settled, none is blank,
+/// and the presentation quits by itself after the last.
+#[test]
+fn the_lecture_steps_through_every_slide_under_xvfb() {
+    let Some(xvfb) = xvfb_run() else { return };
+    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("../slides");
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let out = Command::new(xvfb)
+        .args(["-a", "-s", "-screen 0 1920x1080x24"])
+        .arg(env!("CARGO_BIN_EXE_warpscope"))
+        .args(["present", "--screenshots"])
+        .arg(&dir)
+        .env("XDG_RUNTIME_DIR", std::env::temp_dir())
+        .output()
+        .expect("xvfb-run runs");
+    let log = format!("{}{}", String::from_utf8_lossy(&out.stdout), String::from_utf8_lossy(&out.stderr));
+    assert!(out.status.success(), "the presentation failed:\n{log}");
+    let slides = warpscope::app::deck::Deck::builtin().unwrap().slides.len();
+    for k in 1..=slides {
+        let path = dir.join(format!("slide-{k:02}.png"));
+        let decoder = png::Decoder::new(std::io::BufReader::new(
+            std::fs::File::open(&path).unwrap_or_else(|e| panic!("{}: {e}\n{log}", path.display())),
+        ));
+        let mut reader = decoder.read_info().unwrap();
+        let mut buf = vec![0; reader.output_buffer_size().unwrap()];
+        let info = reader.next_frame(&mut buf).unwrap();
+        assert_eq!((info.width, info.height), (1920, 1080), "slide {k} is not full screen");
+        let colours: std::collections::HashSet<[u8; 3]> =
+            buf[..info.buffer_size()].chunks(4).map(|p| [p[0], p[1], p[2]]).collect();
+        assert!(colours.len() > 50, "slide {k} has {} colours: blank", colours.len());
+    }
+}

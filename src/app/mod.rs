@@ -30,6 +30,9 @@ pub struct Options {
     pub screenshot: Option<std::path::PathBuf>,
     /// Where exports go when the panel names no file (the working directory otherwise).
     pub export_dir: Option<std::path::PathBuf>,
+    /// Lecture mode: step through every slide, save a screenshot of each once it settles
+    /// (slide-01.png, ...) into this directory, then quit.
+    pub screenshot_dir: Option<std::path::PathBuf>,
 }
 
 /// A screenshot on its way from the renderer.
@@ -59,8 +62,9 @@ struct Live {
     stale_frames: u32,
     /// The scene's integrations, advancing a batch a frame while they have samples left.
     integrations: Vec<LiveIntegration>,
-    /// The stability ladder of the warp, for the stability view.
-    ladder: Option<crate::stability::LadderReport>,
+    /// What the GPU computed for the scene's views as it started (the ladder, the
+    /// dimensions chart).
+    views: crate::figure::model::GpuViews,
 }
 
 impl Live {
@@ -113,6 +117,10 @@ pub struct WarpscopeApp {
     orbit: (f32, f32),
     /// Stability ladders measured this session, by warp (they depend on nothing else).
     ladders: std::collections::HashMap<&'static str, crate::stability::LadderReport>,
+    /// Frames the slide has been done for, and whether its screenshot is on its way
+    /// (`screenshot_dir`).
+    settled_frames: u32,
+    shot_requested: bool,
 }
 
 /// GPU time a frame gives the scene's integrations, all methods together: each batch is
@@ -142,7 +150,11 @@ impl WarpscopeApp {
         rs.renderer.write().callback_resources.insert(points);
         cc.egui_ctx.set_zoom_factor(options.scale);
         let deck = options.deck.clone().map(|d| {
-            let state = DeckState::new(d.slides.len());
+            let mut state = DeckState::new(d.slides.len());
+            // Screenshots want each slide's end state, not its build-up.
+            if options.screenshot_dir.is_some() {
+                state.speed = 64.0;
+            }
             (d, state)
         });
         let first = deck.as_ref().map_or(options.scene.clone(), |(d, _)| d.slides[0].scene.clone());
@@ -172,6 +184,8 @@ impl WarpscopeApp {
             reported: false,
             orbit: crate::figure::model::DEFAULT_ORBIT,
             ladders: Default::default(),
+            settled_frames: 0,
+            shot_requested: false,
         };
         app.restart(rs);
         Ok(app)
@@ -234,18 +248,24 @@ impl WarpscopeApp {
         let result = (|| -> anyhow::Result<Live> {
             let pipeline = SamplePipeline::new(&self.gpu, &scene.warp, scene.sampler)?;
             let buffer = SampleBuffer::new(&self.gpu, scene.n as u32);
-            let ladder = match crate::stability::ladder_for(&scene.warp) {
-                Some(l) if scene.views.contains(&crate::scene::View::Stability) => {
-                    if !self.ladders.contains_key(l.warp) {
-                        let report = crate::stability::measure_ladder(&self.gpu, &l)?;
-                        self.ladders.insert(l.warp, report);
+            // The ladder depends on the warp alone: measured once a session.
+            let ladder_name = crate::stability::ladder_for(&scene.warp)
+                .filter(|_| scene.views.contains(&crate::scene::View::Stability))
+                .map(|l| l.warp);
+            let mut without_ladder = scene.clone();
+            if ladder_name.is_some_and(|name| self.ladders.contains_key(name)) {
+                without_ladder.views.retain(|v| *v != crate::scene::View::Stability);
+            }
+            let mut gpu_views = crate::figure::model::GpuViews::fixed(&self.gpu, &without_ladder)?;
+            if let Some(name) = ladder_name {
+                match &gpu_views.ladder {
+                    Some(l) => {
+                        self.ladders.insert(name, l.clone());
                     }
-                    self.ladders.get(l.warp).cloned()
+                    None => gpu_views.ladder = self.ladders.get(name).cloned(),
                 }
-                _ => None,
-            };
-            let views = crate::figure::model::GpuViews { ladder: ladder.clone(), traces: Vec::new() };
-            let (figure, _) = Figure::new(&scene, &[], &views);
+            }
+            let (figure, _) = Figure::new(&scene, &[], &gpu_views);
             let integration_charts = if scene.integration.is_some() { 2 } else { 0 };
             let scene_panels = figure.panels.len() - integration_charts;
             let scene_warnings = figure.warnings.clone();
@@ -296,7 +316,7 @@ impl WarpscopeApp {
                 slots,
                 stale_frames: 0,
                 integrations,
-                ladder,
+                views: gpu_views,
             })
         })();
         match result {
@@ -385,9 +405,7 @@ impl WarpscopeApp {
             live.stale_frames += 1;
             // Statistics over the copied samples: refreshed now and then, and at the end.
             if live.stale_frames >= 30 || live.count == n || live.cpu.len() as u32 == live.count {
-                let views =
-                    crate::figure::model::GpuViews { ladder: live.ladder.clone(), traces: Vec::new() };
-                live.figure = Figure::new(&live.scene, &live.cpu, &views).0;
+                live.figure = Figure::new(&live.scene, &live.cpu, &live.views).0;
                 live.scene_warnings = live.figure.warnings.clone();
                 live.refresh_integration_panels();
                 if (live.cpu.len() as u32) < live.count {
@@ -453,6 +471,46 @@ impl WarpscopeApp {
             );
         }
         live.count < n || live.counts_pending()
+    }
+
+    /// Lecture mode with a screenshot directory: once the slide has settled, asks for a
+    /// screenshot, writes it, and goes on to the next slide; quits after the last.
+    fn slide_screenshots(&mut self, ctx: &egui::Context, rs: &egui_wgpu::RenderState) {
+        let Some(dir) = self.options.screenshot_dir.clone() else { return };
+        let Some(index) = self.slide() else { return };
+        let image = self.shot.lock().expect("not poisoned").take();
+        if let Some(image) = image {
+            let path = dir.join(format!("slide-{:02}.png", index + 1));
+            let rgba: Vec<u8> = image.pixels.iter().flat_map(|c| c.to_array()).collect();
+            let [w, h] = image.size;
+            let meta = vec![("Software".to_string(), format!("warpscope {}", crate::VERSION))];
+            match crate::figure::render::write_png(&path, w as u32, h as u32, &rgba, &meta) {
+                Ok(()) => eprintln!("wrote {}", path.display()),
+                Err(e) => eprintln!("screenshot failed: {e:#}"),
+            }
+            self.shot_requested = false;
+            let Some((deck, state)) = self.deck.as_mut() else { return };
+            if state.index + 1 >= state.len {
+                ctx.send_viewport_cmd(egui::ViewportCommand::Close);
+                return;
+            }
+            state.index += 1;
+            let scene = deck.slides[state.index].scene.clone();
+            self.settled_frames = 0;
+            self.load(&scene, rs);
+            return;
+        }
+        // A few frames after the slide is done, so what was last drawn is on screen.
+        if !self.is_busy() {
+            self.settled_frames += 1;
+        }
+        if self.settled_frames >= 3 && !self.shot_requested {
+            let pending = self.shot.clone();
+            ctx.request_screenshot(move |image| {
+                *pending.lock().expect("not poisoned") = Some(image);
+            });
+            self.shot_requested = true;
+        }
     }
 
     /// Asks for a screenshot at frame 5 and writes it once it arrives.
@@ -622,6 +680,7 @@ impl eframe::App for WarpscopeApp {
             self.started = Some(std::time::Instant::now());
         }
         self.screenshot_step(&ctx);
+        self.slide_screenshots(&ctx, &rs);
         if let Some(limit) = self.options.frames
             && self.frame > limit
             && !self.reported
@@ -717,7 +776,8 @@ impl eframe::App for WarpscopeApp {
             self.save_scene(&path);
         }
         let sampling = self.step(speed, paused) | self.step_integrations(speed, paused);
-        let style = if self.controls.dark { PlotStyle::dark() } else { PlotStyle::light() };
+        let mut style = if self.controls.dark { PlotStyle::dark() } else { PlotStyle::light() };
+        style.interactive = self.options.screenshot_dir.is_none() && self.options.screenshot.is_none();
         // No fill: the background is the clear colour (see `clear_color`).
         egui::CentralPanel::default().frame(egui::Frame::NONE).show(ui, |ui| {
             let rect = ui.max_rect();
@@ -745,10 +805,16 @@ impl eframe::App for WarpscopeApp {
         if help {
             help_ui(&ctx);
         }
-        if let Some((_, state)) = &self.deck {
+        if let Some((_, state)) = &self.deck
+            && self.options.screenshot_dir.is_none()
+        {
             deck_marks_ui(&ctx, state);
         }
-        if sampling || self.options.frames.is_some() || self.options.screenshot.is_some() {
+        if sampling
+            || self.options.frames.is_some()
+            || self.options.screenshot.is_some()
+            || self.options.screenshot_dir.is_some()
+        {
             ctx.request_repaint();
         }
     }
@@ -763,8 +829,10 @@ impl eframe::App for WarpscopeApp {
 
     fn save(&mut self, storage: &mut dyn eframe::Storage) {
         // A deck sets its own scenes; a timing or screenshot run is not a user's choice.
-        let automated =
-            self.options.frames.is_some() || self.options.n.is_some() || self.options.screenshot.is_some();
+        let automated = self.options.frames.is_some()
+            || self.options.n.is_some()
+            || self.options.screenshot.is_some()
+            || self.options.screenshot_dir.is_some();
         if self.deck.is_none() && !automated {
             eframe::set_value(storage, STORAGE_KEY, &self.controls);
         }

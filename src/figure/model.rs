@@ -317,28 +317,62 @@ pub fn canonical_points(sampler: Sampler, seed: u32, n: u64, dims: u32) -> Vec<[
     (0..n).map(|i| cpu.point(i, dims)).collect()
 }
 
+/// A figure warns of a statistical rejection only at this significance: a decisive one,
+/// so a correct warp is flagged about once in 10^4 figures and a warning on a slide is true
+/// (and stays put as samples arrive). `check` runs the suite at 0.01.
+pub const FIGURE_ALPHA: f64 = 1e-4;
+
 /// What the GPU computes for a figure besides its samples: the stability ladder of the
 /// stability view, and an integration scene's traces.
 #[derive(Clone, Debug, Default)]
 pub struct GpuViews {
     pub ladder: Option<crate::stability::LadderReport>,
+    /// The dimensions view's chart: error against dimension at the scene's budget.
+    pub dimensions: Option<Panel>,
     pub traces: Vec<crate::integrate::trace::Trace>,
 }
 
+/// The budget and seeds of the dimensions view: small enough to draw as a slide loads.
+const DIMENSION_BUDGET: u64 = 1 << 18;
+const DIMENSION_SEEDS: u32 = 8;
+
 impl GpuViews {
-    /// Computes what the scene's views need, running integrations to their end.
-    pub fn compute(gpu: &crate::gpu::Gpu, scene: &Scene) -> Result<GpuViews, crate::gpu::GpuError> {
+    /// What the scene's views need that does not change as it samples: the ladder and the
+    /// dimensions chart (the window computes these as a scene starts).
+    pub fn fixed(gpu: &crate::gpu::Gpu, scene: &Scene) -> anyhow::Result<GpuViews> {
         let ladder = match crate::stability::ladder_for(&scene.warp) {
             Some(l) if scene.views.contains(&View::Stability) => {
                 Some(crate::stability::measure_ladder(gpu, &l)?)
             }
             _ => None,
         };
-        let traces = match &scene.integration {
-            Some(spec) => crate::integrate::trace::run_traces(gpu, &spec.methods, spec.samples, scene.seed)?,
-            None => Vec::new(),
+        let dimensions = match &scene.integration {
+            Some(spec) if scene.views.contains(&View::Dimensions) => {
+                let budget = spec.samples.min(DIMENSION_BUDGET);
+                let seeds = spec.seeds.clamp(1, DIMENSION_SEEDS);
+                let runs = crate::chart::dimension_runs(
+                    gpu,
+                    |dim| crate::integrate::integrand::Integrand::ProductCos { dim },
+                    crate::integrate::integrand::MAX_DIM,
+                    budget,
+                    seeds,
+                    |_| {},
+                )?;
+                let figure = crate::chart::dimensions_figure(spec.integrand.clone(), budget, seeds, &runs);
+                figure.panels.into_iter().next()
+            }
+            _ => None,
         };
-        Ok(GpuViews { ladder, traces })
+        Ok(GpuViews { ladder, dimensions, traces: Vec::new() })
+    }
+
+    /// Everything the scene's views need, its integrations run to their end (`render`).
+    pub fn compute(gpu: &crate::gpu::Gpu, scene: &Scene) -> anyhow::Result<GpuViews> {
+        let mut views = Self::fixed(gpu, scene)?;
+        if let Some(spec) = &scene.integration {
+            views.traces = crate::integrate::trace::run_traces(gpu, &spec.methods, spec.samples, scene.seed)?;
+        }
+        Ok(views)
     }
 }
 
@@ -429,8 +463,15 @@ impl Figure {
         let table = warp.table().unwrap_or_default();
         let xi = canonical_points(scene.sampler, scene.seed, samples.len() as u64, warp.canonical_dims());
         let independent = scene.sampler.is_independent();
-        let report =
-            evaluate(warp, &table, samples, &xi, &|p| mirror::pdf(warp, &table, p), 0.01, independent);
+        let report = evaluate(
+            warp,
+            &table,
+            samples,
+            &xi,
+            &|p| mirror::pdf(warp, &table, p),
+            FIGURE_ALPHA,
+            independent,
+        );
         let xs: Vec<f64> = samples.iter().map(|s| s[0] as f64).collect();
         let domain = warp.domain();
         let mut panels = Vec::new();
@@ -492,6 +533,10 @@ impl Figure {
                 View::Radiance => match &scene.integration {
                     Some(spec) => panels.push(Panel::Field(radiance_view(&spec.integrand, warp, samples))),
                     None => warnings.push("the radiance view needs an [integrate] section".into()),
+                },
+                View::Dimensions => match &gpu.dimensions {
+                    Some(panel) => panels.push(panel.clone()),
+                    None => warnings.push("the dimensions view: the chart has not been run".into()),
                 },
                 View::Stability => match ladder {
                     Some(report) => panels.extend(crate::stability::ladder_panels(report)),

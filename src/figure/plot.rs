@@ -116,6 +116,8 @@ pub struct PlotStyle {
     pub caption_size: f32,
     pub label_size: f32,
     pub tick_size: f32,
+    /// Charts answer the pointer (hover values, crosshair): off for figures and screenshots.
+    pub interactive: bool,
 }
 
 impl PlotStyle {
@@ -133,6 +135,7 @@ impl PlotStyle {
             caption_size: 20.0,
             label_size: 19.0,
             tick_size: 18.0,
+            interactive: true,
         }
     }
 }
@@ -152,6 +155,7 @@ impl PlotStyle {
             caption_size: 20.0,
             label_size: 19.0,
             tick_size: 18.0,
+            interactive: true,
         }
     }
 }

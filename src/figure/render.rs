@@ -81,7 +81,7 @@ pub fn render_figure(
 
     let pixels_per_point = (width as f32 / 1280.0).clamp(0.5, 4.0);
     let ctx = egui::Context::default();
-    let style = PlotStyle::light();
+    let style = PlotStyle { interactive: false, ..PlotStyle::light() };
     let mut input = egui::RawInput {
         screen_rect: Some(egui::Rect::from_min_size(
             egui::Pos2::ZERO,

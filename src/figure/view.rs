@@ -468,6 +468,9 @@ fn lines_ui(ui: &mut egui::Ui, rect: Rect, chart: &LineChart, style: &PlotStyle,
         .height(rect.height())
         .show_background(false)
         .grid_color(style.axis.gamma_multiply(0.35))
+        .show_x(style.interactive)
+        .show_y(style.interactive)
+        .show_crosshair(style.interactive)
         .x_axis_formatter(move |mark, _| tick(mark.value, log_x))
         .y_axis_formatter(move |mark, _| tick(mark.value, log_y))
         .label_formatter(move |hover| {
