@@ -196,10 +196,12 @@ impl WarpscopeApp {
         self.deck.as_ref().map(|(_, state)| state.index)
     }
 
-    /// Whether the scene is still sampling or integrating.
+    /// Whether the scene is still sampling, binning or integrating.
     pub fn is_busy(&self) -> bool {
         self.live.as_ref().is_some_and(|l| {
-            l.count < l.scene.n as u32 || l.integrations.iter().any(|li| !li.trace.trace.done)
+            l.count < l.scene.n as u32
+                || l.counts_pending()
+                || l.integrations.iter().any(|li| !li.trace.trace.done)
         })
     }
 
