@@ -105,6 +105,7 @@ fn reference_line(name: &str, anchor: (f64, f64), xs: &[f64], power: f64) -> Ser
         color: None,
         band: Vec::new(),
         dotted: power == -1.0,
+        markers: true,
     }
 }
 
@@ -125,6 +126,7 @@ pub fn convergence_figure(scene: &Scene, spec: &IntegrationSpec, runs: &[Run]) -
             color: Some(i),
             band: Vec::new(),
             dotted: false,
+            markers: true,
         };
         by_n.push(series(rows.iter().map(|r| [r.0 as f64, r.1]).collect()));
         by_time.push(series(rows.iter().map(|r| [r.2, r.1]).collect()));
@@ -148,6 +150,7 @@ pub fn convergence_figure(scene: &Scene, spec: &IntegrationSpec, runs: &[Run]) -
         color: None,
         band: Vec::new(),
         dotted: false,
+        markers: true,
     });
     let chart = |title: &str, x: &str, y: &str, log_y: bool, series: Vec<Series>| {
         Panel::Lines(LineChart {
@@ -275,7 +278,14 @@ pub fn dimensions_figure(integrand: Integrand, budget: u64, seeds: u32, runs: &[
                     [*d as f64, rmse]
                 })
                 .collect();
-            Series { name: name.clone(), points, color: Some(i), band: Vec::new(), dotted: false }
+            Series {
+                name: name.clone(),
+                points,
+                color: Some(i),
+                band: Vec::new(),
+                dotted: false,
+                markers: true,
+            }
         })
         .collect();
     Figure {

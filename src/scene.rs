@@ -31,6 +31,12 @@ pub const BUILTIN_SCENES: &[(&str, &str)] = &[
     ("derive-inverse", include_str!("../assets/scenes/derive-inverse.toml")),
     ("typed-integrand", include_str!("../assets/scenes/typed-integrand.toml")),
     ("stability", include_str!("../assets/scenes/stability.toml")),
+    ("area", include_str!("../assets/scenes/area.toml")),
+    ("range-probability", include_str!("../assets/scenes/range-probability.toml")),
+    ("moments", include_str!("../assets/scenes/moments.toml")),
+    ("estimator", include_str!("../assets/scenes/estimator.toml")),
+    ("segments", include_str!("../assets/scenes/segments.toml")),
+    ("aliasing", include_str!("../assets/scenes/aliasing.toml")),
 ];
 
 /// The scene `cargo run --release` shows.
@@ -60,6 +66,22 @@ pub enum View {
     /// The curse of dimensionality: error against dimension at a fixed budget for a grid,
     /// Monte Carlo and quasi-Monte Carlo (product-cos integrands).
     Dimensions,
+    /// The area under a 1D integrand by n = N rectangles (the midpoint rule), and F(b) - F(a).
+    Rectangles,
+    /// The same area by trapezoids.
+    Trapezoids,
+    /// P(a <= X <= b) = P(b) - P(a): the pdf shaded over the scene's interval, the CDF
+    /// beside it, and the share of samples that fell there.
+    Probability,
+    /// The expected value and variance of the warp's distribution against the sample mean
+    /// and variance of its samples, live.
+    Moments,
+    /// The estimator as a random variable: histograms of F_N over many seeds at three N,
+    /// centred on the integral and narrowing like sqrt(Var[f/p] / N).
+    Estimator,
+    /// Segments of width 0.01: how many samples of p fall in each (N p dx), and the weight
+    /// 1/p that turns their count back into the segment's width.
+    Segments,
 }
 
 impl View {
@@ -108,6 +130,24 @@ impl View {
                 Err("the dimensions view needs an [integrate] section with integrand = \"product-cos\""
                     .into())
             }
+            View::Rectangles | View::Trapezoids
+                if !integration.is_some_and(|i| {
+                    matches!(
+                        i.integrand.domain(),
+                        crate::integrate::integrand::IntegrationDomain::Interval { .. }
+                    )
+                }) =>
+            {
+                Err(format!("the {} view needs an [integrate] section with a 1D integrand", self.name()))
+            }
+            View::Estimator if integration.is_none() => {
+                Err("the estimator view needs an [integrate] section".into())
+            }
+            View::Probability | View::Moments | View::Segments
+                if !warp.is_1d() || matches!(warp, Warp::Discrete { .. }) && self != View::Moments =>
+            {
+                Err(format!("the {} view needs a 1D warp", self.name()))
+            }
             View::Stability if crate::stability::ladder_for(warp).is_none() => Err(format!(
                 "the stability view has ladders for {}, not {}",
                 crate::stability::LADDER_WARPS.join(", "),
@@ -117,7 +157,7 @@ impl View {
         }
     }
 
-    pub const ALL: [View; 9] = [
+    pub const ALL: [View; 15] = [
         View::Points,
         View::Histogram,
         View::Histograms,
@@ -127,6 +167,12 @@ impl View {
         View::Stability,
         View::Radiance,
         View::Dimensions,
+        View::Rectangles,
+        View::Trapezoids,
+        View::Probability,
+        View::Moments,
+        View::Estimator,
+        View::Segments,
     ];
 
     pub fn name(self) -> &'static str {
@@ -140,6 +186,12 @@ impl View {
             View::Stability => "stability",
             View::Radiance => "radiance",
             View::Dimensions => "dimensions",
+            View::Rectangles => "rectangles",
+            View::Trapezoids => "trapezoids",
+            View::Probability => "probability",
+            View::Moments => "moments",
+            View::Estimator => "estimator",
+            View::Segments => "segments",
         }
     }
 }
@@ -153,6 +205,9 @@ struct SceneFile {
     seed: Option<u32>,
     sampler: Option<Sampler>,
     views: Option<Vec<View>>,
+    /// The range [a, b] the probability view shades, the segments view reports on and the
+    /// rectangles and trapezoids views draw.
+    interval: Option<[f64; 2]>,
     warp: Option<toml::Spanned<toml::Table>>,
     integrate: Option<toml::Spanned<IntegrateSection>>,
 }
@@ -204,6 +259,9 @@ pub struct Scene {
     pub warp: Warp,
     /// A hand-derived inverse CDF of a typed warp (WGSL), checked by the inverse view.
     pub inverse: Option<String>,
+    /// The range [a, b] the probability view shades, the segments view reports on and the
+    /// rectangles and trapezoids views draw.
+    pub interval: Option<(f64, f64)>,
     pub integration: Option<IntegrationSpec>,
 }
 
@@ -409,6 +467,16 @@ impl Scene {
         for view in &views {
             view.fits(&warp, integration.as_ref()).map_err(|reason| error_at(0, reason))?;
         }
+        let interval = match file.interval {
+            Some([a, b]) if a.is_finite() && b.is_finite() && a < b => Some((a, b)),
+            Some([a, b]) => {
+                return Err(error_at(0, format!("interval = [{a}, {b}]: it needs a < b, both finite")));
+            }
+            None => None,
+        };
+        if views.contains(&View::Probability) && interval.is_none() {
+            return Err(error_at(0, "the probability view needs interval = [a, b]".into()));
+        }
         let name = Path::new(path).file_stem().and_then(|s| s.to_str()).unwrap_or(path).to_string();
         Ok(Scene {
             title: file.title.unwrap_or_else(|| warp.describe()),
@@ -420,6 +488,7 @@ impl Scene {
             views,
             warp,
             inverse,
+            interval,
             integration,
         })
     }
@@ -437,6 +506,9 @@ impl Scene {
         root.insert("sampler".into(), Value::String(self.sampler.name().into()));
         let views = self.views.iter().map(|v| Value::String(v.name().into())).collect();
         root.insert("views".into(), Value::Array(views));
+        if let Some((a, b)) = self.interval {
+            root.insert("interval".into(), Value::Array(vec![Value::Float(a), Value::Float(b)]));
+        }
         let mut warp = self.warp.to_table();
         if let Some(inverse) = &self.inverse {
             warp.insert("inverse".into(), Value::String(inverse.clone()));

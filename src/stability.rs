@@ -315,6 +315,7 @@ pub fn ladder_panels(report: &LadderReport) -> Vec<Panel> {
                     color: Some(i),
                     band: Vec::new(),
                     dotted: false,
+                    markers: true,
                 }
             })
             .collect()

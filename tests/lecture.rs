@@ -1,7 +1,7 @@
 //! The lecture as projected: the whole app in lecture mode, driven headless by egui_kittest
 //! on wgpu. Every slide at 1920 x 1080 at scales 1.5 and 3 is laid out with no text over
 //! other text or a plot, and none past the screen's edge (snapshots in tests/snapshots);
-//! typing into the panel never moves the deck; the window builds the figure `render` does.
+//! typing into the panel never moves the deck; the window shows the figure `render` draws.
 
 mod common;
 
@@ -178,4 +178,105 @@ fn typing_into_the_panel_never_moves_the_deck() {
         h.key_press(egui::Key::ArrowRight);
         settle(&mut h);
     }
+}
+
+/// What a figure's model is, without the numbers that depend on how its samples were
+/// counted: each panel's kind, axes and ranges, and the distribution the footer names.
+fn model(figure: &warpscope::figure::Figure, scene: &warpscope::scene::Scene) -> Vec<String> {
+    use warpscope::figure::Panel;
+    let mut out = vec![format!("footer: {}", figure.footer.split("  ·  ").next().unwrap_or(""))];
+    // Ranges drawn from the samples themselves agree when both hold every sample.
+    let all = scene.n <= 65536;
+    for panel in &figure.panels {
+        out.push(match panel {
+            Panel::Histogram(h) => format!("histogram of {}, range {:?}", h.x_label, h.range),
+            Panel::Points(p) if all => {
+                format!("points {} {} {:?} {:?} dims {}", p.x_label, p.y_label, p.x, p.y, p.dims)
+            }
+            Panel::Points(p) => format!("points {} {} dims {}", p.x_label, p.y_label, p.dims),
+            Panel::Grid(g) => {
+                format!("grid {} {} {:?} {:?} cells {}", g.x_label, g.y_label, g.x, g.y, g.cells.len())
+            }
+            Panel::Weights(w) => format!("weights {:?} {:?}", w.x, w.y),
+            Panel::Field(f) => format!("field {}", f.resolution),
+            Panel::Lines(l) => format!(
+                "lines {} against {}, log {}/{}, {} series",
+                l.y_label,
+                l.x_label,
+                l.log_x,
+                l.log_y,
+                l.series.len()
+            ),
+        });
+    }
+    out
+}
+
+/// What differs between the window's scene and figure and those `render` makes of `scene`.
+fn window_against_render(
+    gpu: &warpscope::gpu::Gpu,
+    h: &Harness<'static, WarpscopeApp>,
+    name: &str,
+) -> Vec<String> {
+    let scene = warpscope::scene::Scene::load(name).expect("the scene loads");
+    let mut failures = Vec::new();
+    let shown = h.state().scene().expect("a scene is shown").clone();
+    if shown.to_toml() != scene.to_toml() {
+        failures.push(format!(
+            "{name}: the window's scene\n{}\ndiffers from the file's\n{}",
+            shown.to_toml(),
+            scene.to_toml()
+        ));
+    }
+    let rendered = warpscope::figure::render_scene(gpu, &scene, 640, 360).expect("render draws it");
+    let window = model(h.state().figure().expect("a figure is shown"), &scene);
+    let render = model(&rendered.figure, &scene);
+    if window != render {
+        failures.push(format!("{name}: window {window:#?}\nrender {render:#?}"));
+    }
+    failures
+}
+
+/// For every slide and every built-in scene, the scene the window built from its panel is
+/// the file's, and the figure it shows has the model of the one `render` draws of it.
+#[test]
+fn the_window_shows_the_figure_render_draws() {
+    let Some(gpu) = common::gpu() else { return };
+    let mut h = lecture(1.5);
+    let deck = Deck::builtin().unwrap();
+    let mut failures = Vec::new();
+    for (i, slide) in deck.slides.iter().enumerate() {
+        for f in window_against_render(&gpu, &h, &slide.scene) {
+            failures.push(format!("slide {}: {f}", i + 1));
+        }
+        h.key_press(egui::Key::ArrowRight);
+        settle(&mut h);
+    }
+    for (name, _) in warpscope::scene::BUILTIN_SCENES {
+        if deck.slides.iter().any(|s| s.scene == *name) {
+            continue;
+        }
+        let options = Options {
+            scene: name.to_string(),
+            deck: None,
+            scale: 1.0,
+            frames: None,
+            n: None,
+            screenshot: None,
+            export_dir: None,
+            screenshot_dir: None,
+        };
+        let mut h = Harness::builder()
+            .with_size(egui::vec2(1280.0, 720.0))
+            .with_pixels_per_point(0.5)
+            .wgpu()
+            .build_eframe(|cc| WarpscopeApp::new(cc, options).expect("the app starts"));
+        for _ in 0..6 {
+            h.key_press(egui::Key::Plus);
+            h.step();
+        }
+        settle(&mut h);
+        failures.extend(window_against_render(&gpu, &h, name));
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
 }

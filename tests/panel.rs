@@ -199,6 +199,8 @@ fn the_lecture_deck_follows_the_lecture_and_every_scene_loads() {
     let deck = Deck::builtin().unwrap();
     let scenes: Vec<&str> = deck.slides.iter().map(|s| s.scene.as_str()).collect();
     let order = [
+        "area",
+        "range-probability",
         "inversion",
         "exponential",
         "asin-2d",
@@ -206,11 +208,16 @@ fn the_lecture_deck_follows_the_lecture_and_every_scene_loads() {
         "range-normalized",
         "derive-inverse",
         "grid-linear",
+        "moments",
         "quarter-circle",
+        "estimator",
         "importance-1d",
-        "importance",
+        "segments",
+        "typed-integrand",
+        "aliasing",
         "curse",
         "cosine-hemisphere",
+        "importance",
     ];
     let positions: Vec<usize> = order
         .iter()

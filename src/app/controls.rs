@@ -94,7 +94,8 @@ impl Controls {
             .params
             .iter()
             .filter(|(_, v)| !v.trim().is_empty())
-            .map(|(k, v)| format!("{k}={}", v.trim()))
+            // Code goes as typed, so the scene saved is the scene loaded.
+            .map(|(k, v)| if k == "f" { format!("{k}={v}") } else { format!("{k}={}", v.trim()) })
             .collect();
         Warp::from_cli(&self.distribution, &pairs).map_err(|e| e.to_string())
     }
@@ -125,9 +126,11 @@ impl Controls {
         if let Some(integration) = &self.integration {
             scene.integration = Some(integration.spec()?);
         }
-        let views: Vec<View> = View::ALL
-            .into_iter()
-            .filter(|v| self.views.iter().any(|n| n == v.name()))
+        // In the order they were chosen: the scene file's, then each one switched on.
+        let views: Vec<View> = self
+            .views
+            .iter()
+            .filter_map(|n| View::ALL.into_iter().find(|v| v.name() == n))
             .filter(|v| v.fits(&warp, scene.integration.as_ref()).is_ok())
             .collect();
         let views: Vec<View> =

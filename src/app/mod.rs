@@ -268,7 +268,9 @@ impl WarpscopeApp {
                 }
             }
             let (figure, _) = Figure::new(&scene, &[], &gpu_views);
-            let integration_charts = if scene.integration.is_some() { 2 } else { 0 };
+            let integration_charts = scene.integration.as_ref().map_or(0, |spec| {
+                crate::figure::model::integration_panels(spec.integrand.reference(), &gpu_views.traces).len()
+            });
             let scene_panels = figure.panels.len() - integration_charts;
             let scene_warnings = figure.warnings.clone();
             // Discrete warps keep their CPU bars (one per outcome).

@@ -1,6 +1,7 @@
 //! Figures: the scene's views laid out with egui, drawn offscreen with egui-wgpu (the same
 //! drawing path as the window) and written as PNG.
 
+pub mod lecture;
 pub mod model;
 pub mod plot;
 pub mod points;

@@ -81,6 +81,8 @@ pub struct Series {
     pub band: Vec<[f64; 3]>,
     /// A reference line drawn dotted rather than dashed (a second guide).
     pub dotted: bool,
+    /// Whether each point is marked (measurements); shapes and curves are lines only.
+    pub markers: bool,
 }
 
 #[derive(Clone, Debug)]
@@ -330,6 +332,8 @@ pub struct GpuViews {
     /// The dimensions view's chart: error against dimension at the scene's budget.
     pub dimensions: Option<Panel>,
     pub traces: Vec<crate::integrate::trace::Trace>,
+    /// The estimator view's F_N over many seeds.
+    pub estimator: Option<super::lecture::EstimatorRuns>,
 }
 
 /// The budget and seeds of the dimensions view: small enough to draw as a slide loads.
@@ -363,7 +367,13 @@ impl GpuViews {
             }
             _ => None,
         };
-        Ok(GpuViews { ladder, dimensions, traces: Vec::new() })
+        let estimator = match &scene.integration {
+            Some(spec) if scene.views.contains(&View::Estimator) => {
+                Some(estimator_runs(gpu, &spec.methods[0], scene.seed)?)
+            }
+            _ => None,
+        };
+        Ok(GpuViews { ladder, dimensions, traces: Vec::new(), estimator })
     }
 
     /// Everything the scene's views need, its integrations run to their end (`render`).
@@ -374,6 +384,45 @@ impl GpuViews {
         }
         Ok(views)
     }
+}
+
+/// F_N of `method` over [`ESTIMATOR_SEEDS`] independent runs at each of [`ESTIMATOR_NS`]:
+/// one integration whose replicates are the runs.
+fn estimator_runs(
+    gpu: &crate::gpu::Gpu,
+    method: &crate::integrate::method::Method,
+    seed: u32,
+) -> anyhow::Result<super::lecture::EstimatorRuns> {
+    use super::lecture::{ESTIMATOR_NS, ESTIMATOR_SEEDS};
+    use crate::gpu::integration::{IntegrationPipeline, Integrator, Plan};
+    anyhow::ensure!(
+        !method.estimator.is_quadrature(),
+        "the estimator view needs a Monte Carlo method; {} is a fixed rule",
+        method.label()
+    );
+    let pipeline = std::sync::Arc::new(IntegrationPipeline::new(gpu, method)?);
+    let mut runs = Vec::new();
+    let mut variance = f64::NAN;
+    for (i, &n) in ESTIMATOR_NS.iter().enumerate() {
+        let r = ESTIMATOR_SEEDS;
+        let plan = Plan {
+            total: n * r as u64,
+            replicates: r,
+            nodes_per_axis: 0,
+            model: crate::integrate::estimate::ErrorModel::Replicates { replicates: r },
+            notes: Vec::new(),
+        };
+        let mut it = Integrator::with_pipeline(gpu, pipeline.clone(), plan, seed.wrapping_add(i as u32))?;
+        it.run_to_end(gpu, n * r as u64, |_, _| {})?;
+        variance = it.acc.variance();
+        runs.push((n, it.acc.replicate_means()));
+    }
+    Ok(super::lecture::EstimatorRuns {
+        method: method.label(),
+        reference: method.integrand.reference(),
+        runs,
+        variance,
+    })
 }
 
 /// An integration's charts: each method's estimate with its 95% interval against N, and
@@ -396,6 +445,7 @@ pub fn integration_panels(reference: f64, traces: &[crate::integrate::trace::Tra
                 .map(|p| [p.samples as f64, p.estimate - p.half_width, p.estimate + p.half_width])
                 .collect(),
             dotted: false,
+            markers: true,
         });
         errors.push(Series {
             name: t.label.clone(),
@@ -403,6 +453,7 @@ pub fn integration_panels(reference: f64, traces: &[crate::integrate::trace::Tra
             color: Some(i),
             band: Vec::new(),
             dotted: false,
+            markers: true,
         });
     }
     let ns: Vec<f64> = traces.iter().flat_map(|t| t.points.iter().map(|p| p.samples as f64)).collect();
@@ -414,6 +465,7 @@ pub fn integration_panels(reference: f64, traces: &[crate::integrate::trace::Tra
             color: None,
             band: Vec::new(),
             dotted: false,
+            markers: true,
         });
         // Guides through the first method's first error, as the convergence chart draws them.
         if let Some(first) = errors.iter().find_map(|s| s.points.first().copied()).filter(|p| p[1] > 0.0) {
@@ -424,11 +476,24 @@ pub fn integration_panels(reference: f64, traces: &[crate::integrate::trace::Tra
                     color: None,
                     band: Vec::new(),
                     dotted: power == -1.0,
+                    markers: true,
                 });
             }
         }
     }
     let note = crate::integrate::estimate::interval_note(traces.iter().map(|t| t.model));
+    let error_chart = Panel::Lines(LineChart {
+        title: "|error| against N".into(),
+        x_label: "N".into(),
+        y_label: "|error|".into(),
+        log_x: true,
+        log_y: true,
+        series: errors,
+    });
+    // Rules alone have no interval: their error says everything.
+    if traces.iter().all(|t| t.model == crate::integrate::estimate::ErrorModel::Deterministic) {
+        return vec![error_chart];
+    }
     vec![
         Panel::Lines(LineChart {
             title: format!("estimate, 95% interval: {note}"),
@@ -438,14 +503,7 @@ pub fn integration_panels(reference: f64, traces: &[crate::integrate::trace::Tra
             log_y: false,
             series: estimates,
         }),
-        Panel::Lines(LineChart {
-            title: "|error| against N".into(),
-            x_label: "N".into(),
-            y_label: "|error|".into(),
-            log_x: true,
-            log_y: true,
-            series: errors,
-        }),
+        error_chart,
     ]
 }
 
@@ -541,6 +599,34 @@ impl Figure {
                 View::Stability => match ladder {
                     Some(report) => panels.extend(crate::stability::ladder_panels(report)),
                     None => warnings.push("the stability view: the ladder has not been measured".into()),
+                },
+                View::Rectangles | View::Trapezoids => {
+                    let integrand = scene.integration.as_ref().map(|spec| &spec.integrand);
+                    let n = super::lecture::pieces(scene.n);
+                    let panel = integrand.and_then(|f| match view {
+                        View::Rectangles => super::lecture::rectangles(f, n, scene.interval),
+                        _ => super::lecture::trapezoids(f, n, scene.interval),
+                    });
+                    match panel {
+                        Some(p) => panels.push(p),
+                        None => warnings.push(format!("the {} view needs a 1D integrand", view.name())),
+                    }
+                }
+                View::Probability => match scene.interval {
+                    Some(interval) => match super::lecture::probability(warp, &table, interval, &xs) {
+                        Ok(p) => panels.extend(p),
+                        Err(e) => warnings.push(e),
+                    },
+                    None => warnings.push("the probability view needs interval = [a, b]".into()),
+                },
+                View::Moments => match super::lecture::moments_chart(warp, &table, &xs) {
+                    Ok(p) => panels.push(p),
+                    Err(e) => warnings.push(e),
+                },
+                View::Segments => panels.extend(super::lecture::segments(warp, &table, &xs, scene.interval)),
+                View::Estimator => match &gpu.estimator {
+                    Some(runs) => panels.push(super::lecture::estimator_chart(runs)),
+                    None => warnings.push("the estimator view: the runs have not been made".into()),
                 },
                 View::Weights => {
                     if let Some(spec) = &scene.integration {

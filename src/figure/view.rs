@@ -430,9 +430,11 @@ fn lines_ui(ui: &mut egui::Ui, rect: Rect, chart: &LineChart, style: &PlotStyle,
     let ty = move |y: f64| if log_y { y.log10() } else { y };
     let usable =
         |x: f64, y: f64| x.is_finite() && y.is_finite() && (!log_x || x > 0.0) && (!log_y || y > 0.0);
-    let tick = |v: f64, log: bool| {
+    let tick = |v: f64, step: f64, log: bool| {
         if !log {
-            super::plot::format_tick(v)
+            // As many decimals as the step between marks needs, so no two marks read alike.
+            let decimals = (-step.log10().floor()).clamp(0.0, 12.0) as usize;
+            if decimals > 4 { format!("{v:.decimals$}") } else { super::plot::format_tick(v) }
         } else if (v - v.round()).abs() < 1e-9 {
             format!("1e{}", v.round() as i64)
         } else {
@@ -471,8 +473,8 @@ fn lines_ui(ui: &mut egui::Ui, rect: Rect, chart: &LineChart, style: &PlotStyle,
         .show_x(style.interactive)
         .show_y(style.interactive)
         .show_crosshair(style.interactive)
-        .x_axis_formatter(move |mark, _| tick(mark.value, log_x))
-        .y_axis_formatter(move |mark, _| tick(mark.value, log_y))
+        .x_axis_formatter(move |mark, _| tick(mark.value, mark.step_size, log_x))
+        .y_axis_formatter(move |mark, _| tick(mark.value, mark.step_size, log_y))
         .label_formatter(move |hover| {
             let (name, p) = match hover {
                 egui_plot::HoverPosition::NearDataPoint { plot_name, position, .. } => {
@@ -493,17 +495,26 @@ fn lines_ui(ui: &mut egui::Ui, rect: Rect, chart: &LineChart, style: &PlotStyle,
                     s.points.iter().filter(|p| usable(p[0], p[1])).map(|p| [tx(p[0]), ty(p[1])]).collect();
                 // The line first: the legend takes the colour of a name's first item.
                 if s.color.is_none() {
-                    let line = Line::new(s.name.clone(), PlotPoints::from(points)).color(color).width(1.5);
+                    let line = Line::new(s.name.clone(), PlotPoints::from(points))
+                        .color(color)
+                        .width(1.5)
+                        .allow_band(false);
                     let pattern =
                         if s.dotted { LineStyle::dotted_dense() } else { LineStyle::dashed_loose() };
                     plot.line(line.style(pattern));
                 } else {
                     plot.line(
-                        Line::new(s.name.clone(), PlotPoints::from(points.clone())).color(color).width(2.0),
+                        Line::new(s.name.clone(), PlotPoints::from(points.clone()))
+                            .color(color)
+                            .width(2.0)
+                            .allow_band(false),
                     );
-                    plot.points(
-                        Points::new(s.name.clone(), PlotPoints::from(points)).radius(3.0).color(color),
-                    );
+                    // Measurements show their points; a densely sampled curve is a line.
+                    if s.markers && points.len() <= MARKED_POINTS {
+                        plot.points(
+                            Points::new(s.name.clone(), PlotPoints::from(points)).radius(3.0).color(color),
+                        );
+                    }
                 }
                 if !band.is_empty() {
                     let xs: Vec<f64> = band.iter().map(|b| tx(b[0])).collect();
@@ -516,6 +527,9 @@ fn lines_ui(ui: &mut egui::Ui, rect: Rect, chart: &LineChart, style: &PlotStyle,
         });
     response.transform.frame().to_owned()
 }
+
+/// A coloured series of at most this many points marks each point.
+const MARKED_POINTS: usize = 64;
 
 /// Grid marks at least `spacing` points apart (egui_plot fades labels closer than 80
 /// points on x and 30 on y), at round values: whole decades on a log axis (log10 values),

@@ -376,6 +376,7 @@ pub fn figure(check: &InverseCheck) -> crate::figure::model::Figure {
         color,
         band: vec![],
         dotted: false,
+        markers: true,
     };
     let yours: Vec<[f64; 2]> =
         check.curve.iter().filter(|(_, y, _)| y.is_finite()).map(|(u, y, _)| [*u, *y]).collect();

@@ -1,0 +1,384 @@
+//! Views that carry the lecture's arguments: the area under a curve by rectangles and
+//! trapezoids, the probability of a range from the CDF, moments against their sample
+//! estimates, the estimator F_N as a random variable, and what 1/p does to a segment.
+//! Each is a line chart (shading is a band), so one drawing path and one legend serve all.
+
+use super::model::{LineChart, Panel, Series};
+use crate::integrate::integrand::{Integrand, IntegrationDomain};
+use crate::warp::{Domain, Warp, mirror};
+
+/// Points a drawn curve is sampled at: 32 per period of the high-frequency integrand.
+const CURVE_POINTS: usize = 4096;
+
+fn curve(a: f64, b: f64, f: impl Fn(f64) -> f64) -> Vec<[f64; 2]> {
+    (0..=CURVE_POINTS).map(|i| a + (b - a) * i as f64 / CURVE_POINTS as f64).map(|x| [x, f(x)]).collect()
+}
+
+fn line(name: impl Into<String>, points: Vec<[f64; 2]>, color: usize) -> Series {
+    Series { name: name.into(), points, color: Some(color), band: Vec::new(), dotted: false, markers: false }
+}
+
+/// A grey reference line: dashed, or dotted for a second one.
+fn guide(name: impl Into<String>, points: Vec<[f64; 2]>, dotted: bool) -> Series {
+    Series { name: name.into(), points, color: None, band: Vec::new(), dotted, markers: true }
+}
+
+fn chart(title: String, x_label: &str, y_label: &str, series: Vec<Series>) -> Panel {
+    Panel::Lines(LineChart {
+        title,
+        x_label: x_label.into(),
+        y_label: y_label.into(),
+        log_x: false,
+        log_y: false,
+        series,
+    })
+}
+
+/// The interval of a 1D integrand.
+pub fn interval_of(integrand: &Integrand) -> Option<(f64, f64)> {
+    match integrand.domain() {
+        IntegrationDomain::Interval { a, b } => Some((a, b)),
+        _ => None,
+    }
+}
+
+/// What a title says of a drawn window.
+fn shown(window: Option<(f64, f64)>) -> String {
+    window.map_or(String::new(), |(a, b)| format!("; drawn on [{a}, {b}]"))
+}
+
+/// Pieces a rectangles or trapezoids view divides the interval into.
+pub fn pieces(n: u64) -> usize {
+    n.clamp(1, 4096) as usize
+}
+
+/// The n midpoint rectangles under f on [a, b] (outline and shading) and their sum; those
+/// in `window` are drawn (all of them without one).
+pub fn rectangles(integrand: &Integrand, n: usize, window: Option<(f64, f64)>) -> Option<Panel> {
+    let (a, b) = interval_of(integrand)?;
+    let (lo, hi) = window.map_or((a, b), |(l, h)| (l.max(a), h.min(b)));
+    let f = |x: f64| integrand.eval(&[x]);
+    let h = (b - a) / n as f64;
+    let mut outline = vec![[lo, 0.0]];
+    let mut band = Vec::with_capacity(2 * n);
+    let mut sum = 0.0;
+    for i in 0..n {
+        let (x0, x1) = (a + i as f64 * h, a + (i + 1) as f64 * h);
+        let y = f(0.5 * (x0 + x1));
+        sum += y * h;
+        if x0 >= lo - 1e-12 && x1 <= hi + 1e-12 {
+            outline.extend([[x0, y], [x1, y], [x1, 0.0]]);
+            band.extend([[x0, 0.0, y], [x1, 0.0, y]]);
+        }
+    }
+    let exact = integrand.reference();
+    let mut shaded = line(format!("{n} midpoint rectangles: sum {sum:.6}"), outline, 1);
+    shaded.band = band;
+    Some(chart(
+        format!("area under f by {n} rectangles: {sum:.6} against F(b) - F(a) = {exact:.6}{}", shown(window)),
+        "x",
+        "f(x)",
+        vec![line(format!("f(x) = {}", integrand.name()), curve(lo, hi, f), 0), shaded],
+    ))
+}
+
+/// The n trapezoids under f on [a, b] and their sum; those in `window` are drawn.
+pub fn trapezoids(integrand: &Integrand, n: usize, window: Option<(f64, f64)>) -> Option<Panel> {
+    let (a, b) = interval_of(integrand)?;
+    let (lo, hi) = window.map_or((a, b), |(l, h)| (l.max(a), h.min(b)));
+    let f = |x: f64| integrand.eval(&[x]);
+    let h = (b - a) / n as f64;
+    // Along the chords from node to node, down to the axis and back up at each node.
+    let mut outline = Vec::with_capacity(3 * (n + 1));
+    let mut band = Vec::with_capacity(n + 1);
+    let mut sum = 0.0;
+    for i in 0..=n {
+        let x = a + i as f64 * h;
+        let y = f(x);
+        sum += if i == 0 || i == n { 0.5 * y * h } else { y * h };
+        if (lo - 1e-12..=hi + 1e-12).contains(&x) {
+            outline.extend([[x, y], [x, 0.0], [x, y]]);
+            band.push([x, 0.0, y]);
+        }
+    }
+    let exact = integrand.reference();
+    let mut shaded = line(format!("{n} trapezoids: sum {sum:.6}"), outline, 2);
+    shaded.band = band;
+    Some(chart(
+        format!("area under f by {n} trapezoids: {sum:.6} against F(b) - F(a) = {exact:.6}{}", shown(window)),
+        "x",
+        "f(x)",
+        vec![line(format!("f(x) = {}", integrand.name()), curve(lo, hi, f), 0), shaded],
+    ))
+}
+
+/// P(a <= X <= b): the pdf shaded over [a, b], and the CDF with P(a) and P(b) marked.
+/// `samples` are the first samples of the warp, whose share in [a, b] is reported.
+pub fn probability(
+    warp: &Warp,
+    table: &[f32],
+    (a, b): (f64, f64),
+    samples: &[f64],
+) -> Result<Vec<Panel>, String> {
+    let cdf = |x: f64| mirror::cdf(warp, table, x);
+    let (pa, pb) = match (cdf(a), cdf(b)) {
+        (Some(pa), Some(pb)) => (pa, pb),
+        _ => {
+            return Err(format!(
+                "the probability view needs a closed-form CDF, which {} has not",
+                warp.name()
+            ));
+        }
+    };
+    let (lo, hi) = warp.domain().display_range();
+    let (lo, hi) = (lo.min(a), hi.max(b));
+    let pdf = |x: f64| mirror::pdf(warp, table, [x, 0.0, 0.0]);
+    let top = curve(lo, hi, pdf).iter().map(|p| p[1]).fold(0.0f64, f64::max).max(1e-9) * 1.05;
+    let inside = samples.iter().filter(|&&x| a <= x && x <= b).count();
+    let share = inside as f64 / samples.len().max(1) as f64;
+    let mut shaded = line(format!("P({a} <= X <= {b}) = {:.4}", pb - pa), curve(a, b, pdf), 1);
+    shaded.band = curve(a, b, pdf).iter().map(|p| [p[0], 0.0, p[1]]).collect();
+    let bounds = |top: f64| {
+        vec![
+            guide(format!("a = {a}, b = {b}"), vec![[a, 0.0], [a, top]], false),
+            guide(format!("a = {a}, b = {b}"), vec![[b, 0.0], [b, top]], false),
+        ]
+    };
+    let mut density = vec![line("pdf p(x)", curve(lo, hi, pdf), 0), shaded];
+    density.extend(bounds(top));
+    let mut cumulative = vec![line("CDF P(x)", curve(lo, hi, |x| cdf(x).unwrap_or(f64::NAN)), 3)];
+    cumulative.extend(bounds(1.0));
+    cumulative.push(guide(format!("P(a) = {pa:.4}, P(b) = {pb:.4}"), vec![[lo, pa], [a, pa]], true));
+    cumulative.push(guide(format!("P(a) = {pa:.4}, P(b) = {pb:.4}"), vec![[lo, pb], [b, pb]], true));
+    Ok(vec![
+        chart(
+            format!(
+                "pdf: the shaded area is P({a} <= X <= {b}) = {:.4}; {:.2}% of {} samples fell there",
+                pb - pa,
+                100.0 * share,
+                samples.len()
+            ),
+            "x",
+            "p(x)",
+            density,
+        ),
+        chart(format!("CDF: P(b) - P(a) = {pb:.4} - {pa:.4} = {:.4}", pb - pa), "x", "P(x)", cumulative),
+    ])
+}
+
+/// E[X] and Var[X] of a 1D warp: closed forms where they are short, otherwise by Simpson's
+/// rule over its (bounded) domain, normalised by the mass there.
+pub fn moments(warp: &Warp, table: &[f32]) -> Option<(f64, f64)> {
+    match (warp, warp.domain()) {
+        (Warp::Exponential { lambda }, _) => Some((1.0 / lambda, 1.0 / (lambda * lambda))),
+        (Warp::Uniform { a, b }, _) => Some((0.5 * (a + b), (b - a) * (b - a) / 12.0)),
+        (_, Domain::Discrete { first, count }) => {
+            let (mut m0, mut m1, mut m2) = (0.0, 0.0, 0.0);
+            for k in 0..count {
+                let x = first + k as f64;
+                let p = mirror::pdf(warp, table, [x, 0.0, 0.0]);
+                (m0, m1, m2) = (m0 + p, m1 + p * x, m2 + p * x * x);
+            }
+            let mean = m1 / m0;
+            Some((mean, m2 / m0 - mean * mean))
+        }
+        (_, Domain::Interval { lo, hi }) => {
+            let steps = 4096;
+            let h = (hi - lo) / steps as f64;
+            let (mut m0, mut m1, mut m2) = (0.0, 0.0, 0.0);
+            for i in 0..=steps {
+                let x = lo + i as f64 * h;
+                let w = if i == 0 || i == steps {
+                    1.0
+                } else if i % 2 == 1 {
+                    4.0
+                } else {
+                    2.0
+                };
+                let p = w * mirror::pdf(warp, table, [x, 0.0, 0.0]);
+                (m0, m1, m2) = (m0 + p, m1 + p * x, m2 + p * x * x);
+            }
+            let mean = m1 / m0;
+            (m0 > 0.0).then(|| (mean, m2 / m0 - mean * mean))
+        }
+        _ => None,
+    }
+}
+
+/// The sample mean and variance of the first N samples, N = 16, 32, ... up to all of them,
+/// against E[X] and Var[X].
+pub fn moments_chart(warp: &Warp, table: &[f32], samples: &[f64]) -> Result<Panel, String> {
+    let (mean, var) =
+        moments(warp, table).ok_or_else(|| format!("the moments view has no E[X] for {}", warp.name()))?;
+    let mut ns = Vec::new();
+    let mut n = 16usize;
+    while n < samples.len() {
+        ns.push(n);
+        n *= 2;
+    }
+    ns.push(samples.len());
+    let (mut sum, mut sum_sq, mut taken) = (0.0, 0.0, 0usize);
+    let (mut means, mut vars) = (Vec::new(), Vec::new());
+    for &n in ns.iter().filter(|&&n| n >= 2) {
+        for &x in &samples[taken..n] {
+            let d = x - mean;
+            (sum, sum_sq) = (sum + d, sum_sq + d * d);
+        }
+        taken = n;
+        // About the exact mean, so the sums stay well conditioned; then the unbiased variance.
+        let m = sum / n as f64;
+        means.push([n as f64, mean + m]);
+        vars.push([n as f64, (sum_sq - n as f64 * m * m) / (n as f64 - 1.0)]);
+    }
+    let (last_mean, last_var) =
+        (means.last().map_or(f64::NAN, |p| p[1]), vars.last().map_or(f64::NAN, |p| p[1]));
+    let ends = |y: f64| vec![[16.0f64.min(samples.len() as f64), y], [samples.len() as f64, y]];
+    let mut panel = chart(
+        format!(
+            "sample mean {last_mean:.4} and variance {last_var:.4} of {} samples, against E[X] = {mean:.4} and Var[X] = {var:.4}",
+            samples.len()
+        ),
+        "N",
+        "value",
+        vec![
+            line("sample mean", means, 0),
+            line("sample variance", vars, 1),
+            guide(format!("E[X] = {mean:.4}"), ends(mean), false),
+            guide(format!("Var[X] = {var:.4}"), ends(var), true),
+        ],
+    );
+    if let Panel::Lines(l) = &mut panel {
+        l.log_x = true;
+    }
+    Ok(panel)
+}
+
+/// F_N over many seeds at each N: the estimator as a random variable.
+#[derive(Clone, Debug)]
+pub struct EstimatorRuns {
+    pub method: String,
+    pub reference: f64,
+    /// (N, one estimate per seed).
+    pub runs: Vec<(u64, Vec<f64>)>,
+    /// Var[f/p] over every sample of the largest N.
+    pub variance: f64,
+}
+
+/// Seeds and sample counts of the estimator view.
+pub const ESTIMATOR_SEEDS: u32 = 400;
+pub const ESTIMATOR_NS: [u64; 3] = [16, 64, 256];
+
+/// Histograms of F_N, one per N, centred on the integral, with their spread against
+/// sqrt(Var[f/p] / N).
+pub fn estimator_chart(runs: &EstimatorRuns) -> Panel {
+    let all = runs.runs.iter().flat_map(|(_, e)| e.iter().copied()).filter(|v| v.is_finite());
+    let (lo, hi) = all.fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), v| (l.min(v), h.max(v)));
+    let (lo, hi) = if hi > lo { (lo, hi) } else { (runs.reference - 1.0, runs.reference + 1.0) };
+    let bins = 40;
+    let width = (hi - lo) / bins as f64;
+    let mut series = Vec::new();
+    let mut spreads = Vec::new();
+    let mut top = 0.0f64;
+    for (i, (n, estimates)) in runs.runs.iter().enumerate() {
+        let mut counts = vec![0usize; bins];
+        for &e in estimates.iter().filter(|e| e.is_finite()) {
+            counts[(((e - lo) / width) as usize).min(bins - 1)] += 1;
+        }
+        let density = |c: usize| c as f64 / (estimates.len().max(1) as f64 * width);
+        let mut outline = vec![[lo, 0.0]];
+        let mut band = Vec::new();
+        for (k, &c) in counts.iter().enumerate() {
+            let (x0, x1) = (lo + k as f64 * width, lo + (k + 1) as f64 * width);
+            outline.extend([[x0, density(c)], [x1, density(c)]]);
+            band.extend([[x0, 0.0, density(c)], [x1, 0.0, density(c)]]);
+            top = top.max(density(c));
+        }
+        outline.push([hi, 0.0]);
+        let count = estimates.len() as f64;
+        let mean = estimates.iter().sum::<f64>() / count;
+        let sd = (estimates.iter().map(|e| (e - mean) * (e - mean)).sum::<f64>() / (count - 1.0)).sqrt();
+        let predicted = (runs.variance / *n as f64).sqrt();
+        spreads.push(format!("N = {n}: sd {sd:.3} (predicted {predicted:.3})"));
+        let mut s = line(format!("F_N at N = {n}: mean {mean:.4}, sd {sd:.4}"), outline, i);
+        s.band = band;
+        series.push(s);
+    }
+    series.push(guide(
+        format!("integral {:.4}", runs.reference),
+        vec![[runs.reference, 0.0], [runs.reference, top * 1.05]],
+        false,
+    ));
+    chart(
+        format!(
+            "F_N ({}) over {} seeds: {}; sqrt(Var[f/p] / N) with Var[f/p] = {:.4}",
+            runs.method,
+            runs.runs.first().map_or(0, |r| r.1.len()),
+            spreads.join(", "),
+            runs.variance
+        ),
+        "F_N",
+        "density over seeds",
+        series,
+    )
+}
+
+/// Width of the segments view's segments.
+pub const SEGMENT: f64 = 0.01;
+
+/// Samples of p counted in segments of width 0.01 (against N p dx), and each segment's
+/// samples weighted by 1/p over N (against its width): 1/p gives every segment its width back.
+pub fn segments(warp: &Warp, table: &[f32], samples: &[f64], marked: Option<(f64, f64)>) -> Vec<Panel> {
+    let (lo, hi) = warp.domain().display_range();
+    let count = (((hi - lo) / SEGMENT).round() as usize).clamp(1, 2000);
+    let n = samples.len().max(1) as f64;
+    let pdf = |x: f64| mirror::pdf(warp, table, [x, 0.0, 0.0]);
+    let mut counts = vec![0usize; count];
+    let mut weights = vec![0.0f64; count];
+    for &x in samples {
+        let k = ((x - lo) / SEGMENT).floor();
+        if k >= 0.0 && (k as usize) < count {
+            counts[k as usize] += 1;
+            let p = pdf(x);
+            weights[k as usize] += if p > 0.0 { 1.0 / p } else { f64::INFINITY };
+        }
+    }
+    let steps = |v: &dyn Fn(usize) -> f64| -> (Vec<[f64; 2]>, Vec<[f64; 3]>) {
+        let mut outline = vec![[lo, 0.0]];
+        let mut band = Vec::new();
+        for k in 0..count {
+            let (x0, x1) = (lo + k as f64 * SEGMENT, lo + (k + 1) as f64 * SEGMENT);
+            outline.extend([[x0, v(k)], [x1, v(k)]]);
+            band.extend([[x0, 0.0, v(k)], [x1, 0.0, v(k)]]);
+        }
+        (outline, band)
+    };
+    let (outline, band) = steps(&|k| counts[k] as f64);
+    let mut counted = line("samples per segment", outline, 0);
+    counted.band = band;
+    let expected = guide("N p(x) dx", curve(lo, hi, |x| n * pdf(x) * SEGMENT), false);
+    let (outline, band) = steps(&|k| weights[k] / n);
+    let mut weighted = line("sum of 1/p over N", outline, 1);
+    weighted.band = band;
+    let width = guide(format!("the width {SEGMENT}"), vec![[lo, SEGMENT], [hi, SEGMENT]], false);
+    let mut count_title = format!("samples of {} in segments of width {SEGMENT}", warp.name());
+    let mut weight_title = "each segment's samples weighted by 1/p, over N: about its width".to_string();
+    if let Some((a, _)) = marked {
+        let k = ((a - lo) / SEGMENT).floor();
+        if k >= 0.0 && (k as usize) < count {
+            let k = k as usize;
+            let x0 = lo + k as f64 * SEGMENT;
+            count_title = format!(
+                "{count_title}: [{x0:.2}, {:.2}] holds {} (N p dx = {:.1})",
+                x0 + SEGMENT,
+                counts[k],
+                n * pdf(x0 + 0.5 * SEGMENT) * SEGMENT
+            );
+            weight_title =
+                format!("{weight_title}: [{x0:.2}, {:.2}] gives {:.4}", x0 + SEGMENT, weights[k] / n);
+        }
+    }
+    vec![
+        chart(count_title, "x", "samples", vec![counted, expected]),
+        chart(weight_title, "x", "sum of 1/p / N", vec![weighted, width]),
+    ]
+}
