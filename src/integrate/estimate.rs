@@ -353,6 +353,9 @@ pub struct Diagnostics {
     pub warnings: Vec<String>,
 }
 
+/// A spread per sample below this share of the estimate is treated as no variance.
+const NEGLIGIBLE_SPREAD: f64 = 1e-3;
+
 /// A tail index below this flags infinite variance (2, plus room for the estimate's
 /// standard error of about alpha / sqrt(k) with k up to 1024 maxima).
 pub const HEAVY_TAIL_INDEX: f64 = 2.3;
@@ -410,12 +413,14 @@ impl Diagnostics {
                 }
             }
             // The standard error times sqrt(N) should settle; growth means it is not
-            // shrinking like N^-1/2.
+            // shrinking like N^-1/2. A spread per sample under 1/1000 of the estimate is a
+            // variance next to zero (p all but proportional to f), whose growth is noise.
             if let (Some(&(n0, e0)), Some(&(n1, e1))) =
                 (acc.history.iter().find(|(n, _)| *n as f64 >= acc.samples as f64 / 16.0), acc.history.last())
                 && n1 >= 16 * n0.max(1)
                 && e0 > 0.0
                 && e1 * (n1 as f64).sqrt() > 1.5 * e0 * (n0 as f64).sqrt()
+                && e1 * (n1 as f64).sqrt() > NEGLIGIBLE_SPREAD * acc.estimate().abs()
             {
                 d.warnings.push(format!(
                     "the standard error is not shrinking like N^-1/2: sqrt(N) x error grew from {:.3e} to {:.3e}",
