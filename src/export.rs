@@ -22,10 +22,22 @@ impl Format {
 }
 
 /// Streams samples to a file, batch by batch.
+/// Writes samples to a hidden file beside the destination and renames it there on
+/// `finish`; dropped unfinished (an error on the way), it removes what it wrote.
 pub struct SampleWriter {
-    inner: Inner,
+    inner: Option<Inner>,
     dims: usize,
-    path: String,
+    path: std::path::PathBuf,
+    partial: std::path::PathBuf,
+    written: u64,
+}
+
+impl Drop for SampleWriter {
+    fn drop(&mut self) {
+        if self.inner.is_some() {
+            let _ = std::fs::remove_file(&self.partial);
+        }
+    }
 }
 
 enum Inner {
@@ -36,7 +48,9 @@ enum Inner {
 impl SampleWriter {
     pub fn create(path: &Path, n: u64, dims: usize) -> anyhow::Result<SampleWriter> {
         let format = Format::from_path(path)?;
-        let file = std::fs::File::create(path).with_context(|| format!("cannot write {}", path.display()))?;
+        let partial = crate::figure::render::partial_path(path);
+        let file =
+            std::fs::File::create(&partial).with_context(|| format!("cannot write {}", path.display()))?;
         let out = std::io::BufWriter::new(file);
         let inner = match format {
             Format::Npy => {
@@ -57,13 +71,24 @@ impl SampleWriter {
                 Inner::Csv(out)
             }
         };
-        Ok(SampleWriter { inner, dims, path: path.display().to_string() })
+        Ok(SampleWriter { inner: Some(inner), dims, path: path.to_path_buf(), partial, written: 0 })
     }
 
-    /// Appends samples, keeping the first `dims` components of each.
+    /// Appends samples, keeping the first `dims` components of each; a sample that is not
+    /// finite is an error (nothing is written).
     pub fn write(&mut self, samples: &[[f32; 4]]) -> anyhow::Result<()> {
-        let ctx = || format!("writing {}", self.path);
-        match &mut self.inner {
+        if let Some(k) = samples.iter().position(|s| s[..self.dims].iter().any(|x| !x.is_finite())) {
+            anyhow::bail!(
+                "sample {} is {:?}: not finite, so {} is not written",
+                self.written + k as u64,
+                &samples[k][..self.dims],
+                self.path.display()
+            );
+        }
+        self.written += samples.len() as u64;
+        let path = self.path.display().to_string();
+        let ctx = || format!("writing {path}");
+        match self.inner.as_mut().expect("not finished") {
             Inner::Npy(w) => {
                 for s in samples {
                     w.extend(s[..self.dims].iter().copied()).with_context(ctx)?;
@@ -79,12 +104,21 @@ impl SampleWriter {
         Ok(())
     }
 
-    pub fn finish(self) -> anyhow::Result<()> {
-        let path = self.path;
-        match self.inner {
-            Inner::Npy(w) => w.finish().with_context(|| format!("writing {path}"))?,
-            Inner::Csv(mut w) => w.flush().with_context(|| format!("writing {path}"))?,
+    pub fn finish(mut self) -> anyhow::Result<()> {
+        let path = self.path.display().to_string();
+        match self.inner.as_mut().expect("not finished") {
+            Inner::Npy(_) => {
+                let Some(Inner::Npy(w)) = self.inner.take() else { unreachable!("matched above") };
+                if let Err(e) = w.finish() {
+                    let _ = std::fs::remove_file(&self.partial);
+                    return Err(e).with_context(|| format!("writing {path}"));
+                }
+            }
+            Inner::Csv(w) => {
+                w.flush().with_context(|| format!("writing {path}"))?;
+                self.inner = None;
+            }
         }
-        Ok(())
+        std::fs::rename(&self.partial, &self.path).with_context(|| format!("writing {path}"))
     }
 }

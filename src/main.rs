@@ -86,10 +86,27 @@ impl TypedArgs {
     }
 }
 
-/// A snippet given on the command line: the text itself, or @FILE.
+/// An error and its causes, each said once: a cause whose text its effect already quotes
+/// (thiserror's `{0}` over a `#[from]` source) is not repeated.
+fn error_chain(err: &anyhow::Error) -> String {
+    let mut out = err.to_string();
+    for cause in err.chain().skip(1) {
+        let text = cause.to_string();
+        if !out.contains(&text) {
+            out = format!("{out}: {text}");
+        }
+    }
+    out
+}
+
+/// A snippet given on the command line: the text itself, or @FILE (a path without spaces,
+/// so WGSL that starts with an attribute such as `@must_use fn` stays WGSL).
 fn read_snippet(text: &str) -> anyhow::Result<String> {
-    match text.strip_prefix('@') {
-        Some(path) => std::fs::read_to_string(path).with_context(|| format!("reading {path}")),
+    match text.strip_prefix('@').filter(|path| !path.is_empty() && !path.contains(char::is_whitespace)) {
+        Some(path) => {
+            warpscope::scene::read_text(std::path::Path::new(path), warpscope::scene::MAX_FILE_BYTES)
+                .with_context(|| format!("reading {path}"))
+        }
         None => Ok(text.to_string()),
     }
 }
@@ -133,7 +150,7 @@ struct SampleArgs {
     /// Number of samples (accepts 1e6).
     #[arg(long, short = 'n', value_parser = parse_count)]
     n: Option<u64>,
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     seed: Option<u32>,
     #[arg(long, value_enum)]
     sampler: Option<Sampler>,
@@ -197,7 +214,7 @@ struct RenderArgs {
     #[arg(long, default_value_t = 900)]
     height: u32,
     /// Override the scene's seed.
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     seed: Option<u32>,
     /// Override the scene's sample count.
     #[arg(long, short = 'n', value_parser = parse_count)]
@@ -217,7 +234,7 @@ enum ChartCommand {
         #[arg(long, short = 'o')]
         out: PathBuf,
         /// Override the scene's seeds per point.
-        #[arg(long)]
+        #[arg(long, allow_negative_numbers = true)]
         seeds: Option<u32>,
         /// Override the scene's largest N.
         #[arg(long, value_parser = parse_count)]
@@ -264,30 +281,30 @@ struct IntegrateArgs {
     #[arg(long, conflicts_with_all = ["integrand", "pdf"])]
     scene: Option<String>,
     /// Dimension of product-cos.
-    #[arg(long)]
+    #[arg(long, conflicts_with = "scene")]
     dim: Option<u32>,
-    #[arg(long, value_enum, default_value = "uniform")]
+    #[arg(long, value_enum, default_value = "uniform", conflicts_with = "scene")]
     estimator: Estimator,
     /// The pdf importance sampling draws from: any 1D warp for intervals, a direction warp
     /// (hemisphere, cosine-hemisphere, sphere) for the hemisphere.
     #[arg(long)]
     pdf: Option<String>,
     /// Parameter of the pdf as name=value (repeatable).
-    #[arg(long = "param", short = 'p', value_name = "NAME=VALUE")]
+    #[arg(long = "param", short = 'p', value_name = "NAME=VALUE", conflicts_with = "scene")]
     params: Vec<String>,
     /// Divide by this multiple of the pdf: the unnormalised-pdf mistake, on purpose.
-    #[arg(long, default_value_t = 1.0)]
+    #[arg(long, default_value_t = 1.0, conflicts_with = "scene")]
     pdf_scale: f64,
-    #[arg(long, value_enum, default_value = "independent")]
+    #[arg(long, value_enum, default_value = "independent", conflicts_with = "scene")]
     sampler: Sampler,
     /// Independent randomisations for samplers whose points are not independent
     /// (stratified, latin-hypercube, halton, sobol): the error bar is their spread.
     #[arg(long, default_value_t = warpscope::gpu::integration::DEFAULT_REPLICATES)]
     replicates: u32,
-    /// Samples (quadrature: about this many grid points). Accepts 1e8.
-    #[arg(long, short = 'n', default_value = "1000000", value_parser = parse_count)]
+    /// Samples (quadrature: about this many grid points). Accepts 1e8. A scene names its own.
+    #[arg(long, short = 'n', default_value = "1000000", value_parser = parse_count, conflicts_with = "scene")]
     samples: u64,
-    #[arg(long, default_value_t = 0)]
+    #[arg(long, default_value_t = 0, allow_negative_numbers = true)]
     seed: u32,
     /// Samples per GPU batch.
     #[arg(long, default_value = "16777216", value_parser = parse_count)]
@@ -336,10 +353,10 @@ struct CheckArgs {
     /// Draw the inverse against the numerical one to this PNG.
     #[arg(long, value_name = "PNG", requires = "inverse")]
     figure: Option<PathBuf>,
-    /// Samples per warp.
+    /// Samples per warp: 100 up to what the adapter binds in one buffer (2^23 on lavapipe).
     #[arg(long, short = 'n', default_value = "1000000", value_parser = parse_count)]
     n: u64,
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, default_value_t = 1, allow_negative_numbers = true)]
     seed: u32,
     #[arg(long, value_enum, default_value = "independent")]
     sampler: Sampler,
@@ -367,11 +384,26 @@ fn main() -> ExitCode {
         // SAFETY: nothing else runs yet; this only quiets the Vulkan loader's warning.
         unsafe { std::env::set_var("XDG_RUNTIME_DIR", std::env::temp_dir()) };
     }
-    let cli = Cli::parse();
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        // Usage errors exit 2 (clap's convention, as the README says); an unknown command
+        // also lists the valid ones.
+        Err(e) => {
+            let unknown = e.kind() == clap::error::ErrorKind::InvalidSubcommand;
+            let _ = e.print();
+            if unknown {
+                use clap::CommandFactory;
+                let names: Vec<String> =
+                    Cli::command().get_subcommands().map(|c| c.get_name().to_string()).collect();
+                eprintln!("valid commands: {}", names.join(", "));
+            }
+            return ExitCode::from(e.exit_code() as u8);
+        }
+    };
     match run(cli) {
         Ok(code) => code,
         Err(err) => {
-            eprintln!("error: {err:#}");
+            eprintln!("error: {}", error_chain(&err));
             ExitCode::FAILURE
         }
     }
@@ -566,6 +598,9 @@ fn render(args: RenderArgs) -> anyhow::Result<ExitCode> {
     Ok(ExitCode::SUCCESS)
 }
 
+/// The most samples `sample` writes to one file.
+const MAX_EXPORT_SAMPLES: u64 = 1 << 32;
+
 fn write_samples(
     warp: &Warp,
     sampler: Sampler,
@@ -578,6 +613,12 @@ fn write_samples(
     }
     if n > sampler.max_count() {
         bail!("the {} sampler indexes 32-bit: N must be at most {}", sampler.name(), sampler.max_count());
+    }
+    if n > MAX_EXPORT_SAMPLES {
+        bail!(
+            "-n {n}: an export holds at most 2^32 = {MAX_EXPORT_SAMPLES} samples ({} GiB of f32 for this warp)",
+            (MAX_EXPORT_SAMPLES * 4 * warp.dims() as u64) >> 30
+        );
     }
     let gpu = Gpu::new()?;
     let pipeline = SamplePipeline::new(&gpu, warp, sampler)?;
@@ -604,11 +645,15 @@ fn write_samples(
 }
 
 fn check(args: CheckArgs) -> anyhow::Result<ExitCode> {
-    let n = u32::try_from(args.n).ok().filter(|n| *n >= 100).context("--n must be from 100 to 4294967295")?;
+    let n = u32::try_from(args.n)
+        .ok()
+        .filter(|n| *n >= 100)
+        .context("-n must be from 100 to what the adapter binds in one buffer (2^23 on lavapipe)")?;
     if let Some(warp) = args.typed.warp()? {
         return check_typed(&args, warp, n);
     }
     let gpu = Gpu::new()?;
+    check_count(&gpu, n)?;
     println!("adapter: {}", gpu.describe());
     println!(
         "sampler: {}, seed {}, significance 0.01 over all tests (Sidak)",
@@ -631,6 +676,18 @@ fn check(args: CheckArgs) -> anyhow::Result<ExitCode> {
 }
 
 /// `check --expr`: the suite on the typed density, then the derivation checker on --inverse.
+/// `check` holds each warp's samples in one buffer: at most what the adapter binds.
+fn check_count(gpu: &Gpu, n: u32) -> anyhow::Result<()> {
+    let max = warpscope::gpu::sampling::max_batch(gpu);
+    if n > max {
+        bail!(
+            "-n {n}: check tests at most {max} samples per warp on {} (one buffer binding); use -n 100 to {max}",
+            gpu.describe()
+        );
+    }
+    Ok(())
+}
+
 fn check_typed(args: &CheckArgs, warp: Warp, n: u32) -> anyhow::Result<ExitCode> {
     use warpscope::warp::Density;
     let Warp::Tabulated { density: Density::Typed(pdf), a, b, bins } = &warp else { unreachable!("typed") };
@@ -638,6 +695,7 @@ fn check_typed(args: &CheckArgs, warp: Warp, n: u32) -> anyhow::Result<ExitCode>
         require_png("--figure", path, "figures")?;
     }
     let gpu = Gpu::new()?;
+    check_count(&gpu, n)?;
     println!("adapter: {}", gpu.describe());
     println!(
         "f on [{a}, {b}]: c = int_a^b f(x) dx = {:.9} ({bins} bins, 8 Gauss-Legendre nodes each)",
@@ -842,6 +900,9 @@ fn integrate(args: IntegrateArgs) -> anyhow::Result<ExitCode> {
         if args.json {
             println!("{}", serde_json::to_string_pretty(&results)?);
         }
+        for r in &results {
+            finite_result(r)?;
+        }
         return Ok(ExitCode::SUCCESS);
     }
     let integrand = match &args.expr {
@@ -864,7 +925,7 @@ fn integrate(args: IntegrateArgs) -> anyhow::Result<ExitCode> {
         None => None,
     };
     let method = Method::new(integrand.clone(), args.estimator, pdf, args.sampler, args.pdf_scale)
-        .map_err(anyhow::Error::msg)?;
+        .map_err(|e| anyhow::anyhow!("{e} (--estimator, --pdf NAME, --pdf-scale, --sampler)"))?;
     if args.samples < 2 {
         bail!("--samples must be at least 2");
     }
@@ -900,10 +961,35 @@ fn integrate(args: IntegrateArgs) -> anyhow::Result<ExitCode> {
     }
     if args.json {
         println!("{}", serde_json::to_string_pretty(&r)?);
-        return Ok(ExitCode::SUCCESS);
+    } else {
+        print_result(&r, &integrand.formula());
     }
-    print_result(&r, &integrand.formula());
+    finite_result(&r)?;
     Ok(ExitCode::SUCCESS)
+}
+
+/// An estimate or error bar that f32 could not hold is a failure, not a result.
+fn finite_result(r: &warpscope::integrate::IntegrationResult) -> anyhow::Result<()> {
+    if !(r.estimate.is_finite() && r.standard_error.is_finite()) {
+        bail!(
+            "{}: the estimate ({}) or its standard error ({}) is not finite: f/p or its square overflowed f32 on the GPU; shrink the range or the pdf scale",
+            r.method,
+            r.estimate,
+            r.standard_error
+        );
+    }
+    if r.estimate == 0.0
+        && r.standard_error == 0.0
+        && r.reference != 0.0
+        && r.error_model != warpscope::integrate::estimate::ErrorModel::Deterministic
+    {
+        bail!(
+            "{}: every sample was 0 for an integral of {}: f/p underflowed f32 on the GPU, or the pdf misses f",
+            r.method,
+            r.reference
+        );
+    }
+    Ok(())
 }
 
 /// A pdf with a range (a, b) that the user left unset takes the integrand's interval.

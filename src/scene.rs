@@ -303,8 +303,43 @@ fn snippet_error(
 }
 
 /// Byte offset of the first `name =` at or after `from` (a parameter inside [warp]).
+/// The largest scene or deck file read: far beyond any real one, so `/dev/zero` stops.
+pub const MAX_FILE_BYTES: u64 = 1 << 20;
+
+/// Reads a UTF-8 text file of at most `limit` bytes; a larger file, or one that is not
+/// UTF-8, is an error that says where (line and column of the first bad byte).
+pub fn read_text(path: &Path, limit: u64) -> std::io::Result<String> {
+    use std::io::Read;
+    let mut bytes = Vec::new();
+    std::fs::File::open(path)?.take(limit + 1).read_to_end(&mut bytes)?;
+    if bytes.len() as u64 > limit {
+        return Err(std::io::Error::new(
+            std::io::ErrorKind::InvalidData,
+            format!("larger than {limit} bytes: not a text file this program reads"),
+        ));
+    }
+    String::from_utf8(bytes).map_err(|e| {
+        let good = &e.as_bytes()[..e.utf8_error().valid_up_to()];
+        let line = good.iter().filter(|b| **b == b'\n').count() + 1;
+        let column = good.iter().rev().take_while(|b| **b != b'\n').count() + 1;
+        std::io::Error::new(
+            std::io::ErrorKind::InvalidData,
+            format!("not UTF-8 text: invalid byte at line {line}, column {column}"),
+        )
+    })
+}
+
 fn key_offset(text: &str, from: usize, name: &str) -> Option<usize> {
-    let key = name.rsplit('.').next().unwrap_or(name);
+    // A dotted name (y.b, a product's component) is looked up from its component's table:
+    // a [warp.y] header or the key y itself.
+    if let Some((component, rest)) = name.split_once('.') {
+        let start = text[from.min(text.len())..]
+            .find(&format!(".{component}]"))
+            .map(|i| from + i)
+            .or_else(|| key_offset(text, from, component))?;
+        return key_offset(text, start, rest);
+    }
+    let key = name;
     let rest = &text[from.min(text.len())..];
     let mut search = 0;
     while let Some(i) = rest[search..].find(key) {
@@ -320,7 +355,34 @@ fn key_offset(text: &str, from: usize, name: &str) -> Option<usize> {
     None
 }
 
+/// Where in the [integrate] section starting at `at` an error points: the method it
+/// numbers, or the key it names, else the section header.
+fn integrate_error_offset(text: &str, at: usize, message: &str) -> usize {
+    if let Some(k) = message
+        .strip_prefix("method ")
+        .and_then(|m| m.split(':').next())
+        .and_then(|k| k.parse::<usize>().ok())
+    {
+        let mut from = at;
+        for _ in 0..k {
+            match text[from..].find("[[integrate.methods]]") {
+                Some(i) => from += i + 1,
+                None => return at,
+            }
+        }
+        return from - 1;
+    }
+    ["samples", "seeds", "dim", "range", "exact", "integrand", "f"]
+        .iter()
+        .find(|key| message.starts_with(*key) || message.contains(&format!("{key} =")))
+        .and_then(|key| key_offset(text, at, key))
+        .unwrap_or(at)
+}
+
 fn integration_spec(section: IntegrateSection) -> Result<IntegrationSpec, String> {
+    if section.integrand == "typed" && section.dim.is_some() {
+        return Err("dim applies to integrand = \"product-cos\"; a typed integrand is 1D".into());
+    }
     let integrand = match (section.integrand.as_str(), &section.f) {
         ("typed", Some(f)) => {
             let [a, b] = section.range.ok_or("a typed integrand needs range = [a, b]")?;
@@ -405,7 +467,10 @@ impl Scene {
             None => None,
             Some(section) => {
                 let at = section.span().start;
-                Some(integration_spec(section.into_inner()).map_err(|e| error_at(at, e))?)
+                Some(
+                    integration_spec(section.into_inner())
+                        .map_err(|e| error_at(integrate_error_offset(text, at, &e), e))?,
+                )
             }
         };
         let mut inverse = None;
@@ -454,7 +519,8 @@ impl Scene {
         let sampler = file.sampler.unwrap_or(Sampler::Independent);
         let n = file.n.unwrap_or(100_000);
         if n == 0 || n > MAX_SCENE_SAMPLES {
-            return Err(error_at(0, format!("n = {n}: a scene draws 1 to {MAX_SCENE_SAMPLES} samples")));
+            let at = key_offset(text, 0, "n").unwrap_or(0);
+            return Err(error_at(at, format!("n = {n}: a scene draws 1 to {MAX_SCENE_SAMPLES} samples")));
         }
         let views =
             file.views.unwrap_or_else(|| vec![if warp.is_1d() { View::Histogram } else { View::Points }]);
@@ -465,12 +531,14 @@ impl Scene {
             ));
         }
         for view in &views {
-            view.fits(&warp, integration.as_ref()).map_err(|reason| error_at(0, reason))?;
+            let at = key_offset(text, 0, "views").unwrap_or(0);
+            view.fits(&warp, integration.as_ref()).map_err(|reason| error_at(at, reason))?;
         }
         let interval = match file.interval {
             Some([a, b]) if a.is_finite() && b.is_finite() && a < b => Some((a, b)),
             Some([a, b]) => {
-                return Err(error_at(0, format!("interval = [{a}, {b}]: it needs a < b, both finite")));
+                let at = key_offset(text, 0, "interval").unwrap_or(0);
+                return Err(error_at(at, format!("interval = [{a}, {b}]: it needs a < b, both finite")));
             }
             None => None,
         };
@@ -558,7 +626,7 @@ impl Scene {
     pub fn load(path_or_name: &str) -> Result<Scene, SceneError> {
         let path = Path::new(path_or_name);
         if path.exists() || path_or_name.ends_with(".toml") {
-            let text = std::fs::read_to_string(path)
+            let text = read_text(path, MAX_FILE_BYTES)
                 .map_err(|source| SceneError::Io { path: path_or_name.into(), source })?;
             return Scene::parse(path_or_name, &text);
         }

@@ -202,7 +202,7 @@ fn integrate_rejects_bad_input_with_reasons() {
     assert!(err.contains("valid integrands: quarter-circle"), "{err}");
     let (code, err) = run(&["integrate", "--integrand", "cos", "--estimator", "importance"]);
     assert_eq!(code, Some(1));
-    assert!(err.contains("needs --pdf"), "{err}");
+    assert!(err.contains("needs a pdf") && err.contains("--pdf"), "{err}");
     let (_, err) = run(&[
         "integrate",
         "--integrand",

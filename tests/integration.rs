@@ -237,8 +237,8 @@ fn compensated_sums_stay_exact_over_billions_of_samples_and_plain_sums_do_not() 
 #[test]
 fn bad_methods_are_refused_with_reasons() {
     let err = |e, pdf, s: f64| Method::new(Integrand::Cos, e, pdf, Sampler::Independent, s).unwrap_err();
-    assert!(err(Estimator::Importance, None, 1.0).contains("needs --pdf"));
-    assert!(err(Estimator::Midpoint, Some(Warp::Cosine), 1.0).contains("drop --pdf"));
+    assert!(err(Estimator::Importance, None, 1.0).contains("needs a pdf"));
+    assert!(err(Estimator::Midpoint, Some(Warp::Cosine), 1.0).contains("takes no pdf"));
     assert!(err(Estimator::Importance, Some(Warp::Sphere), 1.0).contains("needs a 1D warp"));
     assert!(err(Estimator::Importance, Some(Warp::Cosine), 0.0).contains("> 0"));
     let hemi = Method::new(Integrand::ConstantSky, Estimator::Trapezoid, None, Sampler::Independent, 1.0);

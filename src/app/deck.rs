@@ -43,7 +43,8 @@ impl Deck {
         match path {
             None => Deck::builtin(),
             Some(p) => {
-                let text = std::fs::read_to_string(p).map_err(|e| format!("cannot read deck {p}: {e}"))?;
+                let text = crate::scene::read_text(std::path::Path::new(p), crate::scene::MAX_FILE_BYTES)
+                    .map_err(|e| format!("cannot read deck {p}: {e}"))?;
                 Deck::parse(p, &text)
             }
         }

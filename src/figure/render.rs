@@ -7,7 +7,7 @@ use super::points::PointCloudResources;
 use super::view::figure_ui;
 use crate::gpu::Gpu;
 use crate::gpu::readback::map_and_read;
-use crate::gpu::sampling::{Batch, SampleBuffer, SamplePipeline, max_batch};
+use crate::gpu::sampling::{Batch, OFFSET_ALIGNMENT, SampleBuffer, SamplePipeline, max_batch};
 use crate::scene::Scene;
 use crate::stats::suite::Report;
 use anyhow::{Context, bail};
@@ -32,12 +32,31 @@ pub fn render_scene(gpu: &Gpu, scene: &Scene, width: u32, height: u32) -> anyhow
     if !(64..=MAX_SIDE).contains(&width) || !(64..=MAX_SIDE).contains(&height) {
         bail!("figure size {width}x{height}: each side must be from 64 to {MAX_SIDE} pixels");
     }
-    let n = u32::try_from(scene.n).ok().filter(|n| *n <= max_batch(gpu)).with_context(|| {
-        format!("N = {}: this adapter draws at most {} samples in one figure", scene.n, max_batch(gpu))
+    // One buffer holds the figure's samples; they are drawn a dispatch's worth at a time.
+    let most = (gpu.limits.max_storage_buffer_binding_size / crate::gpu::sampling::SAMPLE_BYTES)
+        .min(crate::scene::MAX_SCENE_SAMPLES);
+    let n = u32::try_from(scene.n).ok().filter(|n| *n as u64 <= most).with_context(|| {
+        format!(
+            "N = {}: {} binds at most {most} samples in one buffer, and a figure holds its samples in one (scenes allow up to {} where the adapter binds them)",
+            scene.n,
+            gpu.describe(),
+            crate::scene::MAX_SCENE_SAMPLES
+        )
     })?;
     let pipeline = SamplePipeline::new(gpu, &scene.warp, scene.sampler)?;
     let samples = SampleBuffer::new(gpu, n);
-    gpu.checked(|| pipeline.run(gpu, &samples, Batch::whole(n, scene.seed)))?;
+    let chunk = max_batch(gpu) / OFFSET_ALIGNMENT * OFFSET_ALIGNMENT;
+    gpu.checked(|| {
+        let mut first = 0;
+        while first < n {
+            let count = chunk.min(n - first);
+            let mut encoder = gpu.device.create_command_encoder(&Default::default());
+            let batch = Batch { first: first as u64, count, total: n as u64, seed: scene.seed };
+            pipeline.encode_at(gpu, &mut encoder, &samples, first, batch);
+            gpu.queue.submit([encoder.finish()]);
+            first += count;
+        }
+    })?;
     let values: Vec<[f32; 4]> = bytemuck::cast_slice(&crate::gpu::readback::read_buffer(
         gpu,
         &samples.buffer,
@@ -198,7 +217,9 @@ pub fn scene_metadata(scene: &Scene, adapter: &str) -> Vec<(String, String)> {
     ]
 }
 
-/// Writes RGBA8 pixels as PNG with the given text chunks.
+/// Writes RGBA8 pixels as PNG with the given text chunks: Latin-1 text as tEXt, any other
+/// as UTF-8 iTXt. The PNG is written beside `path` and renamed onto it once complete, so a
+/// failed write never leaves a partial file.
 pub fn write_png(
     path: &std::path::Path,
     width: u32,
@@ -206,16 +227,35 @@ pub fn write_png(
     rgba: &[u8],
     text: &[(String, String)],
 ) -> anyhow::Result<()> {
-    let file = std::fs::File::create(path).with_context(|| format!("cannot write {}", path.display()))?;
-    let mut encoder = png::Encoder::new(std::io::BufWriter::new(file), width, height);
-    encoder.set_color(png::ColorType::Rgba);
-    encoder.set_depth(png::BitDepth::Eight);
-    encoder.set_compression(png::Compression::Balanced);
-    for (key, value) in text {
-        encoder.add_text_chunk(key.clone(), value.clone()).context("PNG metadata")?;
+    let partial = partial_path(path);
+    let written = (|| -> anyhow::Result<()> {
+        let file =
+            std::fs::File::create(&partial).with_context(|| format!("cannot write {}", path.display()))?;
+        let mut encoder = png::Encoder::new(std::io::BufWriter::new(file), width, height);
+        encoder.set_color(png::ColorType::Rgba);
+        encoder.set_depth(png::BitDepth::Eight);
+        encoder.set_compression(png::Compression::Balanced);
+        for (key, value) in text {
+            if value.chars().all(|c| (' '..='~').contains(&c) || ('\u{a0}'..='\u{ff}').contains(&c)) {
+                encoder.add_text_chunk(key.clone(), value.clone())
+            } else {
+                encoder.add_itxt_chunk(key.clone(), value.clone())
+            }
+            .with_context(|| format!("PNG metadata {key}"))?;
+        }
+        let mut writer = encoder.write_header().with_context(|| format!("writing {}", path.display()))?;
+        writer.write_image_data(rgba).with_context(|| format!("writing {}", path.display()))?;
+        writer.finish().with_context(|| format!("writing {}", path.display()))?;
+        std::fs::rename(&partial, path).with_context(|| format!("cannot write {}", path.display()))
+    })();
+    if written.is_err() {
+        let _ = std::fs::remove_file(&partial);
     }
-    let mut writer = encoder.write_header().with_context(|| format!("writing {}", path.display()))?;
-    writer.write_image_data(rgba).with_context(|| format!("writing {}", path.display()))?;
-    writer.finish().with_context(|| format!("writing {}", path.display()))?;
-    Ok(())
+    written
+}
+
+/// Where a file is written before it is complete: a hidden name in the same folder.
+pub fn partial_path(path: &std::path::Path) -> std::path::PathBuf {
+    let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+    path.with_file_name(format!(".{name}.partial"))
 }

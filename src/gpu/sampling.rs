@@ -184,7 +184,7 @@ impl SamplePipeline {
         seed: u32,
         mut sink: impl FnMut(u64, &[[f32; 4]]) -> anyhow::Result<()>,
     ) -> anyhow::Result<()> {
-        let batch = max_batch(gpu).min(total.max(1) as u32);
+        let batch = total.clamp(1, max_batch(gpu) as u64) as u32;
         let out = SampleBuffer::new(gpu, batch);
         let mut first = 0u64;
         while first < total {

@@ -69,12 +69,17 @@ impl Method {
         pdf_scale: f64,
     ) -> Result<Method, String> {
         if !(pdf_scale.is_finite() && pdf_scale > 0.0) {
-            return Err(format!("--pdf-scale must be finite and > 0, got {pdf_scale}"));
+            return Err(format!("the pdf scale must be finite and > 0, got {pdf_scale}"));
+        }
+        if let Err(reason) = crate::warp::gpu_representable(pdf_scale)
+            .and_then(|_| crate::warp::gpu_representable(1.0 / pdf_scale))
+        {
+            return Err(format!("the pdf scale {pdf_scale:?}: it or its inverse {reason}"));
         }
         let domain = integrand.domain();
         let pdf = match (estimator, pdf) {
             (e, Some(_)) if e.is_quadrature() => {
-                return Err(format!("the {} rule samples a grid, not a pdf: drop --pdf", e.name()));
+                return Err(format!("the {} rule samples a grid and takes no pdf", e.name()));
             }
             (e, None) if e.is_quadrature() => {
                 if domain == IntegrationDomain::Hemisphere {
@@ -87,7 +92,7 @@ impl Method {
             }
             (Estimator::Uniform, Some(w)) => {
                 return Err(format!(
-                    "the uniform estimator samples D uniformly; use --estimator importance with --pdf {}",
+                    "the uniform estimator samples D uniformly and takes no pdf; importance sampling draws from the {} pdf",
                     w.name()
                 ));
             }
@@ -96,7 +101,9 @@ impl Method {
                 IntegrationDomain::Hemisphere => Some(Warp::Hemisphere),
                 IntegrationDomain::Cube { .. } => None,
             },
-            (Estimator::Importance, None) => return Err("the importance estimator needs --pdf NAME".into()),
+            (Estimator::Importance, None) => {
+                return Err("the importance estimator needs a pdf to draw from".into());
+            }
             (Estimator::Importance, Some(w)) => {
                 let fits = match domain {
                     IntegrationDomain::Interval { .. } => w.is_1d(),

@@ -26,12 +26,12 @@ pub enum TypedError {
     Snippet(#[from] SnippetError),
     #[error("typed functions run on the GPU: {0}")]
     Gpu(String),
-    #[error("the range [{a}, {b}] is {reason}")]
+    #[error("the range [{a:?}, {b:?}] is {reason}")]
     Range { a: f64, b: f64, reason: String },
-    #[error("{what}({x}) = {value}: {reason}")]
+    #[error("{what}({x:?}) = {value:?}: {reason}")]
     Value { what: String, x: f64, value: f64, reason: String },
     #[error(
-        "{what} did not finish at x = {x}: its loops ran past {LOOP_GUARD_LIMIT} iterations \
+        "{what} did not finish at x = {x:?}: its loops ran past {LOOP_GUARD_LIMIT} iterations \
          (does a loop never end?)"
     )]
     Looped { what: String, x: f64 },
@@ -63,8 +63,9 @@ pub fn check_range(a: f64, b: f64, bins: u32) -> Result<(), TypedError> {
     if b <= a {
         return bad("empty: b must be greater than a");
     }
-    if a.abs().max(b.abs()) > 1e30 {
-        return bad("too large for f32 evaluation (|a|, |b| must stay below 1e30)");
+    // Vol(D) f(x) and its square are summed in f32: (b - a)^2 must leave room for f^2.
+    if a.abs().max(b.abs()) > 1e15 {
+        return bad("too large for f32 sums (|a|, |b| must stay below 1e15, so that (b - a)^2 f^2 fits f32)");
     }
     let width = (b - a) / bins as f64;
     let edge_ulp = f32::EPSILON as f64 * a.abs().max(b.abs()).max(f32::MIN_POSITIVE as f64);

@@ -225,6 +225,41 @@ fn reserved_names() -> &'static Vec<String> {
 
 type ShapeError = (String, Option<naga::Span>);
 
+/// Bytes of private and function-local variables a snippet may declare in all: every GPU
+/// invocation holds its own copy (lavapipe grows past 6 GiB for one array of 2^24 floats).
+pub const MAX_VARIABLE_BYTES: u64 = 16 * 1024;
+
+/// Refuses variables whose storage, per invocation, would exhaust the device.
+fn check_variable_sizes(module: &naga::Module) -> Result<(), ShapeError> {
+    let mut layouter = naga::proc::Layouter::default();
+    layouter.update(module.to_ctx()).map_err(|e| (format!("a type has no size: {e}"), None))?;
+    let mut total = 0u64;
+    let mut check = |name: Option<&str>, ty: naga::Handle<naga::Type>, span: naga::Span| {
+        let size = layouter[ty].size as u64;
+        total += size;
+        if total > MAX_VARIABLE_BYTES {
+            Err((
+                format!(
+                    "the variable `{}` takes {size} bytes, and the snippet's variables {total} in all: at most {MAX_VARIABLE_BYTES} bytes, since every GPU invocation holds its own",
+                    name.unwrap_or("?")
+                ),
+                Some(span),
+            ))
+        } else {
+            Ok(())
+        }
+    };
+    for (handle, global) in module.global_variables.iter() {
+        check(global.name.as_deref(), global.ty, module.global_variables.get_span(handle))?;
+    }
+    for (_, function) in module.functions.iter() {
+        for (handle, local) in function.local_variables.iter() {
+            check(local.name.as_deref(), local.ty, function.local_variables.get_span(handle))?;
+        }
+    }
+    Ok(())
+}
+
 /// The function the role needs, with the right signature, and nothing a kernel would clash with.
 fn check_shape(role: Role, module: &naga::Module) -> Result<(), ShapeError> {
     if let Some(entry) = module.entry_points.first() {
@@ -246,6 +281,7 @@ fn check_shape(role: Role, module: &naga::Module) -> Result<(), ShapeError> {
             ));
         }
     }
+    check_variable_sizes(module)?;
     let reserved = reserved_names();
     let named = module
         .functions

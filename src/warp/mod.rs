@@ -7,7 +7,7 @@ pub mod mirror;
 mod params;
 
 pub use functions::Function;
-pub use params::{ParamSpec, WGSL_PARAMS, WarpError, distribution_specs};
+pub use params::{ParamSpec, WGSL_PARAMS, WarpError, distribution_specs, gpu_representable};
 
 use crate::typed::TypedPdf;
 use std::f64::consts::PI;

@@ -98,6 +98,18 @@ pub fn distribution_specs() -> Vec<(&'static str, &'static str, Vec<ParamSpec>)>
     ]
 }
 
+/// Whether the GPU can hold `x` as it is meant: finite in f32, and zero or normal.
+pub fn gpu_representable(x: f64) -> Result<(), String> {
+    let y = x as f32;
+    if !y.is_finite() {
+        Err(format!("is {x:?}, beyond f32, where the GPU computes (largest about 3.4e38)"))
+    } else if y != 0.0 && y.abs() < f32::MIN_POSITIVE || y == 0.0 && x != 0.0 {
+        Err(format!("is {x:?}, below f32's normal range, where the GPU computes (smallest about 1.2e-38)"))
+    } else {
+        Ok(())
+    }
+}
+
 struct Params<'a> {
     distribution: &'a str,
     table: &'a Table,
@@ -123,6 +135,24 @@ impl Params<'_> {
             return Err(self.bad(name, format!("must be finite, not {x}")));
         }
         Ok(x)
+    }
+
+    /// A number the GPU holds as f32: finite there, and zero or normal (a subnormal
+    /// lambda = 1e-45 would make 1/lambda infinite).
+    fn gpu_number(&self, name: &str, default: f64) -> Result<f64, WarpError> {
+        let x = self.number(name, default)?;
+        gpu_representable(x).map_err(|reason| self.bad(name, reason))?;
+        Ok(x)
+    }
+
+    /// A derived quantity the kernel computes in f32 (b - a, 1/lambda, b^2 - a^2): it must be
+    /// finite and normal there.
+    fn derived(&self, name: &str, what: &str, value: f32) -> Result<(), WarpError> {
+        if value.is_finite() && value.abs() >= f32::MIN_POSITIVE {
+            Ok(())
+        } else {
+            Err(self.bad(name, format!("gives {what} = {value} in f32, where the GPU computes; it must be finite and nonzero (about 1.2e-38 to 3.4e38 in size)")))
+        }
     }
 
     fn boolean(&self, name: &str, default: bool) -> Result<bool, WarpError> {
@@ -163,23 +193,29 @@ impl Warp {
         };
         Ok(match distribution {
             "uniform" => {
-                let (a, b) = (p.number("a", 0.0)?, p.number("b", 1.0)?);
+                let (a, b) = (p.gpu_number("a", 0.0)?, p.gpu_number("b", 1.0)?);
                 ordered(a, b)?;
+                p.derived("b", "b - a", b as f32 - a as f32)?;
                 Warp::Uniform { a, b }
             }
             "exponential" => {
-                let lambda = p.number("lambda", 1.0)?;
+                let lambda = p.gpu_number("lambda", 1.0)?;
                 if lambda <= 0.0 {
                     return Err(p.bad("lambda", format!("must be > 0, got {lambda}")));
                 }
+                p.derived("lambda", "1/lambda", 1.0 / lambda as f32)?;
+                // Figures draw out to 5/lambda.
+                p.derived("lambda", "5/lambda", 5.0 / lambda as f32)?;
                 Warp::Exponential { lambda }
             }
             "linear" => {
-                let (a, b) = (p.number("a", 0.0)?, p.number("b", 1.0)?);
+                let (a, b) = (p.gpu_number("a", 0.0)?, p.gpu_number("b", 1.0)?);
                 if a < 0.0 {
                     return Err(p.bad("a", format!("must be >= 0 (p = x would be negative), got {a}")));
                 }
                 ordered(a, b)?;
+                let (a32, b32) = (a as f32, b as f32);
+                p.derived("b", "b^2 - a^2", b32 * b32 - a32 * a32)?;
                 Warp::Linear { a, b, normalized: p.boolean("normalized", true)? }
             }
             "cosine" => Warp::Cosine,
@@ -211,7 +247,15 @@ impl Warp {
                 if weights.iter().all(|w| *w == 0.0) {
                     return Err(p.bad("weights", "are all zero: no outcome can be drawn"));
                 }
-                Warp::Discrete { weights, first: p.number("first", 0.0)? }
+                let first = p.number("first", 0.0)?;
+                // Outcomes first, first + 1, ... must be exact in f32.
+                if first.fract() != 0.0 || first.abs() + weights.len() as f64 > 16_777_216.0 {
+                    return Err(p.bad(
+                        "first",
+                        format!("must be a whole number with |first| + outcomes <= 2^24 (exact in f32), got {first:?}"),
+                    ));
+                }
+                Warp::Discrete { weights, first }
             }
             "tabulated" => {
                 let name = match table.get("function") {
@@ -225,8 +269,9 @@ impl Warp {
                     let valid: Vec<&str> = Function::ALL.iter().map(|f| f.name()).collect();
                     p.bad("function", format!("'{name}' is unknown; valid: {}", valid.join(", ")))
                 })?;
-                let (a, b) = (p.number("a", -3.0)?, p.number("b", 3.0)?);
+                let (a, b) = (p.gpu_number("a", -3.0)?, p.gpu_number("b", 3.0)?);
                 ordered(a, b)?;
+                p.derived("b", "b - a", b as f32 - a as f32)?;
                 let bins = p.number("bins", 1024.0)?;
                 if bins.fract() != 0.0 || !(1.0..=1_048_576.0).contains(&bins) {
                     return Err(
@@ -256,6 +301,16 @@ impl Warp {
                     }
                     Some(other) => return Err(p.bad("range", format!("must be [a, b], not {other}"))),
                 };
+                for end in [a, b] {
+                    if !end.is_finite() {
+                        return Err(p.bad("range", format!("must be finite, not {end}")));
+                    }
+                    gpu_representable(end).map_err(|reason| p.bad("range", reason))?;
+                }
+                if b <= a {
+                    return Err(p.bad("range", format!("[{a}, {b}] must have a < b")));
+                }
+                p.derived("range", "b - a", b as f32 - a as f32)?;
                 let bins = p.number("bins", crate::typed::pdf::DEFAULT_BINS as f64)?;
                 if bins.fract() != 0.0 || !(1.0..=1_048_576.0).contains(&bins) {
                     return Err(
@@ -276,7 +331,15 @@ impl Warp {
                                 Some(Value::String(d)) => d,
                                 _ => return Err(p.bad(name, "needs distribution = \"...\"")),
                             };
-                            Warp::from_params(&d, &t)?
+                            // A component's error names it: x.lambda, not lambda.
+                            Warp::from_params(&d, &t).map_err(|e| match e {
+                                WarpError::BadParam { name: inner, reason, .. } => WarpError::BadParam {
+                                    distribution: format!("product ({name} = {d})"),
+                                    name: format!("{name}.{inner}"),
+                                    reason,
+                                },
+                                other => other,
+                            })?
                         }
                         Some(other) => {
                             return Err(p.bad(name, format!("must name a distribution, not {other}")));
@@ -342,7 +405,15 @@ impl Warp {
                     t.insert("distribution".into(), Value::String(d.clone()));
                     *entry = Value::Table(t);
                 }
-                let Value::Table(t) = entry else { unreachable!("made a table above") };
+                let Value::Table(t) = entry else {
+                    return Err(WarpError::BadParam {
+                        distribution: distribution.into(),
+                        name: name.trim().into(),
+                        reason: format!(
+                            "cannot be set: '{key}' holds a value, not a distribution with parameters"
+                        ),
+                    });
+                };
                 slot = t;
             }
             match (slot.get_mut(last), value) {
