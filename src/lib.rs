@@ -5,6 +5,7 @@ pub mod app;
 pub mod bench;
 pub mod chart;
 pub mod check;
+pub mod cli;
 pub mod export;
 pub mod figure;
 pub mod gpu;

@@ -166,8 +166,10 @@ impl WarpscopeApp {
             None
         };
         let mut controls = saved.unwrap_or_else(|| Controls::from_scene(&base, &first));
+        // An N on the command line is drawn at the default pace for that N.
         if let Some(n) = options.n {
             controls.n = n.min(controls::MAX_WINDOW_SAMPLES);
+            controls.rate = controls::default_rate(controls.n);
         }
         let mut app = WarpscopeApp {
             gpu,
@@ -230,6 +232,7 @@ impl WarpscopeApp {
                 self.controls.dark = dark;
                 if let Some(n) = self.options.n {
                     self.controls.n = n.min(controls::MAX_WINDOW_SAMPLES);
+                    self.controls.rate = controls::default_rate(self.controls.n);
                 }
                 self.base = scene;
                 self.restart(rs);

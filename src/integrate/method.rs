@@ -71,10 +71,11 @@ impl Method {
         if !(pdf_scale.is_finite() && pdf_scale > 0.0) {
             return Err(format!("the pdf scale must be finite and > 0, got {pdf_scale}"));
         }
-        if let Err(reason) = crate::warp::gpu_representable(pdf_scale)
-            .and_then(|_| crate::warp::gpu_representable(1.0 / pdf_scale))
-        {
-            return Err(format!("the pdf scale {pdf_scale:?}: it or its inverse {reason}"));
+        // f/p is divided by the scale and squared in f32: 1e6 either way leaves f/p room.
+        if !(1e-6..=1e6).contains(&pdf_scale) {
+            return Err(format!(
+                "the pdf scale {pdf_scale:?} is outside 1e-6 to 1e6, where (f/p / scale)^2 stays within f32"
+            ));
         }
         let domain = integrand.domain();
         let pdf = match (estimator, pdf) {
@@ -153,7 +154,11 @@ impl Method {
 
     /// A short label such as `importance(cosine-hemisphere), sobol`.
     pub fn label(&self) -> String {
-        let scale = if self.pdf_scale != 1.0 { format!(" x{}", self.pdf_scale) } else { String::new() };
+        let scale = match self.pdf_scale {
+            1.0 => String::new(),
+            s if format!("{s}").len() <= 12 => format!(" x{s}"),
+            s => format!(" x{s:e}"),
+        };
         match (&self.pdf, self.estimator) {
             (_, e) if e.is_quadrature() => e.name().to_string(),
             (Some(w), Estimator::Importance) => {

@@ -35,7 +35,7 @@ pub enum TypedError {
          (does a loop never end?)"
     )]
     Looped { what: String, x: f64 },
-    #[error("f is zero everywhere on [{a}, {b}]: there is nothing to normalise")]
+    #[error("f is zero everywhere on [{a:?}, {b:?}]: there is nothing to normalise")]
     AllZero { a: f64, b: f64 },
     #[error("bins must be a whole number from 1 to {max}, got {got}")]
     Bins { got: f64, max: u32 },

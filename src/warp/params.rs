@@ -13,9 +13,11 @@ pub enum WarpError {
     UnknownParam { distribution: String, name: String, valid: String },
     #[error("{distribution}: parameter '{name}' {reason}")]
     BadParam { distribution: String, name: String, reason: String },
-    #[error("f(x) = {function} is {value} at x = {x}: a pdf must be finite and >= 0")]
+    #[error("tabulated: f(x) = {function} is {value:?} at x = {x:?}: a pdf must be finite and >= 0")]
     BadFunction { function: String, x: f64, value: f64 },
-    #[error("f(x) = {function} is zero everywhere on [{a}, {b}]: nothing to normalise")]
+    #[error(
+        "tabulated: f(x) = {function} is zero everywhere on [{a:?}, {b:?}] (at its bins' nodes): nothing to normalise"
+    )]
     ZeroFunction { function: String, a: f64, b: f64 },
     #[error("typed: {0}")]
     Typed(#[from] crate::typed::TypedError),
@@ -308,7 +310,7 @@ impl Warp {
                     gpu_representable(end).map_err(|reason| p.bad("range", reason))?;
                 }
                 if b <= a {
-                    return Err(p.bad("range", format!("[{a}, {b}] must have a < b")));
+                    return Err(p.bad("range", format!("[{a:?}, {b:?}] is empty: it needs a < b")));
                 }
                 p.derived("range", "b - a", b as f32 - a as f32)?;
                 let bins = p.number("bins", crate::typed::pdf::DEFAULT_BINS as f64)?;
@@ -338,6 +340,13 @@ impl Warp {
                                     name: format!("{name}.{inner}"),
                                     reason,
                                 },
+                                WarpError::UnknownParam { name: inner, valid, .. } => {
+                                    WarpError::UnknownParam {
+                                        distribution: format!("product ({name} = {d})"),
+                                        name: format!("{name}.{inner}"),
+                                        valid,
+                                    }
+                                }
                                 other => other,
                             })?
                         }

@@ -1,0 +1,597 @@
+//! A fuzzer of everything a user types: scene files (the built-in scenes mutated: numbers
+//! at the f32/f64/u32/u64 edges, NaN and infinities, wrong types, unknown keys,
+//! truncation, invalid UTF-8, deep nesting, huge arrays, hostile typed snippets), decks,
+//! `-p` parameter lists, WGSL snippets and whole command lines, all run in this process.
+//!
+//! Invariants: no panic; no case beyond [`CASE_SECONDS`]; resident memory below
+//! [`MAX_RESIDENT_BYTES`]; every error names its input (a scene error its file, a command
+//! line error one of its arguments); exit 0 never writes a non-finite sample, and a warp
+//! that validates samples finite values. CI runs [`CI_CASES`] cases of each kind from a
+//! fixed seed; `cargo test --release -- --ignored fuzz` runs 10^5.
+
+mod common;
+
+use proptest::prelude::*;
+use proptest::test_runner::{Config, RngAlgorithm, TestRng, TestRunner};
+use std::time::Instant;
+use warpscope::cli::{Outcome, execute};
+use warpscope::scene::{BUILTIN_SCENES, Scene};
+use warpscope::warp::{Warp, mirror};
+
+const CI_CASES: u32 = 2000;
+const LONG_CASES: u32 = 100_000;
+const CASE_SECONDS: f64 = 20.0;
+const MAX_RESIDENT_BYTES: u64 = 4 << 30;
+
+/// Values at the edges of what each type holds, and of the wrong type.
+const EDGES: &[&str] = &[
+    "0",
+    "-0.0",
+    "1",
+    "-1",
+    "0.5",
+    "2",
+    "64",
+    "1e-45",
+    "1.4e-45",
+    "1e-39",
+    "1.2e-38",
+    "3.4e38",
+    "3.5e38",
+    "1e39",
+    "1e308",
+    "-1e308",
+    "1.8e308",
+    "nan",
+    "inf",
+    "-inf",
+    "+inf",
+    "4294967295",
+    "4294967296",
+    "16777216",
+    "16777217",
+    "9223372036854775807",
+    "18446744073709551616",
+    "1e10",
+    "-1e30",
+    "\"text\"",
+    "\"\"",
+    "true",
+    "[]",
+    "[1, 2]",
+    "[0.0, 0.0]",
+    "{}",
+    "{ distribution = \"uniform\" }",
+];
+
+/// Counts at their edges, kept to work this process finishes in a moment: the valid
+/// ones small (2^32 samples and more are tests/hostile.rs's, each once), the rest invalid.
+const COUNT_EDGES: &[&str] = &[
+    "0",
+    "1",
+    "2",
+    "3",
+    "-1",
+    "65",
+    "1000",
+    "2^16",
+    "65537",
+    "1e5",
+    "0.5",
+    "1e-45",
+    "nan",
+    "inf",
+    "text",
+    "2^64",
+    "18446744073709551616",
+    "1e30",
+    "",
+];
+
+/// Flags whose value is a count of samples, replicates or a batch.
+const COUNT_FLAGS: &[&str] = &["-n", "--samples", "--batch", "--replicates", "--dim"];
+
+/// WGSL bodies a hostile user might type.
+const SNIPPETS: &[&str] = &[
+    "fn f(x: f32) -> f32 { return 1.0 + x * x; }",
+    "fn f(x: f32) -> f32 { var a: array<f32, 16777216>; a[0] = x; return a[0]; }",
+    "fn f(x: f32) -> f32 { var a: array<f32, 1048576>; a[0] = x; return 1.0; }",
+    "var<private> p: array<vec4<f32>, 100000>;\nfn f(x: f32) -> f32 { return 1.0; }",
+    "fn f(x: f32) -> f32 { var s = 0.0; loop { s += 1.0; } return s; }",
+    "fn f(x: f32) -> f32 { var s = 0.0; for (var i = 0; i < 100000000; i++) { s += x; } return abs(s); }",
+    "fn f(x: f32) -> f32 { return f(x); }",
+    "fn g(x: f32) -> f32 { return f(x); }\nfn f(x: f32) -> f32 { return g(x); }",
+    "@group(0) @binding(0) var<storage, read_write> b: array<f32>;\nfn f(x: f32) -> f32 { return 1.0; }",
+    "@compute @workgroup_size(1) fn main() {}\nfn f(x: f32) -> f32 { return 1.0; }",
+    "var<workgroup> w: array<f32, 64>;\nfn f(x: f32) -> f32 { return 1.0; }",
+    "fn f(x: f32) -> f32 { return 1.0 / x; }",
+    "fn f(x: f32) -> f32 { return -1.0; }",
+    "fn f(x: f32) -> f32 { return sqrt(-x); }",
+    "fn f(x: f32) -> f32 { return exp(1000.0 * x); }",
+    "fn f(x: f32) -> f32 { return 0.0; }",
+    "fn f(x: i32) -> f32 { return 1.0; }",
+    "fn inv(u: f32) -> f32 { return u; }",
+    "fn f(x: f32) -> f32 { return x",
+    "fn f(x: f32) -> f32 { return 1.0; } // \u{0}\u{7f}\u{202e}",
+    "@must_use fn f(x: f32) -> f32 { return 1.0 + x; }",
+];
+
+/// Cases to run: `cases`, or WARPSCOPE_FUZZ_CASES when set (a quick look).
+fn cases(cases: u32) -> u32 {
+    std::env::var("WARPSCOPE_FUZZ_CASES").ok().and_then(|c| c.parse().ok()).unwrap_or(cases)
+}
+
+fn runner(cases: u32, salt: u8) -> TestRunner {
+    let config = Config { cases: self::cases(cases), failure_persistence: None, ..Config::default() };
+    TestRunner::new_with_rng(config, TestRng::from_seed(RngAlgorithm::ChaCha, &[salt; 32]))
+}
+
+fn resident_bytes() -> u64 {
+    let status = std::fs::read_to_string("/proc/self/statm").unwrap_or_default();
+    status.split_whitespace().nth(1).and_then(|p| p.parse::<u64>().ok()).unwrap_or(0) * 4096
+}
+
+/// Runs `case` under the invariants every kind shares: no panic, bounded time and memory.
+fn bounded<T>(label: &str, case: impl FnOnce() -> T) -> T {
+    let start = Instant::now();
+    let out = std::panic::catch_unwind(std::panic::AssertUnwindSafe(case))
+        .unwrap_or_else(|_| panic!("{label}: panicked"));
+    let seconds = start.elapsed().as_secs_f64();
+    assert!(seconds < CASE_SECONDS, "{label}: took {seconds:.1} s");
+    if seconds > 1.0 {
+        eprintln!("slow case ({seconds:.1} s): {label}");
+    }
+    let resident = resident_bytes();
+    assert!(resident < MAX_RESIDENT_BYTES, "{label}: resident memory {} MiB", resident >> 20);
+    out
+}
+
+/// A scene file's text mutated once or a few times.
+#[derive(Clone, Debug)]
+enum Mutation {
+    /// Replace the k-th number in the text with an edge value.
+    Number(usize, &'static str),
+    /// Replace the value of the k-th `key = value` line.
+    Value(usize, &'static str),
+    /// Add an unknown key at the top or in a section.
+    UnknownKey(usize),
+    /// Cut the text at a fraction of its length.
+    Truncate(f64),
+    /// Nest arrays this deep.
+    Nest(usize),
+    /// A discrete warp with this many weights.
+    Wide(usize),
+    /// The first typed f (or a new typed warp) becomes a hostile snippet.
+    Snippet(usize),
+    /// Insert a byte that is not UTF-8.
+    BadByte(f64),
+}
+
+fn mutation() -> impl Strategy<Value = Mutation> {
+    let edge = proptest::sample::select(EDGES);
+    prop_oneof![
+        4 => (0..40usize, edge.clone()).prop_map(|(k, e)| Mutation::Number(k, e)),
+        4 => (0..30usize, edge).prop_map(|(k, e)| Mutation::Value(k, e)),
+        1 => (0..8usize).prop_map(Mutation::UnknownKey),
+        1 => (0.0..1.0f64).prop_map(Mutation::Truncate),
+        1 => prop_oneof![Just(1usize), Just(64), Just(100_000)].prop_map(Mutation::Nest),
+        1 => prop_oneof![Just(0usize), Just(65536), Just(65537), Just(1_000_000)].prop_map(Mutation::Wide),
+        1 => (0..SNIPPETS.len()).prop_map(Mutation::Snippet),
+        1 => (0.0..1.0f64).prop_map(Mutation::BadByte),
+    ]
+}
+
+fn apply(text: &str, m: &Mutation) -> Vec<u8> {
+    match m {
+        Mutation::Number(k, edge) => {
+            let mut spans = Vec::new();
+            let b = text.as_bytes();
+            let mut i = 0;
+            while i < b.len() {
+                if b[i].is_ascii_digit()
+                    && (i == 0 || !(b[i - 1].is_ascii_alphanumeric() || b[i - 1] == b'_'))
+                {
+                    let start = i;
+                    while i < b.len()
+                        && (b[i].is_ascii_digit() || b[i] == b'.' || b[i] == b'e' || b[i] == b'-')
+                    {
+                        i += 1;
+                    }
+                    spans.push((start, i));
+                }
+                i += 1;
+            }
+            match spans.get(k % spans.len().max(1)) {
+                Some(&(s, e)) => format!("{}{edge}{}", &text[..s], &text[e..]).into_bytes(),
+                None => text.as_bytes().to_vec(),
+            }
+        }
+        Mutation::Value(k, edge) => {
+            let lines: Vec<&str> = text.lines().collect();
+            let keyed: Vec<usize> = (0..lines.len()).filter(|&i| lines[i].contains(" = ")).collect();
+            let mut out: Vec<String> = lines.iter().map(|l| l.to_string()).collect();
+            if let Some(&i) = keyed.get(k % keyed.len().max(1)) {
+                let key = lines[i].split(" = ").next().unwrap_or_default();
+                out[i] = format!("{key} = {edge}");
+            }
+            out.join("\n").into_bytes()
+        }
+        Mutation::UnknownKey(k) => {
+            let mut lines: Vec<String> = text.lines().map(String::from).collect();
+            let at = k % (lines.len() + 1);
+            lines.insert(at, "frobnicate = 1".into());
+            lines.join("\n").into_bytes()
+        }
+        Mutation::Truncate(f) => {
+            let mut cut = (text.len() as f64 * f) as usize;
+            while !text.is_char_boundary(cut) {
+                cut -= 1;
+            }
+            text.as_bytes()[..cut].to_vec()
+        }
+        Mutation::Nest(depth) => {
+            format!("{text}\nnested = {}1{}\n", "[".repeat(*depth), "]".repeat(*depth)).into_bytes()
+        }
+        Mutation::Wide(count) => {
+            let weights = vec!["1"; *count].join(",");
+            format!("title = \"wide\"\nn = 100\n[warp]\ndistribution = \"discrete\"\nweights = [{weights}]\n")
+                .into_bytes()
+        }
+        Mutation::Snippet(k) => {
+            let snippet = SNIPPETS[*k].replace('\\', "\\\\").replace('"', "\\\"").replace('\n', "\\n");
+            format!(
+                "title = \"typed\"\nn = 1000\n[warp]\ndistribution = \"typed\"\nrange = [0.0, 1.0]\nf = \"{snippet}\"\n"
+            )
+            .into_bytes()
+        }
+        Mutation::BadByte(f) => {
+            let mut bytes = text.as_bytes().to_vec();
+            let at = ((bytes.len() as f64 * f) as usize).min(bytes.len());
+            bytes.insert(at, 0xff);
+            bytes
+        }
+    }
+}
+
+/// A scene that parses is one the GPU can compute: its warp samples finite values.
+fn check_valid_scene(label: &str, scene: &Scene) {
+    assert!(scene.n >= 1 && scene.n <= warpscope::scene::MAX_SCENE_SAMPLES, "{label}: n = {}", scene.n);
+    let warp = &scene.warp;
+    let table = warp.table().unwrap_or_default();
+    for k in 0..=64u32 {
+        let u = (k as f32 / 64.0).min(warpscope::sampling::rng::ONE_MINUS_EPSILON).max(2f32.powi(-24));
+        let s = mirror::sample(warp, &table, [u, 0.5, 0.25]);
+        assert!(s[..warp.dims() as usize].iter().all(|x| x.is_finite()), "{label}: sample {s:?} at xi = {u}");
+    }
+}
+
+/// Every tenth valid scene also samples on the GPU: what it draws is finite there too.
+fn check_on_gpu(label: &str, gpu: &warpscope::gpu::Gpu, scene: &Scene) {
+    let pipeline = warpscope::gpu::sampling::SamplePipeline::new(gpu, &scene.warp, scene.sampler)
+        .unwrap_or_else(|e| panic!("{label}: a valid scene's pipeline fails: {e}"));
+    let n = scene.n.min(4096) as u32;
+    let batch = warpscope::gpu::sampling::Batch { first: 0, count: n, total: n as u64, seed: scene.seed };
+    let samples = pipeline.generate(gpu, batch).unwrap_or_else(|e| panic!("{label}: sampling fails: {e}"));
+    let dims = scene.warp.dims() as usize;
+    assert!(
+        samples.iter().all(|s| s[..dims].iter().all(|x| x.is_finite())),
+        "{label}: a non-finite GPU sample"
+    );
+}
+
+fn fuzz_scenes(cases: u32) {
+    let gpu = common::gpu().expect("the scene fuzzer samples valid scenes on the GPU");
+    let strategy = (0..BUILTIN_SCENES.len(), proptest::collection::vec(mutation(), 1..3));
+    let dir = std::env::temp_dir().join(format!("warpscope-fuzz-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let outcomes = std::cell::Cell::new([0usize; 2]);
+    runner(cases, 1)
+        .run(&strategy, |(base, mutations)| {
+            let (name, text) = BUILTIN_SCENES[base];
+            let mut bytes = text.as_bytes().to_vec();
+            for m in &mutations {
+                bytes = apply(&String::from_utf8_lossy(&bytes), m);
+            }
+            let path = dir.join(format!("{name}.toml"));
+            std::fs::write(&path, &bytes).unwrap();
+            let label = format!("scene {name} {mutations:?}");
+            match bounded(&label, || Scene::load(&path.display().to_string())) {
+                Ok(scene) => {
+                    outcomes.set([outcomes.get()[0] + 1, outcomes.get()[1]]);
+                    check_valid_scene(&label, &scene);
+                    if outcomes.get()[0] % 10 == 0 {
+                        bounded(&label, || check_on_gpu(&label, &gpu, &scene));
+                    }
+                }
+                Err(e) => {
+                    outcomes.set([outcomes.get()[0], outcomes.get()[1] + 1]);
+                    let message = e.to_string();
+                    assert!(
+                        message.contains(&path.display().to_string()),
+                        "{label}: '{message}' names no file"
+                    );
+                }
+            }
+            Ok(())
+        })
+        .unwrap();
+    let outcomes = outcomes.get();
+    eprintln!("scenes: {} valid, {} refused", outcomes[0], outcomes[1]);
+    assert!(outcomes[0] > 0 && outcomes[1] > 0, "the mutations reach both outcomes: {outcomes:?}");
+}
+
+fn param_list() -> impl Strategy<Value = (String, Vec<String>)> {
+    let names = [
+        "a",
+        "b",
+        "lambda",
+        "normalized",
+        "weights",
+        "first",
+        "function",
+        "bins",
+        "x",
+        "y",
+        "x.a",
+        "x.b",
+        "y.lambda",
+        "x.lambda",
+        "lambda.x",
+        "range",
+        "q",
+        "",
+    ];
+    let distribution = proptest::sample::select(vec![
+        "uniform",
+        "exponential",
+        "linear",
+        "cosine",
+        "discrete",
+        "tabulated",
+        "product",
+        "sphere",
+        "disk-polar",
+        "gamma",
+    ]);
+    let pair = (proptest::sample::select(names.to_vec()), proptest::sample::select(EDGES), any::<bool>())
+        .prop_map(|(n, v, eq)| if eq { format!("{n}={}", v.trim_matches('"')) } else { n.to_string() });
+    (distribution.prop_map(String::from), proptest::collection::vec(pair, 0..4))
+}
+
+fn fuzz_params(cases: u32) {
+    let valid = std::cell::Cell::new(0);
+    runner(cases, 2)
+        .run(&param_list(), |(distribution, pairs)| {
+            let label = format!("-p {distribution} {pairs:?}");
+            match bounded(&label, || Warp::from_cli(&distribution, &pairs)) {
+                Ok(warp) => {
+                    valid.set(valid.get() + 1);
+                    let scene = Scene::builtin("exponential").map(|mut s| {
+                        s.warp = warp;
+                        s
+                    });
+                    check_valid_scene(&label, &scene.unwrap());
+                }
+                Err(e) => {
+                    let message = e.to_string();
+                    let named = message.contains(&distribution)
+                        || pairs
+                            .iter()
+                            .any(|p| p.split('=').filter(|s| !s.is_empty()).any(|s| message.contains(s)));
+                    assert!(named, "{label}: '{message}' names none of its input");
+                }
+            }
+            Ok(())
+        })
+        .unwrap();
+    assert!(valid.get() > 0);
+}
+
+fn fuzz_snippets(cases: u32) {
+    use warpscope::typed::{Role, Snippet};
+    let strategy = (0..SNIPPETS.len(), 0..3usize, 0.0..1.0f64);
+    runner(cases, 3)
+        .run(&strategy, |(k, role, cut)| {
+            let role = [Role::Density, Role::Integrand, Role::Inverse][role];
+            let full = SNIPPETS[k];
+            let mut at = if cut < 0.8 { full.len() } else { (full.len() as f64 * cut) as usize };
+            while !full.is_char_boundary(at) {
+                at -= 1;
+            }
+            let text = &full[..at];
+            let label = format!("snippet {role:?} {text:?}");
+            if let Err(e) = bounded(&label, || Snippet::new(role, text)) {
+                assert!(!e.to_string().is_empty(), "{label}: an empty error");
+            }
+            Ok(())
+        })
+        .unwrap();
+}
+
+/// A command line of a command that runs in this process (not the window), with small
+/// counts so valid ones finish quickly, one argument then replaced by an edge value.
+fn command_line() -> impl Strategy<Value = Vec<String>> {
+    let bases: Vec<Vec<&str>> = vec![
+        vec!["sample", "exponential", "-p", "lambda=2", "-n", "1000", "--seed", "3"],
+        vec!["sample", "uniform", "-p", "a=-1", "-p", "b=1", "-n", "512", "--sampler", "sobol"],
+        vec!["sample", "product", "-p", "x=linear", "-p", "y.lambda=2", "-p", "y=exponential", "-n", "256"],
+        vec!["sample", "discrete", "-p", "weights=1,2,3", "-n", "300", "--sampler", "stratified"],
+        vec!["sample", "--scene", "sqrt-2d", "-n", "200"],
+        vec!["sample", "--expr", "fn f(x: f32) -> f32 { return 1.0 + x; }", "--range", "0,2", "-n", "100"],
+        vec!["integrate", "--integrand", "quarter-circle", "-n", "4096", "--sampler", "halton"],
+        vec![
+            "integrate",
+            "--integrand",
+            "linear",
+            "--estimator",
+            "importance",
+            "--pdf",
+            "linear",
+            "-n",
+            "2048",
+        ],
+        vec![
+            "integrate",
+            "--integrand",
+            "product-cos",
+            "--dim",
+            "3",
+            "--estimator",
+            "midpoint",
+            "-n",
+            "1000",
+        ],
+        vec!["integrate", "--expr", "fn f(x: f32) -> f32 { return x * x; }", "--range", "0,1", "-n", "1024"],
+        vec![
+            "integrate",
+            "--integrand",
+            "hemisphere-sun",
+            "--estimator",
+            "importance",
+            "--pdf",
+            "cosine-hemisphere",
+            "-n",
+            "4096",
+        ],
+        vec!["list"],
+        vec!["render", "exponential", "-n", "100", "--width", "64", "--height", "64"],
+    ];
+    let edge = proptest::sample::select(EDGES);
+    let extra = proptest::sample::select(vec![
+        "--seed",
+        "-n",
+        "--samples",
+        "--sampler",
+        "--dim",
+        "--pdf-scale",
+        "--replicates",
+        "--batch",
+        "--range",
+        "-p",
+        "--bogus",
+    ]);
+    (
+        proptest::sample::select(bases),
+        0..12usize,
+        edge,
+        proptest::option::of((extra, proptest::sample::select(EDGES))),
+    )
+        .prop_map(|(base, k, edge, extra)| {
+            let mut args: Vec<String> = base.iter().map(|s| s.to_string()).collect();
+            // Values only (a flag's argument, or the first positional), so most cases get
+            // past clap to the code that checks what the values mean.
+            let values: Vec<usize> = (1..args.len())
+                .filter(|&i| !args[i].starts_with('-') && (i == 1 || args[i - 1].starts_with('-')))
+                .collect();
+            let value = |flag: &str, edge: &str| {
+                if COUNT_FLAGS.contains(&flag) { COUNT_EDGES[k % COUNT_EDGES.len()] } else { edge }
+                    .trim_matches('"')
+                    .to_string()
+            };
+            if let Some(&i) = values.get(k % values.len().max(1)) {
+                args[i] = value(&args[i - 1].clone(), edge);
+            }
+            if let Some((flag, edge)) = extra {
+                args.push(flag.into());
+                args.push(value(flag, edge));
+            }
+            args
+        })
+}
+
+fn fuzz_command_lines(cases: u32) {
+    let out = std::env::temp_dir().join(format!("warpscope-fuzz-{}", std::process::id()));
+    std::fs::create_dir_all(&out).unwrap();
+    let codes = std::cell::Cell::new([0usize; 3]);
+    runner(cases, 4)
+        .run(&command_line(), |args| {
+            let mut full = vec!["warpscope".to_string()];
+            full.extend(args.iter().cloned());
+            let file = match args[0].as_str() {
+                "sample" => Some(out.join("s.npy")),
+                "render" => Some(out.join("r.png")),
+                _ => None,
+            };
+            if let Some(f) = &file {
+                let _ = std::fs::remove_file(f);
+                full.push("--out".into());
+                full.push(f.display().to_string());
+            }
+            if args[0] == "integrate" {
+                full.push("--json".into());
+            }
+            let label = format!("{args:?}");
+            let outcome = bounded(&label, || execute(&full));
+            let mut c = codes.get();
+            c[outcome.code().clamp(0, 2) as usize] += 1;
+            codes.set(c);
+            match &outcome {
+                Outcome::Done(_) if outcome.code() == 0 && args[0] == "sample" => {
+                    let f = file.as_ref().expect("sample writes a file");
+                    let bytes =
+                        std::fs::read(f).unwrap_or_else(|e| panic!("{label}: exit 0 and no file: {e}"));
+                    let npy = npyz::NpyFile::new(&bytes[..]).expect("a complete .npy");
+                    let values: Vec<f32> = npy.into_vec().unwrap();
+                    assert!(values.iter().all(|v| v.is_finite()), "{label}: exit 0 with a non-finite sample");
+                }
+                Outcome::Failed(message) => {
+                    let named = full[1..].iter().any(|a| {
+                        message.contains(&format!("'{a}'"))
+                            || message.contains(&format!("\"{a}\""))
+                            || a.split(['=', ',']).filter(|p| !p.is_empty()).any(|p| {
+                                p.len() >= 2 && message.contains(p) || message.contains(&format!("'{p}'"))
+                            })
+                    }) || message.contains("--");
+                    assert!(named, "{label}: '{message}' names none of its input");
+                }
+                _ => {}
+            }
+            Ok(())
+        })
+        .unwrap();
+    let codes = codes.get();
+    eprintln!("command lines: {} exit 0, {} exit 1, {} exit 2", codes[0], codes[1], codes[2]);
+}
+
+#[test]
+fn fuzz_scene_files() {
+    if common::gpu().is_none() {
+        return;
+    }
+    fuzz_scenes(CI_CASES);
+}
+
+#[test]
+fn fuzz_parameter_lists() {
+    fuzz_params(CI_CASES);
+}
+
+#[test]
+fn fuzz_typed_snippets() {
+    fuzz_snippets(CI_CASES);
+}
+
+#[test]
+fn fuzz_command_lines_in_process() {
+    if common::gpu().is_none() {
+        return;
+    }
+    fuzz_command_lines(CI_CASES);
+}
+
+#[test]
+#[ignore = "10^5 cases of each kind: cargo test --release -- --ignored fuzz"]
+fn fuzz_long() {
+    fuzz_params(LONG_CASES);
+    fuzz_snippets(LONG_CASES);
+    fuzz_scenes(LONG_CASES);
+    fuzz_command_lines(LONG_CASES);
+}
+
+#[test]
+fn the_mutations_do_what_they_say() {
+    let text = "title = \"t\"\nn = 100\n[warp]\ndistribution = \"uniform\"\nb = 2.5\n";
+    assert_eq!(apply(text, &Mutation::Number(1, "nan")), text.replace("2.5", "nan").into_bytes());
+    assert!(String::from_utf8(apply(text, &Mutation::BadByte(0.5))).is_err());
+    assert_eq!(apply(text, &Mutation::Truncate(0.0)), Vec::<u8>::new());
+}
