@@ -1,6 +1,8 @@
 //! The command line as a user runs it: exports load back, bad input gets a clear message
 //! and a non-zero exit, never a panic.
 
+mod common;
+
 use std::path::PathBuf;
 use std::process::{Command, Output};
 
@@ -29,19 +31,6 @@ fn fails_with(args: &[&str], needle: &str) {
     assert_eq!(out.status.code(), Some(1), "{args:?} should fail cleanly:\n{all}");
     assert!(!all.contains("panicked"), "{args:?} panicked:\n{all}");
     assert!(all.contains(needle), "{args:?}: expected '{needle}' in:\n{all}");
-}
-
-fn gpu_available() -> bool {
-    match warpscope::gpu::Gpu::new() {
-        Ok(_) => true,
-        Err(e) if std::env::var("CI").is_ok_and(|v| v == "true" || v == "1") => {
-            panic!("CI=true and no GPU: {e}")
-        }
-        Err(e) => {
-            eprintln!("skipping GPU test: {e}");
-            false
-        }
-    }
 }
 
 #[test]
@@ -79,7 +68,7 @@ fn malformed_scene_files_report_file_line_column() {
 
 #[test]
 fn unwritable_outputs_are_reported() {
-    if !gpu_available() {
+    if common::gpu().is_none() {
         return;
     }
     fails_with(
@@ -95,7 +84,7 @@ fn unwritable_outputs_are_reported() {
 
 #[test]
 fn npy_export_loads_back_with_the_right_shape_and_values() {
-    if !gpu_available() {
+    if common::gpu().is_none() {
         return;
     }
     let path = temp("exp.npy");
@@ -143,7 +132,7 @@ fn npy_export_loads_back_with_the_right_shape_and_values() {
 
 #[test]
 fn csv_export_has_a_header_and_n_rows() {
-    if !gpu_available() {
+    if common::gpu().is_none() {
         return;
     }
     let path = temp("lin.csv");
@@ -186,7 +175,7 @@ fn list_names_every_distribution_sampler_and_scene() {
 
 #[test]
 fn check_passes_and_prints_a_row_per_warp() {
-    if !gpu_available() {
+    if common::gpu().is_none() {
         return;
     }
     let out = warpscope(&["check", "-n", "200000"]);
@@ -201,7 +190,7 @@ fn check_passes_and_prints_a_row_per_warp() {
 
 #[test]
 fn render_writes_a_png_and_the_default_command_renders_the_default_scene() {
-    if !gpu_available() {
+    if common::gpu().is_none() {
         return;
     }
     let path = temp("exponential.png");
@@ -248,7 +237,7 @@ fn typed_functions_from_the_command_line() {
         &["integrate", "--expr", "fn g(x: f32) -> f32 { return x; }", "--range", "0,1"],
         "it must define `fn f(x: f32) -> f32`",
     );
-    if !gpu_available() {
+    if common::gpu().is_none() {
         return;
     }
     fails_with(&["sample", "--expr", GAUSSIAN, "--range", "1,-1", "--out", "x.npy"], "empty");

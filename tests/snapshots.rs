@@ -2,6 +2,8 @@
 //! wgpu (tolerances in kittest.toml). `UPDATE_SNAPSHOTS=1 cargo test` regenerates them.
 //! The figures use samples from the CPU mirror, so they need no GPU sampling pipeline.
 
+mod common;
+
 use egui_kittest::Harness;
 use warpscope::app::controls::{Controls, controls_ui};
 use warpscope::figure::Figure;
@@ -19,20 +21,9 @@ fn mirror_samples(scene: &Scene) -> Vec<[f32; 4]> {
     (0..scene.n).map(|i| mirror::sample(&scene.warp, &table, cpu.point(i, dims))).collect()
 }
 
-fn gpu_available() -> bool {
-    if warpscope::gpu::Gpu::new().is_ok() {
-        return true;
-    }
-    if std::env::var("CI").is_ok_and(|v| v == "true" || v == "1") {
-        panic!("CI=true and no GPU adapter for the snapshots");
-    }
-    eprintln!("skipping snapshots: no GPU adapter");
-    false
-}
-
 #[test]
 fn panel_snapshot() {
-    if !gpu_available() {
+    if common::gpu().is_none() {
         return;
     }
     let scene = Scene::builtin("exponential").unwrap();
@@ -47,7 +38,7 @@ fn panel_snapshot() {
 }
 
 fn figure_snapshot(name: &str) {
-    if !gpu_available() {
+    if common::gpu().is_none() {
         return;
     }
     let scene = Scene::builtin(name).unwrap();

@@ -21,16 +21,16 @@ pub struct PointStyle {
 /// Kept in sync with `SplatUniforms` in shaders/splat.wgsl.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, bytemuck::Pod, bytemuck::Zeroable)]
-struct SplatUniforms {
-    clip_from_data: [[f32; 4]; 4],
-    color: [f32; 4],
-    size: [u32; 2],
-    first: u32,
-    count: u32,
-    row: u32,
-    dims: u32,
-    footprint: u32,
-    _pad: u32,
+pub(crate) struct SplatUniforms {
+    pub(crate) clip_from_data: [[f32; 4]; 4],
+    pub(crate) color: [f32; 4],
+    pub(crate) size: [u32; 2],
+    pub(crate) first: u32,
+    pub(crate) count: u32,
+    pub(crate) row: u32,
+    pub(crate) dims: u32,
+    pub(crate) footprint: u32,
+    pub(crate) _pad: u32,
 }
 const _: () = assert!(std::mem::size_of::<SplatUniforms>() == 112);
 

@@ -9,10 +9,10 @@ use wgpu::util::DeviceExt;
 /// Kept in sync with `EvaluateParams` in shaders/evaluate.wgsl.
 #[repr(C)]
 #[derive(Clone, Copy, bytemuck::Pod, bytemuck::Zeroable)]
-struct EvaluateParams {
-    count: u32,
-    row: u32,
-    _pad: [u32; 2],
+pub(crate) struct EvaluateParams {
+    pub(crate) count: u32,
+    pub(crate) row: u32,
+    pub(crate) _pad: [u32; 2],
 }
 
 const WORKGROUP_SIZE: u32 = 64;

@@ -11,11 +11,11 @@ use wgpu::util::DeviceExt;
 /// Kept in sync with `FormParams` in shaders/stability.wgsl.
 #[repr(C)]
 #[derive(Clone, Copy, bytemuck::Pod, bytemuck::Zeroable)]
-struct FormParams {
-    count: u32,
-    table_len: u32,
-    _pad: [u32; 2],
-    warp: [f32; 8],
+pub(crate) struct FormParams {
+    pub(crate) count: u32,
+    pub(crate) table_len: u32,
+    pub(crate) _pad: [u32; 2],
+    pub(crate) warp: [f32; 8],
 }
 const _: () = assert!(std::mem::size_of::<FormParams>() == 48);
 

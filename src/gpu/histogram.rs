@@ -8,14 +8,14 @@ use super::{Gpu, GpuError, compute_pipeline, dispatch_2d};
 /// Kept in sync with `HistogramParams` in shaders/histogram.wgsl.
 #[repr(C)]
 #[derive(Clone, Copy, bytemuck::Pod, bytemuck::Zeroable)]
-struct HistogramParams {
-    lo: f32,
-    hi: f32,
-    bins: u32,
-    first: u32,
-    count: u32,
-    row: u32,
-    _pad: [u32; 2],
+pub(crate) struct HistogramParams {
+    pub(crate) lo: f32,
+    pub(crate) hi: f32,
+    pub(crate) bins: u32,
+    pub(crate) first: u32,
+    pub(crate) count: u32,
+    pub(crate) row: u32,
+    pub(crate) _pad: [u32; 2],
 }
 
 /// Counts per bin, then below the range, then above it or not finite.

@@ -16,19 +16,19 @@ use std::sync::Arc;
 /// Kept in sync with `IntegrateParams` in shaders/integrate.wgsl.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, bytemuck::Pod, bytemuck::Zeroable)]
-struct IntegrateParams {
-    sampler: SamplerConfig,
-    first_index: [u32; 2],
-    count: u32,
-    table_len: u32,
-    warp: [f32; 8],
-    shift: f32,
-    nodes_per_axis: u32,
-    rule: u32,
-    replicates: u32,
-    remainder: u32,
-    compensate: f32,
-    nodes: [u32; 2],
+pub(crate) struct IntegrateParams {
+    pub(crate) sampler: SamplerConfig,
+    pub(crate) first_index: [u32; 2],
+    pub(crate) count: u32,
+    pub(crate) table_len: u32,
+    pub(crate) warp: [f32; 8],
+    pub(crate) shift: f32,
+    pub(crate) nodes_per_axis: u32,
+    pub(crate) rule: u32,
+    pub(crate) replicates: u32,
+    pub(crate) remainder: u32,
+    pub(crate) compensate: f32,
+    pub(crate) nodes: [u32; 2],
 }
 const _: () = assert!(std::mem::size_of::<IntegrateParams>() == 96);
 

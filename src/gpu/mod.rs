@@ -6,6 +6,7 @@ pub mod evaluate;
 pub mod forms;
 pub mod histogram;
 pub mod integration;
+pub mod layout;
 pub mod readback;
 pub mod sampling;
 pub mod sweep;

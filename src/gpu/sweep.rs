@@ -10,26 +10,26 @@ use wgpu::util::DeviceExt;
 /// Kept in sync with `SweepParams` in shaders/sweep.wgsl.
 #[repr(C)]
 #[derive(Clone, Copy, bytemuck::Pod, bytemuck::Zeroable)]
-struct SweepParams {
-    domain_lo: f32,
-    domain_hi: f32,
-    table_len: u32,
-    _pad: u32,
-    warp: [f32; 8],
+pub(crate) struct SweepParams {
+    pub(crate) domain_lo: f32,
+    pub(crate) domain_hi: f32,
+    pub(crate) table_len: u32,
+    pub(crate) _pad: u32,
+    pub(crate) warp: [f32; 8],
 }
 
 /// Kept in sync with `SweepCounts` in shaders/sweep.wgsl.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, bytemuck::Pod, bytemuck::Zeroable)]
-struct SweepCounts {
-    nan: u32,
-    inf: u32,
-    outside: u32,
-    bad_pdf: u32,
-    zero_pdf: u32,
-    first_failure: u32,
-    min_key: u32,
-    max_key: u32,
+pub(crate) struct SweepCounts {
+    pub(crate) nan: u32,
+    pub(crate) inf: u32,
+    pub(crate) outside: u32,
+    pub(crate) bad_pdf: u32,
+    pub(crate) zero_pdf: u32,
+    pub(crate) first_failure: u32,
+    pub(crate) min_key: u32,
+    pub(crate) max_key: u32,
 }
 
 pub const SWEEP_SIZE: u32 = 1 << 24;
