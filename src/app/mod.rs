@@ -109,6 +109,8 @@ pub struct WarpscopeApp {
     options: Options,
     status: String,
     frame: u32,
+    /// Width the deck's marks took last frame, kept free right of the title and caption.
+    marks_width: f32,
     started: Option<std::time::Instant>,
     shot: PendingShot,
     shot_saved: bool,
@@ -180,6 +182,7 @@ impl WarpscopeApp {
             options,
             status: String::new(),
             frame: 0,
+            marks_width: 0.0,
             started: None,
             shot: Default::default(),
             shot_saved: false,
@@ -632,7 +635,8 @@ fn read_range(
 
 /// What the deck shows over the slide: paused, a slide number being typed, the question
 /// before quitting.
-fn deck_marks_ui(ctx: &egui::Context, state: &DeckState) {
+/// Returns the width the marks take from the right edge (0 without marks).
+fn deck_marks_ui(ctx: &egui::Context, state: &DeckState) -> f32 {
     let mut marks = Vec::new();
     if state.paused {
         marks.push("paused (P resumes)".to_string());
@@ -647,18 +651,19 @@ fn deck_marks_ui(ctx: &egui::Context, state: &DeckState) {
         marks.push("press Esc again (or Q) to quit".to_string());
     }
     if marks.is_empty() {
-        return;
+        return 0.0;
     }
-    egui::Area::new(egui::Id::unique("deck marks")).anchor(egui::Align2::RIGHT_TOP, [-16.0, 12.0]).show(
-        ctx,
-        |ui| {
+    let shown = egui::Area::new(egui::Id::unique("deck marks"))
+        .anchor(egui::Align2::RIGHT_TOP, [-16.0, 12.0])
+        .show(ctx, |ui| {
             egui::Frame::popup(ui.style()).show(ui, |ui| {
                 for mark in marks {
                     ui.strong(mark);
                 }
             });
-        },
-    );
+        });
+    // From the right edge to the marks' left, and a gap.
+    ctx.content_rect().right() - shown.response.rect.left() + 8.0
 }
 
 /// The help overlay listing the shortcuts.
@@ -785,6 +790,8 @@ impl eframe::App for WarpscopeApp {
         let sampling = self.step(speed, paused) | self.step_integrations(speed, paused);
         let mut style = if self.controls.dark { PlotStyle::dark() } else { PlotStyle::light() };
         style.interactive = self.options.screenshot_dir.is_none() && self.options.screenshot.is_none();
+        // The title and caption wrap short of the marks drawn over the top right.
+        style.header_inset = self.marks_width;
         // No fill: the background is the clear colour (see `clear_color`).
         egui::CentralPanel::default().frame(egui::Frame::NONE).show(ui, |ui| {
             let rect = ui.max_rect();
@@ -815,7 +822,9 @@ impl eframe::App for WarpscopeApp {
         if let Some((_, state)) = &self.deck
             && self.options.screenshot_dir.is_none()
         {
-            deck_marks_ui(&ctx, state);
+            self.marks_width = deck_marks_ui(&ctx, state);
+        } else {
+            self.marks_width = 0.0;
         }
         if sampling
             || self.options.frames.is_some()

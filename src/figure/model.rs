@@ -467,15 +467,20 @@ pub fn integration_panels(reference: f64, traces: &[crate::integrate::trace::Tra
             dotted: false,
             markers: true,
         });
-        // Guides through the first method's first error, as the convergence chart draws them.
+        // Guides through the first method's first error, as the convergence chart draws them;
+        // rules alone get their own orders, N^-1 and N^-2.
+        let rules_only =
+            traces.iter().all(|t| t.model == crate::integrate::estimate::ErrorModel::Deterministic);
+        let guides =
+            if rules_only { [("N^-1", -1.0), ("N^-2", -2.0)] } else { [("N^-1/2", -0.5), ("N^-1", -1.0)] };
         if let Some(first) = errors.iter().find_map(|s| s.points.first().copied()).filter(|p| p[1] > 0.0) {
-            for (name, power) in [("N^-1/2", -0.5), ("N^-1", -1.0)] {
+            for (i, (name, power)) in guides.into_iter().enumerate() {
                 errors.push(Series {
                     name: name.into(),
                     points: [lo, hi].iter().map(|&n| [n, first[1] * (n / first[0]).powf(power)]).collect(),
                     color: None,
                     band: Vec::new(),
-                    dotted: power == -1.0,
+                    dotted: i == 1,
                     markers: true,
                 });
             }
@@ -496,7 +501,7 @@ pub fn integration_panels(reference: f64, traces: &[crate::integrate::trace::Tra
     }
     vec![
         Panel::Lines(LineChart {
-            title: format!("estimate, 95% interval: {note}"),
+            title: format!("estimate and its 95% interval (error from {note})"),
             x_label: "N".into(),
             y_label: "estimate".into(),
             log_x: true,
@@ -678,6 +683,8 @@ impl Figure {
             format!("chi-square: {f}")
         } else if !independent {
             format!("chi-square not applied: {} points are not independent", scene.sampler.name())
+        } else if report.chi2.dof == 0 {
+            format!("chi-square not applied: {} samples are too few", samples.len())
         } else {
             format!("chi-square p = {:.3} ({} dof)", report.chi2.p_value, report.chi2.dof)
         };

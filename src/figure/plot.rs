@@ -118,6 +118,8 @@ pub struct PlotStyle {
     pub tick_size: f32,
     /// Charts answer the pointer (hover values, crosshair): off for figures and screenshots.
     pub interactive: bool,
+    /// Width kept free right of the title and caption (the lecture's marks sit there).
+    pub header_inset: f32,
 }
 
 impl PlotStyle {
@@ -136,6 +138,7 @@ impl PlotStyle {
             label_size: 19.0,
             tick_size: 18.0,
             interactive: true,
+            header_inset: 0.0,
         }
     }
 }
@@ -156,6 +159,7 @@ impl PlotStyle {
             label_size: 19.0,
             tick_size: 18.0,
             interactive: true,
+            header_inset: 0.0,
         }
     }
 }

@@ -114,11 +114,12 @@ pub fn figure_ui(
     // then all of it smaller, in proportion, so nothing overlaps.
     let style = &fitted(&painter, figure, style, inner);
     let mut top = inner.top();
-    let title = wrapped(&painter, &figure.title, style.title_size, style.text, width);
+    let header = (width - style.header_inset).max(width / 2.0);
+    let title = wrapped(&painter, &figure.title, style.title_size, style.text, header);
     top += title.size().y;
     painter.galley(inner.left_top(), title, style.text);
     if !figure.caption.is_empty() {
-        let caption = wrapped(&painter, &figure.caption, style.caption_size, style.text, width);
+        let caption = wrapped(&painter, &figure.caption, style.caption_size, style.text, header);
         painter.galley(pos2(inner.left(), top + GAP / 2.0), caption.clone(), style.text);
         top += GAP / 2.0 + caption.size().y;
     }
@@ -244,9 +245,10 @@ fn fitted(painter: &egui::Painter, figure: &Figure, style: &PlotStyle, inner: Re
     };
     let chrome = |s: &PlotStyle| {
         let w = inner.width();
-        let mut h = wrapped(painter, &figure.title, s.title_size, s.text, w).size().y;
+        let header = (w - s.header_inset).max(w / 2.0);
+        let mut h = wrapped(painter, &figure.title, s.title_size, s.text, header).size().y;
         if !figure.caption.is_empty() {
-            h += wrapped(painter, &figure.caption, s.caption_size, s.text, w).size().y + GAP / 2.0;
+            h += wrapped(painter, &figure.caption, s.caption_size, s.text, header).size().y + GAP / 2.0;
         }
         h += wrapped(painter, &figure.footer, s.tick_size, s.axis, w).size().y;
         for warning in &figure.warnings {
@@ -621,6 +623,9 @@ fn weights_note(w: &WeightView) -> String {
     let (lo, hi) = finite.iter().fold((f64::INFINITY, 0.0f64), |(l, h), v| (l.min(*v), h.max(*v)));
     if finite.is_empty() {
         return "no samples with p > 0".into();
+    }
+    if hi - lo <= 1e-6 * hi {
+        return format!("1/p = {lo:.3} for every sample: uniform samples weigh alike");
     }
     format!("1/p from {lo:.3} (light) to {hi:.3} (dark)")
 }
