@@ -1,0 +1,104 @@
+//! `warpscope check`: the statistical suite on every warp (or a typed density and its inverse).
+
+use super::*;
+
+#[derive(clap::Args)]
+pub(super) struct CheckArgs {
+    /// Check your own density instead of the built-in warps.
+    #[command(flatten)]
+    typed: TypedArgs,
+    /// Your hand-derived inverse CDF of --expr, `fn inv(u: f32) -> f32 { ... }` (or @FILE).
+    #[arg(long, value_name = "WGSL", requires = "expr")]
+    inverse: Option<String>,
+    /// Draw the inverse against the numerical one to this PNG.
+    #[arg(long, value_name = "PNG", requires = "inverse")]
+    figure: Option<PathBuf>,
+    /// Samples per warp: 100 up to what the adapter binds in one buffer (2^23 on lavapipe).
+    #[arg(long, short = 'n', default_value = "1000000", value_parser = parse_count)]
+    n: u64,
+    #[arg(long, default_value_t = 1, allow_negative_numbers = true)]
+    seed: u32,
+    #[arg(long, value_enum, default_value = "independent")]
+    sampler: Sampler,
+}
+
+pub(super) fn check(args: CheckArgs) -> anyhow::Result<ExitCode> {
+    let n = u32::try_from(args.n)
+        .ok()
+        .filter(|n| *n >= 100)
+        .context("-n must be from 100 to what the adapter binds in one buffer (2^23 on lavapipe)")?;
+    if let Some(warp) = args.typed.warp()? {
+        return check_typed(&args, warp, n);
+    }
+    let gpu = Gpu::new()?;
+    check_count(&gpu, n)?;
+    println!("adapter: {}", gpu.describe());
+    println!(
+        "sampler: {}, seed {}, significance 0.01 over all tests (Sidak)",
+        args.sampler.name(),
+        args.seed
+    );
+    println!("tests: {}", crate::check::what_is_tested(args.sampler));
+    println!("worst ulps: each 1D warp's f32 sample at every xi = k 2^-24 against its inverse CDF in f64");
+    println!("{}", table_header());
+    let rows =
+        run_suite(&gpu, default_cases(), args.sampler, n, args.seed, |row| println!("{}", table_row(row)))?;
+    let failed = rows.iter().filter(|r| !r.as_required()).count();
+    if failed == 0 {
+        println!("all {} warps behave as required", rows.len());
+        Ok(ExitCode::SUCCESS)
+    } else {
+        println!("{failed} of {} warps failed", rows.len());
+        Ok(ExitCode::FAILURE)
+    }
+}
+
+/// `check` holds each warp's samples in one buffer: at most what the adapter binds.
+pub(super) fn check_count(gpu: &Gpu, n: u32) -> anyhow::Result<()> {
+    let max = crate::gpu::sampling::max_batch(gpu);
+    if n > max {
+        bail!(
+            "-n {n}: check tests at most {max} samples per warp on {} (one buffer binding); use -n 100 to {max}",
+            gpu.describe()
+        );
+    }
+    Ok(())
+}
+
+/// `check --expr`: the suite on the typed density, then the derivation checker on --inverse.
+pub(super) fn check_typed(args: &CheckArgs, warp: Warp, n: u32) -> anyhow::Result<ExitCode> {
+    use crate::warp::Density;
+    let Warp::Tabulated { density: Density::Typed(pdf), a, b, bins } = &warp else { unreachable!("typed") };
+    if let Some(path) = &args.figure {
+        require_png("--figure", path, "figures")?;
+    }
+    let gpu = Gpu::new()?;
+    check_count(&gpu, n)?;
+    println!("adapter: {}", gpu.describe());
+    println!(
+        "f on [{a}, {b}]: c = int_a^b f(x) dx = {:.9} ({bins} bins, 8 Gauss-Legendre nodes each)",
+        pdf.c
+    );
+    println!("{}", table_header());
+    let case = crate::check::Case { label: "typed f".into(), warp: warp.clone(), must_fail: false };
+    let rows = run_suite(&gpu, vec![case], args.sampler, n, args.seed, |row| println!("{}", table_row(row)))?;
+    let mut ok = rows.iter().all(|r| r.as_required());
+    if let Some(inverse) = &args.inverse {
+        let check =
+            crate::typed::inverse::check_inverse(pdf, *a, *b, &read_snippet(inverse)?, n as usize, args.seed)
+                .context("--inverse")?;
+        println!("\ninverse: {}", if check.passed { "correct" } else { "WRONG" });
+        for finding in &check.findings {
+            println!("  - {finding}");
+        }
+        if let Some(path) = &args.figure {
+            let figure = crate::typed::inverse::figure(&check);
+            let rgba = crate::figure::render::render_figure(&gpu, &figure, None, 1600, 900)?;
+            let meta = vec![("Software".to_string(), format!("warpscope {}", crate::VERSION))];
+            write_png(path, 1600, 900, &rgba, &meta)?;
+            eprintln!("wrote {}", path.display());
+        }
+        ok &= check.passed;
+    }
+    Ok(if ok { ExitCode::SUCCESS } else { ExitCode::FAILURE })
+}

@@ -1,0 +1,230 @@
+//! `warpscope integrate`: one Monte Carlo or quadrature estimate with its error model and diagnostics.
+
+use super::*;
+
+#[derive(clap::Args)]
+pub(super) struct IntegrateArgs {
+    /// Integrand (see `warpscope list`).
+    #[arg(long, required_unless_present_any = ["scene", "expr"], conflicts_with = "expr")]
+    integrand: Option<String>,
+    /// Your own integrand as WGSL, `fn f(x: f32) -> f32 { ... }` (or @FILE).
+    #[arg(long, value_name = "WGSL", requires = "range", conflicts_with = "scene")]
+    expr: Option<String>,
+    /// The range of --expr as A,B.
+    #[arg(long, value_name = "A,B", allow_hyphen_values = true, value_parser = parse_range, requires = "expr")]
+    range: Option<(f64, f64)>,
+    /// The exact value of the integral of --expr, if you know it (else quadrature is the reference).
+    #[arg(long, requires = "expr", allow_hyphen_values = true)]
+    exact: Option<f64>,
+    /// Integrate every method of a scene's [integrate] section instead.
+    #[arg(long, conflicts_with_all = ["integrand", "pdf"])]
+    scene: Option<String>,
+    /// Dimension of product-cos.
+    #[arg(long, conflicts_with = "scene")]
+    dim: Option<u32>,
+    #[arg(long, value_enum, default_value = "uniform", conflicts_with = "scene")]
+    estimator: Estimator,
+    /// The pdf importance sampling draws from: any 1D warp for intervals, a direction warp
+    /// (hemisphere, cosine-hemisphere, sphere) for the hemisphere.
+    #[arg(long)]
+    pdf: Option<String>,
+    /// Parameter of the pdf as name=value (repeatable).
+    #[arg(long = "param", short = 'p', value_name = "NAME=VALUE", conflicts_with = "scene")]
+    params: Vec<String>,
+    /// Divide by this multiple of the pdf: the unnormalised-pdf mistake, on purpose.
+    #[arg(long, default_value_t = 1.0, conflicts_with = "scene")]
+    pdf_scale: f64,
+    #[arg(long, value_enum, default_value = "independent", conflicts_with = "scene")]
+    sampler: Sampler,
+    /// Independent randomisations for samplers whose points are not independent
+    /// (stratified, latin-hypercube, halton, sobol): the error bar is their spread.
+    #[arg(long, default_value_t = crate::gpu::integration::DEFAULT_REPLICATES)]
+    replicates: u32,
+    /// Samples (quadrature: about this many grid points). Accepts 1e8. A scene names its own.
+    #[arg(long, short = 'n', default_value = "1000000", value_parser = parse_count, conflicts_with = "scene")]
+    samples: u64,
+    #[arg(long, default_value_t = 0, allow_negative_numbers = true)]
+    seed: u32,
+    /// Samples per GPU batch.
+    #[arg(long, default_value = "16777216", value_parser = parse_count)]
+    batch: u64,
+    /// Print the result as JSON.
+    #[arg(long)]
+    json: bool,
+}
+
+pub(super) fn print_result(r: &crate::integrate::IntegrationResult, formula: &str) {
+    use crate::integrate::estimate::ErrorModel;
+    println!("integrand      {} = {}", r.integrand, formula);
+    println!("method         {}", r.method);
+    for note in &r.notes {
+        println!("points         {note}");
+    }
+    println!("estimate       {:.10}", r.estimate);
+    println!("error model    {}", r.error_model.describe());
+    println!("std error      {:.3e}", r.standard_error);
+    println!("95% interval   [{:.10}, {:.10}]", r.interval_95[0], r.interval_95[1]);
+    if matches!(r.error_model, ErrorModel::Replicates { .. }) {
+        println!(
+            "s / sqrt(N)    {:.3e} (the independent-sample formula, which these points do not obey)",
+            r.independent_formula_error
+        );
+    }
+    println!("reference      {:.10}", r.reference);
+    println!("error          {:.3e} absolute, {:.3e} relative", r.absolute_error, r.relative_error);
+    println!("samples        {} in {:.3} s ({:.3e} samples/s)", r.samples, r.seconds, r.samples_per_second);
+    let d = &r.diagnostics;
+    if let Some(inv) = d.mean_inverse_pdf {
+        println!("E[1/p] in D    {inv:.6} (Vol(D) = {:.6})", d.domain_volume);
+    }
+    println!("largest weight {:.3e} of the sum", d.max_weight_share);
+    if let Some(alpha) = d.tail_index {
+        println!("tail index     {alpha:.2} (Hill, on block maxima; <= 2: infinite variance)");
+    }
+    if let Some(bm) = d.batch_means_error {
+        println!("batch means    std error {bm:.3e}");
+    }
+    println!("NaN/Inf, p=0   {}, {}", d.nonfinite_weights, d.zero_pdf_samples);
+    for w in &d.warnings {
+        println!("warning: {w}");
+    }
+}
+
+/// Refuses a replicate count outside 2 to the most the kernel takes.
+pub(super) fn check_replicates(replicates: u32) -> anyhow::Result<()> {
+    let max = crate::gpu::integration::MAX_REPLICATES;
+    if !(2..=max).contains(&replicates) {
+        bail!("--replicates must be from 2 to {max}");
+    }
+    Ok(())
+}
+
+pub(super) fn integrate(args: IntegrateArgs) -> anyhow::Result<ExitCode> {
+    if let Some(scene) = &args.scene {
+        let (_, spec) = integration_of(scene)?;
+        check_replicates(args.replicates)?;
+        let gpu = Gpu::new()?;
+        let mut results = Vec::new();
+        for method in &spec.methods {
+            let pipeline =
+                std::sync::Arc::new(crate::gpu::integration::IntegrationPipeline::new(&gpu, method)?);
+            let plan = crate::gpu::integration::Plan::new(method, spec.samples, args.replicates);
+            let r =
+                crate::integrate::integrate_planned(&gpu, &pipeline, plan, args.seed, args.batch, |_, _| {})?;
+            if !args.json {
+                print_result(&r, &spec.integrand.formula());
+                println!();
+            }
+            results.push(r);
+        }
+        if args.json {
+            println!("{}", serde_json::to_string_pretty(&results)?);
+        }
+        for r in &results {
+            finite_result(r)?;
+        }
+        return Ok(ExitCode::SUCCESS);
+    }
+    let integrand = match &args.expr {
+        Some(expr) => {
+            let (a, b) = args.range.context("--expr needs --range A,B")?;
+            let typed = crate::typed::TypedIntegrand::new(&read_snippet(expr)?, a, b, args.exact)
+                .context("--expr, --range, --exact")?;
+            eprintln!("{}", typed.reference_note());
+            Integrand::Typed(std::sync::Arc::new(typed))
+        }
+        None => {
+            let name = args.integrand.as_deref().context("name an --integrand, an --expr or a --scene")?;
+            Integrand::from_name(name, args.dim).map_err(anyhow::Error::msg)?
+        }
+    };
+    let pdf = match &args.pdf {
+        Some(name) => Some(Warp::from_cli(name, &with_integrand_range(name, &args.params, &integrand))?),
+        None if !args.params.is_empty() => {
+            bail!("--param sets the parameters of --pdf, and no --pdf is given")
+        }
+        None => None,
+    };
+    let method = Method::new(integrand.clone(), args.estimator, pdf, args.sampler, args.pdf_scale)
+        .map_err(|e| anyhow::anyhow!("{e} (--estimator, --pdf NAME, --pdf-scale, --sampler)"))?;
+    if args.samples < 2 {
+        bail!("--samples must be at least 2");
+    }
+    if args.samples > args.sampler.max_count() && !args.estimator.is_quadrature() {
+        bail!(
+            "the {} sampler indexes 32-bit: --samples must be at most {}",
+            args.sampler.name(),
+            args.sampler.max_count()
+        );
+    }
+    if args.batch == 0 {
+        bail!("--batch must be at least 1");
+    }
+    check_replicates(args.replicates)?;
+    let gpu = Gpu::new()?;
+    let loud = !args.json && args.samples >= 1 << 28;
+    let pipeline = std::sync::Arc::new(crate::gpu::integration::IntegrationPipeline::new(&gpu, &method)?);
+    let plan = crate::gpu::integration::Plan::new(&method, args.samples, args.replicates);
+    let r =
+        crate::integrate::integrate_planned(&gpu, &pipeline, plan, args.seed, args.batch, |done, total| {
+            if loud {
+                eprint!("\r{:.0}% of {total} samples", 100.0 * done as f64 / total as f64);
+            }
+        })?;
+    if loud {
+        eprintln!();
+    }
+    if args.json {
+        println!("{}", serde_json::to_string_pretty(&r)?);
+    } else {
+        print_result(&r, &integrand.formula());
+    }
+    finite_result(&r)?;
+    Ok(ExitCode::SUCCESS)
+}
+
+/// An estimate or error bar that f32 could not hold is a failure, not a result.
+pub(super) fn finite_result(r: &crate::integrate::IntegrationResult) -> anyhow::Result<()> {
+    if !(r.estimate.is_finite() && r.standard_error.is_finite()) {
+        bail!(
+            "{}: the estimate ({}) or its standard error ({}) is not finite: f/p or its square overflowed f32 on the GPU; shrink the range (--range) or the pdf scale (--pdf-scale)",
+            r.method,
+            r.estimate,
+            r.standard_error
+        );
+    }
+    if r.estimate == 0.0
+        && r.standard_error == 0.0
+        && r.reference != 0.0
+        && r.error_model != crate::integrate::estimate::ErrorModel::Deterministic
+    {
+        bail!(
+            "{}: every sample was 0 for an integral of {}: f/p underflowed f32 on the GPU, or the pdf misses f",
+            r.method,
+            r.reference
+        );
+    }
+    Ok(())
+}
+
+/// A pdf with a range (a, b) that the user left unset takes the integrand's interval.
+pub(super) fn with_integrand_range(
+    distribution: &str,
+    params: &[String],
+    integrand: &Integrand,
+) -> Vec<String> {
+    let mut params = params.to_vec();
+    let crate::integrate::integrand::IntegrationDomain::Interval { a, b } = integrand.domain() else {
+        return params;
+    };
+    let specs = distribution_specs();
+    let Some((_, _, spec)) = specs.iter().find(|(n, _, _)| *n == distribution) else { return params };
+    let unset = |name: &str| !params.iter().any(|p| p.split('=').next().map(str::trim) == Some(name));
+    if spec.iter().any(|p| p.name == "range") && unset("range") {
+        params.push(format!("range=[{a:?},{b:?}]"));
+    } else if spec.iter().any(|p| p.name == "a") && unset("a") && unset("b") {
+        params.push(format!("a={a:?}"));
+        params.push(format!("b={b:?}"));
+    }
+    params
+}

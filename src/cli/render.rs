@@ -1,0 +1,65 @@
+//! `warpscope render`: a scene's figure as a PNG, headless.
+
+use super::*;
+
+#[derive(clap::Args)]
+pub(super) struct RenderArgs {
+    /// Scene file (.toml) or built-in scene name (see `warpscope list`).
+    pub(super) scene: String,
+    /// Output PNG file.
+    #[arg(long, short = 'o')]
+    pub(super) out: PathBuf,
+    #[arg(long, default_value_t = 1600)]
+    pub(super) width: u32,
+    #[arg(long, default_value_t = 900)]
+    pub(super) height: u32,
+    /// Override the scene's seed.
+    #[arg(long, allow_negative_numbers = true)]
+    pub(super) seed: Option<u32>,
+    /// Override the scene's sample count.
+    #[arg(long, short = 'n', value_parser = parse_count)]
+    pub(super) n: Option<u64>,
+    /// Override the scene's sampler.
+    #[arg(long, value_enum)]
+    pub(super) sampler: Option<Sampler>,
+}
+
+pub(super) fn render(args: RenderArgs) -> anyhow::Result<ExitCode> {
+    let mut scene = Scene::load(&args.scene)?;
+    if let Some(seed) = args.seed {
+        scene.seed = seed;
+    }
+    if let Some(n) = args.n {
+        if n == 0 || n > crate::scene::MAX_SCENE_SAMPLES {
+            bail!("--n must be from 1 to {} for a figure", crate::scene::MAX_SCENE_SAMPLES);
+        }
+        scene.n = n;
+    }
+    if let Some(sampler) = args.sampler {
+        scene.sampler = sampler;
+    }
+    require_png("--out", &args.out, "figures")?;
+    let gpu = Gpu::new()?;
+    let figure = render_scene(&gpu, &scene, args.width, args.height)?;
+    write_png(
+        &args.out,
+        figure.width,
+        figure.height,
+        &figure.rgba,
+        &scene_metadata(&scene, &gpu.describe()),
+    )?;
+    for warning in &figure.figure.warnings {
+        eprintln!("warning: {warning}");
+    }
+    eprintln!(
+        "wrote {} ({}x{}, scene {}, N = {}, seed {}, {} sampler)",
+        args.out.display(),
+        args.width,
+        args.height,
+        scene.name,
+        scene.n,
+        scene.seed,
+        scene.sampler.name()
+    );
+    Ok(ExitCode::SUCCESS)
+}

@@ -1,0 +1,101 @@
+//! `warpscope sample`: samples of a distribution or a scene, written as .npy or .csv.
+
+use super::*;
+
+#[derive(clap::Args)]
+pub(super) struct SampleArgs {
+    /// Distribution name (see `warpscope list`).
+    distribution: Option<String>,
+    /// Take the distribution, N, seed and sampler from a scene (flags override it).
+    #[arg(long, conflicts_with = "distribution")]
+    scene: Option<String>,
+    #[command(flatten)]
+    typed: TypedArgs,
+    /// Distribution parameter as name=value (repeatable).
+    #[arg(long = "param", short = 'p', value_name = "NAME=VALUE")]
+    params: Vec<String>,
+    /// Number of samples (accepts 1e6).
+    #[arg(long, short = 'n', value_parser = parse_count)]
+    n: Option<u64>,
+    #[arg(long, allow_negative_numbers = true)]
+    seed: Option<u32>,
+    #[arg(long, value_enum)]
+    sampler: Option<Sampler>,
+    /// Output file: .npy or .csv.
+    #[arg(long, short = 'o')]
+    out: PathBuf,
+}
+
+pub(super) fn sample(args: SampleArgs) -> anyhow::Result<ExitCode> {
+    let typed = args.typed.warp()?;
+    let (warp, n, seed, sampler) = match (&args.scene, &args.distribution) {
+        _ if typed.is_some() => {
+            if args.scene.is_some() || args.distribution.is_some() {
+                bail!("--expr is the distribution: drop the distribution name or --scene");
+            }
+            (typed.expect("checked"), 100_000, 0, Sampler::Independent)
+        }
+        (Some(path), _) => {
+            if !args.params.is_empty() {
+                bail!("--param sets a named distribution's parameters; a scene names its own in [warp]");
+            }
+            let scene = Scene::load(path)?;
+            (scene.warp, scene.n, scene.seed, scene.sampler)
+        }
+        (None, Some(distribution)) => {
+            (Warp::from_cli(distribution, &args.params)?, 100_000, 0, Sampler::Independent)
+        }
+        (None, None) => bail!("name a distribution or a --scene (see `warpscope list`)"),
+    };
+    let n = args.n.unwrap_or(n);
+    let seed = args.seed.unwrap_or(seed);
+    let sampler = args.sampler.unwrap_or(sampler);
+    write_samples(&warp, sampler, n, seed, &args.out)?;
+    Ok(ExitCode::SUCCESS)
+}
+
+/// The most samples `sample` writes to one file.
+pub(super) const MAX_EXPORT_SAMPLES: u64 = 1 << 32;
+
+pub(super) fn write_samples(
+    warp: &Warp,
+    sampler: Sampler,
+    n: u64,
+    seed: u32,
+    out: &std::path::Path,
+) -> anyhow::Result<()> {
+    if n == 0 {
+        bail!("--n must be at least 1");
+    }
+    if n > sampler.max_count() {
+        bail!("the {} sampler indexes 32-bit: N must be at most {}", sampler.name(), sampler.max_count());
+    }
+    if n > MAX_EXPORT_SAMPLES {
+        bail!(
+            "-n {n}: an export holds at most 2^32 = {MAX_EXPORT_SAMPLES} samples ({} GiB of f32 for this warp)",
+            (MAX_EXPORT_SAMPLES * 4 * warp.dims() as u64) >> 30
+        );
+    }
+    let gpu = Gpu::new()?;
+    let pipeline = SamplePipeline::new(&gpu, warp, sampler)?;
+    let mut writer = SampleWriter::create(out, n, warp.dims() as usize)?;
+    let loud = n >= 1 << 24;
+    pipeline.generate_all(&gpu, n, seed, |first, batch| {
+        writer.write(batch)?;
+        if loud {
+            eprint!("\r{:.0}% of {n} samples", 100.0 * (first + batch.len() as u64) as f64 / n as f64);
+        }
+        Ok(())
+    })?;
+    if loud {
+        eprintln!();
+    }
+    writer.finish()?;
+    eprintln!(
+        "wrote {n} samples of {} ({} sampler, seed {seed}) to {}",
+        warp.describe(),
+        sampler.name(),
+        out.display()
+    );
+    Ok(())
+}

@@ -1,0 +1,142 @@
+//! `warpscope window` and `present`: the interactive window and the lecture deck (and, with no command, the default scene).
+
+use super::*;
+
+#[derive(clap::Args)]
+pub(super) struct WindowArgs {
+    /// Scene file (.toml) or built-in scene name.
+    #[arg(default_value = "exponential")]
+    scene: String,
+    /// UI scale factor.
+    #[arg(long, default_value_t = 1.0)]
+    scale: f32,
+    /// Quit after this many frames and print the frame rate (a timing mode).
+    #[arg(long)]
+    frames: Option<u32>,
+    /// Samples to draw (overrides the scene).
+    #[arg(long, short = 'n', value_parser = parse_count)]
+    n: Option<u64>,
+    /// Save a screenshot of the window to this PNG (then quit, after --frames if given).
+    #[arg(long)]
+    screenshot: Option<PathBuf>,
+    /// Where exports go when the panel names no file.
+    #[arg(long, value_name = "DIR")]
+    export_dir: Option<PathBuf>,
+}
+
+#[derive(clap::Args)]
+pub(super) struct PresentArgs {
+    /// Deck file (.toml); the built-in lecture deck when omitted.
+    deck: Option<String>,
+    /// A window instead of full screen.
+    #[arg(long)]
+    windowed: bool,
+    /// Type scale for the projector.
+    #[arg(long, default_value_t = 1.5)]
+    scale: f32,
+    #[arg(long)]
+    frames: Option<u32>,
+    /// Where exports go when the panel names no file.
+    #[arg(long, value_name = "DIR")]
+    export_dir: Option<PathBuf>,
+    /// Step through every slide, save a screenshot of each once it has settled
+    /// (DIR/slide-01.png, ...), then quit.
+    #[arg(long, value_name = "DIR")]
+    screenshots: Option<PathBuf>,
+}
+
+pub(super) fn has_display() -> bool {
+    std::env::var_os("DISPLAY").is_some() || std::env::var_os("WAYLAND_DISPLAY").is_some()
+}
+
+pub(super) fn check_scale(scale: f32) -> anyhow::Result<()> {
+    if !(0.25..=8.0).contains(&scale) {
+        bail!("--scale must be from 0.25 to 8");
+    }
+    Ok(())
+}
+
+pub(super) fn window(args: WindowArgs) -> anyhow::Result<ExitCode> {
+    check_scale(args.scale)?;
+    check_dir("--export-dir", &args.export_dir)?;
+    Scene::load(&args.scene)?;
+    if !has_display() {
+        bail!(
+            "no display (DISPLAY and WAYLAND_DISPLAY are unset): use `warpscope render` for figures, or run under Xvfb"
+        );
+    }
+    crate::app::run(
+        crate::app::Options {
+            scene: args.scene,
+            deck: None,
+            scale: args.scale,
+            frames: args.frames.or(args.screenshot.as_ref().map(|_| 10)),
+            n: args.n,
+            screenshot: args.screenshot,
+            export_dir: args.export_dir,
+            screenshot_dir: None,
+        },
+        false,
+    )?;
+    Ok(ExitCode::SUCCESS)
+}
+
+/// Refuses a directory option that names no directory.
+pub(super) fn check_dir(flag: &str, dir: &Option<PathBuf>) -> anyhow::Result<()> {
+    if let Some(d) = dir
+        && !d.is_dir()
+    {
+        bail!("{flag} {}: not a directory", d.display());
+    }
+    Ok(())
+}
+
+pub(super) fn present(args: PresentArgs) -> anyhow::Result<ExitCode> {
+    check_scale(args.scale)?;
+    check_dir("--export-dir", &args.export_dir)?;
+    check_dir("--screenshots", &args.screenshots)?;
+    let deck = crate::app::deck::Deck::load(args.deck.as_deref()).map_err(anyhow::Error::msg)?;
+    if !has_display() {
+        bail!("no display (DISPLAY and WAYLAND_DISPLAY are unset): lecture mode needs a screen");
+    }
+    let options = crate::app::Options {
+        scene: deck.slides[0].scene.clone(),
+        deck: Some(deck),
+        scale: args.scale,
+        frames: args.frames,
+        n: None,
+        screenshot: None,
+        export_dir: args.export_dir,
+        screenshot_dir: args.screenshots,
+    };
+    crate::app::run(options, !args.windowed)?;
+    Ok(ExitCode::SUCCESS)
+}
+
+/// With no command: the window on the default scene where there is a display; otherwise
+/// render the default scene to a PNG and say where it went.
+pub(super) fn default_scene() -> anyhow::Result<ExitCode> {
+    if has_display() {
+        return window(WindowArgs {
+            scene: crate::scene::DEFAULT_SCENE.into(),
+            scale: 1.0,
+            frames: None,
+            n: None,
+            screenshot: None,
+            export_dir: None,
+        });
+    }
+    eprintln!("no display: rendering the default scene instead of opening the window");
+    let out = PathBuf::from("warpscope-default.png");
+    render(RenderArgs {
+        scene: crate::scene::DEFAULT_SCENE.into(),
+        out,
+        width: 1600,
+        height: 900,
+        seed: None,
+        n: None,
+        sampler: None,
+    })?;
+    eprintln!("(run `warpscope --help` for every command, `warpscope list` for scenes)");
+    Ok(ExitCode::SUCCESS)
+}
