@@ -14,7 +14,7 @@ pub(super) struct CheckArgs {
     #[arg(long, value_name = "PNG", requires = "inverse")]
     figure: Option<PathBuf>,
     /// Samples per warp: 100 up to what the adapter binds in one buffer (2^23 on lavapipe).
-    #[arg(long, short = 'n', default_value = "1000000", value_parser = parse_count)]
+    #[arg(long = "samples", short = 'n', alias = "n", default_value = "1000000", value_parser = parse_count)]
     n: u64,
     #[arg(long, default_value_t = 1, allow_negative_numbers = true)]
     seed: u32,

@@ -41,7 +41,7 @@ pub(super) struct IntegrateArgs {
     #[arg(long, default_value_t = crate::gpu::integration::DEFAULT_REPLICATES)]
     replicates: u32,
     /// Samples (quadrature: about this many grid points). Accepts 1e8. A scene names its own.
-    #[arg(long, short = 'n', default_value = "1000000", value_parser = parse_count, conflicts_with = "scene")]
+    #[arg(long, short = 'n', alias = "n", default_value = "1000000", value_parser = parse_count, conflicts_with = "scene")]
     samples: u64,
     #[arg(long, default_value_t = 0, allow_negative_numbers = true)]
     seed: u32,

@@ -17,7 +17,7 @@ pub(super) struct RenderArgs {
     #[arg(long, allow_negative_numbers = true)]
     pub(super) seed: Option<u32>,
     /// Override the scene's sample count.
-    #[arg(long, short = 'n', value_parser = parse_count)]
+    #[arg(long = "samples", short = 'n', alias = "n", value_parser = parse_count)]
     pub(super) n: Option<u64>,
     /// Override the scene's sampler.
     #[arg(long, value_enum)]
@@ -31,7 +31,7 @@ pub(super) fn render(args: RenderArgs) -> anyhow::Result<ExitCode> {
     }
     if let Some(n) = args.n {
         if n == 0 || n > crate::scene::MAX_SCENE_SAMPLES {
-            bail!("--n must be from 1 to {} for a figure", crate::scene::MAX_SCENE_SAMPLES);
+            bail!("-n/--samples must be from 1 to {} for a figure", crate::scene::MAX_SCENE_SAMPLES);
         }
         scene.n = n;
     }

@@ -15,7 +15,7 @@ pub(super) struct SampleArgs {
     #[arg(long = "param", short = 'p', value_name = "NAME=VALUE")]
     params: Vec<String>,
     /// Number of samples (accepts 1e6).
-    #[arg(long, short = 'n', value_parser = parse_count)]
+    #[arg(long = "samples", short = 'n', alias = "n", value_parser = parse_count)]
     n: Option<u64>,
     #[arg(long, allow_negative_numbers = true)]
     seed: Option<u32>,
@@ -65,7 +65,7 @@ pub(super) fn write_samples(
     out: &std::path::Path,
 ) -> anyhow::Result<()> {
     if n == 0 {
-        bail!("--n must be at least 1");
+        bail!("-n/--samples must be at least 1");
     }
     if n > sampler.max_count() {
         bail!("the {} sampler indexes 32-bit: N must be at most {}", sampler.name(), sampler.max_count());

@@ -14,7 +14,7 @@ pub(super) struct WindowArgs {
     #[arg(long)]
     frames: Option<u32>,
     /// Samples to draw (overrides the scene).
-    #[arg(long, short = 'n', value_parser = parse_count)]
+    #[arg(long = "samples", short = 'n', alias = "n", value_parser = parse_count)]
     n: Option<u64>,
     /// Save a screenshot of the window to this PNG (then quit, after --frames if given).
     #[arg(long)]
