@@ -237,6 +237,7 @@ fn device_limits_are_said_up_front() {
         &["check", "--expr", "fn f(x: f32) -> f32 { return 1.0 + x; }", "--range", "0,1", "-n", "2^25"],
         "use -n 100 to",
     );
+    fails(1, &["window", "exponential", "-n", "4194305"], "the window draws 1 to 4194304 samples");
     let all = warpscope(&["render", "sqrt-2d", "-n", "16777217", "--out", "x.png"]);
     assert_eq!(all.status.code(), Some(1));
     assert!(text(&all).contains("1 to 16777216"), "{}", text(&all));

@@ -60,6 +60,12 @@ pub(super) fn window(args: WindowArgs) -> anyhow::Result<ExitCode> {
     check_scale(args.scale)?;
     check_dir("--export-dir", &args.export_dir)?;
     Scene::load(&args.scene)?;
+    let most = crate::app::controls::MAX_WINDOW_SAMPLES;
+    if let Some(n) = args.n
+        && !(1..=most).contains(&n)
+    {
+        bail!("-n {n}: the window draws 1 to {most} samples (render draws more)");
+    }
     if !has_display() {
         bail!(
             "no display (DISPLAY and WAYLAND_DISPLAY are unset): use `warpscope render` for figures, or run under Xvfb"
