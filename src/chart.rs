@@ -120,14 +120,7 @@ pub fn convergence_figure(scene: &Scene, spec: &IntegrationSpec, runs: &[Run]) -
     for (i, name) in methods.iter().enumerate() {
         let rows = summarise(runs, name);
         all_n.extend(rows.iter().map(|r| r.0 as f64));
-        let series = |points: Vec<[f64; 2]>| Series {
-            name: name.clone(),
-            points,
-            color: Some(i),
-            band: Vec::new(),
-            dotted: false,
-            markers: true,
-        };
+        let series = |points: Vec<[f64; 2]>| Series::measured(name.clone(), points, i);
         by_n.push(series(rows.iter().map(|r| [r.0 as f64, r.1]).collect()));
         by_time.push(series(rows.iter().map(|r| [r.2, r.1]).collect()));
         efficiency.push(series(rows.iter().map(|r| [r.0 as f64, 1.0 / (r.1 * r.1 * r.2)]).collect()));
@@ -278,14 +271,7 @@ pub fn dimensions_figure(integrand: Integrand, budget: u64, seeds: u32, runs: &[
                     [*d as f64, rmse]
                 })
                 .collect();
-            Series {
-                name: name.clone(),
-                points,
-                color: Some(i),
-                band: Vec::new(),
-                dotted: false,
-                markers: true,
-            }
+            Series::measured(name.clone(), points, i)
         })
         .collect();
     Figure {

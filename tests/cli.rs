@@ -4,25 +4,12 @@
 mod common;
 
 use std::path::PathBuf;
-use std::process::{Command, Output};
-
-fn warpscope(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_warpscope"))
-        .args(args)
-        .env("XDG_RUNTIME_DIR", std::env::temp_dir())
-        .output()
-        .expect("the binary runs")
-}
 
 fn temp(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("warpscope-cli-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    dir.join(name)
+    common::temp("cli", name)
 }
-
-fn text(out: &Output) -> String {
-    format!("{}{}", String::from_utf8_lossy(&out.stdout), String::from_utf8_lossy(&out.stderr))
-}
+use common::{text, warpscope};
+use std::process::Command;
 
 /// Fails with exit code 1 (not a panic's 101) and a message containing `needle`.
 fn fails_with(args: &[&str], needle: &str) {

@@ -5,26 +5,12 @@
 mod common;
 
 use std::path::PathBuf;
-use std::process::{Command, Output};
-use std::time::{Duration, Instant};
-
-fn warpscope(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_warpscope"))
-        .args(args)
-        .env("XDG_RUNTIME_DIR", std::env::temp_dir())
-        .output()
-        .expect("the binary runs")
-}
 
 fn temp(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("warpscope-hostile-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    dir.join(name)
+    common::temp("hostile", name)
 }
-
-fn text(out: &Output) -> String {
-    format!("{}{}", String::from_utf8_lossy(&out.stdout), String::from_utf8_lossy(&out.stderr))
-}
+use common::{text, warpscope};
+use std::time::{Duration, Instant};
 
 /// Exits with `code` (never a panic's 101) and says `needle`.
 fn fails(code: i32, args: &[&str], needle: &str) -> String {

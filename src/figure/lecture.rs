@@ -14,15 +14,6 @@ fn curve(a: f64, b: f64, f: impl Fn(f64) -> f64) -> Vec<[f64; 2]> {
     (0..=CURVE_POINTS).map(|i| a + (b - a) * i as f64 / CURVE_POINTS as f64).map(|x| [x, f(x)]).collect()
 }
 
-fn line(name: impl Into<String>, points: Vec<[f64; 2]>, color: usize) -> Series {
-    Series { name: name.into(), points, color: Some(color), band: Vec::new(), dotted: false, markers: false }
-}
-
-/// A grey reference line: dashed, or dotted for a second one.
-fn guide(name: impl Into<String>, points: Vec<[f64; 2]>, dotted: bool) -> Series {
-    Series { name: name.into(), points, color: None, band: Vec::new(), dotted, markers: true }
-}
-
 fn chart(title: String, x_label: &str, y_label: &str, series: Vec<Series>) -> Panel {
     Panel::Lines(LineChart {
         title,
@@ -72,13 +63,13 @@ pub fn rectangles(integrand: &Integrand, n: usize, window: Option<(f64, f64)>) -
         }
     }
     let exact = integrand.reference();
-    let mut shaded = line(format!("{n} midpoint rectangles: sum {sum:.6}"), outline, 1);
+    let mut shaded = Series::curve(format!("{n} midpoint rectangles: sum {sum:.6}"), outline, 1);
     shaded.band = band;
     Some(chart(
         format!("area under f by {n} rectangles: {sum:.6} against F(b) - F(a) = {exact:.6}{}", shown(window)),
         "x",
         "f(x)",
-        vec![line(format!("f(x) = {}", integrand.name()), curve(lo, hi, f), 0), shaded],
+        vec![Series::curve(format!("f(x) = {}", integrand.name()), curve(lo, hi, f), 0), shaded],
     ))
 }
 
@@ -102,13 +93,13 @@ pub fn trapezoids(integrand: &Integrand, n: usize, window: Option<(f64, f64)>) -
         }
     }
     let exact = integrand.reference();
-    let mut shaded = line(format!("{n} trapezoids: sum {sum:.6}"), outline, 2);
+    let mut shaded = Series::curve(format!("{n} trapezoids: sum {sum:.6}"), outline, 2);
     shaded.band = band;
     Some(chart(
         format!("area under f by {n} trapezoids: {sum:.6} against F(b) - F(a) = {exact:.6}{}", shown(window)),
         "x",
         "f(x)",
-        vec![line(format!("f(x) = {}", integrand.name()), curve(lo, hi, f), 0), shaded],
+        vec![Series::curve(format!("f(x) = {}", integrand.name()), curve(lo, hi, f), 0), shaded],
     ))
 }
 
@@ -136,20 +127,20 @@ pub fn probability(
     let top = curve(lo, hi, pdf).iter().map(|p| p[1]).fold(0.0f64, f64::max).max(1e-9) * 1.05;
     let inside = samples.iter().filter(|&&x| a <= x && x <= b).count();
     let share = inside as f64 / samples.len().max(1) as f64;
-    let mut shaded = line(format!("P({a} <= X <= {b}) = {:.4}", pb - pa), curve(a, b, pdf), 1);
+    let mut shaded = Series::curve(format!("P({a} <= X <= {b}) = {:.4}", pb - pa), curve(a, b, pdf), 1);
     shaded.band = curve(a, b, pdf).iter().map(|p| [p[0], 0.0, p[1]]).collect();
     let bounds = |top: f64| {
         vec![
-            guide(format!("a = {a}, b = {b}"), vec![[a, 0.0], [a, top]], false),
-            guide(format!("a = {a}, b = {b}"), vec![[b, 0.0], [b, top]], false),
+            Series::guide(format!("a = {a}, b = {b}"), vec![[a, 0.0], [a, top]], false),
+            Series::guide(format!("a = {a}, b = {b}"), vec![[b, 0.0], [b, top]], false),
         ]
     };
-    let mut density = vec![line("pdf p(x)", curve(lo, hi, pdf), 0), shaded];
+    let mut density = vec![Series::curve("pdf p(x)", curve(lo, hi, pdf), 0), shaded];
     density.extend(bounds(top));
-    let mut cumulative = vec![line("CDF P(x)", curve(lo, hi, |x| cdf(x).unwrap_or(f64::NAN)), 3)];
+    let mut cumulative = vec![Series::curve("CDF P(x)", curve(lo, hi, |x| cdf(x).unwrap_or(f64::NAN)), 3)];
     cumulative.extend(bounds(1.0));
-    cumulative.push(guide(format!("P(a) = {pa:.4}, P(b) = {pb:.4}"), vec![[lo, pa], [a, pa]], true));
-    cumulative.push(guide(format!("P(a) = {pa:.4}, P(b) = {pb:.4}"), vec![[lo, pb], [b, pb]], true));
+    cumulative.push(Series::guide(format!("P(a) = {pa:.4}, P(b) = {pb:.4}"), vec![[lo, pa], [a, pa]], true));
+    cumulative.push(Series::guide(format!("P(a) = {pa:.4}, P(b) = {pb:.4}"), vec![[lo, pb], [b, pb]], true));
     Ok(vec![
         chart(
             format!(
@@ -241,10 +232,10 @@ pub fn moments_chart(warp: &Warp, table: &[f32], samples: &[f64]) -> Result<Pane
         "N",
         "value",
         vec![
-            line("sample mean", means, 0),
-            line("sample variance", vars, 1),
-            guide(format!("E[X] = {mean:.4}"), ends(mean), false),
-            guide(format!("Var[X] = {var:.4}"), ends(var), true),
+            Series::curve("sample mean", means, 0),
+            Series::curve("sample variance", vars, 1),
+            Series::guide(format!("E[X] = {mean:.4}"), ends(mean), false),
+            Series::guide(format!("Var[X] = {var:.4}"), ends(var), true),
         ],
     );
     if let Panel::Lines(l) = &mut panel {
@@ -299,11 +290,11 @@ pub fn estimator_chart(runs: &EstimatorRuns) -> Panel {
         let sd = (estimates.iter().map(|e| (e - mean) * (e - mean)).sum::<f64>() / (count - 1.0)).sqrt();
         let predicted = (runs.variance / *n as f64).sqrt();
         spreads.push(format!("N = {n}: sd {sd:.3} (predicted {predicted:.3})"));
-        let mut s = line(format!("F_N at N = {n}: mean {mean:.4}, sd {sd:.4}"), outline, i);
+        let mut s = Series::curve(format!("F_N at N = {n}: mean {mean:.4}, sd {sd:.4}"), outline, i);
         s.band = band;
         series.push(s);
     }
-    series.push(guide(
+    series.push(Series::guide(
         format!("integral {:.4}", runs.reference),
         vec![[runs.reference, 0.0], [runs.reference, top * 1.05]],
         false,
@@ -353,13 +344,13 @@ pub fn segments(warp: &Warp, table: &[f32], samples: &[f64], marked: Option<(f64
         (outline, band)
     };
     let (outline, band) = steps(&|k| counts[k] as f64);
-    let mut counted = line("samples per segment", outline, 0);
+    let mut counted = Series::curve("samples per segment", outline, 0);
     counted.band = band;
-    let expected = guide("N p(x) dx", curve(lo, hi, |x| n * pdf(x) * SEGMENT), false);
+    let expected = Series::guide("N p(x) dx", curve(lo, hi, |x| n * pdf(x) * SEGMENT), false);
     let (outline, band) = steps(&|k| weights[k] / n);
-    let mut weighted = line("sum of 1/p over N", outline, 1);
+    let mut weighted = Series::curve("sum of 1/p over N", outline, 1);
     weighted.band = band;
-    let width = guide(format!("the width {SEGMENT}"), vec![[lo, SEGMENT], [hi, SEGMENT]], false);
+    let width = Series::guide(format!("the width {SEGMENT}"), vec![[lo, SEGMENT], [hi, SEGMENT]], false);
     let mut count_title = format!("samples of {} in segments of width {SEGMENT}", warp.name());
     let mut weight_title = "each segment's samples weighted by 1/p, over N: about its width".to_string();
     if let Some((a, _)) = marked {

@@ -85,6 +85,30 @@ pub struct Series {
     pub markers: bool,
 }
 
+impl Series {
+    /// Measured points in palette colour `color`, each marked.
+    pub fn measured(name: impl Into<String>, points: Vec<[f64; 2]>, color: usize) -> Series {
+        Series {
+            name: name.into(),
+            points,
+            color: Some(color),
+            band: Vec::new(),
+            dotted: false,
+            markers: true,
+        }
+    }
+
+    /// A densely sampled curve or a shape's outline in palette colour `color`: a line only.
+    pub fn curve(name: impl Into<String>, points: Vec<[f64; 2]>, color: usize) -> Series {
+        Series { markers: false, ..Series::measured(name, points, color) }
+    }
+
+    /// A grey reference line: dashed, or dotted for a second one.
+    pub fn guide(name: impl Into<String>, points: Vec<[f64; 2]>, dotted: bool) -> Series {
+        Series { name: name.into(), points, color: None, band: Vec::new(), dotted, markers: true }
+    }
+}
+
 #[derive(Clone, Debug)]
 pub struct Histogram {
     pub title: String,

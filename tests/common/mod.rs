@@ -26,3 +26,27 @@ pub fn unit_ulps(a: f32, b: f32) -> f32 {
     }
     (a - b).abs() / (f32::EPSILON * a.abs().max(b.abs()).max(1.0))
 }
+
+/// Runs the warpscope binary with `args` (tests of the command line as a user runs it).
+#[allow(dead_code)]
+pub fn warpscope(args: &[&str]) -> std::process::Output {
+    std::process::Command::new(env!("CARGO_BIN_EXE_warpscope"))
+        .args(args)
+        .env("XDG_RUNTIME_DIR", std::env::temp_dir())
+        .output()
+        .expect("the binary runs")
+}
+
+/// A path in this test process's own temporary folder (`tag` keeps test binaries apart).
+#[allow(dead_code)]
+pub fn temp(tag: &str, name: &str) -> std::path::PathBuf {
+    let dir = std::env::temp_dir().join(format!("warpscope-{tag}-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir.join(name)
+}
+
+/// What a run printed, stdout then stderr.
+#[allow(dead_code)]
+pub fn text(out: &std::process::Output) -> String {
+    format!("{}{}", String::from_utf8_lossy(&out.stdout), String::from_utf8_lossy(&out.stderr))
+}
