@@ -148,7 +148,9 @@ fn warp_masses(warp: &Warp) -> Vec<f64> {
         Warp::Tabulated { density: crate::warp::Density::Builtin(f), a, b, bins } => {
             crate::warp::tabulate(*f, *a, *b, *bins).expect("validated warp")
         }
-        Warp::Tabulated { density: crate::warp::Density::Typed(t), .. } => t.masses.clone(),
+        Warp::Tabulated { density: crate::warp::Density::Typed(t), .. } => {
+            t.tabulation.as_ref().map_or_else(Vec::new, |t| t.masses.clone())
+        }
         _ => unreachable!("tables only"),
     }
 }
@@ -266,7 +268,7 @@ pub fn run_integration(
     let mut rows = Vec::new();
     for method in methods {
         let method = method.map_err(anyhow::Error::msg)?;
-        let pipeline = std::sync::Arc::new(crate::gpu::integration::IntegrationPipeline::new(gpu, &method)?);
+        let pipeline = std::sync::Arc::new(crate::integrate::kernel::IntegrationPipeline::new(gpu, &method)?);
         // Size the run to about the time budget from a first measurement.
         let probe = crate::integrate::integrate_with(gpu, &pipeline, 1 << 24, 0, 1 << 24, |_, _| {})?;
         let n = ((probe.samples_per_second * budget.as_secs_f64()) as u64).clamp(1 << 24, 1 << 34);

@@ -3,15 +3,21 @@
 
 pub mod app;
 pub mod bench;
-pub mod chart;
 pub mod check;
 pub mod cli;
 pub mod export;
 pub mod figure;
 pub mod gpu;
 pub mod integrate;
+#[cfg(test)]
+mod layering;
+#[cfg(test)]
+mod layout;
+pub mod numeric;
 pub mod sampling;
 pub mod scene;
+pub mod shaders;
+pub mod snippet;
 pub mod stability;
 pub mod stats;
 pub mod typed;

@@ -273,6 +273,8 @@ pub enum SceneError {
     Io { path: String, source: std::io::Error },
     #[error("no built-in scene '{name}'; built-in scenes: {valid}")]
     UnknownBuiltin { name: String, valid: String },
+    #[error("scene {scene}: {what}: {source}")]
+    Realise { scene: String, what: &'static str, source: Box<crate::typed::TypedError> },
 }
 
 /// Most samples a scene may draw at once.
@@ -290,7 +292,7 @@ fn line_column(text: &str, offset: usize) -> (usize, usize) {
 fn snippet_error(
     text: &str,
     snippet: &str,
-    e: &crate::typed::SnippetError,
+    e: &crate::snippet::SnippetError,
     fallback: usize,
     error_at: &dyn Fn(usize, String) -> SceneError,
 ) -> SceneError {
@@ -387,7 +389,7 @@ fn integration_spec(section: IntegrateSection) -> Result<IntegrationSpec, String
         ("typed", Some(f)) => {
             let [a, b] = section.range.ok_or("a typed integrand needs range = [a, b]")?;
             let typed =
-                crate::typed::TypedIntegrand::new(f, a, b, section.exact).map_err(|e| e.to_string())?;
+                crate::typed::TypedIntegrand::declare(f, a, b, section.exact).map_err(|e| e.to_string())?;
             Integrand::Typed(std::sync::Arc::new(typed))
         }
         ("typed", None) => {
@@ -453,6 +455,41 @@ impl IntegrationSpec {
 }
 
 impl Scene {
+    /// Runs what the scene's typed functions need on `gpu`: a typed density tabulated, a
+    /// typed integrand scanned, each checked there (f finite, >= 0 for a density, not all
+    /// zero, loops that end). Parsing does no GPU work; everything that samples, draws or
+    /// integrates a scene takes it realised. Repeated calls cost nothing.
+    pub fn realise(&mut self, gpu: &crate::gpu::Gpu) -> Result<(), SceneError> {
+        let failed = |what| {
+            let scene = self.name.clone();
+            move |source| SceneError::Realise { scene, what, source: Box::new(source) }
+        };
+        let warp = crate::typed::pdf::tabulated(gpu, &self.warp).map_err(failed("the [warp] density"))?;
+        let integration = match &self.integration {
+            None => None,
+            Some(spec) => {
+                let integrand = spec.integrand.realised(gpu).map_err(failed("the [integrate] integrand"))?;
+                let methods = spec
+                    .methods
+                    .iter()
+                    .map(|m| m.realised(gpu))
+                    .collect::<Result<Vec<_>, _>>()
+                    .map_err(failed("an [integrate] method's pdf"))?;
+                Some(IntegrationSpec { integrand, methods, ..spec.clone() })
+            }
+        };
+        self.warp = warp;
+        self.integration = integration;
+        Ok(())
+    }
+
+    /// [`Scene::realise`] on a copy.
+    pub fn realised(&self, gpu: &crate::gpu::Gpu) -> Result<Scene, SceneError> {
+        let mut scene = self.clone();
+        scene.realise(gpu)?;
+        Ok(scene)
+    }
+
     /// Parses scene text; `path` names it in error messages.
     pub fn parse(path: &str, text: &str) -> Result<Scene, SceneError> {
         let error_at = |offset: usize, message: String| {
@@ -485,7 +522,7 @@ impl Scene {
                 inverse = match table.remove("inverse") {
                     None => None,
                     Some(toml::Value::String(s)) if distribution == "typed" => {
-                        if let Err(e) = crate::typed::Snippet::new(crate::typed::Role::Inverse, &s) {
+                        if let Err(e) = crate::snippet::Snippet::new(crate::snippet::Role::Inverse, &s) {
                             return Err(snippet_error(text, &s, &e, warp_offset, &error_at));
                         }
                         Some(s)
@@ -499,9 +536,7 @@ impl Scene {
                     }
                 };
                 Warp::from_params(&distribution, &table).map_err(|e| match &e {
-                    WarpError::Typed(crate::typed::TypedError::Snippet(s)) => {
-                        snippet_error(text, &s.source_text, s, warp_offset, &error_at)
-                    }
+                    WarpError::Snippet(s) => snippet_error(text, &s.source_text, s, warp_offset, &error_at),
                     WarpError::BadParam { name, .. } | WarpError::UnknownParam { name, .. } => {
                         error_at(key_offset(text, warp_offset, name).unwrap_or(warp_offset), e.to_string())
                     }

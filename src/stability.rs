@@ -5,9 +5,7 @@
 //! u = 0 and near u = 1 where formulas fail. `warpscope stability WARP`, the `stability`
 //! view, and the worst-ulps column of `check`.
 
-use crate::figure::Figure;
-use crate::figure::model::{LineChart, Panel, Series};
-use crate::gpu::forms::{GRID_SIZE, evaluate_on_grid, grid_u};
+use crate::gpu::forms::{evaluate_on_grid, grid_u};
 use crate::gpu::{Gpu, GpuError};
 use crate::warp::{Domain, Warp, mirror};
 use rayon::prelude::*;
@@ -16,7 +14,7 @@ use rayon::prelude::*;
 #[derive(Clone, Copy, Debug)]
 pub struct Form {
     pub label: &'static str,
-    /// WGSL in `u` (shaders/stability.wgsl and shaders/warps.wgsl define what it calls).
+    /// WGSL in `u` (shaders/kernels/stability.wgsl and shaders/lib/warps.wgsl define what it calls).
     pub wgsl: &'static str,
     /// The exact value at u, in f64.
     pub reference: fn(f64) -> f64,
@@ -144,7 +142,7 @@ fn bin(d: f64) -> usize {
 }
 
 /// The left edge of bin b.
-fn bin_start(b: usize) -> f64 {
+pub fn bin_start(b: usize) -> f64 {
     2f64.powf(b as f64 / BINS_PER_OCTAVE as f64 - 24.0)
 }
 
@@ -294,70 +292,6 @@ pub fn worst_ulps(gpu: &Gpu, warp: &Warp) -> Result<Option<Errors>, GpuError> {
     let values = evaluate_on_grid(gpu, "warp(vec3<f32>(u, 0.5, 0.5)).x", Some(warp))?;
     let reference = |u: f32| mirror::inverse_cdf_f64(warp, &table, u).unwrap_or(f64::NAN);
     Ok(Some(Errors::measure(&values, reference, floor)))
-}
-
-/// The two error maps of a ladder: near xi = 0 and near xi = 1, one line a form.
-pub fn ladder_panels(report: &LadderReport) -> Vec<Panel> {
-    let series = |near_one: bool| -> Vec<Series> {
-        report
-            .forms
-            .iter()
-            .enumerate()
-            .map(|(i, f)| {
-                let bins = if near_one { &f.errors.near_one } else { &f.errors.near_zero };
-                Series {
-                    name: format!("{}{}", f.label, if f.used { " (warpscope)" } else { "" }),
-                    points: bins
-                        .iter()
-                        .enumerate()
-                        .map(|(b, &e)| [bin_start(b), e.max(ULPS_FLOOR)])
-                        .collect(),
-                    color: Some(i),
-                    band: Vec::new(),
-                    dotted: false,
-                    markers: true,
-                }
-            })
-            .collect()
-    };
-    let chart = |title: &str, x_label: &str, near_one| {
-        Panel::Lines(LineChart {
-            title: title.into(),
-            x_label: x_label.into(),
-            y_label: "largest error (ulps)".into(),
-            log_x: true,
-            log_y: true,
-            series: series(near_one),
-        })
-    };
-    vec![chart("error near xi = 0", "xi", false), chart("error near xi = 1", "1 - xi", true)]
-}
-
-/// Errors below this are drawn at it (a log axis has no 0).
-pub const ULPS_FLOOR: f64 = 0.1;
-
-/// The ladder as a figure of its own (`warpscope stability WARP --out`).
-pub fn ladder_figure(report: &LadderReport) -> Figure {
-    Figure {
-        title: format!("Stability: {}", report.title),
-        caption: "Each form in f32 at every xi = k 2^-24 against f64, in ulps of the exact value: the largest error in each quarter octave of xi near 0 and of 1 - xi near 1."
-            .into(),
-        footer: format!(
-            "{GRID_SIZE} points  ·  errors below {ULPS_FLOOR} ulps drawn at {ULPS_FLOOR}  ·  warpscope {}",
-            crate::VERSION
-        ),
-        warnings: report
-            .forms
-            .iter()
-            .filter(|f| f.errors.nan + f.errors.inf > 0)
-            .map(|f| {
-                let at_zero =
-                    if f.errors.nonfinite_at_zero { " (one at xi = 0, which is never drawn)" } else { "" };
-                format!("{}: {} NaN, {} Inf{at_zero}", f.label, f.errors.nan, f.errors.inf)
-            })
-            .collect(),
-        panels: ladder_panels(report),
-    }
 }
 
 /// The table rows of a ladder.

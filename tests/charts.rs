@@ -5,7 +5,7 @@
 mod common;
 
 use common::gpu;
-use warpscope::chart::{Run, convergence_runs, dimension_runs, sample_counts};
+use warpscope::figure::chart::{Run, convergence_runs, dimension_runs, sample_counts};
 use warpscope::integrate::integrand::Integrand;
 use warpscope::scene::Scene;
 
@@ -56,7 +56,7 @@ fn chart_figures_carry_the_diagnostics_of_failing_methods() {
     spec.samples = 1 << 14;
     spec.seeds = 2;
     let runs = convergence_runs(&gpu, &spec, |_, _| {}).expect("runs");
-    let figure = warpscope::chart::convergence_figure(&scene, &spec, &runs);
+    let figure = warpscope::figure::chart::convergence_figure(&scene, &spec, &runs);
     assert!(
         figure.warnings.iter().any(|w| w.contains("x2") && w.contains("unnormalised")),
         "{:?}",

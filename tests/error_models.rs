@@ -8,9 +8,9 @@ mod common;
 use common::gpu;
 use std::sync::Arc;
 use warpscope::gpu::Gpu;
-use warpscope::gpu::integration::{DEFAULT_REPLICATES, IntegrationPipeline, Plan};
 use warpscope::integrate::estimate::ErrorModel;
 use warpscope::integrate::integrand::{Integrand, IntegrationDomain};
+use warpscope::integrate::kernel::{DEFAULT_REPLICATES, IntegrationPipeline, Plan};
 use warpscope::integrate::method::{Estimator, Method};
 use warpscope::integrate::{IntegrationResult, integrate_planned};
 use warpscope::sampling::sampler::CpuSampler;
@@ -198,7 +198,7 @@ fn the_sobol_convergence_line_keeps_falling() {
     let mut spec = scene.integration.expect("an integration scene");
     spec.methods.retain(|m| m.sampler == Sampler::Sobol);
     spec.samples = 1 << 22;
-    let runs = warpscope::chart::convergence_runs(&gpu, &spec, |_, _| {}).expect("chart runs");
+    let runs = warpscope::figure::chart::convergence_runs(&gpu, &spec, |_, _| {}).expect("chart runs");
     let rmse = |n: u64| {
         let at: Vec<f64> = runs.iter().filter(|r| r.samples == n).map(|r| r.absolute_error.powi(2)).collect();
         assert_eq!(at.len(), spec.seeds as usize, "N = {n}");

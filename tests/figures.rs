@@ -9,7 +9,7 @@ use warpscope::figure::render_scene;
 use warpscope::scene::{BUILTIN_SCENES, Scene};
 
 fn png_bytes(gpu: &warpscope::gpu::Gpu, scene: &Scene, w: u32, h: u32) -> Vec<u8> {
-    let fig = render_scene(gpu, scene, w, h).expect("renders");
+    let fig = render_scene(gpu, &scene.realised(gpu).expect("realises"), w, h).expect("renders");
     let dir = std::env::temp_dir().join(format!("warpscope-fig-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let path = dir.join(format!("{}-{w}x{h}.png", scene.name));
@@ -22,7 +22,7 @@ fn png_bytes(gpu: &warpscope::gpu::Gpu, scene: &Scene, w: u32, h: u32) -> Vec<u8
 fn every_builtin_scene_renders_something() {
     let Some(gpu) = gpu() else { return };
     for (name, _) in BUILTIN_SCENES {
-        let scene = Scene::builtin(name).unwrap();
+        let scene = Scene::builtin(name).unwrap().realised(&gpu).unwrap_or_else(|e| panic!("{name}: {e}"));
         let fig = render_scene(&gpu, &scene, 480, 270).unwrap_or_else(|e| panic!("{name}: {e:#}"));
         assert_eq!(fig.rgba.len(), 480 * 270 * 4);
         let dark = fig.rgba.chunks(4).filter(|p| p[0] < 128 && p[1] < 128).count();

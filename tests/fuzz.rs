@@ -295,7 +295,9 @@ fn fuzz_scenes(cases: u32) {
             let path = dir.join(format!("{name}.toml"));
             std::fs::write(&path, &bytes).unwrap();
             let label = format!("scene {name} {mutations:?}");
-            match bounded(&label, || Scene::load(&path.display().to_string())) {
+            let loaded =
+                bounded(&label, || Scene::load(&path.display().to_string()).and_then(|s| s.realised(&gpu)));
+            match loaded {
                 Ok(scene) => {
                     outcomes.set([outcomes.get()[0] + 1, outcomes.get()[1]]);
                     check_valid_scene(&label, &scene);
@@ -307,7 +309,8 @@ fn fuzz_scenes(cases: u32) {
                     outcomes.set([outcomes.get()[0], outcomes.get()[1] + 1]);
                     let message = e.to_string();
                     assert!(
-                        message.contains(&path.display().to_string()),
+                        message.contains(&path.display().to_string())
+                            || message.starts_with(&format!("scene {name}:")),
                         "{label}: '{message}' names no file"
                     );
                 }
@@ -388,7 +391,7 @@ fn fuzz_params(cases: u32) {
 }
 
 fn fuzz_snippets(cases: u32) {
-    use warpscope::typed::{Role, Snippet};
+    use warpscope::snippet::{Role, Snippet};
     let strategy = (0..SNIPPETS.len(), 0..3usize, 0.0..1.0f64);
     runner(cases, 3)
         .run(&strategy, |(k, role, cut)| {

@@ -166,7 +166,7 @@ fn typed_snippets_with_huge_variables_are_refused_before_the_gpu() {
     fails(1, &["render", &scene, "--out", &temp("i.png").display().to_string()], "at most 16384 bytes");
     // Small arrays are fine.
     let small = "fn f(x: f32) -> f32 { var a: array<f32, 64>; a[3] = x; return 1.0 + a[3] * a[3]; }";
-    assert!(warpscope::typed::Snippet::new(warpscope::typed::Role::Density, small).is_ok());
+    assert!(warpscope::snippet::Snippet::new(warpscope::snippet::Role::Density, small).is_ok());
 }
 
 #[test]

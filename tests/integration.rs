@@ -6,8 +6,8 @@ mod common;
 
 use common::gpu;
 use warpscope::gpu::Gpu;
-use warpscope::gpu::integration::IntegrationPipeline;
 use warpscope::integrate::integrand::{Integrand, IntegrationDomain};
+use warpscope::integrate::kernel::IntegrationPipeline;
 use warpscope::integrate::method::{Estimator, Method};
 use warpscope::integrate::{IntegrationResult, integrate};
 use warpscope::sampling::Sampler;
@@ -194,8 +194,8 @@ fn a_regular_grid_aliases_on_the_high_frequency_sine() {
 /// must exceed it.
 #[test]
 fn compensated_sums_stay_exact_over_billions_of_samples_and_plain_sums_do_not() {
-    use warpscope::gpu::integration::{Plan, Summation};
     use warpscope::integrate::integrate_planned;
+    use warpscope::integrate::kernel::{Plan, Summation};
     let Some(gpu) = gpu() else { return };
     let quarter_circle_f32 = {
         let values = warpscope::gpu::forms::evaluate_on_grid(&gpu, "f_quarter_circle(u)", None).unwrap();

@@ -228,7 +228,8 @@ fn window_against_render(
             scene.to_toml()
         ));
     }
-    let rendered = warpscope::figure::render_scene(gpu, &scene, 640, 360).expect("render draws it");
+    let realised = scene.realised(gpu).expect("the scene realises");
+    let rendered = warpscope::figure::render_scene(gpu, &realised, 640, 360).expect("render draws it");
     let window = model(h.state().figure().expect("a figure is shown"), &scene);
     let render = model(&rendered.figure, &scene);
     if window != render {

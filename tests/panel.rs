@@ -13,12 +13,16 @@ use warpscope::warp::Warp;
 
 type PanelState = (Controls, Vec<PanelActions>);
 
+/// The panel of a built-in scene, shown next to that scene realised (on the test GPU,
+/// where there is one), as the window shows it.
 fn panel(scene: &str) -> Harness<'static, PanelState> {
-    let controls = Controls::from_scene(&Scene::builtin(scene).unwrap(), scene);
+    let base = Scene::builtin(scene).unwrap();
+    let controls = Controls::from_scene(&base, scene);
+    let shown = common::gpu().map(|gpu| base.realised(&gpu).expect("the built-in scene realises"));
     // Tall enough for the longest panel (a typed warp's code boxes).
     let mut harness = Harness::builder().with_size(egui::vec2(420.0, 1200.0)).build_ui_state(
-        |ui, state: &mut PanelState| {
-            let actions = controls_ui(ui, &mut state.0);
+        move |ui, state: &mut PanelState| {
+            let actions = controls_ui(ui, &mut state.0, shown.as_ref());
             if actions != PanelActions::default() {
                 state.1.push(actions);
             }
@@ -236,7 +240,7 @@ fn the_lecture_deck_follows_the_lecture_and_every_scene_loads() {
 
 #[test]
 fn typed_snippets_are_edited_checked_and_saved() {
-    // Typed densities are tabulated on the GPU as they are validated.
+    // The panel shows c of the scene on screen, tabulated on the GPU.
     if common::gpu().is_none() {
         return;
     }

@@ -2,34 +2,19 @@
 //! per-scene generated functions where a kernel needs them), for every warp and sampler.
 
 use warpscope::check::default_cases;
-use warpscope::gpu::compose::{
-    NEEDS_GENERATED, SHADER_FILES, canonical_point_fn, resolve_imports, sample_kernel_source,
-    sweep_kernel_source, validate,
-};
+use warpscope::gpu::compose::{canonical_point_fn, sample_kernel_source, sweep_kernel_source, validate};
 use warpscope::integrate::integrand::Integrand;
 use warpscope::integrate::method::{Estimator, Method};
 use warpscope::sampling::Sampler;
 use warpscope::sampling::sobol::sobol_matrices_wgsl;
-
-#[test]
-fn every_shader_file_is_embedded() {
-    let mut on_disk: Vec<String> = std::fs::read_dir(concat!(env!("CARGO_MANIFEST_DIR"), "/shaders"))
-        .expect("shaders/ exists")
-        .map(|e| e.expect("readable").path())
-        .filter(|p| p.extension().is_some_and(|e| e == "wgsl"))
-        .map(|p| p.file_stem().unwrap().to_string_lossy().into_owned())
-        .collect();
-    on_disk.sort();
-    let mut embedded: Vec<String> = SHADER_FILES.iter().map(|(n, _)| n.to_string()).collect();
-    embedded.sort();
-    assert_eq!(on_disk, embedded, "shaders/ and SHADER_FILES disagree");
-}
+use warpscope::shaders::{FILES, NEEDS_GENERATED, resolve_imports};
 
 #[test]
 fn every_shader_file_validates() {
     let warp = &default_cases()[2].warp;
     let mut failures = Vec::new();
-    for (name, _) in SHADER_FILES {
+    for file in FILES {
+        let name = &file.name;
         let mut source = resolve_imports(name).expect("imports resolve");
         if *name == "integrate" {
             // The integration kernel calls the point_value its method generates.
@@ -38,8 +23,8 @@ fn every_shader_file_validates() {
             source += &method.wgsl();
         } else if *name == "evaluate" {
             // The evaluation kernel calls the wrapper of a typed snippet.
-            let snippet = warpscope::typed::Snippet::new(
-                warpscope::typed::Role::Density,
+            let snippet = warpscope::snippet::Snippet::new(
+                warpscope::snippet::Role::Density,
                 "fn f(x: f32) -> f32 { var s = 0.0; for (var i = 0; i < 4; i++) { s += x; } return s; }",
             )
             .unwrap();
@@ -94,28 +79,28 @@ fn a_broken_shader_is_reported_with_its_line() {
 #[test]
 fn halton_digits_wgsl_is_generated_from_the_table() {
     assert_eq!(
-        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/shaders/halton_digits.wgsl"))
+        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/shaders/lib/halton_digits.wgsl"))
             .expect("the generated file exists"),
         warpscope::sampling::halton::halton_digits_wgsl(),
-        "regenerate with: cargo run --release -- list --halton-wgsl > shaders/halton_digits.wgsl"
+        "regenerate with: cargo run --release -- list --halton-wgsl > shaders/lib/halton_digits.wgsl"
     );
 }
 
 #[test]
 fn sobol_matrices_wgsl_is_generated_from_the_table() {
     let on_disk =
-        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/shaders/sobol_matrices.wgsl"))
+        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/shaders/lib/sobol_matrices.wgsl"))
             .expect("readable");
     assert_eq!(
         on_disk,
         sobol_matrices_wgsl(),
-        "regenerate with: cargo run --release -- list --sobol-wgsl > shaders/sobol_matrices.wgsl"
+        "regenerate with: cargo run --release -- list --sobol-wgsl > shaders/lib/sobol_matrices.wgsl"
     );
 }
 
 #[test]
 fn every_integration_method_composes_into_a_valid_kernel() {
-    use warpscope::gpu::integration::integrate_kernel_source;
+    use warpscope::integrate::kernel::integrate_kernel_source;
     use warpscope::warp::Warp;
     let mut failures = Vec::new();
     let mut count = 0;
@@ -155,4 +140,33 @@ fn every_integration_method_composes_into_a_valid_kernel() {
     }
     assert!(count > 40, "only {count} methods composed");
     assert!(failures.is_empty(), "{}", failures.join("\n\n"));
+}
+
+#[test]
+fn snippets_may_not_reuse_any_name_a_kernel_composed_per_scene_defines() {
+    use warpscope::integrate::kernel::integrate_kernel_source;
+    let warp = &default_cases()[2].warp;
+    let method =
+        Method::new(Integrand::QuarterCircle, Estimator::Uniform, None, Sampler::Sobol, 1.0).unwrap();
+    let sources = vec![
+        sample_kernel_source(warp, Sampler::Halton).unwrap(),
+        sweep_kernel_source(warp).unwrap(),
+        integrate_kernel_source(&method).unwrap(),
+        resolve_imports("evaluate").unwrap() + "fn user_fn(x: f32) -> vec2<f32> { return vec2<f32>(x); }\n",
+        warpscope::gpu::forms::form_kernel_source("form_neg_log(u)", None).unwrap(),
+    ];
+    let reserved = warpscope::shaders::global_names();
+    let mut missing = Vec::new();
+    for source in sources {
+        let module = naga::front::wgsl::parse_str(&source).expect("composed kernels parse");
+        let names = module.functions.iter().filter_map(|(_, f)| f.name.clone());
+        let names = names.chain(module.global_variables.iter().filter_map(|(_, g)| g.name.clone()));
+        let names = names.chain(module.constants.iter().filter_map(|(_, c)| c.name.clone()));
+        let names = names.chain(module.types.iter().filter_map(|(_, t)| t.name.clone()));
+        let names = names.chain(module.entry_points.iter().map(|e| e.name.clone()));
+        missing.extend(names.filter(|n| !reserved.contains(n) && !n.starts_with("__")));
+    }
+    missing.sort();
+    missing.dedup();
+    assert!(missing.is_empty(), "names a snippet could redefine: {missing:?}");
 }

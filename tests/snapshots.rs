@@ -29,7 +29,7 @@ fn panel_snapshot() {
     let scene = Scene::builtin("exponential").unwrap();
     let mut harness = Harness::builder().with_size(egui::vec2(280.0, 480.0)).build_ui_state(
         |ui, c: &mut Controls| {
-            controls_ui(ui, c);
+            controls_ui(ui, c, None);
         },
         Controls::from_scene(&scene, "exponential"),
     );

@@ -11,19 +11,27 @@ use warpscope::gpu::sampling::{Batch, SamplePipeline};
 use warpscope::integrate::integrand::Integrand;
 use warpscope::integrate::method::{Estimator, Method};
 use warpscope::sampling::Sampler;
+use warpscope::snippet::LOOP_GUARD_LIMIT;
 use warpscope::stats::chi2::chi_square;
-use warpscope::typed::inverse::check_inverse;
-use warpscope::typed::{LOOP_GUARD_LIMIT, TypedError, TypedIntegrand, TypedPdf};
+use warpscope::typed::inverse::{Tabulated, check_inverse};
+use warpscope::typed::{TypedError, TypedIntegrand};
 use warpscope::warp::{Density, Warp};
 
-fn typed_warp(f: &str, a: f64, b: f64) -> Result<Warp, String> {
+/// The typed warp as parsed: checked by naga, not yet run.
+fn parsed_warp(f: &str, a: f64, b: f64) -> Result<Warp, String> {
     Warp::from_cli("typed", &[format!("f={f}"), format!("range={a},{b}")]).map_err(|e| e.to_string())
+}
+
+/// The typed warp parsed and tabulated on the test GPU.
+fn typed_warp(f: &str, a: f64, b: f64) -> Result<Warp, String> {
+    let gpu = gpu().expect("checked by the caller");
+    warpscope::typed::pdf::tabulated(&gpu, &parsed_warp(f, a, b)?).map_err(|e| e.to_string())
 }
 
 /// Snippet errors are found by naga before any GPU work, so these need no adapter.
 #[test]
 fn bad_snippets_are_reported_against_the_users_text() {
-    let err = |f: &str| typed_warp(f, 0.0, 1.0).unwrap_err();
+    let err = |f: &str| parsed_warp(f, 0.0, 1.0).unwrap_err();
     let e = err("fn f(x: f32) -> f32 {\n    return x * ;\n}");
     assert!(e.contains("line 2"), "{e}");
     assert!(e.contains("return x * ;"), "the offending line is shown: {e}");
@@ -60,7 +68,8 @@ fn bad_values_name_the_first_offending_x() {
     assert!(e.contains("empty"), "{e}");
     // Very large but finite values normalise like any other: c is simply large.
     let warp = typed_warp("fn f(x: f32) -> f32 { return 1e30 * x; }", 0.0, 1.0).unwrap();
-    let Warp::Tabulated { density: Density::Typed(pdf), .. } = &warp else { panic!("typed") };
+    let Warp::Tabulated { density: Density::Typed(t), .. } = &warp else { panic!("typed") };
+    let pdf = t.tabulation.as_ref().expect("tabulated");
     assert!((pdf.c / 0.5e30 - 1.0).abs() < 1e-5, "c = {}", pdf.c);
 }
 
@@ -73,7 +82,9 @@ fn loops_are_bounded_by_the_guard() {
         .unwrap_err();
     assert!(e.contains(&format!("ran past {LOOP_GUARD_LIMIT} iterations")), "{e}");
     // Only some x loop forever: the full evaluation still finds the first one.
+    let gpu = gpu().expect("checked above");
     let e = TypedIntegrand::new(
+        &gpu,
         "fn f(x: f32) -> f32 { var s = x; while x > 0.7 { s += 1.0; } return s; }",
         0.0,
         1.0,
@@ -84,13 +95,14 @@ fn loops_are_bounded_by_the_guard() {
     assert!((0.7..0.71).contains(&x), "first looping x: {x}");
     // A loop that ends is fine: sum_{k<1000} x^k / 1000 with a for loop.
     let t = TypedIntegrand::new(
+        &gpu,
         "fn f(x: f32) -> f32 {\n  var s = 0.0;\n  for (var k = 0; k < 1000; k++) { s += 0.001; }\n  return s * x;\n}",
         0.0,
         1.0,
         None,
     )
     .unwrap();
-    assert!((t.quadrature - 0.5).abs() < 1e-4, "{}", t.quadrature);
+    assert!((t.quadrature() - 0.5).abs() < 1e-4, "{}", t.quadrature());
 }
 
 /// Chi-square of GPU samples against an exact CDF on [a, b], 100 cells, alpha = 0.01.
@@ -133,8 +145,8 @@ fn a_gaussian_and_the_lectures_2x_pass_chi_square() {
     assert!(p < 0.01, "2x against the uniform CDF: p = {p}");
 }
 
-fn lecture_pdf() -> TypedPdf {
-    TypedPdf::new("fn f(x: f32) -> f32 { return 2.0 * x; }", 2.0, 4.0, 4096).unwrap()
+fn lecture_pdf() -> Warp {
+    typed_warp("fn f(x: f32) -> f32 { return 2.0 * x; }", 2.0, 4.0).unwrap()
 }
 
 #[test]
@@ -142,9 +154,13 @@ fn the_checker_passes_the_lectures_inverse_and_explains_the_wrong_ones() {
     if gpu().is_none() {
         return;
     }
-    let pdf = lecture_pdf();
-    assert!((pdf.c - 12.0).abs() < 1e-5, "c = int_2^4 2x dx = 12, got {}", pdf.c);
-    let check = |inv: &str| check_inverse(&pdf, 2.0, 4.0, inv, 200_000, 3).unwrap();
+    let gpu = gpu().expect("checked above");
+    let warp = lecture_pdf();
+    let Warp::Tabulated { density: Density::Typed(t), .. } = &warp else { panic!("typed") };
+    let table = t.tabulation.as_ref().expect("tabulated");
+    assert!((table.c - 12.0).abs() < 1e-5, "c = int_2^4 2x dx = 12, got {}", table.c);
+    let pdf = Tabulated { f: &t.f, table, a: 2.0, b: 4.0 };
+    let check = |inv: &str| check_inverse(&gpu, pdf, inv, 200_000, 3).unwrap();
 
     let right = check("fn inv(u: f32) -> f32 { return 2.0 * sqrt(3.0 * u + 1.0); }");
     assert!(right.passed, "{:#?}", right.findings);
@@ -183,9 +199,11 @@ fn typed_integrands_converge_within_four_sigma() {
         return;
     }
     let pi = std::f64::consts::PI;
-    let t = TypedIntegrand::new("fn f(x: f32) -> f32 { return sin(x) * sin(x); }", 0.0, pi, Some(pi / 2.0))
-        .unwrap();
-    assert!((t.quadrature - pi / 2.0).abs() < 1e-6, "quadrature {}", t.quadrature);
+    let gpu = gpu().expect("checked above");
+    let t =
+        TypedIntegrand::new(&gpu, "fn f(x: f32) -> f32 { return sin(x) * sin(x); }", 0.0, pi, Some(pi / 2.0))
+            .unwrap();
+    assert!((t.quadrature() - pi / 2.0).abs() < 1e-6, "quadrature {}", t.quadrature());
     assert!(t.reference_note().contains("agrees"));
     let integrand = Integrand::Typed(Arc::new(t));
     let uniform =
@@ -208,6 +226,7 @@ fn typed_integrands_converge_within_four_sigma() {
     // 65535 iterations together, which 1024 points of 200 iterations each would pass; every
     // point is summed and the estimate stays within 4 sigma.
     let looped = TypedIntegrand::new(
+        &gpu,
         "fn f(x: f32) -> f32 { var s = 0.0; for (var i = 0; i < 200; i++) { s += x; } return s / 200.0; }",
         0.0,
         1.0,
@@ -221,10 +240,10 @@ fn typed_integrands_converge_within_four_sigma() {
     assert_eq!(r.samples, 1 << 20);
     assert!((r.estimate - 0.5).abs() < 4.0 * r.standard_error, "{} +- {}", r.estimate, r.standard_error);
     // A wrong stated value is questioned.
-    let wrong = TypedIntegrand::new("fn f(x: f32) -> f32 { return x; }", 0.0, 1.0, Some(1.0)).unwrap();
+    let wrong = TypedIntegrand::new(&gpu, "fn f(x: f32) -> f32 { return x; }", 0.0, 1.0, Some(1.0)).unwrap();
     assert!(wrong.reference_note().contains("is the stated value right?"), "{}", wrong.reference_note());
     // Values too large for the kernel's f32 sums are refused.
-    let e = TypedIntegrand::new("fn f(x: f32) -> f32 { return 1e35; }", 0.0, 1.0, None).unwrap_err();
+    let e = TypedIntegrand::new(&gpu, "fn f(x: f32) -> f32 { return 1e35; }", 0.0, 1.0, None).unwrap_err();
     assert!(e.to_string().contains("overflow"), "{e}");
 }
 

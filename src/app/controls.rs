@@ -112,7 +112,7 @@ impl Controls {
         if self.distribution != "typed" || self.inverse.trim().is_empty() {
             return Ok(None);
         }
-        crate::typed::Snippet::new(crate::typed::Role::Inverse, &self.inverse)
+        crate::snippet::Snippet::new(crate::snippet::Role::Inverse, &self.inverse)
             .map(|_| Some(self.inverse.clone()))
             .map_err(|e| e.to_string())
     }
@@ -250,7 +250,8 @@ fn default_fields(distribution: &str) -> Vec<(String, String)> {
 }
 
 /// The side panel. Returns what the app must do.
-pub fn controls_ui(ui: &mut egui::Ui, c: &mut Controls) -> PanelActions {
+/// The panel; `shown` is the scene on screen (realised), whose computed values it reports.
+pub fn controls_ui(ui: &mut egui::Ui, c: &mut Controls, shown: Option<&Scene>) -> PanelActions {
     let mut actions = PanelActions::default();
     ui.heading("warpscope");
     ui.add_space(4.0);
@@ -310,8 +311,11 @@ pub fn controls_ui(ui: &mut egui::Ui, c: &mut Controls) -> PanelActions {
     if c.distribution == "typed" {
         let label = ui.label("inverse (optional)");
         ui.add(code_editor(&mut c.inverse).hint_text("fn inv(u: f32) -> f32 { ... }")).labelled_by(label.id);
-        if let Ok(Warp::Tabulated { density: Density::Typed(pdf), .. }) = &warp {
-            ui.label(format!("c = integral of f over the range = {:.6}", pdf.c));
+        if let Some(Warp::Tabulated { density: Density::Typed(t), .. }) = shown.map(|s| &s.warp)
+            && let Some(table) = &t.tabulation
+            && warp.as_ref().is_ok_and(|w| w.to_table() == shown.expect("matched").warp.to_table())
+        {
+            ui.label(format!("c = integral of f over the range = {:.6}", table.c));
         }
     }
     let inverse = c.inverse();

@@ -98,8 +98,8 @@ impl IntegrationControls {
             "" => None,
             e => Some(e.parse::<f64>().map_err(|_| format!("exact '{e}' is not a number"))?),
         };
-        let typed = crate::typed::TypedIntegrand::cached(&self.f, a, b, exact).map_err(|e| e.to_string())?;
-        Ok(Integrand::Typed(typed))
+        let typed = crate::typed::TypedIntegrand::declare(&self.f, a, b, exact).map_err(|e| e.to_string())?;
+        Ok(Integrand::Typed(std::sync::Arc::new(typed)))
     }
 
     /// The methods, each checked against the integrand; errors name the method.

@@ -161,6 +161,9 @@ impl WarpscopeApp {
         });
         let first = deck.as_ref().map_or(options.scene.clone(), |(d, _)| d.slides[0].scene.clone());
         let base = Scene::load(&first)?;
+        // The typed functions of the first scene run before the window opens, so that a
+        // bad f is an error on the command line rather than a status line.
+        base.realised(&gpu)?;
         // Settings persist between runs of the window (not of a deck, which sets its own).
         let saved: Option<Controls> = if deck.is_none() {
             cc.storage.and_then(|s| eframe::get_value(s, STORAGE_KEY)).filter(|c: &Controls| c.scene == first)
@@ -246,7 +249,11 @@ impl WarpscopeApp {
 
     /// Starts sampling the scene the controls describe from sample 0.
     fn restart(&mut self, rs: &egui_wgpu::RenderState) {
-        let scene = match self.controls.scene(&self.base) {
+        let scene = match self
+            .controls
+            .scene(&self.base)
+            .and_then(|s| s.realised(&self.gpu).map_err(|e| e.to_string()))
+        {
             Ok(s) => s,
             Err(e) => {
                 self.status = e;
@@ -765,7 +772,7 @@ impl eframe::App for WarpscopeApp {
         if !panel_hidden {
             egui::Panel::left("controls").resizable(true).default_size(260.0).show(ui, |ui| {
                 egui::ScrollArea::vertical().show(ui, |ui| {
-                    actions = controls_ui(ui, &mut self.controls);
+                    actions = controls_ui(ui, &mut self.controls, self.live.as_ref().map(|l| &l.scene));
                     if !self.status.is_empty() {
                         ui.separator();
                         ui.label(&self.status);

@@ -57,7 +57,8 @@ pub(super) fn chart_command(chart: ChartCommand) -> anyhow::Result<ExitCode> {
     match chart {
         ChartCommand::Convergence { scene, out, seeds, samples, width, height } => {
             let csv = check_png(&out)?;
-            let (scene, mut spec) = integration_of(&scene)?;
+            let gpu = Gpu::new()?;
+            let (scene, mut spec) = integration_of(&gpu, &scene)?;
             if let Some(s) = seeds {
                 if !(1..=1000).contains(&s) {
                     bail!("--seeds must be from 1 to 1000");
@@ -71,18 +72,17 @@ pub(super) fn chart_command(chart: ChartCommand) -> anyhow::Result<ExitCode> {
                 spec.samples = n;
                 spec.check_samples().map_err(anyhow::Error::msg)?;
             }
-            let gpu = Gpu::new()?;
-            let runs = crate::chart::convergence_runs(&gpu, &spec, |done, total| {
+            let runs = crate::figure::chart::convergence_runs(&gpu, &spec, |done, total| {
                 eprint!("\r{done} of {total} runs");
             })?;
             eprintln!();
-            let figure = crate::chart::convergence_figure(&scene, &spec, &runs);
+            let figure = crate::figure::chart::convergence_figure(&scene, &spec, &runs);
             let rgba = crate::figure::render::render_figure(&gpu, &figure, None, width, height)?;
             let mut meta = text("convergence");
             meta.push(("warpscope:scene".into(), scene.name.clone()));
             meta.push(("warpscope:seeds".into(), spec.seeds.to_string()));
             write_png(&out, width, height, &rgba, &meta)?;
-            crate::chart::write_runs_csv(&csv, &runs)?;
+            crate::figure::chart::write_runs_csv(&csv, &runs)?;
             eprintln!("wrote {} and {} ({} runs)", out.display(), csv.display(), runs.len());
         }
         ChartCommand::Dimensions { integrand, max_dim, budget, seeds, out, width, height } => {
@@ -99,7 +99,7 @@ pub(super) fn chart_command(chart: ChartCommand) -> anyhow::Result<ExitCode> {
                 bail!("--budget must be from 16 to 2^32 and --seeds from 1 to 1000");
             }
             let gpu = Gpu::new()?;
-            let runs = crate::chart::dimension_runs(
+            let runs = crate::figure::chart::dimension_runs(
                 &gpu,
                 |dim| Integrand::ProductCos { dim },
                 max_dim,
@@ -110,11 +110,15 @@ pub(super) fn chart_command(chart: ChartCommand) -> anyhow::Result<ExitCode> {
                 },
             )?;
             eprintln!();
-            let figure =
-                crate::chart::dimensions_figure(Integrand::ProductCos { dim: 2 }, budget, seeds, &runs);
+            let figure = crate::figure::chart::dimensions_figure(
+                Integrand::ProductCos { dim: 2 },
+                budget,
+                seeds,
+                &runs,
+            );
             let rgba = crate::figure::render::render_figure(&gpu, &figure, None, width, height)?;
             write_png(&out, width, height, &rgba, &text("dimensions"))?;
-            crate::chart::write_runs_csv(&csv, &runs)?;
+            crate::figure::chart::write_runs_csv(&csv, &runs)?;
             eprintln!("wrote {} and {}", out.display(), csv.display());
         }
     }

@@ -68,11 +68,13 @@ pub(super) fn check_count(gpu: &Gpu, n: u32) -> anyhow::Result<()> {
 /// `check --expr`: the suite on the typed density, then the derivation checker on --inverse.
 pub(super) fn check_typed(args: &CheckArgs, warp: Warp, n: u32) -> anyhow::Result<ExitCode> {
     use crate::warp::Density;
-    let Warp::Tabulated { density: Density::Typed(pdf), a, b, bins } = &warp else { unreachable!("typed") };
     if let Some(path) = &args.figure {
         require_png("--figure", path, "figures")?;
     }
     let gpu = Gpu::new()?;
+    let warp = crate::typed::pdf::tabulated(&gpu, &warp).context("--expr, --range")?;
+    let Warp::Tabulated { density: Density::Typed(typed), a, b, bins } = &warp else { unreachable!("typed") };
+    let Some(pdf) = &typed.tabulation else { unreachable!("tabulated") };
     check_count(&gpu, n)?;
     println!("adapter: {}", gpu.describe());
     println!(
@@ -84,15 +86,17 @@ pub(super) fn check_typed(args: &CheckArgs, warp: Warp, n: u32) -> anyhow::Resul
     let rows = run_suite(&gpu, vec![case], args.sampler, n, args.seed, |row| println!("{}", table_row(row)))?;
     let mut ok = rows.iter().all(|r| r.as_required());
     if let Some(inverse) = &args.inverse {
-        let check =
-            crate::typed::inverse::check_inverse(pdf, *a, *b, &read_snippet(inverse)?, n as usize, args.seed)
-                .context("--inverse")?;
+        let check = {
+            let pdf = crate::typed::inverse::Tabulated { f: &typed.f, table: pdf, a: *a, b: *b };
+            crate::typed::inverse::check_inverse(&gpu, pdf, &read_snippet(inverse)?, n as usize, args.seed)
+                .context("--inverse")?
+        };
         println!("\ninverse: {}", if check.passed { "correct" } else { "WRONG" });
         for finding in &check.findings {
             println!("  - {finding}");
         }
         if let Some(path) = &args.figure {
-            let figure = crate::typed::inverse::figure(&check);
+            let figure = crate::figure::reports::inverse_check_figure(&check);
             let rgba = crate::figure::render::render_figure(&gpu, &figure, None, 1600, 900)?;
             let meta = vec![("Software".to_string(), format!("warpscope {}", crate::VERSION))];
             write_png(path, 1600, 900, &rgba, &meta)?;

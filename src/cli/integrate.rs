@@ -38,7 +38,7 @@ pub(super) struct IntegrateArgs {
     sampler: Sampler,
     /// Independent randomisations for samplers whose points are not independent
     /// (stratified, latin-hypercube, halton, sobol): the error bar is their spread.
-    #[arg(long, default_value_t = crate::gpu::integration::DEFAULT_REPLICATES)]
+    #[arg(long, default_value_t = crate::integrate::kernel::DEFAULT_REPLICATES)]
     replicates: u32,
     /// Samples (quadrature: about this many grid points). Accepts 1e8. A scene names its own.
     #[arg(long, short = 'n', alias = "n", default_value = "1000000", value_parser = parse_count, conflicts_with = "scene")]
@@ -92,7 +92,7 @@ pub(super) fn print_result(r: &crate::integrate::IntegrationResult, formula: &st
 
 /// Refuses a replicate count outside 2 to the most the kernel takes.
 pub(super) fn check_replicates(replicates: u32) -> anyhow::Result<()> {
-    let max = crate::gpu::integration::MAX_REPLICATES;
+    let max = crate::integrate::kernel::MAX_REPLICATES;
     if !(2..=max).contains(&replicates) {
         bail!("--replicates must be from 2 to {max}");
     }
@@ -101,14 +101,14 @@ pub(super) fn check_replicates(replicates: u32) -> anyhow::Result<()> {
 
 pub(super) fn integrate(args: IntegrateArgs) -> anyhow::Result<ExitCode> {
     if let Some(scene) = &args.scene {
-        let (_, spec) = integration_of(scene)?;
         check_replicates(args.replicates)?;
         let gpu = Gpu::new()?;
+        let (_, spec) = integration_of(&gpu, scene)?;
         let mut results = Vec::new();
         for method in &spec.methods {
             let pipeline =
-                std::sync::Arc::new(crate::gpu::integration::IntegrationPipeline::new(&gpu, method)?);
-            let plan = crate::gpu::integration::Plan::new(method, spec.samples, args.replicates);
+                std::sync::Arc::new(crate::integrate::kernel::IntegrationPipeline::new(&gpu, method)?);
+            let plan = crate::integrate::kernel::Plan::new(method, spec.samples, args.replicates);
             let r =
                 crate::integrate::integrate_planned(&gpu, &pipeline, plan, args.seed, args.batch, |_, _| {})?;
             if !args.json {
@@ -128,9 +128,8 @@ pub(super) fn integrate(args: IntegrateArgs) -> anyhow::Result<ExitCode> {
     let integrand = match &args.expr {
         Some(expr) => {
             let (a, b) = args.range.context("--expr needs --range A,B")?;
-            let typed = crate::typed::TypedIntegrand::new(&read_snippet(expr)?, a, b, args.exact)
+            let typed = crate::typed::TypedIntegrand::declare(&read_snippet(expr)?, a, b, args.exact)
                 .context("--expr, --range, --exact")?;
-            eprintln!("{}", typed.reference_note());
             Integrand::Typed(std::sync::Arc::new(typed))
         }
         None => {
@@ -162,9 +161,13 @@ pub(super) fn integrate(args: IntegrateArgs) -> anyhow::Result<ExitCode> {
     }
     check_replicates(args.replicates)?;
     let gpu = Gpu::new()?;
+    let method = method.realised(&gpu).context("--expr, --range, --exact, --pdf")?;
+    if let Integrand::Typed(t) = &method.integrand {
+        eprintln!("{}", t.reference_note());
+    }
     let loud = !args.json && args.samples >= 1 << 28;
-    let pipeline = std::sync::Arc::new(crate::gpu::integration::IntegrationPipeline::new(&gpu, &method)?);
-    let plan = crate::gpu::integration::Plan::new(&method, args.samples, args.replicates);
+    let pipeline = std::sync::Arc::new(crate::integrate::kernel::IntegrationPipeline::new(&gpu, &method)?);
+    let plan = crate::integrate::kernel::Plan::new(&method, args.samples, args.replicates);
     let r =
         crate::integrate::integrate_planned(&gpu, &pipeline, plan, args.seed, args.batch, |done, total| {
             if loud {

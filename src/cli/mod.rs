@@ -70,10 +70,10 @@ enum Command {
     Stability(StabilityArgs),
     /// List distributions, samplers and scenes with their parameters.
     List {
-        /// Print the generated shaders/sobol_matrices.wgsl instead.
+        /// Print the generated shaders/lib/sobol_matrices.wgsl instead.
         #[arg(long, hide = true)]
         sobol_wgsl: bool,
-        /// Print the generated shaders/halton_digits.wgsl instead.
+        /// Print the generated shaders/lib/halton_digits.wgsl instead.
         #[arg(long, hide = true)]
         halton_wgsl: bool,
     },
@@ -261,8 +261,8 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
     }
 }
 
-fn integration_of(scene: &str) -> anyhow::Result<(Scene, IntegrationSpec)> {
-    let scene = Scene::load(scene)?;
+fn integration_of(gpu: &Gpu, scene: &str) -> anyhow::Result<(Scene, IntegrationSpec)> {
+    let scene = Scene::load(scene)?.realised(gpu)?;
     let spec = scene
         .integration
         .clone()

@@ -40,6 +40,7 @@ pub(super) fn render(args: RenderArgs) -> anyhow::Result<ExitCode> {
     }
     require_png("--out", &args.out, "figures")?;
     let gpu = Gpu::new()?;
+    scene.realise(&gpu)?;
     let figure = render_scene(&gpu, &scene, args.width, args.height)?;
     write_png(
         &args.out,

@@ -77,6 +77,7 @@ pub(super) fn write_samples(
         );
     }
     let gpu = Gpu::new()?;
+    let warp = &crate::typed::pdf::tabulated(&gpu, warp).context("typed")?;
     let pipeline = SamplePipeline::new(&gpu, warp, sampler)?;
     let mut writer = SampleWriter::create(out, n, warp.dims() as usize)?;
     let loud = n >= 1 << 24;

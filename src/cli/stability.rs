@@ -19,7 +19,8 @@ pub(super) struct StabilityArgs {
 }
 
 pub(super) fn stability(args: StabilityArgs) -> anyhow::Result<ExitCode> {
-    use crate::stability::{LADDER_WARPS, ladder, ladder_figure, ladder_table, measure_ladder};
+    use crate::figure::reports::ladder_figure;
+    use crate::stability::{LADDER_WARPS, ladder, ladder_table, measure_ladder};
     let ladder = ladder(&args.warp).with_context(|| {
         format!("no stability ladder for '{}': the ladders are {}", args.warp, LADDER_WARPS.join(", "))
     })?;

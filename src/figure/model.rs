@@ -358,6 +358,8 @@ pub struct GpuViews {
     pub traces: Vec<crate::integrate::trace::Trace>,
     /// The estimator view's F_N over many seeds.
     pub estimator: Option<super::lecture::EstimatorRuns>,
+    /// The inverse view's check of the scene's hand-derived inverse (or why it failed).
+    pub inverse: Option<Result<std::sync::Arc<crate::typed::inverse::InverseCheck>, String>>,
 }
 
 /// The budget and seeds of the dimensions view: small enough to draw as a slide loads.
@@ -378,7 +380,7 @@ impl GpuViews {
             Some(spec) if scene.views.contains(&View::Dimensions) => {
                 let budget = spec.samples.min(DIMENSION_BUDGET);
                 let seeds = spec.seeds.clamp(1, DIMENSION_SEEDS);
-                let runs = crate::chart::dimension_runs(
+                let runs = crate::figure::chart::dimension_runs(
                     gpu,
                     |dim| crate::integrate::integrand::Integrand::ProductCos { dim },
                     crate::integrate::integrand::MAX_DIM,
@@ -386,7 +388,8 @@ impl GpuViews {
                     seeds,
                     |_| {},
                 )?;
-                let figure = crate::chart::dimensions_figure(spec.integrand.clone(), budget, seeds, &runs);
+                let figure =
+                    crate::figure::chart::dimensions_figure(spec.integrand.clone(), budget, seeds, &runs);
                 figure.panels.into_iter().next()
             }
             _ => None,
@@ -397,7 +400,23 @@ impl GpuViews {
             }
             _ => None,
         };
-        Ok(GpuViews { ladder, dimensions, traces: Vec::new(), estimator })
+        let inverse = match (&scene.inverse, &scene.warp) {
+            (Some(inverse), Warp::Tabulated { density: Density::Typed(t), a, b, .. })
+                if scene.views.contains(&View::Inverse) =>
+            {
+                let n = scene.n.clamp(1000, 1_000_000) as usize;
+                Some(match &t.tabulation {
+                    Some(table) => {
+                        let pdf = crate::typed::inverse::Tabulated { f: &t.f, table, a: *a, b: *b };
+                        crate::typed::inverse::check_inverse_cached(gpu, pdf, inverse, n, scene.seed)
+                            .map_err(|e| e.to_string())
+                    }
+                    None => Err(crate::gpu::GpuError::Unrealised(t.f.source.clone()).to_string()),
+                })
+            }
+            _ => None,
+        };
+        Ok(GpuViews { ladder, dimensions, traces: Vec::new(), estimator, inverse })
     }
 
     /// Everything the scene's views need, its integrations run to their end (`render`).
@@ -418,7 +437,7 @@ fn estimator_runs(
     seed: u32,
 ) -> anyhow::Result<super::lecture::EstimatorRuns> {
     use super::lecture::{ESTIMATOR_NS, ESTIMATOR_SEEDS};
-    use crate::gpu::integration::{IntegrationPipeline, Integrator, Plan};
+    use crate::integrate::kernel::{IntegrationPipeline, Integrator, Plan};
     anyhow::ensure!(
         !method.estimator.is_quadrature(),
         "the estimator view needs a Monte Carlo method; {} is a fixed rule",
@@ -567,12 +586,11 @@ impl Figure {
         for view in &scene.views {
             match view {
                 View::Inverse => match (&scene.inverse, warp) {
-                    (Some(inverse), Warp::Tabulated { density: Density::Typed(pdf), a, b, .. }) => {
-                        let n = scene.n.clamp(1000, 1_000_000) as usize;
-                        match crate::typed::inverse::check_inverse_cached(pdf, *a, *b, inverse, n, scene.seed)
-                        {
+                    (Some(_), Warp::Tabulated { density: Density::Typed(_), .. }) => {
+                        let Some(result) = &gpu.inverse else { continue };
+                        match result {
                             Ok(check) => {
-                                panels.extend(crate::typed::inverse::figure(&check).panels);
+                                panels.extend(super::reports::inverse_check_figure(check).panels);
                                 if check.passed {
                                     caption =
                                         format!("{caption}  Your inverse is correct.").trim().to_string();
@@ -626,7 +644,7 @@ impl Figure {
                     None => warnings.push("the dimensions view: the chart has not been run".into()),
                 },
                 View::Stability => match ladder {
-                    Some(report) => panels.extend(crate::stability::ladder_panels(report)),
+                    Some(report) => panels.extend(super::reports::ladder_panels(report)),
                     None => warnings.push("the stability view: the ladder has not been measured".into()),
                 },
                 View::Rectangles | View::Trapezoids => {

@@ -1,10 +1,11 @@
 //! The point-cloud view, drawn straight from the sample buffer inside egui through a paint
 //! callback (window and figures alike): a compute pass splats samples into a count per
-//! pixel, and one pass over the view's pixels draws the counts (shaders/splat.wgsl). While
+//! pixel, and one pass over the view's pixels draws the counts (shaders/kernels/splat.wgsl). While
 //! a view stands still only new samples are splatted, so a frame's cost does not grow with N.
 
-use crate::gpu::compose::{create_shader_module, resolve_imports};
+use crate::gpu::compose::create_shader_module;
 use crate::gpu::{Gpu, GpuError};
+use crate::shaders::resolve_imports;
 use egui_wgpu::CallbackTrait;
 
 /// How a point view projects and colours its samples.
@@ -18,7 +19,7 @@ pub struct PointStyle {
     pub dims: u32,
 }
 
-/// Kept in sync with `SplatUniforms` in shaders/splat.wgsl.
+/// Laid out as `SplatUniforms` in shaders/kernels/splat.wgsl (checked by src/layout.rs).
 #[repr(C)]
 #[derive(Clone, Copy, Debug, bytemuck::Pod, bytemuck::Zeroable)]
 pub(crate) struct SplatUniforms {

@@ -1,60 +1,11 @@
-//! Shader composition: the `#import name` resolver shared by the runtime and the naga
-//! validation test, plus the per-scene generated functions (which sampler, which warp).
+//! Shader composition: a kernel with its imports (`crate::shaders`) and the functions
+//! generated per scene (which sampler, which warp), validated by naga before the driver
+//! sees it.
 
 use super::{Gpu, GpuError};
 use crate::sampling::Sampler;
+use crate::shaders::resolve_imports;
 use crate::warp::Warp;
-
-/// Every shader file, embedded at build time: (import name, text).
-pub const SHADER_FILES: &[(&str, &str)] = &[
-    ("rng", include_str!("../../shaders/rng.wgsl")),
-    ("sobol_matrices", include_str!("../../shaders/sobol_matrices.wgsl")),
-    ("halton_digits", include_str!("../../shaders/halton_digits.wgsl")),
-    ("samplers", include_str!("../../shaders/samplers.wgsl")),
-    ("warps", include_str!("../../shaders/warps.wgsl")),
-    ("sample", include_str!("../../shaders/sample.wgsl")),
-    ("sweep", include_str!("../../shaders/sweep.wgsl")),
-    ("splat", include_str!("../../shaders/splat.wgsl")),
-    ("histogram", include_str!("../../shaders/histogram.wgsl")),
-    ("integrands", include_str!("../../shaders/integrands.wgsl")),
-    ("integrate", include_str!("../../shaders/integrate.wgsl")),
-    ("evaluate", include_str!("../../shaders/evaluate.wgsl")),
-    ("stability", include_str!("../../shaders/stability.wgsl")),
-];
-
-/// Entry shaders that call per-scene generated functions (`warp`, `canonical_point`).
-pub const NEEDS_GENERATED: &[&str] = &["sample", "sweep", "integrate", "evaluate", "stability"];
-
-pub fn shader_text(name: &str) -> Result<&'static str, GpuError> {
-    SHADER_FILES
-        .iter()
-        .find(|(n, _)| *n == name)
-        .map(|(_, text)| *text)
-        .ok_or_else(|| GpuError::Shader { name: name.into(), message: "no such shader file".into() })
-}
-
-/// Inlines `#import` lines depth-first, each file once.
-pub fn resolve_imports(entry: &str) -> Result<String, GpuError> {
-    fn visit(name: &str, seen: &mut Vec<String>, out: &mut String) -> Result<(), GpuError> {
-        if seen.iter().any(|s| s == name) {
-            return Ok(());
-        }
-        seen.push(name.into());
-        for line in shader_text(name)?.lines() {
-            match line.trim().strip_prefix("#import ") {
-                Some(import) => visit(import.trim(), seen, out)?,
-                None => {
-                    out.push_str(line);
-                    out.push('\n');
-                }
-            }
-        }
-        Ok(())
-    }
-    let mut out = String::new();
-    visit(entry, &mut Vec::new(), &mut out)?;
-    Ok(out)
-}
 
 /// The generated `canonical_point(index, cfg) -> vec3<f32>` for a sampler and dimension
 /// count: point `index` of the randomisation `cfg`.

@@ -1,12 +1,13 @@
 //! Evaluating a typed function on the GPU at points the CPU chooses.
 
-use super::compose::{create_shader_module, resolve_imports};
+use super::compose::create_shader_module;
 use super::readback::read_buffer;
 use super::{Gpu, GpuError, compute_pipeline, dispatch_2d};
-use crate::typed::Snippet;
+use crate::shaders::resolve_imports;
+use crate::snippet::Snippet;
 use wgpu::util::DeviceExt;
 
-/// Kept in sync with `EvaluateParams` in shaders/evaluate.wgsl.
+/// Laid out as `EvaluateParams` in shaders/kernels/evaluate.wgsl (checked by src/layout.rs).
 #[repr(C)]
 #[derive(Clone, Copy, bytemuck::Pod, bytemuck::Zeroable)]
 pub(crate) struct EvaluateParams {

@@ -1,14 +1,15 @@
 //! Evaluating one form of a formula at every u = k 2^-24 on the GPU: the data behind the
 //! stability ladder and the worst-ulps column of `check`.
 
-use super::compose::{resolve_imports, warp_kernel_pipeline};
+use super::compose::warp_kernel_pipeline;
 use super::readback::read_buffer;
 use super::sampling::table_buffer;
 use super::{Gpu, GpuError};
+use crate::shaders::resolve_imports;
 use crate::warp::Warp;
 use wgpu::util::DeviceExt;
 
-/// Kept in sync with `FormParams` in shaders/stability.wgsl.
+/// Laid out as `FormParams` in shaders/kernels/stability.wgsl (checked by src/layout.rs).
 #[repr(C)]
 #[derive(Clone, Copy, bytemuck::Pod, bytemuck::Zeroable)]
 pub(crate) struct FormParams {
@@ -45,7 +46,7 @@ pub fn evaluate_on_grid(gpu: &Gpu, expression: &str, warp: Option<&Warp>) -> Res
     let source = form_kernel_source(expression, warp)?;
     let pipeline = warp_kernel_pipeline(gpu, &format!("form {expression}"), &source)?;
     let fallback = Warp::Uniform { a: 0.0, b: 1.0 };
-    let (table, table_len) = table_buffer(gpu, warp.unwrap_or(&fallback));
+    let (table, table_len) = table_buffer(gpu, warp.unwrap_or(&fallback))?;
     let form_params = FormParams {
         count: GRID_SIZE,
         table_len,

@@ -1,11 +1,12 @@
 //! Histograms binned on the GPU as samples arrive, read back without waiting: the window's
 //! histogram of every sample, with no copy of the samples through the CPU.
 
-use super::compose::{create_shader_module, resolve_imports};
+use super::compose::create_shader_module;
 use super::readback::PendingMap;
 use super::{Gpu, GpuError, compute_pipeline, dispatch_2d};
+use crate::shaders::resolve_imports;
 
-/// Kept in sync with `HistogramParams` in shaders/histogram.wgsl.
+/// Laid out as `HistogramParams` in shaders/kernels/histogram.wgsl (checked by src/layout.rs).
 #[repr(C)]
 #[derive(Clone, Copy, bytemuck::Pod, bytemuck::Zeroable)]
 pub(crate) struct HistogramParams {

@@ -5,8 +5,6 @@ pub mod compose;
 pub mod evaluate;
 pub mod forms;
 pub mod histogram;
-pub mod integration;
-pub mod layout;
 pub mod readback;
 pub mod sampling;
 pub mod sweep;
@@ -23,6 +21,12 @@ pub enum GpuError {
     Device(#[from] wgpu::RequestDeviceError),
     #[error("shader {name}: {message}")]
     Shader { name: String, message: String },
+    #[error(transparent)]
+    UnknownShader(#[from] crate::shaders::UnknownShader),
+    #[error(
+        "the typed function `{0}` has not been run on this device yet (Scene::realise tabulates or scans it)"
+    )]
+    Unrealised(String),
     #[error("GPU validation error: {0}")]
     Validation(String),
     #[error("reading back from the GPU failed: {0}")]

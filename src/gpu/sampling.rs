@@ -7,7 +7,7 @@ use super::{Gpu, GpuError};
 use crate::sampling::{Sampler, SamplerConfig};
 use crate::warp::Warp;
 
-/// Kept in sync with `SampleParams` in shaders/sample.wgsl.
+/// Laid out as `SampleParams` in shaders/kernels/sample.wgsl (checked by src/layout.rs).
 #[repr(C)]
 #[derive(Clone, Copy, Debug, bytemuck::Pod, bytemuck::Zeroable)]
 pub struct SampleParams {
@@ -80,15 +80,18 @@ pub fn max_batch(gpu: &Gpu) -> u32 {
 }
 
 /// Uploads a warp's CDF table (a one-entry placeholder for warps without one).
-pub fn table_buffer(gpu: &Gpu, warp: &Warp) -> (wgpu::Buffer, u32) {
+pub fn table_buffer(gpu: &Gpu, warp: &Warp) -> Result<(wgpu::Buffer, u32), GpuError> {
     use wgpu::util::DeviceExt;
+    if let Some(f) = warp.untabulated() {
+        return Err(GpuError::Unrealised(crate::snippet::one_line(&f.source, 60)));
+    }
     let table = warp.table().unwrap_or_else(|| vec![1.0]);
     let buffer = gpu.device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
         label: Some("warp table"),
         contents: bytemuck::cast_slice(&table),
         usage: wgpu::BufferUsages::STORAGE,
     });
-    (buffer, table.len() as u32)
+    Ok((buffer, table.len() as u32))
 }
 
 impl SamplePipeline {
@@ -107,7 +110,7 @@ impl SamplePipeline {
             usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
             mapped_at_creation: false,
         });
-        let (table, table_len) = table_buffer(gpu, warp);
+        let (table, table_len) = table_buffer(gpu, warp)?;
         Ok(SamplePipeline { warp: warp.clone(), sampler, pipeline, params, table, table_len })
     }
 

@@ -4,10 +4,11 @@ use super::compose::{sweep_kernel_source, warp_kernel_pipeline};
 use super::readback::read_buffer;
 use super::sampling::table_buffer;
 use super::{Gpu, GpuError};
+use crate::stats::suite::SweepReport;
 use crate::warp::Warp;
 use wgpu::util::DeviceExt;
 
-/// Kept in sync with `SweepParams` in shaders/sweep.wgsl.
+/// Laid out as `SweepParams` in shaders/kernels/sweep.wgsl (checked by src/layout.rs).
 #[repr(C)]
 #[derive(Clone, Copy, bytemuck::Pod, bytemuck::Zeroable)]
 pub(crate) struct SweepParams {
@@ -18,7 +19,7 @@ pub(crate) struct SweepParams {
     pub(crate) warp: [f32; 8],
 }
 
-/// Kept in sync with `SweepCounts` in shaders/sweep.wgsl.
+/// Laid out as `SweepCounts` in shaders/kernels/sweep.wgsl (checked by src/layout.rs).
 #[repr(C)]
 #[derive(Clone, Copy, Debug, bytemuck::Pod, bytemuck::Zeroable)]
 pub(crate) struct SweepCounts {
@@ -35,45 +36,6 @@ pub(crate) struct SweepCounts {
 pub const SWEEP_SIZE: u32 = 1 << 24;
 const XI_PER_INVOCATION: u32 = 16;
 
-/// What the sweep found.
-#[derive(Clone, Debug, PartialEq)]
-pub struct SweepReport {
-    pub nan: u32,
-    pub inf: u32,
-    pub outside: u32,
-    pub bad_pdf: u32,
-    /// xi whose sample has density exactly zero (edges such as x = 0 for p = 2x).
-    pub zero_pdf: u32,
-    /// The smallest xi that failed any check.
-    pub first_failure: Option<f32>,
-    pub min: f32,
-    pub max: f32,
-}
-
-impl SweepReport {
-    pub fn passed(&self) -> bool {
-        self.nan == 0 && self.inf == 0 && self.outside == 0 && self.bad_pdf == 0
-    }
-
-    pub fn summary(&self) -> String {
-        if self.passed() {
-            return "ok".into();
-        }
-        let mut parts = Vec::new();
-        for (n, what) in
-            [(self.nan, "NaN"), (self.inf, "Inf"), (self.outside, "outside"), (self.bad_pdf, "pdf<0 or NaN")]
-        {
-            if n > 0 {
-                parts.push(format!("{n} {what}"));
-            }
-        }
-        if let Some(xi) = self.first_failure {
-            parts.push(format!("first at xi={xi}"));
-        }
-        parts.join(", ")
-    }
-}
-
 fn from_key(key: u32) -> f32 {
     f32::from_bits(if key & 0x8000_0000 != 0 { key & 0x7fff_ffff } else { !key })
 }
@@ -84,7 +46,7 @@ pub fn sweep(gpu: &Gpu, warp: &Warp) -> Result<SweepReport, GpuError> {
     let source = sweep_kernel_source(warp)?;
     let pipeline = warp_kernel_pipeline(gpu, &format!("sweep {}", warp.name()), &source)?;
     let (lo, hi) = warp.domain().bounds();
-    let (table, table_len) = table_buffer(gpu, warp);
+    let (table, table_len) = table_buffer(gpu, warp)?;
     let params = SweepParams {
         domain_lo: lo as f32,
         domain_hi: hi as f32,
@@ -131,7 +93,6 @@ pub fn sweep(gpu: &Gpu, warp: &Warp) -> Result<SweepReport, GpuError> {
             inf: c.inf,
             outside: c.outside,
             bad_pdf: c.bad_pdf,
-            zero_pdf: c.zero_pdf,
             first_failure: (c.first_failure != u32::MAX).then(|| c.first_failure as f32 / SWEEP_SIZE as f32),
             min: from_key(c.min_key),
             max: from_key(c.max_key),

@@ -4,7 +4,7 @@
 
 use serde::Serialize;
 
-/// Kept in sync with `Partial` in shaders/integrate.wgsl.
+/// Laid out as `Partial` in shaders/kernels/integrate.wgsl (checked by src/layout.rs).
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, bytemuck::Pod, bytemuck::Zeroable)]
 pub struct Partial {

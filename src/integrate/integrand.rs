@@ -1,10 +1,10 @@
-//! Integrands with exact reference values, mirrored from `shaders/integrands.wgsl`.
+//! Integrands with exact reference values, mirrored from `shaders/lib/integrands.wgsl`.
 
 use crate::typed::TypedIntegrand;
 use std::f64::consts::PI;
 use std::sync::Arc;
 
-/// Sun and sky of the hemisphere integrands (kept in sync with shaders/integrands.wgsl).
+/// Sun and sky of the hemisphere integrands (kept in sync with shaders/lib/integrands.wgsl).
 pub const SUN_ZENITH: f64 = 0.6;
 /// cos of the sun's angular radius, 0.25 rad.
 pub const SUN_COS_HALF_ANGLE: f64 = 0.968_912_42;
@@ -123,7 +123,7 @@ impl Integrand {
     pub fn formula(&self) -> String {
         match self {
             Integrand::Typed(t) => {
-                format!("{} on [{}, {}]", crate::typed::one_line(&t.f.source, 70), t.a, t.b)
+                format!("{} on [{}, {}]", crate::snippet::one_line(&t.f.source, 70), t.a, t.b)
             }
             Integrand::Constant => "1 on [0,1]".into(),
             Integrand::QuarterCircle => "sqrt(1 - x^2) on [0,1]".into(),
@@ -184,6 +184,20 @@ impl Integrand {
         }
     }
 
+    /// This integrand ready to integrate on `gpu`: a typed f scanned there (its values
+    /// checked and its quadrature taken); built-in integrands as they are.
+    pub fn realised(&self, gpu: &crate::gpu::Gpu) -> Result<Integrand, crate::typed::TypedError> {
+        match self {
+            Integrand::Typed(t) if t.scan.is_none() => Ok(Integrand::Typed(Arc::new(t.scanned(gpu)?))),
+            other => Ok(other.clone()),
+        }
+    }
+
+    /// Whether a typed f still waits for its scan ([`Integrand::realised`]).
+    pub fn unscanned(&self) -> bool {
+        matches!(self, Integrand::Typed(t) if t.scan.is_none())
+    }
+
     /// Whether f^2 is integrable (uniform sampling has finite variance).
     pub fn finite_variance(&self) -> bool {
         !matches!(self, Integrand::InverseSqrt)
@@ -210,7 +224,7 @@ impl Integrand {
         }
     }
 
-    /// WGSL a kernel needs beyond shaders/integrands.wgsl: for a typed f, the user's
+    /// WGSL a kernel needs beyond shaders/lib/integrands.wgsl: for a typed f, the user's
     /// snippet with its loop guard and `f_typed`, which is 0 outside [a, b] and NaN (counted
     /// as a non-finite weight) where the guard tripped.
     pub fn wgsl_definitions(&self) -> String {

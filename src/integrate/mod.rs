@@ -3,11 +3,12 @@
 
 pub mod estimate;
 pub mod integrand;
+pub mod kernel;
 pub mod method;
 pub mod trace;
 
 use crate::gpu::Gpu;
-use crate::gpu::integration::{DEFAULT_REPLICATES, IntegrationPipeline, Integrator, Plan};
+use crate::integrate::kernel::{DEFAULT_REPLICATES, IntegrationPipeline, Integrator, Plan};
 use estimate::{Diagnostics, ErrorModel};
 use integrand::Integrand;
 use method::Method;

@@ -9,8 +9,8 @@
 use super::estimate::ErrorModel;
 use super::method::Method;
 use super::result;
-use crate::gpu::integration::{DEFAULT_REPLICATES, IntegrationPipeline, Integrator, Plan};
 use crate::gpu::{Gpu, GpuError};
+use crate::integrate::kernel::{DEFAULT_REPLICATES, IntegrationPipeline, Integrator, Plan};
 use crate::sampling::Sampler;
 use std::collections::VecDeque;
 use std::sync::Arc;

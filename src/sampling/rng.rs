@@ -1,4 +1,4 @@
-//! Mirror of `shaders/rng.wgsl`: xi = hash(sample index, dimension, seed), bit for bit.
+//! Mirror of `shaders/lib/rng.wgsl`: xi = hash(sample index, dimension, seed), bit for bit.
 
 /// 2^-24: canonical numbers are odd multiples of it, (k + 1/2) 2^-23 for the top 23 bits k.
 pub const XI_SCALE: f32 = 1.0 / 16_777_216.0;

@@ -1,4 +1,4 @@
-//! Samplers: where canonical points come from. Mirror of `shaders/samplers.wgsl`.
+//! Samplers: where canonical points come from. Mirror of `shaders/lib/samplers.wgsl`.
 
 use super::halton::{HALTON_DIMS, halton};
 use super::rng::{ONE_MINUS_EPSILON, hash_u32, rng_xi, xi_from_bits};
@@ -52,7 +52,7 @@ impl Sampler {
         }
     }
 
-    /// The WGSL function implementing this sampler in `shaders/samplers.wgsl`.
+    /// The WGSL function implementing this sampler in `shaders/lib/samplers.wgsl`.
     pub fn wgsl_fn(self) -> &'static str {
         match self {
             Sampler::Independent => "sample_independent",
@@ -118,8 +118,8 @@ impl Sampler {
     }
 }
 
-/// One randomisation of a point set. Kept in sync with `SamplerConfig` in
-/// shaders/samplers.wgsl.
+/// One randomisation of a point set, laid out as `SamplerConfig` in
+/// shaders/lib/samplers.wgsl (checked by src/layout.rs).
 #[repr(C)]
 #[derive(Clone, Copy, Debug, PartialEq, bytemuck::Pod, bytemuck::Zeroable)]
 pub struct SamplerConfig {

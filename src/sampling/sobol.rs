@@ -1,5 +1,5 @@
 //! Sobol direction numbers (Joe and Kuo, new-joe-kuo-6.21201) for the first eight
-//! dimensions, and their WGSL form `shaders/sobol_matrices.wgsl`.
+//! dimensions, and their WGSL form `shaders/lib/sobol_matrices.wgsl`.
 
 /// Burley's nested uniform scramble ("Practical Hash-based Owen Scrambling", JCGT 2020):
 /// Laine and Karras' permutation of the reversed bits, as `nested_uniform_scramble`.
@@ -49,7 +49,7 @@ pub fn sobol_matrices() -> Vec<u32> {
     out
 }
 
-/// The text of `shaders/sobol_matrices.wgsl`: one function per dimension with its
+/// The text of `shaders/lib/sobol_matrices.wgsl`: one function per dimension with its
 /// direction numbers as literals, and `sobol_u32(index, dim)` choosing among them. Literal
 /// constants in straight-line code are what drivers run fastest; a dynamically indexed
 /// table is slower by orders of magnitude on some of them.

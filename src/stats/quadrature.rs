@@ -1,20 +1,9 @@
 //! Charts of warp domains onto the unit square (the cells the chi-square test counts in)
 //! and Gauss-Legendre integration of densities over those cells.
 
-use crate::warp::Domain;
+use crate::numeric::GAUSS_LEGENDRE_8;
+use crate::warp::{Domain, Warp, mirror};
 use std::f64::consts::PI;
-
-/// 8-point Gauss-Legendre nodes and weights on [-1, 1].
-pub const GAUSS_LEGENDRE_8: [(f64, f64); 8] = [
-    (-0.960_289_856_497_536_3, 0.101_228_536_290_376_3),
-    (-0.796_666_477_413_626_7, 0.222_381_034_453_374_5),
-    (-0.525_532_409_916_329, 0.313_706_645_877_887_3),
-    (-0.183_434_642_495_65, 0.362_683_783_378_362),
-    (0.183_434_642_495_65, 0.362_683_783_378_362),
-    (0.525_532_409_916_329, 0.313_706_645_877_887_3),
-    (0.796_666_477_413_626_7, 0.222_381_034_453_374_5),
-    (0.960_289_856_497_536_3, 0.101_228_536_290_376_3),
-];
 
 /// Sub-intervals per cell and axis, so kinks and table steps inside a cell integrate well.
 const SUBDIVISIONS_1D: usize = 16;
@@ -142,6 +131,17 @@ pub fn integrate_cells(domain: &Domain, nx: usize, ny: usize, f: impl Fn([f64; 3
         }
     }
     cells
+}
+
+/// Numerically checks that the density integrates to 1 over the domain (the unnormalised
+/// linear pdf on [2, 4] integrates to 12); returns the integral.
+pub fn total_mass(warp: &Warp, table: &[f32]) -> f64 {
+    match warp.domain() {
+        Domain::Discrete { first, count } => {
+            (0..count).map(|k| mirror::pdf(warp, table, [first + k as f64, 0.0, 0.0])).sum()
+        }
+        domain => integrate_cells(&domain, 1, 1, |p| mirror::pdf(warp, table, p))[0],
+    }
 }
 
 #[cfg(test)]

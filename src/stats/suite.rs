@@ -5,9 +5,45 @@
 use super::chi2::{ChiSquare, chi_square};
 use super::ks::{KolmogorovSmirnov, kolmogorov_smirnov};
 use super::quadrature::{chart_dims, integrate_cells, to_unit};
-use crate::gpu::sweep::SweepReport;
 use crate::warp::{Domain, Warp, mirror};
 use std::f64::consts::PI;
+
+/// What the exhaustive sweep (all 2^24 canonical values through a 1D warp) found.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SweepReport {
+    pub nan: u32,
+    pub inf: u32,
+    pub outside: u32,
+    pub bad_pdf: u32,
+    /// The smallest xi that failed any check.
+    pub first_failure: Option<f32>,
+    pub min: f32,
+    pub max: f32,
+}
+
+impl SweepReport {
+    pub fn passed(&self) -> bool {
+        self.nan == 0 && self.inf == 0 && self.outside == 0 && self.bad_pdf == 0
+    }
+
+    pub fn summary(&self) -> String {
+        if self.passed() {
+            return "ok".into();
+        }
+        let mut parts = Vec::new();
+        for (n, what) in
+            [(self.nan, "NaN"), (self.inf, "Inf"), (self.outside, "outside"), (self.bad_pdf, "pdf<0 or NaN")]
+        {
+            if n > 0 {
+                parts.push(format!("{n} {what}"));
+            }
+        }
+        if let Some(xi) = self.first_failure {
+            parts.push(format!("first at xi={xi}"));
+        }
+        parts.join(", ")
+    }
+}
 
 /// Family-wise significance of `warpscope check`, split over its tests by Sidak's correction.
 pub const ALPHA: f64 = 0.01;

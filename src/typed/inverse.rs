@@ -7,10 +7,13 @@
 //! beta != c means the constant c was not divided out (not normalised), and alpha != 0
 //! means P(a) != 0 (the offset k = -P(a) is missing, as when integrating from 0, not a).
 
-use super::pdf::{TypedPdf, bin_masses, nodes};
-use super::{Recent, Role, Snippet, TypedError, evaluate};
+use super::pdf::{bin_masses, nodes};
+use super::{Recent, TypedError, evaluate};
+use crate::gpu::Gpu;
 use crate::sampling::rng::rng_xi;
+use crate::snippet::{Role, Snippet};
 use crate::stats::chi2::{ChiSquare, chi_square};
+use crate::warp::Tabulation;
 use std::sync::Arc;
 
 /// Significance of the chi-square test.
@@ -48,26 +51,35 @@ pub struct InverseCheck {
 /// The largest canonical value, 1 - 2^-24.
 const U_MAX: f64 = 1.0 - 1.0 / 16_777_216.0;
 
-/// Checks `source` as the inverse CDF of `pdf` on [a, b] with `samples` samples from `seed`.
+/// The density an inverse is checked against: f and its tabulation on [a, b].
+#[derive(Clone, Copy)]
+pub struct Tabulated<'a> {
+    pub f: &'a Snippet,
+    pub table: &'a Tabulation,
+    pub a: f64,
+    pub b: f64,
+}
+
+/// Checks `source` as the inverse CDF of `pdf` with `samples` samples from `seed`, on `gpu`.
 pub fn check_inverse(
-    pdf: &TypedPdf,
-    a: f64,
-    b: f64,
+    gpu: &Gpu,
+    pdf: Tabulated,
     source: &str,
     samples: usize,
     seed: u32,
 ) -> Result<InverseCheck, TypedError> {
+    let Tabulated { f, table, a, b } = pdf;
     let inv = Snippet::new(Role::Inverse, source)?;
-    let bins = pdf.masses.len();
+    let bins = table.masses.len();
     let width = (b - a) / bins as f64;
-    let edges = cdf_edges(&pdf.masses);
-    let numerical = |u: f64| numerical_inverse(&pdf.masses, &edges, a, width, u);
+    let edges = cdf_edges(&table.masses);
+    let numerical = |u: f64| numerical_inverse(&table.masses, &edges, a, width, u);
 
     let grid: Vec<f64> = (0..GRID).map(|k| (k as f64 / (GRID - 1) as f64).min(U_MAX)).collect();
     let xi: Vec<f64> = (0..samples as u64).map(|i| rng_xi(i, 0, seed) as f64).collect();
     let mut points = grid.clone();
     points.extend(&xi);
-    let values = evaluate(&inv, &points)?;
+    let values = evaluate(gpu, &inv, &points)?;
     if let Some(i) = values.iter().position(|e| e.looped) {
         return Err(TypedError::Looped { what: "inv".into(), x: points[i] });
     }
@@ -95,7 +107,7 @@ pub fn check_inverse(
     let cells = (1..=100usize).rev().find(|k| bins.is_multiple_of(*k)).unwrap_or(1);
     let per_cell = bins / cells;
     let expected: Vec<f64> =
-        pdf.masses.chunks(per_cell).map(|m| m.iter().sum::<f64>() / pdf.c * samples as f64).collect();
+        table.masses.chunks(per_cell).map(|m| m.iter().sum::<f64>() / table.c * samples as f64).collect();
     let mut observed = vec![0.0; cells];
     let (mut outside, mut nonfinite) = (0, 0);
     for &x in &drawn {
@@ -109,11 +121,11 @@ pub fn check_inverse(
     }
     let chi_square = chi_square(&observed, &expected);
 
-    let fit = fit_antiderivative(&pdf.f, a, b, pdf.c, &grid, &yours);
+    let fit = fit_antiderivative(gpu, f, a, b, table.c, &grid, &yours);
     let findings = explain(&Explain {
         a,
         b,
-        c: pdf.c,
+        c: table.c,
         grid: &grid,
         yours: &yours,
         fit,
@@ -133,7 +145,7 @@ pub fn check_inverse(
     Ok(InverseCheck {
         a,
         b,
-        c: pdf.c,
+        c: table.c,
         curve,
         max_difference,
         at_u,
@@ -151,18 +163,18 @@ pub fn check_inverse(
 /// [`check_inverse`], remembering the last few checks: figures are rebuilt as samples
 /// arrive, and the check depends only on its inputs.
 pub fn check_inverse_cached(
-    pdf: &TypedPdf,
-    a: f64,
-    b: f64,
+    gpu: &Gpu,
+    pdf: Tabulated,
     source: &str,
     samples: usize,
     seed: u32,
 ) -> Result<Arc<InverseCheck>, TypedError> {
     type Key = (String, u32, u64, u64, String, usize, u32);
     static RECENT: Recent<Key, Result<Arc<InverseCheck>, TypedError>> = Recent::new(8);
-    let bins = pdf.masses.len() as u32;
-    let key = (pdf.f.source.clone(), bins, a.to_bits(), b.to_bits(), source.to_string(), samples, seed);
-    RECENT.get_or(key, || check_inverse(pdf, a, b, source, samples, seed).map(Arc::new))
+    let bins = pdf.table.masses.len() as u32;
+    let key =
+        (pdf.f.source.clone(), bins, pdf.a.to_bits(), pdf.b.to_bits(), source.to_string(), samples, seed);
+    RECENT.get_or(key, || check_inverse(gpu, pdf, source, samples, seed).map(Arc::new))
 }
 
 /// CDF at the left edge of every bin, and 1 at the end (f64).
@@ -190,6 +202,7 @@ fn numerical_inverse(masses: &[f64], edges: &[f64], a: f64, width: f64, u: f64) 
 /// again on a range covering [a, b] and where inv lands (at most 4 (b - a) beyond each end),
 /// outward from a until f stops being finite. Returns (alpha, beta, rms deviation).
 fn fit_antiderivative(
+    gpu: &Gpu,
     f: &Snippet,
     a: f64,
     b: f64,
@@ -204,7 +217,7 @@ fn fit_antiderivative(
     const BINS: u32 = 8192;
     let width = (hi - lo) / BINS as f64;
     let points = nodes(lo, hi, BINS);
-    let values = evaluate(f, &points).ok()?;
+    let values = evaluate(gpu, f, &points).ok()?;
     let masses: Vec<Option<f64>> =
         bin_masses(&values, width).into_iter().map(|m| m.is_finite().then_some(m)).collect();
     // Cumulative F from lo, valid on the longest run of finite bins around a.
@@ -365,63 +378,4 @@ fn explain(e: &Explain) -> Vec<String> {
         e.max_difference, e.at_u, e.tolerance
     ));
     out
-}
-
-/// The checker's figure: both inverses against u, and their difference.
-pub fn figure(check: &InverseCheck) -> crate::figure::model::Figure {
-    use crate::figure::model::{Figure, LineChart, Panel, Series};
-    let series = |name: &str, color, points: Vec<[f64; 2]>| Series {
-        name: name.into(),
-        points,
-        color,
-        band: vec![],
-        dotted: false,
-        markers: true,
-    };
-    let yours: Vec<[f64; 2]> =
-        check.curve.iter().filter(|(_, y, _)| y.is_finite()).map(|(u, y, _)| [*u, *y]).collect();
-    let numerical: Vec<[f64; 2]> = check.curve.iter().map(|(u, _, n)| [*u, *n]).collect();
-    // Differences below f32's resolution at the range are drawn at that resolution.
-    let floor = 0.5 * f32::EPSILON as f64 * check.a.abs().max(check.b.abs()).max(1.0);
-    let difference: Vec<[f64; 2]> = check
-        .curve
-        .iter()
-        .filter(|(_, y, _)| y.is_finite())
-        .map(|(u, y, n)| [*u, (y - n).abs().max(floor)])
-        .collect();
-    let ends = |v: f64| vec![[0.0, v], [1.0, v]];
-    let inverses = LineChart {
-        title: "inverse CDF: yours against the numerical inverse".into(),
-        x_label: "u".into(),
-        y_label: "x".into(),
-        log_x: false,
-        log_y: false,
-        series: vec![
-            series("numerical P^-1(u)", Some(0), numerical),
-            series("your inv(u)", Some(1), yours),
-            series(&format!("a = {}", check.a), None, ends(check.a)),
-            series(&format!("b = {}", check.b), None, ends(check.b)),
-        ],
-    };
-    let gap = LineChart {
-        title: format!("|inv(u) - P^-1(u)|: largest {:.2e} at u = {:.3}", check.max_difference, check.at_u),
-        x_label: "u".into(),
-        y_label: "difference".into(),
-        log_x: false,
-        log_y: true,
-        series: vec![
-            series("difference", Some(1), difference),
-            series("tolerance (two bins)", None, ends(check.tolerance)),
-        ],
-    };
-    Figure {
-        title: format!("inverse CDF check: {}", if check.passed { "correct" } else { "wrong" }),
-        caption: format!(
-            "f on [{}, {}], c = {:.6}; {} samples, chi-square p = {:.3e}",
-            check.a, check.b, check.c, check.samples, check.chi_square.p_value
-        ),
-        footer: String::new(),
-        warnings: if check.passed { vec![] } else { check.findings.clone() },
-        panels: vec![Panel::Lines(inverses), Panel::Lines(gap)],
-    }
 }

@@ -1,31 +1,26 @@
-//! Functions a user types as WGSL: a density to normalise and sample, an integrand, and a
-//! hand-derived inverse CDF to check. Each is checked by naga ([`Snippet`]), then evaluated
-//! on the GPU, the only place user code runs.
-//!
-//! Typed functions are evaluated on one compute device opened per process
-//! ([`shared_gpu`]), so a scene or a panel edit can be validated (f >= 0, finite, not all
-//! zero) as it is parsed, like every built-in parameter.
+//! Functions a user types as WGSL, evaluated on the GPU (the only place user code runs):
+//! a density to tabulate and sample, an integrand to scan, and a hand-derived inverse CDF
+//! to check. Parsing checks a snippet with naga (`crate::snippet`); everything here runs
+//! on the device its caller passes in (`Scene::realise`, the window's restart).
 
 pub mod integrand;
 pub mod inverse;
 pub mod pdf;
-mod snippet;
 
 pub use integrand::TypedIntegrand;
-pub use pdf::TypedPdf;
-pub use snippet::{LOOP_GUARD_LIMIT, Location, MAX_SNIPPET_BYTES, Role, Snippet, SnippetError};
 
 use crate::gpu::Gpu;
 use crate::gpu::evaluate::{Evaluation, Evaluator};
-use std::sync::{Mutex, OnceLock};
+use crate::snippet::{LOOP_GUARD_LIMIT, Snippet, SnippetError};
+use std::sync::Mutex;
 use thiserror::Error;
 
-#[derive(Clone, Debug, Error, PartialEq)]
+#[derive(Clone, Debug, Error)]
 pub enum TypedError {
     #[error("{0}")]
     Snippet(#[from] SnippetError),
     #[error("typed functions run on the GPU: {0}")]
-    Gpu(String),
+    Gpu(#[from] std::sync::Arc<crate::gpu::GpuError>),
     #[error("the range [{a:?}, {b:?}] is {reason}")]
     Range { a: f64, b: f64, reason: String },
     #[error("{what}({x:?}) = {value:?}: {reason}")]
@@ -43,14 +38,8 @@ pub enum TypedError {
 
 impl From<crate::gpu::GpuError> for TypedError {
     fn from(e: crate::gpu::GpuError) -> TypedError {
-        TypedError::Gpu(e.to_string())
+        TypedError::Gpu(std::sync::Arc::new(e))
     }
-}
-
-/// The device typed functions are evaluated on, opened on first use.
-pub fn shared_gpu() -> Result<&'static Gpu, TypedError> {
-    static GPU: OnceLock<Result<Gpu, String>> = OnceLock::new();
-    GPU.get_or_init(|| Gpu::new().map_err(|e| e.to_string())).as_ref().map_err(|e| TypedError::Gpu(e.clone()))
 }
 
 /// Checks a range a user typed: finite, a < b, and wide enough that `bins` equal bins
@@ -75,10 +64,9 @@ pub fn check_range(a: f64, b: f64, bins: u32) -> Result<(), TypedError> {
     Ok(())
 }
 
-/// Evaluates `snippet` at `points` (f64, rounded to f32) on the shared device, probing
-/// a few points first so a loop that never ends is found quickly.
-pub fn evaluate(snippet: &Snippet, points: &[f64]) -> Result<Vec<Evaluation>, TypedError> {
-    let gpu = shared_gpu()?;
+/// Evaluates `snippet` at `points` (f64, rounded to f32) on `gpu`, probing a few points
+/// first so a loop that never ends is found quickly.
+pub fn evaluate(gpu: &Gpu, snippet: &Snippet, points: &[f64]) -> Result<Vec<Evaluation>, TypedError> {
     let evaluator = Evaluator::new(gpu, snippet)?;
     let inputs: Vec<f32> = points.iter().map(|&x| x as f32).collect();
     let step = (inputs.len() / 32).max(1);
@@ -148,25 +136,4 @@ impl<K: PartialEq, V: Clone> Recent<K, V> {
         }
         value
     }
-}
-
-/// A snippet in a few words for legends: the expression of a lone `return`, else its
-/// first characters.
-pub fn short_form(source: &str) -> String {
-    let one = one_line(source, usize::MAX);
-    let lone_return = one.matches("return ").count() == 1;
-    match one.split_once("return ").and_then(|(_, rest)| rest.split_once(';')) {
-        Some((expression, _)) if lone_return => one_line(expression, 28),
-        _ => one_line(source, 28),
-    }
-}
-
-/// The source on one line, shortened to `max` characters, for labels.
-pub fn one_line(source: &str, max: usize) -> String {
-    let joined = source.split_whitespace().collect::<Vec<_>>().join(" ");
-    if joined.chars().count() <= max {
-        return joined;
-    }
-    let cut: String = joined.chars().take(max.saturating_sub(1)).collect();
-    format!("{cut}…")
 }

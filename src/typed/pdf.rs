@@ -1,57 +1,68 @@
-//! A typed density: f evaluated on the GPU at 8 Gauss-Legendre nodes in each of `bins`
-//! equal bins of [a, b], the bin masses summed in f64, normalised by c = the integral of f
-//! over [a, b], and sampled by CDF search like a built-in tabulated warp.
+//! Tabulating a typed density: f evaluated on the GPU at 8 Gauss-Legendre nodes in each of
+//! `bins` equal bins of [a, b], the bin masses summed in f64, normalised by c = the
+//! integral of f over [a, b], and sampled by CDF search like a built-in tabulated warp.
 
-use super::{Recent, Role, Snippet, TypedError, check_range, evaluate, first_bad_value};
+use super::{Recent, TypedError, check_range, evaluate, first_bad_value};
+use crate::gpu::Gpu;
 use crate::gpu::evaluate::Evaluation;
-use crate::stats::quadrature::GAUSS_LEGENDRE_8;
+use crate::numeric::GAUSS_LEGENDRE_8;
+use crate::snippet::{Role, Snippet};
+use crate::warp::{Density, Tabulation, TypedDensity, Warp};
 use std::sync::Arc;
 
-/// Bins when none are given: fine enough for a smooth f to pass chi-square at 10^6 samples.
-pub const DEFAULT_BINS: u32 = 4096;
 pub const MAX_BINS: u32 = 1 << 20;
 
-#[derive(Clone, Debug, PartialEq)]
-pub struct TypedPdf {
-    pub f: Snippet,
-    /// Mass of f in each bin (unnormalised).
-    pub masses: Vec<f64>,
-    /// The normalising constant c: the integral of f over [a, b].
-    pub c: f64,
-}
-
-impl TypedPdf {
-    /// Checks and tabulates `source` on [a, b].
-    ///
-    /// Errors name the first offending x: f < 0, NaN or Inf, a loop that does not end; or
-    /// an all-zero f or an empty range.
-    pub fn new(source: &str, a: f64, b: f64, bins: u32) -> Result<TypedPdf, TypedError> {
+/// Tabulates `f` on [a, b] in `bins` bins on `gpu`, remembering the last few results
+/// (errors included): a panel re-realises its scene on every edit.
+///
+/// Errors name the first offending x: f < 0, NaN or Inf, a loop that does not end; or
+/// an all-zero f or an empty range.
+pub fn tabulate(gpu: &Gpu, f: &Snippet, a: f64, b: f64, bins: u32) -> Result<Arc<Tabulation>, TypedError> {
+    type Key = (String, u64, u64, u32);
+    static RECENT: Recent<Key, Result<Arc<Tabulation>, TypedError>> = Recent::new(16);
+    let key = (f.source.clone(), a.to_bits(), b.to_bits(), bins);
+    RECENT.get_or(key, || {
         if !(1..=MAX_BINS).contains(&bins) {
             return Err(TypedError::Bins { got: bins as f64, max: MAX_BINS });
         }
-        let f = Snippet::new(Role::Density, source)?;
         check_range(a, b, bins)?;
         let points = nodes(a, b, bins);
-        let values = evaluate(&f, &points)?;
+        let values = evaluate(gpu, f, &points)?;
         first_bad_value("f", &points, &values, true)?;
         let masses = bin_masses(&values, (b - a) / bins as f64);
         let c: f64 = masses.iter().sum();
         if c == 0.0 {
             return Err(TypedError::AllZero { a, b });
         }
-        Ok(TypedPdf { f, masses, c })
-    }
+        Ok(Arc::new(Tabulation { masses, c }))
+    })
 }
 
-type CacheKey = (String, u64, u64, u32);
+/// `warp` with every typed density in it tabulated on `gpu`.
+pub fn tabulated(gpu: &Gpu, warp: &Warp) -> Result<Warp, TypedError> {
+    Ok(match warp {
+        Warp::Tabulated { density: Density::Typed(t), a, b, bins } => {
+            let tabulation = Some(tabulate(gpu, &t.f, *a, *b, *bins)?);
+            Warp::Tabulated {
+                density: Density::Typed(TypedDensity { f: t.f.clone(), tabulation }),
+                a: *a,
+                b: *b,
+                bins: *bins,
+            }
+        }
+        Warp::Product(x, y) => Warp::Product(Box::new(tabulated(gpu, x)?), Box::new(tabulated(gpu, y)?)),
+        other => other.clone(),
+    })
+}
 
-impl TypedPdf {
-    /// [`TypedPdf::new`], remembering the last few results (errors included).
-    pub fn cached(source: &str, a: f64, b: f64, bins: u32) -> Result<Arc<TypedPdf>, TypedError> {
-        static RECENT: Recent<CacheKey, Result<Arc<TypedPdf>, TypedError>> = Recent::new(16);
-        let key = (source.to_string(), a.to_bits(), b.to_bits(), bins);
-        RECENT.get_or(key, || TypedPdf::new(source, a, b, bins).map(Arc::new))
-    }
+/// A typed warp from its source, checked and tabulated: what a scene's `distribution =
+/// "typed"` becomes once realised.
+pub fn typed_warp(gpu: &Gpu, source: &str, a: f64, b: f64, bins: u32) -> Result<Warp, TypedError> {
+    let f = Snippet::new(Role::Density, source)?;
+    tabulated(
+        gpu,
+        &Warp::Tabulated { density: Density::Typed(TypedDensity { f, tabulation: None }), a, b, bins },
+    )
 }
 
 /// The integral of f over each bin of `width` from its values at [`nodes`]; NaN for a bin

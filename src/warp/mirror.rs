@@ -1,7 +1,7 @@
-//! CPU twin of `shaders/warps.wgsl`: the same formulas, operation for operation, in f32
+//! CPU twin of `shaders/lib/warps.wgsl`: the same formulas, operation for operation, in f32
 //! for comparing against the GPU, plus f64 densities and CDFs for the statistical tests.
 
-use super::{Domain, Warp};
+use super::Warp;
 use std::f64::consts::PI;
 
 /// The largest f32 below pi/2 (f32(pi/2) rounds up).
@@ -281,16 +281,4 @@ pub fn inverse_cdf_f64(warp: &Warp, table: &[f32], u: f32) -> Option<f64> {
         }
         _ => return None,
     })
-}
-
-/// Numerically checks that the density integrates to 1 over the domain (the unnormalised
-/// linear pdf on [2, 4] integrates to 12); returns the integral.
-pub fn total_mass(warp: &Warp, table: &[f32]) -> f64 {
-    use crate::stats::quadrature::integrate_cells;
-    match warp.domain() {
-        Domain::Discrete { first, count } => {
-            (0..count).map(|k| pdf(warp, table, [first + k as f64, 0.0, 0.0])).sum()
-        }
-        domain => integrate_cells(&domain, 1, 1, |p| pdf(warp, table, p))[0],
-    }
 }

@@ -1,5 +1,5 @@
 //! Warps: the distributions warpscope samples by inversion, their parameters, domains,
-//! and the WGSL that draws them. Formulas live in `shaders/warps.wgsl`; `mirror` is their
+//! and the WGSL that draws them. Formulas live in `shaders/lib/warps.wgsl`; `mirror` is their
 //! CPU twin for tests and statistics.
 
 pub mod functions;
@@ -7,9 +7,12 @@ pub mod mirror;
 mod params;
 
 pub use functions::Function;
-pub use params::{ParamSpec, WGSL_PARAMS, WarpError, distribution_specs, gpu_representable};
+pub use params::{
+    DEFAULT_TYPED_BINS, DEFAULT_TYPED_F, ParamSpec, WGSL_PARAMS, WarpError, distribution_specs,
+    gpu_representable,
+};
 
-use crate::typed::TypedPdf;
+use crate::snippet::Snippet;
 use std::f64::consts::PI;
 use std::sync::Arc;
 
@@ -48,19 +51,35 @@ pub enum Warp {
     CosineHemisphere,
 }
 
-/// What a tabulated warp normalises: a built-in f, or one the user typed as WGSL
-/// (tabulated on the GPU when it was checked).
+/// What a tabulated warp normalises: a built-in f, or one the user typed as WGSL.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Density {
     Builtin(Function),
-    Typed(Arc<TypedPdf>),
+    Typed(TypedDensity),
+}
+
+/// A density typed as WGSL. Parsing checks it with naga; its bin masses are computed on a
+/// GPU, by `typed::pdf::tabulate` (the step `Scene::realise` takes), never while parsing.
+#[derive(Clone, Debug, PartialEq)]
+pub struct TypedDensity {
+    pub f: Snippet,
+    /// The masses of f's bins, once tabulated.
+    pub tabulation: Option<Arc<Tabulation>>,
+}
+
+/// A typed f tabulated on [a, b]: the integral of f over each bin (unnormalised) and their
+/// sum c, the normalising constant.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Tabulation {
+    pub masses: Vec<f64>,
+    pub c: f64,
 }
 
 impl Density {
     pub fn formula(&self) -> String {
         match self {
             Density::Builtin(f) => f.formula().into(),
-            Density::Typed(t) => crate::typed::one_line(&t.f.source, 60),
+            Density::Typed(t) => crate::snippet::one_line(&t.f.source, 60),
         }
     }
 }
@@ -148,12 +167,12 @@ impl Warp {
                 format!("discrete(weights=[{}], first={})", w.join(","), num(*first))
             }
             Warp::Tabulated { density: Density::Typed(t), a, b, bins } => format!(
-                "typed({} on [{}, {}], {} bins, c = {:.6})",
-                crate::typed::one_line(&t.f.source, 60),
+                "typed({} on [{}, {}], {} bins{})",
+                crate::snippet::one_line(&t.f.source, 60),
                 num(*a),
                 num(*b),
                 bins,
-                t.c
+                t.tabulation.as_ref().map(|t| format!(", c = {:.6}", t.c)).unwrap_or_default()
             ),
             Warp::Tabulated { density, a, b, bins } => {
                 format!("tabulated({} on [{}, {}], {} bins)", density.formula(), num(*a), num(*b), bins)
@@ -167,7 +186,7 @@ impl Warp {
     pub fn label(&self) -> String {
         match self {
             Warp::Tabulated { density: Density::Typed(t), a, b, .. } => {
-                format!("typed({} on [{a}, {b}])", crate::typed::short_form(&t.f.source))
+                format!("typed({} on [{a}, {b}])", crate::snippet::short_form(&t.f.source))
             }
             other => other.describe(),
         }
@@ -206,14 +225,25 @@ impl Warp {
         }
     }
 
-    /// The CDF table a discrete or tabulated warp searches (f32, last entry exactly 1).
+    /// A typed density of this warp (or of a component) that is not tabulated yet: its
+    /// source, for the message that says so.
+    pub fn untabulated(&self) -> Option<&Snippet> {
+        match self {
+            Warp::Tabulated { density: Density::Typed(t), .. } if t.tabulation.is_none() => Some(&t.f),
+            Warp::Product(x, y) => x.untabulated().or_else(|| y.untabulated()),
+            _ => None,
+        }
+    }
+
+    /// The CDF table a discrete or tabulated warp searches (f32, last entry exactly 1); None
+    /// for other warps and for a typed density not tabulated yet.
     pub fn table(&self) -> Option<Vec<f32>> {
         let masses: Vec<f64> = match self {
             Warp::Discrete { weights, .. } => weights.clone(),
             Warp::Tabulated { density: Density::Builtin(f), a, b, bins } => {
                 tabulate(*f, *a, *b, *bins).ok()?
             }
-            Warp::Tabulated { density: Density::Typed(t), .. } => t.masses.clone(),
+            Warp::Tabulated { density: Density::Typed(t), .. } => t.tabulation.as_ref()?.masses.clone(),
             _ => return None,
         };
         let total: f64 = masses.iter().sum();
@@ -332,7 +362,7 @@ pub fn tabulate(function: Function, a: f64, b: f64, bins: u32) -> Result<Vec<f64
     for k in 0..bins {
         let lo = a + k as f64 * width;
         let mut mass = 0.0;
-        for (node, weight) in crate::stats::quadrature::GAUSS_LEGENDRE_8 {
+        for (node, weight) in crate::numeric::GAUSS_LEGENDRE_8 {
             let x = lo + 0.5 * width * (1.0 + node);
             let f = function.eval(x);
             if !f.is_finite() || f < 0.0 {

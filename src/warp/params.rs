@@ -1,7 +1,8 @@
 //! Building a [`Warp`] from named parameters (command line or scene file), with the reason
 //! for every rejection.
 
-use super::{Density, Function, Warp};
+use super::{Density, Function, TypedDensity, Warp};
+use crate::snippet::{Role, Snippet};
 use thiserror::Error;
 use toml::{Table, Value};
 
@@ -20,8 +21,12 @@ pub enum WarpError {
     )]
     ZeroFunction { function: String, a: f64, b: f64 },
     #[error("typed: {0}")]
-    Typed(#[from] crate::typed::TypedError),
+    Snippet(#[from] crate::snippet::SnippetError),
 }
+
+/// Bins of a typed density when none are given: fine enough for a smooth f to pass
+/// chi-square at 10^6 samples.
+pub const DEFAULT_TYPED_BINS: u32 = 4096;
 
 /// The density a `typed` warp starts from when none is given.
 pub const DEFAULT_TYPED_F: &str = "fn f(x: f32) -> f32 { return exp(-x * x); }";
@@ -313,14 +318,19 @@ impl Warp {
                     return Err(p.bad("range", format!("[{a:?}, {b:?}] is empty: it needs a < b")));
                 }
                 p.derived("range", "b - a", b as f32 - a as f32)?;
-                let bins = p.number("bins", crate::typed::pdf::DEFAULT_BINS as f64)?;
+                let bins = p.number("bins", DEFAULT_TYPED_BINS as f64)?;
                 if bins.fract() != 0.0 || !(1.0..=1_048_576.0).contains(&bins) {
                     return Err(
                         p.bad("bins", format!("must be a whole number from 1 to 1048576, got {bins}"))
                     );
                 }
-                let pdf = crate::typed::TypedPdf::cached(f, a, b, bins as u32)?;
-                Warp::Tabulated { density: Density::Typed(pdf), a, b, bins: bins as u32 }
+                let f = Snippet::new(Role::Density, f)?;
+                Warp::Tabulated {
+                    density: Density::Typed(TypedDensity { f, tabulation: None }),
+                    a,
+                    b,
+                    bins: bins as u32,
+                }
             }
             "product" => {
                 let axis = |name: &str| -> Result<Warp, WarpError> {

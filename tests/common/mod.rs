@@ -11,7 +11,7 @@ pub fn gpu() -> Option<Gpu> {
             panic!("CI=true and no GPU adapter: {e}")
         }
         Err(e) => {
-            eprintln!("skipping GPU test: {e}");
+            eprintln!("\n*** SKIPPED: no GPU adapter ({e}); with CI=true this fails ***\n");
             None
         }
     }

@@ -2,18 +2,20 @@
 //! submitted without waiting, their workgroup partials read back asynchronously and merged
 //! on the CPU in f64, so a frame can add a batch without stalling.
 
-use super::compose::{resolve_imports, warp_kernel_pipeline_with};
-use super::readback::PendingMap;
-use super::sampling::table_buffer;
-use super::{Gpu, GpuError};
-use crate::integrate::estimate::{Accumulator, ErrorModel, Partial};
-use crate::integrate::method::Method;
+use super::estimate::{Accumulator, ErrorModel, Partial};
+use super::integrand::Integrand;
+use super::method::Method;
+use crate::gpu::compose::warp_kernel_pipeline_with;
+use crate::gpu::readback::PendingMap;
+use crate::gpu::sampling::table_buffer;
+use crate::gpu::{Gpu, GpuError};
 use crate::sampling::SamplerConfig;
 use crate::sampling::sampler::cells_per_axis;
+use crate::shaders::resolve_imports;
 use std::collections::VecDeque;
 use std::sync::Arc;
 
-/// Kept in sync with `IntegrateParams` in shaders/integrate.wgsl.
+/// Laid out as `IntegrateParams` in shaders/kernels/integrate.wgsl (checked by src/layout.rs).
 #[repr(C)]
 #[derive(Clone, Copy, Debug, bytemuck::Pod, bytemuck::Zeroable)]
 pub(crate) struct IntegrateParams {
@@ -101,6 +103,10 @@ impl IntegrationPipeline {
         method: &Method,
         summation: Summation,
     ) -> Result<IntegrationPipeline, GpuError> {
+        if method.integrand.unscanned() {
+            let Integrand::Typed(t) = &method.integrand else { unreachable!("only typed f are scanned") };
+            return Err(GpuError::Unrealised(crate::snippet::one_line(&t.f.source, 60)));
+        }
         let source = integrate_kernel_source(method)?;
         let label = format!("integrate {}", method.label());
         let samples_per_invocation = if method.integrand.has_loops() {
@@ -117,10 +123,10 @@ impl IntegrationPipeline {
             mapped_at_creation: false,
         });
         let fallback = crate::warp::Warp::Uniform { a: 0.0, b: 1.0 };
-        let (table, table_len) = table_buffer(gpu, method.pdf.as_ref().unwrap_or(&fallback));
+        let (table, table_len) = table_buffer(gpu, method.pdf.as_ref().unwrap_or(&fallback))?;
         let pdf_mass = method.pdf.as_ref().map(|w| {
             let table = w.table().unwrap_or_default();
-            method.pdf_scale * crate::warp::mirror::total_mass(w, &table)
+            method.pdf_scale * crate::stats::quadrature::total_mass(w, &table)
         });
         Ok(IntegrationPipeline {
             method: method.clone(),

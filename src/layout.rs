@@ -20,14 +20,14 @@ macro_rules! shared {
     };
 }
 
-/// The structs shared with shaders/*.wgsl.
+/// The structs shared with the shader files.
 pub fn shared_structs() -> Vec<SharedStruct> {
     use crate::figure::points::SplatUniforms;
     use crate::gpu::{
-        evaluate::EvaluateParams, forms::FormParams, histogram::HistogramParams,
-        integration::IntegrateParams, sampling::SampleParams, sweep::SweepCounts, sweep::SweepParams,
+        evaluate::EvaluateParams, forms::FormParams, histogram::HistogramParams, sampling::SampleParams,
+        sweep::SweepCounts, sweep::SweepParams,
     };
-    use crate::integrate::estimate::Partial;
+    use crate::integrate::{estimate::Partial, kernel::IntegrateParams};
     use crate::sampling::SamplerConfig;
     vec![
         shared!("SamplerConfig", SamplerConfig, [seed, count, cells_per_axis, strata]),
@@ -76,13 +76,11 @@ pub fn shared_structs() -> Vec<SharedStruct> {
 mod tests {
     use super::*;
 
-    /// Every `struct NAME { ... }` of shaders/*.wgsl, as one module naga can lay out.
+    /// Every `struct NAME { ... }` of the shader files, as one module naga can lay out.
     fn wgsl_structs() -> naga::Module {
-        let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("shaders");
         let mut source = String::new();
-        for entry in std::fs::read_dir(dir).unwrap() {
-            let text = std::fs::read_to_string(entry.unwrap().path()).unwrap();
-            let mut rest = text.as_str();
+        for file in crate::shaders::FILES {
+            let mut rest = file.text;
             while let Some(start) = rest.find("\nstruct ") {
                 let end = rest[start..].find("\n}").map(|e| start + e + 2).expect("a struct ends");
                 source.push_str(&rest[start..end]);

@@ -90,7 +90,7 @@ impl Snippet {
     /// Checks `source` for `role`.
     ///
     /// ```
-    /// use warpscope::typed::{Role, Snippet};
+    /// use warpscope::snippet::{Role, Snippet};
     /// assert!(Snippet::new(Role::Density, "fn f(x: f32) -> f32 { return exp(-x * x); }").is_ok());
     /// let err = Snippet::new(Role::Density, "fn f(x: f32) -> f32 { return y; }").unwrap_err();
     /// assert_eq!(err.location.unwrap().column, 30);
@@ -191,36 +191,7 @@ fn caret_report(source: &str, l: &Location) -> String {
 /// Names the shader library defines at global scope, which a snippet may not reuse.
 fn reserved_names() -> &'static Vec<String> {
     static NAMES: OnceLock<Vec<String>> = OnceLock::new();
-    NAMES.get_or_init(|| {
-        use crate::integrate::integrand::Integrand;
-        use crate::integrate::method::{Estimator, Method};
-        use crate::sampling::Sampler;
-        let sampler = Sampler::Independent;
-        let mut sources: Vec<String> = Vec::new();
-        let warp = crate::warp::Warp::Uniform { a: 0.0, b: 1.0 };
-        sources.extend(crate::gpu::compose::sample_kernel_source(&warp, sampler).ok());
-        sources.extend(crate::gpu::compose::sweep_kernel_source(&warp).ok());
-        if let Ok(method) = Method::new(Integrand::QuarterCircle, Estimator::Uniform, None, sampler, 1.0) {
-            sources.extend(crate::gpu::integration::integrate_kernel_source(&method).ok());
-        }
-        sources.extend(
-            crate::gpu::compose::resolve_imports("evaluate")
-                .ok()
-                .map(|s| s + "fn user_fn(x: f32) -> vec2<f32> { return vec2<f32>(x); }\n"),
-        );
-        let mut names: Vec<String> =
-            ["ws_guard", "ws_guard_tripped", "user_fn", "f_typed", "main"].map(String::from).to_vec();
-        for source in sources {
-            let Ok(module) = naga::front::wgsl::parse_str(&source) else { continue };
-            names.extend(module.functions.iter().filter_map(|(_, f)| f.name.clone()));
-            names.extend(module.global_variables.iter().filter_map(|(_, g)| g.name.clone()));
-            names.extend(module.constants.iter().filter_map(|(_, c)| c.name.clone()));
-            names.extend(module.types.iter().filter_map(|(_, t)| t.name.clone()));
-        }
-        names.sort();
-        names.dedup();
-        names
-    })
+    NAMES.get_or_init(crate::shaders::global_names)
 }
 
 type ShapeError = (String, Option<naga::Span>);
@@ -418,6 +389,27 @@ fn body_open(source: &str, from: usize) -> Option<usize> {
     None
 }
 
+/// A snippet in a few words for legends: the expression of a lone `return`, else its
+/// first characters.
+pub fn short_form(source: &str) -> String {
+    let one = one_line(source, usize::MAX);
+    let lone_return = one.matches("return ").count() == 1;
+    match one.split_once("return ").and_then(|(_, rest)| rest.split_once(';')) {
+        Some((expression, _)) if lone_return => one_line(expression, 28),
+        _ => one_line(source, 28),
+    }
+}
+
+/// The source on one line, shortened to `max` characters, for labels.
+pub fn one_line(source: &str, max: usize) -> String {
+    let joined = source.split_whitespace().collect::<Vec<_>>().join(" ");
+    if joined.chars().count() <= max {
+        return joined;
+    }
+    let cut: String = joined.chars().take(max.saturating_sub(1)).collect();
+    format!("{cut}…")
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -478,6 +470,12 @@ mod tests {
         assert_eq!(snippet.guarded.matches("if ws_guard_tripped() { break; }").count(), 3);
         assert!(snippet.guarded.contains("/* { */ { if ws_guard_tripped()"));
         let kernel = format!("{}\n", snippet.wgsl("user_f"));
-        crate::gpu::compose::validate("guarded", &kernel).unwrap();
+        let module = naga::front::wgsl::parse_str(&kernel).unwrap();
+        naga::valid::Validator::new(
+            naga::valid::ValidationFlags::all(),
+            naga::valid::Capabilities::default(),
+        )
+        .validate(&module)
+        .unwrap();
     }
 }
