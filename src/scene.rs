@@ -1,7 +1,7 @@
 //! Scene files (`assets/scenes/*.toml`): what to sample and which views to draw. A scene
 //! names only what it uses; everything else takes its default.
 
-use crate::integrate::integrand::Integrand;
+use crate::integrate::integrand::{Integrand, IntegrandError, MAX_DIM};
 use crate::integrate::method::{Estimator, Method};
 use crate::sampling::Sampler;
 use crate::warp::{Warp, WarpError};
@@ -280,7 +280,8 @@ pub enum SceneError {
 /// Most samples a scene may draw at once.
 pub const MAX_SCENE_SAMPLES: u64 = 1 << 24;
 
-fn line_column(text: &str, offset: usize) -> (usize, usize) {
+/// The 1-based line and column of a byte offset.
+pub fn line_column(text: &str, offset: usize) -> (usize, usize) {
     let before = &text[..offset.min(text.len())];
     let line = before.matches('\n').count() + 1;
     let column = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
@@ -400,7 +401,15 @@ fn integration_spec(section: IntegrateSection) -> Result<IntegrationSpec, String
         {
             return Err("f, range and exact belong to integrand = \"typed\"".into());
         }
-        (name, _) => Integrand::from_name(name, section.dim)?,
+        (name, _) => Integrand::from_name(name, section.dim).map_err(|e| match e {
+            IntegrandError::Dimensions(d) => {
+                format!("dim = {d}: product-cos takes 1 to {MAX_DIM} dimensions")
+            }
+            IntegrandError::NotDimensioned(_) => {
+                format!("dim applies to integrand = \"product-cos\", not {name}")
+            }
+            e => e.to_string(),
+        })?,
     };
     if section.methods.is_empty() {
         return Err("[integrate] needs at least one [[integrate.methods]]".into());

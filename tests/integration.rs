@@ -236,13 +236,19 @@ fn compensated_sums_stay_exact_over_billions_of_samples_and_plain_sums_do_not() 
 
 #[test]
 fn bad_methods_are_refused_with_reasons() {
+    use warpscope::integrate::integrand::IntegrandError;
+    use warpscope::integrate::method::MethodError;
     let err = |e, pdf, s: f64| Method::new(Integrand::Cos, e, pdf, Sampler::Independent, s).unwrap_err();
-    assert!(err(Estimator::Importance, None, 1.0).contains("needs a pdf"));
-    assert!(err(Estimator::Midpoint, Some(Warp::Cosine), 1.0).contains("takes no pdf"));
-    assert!(err(Estimator::Importance, Some(Warp::Sphere), 1.0).contains("needs a 1D warp"));
-    assert!(err(Estimator::Importance, Some(Warp::Cosine), 0.0).contains("> 0"));
+    assert_eq!(err(Estimator::Importance, None, 1.0), MethodError::ImportanceNeedsPdf);
+    assert!(err(Estimator::Importance, None, 1.0).to_string().contains("needs a pdf"));
+    assert_eq!(err(Estimator::Midpoint, Some(Warp::Cosine), 1.0), MethodError::RuleTakesNoPdf("midpoint"));
+    assert!(err(Estimator::Midpoint, Some(Warp::Cosine), 1.0).to_string().contains("takes no pdf"));
+    assert!(err(Estimator::Importance, Some(Warp::Sphere), 1.0).to_string().contains("needs a 1D warp"));
+    assert_eq!(err(Estimator::Importance, Some(Warp::Cosine), 0.0), MethodError::PdfScale(0.0));
+    assert!(err(Estimator::Importance, Some(Warp::Cosine), 0.0).to_string().contains("> 0"));
     let hemi = Method::new(Integrand::ConstantSky, Estimator::Trapezoid, None, Sampler::Independent, 1.0);
-    assert!(hemi.unwrap_err().contains("not the hemisphere"));
-    assert!(Integrand::from_name("product-cos", Some(9)).unwrap_err().contains("1 to 8"));
-    assert!(Integrand::from_name("gauss", None).unwrap_err().contains("valid integrands"));
+    assert!(hemi.unwrap_err().to_string().contains("not the hemisphere"));
+    assert_eq!(Integrand::from_name("product-cos", Some(9)), Err(IntegrandError::Dimensions(9)));
+    assert!(Integrand::from_name("product-cos", Some(9)).unwrap_err().to_string().contains("1 to 8"));
+    assert!(Integrand::from_name("gauss", None).unwrap_err().to_string().contains("valid integrands"));
 }

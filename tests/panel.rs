@@ -229,13 +229,15 @@ fn the_lecture_deck_follows_the_lecture_and_every_scene_loads() {
         .collect();
     assert!(positions.windows(2).all(|w| w[0] < w[1]), "out of the lecture's order: {scenes:?}");
     assert!(deck.slides.iter().all(|s| !s.title.is_empty() && !s.caption.is_empty()));
-    assert!(Deck::parse("bad.toml", "title = \"x\"\n").unwrap_err().contains("bad.toml"));
+    let err = Deck::parse("bad.toml", "title = \"x\"\n").unwrap_err().to_string();
+    assert!(err.starts_with("bad.toml:1:1:"), "{err}");
     let err = Deck::parse(
         "d.toml",
         "title = \"x\"\n[[slides]]\nscene = \"nope\"\ntitle = \"t\"\ncaption = \"c\"\n",
     )
-    .unwrap_err();
-    assert!(err.contains("slide 1"), "{err}");
+    .unwrap_err()
+    .to_string();
+    assert!(err.starts_with("d.toml:2:1: slide 1: no built-in scene 'nope'"), "{err}");
 }
 
 #[test]

@@ -1,5 +1,6 @@
-// Warps: canonical xi in [0,1) mapped through inverse CDFs, with their densities and CDFs.
-// The single source of truth for each formula; src/warp/mirror.rs mirrors it for tests.
+// Warps: canonical xi in [0,1) mapped through inverse CDFs, with their densities.
+// Each formula is written here once; src/warp/mirror.rs repeats it operation for operation
+// in f32, and tests/gpu_mirror.rs checks that the two agree.
 // Every sample function is guarded where its method fails: xi near 1 (log(1 - xi)),
 // asin near 1, sqrt near 0, and rounding past the end of the domain.
 #import rng
@@ -16,9 +17,6 @@ fn uniform_sample(u: f32, a: f32, b: f32) -> f32 {
 }
 fn uniform_pdf(x: f32, a: f32, b: f32) -> f32 {
     return select(0.0, 1.0 / (b - a), x >= a && x <= b);
-}
-fn uniform_cdf(x: f32, a: f32, b: f32) -> f32 {
-    return clamp((x - a) / (b - a), 0.0, 1.0);
 }
 
 // ---- 1D: exponential with rate lambda, p(x) = lambda exp(-lambda x) on [0, inf) ----
@@ -43,9 +41,6 @@ fn exponential_sample(u: f32, lambda: f32) -> f32 {
 fn exponential_pdf(x: f32, lambda: f32) -> f32 {
     return select(0.0, lambda * exp(-lambda * x), x >= 0.0);
 }
-fn exponential_cdf(x: f32, lambda: f32) -> f32 {
-    return select(0.0, 1.0 - exp(-lambda * x), x >= 0.0);
-}
 
 // ---- 1D: linear, p(x) proportional to x on [a, b], 0 <= a < b ----
 // Normalised as in the lecture: c = (b^2 - a^2) / 2, P(x) = (x^2 - a^2) / (b^2 - a^2),
@@ -63,12 +58,6 @@ fn linear_pdf(x: f32, a: f32, b: f32, normalized: f32) -> f32 {
         return 2.0 * x;
     }
     return select(0.0, 2.0 * x / (b * b - a * a), x >= a && x <= b);
-}
-fn linear_cdf(x: f32, a: f32, b: f32, normalized: f32) -> f32 {
-    if normalized == 0.0 {
-        return x * x;
-    }
-    return clamp((x * x - a * a) / (b * b - a * a), 0.0, 1.0);
 }
 
 // ---- 1D: cosine, p(x) = cos x on [0, pi/2), x = asin(u) ----
@@ -95,9 +84,6 @@ fn cosine_sample(u: f32) -> f32 {
 }
 fn cosine_pdf(x: f32) -> f32 {
     return select(0.0, max(cos(x), 0.0), x >= 0.0 && x <= HALF_PI_BELOW);
-}
-fn cosine_cdf(x: f32) -> f32 {
-    return sin(clamp(x, 0.0, HALF_PI_BELOW));
 }
 
 // ---- 1D tables: discrete outcomes and tabulated pdfs, both inverted by CDF search ----

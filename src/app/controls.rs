@@ -100,12 +100,6 @@ impl Controls {
         Warp::from_cli(&self.distribution, &pairs).map_err(|e| e.to_string())
     }
 
-    /// The reason a single field is invalid, if it is the one the warp rejects.
-    pub fn field_error(&self, name: &str) -> Option<String> {
-        let err = self.warp().err()?;
-        err.contains(&format!("'{name}'")).then_some(err)
-    }
-
     /// The typed inverse, checked, or why it is invalid (None when the box is empty or the
     /// warp is not typed).
     pub fn inverse(&self) -> Result<Option<String>, String> {

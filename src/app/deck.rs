@@ -1,7 +1,9 @@
 //! Lecture decks: an ordered list of scenes with titles and captions, stepped with the
 //! keys a presentation clicker sends.
 
+use crate::scene::{MAX_FILE_BYTES, Scene, SceneError, line_column, read_text};
 use serde::Deserialize;
+use thiserror::Error;
 
 pub const BUILTIN_DECK: &str = include_str!("../../assets/decks/lecture.toml");
 
@@ -14,37 +16,68 @@ pub struct Slide {
     pub caption: String,
 }
 
-#[derive(Clone, Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[derive(Clone, Debug)]
 pub struct Deck {
     pub title: String,
     pub slides: Vec<Slide>,
 }
 
+/// A deck as its file holds it, each slide with its place in the text.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct DeckFile {
+    title: String,
+    slides: Vec<toml::Spanned<Slide>>,
+}
+
+#[derive(Debug, Error)]
+pub enum DeckError {
+    #[error("{path}:{line}:{column}: {message}")]
+    Parse { path: String, line: usize, column: usize, message: String },
+    #[error("{path}: a deck needs at least one [[slides]]")]
+    Empty { path: String },
+    #[error("{path}:{line}:{column}: slide {slide}: {source}")]
+    Slide { path: String, line: usize, column: usize, slide: usize, source: Box<SceneError> },
+    #[error("cannot read deck {path}: {source}")]
+    Io { path: String, source: std::io::Error },
+}
+
 impl Deck {
-    /// Parses a deck; every slide's scene must load.
-    pub fn parse(path: &str, text: &str) -> Result<Deck, String> {
-        let deck: Deck = toml::from_str(text).map_err(|e| format!("{path}: {}", e.message()))?;
-        if deck.slides.is_empty() {
-            return Err(format!("{path}: a deck needs at least one [[slides]]"));
+    /// Parses a deck; every slide's scene must load (its typed functions run when the
+    /// slide is shown, on the window's device).
+    pub fn parse(path: &str, text: &str) -> Result<Deck, DeckError> {
+        let at = |offset: usize, message: String| {
+            let (line, column) = line_column(text, offset);
+            DeckError::Parse { path: path.into(), line, column, message }
+        };
+        let file: DeckFile = toml::from_str(text)
+            .map_err(|e| at(e.span().map_or(0, |s| s.start), e.message().trim().into()))?;
+        if file.slides.is_empty() {
+            return Err(DeckError::Empty { path: path.into() });
         }
-        for (i, slide) in deck.slides.iter().enumerate() {
-            crate::scene::Scene::load(&slide.scene).map_err(|e| format!("{path}: slide {}: {e}", i + 1))?;
+        for (i, slide) in file.slides.iter().enumerate() {
+            Scene::load(&slide.get_ref().scene).map_err(|source| {
+                let (line, column) = line_column(text, slide.span().start);
+                DeckError::Slide { path: path.into(), line, column, slide: i + 1, source: Box::new(source) }
+            })?;
         }
-        Ok(deck)
+        Ok(Deck {
+            title: file.title,
+            slides: file.slides.into_iter().map(toml::Spanned::into_inner).collect(),
+        })
     }
 
-    /// The lecture deck (its typed scene needs the GPU to load).
-    pub fn builtin() -> Result<Deck, String> {
+    /// The lecture deck.
+    pub fn builtin() -> Result<Deck, DeckError> {
         Deck::parse("assets/decks/lecture.toml", BUILTIN_DECK)
     }
 
-    pub fn load(path: Option<&str>) -> Result<Deck, String> {
+    pub fn load(path: Option<&str>) -> Result<Deck, DeckError> {
         match path {
             None => Deck::builtin(),
             Some(p) => {
-                let text = crate::scene::read_text(std::path::Path::new(p), crate::scene::MAX_FILE_BYTES)
-                    .map_err(|e| format!("cannot read deck {p}: {e}"))?;
+                let text = read_text(std::path::Path::new(p), MAX_FILE_BYTES)
+                    .map_err(|source| DeckError::Io { path: p.into(), source })?;
                 Deck::parse(p, &text)
             }
         }

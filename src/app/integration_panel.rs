@@ -2,7 +2,7 @@
 //! and an optional exact value) and the methods compared on it (estimator, the pdf as a
 //! scene file writes it, sampler). Plain state, validated into an [`IntegrationSpec`].
 
-use crate::integrate::integrand::{Integrand, MAX_DIM};
+use crate::integrate::integrand::{Integrand, IntegrandError, MAX_DIM};
 use crate::integrate::method::{Estimator, Method};
 use crate::sampling::Sampler;
 use crate::scene::IntegrationSpec;
@@ -87,7 +87,10 @@ impl IntegrationControls {
     pub fn integrand(&self) -> Result<Integrand, String> {
         if self.integrand != "typed" {
             let dim = matches!(self.integrand.as_str(), "product-cos").then_some(self.dim);
-            return Integrand::from_name(&self.integrand, dim);
+            return Integrand::from_name(&self.integrand, dim).map_err(|e| match e {
+                IntegrandError::Dimensions(_) => format!("dimensions {e}"),
+                e => e.to_string(),
+            });
         }
         let (a, b) = self
             .range

@@ -72,10 +72,12 @@ pub(super) fn chart_command(chart: ChartCommand) -> anyhow::Result<ExitCode> {
                 spec.samples = n;
                 spec.check_samples().map_err(anyhow::Error::msg)?;
             }
+            let bar = progress(0, "runs");
             let runs = crate::figure::chart::convergence_runs(&gpu, &spec, |done, total| {
-                eprint!("\r{done} of {total} runs");
+                bar.set_length(total as u64);
+                bar.set_position(done as u64);
             })?;
-            eprintln!();
+            bar.finish_and_clear();
             let figure = crate::figure::chart::convergence_figure(&scene, &spec, &runs);
             let rgba = crate::figure::render::render_figure(&gpu, &figure, None, width, height)?;
             let mut meta = text("convergence");
@@ -99,17 +101,16 @@ pub(super) fn chart_command(chart: ChartCommand) -> anyhow::Result<ExitCode> {
                 bail!("--budget must be from 16 to 2^32 and --seeds from 1 to 1000");
             }
             let gpu = Gpu::new()?;
+            let bar = progress(max_dim as u64, "dimensions");
             let runs = crate::figure::chart::dimension_runs(
                 &gpu,
                 |dim| Integrand::ProductCos { dim },
                 max_dim,
                 budget,
                 seeds,
-                |d| {
-                    eprint!("\rdimension {d} of {max_dim}");
-                },
+                |d| bar.set_position(d as u64),
             )?;
-            eprintln!();
+            bar.finish_and_clear();
             let figure = crate::figure::chart::dimensions_figure(
                 Integrand::ProductCos { dim: 2 },
                 budget,

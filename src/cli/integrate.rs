@@ -134,7 +134,16 @@ pub(super) fn integrate(args: IntegrateArgs) -> anyhow::Result<ExitCode> {
         }
         None => {
             let name = args.integrand.as_deref().context("name an --integrand, an --expr or a --scene")?;
-            Integrand::from_name(name, args.dim).map_err(anyhow::Error::msg)?
+            Integrand::from_name(name, args.dim).map_err(|e| match e {
+                crate::integrate::integrand::IntegrandError::Dimensions(d) => anyhow::anyhow!(
+                    "--dim {d}: product-cos takes 1 to {} dimensions",
+                    crate::integrate::integrand::MAX_DIM
+                ),
+                crate::integrate::integrand::IntegrandError::NotDimensioned(_) => {
+                    anyhow::anyhow!("--dim applies to product-cos, not {name}")
+                }
+                e => anyhow::anyhow!("--integrand: {e}"),
+            })?
         }
     };
     let pdf = match &args.pdf {
@@ -165,17 +174,18 @@ pub(super) fn integrate(args: IntegrateArgs) -> anyhow::Result<ExitCode> {
     if let Integrand::Typed(t) = &method.integrand {
         eprintln!("{}", t.reference_note());
     }
-    let loud = !args.json && args.samples >= 1 << 28;
+    let bar = (!args.json && args.samples >= 1 << 28).then(|| progress(args.samples, "samples"));
     let pipeline = std::sync::Arc::new(crate::integrate::kernel::IntegrationPipeline::new(&gpu, &method)?);
     let plan = crate::integrate::kernel::Plan::new(&method, args.samples, args.replicates);
     let r =
         crate::integrate::integrate_planned(&gpu, &pipeline, plan, args.seed, args.batch, |done, total| {
-            if loud {
-                eprint!("\r{:.0}% of {total} samples", 100.0 * done as f64 / total as f64);
+            if let Some(bar) = &bar {
+                bar.set_length(total);
+                bar.set_position(done);
             }
         })?;
-    if loud {
-        eprintln!();
+    if let Some(bar) = bar {
+        bar.finish_and_clear();
     }
     if args.json {
         println!("{}", serde_json::to_string_pretty(&r)?);

@@ -108,6 +108,18 @@ impl TypedArgs {
     }
 }
 
+/// A progress bar on stderr for long work, drawn only where stderr is a terminal (never
+/// into a pipe, a file or a CI log).
+fn progress(total: u64, unit: &str) -> indicatif::ProgressBar {
+    let bar = indicatif::ProgressBar::new(total);
+    let template = format!("{{bar:40}} {{human_pos}} of {{human_len}} {unit}, {{elapsed}} ({{eta}} left)");
+    bar.set_style(
+        indicatif::ProgressStyle::with_template(&template)
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+    );
+    bar
+}
+
 /// An error and its causes, each said once: a cause whose text its effect already quotes
 /// (thiserror's `{0}` over a `#[from]` source) is not repeated.
 fn error_chain(err: &anyhow::Error) -> String {

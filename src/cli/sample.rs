@@ -80,16 +80,16 @@ pub(super) fn write_samples(
     let warp = &crate::typed::pdf::tabulated(&gpu, warp).context("typed")?;
     let pipeline = SamplePipeline::new(&gpu, warp, sampler)?;
     let mut writer = SampleWriter::create(out, n, warp.dims() as usize)?;
-    let loud = n >= 1 << 24;
-    pipeline.generate_all(&gpu, n, seed, |first, batch| {
+    let bar = (n >= 1 << 24).then(|| progress(n, "samples"));
+    pipeline.generate_all(&gpu, n, seed, |first, batch| -> anyhow::Result<()> {
         writer.write(batch)?;
-        if loud {
-            eprint!("\r{:.0}% of {n} samples", 100.0 * (first + batch.len() as u64) as f64 / n as f64);
+        if let Some(bar) = &bar {
+            bar.set_position(first + batch.len() as u64);
         }
         Ok(())
     })?;
-    if loud {
-        eprintln!();
+    if let Some(bar) = bar {
+        bar.finish_and_clear();
     }
     writer.finish()?;
     eprintln!(

@@ -101,7 +101,7 @@ pub(super) fn present(args: PresentArgs) -> anyhow::Result<ExitCode> {
     check_scale(args.scale)?;
     check_dir("--export-dir", &args.export_dir)?;
     check_dir("--screenshots", &args.screenshots)?;
-    let deck = crate::app::deck::Deck::load(args.deck.as_deref()).map_err(anyhow::Error::msg)?;
+    let deck = crate::app::deck::Deck::load(args.deck.as_deref())?;
     if !has_display() {
         bail!("no display (DISPLAY and WAYLAND_DISPLAY are unset): lecture mode needs a screen");
     }

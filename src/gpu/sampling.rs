@@ -180,13 +180,13 @@ impl SamplePipeline {
     }
 
     /// Generates all N samples in batches, calling `sink` with each batch in order.
-    pub fn generate_all(
+    pub fn generate_all<E: From<GpuError>>(
         &self,
         gpu: &Gpu,
         total: u64,
         seed: u32,
-        mut sink: impl FnMut(u64, &[[f32; 4]]) -> anyhow::Result<()>,
-    ) -> anyhow::Result<()> {
+        mut sink: impl FnMut(u64, &[[f32; 4]]) -> Result<(), E>,
+    ) -> Result<(), E> {
         let batch = total.clamp(1, max_batch(gpu) as u64) as u32;
         let out = SampleBuffer::new(gpu, batch);
         let mut first = 0u64;

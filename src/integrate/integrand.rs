@@ -4,6 +4,17 @@ use crate::typed::TypedIntegrand;
 use std::f64::consts::PI;
 use std::sync::Arc;
 
+/// Why a named integrand does not exist as asked.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum IntegrandError {
+    #[error("unknown integrand '{name}'; valid integrands: {valid}")]
+    Unknown { name: String, valid: String },
+    #[error("{0}: product-cos takes 1 to {MAX_DIM} dimensions")]
+    Dimensions(u32),
+    #[error("a dimension applies to product-cos, not {0}")]
+    NotDimensioned(String),
+}
+
 /// Sun and sky of the hemisphere integrands (kept in sync with shaders/lib/integrands.wgsl).
 pub const SUN_ZENITH: f64 = 0.6;
 /// cos of the sun's angular radius, 0.25 rad.
@@ -103,19 +114,17 @@ impl Integrand {
     }
 
     /// Parses a name; `dim` applies to product-cos.
-    pub fn from_name(name: &str, dim: Option<u32>) -> Result<Integrand, String> {
+    pub fn from_name(name: &str, dim: Option<u32>) -> Result<Integrand, IntegrandError> {
         let found = Self::NAMED.into_iter().find(|i| i.name() == name).ok_or_else(|| {
             let valid: Vec<&str> = Self::NAMED.iter().map(|i| i.name()).collect();
-            format!("unknown integrand '{name}'; valid integrands: {}", valid.join(", "))
+            IntegrandError::Unknown { name: name.into(), valid: valid.join(", ") }
         })?;
         match (found, dim) {
             (Integrand::ProductCos { .. }, Some(d)) if (1..=MAX_DIM).contains(&d) => {
                 Ok(Integrand::ProductCos { dim: d })
             }
-            (Integrand::ProductCos { .. }, Some(d)) => {
-                Err(format!("--dim {d}: product-cos takes 1 to {MAX_DIM} dimensions"))
-            }
-            (_, Some(_)) => Err(format!("--dim applies to product-cos, not {name}")),
+            (Integrand::ProductCos { .. }, Some(d)) => Err(IntegrandError::Dimensions(d)),
+            (_, Some(_)) => Err(IntegrandError::NotDimensioned(name.into())),
             (i, None) => Ok(i),
         }
     }

@@ -59,6 +59,32 @@ pub struct Method {
     pub sampler: Sampler,
 }
 
+/// Why the pieces of a method do not fit, in the words of the domain (the command line
+/// and the panel add their flag or field names).
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum MethodError {
+    #[error("the pdf scale must be finite and > 0, got {0}")]
+    PdfScale(f64),
+    #[error("the pdf scale {0:?} is outside 1e-6 to 1e6, where (f/p / scale)^2 stays within f32")]
+    PdfScaleRange(f64),
+    #[error("the {0} rule samples a grid and takes no pdf")]
+    RuleTakesNoPdf(&'static str),
+    #[error("the {0} rule works on intervals and cubes, not the hemisphere")]
+    RuleOnHemisphere(&'static str),
+    #[error(
+        "the uniform estimator samples D uniformly and takes no pdf; importance sampling draws from the {0} pdf"
+    )]
+    UniformTakesNoPdf(&'static str),
+    #[error("the importance estimator needs a pdf to draw from")]
+    ImportanceNeedsPdf,
+    #[error("a {pdf} pdf cannot sample {integrand}: it needs a {needs} warp")]
+    PdfDoesNotFit { pdf: &'static str, integrand: &'static str, needs: String },
+    #[error("a discrete pdf has no density to divide by")]
+    DiscretePdf,
+    #[error("the {sampler} sampler has at most {max} dimensions")]
+    TooManyDimensions { sampler: &'static str, max: u32 },
+}
+
 impl Method {
     /// This method ready to run on `gpu`: a typed integrand scanned, a typed pdf tabulated.
     pub fn realised(&self, gpu: &crate::gpu::Gpu) -> Result<Method, crate::typed::TypedError> {
@@ -73,35 +99,27 @@ impl Method {
         pdf: Option<Warp>,
         sampler: Sampler,
         pdf_scale: f64,
-    ) -> Result<Method, String> {
+    ) -> Result<Method, MethodError> {
         if !(pdf_scale.is_finite() && pdf_scale > 0.0) {
-            return Err(format!("the pdf scale must be finite and > 0, got {pdf_scale}"));
+            return Err(MethodError::PdfScale(pdf_scale));
         }
         // f/p is divided by the scale and squared in f32: 1e6 either way leaves f/p room.
         if !(1e-6..=1e6).contains(&pdf_scale) {
-            return Err(format!(
-                "the pdf scale {pdf_scale:?} is outside 1e-6 to 1e6, where (f/p / scale)^2 stays within f32"
-            ));
+            return Err(MethodError::PdfScaleRange(pdf_scale));
         }
         let domain = integrand.domain();
         let pdf = match (estimator, pdf) {
             (e, Some(_)) if e.is_quadrature() => {
-                return Err(format!("the {} rule samples a grid and takes no pdf", e.name()));
+                return Err(MethodError::RuleTakesNoPdf(e.name()));
             }
             (e, None) if e.is_quadrature() => {
                 if domain == IntegrationDomain::Hemisphere {
-                    return Err(format!(
-                        "the {} rule works on intervals and cubes, not the hemisphere",
-                        e.name()
-                    ));
+                    return Err(MethodError::RuleOnHemisphere(e.name()));
                 }
                 None
             }
             (Estimator::Uniform, Some(w)) => {
-                return Err(format!(
-                    "the uniform estimator samples D uniformly and takes no pdf; importance sampling draws from the {} pdf",
-                    w.name()
-                ));
+                return Err(MethodError::UniformTakesNoPdf(w.name()));
             }
             (Estimator::Uniform, None) => match domain {
                 IntegrationDomain::Interval { a, b } => Some(Warp::Uniform { a, b }),
@@ -109,7 +127,7 @@ impl Method {
                 IntegrationDomain::Cube { .. } => None,
             },
             (Estimator::Importance, None) => {
-                return Err("the importance estimator needs a pdf to draw from".into());
+                return Err(MethodError::ImportanceNeedsPdf);
             }
             (Estimator::Importance, Some(w)) => {
                 let fits = match domain {
@@ -118,20 +136,20 @@ impl Method {
                     IntegrationDomain::Cube { .. } => false,
                 };
                 if !fits {
-                    return Err(format!(
-                        "a {} pdf cannot sample {}: it needs a {} warp",
-                        w.name(),
-                        integrand.name(),
-                        match domain {
+                    return Err(MethodError::PdfDoesNotFit {
+                        pdf: w.name(),
+                        integrand: integrand.name(),
+                        needs: match domain {
                             IntegrationDomain::Interval { .. } => "1D".to_string(),
                             IntegrationDomain::Hemisphere => "3D (direction)".to_string(),
-                            IntegrationDomain::Cube { dim } =>
-                                format!("{dim}D uniform (importance sampling of cubes is not modelled)"),
-                        }
-                    ));
+                            IntegrationDomain::Cube { dim } => {
+                                format!("{dim}D uniform (importance sampling of cubes is not modelled)")
+                            }
+                        },
+                    });
                 }
                 if matches!(w, Warp::Discrete { .. }) {
-                    return Err("a discrete pdf has no density to divide by".into());
+                    return Err(MethodError::DiscretePdf);
                 }
                 Some(w)
             }
@@ -140,11 +158,7 @@ impl Method {
         if let IntegrationDomain::Cube { dim } = domain
             && dim > sampler.max_dims()
         {
-            return Err(format!(
-                "the {} sampler has at most {} dimensions",
-                sampler.name(),
-                sampler.max_dims()
-            ));
+            return Err(MethodError::TooManyDimensions { sampler: sampler.name(), max: sampler.max_dims() });
         }
         Ok(Method { integrand, estimator, pdf, pdf_scale, sampler })
     }

@@ -7,7 +7,7 @@ pub mod kernel;
 pub mod method;
 pub mod trace;
 
-use crate::gpu::Gpu;
+use crate::gpu::{Gpu, GpuError};
 use crate::integrate::kernel::{DEFAULT_REPLICATES, IntegrationPipeline, Integrator, Plan};
 use estimate::{Diagnostics, ErrorModel};
 use integrand::Integrand;
@@ -54,7 +54,7 @@ pub fn integrate(
     seed: u32,
     batch: u64,
     progress: impl FnMut(u64, u64),
-) -> anyhow::Result<IntegrationResult> {
+) -> Result<IntegrationResult, GpuError> {
     let pipeline = Arc::new(IntegrationPipeline::new(gpu, method)?);
     integrate_with(gpu, &pipeline, n, seed, batch, progress)
 }
@@ -67,7 +67,7 @@ pub fn integrate_with(
     seed: u32,
     batch: u64,
     progress: impl FnMut(u64, u64),
-) -> anyhow::Result<IntegrationResult> {
+) -> Result<IntegrationResult, GpuError> {
     let plan = Plan::new(&pipeline.method, n, DEFAULT_REPLICATES);
     integrate_planned(gpu, pipeline, plan, seed, batch, progress)
 }
@@ -80,7 +80,7 @@ pub fn integrate_planned(
     seed: u32,
     batch: u64,
     progress: impl FnMut(u64, u64),
-) -> anyhow::Result<IntegrationResult> {
+) -> Result<IntegrationResult, GpuError> {
     let start = std::time::Instant::now();
     let mut it = Integrator::with_pipeline(gpu, pipeline.clone(), plan, seed)?;
     it.run_to_end(gpu, batch, progress)?;
