@@ -22,7 +22,7 @@ fn every_warp_passes_and_the_unnormalised_range_is_rejected() {
     let wrong: Vec<String> = rows
         .iter()
         .filter(|r| !r.as_required())
-        .map(|r| format!("{}: {:?}", r.case.label, r.report.problems))
+        .map(|r| format!("{}: {:?} {}", r.case.label, r.report.problems, common::dump_cells(&r.case.label, &r.report, true)))
         .collect();
     assert!(wrong.is_empty(), "{}", wrong.join("\n"));
     let broken = rows.iter().find(|r| r.case.must_fail).expect("the failure case runs");
@@ -47,7 +47,8 @@ fn every_warp_passes_with_every_sampler() {
     for sampler in samplers {
         for case in &cases {
             let report = check_warp(&gpu, &case.warp, sampler, 1 << 16, 77, alpha).expect("check runs");
-            assert!(report.passed(), "{} with {}: {:?}", case.label, sampler.name(), report.problems);
+            let dump = common::dump_cells(&format!("{}-{}", case.label, sampler.name()), &report, !report.passed());
+            assert!(report.passed(), "{} with {}: {:?} {dump}", case.label, sampler.name(), report.problems);
         }
     }
 }

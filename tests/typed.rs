@@ -126,7 +126,12 @@ fn chi_square_against(warp: &Warp, a: f64, b: f64, cdf: impl Fn(f64) -> f64) -> 
             (cdf(hi) - cdf(lo)) / total * n as f64
         })
         .collect();
-    chi_square(&observed, &expected).p_value
+    let p = chi_square(&observed, &expected).p_value;
+    if p < 0.01 {
+        let rows = observed.iter().zip(&expected).enumerate().map(|(k, (o, e))| format!("{k},{o},{e}"));
+        eprintln!("{}", common::dump_table(&format!("typed-{a}-{b}"), "cell,observed,expected", rows));
+    }
+    p
 }
 
 #[test]

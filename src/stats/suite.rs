@@ -62,6 +62,8 @@ pub struct Report {
     /// Half the summed |observed - expected| frequency over the cells.
     pub total_variation: f64,
     pub chi2: ChiSquare,
+    /// The counts chi-square compared, cell by cell: (observed, expected).
+    pub cells: Vec<(f64, f64)>,
     pub ks: Option<KolmogorovSmirnov>,
     pub round_trip: Option<f64>,
     pub sweep: Option<SweepReport>,
@@ -216,6 +218,7 @@ pub fn evaluate(
         mass,
         total_variation,
         chi2,
+        cells: observed.iter().copied().zip(expected.iter().copied()).collect(),
         ks,
         round_trip,
         sweep: None,

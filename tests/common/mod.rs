@@ -50,3 +50,26 @@ pub fn temp(tag: &str, name: &str) -> std::path::PathBuf {
 pub fn text(out: &std::process::Output) -> String {
     format!("{}{}", String::from_utf8_lossy(&out.stdout), String::from_utf8_lossy(&out.stderr))
 }
+
+/// Writes a failing statistical test's table to `target/test-dumps/NAME.csv` (as Nori's
+/// and Mitsuba's chi-square tests do) and returns the path for the failure message.
+#[allow(dead_code)]
+pub fn dump_table(name: &str, header: &str, rows: impl IntoIterator<Item = String>) -> String {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("target/test-dumps");
+    let path = dir.join(format!("{}.csv", name.replace(|c: char| !c.is_ascii_alphanumeric() && c != '-', "_")));
+    let text: String = std::iter::once(header.to_string()).chain(rows).map(|r| r + "\n").collect();
+    match std::fs::create_dir_all(&dir).and_then(|_| std::fs::write(&path, text)) {
+        Ok(()) => format!("table in {}", path.display()),
+        Err(e) => format!("(could not write {}: {e})", path.display()),
+    }
+}
+
+/// The chi-square cells of a suite report, dumped when `failed`: the path, or nothing.
+#[allow(dead_code)]
+pub fn dump_cells(name: &str, report: &warpscope::stats::suite::Report, failed: bool) -> String {
+    if !failed {
+        return String::new();
+    }
+    let rows = report.cells.iter().enumerate().map(|(k, (o, e))| format!("{k},{o},{e}"));
+    dump_table(name, "cell,observed,expected", rows)
+}
