@@ -332,53 +332,62 @@ pub fn read_text(path: &Path, limit: u64) -> std::io::Result<String> {
     })
 }
 
-fn key_offset(text: &str, from: usize, name: &str) -> Option<usize> {
-    // A dotted name (y.b, a product's component) is looked up from its component's table:
-    // a [warp.y] header or the key y itself.
-    if let Some((component, rest)) = name.split_once('.') {
-        let start = text[from.min(text.len())..]
-            .find(&format!(".{component}]"))
-            .map(|i| from + i)
-            .or_else(|| key_offset(text, from, component))?;
-        return key_offset(text, start, rest);
-    }
-    let key = name;
-    let rest = &text[from.min(text.len())..];
-    let mut search = 0;
-    while let Some(i) = rest[search..].find(key) {
-        let at = search + i;
-        let before_ok =
-            at == 0 || !rest[..at].ends_with(|c: char| c.is_alphanumeric() || c == '_' || c == '-');
-        let after = rest[at + key.len()..].trim_start();
-        if before_ok && after.starts_with('=') {
-            return Some(from + at);
+/// Where each key of a scene file is, by dotted path (`n`, `warp.y.b`,
+/// `integrate.methods.2`, the second method), from toml's own spans: a name inside a WGSL
+/// string is never mistaken for a key.
+struct KeySpans(Vec<(String, usize)>);
+
+impl KeySpans {
+    fn new(text: &str) -> KeySpans {
+        fn walk(prefix: &str, table: &toml::de::DeTable, out: &mut Vec<(String, usize)>) {
+            for (key, value) in table {
+                let path = if prefix.is_empty() {
+                    key.get_ref().to_string()
+                } else {
+                    format!("{prefix}.{}", key.get_ref())
+                };
+                out.push((path.clone(), key.span().start));
+                match value.get_ref() {
+                    toml::de::DeValue::Table(t) => walk(&path, t, out),
+                    toml::de::DeValue::Array(items) => {
+                        for (i, item) in items.iter().enumerate() {
+                            let element = format!("{path}.{}", i + 1);
+                            out.push((element.clone(), item.span().start));
+                            if let toml::de::DeValue::Table(t) = item.get_ref() {
+                                walk(&element, t, out);
+                            }
+                        }
+                    }
+                    _ => {}
+                }
+            }
         }
-        search = at + key.len();
+        let mut out = Vec::new();
+        if let Ok(root) = toml::de::DeTable::parse(text) {
+            walk("", root.get_ref(), &mut out);
+        }
+        KeySpans(out)
     }
-    None
+
+    fn find(&self, path: &str) -> Option<usize> {
+        self.0.iter().find(|(p, _)| p == path).map(|(_, at)| *at)
+    }
 }
 
 /// Where in the [integrate] section starting at `at` an error points: the method it
 /// numbers, or the key it names, else the section header.
-fn integrate_error_offset(text: &str, at: usize, message: &str) -> usize {
+fn integrate_error_offset(keys: &KeySpans, at: usize, message: &str) -> usize {
     if let Some(k) = message
         .strip_prefix("method ")
         .and_then(|m| m.split(':').next())
         .and_then(|k| k.parse::<usize>().ok())
     {
-        let mut from = at;
-        for _ in 0..k {
-            match text[from..].find("[[integrate.methods]]") {
-                Some(i) => from += i + 1,
-                None => return at,
-            }
-        }
-        return from - 1;
+        return keys.find(&format!("integrate.methods.{k}")).unwrap_or(at);
     }
     ["samples", "seeds", "dim", "range", "exact", "integrand", "f"]
         .iter()
         .find(|key| message.starts_with(*key) || message.contains(&format!("{key} =")))
-        .and_then(|key| key_offset(text, at, key))
+        .and_then(|key| keys.find(&format!("integrate.{key}")))
         .unwrap_or(at)
 }
 
@@ -509,13 +518,14 @@ impl Scene {
             let offset = e.span().map_or(0, |s| s.start);
             error_at(offset, e.message().trim().to_string())
         })?;
+        let keys = KeySpans::new(text);
         let integration = match file.integrate {
             None => None,
             Some(section) => {
                 let at = section.span().start;
                 Some(
                     integration_spec(section.into_inner())
-                        .map_err(|e| error_at(integrate_error_offset(text, at, &e), e))?,
+                        .map_err(|e| error_at(integrate_error_offset(&keys, at, &e), e))?,
                 )
             }
         };
@@ -537,7 +547,7 @@ impl Scene {
                         Some(s)
                     }
                     Some(_) => {
-                        let at = key_offset(text, warp_offset, "inverse").unwrap_or(warp_offset);
+                        let at = keys.find("warp.inverse").unwrap_or(warp_offset);
                         return Err(error_at(
                             at,
                             "inverse = \"fn inv(u: f32) -> f32 { ... }\" belongs to a typed warp".into(),
@@ -547,7 +557,7 @@ impl Scene {
                 Warp::from_params(&distribution, &table).map_err(|e| match &e {
                     WarpError::Snippet(s) => snippet_error(text, &s.source_text, s, warp_offset, &error_at),
                     WarpError::BadParam { name, .. } | WarpError::UnknownParam { name, .. } => {
-                        error_at(key_offset(text, warp_offset, name).unwrap_or(warp_offset), e.to_string())
+                        error_at(keys.find(&format!("warp.{name}")).unwrap_or(warp_offset), e.to_string())
                     }
                     _ => error_at(warp_offset, e.to_string()),
                 })?
@@ -563,7 +573,7 @@ impl Scene {
         let sampler = file.sampler.unwrap_or(Sampler::Independent);
         let n = file.n.unwrap_or(100_000);
         if n == 0 || n > MAX_SCENE_SAMPLES {
-            let at = key_offset(text, 0, "n").unwrap_or(0);
+            let at = keys.find("n").unwrap_or(0);
             return Err(error_at(at, format!("n = {n}: a scene draws 1 to {MAX_SCENE_SAMPLES} samples")));
         }
         let views =
@@ -575,13 +585,13 @@ impl Scene {
             ));
         }
         for view in &views {
-            let at = key_offset(text, 0, "views").unwrap_or(0);
+            let at = keys.find("views").unwrap_or(0);
             view.fits(&warp, integration.as_ref()).map_err(|reason| error_at(at, reason))?;
         }
         let interval = match file.interval {
             Some([a, b]) if a.is_finite() && b.is_finite() && a < b => Some((a, b)),
             Some([a, b]) => {
-                let at = key_offset(text, 0, "interval").unwrap_or(0);
+                let at = keys.find("interval").unwrap_or(0);
                 return Err(error_at(at, format!("interval = [{a}, {b}]: it needs a < b, both finite")));
             }
             None => None,
@@ -692,8 +702,8 @@ mod tests {
 
     #[test]
     fn every_builtin_scene_parses() {
-        // Typed scenes evaluate their WGSL on the GPU: tests/typed.rs parses them.
-        for (name, _) in BUILTIN_SCENES.iter().filter(|(_, text)| !text.contains("\"typed\"")) {
+        // Typed scenes too: parsing runs no WGSL (Scene::realise does, on a GPU).
+        for (name, _) in BUILTIN_SCENES {
             Scene::builtin(name).unwrap_or_else(|e| panic!("{name}: {e}"));
         }
     }

@@ -291,7 +291,8 @@ fn check_shape(role: Role, module: &naga::Module) -> Result<(), ShapeError> {
         matches!(module.types[ty].inner, naga::TypeInner::Scalar(naga::Scalar::F32))
     };
     let type_name = |ty: naga::Handle<naga::Type>| {
-        module.types[ty].name.clone().unwrap_or_else(|| describe_type(&module.types[ty].inner))
+        use naga::common::wgsl::TypeContext;
+        module.to_ctx().type_to_string(ty)
     };
     let args: Vec<String> = function.arguments.iter().map(|a| type_name(a.ty)).collect();
     let result = function.result.as_ref().map(|r| type_name(r.ty)).unwrap_or_else(|| "nothing".into());
@@ -308,28 +309,6 @@ fn check_shape(role: Role, module: &naga::Module) -> Result<(), ShapeError> {
         ));
     }
     Ok(())
-}
-
-fn describe_type(inner: &naga::TypeInner) -> String {
-    let scalar = |s: &naga::Scalar| match (s.kind, s.width) {
-        (naga::ScalarKind::Float, 4) => "f32".to_string(),
-        (naga::ScalarKind::Float, 2) => "f16".to_string(),
-        (naga::ScalarKind::Sint, 4) => "i32".to_string(),
-        (naga::ScalarKind::Uint, 4) => "u32".to_string(),
-        (naga::ScalarKind::Bool, _) => "bool".to_string(),
-        (kind, width) => format!("{kind:?}{}", width * 8),
-    };
-    match inner {
-        naga::TypeInner::Scalar(s) => scalar(s),
-        naga::TypeInner::Vector { size, scalar: s } => format!("vec{}<{}>", *size as u8, scalar(s)),
-        naga::TypeInner::Matrix { columns, rows, scalar: s } => {
-            format!("mat{}x{}<{}>", *columns as u8, *rows as u8, scalar(s))
-        }
-        naga::TypeInner::Array { .. } => "an array".into(),
-        naga::TypeInner::Struct { .. } => "a struct".into(),
-        naga::TypeInner::Pointer { .. } => "a pointer".into(),
-        other => format!("{other:?}"),
-    }
 }
 
 /// Inserts `if ws_guard_tripped() { break; }` at the start of every loop body. naga's spans

@@ -296,13 +296,13 @@ fn fuzz_scenes(cases: u32) {
             std::fs::write(&path, &bytes).unwrap();
             let label = format!("scene {name} {mutations:?}");
             let loaded =
-                bounded(&label, || Scene::load(&path.display().to_string()).and_then(|s| s.realised(&gpu)));
+                bounded(&label, || Scene::load(&path.display().to_string()).and_then(|s| s.realised(gpu)));
             match loaded {
                 Ok(scene) => {
                     outcomes.set([outcomes.get()[0] + 1, outcomes.get()[1]]);
                     check_valid_scene(&label, &scene);
                     if outcomes.get()[0] % 10 == 0 {
-                        bounded(&label, || check_on_gpu(&label, &gpu, &scene));
+                        bounded(&label, || check_on_gpu(&label, gpu, &scene));
                     }
                 }
                 Err(e) => {

@@ -198,17 +198,36 @@ fn largest_run_warnings(runs: &[Run]) -> Vec<String> {
     out
 }
 
-/// Writes runs as CSV.
+/// Writes runs as CSV (quoted where a method's label needs it).
 pub fn write_runs_csv(path: &std::path::Path, runs: &[Run]) -> anyhow::Result<()> {
     use anyhow::Context;
-    let mut out = String::from("method,samples,seed,estimate,standard_error,absolute_error,seconds\n");
-    for r in runs {
-        out += &format!(
-            "\"{}\",{},{},{:e},{:e},{:e},{:e}\n",
-            r.method, r.samples, r.seed, r.estimate, r.standard_error, r.absolute_error, r.seconds
-        );
-    }
-    std::fs::write(path, out).with_context(|| format!("cannot write {}", path.display()))
+    let write = || -> Result<(), csv::Error> {
+        let mut out = csv::Writer::from_path(path)?;
+        out.write_record([
+            "method",
+            "samples",
+            "seed",
+            "estimate",
+            "standard_error",
+            "absolute_error",
+            "seconds",
+        ])?;
+        for r in runs {
+            let number = |x: f64| format!("{x:e}");
+            out.write_record([
+                r.method.clone(),
+                r.samples.to_string(),
+                r.seed.to_string(),
+                number(r.estimate),
+                number(r.standard_error),
+                number(r.absolute_error),
+                number(r.seconds),
+            ])?;
+        }
+        out.flush()?;
+        Ok(())
+    };
+    write().with_context(|| format!("cannot write {}", path.display()))
 }
 
 /// Error against dimension at a fixed budget: midpoint grids of floor(B^(1/d))^d points
@@ -293,5 +312,35 @@ pub fn dimensions_figure(integrand: Integrand, budget: u64, seeds: u32, runs: &[
             log_y: true,
             series,
         })],
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn csv_labels_with_commas_and_quotes_read_back_whole() {
+        let method = "importance(typed(fn f(x) { return \"x\"; }), a, b), sobol".to_string();
+        let run = Run {
+            method: method.clone(),
+            samples: 64,
+            seed: 3,
+            estimate: 0.5,
+            standard_error: 0.01,
+            interval_95: [0.48, 0.52],
+            absolute_error: 0.001,
+            seconds: 1e-3,
+            error_model: Default::default(),
+            warnings: Vec::new(),
+        };
+        let path = std::env::temp_dir().join(format!("warpscope-csv-{}.csv", std::process::id()));
+        write_runs_csv(&path, &[run]).unwrap();
+        let mut reader = csv::Reader::from_path(&path).unwrap();
+        let row = reader.records().next().unwrap().unwrap();
+        assert_eq!(&row[0], method.as_str());
+        assert_eq!(row[1].parse::<u64>().unwrap(), 64);
+        assert_eq!(row[3].parse::<f64>().unwrap(), 0.5);
+        let _ = std::fs::remove_file(path);
     }
 }

@@ -56,6 +56,8 @@ pub fn chi_square(observed: &[f64], expected: &[f64]) -> ChiSquare {
 
 /// Q(a, x) = Gamma(a, x) / Gamma(a): the series below a + 1, Lentz's continued fraction
 /// above (as in Numerical Recipes), iterated to convergence so large dof stay accurate.
+/// (`puruspe::gammq` returns NaN at a = 2000, x = 1950 and exactly 0 in the far tail, so
+/// it is not used here.)
 pub fn upper_regularized_gamma(a: f64, x: f64) -> f64 {
     if x.is_nan() || a <= 0.0 {
         return f64::NAN;
@@ -115,6 +117,27 @@ pub fn sidak(alpha: f64, tests: usize) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_upper_gamma_is_exact_in_the_body_and_the_far_tail() {
+        // For whole a = n, Q(n, x) = e^-x sum_{k<n} x^k / k!.
+        let exact = |n: u32, x: f64| {
+            let (mut term, mut sum) = (1.0f64, 1.0f64);
+            for k in 1..n {
+                term *= x / k as f64;
+                sum += term;
+            }
+            (-x).exp() * sum
+        };
+        for (n, x) in [(5, 2.0), (5, 8.0), (5, 60.0), (5, 200.0), (50, 300.0), (3, 700.0)] {
+            let (got, want) = (upper_regularized_gamma(n as f64, x), exact(n, x));
+            assert!(want > 0.0 && (got / want - 1.0).abs() < 1e-10, "Q({n}, {x}) = {got:e}, exact {want:e}");
+        }
+        assert!(upper_regularized_gamma(2.0, f64::NAN).is_nan());
+        assert!(upper_regularized_gamma(0.0, 1.0).is_nan());
+        assert_eq!(upper_regularized_gamma(2.0, -1.0), 1.0);
+        assert_eq!(upper_regularized_gamma(2.0, f64::INFINITY), 0.0);
+    }
 
     #[test]
     fn p_value_matches_tables() {

@@ -2,10 +2,13 @@
 
 use warpscope::gpu::Gpu;
 
-/// The test GPU. Without an adapter the test is skipped with a message, except in CI
-/// (`CI=true`), where a missing adapter fails the run.
-pub fn gpu() -> Option<Gpu> {
-    match Gpu::new() {
+/// The test GPU, opened once per test binary and shared by its tests (error scopes are
+/// per thread in wgpu, so tests running side by side do not see each other's errors).
+/// Without an adapter the test is skipped with a loud message, except in CI (`CI=true`),
+/// where a missing adapter fails the run.
+pub fn gpu() -> Option<&'static Gpu> {
+    static GPU: std::sync::OnceLock<Result<Gpu, String>> = std::sync::OnceLock::new();
+    match GPU.get_or_init(|| Gpu::new().map_err(|e| e.to_string())) {
         Ok(gpu) => Some(gpu),
         Err(e) if std::env::var("CI").is_ok_and(|v| v == "true" || v == "1") => {
             panic!("CI=true and no GPU adapter: {e}")
@@ -56,7 +59,8 @@ pub fn text(out: &std::process::Output) -> String {
 #[allow(dead_code)]
 pub fn dump_table(name: &str, header: &str, rows: impl IntoIterator<Item = String>) -> String {
     let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("target/test-dumps");
-    let path = dir.join(format!("{}.csv", name.replace(|c: char| !c.is_ascii_alphanumeric() && c != '-', "_")));
+    let path =
+        dir.join(format!("{}.csv", name.replace(|c: char| !c.is_ascii_alphanumeric() && c != '-', "_")));
     let text: String = std::iter::once(header.to_string()).chain(rows).map(|r| r + "\n").collect();
     match std::fs::create_dir_all(&dir).and_then(|_| std::fs::write(&path, text)) {
         Ok(()) => format!("table in {}", path.display()),

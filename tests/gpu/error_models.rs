@@ -3,9 +3,7 @@
 //! independent randomisations), seeded Halton, canonical numbers without a floor's bias,
 //! and the GPU's replicated sums equal to the CPU mirror's.
 
-mod common;
-
-use common::gpu;
+use crate::common::gpu;
 use std::sync::Arc;
 use warpscope::gpu::Gpu;
 use warpscope::integrate::estimate::ErrorModel;
@@ -54,8 +52,8 @@ fn every_sampler_is_unbiased_for_every_n_and_dimension() {
     for dim in 1..=8 {
         for sampler in RANDOMISED {
             let m = method(Integrand::ProductCos { dim }, Estimator::Uniform, None, sampler);
-            let p = pipeline(&gpu, &m);
-            let estimates: Vec<f64> = (0..200).map(|seed| run(&gpu, &p, n, seed).estimate).collect();
+            let p = pipeline(gpu, &m);
+            let estimates: Vec<f64> = (0..200).map(|seed| run(gpu, &p, n, seed).estimate).collect();
             let (mean, se) = mean_and_error(&estimates);
             let sigma = se.max(2e-7);
             if (mean - 1.0).abs() > 4.0 * sigma {
@@ -80,7 +78,7 @@ fn the_grid_sampler_is_the_midpoint_rule_on_the_largest_grid() {
     let n = 10_007;
     for dim in 1..=8 {
         let m = method(Integrand::ProductCos { dim }, Estimator::Uniform, None, Sampler::Grid);
-        let r = run(&gpu, &pipeline(&gpu, &m), n, 0);
+        let r = run(gpu, &pipeline(gpu, &m), n, 0);
         let k = warpscope::sampling::sampler::cells_per_axis(n, dim) as u64;
         assert_eq!(r.samples, k.pow(dim), "d = {dim}");
         assert_eq!(r.error_model, ErrorModel::Deterministic);
@@ -90,7 +88,7 @@ fn the_grid_sampler_is_the_midpoint_rule_on_the_largest_grid() {
         if k.pow(dim) != n {
             assert!(r.notes.iter().any(|s| s.contains("rounded down")), "{:?}", r.notes);
         }
-        let other_seed = run(&gpu, &pipeline(&gpu, &m), n, 7);
+        let other_seed = run(gpu, &pipeline(gpu, &m), n, 7);
         assert_eq!(other_seed.estimate, r.estimate, "d = {dim}: the grid does not depend on the seed");
     }
 }
@@ -121,10 +119,10 @@ fn intervals_cover_for_every_sampler() {
             (Integrand::HemisphereSun, Estimator::Importance, Some(Warp::CosineHemisphere)),
         ] {
             let m = method(integrand, estimator, pdf, sampler);
-            let p = pipeline(&gpu, &m);
+            let p = pipeline(gpu, &m);
             let covered = (0..seeds)
                 .filter(|&seed| {
-                    let r = run(&gpu, &p, n, seed);
+                    let r = run(gpu, &p, n, seed);
                     r.interval_95[0] <= r.reference && r.reference <= r.interval_95[1]
                 })
                 .count();
@@ -146,7 +144,7 @@ fn results_name_their_error_model() {
     let Some(gpu) = gpu() else { return };
     for sampler in Sampler::ALL {
         let m = method(Integrand::QuarterCircle, Estimator::Uniform, None, sampler);
-        let r = run(&gpu, &pipeline(&gpu, &m), 1 << 16, 1);
+        let r = run(gpu, &pipeline(gpu, &m), 1 << 16, 1);
         let want = match sampler {
             Sampler::Independent => ErrorModel::Independent,
             Sampler::Grid => ErrorModel::Deterministic,
@@ -158,7 +156,7 @@ fn results_name_their_error_model() {
         }
     }
     let m = method(Integrand::QuarterCircle, Estimator::Uniform, None, Sampler::Sobol);
-    let r = run(&gpu, &pipeline(&gpu, &m), 1 << 20, 1);
+    let r = run(gpu, &pipeline(gpu, &m), 1 << 20, 1);
     assert!(r.independent_formula_error > 100.0 * r.standard_error, "{r:?}");
     assert!(r.absolute_error < 5.0 * r.standard_error, "{r:?}");
 }
@@ -168,8 +166,8 @@ fn results_name_their_error_model() {
 fn halton_depends_on_the_seed() {
     let Some(gpu) = gpu() else { return };
     let m = method(Integrand::QuarterCircle, Estimator::Uniform, None, Sampler::Halton);
-    let p = pipeline(&gpu, &m);
-    let (a, b) = (run(&gpu, &p, 1 << 16, 1), run(&gpu, &p, 1 << 16, 2));
+    let p = pipeline(gpu, &m);
+    let (a, b) = (run(gpu, &p, 1 << 16, 1), run(gpu, &p, 1 << 16, 2));
     assert_ne!(a.estimate, b.estimate);
     assert_ne!(a.replicate_estimates, b.replicate_estimates);
 }
@@ -181,9 +179,9 @@ fn halton_depends_on_the_seed() {
 fn scrambled_sobol_has_no_floor_bias() {
     let Some(gpu) = gpu() else { return };
     let m = method(Integrand::QuarterCircle, Estimator::Uniform, None, Sampler::Sobol);
-    let p = pipeline(&gpu, &m);
+    let p = pipeline(gpu, &m);
     let errors: Vec<f64> =
-        (1..=16).map(|seed| run(&gpu, &p, 1 << 22, seed)).map(|r| r.estimate - r.reference).collect();
+        (1..=16).map(|seed| run(gpu, &p, 1 << 22, seed)).map(|r| r.estimate - r.reference).collect();
     let (mean, _) = mean_and_error(&errors);
     assert!(mean.abs() < 3e-9, "mean error {mean:e} over 16 seeds: {errors:?}");
 }
@@ -198,7 +196,7 @@ fn the_sobol_convergence_line_keeps_falling() {
     let mut spec = scene.integration.expect("an integration scene");
     spec.methods.retain(|m| m.sampler == Sampler::Sobol);
     spec.samples = 1 << 22;
-    let runs = warpscope::figure::chart::convergence_runs(&gpu, &spec, |_, _| {}).expect("chart runs");
+    let runs = warpscope::figure::chart::convergence_runs(gpu, &spec, |_, _| {}).expect("chart runs");
     let rmse = |n: u64| {
         let at: Vec<f64> = runs.iter().filter(|r| r.samples == n).map(|r| r.absolute_error.powi(2)).collect();
         assert_eq!(at.len(), spec.seeds as usize, "N = {n}");
@@ -250,9 +248,9 @@ fn gpu_estimates_equal_the_cpu_mirror_for_every_sampler() {
     let Some(gpu) = gpu() else { return };
     let n = (1 << 16) + 5;
     let check = |m: &Method, replicates: u32, batch: u64| {
-        let p = pipeline(&gpu, m);
+        let p = pipeline(gpu, m);
         let plan = Plan::new(m, n, replicates);
-        let r = integrate_planned(&gpu, &p, plan.clone(), 4, batch, |_, _| {}).expect("integration runs");
+        let r = integrate_planned(gpu, &p, plan.clone(), 4, batch, |_, _| {}).expect("integration runs");
         let cpu = cpu_replicate_means(m, &plan, 4);
         let gpu_means =
             if r.replicate_estimates.is_empty() { vec![r.estimate] } else { r.replicate_estimates };

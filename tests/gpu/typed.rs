@@ -3,9 +3,7 @@
 //! analytic CDF at 0.01), the derivation checker passes the lecture's inverse and names the
 //! mistake in the wrong ones, and typed integrands converge to their values.
 
-mod common;
-
-use common::gpu;
+use crate::common::gpu;
 use std::sync::Arc;
 use warpscope::gpu::sampling::{Batch, SamplePipeline};
 use warpscope::integrate::integrand::Integrand;
@@ -25,7 +23,7 @@ fn parsed_warp(f: &str, a: f64, b: f64) -> Result<Warp, String> {
 /// The typed warp parsed and tabulated on the test GPU.
 fn typed_warp(f: &str, a: f64, b: f64) -> Result<Warp, String> {
     let gpu = gpu().expect("checked by the caller");
-    warpscope::typed::pdf::tabulated(&gpu, &parsed_warp(f, a, b)?).map_err(|e| e.to_string())
+    warpscope::typed::pdf::tabulated(gpu, &parsed_warp(f, a, b)?).map_err(|e| e.to_string())
 }
 
 /// Snippet errors are found by naga before any GPU work, so these need no adapter.
@@ -84,7 +82,7 @@ fn loops_are_bounded_by_the_guard() {
     // Only some x loop forever: the full evaluation still finds the first one.
     let gpu = gpu().expect("checked above");
     let e = TypedIntegrand::new(
-        &gpu,
+        gpu,
         "fn f(x: f32) -> f32 { var s = x; while x > 0.7 { s += 1.0; } return s; }",
         0.0,
         1.0,
@@ -95,7 +93,7 @@ fn loops_are_bounded_by_the_guard() {
     assert!((0.7..0.71).contains(&x), "first looping x: {x}");
     // A loop that ends is fine: sum_{k<1000} x^k / 1000 with a for loop.
     let t = TypedIntegrand::new(
-        &gpu,
+        gpu,
         "fn f(x: f32) -> f32 {\n  var s = 0.0;\n  for (var k = 0; k < 1000; k++) { s += 0.001; }\n  return s * x;\n}",
         0.0,
         1.0,
@@ -109,8 +107,8 @@ fn loops_are_bounded_by_the_guard() {
 fn chi_square_against(warp: &Warp, a: f64, b: f64, cdf: impl Fn(f64) -> f64) -> f64 {
     let gpu = gpu().expect("checked by the caller");
     let n = 1_000_000u32;
-    let pipeline = SamplePipeline::new(&gpu, warp, Sampler::Independent).unwrap();
-    let samples = pipeline.generate(&gpu, Batch::whole(n, 7)).unwrap();
+    let pipeline = SamplePipeline::new(gpu, warp, Sampler::Independent).unwrap();
+    let samples = pipeline.generate(gpu, Batch::whole(n, 7)).unwrap();
     let cells = 100;
     let mut observed = vec![0.0; cells];
     for s in &samples {
@@ -129,7 +127,7 @@ fn chi_square_against(warp: &Warp, a: f64, b: f64, cdf: impl Fn(f64) -> f64) -> 
     let p = chi_square(&observed, &expected).p_value;
     if p < 0.01 {
         let rows = observed.iter().zip(&expected).enumerate().map(|(k, (o, e))| format!("{k},{o},{e}"));
-        eprintln!("{}", common::dump_table(&format!("typed-{a}-{b}"), "cell,observed,expected", rows));
+        eprintln!("{}", crate::common::dump_table(&format!("typed-{a}-{b}"), "cell,observed,expected", rows));
     }
     p
 }
@@ -165,7 +163,7 @@ fn the_checker_passes_the_lectures_inverse_and_explains_the_wrong_ones() {
     let table = t.tabulation.as_ref().expect("tabulated");
     assert!((table.c - 12.0).abs() < 1e-5, "c = int_2^4 2x dx = 12, got {}", table.c);
     let pdf = Tabulated { f: &t.f, table, a: 2.0, b: 4.0 };
-    let check = |inv: &str| check_inverse(&gpu, pdf, inv, 200_000, 3).unwrap();
+    let check = |inv: &str| check_inverse(gpu, pdf, inv, 200_000, 3).unwrap();
 
     let right = check("fn inv(u: f32) -> f32 { return 2.0 * sqrt(3.0 * u + 1.0); }");
     assert!(right.passed, "{:#?}", right.findings);
@@ -195,7 +193,7 @@ fn the_checker_passes_the_lectures_inverse_and_explains_the_wrong_ones() {
 
 fn integrate(method: &Method, n: u64) -> warpscope::integrate::IntegrationResult {
     let gpu = gpu().expect("checked by the caller");
-    warpscope::integrate::integrate(&gpu, method, n, 11, 1 << 22, |_, _| {}).unwrap()
+    warpscope::integrate::integrate(gpu, method, n, 11, 1 << 22, |_, _| {}).unwrap()
 }
 
 #[test]
@@ -206,7 +204,7 @@ fn typed_integrands_converge_within_four_sigma() {
     let pi = std::f64::consts::PI;
     let gpu = gpu().expect("checked above");
     let t =
-        TypedIntegrand::new(&gpu, "fn f(x: f32) -> f32 { return sin(x) * sin(x); }", 0.0, pi, Some(pi / 2.0))
+        TypedIntegrand::new(gpu, "fn f(x: f32) -> f32 { return sin(x) * sin(x); }", 0.0, pi, Some(pi / 2.0))
             .unwrap();
     assert!((t.quadrature() - pi / 2.0).abs() < 1e-6, "quadrature {}", t.quadrature());
     assert!(t.reference_note().contains("agrees"));
@@ -231,7 +229,7 @@ fn typed_integrands_converge_within_four_sigma() {
     // 65535 iterations together, which 1024 points of 200 iterations each would pass; every
     // point is summed and the estimate stays within 4 sigma.
     let looped = TypedIntegrand::new(
-        &gpu,
+        gpu,
         "fn f(x: f32) -> f32 { var s = 0.0; for (var i = 0; i < 200; i++) { s += x; } return s / 200.0; }",
         0.0,
         1.0,
@@ -245,10 +243,10 @@ fn typed_integrands_converge_within_four_sigma() {
     assert_eq!(r.samples, 1 << 20);
     assert!((r.estimate - 0.5).abs() < 4.0 * r.standard_error, "{} +- {}", r.estimate, r.standard_error);
     // A wrong stated value is questioned.
-    let wrong = TypedIntegrand::new(&gpu, "fn f(x: f32) -> f32 { return x; }", 0.0, 1.0, Some(1.0)).unwrap();
+    let wrong = TypedIntegrand::new(gpu, "fn f(x: f32) -> f32 { return x; }", 0.0, 1.0, Some(1.0)).unwrap();
     assert!(wrong.reference_note().contains("is the stated value right?"), "{}", wrong.reference_note());
     // Values too large for the kernel's f32 sums are refused.
-    let e = TypedIntegrand::new(&gpu, "fn f(x: f32) -> f32 { return 1e35; }", 0.0, 1.0, None).unwrap_err();
+    let e = TypedIntegrand::new(gpu, "fn f(x: f32) -> f32 { return 1e35; }", 0.0, 1.0, None).unwrap_err();
     assert!(e.to_string().contains("overflow"), "{e}");
 }
 

@@ -2,9 +2,7 @@
 //! has the power to reject deliberately wrong warps at modest N.
 //! Significance: 0.01 family-wise over the suite's tests, split by Sidak's correction.
 
-mod common;
-
-use common::gpu;
+use crate::common::gpu;
 use warpscope::check::{check_warp, default_cases, run_suite, test_count};
 use warpscope::sampling::Sampler;
 use warpscope::sampling::sampler::CpuSampler;
@@ -18,11 +16,18 @@ use warpscope::warp::{Warp, mirror};
 fn every_warp_passes_and_the_unnormalised_range_is_rejected() {
     let Some(gpu) = gpu() else { return };
     let rows =
-        run_suite(&gpu, default_cases(), Sampler::Independent, 1 << 19, 2024, |_| {}).expect("suite runs");
+        run_suite(gpu, default_cases(), Sampler::Independent, 1 << 19, 2024, |_| {}).expect("suite runs");
     let wrong: Vec<String> = rows
         .iter()
         .filter(|r| !r.as_required())
-        .map(|r| format!("{}: {:?} {}", r.case.label, r.report.problems, common::dump_cells(&r.case.label, &r.report, true)))
+        .map(|r| {
+            format!(
+                "{}: {:?} {}",
+                r.case.label,
+                r.report.problems,
+                crate::common::dump_cells(&r.case.label, &r.report, true)
+            )
+        })
         .collect();
     assert!(wrong.is_empty(), "{}", wrong.join("\n"));
     let broken = rows.iter().find(|r| r.case.must_fail).expect("the failure case runs");
@@ -46,8 +51,12 @@ fn every_warp_passes_with_every_sampler() {
     let alpha = sidak(ALPHA, test_count(&cases) * samplers.len());
     for sampler in samplers {
         for case in &cases {
-            let report = check_warp(&gpu, &case.warp, sampler, 1 << 16, 77, alpha).expect("check runs");
-            let dump = common::dump_cells(&format!("{}-{}", case.label, sampler.name()), &report, !report.passed());
+            let report = check_warp(gpu, &case.warp, sampler, 1 << 16, 77, alpha).expect("check runs");
+            let dump = crate::common::dump_cells(
+                &format!("{}-{}", case.label, sampler.name()),
+                &report,
+                !report.passed(),
+            );
             assert!(report.passed(), "{} with {}: {:?} {dump}", case.label, sampler.name(), report.problems);
         }
     }
@@ -61,7 +70,7 @@ fn every_warp_passes_with_every_sampler() {
 fn grid_points_converge_to_every_pdf() {
     let Some(gpu) = gpu() else { return };
     for case in default_cases().into_iter().filter(|c| !c.must_fail) {
-        let report = check_warp(&gpu, &case.warp, Sampler::Grid, 1 << 20, 0, ALPHA).expect("check runs");
+        let report = check_warp(gpu, &case.warp, Sampler::Grid, 1 << 20, 0, ALPHA).expect("check runs");
         assert!(report.outside == 0 && report.nonfinite == 0, "{}: {:?}", case.label, report.problems);
         assert!(report.total_variation < 0.02, "{}: total variation {}", case.label, report.total_variation);
     }
@@ -204,10 +213,10 @@ fn dependent_points_are_tested_one_per_randomisation() {
     let table = Vec::new();
     let n = 4096;
     let p_values = |draw: Draw| -> Vec<f64> {
-        let pipeline = SamplePipeline::drawing(&gpu, &warp, Sampler::Sobol, draw).expect("pipeline");
+        let pipeline = SamplePipeline::drawing(gpu, &warp, Sampler::Sobol, draw).expect("pipeline");
         (0..100)
             .map(|seed| {
-                let samples = pipeline.generate(&gpu, Batch::whole(n, seed)).expect("samples");
+                let samples = pipeline.generate(gpu, Batch::whole(n, seed)).expect("samples");
                 let xi: Vec<[f32; 3]> = samples.iter().map(|s| [s[1], 0.0, 0.0]).collect();
                 evaluate(&warp, &table, &samples, &xi, &|p| mirror::pdf(&warp, &table, p), ALPHA, true)
                     .chi2

@@ -1,14 +1,12 @@
 //! The command line as a user runs it: exports load back, bad input gets a clear message
 //! and a non-zero exit, never a panic.
 
-mod common;
-
 use std::path::PathBuf;
 
 fn temp(name: &str) -> PathBuf {
-    common::temp("cli", name)
+    crate::common::temp("cli", name)
 }
-use common::{text, warpscope};
+use crate::common::{text, warpscope};
 use std::process::Command;
 
 /// Fails with exit code 1 (not a panic's 101) and a message containing `needle`.
@@ -55,7 +53,7 @@ fn malformed_scene_files_report_file_line_column() {
 
 #[test]
 fn unwritable_outputs_are_reported() {
-    if common::gpu().is_none() {
+    if crate::common::gpu().is_none() {
         return;
     }
     fails_with(
@@ -71,7 +69,7 @@ fn unwritable_outputs_are_reported() {
 
 #[test]
 fn npy_export_loads_back_with_the_right_shape_and_values() {
-    if common::gpu().is_none() {
+    if crate::common::gpu().is_none() {
         return;
     }
     let path = temp("exp.npy");
@@ -119,7 +117,7 @@ fn npy_export_loads_back_with_the_right_shape_and_values() {
 
 #[test]
 fn csv_export_has_a_header_and_n_rows() {
-    if common::gpu().is_none() {
+    if crate::common::gpu().is_none() {
         return;
     }
     let path = temp("lin.csv");
@@ -162,7 +160,7 @@ fn list_names_every_distribution_sampler_and_scene() {
 
 #[test]
 fn check_passes_and_prints_a_row_per_warp() {
-    if common::gpu().is_none() {
+    if crate::common::gpu().is_none() {
         return;
     }
     let out = warpscope(&["check", "-n", "200000"]);
@@ -177,7 +175,7 @@ fn check_passes_and_prints_a_row_per_warp() {
 
 #[test]
 fn render_writes_a_png_and_the_default_command_renders_the_default_scene() {
-    if common::gpu().is_none() {
+    if crate::common::gpu().is_none() {
         return;
     }
     let path = temp("exponential.png");
@@ -224,7 +222,7 @@ fn typed_functions_from_the_command_line() {
         &["integrate", "--expr", "fn g(x: f32) -> f32 { return x; }", "--range", "0,1"],
         "it must define `fn f(x: f32) -> f32`",
     );
-    if common::gpu().is_none() {
+    if crate::common::gpu().is_none() {
         return;
     }
     fails_with(&["sample", "--expr", GAUSSIAN, "--range", "1,-1", "--out", "x.npy"], "empty");

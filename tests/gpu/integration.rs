@@ -2,9 +2,7 @@
 //! honest 95% intervals, zero variance when p is proportional to f, diagnostics for the
 //! methods that fail, quadrature error orders, lossless accumulation, GPU against CPU.
 
-mod common;
-
-use common::gpu;
+use crate::common::gpu;
 use warpscope::gpu::Gpu;
 use warpscope::integrate::integrand::{Integrand, IntegrationDomain};
 use warpscope::integrate::kernel::IntegrationPipeline;
@@ -47,7 +45,7 @@ fn estimates_lie_within_four_sigma_of_the_reference() {
     let Some(gpu) = gpu() else { return };
     let mut failures = Vec::new();
     for m in finite_variance_methods() {
-        let r = run(&gpu, &m, 1 << 20, 11);
+        let r = run(gpu, &m, 1 << 20, 11);
         let sigma = r.standard_error.max(1e-7 * r.reference.abs());
         if r.absolute_error > 4.0 * sigma || !r.diagnostics.warnings.is_empty() {
             failures.push(format!(
@@ -73,12 +71,12 @@ fn importance_sampling_with_p_proportional_to_f_has_zero_variance() {
         (Integrand::ConstantSky, Warp::CosineHemisphere),
     ] {
         let m = method(&integrand, Estimator::Importance, Some(pdf), Sampler::Independent);
-        let r = run(&gpu, &m, 1 << 20, 5);
+        let r = run(gpu, &m, 1 << 20, 5);
         // f/p is constant up to f32 rounding (and measure-zero points where f = p = 0).
         assert!(r.relative_error < 1e-6, "{}: {} vs {}", r.method, r.estimate, r.reference);
         assert!(r.standard_error < 1e-6 * r.reference, "{}: se {}", r.method, r.standard_error);
         let uniform =
-            run(&gpu, &method(&integrand, Estimator::Uniform, None, Sampler::Independent), 1 << 20, 5);
+            run(gpu, &method(&integrand, Estimator::Uniform, None, Sampler::Independent), 1 << 20, 5);
         assert!(uniform.standard_error > 1e3 * r.standard_error.max(1e-12));
     }
 }
@@ -92,7 +90,7 @@ fn a_pdf_that_is_zero_where_f_is_not_is_flagged_as_biased() {
         Some(Warp::Uniform { a: 0.0, b: 1.0 }),
         Sampler::Independent,
     );
-    let r = run(&gpu, &m, 1 << 18, 1);
+    let r = run(gpu, &m, 1 << 18, 1);
     assert!(r.absolute_error > 10.0 * r.standard_error, "the estimate is biased");
     assert!(r.diagnostics.warnings.iter().any(|w| w.contains("biased")), "{:?}", r.diagnostics.warnings);
     let inv = r.diagnostics.mean_inverse_pdf.unwrap();
@@ -103,15 +101,11 @@ fn a_pdf_that_is_zero_where_f_is_not_is_flagged_as_biased() {
 fn infinite_variance_is_flagged() {
     let Some(gpu) = gpu() else { return };
     let m = method(&Integrand::InverseSqrt, Estimator::Uniform, None, Sampler::Independent);
-    let r = run(&gpu, &m, 1 << 22, 2);
+    let r = run(gpu, &m, 1 << 22, 2);
     assert!(r.diagnostics.warnings.iter().any(|w| w.contains("heavy tail")), "{:?}", r.diagnostics.warnings);
     // A finite-variance integrand of the same size is not flagged.
-    let ok = run(
-        &gpu,
-        &method(&Integrand::Polynomial, Estimator::Uniform, None, Sampler::Independent),
-        1 << 22,
-        2,
-    );
+    let ok =
+        run(gpu, &method(&Integrand::Polynomial, Estimator::Uniform, None, Sampler::Independent), 1 << 22, 2);
     assert!(ok.diagnostics.warnings.is_empty(), "{:?}", ok.diagnostics.warnings);
 }
 
@@ -120,7 +114,7 @@ fn an_unnormalised_pdf_is_flagged() {
     let Some(gpu) = gpu() else { return };
     let pdf = Some(Warp::Cosine);
     let m = Method::new(Integrand::Cos, Estimator::Importance, pdf, Sampler::Independent, 2.0).unwrap();
-    let r = run(&gpu, &m, 1 << 18, 3);
+    let r = run(gpu, &m, 1 << 18, 3);
     assert!((r.estimate - 0.5).abs() < 1e-5, "dividing by 2p halves the estimate: {}", r.estimate);
     assert!(
         r.diagnostics.warnings.iter().any(|w| w.contains("unnormalised")),
@@ -139,15 +133,15 @@ fn quadrature_error_orders() {
         [(Estimator::Midpoint, 2.0), (Estimator::Trapezoid, 2.0), (Estimator::Left, 1.0)]
     {
         let m = method(&Integrand::Cubic, estimator, None, Sampler::Independent);
-        let coarse = run(&gpu, &m, 64, 0).absolute_error;
-        let fine = run(&gpu, &m, 128, 0).absolute_error;
+        let coarse = run(gpu, &m, 64, 0).absolute_error;
+        let fine = run(gpu, &m, 128, 0).absolute_error;
         let observed = (coarse / fine).log2();
         assert!((observed - order).abs() < 0.1, "{}: order {observed}", estimator.name());
     }
     // In 2D, N^2 points: the midpoint rule on the separable product still converges as h^2.
     let m = method(&Integrand::ProductCos { dim: 2 }, Estimator::Midpoint, None, Sampler::Independent);
-    let coarse = run(&gpu, &m, 32 * 32, 0);
-    let fine = run(&gpu, &m, 64 * 64, 0);
+    let coarse = run(gpu, &m, 32 * 32, 0);
+    let fine = run(gpu, &m, 64 * 64, 0);
     assert_eq!((coarse.samples, fine.samples), (1024, 4096));
     assert!(((coarse.absolute_error / fine.absolute_error).log2() - 2.0).abs() < 0.1);
 }
@@ -157,10 +151,10 @@ fn a_regular_grid_aliases_on_the_high_frequency_sine() {
     let Some(gpu) = gpu() else { return };
     // 64 midpoints land on the zeros of sin^2(128 pi x): the estimate is 0, not 1/2.
     let m = method(&Integrand::HighFrequency, Estimator::Midpoint, None, Sampler::Independent);
-    let r = run(&gpu, &m, 64, 0);
+    let r = run(gpu, &m, 64, 0);
     assert!(r.estimate.abs() < 1e-6, "{}", r.estimate);
     let mc =
-        run(&gpu, &method(&Integrand::HighFrequency, Estimator::Uniform, None, Sampler::Independent), 64, 0);
+        run(gpu, &method(&Integrand::HighFrequency, Estimator::Uniform, None, Sampler::Independent), 64, 0);
     assert!(mc.absolute_error < 5.0 * mc.standard_error);
 }
 
@@ -198,7 +192,7 @@ fn compensated_sums_stay_exact_over_billions_of_samples_and_plain_sums_do_not() 
     use warpscope::integrate::kernel::{Plan, Summation};
     let Some(gpu) = gpu() else { return };
     let quarter_circle_f32 = {
-        let values = warpscope::gpu::forms::evaluate_on_grid(&gpu, "f_quarter_circle(u)", None).unwrap();
+        let values = warpscope::gpu::forms::evaluate_on_grid(gpu, "f_quarter_circle(u)", None).unwrap();
         // The canonical numbers are the odd multiples of 2^-24.
         let mut sum = warpscope::integrate::estimate::CompensatedSum::default();
         values.iter().skip(1).step_by(2).for_each(|&v| sum.add(v as f64));
@@ -219,8 +213,8 @@ fn compensated_sums_stay_exact_over_billions_of_samples_and_plain_sums_do_not() 
         let bound = (8.0 * lost / invocations.sqrt() + 8.0 * 2f64.powi(-53)) * exact;
         let mut errors = Vec::new();
         for summation in [Summation::Compensated, Summation::Plain] {
-            let p = std::sync::Arc::new(IntegrationPipeline::with_summation(&gpu, &m, summation).unwrap());
-            let r = integrate_planned(&gpu, &p, Plan::new(&m, n, 16), 3, 1 << 30, |_, _| {}).unwrap();
+            let p = std::sync::Arc::new(IntegrationPipeline::with_summation(gpu, &m, summation).unwrap());
+            let r = integrate_planned(gpu, &p, Plan::new(&m, n, 16), 3, 1 << 30, |_, _| {}).unwrap();
             assert_eq!(r.samples, n);
             errors.push((r.estimate - exact).abs());
         }

@@ -2,8 +2,6 @@
 //! wgpu (tolerances in kittest.toml). `UPDATE_SNAPSHOTS=1 cargo test` regenerates them.
 //! The figures use samples from the CPU mirror, so they need no GPU sampling pipeline.
 
-mod common;
-
 use egui_kittest::Harness;
 use warpscope::app::controls::{Controls, controls_ui};
 use warpscope::figure::Figure;
@@ -23,7 +21,7 @@ fn mirror_samples(scene: &Scene) -> Vec<[f32; 4]> {
 
 #[test]
 fn panel_snapshot() {
-    if common::gpu().is_none() {
+    if crate::common::gpu().is_none() {
         return;
     }
     let scene = Scene::builtin("exponential").unwrap();
@@ -38,7 +36,7 @@ fn panel_snapshot() {
 }
 
 fn figure_snapshot(name: &str) {
-    if common::gpu().is_none() {
+    if crate::common::gpu().is_none() {
         return;
     }
     let scene = Scene::builtin(name).unwrap();

@@ -3,8 +3,6 @@
 //! other text or a plot, and none past the screen's edge (snapshots in tests/snapshots);
 //! typing into the panel never moves the deck; the window shows the figure `render` draws.
 
-mod common;
-
 use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
 use warpscope::app::deck::Deck;
@@ -104,7 +102,7 @@ fn layout_problems(h: &Harness<'static, WarpscopeApp>) -> Vec<String> {
 }
 
 fn every_slide_is_laid_out_cleanly_at(scale: f32) {
-    if common::gpu().is_none() {
+    if crate::common::gpu().is_none() {
         return;
     }
     let mut h = lecture(scale);
@@ -137,7 +135,7 @@ fn every_slide_is_laid_out_cleanly_at_scale_3() {
 /// is typed into it, lecture keys included, and the slide stays.
 #[test]
 fn typing_into_the_panel_never_moves_the_deck() {
-    if common::gpu().is_none() {
+    if crate::common::gpu().is_none() {
         return;
     }
     let mut h = lecture(1.0);
@@ -242,12 +240,12 @@ fn window_against_render(
 /// the file's, and the figure it shows has the model of the one `render` draws of it.
 #[test]
 fn the_window_shows_the_figure_render_draws() {
-    let Some(gpu) = common::gpu() else { return };
+    let Some(gpu) = crate::common::gpu() else { return };
     let mut h = lecture(1.5);
     let deck = Deck::builtin().unwrap();
     let mut failures = Vec::new();
     for (i, slide) in deck.slides.iter().enumerate() {
-        for f in window_against_render(&gpu, &h, &slide.scene) {
+        for f in window_against_render(gpu, &h, &slide.scene) {
             failures.push(format!("slide {}: {f}", i + 1));
         }
         h.key_press(egui::Key::ArrowRight);
@@ -277,7 +275,7 @@ fn the_window_shows_the_figure_render_draws() {
             h.step();
         }
         settle(&mut h);
-        failures.extend(window_against_render(&gpu, &h, name));
+        failures.extend(window_against_render(gpu, &h, name));
     }
     assert!(failures.is_empty(), "{}", failures.join("\n"));
 }

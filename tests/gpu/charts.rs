@@ -2,9 +2,7 @@
 //! for quasi-random points, the dimension runs show the curse of dimensionality, and the
 //! chart commands write a PNG with its CSV.
 
-mod common;
-
-use common::gpu;
+use crate::common::gpu;
 use warpscope::figure::chart::{Run, convergence_runs, dimension_runs, sample_counts};
 use warpscope::integrate::integrand::Integrand;
 use warpscope::scene::Scene;
@@ -38,7 +36,7 @@ fn monte_carlo_converges_like_n_to_the_minus_half_and_sobol_faster() {
     let mut spec = Scene::builtin("quarter-circle").unwrap().integration.unwrap();
     spec.samples = 1 << 18;
     spec.seeds = 32;
-    let runs = convergence_runs(&gpu, &spec, |_, _| {}).expect("runs");
+    let runs = convergence_runs(gpu, &spec, |_, _| {}).expect("runs");
     let mc = slope(&runs, "uniform, independent");
     let qmc = slope(&runs, "uniform, sobol");
     let midpoint = slope(&runs, "midpoint");
@@ -55,7 +53,7 @@ fn chart_figures_carry_the_diagnostics_of_failing_methods() {
     let mut spec = scene.integration.clone().unwrap();
     spec.samples = 1 << 14;
     spec.seeds = 2;
-    let runs = convergence_runs(&gpu, &spec, |_, _| {}).expect("runs");
+    let runs = convergence_runs(gpu, &spec, |_, _| {}).expect("runs");
     let figure = warpscope::figure::chart::convergence_figure(&scene, &spec, &runs);
     assert!(
         figure.warnings.iter().any(|w| w.contains("x2") && w.contains("unnormalised")),
@@ -67,8 +65,7 @@ fn chart_figures_carry_the_diagnostics_of_failing_methods() {
 #[test]
 fn grid_quadrature_degrades_with_dimension_and_monte_carlo_does_not() {
     let Some(gpu) = gpu() else { return };
-    let runs =
-        dimension_runs(&gpu, |dim| Integrand::ProductCos { dim }, 6, 1 << 16, 8, |_| {}).expect("runs");
+    let runs = dimension_runs(gpu, |dim| Integrand::ProductCos { dim }, 6, 1 << 16, 8, |_| {}).expect("runs");
     let rmse = |name: &str, d: u32| {
         let at: Vec<&Run> = runs.iter().filter(|r| r.method == format!("{name}|{d}")).collect();
         (at.iter().map(|r| r.absolute_error.powi(2)).sum::<f64>() / at.len() as f64).sqrt()

@@ -3,9 +3,7 @@
 //! use within stated bounds on the GPU and in their CPU mirrors, with the largest error and
 //! where it is printed for every form of every ladder, the driver's own functions included.
 
-mod common;
-
-use common::gpu;
+use crate::common::gpu;
 use warpscope::stability::{Errors, LADDER_WARPS, ladder, ladder_table, measure_ladder, ulps};
 use warpscope::warp::mirror;
 
@@ -25,7 +23,7 @@ fn the_forms_the_warps_use_are_accurate_over_every_xi() {
     let Some(gpu) = gpu() else { return };
     let mut failures = Vec::new();
     for warp in LADDER_WARPS {
-        let report = measure_ladder(&gpu, &ladder(warp).unwrap()).expect("ladder runs");
+        let report = measure_ladder(gpu, &ladder(warp).unwrap()).expect("ladder runs");
         eprintln!("{}\n{}\n", report.title, ladder_table(&report).join("\n"));
         let used = report.forms.iter().find(|f| f.used).expect("one form is used");
         let e = &used.errors;
@@ -51,7 +49,7 @@ fn the_forms_the_warps_use_are_accurate_over_every_xi() {
 #[test]
 fn the_ladder_sees_cancellation_near_the_poles() {
     let Some(gpu) = gpu() else { return };
-    let report = measure_ladder(&gpu, &ladder("sphere").unwrap()).expect("ladder runs");
+    let report = measure_ladder(gpu, &ladder("sphere").unwrap()).expect("ladder runs");
     let naive = &report.forms[0];
     assert!(naive.label.starts_with("sqrt(1 - z^2)"));
     if naive.errors.worst_ulps <= 100.0 {

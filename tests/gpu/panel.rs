@@ -1,8 +1,6 @@
 //! The panel and the deck, driven headless with egui_kittest: interactions change the
 //! scene state, invalid values show their reason, presentation keys step the deck.
 
-mod common;
-
 use egui::accesskit::Role;
 use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
@@ -18,7 +16,7 @@ type PanelState = (Controls, Vec<PanelActions>);
 fn panel(scene: &str) -> Harness<'static, PanelState> {
     let base = Scene::builtin(scene).unwrap();
     let controls = Controls::from_scene(&base, scene);
-    let shown = common::gpu().map(|gpu| base.realised(&gpu).expect("the built-in scene realises"));
+    let shown = crate::common::gpu().map(|gpu| base.realised(gpu).expect("the built-in scene realises"));
     // Tall enough for the longest panel (a typed warp's code boxes).
     let mut harness = Harness::builder().with_size(egui::vec2(420.0, 1200.0)).build_ui_state(
         move |ui, state: &mut PanelState| {
@@ -197,7 +195,7 @@ fn quitting_takes_a_second_esc() {
 
 #[test]
 fn the_lecture_deck_follows_the_lecture_and_every_scene_loads() {
-    if common::gpu().is_none() {
+    if crate::common::gpu().is_none() {
         return;
     }
     let deck = Deck::builtin().unwrap();
@@ -243,7 +241,7 @@ fn the_lecture_deck_follows_the_lecture_and_every_scene_loads() {
 #[test]
 fn typed_snippets_are_edited_checked_and_saved() {
     // The panel shows c of the scene on screen, tabulated on the GPU.
-    if common::gpu().is_none() {
+    if crate::common::gpu().is_none() {
         return;
     }
     let mut harness = panel("derive-inverse");
@@ -282,7 +280,7 @@ fn the_integration_section_edits_integrand_and_methods() {
     use warpscope::app::integration_panel::IntegrationControls;
     // Every built-in integration scene reads back through the panel's fields unchanged.
     for (name, text) in warpscope::scene::BUILTIN_SCENES {
-        if text.contains("\"typed\"") && common::gpu().is_none() {
+        if text.contains("\"typed\"") && crate::common::gpu().is_none() {
             continue;
         }
         let scene = Scene::builtin(name).unwrap();

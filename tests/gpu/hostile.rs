@@ -2,14 +2,12 @@
 //! partial file or silent non-finite result gets a clear error (its input, its location,
 //! the valid range) and a non-zero exit, or works. The fuzzer is in tests/fuzz.rs.
 
-mod common;
-
 use std::path::PathBuf;
 
 fn temp(name: &str) -> PathBuf {
-    common::temp("hostile", name)
+    crate::common::temp("hostile", name)
 }
-use common::{text, warpscope};
+use crate::common::{text, warpscope};
 use std::time::{Duration, Instant};
 
 /// Exits with `code` (never a panic's 101) and says `needle`.
@@ -118,23 +116,23 @@ fn sample_counts_past_a_batch_or_an_export_are_handled() {
         &["sample", "uniform", "-n", "4294967297", "--out", &temp("u.npy").display().to_string()],
         "at most 2^32",
     );
-    let Some(gpu) = common::gpu() else { return };
+    let Some(gpu) = crate::common::gpu() else { return };
     // A total that is a multiple of 2^32 once made a batch of 0 samples (a panic), and
     // 2^32 + 1 a batch of 1 (a run that never ends): the first batch is a full one.
     let pipeline = warpscope::gpu::sampling::SamplePipeline::new(
-        &gpu,
+        gpu,
         &warpscope::warp::Warp::Uniform { a: 0.0, b: 1.0 },
         warpscope::sampling::Sampler::Independent,
     )
     .unwrap();
     for total in [1u64 << 32, (1 << 32) + 1] {
         let mut first_batch = 0;
-        let stopped = pipeline.generate_all(&gpu, total, 1, |_, batch| {
+        let stopped = pipeline.generate_all(gpu, total, 1, |_, batch| {
             first_batch = batch.len();
             anyhow::bail!("stop after one batch")
         });
         assert!(stopped.is_err());
-        assert_eq!(first_batch as u32, warpscope::gpu::sampling::max_batch(&gpu), "N = {total}");
+        assert_eq!(first_batch as u32, warpscope::gpu::sampling::max_batch(gpu), "N = {total}");
     }
 }
 
@@ -186,7 +184,7 @@ fn reads_are_bounded_and_files_are_written_whole() {
         "invalid byte at line 3, column 12",
     );
     assert_eq!(all.matches("not UTF-8").count(), 1, "said once: {all}");
-    if common::gpu().is_none() {
+    if crate::common::gpu().is_none() {
         return;
     }
     // Text beyond Latin-1 goes into UTF-8 chunks; the PNG is complete.
@@ -214,7 +212,7 @@ fn reads_are_bounded_and_files_are_written_whole() {
 
 #[test]
 fn device_limits_are_said_up_front() {
-    if common::gpu().is_none() {
+    if crate::common::gpu().is_none() {
         return;
     }
     fails(1, &["check", "-n", "16777217"], "check tests at most");
@@ -260,6 +258,12 @@ fn scene_errors_point_at_the_key() {
         );
         fails(1, &["render", &typed, "--out", "x.png"], ":6:1: dim applies to integrand = \"product-cos\"");
     }
+    // A key's name inside WGSL text is not the key: the error points at bins on line 6.
+    let bins = scene_file(
+        "bins.toml",
+        "title = \"t\"\n[warp]\ndistribution = \"typed\"\nf = \"fn f(x: f32) -> f32 { let bins = 2.0; return x * bins; }\"\nrange = [0.0, 1.0]\nbins = 0\n",
+    );
+    fails(1, &["render", &bins, "--out", "x.png"], "bins.toml:6:1: typed: parameter 'bins'");
 }
 
 #[test]

@@ -2,9 +2,7 @@
 //! integer arithmetic, warps within stated tolerances, and sample i never depends on how
 //! the run is batched.
 
-mod common;
-
-use common::{gpu, unit_ulps};
+use crate::common::{gpu, unit_ulps};
 use warpscope::check::default_cases;
 use warpscope::gpu::sampling::{Batch, SamplePipeline};
 use warpscope::sampling::sampler::CpuSampler;
@@ -29,8 +27,8 @@ fn canonical_numbers_match_the_cpu_mirror() {
     let n = 1 << 16;
     for sampler in Sampler::ALL {
         // A 1D warp keeps its canonical xi in the y slot.
-        let pipeline = SamplePipeline::new(&gpu, &uniform01(), sampler).expect("pipeline");
-        let samples = pipeline.generate(&gpu, Batch::whole(n, 42)).expect("samples");
+        let pipeline = SamplePipeline::new(gpu, &uniform01(), sampler).expect("pipeline");
+        let samples = pipeline.generate(gpu, Batch::whole(n, 42)).expect("samples");
         let cpu = CpuSampler::new(sampler, SamplerConfig::new(42, n as u64, 1));
         let mut worst = 0.0f32;
         for (i, s) in samples.iter().enumerate() {
@@ -51,8 +49,8 @@ fn two_dimensional_canonical_points_match() {
     let n = 1 << 14;
     let warp = Warp::Product(Box::new(uniform01()), Box::new(uniform01()));
     for sampler in Sampler::ALL {
-        let pipeline = SamplePipeline::new(&gpu, &warp, sampler).expect("pipeline");
-        let samples = pipeline.generate(&gpu, Batch::whole(n, 9)).expect("samples");
+        let pipeline = SamplePipeline::new(gpu, &warp, sampler).expect("pipeline");
+        let samples = pipeline.generate(gpu, Batch::whole(n, 9)).expect("samples");
         let cpu = CpuSampler::new(sampler, SamplerConfig::new(9, n as u64, 2));
         for (i, s) in samples.iter().enumerate() {
             let want = cpu.point(i as u64, 2);
@@ -71,10 +69,10 @@ fn two_dimensional_canonical_points_match() {
 #[test]
 fn the_64_bit_index_carries_across_the_word_boundary() {
     let Some(gpu) = gpu() else { return };
-    let pipeline = SamplePipeline::new(&gpu, &uniform01(), Sampler::Independent).expect("pipeline");
+    let pipeline = SamplePipeline::new(gpu, &uniform01(), Sampler::Independent).expect("pipeline");
     let first = (1u64 << 32) - 100;
     let samples =
-        pipeline.generate(&gpu, Batch { first, count: 200, total: u64::MAX, seed: 5 }).expect("samples");
+        pipeline.generate(gpu, Batch { first, count: 200, total: u64::MAX, seed: 5 }).expect("samples");
     for (k, s) in samples.iter().enumerate() {
         let want = warpscope::sampling::rng::rng_xi(first + k as u64, 0, 5);
         assert_eq!(s[1].to_bits(), want.to_bits(), "index {}", first + k as u64);
@@ -85,14 +83,14 @@ fn the_64_bit_index_carries_across_the_word_boundary() {
 fn samples_do_not_depend_on_the_batching() {
     let Some(gpu) = gpu() else { return };
     let warp = Warp::Exponential { lambda: 3.0 };
-    let pipeline = SamplePipeline::new(&gpu, &warp, Sampler::Sobol).expect("pipeline");
+    let pipeline = SamplePipeline::new(gpu, &warp, Sampler::Sobol).expect("pipeline");
     let n = 10_000u32;
-    let whole = pipeline.generate(&gpu, Batch::whole(n, 1)).expect("samples");
+    let whole = pipeline.generate(gpu, Batch::whole(n, 1)).expect("samples");
     let mut pieces =
-        pipeline.generate(&gpu, Batch { first: 0, count: 3_333, total: n as u64, seed: 1 }).expect("samples");
+        pipeline.generate(gpu, Batch { first: 0, count: 3_333, total: n as u64, seed: 1 }).expect("samples");
     pieces.extend(
         pipeline
-            .generate(&gpu, Batch { first: 3_333, count: n - 3_333, total: n as u64, seed: 1 })
+            .generate(gpu, Batch { first: 3_333, count: n - 3_333, total: n as u64, seed: 1 })
             .expect("samples"),
     );
     assert_eq!(bytemuck::cast_slice::<_, u32>(&whole), bytemuck::cast_slice::<_, u32>(&pieces));
@@ -106,8 +104,8 @@ fn every_warp_matches_the_cpu_mirror() {
     for case in default_cases() {
         let warp = &case.warp;
         let table = warp.table().unwrap_or_default();
-        let pipeline = SamplePipeline::new(&gpu, warp, Sampler::Independent).expect("pipeline");
-        let samples = pipeline.generate(&gpu, Batch::whole(n, 3)).expect("samples");
+        let pipeline = SamplePipeline::new(gpu, warp, Sampler::Independent).expect("pipeline");
+        let samples = pipeline.generate(gpu, Batch::whole(n, 3)).expect("samples");
         let cpu =
             CpuSampler::new(Sampler::Independent, SamplerConfig::new(3, n as u64, warp.canonical_dims()));
         let mut worst = [0.0f32; 4];
@@ -148,14 +146,14 @@ fn gpu_histogram_counts_match_cpu_binning() {
         (Warp::Exponential { lambda: 2.0 }, true),
         (Warp::Linear { a: 2.0, b: 4.0, normalized: false }, false),
     ] {
-        let pipeline = SamplePipeline::new(&gpu, &warp, Sampler::Independent).unwrap();
-        let buffer = SampleBuffer::new(&gpu, n);
-        pipeline.run(&gpu, &buffer, Batch::whole(n, 3));
-        let samples = pipeline.generate(&gpu, Batch::whole(n, 3)).unwrap();
+        let pipeline = SamplePipeline::new(gpu, &warp, Sampler::Independent).unwrap();
+        let buffer = SampleBuffer::new(gpu, n);
+        pipeline.run(gpu, &buffer, Batch::whole(n, 3));
+        let samples = pipeline.generate(gpu, Batch::whole(n, 3)).unwrap();
         let (lo, hi) = warp.domain().display_range();
         let bins = 80u32;
-        let mut histogram = GpuHistogram::new(&gpu, lo as f32, hi as f32, bins).unwrap();
-        let counts = histogram.count_all(&gpu, &buffer.buffer, n).unwrap();
+        let mut histogram = GpuHistogram::new(gpu, lo as f32, hi as f32, bins).unwrap();
+        let counts = histogram.count_all(gpu, &buffer.buffer, n).unwrap();
 
         let mut cpu = vec![0u32; bins as usize + 2];
         for s in &samples {
@@ -174,16 +172,16 @@ fn gpu_histogram_counts_match_cpu_binning() {
         assert_eq!(counts.total(), n as u64);
 
         // Batches accumulate to the same counts.
-        let mut batched = GpuHistogram::new(&gpu, lo as f32, hi as f32, bins).unwrap();
+        let mut batched = GpuHistogram::new(gpu, lo as f32, hi as f32, bins).unwrap();
         let mut encoder = gpu.device.create_command_encoder(&Default::default());
         for (first, count) in [(0, 1000), (1000, 99_000), (100_000, 100_000)] {
-            batched.add(&gpu, &mut encoder, &buffer.buffer, first, count);
+            batched.add(gpu, &mut encoder, &buffer.buffer, first, count);
         }
         assert!(batched.encode_read(&mut encoder));
         gpu.queue.submit([encoder.finish()]);
         batched.start_read();
         let read = loop {
-            if let Some(read) = batched.try_read(&gpu).unwrap() {
+            if let Some(read) = batched.try_read(gpu).unwrap() {
                 break read;
             }
             std::thread::sleep(std::time::Duration::from_millis(1));

@@ -1,9 +1,7 @@
 //! Headless figures: every built-in scene renders, the same scene, seed and size give the
 //! same PNG bytes, the PNG carries its metadata, and the points drawn on the GPU show.
 
-mod common;
-
-use common::gpu;
+use crate::common::gpu;
 use warpscope::figure::render::{scene_metadata, write_png};
 use warpscope::figure::render_scene;
 use warpscope::scene::{BUILTIN_SCENES, Scene};
@@ -22,8 +20,8 @@ fn png_bytes(gpu: &warpscope::gpu::Gpu, scene: &Scene, w: u32, h: u32) -> Vec<u8
 fn every_builtin_scene_renders_something() {
     let Some(gpu) = gpu() else { return };
     for (name, _) in BUILTIN_SCENES {
-        let scene = Scene::builtin(name).unwrap().realised(&gpu).unwrap_or_else(|e| panic!("{name}: {e}"));
-        let fig = render_scene(&gpu, &scene, 480, 270).unwrap_or_else(|e| panic!("{name}: {e:#}"));
+        let scene = Scene::builtin(name).unwrap().realised(gpu).unwrap_or_else(|e| panic!("{name}: {e}"));
+        let fig = render_scene(gpu, &scene, 480, 270).unwrap_or_else(|e| panic!("{name}: {e:#}"));
         assert_eq!(fig.rgba.len(), 480 * 270 * 4);
         let dark = fig.rgba.chunks(4).filter(|p| p[0] < 128 && p[1] < 128).count();
         assert!(dark > 500, "{name}: only {dark} dark pixels: the figure looks blank");
@@ -34,19 +32,19 @@ fn every_builtin_scene_renders_something() {
 fn same_scene_seed_and_size_give_identical_png_bytes() {
     let Some(gpu) = gpu() else { return };
     let scene = Scene::builtin("asin-2d").unwrap();
-    let a = png_bytes(&gpu, &scene, 800, 450);
-    let b = png_bytes(&gpu, &scene, 800, 450);
+    let a = png_bytes(gpu, &scene, 800, 450);
+    let b = png_bytes(gpu, &scene, 800, 450);
     assert!(a == b, "two renders differ");
     let mut other = scene.clone();
     other.seed += 1;
-    assert!(png_bytes(&gpu, &other, 800, 450) != a, "a different seed drew the same figure");
+    assert!(png_bytes(gpu, &other, 800, 450) != a, "a different seed drew the same figure");
 }
 
 #[test]
 fn png_carries_seed_n_sampler_and_version() {
     let Some(gpu) = gpu() else { return };
     let scene = Scene::builtin("exponential").unwrap();
-    let bytes = png_bytes(&gpu, &scene, 640, 360);
+    let bytes = png_bytes(gpu, &scene, 640, 360);
     let decoder = png::Decoder::new(std::io::Cursor::new(bytes));
     let reader = decoder.read_info().expect("valid PNG");
     let info = reader.info();
@@ -65,7 +63,7 @@ fn png_carries_seed_n_sampler_and_version() {
 fn points_from_the_gpu_buffer_are_drawn() {
     let Some(gpu) = gpu() else { return };
     let scene = Scene::builtin("cosine-hemisphere").unwrap();
-    let fig = render_scene(&gpu, &scene, 640, 640).unwrap();
+    let fig = render_scene(gpu, &scene, 640, 640).unwrap();
     let blue =
         fig.rgba.chunks(4).filter(|p| p[2] > 120 && p[0] < 110 && p[2] as i32 - p[0] as i32 > 60).count();
     assert!(blue > 5_000, "{blue} point-coloured pixels");
@@ -75,13 +73,13 @@ fn points_from_the_gpu_buffer_are_drawn() {
 fn the_figure_states_the_warnings_of_the_unnormalised_range() {
     let Some(gpu) = gpu() else { return };
     let scene = Scene::builtin("range-unnormalized").unwrap();
-    let fig = render_scene(&gpu, &scene, 640, 360).unwrap();
+    let fig = render_scene(gpu, &scene, 640, 360).unwrap();
     assert!(
         fig.figure.warnings.iter().any(|w| w.contains("outside the domain")),
         "{:?}",
         fig.figure.warnings
     );
-    let fixed = render_scene(&gpu, &Scene::builtin("range-normalized").unwrap(), 640, 360).unwrap();
+    let fixed = render_scene(gpu, &Scene::builtin("range-normalized").unwrap(), 640, 360).unwrap();
     assert!(fixed.figure.warnings.is_empty(), "{:?}", fixed.figure.warnings);
 }
 
@@ -95,11 +93,11 @@ fn splatted_point_counts_match_the_cpu_projection() {
     use warpscope::warp::Warp;
     let Some(gpu) = gpu() else { return };
     let n = 300_000u32;
-    let pipeline = SamplePipeline::new(&gpu, &Warp::DiskConcentric, Sampler::Independent).unwrap();
-    let buffer = SampleBuffer::new(&gpu, n);
-    pipeline.run(&gpu, &buffer, Batch::whole(n, 9));
-    let samples = pipeline.generate(&gpu, Batch::whole(n, 9)).unwrap();
-    let mut points = PointCloudResources::new(&gpu, wgpu::TextureFormat::Rgba8Unorm).unwrap();
+    let pipeline = SamplePipeline::new(gpu, &Warp::DiskConcentric, Sampler::Independent).unwrap();
+    let buffer = SampleBuffer::new(gpu, n);
+    pipeline.run(gpu, &buffer, Batch::whole(n, 9));
+    let samples = pipeline.generate(gpu, Batch::whole(n, 9)).unwrap();
+    let mut points = PointCloudResources::new(gpu, wgpu::TextureFormat::Rgba8Unorm).unwrap();
     // Data [-1.1, 1.1]^2 onto a 300 x 200 view.
     let s = 2.0 / 2.2;
     let style = PointStyle {
@@ -114,7 +112,7 @@ fn splatted_point_counts_match_the_cpu_projection() {
             points.splat(&gpu.device, &gpu.queue, &mut encoder, slot, count, &style, size);
             gpu.queue.submit([encoder.finish()]);
         }
-        points.read_density(&gpu, slot).unwrap().unwrap()
+        points.read_density(gpu, slot).unwrap().unwrap()
     };
     // Above PIXEL_POINTS_ABOVE samples each covers one pixel; batches below it cover 2 x 2
     // and are splatted again once the cloud grows past it.
