@@ -10,6 +10,14 @@ use rand_distr::Distribution;
 use rayon::prelude::*;
 use std::time::{Duration, Instant};
 
+#[derive(Debug, thiserror::Error)]
+pub enum BenchError {
+    #[error(transparent)]
+    Gpu(#[from] crate::gpu::GpuError),
+    #[error("a benchmarked method: {0}")]
+    Method(#[from] crate::integrate::method::MethodError),
+}
+
 /// One row of the benchmark.
 #[derive(Clone, Debug, serde::Serialize)]
 pub struct BenchRow {
@@ -62,7 +70,7 @@ pub fn gpu_throughput(
     sampler: Sampler,
     batch: u32,
     budget: Duration,
-) -> anyhow::Result<f64> {
+) -> Result<f64, BenchError> {
     let pipeline = SamplePipeline::new(gpu, warp, sampler)?;
     let out = SampleBuffer::new(gpu, batch);
     let mut first = 0u64;
@@ -169,7 +177,7 @@ pub fn run(
     sampler: Sampler,
     budget: Duration,
     mut progress: impl FnMut(&BenchRow),
-) -> anyhow::Result<Vec<BenchRow>> {
+) -> Result<Vec<BenchRow>, BenchError> {
     let batch = max_batch(gpu).min(1 << 24);
     let mut rows = Vec::new();
     for (name, warp) in bench_warps() {
@@ -250,7 +258,7 @@ pub fn run_integration(
     gpu: &Gpu,
     budget: Duration,
     mut progress: impl FnMut(&IntegrationBenchRow),
-) -> anyhow::Result<Vec<IntegrationBenchRow>> {
+) -> Result<Vec<IntegrationBenchRow>, BenchError> {
     use crate::integrate::integrand::Integrand;
     use crate::integrate::method::{Estimator, Method};
     let methods = [
@@ -267,7 +275,7 @@ pub fn run_integration(
     ];
     let mut rows = Vec::new();
     for method in methods {
-        let method = method.map_err(anyhow::Error::msg)?;
+        let method = method?;
         let pipeline = std::sync::Arc::new(crate::integrate::kernel::IntegrationPipeline::new(gpu, &method)?);
         // Size the run to about the time budget from a first measurement.
         let probe = crate::integrate::integrate_with(gpu, &pipeline, 1 << 24, 0, 1 << 24, |_, _| {})?;

@@ -1,9 +1,9 @@
 //! `warpscope check`: the statistical suite over every warp, run on the GPU.
 
-use crate::gpu::Gpu;
 use crate::gpu::compose::Draw;
 use crate::gpu::sampling::{Batch, SamplePipeline};
 use crate::gpu::sweep::sweep;
+use crate::gpu::{Gpu, GpuError};
 use crate::sampling::sampler::CpuSampler;
 use crate::sampling::{Sampler, SamplerConfig};
 use crate::stats::chi2::sidak;
@@ -98,7 +98,7 @@ pub fn check_warp(
     n: u32,
     seed: u32,
     alpha: f64,
-) -> anyhow::Result<Report> {
+) -> Result<Report, GpuError> {
     let dims = warp.canonical_dims();
     let draw = if sampler.is_independent() || sampler.is_deterministic() {
         Draw::PointSet
@@ -129,7 +129,7 @@ pub fn check_warp(
 
 /// Sweeps every 1D warp inside `warp` through all 2^24 canonical values, adding what fails
 /// to the report.
-pub fn sweep_warp(gpu: &Gpu, warp: &Warp, report: &mut Report) -> anyhow::Result<()> {
+pub fn sweep_warp(gpu: &Gpu, warp: &Warp, report: &mut Report) -> Result<(), GpuError> {
     let sweeps: Vec<&Warp> = match warp {
         Warp::Product(x, y) => vec![x, y],
         w if w.is_1d() => vec![w],
@@ -170,7 +170,7 @@ pub fn run_suite(
     n: u32,
     seed: u32,
     mut progress: impl FnMut(&Row),
-) -> anyhow::Result<Vec<Row>> {
+) -> Result<Vec<Row>, GpuError> {
     let alpha = sidak(ALPHA, test_count(&cases));
     let mut rows = Vec::new();
     for case in cases {

@@ -1,9 +1,20 @@
 //! Writing samples as `.npy` (float32, shape (N,) or (N, d)) or `.csv`.
 
-use anyhow::{Context, bail};
 use npyz::WriterBuilder;
 use std::io::Write;
 use std::path::Path;
+
+#[derive(Debug, thiserror::Error)]
+pub enum ExportError {
+    #[error("cannot tell the format of {0}: name it .npy or .csv")]
+    UnknownFormat(String),
+    #[error("cannot write {path}")]
+    Create { path: String, source: std::io::Error },
+    #[error("writing {path}")]
+    Write { path: String, source: std::io::Error },
+    #[error("sample {index} is {sample:?}: not finite, so {path} is not written")]
+    NonFinite { index: u64, sample: Vec<f32>, path: String },
+}
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Format {
@@ -12,11 +23,11 @@ pub enum Format {
 }
 
 impl Format {
-    pub fn from_path(path: &Path) -> anyhow::Result<Format> {
+    pub fn from_path(path: &Path) -> Result<Format, ExportError> {
         match path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase).as_deref() {
             Some("npy") => Ok(Format::Npy),
             Some("csv") => Ok(Format::Csv),
-            _ => bail!("cannot tell the format of {}: name it .npy or .csv", path.display()),
+            _ => Err(ExportError::UnknownFormat(path.display().to_string())),
         }
     }
 }
@@ -46,11 +57,11 @@ enum Inner {
 }
 
 impl SampleWriter {
-    pub fn create(path: &Path, n: u64, dims: usize) -> anyhow::Result<SampleWriter> {
+    pub fn create(path: &Path, n: u64, dims: usize) -> Result<SampleWriter, ExportError> {
         let format = Format::from_path(path)?;
         let partial = crate::figure::render::partial_path(path);
-        let file =
-            std::fs::File::create(&partial).with_context(|| format!("cannot write {}", path.display()))?;
+        let cannot = |source| ExportError::Create { path: path.display().to_string(), source };
+        let file = std::fs::File::create(&partial).map_err(cannot)?;
         let out = std::io::BufWriter::new(file);
         let inner = match format {
             Format::Npy => {
@@ -61,13 +72,13 @@ impl SampleWriter {
                         .shape(&shape)
                         .writer(out)
                         .begin_nd()
-                        .with_context(|| format!("cannot write {}", path.display()))?,
+                        .map_err(cannot)?,
                 )
             }
             Format::Csv => {
                 let mut out = out;
                 let names = ["x", "y", "z"];
-                writeln!(out, "{}", names[..dims].join(","))?;
+                writeln!(out, "{}", names[..dims].join(",")).map_err(cannot)?;
                 Inner::Csv(out)
             }
         };
@@ -76,49 +87,49 @@ impl SampleWriter {
 
     /// Appends samples, keeping the first `dims` components of each; a sample that is not
     /// finite is an error (nothing is written).
-    pub fn write(&mut self, samples: &[[f32; 4]]) -> anyhow::Result<()> {
+    pub fn write(&mut self, samples: &[[f32; 4]]) -> Result<(), ExportError> {
         if let Some(k) = samples.iter().position(|s| s[..self.dims].iter().any(|x| !x.is_finite())) {
-            anyhow::bail!(
-                "sample {} is {:?}: not finite, so {} is not written",
-                self.written + k as u64,
-                &samples[k][..self.dims],
-                self.path.display()
-            );
+            return Err(ExportError::NonFinite {
+                index: self.written + k as u64,
+                sample: samples[k][..self.dims].to_vec(),
+                path: self.path.display().to_string(),
+            });
         }
         self.written += samples.len() as u64;
         let path = self.path.display().to_string();
-        let ctx = || format!("writing {path}");
+        let ctx = |source| ExportError::Write { path: path.clone(), source };
         match self.inner.as_mut().expect("not finished") {
             Inner::Npy(w) => {
                 for s in samples {
-                    w.extend(s[..self.dims].iter().copied()).with_context(ctx)?;
+                    w.extend(s[..self.dims].iter().copied()).map_err(ctx)?;
                 }
             }
             Inner::Csv(w) => {
                 for s in samples {
                     let cells: Vec<String> = s[..self.dims].iter().map(|x| x.to_string()).collect();
-                    writeln!(w, "{}", cells.join(",")).with_context(ctx)?;
+                    writeln!(w, "{}", cells.join(",")).map_err(ctx)?;
                 }
             }
         }
         Ok(())
     }
 
-    pub fn finish(mut self) -> anyhow::Result<()> {
+    pub fn finish(mut self) -> Result<(), ExportError> {
         let path = self.path.display().to_string();
+        let failed = |source| ExportError::Write { path: path.clone(), source };
         match self.inner.as_mut().expect("not finished") {
             Inner::Npy(_) => {
                 let Some(Inner::Npy(w)) = self.inner.take() else { unreachable!("matched above") };
                 if let Err(e) = w.finish() {
                     let _ = std::fs::remove_file(&self.partial);
-                    return Err(e).with_context(|| format!("writing {path}"));
+                    return Err(failed(e));
                 }
             }
             Inner::Csv(w) => {
-                w.flush().with_context(|| format!("writing {path}"))?;
+                w.flush().map_err(failed)?;
                 self.inner = None;
             }
         }
-        std::fs::rename(&self.partial, &self.path).with_context(|| format!("writing {path}"))
+        std::fs::rename(&self.partial, &self.path).map_err(failed)
     }
 }

@@ -1,6 +1,7 @@
 //! The modules' layers, lowest first. A module may use the modules of lower layers only:
 //! no `crate::` path runs sideways or back up, so the modules form no cycle. The test
-//! reads every `crate::NAME` in every source file.
+//! reads every `crate::NAME` in every source file, and finds anyhow in cli/ and app/ only
+//! (the library's errors are typed).
 
 /// Layers, lowest first; the modules of one layer do not use each other.
 pub const LAYERS: &[&[&str]] = &[
@@ -49,11 +50,16 @@ fn no_module_uses_a_module_above_it_or_beside_it() {
         }
     }
     let mut upward = Vec::new();
+    let mut untyped = Vec::new();
     for path in files {
         let relative = path.strip_prefix(&src).unwrap();
         let owner = relative.iter().next().unwrap().to_string_lossy().trim_end_matches(".rs").to_string();
         let Some(from) = layer_of(&owner) else { continue };
         let text = std::fs::read_to_string(&path).unwrap();
+        // The library's errors are typed; anyhow's context is for the command line and window.
+        if !["cli", "app", "layering"].contains(&owner.as_str()) && text.contains("anyhow") {
+            untyped.push(relative.display().to_string());
+        }
         for (n, line) in text.lines().enumerate() {
             let mut rest = line;
             while let Some(at) = rest.find("crate::") {
@@ -77,4 +83,5 @@ fn no_module_uses_a_module_above_it_or_beside_it() {
         }
     }
     assert!(upward.is_empty(), "uses that run up or sideways:\n{}", upward.join("\n"));
+    assert!(untyped.is_empty(), "anyhow outside cli/ and app/: {untyped:?}");
 }

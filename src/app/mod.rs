@@ -584,11 +584,13 @@ impl WarpscopeApp {
         let scene = &live.scene;
         let result = if png {
             let path = self.export_path(scene, "png");
-            crate::figure::render_scene(&self.gpu, scene, 1600, 900).and_then(|fig| {
-                let meta = crate::figure::render::scene_metadata(scene, &self.gpu.describe());
-                crate::figure::render::write_png(&path, fig.width, fig.height, &fig.rgba, &meta)?;
-                Ok(path)
-            })
+            crate::figure::render_scene(&self.gpu, scene, 1600, 900).map_err(anyhow::Error::from).and_then(
+                |fig| {
+                    let meta = crate::figure::render::scene_metadata(scene, &self.gpu.describe());
+                    crate::figure::render::write_png(&path, fig.width, fig.height, &fig.rgba, &meta)?;
+                    Ok(path)
+                },
+            )
         } else {
             // Every sample drawn so far, read from the GPU buffer once, on request.
             let path = self.export_path(scene, "npy");

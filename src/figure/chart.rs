@@ -62,7 +62,7 @@ pub fn convergence_runs(
     gpu: &Gpu,
     spec: &IntegrationSpec,
     mut progress: impl FnMut(usize, usize),
-) -> anyhow::Result<Vec<Run>> {
+) -> Result<Vec<Run>, super::FigureError> {
     let counts = sample_counts(spec.samples);
     let total: usize = spec.methods.iter().map(|m| counts.len() * seeds_for(m, spec.seeds) as usize).sum();
     let mut runs = Vec::new();
@@ -199,8 +199,7 @@ fn largest_run_warnings(runs: &[Run]) -> Vec<String> {
 }
 
 /// Writes runs as CSV (quoted where a method's label needs it).
-pub fn write_runs_csv(path: &std::path::Path, runs: &[Run]) -> anyhow::Result<()> {
-    use anyhow::Context;
+pub fn write_runs_csv(path: &std::path::Path, runs: &[Run]) -> Result<(), super::FigureError> {
     let write = || -> Result<(), csv::Error> {
         let mut out = csv::Writer::from_path(path)?;
         out.write_record([
@@ -227,7 +226,7 @@ pub fn write_runs_csv(path: &std::path::Path, runs: &[Run]) -> anyhow::Result<()
         out.flush()?;
         Ok(())
     };
-    write().with_context(|| format!("cannot write {}", path.display()))
+    write().map_err(|source| super::FigureError::Csv { path: path.display().to_string(), source })
 }
 
 /// Error against dimension at a fixed budget: midpoint grids of floor(B^(1/d))^d points
@@ -239,7 +238,7 @@ pub fn dimension_runs(
     budget: u64,
     seeds: u32,
     mut progress: impl FnMut(u32),
-) -> anyhow::Result<Vec<Run>> {
+) -> Result<Vec<Run>, super::FigureError> {
     let mut runs = Vec::new();
     for dim in 1..=max_dim {
         let f = integrand(dim);
@@ -249,7 +248,7 @@ pub fn dimension_runs(
             (Estimator::Uniform, Sampler::Sobol, seeds),
         ];
         for (estimator, sampler, seeds) in methods {
-            let method = Method::new(f.clone(), estimator, None, sampler, 1.0).map_err(anyhow::Error::msg)?;
+            let method = Method::new(f.clone(), estimator, None, sampler, 1.0)?;
             let pipeline = Arc::new(IntegrationPipeline::new(gpu, &method)?);
             for seed in 0..seeds {
                 let r = integrate_with(gpu, &pipeline, budget, seed, DEFAULT_BATCH, |_, _| {})?;

@@ -11,4 +11,30 @@ pub mod reports;
 pub mod view;
 
 pub use model::{Figure, Panel};
+
+/// What can stop a figure or a chart from being made.
+#[derive(Debug, thiserror::Error)]
+pub enum FigureError {
+    #[error(transparent)]
+    Gpu(#[from] crate::gpu::GpuError),
+    #[error(transparent)]
+    Method(#[from] crate::integrate::method::MethodError),
+    #[error("figure size {width}x{height}: each side must be from 64 to {} pixels", render::MAX_SIDE)]
+    Size { width: u32, height: u32 },
+    #[error(
+        "N = {n}: {adapter} binds at most {most} samples in one buffer, and a figure holds its samples in one (scenes allow up to {} where the adapter binds them)",
+        crate::scene::MAX_SCENE_SAMPLES
+    )]
+    TooManySamples { n: u64, adapter: String, most: u64 },
+    #[error("the estimator view needs a Monte Carlo method; {0} is a fixed rule")]
+    FixedRule(String),
+    #[error("cannot write {path}")]
+    Create { path: String, source: std::io::Error },
+    #[error("PNG metadata {key}")]
+    Metadata { key: String, source: png::EncodingError },
+    #[error("writing {path}")]
+    Png { path: String, source: png::EncodingError },
+    #[error("cannot write {path}")]
+    Csv { path: String, source: csv::Error },
+}
 pub use render::{RenderedFigure, render_scene};

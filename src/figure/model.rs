@@ -369,7 +369,7 @@ const DIMENSION_SEEDS: u32 = 8;
 impl GpuViews {
     /// What the scene's views need that does not change as it samples: the ladder and the
     /// dimensions chart (the window computes these as a scene starts).
-    pub fn fixed(gpu: &crate::gpu::Gpu, scene: &Scene) -> anyhow::Result<GpuViews> {
+    pub fn fixed(gpu: &crate::gpu::Gpu, scene: &Scene) -> Result<GpuViews, super::FigureError> {
         let ladder = match crate::stability::ladder_for(&scene.warp) {
             Some(l) if scene.views.contains(&View::Stability) => {
                 Some(crate::stability::measure_ladder(gpu, &l)?)
@@ -420,7 +420,7 @@ impl GpuViews {
     }
 
     /// Everything the scene's views need, its integrations run to their end (`render`).
-    pub fn compute(gpu: &crate::gpu::Gpu, scene: &Scene) -> anyhow::Result<GpuViews> {
+    pub fn compute(gpu: &crate::gpu::Gpu, scene: &Scene) -> Result<GpuViews, super::FigureError> {
         let mut views = Self::fixed(gpu, scene)?;
         if let Some(spec) = &scene.integration {
             views.traces = crate::integrate::trace::run_traces(gpu, &spec.methods, spec.samples, scene.seed)?;
@@ -435,14 +435,12 @@ fn estimator_runs(
     gpu: &crate::gpu::Gpu,
     method: &crate::integrate::method::Method,
     seed: u32,
-) -> anyhow::Result<super::lecture::EstimatorRuns> {
+) -> Result<super::lecture::EstimatorRuns, super::FigureError> {
     use super::lecture::{ESTIMATOR_NS, ESTIMATOR_SEEDS};
     use crate::integrate::kernel::{IntegrationPipeline, Integrator, Plan};
-    anyhow::ensure!(
-        !method.estimator.is_quadrature(),
-        "the estimator view needs a Monte Carlo method; {} is a fixed rule",
-        method.label()
-    );
+    if method.estimator.is_quadrature() {
+        return Err(super::FigureError::FixedRule(method.label()));
+    }
     let pipeline = std::sync::Arc::new(IntegrationPipeline::new(gpu, method)?);
     let mut runs = Vec::new();
     let mut variance = f64::NAN;

@@ -1,6 +1,7 @@
 //! Offscreen rendering of a scene's figure: samples on the GPU, the figure laid out by egui
 //! and painted by egui-wgpu into a texture, read back and encoded as PNG with metadata.
 
+use super::FigureError;
 use super::model::{Figure, Panel};
 use super::plot::PlotStyle;
 use super::points::PointCloudResources;
@@ -10,7 +11,6 @@ use crate::gpu::readback::map_and_read;
 use crate::gpu::sampling::{Batch, OFFSET_ALIGNMENT, SampleBuffer, SamplePipeline, max_batch};
 use crate::scene::Scene;
 use crate::stats::suite::Report;
-use anyhow::{Context, bail};
 
 /// Colour format of figures: egui writes gamma-encoded colours into a non-sRGB target.
 pub const FIGURE_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
@@ -28,21 +28,22 @@ pub struct RenderedFigure {
 pub const MAX_SIDE: u32 = 8192;
 
 /// Samples `scene` on the GPU and draws its figure at `width` x `height` pixels.
-pub fn render_scene(gpu: &Gpu, scene: &Scene, width: u32, height: u32) -> anyhow::Result<RenderedFigure> {
+pub fn render_scene(
+    gpu: &Gpu,
+    scene: &Scene,
+    width: u32,
+    height: u32,
+) -> Result<RenderedFigure, FigureError> {
     if !(64..=MAX_SIDE).contains(&width) || !(64..=MAX_SIDE).contains(&height) {
-        bail!("figure size {width}x{height}: each side must be from 64 to {MAX_SIDE} pixels");
+        return Err(FigureError::Size { width, height });
     }
     // One buffer holds the figure's samples; they are drawn a dispatch's worth at a time.
     let most = (gpu.limits.max_storage_buffer_binding_size / crate::gpu::sampling::SAMPLE_BYTES)
         .min(crate::scene::MAX_SCENE_SAMPLES);
-    let n = u32::try_from(scene.n).ok().filter(|n| *n as u64 <= most).with_context(|| {
-        format!(
-            "N = {}: {} binds at most {most} samples in one buffer, and a figure holds its samples in one (scenes allow up to {} where the adapter binds them)",
-            scene.n,
-            gpu.describe(),
-            crate::scene::MAX_SCENE_SAMPLES
-        )
-    })?;
+    let n = u32::try_from(scene.n)
+        .ok()
+        .filter(|n| *n as u64 <= most)
+        .ok_or_else(|| FigureError::TooManySamples { n: scene.n, adapter: gpu.describe(), most })?;
     let pipeline = SamplePipeline::new(gpu, &scene.warp, scene.sampler)?;
     let samples = SampleBuffer::new(gpu, n);
     let chunk = max_batch(gpu) / OFFSET_ALIGNMENT * OFFSET_ALIGNMENT;
@@ -83,9 +84,9 @@ pub fn render_figure(
     points: Option<&wgpu::Buffer>,
     width: u32,
     height: u32,
-) -> anyhow::Result<Vec<u8>> {
+) -> Result<Vec<u8>, FigureError> {
     if !(64..=MAX_SIDE).contains(&width) || !(64..=MAX_SIDE).contains(&height) {
-        bail!("figure size {width}x{height}: each side must be from 64 to {MAX_SIDE} pixels");
+        return Err(FigureError::Size { width, height });
     }
     let mut renderer =
         egui_wgpu::Renderer::new(&gpu.device, FIGURE_FORMAT, egui_wgpu::RendererOptions::PREDICTABLE);
@@ -130,7 +131,7 @@ pub fn render_figure(
         pixels_per_point: output.pixels_per_point,
     };
 
-    let rgba = gpu.checked(|| -> anyhow::Result<Vec<u8>> {
+    let rgba = gpu.checked(|| -> Result<Vec<u8>, FigureError> {
         for (id, deltas) in &textures.set {
             for delta in deltas {
                 renderer.update_texture(&gpu.device, &gpu.queue, *id, delta);
@@ -226,11 +227,13 @@ pub fn write_png(
     height: u32,
     rgba: &[u8],
     text: &[(String, String)],
-) -> anyhow::Result<()> {
+) -> Result<(), FigureError> {
     let partial = partial_path(path);
-    let written = (|| -> anyhow::Result<()> {
-        let file =
-            std::fs::File::create(&partial).with_context(|| format!("cannot write {}", path.display()))?;
+    let shown = path.display().to_string();
+    let written = (|| -> Result<(), FigureError> {
+        let cannot = |source| FigureError::Create { path: shown.clone(), source };
+        let png = |source| FigureError::Png { path: shown.clone(), source };
+        let file = std::fs::File::create(&partial).map_err(cannot)?;
         let mut encoder = png::Encoder::new(std::io::BufWriter::new(file), width, height);
         encoder.set_color(png::ColorType::Rgba);
         encoder.set_depth(png::BitDepth::Eight);
@@ -241,12 +244,12 @@ pub fn write_png(
             } else {
                 encoder.add_itxt_chunk(key.clone(), value.clone())
             }
-            .with_context(|| format!("PNG metadata {key}"))?;
+            .map_err(|source| FigureError::Metadata { key: key.clone(), source })?;
         }
-        let mut writer = encoder.write_header().with_context(|| format!("writing {}", path.display()))?;
-        writer.write_image_data(rgba).with_context(|| format!("writing {}", path.display()))?;
-        writer.finish().with_context(|| format!("writing {}", path.display()))?;
-        std::fs::rename(&partial, path).with_context(|| format!("cannot write {}", path.display()))
+        let mut writer = encoder.write_header().map_err(png)?;
+        writer.write_image_data(rgba).map_err(png)?;
+        writer.finish().map_err(png)?;
+        std::fs::rename(&partial, path).map_err(cannot)
     })();
     if written.is_err() {
         let _ = std::fs::remove_file(&partial);
