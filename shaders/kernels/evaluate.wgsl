@@ -1,7 +1,7 @@
 // Evaluates a typed function at a list of points: out[i] = (g(x_i), 1 if g's loops ran past
 // their guard). `user_fn` is the snippet's wrapper (src/typed/snippet.rs).
 
-// Kept in sync with `EvaluateParams` in src/gpu/evaluate.rs.
+// Laid out as `EvaluateParams` in src/gpu/evaluate.rs (checked by src/layout.rs).
 struct EvaluateParams {
     count: u32,
     row: u32,

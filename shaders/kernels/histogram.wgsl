@@ -1,7 +1,7 @@
 // Histogram of the x coordinate of samples, binned on the GPU: equal bins on [lo, hi]
 // (hi itself in the last bin), then one count below lo and one above hi or not finite.
 
-// Kept in sync with `HistogramParams` in src/gpu/histogram.rs.
+// Laid out as `HistogramParams` in src/gpu/histogram.rs (checked by src/layout.rs).
 struct HistogramParams {
     lo: f32,
     hi: f32,

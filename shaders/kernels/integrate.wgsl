@@ -10,7 +10,7 @@
 #import warps
 #import integrands
 
-// Kept in sync with `IntegrateParams` in src/gpu/integration.rs.
+// Laid out as `IntegrateParams` in src/integrate/kernel.rs (checked by src/layout.rs).
 struct IntegrateParams {
     // The sampler's base configuration: each replicate's seed is replicate_seed(seed, r),
     // its count floor(N / R), one more below `remainder`.
@@ -38,7 +38,7 @@ struct IntegrateParams {
     nodes: vec2<u32>,
 }
 
-// Kept in sync with `Partial` in src/integrate/estimate.rs.
+// Laid out as `Partial` in src/integrate/estimate.rs (checked by src/layout.rs).
 struct Partial {
     // Sum of c v with c the quadrature weight (1 for MC), and the sum of its rounding
     // errors: the sum is sum + compensation.
@@ -63,7 +63,7 @@ struct Partial {
 
 const WORKGROUP_SIZE: u32 = 64u;
 // Set per pipeline: 1 when the integrand has loops of its own, since llvmpipe stops every
-// loop of an invocation once they have run 65535 iterations in all (src/gpu/integration.rs).
+// loop of an invocation once they have run 65535 iterations in all (src/integrate/kernel.rs).
 override SAMPLES_PER_INVOCATION: u32 = 1024u;
 // Samples a trip of the inner loop takes: four (an unrolled, masked block), or fewer.
 override LANES: u32 = min(4u, SAMPLES_PER_INVOCATION);

@@ -5,7 +5,7 @@
 #import samplers
 #import warps
 
-// Kept in sync with `SampleParams` in src/gpu/sampling.rs.
+// Laid out as `SampleParams` in src/gpu/sampling.rs (checked by src/layout.rs).
 struct SampleParams {
     sampler: SamplerConfig,
     first_index: vec2<u32>,

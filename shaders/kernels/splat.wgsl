@@ -4,7 +4,7 @@
 // Only new samples are splatted while a view stands still, so a frame costs one pass over
 // the view's pixels, not one vertex per sample.
 
-// Kept in sync with `SplatUniforms` in src/figure/points.rs.
+// Laid out as `SplatUniforms` in src/figure/points.rs (checked by src/layout.rs).
 struct SplatUniforms {
     // Data space (x, y, z) to the view's clip space.
     clip_from_data: mat4x4<f32>,

@@ -7,7 +7,7 @@
 #import warps
 #import integrands
 
-// Kept in sync with `FormParams` in src/gpu/forms.rs.
+// Laid out as `FormParams` in src/gpu/forms.rs (checked by src/layout.rs).
 struct FormParams {
     // Grid points in all: 2^24.
     count: u32,

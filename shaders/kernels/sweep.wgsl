@@ -3,7 +3,7 @@
 #import rng
 #import warps
 
-// Kept in sync with `SweepParams` in src/gpu/sweep.rs.
+// Laid out as `SweepParams` in src/gpu/sweep.rs (checked by src/layout.rs).
 struct SweepParams {
     domain_lo: f32,
     domain_hi: f32,
@@ -12,7 +12,7 @@ struct SweepParams {
     warp: array<vec4<f32>, 2>,
 }
 
-// Kept in sync with `SweepCounts` in src/gpu/sweep.rs.
+// Laid out as `SweepCounts` in src/gpu/sweep.rs (checked by src/layout.rs).
 struct SweepCounts {
     nan: atomic<u32>,
     inf: atomic<u32>,

@@ -4,7 +4,7 @@
 #import sobol_matrices
 #import halton_digits
 
-// Kept in sync with `SamplerConfig` in src/sampling/sampler.rs.
+// Laid out as `SamplerConfig` in src/sampling/sampler.rs (checked by src/layout.rs).
 // One randomisation of a point set: replicated estimators run several, each with its own
 // seed (replicate_seed) and its own count.
 struct SamplerConfig {
