@@ -9,6 +9,10 @@ pub(super) struct BenchArgs {
     /// Seconds spent timing each side of each warp.
     #[arg(long, default_value_t = 1.0)]
     seconds: f64,
+    /// Seconds each method of the time-to-accuracy table may measure for (0 skips the
+    /// table); beyond, times are extrapolated and marked ~.
+    #[arg(long, default_value_t = 10.0)]
+    accuracy_seconds: f64,
     /// Print the rows as JSON.
     #[arg(long)]
     json: bool,
@@ -17,6 +21,9 @@ pub(super) struct BenchArgs {
 pub(super) fn bench(args: BenchArgs) -> anyhow::Result<ExitCode> {
     if !(args.seconds > 0.0 && args.seconds <= 600.0) {
         bail!("--seconds must be from 0 to 600");
+    }
+    if !(0.0..=600.0).contains(&args.accuracy_seconds) {
+        bail!("--accuracy-seconds must be from 0 (no table) to 600");
     }
     let gpu = Gpu::new()?;
     let budget = std::time::Duration::from_secs_f64(args.seconds);
@@ -49,10 +56,80 @@ pub(super) fn bench(args: BenchArgs) -> anyhow::Result<ExitCode> {
             );
         }
     })?;
+    let accuracy = if args.accuracy_seconds > 0.0 {
+        if !args.json {
+            print_accuracy_header(crate::bench::ACCURACY_SEEDS, args.accuracy_seconds);
+        }
+        let budget = std::time::Duration::from_secs_f64(args.accuracy_seconds);
+        crate::bench::time_to_accuracy(&gpu, budget, |row| {
+            if !args.json {
+                println!("{}", accuracy_line(row));
+            }
+        })?
+    } else {
+        Vec::new()
+    };
+    if !args.json && !accuracy.is_empty() {
+        println!(
+            "(CPU baseline: plain Monte Carlo by rand + rayon, cosine-weighted on the hemisphere, its error measured at 2^22 samples and carried along N^-1/2)"
+        );
+    }
     if args.json {
-        let json =
-            serde_json::json!({ "adapter": gpu.describe(), "warps": rows, "integration": integration });
+        use crate::gpu::sampling as warp_kernel;
+        use crate::integrate::kernel as integration_kernel;
+        let json = serde_json::json!({
+            "adapter": gpu.describe(),
+            "driver": format!("{} {}", gpu.info.driver, gpu.info.driver_info),
+            "warp_kernel": {
+                "workgroup_size": warp_kernel::WORKGROUP_SIZE,
+                "samples_per_invocation": warp_kernel::SAMPLES_PER_INVOCATION,
+            },
+            "integration_kernel": {
+                "workgroup_size": integration_kernel::WORKGROUP_SIZE,
+                "samples_per_invocation": integration_kernel::SAMPLES_PER_INVOCATION,
+            },
+            "warps": rows,
+            "integration": integration,
+            "time_to_accuracy": accuracy,
+        });
         println!("{}", serde_json::to_string_pretty(&json)?);
     }
     Ok(ExitCode::SUCCESS)
+}
+
+fn print_accuracy_header(seeds: u32, seconds: f64) {
+    println!(
+        "\ntime to a relative error of 1e-3, 1e-4, 1e-6 (RMSE over {seeds} runs, each method measured for up to {seconds} s; ~ extrapolated along the fitted rate):"
+    );
+    println!(
+        "{:<18} {:<40} {:>6} {:>11} {:>11} {:>11}",
+        "integrand", "method", "rate", "1e-3", "1e-4", "1e-6"
+    );
+}
+
+/// A duration as a table shows it: ns to hours, ~ where extrapolated, "never" where the
+/// errors measured stopped falling.
+fn duration_cell(t: &crate::bench::TimeToTarget) -> String {
+    let Some(s) = t.seconds else { return "never".into() };
+    let mark = if t.measured { "" } else { "~" };
+    let text = match s {
+        s if s < 1e-3 => format!("{:.0} us", s * 1e6),
+        s if s < 1.0 => format!("{:.1} ms", s * 1e3),
+        s if s < 120.0 => format!("{s:.2} s"),
+        s if s < 7200.0 => format!("{:.1} min", s / 60.0),
+        s if s < 2.0 * 86400.0 => format!("{:.1} h", s / 3600.0),
+        s if s < 365.0 * 86400.0 => format!("{:.0} days", s / 86400.0),
+        s if s < 1000.0 * 365.0 * 86400.0 => format!("{:.0} years", s / (365.0 * 86400.0)),
+        s => format!("{:.0e} years", s / (365.0 * 86400.0)),
+    };
+    format!("{mark}{text}")
+}
+
+fn accuracy_line(row: &crate::bench::AccuracyRow) -> String {
+    let rate = row.rate.map_or("-".to_string(), |r| format!("{r:.2}"));
+    let cells: Vec<String> = row.targets.iter().map(duration_cell).collect();
+    format!(
+        "{:<18} {:<40} {:>6} {:>11} {:>11} {:>11}",
+        row.integrand, row.method, rate, cells[0], cells[1], cells[2]
+    )
 }
