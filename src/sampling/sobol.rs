@@ -61,6 +61,12 @@ pub fn sobol_matrices_wgsl() -> String {
          // direction numbers selected by the bits of the index.\n",
     );
     for (dim, row) in m.chunks(32).enumerate() {
+        // Direction numbers 2^(31 - bit) are the bit reversal (the van der Corput
+        // sequence, dimension 0): one instruction instead of 32 masked XORs.
+        if row.iter().enumerate().all(|(bit, v)| *v == 1u32 << (31 - bit)) {
+            s += &format!("fn sobol_dim{dim}(i: u32) -> u32 {{\n    return reverseBits(i);\n}}\n");
+            continue;
+        }
         s += &format!("fn sobol_dim{dim}(i: u32) -> u32 {{\n    var x = 0u;\n");
         for (bit, v) in row.iter().enumerate() {
             s += &format!("    x ^= 0x{v:08x}u & (0u - ((i >> {bit}u) & 1u));\n");
