@@ -6,6 +6,21 @@ use std::{env, fs, path::Path};
 
 fn main() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("shaders");
+    println!("cargo:rerun-if-changed={}", root.display());
+    // A shader anywhere else would be silently left out: refuse it.
+    for entry in fs::read_dir(&root).unwrap_or_else(|e| panic!("{}: {e}", root.display())) {
+        let path = entry.expect("readable directory entry").path();
+        let name = path.file_name().and_then(|n| n.to_str()).unwrap_or_default().to_string();
+        if path.extension().is_some_and(|e| e == "wgsl")
+            || (path.is_dir() && !["lib", "kernels"].contains(&name.as_str()))
+        {
+            panic!(
+                "{}: shaders go in shaders/lib/ (imported) or shaders/kernels/ (entry points)",
+                path.display()
+            );
+        }
+    }
+    let mut names: Vec<String> = Vec::new();
     let mut entries = Vec::new();
     for (folder, kind) in [("lib", "Library"), ("kernels", "Kernel")] {
         let dir = root.join(folder);
@@ -13,12 +28,21 @@ fn main() {
         let mut files: Vec<_> = fs::read_dir(&dir)
             .unwrap_or_else(|e| panic!("{}: {e}", dir.display()))
             .map(|e| e.expect("readable directory entry").path())
-            .filter(|p| p.extension().is_some_and(|e| e == "wgsl"))
             .collect();
+        if let Some(stray) = files.iter().find(|p| p.is_dir() || p.extension().is_none_or(|e| e != "wgsl")) {
+            panic!("{}: only .wgsl files belong in shaders/{folder}/", stray.display());
+        }
         files.sort();
         for path in files {
             println!("cargo:rerun-if-changed={}", path.display());
             let name = path.file_stem().expect("a file name").to_string_lossy().into_owned();
+            if names.contains(&name) {
+                panic!(
+                    "{}: `{name}` is both a library and a kernel; import names must be unique",
+                    path.display()
+                );
+            }
+            names.push(name.clone());
             entries.push(format!(
                 "    ShaderFile {{ name: {name:?}, kind: ShaderKind::{kind}, text: include_str!({:?}) }},\n",
                 path.display().to_string()

@@ -30,8 +30,12 @@ fn no_module_uses_a_module_above_it_or_beside_it() {
     let root = std::fs::read_to_string(src.join("lib.rs")).unwrap();
     let modules: Vec<String> = root
         .lines()
-        .filter_map(|l| l.trim().strip_prefix("pub mod ").or_else(|| l.trim().strip_prefix("mod ")))
-        .map(|m| m.trim_end_matches(';').to_string())
+        .map(str::trim)
+        .filter_map(|l| {
+            // `mod x;`, `pub mod x;`, `pub(crate) mod x;`, ...
+            let rest = l.strip_prefix("pub").map_or(l, |r| r.trim_start_matches(|c| c != ' ').trim_start());
+            rest.strip_prefix("mod ").map(|m| m.trim_end_matches(';').trim().to_string())
+        })
         .filter(|m| m != "layering")
         .collect();
     let unplaced: Vec<&String> = modules.iter().filter(|m| layer_of(m).is_none()).collect();
@@ -60,28 +64,57 @@ fn no_module_uses_a_module_above_it_or_beside_it() {
         if !["cli", "app", "layering"].contains(&owner.as_str()) && text.contains("anyhow") {
             untyped.push(relative.display().to_string());
         }
-        for (n, line) in text.lines().enumerate() {
-            let mut rest = line;
-            while let Some(at) = rest.find("crate::") {
-                rest = &rest[at + "crate::".len()..];
-                let name: String = rest.chars().take_while(|c| c.is_alphanumeric() || *c == '_').collect();
-                let target = if name.is_empty() {
-                    // `crate::{a, b}`: every module named in the braces.
-                    rest.strip_prefix('{').and_then(|r| r.split('}').next()).unwrap_or_default().to_string()
-                } else {
-                    name
-                };
-                for target in target.split(',').map(|t| t.trim().split("::").next().unwrap_or_default()) {
-                    if target == owner || !modules.iter().any(|m| m == target) {
-                        continue;
-                    }
-                    if layer_of(target).is_some_and(|to| to >= from) {
-                        upward.push(format!("{}:{}: {owner} uses {target}", relative.display(), n + 1));
-                    }
+        if text.contains("super::super") {
+            upward.push(format!(
+                "{}: super::super:: hides which module it uses; name it by crate::",
+                relative.display()
+            ));
+        }
+        let mut rest = text.as_str();
+        while let Some(at) = rest.find("crate::") {
+            let line = text[..text.len() - rest.len() + at].matches('\n').count() + 1;
+            rest = &rest[at + "crate::".len()..];
+            for target in used_modules(rest) {
+                if target == owner || !modules.contains(&target) {
+                    continue;
+                }
+                if layer_of(&target).is_some_and(|to| to >= from) {
+                    upward.push(format!("{}:{line}: {owner} uses {target}", relative.display()));
                 }
             }
         }
     }
     assert!(upward.is_empty(), "uses that run up or sideways:\n{}", upward.join("\n"));
     assert!(untyped.is_empty(), "anyhow outside cli/ and app/: {untyped:?}");
+}
+
+/// The top-level modules a path that follows `crate::` names: one, or for `{a, b::{c, d}}`
+/// (over any number of lines) each first segment of the group.
+fn used_modules(after: &str) -> Vec<String> {
+    let ident = |s: &str| s.chars().take_while(|c| c.is_alphanumeric() || *c == '_').collect::<String>();
+    let Some(group) = after.strip_prefix('{') else { return vec![ident(after)] };
+    let mut depth = 0;
+    let mut items = vec![String::new()];
+    for c in group.chars() {
+        match c {
+            '{' => depth += 1,
+            '}' if depth == 0 => break,
+            '}' => depth -= 1,
+            ',' if depth == 0 => items.push(String::new()),
+            _ => {}
+        }
+        if depth == 0 && c != ',' && c != '}' {
+            items.last_mut().expect("one item at least").push(c);
+        }
+    }
+    items.iter().map(|i| ident(i.trim())).filter(|i| !i.is_empty() && i != "self").collect()
+}
+
+#[test]
+fn groups_over_lines_and_nested_groups_are_read() {
+    assert_eq!(used_modules("gpu::Gpu;"), ["gpu"]);
+    assert_eq!(
+        used_modules("{\n    figure::Figure,\n    gpu::{Gpu, GpuError},\n    scene,\n};"),
+        ["figure", "gpu", "scene"]
+    );
 }

@@ -263,6 +263,20 @@ pub struct Scene {
     /// rectangles and trapezoids views draw.
     pub interval: Option<(f64, f64)>,
     pub integration: Option<IntegrationSpec>,
+    /// Where the scene was read from, for the errors that running it can raise.
+    pub origin: Origin,
+}
+
+/// A scene's file and the places in it that realising the scene can find fault with.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Origin {
+    pub path: String,
+    /// (line, column) of the [warp] table, the typed integrand's f, and each method.
+    pub warp: (usize, usize),
+    pub integrand: (usize, usize),
+    pub methods: Vec<(usize, usize)>,
+    /// The title was made from the warp (it then says c once the density is tabulated).
+    pub derived_title: bool,
 }
 
 #[derive(Debug, Error)]
@@ -273,8 +287,14 @@ pub enum SceneError {
     Io { path: String, source: std::io::Error },
     #[error("no built-in scene '{name}'; built-in scenes: {valid}")]
     UnknownBuiltin { name: String, valid: String },
-    #[error("scene {scene}: {what}: {source}")]
-    Realise { scene: String, what: &'static str, source: Box<crate::typed::TypedError> },
+    #[error("{path}:{line}:{column}: {context}{source}")]
+    Realise {
+        path: String,
+        line: usize,
+        column: usize,
+        context: String,
+        source: Box<crate::typed::TypedError>,
+    },
 }
 
 /// Most samples a scene may draw at once.
@@ -478,24 +498,29 @@ impl Scene {
     /// zero, loops that end). Parsing does no GPU work; everything that samples, draws or
     /// integrates a scene takes it realised. Repeated calls cost nothing.
     pub fn realise(&mut self, gpu: &crate::gpu::Gpu) -> Result<(), SceneError> {
-        let failed = |what| {
-            let scene = self.name.clone();
-            move |source| SceneError::Realise { scene, what, source: Box::new(source) }
+        let origin = &self.origin;
+        let failed = |(line, column): (usize, usize), context: String| {
+            let path = origin.path.clone();
+            move |source| SceneError::Realise { path, line, column, context, source: Box::new(source) }
         };
-        let warp = crate::typed::pdf::tabulated(gpu, &self.warp).map_err(failed("the [warp] density"))?;
+        let warp =
+            crate::typed::pdf::tabulated(gpu, &self.warp).map_err(failed(origin.warp, "typed: ".into()))?;
         let integration = match &self.integration {
             None => None,
             Some(spec) => {
-                let integrand = spec.integrand.realised(gpu).map_err(failed("the [integrate] integrand"))?;
-                let methods = spec
-                    .methods
-                    .iter()
-                    .map(|m| m.realised(gpu))
-                    .collect::<Result<Vec<_>, _>>()
-                    .map_err(failed("an [integrate] method's pdf"))?;
+                let integrand =
+                    spec.integrand.realised(gpu).map_err(failed(origin.integrand, String::new()))?;
+                let mut methods = Vec::new();
+                for (k, m) in spec.methods.iter().enumerate() {
+                    let at = origin.methods.get(k).copied().unwrap_or(origin.integrand);
+                    methods.push(m.realised(gpu).map_err(failed(at, format!("method {}: typed: ", k + 1)))?);
+                }
                 Some(IntegrationSpec { integrand, methods, ..spec.clone() })
             }
         };
+        if self.origin.derived_title {
+            self.title = warp.describe();
+        }
         self.warp = warp;
         self.integration = integration;
         Ok(())
@@ -530,6 +555,7 @@ impl Scene {
             }
         };
         let mut inverse = None;
+        let warp_at = file.warp.as_ref().map(|w| w.span().start);
         let warp = match (file.warp, &integration) {
             (Some(spanned), _) => {
                 let warp_offset = spanned.span().start;
@@ -600,7 +626,18 @@ impl Scene {
             return Err(error_at(0, "the probability view needs interval = [a, b]".into()));
         }
         let name = Path::new(path).file_stem().and_then(|s| s.to_str()).unwrap_or(path).to_string();
+        let at = |offset: Option<usize>| offset.map_or((1, 1), |o| line_column(text, o));
+        let origin = Origin {
+            path: path.into(),
+            warp: at(warp_at),
+            integrand: at(keys.find("integrate.f").or(keys.find("integrate"))),
+            methods: (1..)
+                .map_while(|k| keys.find(&format!("integrate.methods.{k}")).map(|o| line_column(text, o)))
+                .collect(),
+            derived_title: file.title.is_none(),
+        };
         Ok(Scene {
+            origin,
             title: file.title.unwrap_or_else(|| warp.describe()),
             caption: file.caption.unwrap_or_default(),
             name,

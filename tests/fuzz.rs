@@ -65,7 +65,7 @@ const EDGES: &[&str] = &[
 ];
 
 /// Counts at their edges, kept to work this process finishes in a moment: the valid
-/// ones small (2^32 samples and more are tests/hostile.rs's, each once), the rest invalid.
+/// ones small (2^32 samples and more are tests/gpu/hostile.rs's, each once), the rest invalid.
 const COUNT_EDGES: &[&str] = &[
     "0",
     "1",
@@ -309,8 +309,7 @@ fn fuzz_scenes(cases: u32) {
                     outcomes.set([outcomes.get()[0], outcomes.get()[1] + 1]);
                     let message = e.to_string();
                     assert!(
-                        message.contains(&path.display().to_string())
-                            || message.starts_with(&format!("scene {name}:")),
+                        message.contains(&path.display().to_string()),
                         "{label}: '{message}' names no file"
                     );
                 }

@@ -1,6 +1,6 @@
 // The stability ladder: one form of a warp's formula at every u = k 2^-24, k < 2^24 (the
 // canonical numbers are the odd k), written out for the CPU to compare against f64.
-// `form` is generated per form (src/stability.rs); the forms warpscope's warps use call
+// `form` is generated per form (src/gpu/forms.rs, from the ladders in src/stability.rs); the forms warpscope's warps use call
 // warps.wgsl itself, the others are below (integrands.wgsl is there for tests to evaluate
 // an integrand exactly as the integration kernel does).
 #import rng

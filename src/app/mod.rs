@@ -249,14 +249,21 @@ impl WarpscopeApp {
 
     /// Starts sampling the scene the controls describe from sample 0.
     fn restart(&mut self, rs: &egui_wgpu::RenderState) {
-        let scene = match self
-            .controls
-            .scene(&self.base)
-            .and_then(|s| s.realised(&self.gpu).map_err(|e| e.to_string()))
-        {
+        // A field being typed keeps the figure shown; the panel says what is wrong.
+        let scene = match self.controls.scene(&self.base) {
             Ok(s) => s,
             Err(e) => {
                 self.status = e;
+                return;
+            }
+        };
+        // A scene that cannot run (its typed f fails on the GPU) shows why in place of the
+        // figure: never the previous scene's figure under this one's title.
+        let scene = match scene.realised(&self.gpu) {
+            Ok(s) => s,
+            Err(e) => {
+                self.status = e.to_string();
+                self.live = None;
                 return;
             }
         };
@@ -341,7 +348,10 @@ impl WarpscopeApp {
                 self.live = Some(live);
                 self.status.clear();
             }
-            Err(e) => self.status = format!("{e:#}"),
+            Err(e) => {
+                self.status = format!("{e:#}");
+                self.live = None;
+            }
         }
     }
 
@@ -503,7 +513,7 @@ impl WarpscopeApp {
             let meta = vec![("Software".to_string(), format!("warpscope {}", crate::VERSION))];
             match crate::figure::render::write_png(&path, w as u32, h as u32, &rgba, &meta) {
                 Ok(()) => eprintln!("wrote {}", path.display()),
-                Err(e) => eprintln!("screenshot failed: {e:#}"),
+                Err(e) => eprintln!("screenshot failed: {:#}", anyhow::Error::from(e)),
             }
             self.shot_requested = false;
             let Some((deck, state)) = self.deck.as_mut() else { return };
@@ -546,7 +556,7 @@ impl WarpscopeApp {
             let meta = vec![("Software".to_string(), format!("warpscope {}", crate::VERSION))];
             self.status = match crate::figure::render::write_png(&path, w as u32, h as u32, &rgba, &meta) {
                 Ok(()) => format!("wrote {}", path.display()),
-                Err(e) => format!("screenshot failed: {e:#}"),
+                Err(e) => format!("screenshot failed: {:#}", anyhow::Error::from(e)),
             };
             eprintln!("{}", self.status);
             self.shot_saved = true;

@@ -57,8 +57,9 @@ pub(super) fn chart_command(chart: ChartCommand) -> anyhow::Result<ExitCode> {
     match chart {
         ChartCommand::Convergence { scene, out, seeds, samples, width, height } => {
             let csv = check_png(&out)?;
+            let scene = integration_scene(&scene)?;
             let gpu = Gpu::new()?;
-            let (scene, mut spec) = integration_of(&gpu, &scene)?;
+            let (scene, mut spec) = integration_of(&gpu, scene)?;
             if let Some(s) = seeds {
                 if !(1..=1000).contains(&s) {
                     bail!("--seeds must be from 1 to 1000");

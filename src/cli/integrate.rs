@@ -102,6 +102,7 @@ pub(super) fn check_replicates(replicates: u32) -> anyhow::Result<()> {
 pub(super) fn integrate(args: IntegrateArgs) -> anyhow::Result<ExitCode> {
     if let Some(scene) = &args.scene {
         check_replicates(args.replicates)?;
+        let scene = integration_scene(scene)?;
         let gpu = Gpu::new()?;
         let (_, spec) = integration_of(&gpu, scene)?;
         let mut results = Vec::new();

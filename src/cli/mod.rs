@@ -273,8 +273,19 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
     }
 }
 
-fn integration_of(gpu: &Gpu, scene: &str) -> anyhow::Result<(Scene, IntegrationSpec)> {
-    let scene = Scene::load(scene)?.realised(gpu)?;
+/// The scene file `path` parsed, refused unless it has an [integrate] section (before any
+/// device is opened).
+fn integration_scene(path: &str) -> anyhow::Result<Scene> {
+    let scene = Scene::load(path)?;
+    if scene.integration.is_none() {
+        bail!("scene {} has no [integrate] section", scene.name);
+    }
+    Ok(scene)
+}
+
+/// A parsed scene realised on `gpu`, with its [integrate] section.
+fn integration_of(gpu: &Gpu, scene: Scene) -> anyhow::Result<(Scene, IntegrationSpec)> {
+    let scene = scene.realised(gpu)?;
     let spec = scene
         .integration
         .clone()

@@ -28,42 +28,76 @@ pub(super) struct SampleArgs {
 
 pub(super) fn sample(args: SampleArgs) -> anyhow::Result<ExitCode> {
     let typed = args.typed.warp()?;
-    let (warp, n, seed, sampler) = match (&args.scene, &args.distribution) {
+    // What the warp is, parsed; its typed density (if any) runs once the device is open.
+    let (source, n, seed, sampler) = match (&args.scene, &args.distribution) {
         _ if typed.is_some() => {
             if args.scene.is_some() || args.distribution.is_some() {
                 bail!("--expr is the distribution: drop the distribution name or --scene");
             }
-            (typed.expect("checked"), 100_000, 0, Sampler::Independent)
+            (
+                WarpSource::Flags(typed.expect("checked"), "--expr, --range: typed"),
+                100_000,
+                0,
+                Sampler::Independent,
+            )
         }
         (Some(path), _) => {
             if !args.params.is_empty() {
                 bail!("--param sets a named distribution's parameters; a scene names its own in [warp]");
             }
             let scene = Scene::load(path)?;
-            (scene.warp, scene.n, scene.seed, scene.sampler)
+            let (n, seed, sampler) = (scene.n, scene.seed, scene.sampler);
+            (WarpSource::Scene(Box::new(scene)), n, seed, sampler)
         }
-        (None, Some(distribution)) => {
-            (Warp::from_cli(distribution, &args.params)?, 100_000, 0, Sampler::Independent)
-        }
+        (None, Some(distribution)) => (
+            WarpSource::Flags(Warp::from_cli(distribution, &args.params)?, "typed"),
+            100_000,
+            0,
+            Sampler::Independent,
+        ),
         (None, None) => bail!("name a distribution or a --scene (see `warpscope list`)"),
     };
     let n = args.n.unwrap_or(n);
     let seed = args.seed.unwrap_or(seed);
     let sampler = args.sampler.unwrap_or(sampler);
-    write_samples(&warp, sampler, n, seed, &args.out)?;
+    write_samples(&source, sampler, n, seed, &args.out)?;
     Ok(ExitCode::SUCCESS)
 }
 
 /// The most samples `sample` writes to one file.
 pub(super) const MAX_EXPORT_SAMPLES: u64 = 1 << 32;
 
+/// The warp `sample` draws: from flags (with the flags to name in an error) or a scene.
+pub(super) enum WarpSource {
+    Flags(Warp, &'static str),
+    Scene(Box<Scene>),
+}
+
+impl WarpSource {
+    fn warp(&self) -> &Warp {
+        match self {
+            WarpSource::Flags(w, _) => w,
+            WarpSource::Scene(s) => &s.warp,
+        }
+    }
+
+    /// The warp with its typed density tabulated on `gpu`.
+    fn realised(&self, gpu: &Gpu) -> anyhow::Result<Warp> {
+        Ok(match self {
+            WarpSource::Flags(w, flags) => crate::typed::pdf::tabulated(gpu, w).context(*flags)?,
+            WarpSource::Scene(s) => s.realised(gpu)?.warp,
+        })
+    }
+}
+
 pub(super) fn write_samples(
-    warp: &Warp,
+    source: &WarpSource,
     sampler: Sampler,
     n: u64,
     seed: u32,
     out: &std::path::Path,
 ) -> anyhow::Result<()> {
+    let warp = source.warp();
     if n == 0 {
         bail!("-n/--samples must be at least 1");
     }
@@ -77,7 +111,7 @@ pub(super) fn write_samples(
         );
     }
     let gpu = Gpu::new()?;
-    let warp = &crate::typed::pdf::tabulated(&gpu, warp).context("typed")?;
+    let warp = &source.realised(&gpu)?;
     let pipeline = SamplePipeline::new(&gpu, warp, sampler)?;
     let mut writer = SampleWriter::create(out, n, warp.dims() as usize)?;
     let bar = (n >= 1 << 24).then(|| progress(n, "samples"));

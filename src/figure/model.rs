@@ -411,7 +411,8 @@ impl GpuViews {
                         crate::typed::inverse::check_inverse_cached(gpu, pdf, inverse, n, scene.seed)
                             .map_err(|e| e.to_string())
                     }
-                    None => Err(crate::gpu::GpuError::Unrealised(t.f.source.clone()).to_string()),
+                    None => Err(crate::gpu::GpuError::Unrealised(crate::snippet::one_line(&t.f.source, 60))
+                        .to_string()),
                 })
             }
             _ => None,
@@ -580,6 +581,12 @@ impl Figure {
         let domain = warp.domain();
         let mut panels = Vec::new();
         let mut warnings = report.problems.clone();
+        if let Some(f) = warp.untabulated() {
+            warnings.insert(
+                0,
+                crate::gpu::GpuError::Unrealised(crate::snippet::one_line(&f.source, 60)).to_string(),
+            );
+        }
         let mut caption = scene.caption.clone();
         for view in &scene.views {
             match view {

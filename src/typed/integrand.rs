@@ -65,11 +65,14 @@ impl TypedIntegrand {
     /// This integrand with f scanned on `gpu` (remembering the last few scans, errors
     /// included): f must be finite at every node and |f| at most [`MAX_ABS_VALUE`].
     pub fn scanned(&self, gpu: &Gpu) -> Result<TypedIntegrand, TypedError> {
+        if self.scan.is_some() {
+            return Ok(self.clone());
+        }
         type Key = (String, u64, u64);
         static RECENT: Recent<Key, Result<Arc<Scan>, TypedError>> = Recent::new(8);
         let (f, a, b) = (&self.f, self.a, self.b);
         let key = (f.source.clone(), a.to_bits(), b.to_bits());
-        let scan = RECENT.get_or(key, || {
+        let scan = RECENT.get_or_keep(key, || {
             let points = nodes(a, b, SCAN_BINS);
             let values = evaluate(gpu, f, &points)?;
             first_bad_value("f", &points, &values, false)?;
@@ -88,7 +91,7 @@ impl TypedIntegrand {
             let quadrature = bin_masses(&values, (b - a) / SCAN_BINS as f64).iter().sum();
             let values = points.iter().zip(&values).map(|(x, e)| (*x, e.value as f64)).collect();
             Ok(Arc::new(Scan { quadrature, values }))
-        })?;
+        }, super::not_a_gpu_failure)?;
         Ok(TypedIntegrand { scan: Some(scan), ..self.clone() })
     }
 

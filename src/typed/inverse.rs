@@ -174,7 +174,11 @@ pub fn check_inverse_cached(
     let bins = pdf.table.masses.len() as u32;
     let key =
         (pdf.f.source.clone(), bins, pdf.a.to_bits(), pdf.b.to_bits(), source.to_string(), samples, seed);
-    RECENT.get_or(key, || check_inverse(gpu, pdf, source, samples, seed).map(Arc::new))
+    RECENT.get_or_keep(
+        key,
+        || check_inverse(gpu, pdf, source, samples, seed).map(Arc::new),
+        super::not_a_gpu_failure,
+    )
 }
 
 /// CDF at the left edge of every bin, and 1 at the end (f64).

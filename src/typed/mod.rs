@@ -116,19 +116,28 @@ pub struct Recent<K, V> {
     capacity: usize,
 }
 
+/// Whether a result is worth remembering: everything but a GPU failure.
+pub fn not_a_gpu_failure<T>(result: &Result<T, TypedError>) -> bool {
+    !matches!(result, Err(TypedError::Gpu(_)))
+}
+
 impl<K: PartialEq, V: Clone> Recent<K, V> {
     pub const fn new(capacity: usize) -> Self {
         Recent { entries: Mutex::new(Vec::new()), capacity }
     }
 
-    pub fn get_or(&self, key: K, make: impl FnOnce() -> V) -> V {
+    /// The remembered value for `key`, else `make()`, remembered when `keep` says so (a
+    /// GPU failure is not the snippet's fault and is tried again next time).
+    pub fn get_or_keep(&self, key: K, make: impl FnOnce() -> V, keep: impl Fn(&V) -> bool) -> V {
         if let Some(hit) =
             self.entries.lock().ok().and_then(|e| e.iter().find(|(k, _)| *k == key).map(|(_, v)| v.clone()))
         {
             return hit;
         }
         let value = make();
-        if let Ok(mut entries) = self.entries.lock() {
+        if keep(&value)
+            && let Ok(mut entries) = self.entries.lock()
+        {
             if entries.len() >= self.capacity {
                 entries.remove(0);
             }

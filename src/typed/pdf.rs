@@ -21,27 +21,31 @@ pub fn tabulate(gpu: &Gpu, f: &Snippet, a: f64, b: f64, bins: u32) -> Result<Arc
     type Key = (String, u64, u64, u32);
     static RECENT: Recent<Key, Result<Arc<Tabulation>, TypedError>> = Recent::new(16);
     let key = (f.source.clone(), a.to_bits(), b.to_bits(), bins);
-    RECENT.get_or(key, || {
-        if !(1..=MAX_BINS).contains(&bins) {
-            return Err(TypedError::Bins { got: bins as f64, max: MAX_BINS });
-        }
-        check_range(a, b, bins)?;
-        let points = nodes(a, b, bins);
-        let values = evaluate(gpu, f, &points)?;
-        first_bad_value("f", &points, &values, true)?;
-        let masses = bin_masses(&values, (b - a) / bins as f64);
-        let c: f64 = masses.iter().sum();
-        if c == 0.0 {
-            return Err(TypedError::AllZero { a, b });
-        }
-        Ok(Arc::new(Tabulation { masses, c }))
-    })
+    RECENT.get_or_keep(
+        key,
+        || {
+            if !(1..=MAX_BINS).contains(&bins) {
+                return Err(TypedError::Bins { got: bins as f64, max: MAX_BINS });
+            }
+            check_range(a, b, bins)?;
+            let points = nodes(a, b, bins);
+            let values = evaluate(gpu, f, &points)?;
+            first_bad_value("f", &points, &values, true)?;
+            let masses = bin_masses(&values, (b - a) / bins as f64);
+            let c: f64 = masses.iter().sum();
+            if c == 0.0 {
+                return Err(TypedError::AllZero { a, b });
+            }
+            Ok(Arc::new(Tabulation { masses, c }))
+        },
+        super::not_a_gpu_failure,
+    )
 }
 
 /// `warp` with every typed density in it tabulated on `gpu`.
 pub fn tabulated(gpu: &Gpu, warp: &Warp) -> Result<Warp, TypedError> {
     Ok(match warp {
-        Warp::Tabulated { density: Density::Typed(t), a, b, bins } => {
+        Warp::Tabulated { density: Density::Typed(t), a, b, bins } if t.tabulation.is_none() => {
             let tabulation = Some(tabulate(gpu, &t.f, *a, *b, *bins)?);
             Warp::Tabulated {
                 density: Density::Typed(TypedDensity { f: t.f.clone(), tabulation }),

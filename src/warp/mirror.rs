@@ -47,7 +47,7 @@ pub fn asin_unit(u: f32) -> f32 {
 
 /// Mirror of `cdf_search` in warps.wgsl.
 pub fn cdf_search(table: &[f32], u: f32) -> usize {
-    let (mut lo, mut hi) = (0usize, table.len() - 1);
+    let (mut lo, mut hi) = (0usize, table.len().saturating_sub(1));
     while lo < hi {
         let mid = (lo + hi) / 2;
         if u < table[mid] {
@@ -64,7 +64,16 @@ fn cdf_before(table: &[f32], k: usize) -> f32 {
 }
 
 /// (x, pdf) of a 1D warp, as the shader computes them.
+/// A warp that searches a table, given none (a typed density not tabulated yet): its
+/// samples and densities are NaN, never an index out of bounds.
+fn missing_table(warp: &Warp, table: &[f32]) -> bool {
+    table.is_empty() && matches!(warp, Warp::Discrete { .. } | Warp::Tabulated { .. })
+}
+
 fn sample_1d(warp: &Warp, table: &[f32], u: f32) -> (f32, f32) {
+    if missing_table(warp, table) {
+        return (f32::NAN, f32::NAN);
+    }
     match warp {
         Warp::Uniform { a, b } => {
             let (a, b) = (*a as f32, *b as f32);
@@ -176,6 +185,9 @@ pub fn sample(warp: &Warp, table: &[f32], u: [f32; 3]) -> [f32; 4] {
 /// Density (f64) of a 1D warp at x, as the sampler actually realises it: tables use their
 /// f32 CDF, the unnormalised linear warp returns its unnormalised 2x.
 fn pdf_1d(warp: &Warp, table: &[f32], x: f64) -> f64 {
+    if missing_table(warp, table) {
+        return f64::NAN;
+    }
     let (lo, hi) = warp.domain().bounds();
     match warp {
         Warp::Linear { normalized: false, .. } => 2.0 * x,
@@ -227,6 +239,9 @@ pub fn pdf(warp: &Warp, table: &[f32], p: [f64; 3]) -> f64 {
 
 /// Exact CDF (f64) of a 1D continuous warp, None where there is none in closed form.
 pub fn cdf(warp: &Warp, table: &[f32], x: f64) -> Option<f64> {
+    if missing_table(warp, table) {
+        return None;
+    }
     let (lo, hi) = warp.domain().bounds();
     let c = match warp {
         Warp::Uniform { a, b } => (x - a) / (b - a),
@@ -256,6 +271,9 @@ pub fn cdf(warp: &Warp, table: &[f32], x: f64) -> Option<f64> {
 /// holds them (f32) and its table read as the GPU reads it: the reference its f32 sample is
 /// measured against. None for warps without a closed form in one variable.
 pub fn inverse_cdf_f64(warp: &Warp, table: &[f32], u: f32) -> Option<f64> {
+    if missing_table(warp, table) {
+        return None;
+    }
     let f32_of = |x: f64| x as f32 as f64;
     let u64 = u as f64;
     Some(match warp {

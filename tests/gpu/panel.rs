@@ -279,10 +279,7 @@ fn typed_snippets_are_edited_checked_and_saved() {
 fn the_integration_section_edits_integrand_and_methods() {
     use warpscope::app::integration_panel::IntegrationControls;
     // Every built-in integration scene reads back through the panel's fields unchanged.
-    for (name, text) in warpscope::scene::BUILTIN_SCENES {
-        if text.contains("\"typed\"") && crate::common::gpu().is_none() {
-            continue;
-        }
+    for (name, _) in warpscope::scene::BUILTIN_SCENES {
         let scene = Scene::builtin(name).unwrap();
         if let Some(spec) = &scene.integration {
             let again = IntegrationControls::from_spec(spec).spec().unwrap_or_else(|e| panic!("{name}: {e}"));

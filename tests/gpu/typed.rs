@@ -252,9 +252,7 @@ fn typed_integrands_converge_within_four_sigma() {
 
 #[test]
 fn every_builtin_scene_round_trips_through_its_file() {
-    if gpu().is_none() {
-        return;
-    }
+    // Parsing runs no WGSL: no GPU needed.
     use warpscope::scene::{BUILTIN_SCENES, Scene};
     for (name, _) in BUILTIN_SCENES {
         let scene = Scene::builtin(name).unwrap_or_else(|e| panic!("{name}: {e}"));
