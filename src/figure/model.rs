@@ -581,7 +581,13 @@ impl Figure {
         let domain = warp.domain();
         let mut panels = Vec::new();
         let mut warnings = report.problems.clone();
-        if let Some(f) = warp.untabulated() {
+        // Given a scene that was not realised, say so rather than draw NaN or flat lines.
+        let integrand = scene.integration.as_ref().map(|s| &s.integrand);
+        let unscanned = match integrand {
+            Some(crate::integrate::integrand::Integrand::Typed(t)) if t.scan.is_none() => Some(&t.f),
+            _ => None,
+        };
+        if let Some(f) = warp.untabulated().or(unscanned) {
             warnings.insert(
                 0,
                 crate::gpu::GpuError::Unrealised(crate::snippet::one_line(&f.source, 60)).to_string(),

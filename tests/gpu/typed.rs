@@ -285,3 +285,21 @@ fn snippet_errors_in_a_scene_file_point_at_the_file() {
     let e = Scene::parse("mine.toml", text).unwrap_err().to_string();
     assert!(e.contains("belongs to a typed warp"), "{e}");
 }
+
+#[test]
+fn an_unrealised_typed_scene_is_refused_by_kernels_and_warned_in_figures() {
+    use warpscope::figure::Figure;
+    use warpscope::figure::model::GpuViews;
+    use warpscope::scene::Scene;
+    // Parsed only: its density has not been tabulated on any device.
+    let scene = Scene::builtin("derive-inverse").unwrap();
+    let samples = vec![[3.0f32, 0.5, 0.0, 0.25]; 64];
+    let (figure, _) = Figure::new(&scene, &samples, &GpuViews::default());
+    assert!(figure.warnings[0].contains("has not been run on this device"), "{:?}", figure.warnings);
+    if let Some(gpu) = gpu() {
+        let e = SamplePipeline::new(gpu, &scene.warp, scene.sampler).err().expect("refused");
+        assert!(e.to_string().contains("Scene::realise"), "{e}");
+        let realised = scene.realised(gpu).unwrap();
+        assert!(SamplePipeline::new(gpu, &realised.warp, realised.sampler).is_ok());
+    }
+}
