@@ -57,7 +57,9 @@ pub fn sample_counts(max: u64) -> Vec<u64> {
     counts
 }
 
-/// Runs every method at every N over the scene's seeds (quadrature once: it has no seed).
+/// Runs every method at every N over the scene's seeds (quadrature once: it has no seed),
+/// timed as `warpscope bench` times its accuracy table: after a warm-up run that pays for
+/// the pipeline's first dispatch, and summarised by the median run.
 pub fn convergence_runs(
     gpu: &Gpu,
     spec: &IntegrationSpec,
@@ -68,6 +70,7 @@ pub fn convergence_runs(
     let mut runs = Vec::new();
     for method in &spec.methods {
         let pipeline = Arc::new(IntegrationPipeline::new(gpu, method)?);
+        integrate_with(gpu, &pipeline, counts[0], 0, DEFAULT_BATCH, |_, _| {})?;
         for &n in &counts {
             for seed in 0..seeds_for(method, spec.seeds) {
                 let r = integrate_with(gpu, &pipeline, n, seed, DEFAULT_BATCH, |_, _| {})?;
@@ -83,7 +86,7 @@ fn seeds_for(method: &Method, seeds: u32) -> u32 {
     if method.estimator.is_quadrature() { 1 } else { seeds }
 }
 
-/// (N, RMSE over seeds, mean seconds, seed-0 run) per sample count, for one method.
+/// (N, RMSE over seeds, median seconds, seed-0 run) per sample count, for one method.
 fn summarise<'a>(runs: &'a [Run], method: &str) -> Vec<(u64, f64, f64, &'a Run)> {
     let mut counts: Vec<u64> = runs.iter().filter(|r| r.method == method).map(|r| r.samples).collect();
     counts.dedup();
@@ -92,7 +95,9 @@ fn summarise<'a>(runs: &'a [Run], method: &str) -> Vec<(u64, f64, f64, &'a Run)>
         .map(|n| {
             let at: Vec<&Run> = runs.iter().filter(|r| r.method == method && r.samples == n).collect();
             let rmse = (at.iter().map(|r| r.absolute_error.powi(2)).sum::<f64>() / at.len() as f64).sqrt();
-            let seconds = at.iter().map(|r| r.seconds).sum::<f64>() / at.len() as f64;
+            let mut times: Vec<f64> = at.iter().map(|r| r.seconds).collect();
+            times.sort_by(f64::total_cmp);
+            let seconds = times[times.len() / 2];
             (n, rmse, seconds, at[0])
         })
         .collect()
@@ -168,7 +173,7 @@ pub fn convergence_figure(scene: &Scene, spec: &IntegrationSpec, runs: &[Run]) -
         warnings: largest_run_warnings(runs),
         panels: vec![
             chart("|error| against N (RMSE)", "N", "RMSE", true, by_n),
-            chart("|error| against time", "seconds per run", "RMSE", true, by_time),
+            chart("|error| against time", "median seconds per run", "RMSE", true, by_time),
             chart(
                 &format!(
                     "estimate, 95% interval (seed 0): {}",
