@@ -281,7 +281,7 @@ pub fn worst_ulps(gpu: &Gpu, warp: &Warp) -> Result<Option<Errors>, GpuError> {
         return Ok(None);
     }
     if let Some(f) = warp.untabulated() {
-        return Err(GpuError::Unrealised(crate::snippet::one_line(&f.source, 60)));
+        return Err(GpuError::unrealised(f));
     }
     let table = warp.table().unwrap_or_default();
     if mirror::inverse_cdf_f64(warp, &table, 0.5).is_none() {

@@ -411,8 +411,7 @@ impl GpuViews {
                         crate::typed::inverse::check_inverse_cached(gpu, pdf, inverse, n, scene.seed)
                             .map_err(|e| e.to_string())
                     }
-                    None => Err(crate::gpu::GpuError::Unrealised(crate::snippet::one_line(&t.f.source, 60))
-                        .to_string()),
+                    None => Err(crate::gpu::GpuError::unrealised(&t.f).to_string()),
                 })
             }
             _ => None,
@@ -582,16 +581,9 @@ impl Figure {
         let mut panels = Vec::new();
         let mut warnings = report.problems.clone();
         // Given a scene that was not realised, say so rather than draw NaN or flat lines.
-        let integrand = scene.integration.as_ref().map(|s| &s.integrand);
-        let unscanned = match integrand {
-            Some(crate::integrate::integrand::Integrand::Typed(t)) if t.scan.is_none() => Some(&t.f),
-            _ => None,
-        };
+        let unscanned = scene.integration.as_ref().and_then(|s| s.integrand.unscanned());
         if let Some(f) = warp.untabulated().or(unscanned) {
-            warnings.insert(
-                0,
-                crate::gpu::GpuError::Unrealised(crate::snippet::one_line(&f.source, 60)).to_string(),
-            );
+            warnings.insert(0, crate::gpu::GpuError::unrealised(f).to_string());
         }
         let mut caption = scene.caption.clone();
         for view in &scene.views {

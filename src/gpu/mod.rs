@@ -33,6 +33,13 @@ pub enum GpuError {
     Readback(String),
 }
 
+impl GpuError {
+    /// A typed function a kernel was given before it ran on a device, named by its source.
+    pub fn unrealised(f: &crate::snippet::Snippet) -> GpuError {
+        GpuError::Unrealised(crate::snippet::one_line(&f.source, 60))
+    }
+}
+
 /// Workgroups for `invocations` in groups of `workgroup_size`, as a 2D dispatch once they
 /// pass the 65535 a dimension allows: (x, y, invocations per row).
 pub fn dispatch_2d(invocations: u32, workgroup_size: u32) -> (u32, u32, u32) {

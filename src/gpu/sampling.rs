@@ -83,7 +83,7 @@ pub fn max_batch(gpu: &Gpu) -> u32 {
 pub fn table_buffer(gpu: &Gpu, warp: &Warp) -> Result<(wgpu::Buffer, u32), GpuError> {
     use wgpu::util::DeviceExt;
     if let Some(f) = warp.untabulated() {
-        return Err(GpuError::Unrealised(crate::snippet::one_line(&f.source, 60)));
+        return Err(GpuError::unrealised(f));
     }
     let table = warp.table().unwrap_or_else(|| vec![1.0]);
     let buffer = gpu.device.create_buffer_init(&wgpu::util::BufferInitDescriptor {

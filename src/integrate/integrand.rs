@@ -202,9 +202,12 @@ impl Integrand {
         }
     }
 
-    /// Whether a typed f still waits for its scan ([`Integrand::realised`]).
-    pub fn unscanned(&self) -> bool {
-        matches!(self, Integrand::Typed(t) if t.scan.is_none())
+    /// A typed f that still waits for its scan ([`Integrand::realised`]).
+    pub fn unscanned(&self) -> Option<&crate::snippet::Snippet> {
+        match self {
+            Integrand::Typed(t) if t.scan.is_none() => Some(&t.f),
+            _ => None,
+        }
     }
 
     /// Whether f^2 is integrable (uniform sampling has finite variance).

@@ -3,7 +3,6 @@
 //! on the CPU in f64, so a frame can add a batch without stalling.
 
 use super::estimate::{Accumulator, ErrorModel, Partial};
-use super::integrand::Integrand;
 use super::method::Method;
 use crate::gpu::compose::warp_kernel_pipeline_with;
 use crate::gpu::readback::PendingMap;
@@ -103,9 +102,8 @@ impl IntegrationPipeline {
         method: &Method,
         summation: Summation,
     ) -> Result<IntegrationPipeline, GpuError> {
-        if method.integrand.unscanned() {
-            let Integrand::Typed(t) = &method.integrand else { unreachable!("only typed f are scanned") };
-            return Err(GpuError::Unrealised(crate::snippet::one_line(&t.f.source, 60)));
+        if let Some(f) = method.integrand.unscanned() {
+            return Err(GpuError::unrealised(f));
         }
         let source = integrate_kernel_source(method)?;
         let label = format!("integrate {}", method.label());

@@ -6,7 +6,7 @@ use super::{Recent, TypedError, check_range, evaluate, first_bad_value};
 use crate::gpu::Gpu;
 use crate::gpu::evaluate::Evaluation;
 use crate::numeric::GAUSS_LEGENDRE_8;
-use crate::snippet::{Role, Snippet};
+use crate::snippet::Snippet;
 use crate::warp::{Density, Tabulation, TypedDensity, Warp};
 use std::sync::Arc;
 
@@ -57,16 +57,6 @@ pub fn tabulated(gpu: &Gpu, warp: &Warp) -> Result<Warp, TypedError> {
         Warp::Product(x, y) => Warp::Product(Box::new(tabulated(gpu, x)?), Box::new(tabulated(gpu, y)?)),
         other => other.clone(),
     })
-}
-
-/// A typed warp from its source, checked and tabulated: what a scene's `distribution =
-/// "typed"` becomes once realised.
-pub fn typed_warp(gpu: &Gpu, source: &str, a: f64, b: f64, bins: u32) -> Result<Warp, TypedError> {
-    let f = Snippet::new(Role::Density, source)?;
-    tabulated(
-        gpu,
-        &Warp::Tabulated { density: Density::Typed(TypedDensity { f, tabulation: None }), a, b, bins },
-    )
 }
 
 /// The integral of f over each bin of `width` from its values at [`nodes`]; NaN for a bin
