@@ -178,7 +178,9 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) 
     for (var k = 0u; k < steps; k += LANES) {
         for (var j = 0u; j < LANES; j++) {
             let valid = k + j < steps;
-            let index = add_u64(first, (k + j) * point_stride);
+            // A batch's points share the high word of their index (the host splits
+            // batches there), so the sample index is one 32-bit add.
+            let index = vec2<u32>(first.x + (k + j) * point_stride, first.y);
             let p = point_value(index, cfg);
             let ok = valid && finite(p.value) && finite(p.inv_pdf);
             done += select(0u, 1u, valid);

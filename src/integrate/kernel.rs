@@ -345,6 +345,7 @@ impl Integrator {
     /// ends the run); returns how many.
     pub fn submit(&mut self, gpu: &Gpu, count: u64) -> Result<u64, GpuError> {
         let count = batch_size(
+            self.next_index,
             count,
             self.remaining(),
             self.plan.replicates,
@@ -447,12 +448,22 @@ fn max_groups(gpu: &Gpu, replicates: u32) -> u32 {
     (gpu.limits.max_compute_workgroups_per_dimension as u64).min(by_binding) as u32 / step * step
 }
 
-/// Points the next batch takes when `requested` are asked for and `remaining` are left:
-/// at least R, at most a dispatch holds, a multiple of R unless it ends the run.
-fn batch_size(requested: u64, remaining: u64, replicates: u32, max_groups: u32, per_workgroup: u64) -> u64 {
+/// Points the next batch, from point `first` of the run (a multiple of R) on, takes when
+/// `requested` are asked for and `remaining` are left: at least R, at most a dispatch
+/// holds, a multiple of R unless it ends the run. A batch never carries its replicates'
+/// point indices past a multiple of 2^32, so the kernel adds to their low word only.
+fn batch_size(
+    first: u64,
+    requested: u64,
+    remaining: u64,
+    replicates: u32,
+    max_groups: u32,
+    per_workgroup: u64,
+) -> u64 {
     let r = replicates.max(1) as u64;
+    let left_in_word = (1u64 << 32) - (first / r) % (1u64 << 32);
     let max = (max_groups as u64 * per_workgroup).min(u32::MAX as u64) / r * r;
-    let mut count = requested.max(r).min(remaining).min(max);
+    let mut count = requested.max(r).min(remaining).min(max).min(left_in_word.saturating_mul(r));
     if count < remaining {
         count -= count % r;
     }
@@ -507,7 +518,7 @@ mod tests {
         let mut remaining = 1_000_003u64;
         let mut first = 0u64;
         while remaining > 0 {
-            let count = batch_size(4321, remaining, r, max, 65_536);
+            let count = batch_size(first, 4321, remaining, r, max, 65_536);
             assert!(count > 0);
             assert_eq!(first % r as u64, 0, "every batch starts at a multiple of R");
             if count < remaining {
@@ -516,7 +527,28 @@ mod tests {
             first += count;
             remaining -= count;
         }
-        assert_eq!(batch_size(5, 3, 16, 1000, 65_536), 3, "the last batch takes what is left");
-        assert!(batch_size(u64::MAX, u64::MAX, 1, u32::MAX, 65_536) <= u32::MAX as u64);
+        assert_eq!(batch_size(0, 5, 3, 16, 1000, 65_536), 3, "the last batch takes what is left");
+        assert!(batch_size(0, u64::MAX, u64::MAX, 1, u32::MAX, 65_536) <= u32::MAX as u64);
+    }
+
+    /// The kernel adds to the low word of a point's index only: a batch stops where the
+    /// next replicate point would carry into the high word, and the next one starts there.
+    #[test]
+    fn batches_stop_at_multiples_of_2_to_the_32() {
+        let word = 1u64 << 32;
+        for r in [1u32, 3, 16] {
+            let r64 = r as u64;
+            let mut first = (word - 1000) * r64;
+            let mut remaining = 5000 * r64 + 7;
+            while remaining > 0 {
+                let count = batch_size(first, u64::MAX, remaining, r, u32::MAX, 1 << 20);
+                let (lo, hi) = (first / r64, (first + count).div_ceil(r64) - 1);
+                assert_eq!(lo >> 32, hi >> 32, "R = {r}: points {lo}..={hi} cross a word");
+                first += count;
+                remaining -= count;
+            }
+            assert_eq!(first, (word - 1000) * r64 + 5000 * r64 + 7);
+        }
+        assert_eq!(batch_size(word - 10, u64::MAX, u64::MAX, 1, u32::MAX, 1 << 20), 10);
     }
 }
