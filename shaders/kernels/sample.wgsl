@@ -24,12 +24,24 @@ const SAMPLES_PER_INVOCATION: u32 = 8u;
 @compute @workgroup_size(256)
 fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) groups: vec3<u32>) {
     let stride = groups.x * WORKGROUP_SIZE;
+    let first = params.first_index;
+    // A batch whose indices share the high word (all but those few that straddle a
+    // multiple of 2^32) adds to the low word only, so the stream keys stay out of the loop.
+    if first.x <= 0xffffffffu - params.count {
+        for (var k = 0u; k < SAMPLES_PER_INVOCATION; k++) {
+            let local = gid.x + k * stride;
+            if local >= params.count {
+                return;
+            }
+            samples[local] = warp(canonical_point(vec2<u32>(first.x + local, first.y), params.sampler));
+        }
+        return;
+    }
     for (var k = 0u; k < SAMPLES_PER_INVOCATION; k++) {
         let local = gid.x + k * stride;
         if local >= params.count {
             return;
         }
-        let index = add_u64(params.first_index, local);
-        samples[local] = warp(canonical_point(index, params.sampler));
+        samples[local] = warp(canonical_point(add_u64(first, local), params.sampler));
     }
 }

@@ -70,12 +70,15 @@ fn two_dimensional_canonical_points_match() {
 fn the_64_bit_index_carries_across_the_word_boundary() {
     let Some(gpu) = gpu() else { return };
     let pipeline = SamplePipeline::new(gpu, &uniform01(), Sampler::Independent).expect("pipeline");
-    let first = (1u64 << 32) - 100;
-    let samples =
-        pipeline.generate(gpu, Batch { first, count: 200, total: u64::MAX, seed: 5 }).expect("samples");
-    for (k, s) in samples.iter().enumerate() {
-        let want = warpscope::sampling::rng::rng_xi(first + k as u64, 0, 5);
-        assert_eq!(s[1].to_bits(), want.to_bits(), "index {}", first + k as u64);
+    // Across the boundary (the kernel's carrying loop), just below it and just past it
+    // (its loop that adds to the low word only).
+    for first in [(1u64 << 32) - 100, (1 << 32) - 300, (1 << 32) + 7] {
+        let samples =
+            pipeline.generate(gpu, Batch { first, count: 200, total: u64::MAX, seed: 5 }).expect("samples");
+        for (k, s) in samples.iter().enumerate() {
+            let want = warpscope::sampling::rng::rng_xi(first + k as u64, 0, 5);
+            assert_eq!(s[1].to_bits(), want.to_bits(), "index {}", first + k as u64);
+        }
     }
 }
 
