@@ -145,6 +145,25 @@ mod tests {
         }
     }
 
+    /// The warps read their parameters from a private copy (`warp_params`, see
+    /// shaders/lib/warps.wgsl) that each kernel importing them fills first.
+    #[test]
+    fn kernels_that_import_warps_copy_their_parameters() {
+        for file in FILES.iter().filter(|f| f.kind == ShaderKind::Kernel) {
+            if file.text.lines().any(|l| l.trim() == "#import warps") {
+                let main = file.text.split("fn main(").nth(1).unwrap_or_default();
+                let body = main.split_once('{').map(|(_, b)| b).unwrap_or_default();
+                let first = body.lines().map(str::trim).find(|l| !l.is_empty() && !l.starts_with("//"));
+                assert_eq!(
+                    first,
+                    Some("warp_params = params.warp;"),
+                    "{}: main starts with {first:?}",
+                    file.name
+                );
+            }
+        }
+    }
+
     #[test]
     fn global_names_include_bindings_functions_and_structs() {
         let names = global_names();

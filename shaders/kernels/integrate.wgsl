@@ -65,7 +65,7 @@ const WORKGROUP_SIZE: u32 = 64u;
 // Set per pipeline: 1 when the integrand has loops of its own, since llvmpipe stops every
 // loop of an invocation once they have run 65535 iterations in all (src/integrate/kernel.rs).
 override SAMPLES_PER_INVOCATION: u32 = 1024u;
-// Samples a trip of the inner loop takes: four (an unrolled, masked block), or fewer.
+// Samples a trip of the loop takes: four (the last trip masked), or one.
 override LANES: u32 = min(4u, SAMPLES_PER_INVOCATION);
 
 // What one sample contributes: (value v, quadrature weight c, 1/p inside D or 0, flags)
@@ -145,8 +145,45 @@ fn finite(x: f32) -> bool {
     return (bitcast<u32>(x) & 0x7f800000u) != 0x7f800000u;
 }
 
+// The sums `acc` with one more point, counted (`count`) when valid: non-finite values are
+// counted and left out, the value's sum is compensated, the rest are plain sums.
+fn add_point(acc: Partial, p: PointValue, valid: bool, shift: f32, compensate: f32) -> Partial {
+    let ok = valid && finite(p.value) && finite(p.inv_pdf);
+    let c = select(0.0, p.weight, ok);
+    let v = select(0.0, p.value, ok);
+    // Knuth's two-sum: sum + y = t + e exactly, and the errors e are summed apart, so
+    // (sum, compensation) is the invocation's sum to about u^2 of it. In exact arithmetic
+    // e is 0, and Mesa's optimiser folds it to 0 (plain summation, bit for bit) unless t
+    // and z pass through a factor it cannot see: the uniform `compensate`, 1.0 (or 0.0 to
+    // sum plainly).
+    let y = c * v;
+    let t = acc.sum + y;
+    let t_seen = t * compensate;
+    let z = (t_seen - acc.sum) * compensate;
+    let e = (acc.sum - (t_seen - z)) + (y - z);
+    // The shifted value is squared, not summed: its rounding stays out of the mean.
+    let d = v - shift;
+    var out: Partial;
+    out.sum = t;
+    out.compensation = acc.compensation + e * compensate;
+    out.sum_sq = acc.sum_sq + c * d * d;
+    out.weight = acc.weight + c;
+    out.inv_pdf = acc.inv_pdf + select(0.0, p.inv_pdf, ok);
+    out.max_value = max(acc.max_value, select(0.0, abs(p.value), ok));
+    out.nonfinite = acc.nonfinite + select(0u, 1u, valid && !ok);
+    out.zero_pdf = acc.zero_pdf + select(0u, 1u, valid && p.zero_pdf);
+    // Points summed, counted as they are: a driver that cut the loops short shows here.
+    out.count = acc.count + select(0u, 1u, valid);
+    return out;
+}
+
 @compute @workgroup_size(64)
 fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) groups: vec3<u32>) {
+    // Uniforms the loop reads are read once here: llvmpipe reads a uniform inside a loop
+    // once per lane.
+    warp_params = params.warp;
+    let shift = params.shift;
+    let compensate = params.compensate;
     // The stride is a multiple of R (the host rounds the workgroups up), so every point an
     // invocation visits belongs to one replicate, and its partial to that replicate.
     let stride = groups.x * WORKGROUP_SIZE;
@@ -157,66 +194,27 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) 
     cfg.count = params.sampler.count + select(0u, 1u, replicate < params.remainder);
     let first = add_u64(params.first_index, gid.x / replicates);
     let point_stride = stride / replicates;
-    // Compensated (two-sum) sum of c v; plain sums for the rest.
-    var sum = 0.0;
-    var compensation = 0.0;
-    var sum_sq = 0.0;
-    var weight = 0.0;
-    var inv_pdf = 0.0;
-    var max_value = 0.0;
-    var nonfinite = 0u;
-    var zero_pdf = 0u;
-    // Points summed, counted as they are: a driver that cut the loops short shows here.
-    var done = 0u;
     // Points gid, gid + stride, ... of the batch below count: at most SAMPLES_PER_INVOCATION.
     var steps = 0u;
     if gid.x < params.count {
         steps = min(SAMPLES_PER_INVOCATION, (params.count - gid.x - 1u) / stride + 1u);
     }
-    // LANES samples per trip (a fixed inner loop the compiler unrolls), the last trip
-    // masked: loop overhead is most of a sample's cost on a software rasteriser.
+    // LANES samples per trip, the last trip masked. A trip's samples are one chain of
+    // values and the sums are stored once per trip: llvmpipe blends every store inside a
+    // loop with the lanes' mask, which cost more than the samples when each was stored.
+    var out: Partial;
     for (var k = 0u; k < steps; k += LANES) {
-        for (var j = 0u; j < LANES; j++) {
-            let valid = k + j < steps;
-            // A batch's points share the high word of their index (the host splits
-            // batches there), so the sample index is one 32-bit add.
-            let index = vec2<u32>(first.x + (k + j) * point_stride, first.y);
-            let p = point_value(index, cfg);
-            let ok = valid && finite(p.value) && finite(p.inv_pdf);
-            done += select(0u, 1u, valid);
-            nonfinite += select(0u, 1u, valid && !ok);
-            zero_pdf += select(0u, 1u, valid && p.zero_pdf);
-            let c = select(0.0, p.weight, ok);
-            let v = select(0.0, p.value, ok);
-            // The shifted value is squared, not summed: its rounding stays out of the mean.
-            let d = v - params.shift;
-            // Knuth's two-sum: sum + y = t + e exactly, and the errors e are summed apart,
-            // so (sum, compensation) is the invocation's sum to about u^2 of it. In exact
-            // arithmetic e is 0, and Mesa's optimiser folds it to 0 (plain summation, bit for
-            // bit) unless t and z pass through a factor it cannot see: the uniform
-            // `compensate`, 1.0 (or 0.0 to sum plainly).
-            let y = c * v;
-            let t = sum + y;
-            let t_seen = t * params.compensate;
-            let z = (t_seen - sum) * params.compensate;
-            let e = (sum - (t_seen - z)) + (y - z);
-            compensation += e * params.compensate;
-            sum = t;
-            sum_sq += c * d * d;
-            weight += c;
-            inv_pdf += select(0.0, p.inv_pdf, ok);
-            max_value = max(max_value, select(0.0, abs(p.value), ok));
+        // A batch's points share the high word of their index (the host splits batches
+        // there), so a sample's index is one 32-bit add.
+        let at = first.x + k * point_stride;
+        if LANES == 4u {
+            let s1 = add_point(out, point_value(vec2<u32>(at, first.y), cfg), true, shift, compensate);
+            let s2 = add_point(s1, point_value(vec2<u32>(at + point_stride, first.y), cfg), k + 1u < steps, shift, compensate);
+            let s3 = add_point(s2, point_value(vec2<u32>(at + 2u * point_stride, first.y), cfg), k + 2u < steps, shift, compensate);
+            out = add_point(s3, point_value(vec2<u32>(at + 3u * point_stride, first.y), cfg), k + 3u < steps, shift, compensate);
+        } else {
+            out = add_point(out, point_value(vec2<u32>(at, first.y), cfg), true, shift, compensate);
         }
     }
-    var out: Partial;
-    out.sum = sum;
-    out.compensation = compensation;
-    out.sum_sq = sum_sq;
-    out.weight = weight;
-    out.inv_pdf = inv_pdf;
-    out.max_value = max_value;
-    out.nonfinite = nonfinite;
-    out.zero_pdf = zero_pdf;
-    out.count = done;
     partials[gid.x] = out;
 }

@@ -23,6 +23,7 @@ const SAMPLES_PER_INVOCATION: u32 = 8u;
 
 @compute @workgroup_size(256)
 fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) groups: vec3<u32>) {
+    warp_params = params.warp;
     let stride = groups.x * WORKGROUP_SIZE;
     let first = params.first_index;
     // A batch whose indices share the high word (all but those few that straddle a

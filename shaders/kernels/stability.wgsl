@@ -55,6 +55,7 @@ fn form_linear_lecture(u: f32) -> f32 {
 
 @compute @workgroup_size(256)
 fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
+    warp_params = params.warp;
     for (var j = 0u; j < FORMS_PER_INVOCATION; j++) {
         let k = gid.x * FORMS_PER_INVOCATION + j;
         if k >= params.count {

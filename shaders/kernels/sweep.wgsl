@@ -47,6 +47,7 @@ fn is_inf(x: f32) -> bool {
 
 @compute @workgroup_size(256)
 fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
+    warp_params = params.warp;
     var lo_key = 0xffffffffu;
     var hi_key = 0u;
     for (var j = 0u; j < XI_PER_INVOCATION; j++) {

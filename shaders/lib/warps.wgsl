@@ -86,6 +86,11 @@ fn cosine_pdf(x: f32) -> f32 {
     return select(0.0, max(cos(x), 0.0), x >= 0.0 && x <= HALF_PI_BELOW);
 }
 
+// The warp's parameters (`warp` in each kernel's uniforms), copied once per invocation:
+// every kernel that imports this file starts with `warp_params = params.warp;`. A uniform
+// read inside a loop costs llvmpipe a masked gather per read; a private copy costs nothing.
+var<private> warp_params: array<vec4<f32>, 2>;
+
 // ---- 1D tables: discrete outcomes and tabulated pdfs, both inverted by CDF search ----
 // Binding 2 of group 0 is reserved for the table in every kernel that imports this file.
 @group(0) @binding(2) var<storage, read> table: array<f32>;

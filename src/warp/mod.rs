@@ -294,7 +294,7 @@ impl Warp {
     /// WGSL for a 1D warp of canonical `u`, parameters from slot `base`:
     /// (statements, expression for x, expression for the pdf at x).
     fn wgsl_1d(&self, u: &str, base: usize, var: &str) -> (String, String) {
-        let p = |i: usize| format!("params.warp[{}][{}]", (base + i) / 4, (base + i) % 4);
+        let p = |i: usize| format!("warp_params[{}][{}]", (base + i) / 4, (base + i) % 4);
         let (sample, pdf) = match self {
             Warp::Uniform { .. } => (
                 format!("uniform_sample({u}, {}, {})", p(0), p(1)),
