@@ -2,7 +2,7 @@
 //! written as a Rust user would (rand + rand_distr + rayon), measured in the same run.
 
 use crate::gpu::Gpu;
-use crate::gpu::sampling::{Batch, SampleBuffer, SamplePipeline, max_batch};
+use crate::gpu::sampling::{Batch, SampleBuffer, SampleLayout, SamplePipeline, max_batch};
 use crate::sampling::Sampler;
 use crate::warp::Warp;
 use rand::{Rng, SeedableRng};
@@ -71,8 +71,8 @@ pub fn gpu_throughput(
     batch: u32,
     budget: Duration,
 ) -> Result<f64, BenchError> {
-    let pipeline = SamplePipeline::new(gpu, warp, sampler)?;
-    let out = SampleBuffer::new(gpu, batch);
+    let pipeline = SamplePipeline::for_views(gpu, warp, sampler)?;
+    let out = SampleBuffer::with_layout(gpu, batch, pipeline.layout);
     let mut first = 0u64;
     let seconds = best_time(budget, || {
         pipeline.run(gpu, &out, Batch { first, count: batch, total: u32::MAX as u64, seed: 1 });
@@ -82,9 +82,15 @@ pub fn gpu_throughput(
     Ok(batch as f64 / seconds)
 }
 
-/// The same distribution drawn on the CPU into (x, y, z, pdf) records with rayon, each
-/// chunk with its own seeded SmallRng, through rand_distr where it has the distribution.
-fn cpu_fill(warp: &Warp, out: &mut [[f32; 4]]) {
+/// The first K of a sample's (x, y, z, pdf): what the GPU stores for the same warp.
+fn pack<const K: usize>(s: [f32; 4]) -> [f32; K] {
+    std::array::from_fn(|i| s[i])
+}
+
+/// The same distribution drawn on the CPU with rayon into records of the GPU's layout
+/// (x, y, z, pdf or x, y), each chunk with its own seeded SmallRng, through rand_distr
+/// where it has the distribution.
+fn cpu_fill<const K: usize>(warp: &Warp, out: &mut [[f32; K]]) {
     const CHUNK: usize = 1 << 16;
     out.par_chunks_mut(CHUNK).enumerate().for_each(|(c, chunk)| {
         let mut rng = rand::rngs::SmallRng::seed_from_u64(c as u64);
@@ -92,33 +98,33 @@ fn cpu_fill(warp: &Warp, out: &mut [[f32; 4]]) {
             Warp::Uniform { a, b } => {
                 let d = rand_distr::Uniform::new(*a as f32, *b as f32).expect("a < b");
                 let p = 1.0 / (*b - *a) as f32;
-                chunk.iter_mut().for_each(|s| *s = [d.sample(&mut rng), 0.0, 0.0, p]);
+                chunk.iter_mut().for_each(|s| *s = pack([d.sample(&mut rng), 0.0, 0.0, p]));
             }
             Warp::Exponential { lambda } => {
                 let l = *lambda as f32;
                 let d = rand_distr::Exp::new(l).expect("lambda > 0");
                 chunk.iter_mut().for_each(|s| {
                     let x = d.sample(&mut rng);
-                    *s = [x, 0.0, 0.0, l * (-l * x).exp()]
+                    *s = pack([x, 0.0, 0.0, l * (-l * x).exp()])
                 });
             }
             Warp::Linear { a, b, .. } => {
                 let (a2, range) = ((a * a) as f32, (b * b - a * a) as f32);
                 chunk.iter_mut().for_each(|s| {
                     let x = (a2 + rng.random::<f32>() * range).sqrt();
-                    *s = [x, 0.0, 0.0, 2.0 * x / range]
+                    *s = pack([x, 0.0, 0.0, 2.0 * x / range])
                 });
             }
             Warp::Cosine => chunk.iter_mut().for_each(|s| {
                 let x = rng.random::<f32>().asin();
-                *s = [x, 0.0, 0.0, x.cos()]
+                *s = pack([x, 0.0, 0.0, x.cos()])
             }),
             Warp::Discrete { weights, first } => {
                 let d = rand_distr::weighted::WeightedIndex::new(weights).expect("valid weights");
                 let total: f64 = weights.iter().sum();
                 chunk.iter_mut().for_each(|s| {
                     let k = d.sample(&mut rng);
-                    *s = [k as f32 + *first as f32, 0.0, 0.0, (weights[k] / total) as f32]
+                    *s = pack([k as f32 + *first as f32, 0.0, 0.0, (weights[k] / total) as f32])
                 });
             }
             Warp::Tabulated { .. } => {
@@ -130,21 +136,21 @@ fn cpu_fill(warp: &Warp, out: &mut [[f32; 4]]) {
                 chunk.iter_mut().for_each(|s| {
                     let k = d.sample(&mut rng);
                     let x = *a as f32 + (k as f32 + rng.random::<f32>()) * width;
-                    *s = [x, 0.0, 0.0, masses[k] as f32 / width]
+                    *s = pack([x, 0.0, 0.0, masses[k] as f32 / width])
                 });
             }
             Warp::DiskConcentric | Warp::DiskPolar => chunk.iter_mut().for_each(|s| {
                 let [x, y]: [f32; 2] = rand_distr::UnitDisc.sample(&mut rng);
-                *s = [x, y, 0.0, std::f32::consts::FRAC_1_PI]
+                *s = pack([x, y, 0.0, std::f32::consts::FRAC_1_PI])
             }),
             Warp::Sphere | Warp::Hemisphere => chunk.iter_mut().for_each(|s| {
                 let [x, y, z]: [f32; 3] = rand_distr::UnitSphere.sample(&mut rng);
-                *s = [x, y, z, 0.25 * std::f32::consts::FRAC_1_PI]
+                *s = pack([x, y, z, 0.25 * std::f32::consts::FRAC_1_PI])
             }),
             Warp::CosineHemisphere => chunk.iter_mut().for_each(|s| {
                 let [x, y]: [f32; 2] = rand_distr::UnitDisc.sample(&mut rng);
                 let z = (1.0 - x * x - y * y).max(0.0).sqrt();
-                *s = [x, y, z, z * std::f32::consts::FRAC_1_PI]
+                *s = pack([x, y, z, z * std::f32::consts::FRAC_1_PI])
             }),
             Warp::Product(..) => unreachable!("not benchmarked"),
         }
@@ -165,9 +171,20 @@ fn warp_masses(warp: &Warp) -> Vec<f64> {
 
 /// CPU samples/s for the baseline.
 pub fn cpu_throughput(warp: &Warp, n: usize, budget: Duration) -> f64 {
-    let mut out = vec![[0.0f32; 4]; n];
-    let seconds = best_time(budget, || cpu_fill(warp, &mut out));
-    std::hint::black_box(&out);
+    let seconds = match SampleLayout::for_views(warp) {
+        SampleLayout::Full => {
+            let mut out = vec![[0.0f32; 4]; n];
+            let seconds = best_time(budget, || cpu_fill(warp, &mut out));
+            std::hint::black_box(&out);
+            seconds
+        }
+        SampleLayout::Plane => {
+            let mut out = vec![[0.0f32; 2]; n];
+            let seconds = best_time(budget, || cpu_fill(warp, &mut out));
+            std::hint::black_box(&out);
+            seconds
+        }
+    };
     n as f64 / seconds
 }
 

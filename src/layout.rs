@@ -55,7 +55,7 @@ pub fn shared_structs() -> Vec<SharedStruct> {
             Partial,
             [sum, compensation, sum_sq, weight, inv_pdf, max_value, nonfinite, zero_pdf, count]
         ),
-        shared!("HistogramParams", HistogramParams, [lo, hi, bins, first, count, row]),
+        shared!("HistogramParams", HistogramParams, [lo, hi, bins, first, count, row, stride]),
         shared!("EvaluateParams", EvaluateParams, [count, row]),
         shared!("FormParams", FormParams, [count, table_len, warp]),
         shared!("SweepParams", SweepParams, [domain_lo, domain_hi, table_len, warp]),
@@ -67,7 +67,7 @@ pub fn shared_structs() -> Vec<SharedStruct> {
         shared!(
             "SplatUniforms",
             SplatUniforms,
-            [clip_from_data, color, size, first, count, row, dims, footprint]
+            [clip_from_data, color, size, first, count, row, dims, footprint, stride]
         ),
     ]
 }

@@ -28,8 +28,18 @@ pub const FILES: &[ShaderFile] = include!(concat!(env!("OUT_DIR"), "/shader_file
 pub const NEEDS_GENERATED: &[&str] = &["sample", "sweep", "integrate", "evaluate", "stability"];
 
 /// Global names that code generated per scene defines next to the library.
-pub const GENERATED_NAMES: &[&str] =
-    &["canonical_point", "warp", "point_value", "f_typed", "user_fn", "form", "ws_guard", "ws_guard_tripped"];
+pub const GENERATED_NAMES: &[&str] = &[
+    "canonical_point",
+    "warp",
+    "point_value",
+    "f_typed",
+    "user_fn",
+    "form",
+    "ws_guard",
+    "ws_guard_tripped",
+    "Stored",
+    "stored",
+];
 
 #[derive(Clone, Debug, Error, PartialEq)]
 #[error("no shader file is named `{0}`")]

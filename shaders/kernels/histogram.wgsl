@@ -10,11 +10,13 @@ struct HistogramParams {
     count: u32,
     // Invocations per dispatch row (dispatches are 2D past 65535 workgroups).
     row: u32,
-    _pad: vec2<u32>,
+    // f32 components per sample: 4 (x, y, z, pdf) or 2 (x, y) (src/gpu/sampling.rs).
+    stride: u32,
+    _pad: u32,
 }
 
 @group(0) @binding(0) var<uniform> params: HistogramParams;
-@group(0) @binding(1) var<storage, read> samples: array<vec4<f32>>;
+@group(0) @binding(1) var<storage, read> samples: array<f32>;
 @group(0) @binding(2) var<storage, read_write> counts: array<atomic<u32>>;
 
 @compute @workgroup_size(64)
@@ -23,7 +25,7 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
     if i >= params.count {
         return;
     }
-    let x = samples[params.first + i].x;
+    let x = samples[(params.first + i) * params.stride];
     var k = params.bins + 1u;
     if x < params.lo {
         k = params.bins;

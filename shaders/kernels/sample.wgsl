@@ -15,8 +15,9 @@ struct SampleParams {
 }
 
 @group(0) @binding(0) var<uniform> params: SampleParams;
-// One vec4 per sample: (x, y, z, pdf). 1D warps keep the canonical xi in y.
-@group(0) @binding(1) var<storage, read_write> samples: array<vec4<f32>>;
+// Per sample what its readers use (`Stored` and `stored`, generated per layout by
+// src/gpu/sampling.rs): (x, y, z, pdf), or (x, y). 1D warps keep the canonical xi in y.
+@group(0) @binding(1) var<storage, read_write> samples: array<Stored>;
 
 const WORKGROUP_SIZE: u32 = 256u;
 const SAMPLES_PER_INVOCATION: u32 = 8u;
@@ -34,7 +35,7 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) 
             if local >= params.count {
                 return;
             }
-            samples[local] = warp(canonical_point(vec2<u32>(first.x + local, first.y), params.sampler));
+            samples[local] = stored(warp(canonical_point(vec2<u32>(first.x + local, first.y), params.sampler)));
         }
         return;
     }
@@ -43,6 +44,6 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) 
         if local >= params.count {
             return;
         }
-        samples[local] = warp(canonical_point(add_u64(first, local), params.sampler));
+        samples[local] = stored(warp(canonical_point(add_u64(first, local), params.sampler)));
     }
 }

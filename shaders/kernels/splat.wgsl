@@ -21,11 +21,12 @@ struct SplatUniforms {
     dims: u32,
     // Side of the square of pixels a sample covers: 1 or 2.
     footprint: u32,
-    _pad: u32,
+    // f32 components per sample: 4 (x, y, z, pdf) or 2 (x, y) (src/gpu/sampling.rs).
+    stride: u32,
 }
 
 @group(0) @binding(0) var<uniform> splat: SplatUniforms;
-@group(0) @binding(1) var<storage, read> samples: array<vec4<f32>>;
+@group(0) @binding(1) var<storage, read> samples: array<f32>;
 @group(0) @binding(2) var<storage, read_write> density: array<atomic<u32>>;
 
 @compute @workgroup_size(64)
@@ -34,10 +35,10 @@ fn splat_main(@builtin(global_invocation_id) gid: vec3<u32>) {
     if i >= splat.count {
         return;
     }
-    let s = samples[splat.first + i];
-    var p = vec4<f32>(s.xy, 0.0, 1.0);
+    let at = (splat.first + i) * splat.stride;
+    var p = vec4<f32>(samples[at], samples[at + 1u], 0.0, 1.0);
     if splat.dims == 3u {
-        p = vec4<f32>(s.xyz, 1.0);
+        p.z = samples[at + 2u];
     }
     let clip = splat.clip_from_data * p;
     let ndc = clip.xy / clip.w;

@@ -11,7 +11,7 @@ use crate::figure::plot::PlotStyle;
 use crate::figure::points::PointCloudResources;
 use crate::figure::view::figure_ui;
 use crate::gpu::Gpu;
-use crate::gpu::sampling::{Batch, OFFSET_ALIGNMENT, SAMPLE_BYTES, SampleBuffer, SamplePipeline};
+use crate::gpu::sampling::{Batch, OFFSET_ALIGNMENT, SampleBuffer, SamplePipeline};
 use crate::scene::Scene;
 use controls::{Controls, PanelActions, controls_ui};
 use deck::{Deck, DeckState, SHORTCUTS};
@@ -268,8 +268,8 @@ impl WarpscopeApp {
             }
         };
         let result = (|| -> anyhow::Result<Live> {
-            let pipeline = SamplePipeline::new(&self.gpu, &scene.warp, scene.sampler)?;
-            let buffer = SampleBuffer::new(&self.gpu, scene.n as u32);
+            let pipeline = SamplePipeline::for_views(&self.gpu, &scene.warp, scene.sampler)?;
+            let buffer = SampleBuffer::with_layout(&self.gpu, scene.n as u32, pipeline.layout);
             // The ladder depends on the warp alone: measured once a session.
             let ladder_name = crate::stability::ladder_for(&scene.warp)
                 .filter(|_| scene.views.contains(&crate::scene::View::Stability))
@@ -309,7 +309,7 @@ impl WarpscopeApp {
                 renderer.callback_resources.get_mut::<PointCloudResources>().expect("inserted at start");
             points.clear_views();
             let views = figure.panels.iter().filter(|p| matches!(p, Panel::Points(_))).count();
-            let slots = (0..views).map(|_| points.add_view(&buffer.buffer)).collect();
+            let slots = (0..views).map(|_| points.add_view(&buffer)).collect();
             let mut integrations = Vec::new();
             if let Some(spec) = &scene.integration {
                 let share = INTEGRATION_SECONDS_PER_FRAME / spec.methods.len() as f64;
@@ -405,7 +405,7 @@ impl WarpscopeApp {
                     Batch { first: first as u64, count: batch, total: n as u64, seed: live.scene.seed },
                 );
                 let read = live.histogram.as_mut().map(|h| {
-                    h.add(gpu, &mut encoder, &live.buffer.buffer, first, batch);
+                    h.add(gpu, &mut encoder, &live.buffer, first, batch);
                     h.encode_read(&mut encoder)
                 });
                 gpu.queue.submit([encoder.finish()]);
@@ -420,7 +420,7 @@ impl WarpscopeApp {
             // The first samples are copied for the statistics and the CPU-drawn views.
             let wanted = (CPU_SAMPLES.min(n)).saturating_sub(live.cpu.len() as u32).min(batch);
             if wanted > 0 {
-                match read_range(gpu, &live.buffer.buffer, first, wanted) {
+                match live.buffer.read(gpu, first, wanted) {
                     Ok(values) => live.cpu.extend_from_slice(&values),
                     Err(e) => {
                         self.status = e.to_string();
@@ -604,18 +604,16 @@ impl WarpscopeApp {
         } else {
             // Every sample drawn so far, read from the GPU buffer once, on request.
             let path = self.export_path(scene, "npy");
-            read_range(&self.gpu, &live.buffer.buffer, 0, live.count).map_err(anyhow::Error::from).and_then(
-                |samples| {
-                    let mut w = crate::export::SampleWriter::create(
-                        &path,
-                        live.count as u64,
-                        scene.warp.dims() as usize,
-                    )?;
-                    w.write(&samples)?;
-                    w.finish()?;
-                    Ok(path)
-                },
-            )
+            live.buffer.read(&self.gpu, 0, live.count).map_err(anyhow::Error::from).and_then(|samples| {
+                let mut w = crate::export::SampleWriter::create(
+                    &path,
+                    live.count as u64,
+                    scene.warp.dims() as usize,
+                )?;
+                w.write(&samples)?;
+                w.finish()?;
+                Ok(path)
+            })
         };
         self.status = match result {
             Ok(path) => format!("wrote {}", path.display()),
@@ -635,21 +633,6 @@ pub fn free_path(path: &std::path::Path) -> std::path::PathBuf {
         .map(|k| path.with_file_name(format!("{stem}-{k}{ext}")))
         .find(|p| !p.exists())
         .expect("some name is free")
-}
-
-fn read_range(
-    gpu: &Gpu,
-    buffer: &wgpu::Buffer,
-    first: u32,
-    count: u32,
-) -> Result<Vec<[f32; 4]>, crate::gpu::GpuError> {
-    let bytes = crate::gpu::readback::read_buffer_range(
-        gpu,
-        buffer,
-        first as u64 * SAMPLE_BYTES,
-        count as u64 * SAMPLE_BYTES,
-    )?;
-    Ok(bytemuck::cast_slice(&bytes).to_vec())
 }
 
 /// What the deck shows over the slide: paused, a slide number being typed, the question

@@ -112,7 +112,8 @@ pub(super) fn write_samples(
     }
     let gpu = Gpu::new()?;
     let warp = &source.realised(&gpu)?;
-    let pipeline = SamplePipeline::new(&gpu, warp, sampler)?;
+    // The export keeps the warp's coordinates only: the views' layout holds them.
+    let pipeline = SamplePipeline::for_views(&gpu, warp, sampler)?;
     let mut writer = SampleWriter::create(out, n, warp.dims() as usize)?;
     let bar = (n >= 1 << 24).then(|| progress(n, "samples"));
     pipeline.generate_all(&gpu, n, seed, |first, batch| -> anyhow::Result<()> {

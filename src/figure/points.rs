@@ -4,6 +4,7 @@
 //! a view stands still only new samples are splatted, so a frame's cost does not grow with N.
 
 use crate::gpu::compose::create_shader_module;
+use crate::gpu::sampling::{SampleBuffer, SampleLayout};
 use crate::gpu::{Gpu, GpuError};
 use crate::shaders::resolve_imports;
 use egui_wgpu::CallbackTrait;
@@ -31,7 +32,7 @@ pub(crate) struct SplatUniforms {
     pub(crate) row: u32,
     pub(crate) dims: u32,
     pub(crate) footprint: u32,
-    pub(crate) _pad: u32,
+    pub(crate) stride: u32,
 }
 const _: () = assert!(std::mem::size_of::<SplatUniforms>() == 112);
 
@@ -48,6 +49,7 @@ struct Density {
 
 struct Slot {
     samples: wgpu::Buffer,
+    layout: SampleLayout,
     density: Option<Density>,
 }
 
@@ -136,9 +138,9 @@ impl PointCloudResources {
         self.slots.clear();
     }
 
-    /// Adds a view of `samples` (a buffer of vec4 samples); returns its slot for callbacks.
-    pub fn add_view(&mut self, samples: &wgpu::Buffer) -> usize {
-        self.slots.push(Slot { samples: samples.clone(), density: None });
+    /// Adds a view of `samples`; returns its slot for callbacks.
+    pub fn add_view(&mut self, samples: &SampleBuffer) -> usize {
+        self.slots.push(Slot { samples: samples.buffer.clone(), layout: samples.layout, density: None });
         self.slots.len() - 1
     }
 
@@ -223,7 +225,7 @@ impl PointCloudResources {
             row,
             dims: style.dims,
             footprint,
-            _pad: 0,
+            stride: s.layout.floats(),
         };
         queue.write_buffer(&d.uniforms, 0, bytemuck::bytes_of(&splat));
         if new > 0 {

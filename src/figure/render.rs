@@ -38,14 +38,15 @@ pub fn render_scene(
         return Err(FigureError::Size { width, height });
     }
     // One buffer holds the figure's samples; they are drawn a dispatch's worth at a time.
-    let most = (gpu.limits.max_storage_buffer_binding_size / crate::gpu::sampling::SAMPLE_BYTES)
-        .min(crate::scene::MAX_SCENE_SAMPLES);
+    let layout = crate::gpu::sampling::SampleLayout::for_views(&scene.warp);
+    let most =
+        (gpu.limits.max_storage_buffer_binding_size / layout.bytes()).min(crate::scene::MAX_SCENE_SAMPLES);
     let n = u32::try_from(scene.n)
         .ok()
         .filter(|n| *n as u64 <= most)
         .ok_or_else(|| FigureError::TooManySamples { n: scene.n, adapter: gpu.describe(), most })?;
-    let pipeline = SamplePipeline::new(gpu, &scene.warp, scene.sampler)?;
-    let samples = SampleBuffer::new(gpu, n);
+    let pipeline = SamplePipeline::for_views(gpu, &scene.warp, scene.sampler)?;
+    let samples = SampleBuffer::with_layout(gpu, n, layout);
     let chunk = max_batch(gpu) / OFFSET_ALIGNMENT * OFFSET_ALIGNMENT;
     gpu.checked(|| {
         let mut first = 0;
@@ -58,15 +59,10 @@ pub fn render_scene(
             first += count;
         }
     })?;
-    let values: Vec<[f32; 4]> = bytemuck::cast_slice(&crate::gpu::readback::read_buffer(
-        gpu,
-        &samples.buffer,
-        n as u64 * crate::gpu::sampling::SAMPLE_BYTES,
-    )?)
-    .to_vec();
+    let values = samples.read(gpu, 0, n)?;
     let views = crate::figure::model::GpuViews::compute(gpu, scene)?;
     let (figure, report) = Figure::new(scene, &values, &views);
-    let rgba = render_figure(gpu, &figure, Some(&samples.buffer), width, height)?;
+    let rgba = render_figure(gpu, &figure, Some(&samples), width, height)?;
     Ok(RenderedFigure { width, height, rgba, report, figure })
 }
 
@@ -77,11 +73,11 @@ pub fn clear_color(style: &PlotStyle) -> wgpu::Color {
 }
 
 /// Draws a figure offscreen at `width` x `height` pixels and returns its RGBA8 pixels.
-/// Point views draw from `points` (a buffer of vec4 samples).
+/// Point views draw from `points`.
 pub fn render_figure(
     gpu: &Gpu,
     figure: &Figure,
-    points: Option<&wgpu::Buffer>,
+    points: Option<&SampleBuffer>,
     width: u32,
     height: u32,
 ) -> Result<Vec<u8>, FigureError> {

@@ -2,6 +2,7 @@
 //! generated per scene (which sampler, which warp), validated by naga before the driver
 //! sees it.
 
+use super::sampling::SampleLayout;
 use super::{Gpu, GpuError};
 use crate::sampling::Sampler;
 use crate::shaders::resolve_imports;
@@ -55,20 +56,26 @@ pub enum Draw {
 
 /// Full source of the sampling kernel for a warp and sampler.
 pub fn sample_kernel_source(warp: &Warp, sampler: Sampler) -> Result<String, GpuError> {
-    sample_kernel_source_drawing(warp, sampler, Draw::PointSet)
+    sample_kernel_source_drawing(warp, sampler, Draw::PointSet, SampleLayout::Full)
 }
 
-/// As [`sample_kernel_source`], drawing as `draw` says.
-pub fn sample_kernel_source_drawing(warp: &Warp, sampler: Sampler, draw: Draw) -> Result<String, GpuError> {
+/// As [`sample_kernel_source`], drawing as `draw` says and storing `layout`.
+pub fn sample_kernel_source_drawing(
+    warp: &Warp,
+    sampler: Sampler,
+    draw: Draw,
+    layout: SampleLayout,
+) -> Result<String, GpuError> {
     let points = match draw {
         Draw::PointSet => canonical_point_fn(sampler, warp.canonical_dims()),
         Draw::OnePerRandomisation => picked_point_fn(sampler, warp.canonical_dims()),
     };
     Ok(format!(
-        "{}\n// ---- generated for this scene ----\n{}\n{}",
+        "{}\n// ---- generated for this scene ----\n{}\n{}\n{}",
         resolve_imports("sample")?,
         points,
-        warp.wgsl_warp_fn()
+        warp.wgsl_warp_fn(),
+        layout.wgsl()
     ))
 }
 

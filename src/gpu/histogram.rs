@@ -3,6 +3,7 @@
 
 use super::compose::create_shader_module;
 use super::readback::PendingMap;
+use super::sampling::SampleBuffer;
 use super::{Gpu, GpuError, compute_pipeline, dispatch_2d};
 use crate::shaders::resolve_imports;
 
@@ -16,7 +17,8 @@ pub(crate) struct HistogramParams {
     pub(crate) first: u32,
     pub(crate) count: u32,
     pub(crate) row: u32,
-    pub(crate) _pad: [u32; 2],
+    pub(crate) stride: u32,
+    pub(crate) _pad: u32,
 }
 
 /// Counts per bin, then below the range, then above it or not finite.
@@ -68,12 +70,12 @@ impl GpuHistogram {
         Ok(GpuHistogram { lo, hi, bins, pipeline, counts, staging, reading: None, binned: 0, read_binned: 0 })
     }
 
-    /// Bins samples `first .. first + count` of `samples` (vec4 records).
+    /// Bins samples `first .. first + count` of `samples`.
     pub fn add(
         &mut self,
         gpu: &Gpu,
         encoder: &mut wgpu::CommandEncoder,
-        samples: &wgpu::Buffer,
+        samples: &SampleBuffer,
         first: u32,
         count: u32,
     ) {
@@ -81,8 +83,9 @@ impl GpuHistogram {
             return;
         }
         let (gx, gy, row) = dispatch_2d(count, 64);
+        let stride = samples.layout.floats();
         let params =
-            HistogramParams { lo: self.lo, hi: self.hi, bins: self.bins, first, count, row, _pad: [0; 2] };
+            HistogramParams { lo: self.lo, hi: self.hi, bins: self.bins, first, count, row, stride, _pad: 0 };
         let uniform = wgpu::util::DeviceExt::create_buffer_init(
             &gpu.device,
             &wgpu::util::BufferInitDescriptor {
@@ -96,7 +99,7 @@ impl GpuHistogram {
             layout: &self.pipeline.get_bind_group_layout(0),
             entries: &[
                 wgpu::BindGroupEntry { binding: 0, resource: uniform.as_entire_binding() },
-                wgpu::BindGroupEntry { binding: 1, resource: samples.as_entire_binding() },
+                wgpu::BindGroupEntry { binding: 1, resource: samples.buffer.as_entire_binding() },
                 wgpu::BindGroupEntry { binding: 2, resource: self.counts.as_entire_binding() },
             ],
         });
@@ -140,7 +143,7 @@ impl GpuHistogram {
     pub fn count_all(
         &mut self,
         gpu: &Gpu,
-        samples: &wgpu::Buffer,
+        samples: &SampleBuffer,
         count: u32,
     ) -> Result<HistogramCounts, GpuError> {
         let mut encoder = gpu.device.create_command_encoder(&Default::default());

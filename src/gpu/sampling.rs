@@ -1,5 +1,6 @@
-//! The sampling kernel: canonical points from a sampler, warped, written as (x, y, z, pdf)
-//! per sample into a storage buffer. Many samples per invocation, no per-sample readback.
+//! The sampling kernel: canonical points from a sampler, warped, written per sample into a
+//! storage buffer as the views need them ([`SampleLayout`]). Many samples per invocation,
+//! no per-sample readback.
 
 use super::compose::{Draw, sample_kernel_source_drawing, warp_kernel_pipeline};
 use super::readback::read_buffer;
@@ -21,10 +22,65 @@ const _: () = assert!(std::mem::size_of::<SampleParams>() == 64);
 
 pub const WORKGROUP_SIZE: u32 = 256;
 pub const SAMPLES_PER_INVOCATION: u32 = 8;
-/// Bytes per sample in the output buffer: vec4<f32>.
+/// Bytes per sample of the widest layout ([`SampleLayout::Full`]).
 pub const SAMPLE_BYTES: u64 = 16;
-/// Sample offsets into a buffer are multiples of this (256-byte binding alignment).
-pub const OFFSET_ALIGNMENT: u32 = 16;
+/// Sample offsets into a buffer are multiples of this (256-byte binding alignment in the
+/// narrowest layout).
+pub const OFFSET_ALIGNMENT: u32 = 32;
+
+/// What the sampling kernel writes per sample. Storing costs llvmpipe one pass over the
+/// lanes per store, each component written apart, so a layout holds what its readers use.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum SampleLayout {
+    /// (x, y, z, pdf) as vec4: the GPU's pdf too (the checks and tests compare it).
+    Full,
+    /// (x, y) as vec2: a 2D warp's point, or a 1D warp's x with its canonical xi as y.
+    Plane,
+}
+
+impl SampleLayout {
+    /// What the views and exports of `warp` read: x and y (1D warps: xi) up to two
+    /// dimensions, else all four components.
+    pub fn for_views(warp: &Warp) -> SampleLayout {
+        if warp.dims() <= 2 { SampleLayout::Plane } else { SampleLayout::Full }
+    }
+
+    /// f32 components per sample.
+    pub fn floats(self) -> u32 {
+        match self {
+            SampleLayout::Full => 4,
+            SampleLayout::Plane => 2,
+        }
+    }
+
+    pub fn bytes(self) -> u64 {
+        self.floats() as u64 * 4
+    }
+
+    /// The WGSL the sampling kernel is composed with: `Stored` and `stored(s)`.
+    pub fn wgsl(self) -> &'static str {
+        match self {
+            SampleLayout::Full => {
+                "alias Stored = vec4<f32>;\nfn stored(s: vec4<f32>) -> Stored {\n    return s;\n}\n"
+            }
+            SampleLayout::Plane => {
+                "alias Stored = vec2<f32>;\nfn stored(s: vec4<f32>) -> Stored {\n    return s.xy;\n}\n"
+            }
+        }
+    }
+
+    /// Samples as read back from a buffer of this layout, as (x, y, z, pdf): z = 0 and
+    /// pdf = NaN where the layout does not store them.
+    pub fn expand(self, bytes: &[u8]) -> Vec<[f32; 4]> {
+        match self {
+            SampleLayout::Full => bytemuck::pod_collect_to_vec(bytes),
+            SampleLayout::Plane => bytemuck::pod_collect_to_vec::<u8, [f32; 2]>(bytes)
+                .into_iter()
+                .map(|[x, y]| [x, y, 0.0, f32::NAN])
+                .collect(),
+        }
+    }
+}
 
 /// Samples first..first + count of an N = `total` sample run (grid, stratified and Latin
 /// hypercube points depend on N), drawn with `seed`.
@@ -47,17 +103,34 @@ impl Batch {
 pub struct SampleBuffer {
     pub buffer: wgpu::Buffer,
     pub capacity: u32,
+    pub layout: SampleLayout,
 }
 
 impl SampleBuffer {
+    /// A buffer of `capacity` samples in the full layout.
     pub fn new(gpu: &Gpu, capacity: u32) -> SampleBuffer {
+        Self::with_layout(gpu, capacity, SampleLayout::Full)
+    }
+
+    pub fn with_layout(gpu: &Gpu, capacity: u32, layout: SampleLayout) -> SampleBuffer {
         let buffer = gpu.device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("samples"),
-            size: capacity.max(1) as u64 * SAMPLE_BYTES,
+            size: capacity.max(1) as u64 * layout.bytes(),
             usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC,
             mapped_at_creation: false,
         });
-        SampleBuffer { buffer, capacity }
+        SampleBuffer { buffer, capacity, layout }
+    }
+
+    /// Samples first..first + count, read back and expanded to (x, y, z, pdf).
+    pub fn read(&self, gpu: &Gpu, first: u32, count: u32) -> Result<Vec<[f32; 4]>, GpuError> {
+        let bytes = super::readback::read_buffer_range(
+            gpu,
+            &self.buffer,
+            first as u64 * self.layout.bytes(),
+            count as u64 * self.layout.bytes(),
+        )?;
+        Ok(self.layout.expand(&bytes))
     }
 }
 
@@ -65,6 +138,7 @@ impl SampleBuffer {
 pub struct SamplePipeline {
     pub warp: Warp,
     pub sampler: Sampler,
+    pub layout: SampleLayout,
     pipeline: wgpu::ComputePipeline,
     params: wgpu::Buffer,
     table: wgpu::Buffer,
@@ -99,9 +173,25 @@ impl SamplePipeline {
         Self::drawing(gpu, warp, sampler, Draw::PointSet)
     }
 
+    /// As [`SamplePipeline::new`], writing what the views of `warp` read
+    /// ([`SampleLayout::for_views`]).
+    pub fn for_views(gpu: &Gpu, warp: &Warp, sampler: Sampler) -> Result<SamplePipeline, GpuError> {
+        Self::with_layout(gpu, warp, sampler, Draw::PointSet, SampleLayout::for_views(warp))
+    }
+
     /// As [`SamplePipeline::new`], drawing as `draw` says.
     pub fn drawing(gpu: &Gpu, warp: &Warp, sampler: Sampler, draw: Draw) -> Result<SamplePipeline, GpuError> {
-        let source = sample_kernel_source_drawing(warp, sampler, draw)?;
+        Self::with_layout(gpu, warp, sampler, draw, SampleLayout::Full)
+    }
+
+    pub fn with_layout(
+        gpu: &Gpu,
+        warp: &Warp,
+        sampler: Sampler,
+        draw: Draw,
+        layout: SampleLayout,
+    ) -> Result<SamplePipeline, GpuError> {
+        let source = sample_kernel_source_drawing(warp, sampler, draw, layout)?;
         let label = format!("sample {} / {}", warp.name(), sampler.name());
         let pipeline = warp_kernel_pipeline(gpu, &label, &source)?;
         let params = gpu.device.create_buffer(&wgpu::BufferDescriptor {
@@ -111,7 +201,7 @@ impl SamplePipeline {
             mapped_at_creation: false,
         });
         let (table, table_len) = table_buffer(gpu, warp)?;
-        Ok(SamplePipeline { warp: warp.clone(), sampler, pipeline, params, table, table_len })
+        Ok(SamplePipeline { warp: warp.clone(), sampler, layout, pipeline, params, table, table_len })
     }
 
     /// Records one dispatch writing samples first..first+count of an N-sample run into `out`.
@@ -133,6 +223,7 @@ impl SamplePipeline {
         let Batch { first, count, total, seed } = batch;
         assert!(offset.is_multiple_of(OFFSET_ALIGNMENT), "sample offset not aligned");
         assert!(offset as u64 + count as u64 <= out.capacity as u64, "batch larger than its buffer");
+        assert_eq!(out.layout, self.layout, "a buffer of another layout");
         let params = SampleParams {
             sampler: SamplerConfig::new(seed, total, self.warp.canonical_dims()),
             first_index: crate::sampling::rng::split_index(first),
@@ -150,8 +241,8 @@ impl SamplePipeline {
                     binding: 1,
                     resource: wgpu::BindingResource::Buffer(wgpu::BufferBinding {
                         buffer: &out.buffer,
-                        offset: offset as u64 * SAMPLE_BYTES,
-                        size: std::num::NonZeroU64::new(count.max(1) as u64 * SAMPLE_BYTES),
+                        offset: offset as u64 * self.layout.bytes(),
+                        size: std::num::NonZeroU64::new(count.max(1) as u64 * self.layout.bytes()),
                     }),
                 },
                 wgpu::BindGroupEntry { binding: 2, resource: self.table.as_entire_binding() },
@@ -173,10 +264,10 @@ impl SamplePipeline {
 
     /// Generates samples first..first+count and reads them back.
     pub fn generate(&self, gpu: &Gpu, batch: Batch) -> Result<Vec<[f32; 4]>, GpuError> {
-        let out = SampleBuffer::new(gpu, batch.count);
+        let out = SampleBuffer::with_layout(gpu, batch.count, self.layout);
         gpu.checked(|| self.run(gpu, &out, batch))?;
-        let bytes = read_buffer(gpu, &out.buffer, batch.count as u64 * SAMPLE_BYTES)?;
-        Ok(bytemuck::cast_slice(&bytes).to_vec())
+        let bytes = read_buffer(gpu, &out.buffer, batch.count as u64 * self.layout.bytes())?;
+        Ok(self.layout.expand(&bytes))
     }
 
     /// Generates all N samples in batches, calling `sink` with each batch in order.
@@ -188,13 +279,13 @@ impl SamplePipeline {
         mut sink: impl FnMut(u64, &[[f32; 4]]) -> Result<(), E>,
     ) -> Result<(), E> {
         let batch = total.clamp(1, max_batch(gpu) as u64) as u32;
-        let out = SampleBuffer::new(gpu, batch);
+        let out = SampleBuffer::with_layout(gpu, batch, self.layout);
         let mut first = 0u64;
         while first < total {
             let count = (total - first).min(batch as u64) as u32;
             gpu.checked(|| self.run(gpu, &out, Batch { first, count, total, seed }))?;
-            let bytes = read_buffer(gpu, &out.buffer, count as u64 * SAMPLE_BYTES)?;
-            sink(first, bytemuck::cast_slice(&bytes))?;
+            let bytes = read_buffer(gpu, &out.buffer, count as u64 * self.layout.bytes())?;
+            sink(first, &self.layout.expand(&bytes))?;
             first += count as u64;
         }
         Ok(())

@@ -93,10 +93,14 @@ fn splatted_point_counts_match_the_cpu_projection() {
     use warpscope::warp::Warp;
     let Some(gpu) = gpu() else { return };
     let n = 300_000u32;
-    let pipeline = SamplePipeline::new(gpu, &Warp::DiskConcentric, Sampler::Independent).unwrap();
-    let buffer = SampleBuffer::new(gpu, n);
+    let full = SamplePipeline::new(gpu, &Warp::DiskConcentric, Sampler::Independent).unwrap();
+    let samples = full.generate(gpu, Batch::whole(n, 9)).unwrap();
+    // The views' layout, (x, y) per sample, is what the window and figures splat.
+    let pipeline = SamplePipeline::for_views(gpu, &Warp::DiskConcentric, Sampler::Independent).unwrap();
+    let buffer = SampleBuffer::with_layout(gpu, n, pipeline.layout);
     pipeline.run(gpu, &buffer, Batch::whole(n, 9));
-    let samples = pipeline.generate(gpu, Batch::whole(n, 9)).unwrap();
+    let full_buffer = SampleBuffer::new(gpu, n);
+    full.run(gpu, &full_buffer, Batch::whole(n, 9));
     let mut points = PointCloudResources::new(gpu, wgpu::TextureFormat::Rgba8Unorm).unwrap();
     // Data [-1.1, 1.1]^2 onto a 300 x 200 view.
     let s = 2.0 / 2.2;
@@ -116,12 +120,14 @@ fn splatted_point_counts_match_the_cpu_projection() {
     };
     // Above PIXEL_POINTS_ABOVE samples each covers one pixel; batches below it cover 2 x 2
     // and are splatted again once the cloud grows past it.
-    let at_once = points.add_view(&buffer.buffer);
+    let at_once = points.add_view(&buffer);
     let whole = splat(&mut points, at_once, &[n]);
-    let in_batches = points.add_view(&buffer.buffer);
+    let in_batches = points.add_view(&buffer);
     let batched = splat(&mut points, in_batches, &[1000, 50_000, 200_001, 250_000, n]);
     assert_eq!(whole, batched, "splatting in batches changed the counts");
-    let small = points.add_view(&buffer.buffer);
+    let of_full = points.add_view(&full_buffer);
+    assert_eq!(splat(&mut points, of_full, &[n]), whole, "the full layout splats as the views' one");
+    let small = points.add_view(&buffer);
     let blocks = splat(&mut points, small, &[1000]);
     assert_eq!(blocks.iter().sum::<u32>(), 4000, "a sparse cloud covers 2 x 2 pixels a sample");
 

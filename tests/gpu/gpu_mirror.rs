@@ -82,6 +82,36 @@ fn the_64_bit_index_carries_across_the_word_boundary() {
     }
 }
 
+/// The views' layout holds the full layout's x and y bit for bit (a 1D warp's y is its
+/// canonical xi); warps of three dimensions keep the full layout.
+#[test]
+fn the_views_layout_stores_x_and_y_of_the_full_one() {
+    use warpscope::gpu::sampling::SampleLayout;
+    let Some(gpu) = gpu() else { return };
+    let n = 5_000u32;
+    for (warp, sampler) in [
+        (Warp::Exponential { lambda: 3.0 }, Sampler::Independent),
+        (Warp::Linear { a: 2.0, b: 4.0, normalized: true }, Sampler::Sobol),
+        (Warp::Discrete { weights: vec![1.0, 2.0, 3.0], first: 1.0 }, Sampler::Stratified),
+        (Warp::DiskConcentric, Sampler::Halton),
+        (Warp::Sphere, Sampler::Independent),
+    ] {
+        let views = SamplePipeline::for_views(gpu, &warp, sampler).expect("pipeline");
+        let expected = if warp.dims() <= 2 { SampleLayout::Plane } else { SampleLayout::Full };
+        assert_eq!(views.layout, expected, "{}", warp.describe());
+        let full = SamplePipeline::new(gpu, &warp, sampler).expect("pipeline");
+        let (a, b) = (
+            views.generate(gpu, Batch::whole(n, 2)).unwrap(),
+            full.generate(gpu, Batch::whole(n, 2)).unwrap(),
+        );
+        let kept = views.layout.floats() as usize;
+        let bits = |s: &[f32; 4]| s[..kept].iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+        for (i, (a, b)) in a.iter().zip(&b).enumerate() {
+            assert_eq!(bits(a), bits(b), "{} sample {i}", warp.describe());
+        }
+    }
+}
+
 #[test]
 fn samples_do_not_depend_on_the_batching() {
     let Some(gpu) = gpu() else { return };
@@ -141,22 +171,28 @@ fn every_warp_matches_the_cpu_mirror() {
 /// rejects the lecture's unnormalised [2, 4] warp.
 #[test]
 fn gpu_histogram_counts_match_cpu_binning() {
+    use warpscope::gpu::compose::Draw;
     use warpscope::gpu::histogram::GpuHistogram;
-    use warpscope::gpu::sampling::SampleBuffer;
+    use warpscope::gpu::sampling::{SampleBuffer, SampleLayout};
     let Some(gpu) = gpu() else { return };
     let n = 200_000u32;
-    for (warp, passes) in [
-        (Warp::Exponential { lambda: 2.0 }, true),
-        (Warp::Linear { a: 2.0, b: 4.0, normalized: false }, false),
-    ] {
-        let pipeline = SamplePipeline::new(gpu, &warp, Sampler::Independent).unwrap();
-        let buffer = SampleBuffer::new(gpu, n);
+    let cases = [
+        (Warp::Exponential { lambda: 2.0 }, true, SampleLayout::Full),
+        (Warp::Exponential { lambda: 2.0 }, true, SampleLayout::Plane),
+        (Warp::Linear { a: 2.0, b: 4.0, normalized: false }, false, SampleLayout::Plane),
+    ];
+    for (warp, passes, layout) in cases {
+        // The buffer binned is in `layout`; the CPU bins the full layout's x.
+        let pipeline =
+            SamplePipeline::with_layout(gpu, &warp, Sampler::Independent, Draw::PointSet, layout).unwrap();
+        let buffer = SampleBuffer::with_layout(gpu, n, layout);
         pipeline.run(gpu, &buffer, Batch::whole(n, 3));
-        let samples = pipeline.generate(gpu, Batch::whole(n, 3)).unwrap();
+        let full = SamplePipeline::new(gpu, &warp, Sampler::Independent).unwrap();
+        let samples = full.generate(gpu, Batch::whole(n, 3)).unwrap();
         let (lo, hi) = warp.domain().display_range();
         let bins = 80u32;
         let mut histogram = GpuHistogram::new(gpu, lo as f32, hi as f32, bins).unwrap();
-        let counts = histogram.count_all(gpu, &buffer.buffer, n).unwrap();
+        let counts = histogram.count_all(gpu, &buffer, n).unwrap();
 
         let mut cpu = vec![0u32; bins as usize + 2];
         for s in &samples {
@@ -178,7 +214,7 @@ fn gpu_histogram_counts_match_cpu_binning() {
         let mut batched = GpuHistogram::new(gpu, lo as f32, hi as f32, bins).unwrap();
         let mut encoder = gpu.device.create_command_encoder(&Default::default());
         for (first, count) in [(0, 1000), (1000, 99_000), (100_000, 100_000)] {
-            batched.add(gpu, &mut encoder, &buffer.buffer, first, count);
+            batched.add(gpu, &mut encoder, &buffer, first, count);
         }
         assert!(batched.encode_read(&mut encoder));
         gpu.queue.submit([encoder.finish()]);

@@ -37,6 +37,7 @@ fn every_shader_file_validates() {
             source += &warp.wgsl_warp_fn();
             if *name == "sample" {
                 source += &canonical_point_fn(Sampler::Independent, 1);
+                source += warpscope::gpu::sampling::SampleLayout::Plane.wgsl();
             }
         }
         if let Err(e) = validate(name, &source) {
