@@ -356,14 +356,70 @@ fn grid_ui(painter: &egui::Painter, rect: Rect, g: &GridView, style: &PlotStyle)
     let clip = axes.painter(painter);
     let logs: Vec<f64> = g.inverse_pdf.iter().map(|a| a.max(1e-12).ln()).filter(|a| a.is_finite()).collect();
     let (lo, hi) = logs.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), v| (l.min(*v), h.max(*v)));
+    // The fills tile the grid, so they go without anti-aliased fringes (the outlines
+    // cover the seams), all in one mesh; the outlines follow.
+    let mut fills = egui::Mesh::default();
+    let mut outlines = Vec::with_capacity(g.cells.len());
     for (cell, area) in g.cells.iter().zip(&g.inverse_pdf) {
         let t = if hi > lo { ((area.max(1e-12).ln() - lo) / (hi - lo)).clamp(0.0, 1.0) } else { 0.5 };
         let fill = lerp_color(Color32::from_rgb(40, 75, 150), Color32::from_rgb(225, 235, 250), t as f32);
         let outline: Vec<Pos2> = cell.iter().map(|[x, y]| axes.to_screen(*x, *y)).collect();
-        clip.add(Shape::convex_polygon(outline.clone(), fill, Stroke::NONE));
+        let outline = simplify_closed(&outline, OUTLINE_TOLERANCE);
+        let first = fills.vertices.len() as u32;
+        for p in &outline {
+            fills.colored_vertex(*p, fill);
+        }
+        for k in 1..outline.len().saturating_sub(1) as u32 {
+            fills.add_triangle(first, first + k, first + k + 1);
+        }
+        outlines.push(outline);
+    }
+    clip.add(Shape::mesh(fills));
+    for outline in outlines {
         clip.add(Shape::closed_line(outline, Stroke::new(1.0, style.axis)));
     }
     axes.draw(painter, style, &g.x_label, &g.y_label);
+}
+
+/// Pixels a simplified cell outline may stray from the warped one.
+const OUTLINE_TOLERANCE: f32 = 0.2;
+
+/// A closed outline without the points that lie within `tolerance` of what is kept
+/// (Douglas-Peucker from the first point and the one farthest from it): a straight edge
+/// keeps its ends, a curved one what its curve needs. llvmpipe pays per triangle, and a
+/// grid of straight cells drew 32 segments a cell, filled and stroked.
+fn simplify_closed(points: &[Pos2], tolerance: f32) -> Vec<Pos2> {
+    if points.len() < 4 {
+        return points.to_vec();
+    }
+    let far = (1..points.len())
+        .max_by(|&a, &b| points[0].distance_sq(points[a]).total_cmp(&points[0].distance_sq(points[b])))
+        .expect("at least four points");
+    let mut kept = Vec::new();
+    douglas_peucker(&points[..=far], tolerance, &mut kept);
+    let mut back: Vec<Pos2> = points[far..].to_vec();
+    back.push(points[0]);
+    douglas_peucker(&back, tolerance, &mut kept);
+    kept
+}
+
+/// Pushes the points of the open polyline `points` that Douglas-Peucker keeps, all but the
+/// last.
+fn douglas_peucker(points: &[Pos2], tolerance: f32, kept: &mut Vec<Pos2>) {
+    let (a, b) = (points[0], points[points.len() - 1]);
+    let distance = |p: Pos2| {
+        let ab = b - a;
+        let length = ab.length();
+        if length == 0.0 { p.distance(a) } else { (ab.x * (p.y - a.y) - ab.y * (p.x - a.x)).abs() / length }
+    };
+    let worst = (1..points.len() - 1).max_by(|&i, &j| distance(points[i]).total_cmp(&distance(points[j])));
+    match worst {
+        Some(i) if distance(points[i]) > tolerance => {
+            douglas_peucker(&points[..=i], tolerance, kept);
+            douglas_peucker(&points[i..], tolerance, kept);
+        }
+        _ => kept.push(a),
+    }
 }
 
 fn lerp_color(a: Color32, b: Color32, t: f32) -> Color32 {
@@ -628,4 +684,43 @@ fn weights_note(w: &WeightView) -> String {
         return format!("1/p = {lo:.3} for every sample: uniform samples weigh alike");
     }
     format!("1/p from {lo:.3} (light) to {hi:.3} (dark)")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A warped cell's outline: four edges of eight segments, corners included once.
+    fn outline(edge: impl Fn(usize, f32) -> Pos2) -> Vec<Pos2> {
+        (0..4).flat_map(|e| (0..8).map(move |s| (e, s as f32 / 8.0))).map(|(e, t)| edge(e, t)).collect()
+    }
+
+    #[test]
+    fn straight_cells_keep_their_corners_and_curved_ones_their_curve() {
+        let corners = [pos2(10.0, 10.0), pos2(60.0, 12.0), pos2(58.0, 70.0), pos2(8.0, 66.0)];
+        let quad = outline(|e, t| corners[e] + (corners[(e + 1) % 4] - corners[e]) * t);
+        assert_eq!(simplify_closed(&quad, OUTLINE_TOLERANCE), corners.to_vec());
+
+        // A disk cell's arcs: every point dropped lies within the tolerance of what is kept.
+        let arc = |r: f32, a: f32| pos2(200.0 + r * a.cos(), 200.0 + r * a.sin());
+        let (r0, r1, a0, a1) = (100.0, 150.0, 0.2, 0.9);
+        let cell = outline(|e, t| match e {
+            0 => arc(r0 + (r1 - r0) * t, a0),
+            1 => arc(r1, a0 + (a1 - a0) * t),
+            2 => arc(r1 - (r1 - r0) * t, a1),
+            _ => arc(r0, a1 - (a1 - a0) * t),
+        });
+        let kept = simplify_closed(&cell, OUTLINE_TOLERANCE);
+        assert!(kept.len() > 4 && kept.len() < cell.len(), "{} of {} points kept", kept.len(), cell.len());
+        for p in &cell {
+            let nearest = (0..kept.len())
+                .map(|i| {
+                    let (a, b) = (kept[i], kept[(i + 1) % kept.len()]);
+                    let t = ((*p - a).dot(b - a) / (b - a).length_sq()).clamp(0.0, 1.0);
+                    p.distance(a + (b - a) * t)
+                })
+                .fold(f32::INFINITY, f32::min);
+            assert!(nearest <= OUTLINE_TOLERANCE + 1e-4, "{p:?} is {nearest} px from the outline");
+        }
+    }
 }
