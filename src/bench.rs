@@ -27,6 +27,8 @@ pub struct BenchRow {
     pub cpu_samples_per_s: f64,
     /// GPU throughput over the CPU baseline's.
     pub ratio: f64,
+    /// What each side stores per sample (the views' layout).
+    pub bytes_per_sample: u64,
 }
 
 /// Warps benchmarked, one per family.
@@ -206,6 +208,7 @@ pub fn run(
             gpu_samples_per_s: gpu_rate,
             cpu_samples_per_s: cpu_rate,
             ratio: gpu_rate / cpu_rate,
+            bytes_per_sample: SampleLayout::for_views(&warp).bytes(),
         };
         progress(&row);
         rows.push(row);

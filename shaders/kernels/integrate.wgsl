@@ -66,7 +66,7 @@ const WORKGROUP_SIZE: u32 = 64u;
 // loop of an invocation once they have run 65535 iterations in all (src/integrate/kernel.rs).
 override SAMPLES_PER_INVOCATION: u32 = 1024u;
 // Samples a trip of the loop takes: four (the last trip masked), or one.
-override LANES: u32 = min(4u, SAMPLES_PER_INVOCATION);
+override LANES: u32 = select(1u, 4u, SAMPLES_PER_INVOCATION >= 4u);
 
 // What one sample contributes: (value v, quadrature weight c, 1/p inside D or 0, flags)
 // with flags bit 0: p = 0 while f != 0.
@@ -179,8 +179,8 @@ fn add_point(acc: Partial, p: PointValue, valid: bool, shift: f32, compensate: f
 
 @compute @workgroup_size(64)
 fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) groups: vec3<u32>) {
-    // Uniforms the loop reads are read once here: llvmpipe reads a uniform inside a loop
-    // once per lane.
+    // The uniforms every sample reads are read once here: llvmpipe reads a uniform inside
+    // a loop once per lane.
     warp_params = params.warp;
     let shift = params.shift;
     let compensate = params.compensate;

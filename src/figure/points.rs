@@ -170,6 +170,7 @@ impl PointCloudResources {
         size: [u32; 2],
     ) {
         let Some(s) = self.slots.get_mut(slot) else { return };
+        assert!(style.dims != 3 || s.layout == SampleLayout::Full, "a 3D view of samples stored without z");
         let footprint = if count > PIXEL_POINTS_ABOVE { 1 } else { 2 };
         let key = (size, style.clip_from_data, style.dims, footprint);
         let pixels = size[0] as u64 * size[1] as u64;

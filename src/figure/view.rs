@@ -357,20 +357,25 @@ fn grid_ui(painter: &egui::Painter, rect: Rect, g: &GridView, style: &PlotStyle)
     let logs: Vec<f64> = g.inverse_pdf.iter().map(|a| a.max(1e-12).ln()).filter(|a| a.is_finite()).collect();
     let (lo, hi) = logs.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), v| (l.min(*v), h.max(*v)));
     // The fills tile the grid, so they go without anti-aliased fringes (the outlines
-    // cover the seams), all in one mesh; the outlines follow.
+    // cover the seams), all in one mesh, each cell a fan from the mean of its outline (a
+    // ring sector's inner arc bends into the cell: a fan from a corner would spill over
+    // it); the outlines follow.
     let mut fills = egui::Mesh::default();
     let mut outlines = Vec::with_capacity(g.cells.len());
     for (cell, area) in g.cells.iter().zip(&g.inverse_pdf) {
         let t = if hi > lo { ((area.max(1e-12).ln() - lo) / (hi - lo)).clamp(0.0, 1.0) } else { 0.5 };
         let fill = lerp_color(Color32::from_rgb(40, 75, 150), Color32::from_rgb(225, 235, 250), t as f32);
         let outline: Vec<Pos2> = cell.iter().map(|[x, y]| axes.to_screen(*x, *y)).collect();
+        let centre = outline.iter().fold(Pos2::ZERO, |c, p| c + p.to_vec2() / outline.len() as f32);
         let outline = simplify_closed(&outline, OUTLINE_TOLERANCE);
         let first = fills.vertices.len() as u32;
+        fills.colored_vertex(centre, fill);
         for p in &outline {
             fills.colored_vertex(*p, fill);
         }
-        for k in 1..outline.len().saturating_sub(1) as u32 {
-            fills.add_triangle(first, first + k, first + k + 1);
+        let n = outline.len() as u32;
+        for k in 0..n {
+            fills.add_triangle(first, first + 1 + k, first + 1 + (k + 1) % n);
         }
         outlines.push(outline);
     }

@@ -70,9 +70,9 @@ fn two_dimensional_canonical_points_match() {
 fn the_64_bit_index_carries_across_the_word_boundary() {
     let Some(gpu) = gpu() else { return };
     let pipeline = SamplePipeline::new(gpu, &uniform01(), Sampler::Independent).expect("pipeline");
-    // Across the boundary (the kernel's carrying loop), just below it and just past it
-    // (its loop that adds to the low word only).
-    for first in [(1u64 << 32) - 100, (1 << 32) - 300, (1 << 32) + 7] {
+    // Across the boundary (the kernel's carrying loop), just below it, ending at it and
+    // just past it (its loop that adds to the low word only).
+    for first in [(1u64 << 32) - 100, (1 << 32) - 199, (1 << 32) - 200, (1 << 32) - 300, (1 << 32) + 7] {
         let samples =
             pipeline.generate(gpu, Batch { first, count: 200, total: u64::MAX, seed: 5 }).expect("samples");
         for (k, s) in samples.iter().enumerate() {

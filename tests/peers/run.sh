@@ -28,5 +28,5 @@ print(f"warpscope on {bench['adapter']} ({bench['driver']}); Dr.Jit {drjit['drji
 print(f"{'kernel':<26} {'warpscope':>12} {'Dr.Jit':>12} {'ratio':>7}")
 for name, ours, theirs in rows:
     print(f"{name:<26} {ours:>12.3e} {theirs:>12.3e} {ours / theirs:>6.2f}x")
-print("(warpscope stores 16 bytes a sample, (x, y, z, pdf); Dr.Jit 4)")
+print("(warpscope stores 8 bytes a 1D sample, (x, xi), as its views read them; Dr.Jit 4)")
 PY
