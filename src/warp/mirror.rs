@@ -142,7 +142,8 @@ fn sphere_point(z: f32, u1: f32) -> [f32; 3] {
     [r * phi.cos(), r * phi.sin(), z]
 }
 
-/// (x, y, z, pdf) for canonical `u`, exactly as the sampling kernel writes it.
+/// (x, y, z, pdf) for canonical `u`, exactly as the sampling kernel computes it (its full
+/// layout stores all four).
 pub fn sample(warp: &Warp, table: &[f32], u: [f32; 3]) -> [f32; 4] {
     match warp {
         Warp::Product(x, y) => {
