@@ -39,6 +39,7 @@ pub const GENERATED_NAMES: &[&str] = &[
     "ws_guard_tripped",
     "Stored",
     "stored",
+    "prepare_sampler",
 ];
 
 #[derive(Clone, Debug, Error, PartialEq)]

@@ -192,6 +192,7 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) 
     var cfg = params.sampler;
     cfg.seed = replicate_seed(params.sampler.seed, replicate, replicates);
     cfg.count = params.sampler.count + select(0u, 1u, replicate < params.remainder);
+    cfg = prepare_sampler(cfg);
     let first = add_u64(params.first_index, gid.x / replicates);
     let point_stride = stride / replicates;
     // Points gid, gid + stride, ... of the batch below count: at most SAMPLES_PER_INVOCATION.

@@ -25,6 +25,7 @@ const SAMPLES_PER_INVOCATION: u32 = 8u;
 @compute @workgroup_size(256)
 fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) groups: vec3<u32>) {
     warp_params = params.warp;
+    let cfg = prepare_sampler(params.sampler);
     let stride = groups.x * WORKGROUP_SIZE;
     let first = params.first_index;
     // A batch whose indices share the high word (all but those few that straddle a
@@ -35,7 +36,7 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) 
             if local >= params.count {
                 return;
             }
-            samples[local] = stored(warp(canonical_point(vec2<u32>(first.x + local, first.y), params.sampler)));
+            samples[local] = stored(warp(canonical_point(vec2<u32>(first.x + local, first.y), cfg)));
         }
         return;
     }
@@ -44,6 +45,6 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) 
         if local >= params.count {
             return;
         }
-        samples[local] = stored(warp(canonical_point(add_u64(first, local), params.sampler)));
+        samples[local] = stored(warp(canonical_point(add_u64(first, local), cfg)));
     }
 }

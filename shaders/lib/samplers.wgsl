@@ -14,6 +14,69 @@ struct SamplerConfig {
     // Grid and stratified: k = floor(count^(1/dims)) cells per axis, and k^dims strata.
     cells_per_axis: u32,
     strata: u32,
+    // The seeds the sampler derives from `seed`: dimensions 0 to 2 in x, y, z, one for
+    // the whole point set in w. Filled once per randomisation by the generated
+    // `prepare_sampler` (a keys_* function below) before a kernel's loop: llvmpipe does not
+    // hoist a hash of the seed out of a loop, so each sample paid for them. Dimensions
+    // past 2 hash their seed per sample.
+    keys: vec4<u32>,
+}
+
+fn keys_independent(cfg: SamplerConfig) -> SamplerConfig {
+    return cfg;
+}
+
+fn keys_grid(cfg: SamplerConfig) -> SamplerConfig {
+    return cfg;
+}
+
+fn keys_stratified(cfg_in: SamplerConfig) -> SamplerConfig {
+    var cfg = cfg_in;
+    cfg.keys.w = stratified_order_seed(cfg.seed);
+    return cfg;
+}
+
+fn keys_latin_hypercube(cfg_in: SamplerConfig) -> SamplerConfig {
+    var cfg = cfg_in;
+    cfg.keys = vec4<u32>(latin_hypercube_seed(0u, cfg.seed), latin_hypercube_seed(1u, cfg.seed), latin_hypercube_seed(2u, cfg.seed), 0u);
+    return cfg;
+}
+
+fn keys_halton(cfg_in: SamplerConfig) -> SamplerConfig {
+    var cfg = cfg_in;
+    cfg.keys = vec4<u32>(halton_seed(0u, cfg.seed), halton_seed(1u, cfg.seed), halton_seed(2u, cfg.seed), 0u);
+    return cfg;
+}
+
+fn keys_sobol(cfg_in: SamplerConfig) -> SamplerConfig {
+    var cfg = cfg_in;
+    cfg.keys = vec4<u32>(sobol_seed(0u, cfg.seed), sobol_seed(1u, cfg.seed), sobol_seed(2u, cfg.seed), sobol_shuffle_seed(cfg.seed));
+    return cfg;
+}
+
+// Dimension `dim`'s prepared key (callers hash their own past dimension 2).
+fn prepared_key(dim: u32, cfg: SamplerConfig) -> u32 {
+    return cfg.keys[min(dim, 2u)];
+}
+
+fn stratified_order_seed(seed: u32) -> u32 {
+    return hash_u32(vec2<u32>(0x53545241u, 0u), 0u, seed);
+}
+
+fn latin_hypercube_seed(dim: u32, seed: u32) -> u32 {
+    return hash_u32(vec2<u32>(dim, 0x4c48u), 0u, seed);
+}
+
+fn halton_seed(dim: u32, seed: u32) -> u32 {
+    return hash_u32(vec2<u32>(dim, 0x48414cu), 0u, seed);
+}
+
+fn sobol_seed(dim: u32, seed: u32) -> u32 {
+    return hash_u32(vec2<u32>(0x50u, 1u), dim, seed);
+}
+
+fn sobol_shuffle_seed(seed: u32) -> u32 {
+    return hash_u32(vec2<u32>(0x50u, 0u), 0xffffffffu, seed);
 }
 
 // The seed of replicate r of R: R = 1 keeps the seed itself.
@@ -53,7 +116,7 @@ fn sample_stratified(index: vec2<u32>, dim: u32, cfg: SamplerConfig) -> f32 {
     if index.y != 0u || index.x >= cfg.strata {
         return jitter;
     }
-    let stratum = permute(index.x, cfg.strata, hash_u32(vec2<u32>(0x53545241u, 0u), 0u, cfg.seed));
+    let stratum = permute(index.x, cfg.strata, cfg.keys.w);
     let cell = grid_cell(stratum, dim, cfg);
     return min((f32(cell) + jitter) / f32(cfg.cells_per_axis), ONE_MINUS_EPSILON);
 }
@@ -97,7 +160,11 @@ fn permute(i_in: u32, n: u32, p: u32) -> u32 {
 }
 
 fn sample_latin_hypercube(index: vec2<u32>, dim: u32, cfg: SamplerConfig) -> f32 {
-    let stratum = permute(index.x % cfg.count, cfg.count, hash_u32(vec2<u32>(dim, 0x4c48u), 0u, cfg.seed));
+    var key = prepared_key(dim, cfg);
+    if dim > 2u {
+        key = latin_hypercube_seed(dim, cfg.seed);
+    }
+    let stratum = permute(index.x % cfg.count, cfg.count, key);
     let jitter = rng_xi(index, dim, cfg.seed);
     return min((f32(stratum) + jitter) / f32(cfg.count), ONE_MINUS_EPSILON);
 }
@@ -107,7 +174,10 @@ fn sample_latin_hypercube(index: vec2<u32>, dim: u32, cfg: SamplerConfig) -> f32
 // permutation hashed from the seed, the digit's place and the digits above it (nested, as
 // Owen's scramble), generated straight-line in halton_digits.wgsl.
 fn sample_halton(index: vec2<u32>, dim: u32, cfg: SamplerConfig) -> f32 {
-    let seed = hash_u32(vec2<u32>(dim, 0x48414cu), 0u, cfg.seed);
+    var seed = prepared_key(dim, cfg);
+    if dim > 2u {
+        seed = halton_seed(dim, cfg.seed);
+    }
     if dim == 0u {
         return xi_from_bits(nested_uniform_scramble(reverseBits(index.x), seed));
     }
@@ -131,7 +201,11 @@ fn nested_uniform_scramble(x: u32, seed: u32) -> u32 {
 }
 
 fn sample_sobol(index: vec2<u32>, dim: u32, cfg: SamplerConfig) -> f32 {
-    let shuffled = nested_uniform_scramble(index.x, hash_u32(vec2<u32>(0x50u, 0u), 0xffffffffu, cfg.seed));
-    let bits = nested_uniform_scramble(sobol_u32(shuffled, dim), hash_u32(vec2<u32>(0x50u, 1u), dim, cfg.seed));
+    var seed = prepared_key(dim, cfg);
+    if dim > 2u {
+        seed = sobol_seed(dim, cfg.seed);
+    }
+    let shuffled = nested_uniform_scramble(index.x, cfg.keys.w);
+    let bits = nested_uniform_scramble(sobol_u32(shuffled, dim), seed);
     return xi_from_bits(bits);
 }

@@ -9,19 +9,29 @@ use crate::shaders::resolve_imports;
 use crate::warp::Warp;
 
 /// The generated `canonical_point(index, cfg) -> vec3<f32>` for a sampler and dimension
-/// count: point `index` of the randomisation `cfg`.
+/// count: point `index` of the randomisation `cfg` (prepared by `prepare_sampler`, which
+/// comes with it).
 pub fn canonical_point_fn(sampler: Sampler, dims: u32) -> String {
     let f = sampler.wgsl_fn();
     let coord = |d: u32| {
         if d < dims { format!("{f}(index, {d}u, cfg)") } else { "0.0".into() }
     };
     format!(
-        "fn canonical_point(index: vec2<u32>, cfg: SamplerConfig) -> vec3<f32> {{\n    \
+        "{}fn canonical_point(index: vec2<u32>, cfg: SamplerConfig) -> vec3<f32> {{\n    \
          return vec3<f32>({}, {}, {});\n}}\n",
+        prepare_sampler_fn(sampler),
         coord(0),
         coord(1),
         coord(2)
     )
+}
+
+/// The generated `prepare_sampler(cfg) -> SamplerConfig`: the randomisation `cfg` with the
+/// seeds its sampler derives from cfg.seed (`keys`), for kernels to call once per
+/// randomisation before their loop.
+pub fn prepare_sampler_fn(sampler: Sampler) -> String {
+    let keys = sampler.wgsl_fn().replacen("sample_", "keys_", 1);
+    format!("fn prepare_sampler(cfg: SamplerConfig) -> SamplerConfig {{\n    return {keys}(cfg);\n}}\n")
 }
 
 /// The generated `canonical_point(index, cfg)` that draws sample `index` as one point,
@@ -33,11 +43,14 @@ pub fn picked_point_fn(sampler: Sampler, dims: u32) -> String {
     let coord = |d: u32| {
         if d < dims { format!("{f}(point, {d}u, cfg)") } else { "0.0".into() }
     };
+    let keys = f.replacen("sample_", "keys_", 1);
     format!(
-        "fn canonical_point(index: vec2<u32>, base: SamplerConfig) -> vec3<f32> {{\n    \
+        "{}fn canonical_point(index: vec2<u32>, base: SamplerConfig) -> vec3<f32> {{\n    \
          var cfg = base;\n    cfg.seed = replicate_seed(base.seed, index.x, 0xffffffffu);\n    \
+         cfg = {keys}(cfg);\n    \
          let point = vec2<u32>(hash_u32(index, 0x5049434bu, base.seed) % base.count, 0u);\n    \
          return vec3<f32>({}, {}, {});\n}}\n",
+        prepare_sampler_fn(Sampler::Independent),
         coord(0),
         coord(1),
         coord(2)

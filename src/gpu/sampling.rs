@@ -18,7 +18,7 @@ pub struct SampleParams {
     pub table_len: u32,
     pub warp: [f32; 8],
 }
-const _: () = assert!(std::mem::size_of::<SampleParams>() == 64);
+const _: () = assert!(std::mem::size_of::<SampleParams>() == 80);
 
 pub const WORKGROUP_SIZE: u32 = 256;
 pub const SAMPLES_PER_INVOCATION: u32 = 8;

@@ -224,7 +224,8 @@ impl Method {
                 IntegrationDomain::Hemisphere => unreachable!("rejected in Method::new"),
             };
             return format!(
-                "fn point_value(index: vec2<u32>, cfg: SamplerConfig) -> PointValue {{\n{body}}}\n"
+                "{}fn point_value(index: vec2<u32>, cfg: SamplerConfig) -> PointValue {{\n{body}}}\n",
+                crate::gpu::compose::prepare_sampler_fn(Sampler::Independent)
             );
         }
         let Some(warp) = &self.pdf else {
@@ -233,8 +234,9 @@ impl Method {
             let factors: String =
                 (0..dim).map(|d| format!("    f *= {f}({sample}(index, {d}u, cfg));\n")).collect();
             return format!(
-                "fn point_value(index: vec2<u32>, cfg: SamplerConfig) -> PointValue {{\n    var f = 1.0;\n\
-                 {factors}    return mc_value(f, {scale}, true);\n}}\n"
+                "{}fn point_value(index: vec2<u32>, cfg: SamplerConfig) -> PointValue {{\n    var f = 1.0;\n\
+                 {factors}    return mc_value(f, {scale}, true);\n}}\n",
+                crate::gpu::compose::prepare_sampler_fn(self.sampler)
             );
         };
         let (arg, inside) = match domain {

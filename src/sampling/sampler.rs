@@ -129,6 +129,9 @@ pub struct SamplerConfig {
     /// Grid and stratified: k = floor(count^(1/dims)) cells per axis, k^dims strata.
     pub cells_per_axis: u32,
     pub strata: u32,
+    /// The seeds a sampler derives from `seed`, filled on the GPU once per randomisation
+    /// (`prepare_sampler`); the host leaves them 0.
+    pub keys: [u32; 4],
 }
 
 impl SamplerConfig {
@@ -136,7 +139,7 @@ impl SamplerConfig {
         let count32 = count.min(u32::MAX as u64) as u32;
         let k = cells_per_axis(count, dims);
         let strata = (k as u64).pow(dims.max(1)).min(u32::MAX as u64) as u32;
-        Self { seed, count: count32.max(1), cells_per_axis: k, strata: strata.max(1) }
+        Self { seed, count: count32.max(1), cells_per_axis: k, strata: strata.max(1), keys: [0; 4] }
     }
 
     /// The configuration of replicate `r` of `replicates`: its own seed and count.
