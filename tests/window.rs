@@ -81,3 +81,31 @@ fn the_lecture_steps_through_every_slide_under_xvfb() {
         assert!(colours.len() > 50, "slide {k} has {} colours: blank", colours.len());
     }
 }
+
+/// `present --frames N` times every slide of a deck in turn at the projected size and
+/// prints one frame rate per slide, then quits.
+#[test]
+fn the_lecture_times_every_slide_in_turn_under_xvfb() {
+    let Some(xvfb) = xvfb_run() else { return };
+    let deck = std::env::temp_dir().join(format!("warpscope-timing-{}.toml", std::process::id()));
+    std::fs::write(
+        &deck,
+        "title = \"timing\"\n[[slides]]\nscene = \"sqrt-2d\"\ntitle = \"a\"\ncaption = \"\"\n[[slides]]\nscene = \"exponential\"\ntitle = \"b\"\ncaption = \"\"\n",
+    )
+    .unwrap();
+    let out = Command::new(xvfb)
+        .args(["-a", "-s", "-screen 0 1280x720x24"])
+        .arg(env!("CARGO_BIN_EXE_warpscope"))
+        .args(["present", "--frames", "6"])
+        .arg(&deck)
+        .env("XDG_RUNTIME_DIR", std::env::temp_dir())
+        .output()
+        .expect("xvfb-run runs");
+    let log = format!("{}{}", String::from_utf8_lossy(&out.stdout), String::from_utf8_lossy(&out.stderr));
+    assert!(out.status.success(), "the presentation failed:\n{log}");
+    let rates: Vec<&str> = log.lines().filter(|l| l.contains("frames/s")).collect();
+    assert_eq!(rates.len(), 2, "one frame rate per slide:\n{log}");
+    assert!(rates[0].starts_with("slide 1 (sqrt-2d): 5 frames in"), "{}", rates[0]);
+    assert!(rates[1].starts_with("slide 2 (exponential): 5 frames in"), "{}", rates[1]);
+    assert!(rates.iter().all(|l| l.contains("1280x720 pixels")), "{log}");
+}

@@ -715,15 +715,31 @@ impl eframe::App for WarpscopeApp {
                 } else {
                     String::new()
                 };
+                let slide = match &self.deck {
+                    Some((deck, state)) => {
+                        format!("slide {} ({}): ", state.index + 1, deck.slides[state.index].scene)
+                    }
+                    None => String::new(),
+                };
                 println!(
-                    "{} frames in {seconds:.3} s: {:.1} frames/s ({points} points, {}x{} pixels{integration})",
+                    "{slide}{} frames in {seconds:.3} s: {:.1} frames/s ({points} points, {}x{} pixels{integration})",
                     limit - 1,
                     (limit - 1) as f64 / seconds,
                     size.x.round(),
                     size.y.round()
                 );
             }
-            self.reported = true;
+            // A deck times every slide in turn.
+            match self.deck.as_mut() {
+                Some((deck, state)) if state.index + 1 < state.len => {
+                    state.index += 1;
+                    let scene = deck.slides[state.index].scene.clone();
+                    self.load(&scene, &rs);
+                    self.frame = 0;
+                    self.started = None;
+                }
+                _ => self.reported = true,
+            }
         }
         if self.reported && (self.options.screenshot.is_none() || self.shot_saved) {
             ctx.send_viewport_cmd(egui::ViewportCommand::Close);

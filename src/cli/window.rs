@@ -34,6 +34,8 @@ pub(super) struct PresentArgs {
     /// Type scale for the projector.
     #[arg(long, default_value_t = 1.5)]
     scale: f32,
+    /// Time this many frames on every slide in turn, printing each slide's frame rate,
+    /// then quit (a timing mode).
     #[arg(long)]
     frames: Option<u32>,
     /// Where exports go when the panel names no file.
