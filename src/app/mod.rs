@@ -150,6 +150,10 @@ impl WarpscopeApp {
         };
         let points = PointCloudResources::new(&gpu, rs.target_format)?;
         rs.renderer.write().callback_resources.insert(points);
+        // The panel has no fill of its own (see `ui`): text fields keep a light grey to
+        // stand out from the light theme's white.
+        cc.egui_ctx
+            .style_mut_of(egui::Theme::Light, |s| s.visuals.extreme_bg_color = egui::Color32::from_gray(234));
         cc.egui_ctx.set_zoom_factor(options.scale);
         let deck = options.deck.clone().map(|d| {
             let mut state = DeckState::new(d.slides.len());
@@ -780,8 +784,13 @@ impl eframe::App for WarpscopeApp {
             return;
         }
         let mut actions = PanelActions::default();
+        // The widgets follow the figure's theme, and the panel is drawn on the clear colour
+        // like the figure: on llvmpipe filling the panel's rectangle cost a quarter of a
+        // frame (asin-2d: 30 -> 40 frames/s without it).
+        ui.ctx().set_theme(if self.controls.dark { egui::Theme::Dark } else { egui::Theme::Light });
         if !panel_hidden {
-            egui::Panel::left("controls").resizable(true).default_size(260.0).show(ui, |ui| {
+            let frame = egui::Frame::NONE.inner_margin(egui::Margin::symmetric(8, 6));
+            egui::Panel::left("controls").frame(frame).resizable(true).default_size(260.0).show(ui, |ui| {
                 egui::ScrollArea::vertical().show(ui, |ui| {
                     actions = controls_ui(ui, &mut self.controls, self.live.as_ref().map(|l| &l.scene));
                     if !self.status.is_empty() {
