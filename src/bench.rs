@@ -171,21 +171,19 @@ fn warp_masses(warp: &Warp) -> Vec<f64> {
     }
 }
 
+/// The best time `cpu_fill` takes for n records of K floats.
+fn time_fill<const K: usize>(warp: &Warp, n: usize, budget: Duration) -> f64 {
+    let mut out = vec![[0.0f32; K]; n];
+    let seconds = best_time(budget, || cpu_fill(warp, &mut out));
+    std::hint::black_box(&out);
+    seconds
+}
+
 /// CPU samples/s for the baseline.
 pub fn cpu_throughput(warp: &Warp, n: usize, budget: Duration) -> f64 {
     let seconds = match SampleLayout::for_views(warp) {
-        SampleLayout::Full => {
-            let mut out = vec![[0.0f32; 4]; n];
-            let seconds = best_time(budget, || cpu_fill(warp, &mut out));
-            std::hint::black_box(&out);
-            seconds
-        }
-        SampleLayout::Plane => {
-            let mut out = vec![[0.0f32; 2]; n];
-            let seconds = best_time(budget, || cpu_fill(warp, &mut out));
-            std::hint::black_box(&out);
-            seconds
-        }
+        SampleLayout::Full => time_fill::<4>(warp, n, budget),
+        SampleLayout::Plane => time_fill::<2>(warp, n, budget),
     };
     n as f64 / seconds
 }

@@ -29,7 +29,7 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) 
     let stride = groups.x * WORKGROUP_SIZE;
     let first = params.first_index;
     // A batch whose indices share the high word (all but those few that straddle a
-    // multiple of 2^32) adds to the low word only, so the stream keys stay out of the loop.
+    // multiple of 2^32) adds to the low word only: no 64-bit add per sample.
     if first.x <= 0xffffffffu - params.count {
         for (var k = 0u; k < SAMPLES_PER_INVOCATION; k++) {
             let local = gid.x + k * stride;

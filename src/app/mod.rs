@@ -787,7 +787,10 @@ impl eframe::App for WarpscopeApp {
         // The widgets follow the figure's theme, and the panel is drawn on the clear colour
         // like the figure: on llvmpipe filling the panel's rectangle cost a quarter of a
         // frame (asin-2d: 30 -> 40 frames/s without it).
-        ui.ctx().set_theme(if self.controls.dark { egui::Theme::Dark } else { egui::Theme::Light });
+        let theme = if self.controls.dark { egui::Theme::Dark } else { egui::Theme::Light };
+        if ui.ctx().theme() != theme {
+            ui.ctx().set_theme(theme);
+        }
         if !panel_hidden {
             let frame = egui::Frame::NONE.inner_margin(egui::Margin::symmetric(8, 6));
             egui::Panel::left("controls").frame(frame).resizable(true).default_size(260.0).show(ui, |ui| {

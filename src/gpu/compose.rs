@@ -30,8 +30,15 @@ pub fn canonical_point_fn(sampler: Sampler, dims: u32) -> String {
 /// seeds its sampler derives from cfg.seed (`keys`), for kernels to call once per
 /// randomisation before their loop.
 pub fn prepare_sampler_fn(sampler: Sampler) -> String {
-    let keys = sampler.wgsl_fn().replacen("sample_", "keys_", 1);
-    format!("fn prepare_sampler(cfg: SamplerConfig) -> SamplerConfig {{\n    return {keys}(cfg);\n}}\n")
+    format!(
+        "fn prepare_sampler(cfg: SamplerConfig) -> SamplerConfig {{\n    return {}(cfg);\n}}\n",
+        keys_fn(sampler)
+    )
+}
+
+/// The samplers.wgsl function that derives `sampler`'s keys: keys_X beside sample_X.
+fn keys_fn(sampler: Sampler) -> String {
+    sampler.wgsl_fn().replacen("sample_", "keys_", 1)
 }
 
 /// The generated `canonical_point(index, cfg)` that draws sample `index` as one point,
@@ -43,7 +50,9 @@ pub fn picked_point_fn(sampler: Sampler, dims: u32) -> String {
     let coord = |d: u32| {
         if d < dims { format!("{f}(point, {d}u, cfg)") } else { "0.0".into() }
     };
-    let keys = f.replacen("sample_", "keys_", 1);
+    let keys = keys_fn(sampler);
+    // Each sample is its own randomisation, so its keys are derived per sample and the
+    // kernel's prepare_sampler leaves the base configuration as it is.
     format!(
         "{}fn canonical_point(index: vec2<u32>, base: SamplerConfig) -> vec3<f32> {{\n    \
          var cfg = base;\n    cfg.seed = replicate_seed(base.seed, index.x, 0xffffffffu);\n    \

@@ -3,7 +3,6 @@
 //! no per-sample readback.
 
 use super::compose::{Draw, sample_kernel_source_drawing, warp_kernel_pipeline};
-use super::readback::read_buffer;
 use super::{Gpu, GpuError};
 use crate::sampling::{Sampler, SamplerConfig};
 use crate::warp::Warp;
@@ -266,8 +265,7 @@ impl SamplePipeline {
     pub fn generate(&self, gpu: &Gpu, batch: Batch) -> Result<Vec<[f32; 4]>, GpuError> {
         let out = SampleBuffer::with_layout(gpu, batch.count, self.layout);
         gpu.checked(|| self.run(gpu, &out, batch))?;
-        let bytes = read_buffer(gpu, &out.buffer, batch.count as u64 * self.layout.bytes())?;
-        Ok(self.layout.expand(&bytes))
+        out.read(gpu, 0, batch.count)
     }
 
     /// Generates all N samples in batches, calling `sink` with each batch in order.
@@ -284,8 +282,7 @@ impl SamplePipeline {
         while first < total {
             let count = (total - first).min(batch as u64) as u32;
             gpu.checked(|| self.run(gpu, &out, Batch { first, count, total, seed }))?;
-            let bytes = read_buffer(gpu, &out.buffer, count as u64 * self.layout.bytes())?;
-            sink(first, &self.layout.expand(&bytes))?;
+            sink(first, &out.read(gpu, 0, count)?)?;
             first += count as u64;
         }
         Ok(())
