@@ -214,6 +214,91 @@ pub fn run(
     Ok(rows)
 }
 
+/// One sampler's throughput on one workload, against the independent sampler's on the
+/// same workload in the same run.
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct SamplerRow {
+    pub workload: String,
+    pub sampler: String,
+    pub samples_per_s: f64,
+    /// Throughput over the independent sampler's.
+    pub ratio_to_independent: f64,
+}
+
+/// Warps of the sampler table, of one, two and three canonical dimensions; the quarter
+/// circle's integration follows them.
+pub const SAMPLER_WARPS: [&str; 3] = ["uniform", "disk-concentric", "sphere"];
+/// Turns of the sampler table: each sampler is timed once per turn and keeps its best, so
+/// a slow spell of the machine falls on all of them alike.
+const SAMPLER_TURNS: u32 = 3;
+
+/// Every sampler on each workload of the sampler table, timed in turns; `progress`
+/// hears each workload's rows (independent first).
+pub fn run_samplers(
+    gpu: &Gpu,
+    budget: Duration,
+    mut progress: impl FnMut(&[SamplerRow]),
+) -> Result<Vec<SamplerRow>, BenchError> {
+    use crate::integrate::integrand::Integrand;
+    use crate::integrate::kernel::IntegrationPipeline;
+    use crate::integrate::method::{Estimator, Method};
+    let turn = budget / SAMPLER_TURNS;
+    let batch = max_batch(gpu).min(1 << 24);
+    let mut rows = Vec::new();
+    let mut finish = |workload: &str, rates: Vec<f64>| {
+        let workload_rows: Vec<SamplerRow> = Sampler::ALL
+            .iter()
+            .zip(&rates)
+            .map(|(s, rate)| SamplerRow {
+                workload: workload.into(),
+                sampler: s.name().into(),
+                samples_per_s: *rate,
+                ratio_to_independent: rate / rates[0],
+            })
+            .collect();
+        progress(&workload_rows);
+        rows.extend(workload_rows);
+    };
+    for (name, warp) in bench_warps().into_iter().filter(|(n, _)| SAMPLER_WARPS.contains(n)) {
+        let pipelines = Sampler::ALL
+            .iter()
+            .map(|&s| SamplePipeline::for_views(gpu, &warp, s))
+            .collect::<Result<Vec<_>, _>>()?;
+        let out = SampleBuffer::with_layout(gpu, batch, pipelines[0].layout);
+        let mut rates = vec![0.0f64; pipelines.len()];
+        for _ in 0..SAMPLER_TURNS {
+            for (pipeline, rate) in pipelines.iter().zip(&mut rates) {
+                let mut first = 0u64;
+                let seconds = best_time(turn, || {
+                    pipeline.run(gpu, &out, Batch { first, count: batch, total: u32::MAX as u64, seed: 1 });
+                    let _ = gpu.device.poll(wgpu::PollType::wait_indefinitely());
+                    first += batch as u64;
+                });
+                *rate = rate.max(batch as f64 / seconds);
+            }
+        }
+        finish(name, rates);
+    }
+    let pipelines = Sampler::ALL
+        .iter()
+        .map(|&s| {
+            let method = Method::new(Integrand::QuarterCircle, Estimator::Uniform, None, s, 1.0)?;
+            Ok(std::sync::Arc::new(IntegrationPipeline::new(gpu, &method)?))
+        })
+        .collect::<Result<Vec<_>, BenchError>>()?;
+    let probe = crate::integrate::integrate_with(gpu, &pipelines[0], 1 << 24, 0, 1 << 24, |_, _| {})?;
+    let n = ((probe.samples_per_second * turn.as_secs_f64()) as u64).clamp(1 << 24, 1 << 31);
+    let mut rates = vec![0.0f64; pipelines.len()];
+    for seed in 0..SAMPLER_TURNS {
+        for (pipeline, rate) in pipelines.iter().zip(&mut rates) {
+            let r = crate::integrate::integrate_with(gpu, pipeline, n, seed, 1 << 28, |_, _| {})?;
+            *rate = rate.max(r.samples_per_second);
+        }
+    }
+    finish("quarter-circle integration", rates);
+    Ok(rows)
+}
+
 /// One row of the integration benchmark.
 #[derive(Clone, Debug, serde::Serialize)]
 pub struct IntegrationBenchRow {

@@ -13,9 +13,25 @@ pub(super) struct BenchArgs {
     /// table); beyond, times are extrapolated and marked ~.
     #[arg(long, default_value_t = 10.0)]
     accuracy_seconds: f64,
+    /// The tables to measure, comma-separated (all by default).
+    #[arg(long, value_enum, value_delimiter = ',')]
+    tables: Vec<Table>,
     /// Print the rows as JSON.
     #[arg(long)]
     json: bool,
+}
+
+/// The tables of `bench`.
+#[derive(Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+enum Table {
+    /// Every warp with --sampler, against rand + rayon.
+    Warps,
+    /// The integration kernels, against rand + rayon.
+    Integration,
+    /// Every sampler against the independent one.
+    Samplers,
+    /// Time to a relative error (as long as --accuracy-seconds allows).
+    Accuracy,
 }
 
 pub(super) fn bench(args: BenchArgs) -> anyhow::Result<ExitCode> {
@@ -25,6 +41,7 @@ pub(super) fn bench(args: BenchArgs) -> anyhow::Result<ExitCode> {
     if !(0.0..=600.0).contains(&args.accuracy_seconds) {
         bail!("--accuracy-seconds must be from 0 (no table) to 600");
     }
+    let wants = |t: Table| args.tables.is_empty() || args.tables.contains(&t);
     let gpu = Gpu::new()?;
     let budget = std::time::Duration::from_secs_f64(args.seconds);
     if !args.json {
@@ -34,29 +51,66 @@ pub(super) fn bench(args: BenchArgs) -> anyhow::Result<ExitCode> {
             crate::gpu::sampling::max_batch(&gpu).min(1 << 24),
             rayon::current_num_threads()
         );
-        println!("{:<20} {:>16} {:>16} {:>9}", "warp", "GPU samples/s", "CPU samples/s", "GPU/CPU");
     }
-    let rows = crate::bench::run(&gpu, args.sampler, budget, |r| {
+    let mut rows = Vec::new();
+    if wants(Table::Warps) {
         if !args.json {
+            println!("\n{:<20} {:>16} {:>16} {:>9}", "warp", "GPU samples/s", "CPU samples/s", "GPU/CPU");
+        }
+        rows = crate::bench::run(&gpu, args.sampler, budget, |r| {
+            if !args.json {
+                println!(
+                    "{:<20} {:>16.3e} {:>16.3e} {:>8.2}x",
+                    r.warp, r.gpu_samples_per_s, r.cpu_samples_per_s, r.ratio
+                );
+            }
+        })?;
+    }
+    let mut integration = Vec::new();
+    if wants(Table::Integration) {
+        if !args.json {
+            println!("\nintegration kernels (sum of f/p, nothing written per sample):");
             println!(
-                "{:<20} {:>16.3e} {:>16.3e} {:>8.2}x",
-                r.warp, r.gpu_samples_per_s, r.cpu_samples_per_s, r.ratio
+                "{:<58} {:>12} {:>12} {:>9}",
+                "integrand / method", "GPU samp/s", "CPU samp/s", "GPU/CPU"
             );
         }
-    })?;
-    if !args.json {
-        println!("\nintegration kernels (sum of f/p, nothing written per sample):");
-        println!("{:<58} {:>12} {:>12} {:>9}", "integrand / method", "GPU samp/s", "CPU samp/s", "GPU/CPU");
+        integration = crate::bench::run_integration(&gpu, budget, |r| {
+            if !args.json {
+                println!(
+                    "{:<58} {:>12.3e} {:>12.3e} {:>8.2}x",
+                    r.method, r.gpu_samples_per_s, r.cpu_samples_per_s, r.ratio
+                );
+            }
+        })?;
     }
-    let integration = crate::bench::run_integration(&gpu, budget, |r| {
-        if !args.json {
-            println!(
-                "{:<58} {:>12.3e} {:>12.3e} {:>8.2}x",
-                r.method, r.gpu_samples_per_s, r.cpu_samples_per_s, r.ratio
-            );
-        }
-    })?;
-    let accuracy = if args.accuracy_seconds > 0.0 {
+    let mut samplers = Vec::new();
+    if wants(Table::Samplers) && !args.json {
+        println!(
+            "\nsamplers (samples/s of the independent sampler, the others as a ratio to it, timed in turns):"
+        );
+        let names: Vec<String> = Sampler::ALL.iter().map(|s| format!("{:>16}", s.name())).collect();
+        println!("{:<28}{}", "workload", names.join(""));
+    }
+    if wants(Table::Samplers) {
+        samplers = crate::bench::run_samplers(&gpu, budget, |rows| {
+            if !args.json {
+                let cells: Vec<String> = rows
+                    .iter()
+                    .enumerate()
+                    .map(|(i, r)| {
+                        if i == 0 {
+                            format!("{:>16.3e}", r.samples_per_s)
+                        } else {
+                            format!("{:>15.2}x", r.ratio_to_independent)
+                        }
+                    })
+                    .collect();
+                println!("{:<28}{}", rows[0].workload, cells.join(""));
+            }
+        })?;
+    }
+    let accuracy = if args.accuracy_seconds > 0.0 && wants(Table::Accuracy) {
         if !args.json {
             print_accuracy_header(crate::bench::ACCURACY_SEEDS, args.accuracy_seconds);
         }
@@ -90,6 +144,7 @@ pub(super) fn bench(args: BenchArgs) -> anyhow::Result<ExitCode> {
             },
             "warps": rows,
             "integration": integration,
+            "samplers": samplers,
             "time_to_accuracy": accuracy,
         });
         println!("{}", serde_json::to_string_pretty(&json)?);
