@@ -228,6 +228,9 @@ pub struct SamplerRow {
 /// Warps of the sampler table, of one, two and three canonical dimensions; the quarter
 /// circle's integration follows them.
 pub const SAMPLER_WARPS: [&str; 3] = ["uniform", "disk-concentric", "sphere"];
+/// Points of a run in the sampler table's warps: not a power of two, as a user's N mostly
+/// is not (Latin hypercube and stratified permutations walk cycles there).
+pub const SAMPLER_TABLE_N: u64 = 100_000_000;
 /// Turns of the sampler table: each sampler is timed once per turn and keeps its best, so
 /// a slow spell of the machine falls on all of them alike.
 const SAMPLER_TURNS: u32 = 3;
@@ -266,13 +269,15 @@ pub fn run_samplers(
             .collect::<Result<Vec<_>, _>>()?;
         let out = SampleBuffer::with_layout(gpu, batch, pipelines[0].layout);
         let mut rates = vec![0.0f64; pipelines.len()];
+        // Batches of one run of SAMPLER_TABLE_N points, from its start again at its end.
+        let total = SAMPLER_TABLE_N.max(2 * batch as u64);
         for _ in 0..SAMPLER_TURNS {
             for (pipeline, rate) in pipelines.iter().zip(&mut rates) {
                 let mut first = 0u64;
                 let seconds = best_time(turn, || {
-                    pipeline.run(gpu, &out, Batch { first, count: batch, total: u32::MAX as u64, seed: 1 });
+                    pipeline.run(gpu, &out, Batch { first, count: batch, total, seed: 1 });
                     let _ = gpu.device.poll(wgpu::PollType::wait_indefinitely());
-                    first += batch as u64;
+                    first = if first + 2 * batch as u64 <= total { first + batch as u64 } else { 0 };
                 });
                 *rate = rate.max(batch as f64 / seconds);
             }

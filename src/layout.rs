@@ -30,7 +30,11 @@ pub fn shared_structs() -> Vec<SharedStruct> {
     use crate::integrate::{estimate::Partial, kernel::IntegrateParams};
     use crate::sampling::SamplerConfig;
     vec![
-        shared!("SamplerConfig", SamplerConfig, [seed, count, cells_per_axis, strata, keys]),
+        shared!(
+            "SamplerConfig",
+            SamplerConfig,
+            [seed, count, cells_per_axis, strata, keys, rotations, divisors]
+        ),
         shared!("SampleParams", SampleParams, [sampler, first_index, count, table_len, warp]),
         shared!(
             "IntegrateParams",

@@ -20,6 +20,32 @@ struct SamplerConfig {
     // hoist a hash of the seed out of a loop, so each sample paid for them. Dimensions
     // past 2 hash their seed per sample.
     keys: vec4<u32>,
+    // The rotations p mod n of the permutations (`permute`) the keys pick: Latin hypercube
+    // dimensions 0 to 2 in x, y, z, the stratified order in w, filled with the keys.
+    rotations: vec4<u32>,
+    // Division by cells_per_axis (x, y) and by strata (z, w) as multiply and shifts
+    // (`divide`), from the host (`Divisor` in src/sampling/sampler.rs): llvmpipe divides by a
+    // value it cannot see one lane at a time.
+    divisors: vec4<u32>,
+}
+
+// floor(n / d) for the d whose (multiplier, shifts) `divisor` holds: Granlund and
+// Montgomery's round-up method ("Division by invariant integers using multiplication",
+// 1994, figure 4.1), exact for every 32-bit n and d.
+fn divide(n: u32, divisor: vec2<u32>) -> u32 {
+    let t = mul_hi(n, divisor.x);
+    return (t + ((n - t) >> (divisor.y & 0xffffu))) >> (divisor.y >> 16u);
+}
+
+// The high word of the 64-bit product a b, from 16-bit halves.
+fn mul_hi(a: u32, b: u32) -> u32 {
+    let a_lo = a & 0xffffu;
+    let a_hi = a >> 16u;
+    let b_lo = b & 0xffffu;
+    let b_hi = b >> 16u;
+    let hi_lo = a_hi * b_lo;
+    let cross = ((a_lo * b_lo) >> 16u) + (hi_lo & 0xffffu) + a_lo * b_hi;
+    return a_hi * b_hi + (hi_lo >> 16u) + (cross >> 16u);
 }
 
 fn keys_independent(cfg: SamplerConfig) -> SamplerConfig {
@@ -33,12 +59,14 @@ fn keys_grid(cfg: SamplerConfig) -> SamplerConfig {
 fn keys_stratified(cfg_in: SamplerConfig) -> SamplerConfig {
     var cfg = cfg_in;
     cfg.keys.w = stratified_order_seed(cfg.seed);
+    cfg.rotations.w = cfg.keys.w % cfg.strata;
     return cfg;
 }
 
 fn keys_latin_hypercube(cfg_in: SamplerConfig) -> SamplerConfig {
     var cfg = cfg_in;
     cfg.keys = vec4<u32>(latin_hypercube_seed(0u, cfg.seed), latin_hypercube_seed(1u, cfg.seed), latin_hypercube_seed(2u, cfg.seed), 0u);
+    cfg.rotations = vec4<u32>(cfg.keys.x % cfg.count, cfg.keys.y % cfg.count, cfg.keys.z % cfg.count, 0u);
     return cfg;
 }
 
@@ -91,9 +119,14 @@ fn replicate_seed(seed: u32, replicate: u32, replicates: u32) -> u32 {
 fn grid_cell(index: u32, dim: u32, cfg: SamplerConfig) -> u32 {
     var cell = index;
     for (var d = 0u; d < dim; d++) {
-        cell /= cfg.cells_per_axis;
+        cell = divide(cell, cfg.divisors.xy);
     }
-    return cell % cfg.cells_per_axis;
+    return cell - divide(cell, cfg.divisors.xy) * cfg.cells_per_axis;
+}
+
+// index mod strata.
+fn stratum_of(index: u32, cfg: SamplerConfig) -> u32 {
+    return index - divide(index, cfg.divisors.zw) * cfg.strata;
 }
 
 fn sample_independent(index: vec2<u32>, dim: u32, cfg: SamplerConfig) -> f32 {
@@ -103,7 +136,7 @@ fn sample_independent(index: vec2<u32>, dim: u32, cfg: SamplerConfig) -> f32 {
 // Cell centres. The grid has k^d points; callers round N down to that (the points past it
 // would repeat the first ones).
 fn sample_grid(index: vec2<u32>, dim: u32, cfg: SamplerConfig) -> f32 {
-    let cell = grid_cell(index.x % cfg.strata, dim, cfg);
+    let cell = grid_cell(stratum_of(index.x, cfg), dim, cfg);
     return min((f32(cell) + 0.5) / f32(cfg.cells_per_axis), ONE_MINUS_EPSILON);
 }
 
@@ -116,15 +149,15 @@ fn sample_stratified(index: vec2<u32>, dim: u32, cfg: SamplerConfig) -> f32 {
     if index.y != 0u || index.x >= cfg.strata {
         return jitter;
     }
-    let stratum = permute(index.x, cfg.strata, cfg.keys.w);
+    let stratum = permute(index.x, cfg.strata, cfg.keys.w, cfg.rotations.w);
     let cell = grid_cell(stratum, dim, cfg);
     return min((f32(cell) + jitter) / f32(cfg.cells_per_axis), ONE_MINUS_EPSILON);
 }
 
 // Kensler's hash-based permutation of [0, n) ("Correlated Multi-Jittered Sampling", 2013),
-// cycle-walking until the value falls inside [0, n), then rotated by p mod n (added modulo
-// n without overflowing 32 bits).
-fn permute(i_in: u32, n: u32, p: u32) -> u32 {
+// cycle-walking until the value falls inside [0, n), then rotated by rotation = p mod n
+// (added modulo n without overflowing 32 bits).
+fn permute(i_in: u32, n: u32, p: u32, rotation: u32) -> u32 {
     var w = n - 1u;
     w |= w >> 1u;
     w |= w >> 2u;
@@ -155,16 +188,23 @@ fn permute(i_in: u32, n: u32, p: u32) -> u32 {
             break;
         }
     }
-    let rotation = p % n;
     return select(i + rotation, i + rotation - n, i >= n - rotation);
 }
 
 fn sample_latin_hypercube(index: vec2<u32>, dim: u32, cfg: SamplerConfig) -> f32 {
     var key = prepared_key(dim, cfg);
+    var rotation = cfg.rotations[min(dim, 2u)];
     if dim > 2u {
         key = latin_hypercube_seed(dim, cfg.seed);
+        rotation = key % cfg.count;
     }
-    let stratum = permute(index.x % cfg.count, cfg.count, key);
+    // Indices past count (none of the kernels draws them) start over: the branch keeps the
+    // division out of the common case.
+    var i = index.x;
+    if i >= cfg.count {
+        i %= cfg.count;
+    }
+    let stratum = permute(i, cfg.count, key, rotation);
     let jitter = rng_xi(index, dim, cfg.seed);
     return min((f32(stratum) + jitter) / f32(cfg.count), ONE_MINUS_EPSILON);
 }

@@ -123,6 +123,24 @@ pub struct WarpscopeApp {
     /// (`screenshot_dir`).
     settled_frames: u32,
     shot_requested: bool,
+    /// Whether the window was opened full screen: its slides are shot once it is.
+    fullscreen: bool,
+    /// Frames spent waiting for full screen (shots go ahead after FULL_SCREEN_WAIT).
+    waited_frames: u32,
+}
+
+/// Frames a slide's screenshot waits for the window to reach full screen before it is
+/// taken as it is.
+const FULL_SCREEN_WAIT: u32 = 600;
+
+/// Whether the viewport is full screen at its monitor's size (a window manager on a loaded
+/// machine answers the request some frames late).
+fn is_full_screen(v: &egui::ViewportInfo) -> bool {
+    let sized = match (v.monitor_size, v.inner_rect) {
+        (Some(monitor), Some(inner)) => (inner.size() - monitor).length() < 1.0,
+        _ => true,
+    };
+    v.fullscreen == Some(true) && sized
 }
 
 /// GPU time a frame gives the scene's integrations, all methods together: each batch is
@@ -198,6 +216,8 @@ impl WarpscopeApp {
             ladders: Default::default(),
             settled_frames: 0,
             shot_requested: false,
+            fullscreen: false,
+            waited_frames: 0,
         };
         app.restart(rs);
         Ok(app)
@@ -529,6 +549,22 @@ impl WarpscopeApp {
             let scene = deck.slides[state.index].scene.clone();
             self.settled_frames = 0;
             self.load(&scene, rs);
+            return;
+        }
+        // As projected: not before the window is full screen.
+        if self.fullscreen
+            && self.waited_frames < FULL_SCREEN_WAIT
+            && !ctx.input(|i| is_full_screen(i.viewport()))
+        {
+            self.waited_frames += 1;
+            // Without a window manager nothing answers the full-screen request: fill the
+            // monitor by hand.
+            if let Some(monitor) = ctx.input(|i| i.viewport().monitor_size) {
+                ctx.send_viewport_cmd(egui::ViewportCommand::OuterPosition(egui::Pos2::ZERO));
+                ctx.send_viewport_cmd(egui::ViewportCommand::InnerSize(monitor));
+            }
+            self.settled_frames = 0;
+            ctx.request_repaint();
             return;
         }
         // A few frames after the slide is done, so what was last drawn is on screen.
@@ -902,8 +938,9 @@ pub fn run(options: Options, fullscreen: bool) -> anyhow::Result<()> {
         &title,
         native,
         Box::new(move |cc| {
-            let app = WarpscopeApp::new(cc, options)
+            let mut app = WarpscopeApp::new(cc, options)
                 .map_err(|e| -> Box<dyn std::error::Error + Send + Sync> { e.into() })?;
+            app.fullscreen = fullscreen;
             Ok(Box::new(app))
         }),
     )

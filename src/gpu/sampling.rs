@@ -17,7 +17,7 @@ pub struct SampleParams {
     pub table_len: u32,
     pub warp: [f32; 8],
 }
-const _: () = assert!(std::mem::size_of::<SampleParams>() == 80);
+const _: () = assert!(std::mem::size_of::<SampleParams>() == 112);
 
 pub const WORKGROUP_SIZE: u32 = 256;
 pub const SAMPLES_PER_INVOCATION: u32 = 8;

@@ -31,7 +31,7 @@ pub(crate) struct IntegrateParams {
     pub(crate) compensate: f32,
     pub(crate) nodes: [u32; 2],
 }
-const _: () = assert!(std::mem::size_of::<IntegrateParams>() == 112);
+const _: () = assert!(std::mem::size_of::<IntegrateParams>() == 144);
 
 pub const WORKGROUP_SIZE: u32 = 64;
 /// Points an invocation sums, unless the integrand has loops of its own.

@@ -132,6 +132,42 @@ pub struct SamplerConfig {
     /// The seeds a sampler derives from `seed`, filled on the GPU once per randomisation
     /// (`prepare_sampler`); the host leaves them 0.
     pub keys: [u32; 4],
+    /// The rotations of the permutations those keys pick, filled with them; 0 here.
+    pub rotations: [u32; 4],
+    /// Division by cells_per_axis (0, 1) and by strata (2, 3): `Divisor::gpu_words`.
+    pub divisors: [u32; 4],
+}
+
+/// Division of 32-bit integers by an invariant d as a multiply and two shifts (Granlund
+/// and Montgomery, "Division by invariant integers using multiplication", 1994, figure
+/// 4.1): floor(n / d) = (t + ((n - t) >> s1)) >> s2 with t = mulhi(m, n), exact for every n.
+/// Mirror of `divide` in shaders/lib/samplers.wgsl.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Divisor {
+    multiplier: u32,
+    shift_1: u32,
+    shift_2: u32,
+}
+
+impl Divisor {
+    /// d >= 1 (0 is taken as 1).
+    pub fn new(d: u32) -> Self {
+        let d = d.max(1);
+        // l = ceil(log2 d), m = floor(2^32 (2^l - d) / d) + 1.
+        let l = 32 - (d - 1).leading_zeros();
+        let multiplier = (((1u64 << 32) * ((1u64 << l) - d as u64)) / d as u64 + 1) as u32;
+        Self { multiplier, shift_1: l.min(1), shift_2: l.saturating_sub(1) }
+    }
+
+    pub fn divide(self, n: u32) -> u32 {
+        let t = ((n as u64 * self.multiplier as u64) >> 32) as u32;
+        (t + ((n - t) >> self.shift_1)) >> self.shift_2
+    }
+
+    /// (multiplier, shifts) as `divide` reads them.
+    pub fn gpu_words(self) -> [u32; 2] {
+        [self.multiplier, self.shift_1 | (self.shift_2 << 16)]
+    }
 }
 
 impl SamplerConfig {
@@ -139,7 +175,18 @@ impl SamplerConfig {
         let count32 = count.min(u32::MAX as u64) as u32;
         let k = cells_per_axis(count, dims);
         let strata = (k as u64).pow(dims.max(1)).min(u32::MAX as u64) as u32;
-        Self { seed, count: count32.max(1), cells_per_axis: k, strata: strata.max(1), keys: [0; 4] }
+        let strata = strata.max(1);
+        let [k_multiplier, k_shifts] = Divisor::new(k).gpu_words();
+        let [s_multiplier, s_shifts] = Divisor::new(strata).gpu_words();
+        Self {
+            seed,
+            count: count32.max(1),
+            cells_per_axis: k,
+            strata,
+            keys: [0; 4],
+            rotations: [0; 4],
+            divisors: [k_multiplier, k_shifts, s_multiplier, s_shifts],
+        }
     }
 
     /// The configuration of replicate `r` of `replicates`: its own seed and count.
@@ -174,15 +221,16 @@ pub fn cells_per_axis(count: u64, dims: u32) -> u32 {
 }
 
 fn grid_cell(index: u32, dim: u32, cfg: &SamplerConfig) -> u32 {
+    let k = Divisor::new(cfg.cells_per_axis);
     let mut cell = index;
     for _ in 0..dim {
-        cell /= cfg.cells_per_axis;
+        cell = k.divide(cell);
     }
-    cell % cfg.cells_per_axis
+    cell - k.divide(cell) * cfg.cells_per_axis
 }
 
-/// Kensler's permutation of [0, n), as in the shader.
-pub fn permute(i_in: u32, n: u32, p: u32) -> u32 {
+/// Kensler's permutation of [0, n), as in the shader, rotated by `rotation` = p mod n.
+pub fn permute(i_in: u32, n: u32, p: u32, rotation: u32) -> u32 {
     let mut w = n - 1;
     w |= w >> 1;
     w |= w >> 2;
@@ -213,7 +261,6 @@ pub fn permute(i_in: u32, n: u32, p: u32) -> u32 {
             break;
         }
     }
-    let rotation = p % n;
     if i >= n - rotation { i.wrapping_add(rotation).wrapping_sub(n) } else { i + rotation }
 }
 
@@ -259,7 +306,7 @@ impl CpuSampler {
         match self.sampler {
             Sampler::Independent => rng_xi(index, dim, cfg.seed),
             Sampler::Grid => {
-                let cell = grid_cell(low % cfg.strata, dim, cfg);
+                let cell = grid_cell(low - Divisor::new(cfg.strata).divide(low) * cfg.strata, dim, cfg);
                 ((cell as f32 + 0.5) / cfg.cells_per_axis as f32).min(ONE_MINUS_EPSILON)
             }
             Sampler::Stratified => {
@@ -267,13 +314,14 @@ impl CpuSampler {
                 if index >= cfg.strata as u64 {
                     return jitter;
                 }
-                let stratum = permute(low, cfg.strata, hash_u32([0x5354_5241, 0], 0, cfg.seed));
+                let order = hash_u32([0x5354_5241, 0], 0, cfg.seed);
+                let stratum = permute(low, cfg.strata, order, order % cfg.strata);
                 let cell = grid_cell(stratum, dim, cfg);
                 ((cell as f32 + jitter) / cfg.cells_per_axis as f32).min(ONE_MINUS_EPSILON)
             }
             Sampler::LatinHypercube => {
                 let p = hash_u32([dim, 0x4c48], 0, cfg.seed);
-                let stratum = permute(low % cfg.count, cfg.count, p);
+                let stratum = permute(low % cfg.count, cfg.count, p, p % cfg.count);
                 let jitter = rng_xi(index, dim, cfg.seed);
                 ((stratum as f32 + jitter) / cfg.count as f32).min(ONE_MINUS_EPSILON)
             }
@@ -324,7 +372,7 @@ mod tests {
             for p in [0, 1, 0x1234_5678].into_iter().chain(near_top) {
                 let mut seen = vec![false; n as usize];
                 for i in 0..n {
-                    let j = permute(i, n, p) as usize;
+                    let j = permute(i, n, p, p % n) as usize;
                     assert!(j < n as usize && !seen[j], "n = {n}, p = {p:#x}: {j} twice or outside");
                     seen[j] = true;
                 }
@@ -337,8 +385,34 @@ mod tests {
     fn the_rotation_does_not_wrap_at_two_to_the_32() {
         let n = 1000;
         let p = 0u32.wrapping_sub(501);
-        let distinct: std::collections::HashSet<u32> = (0..n).map(|i| permute(i, n, p)).collect();
+        let distinct: std::collections::HashSet<u32> = (0..n).map(|i| permute(i, n, p, p % n)).collect();
         assert_eq!(distinct.len(), n as usize);
+    }
+
+    /// The multiply-and-shift division equals the integer division for every divisor kind
+    /// (1, powers of two and their neighbours, above 2^31) and dividends at the edges.
+    #[test]
+    fn division_by_invariant_integers_is_exact() {
+        let mut state = 0x9e37_79b9_7f4a_7c15u64;
+        let mut next = || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            state as u32
+        };
+        let mut divisors: Vec<u32> = (1..=2000).collect();
+        for b in 1..32 {
+            divisors.extend([(1u32 << b) - 1, 1 << b, (1 << b) + 1]);
+        }
+        divisors.extend([u32::MAX, u32::MAX - 1, 0x8000_0001, 1_000_003, 65_536 * 3]);
+        divisors.extend((0..2000).map(|_| next()).filter(|&d| d > 0));
+        for d in divisors {
+            let divisor = Divisor::new(d);
+            let edges = [0, 1, d - 1, d, d.wrapping_add(1), u32::MAX, u32::MAX - 1, u32::MAX / d * d];
+            for n in edges.into_iter().chain((0..200).map(|_| next())) {
+                assert_eq!(divisor.divide(n), n / d, "{n} / {d}");
+            }
+        }
     }
 
     /// Stratified points past the k^d strata are independent, so none wraps into a stratum.

@@ -297,3 +297,30 @@ fn typed_functions_from_the_command_line() {
         "the pdf takes the integrand's range"
     );
 }
+
+/// `bench --tables samplers --json` measures that table only: every sampler on every
+/// workload, the independent sampler's ratio 1, every rate positive and finite.
+#[test]
+fn bench_measures_the_samplers_table_alone() {
+    if crate::common::gpu().is_none() {
+        return;
+    }
+    let out = warpscope(&["bench", "--tables", "samplers", "--seconds", "0.01", "--json"]);
+    assert!(out.status.success(), "{}", text(&out));
+    let json: serde_json::Value = serde_json::from_slice(&out.stdout).expect("bench prints JSON");
+    for other in ["warps", "integration", "time_to_accuracy"] {
+        assert_eq!(json[other].as_array().map(Vec::len), Some(0), "{other} was measured");
+    }
+    let rows = json["samplers"].as_array().expect("samplers rows");
+    let samplers = warpscope::sampling::Sampler::ALL;
+    let workloads = warpscope::bench::SAMPLER_WARPS.len() + 1;
+    assert_eq!(rows.len(), workloads * samplers.len());
+    for (row, sampler) in rows.iter().zip(samplers.iter().cycle()) {
+        assert_eq!(row["sampler"], sampler.name(), "{row}");
+        let rate = row["samples_per_s"].as_f64().unwrap();
+        assert!(rate.is_finite() && rate > 0.0, "{row}");
+        if sampler.is_independent() {
+            assert_eq!(row["ratio_to_independent"].as_f64(), Some(1.0), "{row}");
+        }
+    }
+}

@@ -24,8 +24,8 @@ fn uniform01() -> Warp {
 #[test]
 fn canonical_numbers_match_the_cpu_mirror() {
     let Some(gpu) = gpu() else { return };
-    let n = 1 << 16;
-    for sampler in Sampler::ALL {
+    // A power of two, and a count whose grid and strata divide by multiply and shifts.
+    for (n, sampler) in [1 << 16, 50_000].into_iter().flat_map(|n| Sampler::ALL.map(|s| (n, s))) {
         // A 1D warp keeps its canonical xi in the y slot.
         let pipeline = SamplePipeline::new(gpu, &uniform01(), sampler).expect("pipeline");
         let samples = pipeline.generate(gpu, Batch::whole(n, 42)).expect("samples");
@@ -34,7 +34,7 @@ fn canonical_numbers_match_the_cpu_mirror() {
         for (i, s) in samples.iter().enumerate() {
             let want = cpu.xi(i as u64, 0);
             if EXACT_SAMPLERS.contains(&sampler) {
-                assert_eq!(s[1].to_bits(), want.to_bits(), "{} sample {i}", sampler.name());
+                assert_eq!(s[1].to_bits(), want.to_bits(), "{} sample {i} of {n}", sampler.name());
             }
             worst = worst.max(unit_ulps(s[1], want));
             assert!(s[1] < 1.0 && s[1] >= 0.0, "{} sample {i} = {}", sampler.name(), s[1]);
@@ -46,9 +46,9 @@ fn canonical_numbers_match_the_cpu_mirror() {
 #[test]
 fn two_dimensional_canonical_points_match() {
     let Some(gpu) = gpu() else { return };
-    let n = 1 << 14;
     let warp = Warp::Product(Box::new(uniform01()), Box::new(uniform01()));
-    for sampler in Sampler::ALL {
+    // 128^2 and 100^2 points: 100 cells per axis divide by multiply and shifts.
+    for (n, sampler) in [1 << 14, 10_000].into_iter().flat_map(|n| Sampler::ALL.map(|s| (n, s))) {
         let pipeline = SamplePipeline::new(gpu, &warp, sampler).expect("pipeline");
         let samples = pipeline.generate(gpu, Batch::whole(n, 9)).expect("samples");
         let cpu = CpuSampler::new(sampler, SamplerConfig::new(9, n as u64, 2));
@@ -58,7 +58,7 @@ fn two_dimensional_canonical_points_match() {
                 let ulps = unit_ulps(s[d], want[d]);
                 assert!(
                     ulps <= ARITHMETIC_SAMPLER_ULPS,
-                    "{} sample {i} dim {d}: {ulps} ulps",
+                    "{} sample {i} of {n} dim {d}: {ulps} ulps",
                     sampler.name()
                 );
             }
