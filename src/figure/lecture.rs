@@ -38,6 +38,10 @@ fn shown(window: Option<(f64, f64)>) -> String {
     window.map_or(String::new(), |(a, b)| format!("; drawn on [{a}, {b}]"))
 }
 
+/// Where an outline goes down to the axis and up again, it comes up this share of a piece
+/// to the side.
+const HAIR: f64 = 1e-3;
+
 /// Pieces a rectangles or trapezoids view divides the interval into.
 pub fn pieces(n: u64) -> usize {
     n.clamp(1, 4096) as usize
@@ -50,6 +54,9 @@ pub fn rectangles(integrand: &Integrand, n: usize, window: Option<(f64, f64)>) -
     let (lo, hi) = window.map_or((a, b), |(l, h)| (l.max(a), h.min(b)));
     let f = |x: f64| integrand.eval(&[x]);
     let h = (b - a) / n as f64;
+    // Down to the axis at x1 and up again a hair to its right: a polyline that turns back
+    // on itself is drawn with a spike at the turn.
+    let hair = HAIR * h;
     let mut outline = vec![[lo, 0.0]];
     let mut band = Vec::with_capacity(2 * n);
     let mut sum = 0.0;
@@ -58,7 +65,7 @@ pub fn rectangles(integrand: &Integrand, n: usize, window: Option<(f64, f64)>) -
         let y = f(0.5 * (x0 + x1));
         sum += y * h;
         if x0 >= lo - 1e-12 && x1 <= hi + 1e-12 {
-            outline.extend([[x0, y], [x1, y], [x1, 0.0]]);
+            outline.extend([[x0 + hair, y], [x1, y], [x1, 0.0], [x1 + hair, 0.0]]);
             band.extend([[x0, 0.0, y], [x1, 0.0, y]]);
         }
     }
@@ -79,8 +86,10 @@ pub fn trapezoids(integrand: &Integrand, n: usize, window: Option<(f64, f64)>) -
     let (lo, hi) = window.map_or((a, b), |(l, h)| (l.max(a), h.min(b)));
     let f = |x: f64| integrand.eval(&[x]);
     let h = (b - a) / n as f64;
-    // Along the chords from node to node, down to the axis and back up at each node.
-    let mut outline = Vec::with_capacity(3 * (n + 1));
+    // Along the chords from node to node, down to the axis and back up (a hair to the
+    // right, as for the rectangles) at each node.
+    let hair = HAIR * h;
+    let mut outline = Vec::with_capacity(4 * (n + 1));
     let mut band = Vec::with_capacity(n + 1);
     let mut sum = 0.0;
     for i in 0..=n {
@@ -88,7 +97,7 @@ pub fn trapezoids(integrand: &Integrand, n: usize, window: Option<(f64, f64)>) -
         let y = f(x);
         sum += if i == 0 || i == n { 0.5 * y * h } else { y * h };
         if (lo - 1e-12..=hi + 1e-12).contains(&x) {
-            outline.extend([[x, y], [x, 0.0], [x, y]]);
+            outline.extend([[x - hair, y], [x - hair, 0.0], [x, 0.0], [x, y]]);
             band.push([x, 0.0, y]);
         }
     }
