@@ -24,21 +24,21 @@ struct SamplerConfig {
     // dimensions 0 to 2 in x, y, z, the stratified order in w, filled with the keys.
     rotations: vec4<u32>,
     // Division by cells_per_axis (x, y) and by strata (z, w) as multiply and shifts
-    // (`divide`), from the host (`Divisor` in src/sampling/sampler.rs): llvmpipe divides by a
-    // value it cannot see one lane at a time.
+    // (`divide_invariant`), from the host (`Divisor` in src/sampling/sampler.rs): llvmpipe
+    // divides by a value it cannot see one lane at a time.
     divisors: vec4<u32>,
 }
 
 // floor(n / d) for the d whose (multiplier, shifts) `divisor` holds: Granlund and
 // Montgomery's round-up method ("Division by invariant integers using multiplication",
 // 1994, figure 4.1), exact for every 32-bit n and d.
-fn divide(n: u32, divisor: vec2<u32>) -> u32 {
-    let t = mul_hi(n, divisor.x);
+fn divide_invariant(n: u32, divisor: vec2<u32>) -> u32 {
+    let t = mul_hi_u32(n, divisor.x);
     return (t + ((n - t) >> (divisor.y & 0xffffu))) >> (divisor.y >> 16u);
 }
 
 // The high word of the 64-bit product a b, from 16-bit halves.
-fn mul_hi(a: u32, b: u32) -> u32 {
+fn mul_hi_u32(a: u32, b: u32) -> u32 {
     let a_lo = a & 0xffffu;
     let a_hi = a >> 16u;
     let b_lo = b & 0xffffu;
@@ -119,14 +119,14 @@ fn replicate_seed(seed: u32, replicate: u32, replicates: u32) -> u32 {
 fn grid_cell(index: u32, dim: u32, cfg: SamplerConfig) -> u32 {
     var cell = index;
     for (var d = 0u; d < dim; d++) {
-        cell = divide(cell, cfg.divisors.xy);
+        cell = divide_invariant(cell, cfg.divisors.xy);
     }
-    return cell - divide(cell, cfg.divisors.xy) * cfg.cells_per_axis;
+    return cell - divide_invariant(cell, cfg.divisors.xy) * cfg.cells_per_axis;
 }
 
 // index mod strata.
-fn stratum_of(index: u32, cfg: SamplerConfig) -> u32 {
-    return index - divide(index, cfg.divisors.zw) * cfg.strata;
+fn grid_stratum(index: u32, cfg: SamplerConfig) -> u32 {
+    return index - divide_invariant(index, cfg.divisors.zw) * cfg.strata;
 }
 
 fn sample_independent(index: vec2<u32>, dim: u32, cfg: SamplerConfig) -> f32 {
@@ -136,7 +136,7 @@ fn sample_independent(index: vec2<u32>, dim: u32, cfg: SamplerConfig) -> f32 {
 // Cell centres. The grid has k^d points; callers round N down to that (the points past it
 // would repeat the first ones).
 fn sample_grid(index: vec2<u32>, dim: u32, cfg: SamplerConfig) -> f32 {
-    let cell = grid_cell(stratum_of(index.x, cfg), dim, cfg);
+    let cell = grid_cell(grid_stratum(index.x, cfg), dim, cfg);
     return min((f32(cell) + 0.5) / f32(cfg.cells_per_axis), ONE_MINUS_EPSILON);
 }
 

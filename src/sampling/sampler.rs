@@ -141,7 +141,7 @@ pub struct SamplerConfig {
 /// Division of 32-bit integers by an invariant d as a multiply and two shifts (Granlund
 /// and Montgomery, "Division by invariant integers using multiplication", 1994, figure
 /// 4.1): floor(n / d) = (t + ((n - t) >> s1)) >> s2 with t = mulhi(m, n), exact for every n.
-/// Mirror of `divide` in shaders/lib/samplers.wgsl.
+/// Mirror of `divide_invariant` in shaders/lib/samplers.wgsl.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Divisor {
     multiplier: u32,
@@ -164,7 +164,7 @@ impl Divisor {
         (t + ((n - t) >> self.shift_1)) >> self.shift_2
     }
 
-    /// (multiplier, shifts) as `divide` reads them.
+    /// (multiplier, shifts) as `divide_invariant` reads them.
     pub fn gpu_words(self) -> [u32; 2] {
         [self.multiplier, self.shift_1 | (self.shift_2 << 16)]
     }
@@ -231,6 +231,7 @@ fn grid_cell(index: u32, dim: u32, cfg: &SamplerConfig) -> u32 {
 
 /// Kensler's permutation of [0, n), as in the shader, rotated by `rotation` = p mod n.
 pub fn permute(i_in: u32, n: u32, p: u32, rotation: u32) -> u32 {
+    debug_assert!(rotation < n, "rotation {rotation} of a permutation of {n}");
     let mut w = n - 1;
     w |= w >> 1;
     w |= w >> 2;
