@@ -168,6 +168,9 @@ impl WarpscopeApp {
         };
         let points = PointCloudResources::new(&gpu, rs.target_format)?;
         rs.renderer.write().callback_resources.insert(points);
+        let (painter, meshes) = crate::figure::meshes::mesh_painter(&gpu, rs.target_format)?;
+        rs.renderer.write().callback_resources.insert(meshes);
+        cc.egui_ctx.add_plugin(painter);
         // The panel has no fill of its own (see `ui`): text fields keep a light grey to
         // stand out from the light theme's white.
         cc.egui_ctx
@@ -526,7 +529,12 @@ impl WarpscopeApp {
 
     /// Lecture mode with a screenshot directory: once the slide has settled, asks for a
     /// screenshot, writes it, and goes on to the next slide; quits after the last.
-    fn slide_screenshots(&mut self, ctx: &egui::Context, rs: &egui_wgpu::RenderState) {
+    fn slide_screenshots(
+        &mut self,
+        ctx: &egui::Context,
+        rs: &egui_wgpu::RenderState,
+        awaiting_full_screen: bool,
+    ) {
         let Some(dir) = self.options.screenshot_dir.clone() else { return };
         let Some(index) = self.slide() else { return };
         let image = self.shot.lock().expect("not poisoned").take();
@@ -552,19 +560,8 @@ impl WarpscopeApp {
             return;
         }
         // As projected: not before the window is full screen.
-        if self.fullscreen
-            && self.waited_frames < FULL_SCREEN_WAIT
-            && !ctx.input(|i| is_full_screen(i.viewport()))
-        {
-            self.waited_frames += 1;
-            // Without a window manager nothing answers the full-screen request: fill the
-            // monitor by hand.
-            if let Some(monitor) = ctx.input(|i| i.viewport().monitor_size) {
-                ctx.send_viewport_cmd(egui::ViewportCommand::OuterPosition(egui::Pos2::ZERO));
-                ctx.send_viewport_cmd(egui::ViewportCommand::InnerSize(monitor));
-            }
+        if awaiting_full_screen {
             self.settled_frames = 0;
-            ctx.request_repaint();
             return;
         }
         // A few frames after the slide is done, so what was last drawn is on screen.
@@ -578,6 +575,25 @@ impl WarpscopeApp {
             });
             self.shot_requested = true;
         }
+    }
+
+    /// Whether the window, opened full screen, is not yet at its monitor's size (for up to
+    /// FULL_SCREEN_WAIT frames). Without a window manager nothing answers the full-screen
+    /// request (bare Xvfb): the monitor is filled by hand.
+    fn awaiting_full_screen(&mut self, ctx: &egui::Context) -> bool {
+        if !self.fullscreen
+            || self.waited_frames >= FULL_SCREEN_WAIT
+            || ctx.input(|i| is_full_screen(i.viewport()))
+        {
+            return false;
+        }
+        self.waited_frames += 1;
+        if let Some(monitor) = ctx.input(|i| i.viewport().monitor_size) {
+            ctx.send_viewport_cmd(egui::ViewportCommand::OuterPosition(egui::Pos2::ZERO));
+            ctx.send_viewport_cmd(egui::ViewportCommand::InnerSize(monitor));
+        }
+        ctx.request_repaint();
+        true
     }
 
     /// Asks for a screenshot at frame 5 and writes it once it arrives.
@@ -729,12 +745,17 @@ impl eframe::App for WarpscopeApp {
     fn ui(&mut self, ui: &mut egui::Ui, frame: &mut eframe::Frame) {
         let ctx = ui.ctx().clone();
         let Some(rs) = frame.wgpu_render_state().cloned() else { return };
+        // Frames are timed as projected: from when the window is full screen.
+        let awaiting_full_screen = self.awaiting_full_screen(&ctx);
+        if awaiting_full_screen {
+            self.frame = 0;
+        }
         self.frame += 1;
         if self.frame == 2 {
             self.started = Some(std::time::Instant::now());
         }
         self.screenshot_step(&ctx);
-        self.slide_screenshots(&ctx, &rs);
+        self.slide_screenshots(&ctx, &rs, awaiting_full_screen);
         if let Some(limit) = self.options.frames
             && self.frame > limit
             && !self.reported

@@ -3,6 +3,7 @@
 
 pub mod chart;
 pub mod lecture;
+pub mod meshes;
 pub mod model;
 pub mod plot;
 pub mod points;

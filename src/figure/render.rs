@@ -20,8 +20,27 @@ pub struct RenderedFigure {
     pub height: u32,
     /// RGBA8, row-major, top row first.
     pub rgba: Vec<u8>,
+    /// Of egui's triangles, how many meshes.wgsl drew (see [`MeshPipeline`]).
+    pub own_triangles: usize,
     pub report: Report,
     pub figure: Figure,
+}
+
+/// What draws egui's triangles. Figures and the window use their own pipeline
+/// (src/figure/meshes.rs); egui-wgpu's, the same pixels at a higher cost on llvmpipe, is
+/// the reference the tests hold it to.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum MeshPipeline {
+    Own,
+    EguiWgpu,
+}
+
+/// A figure's pixels.
+pub struct FigurePixels {
+    /// RGBA8, row-major, top row first.
+    pub rgba: Vec<u8>,
+    /// Of egui's triangles, how many meshes.wgsl drew.
+    pub own_triangles: usize,
 }
 
 /// Largest figure side in pixels.
@@ -33,6 +52,17 @@ pub fn render_scene(
     scene: &Scene,
     width: u32,
     height: u32,
+) -> Result<RenderedFigure, FigureError> {
+    render_scene_with(gpu, scene, width, height, MeshPipeline::Own)
+}
+
+/// [`render_scene`], egui's triangles drawn by `meshes`.
+pub fn render_scene_with(
+    gpu: &Gpu,
+    scene: &Scene,
+    width: u32,
+    height: u32,
+    meshes: MeshPipeline,
 ) -> Result<RenderedFigure, FigureError> {
     if !(64..=MAX_SIDE).contains(&width) || !(64..=MAX_SIDE).contains(&height) {
         return Err(FigureError::Size { width, height });
@@ -62,8 +92,9 @@ pub fn render_scene(
     let values = samples.read(gpu, 0, n)?;
     let views = crate::figure::model::GpuViews::compute(gpu, scene)?;
     let (figure, report) = Figure::new(scene, &values, &views);
-    let rgba = render_figure(gpu, &figure, Some(&samples), width, height)?;
-    Ok(RenderedFigure { width, height, rgba, report, figure })
+    let FigurePixels { rgba, own_triangles } =
+        render_figure_with(gpu, &figure, Some(&samples), width, height, meshes)?;
+    Ok(RenderedFigure { width, height, rgba, own_triangles, report, figure })
 }
 
 /// The style's background as a render pass clear colour (gamma-encoded, as egui blends).
@@ -81,6 +112,18 @@ pub fn render_figure(
     width: u32,
     height: u32,
 ) -> Result<Vec<u8>, FigureError> {
+    Ok(render_figure_with(gpu, figure, points, width, height, MeshPipeline::Own)?.rgba)
+}
+
+/// [`render_figure`], egui's triangles drawn by `meshes`.
+pub fn render_figure_with(
+    gpu: &Gpu,
+    figure: &Figure,
+    points: Option<&SampleBuffer>,
+    width: u32,
+    height: u32,
+    meshes: MeshPipeline,
+) -> Result<FigurePixels, FigureError> {
     if !(64..=MAX_SIDE).contains(&width) || !(64..=MAX_SIDE).contains(&height) {
         return Err(FigureError::Size { width, height });
     }
@@ -95,8 +138,14 @@ pub fn render_figure(
         renderer.callback_resources.insert(points);
     }
 
-    let pixels_per_point = (width as f32 / 1280.0).clamp(0.5, 4.0);
     let ctx = egui::Context::default();
+    if meshes == MeshPipeline::Own {
+        let (painter, resources) = super::meshes::mesh_painter(gpu, FIGURE_FORMAT)?;
+        renderer.callback_resources.insert(resources);
+        ctx.add_plugin(painter);
+    }
+
+    let pixels_per_point = (width as f32 / 1280.0).clamp(0.5, 4.0);
     let style = PlotStyle { interactive: false, ..PlotStyle::light() };
     let mut input = egui::RawInput {
         screen_rect: Some(egui::Rect::from_min_size(
@@ -197,7 +246,9 @@ pub fn render_figure(
     for id in &textures.free {
         renderer.free_texture(id);
     }
-    Ok(rgba)
+    let own_triangles =
+        renderer.callback_resources.get::<super::meshes::MeshResources>().map_or(0, |r| r.triangles_drawn());
+    Ok(FigurePixels { rgba, own_triangles })
 }
 
 /// The PNG text chunks of a scene's figure: scene, warp, N, seed, sampler, version, adapter.
