@@ -10,8 +10,12 @@ use crate::warp::{Domain, Warp, mirror};
 /// Points a drawn curve is sampled at: 32 per period of the high-frequency integrand.
 const CURVE_POINTS: usize = 4096;
 
+/// f sampled on [a, b], without the points that its neighbours' chord passes within a
+/// fraction of a pixel of (`simplify_curve`).
 fn curve(a: f64, b: f64, f: impl Fn(f64) -> f64) -> Vec<[f64; 2]> {
-    (0..=CURVE_POINTS).map(|i| a + (b - a) * i as f64 / CURVE_POINTS as f64).map(|x| [x, f(x)]).collect()
+    let points: Vec<[f64; 2]> =
+        (0..=CURVE_POINTS).map(|i| a + (b - a) * i as f64 / CURVE_POINTS as f64).map(|x| [x, f(x)]).collect();
+    super::model::simplify_curve(&points)
 }
 
 fn chart(title: String, x_label: &str, y_label: &str, series: Vec<Series>) -> Panel {

@@ -868,6 +868,75 @@ fn weight_view(
     }
 }
 
+/// Deviation a simplified curve may have, as a fraction of its extent on each axis: a
+/// quarter of a pixel where it spans a whole figure of the largest size (8192 pixels).
+pub const CURVE_TOLERANCE: f64 = 1.0 / 32768.0;
+
+/// `points` less those that the line through the points kept passes within
+/// [`CURVE_TOLERANCE`] of (Douglas and Peucker's method, distances measured with both axes
+/// scaled to the curve's extent). Non-finite points are kept, as the breaks they draw.
+/// A line is drawn as some triangles per point on the CPU rasteriser: a sampled curve keeps
+/// tens of its 4097 points where it is smooth.
+pub fn simplify_curve(points: &[[f64; 2]]) -> Vec<[f64; 2]> {
+    let finite = |p: &&[f64; 2]| p[0].is_finite() && p[1].is_finite();
+    let extent = |axis: usize| {
+        let (lo, hi) = points
+            .iter()
+            .filter(finite)
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| (lo.min(p[axis]), hi.max(p[axis])));
+        if hi > lo { hi - lo } else { 1.0 }
+    };
+    let scale = [extent(0), extent(1)];
+    let mut kept = Vec::with_capacity(points.len().min(256));
+    let mut start = 0;
+    while start < points.len() {
+        if !finite(&&points[start]) {
+            kept.push(points[start]);
+            start += 1;
+            continue;
+        }
+        let end = points[start..].iter().position(|p| !finite(&p)).map_or(points.len(), |k| start + k);
+        simplify_run(&points[start..end], scale, &mut kept);
+        start = end;
+    }
+    kept
+}
+
+/// Douglas-Peucker on a run of finite points, appending what it keeps.
+fn simplify_run(run: &[[f64; 2]], scale: [f64; 2], kept: &mut Vec<[f64; 2]>) {
+    let at = |p: [f64; 2]| [p[0] / scale[0], p[1] / scale[1]];
+    let mut keep = vec![false; run.len()];
+    keep[0] = true;
+    keep[run.len() - 1] = true;
+    let mut spans = vec![(0, run.len() - 1)];
+    while let Some((first, last)) = spans.pop() {
+        if last <= first + 1 {
+            continue;
+        }
+        let (a, b) = (at(run[first]), at(run[last]));
+        let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
+        let length = dx.hypot(dy);
+        let (mut farthest, mut distance) = (first, 0.0);
+        for (k, p) in run.iter().enumerate().take(last).skip(first + 1) {
+            let p = at(*p);
+            let d = if length > 0.0 {
+                ((p[0] - a[0]) * dy - (p[1] - a[1]) * dx).abs() / length
+            } else {
+                (p[0] - a[0]).hypot(p[1] - a[1])
+            };
+            if d > distance {
+                (farthest, distance) = (k, d);
+            }
+        }
+        if distance > CURVE_TOLERANCE {
+            keep[farthest] = true;
+            spans.push((first, farthest));
+            spans.push((farthest, last));
+        }
+    }
+    kept.extend(run.iter().zip(keep).filter(|(_, k)| *k).map(|(p, _)| *p));
+}
+
 /// The CDF of a 1D warp over its display range (a staircase for discrete warps).
 fn cdf_curve(warp: &Warp) -> Vec<[f64; 2]> {
     let table = warp.table().unwrap_or_default();
@@ -942,5 +1011,62 @@ fn point_view(warp: &Warp, samples: &[[f32; 4]]) -> PointView {
             view_from_world: Some(sphere_view()),
             cdf: Vec::new(),
         },
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn sampled(f: impl Fn(f64) -> f64, a: f64, b: f64) -> Vec<[f64; 2]> {
+        (0..=4096).map(|i| a + (b - a) * i as f64 / 4096.0).map(|x| [x, f(x)]).collect()
+    }
+
+    /// Distance from p to the segment ab, both axes scaled.
+    fn to_segment(p: [f64; 2], a: [f64; 2], b: [f64; 2], scale: [f64; 2]) -> f64 {
+        let s = |q: [f64; 2]| [q[0] / scale[0], q[1] / scale[1]];
+        let (p, a, b) = (s(p), s(a), s(b));
+        let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
+        let t = (((p[0] - a[0]) * dx + (p[1] - a[1]) * dy) / (dx * dx + dy * dy)).clamp(0.0, 1.0);
+        (p[0] - a[0] - t * dx).hypot(p[1] - a[1] - t * dy)
+    }
+
+    /// Every sampled point lies within the tolerance of the simplified line (of the piece
+    /// over its x), the ends are kept, and smooth curves keep few points.
+    #[test]
+    fn simplified_curves_stay_within_a_fraction_of_a_pixel() {
+        let high = |x: f64| (2.0 * std::f64::consts::PI * 128.0 * x).sin() * (1.0 - x);
+        for (name, points, most) in [
+            ("cos", sampled(f64::cos, 0.0, std::f64::consts::FRAC_PI_2), 150),
+            ("exp", sampled(|x| (-5.0 * x).exp() * 5.0, 0.0, 3.0), 300),
+            ("128 periods", sampled(high, 0.0, 1.0), 4097),
+        ] {
+            let kept = simplify_curve(&points);
+            assert!(kept.len() <= most, "{name}: {} points kept", kept.len());
+            assert_eq!((kept[0], kept[kept.len() - 1]), (points[0], points[4096]), "{name}");
+            let extent = |k: usize| {
+                let v = points.iter().map(|p| p[k]);
+                v.clone().fold(f64::MIN, f64::max) - v.fold(f64::MAX, f64::min)
+            };
+            let scale = [extent(0), extent(1)];
+            for p in &points {
+                let piece =
+                    kept.windows(2).find(|w| w[0][0] <= p[0] && p[0] <= w[1][0]).expect("x is covered");
+                let d = to_segment(*p, piece[0], piece[1], scale);
+                assert!(d <= CURVE_TOLERANCE * 1.000001, "{name}: {p:?} is {d:e} from the line");
+            }
+        }
+    }
+
+    /// A non-finite point stays where it was, between the runs it breaks.
+    #[test]
+    fn simplified_curves_keep_their_breaks() {
+        let mut points = sampled(|x| x, 0.0, 1.0);
+        points[2000][1] = f64::NAN;
+        let kept = simplify_curve(&points);
+        let nan = kept.iter().position(|p| p[1].is_nan()).expect("the break is kept");
+        assert_eq!(kept[nan - 1], points[1999]);
+        assert_eq!(kept[nan + 1], points[2001]);
+        assert_eq!(kept.len(), 5, "a straight line keeps its ends and the break's neighbours: {kept:?}");
     }
 }
