@@ -60,6 +60,15 @@ struct Live {
     scene_warnings: Vec<String>,
     slots: Vec<usize>,
     stale_frames: u32,
+    /// The figure being rebuilt from the CPU samples on a worker thread (its statistics
+    /// take tens of milliseconds at 10^4 samples: a frame never waits for them), with the
+    /// samples it holds, and whether samples came since it started.
+    rebuild: Option<(std::sync::mpsc::Receiver<(Figure, std::time::Duration)>, usize)>,
+    rebuild_wanted: bool,
+    /// When the last rebuild came in and what it cost: while samples arrive, rebuilds are
+    /// spaced so that they take at most a fifth of the time (the worker shares the cores
+    /// with the rasteriser on a software device).
+    rebuilt: Option<(std::time::Instant, std::time::Duration)>,
     /// The scene's integrations, advancing a batch a frame while they have samples left.
     integrations: Vec<LiveIntegration>,
     /// What the GPU computed for the scene's views as it started (the ladder, the
@@ -79,6 +88,55 @@ impl Live {
             .extend(crate::figure::model::integration_panels(spec.integrand.reference(), &traces));
         self.figure.warnings = self.scene_warnings.clone();
         self.figure.warnings.extend(crate::figure::model::trace_warnings(&traces));
+    }
+
+    /// Takes in a rebuilt figure if one is done (its integration charts redrawn), and
+    /// starts the next rebuild if samples came since; returns whether a figure came in.
+    fn rebuild_figure(&mut self) -> bool {
+        let done = match &self.rebuild {
+            Some((rx, samples)) => match rx.try_recv() {
+                Ok((figure, cost)) => Some(Some((figure, cost, *samples))),
+                Err(std::sync::mpsc::TryRecvError::Empty) => None,
+                // The worker panicked: the figure stays as it was.
+                Err(std::sync::mpsc::TryRecvError::Disconnected) => Some(None),
+            },
+            None => None,
+        };
+        let mut arrived = false;
+        if let Some(result) = done {
+            self.rebuild = None;
+            if let Some((figure, cost, samples)) = result {
+                self.rebuilt = Some((std::time::Instant::now(), cost));
+                self.figure = figure;
+                self.scene_warnings = self.figure.warnings.clone();
+                self.refresh_integration_panels();
+                if samples < self.count as usize {
+                    let s = &self.scene;
+                    self.figure.footer = format!(
+                        "{}  ·  N = {} on the GPU, statistics on the first {samples}  ·  seed {}  ·  sampler {}",
+                        s.warp.describe(),
+                        self.count,
+                        s.seed,
+                        s.sampler.name()
+                    );
+                }
+                arrived = true;
+            }
+        }
+        let sampling = self.count < self.scene.n as u32;
+        let spaced = self.rebuilt.is_none_or(|(at, cost)| at.elapsed() >= 4 * cost);
+        if self.rebuild_wanted && self.rebuild.is_none() && (spaced || !sampling) {
+            self.rebuild_wanted = false;
+            let (tx, rx) = std::sync::mpsc::channel();
+            let (scene, cpu, views) = (self.scene.clone(), self.cpu.clone(), self.views.clone());
+            self.rebuild = Some((rx, cpu.len()));
+            std::thread::spawn(move || {
+                let start = std::time::Instant::now();
+                let figure = Figure::new(&scene, &cpu, &views).0;
+                let _ = tx.send((figure, start.elapsed()));
+            });
+        }
+        arrived
     }
 
     /// Whether the GPU histogram holds samples its last counts read back do not.
@@ -236,6 +294,8 @@ impl WarpscopeApp {
         self.live.as_ref().is_some_and(|l| {
             l.count < l.scene.n as u32
                 || l.counts_pending()
+                || l.rebuild.is_some()
+                || l.rebuild_wanted
                 || l.integrations.iter().any(|li| !li.trace.trace.done)
         })
     }
@@ -366,6 +426,9 @@ impl WarpscopeApp {
                 scene_warnings,
                 slots,
                 stale_frames: 0,
+                rebuild: None,
+                rebuild_wanted: false,
+                rebuilt: None,
                 integrations,
                 views: gpu_views,
             })
@@ -459,24 +522,11 @@ impl WarpscopeApp {
             live.stale_frames += 1;
             // Statistics over the copied samples: refreshed now and then, and at the end.
             if live.stale_frames >= 30 || live.count == n || live.cpu.len() as u32 == live.count {
-                live.figure = Figure::new(&live.scene, &live.cpu, &live.views).0;
-                live.scene_warnings = live.figure.warnings.clone();
-                live.refresh_integration_panels();
-                if (live.cpu.len() as u32) < live.count {
-                    let s = &live.scene;
-                    live.figure.footer = format!(
-                        "{}  ·  N = {} on the GPU, statistics on the first {}  ·  seed {}  ·  sampler {}",
-                        s.warp.describe(),
-                        live.count,
-                        live.cpu.len(),
-                        s.seed,
-                        s.sampler.name()
-                    );
-                }
+                live.rebuild_wanted = true;
                 live.stale_frames = 0;
-                refreshed = true;
             }
         }
+        refreshed |= live.rebuild_figure();
         // Histogram counts arrive without waiting; the last ones stay drawn.
         if let Some(h) = live.histogram.as_mut() {
             match h.try_read(gpu) {
@@ -524,7 +574,7 @@ impl WarpscopeApp {
                 live.count
             );
         }
-        live.count < n || live.counts_pending()
+        live.count < n || live.counts_pending() || live.rebuild.is_some() || live.rebuild_wanted
     }
 
     /// Lecture mode with a screenshot directory: once the slide has settled, asks for a
