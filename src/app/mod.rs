@@ -65,6 +65,8 @@ struct Live {
     /// samples it holds, and whether samples came since it started.
     rebuild: Option<(std::sync::mpsc::Receiver<(Figure, std::time::Duration)>, usize)>,
     rebuild_wanted: bool,
+    /// The CPU samples `figure`'s statistics hold.
+    figure_samples: usize,
     /// When the last rebuild came in and what it cost: while samples arrive, rebuilds are
     /// spaced so that they take at most a fifth of the time (the worker shares the cores
     /// with the rasteriser on a software device).
@@ -97,8 +99,13 @@ impl Live {
             Some((rx, samples)) => match rx.try_recv() {
                 Ok((figure, cost)) => Some(Some((figure, cost, *samples))),
                 Err(std::sync::mpsc::TryRecvError::Empty) => None,
-                // The worker panicked: the figure stays as it was.
-                Err(std::sync::mpsc::TryRecvError::Disconnected) => Some(None),
+                // The worker panicked: the figure stays as it was, and says so.
+                Err(std::sync::mpsc::TryRecvError::Disconnected) => {
+                    self.scene_warnings
+                        .push("the statistics could not be rebuilt: their worker stopped".into());
+                    self.figure.warnings.push(self.scene_warnings[self.scene_warnings.len() - 1].clone());
+                    Some(None)
+                }
             },
             None => None,
         };
@@ -107,6 +114,7 @@ impl Live {
             self.rebuild = None;
             if let Some((figure, cost, samples)) = result {
                 self.rebuilt = Some((std::time::Instant::now(), cost));
+                self.figure_samples = samples;
                 self.figure = figure;
                 self.scene_warnings = self.figure.warnings.clone();
                 self.refresh_integration_panels();
@@ -428,6 +436,7 @@ impl WarpscopeApp {
                 stale_frames: 0,
                 rebuild: None,
                 rebuild_wanted: false,
+                figure_samples: 0,
                 rebuilt: None,
                 integrations,
                 views: gpu_views,
@@ -558,7 +567,7 @@ impl WarpscopeApp {
                 live.figure.footer = format!(
                     "{}  ·  histogram of {binned} samples binned on the GPU: {test}  ·  statistics on the first {}",
                     live.scene.warp.describe(),
-                    live.cpu.len()
+                    live.figure_samples
                 );
             }
         }
@@ -631,10 +640,12 @@ impl WarpscopeApp {
     /// FULL_SCREEN_WAIT frames). Without a window manager nothing answers the full-screen
     /// request (bare Xvfb): the monitor is filled by hand.
     fn awaiting_full_screen(&mut self, ctx: &egui::Context) -> bool {
-        if !self.fullscreen
-            || self.waited_frames >= FULL_SCREEN_WAIT
-            || ctx.input(|i| is_full_screen(i.viewport()))
-        {
+        if !self.fullscreen || self.waited_frames >= FULL_SCREEN_WAIT {
+            return false;
+        }
+        // Once there, the user may leave full screen: nothing is forced again.
+        if ctx.input(|i| is_full_screen(i.viewport())) {
+            self.waited_frames = FULL_SCREEN_WAIT;
             return false;
         }
         self.waited_frames += 1;

@@ -34,6 +34,9 @@ pub struct MeshPainter {
     /// Textures the resources mirror, filtered as meshes.wgsl filters.
     mirrored: HashSet<TextureId>,
     frame: u64,
+    /// The last frame's shapes as egui painted them, when asked to keep them (tests read
+    /// the texts a slide lays out).
+    kept: Option<Vec<ClippedShape>>,
 }
 
 /// The GPU side, kept in egui-wgpu's callback resources.
@@ -53,8 +56,6 @@ pub struct MeshResources {
     /// The frame the buffers and draws hold.
     prepared: Option<u64>,
     updates: Updates,
-    /// Freed after the frame that freed them is drawn.
-    free_next: Vec<TextureId>,
     vertex_scratch: Vec<Vertex>,
     index_scratch: Vec<u32>,
 }
@@ -92,7 +93,7 @@ pub fn mesh_painter(
 ) -> Result<(MeshPainter, MeshResources), GpuError> {
     let updates: Updates = Arc::default();
     let resources = MeshResources::new(gpu, target, updates.clone())?;
-    Ok((MeshPainter { updates, mirrored: HashSet::new(), frame: 0 }, resources))
+    Ok((MeshPainter { updates, mirrored: HashSet::new(), frame: 0, kept: None }, resources))
 }
 
 impl egui::Plugin for MeshPainter {
@@ -105,12 +106,15 @@ impl egui::Plugin for MeshPainter {
             let mut updates = self.updates.lock().expect("not poisoned");
             for (id, deltas) in &output.textures_delta.set {
                 for delta in deltas {
-                    if delta.pos.is_none() {
-                        if delta.options == TextureOptions::LINEAR && matches!(id, TextureId::Managed(_)) {
-                            self.mirrored.insert(*id);
-                        } else if self.mirrored.remove(id) {
+                    // Another filter or wrap mode, or a user's texture: egui-wgpu draws it.
+                    if delta.options != TextureOptions::LINEAR || !matches!(id, TextureId::Managed(_)) {
+                        if self.mirrored.remove(id) {
                             updates.push(TextureUpdate::Free(*id));
                         }
+                        continue;
+                    }
+                    if delta.pos.is_none() {
+                        self.mirrored.insert(*id);
                     }
                     if self.mirrored.contains(id) {
                         updates.push(TextureUpdate::Set(*id, delta.clone()));
@@ -124,12 +128,26 @@ impl egui::Plugin for MeshPainter {
             }
         }
         self.frame += 1;
-        let primitives = ctx.tessellate(std::mem::take(&mut output.shapes), output.pixels_per_point);
+        let shapes = std::mem::take(&mut output.shapes);
+        if let Some(kept) = &mut self.kept {
+            kept.clone_from(&shapes);
+        }
+        let primitives = ctx.tessellate(shapes, output.pixels_per_point);
         output.shapes = self.callbacks(primitives);
     }
 }
 
 impl MeshPainter {
+    /// Keeps each frame's shapes from now on ([`Self::kept_shapes`]).
+    pub fn keep_shapes(&mut self) {
+        self.kept.get_or_insert_with(Vec::new);
+    }
+
+    /// The last frame's shapes before they became meshes, if asked to keep them.
+    pub fn kept_shapes(&self) -> &[ClippedShape] {
+        self.kept.as_deref().unwrap_or_default()
+    }
+
     /// The shapes that draw `primitives`: runs of meshes on mirrored textures become one
     /// callback each; the rest (other meshes, other callbacks) are passed on in order.
     fn callbacks(&self, primitives: Vec<ClippedPrimitive>) -> Vec<ClippedShape> {
@@ -288,22 +306,20 @@ impl MeshResources {
             first_draw: Vec::new(),
             prepared: None,
             updates,
-            free_next: Vec::new(),
             vertex_scratch: Vec::new(),
             index_scratch: Vec::new(),
         })
     }
 
     fn update_textures(&mut self, device: &wgpu::Device, queue: &wgpu::Queue) {
-        for id in self.free_next.drain(..) {
-            self.textures.remove(&id);
-        }
         let updates = std::mem::take(&mut *self.updates.lock().expect("not poisoned"));
         for update in updates {
             let (id, delta) = match update {
                 TextureUpdate::Set(id, delta) => (id, delta),
+                // No draw of this frame uses it (the plugin stopped mirroring it), and the
+                // commands already recorded keep the texture alive.
                 TextureUpdate::Free(id) => {
-                    self.free_next.push(id);
+                    self.textures.remove(&id);
                     continue;
                 }
             };
@@ -386,7 +402,9 @@ impl MeshResources {
             let scissor = scissor(clip, ppp, screen.size_in_pixels);
             let base_vertex = self.vertex_scratch.len() as i32;
             let mut flat_run = 0;
-            let flat = |i: &u32| mesh.vertices.get(*i as usize).is_some_and(|v| v.uv == WHITE_UV);
+            // Only the font atlas has a white texel at WHITE_UV (epaint keeps it so).
+            let atlas = mesh.texture_id == TextureId::default();
+            let flat = |i: &u32| atlas && mesh.vertices.get(*i as usize).is_some_and(|v| v.uv == WHITE_UV);
             // Runs of flat and of textured triangles, in the mesh's order. A short flat run
             // is drawn with the textured ones around it (the same pixels): text and small
             // discs interleave with lines, and a draw costs more than a few triangles.

@@ -884,7 +884,7 @@ pub fn simplify_curve(points: &[[f64; 2]]) -> Vec<[f64; 2]> {
             .iter()
             .filter(finite)
             .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| (lo.min(p[axis]), hi.max(p[axis])));
-        if hi > lo { hi - lo } else { 1.0 }
+        if (hi - lo).is_finite() && hi > lo { hi - lo } else { 1.0 }
     };
     let scale = [extent(0), extent(1)];
     let mut kept = Vec::with_capacity(points.len().min(256));
@@ -915,15 +915,17 @@ fn simplify_run(run: &[[f64; 2]], scale: [f64; 2], kept: &mut Vec<[f64; 2]>) {
         }
         let (a, b) = (at(run[first]), at(run[last]));
         let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
-        let length = dx.hypot(dy);
+        let length2 = dx * dx + dy * dy;
         let (mut farthest, mut distance) = (first, 0.0);
         for (k, p) in run.iter().enumerate().take(last).skip(first + 1) {
+            // To the segment, not its line: a path may turn back.
             let p = at(*p);
-            let d = if length > 0.0 {
-                ((p[0] - a[0]) * dy - (p[1] - a[1]) * dx).abs() / length
+            let t = if length2 > 0.0 {
+                (((p[0] - a[0]) * dx + (p[1] - a[1]) * dy) / length2).clamp(0.0, 1.0)
             } else {
-                (p[0] - a[0]).hypot(p[1] - a[1])
+                0.0
             };
+            let d = (p[0] - a[0] - t * dx).hypot(p[1] - a[1] - t * dy);
             if d > distance {
                 (farthest, distance) = (k, d);
             }

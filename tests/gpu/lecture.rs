@@ -7,6 +7,7 @@ use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
 use warpscope::app::deck::Deck;
 use warpscope::app::{Options, WarpscopeApp};
+use warpscope::figure::meshes::MeshPainter;
 use warpscope::figure::view::{FigureLayout, layout_id};
 
 /// The app in lecture mode on a 1920 x 1080 screen at `scale`: 1920 / scale x 1080 / scale
@@ -30,6 +31,7 @@ fn lecture(scale: f32) -> Harness<'static, WarpscopeApp> {
         .with_pixels_per_point(0.5)
         .wgpu()
         .build_eframe(|cc| WarpscopeApp::new(cc, options).expect("the app starts"));
+    h.ctx.with_plugin(|p: &mut MeshPainter| p.keep_shapes()).expect("the app draws egui's meshes");
     // Sample and integrate 64 times faster, as a lecturer might: slides settle in a few frames.
     for _ in 0..6 {
         h.key_press(egui::Key::Plus);
@@ -68,10 +70,16 @@ fn texts(h: &Harness<'static, WarpscopeApp>) -> Vec<(String, egui::Rect)> {
             _ => {}
         }
     }
+    // The shapes as laid out: the output holds them drawn as meshes (src/figure/meshes.rs).
+    let shapes = h
+        .ctx
+        .with_plugin(|p: &mut MeshPainter| p.kept_shapes().to_vec())
+        .expect("the app draws egui's meshes with its own pipeline");
     let mut out = Vec::new();
-    for clipped in &h.output().shapes {
+    for clipped in &shapes {
         visit(&clipped.shape, &mut out);
     }
+    assert!(!out.is_empty(), "slide {:?} laid out no text", h.state().slide());
     out
 }
 
