@@ -101,9 +101,9 @@ impl Live {
                 Err(std::sync::mpsc::TryRecvError::Empty) => None,
                 // The worker panicked: the figure stays as it was, and says so.
                 Err(std::sync::mpsc::TryRecvError::Disconnected) => {
-                    self.scene_warnings
-                        .push("the statistics could not be rebuilt: their worker stopped".into());
-                    self.figure.warnings.push(self.scene_warnings[self.scene_warnings.len() - 1].clone());
+                    let warning = "the statistics could not be rebuilt: their worker stopped".to_string();
+                    self.figure.warnings.push(warning.clone());
+                    self.scene_warnings.push(warning);
                     Some(None)
                 }
             },

@@ -199,32 +199,31 @@ impl MeshResources {
     fn new(gpu: &Gpu, target: wgpu::TextureFormat, updates: Updates) -> Result<Self, GpuError> {
         let module = create_shader_module(gpu, "meshes", &resolve_imports("meshes")?)?;
         let device = &gpu.device;
-        let screen_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some("meshes screen"),
-            entries: &[wgpu::BindGroupLayoutEntry {
-                binding: 0,
-                visibility: wgpu::ShaderStages::VERTEX,
-                ty: wgpu::BindingType::Buffer {
-                    ty: wgpu::BufferBindingType::Uniform,
-                    has_dynamic_offset: false,
-                    min_binding_size: None,
-                },
-                count: None,
-            }],
-        });
-        let texture_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some("meshes texture"),
-            entries: &[wgpu::BindGroupLayoutEntry {
-                binding: 0,
-                visibility: wgpu::ShaderStages::FRAGMENT,
-                ty: wgpu::BindingType::Texture {
-                    sample_type: wgpu::TextureSampleType::Float { filterable: false },
-                    view_dimension: wgpu::TextureViewDimension::D2,
-                    multisampled: false,
-                },
-                count: None,
-            }],
-        });
+        // A layout of one binding.
+        let layout = |label, visibility, ty| {
+            device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+                label: Some(label),
+                entries: &[wgpu::BindGroupLayoutEntry { binding: 0, visibility, ty, count: None }],
+            })
+        };
+        let screen_layout = layout(
+            "meshes screen",
+            wgpu::ShaderStages::VERTEX,
+            wgpu::BindingType::Buffer {
+                ty: wgpu::BufferBindingType::Uniform,
+                has_dynamic_offset: false,
+                min_binding_size: None,
+            },
+        );
+        let texture_layout = layout(
+            "meshes texture",
+            wgpu::ShaderStages::FRAGMENT,
+            wgpu::BindingType::Texture {
+                sample_type: wgpu::TextureSampleType::Float { filterable: false },
+                view_dimension: wgpu::TextureViewDimension::D2,
+                multisampled: false,
+            },
+        );
         let textured_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
             label: Some("meshes"),
             bind_group_layouts: &[Some(&screen_layout), Some(&texture_layout)],
@@ -436,13 +435,11 @@ impl MeshResources {
                     && let [.., d] = &mut self.draws[new_mesh..]
                     && d.texture.is_some()
                 {
+                    // The draw holds a textured triangle before the run: the split leaves it one.
                     let split = at + 3 - 3 * SHORT_FLAT_RUN as u32;
-                    if split > d.indices.start {
-                        d.indices.end = split;
-                        self.draws.push(Draw { texture: None, scissor, indices: split..at + 3, base_vertex });
-                    } else {
-                        d.texture = None;
-                    }
+                    debug_assert!(split > d.indices.start);
+                    d.indices.end = split;
+                    self.draws.push(Draw { texture: None, scissor, indices: split..at + 3, base_vertex });
                 }
             }
             self.vertex_scratch.extend_from_slice(&mesh.vertices);
