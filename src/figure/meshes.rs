@@ -41,9 +41,11 @@ pub struct MeshPainter {
 
 /// The GPU side, kept in egui-wgpu's callback resources.
 pub struct MeshResources {
-    /// Triangles on a texture, and triangles of one colour (on egui's white texel).
+    /// Triangles on a texture; of one colour (on egui's white texel), blended; of one
+    /// opaque colour, written without blending.
     textured: wgpu::RenderPipeline,
     flat: wgpu::RenderPipeline,
+    opaque: wgpu::RenderPipeline,
     screen: wgpu::Buffer,
     screen_group: wgpu::BindGroup,
     texture_layout: wgpu::BindGroupLayout,
@@ -60,18 +62,55 @@ pub struct MeshResources {
     index_scratch: Vec<u32>,
 }
 
+/// What a triangle's pixels need, from the cheapest pipeline to the most general: each
+/// pipeline draws the triangles of the kinds before it to the same bytes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
+pub enum Shading {
+    /// One colour on egui's white texel, alpha 1 at every corner: blending would keep the
+    /// source exactly, so it is written as it is (and llvmpipe drops what a tile held
+    /// before when a triangle covers all of it).
+    Opaque,
+    /// One colour on the white texel, blended.
+    Flat,
+    /// Read from the mesh's texture and blended.
+    Textured,
+}
+
+/// A frame's triangles by the pipeline that drew them ([`Shading`]).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct TrianglesDrawn {
+    pub opaque: usize,
+    pub flat: usize,
+    pub textured: usize,
+}
+
+impl TrianglesDrawn {
+    pub fn total(&self) -> usize {
+        self.opaque + self.flat + self.textured
+    }
+}
+
 struct Draw {
-    /// None: flat (no texture read).
-    texture: Option<TextureId>,
+    shading: Shading,
+    texture: TextureId,
     /// x, y, width, height in pixels.
     scissor: [u32; 4],
     indices: Range<u32>,
     base_vertex: i32,
+    /// Its triangles and their area in pixels.
+    triangles: usize,
+    area: f32,
 }
 
-/// Flat triangles in a row that are drawn by the flat pipeline; fewer are drawn with the
-/// textured triangles around them.
-const SHORT_FLAT_RUN: usize = 64;
+/// A run of triangles that a cheaper pipeline could draw gets a draw of its own once it
+/// holds this many triangles or pixels; a shorter one is drawn by the pipeline around it
+/// (text and small discs interleave with lines, and a draw costs more than a few triangles).
+const RUN_TRIANGLES: usize = 64;
+const RUN_PIXELS: f32 = 4096.0;
+
+fn worth_a_draw(triangles: usize, area: f32) -> bool {
+    triangles >= RUN_TRIANGLES || area >= RUN_PIXELS
+}
 
 /// One frame's meshes with their clip rectangles (in points).
 struct FrameMeshes {
@@ -234,7 +273,7 @@ impl MeshResources {
             bind_group_layouts: &[Some(&screen_layout)],
             immediate_size: 0,
         });
-        let pipeline = |layout: &wgpu::PipelineLayout, fragment: &str| {
+        let pipeline = |layout: &wgpu::PipelineLayout, fragment: &str, blend| {
             let entry =
                 if target.is_srgb() { format!("{fragment}_srgb_target") } else { fragment.to_string() };
             device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
@@ -254,21 +293,9 @@ impl MeshResources {
                     module: &module,
                     entry_point: Some(&entry),
                     compilation_options: Default::default(),
-                    // egui's blending: premultiplied colour, coverage added to alpha.
                     targets: &[Some(wgpu::ColorTargetState {
                         format: target,
-                        blend: Some(wgpu::BlendState {
-                            color: wgpu::BlendComponent {
-                                src_factor: wgpu::BlendFactor::One,
-                                dst_factor: wgpu::BlendFactor::OneMinusSrcAlpha,
-                                operation: wgpu::BlendOperation::Add,
-                            },
-                            alpha: wgpu::BlendComponent {
-                                src_factor: wgpu::BlendFactor::OneMinusDstAlpha,
-                                dst_factor: wgpu::BlendFactor::One,
-                                operation: wgpu::BlendOperation::Add,
-                            },
-                        }),
+                        blend,
                         write_mask: wgpu::ColorWrites::ALL,
                     })],
                 }),
@@ -279,8 +306,13 @@ impl MeshResources {
                 cache: None,
             })
         };
-        let (textured, flat) =
-            gpu.checked(|| (pipeline(&textured_layout, "fs_mesh"), pipeline(&flat_layout, "fs_flat")))?;
+        let (textured, flat, opaque) = gpu.checked(|| {
+            (
+                pipeline(&textured_layout, "fs_mesh", Some(EGUI_BLEND)),
+                pipeline(&flat_layout, "fs_flat", Some(EGUI_BLEND)),
+                pipeline(&flat_layout, "fs_flat", None),
+            )
+        })?;
         let screen = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("meshes screen"),
             size: 16,
@@ -295,6 +327,7 @@ impl MeshResources {
         Ok(Self {
             textured,
             flat,
+            opaque,
             screen,
             screen_group,
             texture_layout,
@@ -375,8 +408,14 @@ impl MeshResources {
     }
 
     /// Triangles in the frame last prepared.
-    pub fn triangles_drawn(&self) -> usize {
-        self.index_scratch.len() / 3
+    /// The last frame's triangles, by the pipeline that drew them.
+    pub fn triangles_drawn(&self) -> TrianglesDrawn {
+        let count = |s| self.draws.iter().filter(|d| d.shading == s).map(|d| d.triangles).sum();
+        TrianglesDrawn {
+            opaque: count(Shading::Opaque),
+            flat: count(Shading::Flat),
+            textured: count(Shading::Textured),
+        }
     }
 
     /// Uploads a frame's meshes, one vertex and one index buffer for all its callbacks.
@@ -400,46 +439,62 @@ impl MeshResources {
             self.first_draw.push(self.draws.len());
             let scissor = scissor(clip, ppp, screen.size_in_pixels);
             let base_vertex = self.vertex_scratch.len() as i32;
-            let mut flat_run = 0;
-            // Only the font atlas has a white texel at WHITE_UV (epaint keeps it so).
-            let atlas = mesh.texture_id == TextureId::default();
-            let flat = |i: &u32| atlas && mesh.vertices.get(*i as usize).is_some_and(|v| v.uv == WHITE_UV);
-            // Runs of flat and of textured triangles, in the mesh's order. A short flat run
-            // is drawn with the textured ones around it (the same pixels): text and small
-            // discs interleave with lines, and a draw costs more than a few triangles.
+            // Draws in the mesh's order, each of the most general shading among its
+            // triangles. `cheaper` is where the draw's last triangles that a cheaper pipeline
+            // could draw begin (after its last one of its own shading), their shading and
+            // their count and area.
             let new_mesh = self.draws.len();
+            let mut cheaper: Option<(u32, Shading, usize, f32)> = None;
             for triangle in mesh.indices.chunks_exact(3) {
-                let texture = (!triangle.iter().all(flat)).then_some(mesh.texture_id);
+                let (shade, area) = shading(mesh, triangle, ppp);
                 let at = self.index_scratch.len() as u32;
-                let this_mesh = &mut self.draws[new_mesh..];
-                match this_mesh {
-                    [.., d] if d.texture == texture || (texture.is_none() && d.texture.is_some()) => {
-                        // A flat triangle after textured ones joins them for now; it splits
-                        // off below if its run grows long.
-                        d.indices.end = at + 3;
-                    }
-                    [.., d] if d.texture.is_none() && d.indices.len() < 3 * SHORT_FLAT_RUN => {
-                        d.texture = texture;
-                        d.indices.end = at + 3;
-                    }
-                    _ => self.draws.push(Draw { texture, scissor, indices: at..at + 3, base_vertex }),
-                }
                 self.index_scratch.extend_from_slice(triangle);
-                if texture.is_none() {
-                    flat_run += 1;
-                } else {
-                    flat_run = 0;
+                let new_draw = |shading| Draw {
+                    shading,
+                    texture: mesh.texture_id,
+                    scissor,
+                    indices: at..at,
+                    base_vertex,
+                    triangles: 0,
+                    area: 0.0,
+                };
+                let d = match self.draws[new_mesh..].last_mut() {
+                    None => {
+                        self.draws.push(new_draw(shade));
+                        self.draws.last_mut().expect("pushed")
+                    }
+                    Some(d) if shade > d.shading && worth_a_draw(d.triangles, d.area) => {
+                        self.draws.push(new_draw(shade));
+                        self.draws.last_mut().expect("pushed")
+                    }
+                    Some(d) => d,
+                };
+                d.shading = d.shading.max(shade);
+                d.indices.end = at + 3;
+                d.triangles += 1;
+                d.area += area;
+                if shade == d.shading {
+                    cheaper = None;
+                    continue;
                 }
-                // A long flat run inside a textured draw becomes a flat draw of its own.
-                if flat_run == SHORT_FLAT_RUN
-                    && let [.., d] = &mut self.draws[new_mesh..]
-                    && d.texture.is_some()
-                {
-                    // The draw holds a textured triangle before the run: the split leaves it one.
-                    let split = at + 3 - 3 * SHORT_FLAT_RUN as u32;
-                    debug_assert!(split > d.indices.start);
-                    d.indices.end = split;
-                    self.draws.push(Draw { texture: None, scissor, indices: split..at + 3, base_vertex });
+                let (start, run_shading, triangles, run_area) = cheaper.get_or_insert((at, shade, 0, 0.0));
+                *run_shading = (*run_shading).max(shade);
+                *triangles += 1;
+                *run_area += area;
+                // A run grown worth a draw splits off, drawn by the cheaper pipeline.
+                if worth_a_draw(*triangles, *run_area) {
+                    let run = Draw {
+                        shading: *run_shading,
+                        indices: *start..at + 3,
+                        triangles: *triangles,
+                        area: *run_area,
+                        ..new_draw(*run_shading)
+                    };
+                    d.indices.end = *start;
+                    d.triangles -= run.triangles;
+                    d.area -= run.area;
+                    self.draws.push(run);
+                    cheaper = None;
                 }
             }
             self.vertex_scratch.extend_from_slice(&mesh.vertices);
@@ -460,6 +515,39 @@ impl MeshResources {
         }
         self.prepared = Some(frame.id);
     }
+}
+
+/// egui's blending: premultiplied colour, coverage added to alpha.
+const EGUI_BLEND: wgpu::BlendState = wgpu::BlendState {
+    color: wgpu::BlendComponent {
+        src_factor: wgpu::BlendFactor::One,
+        dst_factor: wgpu::BlendFactor::OneMinusSrcAlpha,
+        operation: wgpu::BlendOperation::Add,
+    },
+    alpha: wgpu::BlendComponent {
+        src_factor: wgpu::BlendFactor::OneMinusDstAlpha,
+        dst_factor: wgpu::BlendFactor::One,
+        operation: wgpu::BlendOperation::Add,
+    },
+};
+
+/// The pipeline `triangle` of `mesh` needs, and its area in pixels.
+fn shading(mesh: &Mesh, triangle: &[u32], ppp: f32) -> (Shading, f32) {
+    let corner = |k: usize| mesh.vertices.get(triangle[k] as usize);
+    let (Some(a), Some(b), Some(c)) = (corner(0), corner(1), corner(2)) else {
+        return (Shading::Textured, 0.0);
+    };
+    let (u, v) = (b.pos - a.pos, c.pos - a.pos);
+    let area = 0.5 * (u.x * v.y - u.y * v.x).abs() * ppp * ppp;
+    // Only the font atlas has a white texel at WHITE_UV (epaint keeps it so).
+    let corners = [a, b, c];
+    let white = mesh.texture_id == TextureId::default() && corners.iter().all(|v| v.uv == WHITE_UV);
+    let shading = match white {
+        false => Shading::Textured,
+        true if corners.iter().all(|v| v.color.a() == 255) => Shading::Opaque,
+        true => Shading::Flat,
+    };
+    (shading, area)
 }
 
 /// A buffer for `bytes` and room to grow (a power of two).
@@ -514,19 +602,23 @@ impl egui_wgpu::CallbackTrait for MeshesCallback {
         };
         pass.set_vertex_buffer(0, r.vertices.slice(..));
         pass.set_index_buffer(r.indices.slice(..), wgpu::IndexFormat::Uint32);
-        let mut flat = None;
+        let mut pipeline = None;
         for draw in &r.draws[first..end] {
             let [x, y, w, h] = draw.scissor;
             if w == 0 || h == 0 {
                 continue;
             }
-            if flat != Some(draw.texture.is_none()) {
-                flat = Some(draw.texture.is_none());
-                pass.set_pipeline(if draw.texture.is_none() { &r.flat } else { &r.textured });
+            if pipeline != Some(draw.shading) {
+                pipeline = Some(draw.shading);
+                pass.set_pipeline(match draw.shading {
+                    Shading::Opaque => &r.opaque,
+                    Shading::Flat => &r.flat,
+                    Shading::Textured => &r.textured,
+                });
                 pass.set_bind_group(0, &r.screen_group, &[]);
             }
-            if let Some(id) = draw.texture {
-                let Some((_, group)) = r.textures.get(&id) else { continue };
+            if draw.shading == Shading::Textured {
+                let Some((_, group)) = r.textures.get(&draw.texture) else { continue };
                 pass.set_bind_group(1, group, &[]);
             }
             pass.set_scissor_rect(x, y, w, h);

@@ -2,6 +2,7 @@
 //! and painted by egui-wgpu into a texture, read back and encoded as PNG with metadata.
 
 use super::FigureError;
+use super::meshes::TrianglesDrawn;
 use super::model::{Figure, Panel};
 use super::plot::PlotStyle;
 use super::points::PointCloudResources;
@@ -20,8 +21,8 @@ pub struct RenderedFigure {
     pub height: u32,
     /// RGBA8, row-major, top row first.
     pub rgba: Vec<u8>,
-    /// Of egui's triangles, how many meshes.wgsl drew (see [`MeshPipeline`]).
-    pub own_triangles: usize,
+    /// Of egui's triangles, those meshes.wgsl drew (see [`MeshPipeline`]).
+    pub own_triangles: TrianglesDrawn,
     pub report: Report,
     pub figure: Figure,
 }
@@ -39,8 +40,8 @@ pub enum MeshPipeline {
 pub struct FigurePixels {
     /// RGBA8, row-major, top row first.
     pub rgba: Vec<u8>,
-    /// Of egui's triangles, how many meshes.wgsl drew.
-    pub own_triangles: usize,
+    /// Of egui's triangles, those meshes.wgsl drew.
+    pub own_triangles: TrianglesDrawn,
 }
 
 /// Largest figure side in pixels.
@@ -246,8 +247,10 @@ pub fn render_figure_with(
     for id in &textures.free {
         renderer.free_texture(id);
     }
-    let own_triangles =
-        renderer.callback_resources.get::<super::meshes::MeshResources>().map_or(0, |r| r.triangles_drawn());
+    let own_triangles = renderer
+        .callback_resources
+        .get::<super::meshes::MeshResources>()
+        .map_or_else(TrianglesDrawn::default, |r| r.triangles_drawn());
     Ok(FigurePixels { rgba, own_triangles })
 }
 

@@ -144,24 +144,33 @@ fn splatted_point_counts_match_the_cpu_projection() {
     assert!(moved <= n / 10_000, "{moved} of {n} samples in other pixels than the CPU's");
 }
 
-/// egui's triangles drawn by warpscope's own pipeline (src/figure/meshes.rs, without the
-/// branch that llvmpipe pays for at every pixel) give egui-wgpu's pixels byte for byte, on
-/// every built-in scene: text, lines, fills and the points drawn beside them.
+/// egui's triangles drawn by warpscope's own pipelines (src/figure/meshes.rs, without the
+/// branch that llvmpipe pays for at every pixel, and opaque fills without blending) give
+/// egui-wgpu's pixels byte for byte, on every built-in scene: text, lines, fills and the
+/// points drawn beside them.
 #[test]
 fn own_mesh_pipeline_draws_the_pixels_egui_wgpu_draws() {
     use warpscope::figure::render::{MeshPipeline, render_scene_with};
     let Some(gpu) = gpu() else { return };
+    let (mut opaque_scenes, mut flat_scenes) = (Vec::new(), 0);
     for (name, _) in BUILTIN_SCENES {
         let scene = Scene::builtin(name).unwrap().realised(gpu).unwrap_or_else(|e| panic!("{name}: {e}"));
         let theirs = render_scene_with(gpu, &scene, 800, 450, MeshPipeline::EguiWgpu).expect("renders");
         let ours = render_scene_with(gpu, &scene, 800, 450, MeshPipeline::Own).expect("renders");
-        assert_eq!(theirs.own_triangles, 0, "{name}");
-        assert!(
-            ours.own_triangles > 100,
-            "{name}: only {} triangles drawn by meshes.wgsl",
-            ours.own_triangles
-        );
+        assert_eq!(theirs.own_triangles.total(), 0, "{name}");
+        let drawn = ours.own_triangles;
+        assert!(drawn.total() > 100, "{name}: only {drawn:?} triangles drawn by meshes.wgsl");
+        assert!(drawn.textured > 0, "{name}: {drawn:?}");
+        if drawn.opaque > 0 {
+            opaque_scenes.push(*name);
+        }
+        flat_scenes += usize::from(drawn.flat > 0);
         let differing = theirs.rgba.chunks(4).zip(ours.rgba.chunks(4)).filter(|(a, b)| a != b).count();
         assert_eq!(differing, 0, "{name}: {differing} of 800 x 450 pixels differ");
     }
+    // The hemisphere's cells and histogram bars are opaque fills; long lines are drawn flat.
+    for name in ["importance", "hard-shadow", "range-normalized", "grid-linear"] {
+        assert!(opaque_scenes.contains(&name), "{name} drew no opaque triangles: {opaque_scenes:?}");
+    }
+    assert!(flat_scenes >= BUILTIN_SCENES.len() / 2, "{flat_scenes} scenes drew flat triangles");
 }
