@@ -4,7 +4,9 @@
 //! Digit k of the radical inverse in base b is permuted by d -> (a d + c) mod b, with a
 //! and c hashed from the seed, k and the digits above it (a nested scramble, as Owen's:
 //! every digit is uniform given the ones above, so every point is uniform in [0,1)), for all
-//! m digits with b^m <= 2^28. Higher digits of the index are dropped, so dimension d repeats
+//! m digits with b^m <= 2^28. The digits above digit k are the index's k lowest, index mod
+//! b^k: each digit's hash needs none of the others, so a CPU runs them side by side (keyed
+//! by the permuted digits above, each waited for the last: a chain of m hashes). Higher digits of the index are dropped, so dimension d repeats
 //! with period b^m (the shortest: 17^6 = 2.4e7 points): a randomisation longer than that
 //! stays unbiased, and its error bars honest, but is no longer low-discrepancy there.
 //! The digits are written out straight-line: a software
@@ -50,13 +52,15 @@ pub fn halton(index: u32, dim: u32, seed: u32) -> f32 {
         return xi_from_bits(nested_uniform_scramble(index.reverse_bits(), seed));
     }
     let (base, digits, power) = HALTON_BASES[(dim as usize - 1).min(HALTON_BASES.len() - 1)];
-    let (mut a, mut reversed) = (index, 0u32);
+    let (mut a, mut reversed, mut place) = (index, 0u32, 1u32);
     for k in 0..digits {
         let next = a / base;
         let digit = a - next * base;
-        let h = mix_bits(seed ^ reversed.wrapping_add(digit_salt(k)));
+        let above = index.wrapping_sub(a.wrapping_mul(place));
+        let h = mix_bits(seed ^ above.wrapping_add(digit_salt(k)));
         reversed = reversed * base + scramble_digit(digit, base, h);
         a = next;
+        place = place.wrapping_mul(base);
     }
     xi_from_fraction(reversed, power)
 }
@@ -68,7 +72,7 @@ pub fn halton_digits_wgsl() -> String {
          #import rng\n\
          // The scrambled digits of Halton dimensions 1 to 7, straight-line (no loop counts\n\
          // against a driver's loop-iteration cap): digit k is permuted by (a d + c) mod b,\n\
-         // a and c hashed from the seed, k and the digits above.\n",
+         // a and c hashed from the seed, k and the digits above (index mod b^k).\n",
     );
     for (i, (base, digits, power)) in HALTON_BASES.iter().enumerate() {
         let dim = i + 1;
@@ -76,10 +80,12 @@ pub fn halton_digits_wgsl() -> String {
             "fn halton_dim{dim}(index: u32, seed: u32) -> f32 {{\n    var a = index;\n    var reversed = 0u;\n    var h = 0u;\n"
         );
         for k in 0..*digits {
+            // index - a b^k: the digits above, index mod b^k.
             s += &format!(
-                "    h = mix_bits(seed ^ (reversed + 0x{:08x}u));\n    \
+                "    h = mix_bits(seed ^ (index - a * {}u + 0x{:08x}u));\n    \
                  reversed = reversed * {base}u + ((1u + (h / {base}u) % {}u) * (a % {base}u) + h % {base}u) % {base}u;\n    \
                  a /= {base}u;\n",
+                base.pow(k),
                 digit_salt(k),
                 base - 1
             );
