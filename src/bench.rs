@@ -231,9 +231,29 @@ pub const SAMPLER_WARPS: [&str; 3] = ["uniform", "disk-concentric", "sphere"];
 /// Points of a run in the sampler table's warps: not a power of two, as a user's N mostly
 /// is not (Latin hypercube and stratified permutations walk cycles there).
 pub const SAMPLER_TABLE_N: u64 = 100_000_000;
-/// Turns of the sampler table: each sampler is timed once per turn and keeps its best, so
-/// a slow spell of the machine falls on all of them alike.
-const SAMPLER_TURNS: u32 = 3;
+/// Turns of the sampler table: each sampler is timed once per turn, right after the
+/// others. A sampler's ratio to the independent one is the median of its turns' ratios,
+/// and its rate its best turn's, so a slow spell of the machine (which lasts seconds here)
+/// falls on the samplers of one turn alike and on few turns.
+const SAMPLER_TURNS: u32 = 7;
+
+/// The samplers' rows of a workload from each turn's rates (independent first).
+fn sampler_rows(workload: &str, turns: &[Vec<f64>]) -> Vec<SamplerRow> {
+    let median = |mut v: Vec<f64>| {
+        v.sort_by(f64::total_cmp);
+        v[v.len() / 2]
+    };
+    Sampler::ALL
+        .iter()
+        .enumerate()
+        .map(|(k, s)| SamplerRow {
+            workload: workload.into(),
+            sampler: s.name().into(),
+            samples_per_s: turns.iter().map(|t| t[k]).fold(0.0, f64::max),
+            ratio_to_independent: median(turns.iter().map(|t| t[k] / t[0]).collect()),
+        })
+        .collect()
+}
 
 /// Every sampler on each workload of the sampler table, timed in turns; `progress`
 /// hears each workload's rows (independent first).
@@ -248,17 +268,8 @@ pub fn run_samplers(
     let turn = budget / SAMPLER_TURNS;
     let batch = max_batch(gpu).min(1 << 24);
     let mut rows = Vec::new();
-    let mut finish = |workload: &str, rates: Vec<f64>| {
-        let workload_rows: Vec<SamplerRow> = Sampler::ALL
-            .iter()
-            .zip(&rates)
-            .map(|(s, rate)| SamplerRow {
-                workload: workload.into(),
-                sampler: s.name().into(),
-                samples_per_s: *rate,
-                ratio_to_independent: rate / rates[0],
-            })
-            .collect();
+    let mut finish = |workload: &str, turns: Vec<Vec<f64>>| {
+        let workload_rows = sampler_rows(workload, &turns);
         progress(&workload_rows);
         rows.extend(workload_rows);
     };
@@ -268,21 +279,25 @@ pub fn run_samplers(
             .map(|&s| SamplePipeline::for_views(gpu, &warp, s))
             .collect::<Result<Vec<_>, _>>()?;
         let out = SampleBuffer::with_layout(gpu, batch, pipelines[0].layout);
-        let mut rates = vec![0.0f64; pipelines.len()];
         // Batches of one run of SAMPLER_TABLE_N points, from its start again at its end.
         let total = SAMPLER_TABLE_N.max(2 * batch as u64);
-        for _ in 0..SAMPLER_TURNS {
-            for (pipeline, rate) in pipelines.iter().zip(&mut rates) {
-                let mut first = 0u64;
-                let seconds = best_time(turn, || {
-                    pipeline.run(gpu, &out, Batch { first, count: batch, total, seed: 1 });
-                    let _ = gpu.device.poll(wgpu::PollType::wait_indefinitely());
-                    first = if first + 2 * batch as u64 <= total { first + batch as u64 } else { 0 };
-                });
-                *rate = rate.max(batch as f64 / seconds);
-            }
-        }
-        finish(name, rates);
+        let turns = (0..SAMPLER_TURNS)
+            .map(|_| {
+                pipelines
+                    .iter()
+                    .map(|pipeline| {
+                        let mut first = 0u64;
+                        let seconds = best_time(turn, || {
+                            pipeline.run(gpu, &out, Batch { first, count: batch, total, seed: 1 });
+                            let _ = gpu.device.poll(wgpu::PollType::wait_indefinitely());
+                            first = if first + 2 * batch as u64 <= total { first + batch as u64 } else { 0 };
+                        });
+                        batch as f64 / seconds
+                    })
+                    .collect()
+            })
+            .collect();
+        finish(name, turns);
     }
     let pipelines = Sampler::ALL
         .iter()
@@ -293,14 +308,18 @@ pub fn run_samplers(
         .collect::<Result<Vec<_>, BenchError>>()?;
     let probe = crate::integrate::integrate_with(gpu, &pipelines[0], 1 << 24, 0, 1 << 24, |_, _| {})?;
     let n = ((probe.samples_per_second * turn.as_secs_f64()) as u64).clamp(1 << 24, 1 << 31);
-    let mut rates = vec![0.0f64; pipelines.len()];
-    for seed in 0..SAMPLER_TURNS {
-        for (pipeline, rate) in pipelines.iter().zip(&mut rates) {
-            let r = crate::integrate::integrate_with(gpu, pipeline, n, seed, 1 << 28, |_, _| {})?;
-            *rate = rate.max(r.samples_per_second);
-        }
-    }
-    finish("quarter-circle integration", rates);
+    let turns = (0..SAMPLER_TURNS)
+        .map(|seed| {
+            pipelines
+                .iter()
+                .map(|pipeline| {
+                    let r = crate::integrate::integrate_with(gpu, pipeline, n, seed, 1 << 28, |_, _| {})?;
+                    Ok(r.samples_per_second)
+                })
+                .collect::<Result<Vec<f64>, BenchError>>()
+        })
+        .collect::<Result<Vec<_>, _>>()?;
+    finish("quarter-circle integration", turns);
     Ok(rows)
 }
 
