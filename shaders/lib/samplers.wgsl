@@ -150,45 +150,78 @@ fn sample_stratified(index: vec2<u32>, dim: u32, cfg: SamplerConfig) -> f32 {
         return jitter;
     }
     let stratum = permute(index.x, cfg.strata, cfg.keys.w, cfg.rotations.w);
-    let cell = grid_cell(stratum, dim, cfg);
+    return stratified_coordinate(grid_cell(stratum, dim, cfg), jitter, cfg);
+}
+
+fn stratified_coordinate(cell: u32, jitter: f32, cfg: SamplerConfig) -> f32 {
     return min((f32(cell) + jitter) / f32(cfg.cells_per_axis), ONE_MINUS_EPSILON);
+}
+
+// Stratified point `index` in one or two dimensions (y is 0 in one): sample_stratified on
+// each, with the stratum drawn once for the point.
+fn point_stratified(index: vec2<u32>, two: bool, cfg: SamplerConfig) -> vec2<f32> {
+    let jitter = vec2<f32>(rng_xi(index, 0u, cfg.seed), select(0.0, rng_xi(index, 1u, cfg.seed), two));
+    if index.y != 0u || index.x >= cfg.strata {
+        return jitter;
+    }
+    // The stratum's digits, its cells on the two axes.
+    let stratum = permute(index.x, cfg.strata, cfg.keys.w, cfg.rotations.w);
+    let above_x = divide_invariant(stratum, cfg.divisors.xy);
+    let above_y = divide_invariant(above_x, cfg.divisors.xy);
+    let cells = vec2<u32>(stratum, above_x) - vec2<u32>(above_x, above_y) * cfg.cells_per_axis;
+    return vec2<f32>(
+        stratified_coordinate(cells.x, jitter.x, cfg),
+        select(0.0, stratified_coordinate(cells.y, jitter.y, cfg), two),
+    );
 }
 
 // Kensler's hash-based permutation of [0, n) ("Correlated Multi-Jittered Sampling", 2013),
 // cycle-walking until the value falls inside [0, n), then rotated by rotation = p mod n
 // (added modulo n without overflowing 32 bits).
-fn permute(i_in: u32, n: u32, p: u32, rotation: u32) -> u32 {
-    var w = n - 1u;
-    w |= w >> 1u;
-    w |= w >> 2u;
-    w |= w >> 4u;
-    w |= w >> 8u;
-    w |= w >> 16u;
+fn permute(i: u32, n: u32, p: u32, rotation: u32) -> u32 {
+    return permute_pair(vec2<u32>(i), n, vec2<u32>(p), vec2<u32>(rotation), false).x;
+}
+
+// `permute` of x, and of y when `two` (each with its own key p and rotation), the walks in
+// step: a CPU overlaps their chains of multiplies, where one walk after the other waited
+// for each. y is returned as it came when not `two`.
+fn permute_pair(i_in: vec2<u32>, n: u32, p: vec2<u32>, rotation: vec2<u32>, two: bool) -> vec2<u32> {
+    var m = n - 1u;
+    m |= m >> 1u;
+    m |= m >> 2u;
+    m |= m >> 4u;
+    m |= m >> 8u;
+    m |= m >> 16u;
+    let w = vec2<u32>(m);
     var i = i_in;
+    var done = vec2<bool>(false, !two);
     loop {
-        i ^= p;
-        i *= 0xe170893du;
-        i ^= p >> 16u;
-        i ^= (i & w) >> 4u;
-        i ^= p >> 8u;
-        i *= 0x0929eb3fu;
-        i ^= p >> 23u;
-        i ^= (i & w) >> 1u;
-        i *= 1u | (p >> 27u);
-        i *= 0x6935fa69u;
-        i ^= (i & w) >> 11u;
-        i *= 0x74dcb303u;
-        i ^= (i & w) >> 2u;
-        i *= 0x9e501cc3u;
-        i ^= (i & w) >> 2u;
-        i *= 0xc860a3dfu;
-        i &= w;
-        i ^= i >> 5u;
-        if i < n {
+        var j = i ^ p;
+        j *= 0xe170893du;
+        j ^= p >> vec2<u32>(16u);
+        j ^= (j & w) >> vec2<u32>(4u);
+        j ^= p >> vec2<u32>(8u);
+        j *= 0x0929eb3fu;
+        j ^= p >> vec2<u32>(23u);
+        j ^= (j & w) >> vec2<u32>(1u);
+        j *= vec2<u32>(1u) | (p >> vec2<u32>(27u));
+        j *= 0x6935fa69u;
+        j ^= (j & w) >> vec2<u32>(11u);
+        j *= 0x74dcb303u;
+        j ^= (j & w) >> vec2<u32>(2u);
+        j *= 0x9e501cc3u;
+        j ^= (j & w) >> vec2<u32>(2u);
+        j *= 0xc860a3dfu;
+        j &= w;
+        j ^= j >> vec2<u32>(5u);
+        i = select(j, i, done);
+        done = done | (i < vec2<u32>(n));
+        if all(done) {
             break;
         }
     }
-    return select(i + rotation, i + rotation - n, i >= n - rotation);
+    let rotated = select(i + rotation, i + rotation - n, i >= vec2<u32>(n) - rotation);
+    return select(rotated, vec2<u32>(rotated.x, i.y), vec2<bool>(!two));
 }
 
 fn sample_latin_hypercube(index: vec2<u32>, dim: u32, cfg: SamplerConfig) -> f32 {
@@ -198,15 +231,33 @@ fn sample_latin_hypercube(index: vec2<u32>, dim: u32, cfg: SamplerConfig) -> f32
         key = latin_hypercube_seed(dim, cfg.seed);
         rotation = key % cfg.count;
     }
-    // Indices past count (none of the kernels draws them) start over: the branch keeps the
-    // division out of the common case.
+    let stratum = permute(latin_hypercube_index(index, cfg), cfg.count, key, rotation);
+    return latin_hypercube_coordinate(stratum, rng_xi(index, dim, cfg.seed), cfg);
+}
+
+// Indices past count (none of the kernels draws them) start over: the branch keeps the
+// division out of the common case.
+fn latin_hypercube_index(index: vec2<u32>, cfg: SamplerConfig) -> u32 {
     var i = index.x;
     if i >= cfg.count {
         i %= cfg.count;
     }
-    let stratum = permute(i, cfg.count, key, rotation);
-    let jitter = rng_xi(index, dim, cfg.seed);
+    return i;
+}
+
+fn latin_hypercube_coordinate(stratum: u32, jitter: f32, cfg: SamplerConfig) -> f32 {
     return min((f32(stratum) + jitter) / f32(cfg.count), ONE_MINUS_EPSILON);
+}
+
+// Latin hypercube point `index` in one or two dimensions (y is 0 in one):
+// sample_latin_hypercube on each, the two permutations walked in step.
+fn point_latin_hypercube(index: vec2<u32>, two: bool, cfg: SamplerConfig) -> vec2<f32> {
+    let i = vec2<u32>(latin_hypercube_index(index, cfg));
+    let strata = permute_pair(i, cfg.count, cfg.keys.xy, cfg.rotations.xy, two);
+    return vec2<f32>(
+        latin_hypercube_coordinate(strata.x, rng_xi(index, 0u, cfg.seed), cfg),
+        select(0.0, latin_hypercube_coordinate(strata.y, rng_xi(index, 1u, cfg.seed), cfg), two),
+    );
 }
 
 // Scrambled Halton (src/sampling/halton.rs): base 2 is the nested uniform scramble of the

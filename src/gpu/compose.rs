@@ -12,6 +12,20 @@ use crate::warp::Warp;
 /// count: point `index` of the randomisation `cfg` (prepared by `prepare_sampler`, which
 /// comes with it).
 pub fn canonical_point_fn(sampler: Sampler, dims: u32) -> String {
+    // Samplers that draw a point's two coordinates together (a stratum, walks in step).
+    let point = match sampler {
+        Sampler::Stratified => Some("point_stratified"),
+        Sampler::LatinHypercube => Some("point_latin_hypercube"),
+        _ => None,
+    };
+    if let Some(point) = point.filter(|_| dims <= 2) {
+        return format!(
+            "{}fn canonical_point(index: vec2<u32>, cfg: SamplerConfig) -> vec3<f32> {{\n    \
+             return vec3<f32>({point}(index, {}, cfg), 0.0);\n}}\n",
+            prepare_sampler_fn(sampler),
+            dims > 1
+        );
+    }
     let f = sampler.wgsl_fn();
     let coord = |d: u32| {
         if d < dims { format!("{f}(index, {d}u, cfg)") } else { "0.0".into() }
