@@ -221,7 +221,7 @@ fn permute_pair(i_in: vec2<u32>, n: u32, p: vec2<u32>, rotation: vec2<u32>, two:
         }
     }
     let rotated = select(i + rotation, i + rotation - n, i >= vec2<u32>(n) - rotation);
-    return select(rotated, vec2<u32>(rotated.x, i.y), vec2<bool>(!two));
+    return vec2<u32>(rotated.x, select(i.y, rotated.y, two));
 }
 
 fn sample_latin_hypercube(index: vec2<u32>, dim: u32, cfg: SamplerConfig) -> f32 {
