@@ -407,7 +407,6 @@ impl MeshResources {
         }
     }
 
-    /// Triangles in the frame last prepared.
     /// The last frame's triangles, by the pipeline that drew them.
     pub fn triangles_drawn(&self) -> TrianglesDrawn {
         let count = |s| self.draws.iter().filter(|d| d.shading == s).map(|d| d.triangles).sum();
