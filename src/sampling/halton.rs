@@ -5,8 +5,9 @@
 //! and c hashed from the seed, k and the digits above it (a nested scramble, as Owen's:
 //! every digit is uniform given the ones above, so every point is uniform in [0,1)), for all
 //! m digits with b^m <= 2^28. The digits above digit k are the index's k lowest, index mod
-//! b^k: each digit's hash needs none of the others, so a CPU runs them side by side (keyed
-//! by the permuted digits above, each waited for the last: a chain of m hashes). Higher digits of the index are dropped, so dimension d repeats
+//! b^k, so each digit's hash needs none of the others and a CPU runs them side by side
+//! (keyed by the permuted digits, each hash waited for the last). Higher digits of the
+//! index are dropped, so dimension d repeats
 //! with period b^m (the shortest: 17^6 = 2.4e7 points): a randomisation longer than that
 //! stays unbiased, and its error bars honest, but is no longer low-discrepancy there.
 //! The digits are written out straight-line: a software
