@@ -164,11 +164,13 @@ fn point_stratified(index: vec2<u32>, two: bool, cfg: SamplerConfig) -> vec2<f32
     if index.y != 0u || index.x >= cfg.strata {
         return jitter;
     }
-    // The stratum's digits, its cells on the two axes.
+    // The stratum's digits, its cells on the two axes; in one dimension the stratum is the
+    // cell (k = strata), and the divisions are left out.
     let stratum = permute(index.x, cfg.strata, cfg.keys.w, cfg.rotations.w);
     let above_x = divide_invariant(stratum, cfg.divisors.xy);
     let above_y = divide_invariant(above_x, cfg.divisors.xy);
-    let cells = vec2<u32>(stratum, above_x) - vec2<u32>(above_x, above_y) * cfg.cells_per_axis;
+    let digits = vec2<u32>(stratum, above_x) - vec2<u32>(above_x, above_y) * cfg.cells_per_axis;
+    let cells = select(vec2<u32>(stratum, 0u), digits, two);
     return vec2<f32>(
         stratified_coordinate(cells.x, jitter.x, cfg),
         select(0.0, stratified_coordinate(cells.y, jitter.y, cfg), two),
@@ -179,49 +181,71 @@ fn point_stratified(index: vec2<u32>, two: bool, cfg: SamplerConfig) -> vec2<f32
 // cycle-walking until the value falls inside [0, n), then rotated by rotation = p mod n
 // (added modulo n without overflowing 32 bits).
 fn permute(i: u32, n: u32, p: u32, rotation: u32) -> u32 {
-    return permute_pair(vec2<u32>(i), n, vec2<u32>(p), vec2<u32>(rotation), false).x;
+    let w = permutation_mask(n);
+    var j = i;
+    loop {
+        j = kensler_hash(j, p, w);
+        if j < n {
+            break;
+        }
+    }
+    return rotate(j, n, rotation);
 }
 
-// `permute` of x, and of y when `two` (each with its own key p and rotation), the walks in
-// step: a CPU overlaps their chains of multiplies, where one walk after the other waited
-// for each. y is returned as it came when not `two`.
-fn permute_pair(i_in: vec2<u32>, n: u32, p: vec2<u32>, rotation: vec2<u32>, two: bool) -> vec2<u32> {
-    var m = n - 1u;
-    m |= m >> 1u;
-    m |= m >> 2u;
-    m |= m >> 4u;
-    m |= m >> 8u;
-    m |= m >> 16u;
-    let w = vec2<u32>(m);
+// `permute` of x and of y (each with its own key p and rotation), the walks in step: a CPU
+// overlaps their chains of multiplies, where one walk after the other waited for each.
+fn permute_pair(i_in: vec2<u32>, n: u32, p: vec2<u32>, rotation: vec2<u32>) -> vec2<u32> {
+    let w = permutation_mask(n);
     var i = i_in;
-    var done = vec2<bool>(false, !two);
+    var done = vec2<bool>(false);
     loop {
-        var j = i ^ p;
-        j *= 0xe170893du;
-        j ^= p >> vec2<u32>(16u);
-        j ^= (j & w) >> vec2<u32>(4u);
-        j ^= p >> vec2<u32>(8u);
-        j *= 0x0929eb3fu;
-        j ^= p >> vec2<u32>(23u);
-        j ^= (j & w) >> vec2<u32>(1u);
-        j *= vec2<u32>(1u) | (p >> vec2<u32>(27u));
-        j *= 0x6935fa69u;
-        j ^= (j & w) >> vec2<u32>(11u);
-        j *= 0x74dcb303u;
-        j ^= (j & w) >> vec2<u32>(2u);
-        j *= 0x9e501cc3u;
-        j ^= (j & w) >> vec2<u32>(2u);
-        j *= 0xc860a3dfu;
-        j &= w;
-        j ^= j >> vec2<u32>(5u);
+        let j = vec2<u32>(kensler_hash(i.x, p.x, w), kensler_hash(i.y, p.y, w));
         i = select(j, i, done);
         done = done | (i < vec2<u32>(n));
         if all(done) {
             break;
         }
     }
-    let rotated = select(i + rotation, i + rotation - n, i >= vec2<u32>(n) - rotation);
-    return vec2<u32>(rotated.x, select(i.y, rotated.y, two));
+    return vec2<u32>(rotate(i.x, n, rotation.x), rotate(i.y, n, rotation.y));
+}
+
+// 2^m - 1 for the least 2^m >= n: the domain `kensler_hash` permutes.
+fn permutation_mask(n: u32) -> u32 {
+    var m = n - 1u;
+    m |= m >> 1u;
+    m |= m >> 2u;
+    m |= m >> 4u;
+    m |= m >> 8u;
+    m |= m >> 16u;
+    return m;
+}
+
+// One trip of the walk: Kensler's permutation of [0, w] keyed by p.
+fn kensler_hash(i: u32, p: u32, w: u32) -> u32 {
+    var j = i ^ p;
+    j *= 0xe170893du;
+    j ^= p >> 16u;
+    j ^= (j & w) >> 4u;
+    j ^= p >> 8u;
+    j *= 0x0929eb3fu;
+    j ^= p >> 23u;
+    j ^= (j & w) >> 1u;
+    j *= 1u | (p >> 27u);
+    j *= 0x6935fa69u;
+    j ^= (j & w) >> 11u;
+    j *= 0x74dcb303u;
+    j ^= (j & w) >> 2u;
+    j *= 0x9e501cc3u;
+    j ^= (j & w) >> 2u;
+    j *= 0xc860a3dfu;
+    j &= w;
+    j ^= j >> 5u;
+    return j;
+}
+
+// (i + rotation) mod n for i, rotation < n, without overflowing 32 bits.
+fn rotate(i: u32, n: u32, rotation: u32) -> u32 {
+    return select(i + rotation, i + rotation - n, i >= n - rotation);
 }
 
 fn sample_latin_hypercube(index: vec2<u32>, dim: u32, cfg: SamplerConfig) -> f32 {
@@ -252,8 +276,13 @@ fn latin_hypercube_coordinate(stratum: u32, jitter: f32, cfg: SamplerConfig) -> 
 // Latin hypercube point `index` in one or two dimensions (y is 0 in one):
 // sample_latin_hypercube on each, the two permutations walked in step.
 fn point_latin_hypercube(index: vec2<u32>, two: bool, cfg: SamplerConfig) -> vec2<f32> {
-    let i = vec2<u32>(latin_hypercube_index(index, cfg));
-    let strata = permute_pair(i, cfg.count, cfg.keys.xy, cfg.rotations.xy, two);
+    let i = latin_hypercube_index(index, cfg);
+    var strata = vec2<u32>(0u);
+    if two {
+        strata = permute_pair(vec2<u32>(i), cfg.count, cfg.keys.xy, cfg.rotations.xy);
+    } else {
+        strata.x = permute(i, cfg.count, cfg.keys.x, cfg.rotations.x);
+    }
     return vec2<f32>(
         latin_hypercube_coordinate(strata.x, rng_xi(index, 0u, cfg.seed), cfg),
         select(0.0, latin_hypercube_coordinate(strata.y, rng_xi(index, 1u, cfg.seed), cfg), two),

@@ -230,13 +230,21 @@ impl Method {
         }
         let Some(warp) = &self.pdf else {
             let IntegrationDomain::Cube { dim } = domain else { unreachable!("only cubes go without a pdf") };
-            let sample = self.sampler.wgsl_fn();
-            let factors: String =
-                (0..dim).map(|d| format!("    f *= {f}({sample}(index, {d}u, cfg));\n")).collect();
+            // Up to three dimensions a point is drawn whole, as a warp draws its own (the
+            // stratified and Latin hypercube samplers draw its coordinates together).
+            let (point_fns, point, coords): (String, &str, Vec<String>) = if dim <= 3 {
+                let coords = ["s.x", "s.y", "s.z"][..dim as usize].iter().map(|c| c.to_string()).collect();
+                let point = "    let s = canonical_point(index, cfg);\n";
+                (crate::gpu::compose::canonical_point_fn(self.sampler, dim), point, coords)
+            } else {
+                let sample = self.sampler.wgsl_fn();
+                let coords = (0..dim).map(|d| format!("{sample}(index, {d}u, cfg)")).collect();
+                (crate::gpu::compose::prepare_sampler_fn(self.sampler), "", coords)
+            };
+            let factors: String = coords.iter().map(|c| format!("    f *= {f}({c});\n")).collect();
             return format!(
-                "{}fn point_value(index: vec2<u32>, cfg: SamplerConfig) -> PointValue {{\n    var f = 1.0;\n\
-                 {factors}    return mc_value(f, {scale}, true);\n}}\n",
-                crate::gpu::compose::prepare_sampler_fn(self.sampler)
+                "{point_fns}fn point_value(index: vec2<u32>, cfg: SamplerConfig) -> PointValue {{\n{point}    var f = 1.0;\n\
+                 {factors}    return mc_value(f, {scale}, true);\n}}\n"
             );
         };
         let (arg, inside) = match domain {

@@ -66,6 +66,67 @@ fn two_dimensional_canonical_points_match() {
     }
 }
 
+/// Every Halton dimension above the first, at indices across the 32-bit range (the kernel
+/// takes their digits in f32, exactly, from two parts below 2^20), equals the mirror bit
+/// for bit: its xi is integer arithmetic.
+#[test]
+fn every_halton_dimension_matches_the_mirror_at_any_index() {
+    use warpscope::sampling::halton::{HALTON_DIMS, halton};
+    use wgpu::util::DeviceExt;
+    let Some(gpu) = gpu() else { return };
+    let seed = 77u32;
+    let mut indices: Vec<u32> = (0..4096).chain(u32::MAX - 4096..=u32::MAX).collect();
+    indices.extend((0..8192u32).map(|i| warpscope::sampling::rng::mix_bits(i.wrapping_mul(0x9e37_79b9))));
+    indices.extend(warpscope::sampling::halton::HALTON_BASES.iter().flat_map(|&(_, _, p)| [p - 1, p, p + 1]));
+    for dim in 1..HALTON_DIMS {
+        let source = format!(
+            "{}\n@group(0) @binding(0) var<storage, read> indices: array<u32>;\n\
+             @group(0) @binding(1) var<storage, read_write> xi: array<f32>;\n\
+             @compute @workgroup_size(64)\n\
+             fn main(@builtin(global_invocation_id) gid: vec3<u32>) {{\n    \
+             if gid.x < arrayLength(&indices) {{\n        \
+             xi[gid.x] = halton_digits(indices[gid.x], {dim}u, halton_seed({dim}u, {seed}u));\n    }}\n}}\n",
+            warpscope::shaders::resolve_imports("samplers").unwrap()
+        );
+        let module = warpscope::gpu::compose::create_shader_module(gpu, "halton digits", &source).unwrap();
+        let pipeline = warpscope::gpu::compute_pipeline(gpu, "halton digits", &module, "main").unwrap();
+        let input = gpu.device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: None,
+            contents: bytemuck::cast_slice(&indices),
+            usage: wgpu::BufferUsages::STORAGE,
+        });
+        let size = 4 * indices.len() as u64;
+        let output = gpu.device.create_buffer(&wgpu::BufferDescriptor {
+            label: None,
+            size,
+            usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC,
+            mapped_at_creation: false,
+        });
+        let bind_group = gpu.device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: None,
+            layout: &pipeline.get_bind_group_layout(0),
+            entries: &[
+                wgpu::BindGroupEntry { binding: 0, resource: input.as_entire_binding() },
+                wgpu::BindGroupEntry { binding: 1, resource: output.as_entire_binding() },
+            ],
+        });
+        let mut encoder = gpu.device.create_command_encoder(&Default::default());
+        {
+            let mut pass = encoder.begin_compute_pass(&Default::default());
+            pass.set_pipeline(&pipeline);
+            pass.set_bind_group(0, &bind_group, &[]);
+            pass.dispatch_workgroups((indices.len() as u32).div_ceil(64), 1, 1);
+        }
+        gpu.queue.submit([encoder.finish()]);
+        let bytes = warpscope::gpu::readback::read_buffer(gpu, &output, size).unwrap();
+        let got: &[f32] = bytemuck::cast_slice(&bytes);
+        for (&index, &xi) in indices.iter().zip(got) {
+            let want = halton(index, dim, seed);
+            assert_eq!(xi.to_bits(), want.to_bits(), "dimension {dim}, index {index}: {xi} against {want}");
+        }
+    }
+}
+
 #[test]
 fn the_64_bit_index_carries_across_the_word_boundary() {
     let Some(gpu) = gpu() else { return };
