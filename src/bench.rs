@@ -430,6 +430,45 @@ pub fn run_integration(
     Ok(rows)
 }
 
+/// The quarter circle's integration kernel against the bare loop of its shape
+/// (src/integrate/bare.rs), timed alternately in one run: what the sampler, the
+/// diagnostics and the compensated sums cost on top of a loop of one hash and a plain sum.
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct BareLoopRow {
+    pub samples: u64,
+    pub kernel_samples_per_s: f64,
+    pub bare_samples_per_s: f64,
+    /// The kernel's rate over the bare loop's.
+    pub ratio: f64,
+    /// The bare loop's mean of sqrt(1 - x^2) (pi/4 within its error: it did the work).
+    pub bare_estimate: f64,
+}
+
+/// [`BareLoopRow`] from `turns` alternated runs of n points each side, each side's best.
+pub fn bare_loop_row(gpu: &Gpu, n: u32, turns: u32) -> Result<BareLoopRow, BenchError> {
+    use crate::integrate::bare::BareLoop;
+    use crate::integrate::integrand::Integrand;
+    use crate::integrate::method::{Estimator, Method};
+    let method = Method::new(Integrand::QuarterCircle, Estimator::Uniform, None, Sampler::Independent, 1.0)?;
+    let pipeline = std::sync::Arc::new(crate::integrate::kernel::IntegrationPipeline::new(gpu, &method)?);
+    let bare = BareLoop::new(gpu)?;
+    let (mut kernel_rate, mut bare_rate, mut bare_estimate) = (0.0f64, 0.0f64, f64::NAN);
+    for seed in 0..turns {
+        let r = crate::integrate::integrate_with(gpu, &pipeline, n as u64, seed, n as u64, |_, _| {})?;
+        kernel_rate = kernel_rate.max(r.samples_per_second);
+        let b = bare.run(gpu, n)?;
+        bare_rate = bare_rate.max(b.samples_per_second);
+        bare_estimate = b.estimate;
+    }
+    Ok(BareLoopRow {
+        samples: n as u64,
+        kernel_samples_per_s: kernel_rate,
+        bare_samples_per_s: bare_rate,
+        ratio: kernel_rate / bare_rate,
+        bare_estimate,
+    })
+}
+
 /// The relative errors the time-to-accuracy table reaches for.
 pub const ACCURACY_TARGETS: [f64; 3] = [1e-3, 1e-4, 1e-6];
 /// Independent runs behind each RMSE.

@@ -84,6 +84,17 @@ pub(super) fn bench(args: BenchArgs) -> anyhow::Result<ExitCode> {
             }
         })?;
     }
+    let mut bare_loop = None;
+    if wants(Table::Integration) {
+        let row = crate::bench::bare_loop_row(&gpu, BARE_LOOP_SAMPLES, BARE_LOOP_TURNS)?;
+        if !args.json {
+            println!(
+                "bare loop of the kernel's shape (a hash, a plain sum), {BARE_LOOP_TURNS} turns of {:.3e} points: {:.3e} samples/s; the quarter circle's kernel {:.3e}, {:.2} of it",
+                row.samples as f64, row.bare_samples_per_s, row.kernel_samples_per_s, row.ratio
+            );
+        }
+        bare_loop = Some(row);
+    }
     let mut samplers = Vec::new();
     if wants(Table::Samplers) && !args.json {
         println!(
@@ -144,6 +155,7 @@ pub(super) fn bench(args: BenchArgs) -> anyhow::Result<ExitCode> {
             },
             "warps": rows,
             "integration": integration,
+            "bare_loop": bare_loop,
             "samplers": samplers,
             "time_to_accuracy": accuracy,
         });
@@ -151,6 +163,10 @@ pub(super) fn bench(args: BenchArgs) -> anyhow::Result<ExitCode> {
     }
     Ok(ExitCode::SUCCESS)
 }
+
+/// Points and turns of the bare-loop comparison after the integration table.
+const BARE_LOOP_SAMPLES: u32 = 1 << 27;
+const BARE_LOOP_TURNS: u32 = 5;
 
 fn print_accuracy_header(seeds: u32, seconds: f64) {
     println!(

@@ -1,6 +1,7 @@
 //! Monte Carlo integration: integrands with exact values, estimators, the progressive
 //! estimate with honest error bars, and the diagnostics of methods that fail.
 
+pub mod bare;
 pub mod estimate;
 pub mod integrand;
 pub mod kernel;

@@ -246,3 +246,21 @@ fn bad_methods_are_refused_with_reasons() {
     assert!(Integrand::from_name("product-cos", Some(9)).unwrap_err().to_string().contains("1 to 8"));
     assert!(Integrand::from_name("gauss", None).unwrap_err().to_string().contains("valid integrands"));
 }
+
+/// A regression guard on the integration kernel's speed, as a ratio in one process: the
+/// quarter circle's kernel (its sampler, the diagnostics, the compensated sums) keeps at
+/// least a tenth of the rate of the bare loop of the same shape (a hash and a plain sum a
+/// point; about a fifth measured on llvmpipe). Each rate is the best of five runs of 2^26
+/// points, the two alternated, so a busy spell of the machine falls on both; a change that
+/// halved the kernel's rate against the loop shows here, where no absolute time could be
+/// trusted.
+#[test]
+fn the_integration_kernel_keeps_a_tenth_of_the_rate_of_a_bare_loop() {
+    let Some(gpu) = gpu() else { return };
+    let row = warpscope::bench::bare_loop_row(gpu, 1 << 26, 5).unwrap();
+    // The loop did its work: pi/4 within 6 sigma (sigma = 0.223 / sqrt(n)).
+    let sigma = 0.223 / (row.samples as f64).sqrt();
+    assert!((row.bare_estimate - std::f64::consts::FRAC_PI_4).abs() < 6.0 * sigma, "{row:?}");
+    eprintln!("{row:?}");
+    assert!(row.ratio >= 0.1, "the integration kernel runs at {:.2} of the bare loop: {row:?}", row.ratio);
+}
