@@ -435,6 +435,7 @@ pub fn run_integration(
 /// diagnostics and the compensated sums cost on top of a loop of one hash and a plain sum.
 #[derive(Clone, Debug, serde::Serialize)]
 pub struct BareLoopRow {
+    /// Points of each kernel run (the loop's runs take four times as many).
     pub samples: u64,
     pub kernel_samples_per_s: f64,
     pub bare_samples_per_s: f64,
@@ -444,7 +445,9 @@ pub struct BareLoopRow {
     pub bare_estimate: f64,
 }
 
-/// [`BareLoopRow`] from `turns` alternated runs of n points each side, each side's best.
+/// [`BareLoopRow`] from `turns` alternated runs, each side's best: n points of the
+/// kernel, four times as many of the loop (about as long a run), so that a spell of a busy
+/// machine is as likely to fall on either.
 pub fn bare_loop_row(gpu: &Gpu, n: u32, turns: u32) -> Result<BareLoopRow, BenchError> {
     use crate::integrate::bare::BareLoop;
     use crate::integrate::integrand::Integrand;
@@ -452,12 +455,14 @@ pub fn bare_loop_row(gpu: &Gpu, n: u32, turns: u32) -> Result<BareLoopRow, Bench
     let method = Method::new(Integrand::QuarterCircle, Estimator::Uniform, None, Sampler::Independent, 1.0)?;
     let pipeline = std::sync::Arc::new(crate::integrate::kernel::IntegrationPipeline::new(gpu, &method)?);
     let bare = BareLoop::new(gpu)?;
+    let bare_n = (4 * n as u64).min(BareLoop::max_points(gpu)).min(u32::MAX as u64) as u32;
     let (mut kernel_rate, mut bare_rate, mut bare_estimate) = (0.0f64, 0.0f64, f64::NAN);
     for seed in 0..turns {
         let r = crate::integrate::integrate_with(gpu, &pipeline, n as u64, seed, n as u64, |_, _| {})?;
         kernel_rate = kernel_rate.max(r.samples_per_second);
-        let b = bare.run(gpu, n)?;
+        let b = bare.run(gpu, bare_n)?;
         bare_rate = bare_rate.max(b.samples_per_second);
+        // The loop has no seed: every turn sums the same points.
         bare_estimate = b.estimate;
     }
     Ok(BareLoopRow {

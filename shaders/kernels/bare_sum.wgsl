@@ -6,10 +6,11 @@
 // (src/integrate/bare.rs): what the rest costs on top of a bare loop.
 #import rng
 
+// Laid out as `BareParams` in src/integrate/bare.rs: points 0..count are summed.
 struct BareParams {
-    first: u32,
     count: u32,
-    _pad: vec2<u32>,
+    _pad0: u32,
+    _pad1: vec2<u32>,
 }
 
 @group(0) @binding(0) var<uniform> params: BareParams;
@@ -32,14 +33,13 @@ fn quarter_circle_at(i: u32) -> f32 {
 @compute @workgroup_size(64)
 fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) groups: vec3<u32>) {
     let stride = groups.x * WORKGROUP_SIZE;
-    let first = params.first + gid.x;
     var steps = 0u;
     if gid.x < params.count {
         steps = min(SAMPLES_PER_INVOCATION, (params.count - gid.x - 1u) / stride + 1u);
     }
     var sum = 0.0;
     for (var k = 0u; k < steps; k += 4u) {
-        let at = first + k * stride;
+        let at = gid.x + k * stride;
         sum += quarter_circle_at(at)
             + select(0.0, quarter_circle_at(at + stride), k + 1u < steps)
             + select(0.0, quarter_circle_at(at + 2u * stride), k + 2u < steps)

@@ -164,24 +164,23 @@ fn point_stratified(index: vec2<u32>, two: bool, cfg: SamplerConfig) -> vec2<f32
     if index.y != 0u || index.x >= cfg.strata {
         return jitter;
     }
-    // The stratum's digits, its cells on the two axes; in one dimension the stratum is the
-    // cell (k = strata), and the divisions are left out.
     let stratum = permute(index.x, cfg.strata, cfg.keys.w, cfg.rotations.w);
+    // In one dimension the stratum is the cell (k = strata).
+    if !two {
+        return vec2<f32>(stratified_coordinate(stratum, jitter.x, cfg), 0.0);
+    }
+    // The stratum's digits, its cells on the two axes.
     let above_x = divide_invariant(stratum, cfg.divisors.xy);
     let above_y = divide_invariant(above_x, cfg.divisors.xy);
-    let digits = vec2<u32>(stratum, above_x) - vec2<u32>(above_x, above_y) * cfg.cells_per_axis;
-    let cells = select(vec2<u32>(stratum, 0u), digits, two);
-    return vec2<f32>(
-        stratified_coordinate(cells.x, jitter.x, cfg),
-        select(0.0, stratified_coordinate(cells.y, jitter.y, cfg), two),
-    );
+    let cells = vec2<u32>(stratum, above_x) - vec2<u32>(above_x, above_y) * cfg.cells_per_axis;
+    return vec2<f32>(stratified_coordinate(cells.x, jitter.x, cfg), stratified_coordinate(cells.y, jitter.y, cfg));
 }
 
 // Kensler's hash-based permutation of [0, n) ("Correlated Multi-Jittered Sampling", 2013),
 // cycle-walking until the value falls inside [0, n), then rotated by rotation = p mod n
 // (added modulo n without overflowing 32 bits).
 fn permute(i: u32, n: u32, p: u32, rotation: u32) -> u32 {
-    let w = permutation_mask(n);
+    let w = permute_mask(n);
     var j = i;
     loop {
         j = kensler_hash(j, p, w);
@@ -189,13 +188,13 @@ fn permute(i: u32, n: u32, p: u32, rotation: u32) -> u32 {
             break;
         }
     }
-    return rotate(j, n, rotation);
+    return permute_rotate(j, n, rotation);
 }
 
 // `permute` of x and of y (each with its own key p and rotation), the walks in step: a CPU
 // overlaps their chains of multiplies, where one walk after the other waited for each.
 fn permute_pair(i_in: vec2<u32>, n: u32, p: vec2<u32>, rotation: vec2<u32>) -> vec2<u32> {
-    let w = permutation_mask(n);
+    let w = permute_mask(n);
     var i = i_in;
     var done = vec2<bool>(false);
     loop {
@@ -206,11 +205,11 @@ fn permute_pair(i_in: vec2<u32>, n: u32, p: vec2<u32>, rotation: vec2<u32>) -> v
             break;
         }
     }
-    return vec2<u32>(rotate(i.x, n, rotation.x), rotate(i.y, n, rotation.y));
+    return vec2<u32>(permute_rotate(i.x, n, rotation.x), permute_rotate(i.y, n, rotation.y));
 }
 
 // 2^m - 1 for the least 2^m >= n: the domain `kensler_hash` permutes.
-fn permutation_mask(n: u32) -> u32 {
+fn permute_mask(n: u32) -> u32 {
     var m = n - 1u;
     m |= m >> 1u;
     m |= m >> 2u;
@@ -244,7 +243,7 @@ fn kensler_hash(i: u32, p: u32, w: u32) -> u32 {
 }
 
 // (i + rotation) mod n for i, rotation < n, without overflowing 32 bits.
-fn rotate(i: u32, n: u32, rotation: u32) -> u32 {
+fn permute_rotate(i: u32, n: u32, rotation: u32) -> u32 {
     return select(i + rotation, i + rotation - n, i >= n - rotation);
 }
 

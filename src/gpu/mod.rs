@@ -55,13 +55,24 @@ pub fn compute_pipeline(
     module: &wgpu::ShaderModule,
     entry: &str,
 ) -> Result<wgpu::ComputePipeline, GpuError> {
+    compute_pipeline_with(gpu, label, module, entry, &[])
+}
+
+/// As [`compute_pipeline`], setting the shader's pipeline-overridable constants.
+pub fn compute_pipeline_with(
+    gpu: &Gpu,
+    label: &str,
+    module: &wgpu::ShaderModule,
+    entry: &str,
+    constants: &[(&str, f64)],
+) -> Result<wgpu::ComputePipeline, GpuError> {
     gpu.checked(|| {
         gpu.device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
             label: Some(label),
             layout: None,
             module,
             entry_point: Some(entry),
-            compilation_options: Default::default(),
+            compilation_options: wgpu::PipelineCompilationOptions { constants, ..Default::default() },
             cache: None,
         })
     })

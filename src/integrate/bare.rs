@@ -1,12 +1,13 @@
 //! The bare loop (shaders/kernels/bare_sum.wgsl): the integration kernel's shape summing
 //! the quarter circle with one hash a point and nothing else. Timed in the same process as
 //! the integration kernel, it shows what the sampler, the diagnostics and the compensated
-//! sums cost on top of a loop, as a ratio that a machine's speed does not move.
+//! sums cost on top of a loop, as a ratio: on a software rasteriser both are bound by the
+//! same cores, so a machine's speed moves them together.
 
 use super::kernel::{SAMPLES_PER_INVOCATION, WORKGROUP_SIZE};
 use crate::gpu::compose::create_shader_module;
 use crate::gpu::readback::read_buffer;
-use crate::gpu::{Gpu, GpuError};
+use crate::gpu::{Gpu, GpuError, compute_pipeline_with};
 use crate::shaders::resolve_imports;
 use std::time::Instant;
 
@@ -14,9 +15,8 @@ use std::time::Instant;
 #[repr(C)]
 #[derive(Clone, Copy, bytemuck::Pod, bytemuck::Zeroable)]
 struct BareParams {
-    first: u32,
     count: u32,
-    pad: [u32; 2],
+    pad: [u32; 3],
 }
 
 /// One run of the bare loop.
@@ -38,19 +38,7 @@ impl BareLoop {
         let module = create_shader_module(gpu, "bare sum", &source)?;
         // The integration kernel's points per invocation.
         let constants = [("SAMPLES_PER_INVOCATION", SAMPLES_PER_INVOCATION as f64)];
-        let pipeline = gpu.checked(|| {
-            gpu.device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
-                label: Some("bare sum"),
-                layout: None,
-                module: &module,
-                entry_point: Some("main"),
-                compilation_options: wgpu::PipelineCompilationOptions {
-                    constants: &constants,
-                    ..Default::default()
-                },
-                cache: None,
-            })
-        })?;
+        let pipeline = compute_pipeline_with(gpu, "bare sum", &module, "main", &constants)?;
         let params = gpu.device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("bare sum params"),
             size: std::mem::size_of::<BareParams>() as u64,
@@ -60,9 +48,23 @@ impl BareLoop {
         Ok(BareLoop { pipeline, params })
     }
 
-    /// Sums points 0..n (n up to 2^32 - 1) in one dispatch and reads the partials back,
-    /// timed from submission to the sum, as `integrate_with` times its runs.
+    /// The most points one run may sum: one dispatch, its workgroups within the device's
+    /// limit.
+    pub fn max_points(gpu: &Gpu) -> u64 {
+        gpu.limits.max_compute_workgroups_per_dimension as u64
+            * (WORKGROUP_SIZE * SAMPLES_PER_INVOCATION) as u64
+    }
+
+    /// Sums points 0..n in one dispatch and reads the partials back, timed from the first
+    /// buffer it creates to the sum, as `integrate_with` times a run from its integrator's.
     pub fn run(&self, gpu: &Gpu, n: u32) -> Result<BareRun, GpuError> {
+        if n as u64 > Self::max_points(gpu) {
+            return Err(GpuError::Validation(format!(
+                "the bare loop sums at most {} points in its one dispatch, not {n}",
+                Self::max_points(gpu)
+            )));
+        }
+        let start = Instant::now();
         let per_group = WORKGROUP_SIZE * SAMPLES_PER_INVOCATION;
         let groups = n.div_ceil(per_group).max(1);
         let size = groups as u64 * WORKGROUP_SIZE as u64 * 4;
@@ -80,9 +82,8 @@ impl BareLoop {
                 wgpu::BindGroupEntry { binding: 1, resource: partials.as_entire_binding() },
             ],
         });
-        let params = BareParams { first: 0, count: n, pad: [0; 2] };
+        let params = BareParams { count: n, pad: [0; 3] };
         gpu.queue.write_buffer(&self.params, 0, bytemuck::bytes_of(&params));
-        let start = Instant::now();
         let mut encoder = gpu.device.create_command_encoder(&Default::default());
         {
             let mut pass = encoder.begin_compute_pass(&Default::default());

@@ -66,9 +66,9 @@ fn two_dimensional_canonical_points_match() {
     }
 }
 
-/// Every Halton dimension above the first, at indices across the 32-bit range (the kernel
-/// takes their digits in f32, exactly, from two parts below 2^20), equals the mirror bit
-/// for bit: its xi is integer arithmetic.
+/// Every Halton dimension above the first, at indices across the 32-bit range (small ones,
+/// hashed ones, the last below 2^32 and each dimension's period b^m), equals the mirror bit
+/// for bit: its digits and xi are integer arithmetic.
 #[test]
 fn every_halton_dimension_matches_the_mirror_at_any_index() {
     use warpscope::sampling::halton::{HALTON_DIMS, halton};

@@ -250,8 +250,9 @@ fn bad_methods_are_refused_with_reasons() {
 /// A regression guard on the integration kernel's speed, as a ratio in one process: the
 /// quarter circle's kernel (its sampler, the diagnostics, the compensated sums) keeps at
 /// least a tenth of the rate of the bare loop of the same shape (a hash and a plain sum a
-/// point; about a fifth measured on llvmpipe). Each rate is the best of five runs of 2^26
-/// points, the two alternated, so a busy spell of the machine falls on both; a change that
+/// point; about a fifth measured on llvmpipe). Each rate is the best of five runs, the two
+/// alternated, 2^26 points a run of the kernel and four times as many of the loop (about as
+/// long), so a busy spell of the machine is as likely to fall on either; a change that
 /// halved the kernel's rate against the loop shows here, where no absolute time could be
 /// trusted.
 #[test]
