@@ -4,7 +4,7 @@
 use super::compose::warp_kernel_pipeline;
 use super::readback::read_buffer;
 use super::sampling::table_buffer;
-use super::{Gpu, GpuError};
+use super::{Gpu, GpuError, encode_dispatch};
 use crate::shaders::resolve_imports;
 use crate::warp::Warp;
 use wgpu::util::DeviceExt;
@@ -66,22 +66,9 @@ pub fn evaluate_on_grid(gpu: &Gpu, expression: &str, warp: Option<&Warp>) -> Res
             usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC,
             mapped_at_creation: false,
         });
-        let bind_group = gpu.device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("form bindings"),
-            layout: &pipeline.get_bind_group_layout(0),
-            entries: &[
-                wgpu::BindGroupEntry { binding: 0, resource: params.as_entire_binding() },
-                wgpu::BindGroupEntry { binding: 1, resource: values.as_entire_binding() },
-                wgpu::BindGroupEntry { binding: 2, resource: table.as_entire_binding() },
-            ],
-        });
         let mut encoder = gpu.device.create_command_encoder(&Default::default());
-        {
-            let mut pass = encoder.begin_compute_pass(&Default::default());
-            pass.set_pipeline(&pipeline);
-            pass.set_bind_group(0, &bind_group, &[]);
-            pass.dispatch_workgroups(GRID_SIZE / (WORKGROUP_SIZE * FORMS_PER_INVOCATION), 1, 1);
-        }
+        let groups = GRID_SIZE / (WORKGROUP_SIZE * FORMS_PER_INVOCATION);
+        encode_dispatch(gpu, &mut encoder, "form bindings", &pipeline, &[&params, &values, &table], groups);
         gpu.queue.submit([encoder.finish()]);
         values
     })?;

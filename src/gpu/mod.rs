@@ -78,6 +78,32 @@ pub fn compute_pipeline_with(
     })
 }
 
+/// Binds `buffers`, whole, to bindings 0, 1, ... of `pipeline`'s group 0 and records one
+/// dispatch of `groups` workgroups into `encoder`.
+pub fn encode_dispatch(
+    gpu: &Gpu,
+    encoder: &mut wgpu::CommandEncoder,
+    label: &str,
+    pipeline: &wgpu::ComputePipeline,
+    buffers: &[&wgpu::Buffer],
+    groups: u32,
+) {
+    let entries: Vec<wgpu::BindGroupEntry> = buffers
+        .iter()
+        .enumerate()
+        .map(|(i, b)| wgpu::BindGroupEntry { binding: i as u32, resource: b.as_entire_binding() })
+        .collect();
+    let bind_group = gpu.device.create_bind_group(&wgpu::BindGroupDescriptor {
+        label: Some(label),
+        layout: &pipeline.get_bind_group_layout(0),
+        entries: &entries,
+    });
+    let mut pass = encoder.begin_compute_pass(&Default::default());
+    pass.set_pipeline(pipeline);
+    pass.set_bind_group(0, &bind_group, &[]);
+    pass.dispatch_workgroups(groups, 1, 1);
+}
+
 /// A device and queue with the adapter that made them.
 pub struct Gpu {
     pub device: wgpu::Device,

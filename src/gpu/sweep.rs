@@ -3,7 +3,7 @@
 use super::compose::{sweep_kernel_source, warp_kernel_pipeline};
 use super::readback::read_buffer;
 use super::sampling::table_buffer;
-use super::{Gpu, GpuError};
+use super::{Gpu, GpuError, encode_dispatch};
 use crate::stats::suite::SweepReport;
 use crate::warp::Warp;
 use wgpu::util::DeviceExt;
@@ -66,22 +66,9 @@ pub fn sweep(gpu: &Gpu, warp: &Warp) -> Result<SweepReport, GpuError> {
             contents: bytemuck::bytes_of(&initial),
             usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC,
         });
-        let bind_group = gpu.device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("sweep bindings"),
-            layout: &pipeline.get_bind_group_layout(0),
-            entries: &[
-                wgpu::BindGroupEntry { binding: 0, resource: params.as_entire_binding() },
-                wgpu::BindGroupEntry { binding: 1, resource: counts.as_entire_binding() },
-                wgpu::BindGroupEntry { binding: 2, resource: table.as_entire_binding() },
-            ],
-        });
         let mut encoder = gpu.device.create_command_encoder(&Default::default());
-        {
-            let mut pass = encoder.begin_compute_pass(&Default::default());
-            pass.set_pipeline(&pipeline);
-            pass.set_bind_group(0, &bind_group, &[]);
-            pass.dispatch_workgroups(SWEEP_SIZE / (256 * XI_PER_INVOCATION), 1, 1);
-        }
+        let groups = SWEEP_SIZE / (256 * XI_PER_INVOCATION);
+        encode_dispatch(gpu, &mut encoder, "sweep bindings", &pipeline, &[&params, &counts, &table], groups);
         gpu.queue.submit([encoder.finish()]);
         counts
     })

@@ -7,7 +7,7 @@
 use super::kernel::{SAMPLES_PER_INVOCATION, WORKGROUP_SIZE};
 use crate::gpu::compose::create_shader_module;
 use crate::gpu::readback::read_buffer;
-use crate::gpu::{Gpu, GpuError, compute_pipeline_with};
+use crate::gpu::{Gpu, GpuError, compute_pipeline_with, encode_dispatch};
 use crate::shaders::resolve_imports;
 use std::time::Instant;
 
@@ -74,23 +74,17 @@ impl BareLoop {
             usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC,
             mapped_at_creation: false,
         });
-        let bind_group = gpu.device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("bare sum bindings"),
-            layout: &self.pipeline.get_bind_group_layout(0),
-            entries: &[
-                wgpu::BindGroupEntry { binding: 0, resource: self.params.as_entire_binding() },
-                wgpu::BindGroupEntry { binding: 1, resource: partials.as_entire_binding() },
-            ],
-        });
         let params = BareParams { count: n, pad: [0; 3] };
         gpu.queue.write_buffer(&self.params, 0, bytemuck::bytes_of(&params));
         let mut encoder = gpu.device.create_command_encoder(&Default::default());
-        {
-            let mut pass = encoder.begin_compute_pass(&Default::default());
-            pass.set_pipeline(&self.pipeline);
-            pass.set_bind_group(0, &bind_group, &[]);
-            pass.dispatch_workgroups(groups, 1, 1);
-        }
+        encode_dispatch(
+            gpu,
+            &mut encoder,
+            "bare sum bindings",
+            &self.pipeline,
+            &[&self.params, &partials],
+            groups,
+        );
         gpu.checked(|| gpu.queue.submit([encoder.finish()]))?;
         let bytes = read_buffer(gpu, &partials, size)?;
         let sum: f64 = bytemuck::cast_slice::<u8, f32>(&bytes).iter().map(|&s| s as f64).sum();

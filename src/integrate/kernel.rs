@@ -7,7 +7,7 @@ use super::method::Method;
 use crate::gpu::compose::warp_kernel_pipeline_with;
 use crate::gpu::readback::PendingMap;
 use crate::gpu::sampling::table_buffer;
-use crate::gpu::{Gpu, GpuError};
+use crate::gpu::{Gpu, GpuError, encode_dispatch};
 use crate::sampling::SamplerConfig;
 use crate::sampling::sampler::cells_per_axis;
 use crate::shaders::resolve_imports;
@@ -317,22 +317,9 @@ impl Integrator {
                 usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
                 mapped_at_creation: false,
             });
-            let bind_group = gpu.device.create_bind_group(&wgpu::BindGroupDescriptor {
-                label: Some("integrate bindings"),
-                layout: &p.pipeline.get_bind_group_layout(0),
-                entries: &[
-                    wgpu::BindGroupEntry { binding: 0, resource: p.params.as_entire_binding() },
-                    wgpu::BindGroupEntry { binding: 1, resource: partials.as_entire_binding() },
-                    wgpu::BindGroupEntry { binding: 2, resource: p.table.as_entire_binding() },
-                ],
-            });
             let mut encoder = gpu.device.create_command_encoder(&Default::default());
-            {
-                let mut pass = encoder.begin_compute_pass(&Default::default());
-                pass.set_pipeline(&p.pipeline);
-                pass.set_bind_group(0, &bind_group, &[]);
-                pass.dispatch_workgroups(groups, 1, 1);
-            }
+            let buffers = [&p.params, &partials, &p.table];
+            encode_dispatch(gpu, &mut encoder, "integrate bindings", &p.pipeline, &buffers, groups);
             encoder.copy_buffer_to_buffer(&partials, 0, &staging, 0, size);
             gpu.queue.submit([encoder.finish()]);
             InFlight { _partials: partials, staging: PendingMap::start(&staging), groups, count, shift }

@@ -102,21 +102,16 @@ fn every_halton_dimension_matches_the_mirror_at_any_index() {
             usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC,
             mapped_at_creation: false,
         });
-        let bind_group = gpu.device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: None,
-            layout: &pipeline.get_bind_group_layout(0),
-            entries: &[
-                wgpu::BindGroupEntry { binding: 0, resource: input.as_entire_binding() },
-                wgpu::BindGroupEntry { binding: 1, resource: output.as_entire_binding() },
-            ],
-        });
         let mut encoder = gpu.device.create_command_encoder(&Default::default());
-        {
-            let mut pass = encoder.begin_compute_pass(&Default::default());
-            pass.set_pipeline(&pipeline);
-            pass.set_bind_group(0, &bind_group, &[]);
-            pass.dispatch_workgroups((indices.len() as u32).div_ceil(64), 1, 1);
-        }
+        let groups = (indices.len() as u32).div_ceil(64);
+        warpscope::gpu::encode_dispatch(
+            gpu,
+            &mut encoder,
+            "halton digits",
+            &pipeline,
+            &[&input, &output],
+            groups,
+        );
         gpu.queue.submit([encoder.finish()]);
         let bytes = warpscope::gpu::readback::read_buffer(gpu, &output, size).unwrap();
         let got: &[f32] = bytemuck::cast_slice(&bytes);
