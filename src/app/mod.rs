@@ -178,6 +178,9 @@ pub struct WarpscopeApp {
     /// Width the deck's marks took last frame, kept free right of the title and caption.
     marks_width: f32,
     started: Option<std::time::Instant>,
+    /// Seconds of the timed frames spent before presenting: the UI, tessellation, and
+    /// recording and submitting the frame (eframe's `cpu_usage`).
+    timed_cpu: f64,
     shot: PendingShot,
     shot_saved: bool,
     reported: bool,
@@ -278,6 +281,7 @@ impl WarpscopeApp {
             frame: 0,
             marks_width: 0.0,
             started: None,
+            timed_cpu: 0.0,
             shot: Default::default(),
             shot_saved: false,
             reported: false,
@@ -814,6 +818,9 @@ impl eframe::App for WarpscopeApp {
         self.frame += 1;
         if self.frame == 2 {
             self.started = Some(std::time::Instant::now());
+            self.timed_cpu = 0.0;
+        } else if self.frame > 2 {
+            self.timed_cpu += f64::from(frame.info().cpu_usage.unwrap_or(0.0));
         }
         self.screenshot_step(&ctx);
         self.slide_screenshots(&ctx, &rs, awaiting_full_screen);
@@ -843,10 +850,18 @@ impl eframe::App for WarpscopeApp {
                     }
                     None => String::new(),
                 };
+                let triangles = rs
+                    .renderer
+                    .read()
+                    .callback_resources
+                    .get::<crate::figure::meshes::MeshResources>()
+                    .map_or(0, |r| r.triangles_drawn().total());
                 println!(
-                    "{slide}{} frames in {seconds:.3} s: {:.1} frames/s ({points} points, {}x{} pixels{integration})",
+                    "{slide}{} frames in {seconds:.3} s: {:.1} frames/s, {:.1} ms a frame before presenting \
+                     ({points} points, {triangles} triangles, {}x{} pixels{integration})",
                     limit - 1,
                     (limit - 1) as f64 / seconds,
+                    1e3 * self.timed_cpu / f64::from(limit - 2),
                     size.x.round(),
                     size.y.round()
                 );

@@ -146,6 +146,7 @@ impl Histogram {
             })
             .collect();
         let y_max = bars.iter().chain(curve.iter().map(|c| &c[1])).fold(0.0f64, |m, v| m.max(*v)) * 1.1;
+        let curve = simplify_curve(&curve);
         Histogram {
             title: title.into(),
             x_label: "x".into(),
@@ -182,8 +183,11 @@ pub struct GridView {
     pub y_label: String,
     pub x: (f64, f64),
     pub y: (f64, f64),
-    /// Outline of each cell, as a closed polyline in data space.
+    /// Outline of each cell, as a closed polyline in data space (the fills).
     pub cells: Vec<Vec<[f64; 2]>>,
+    /// The grid's lines, xi1 = const then xi2 = const, as open polylines in data space
+    /// (`simplify_curve`d): the cells' edges, each drawn once.
+    pub lines: Vec<Vec<[f64; 2]>>,
     /// Area change 1/p at each cell's centre.
     pub inverse_pdf: Vec<f64>,
 }
@@ -293,13 +297,32 @@ fn discrete_histogram(warp: &Warp, table: &[f32], values: &[f64]) -> Histogram {
     }
 }
 
-/// Cells of a regular grid in xi mapped through `map` (x, y, z, pdf), with 1/p at each centre.
-fn grid_cells(map: &dyn Fn([f32; 2]) -> [f32; 4]) -> (Vec<Vec<[f64; 2]>>, Vec<f64>) {
+/// A regular grid in xi mapped through `map` (x, y, z, pdf).
+struct MappedGrid {
+    cells: Vec<Vec<[f64; 2]>>,
+    /// 1/p at each cell's centre.
+    inverse_pdf: Vec<f64>,
+    lines: Vec<Vec<[f64; 2]>>,
+}
+
+fn grid_cells(map: &dyn Fn([f32; 2]) -> [f32; 4]) -> MappedGrid {
     let mut cells = Vec::new();
     let mut inverse_pdf = Vec::new();
     let h = 1.0 / GRID_CELLS as f32;
     // Keep the last edge just inside [0, 1), where every warp is defined.
     let at = |t: f32| t.min(crate::sampling::rng::ONE_MINUS_EPSILON);
+    let point = |u: f32, v: f32| {
+        let p = map([at(u), at(v)]);
+        [p[0] as f64, p[1] as f64]
+    };
+    let steps = GRID_CELLS * GRID_EDGE_STEPS;
+    let along = |k: usize| k as f32 / steps as f32;
+    let line =
+        |p: &dyn Fn(f32) -> [f64; 2]| simplify_curve(&(0..=steps).map(|k| p(along(k))).collect::<Vec<_>>());
+    let lines = (0..=GRID_CELLS)
+        .map(|i| line(&|t| point(i as f32 * h, t)))
+        .chain((0..=GRID_CELLS).map(|j| line(&|t| point(t, j as f32 * h))))
+        .collect();
     for j in 0..GRID_CELLS {
         for i in 0..GRID_CELLS {
             let (u0, v0) = (i as f32 * h, j as f32 * h);
@@ -309,8 +332,7 @@ fn grid_cells(map: &dyn Fn([f32; 2]) -> [f32; 4]) -> (Vec<Vec<[f64; 2]>>, Vec<f6
                 let (a, b) = (corners[e], corners[(e + 1) % 4]);
                 for s in 0..GRID_EDGE_STEPS {
                     let t = s as f32 / GRID_EDGE_STEPS as f32;
-                    let p = map([at(a.0 + (b.0 - a.0) * t), at(a.1 + (b.1 - a.1) * t)]);
-                    outline.push([p[0] as f64, p[1] as f64]);
+                    outline.push(point(a.0 + (b.0 - a.0) * t, a.1 + (b.1 - a.1) * t));
                 }
             }
             let centre = map([u0 + 0.5 * h, v0 + 0.5 * h]);
@@ -318,7 +340,7 @@ fn grid_cells(map: &dyn Fn([f32; 2]) -> [f32; 4]) -> (Vec<Vec<[f64; 2]>>, Vec<f6
             inverse_pdf.push(1.0 / centre[3] as f64);
         }
     }
-    (cells, inverse_pdf)
+    MappedGrid { cells, inverse_pdf, lines }
 }
 
 /// Samples of the same distribution from the `rand_distr` crate, where it has one.
@@ -692,17 +714,18 @@ impl Figure {
                             mirror::sample(warp, &table, [u[0], u[1], 0.0])
                         }
                     };
-                    let (plain, _) = grid_cells(&|u| [u[0], u[1], 0.0, 1.0]);
+                    let plain = grid_cells(&|u| [u[0], u[1], 0.0, 1.0]);
                     panels.push(Panel::Grid(GridView {
                         title: "regular grid in (xi1, xi2)".into(),
                         x_label: "xi1".into(),
                         y_label: "xi2".into(),
                         x: pad((0.0, 1.0)),
                         y: pad((0.0, 1.0)),
-                        inverse_pdf: vec![1.0; plain.len()],
-                        cells: plain,
+                        inverse_pdf: vec![1.0; plain.cells.len()],
+                        cells: plain.cells,
+                        lines: plain.lines,
                     }));
-                    let (cells, inverse_pdf) = grid_cells(&map);
+                    let MappedGrid { cells, inverse_pdf, lines } = grid_cells(&map);
                     let all = || cells.iter().flatten();
                     let (x, y) = match &domain {
                         Domain::Rect(dx, dy) => (
@@ -720,6 +743,7 @@ impl Figure {
                         y: pad(y),
                         cells,
                         inverse_pdf,
+                        lines,
                     }));
                 }
             }
@@ -859,6 +883,7 @@ fn weight_view(
         })
         .collect();
     let top = curve.iter().map(|c| c[1]).fold(0.0f64, f64::max).max(1e-9);
+    let curve = simplify_curve(&curve);
     WeightView {
         title: "f(x) with samples of p, coloured by their weight 1/p".into(),
         x: pad((a, b)),
@@ -1022,6 +1047,31 @@ mod tests {
 
     fn sampled(f: impl Fn(f64) -> f64, a: f64, b: f64) -> Vec<[f64; 2]> {
         (0..=4096).map(|i| a + (b - a) * i as f64 / 4096.0).map(|x| [x, f(x)]).collect()
+    }
+
+    #[test]
+    fn the_grid_lines_pass_through_every_cell_edge() {
+        // A curved map: polar, as the disk warps bend the grid.
+        let polar = |u: [f32; 2]| {
+            let (r, phi) = (u[0].sqrt(), std::f32::consts::TAU * u[1]);
+            [r * phi.cos(), r * phi.sin(), 0.0, 1.0]
+        };
+        for map in [&polar as &dyn Fn([f32; 2]) -> [f32; 4], &|u| [u[0], u[1], 0.0, 1.0]] {
+            let grid = grid_cells(map);
+            assert_eq!(grid.lines.len(), 2 * (GRID_CELLS + 1));
+            let drawn: usize = grid.lines.iter().map(Vec::len).sum();
+            let outlines: usize = grid.cells.iter().map(Vec::len).sum();
+            assert!(drawn < outlines / 2, "{drawn} line points for {outlines} outline points");
+            for p in grid.cells.iter().flatten() {
+                let near = grid
+                    .lines
+                    .iter()
+                    .flat_map(|l| l.windows(2))
+                    .map(|w| to_segment(*p, w[0], w[1], [1.0, 1.0]));
+                let d = near.fold(f64::INFINITY, f64::min);
+                assert!(d < 1e-4, "cell edge point {p:?} is {d} from every grid line");
+            }
+        }
     }
 
     /// Distance from p to the segment ab, both axes scaled.

@@ -1,9 +1,12 @@
 //! Drawing a [`Figure`] into an egui `Ui`: the one drawing path for the window, the PNG
 //! figures and the projector.
 
-use super::model::{FieldView, Figure, GridView, Histogram, LineChart, Panel, PointView, WeightView};
+use super::model::{
+    FieldView, Figure, GridView, Histogram, LineChart, Panel, PointView, WeightView, simplify_curve,
+};
 use super::plot::{Axes, PlotStyle};
 use super::points::{PointCloudCallback, PointStyle};
+use super::textures::{Sprites, field_cells};
 use egui::{Color32, FontId, Pos2, Rect, Shape, Stroke, pos2, vec2};
 
 /// Where the points of the i-th point panel live in the point-cloud resources.
@@ -325,22 +328,27 @@ fn square_if(rect: Rect, square: bool) -> Rect {
 fn histogram_ui(painter: &egui::Painter, rect: Rect, h: &Histogram, style: &PlotStyle) {
     let axes = Axes { rect, x: h.range, y: (0.0, h.y_max) };
     let clip = axes.painter(painter);
+    // The bars are one mesh of two triangles each, without the anti-aliased fringe that
+    // a filled rectangle adds (twelve triangles more).
+    let mut bars = egui::Mesh::default();
     match &h.centers {
         None => {
             let width = (h.range.1 - h.range.0) / h.bars.len() as f64;
             for (i, bar) in h.bars.iter().enumerate() {
                 let x0 = h.range.0 + i as f64 * width;
                 let r = Rect::from_two_pos(axes.to_screen(x0, 0.0), axes.to_screen(x0 + width, *bar));
-                clip.rect_filled(r, 0.0, style.bar);
+                bars.add_colored_rect(r, style.bar);
             }
+            clip.add(Shape::mesh(bars));
             let line: Vec<Pos2> = h.curve.iter().map(|[x, y]| axes.to_screen(*x, *y)).collect();
             clip.add(Shape::line(line, Stroke::new(2.5, style.curve)));
         }
         Some(centers) => {
             for (c, bar) in centers.iter().zip(&h.bars) {
                 let r = Rect::from_two_pos(axes.to_screen(c - 0.35, 0.0), axes.to_screen(c + 0.35, *bar));
-                clip.rect_filled(r, 0.0, style.bar);
+                bars.add_colored_rect(r, style.bar);
             }
+            clip.add(Shape::mesh(bars));
             for [x, p] in &h.curve {
                 let (a, b) = (axes.to_screen(x - 0.4, *p), axes.to_screen(x + 0.4, *p));
                 clip.line_segment([a, b], Stroke::new(3.0, style.curve));
@@ -356,12 +364,11 @@ fn grid_ui(painter: &egui::Painter, rect: Rect, g: &GridView, style: &PlotStyle)
     let clip = axes.painter(painter);
     let logs: Vec<f64> = g.inverse_pdf.iter().map(|a| a.max(1e-12).ln()).filter(|a| a.is_finite()).collect();
     let (lo, hi) = logs.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), v| (l.min(*v), h.max(*v)));
-    // The fills tile the grid, so they go without anti-aliased fringes (the outlines
-    // cover the seams), all in one mesh, each cell a fan from the mean of its outline (a
-    // ring sector's inner arc bends into the cell: a fan from a corner would spill over
-    // it); the outlines follow.
+    // The fills tile the grid, so they go without anti-aliased fringes (the lines cover
+    // the seams), all in one mesh, each cell a fan from the mean of its outline (a ring
+    // sector's inner arc bends into the cell: a fan from a corner would spill over it); the
+    // grid's lines follow, each edge stroked once.
     let mut fills = egui::Mesh::default();
-    let mut outlines = Vec::with_capacity(g.cells.len());
     for (cell, area) in g.cells.iter().zip(&g.inverse_pdf) {
         let t = if hi > lo { ((area.max(1e-12).ln() - lo) / (hi - lo)).clamp(0.0, 1.0) } else { 0.5 };
         let fill = lerp_color(Color32::from_rgb(40, 75, 150), Color32::from_rgb(225, 235, 250), t as f32);
@@ -377,11 +384,11 @@ fn grid_ui(painter: &egui::Painter, rect: Rect, g: &GridView, style: &PlotStyle)
         for k in 0..n {
             fills.add_triangle(first, first + 1 + k, first + 1 + (k + 1) % n);
         }
-        outlines.push(outline);
     }
     clip.add(Shape::mesh(fills));
-    for outline in outlines {
-        clip.add(Shape::closed_line(outline, Stroke::new(1.0, style.axis)));
+    for line in &g.lines {
+        let line: Vec<Pos2> = line.iter().map(|[x, y]| axes.to_screen(*x, *y)).collect();
+        clip.add(Shape::line(line, Stroke::new(1.0, style.axis)));
     }
     axes.draw(painter, style, &g.x_label, &g.y_label);
 }
@@ -487,7 +494,7 @@ pub const PALETTE: [Color32; 6] = [
 /// the same way headless). Logarithmic axes plot log10 values, labelled at powers of ten.
 /// Its legend is the figure's, under the panels. Returns the data area's rect.
 fn lines_ui(ui: &mut egui::Ui, rect: Rect, chart: &LineChart, style: &PlotStyle, index: usize) -> Rect {
-    use egui_plot::{FilledArea, Line, LineStyle, Plot, PlotPoints, Points};
+    use egui_plot::{FilledArea, Line, LineStyle, Plot, PlotPoints};
     let (log_x, log_y) = (chart.log_x, chart.log_y);
     let tx = move |x: f64| if log_x { x.log10() } else { x };
     let ty = move |y: f64| if log_y { y.log10() } else { y };
@@ -520,6 +527,7 @@ fn lines_ui(ui: &mut egui::Ui, rect: Rect, chart: &LineChart, style: &PlotStyle,
     let x_spacing = (5.0 * style.tick_size).max(84.0);
     let y_spacing = (2.0 * style.tick_size).max(32.0);
     let text_color = style.text;
+    let mut markers: Vec<([f64; 2], Color32)> = Vec::new();
     let response = Plot::new(("line-chart", index))
         .x_grid_spacer(move |input| marks(input, log_x, x_spacing))
         .y_grid_spacer(move |input| marks(input, log_y, y_spacing))
@@ -556,9 +564,13 @@ fn lines_ui(ui: &mut egui::Ui, rect: Rect, chart: &LineChart, style: &PlotStyle,
                     s.band.iter().filter(|b| usable(b[0], b[1]) && usable(b[0], b[2])).copied().collect();
                 let points: Vec<[f64; 2]> =
                     s.points.iter().filter(|p| usable(p[0], p[1])).map(|p| [tx(p[0]), ty(p[1])]).collect();
+                // A densely sampled curve is drawn through the points its line needs, as
+                // the figures' own curves are (llvmpipe pays per triangle).
+                let line =
+                    if points.len() > MARKED_POINTS { simplify_curve(&points) } else { points.clone() };
                 // The line first: the legend takes the colour of a name's first item.
                 if s.color.is_none() {
-                    let line = Line::new(s.name.clone(), PlotPoints::from(points))
+                    let line = Line::new(s.name.clone(), PlotPoints::from(line))
                         .color(color)
                         .width(1.5)
                         .allow_band(false);
@@ -567,16 +579,15 @@ fn lines_ui(ui: &mut egui::Ui, rect: Rect, chart: &LineChart, style: &PlotStyle,
                     plot.line(line.style(pattern));
                 } else {
                     plot.line(
-                        Line::new(s.name.clone(), PlotPoints::from(points.clone()))
+                        Line::new(s.name.clone(), PlotPoints::from(line))
                             .color(color)
                             .width(2.0)
                             .allow_band(false),
                     );
-                    // Measurements show their points; a densely sampled curve is a line.
+                    // Measurements show their points (drawn over the plot below); a densely
+                    // sampled curve is a line.
                     if s.markers && points.len() <= MARKED_POINTS {
-                        plot.points(
-                            Points::new(s.name.clone(), PlotPoints::from(points)).radius(3.0).color(color),
-                        );
+                        markers.extend(points.iter().map(|p| (*p, color)));
                     }
                 }
                 if !band.is_empty() {
@@ -588,7 +599,16 @@ fn lines_ui(ui: &mut egui::Ui, rect: Rect, chart: &LineChart, style: &PlotStyle,
                 }
             }
         });
-    response.transform.frame().to_owned()
+    // The markers as sprites, two triangles each, where egui_plot tessellates a circle
+    // into about forty.
+    let frame = *response.transform.frame();
+    let painter = child.painter_at(frame);
+    let mut sprites = Sprites::new(painter.ctx(), painter.pixels_per_point());
+    for ([x, y], color) in markers {
+        sprites.disc(response.transform.position_from_point(&egui_plot::PlotPoint::new(x, y)), 3.0, color);
+    }
+    sprites.paint(&painter);
+    frame
 }
 
 /// A coloured series of at most this many points marks each point.
@@ -618,22 +638,10 @@ fn marks(input: egui_plot::GridInput, log: bool, spacing: f32) -> Vec<egui_plot:
 /// The field's cells as one mesh, dark (0) to light (its largest value) through a
 /// sequential palette, the horizon drawn, the sample directions on top.
 fn field_ui(painter: &egui::Painter, rect: Rect, f: &FieldView, style: &PlotStyle) {
-    let mut mesh = egui::Mesh::default();
-    let n = f.resolution;
-    let cell = vec2(rect.width() / n as f32, rect.height() / n as f32);
-    for j in 0..n {
-        for i in 0..n {
-            let v = f.values[j * n + i];
-            if !v.is_finite() {
-                continue;
-            }
-            // A square-root scale, so a dim sky still shows beside a sun 20 times as bright.
-            let t = if f.max > 0.0 { (v / f.max).clamp(0.0, 1.0).sqrt() as f32 } else { 0.0 };
-            let min = pos2(rect.left() + i as f32 * cell.x, rect.bottom() - (j + 1) as f32 * cell.y);
-            mesh.add_colored_rect(Rect::from_min_size(min, cell), sequential(t));
-        }
-    }
-    painter.add(Shape::mesh(mesh));
+    // A square-root scale, so a dim sky still shows beside a sun 20 times as bright.
+    let shade =
+        |v: f64| sequential(if f.max > 0.0 { (v / f.max).clamp(0.0, 1.0).sqrt() as f32 } else { 0.0 });
+    field_cells(painter, rect, f, shade);
     painter.circle_stroke(rect.center(), rect.width() / 2.0, Stroke::new(1.5, style.axis));
     let to_screen = |p: [f64; 2]| {
         pos2(
@@ -642,9 +650,11 @@ fn field_ui(painter: &egui::Painter, rect: Rect, f: &FieldView, style: &PlotStyl
         )
     };
     let dot = Color32::from_rgb(230, 40, 90);
+    let mut sprites = Sprites::new(painter.ctx(), painter.pixels_per_point());
     for m in &f.marks {
-        painter.circle_filled(to_screen(*m), 2.0, dot);
+        sprites.disc(to_screen(*m), 2.0, dot);
     }
+    sprites.paint(painter);
 }
 
 /// A dark-to-light sequential palette (dark blue, teal, yellow).
@@ -663,6 +673,7 @@ fn weights_ui(painter: &egui::Painter, rect: Rect, w: &WeightView, style: &PlotS
     clip.add(Shape::line(line, Stroke::new(2.0, style.axis)));
     let finite: Vec<f64> = w.marks.iter().map(|m| m[2]).filter(|v| v.is_finite() && *v > 0.0).collect();
     let (lo, hi) = finite.iter().fold((f64::INFINITY, 0.0f64), |(l, h), v| (l.min(v.ln()), h.max(v.ln())));
+    let mut sprites = Sprites::new(painter.ctx(), painter.pixels_per_point());
     for m in &w.marks {
         let t = match (m[2].is_finite(), hi > lo) {
             (false, _) => 1.0,
@@ -672,9 +683,11 @@ fn weights_ui(painter: &egui::Painter, rect: Rect, w: &WeightView, style: &PlotS
         let color = lerp_color(Color32::from_rgb(250, 200, 90), Color32::from_rgb(170, 20, 40), t);
         let base = axes.to_screen(m[0], 0.0);
         let top = axes.to_screen(m[0], m[1]);
-        clip.line_segment([base, top], Stroke::new(1.0, color.gamma_multiply(0.5)));
-        clip.circle_filled(top, 2.5 + 3.0 * t, color);
+        let stem = Rect::from_two_pos(pos2(top.x - 0.5, top.y), pos2(top.x + 0.5, base.y));
+        sprites.rect(stem, color.gamma_multiply(0.5));
+        sprites.disc(top, 2.5 + 3.0 * t, color);
     }
+    sprites.paint(&clip);
     axes.draw(painter, style, "x", "f(x)");
 }
 

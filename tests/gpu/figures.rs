@@ -146,13 +146,14 @@ fn splatted_point_counts_match_the_cpu_projection() {
 
 /// egui's triangles drawn by warpscope's own pipelines (src/figure/meshes.rs, without the
 /// branch that llvmpipe pays for at every pixel, and opaque fills without blending) give
-/// egui-wgpu's pixels byte for byte, on every built-in scene: text, lines, fills and the
-/// points drawn beside them.
+/// egui-wgpu's pixels byte for byte, on every built-in scene: text, lines, fills, textures
+/// (a hemisphere's cells, discs) and the points drawn beside them.
 #[test]
 fn own_mesh_pipeline_draws_the_pixels_egui_wgpu_draws() {
     use warpscope::figure::render::{MeshPipeline, render_scene_with};
     let Some(gpu) = gpu() else { return };
     let (mut opaque_scenes, mut flat_scenes) = (Vec::new(), 0);
+    let mut triangles = std::collections::HashMap::new();
     for (name, _) in BUILTIN_SCENES {
         let scene = Scene::builtin(name).unwrap().realised(gpu).unwrap_or_else(|e| panic!("{name}: {e}"));
         let theirs = render_scene_with(gpu, &scene, 800, 450, MeshPipeline::EguiWgpu).expect("renders");
@@ -165,12 +166,18 @@ fn own_mesh_pipeline_draws_the_pixels_egui_wgpu_draws() {
             opaque_scenes.push(*name);
         }
         flat_scenes += usize::from(drawn.flat > 0);
+        triangles.insert(*name, drawn.total());
         let differing = theirs.rgba.chunks(4).zip(ours.rgba.chunks(4)).filter(|(a, b)| a != b).count();
         assert_eq!(differing, 0, "{name}: {differing} of 800 x 450 pixels differ");
     }
-    // The hemisphere's cells and histogram bars are opaque fills; long lines are drawn flat.
-    for name in ["importance", "hard-shadow", "range-normalized", "grid-linear"] {
+    // Histogram bars and grid cells are opaque fills; long lines are drawn flat.
+    for name in ["exponential", "importance-1d", "range-normalized", "grid-linear"] {
         assert!(opaque_scenes.contains(&name), "{name} drew no opaque triangles: {opaque_scenes:?}");
+    }
+    // The hemisphere's 96 x 96 cells are one textured rectangle and its marks two triangles
+    // each: the whole figure takes fewer triangles than the cells would alone.
+    for name in ["importance", "hard-shadow"] {
+        assert!(triangles[name] < 96 * 96, "{name}: {} triangles", triangles[name]);
     }
     assert!(flat_scenes >= BUILTIN_SCENES.len() / 2, "{flat_scenes} scenes drew flat triangles");
 }

@@ -1,0 +1,199 @@
+//! Pixels that llvmpipe draws faster from a texture than from egui's tessellated shapes: a
+//! field's cells and small filled discs. Both are drawn as egui meshes on egui textures, so
+//! egui-wgpu and warpscope's own pipelines (src/figure/meshes.rs) draw them alike.
+
+use super::model::FieldView;
+use egui::{Color32, ColorImage, Pos2, Rect, Shape, pos2, vec2};
+use std::hash::{Hash, Hasher};
+
+/// Textures kept while they are drawn: egui's cache drops one that a frame did not use.
+type Cache = egui::cache::FramePublisher<u64, egui::TextureHandle>;
+
+fn cached(ctx: &egui::Context, key: u64, build: impl FnOnce() -> egui::TextureHandle) -> egui::TextureHandle {
+    let found = ctx.memory_mut(|m| m.caches.cache::<Cache>().get(&key).cloned());
+    let texture = found.unwrap_or_else(build);
+    ctx.memory_mut(|m| m.caches.cache::<Cache>().set(key, texture.clone()));
+    texture
+}
+
+/// Draws the field's cells over `rect` (row 0 at the bottom), each in the colour
+/// `colour(value)` gives, and nothing where a value is not finite. They come from a texture
+/// of about a texel a pixel, a cell a square of texels, so filtering keeps the cells sharp:
+/// one textured rectangle, where two triangles a cell (96 x 96 of them) cost llvmpipe a
+/// third of a frame. The texture is built once for each field and size.
+pub fn field_cells(painter: &egui::Painter, rect: Rect, f: &FieldView, colour: impl Fn(f64) -> Color32) {
+    let texels =
+        ((rect.width() * painter.pixels_per_point() / f.resolution as f32).ceil() as usize).clamp(1, 16);
+    let mut hasher = std::hash::DefaultHasher::new();
+    ("field", f.resolution, texels, f.max.to_bits()).hash(&mut hasher);
+    f.values.iter().for_each(|v| v.to_bits().hash(&mut hasher));
+    let texture = cached(painter.ctx(), hasher.finish(), || {
+        painter.ctx().load_texture("field", field_image(f, texels, colour), egui::TextureOptions::LINEAR)
+    });
+    painter.image(texture.id(), rect, Rect::from_min_max(Pos2::ZERO, pos2(1.0, 1.0)), Color32::WHITE);
+}
+
+/// The field's cells, `texels` x `texels` each, row 0 at the bottom.
+fn field_image(f: &FieldView, texels: usize, colour: impl Fn(f64) -> Color32) -> ColorImage {
+    let n = f.resolution;
+    let side = n * texels;
+    let mut image = ColorImage::filled([side, side], Color32::TRANSPARENT);
+    for (j, row) in f.values.chunks(n).enumerate() {
+        for (i, v) in row.iter().enumerate().filter(|(_, v)| v.is_finite()) {
+            let top = (n - 1 - j) * texels;
+            for r in top..top + texels {
+                image.pixels[r * side + i * texels..][..texels].fill(colour(*v));
+            }
+        }
+    }
+    image
+}
+
+/// Radii on the disc sheet, in pixels: 1/4 to 16 in steps of 1/4.
+const DISC_STEPS: f32 = 4.0;
+const DISC_RADII: usize = 64;
+
+/// Texels around disc `k` (radius k / 4 pixels): its half side, the disc and an empty
+/// border, so that filtering across a square's edge reads only empty texels.
+fn disc_half_side(k: usize) -> usize {
+    (k as f32 / DISC_STEPS).ceil() as usize + 1
+}
+
+/// Where disc `k` starts on the sheet.
+fn disc_left(k: usize) -> usize {
+    (1..k).map(|j| 2 * disc_half_side(j)).sum()
+}
+
+/// Discs 1 to 64 side by side, white with the coverage of a disc of radius k / 4 pixels
+/// centred in its square (premultiplied): 1 within r - 1/2 of the centre, 0 beyond
+/// r + 1/2, a linear ramp between, as egui feathers a circle's edge.
+fn disc_sheet() -> ColorImage {
+    let width = disc_left(DISC_RADII + 1);
+    let mut image = ColorImage::filled([width, 2 * disc_half_side(DISC_RADII)], Color32::TRANSPARENT);
+    for k in 1..=DISC_RADII {
+        let (r, h) = (k as f32 / DISC_STEPS, disc_half_side(k));
+        for y in 0..2 * h {
+            for x in 0..2 * h {
+                let d = vec2(x as f32 + 0.5 - h as f32, y as f32 + 0.5 - h as f32).length();
+                let coverage = (r + 0.5 - d).clamp(0.0, 1.0);
+                image.pixels[y * width + disc_left(k) + x] =
+                    Color32::from_white_alpha((255.0 * coverage).round() as u8);
+            }
+        }
+    }
+    image
+}
+
+/// Filled discs, each a textured square on the disc sheet at a texel a pixel, and filled
+/// rectangles from texels inside its largest disc: all one mesh, drawn in order. Two
+/// triangles a disc, where a tessellated circle takes about thirty.
+pub struct Sprites {
+    mesh: egui::Mesh,
+    ppp: f32,
+    sheet: [f32; 2],
+}
+
+impl Sprites {
+    pub fn new(ctx: &egui::Context, pixels_per_point: f32) -> Self {
+        let sheet =
+            cached(ctx, 0xd15c, || ctx.load_texture("discs", disc_sheet(), egui::TextureOptions::LINEAR));
+        let [w, h] = sheet.size();
+        Self {
+            mesh: egui::Mesh::with_texture(sheet.id()),
+            ppp: pixels_per_point,
+            sheet: [w as f32, h as f32],
+        }
+    }
+
+    fn uv(&self, left: f32, top: f32, side: f32) -> Rect {
+        let [w, h] = self.sheet;
+        Rect::from_min_size(pos2(left / w, top / h), vec2(side / w, side / h))
+    }
+
+    /// A disc of `radius` points (to a quarter of a pixel).
+    pub fn disc(&mut self, centre: Pos2, radius: f32, colour: Color32) {
+        let k = ((radius * self.ppp * DISC_STEPS).round() as usize).clamp(1, DISC_RADII);
+        let side = 2.0 * disc_half_side(k) as f32;
+        let uv = self.uv(disc_left(k) as f32, 0.0, side);
+        self.mesh.add_rect_with_uv(Rect::from_center_size(centre, vec2(side, side) / self.ppp), uv, colour);
+    }
+
+    /// A filled rectangle, its edges not anti-aliased (a thin bar covers whole pixels).
+    pub fn rect(&mut self, rect: Rect, colour: Color32) {
+        let centre = (disc_left(DISC_RADII) + disc_half_side(DISC_RADII)) as f32;
+        let top = disc_half_side(DISC_RADII) as f32;
+        self.mesh.add_rect_with_uv(rect, self.uv(centre - 1.0, top - 1.0, 2.0), colour);
+    }
+
+    pub fn paint(self, painter: &egui::Painter) {
+        painter.add(Shape::mesh(self.mesh));
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn each_disc_on_the_sheet_covers_its_area_and_leaves_its_border_empty() {
+        let sheet = disc_sheet();
+        let width = sheet.width();
+        let alpha = |x: usize, y: usize| sheet.pixels[y * width + x].a() as f64 / 255.0;
+        for k in 1..=DISC_RADII {
+            let (r, side, left) = (k as f64 / DISC_STEPS as f64, 2 * disc_half_side(k), disc_left(k));
+            let square = (0..side).flat_map(|y| (0..side).map(move |x| (x, y)));
+            let covered: f64 = square.clone().map(|(x, y)| alpha(left + x, y)).sum();
+            // A linear ramp over one pixel covers pi (r^2 + 1/12); sampled at texel centres
+            // from a radius of 1.5 pixels up (below, the texel grid is too coarse).
+            let area = std::f64::consts::PI * (r * r + 1.0 / 12.0);
+            if r >= 1.5 {
+                assert!((covered - area).abs() <= 0.02 * area, "disc {k}: {covered} against {area}");
+            }
+            let (sx, sy) = square.clone().fold((0.0, 0.0), |(sx, sy), (x, y)| {
+                (sx + alpha(left + x, y) * (x as f64 + 0.5), sy + alpha(left + x, y) * (y as f64 + 0.5))
+            });
+            let h = side as f64 / 2.0;
+            assert!(
+                (sx / covered - h).abs() < 1e-9 && (sy / covered - h).abs() < 1e-9,
+                "disc {k} off centre"
+            );
+            let border = square.filter(|&(x, y)| x == 0 || y == 0 || x == side - 1 || y == side - 1);
+            assert!(border.clone().all(|(x, y)| alpha(left + x, y) == 0.0), "disc {k} reaches its border");
+        }
+        // Where rectangles read: around the largest disc's centre.
+        let centre = disc_left(DISC_RADII) + disc_half_side(DISC_RADII);
+        let top = disc_half_side(DISC_RADII);
+        for (x, y) in [(centre - 2, top - 2), (centre + 1, top + 1), (centre - 2, top + 1)] {
+            assert_eq!(alpha(x, y), 1.0, "rectangles read an opaque texel at ({x}, {y})");
+        }
+        assert_eq!(alpha(1, 2 * disc_half_side(DISC_RADII) - 1), 0.0, "under the smallest disc");
+    }
+
+    #[test]
+    fn field_cells_land_on_their_texels_with_row_zero_at_the_bottom() {
+        let n = 4;
+        let mut values = vec![f64::NAN; n * n];
+        values[2] = 1.0; // i = 2, j = 0: the bottom row
+        values[n + 3] = 0.5; // i = 3, j = 1
+        let f = FieldView {
+            title: String::new(),
+            resolution: n,
+            values,
+            max: 1.0,
+            marks: Vec::new(),
+            legend: String::new(),
+        };
+        let image = field_image(&f, 3, |v| if v == 1.0 { Color32::RED } else { Color32::BLUE });
+        assert_eq!(image.size, [12, 12]);
+        for y in 0..12 {
+            for x in 0..12 {
+                let expected = match (x / 3, 3 - y / 3) {
+                    (2, 0) => Color32::RED,
+                    (3, 1) => Color32::BLUE,
+                    _ => Color32::TRANSPARENT,
+                };
+                assert_eq!(image.pixels[y * 12 + x], expected, "texel ({x}, {y})");
+            }
+        }
+    }
+}
