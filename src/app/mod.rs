@@ -178,8 +178,8 @@ pub struct WarpscopeApp {
     /// Width the deck's marks took last frame, kept free right of the title and caption.
     marks_width: f32,
     started: Option<std::time::Instant>,
-    /// Seconds of the timed frames spent before presenting: the UI, tessellation, and
-    /// recording and submitting the frame (eframe's `cpu_usage`).
+    /// Seconds of the timed frames spent building the UI, tessellating and recording the
+    /// frame: eframe's `cpu_usage`, which leaves out acquiring, submitting and presenting.
     timed_cpu: f64,
     shot: PendingShot,
     shot_saved: bool,
@@ -861,7 +861,7 @@ impl eframe::App for WarpscopeApp {
                      ({points} points, {triangles} triangles, {}x{} pixels{integration})",
                     limit - 1,
                     (limit - 1) as f64 / seconds,
-                    1e3 * self.timed_cpu / f64::from(limit - 2),
+                    1e3 * self.timed_cpu / f64::from(limit - 1),
                     size.x.round(),
                     size.y.round()
                 );

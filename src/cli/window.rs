@@ -10,8 +10,9 @@ pub(super) struct WindowArgs {
     /// UI scale factor.
     #[arg(long, default_value_t = 1.0)]
     scale: f32,
-    /// Quit after this many frames and print the frame rate (a timing mode).
-    #[arg(long)]
+    /// Quit after this many frames and print the frame rate (a timing mode; at least 2, as
+    /// the first frame is not timed).
+    #[arg(long, value_parser = clap::value_parser!(u32).range(2..))]
     frames: Option<u32>,
     /// Samples to draw (overrides the scene).
     #[arg(long = "samples", short = 'n', alias = "n", value_parser = parse_count)]
@@ -35,8 +36,8 @@ pub(super) struct PresentArgs {
     #[arg(long, default_value_t = 1.5)]
     scale: f32,
     /// Time this many frames on every slide in turn, printing each slide's frame rate,
-    /// then quit (a timing mode).
-    #[arg(long)]
+    /// then quit (a timing mode; at least 2, as the first frame is not timed).
+    #[arg(long, value_parser = clap::value_parser!(u32).range(2..))]
     frames: Option<u32>,
     /// Where exports go when the panel names no file.
     #[arg(long, value_name = "DIR")]

@@ -6,10 +6,15 @@ use super::model::FieldView;
 use egui::{Color32, ColorImage, Pos2, Rect, Shape, pos2, vec2};
 use std::hash::{Hash, Hasher};
 
-/// Textures kept while they are drawn: egui's cache drops one that a frame did not use.
-type Cache = egui::cache::FramePublisher<u64, egui::TextureHandle>;
+/// Textures kept while they are drawn, by what they are and a hash of what they show:
+/// egui's cache drops one that a frame did not use.
+type Cache = egui::cache::FramePublisher<(&'static str, u64), egui::TextureHandle>;
 
-fn cached(ctx: &egui::Context, key: u64, build: impl FnOnce() -> egui::TextureHandle) -> egui::TextureHandle {
+fn cached(
+    ctx: &egui::Context,
+    key: (&'static str, u64),
+    build: impl FnOnce() -> egui::TextureHandle,
+) -> egui::TextureHandle {
     let found = ctx.memory_mut(|m| m.caches.cache::<Cache>().get(&key).cloned());
     let texture = found.unwrap_or_else(build);
     ctx.memory_mut(|m| m.caches.cache::<Cache>().set(key, texture.clone()));
@@ -25,9 +30,10 @@ pub fn field_cells(painter: &egui::Painter, rect: Rect, f: &FieldView, colour: i
     let texels =
         ((rect.width() * painter.pixels_per_point() / f.resolution as f32).ceil() as usize).clamp(1, 16);
     let mut hasher = std::hash::DefaultHasher::new();
-    ("field", f.resolution, texels, f.max.to_bits()).hash(&mut hasher);
+    // The palette is the closure: its type names where it was written.
+    (std::any::type_name_of_val(&colour), f.resolution, texels, f.max.to_bits()).hash(&mut hasher);
     f.values.iter().for_each(|v| v.to_bits().hash(&mut hasher));
-    let texture = cached(painter.ctx(), hasher.finish(), || {
+    let texture = cached(painter.ctx(), ("field", hasher.finish()), || {
         painter.ctx().load_texture("field", field_image(f, texels, colour), egui::TextureOptions::LINEAR)
     });
     painter.image(texture.id(), rect, Rect::from_min_max(Pos2::ZERO, pos2(1.0, 1.0)), Color32::WHITE);
@@ -55,13 +61,23 @@ const DISC_RADII: usize = 64;
 
 /// Texels around disc `k` (radius k / 4 pixels): its half side, the disc and an empty
 /// border, so that filtering across a square's edge reads only empty texels.
-fn disc_half_side(k: usize) -> usize {
-    (k as f32 / DISC_STEPS).ceil() as usize + 1
+const fn disc_half_side(k: usize) -> usize {
+    k.div_ceil(DISC_STEPS as usize) + 1
 }
 
-/// Where disc `k` starts on the sheet.
+/// Where each disc starts on the sheet, by k (and the sheet's width last).
+const DISC_LEFTS: [usize; DISC_RADII + 2] = {
+    let mut lefts = [0; DISC_RADII + 2];
+    let mut k = 2;
+    while k < lefts.len() {
+        lefts[k] = lefts[k - 1] + 2 * disc_half_side(k - 1);
+        k += 1;
+    }
+    lefts
+};
+
 fn disc_left(k: usize) -> usize {
-    (1..k).map(|j| 2 * disc_half_side(j)).sum()
+    DISC_LEFTS[k]
 }
 
 /// Discs 1 to 64 side by side, white with the coverage of a disc of radius k / 4 pixels
@@ -86,20 +102,24 @@ fn disc_sheet() -> ColorImage {
 
 /// Filled discs, each a textured square on the disc sheet at a texel a pixel, and filled
 /// rectangles from texels inside its largest disc: all one mesh, drawn in order. Two
-/// triangles a disc, where a tessellated circle takes about thirty.
+/// triangles a disc, where egui tessellated the slides' circles into 25 to 49. A disc
+/// larger than the sheet's largest (in a big export) is egui's circle, drawn after the mesh.
 pub struct Sprites {
     mesh: egui::Mesh,
+    larger: Vec<Shape>,
     ppp: f32,
     sheet: [f32; 2],
 }
 
 impl Sprites {
     pub fn new(ctx: &egui::Context, pixels_per_point: f32) -> Self {
-        let sheet =
-            cached(ctx, 0xd15c, || ctx.load_texture("discs", disc_sheet(), egui::TextureOptions::LINEAR));
+        let sheet = cached(ctx, ("discs", 0), || {
+            ctx.load_texture("discs", disc_sheet(), egui::TextureOptions::LINEAR)
+        });
         let [w, h] = sheet.size();
         Self {
             mesh: egui::Mesh::with_texture(sheet.id()),
+            larger: Vec::new(),
             ppp: pixels_per_point,
             sheet: [w as f32, h as f32],
         }
@@ -112,7 +132,12 @@ impl Sprites {
 
     /// A disc of `radius` points (to a quarter of a pixel).
     pub fn disc(&mut self, centre: Pos2, radius: f32, colour: Color32) {
-        let k = ((radius * self.ppp * DISC_STEPS).round() as usize).clamp(1, DISC_RADII);
+        let steps = (radius * self.ppp * DISC_STEPS).round();
+        if steps > DISC_RADII as f32 {
+            self.larger.push(Shape::circle_filled(centre, radius, colour));
+            return;
+        }
+        let k = (steps as usize).max(1);
         let side = 2.0 * disc_half_side(k) as f32;
         let uv = self.uv(disc_left(k) as f32, 0.0, side);
         self.mesh.add_rect_with_uv(Rect::from_center_size(centre, vec2(side, side) / self.ppp), uv, colour);
@@ -125,8 +150,18 @@ impl Sprites {
         self.mesh.add_rect_with_uv(rect, self.uv(centre - 1.0, top - 1.0, 2.0), colour);
     }
 
+    /// A vertical stem from `top` to the height `bottom`, one pixel wide on the pixel grid.
+    pub fn stem(&mut self, top: Pos2, bottom: f32, colour: Color32) {
+        let left = (top.x * self.ppp - 0.5).round() / self.ppp;
+        let (x, y) = (left..=left + 1.0 / self.ppp, top.y.min(bottom)..=top.y.max(bottom));
+        self.rect(Rect::from_x_y_ranges(x, y), colour);
+    }
+
     pub fn paint(self, painter: &egui::Painter) {
-        painter.add(Shape::mesh(self.mesh));
+        if !self.mesh.is_empty() {
+            painter.add(Shape::mesh(self.mesh));
+        }
+        painter.extend(self.larger);
     }
 }
 
@@ -160,13 +195,55 @@ mod tests {
             let border = square.filter(|&(x, y)| x == 0 || y == 0 || x == side - 1 || y == side - 1);
             assert!(border.clone().all(|(x, y)| alpha(left + x, y) == 0.0), "disc {k} reaches its border");
         }
-        // Where rectangles read: around the largest disc's centre.
-        let centre = disc_left(DISC_RADII) + disc_half_side(DISC_RADII);
-        let top = disc_half_side(DISC_RADII);
-        for (x, y) in [(centre - 2, top - 2), (centre + 1, top + 1), (centre - 2, top + 1)] {
-            assert_eq!(alpha(x, y), 1.0, "rectangles read an opaque texel at ({x}, {y})");
-        }
         assert_eq!(alpha(1, 2 * disc_half_side(DISC_RADII) - 1), 0.0, "under the smallest disc");
+    }
+
+    #[test]
+    fn a_disc_sprite_is_its_square_on_the_sheet_at_a_texel_a_pixel() {
+        let ctx = egui::Context::default();
+        let sheet = disc_sheet();
+        let [w, h] = [sheet.width() as f32, sheet.height() as f32];
+        for ppp in [0.5, 1.0, 1.5, 2.0, 4.0] {
+            for radius in [0.3, 1.0, 2.0, 2.5, 3.0, 5.5] {
+                let mut sprites = Sprites::new(&ctx, ppp);
+                sprites.disc(pos2(100.0, 50.0), radius, Color32::RED);
+                let k = (radius * ppp * DISC_STEPS).round() as usize;
+                if k > DISC_RADII {
+                    assert!(sprites.mesh.is_empty() && sprites.larger.len() == 1, "{radius} at {ppp}");
+                    continue;
+                }
+                let k = k.max(1);
+                let xs = sprites.mesh.vertices.iter().map(|v| (v.pos.x, v.uv.x * w));
+                let (lo, hi) = xs.fold(((f32::MAX, f32::MAX), (f32::MIN, f32::MIN)), |(lo, hi), (p, u)| {
+                    ((lo.0.min(p), lo.1.min(u)), (hi.0.max(p), hi.1.max(u)))
+                });
+                let side = 2 * disc_half_side(k);
+                assert!(
+                    (lo.1 - disc_left(k) as f32).abs() < 1e-3 && (hi.1 - lo.1 - side as f32).abs() < 1e-3
+                );
+                assert!(
+                    ((hi.0 - lo.0) * ppp - side as f32).abs() < 1e-3,
+                    "{radius} at {ppp}: a texel a pixel"
+                );
+                assert!(((hi.0 + lo.0) / 2.0 - 100.0).abs() < 1e-4, "centred");
+                let top = sprites.mesh.vertices.iter().map(|v| v.uv.y * h).fold(f32::MAX, f32::min);
+                assert!(top.abs() < 1e-3);
+            }
+        }
+        // A rectangle reads opaque texels only, whatever bilinear filtering reaches.
+        let mut sprites = Sprites::new(&ctx, 1.5);
+        sprites.rect(Rect::from_min_size(pos2(3.0, 4.0), vec2(1.0, 30.0)), Color32::RED);
+        let us = sprites.mesh.vertices.iter().map(|v| v.uv.x * w);
+        let vs = sprites.mesh.vertices.iter().map(|v| v.uv.y * h);
+        let range = |it: &mut dyn Iterator<Item = f32>| {
+            it.fold((f32::MAX, f32::MIN), |(a, b), x| (a.min(x), b.max(x)))
+        };
+        let ((u0, u1), (v0, v1)) = (range(&mut us.into_iter()), range(&mut vs.into_iter()));
+        for y in (v0 - 1.0).floor() as usize..=(v1 + 1.0).ceil() as usize {
+            for x in (u0 - 1.0).floor() as usize..=(u1 + 1.0).ceil() as usize {
+                assert_eq!(sheet.pixels[y * sheet.width() + x].a(), 255, "texel ({x}, {y})");
+            }
+        }
     }
 
     #[test]

@@ -329,7 +329,7 @@ fn histogram_ui(painter: &egui::Painter, rect: Rect, h: &Histogram, style: &Plot
     let axes = Axes { rect, x: h.range, y: (0.0, h.y_max) };
     let clip = axes.painter(painter);
     // The bars are one mesh of two triangles each, without the anti-aliased fringe that
-    // a filled rectangle adds (twelve triangles more).
+    // a filled rectangle adds (eight triangles more).
     let mut bars = egui::Mesh::default();
     match &h.centers {
         None => {
@@ -566,8 +566,8 @@ fn lines_ui(ui: &mut egui::Ui, rect: Rect, chart: &LineChart, style: &PlotStyle,
                     s.points.iter().filter(|p| usable(p[0], p[1])).map(|p| [tx(p[0]), ty(p[1])]).collect();
                 // A densely sampled curve is drawn through the points its line needs, as
                 // the figures' own curves are (llvmpipe pays per triangle).
-                let line =
-                    if points.len() > MARKED_POINTS { simplify_curve(&points) } else { points.clone() };
+                let dense = points.len() > MARKED_POINTS;
+                let line = if dense { simplify_curve(&points) } else { points };
                 // The line first: the legend takes the colour of a name's first item.
                 if s.color.is_none() {
                     let line = Line::new(s.name.clone(), PlotPoints::from(line))
@@ -578,17 +578,17 @@ fn lines_ui(ui: &mut egui::Ui, rect: Rect, chart: &LineChart, style: &PlotStyle,
                         if s.dotted { LineStyle::dotted_dense() } else { LineStyle::dashed_loose() };
                     plot.line(line.style(pattern));
                 } else {
+                    // Measurements show their points (drawn over the plot below); a densely
+                    // sampled curve is a line.
+                    if s.markers && !dense {
+                        markers.extend(line.iter().map(|p| (*p, color)));
+                    }
                     plot.line(
                         Line::new(s.name.clone(), PlotPoints::from(line))
                             .color(color)
                             .width(2.0)
                             .allow_band(false),
                     );
-                    // Measurements show their points (drawn over the plot below); a densely
-                    // sampled curve is a line.
-                    if s.markers && points.len() <= MARKED_POINTS {
-                        markers.extend(points.iter().map(|p| (*p, color)));
-                    }
                 }
                 if !band.is_empty() {
                     let xs: Vec<f64> = band.iter().map(|b| tx(b[0])).collect();
@@ -599,8 +599,8 @@ fn lines_ui(ui: &mut egui::Ui, rect: Rect, chart: &LineChart, style: &PlotStyle,
                 }
             }
         });
-    // The markers as sprites, two triangles each, where egui_plot tessellates a circle
-    // into about forty.
+    // The markers as sprites, two triangles each, where egui_plot's circles took 25 to 49
+    // in the window; they are drawn over the plot's lines and bands.
     let frame = *response.transform.frame();
     let painter = child.painter_at(frame);
     let mut sprites = Sprites::new(painter.ctx(), painter.pixels_per_point());
@@ -683,8 +683,7 @@ fn weights_ui(painter: &egui::Painter, rect: Rect, w: &WeightView, style: &PlotS
         let color = lerp_color(Color32::from_rgb(250, 200, 90), Color32::from_rgb(170, 20, 40), t);
         let base = axes.to_screen(m[0], 0.0);
         let top = axes.to_screen(m[0], m[1]);
-        let stem = Rect::from_two_pos(pos2(top.x - 0.5, top.y), pos2(top.x + 0.5, base.y));
-        sprites.rect(stem, color.gamma_multiply(0.5));
+        sprites.stem(top, base.y, color.gamma_multiply(0.5));
         sprites.disc(top, 2.5 + 3.0 * t, color);
     }
     sprites.paint(&clip);
