@@ -46,9 +46,9 @@ fn field_image(f: &FieldView, texels: usize, colour: impl Fn(f64) -> Color32) ->
     let mut image = ColorImage::filled([side, side], Color32::TRANSPARENT);
     for (j, row) in f.values.chunks(n).enumerate() {
         for (i, v) in row.iter().enumerate().filter(|(_, v)| v.is_finite()) {
-            let top = (n - 1 - j) * texels;
+            let (top, c) = ((n - 1 - j) * texels, colour(*v));
             for r in top..top + texels {
-                image.pixels[r * side + i * texels..][..texels].fill(colour(*v));
+                image.pixels[r * side + i * texels..][..texels].fill(c);
             }
         }
     }
@@ -112,7 +112,12 @@ pub struct Sprites {
 }
 
 impl Sprites {
-    pub fn new(ctx: &egui::Context, pixels_per_point: f32) -> Self {
+    /// Sprites for `painter`'s pixels.
+    pub fn new(painter: &egui::Painter) -> Self {
+        Self::at(painter.ctx(), painter.pixels_per_point())
+    }
+
+    fn at(ctx: &egui::Context, pixels_per_point: f32) -> Self {
         let sheet = cached(ctx, ("discs", 0), || {
             ctx.load_texture("discs", disc_sheet(), egui::TextureOptions::LINEAR)
         });
@@ -144,7 +149,7 @@ impl Sprites {
     }
 
     /// A filled rectangle, its edges not anti-aliased (a thin bar covers whole pixels).
-    pub fn rect(&mut self, rect: Rect, colour: Color32) {
+    fn rect(&mut self, rect: Rect, colour: Color32) {
         let centre = (disc_left(DISC_RADII) + disc_half_side(DISC_RADII)) as f32;
         let top = disc_half_side(DISC_RADII) as f32;
         self.mesh.add_rect_with_uv(rect, self.uv(centre - 1.0, top - 1.0, 2.0), colour);
@@ -205,7 +210,7 @@ mod tests {
         let [w, h] = [sheet.width() as f32, sheet.height() as f32];
         for ppp in [0.5, 1.0, 1.5, 2.0, 4.0] {
             for radius in [0.3, 1.0, 2.0, 2.5, 3.0, 5.5] {
-                let mut sprites = Sprites::new(&ctx, ppp);
+                let mut sprites = Sprites::at(&ctx, ppp);
                 sprites.disc(pos2(100.0, 50.0), radius, Color32::RED);
                 let k = (radius * ppp * DISC_STEPS).round() as usize;
                 if k > DISC_RADII {
@@ -231,7 +236,7 @@ mod tests {
             }
         }
         // A rectangle reads opaque texels only, whatever bilinear filtering reaches.
-        let mut sprites = Sprites::new(&ctx, 1.5);
+        let mut sprites = Sprites::at(&ctx, 1.5);
         sprites.rect(Rect::from_min_size(pos2(3.0, 4.0), vec2(1.0, 30.0)), Color32::RED);
         let us = sprites.mesh.vertices.iter().map(|v| v.uv.x * w);
         let vs = sprites.mesh.vertices.iter().map(|v| v.uv.y * h);

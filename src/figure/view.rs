@@ -603,7 +603,7 @@ fn lines_ui(ui: &mut egui::Ui, rect: Rect, chart: &LineChart, style: &PlotStyle,
     // in the window; they are drawn over the plot's lines and bands.
     let frame = *response.transform.frame();
     let painter = child.painter_at(frame);
-    let mut sprites = Sprites::new(painter.ctx(), painter.pixels_per_point());
+    let mut sprites = Sprites::new(&painter);
     for ([x, y], color) in markers {
         sprites.disc(response.transform.position_from_point(&egui_plot::PlotPoint::new(x, y)), 3.0, color);
     }
@@ -650,7 +650,7 @@ fn field_ui(painter: &egui::Painter, rect: Rect, f: &FieldView, style: &PlotStyl
         )
     };
     let dot = Color32::from_rgb(230, 40, 90);
-    let mut sprites = Sprites::new(painter.ctx(), painter.pixels_per_point());
+    let mut sprites = Sprites::new(painter);
     for m in &f.marks {
         sprites.disc(to_screen(*m), 2.0, dot);
     }
@@ -673,7 +673,7 @@ fn weights_ui(painter: &egui::Painter, rect: Rect, w: &WeightView, style: &PlotS
     clip.add(Shape::line(line, Stroke::new(2.0, style.axis)));
     let finite: Vec<f64> = w.marks.iter().map(|m| m[2]).filter(|v| v.is_finite() && *v > 0.0).collect();
     let (lo, hi) = finite.iter().fold((f64::INFINITY, 0.0f64), |(l, h), v| (l.min(v.ln()), h.max(v.ln())));
-    let mut sprites = Sprites::new(painter.ctx(), painter.pixels_per_point());
+    let mut sprites = Sprites::new(painter);
     for m in &w.marks {
         let t = match (m[2].is_finite(), hi > lo) {
             (false, _) => 1.0,
