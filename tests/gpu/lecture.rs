@@ -41,9 +41,11 @@ fn lecture(scale: f32) -> Harness<'static, WarpscopeApp> {
     h
 }
 
-/// Steps frames until the slide has drawn all its samples and finished integrating.
+/// Steps frames until the slide has drawn all its samples and finished integrating. A
+/// busy machine calibrates smaller integration batches, so the bound is generous; a slide
+/// that settles stops stepping at once.
 fn settle(h: &mut Harness<'static, WarpscopeApp>) {
-    for _ in 0..2000 {
+    for _ in 0..8000 {
         h.step();
         if !h.state().is_busy() {
             break;
