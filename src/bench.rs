@@ -25,7 +25,8 @@ pub struct BenchRow {
     pub sampler: String,
     pub gpu_samples_per_s: f64,
     pub cpu_samples_per_s: f64,
-    /// GPU throughput over the CPU baseline's.
+    /// GPU throughput over the CPU baseline's: the median of [`TURNS`] turns' ratios (each
+    /// rate is its side's best turn).
     pub ratio: f64,
     /// What each side stores per sample (the views' layout).
     pub bytes_per_sample: u64,
@@ -65,23 +66,77 @@ fn best_time(budget: Duration, mut f: impl FnMut()) -> f64 {
     best
 }
 
-/// GPU samples/s: one batch per submission, waited on, nothing read back.
-pub fn gpu_throughput(
+/// Turns of the tables that time the GPU against the CPU baseline: each side is timed once
+/// a turn, right after the other. A row's ratio is the median of its turns' ratios and
+/// each side's rate its best turn's, so a slow spell of the machine (seconds long on a
+/// shared machine) falls on both sides of a turn alike and on few turns.
+pub const TURNS: u32 = 5;
+
+/// Runs `f` (already warmed up) until `turn` has passed, at least once: the best seconds
+/// of a run.
+fn best_run(turn: Duration, mut f: impl FnMut()) -> f64 {
+    let start = Instant::now();
+    let mut best = f64::INFINITY;
+    while best.is_infinite() || start.elapsed() < turn {
+        let t = Instant::now();
+        f();
+        best = best.min(t.elapsed().as_secs_f64());
+    }
+    best
+}
+
+fn median(mut v: Vec<f64>) -> f64 {
+    v.sort_by(f64::total_cmp);
+    v[v.len() / 2]
+}
+
+/// The rates of two sides timed in turns, `rates[turn] = [gpu, cpu]`: each side's best
+/// rate and the median of the turns' ratios of the first to the second.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Paired {
+    pub gpu: f64,
+    pub cpu: f64,
+    pub ratio: f64,
+}
+
+impl Paired {
+    pub fn from_turns(rates: &[[f64; 2]]) -> Paired {
+        Paired {
+            gpu: rates.iter().map(|r| r[0]).fold(0.0, f64::max),
+            cpu: rates.iter().map(|r| r[1]).fold(0.0, f64::max),
+            ratio: median(rates.iter().map(|r| r[0] / r[1]).collect()),
+        }
+    }
+}
+
+/// Times `gpu` and `cpu` (each returning a rate) in [`TURNS`] turns, one after the other.
+fn in_turns(
+    mut gpu: impl FnMut() -> Result<f64, BenchError>,
+    mut cpu: impl FnMut() -> f64,
+) -> Result<Paired, BenchError> {
+    let rates = (0..TURNS).map(|_| Ok([gpu()?, cpu()])).collect::<Result<Vec<_>, BenchError>>()?;
+    Ok(Paired::from_turns(&rates))
+}
+
+/// GPU samples/s of a warp, one batch per submission, waited on, nothing read back: a
+/// closure timing one turn of `turn` (the pipeline compiled and warmed up first).
+fn gpu_warp_turns(
     gpu: &Gpu,
     warp: &Warp,
     sampler: Sampler,
     batch: u32,
-    budget: Duration,
-) -> Result<f64, BenchError> {
+    turn: Duration,
+) -> Result<impl FnMut() -> Result<f64, BenchError>, BenchError> {
     let pipeline = SamplePipeline::for_views(gpu, warp, sampler)?;
     let out = SampleBuffer::with_layout(gpu, batch, pipeline.layout);
     let mut first = 0u64;
-    let seconds = best_time(budget, || {
+    let mut run = move || {
         pipeline.run(gpu, &out, Batch { first, count: batch, total: u32::MAX as u64, seed: 1 });
         let _ = gpu.device.poll(wgpu::PollType::wait_indefinitely());
         first += batch as u64;
-    });
-    Ok(batch as f64 / seconds)
+    };
+    run();
+    Ok(move || Ok(batch as f64 / best_run(turn, &mut run)))
 }
 
 /// The first K of a sample's (x, y, z, pdf): what the GPU stores for the same warp.
@@ -171,21 +226,16 @@ fn warp_masses(warp: &Warp) -> Vec<f64> {
     }
 }
 
-/// The best time `cpu_fill` takes for n records of K floats.
-fn time_fill<const K: usize>(warp: &Warp, n: usize, budget: Duration) -> f64 {
+/// The baseline's samples/s filling n records of K floats: a closure timing one turn of
+/// `turn` (warmed up first).
+fn cpu_fill_turns<const K: usize>(warp: &Warp, n: usize, turn: Duration) -> impl FnMut() -> f64 + '_ {
     let mut out = vec![[0.0f32; K]; n];
-    let seconds = best_time(budget, || cpu_fill(warp, &mut out));
-    std::hint::black_box(&out);
-    seconds
-}
-
-/// CPU samples/s for the baseline.
-pub fn cpu_throughput(warp: &Warp, n: usize, budget: Duration) -> f64 {
-    let seconds = match SampleLayout::for_views(warp) {
-        SampleLayout::Full => time_fill::<4>(warp, n, budget),
-        SampleLayout::Plane => time_fill::<2>(warp, n, budget),
-    };
-    n as f64 / seconds
+    cpu_fill(warp, &mut out);
+    move || {
+        let seconds = best_run(turn, || cpu_fill(warp, &mut out));
+        std::hint::black_box(&out);
+        n as f64 / seconds
+    }
 }
 
 /// Benchmarks every warp with `sampler`; `progress` hears each row.
@@ -196,16 +246,20 @@ pub fn run(
     mut progress: impl FnMut(&BenchRow),
 ) -> Result<Vec<BenchRow>, BenchError> {
     let batch = max_batch(gpu).min(1 << 24);
+    let turn = budget / TURNS;
     let mut rows = Vec::new();
     for (name, warp) in bench_warps() {
-        let gpu_rate = gpu_throughput(gpu, &warp, sampler, batch, budget)?;
-        let cpu_rate = cpu_throughput(&warp, batch as usize, budget);
+        let gpu_turn = gpu_warp_turns(gpu, &warp, sampler, batch, turn)?;
+        let paired = match SampleLayout::for_views(&warp) {
+            SampleLayout::Full => in_turns(gpu_turn, cpu_fill_turns::<4>(&warp, batch as usize, turn))?,
+            SampleLayout::Plane => in_turns(gpu_turn, cpu_fill_turns::<2>(&warp, batch as usize, turn))?,
+        };
         let row = BenchRow {
             warp: name.into(),
             sampler: sampler.name().into(),
-            gpu_samples_per_s: gpu_rate,
-            cpu_samples_per_s: cpu_rate,
-            ratio: gpu_rate / cpu_rate,
+            gpu_samples_per_s: paired.gpu,
+            cpu_samples_per_s: paired.cpu,
+            ratio: paired.ratio,
             bytes_per_sample: SampleLayout::for_views(&warp).bytes(),
         };
         progress(&row);
@@ -239,10 +293,6 @@ const SAMPLER_TURNS: u32 = 7;
 
 /// The samplers' rows of a workload from each turn's rates (independent first).
 fn sampler_rows(workload: &str, turns: &[Vec<f64>]) -> Vec<SamplerRow> {
-    let median = |mut v: Vec<f64>| {
-        v.sort_by(f64::total_cmp);
-        v[v.len() / 2]
-    };
     Sampler::ALL
         .iter()
         .enumerate()
@@ -327,9 +377,11 @@ pub fn run_samplers(
 #[derive(Clone, Debug, serde::Serialize)]
 pub struct IntegrationBenchRow {
     pub method: String,
+    /// Points of each GPU turn.
     pub samples: u64,
     pub gpu_samples_per_s: f64,
     pub cpu_samples_per_s: f64,
+    /// The median of the turns' ratios, as [`BenchRow::ratio`].
     pub ratio: f64,
 }
 
@@ -379,8 +431,8 @@ fn cpu_integrate(method: &crate::integrate::method::Method, n: u64, seed: u64) -
     sum / n as f64
 }
 
-/// Integration kernels: GPU samples/s (compiled pipeline, best of two runs) against the
-/// rand + rayon baseline in the same run.
+/// Integration kernels: GPU samples/s (compiled pipeline, readback and merge included)
+/// against the rand + rayon baseline, timed in [`TURNS`] turns.
 pub fn run_integration(
     gpu: &Gpu,
     budget: Duration,
@@ -400,29 +452,35 @@ pub fn run_integration(
         ),
         Method::new(Integrand::ProductCos { dim: 4 }, Estimator::Uniform, None, Sampler::Independent, 1.0),
     ];
+    let turn = budget / TURNS;
     let mut rows = Vec::new();
     for method in methods {
         let method = method?;
         let pipeline = std::sync::Arc::new(crate::integrate::kernel::IntegrationPipeline::new(gpu, &method)?);
-        // Size the run to about the time budget from a first measurement.
+        // Size a turn's run to about the turn from a first measurement (which compiles).
         let probe = crate::integrate::integrate_with(gpu, &pipeline, 1 << 24, 0, 1 << 24, |_, _| {})?;
-        let n = ((probe.samples_per_second * budget.as_secs_f64()) as u64).clamp(1 << 24, 1 << 34);
-        let mut gpu_rate: f64 = 0.0;
-        for seed in 0..2 {
+        let n = ((probe.samples_per_second * turn.as_secs_f64()) as u64).clamp(1 << 24, 1 << 34);
+        let mut seed = 0;
+        let gpu_turn = || {
+            seed += 1;
             let r = crate::integrate::integrate_with(gpu, &pipeline, n, seed, 1 << 28, |_, _| {})?;
-            gpu_rate = gpu_rate.max(r.samples_per_second);
-        }
+            Ok(r.samples_per_second)
+        };
         let cpu_n = 1u64 << 24;
-        let seconds = best_time(budget, || {
-            std::hint::black_box(cpu_integrate(&method, cpu_n, 0));
-        });
-        let cpu_rate = cpu_n as f64 / seconds;
+        std::hint::black_box(cpu_integrate(&method, cpu_n, 0));
+        let cpu_turn = || {
+            cpu_n as f64
+                / best_run(turn, || {
+                    std::hint::black_box(cpu_integrate(&method, cpu_n, 0));
+                })
+        };
+        let paired = in_turns(gpu_turn, cpu_turn)?;
         let row = IntegrationBenchRow {
             method: format!("{} / {}", method.integrand.name(), method.label()),
             samples: n,
-            gpu_samples_per_s: gpu_rate,
-            cpu_samples_per_s: cpu_rate,
-            ratio: gpu_rate / cpu_rate,
+            gpu_samples_per_s: paired.gpu,
+            cpu_samples_per_s: paired.cpu,
+            ratio: paired.ratio,
         };
         progress(&row);
         rows.push(row);
@@ -669,6 +727,16 @@ pub fn time_to_accuracy(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn paired_turns_take_each_sides_best_and_the_median_ratio() {
+        let p = Paired::from_turns(&[[2.0, 1.0], [1.0, 2.0], [4.0, 1.0]]);
+        assert_eq!(p, Paired { gpu: 4.0, cpu: 2.0, ratio: 2.0 });
+        // One turn whose GPU side fell on a quiet spell leaves the median ratio at 1, where
+        // the ratio of the bests would read 10 / 3.
+        let p = Paired::from_turns(&[[3.0, 3.0], [10.0, 3.0], [3.0, 3.0]]);
+        assert_eq!((p.gpu / p.cpu, p.ratio), (10.0 / 3.0, 1.0));
+    }
 
     fn ladder(rate: f64) -> Vec<AccuracyPoint> {
         (0..4)

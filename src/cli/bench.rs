@@ -6,7 +6,7 @@ use super::*;
 pub(super) struct BenchArgs {
     #[arg(long, value_enum, default_value = "independent")]
     sampler: Sampler,
-    /// Seconds spent timing each side of each warp.
+    /// Seconds spent timing each side of each row (GPU and CPU baseline, in turns).
     #[arg(long, default_value_t = 1.0)]
     seconds: f64,
     /// Seconds each method of the time-to-accuracy table may measure for (0 skips the
