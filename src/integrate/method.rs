@@ -247,6 +247,18 @@ impl Method {
                  {factors}    return mc_value(f, {scale}, true);\n}}\n"
             );
         };
+        if let (Estimator::Uniform, IntegrationDomain::Interval { a, b }) = (self.estimator, domain) {
+            // p = scale / (b - a) is a constant: v = f(x) (b - a) / scale, with no pdf, no
+            // division and no domain test per point (x never leaves [a, b]).
+            let weight = format!("{:?}", ((b - a) / self.pdf_scale) as f32);
+            return format!(
+                "{}\nfn point_value(index: vec2<u32>, cfg: SamplerConfig) -> PointValue {{\n    \
+                 let x = clamp(f32({a:?}) + (f32({b:?}) - f32({a:?})) * canonical_point(index, cfg).x, f32({a:?}), f32({b:?}));\n    \
+                 var out: PointValue;\n    out.value = {f}(x) * {weight};\n    out.weight = 1.0;\n    \
+                 out.inv_pdf = {weight};\n    out.zero_pdf = false;\n    return out;\n}}\n",
+                crate::gpu::compose::canonical_point_fn(self.sampler, 1),
+            );
+        }
         let (arg, inside) = match domain {
             IntegrationDomain::Interval { a, b } => {
                 ("s.x".to_string(), format!("s.x >= f32({a:?}) && s.x <= f32({b:?})"))

@@ -268,6 +268,8 @@ fn gpu_estimates_equal_the_cpu_mirror_for_every_sampler() {
         for m in [
             method(Integrand::ProductCos { dim: 8 }, Estimator::Uniform, None, sampler),
             method(Integrand::QuarterCircle, Estimator::Uniform, None, sampler),
+            // An interval of width pi/2: the uniform estimator's constant weight.
+            method(Integrand::Cos, Estimator::Uniform, None, sampler),
             method(Integrand::HemisphereSun, Estimator::Importance, Some(Warp::CosineHemisphere), sampler),
             method(
                 Integrand::Step,
