@@ -145,8 +145,8 @@ fn finite(x: f32) -> bool {
     return (bitcast<u32>(x) & 0x7f800000u) != 0x7f800000u;
 }
 
-// The sums `acc` with one more point, counted (`count`) when valid: non-finite values are
-// counted and left out, the value's sum is compensated, the rest are plain sums.
+// The sums `acc` with one more point (the caller counts the points of a trip): non-finite
+// values are counted and left out, the value's sum is compensated, the rest are plain sums.
 fn add_point(acc: Partial, p: PointValue, valid: bool, shift: f32, compensate: f32) -> Partial {
     let ok = valid && finite(p.value) && finite(p.inv_pdf);
     let c = select(0.0, p.weight, ok);
@@ -169,11 +169,12 @@ fn add_point(acc: Partial, p: PointValue, valid: bool, shift: f32, compensate: f
     out.sum_sq = acc.sum_sq + c * d * d;
     out.weight = acc.weight + c;
     out.inv_pdf = acc.inv_pdf + select(0.0, p.inv_pdf, ok);
-    out.max_value = max(acc.max_value, select(0.0, abs(p.value), ok));
+    // v is finite: a compare and a select, where max() also handles NaN.
+    let size = abs(v);
+    out.max_value = select(acc.max_value, size, size > acc.max_value);
     out.nonfinite = acc.nonfinite + select(0u, 1u, valid && !ok);
     out.zero_pdf = acc.zero_pdf + select(0u, 1u, valid && p.zero_pdf);
-    // Points summed, counted as they are: a driver that cut the loops short shows here.
-    out.count = acc.count + select(0u, 1u, valid);
+    out.count = acc.count;
     return out;
 }
 
@@ -216,6 +217,9 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) 
         } else {
             out = add_point(out, point_value(vec2<u32>(at, first.y), cfg), true, shift, compensate);
         }
+        // Points summed, counted as their trips run: a driver that cut the loop short
+        // shows here.
+        out.count += min(LANES, steps - k);
     }
     partials[gid.x] = out;
 }

@@ -249,11 +249,12 @@ impl Method {
         };
         if let (Estimator::Uniform, IntegrationDomain::Interval { a, b }) = (self.estimator, domain) {
             // p = scale / (b - a) is a constant: v = f(x) (b - a) / scale, with no pdf, no
-            // division and no domain test per point (x never leaves [a, b]).
+            // division and no domain test per point. x is the warp `uniform`'s clamp(x, a, b):
+            // a + (b - a) xi rounds to a or above, and b - a may round up.
             let weight = format!("{:?}", ((b - a) / self.pdf_scale) as f32);
             return format!(
                 "{}\nfn point_value(index: vec2<u32>, cfg: SamplerConfig) -> PointValue {{\n    \
-                 let x = clamp(f32({a:?}) + (f32({b:?}) - f32({a:?})) * canonical_point(index, cfg).x, f32({a:?}), f32({b:?}));\n    \
+                 let x = min(f32({a:?}) + (f32({b:?}) - f32({a:?})) * canonical_point(index, cfg).x, f32({b:?}));\n    \
                  var out: PointValue;\n    out.value = {f}(x) * {weight};\n    out.weight = 1.0;\n    \
                  out.inv_pdf = {weight};\n    out.zero_pdf = false;\n    return out;\n}}\n",
                 crate::gpu::compose::canonical_point_fn(self.sampler, 1),
