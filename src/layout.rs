@@ -27,7 +27,7 @@ pub fn shared_structs() -> Vec<SharedStruct> {
         evaluate::EvaluateParams, forms::FormParams, histogram::HistogramParams, sampling::SampleParams,
         sweep::SweepCounts, sweep::SweepParams,
     };
-    use crate::integrate::{estimate::Partial, kernel::IntegrateParams};
+    use crate::integrate::{bare::BareParams, estimate::Partial, kernel::IntegrateParams};
     use crate::sampling::SamplerConfig;
     vec![
         shared!(
@@ -59,6 +59,7 @@ pub fn shared_structs() -> Vec<SharedStruct> {
             Partial,
             [sum, compensation, sum_sq, weight, inv_pdf, max_value, nonfinite, zero_pdf, count]
         ),
+        shared!("BareParams", BareParams, [count]),
         shared!("HistogramParams", HistogramParams, [lo, hi, bins, first, count, row, stride]),
         shared!("EvaluateParams", EvaluateParams, [count, row]),
         shared!("FormParams", FormParams, [count, table_len, warp]),

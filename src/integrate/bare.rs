@@ -11,11 +11,11 @@ use crate::gpu::{Gpu, GpuError, compute_pipeline_with, encode_dispatch};
 use crate::shaders::resolve_imports;
 use std::time::Instant;
 
-/// Laid out as `BareParams` in shaders/kernels/bare_sum.wgsl.
+/// Laid out as `BareParams` in shaders/kernels/bare_sum.wgsl (checked by src/layout.rs).
 #[repr(C)]
 #[derive(Clone, Copy, bytemuck::Pod, bytemuck::Zeroable)]
-struct BareParams {
-    count: u32,
+pub(crate) struct BareParams {
+    pub(crate) count: u32,
     pad: [u32; 3],
 }
 
