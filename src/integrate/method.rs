@@ -251,7 +251,8 @@ impl Method {
             // p = scale / (b - a) is a constant: v = f(x) (b - a) / scale, with no pdf, no
             // division and no domain test per point. x is the warp `uniform`'s clamp(x, a, b):
             // a + (b - a) xi rounds to a or above, and b - a may round up.
-            let weight = format!("{:?}", ((b - a) / self.pdf_scale) as f32);
+            // The width x spans, f32(b) - f32(a), as the quadrature rules and the mirror take it.
+            let weight = format!("{:?}", ((b as f32 - a as f32) as f64 / self.pdf_scale) as f32);
             return format!(
                 "{}\nfn point_value(index: vec2<u32>, cfg: SamplerConfig) -> PointValue {{\n    \
                  let x = min(f32({a:?}) + (f32({b:?}) - f32({a:?})) * canonical_point(index, cfg).x, f32({b:?}));\n    \

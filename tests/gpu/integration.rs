@@ -123,6 +123,19 @@ fn an_unnormalised_pdf_is_flagged() {
     );
     let inv = r.diagnostics.mean_inverse_pdf.unwrap();
     assert!((inv / r.diagnostics.domain_volume - 0.5).abs() < 0.05, "E[1/p] = {inv}");
+    // The uniform estimator's p = scale / (b - a) is a constant: E[1/p] is Vol(D) / 2 up to
+    // its plain f32 sums' rounding (1024 terms an invocation), and the estimate halves
+    // (within 5 sigma).
+    let m = Method::new(Integrand::Cos, Estimator::Uniform, None, Sampler::Independent, 2.0).unwrap();
+    let r = run(gpu, &m, 1 << 18, 3);
+    assert!((r.estimate - 0.5).abs() < 5.0 * r.standard_error, "{} +- {}", r.estimate, r.standard_error);
+    assert!(
+        r.diagnostics.warnings.iter().any(|w| w.contains("unnormalised")),
+        "{:?}",
+        r.diagnostics.warnings
+    );
+    let inv = r.diagnostics.mean_inverse_pdf.unwrap();
+    assert!((inv / r.diagnostics.domain_volume - 0.5).abs() < 1e-4, "E[1/p] = {inv}");
 }
 
 /// Midpoint and trapezoid errors fall like h^2 (x4 per halving), left Riemann like h.
