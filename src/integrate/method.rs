@@ -248,10 +248,10 @@ impl Method {
             );
         };
         if let (Estimator::Uniform, IntegrationDomain::Interval { a, b }) = (self.estimator, domain) {
-            // p = scale / (b - a) is a constant: v = f(x) (b - a) / scale, with no pdf, no
-            // division and no domain test per point. x is the warp `uniform`'s clamp(x, a, b):
-            // a + (b - a) xi rounds to a or above, and b - a may round up.
-            // The width x spans, f32(b) - f32(a), as the quadrature rules and the mirror take it.
+            // p = scale / (b - a) is a constant, b - a the width x spans, f32(b) - f32(a), as
+            // the quadrature rules and the mirror take it: v = f(x) (b - a) / scale, with no
+            // pdf, no division and no domain test per point. x is the warp `uniform`'s
+            // clamp(x, a, b): a + (b - a) xi rounds to a or above, and b - a may round up.
             let weight = format!("{:?}", ((b as f32 - a as f32) as f64 / self.pdf_scale) as f32);
             return format!(
                 "{}\nfn point_value(index: vec2<u32>, cfg: SamplerConfig) -> PointValue {{\n    \
