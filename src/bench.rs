@@ -51,19 +51,11 @@ pub fn bench_warps() -> Vec<(&'static str, Warp)> {
     ]
 }
 
-/// Runs `f` until `budget` has passed (at least twice), returning the best seconds per run.
+/// Runs `f` once to warm up, then until `budget` has passed (at least twice), returning
+/// the best seconds per run.
 fn best_time(budget: Duration, mut f: impl FnMut()) -> f64 {
     f();
-    let start = Instant::now();
-    let mut best = f64::INFINITY;
-    let mut runs = 0;
-    while runs < 2 || start.elapsed() < budget {
-        let t = Instant::now();
-        f();
-        best = best.min(t.elapsed().as_secs_f64());
-        runs += 1;
-    }
-    best
+    best_run(budget, 2, f)
 }
 
 /// Turns of the tables that time the GPU against the CPU baseline: each side is timed once
@@ -72,15 +64,17 @@ fn best_time(budget: Duration, mut f: impl FnMut()) -> f64 {
 /// shared machine) falls on both sides of a turn alike and on few turns.
 pub const TURNS: u32 = 5;
 
-/// Runs `f` (already warmed up) until `turn` has passed, at least once: the best seconds
-/// of a run.
-fn best_run(turn: Duration, mut f: impl FnMut()) -> f64 {
+/// Runs `f` (already warmed up) until `turn` has passed, at least `min_runs` times: the
+/// best seconds of a run.
+fn best_run(turn: Duration, min_runs: u32, mut f: impl FnMut()) -> f64 {
     let start = Instant::now();
     let mut best = f64::INFINITY;
-    while best.is_infinite() || start.elapsed() < turn {
+    let mut runs = 0;
+    while runs < min_runs || start.elapsed() < turn {
         let t = Instant::now();
         f();
         best = best.min(t.elapsed().as_secs_f64());
+        runs += 1;
     }
     best
 }
@@ -136,7 +130,7 @@ fn gpu_warp_turns(
         first += batch as u64;
     };
     run();
-    Ok(move || Ok(batch as f64 / best_run(turn, &mut run)))
+    Ok(move || Ok(batch as f64 / best_run(turn, 1, &mut run)))
 }
 
 /// The first K of a sample's (x, y, z, pdf): what the GPU stores for the same warp.
@@ -232,7 +226,7 @@ fn cpu_fill_turns<const K: usize>(warp: &Warp, n: usize, turn: Duration) -> impl
     let mut out = vec![[0.0f32; K]; n];
     cpu_fill(warp, &mut out);
     move || {
-        let seconds = best_run(turn, || cpu_fill(warp, &mut out));
+        let seconds = best_run(turn, 1, || cpu_fill(warp, &mut out));
         std::hint::black_box(&out);
         n as f64 / seconds
     }
@@ -470,7 +464,7 @@ pub fn run_integration(
         std::hint::black_box(cpu_integrate(&method, cpu_n, 0));
         let cpu_turn = || {
             cpu_n as f64
-                / best_run(turn, || {
+                / best_run(turn, 1, || {
                     std::hint::black_box(cpu_integrate(&method, cpu_n, 0));
                 })
         };
