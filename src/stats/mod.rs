@@ -4,4 +4,6 @@
 pub mod chi2;
 pub mod ks;
 pub mod quadrature;
+pub mod reference;
+pub mod strata;
 pub mod suite;

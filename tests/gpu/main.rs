@@ -15,6 +15,7 @@ mod hostile;
 mod integration;
 mod lecture;
 mod panel;
+mod samplers;
 mod shaders;
 mod snapshots;
 mod special_functions;
