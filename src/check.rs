@@ -1,14 +1,14 @@
 //! `warpscope check`: the statistical suite over every warp, run on the GPU.
 
-use crate::gpu::compose::Draw;
-use crate::gpu::sampling::{Batch, SamplePipeline};
+use crate::gpu::compose::{Draw, sample_kernel_source_drawing};
+use crate::gpu::sampling::{Batch, SampleLayout, SamplePipeline};
 use crate::gpu::sweep::sweep;
 use crate::gpu::{Gpu, GpuError};
 use crate::sampling::sampler::CpuSampler;
 use crate::sampling::{Sampler, SamplerConfig};
 use crate::stats::chi2::sidak;
-use crate::stats::suite::{ALPHA, Report, evaluate};
-use crate::warp::{Warp, mirror};
+use crate::stats::suite::{ALPHA, Expected, Report, evaluate, reported_pdf_problem};
+use crate::warp::{Density, Warp};
 
 /// One warp under test, and whether the suite must reject it.
 pub struct Case {
@@ -99,13 +99,28 @@ pub fn check_warp(
     seed: u32,
     alpha: f64,
 ) -> Result<Report, GpuError> {
+    check_edited(gpu, warp, sampler, n, seed, alpha, |source| source)
+}
+
+/// As [`check_warp`], with the sampling kernel's source passed through `edit` before it is
+/// compiled: how a test plants a bug in a warp's WGSL and sees the suite reject it.
+pub fn check_edited(
+    gpu: &Gpu,
+    warp: &Warp,
+    sampler: Sampler,
+    n: u32,
+    seed: u32,
+    alpha: f64,
+    edit: impl FnOnce(String) -> String,
+) -> Result<Report, GpuError> {
     let dims = warp.canonical_dims();
     let draw = if sampler.is_independent() || sampler.is_deterministic() {
         Draw::PointSet
     } else {
         Draw::OnePerRandomisation
     };
-    let pipeline = SamplePipeline::drawing(gpu, warp, sampler, draw)?;
+    let source = edit(sample_kernel_source_drawing(warp, sampler, draw, SampleLayout::Full)?);
+    let pipeline = SamplePipeline::from_source(gpu, warp, sampler, SampleLayout::Full, &source)?;
     let samples = pipeline.generate(gpu, Batch::whole(n, seed))?;
     let cpu = CpuSampler::new(sampler, SamplerConfig::new(seed, n as u64, dims));
     let xi: Vec<[f32; 3]> = match draw {
@@ -114,8 +129,14 @@ pub fn check_warp(
     };
     let table = warp.table().unwrap_or_default();
     let independent = !sampler.is_deterministic();
-    let mut report =
-        evaluate(warp, &table, &samples, &xi, &|p| mirror::pdf(warp, &table, p), alpha, independent);
+    let (typed, failure) = match typed_references(gpu, warp) {
+        Ok(masses) => (masses, None),
+        Err(e) => ([None, None], Some(format!("the reference quadrature of f: {e}"))),
+    };
+    let expected = Expected::of(warp, &table, typed);
+    let mut report = evaluate(warp, &table, &samples, &xi, &expected, alpha, independent);
+    report.problems.extend(failure);
+    report.problems.extend(reported_pdf_problem(&samples, &expected));
     let tolerance = grid_total_variation(warp, n);
     if !independent && report.total_variation > tolerance {
         report.problems.push(format!(
@@ -125,6 +146,21 @@ pub fn check_warp(
         ));
     }
     Ok(report)
+}
+
+/// The bin masses of each typed density in `warp` (x, then y of a product) by the reference
+/// quadrature, apart from the tabulation the samples come from.
+fn typed_references(gpu: &Gpu, warp: &Warp) -> Result<[Option<Vec<f64>>; 2], crate::typed::TypedError> {
+    let masses = |w: &Warp| match w {
+        Warp::Tabulated { density: Density::Typed(t), a, b, bins } => {
+            crate::typed::pdf::reference_masses(gpu, &t.f, *a, *b, *bins).map(Some)
+        }
+        _ => Ok(None),
+    };
+    Ok(match warp {
+        Warp::Product(x, y) => [masses(x)?, masses(y)?],
+        w => [masses(w)?, None],
+    })
 }
 
 /// Sweeps every 1D warp inside `warp` through all 2^24 canonical values, adding what fails

@@ -594,7 +594,7 @@ impl Figure {
             &table,
             samples,
             &xi,
-            &|p| mirror::pdf(warp, &table, p),
+            &crate::stats::suite::Expected::of(warp, &table, [None, None]),
             FIGURE_ALPHA,
             independent,
         );

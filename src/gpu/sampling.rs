@@ -191,8 +191,20 @@ impl SamplePipeline {
         layout: SampleLayout,
     ) -> Result<SamplePipeline, GpuError> {
         let source = sample_kernel_source_drawing(warp, sampler, draw, layout)?;
+        Self::from_source(gpu, warp, sampler, layout, &source)
+    }
+
+    /// The sampling kernel compiled from `source`, a [`sample_kernel_source_drawing`] of
+    /// `warp`, `sampler` and `layout` (edited, where a test plants a bug in it).
+    pub fn from_source(
+        gpu: &Gpu,
+        warp: &Warp,
+        sampler: Sampler,
+        layout: SampleLayout,
+        source: &str,
+    ) -> Result<SamplePipeline, GpuError> {
         let label = format!("sample {} / {}", warp.name(), sampler.name());
-        let pipeline = warp_kernel_pipeline(gpu, &label, &source)?;
+        let pipeline = warp_kernel_pipeline(gpu, &label, source)?;
         let params = gpu.device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("sample params"),
             size: std::mem::size_of::<SampleParams>() as u64,

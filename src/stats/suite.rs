@@ -5,6 +5,7 @@
 use super::chi2::{ChiSquare, chi_square};
 use super::ks::{KolmogorovSmirnov, kolmogorov_smirnov};
 use super::quadrature::{chart_dims, integrate_cells, to_unit};
+pub use super::reference::{Expected, PDF_TOLERANCE};
 use crate::warp::{Domain, Warp, mirror};
 use std::f64::consts::PI;
 
@@ -137,24 +138,48 @@ pub fn invert(warp: &Warp, table: &[f32], s: [f32; 4]) -> Option<[f64; 2]> {
         Warp::DiskPolar => Some([p[0] * p[0] + p[1] * p[1], angle]),
         Warp::Sphere => Some([0.5 * (1.0 - p[2]), angle]),
         Warp::Hemisphere => Some([1.0 - p[2], angle]),
-        Warp::DiskConcentric | Warp::CosineHemisphere | Warp::Discrete { .. } => None,
+        Warp::DiskConcentric | Warp::CosineHemisphere => Some(concentric_inverse(p[0], p[1])),
+        Warp::Discrete { .. } => None,
         one_d => Some([mirror::cdf(one_d, table, p[0])?, 0.0]),
     }
 }
 
-/// Runs the suite on `samples` of `warp`. `pdf` is the density claimed for them (the
-/// mirror's, or a deliberately wrong one in tests), `xi` the canonical points that made
-/// them, `alpha` the per-test significance. Chi-square and KS assume independent samples:
-/// for a dependent point set (`independent` false) they are computed but decide nothing.
+/// The canonical point Shirley and Chiu's concentric map takes to (x, y) on the disk: the
+/// angle, turned to [-pi/4, 7pi/4), says which of the square's four triangles it came from.
+fn concentric_inverse(x: f64, y: f64) -> [f64; 2] {
+    let r = x.hypot(y);
+    let mut theta = y.atan2(x);
+    if theta < -PI / 4.0 {
+        theta += 2.0 * PI;
+    }
+    let slope = 4.0 / PI;
+    let o = if theta < PI / 4.0 {
+        [r, theta * slope * r]
+    } else if theta < 3.0 * PI / 4.0 {
+        [(PI / 2.0 - theta) * slope * r, r]
+    } else if theta < 5.0 * PI / 4.0 {
+        [-r, -(theta - PI) * slope * r]
+    } else {
+        [-(1.5 * PI - theta) * slope * r, -r]
+    };
+    [0.5 * (o[0] + 1.0), 0.5 * (o[1] + 1.0)]
+}
+
+/// Runs the suite on `samples` of `warp`. `expected` is the distribution claimed for them
+/// (the warp's reference, or a deliberately wrong one in tests), `xi` the canonical points
+/// that made them, `alpha` the per-test significance. Chi-square and KS assume independent
+/// samples: for a dependent point set (`independent` false) they are computed but decide
+/// nothing. The round trip inverts through the warp's own `table`.
 pub fn evaluate(
     warp: &Warp,
     table: &[f32],
     samples: &[[f32; 4]],
     xi: &[[f32; 3]],
-    pdf: &dyn Fn([f64; 3]) -> f64,
+    expected: &Expected,
     alpha: f64,
     independent: bool,
 ) -> Report {
+    let pdf = |p: [f64; 3]| expected.pdf(p);
     let domain = warp.domain();
     let n = samples.len();
     let mut problems = Vec::new();
@@ -181,10 +206,10 @@ pub fn evaluate(
             .push(format!("the pdf integrates to {mass:.6} over the domain, not 1: it is not normalised"));
     }
 
-    let expected: Vec<f64> = masses.iter().map(|m| m * n as f64).collect();
-    let chi2 = chi_square(&observed, &expected);
+    let counts: Vec<f64> = masses.iter().map(|m| m * n as f64).collect();
+    let chi2 = chi_square(&observed, &counts);
     let total_variation =
-        observed.iter().zip(&expected).map(|(o, e)| (o - e).abs()).sum::<f64>() / (2.0 * n.max(1) as f64);
+        observed.iter().zip(&counts).map(|(o, e)| (o - e).abs()).sum::<f64>() / (2.0 * n.max(1) as f64);
     if let Some(f) = &chi2.failure {
         problems.push(f.clone());
     } else if independent && chi2.p_value < alpha {
@@ -194,7 +219,7 @@ pub fn evaluate(
     let continuous_1d = warp.is_1d() && !matches!(warp, Warp::Discrete { .. });
     let ks = continuous_1d.then(|| {
         let mut xs: Vec<f64> = samples.iter().map(|s| s[0] as f64).collect();
-        kolmogorov_smirnov(&mut xs, |x| mirror::cdf(warp, table, x).unwrap_or(f64::NAN))
+        kolmogorov_smirnov(&mut xs, |x| expected.cdf(x).unwrap_or(f64::NAN))
     });
     if let Some(ks) = &ks
         && independent
@@ -218,13 +243,39 @@ pub fn evaluate(
         mass,
         total_variation,
         chi2,
-        cells: observed.iter().copied().zip(expected.iter().copied()).collect(),
+        cells: observed.iter().copied().zip(counts.iter().copied()).collect(),
         ks,
         round_trip,
         sweep: None,
         independent,
         problems,
     }
+}
+
+/// Where the pdf a kernel reports at its samples (their fourth value) is not the density
+/// they are drawn from, in words: the first sample farther from the expected density than
+/// [`PDF_TOLERANCE`] and the table's slack allow, None when every one agrees. A sample on a
+/// jump of the density (a table's bin edge) may report either side's value.
+pub fn reported_pdf_problem(samples: &[[f32; 4]], expected: &Expected) -> Option<String> {
+    samples.iter().enumerate().find_map(|(i, s)| {
+        let p = [s[0] as f64, s[1] as f64, s[2] as f64];
+        if !p.iter().all(|c| c.is_finite()) {
+            return None;
+        }
+        let reported = s[3] as f64;
+        let near = |c: f64| c + 4.0 * f32::EPSILON as f64 * c.abs().max(1.0);
+        let sides = [p, p.map(near), p.map(|c| -near(-c))].map(|q| expected.pdf(q));
+        let agrees = |want: f64| {
+            (reported - want).abs() <= PDF_TOLERANCE * want.abs() + expected.pdf_slack(p)
+                || (reported.is_nan() && want.is_nan())
+        };
+        (!sides.iter().any(|w| agrees(*w))).then(|| {
+            format!(
+                "the kernel's pdf at its sample {i} ({}, {}, {}) is {reported:.6e}, but it draws with density {:.6e} there",
+                s[0], s[1], s[2], sides[0]
+            )
+        })
+    })
 }
 
 /// Largest |inverse(sample(xi)) - xi| over the samples (angles compared on the circle);

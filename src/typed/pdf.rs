@@ -84,3 +84,29 @@ pub fn nodes(a: f64, b: f64, bins: u32) -> Vec<f64> {
         })
         .collect()
 }
+
+/// Pieces of each bin the reference quadrature takes: at least 2, and few enough that a
+/// table of `bins` bins evaluates f at most 2^22 times.
+fn reference_pieces(bins: u32) -> u32 {
+    ((1u32 << 22) / bins.max(1)).clamp(2, 64)
+}
+
+/// The normalised mass of each of `bins` equal bins of f on [a, b] by the composite
+/// midpoint rule, a quadrature apart from the tabulation's (none of its nodes, none of its
+/// code): what `check` tests a typed density's samples against. Errors as [`tabulate`]'s,
+/// at points the tabulation did not see.
+pub fn reference_masses(gpu: &Gpu, f: &Snippet, a: f64, b: f64, bins: u32) -> Result<Vec<f64>, TypedError> {
+    check_range(a, b, bins)?;
+    let pieces = reference_pieces(bins);
+    let step = (b - a) / (bins as f64 * pieces as f64);
+    let points: Vec<f64> = (0..bins as u64 * pieces as u64).map(|j| a + (j as f64 + 0.5) * step).collect();
+    let values = evaluate(gpu, f, &points)?;
+    first_bad_value("f", &points, &values, true)?;
+    let masses: Vec<f64> =
+        values.chunks(pieces as usize).map(|bin| bin.iter().map(|e| e.value as f64 * step).sum()).collect();
+    let total: f64 = masses.iter().sum();
+    if total == 0.0 {
+        return Err(TypedError::AllZero { a, b });
+    }
+    Ok(masses.iter().map(|m| m / total).collect())
+}

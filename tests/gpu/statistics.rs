@@ -9,7 +9,7 @@ use warpscope::sampling::sampler::CpuSampler;
 use warpscope::sampling::{SamplerConfig, rng::rng_xi};
 use warpscope::stats::chi2::sidak;
 use warpscope::stats::ks::kolmogorov_smirnov;
-use warpscope::stats::suite::{ALPHA, Report, evaluate};
+use warpscope::stats::suite::{ALPHA, Expected, Report, evaluate};
 use warpscope::warp::{Warp, mirror};
 
 #[test]
@@ -80,8 +80,16 @@ fn grid_points_converge_to_every_pdf() {
 fn judge(warp: &Warp, n: u64, sample: impl Fn(f32) -> f32, pdf_scale: f64) -> Report {
     let table = warp.table().unwrap_or_default();
     let xi: Vec<[f32; 3]> = (0..n).map(|i| [rng_xi(i, 0, 99), 0.0, 0.0]).collect();
-    let samples: Vec<[f32; 4]> = xi.iter().map(|u| [sample(u[0]), u[0], 0.0, 1.0]).collect();
-    evaluate(warp, &table, &samples, &xi, &|p| pdf_scale * mirror::pdf(warp, &table, p), ALPHA, true)
+    // The pdf each sample reports is the warp's own at it; the claim may be scaled.
+    let claimed = Expected::of(warp, &table, [None, None]);
+    let samples: Vec<[f32; 4]> = xi
+        .iter()
+        .map(|u| {
+            let x = sample(u[0]);
+            [x, u[0], 0.0, claimed.pdf([x as f64, 0.0, 0.0]) as f32]
+        })
+        .collect();
+    evaluate(warp, &table, &samples, &xi, &claimed.scaled(pdf_scale), ALPHA, true)
 }
 
 const MODEST_N: u64 = 20_000;
@@ -167,7 +175,8 @@ fn p_values_of_a_correct_warp_are_uniform() {
         let cpu = CpuSampler::new(Sampler::Independent, SamplerConfig::new(seed, n, 1));
         let xi: Vec<[f32; 3]> = (0..n).map(|i| cpu.point(i, 1)).collect();
         let samples: Vec<[f32; 4]> = xi.iter().map(|u| mirror::sample(&warp, &table, *u)).collect();
-        let report = evaluate(&warp, &table, &samples, &xi, &|p| mirror::pdf(&warp, &table, p), 0.01, true);
+        let report =
+            evaluate(&warp, &table, &samples, &xi, &Expected::of(&warp, &table, [None, None]), 0.01, true);
         chi2.push(report.chi2.p_value);
         ks.push(report.ks.expect("a 1D warp has KS").p_value);
     }
@@ -191,7 +200,7 @@ fn p_values_of_a_wrong_warp_are_not_uniform() {
             let cpu = CpuSampler::new(Sampler::Independent, SamplerConfig::new(seed, n, 1));
             let xi: Vec<[f32; 3]> = (0..n).map(|i| cpu.point(i, 1)).collect();
             let samples: Vec<[f32; 4]> = xi.iter().map(|u| mirror::sample(&wrong, &table, *u)).collect();
-            evaluate(&warp, &table, &samples, &xi, &|q| mirror::pdf(&warp, &table, q), 0.01, true)
+            evaluate(&warp, &table, &samples, &xi, &Expected::of(&warp, &table, [None, None]), 0.01, true)
                 .ks
                 .unwrap()
                 .p_value
@@ -218,9 +227,17 @@ fn dependent_points_are_tested_one_per_randomisation() {
             .map(|seed| {
                 let samples = pipeline.generate(gpu, Batch::whole(n, seed)).expect("samples");
                 let xi: Vec<[f32; 3]> = samples.iter().map(|s| [s[1], 0.0, 0.0]).collect();
-                evaluate(&warp, &table, &samples, &xi, &|p| mirror::pdf(&warp, &table, p), ALPHA, true)
-                    .chi2
-                    .p_value
+                evaluate(
+                    &warp,
+                    &table,
+                    &samples,
+                    &xi,
+                    &Expected::of(&warp, &table, [None, None]),
+                    ALPHA,
+                    true,
+                )
+                .chi2
+                .p_value
             })
             .collect()
     };
@@ -237,4 +254,143 @@ fn dependent_points_are_tested_one_per_randomisation() {
         one_set[50]
     };
     assert!(median > 0.99, "one Sobol set: median chi-square p = {median}, not piled up near 1");
+}
+
+/// Bugs planted in the WGSL of 2D and 3D warps, each rejected by `check` (the same
+/// `check_edited` path, with the suite's corrected significance) at 2^16 samples on the
+/// GPU; the unedited source passes. Each edit must find its text, so the test cannot pass
+/// because the WGSL moved on.
+#[test]
+fn the_suite_rejects_bugs_planted_in_2d_and_3d_warps() {
+    use warpscope::check::check_edited;
+    let Some(gpu) = gpu() else { return };
+    let alpha = sidak(ALPHA, test_count(&default_cases()));
+    let n = 1 << 16;
+    // (what was planted, the warp, the edits, what the report must say)
+    type Mutant = (&'static str, Warp, Vec<(&'static str, &'static str)>, &'static str);
+    let mutants: Vec<Mutant> = vec![
+        (
+            "disk-concentric with r = sqrt(|o|): a wrong Jacobian",
+            Warp::DiskConcentric,
+            vec![
+                ("return vec2<f32>(abs(o.x), ", "return vec2<f32>(sqrt(abs(o.x)), "),
+                ("return vec2<f32>(abs(o.y), ", "return vec2<f32>(sqrt(abs(o.y)), "),
+            ],
+            "chi-square rejects",
+        ),
+        (
+            "disk-concentric whose pdf is halved",
+            Warp::DiskConcentric,
+            vec![("select(0.0, INV_PI, dot(x, x)", "select(0.0, 0.5 * INV_PI, dot(x, x)")],
+            "the kernel's pdf",
+        ),
+        (
+            "cosine-hemisphere whose pdf says sin(theta) for cos(theta)",
+            Warp::CosineHemisphere,
+            vec![("return max(w.z, 0.0) * INV_PI;", "return sqrt(max(0.0, 1.0 - w.z * w.z)) * INV_PI;")],
+            "the kernel's pdf",
+        ),
+        (
+            "cosine-hemisphere that takes the disk's radius r as the angle: theta = pi r / 2",
+            Warp::CosineHemisphere,
+            vec![(
+                "let d = p.x * vec2<f32>(cos(p.y), sin(p.y));\n    return vec3<f32>(d, sqrt(max(0.0, (1.0 - p.x) * (1.0 + p.x))));",
+                "let d = sin(0.5 * PI * p.x) * vec2<f32>(cos(p.y), sin(p.y));\n    return vec3<f32>(d, cos(0.5 * PI * p.x));",
+            )],
+            "chi-square rejects",
+        ),
+        (
+            "sphere with z uniform in angle: z = cos(pi xi)",
+            Warp::Sphere,
+            vec![(
+                "fn sphere_sample(u: vec2<f32>) -> vec3<f32> {\n    let z = 1.0 - 2.0 * u.x;",
+                "fn sphere_sample(u: vec2<f32>) -> vec3<f32> {\n    let z = cos(PI * u.x);",
+            )],
+            "chi-square rejects",
+        ),
+        (
+            "hemisphere with z uniform in angle: z = cos(pi xi / 2)",
+            Warp::Hemisphere,
+            vec![(
+                "fn hemisphere_sample(u: vec2<f32>) -> vec3<f32> {\n    let z = 1.0 - u.x;",
+                "fn hemisphere_sample(u: vec2<f32>) -> vec3<f32> {\n    let z = cos(0.5 * PI * u.x);",
+            )],
+            "chi-square rejects",
+        ),
+    ];
+    let mut passed = Vec::new();
+    for (label, warp, edits, must_say) in &mutants {
+        let control = check_warp(gpu, warp, Sampler::Independent, n, 5, alpha).expect("check runs");
+        assert!(control.passed(), "{} unedited: {:?}", warp.name(), control.problems);
+        let report = check_edited(gpu, warp, Sampler::Independent, n, 5, alpha, |mut source| {
+            for (find, replace) in edits {
+                assert!(source.contains(find), "{label}: the kernel has no '{find}'");
+                source = source.replace(find, replace);
+            }
+            source
+        })
+        .expect("check runs");
+        eprintln!("{label}: {:?}", report.problems);
+        if !report.problems.iter().any(|p| p.contains(must_say)) {
+            passed.push(*label);
+        }
+    }
+    assert!(passed.is_empty(), "planted bugs that passed (or were not caught as they must be): {passed:?}");
+}
+
+/// Tabulated and discrete warps are tested against what they are defined to draw, not
+/// against their own table: samples that follow a wrong table exactly (the bins of the
+/// wrong function, as a wrong `Function::eval` or `tabulate` would make; two weights
+/// swapped on the way to the CDF) are rejected by chi-square, and the right tables pass.
+#[test]
+fn tables_are_tested_against_their_definition_not_themselves() {
+    use warpscope::warp::{Density, Function};
+    let judge_table = |warp: &Warp, table: &[f32]| {
+        let cpu = CpuSampler::new(Sampler::Independent, SamplerConfig::new(8, MODEST_N, 1));
+        let xi: Vec<[f32; 3]> = (0..MODEST_N).map(|i| cpu.point(i, 1)).collect();
+        let samples: Vec<[f32; 4]> = xi.iter().map(|u| mirror::sample(warp, table, *u)).collect();
+        evaluate(warp, table, &samples, &xi, &Expected::of(warp, table, [None, None]), ALPHA, true)
+    };
+    let tabulated = |f| Warp::Tabulated { density: Density::Builtin(f), a: 0.0, b: 1.5, bins: 64 };
+    let cos = tabulated(Function::Cos);
+    let discrete = Warp::Discrete { weights: vec![1.0, 2.0, 3.0, 4.0], first: 0.0 };
+    let swapped = Warp::Discrete { weights: vec![1.0, 2.0, 4.0, 3.0], first: 0.0 };
+    for (warp, right, wrong) in [
+        (&cos, cos.table().unwrap(), tabulated(Function::Sin).table().unwrap()),
+        (&discrete, discrete.table().unwrap(), swapped.table().unwrap()),
+    ] {
+        let good = judge_table(warp, &right);
+        assert!(good.passed(), "{}: {:?}", warp.describe(), good.problems);
+        let bad = judge_table(warp, &wrong);
+        assert!(
+            bad.chi2.p_value < 1e-10,
+            "{}: a wrong table passes chi-square: {:?}",
+            warp.describe(),
+            bad.chi2
+        );
+    }
+}
+
+/// A typed density's samples are tested against a quadrature of f apart from the
+/// tabulation they come from: a wrong tabulation (equal masses for f = 2x) is rejected by
+/// `check` on the GPU, the right one passes.
+#[test]
+fn a_typed_density_is_tested_against_its_own_quadrature() {
+    use std::sync::Arc;
+    use warpscope::snippet::{Role, Snippet};
+    use warpscope::warp::{Density, Tabulation, TypedDensity};
+    let Some(gpu) = gpu() else { return };
+    let f = Snippet::new(Role::Density, "fn f(x: f32) -> f32 { return 2.0 * x; }").unwrap();
+    let typed = |tabulation| Warp::Tabulated {
+        density: Density::Typed(TypedDensity { f: f.clone(), tabulation }),
+        a: 0.0,
+        b: 1.0,
+        bins: 64,
+    };
+    let right = warpscope::typed::pdf::tabulated(gpu, &typed(None)).unwrap();
+    let report = check_warp(gpu, &right, Sampler::Independent, 1 << 16, 3, ALPHA).unwrap();
+    assert!(report.passed(), "{:?}", report.problems);
+    let wrong = typed(Some(Arc::new(Tabulation { masses: vec![1.0; 64], c: 64.0 })));
+    let report = check_warp(gpu, &wrong, Sampler::Independent, 1 << 16, 3, ALPHA).unwrap();
+    assert!(report.chi2.p_value < 1e-10 && !report.passed(), "{:?}", report.chi2);
 }
