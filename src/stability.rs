@@ -20,7 +20,20 @@ pub struct Form {
     pub reference: fn(f64) -> f64,
     /// Whether warpscope's warp computes this form.
     pub used: bool,
+    /// The largest error the form may have on any driver, in ulps, and why: what WGSL's
+    /// accuracy rules allow the built-ins it calls, with what its own arithmetic adds.
+    pub bound_ulps: f64,
+    pub bound_why: &'static str,
 }
+
+/// WGSL lets log be off by 2^-21 absolutely on [0.5, 2]: near log(1) = 0 that is up to
+/// 2^-21 / ulp(2^-24) = 2^26 ulps of the result.
+const LOG_NEAR_ONE: (f64, &str) = (
+    67_108_864.0,
+    "WGSL allows log an absolute error of 2^-21 on [0.5, 2]: 2^26 ulps of a result near 2^-24",
+);
+/// Each form's own bound, in ulps, with why.
+const FEW_ROUNDINGS: (f64, &str) = (8.0, "a few roundings and WGSL's sqrt (2.5 ulps through inverseSqrt)");
 
 /// The forms of one warp's formula.
 #[derive(Clone, Debug)]
@@ -57,7 +70,21 @@ pub fn ladder_for(warp: &Warp) -> Option<Ladder> {
 
 /// The ladder of `warp`, or None for a warp without one.
 pub fn ladder(warp: &str) -> Option<Ladder> {
-    let form = |label, wgsl, reference, used| Form { label, wgsl, reference, used };
+    let form = |label, wgsl, reference, used, (bound_ulps, bound_why): (f64, &'static str)| Form {
+        label,
+        wgsl,
+        reference,
+        used,
+        bound_ulps,
+        bound_why,
+    };
+    // sqrt(1 - z^2) near a pole: z * z rounds by up to 2^-25, and 1 - z^2 is about 4 xi, so
+    // sqrt(1 - z^2) is off by about 2^-25 / (16 xi) relatively once xi >= 2^-13.5, and less
+    // below (z * z is then nearly exact): at most about 2^8.5 ulps, doubled.
+    let cancellation = (
+        1024.0,
+        "1 - z * z cancels near the poles: z * z's rounding of up to 2^-25 reaches 2^8.5 ulps, doubled",
+    );
     let (title, forms) = match warp {
         "exponential" => (
             "exponential (lambda = 1): x = -log(1 - xi), three ways",
@@ -67,37 +94,90 @@ pub fn ladder(warp: &str) -> Option<Ladder> {
                     "form_neg_log_one_minus(u)",
                     neg_log_one_minus as fn(f64) -> f64,
                     false,
+                    LOG_NEAR_ONE,
                 ),
-                form("-log(xi) (mirrored: same distribution)", "form_neg_log(u)", |u: f64| -u.ln(), false),
+                form(
+                    "-log(xi) (mirrored: same distribution)",
+                    "form_neg_log(u)",
+                    |u: f64| -u.ln(),
+                    false,
+                    LOG_NEAR_ONE,
+                ),
                 form(
                     "2 atanh(xi / (2 - xi)) below 1/2, -log(1 - xi) above",
                     "exponential_sample(u, 1.0)",
                     neg_log_one_minus,
                     true,
+                    (4.0, "the atanh series to 2.6 ulps on llvmpipe below 1/2, a log of 1 - xi >= 1/2 above"),
                 ),
             ],
         ),
         "cosine" => (
             "cosine: x = asin(xi)",
             vec![
-                form("asin(xi), the driver's", "form_asin_builtin(u)", f64::asin, false),
-                form("Cephes' polynomial, through 1 - xi above 1/2", "cosine_sample(u)", f64::asin, true),
+                form(
+                    "asin(xi), the driver's",
+                    "form_asin_builtin(u)",
+                    f64::asin,
+                    false,
+                    (
+                        8192.0,
+                        "WGSL's asin inherits atan2's 4096 ulps; doubled for the cancellation in 1 - xi^2",
+                    ),
+                ),
+                form(
+                    "Cephes' polynomial, through 1 - xi above 1/2",
+                    "cosine_sample(u)",
+                    f64::asin,
+                    true,
+                    (4.0, "Cephes' polynomial to 2.4 ulps on llvmpipe, and one sqrt"),
+                ),
             ],
         ),
         "sphere" => (
             "sphere: sin(theta) = sqrt(1 - z^2), z = 1 - 2 xi",
             vec![
-                form("sqrt(1 - z^2)", "form_sqrt_one_minus_square(1.0 - 2.0 * u)", sphere_sin, false),
-                form("sqrt((1 - z)(1 + z))", "sphere_sample(vec2<f32>(u, 0.0)).x", sphere_sin, true),
-                form("2 sqrt(xi (1 - xi))", "form_two_sqrt_u_one_minus_u(u)", sphere_sin, false),
+                form(
+                    "sqrt(1 - z^2)",
+                    "form_sqrt_one_minus_square(1.0 - 2.0 * u)",
+                    sphere_sin,
+                    false,
+                    cancellation,
+                ),
+                form(
+                    "sqrt((1 - z)(1 + z))",
+                    "sphere_sample(vec2<f32>(u, 0.0)).x",
+                    sphere_sin,
+                    true,
+                    (2.0, "both factors exact for canonical xi: one product and one sqrt"),
+                ),
+                form(
+                    "2 sqrt(xi (1 - xi))",
+                    "form_two_sqrt_u_one_minus_u(u)",
+                    sphere_sin,
+                    false,
+                    FEW_ROUNDINGS,
+                ),
             ],
         ),
         "hemisphere" => (
             "hemisphere: sin(theta) = sqrt(1 - z^2), z = 1 - xi",
             vec![
-                form("sqrt(1 - z^2)", "form_sqrt_one_minus_square(1.0 - u)", hemisphere_sin, false),
-                form("sqrt((1 - z)(1 + z))", "hemisphere_sample(vec2<f32>(u, 0.0)).x", hemisphere_sin, true),
-                form("sqrt(xi (2 - xi))", "form_sqrt_u_two_minus_u(u)", hemisphere_sin, false),
+                form(
+                    "sqrt(1 - z^2)",
+                    "form_sqrt_one_minus_square(1.0 - u)",
+                    hemisphere_sin,
+                    false,
+                    cancellation,
+                ),
+                form(
+                    "sqrt((1 - z)(1 + z))",
+                    "hemisphere_sample(vec2<f32>(u, 0.0)).x",
+                    hemisphere_sin,
+                    true,
+                    (2.0, "1 + z = 2 - xi rounds once: one product and one sqrt"),
+                ),
+                form("sqrt(xi (2 - xi))", "form_sqrt_u_two_minus_u(u)", hemisphere_sin, false, FEW_ROUNDINGS),
             ],
         ),
         "linear" => (
@@ -108,12 +188,14 @@ pub fn ladder(warp: &str) -> Option<Ladder> {
                     "form_linear_lecture(u)",
                     |u: f64| 2.0 * (3.0 * u + 1.0).sqrt(),
                     false,
+                    FEW_ROUNDINGS,
                 ),
                 form(
                     "sqrt(a^2 + xi (b^2 - a^2))",
                     "linear_sample(u, 2.0, 4.0, 1.0)",
                     |u: f64| 2.0 * (3.0 * u + 1.0).sqrt(),
                     true,
+                    (2.0, "a product, a sum and a sqrt on [4, 16]"),
                 ),
             ],
         ),
@@ -241,6 +323,9 @@ pub struct FormReport {
     pub label: String,
     pub wgsl: String,
     pub used: bool,
+    /// The bound its error must stay within on any driver ([`Form::bound_ulps`]), and why.
+    pub bound_ulps: f64,
+    pub bound_why: String,
     #[serde(flatten)]
     pub errors: Errors,
 }
@@ -259,7 +344,14 @@ pub fn measure_ladder(gpu: &Gpu, ladder: &Ladder) -> Result<LadderReport, GpuErr
     for form in &ladder.forms {
         let values = evaluate_on_grid(gpu, form.wgsl, None)?;
         let errors = Errors::measure(&values, |u| (form.reference)(u as f64), 0.0);
-        forms.push(FormReport { label: form.label.into(), wgsl: form.wgsl.into(), used: form.used, errors });
+        forms.push(FormReport {
+            label: form.label.into(),
+            wgsl: form.wgsl.into(),
+            used: form.used,
+            bound_ulps: form.bound_ulps,
+            bound_why: form.bound_why.into(),
+            errors,
+        });
     }
     Ok(LadderReport { warp: ladder.warp.into(), title: ladder.title.into(), forms })
 }
@@ -299,16 +391,19 @@ pub fn worst_ulps(gpu: &Gpu, warp: &Warp) -> Result<Option<Errors>, GpuError> {
 
 /// The table rows of a ladder.
 pub fn ladder_table(report: &LadderReport) -> Vec<String> {
-    let mut rows =
-        vec![format!("{:<56} {:>12} {:>14} {:>6} {:>6}", "form", "worst ulps", "at xi", "NaN", "Inf")];
+    let mut rows = vec![format!(
+        "{:<56} {:>12} {:>14} {:>6} {:>6} {:>10}",
+        "form", "worst ulps", "at xi", "NaN", "Inf", "bound"
+    )];
     for f in &report.forms {
         rows.push(format!(
-            "{:<56} {:>12} {:>14.8e} {:>6} {:>6}",
+            "{:<56} {:>12} {:>14.8e} {:>6} {:>6} {:>10}",
             format!("{}{}", f.label, if f.used { " *" } else { "" }),
             format_ulps(f.errors.worst_ulps),
             f.errors.worst_at,
             f.errors.nan,
-            f.errors.inf
+            f.errors.inf,
+            format_ulps(f.bound_ulps)
         ));
     }
     rows

@@ -7,39 +7,116 @@ use crate::common::gpu;
 use warpscope::stability::{Errors, LADDER_WARPS, ladder, ladder_table, measure_ladder, ulps};
 use warpscope::warp::mirror;
 
-/// The largest error the form a warp uses may have, in ulps, on the GPU. Set from
-/// llvmpipe (LLVM 15, 256 bits): exponential 2.6 (its log above 1/2), cosine 2.4, sphere
-/// 0.8, hemisphere 1.2, linear 0.9; a driver with a correctly rounded log, sqrt and division
-/// does no worse.
-fn bound(warp: &str) -> f64 {
-    match warp {
-        "exponential" | "cosine" => 4.0,
-        _ => 2.0,
-    }
-}
-
+/// Every form of every ladder, the driver's own functions included, stays within the bound
+/// it states (what WGSL's accuracy rules allow the built-ins it calls, or for the forms the
+/// warps use, a few ulps: llvmpipe, LLVM 15, measured exponential 2.6, cosine 2.4, sphere
+/// 0.8, hemisphere 1.2, linear 0.9), with no NaN or Inf.
 #[test]
-fn the_forms_the_warps_use_are_accurate_over_every_xi() {
+fn every_form_of_every_ladder_is_within_its_bound() {
     let Some(gpu) = gpu() else { return };
     let mut failures = Vec::new();
     for warp in LADDER_WARPS {
-        let report = measure_ladder(gpu, &ladder(warp).unwrap()).expect("ladder runs");
+        let forms = ladder(warp).unwrap();
+        let report = measure_ladder(gpu, &forms).expect("ladder runs");
         eprintln!("{}\n{}\n", report.title, ladder_table(&report).join("\n"));
-        let used = report.forms.iter().find(|f| f.used).expect("one form is used");
-        let e = &used.errors;
-        if e.worst_ulps > bound(warp) || e.nan > 0 || e.inf > 0 {
-            failures.push(format!(
-                "{warp}: {} is {} ulps off at xi = {:e} ({} NaN, {} Inf), bound {}",
-                used.label,
-                e.worst_ulps,
-                e.worst_at,
-                e.nan,
-                e.inf,
-                bound(warp)
-            ));
+        assert_eq!(report.forms.iter().filter(|f| f.used).count(), 1, "{warp}: one form is used");
+        for (form, definition) in report.forms.iter().zip(&forms.forms) {
+            let e = &form.errors;
+            // u = 0 is no canonical number: -log(0) is rightly infinite there.
+            let infinite_at_zero = u32::from(e.nonfinite_at_zero && !(definition.reference)(0.0).is_finite());
+            if e.worst_ulps > form.bound_ulps || e.nan > 0 || e.inf > infinite_at_zero {
+                failures.push(format!(
+                    "{warp}: {} is {} ulps off at xi = {:e} ({} NaN, {} Inf), bound {} ({})",
+                    form.label, e.worst_ulps, e.worst_at, e.nan, e.inf, form.bound_ulps, form.bound_why
+                ));
+            }
         }
+        // The forms the warps use are held to a few ulps, not to what WGSL allows a driver.
+        let used = report.forms.iter().find(|f| f.used).unwrap();
+        assert!(used.bound_ulps <= 4.0, "{warp}: the used form's bound is {}", used.bound_ulps);
     }
     assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
+/// `check`'s worst-ulps column measures the warp as the sampling kernel composes it
+/// (`warp()`, its parameters from the buffer): for each ladder's 1D warp it is the ladder's
+/// used row, bit for bit, and not what the CPU mirror's formula would give.
+#[test]
+fn the_worst_ulps_column_measures_the_composed_warp() {
+    use warpscope::warp::Warp;
+    let Some(gpu) = gpu() else { return };
+    for (name, warp) in [
+        ("exponential", Warp::Exponential { lambda: 1.0 }),
+        ("cosine", Warp::Cosine),
+        ("linear", Warp::Linear { a: 2.0, b: 4.0, normalized: true }),
+    ] {
+        let column = warpscope::stability::worst_ulps(gpu, &warp).unwrap().expect("a 1D warp has a column");
+        let report = measure_ladder(gpu, &ladder(name).unwrap()).unwrap();
+        let used = &report.forms.iter().find(|f| f.used).unwrap().errors;
+        assert_eq!(
+            (column.worst_ulps, column.worst_at, column.nan, column.inf),
+            (used.worst_ulps, used.worst_at, used.nan, used.inf),
+            "{name}"
+        );
+    }
+    // The mirror's -log(1 - u) is not the GPU's: the column does not come from the CPU.
+    let mirror = cpu_errors(mirror::neg_log1m, |u| -(-u).ln_1p());
+    let column = warpscope::stability::worst_ulps(gpu, &Warp::Exponential { lambda: 1.0 }).unwrap().unwrap();
+    eprintln!(
+        "exponential: GPU {} ulps at {:e}, mirror {} at {:e}",
+        column.worst_ulps, column.worst_at, mirror.worst_ulps, mirror.worst_at
+    );
+    // Products take the worse of their warps; warps of more dimensions have no column.
+    let product = Warp::Product(Box::new(Warp::Cosine), Box::new(Warp::Exponential { lambda: 1.0 }));
+    let both = warpscope::stability::worst_ulps(gpu, &product).unwrap().unwrap();
+    assert_eq!(
+        both.worst_ulps,
+        column
+            .worst_ulps
+            .max(warpscope::stability::worst_ulps(gpu, &Warp::Cosine).unwrap().unwrap().worst_ulps)
+    );
+    assert!(warpscope::stability::worst_ulps(gpu, &Warp::Sphere).unwrap().is_none());
+}
+
+/// `warpscope stability` prints the ladder as measured: a row per form with its worst
+/// ulps, where, and its bound, and the same numbers as JSON; `--out` draws the maps.
+#[test]
+fn the_stability_command_prints_the_ladder_and_its_json() {
+    let Some(gpu) = gpu() else { return };
+    let report = measure_ladder(gpu, &ladder("sphere").unwrap()).unwrap();
+    let out = crate::common::warpscope(&["stability", "sphere"]);
+    let text = crate::common::text(&out);
+    assert!(out.status.success(), "{text}");
+    assert!(text.contains(&report.title), "{text}");
+    for form in &report.forms {
+        let row = text
+            .lines()
+            .find(|l| l.starts_with(&form.label))
+            .unwrap_or_else(|| panic!("no row for {}", form.label));
+        let cells: Vec<&str> = row[56..].split_whitespace().collect();
+        assert_eq!(cells[0], warpscope::stability::format_ulps(form.errors.worst_ulps), "{row}");
+        assert_eq!(row[..56].trim_end().ends_with(" *"), form.used, "{row}");
+        assert_eq!(cells[4], warpscope::stability::format_ulps(form.bound_ulps), "{row}");
+    }
+    let png = crate::common::temp("stability", "ladder.png");
+    let out =
+        crate::common::warpscope(&["stability", "hemisphere", "--json", "--out", png.to_str().unwrap()]);
+    assert!(out.status.success(), "{}", crate::common::text(&out));
+    let json: serde_json::Value = serde_json::from_slice(&out.stdout).expect("JSON");
+    let hemisphere = measure_ladder(gpu, &ladder("hemisphere").unwrap()).unwrap();
+    let forms = json["ladder"]["forms"].as_array().expect("forms");
+    assert_eq!(forms.len(), hemisphere.forms.len());
+    for (j, form) in forms.iter().zip(&hemisphere.forms) {
+        assert_eq!(j["label"], form.label.as_str());
+        assert_eq!(j["used"], form.used);
+        assert_eq!(j["worst_ulps"].as_f64(), Some(form.errors.worst_ulps), "{}", form.label);
+        assert_eq!(j["worst_at"].as_f64(), Some(form.errors.worst_at as f64), "{}", form.label);
+        assert_eq!(j["bound_ulps"].as_f64(), Some(form.bound_ulps));
+        assert!(j["bound_why"].as_str().is_some_and(|w| !w.is_empty()));
+    }
+    assert!(std::fs::metadata(&png).is_ok_and(|m| m.len() > 1000), "the maps were drawn");
+    let bad = crate::common::warpscope(&["stability", "uniform"]);
+    assert!(!bad.status.success() && crate::common::text(&bad).contains("the ladders are"));
 }
 
 /// The ladder can tell a bad form from a good one: sqrt(1 - z^2) cancels near the poles, so
