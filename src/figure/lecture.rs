@@ -386,3 +386,150 @@ pub fn segments(warp: &Warp, table: &[f32], samples: &[f64], marked: Option<(f64
         chart(weight_title, "x", "sum of 1/p / N", vec![weighted, width]),
     ]
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::f64::consts::{FRAC_PI_2, PI};
+
+    fn lines(panel: &Panel) -> &LineChart {
+        match panel {
+            Panel::Lines(l) => l,
+            other => panic!("a line chart, not {other:?}"),
+        }
+    }
+
+    /// The number after `key` in `text` ("sum 0.785398" with key "sum ").
+    fn number_after(text: &str, key: &str) -> f64 {
+        let at = text.find(key).unwrap_or_else(|| panic!("'{key}' in '{text}'")) + key.len();
+        let end = text[at..]
+            .find(|c: char| !(c.is_ascii_digit() || ".-e".contains(c)))
+            .map_or(text.len(), |e| at + e);
+        text[at..end]
+            .trim_end_matches('.')
+            .parse()
+            .unwrap_or_else(|e| panic!("'{}' in '{text}': {e}", &text[at..end]))
+    }
+
+    /// The rules' sums for cos on [0, pi/2] against their closed forms with h = pi / 2n:
+    /// midpoints h / (2 sin(h/2)), trapezoids (h/2) cot(h/2); their shading has a rectangle
+    /// (two band points) a piece, as high as f at its midpoint.
+    #[test]
+    fn rectangles_and_trapezoids_sum_to_the_rules_closed_forms() {
+        for n in [1usize, 4, 7, 64] {
+            let h = FRAC_PI_2 / n as f64;
+            let midpoint = h / (2.0 * (0.5 * h).sin());
+            let trapezoid = 0.5 * h / (0.5 * h).tan();
+            let r = rectangles(&Integrand::Cos, n, None).unwrap();
+            let shaded = &lines(&r).series[1];
+            assert!((number_after(&shaded.name, "sum ") - midpoint).abs() < 1e-6, "{n}: {}", shaded.name);
+            assert!((number_after(&lines(&r).title, "= ") - 1.0).abs() < 1e-6, "{}", lines(&r).title);
+            assert_eq!(shaded.band.len(), 2 * n);
+            for (i, pair) in shaded.band.chunks(2).enumerate() {
+                let y = ((i as f64 + 0.5) * h).cos();
+                assert!((pair[0][2] - y).abs() < 1e-12 && (pair[1][2] - y).abs() < 1e-12, "{n}, piece {i}");
+            }
+            let t = trapezoids(&Integrand::Cos, n, None).unwrap();
+            let shaded = &lines(&t).series[1];
+            assert!((number_after(&shaded.name, "sum ") - trapezoid).abs() < 1e-6, "{n}: {}", shaded.name);
+            assert_eq!(shaded.band.len(), n + 1);
+        }
+        // Drawn on a window, only the pieces inside it are shaded; the sum is all of them.
+        let r = rectangles(&Integrand::Cos, 8, Some((0.0, FRAC_PI_2 / 2.0))).unwrap();
+        assert_eq!(lines(&r).series[1].band.len(), 8);
+    }
+
+    /// P(0.5 <= X <= 1) of exponential(2) is e^-1 - e^-2; the share of samples is counted.
+    #[test]
+    fn the_probability_of_a_range_is_the_cdfs_difference() {
+        let warp = Warp::Exponential { lambda: 2.0 };
+        let panels = probability(&warp, &[], (0.5, 1.0), &[0.1, 0.6, 0.7, 2.0, 1.0]).unwrap();
+        let want = (-1.0f64).exp() - (-2.0f64).exp();
+        let title = &lines(&panels[0]).title;
+        assert!((number_after(title, "= ") - want).abs() < 1e-4, "{title}");
+        assert!(title.contains("60.00% of 5 samples"), "{title}");
+        let cdf = &lines(&panels[1]).title;
+        assert!((number_after(cdf, "P(b) - P(a) = ") - (1.0 - (-2.0f64).exp())).abs() < 1e-4, "{cdf}");
+        assert!(probability(&Warp::DiskPolar, &[], (0.0, 1.0), &[]).is_err());
+    }
+
+    /// E[X] and Var[X] against closed forms: linear on [2, 4] (28/9, 10 - (28/9)^2), cosine
+    /// on [0, pi/2] (pi/2 - 1, pi - 3), a fair die (7/2, 35/12), exponential(4) (1/4, 1/16).
+    #[test]
+    fn moments_match_their_closed_forms() {
+        let die = Warp::Discrete { weights: vec![1.0; 6], first: 1.0 };
+        let mean_linear = 28.0 / 9.0;
+        for (warp, mean, var) in [
+            (
+                Warp::Linear { a: 2.0, b: 4.0, normalized: true },
+                mean_linear,
+                10.0 - mean_linear * mean_linear,
+            ),
+            (Warp::Cosine, FRAC_PI_2 - 1.0, PI - 3.0),
+            (die.clone(), 3.5, 35.0 / 12.0),
+            (Warp::Exponential { lambda: 4.0 }, 0.25, 1.0 / 16.0),
+        ] {
+            let table = warp.table().unwrap_or_default();
+            let (m, v) = moments(&warp, &table).unwrap();
+            assert!((m - mean).abs() < 1e-9 && (v - var).abs() < 1e-9, "{}: {m}, {v}", warp.describe());
+        }
+        // The chart's last sample mean and variance are those of all the samples.
+        let samples =
+            [1.0, 2.0, 2.0, 6.0, 3.0, 5.0, 4.0, 1.0, 6.0, 6.0, 2.0, 3.0, 4.0, 5.0, 1.0, 2.0, 3.0, 6.0];
+        let panel = moments_chart(&die, &die.table().unwrap(), &samples).unwrap();
+        let chart = lines(&panel);
+        let n = samples.len() as f64;
+        let mean = samples.iter().sum::<f64>() / n;
+        let var = samples.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1.0);
+        let last = |s: usize| *chart.series[s].points.last().unwrap();
+        assert_eq!(last(0)[0], n);
+        assert!((last(0)[1] - mean).abs() < 1e-12 && (last(1)[1] - var).abs() < 1e-12, "{:?}", chart.series);
+        assert!(chart.title.contains(&format!("sample mean {mean:.4} and variance {var:.4} of 18 samples")));
+    }
+
+    /// The estimator view's spreads are the sample standard deviations over seeds, against
+    /// sqrt(Var[f/p] / N).
+    #[test]
+    fn the_estimators_spread_is_the_sample_deviation() {
+        let runs = EstimatorRuns {
+            method: "uniform".into(),
+            reference: 1.0,
+            runs: vec![(16, vec![0.9, 1.1, 1.0, 1.2]), (64, vec![0.95, 1.05, 1.0, 1.0])],
+            variance: 0.64,
+        };
+        let panel = estimator_chart(&runs);
+        let chart = lines(&panel);
+        let sd = |e: &[f64]| {
+            let m = e.iter().sum::<f64>() / e.len() as f64;
+            (e.iter().map(|x| (x - m).powi(2)).sum::<f64>() / (e.len() as f64 - 1.0)).sqrt()
+        };
+        for (n, e) in &runs.runs {
+            let said = format!("N = {n}: sd {:.3} (predicted {:.3})", sd(e), (0.64 / *n as f64).sqrt());
+            assert!(chart.title.contains(&said), "'{said}' in '{}'", chart.title);
+        }
+        assert!(chart.series[0].name.contains(&format!("mean {:.4}", 1.05)), "{}", chart.series[0].name);
+        // Each histogram is a density over seeds: its area is 1.
+        for s in &chart.series[..2] {
+            let area: f64 = s.band.chunks(2).map(|p| (p[1][0] - p[0][0]) * p[0][2]).sum();
+            assert!((area - 1.0).abs() < 1e-9, "{}: area {area}", s.name);
+        }
+    }
+
+    /// Samples of uniform on [0, 1] counted in segments of 0.01 and weighted by 1/p = 1 over
+    /// N; the marked segment's numbers are in the titles.
+    #[test]
+    fn segments_count_samples_and_weigh_them_by_one_over_p() {
+        let warp = Warp::Uniform { a: 0.0, b: 1.0 };
+        let samples = [0.005, 0.012, 0.013, 0.019, 0.5, 0.999];
+        let panels = segments(&warp, &[], &samples, Some((0.01, 0.02)));
+        let (count, weight) = (lines(&panels[0]), lines(&panels[1]));
+        assert!(count.title.contains("[0.01, 0.02] holds 3 (N p dx = 0.1)"), "{}", count.title);
+        assert!(weight.title.contains("[0.01, 0.02] gives 0.5000"), "{}", weight.title);
+        // Segment k's step is drawn at its count.
+        let height = |s: &Series, k: usize| s.points[1 + 2 * k][1];
+        assert_eq!(height(&count.series[0], 0), 1.0);
+        assert_eq!(height(&count.series[0], 1), 3.0);
+        assert_eq!(height(&count.series[0], 99), 1.0);
+        assert!((height(&weight.series[0], 1) - 3.0 / 6.0).abs() < 1e-12);
+    }
+}

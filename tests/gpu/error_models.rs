@@ -136,6 +136,36 @@ fn intervals_cover_for_every_sampler() {
     assert!(failures.is_empty(), "{}", failures.join("\n"));
 }
 
+/// With few replicates the interval must take Student's t: at R = 4 its 95% quantile is
+/// 3.18 standard errors, and the normal 1.96 would cover about 85.5% (P(|t_3| < 1.96)),
+/// which the band of 93% to 97% over 2000 seeds (4 binomial standard deviations of 0.49%
+/// each side) rejects; at R = 16 the two differ by 2%, too little to tell them apart at this
+/// many seeds. Product-cos in 2D: each replicate's estimate is close to normal.
+#[test]
+fn intervals_take_students_t_for_few_replicates() {
+    let Some(gpu) = gpu() else { return };
+    let (seeds, n, replicates) = (2000, 2048, 4);
+    let mut failures = Vec::new();
+    for sampler in [Sampler::Stratified, Sampler::LatinHypercube, Sampler::Halton, Sampler::Sobol] {
+        let m = method(Integrand::ProductCos { dim: 2 }, Estimator::Uniform, None, sampler);
+        let p = pipeline(gpu, &m);
+        let covered = (0..seeds)
+            .filter(|&seed| {
+                let plan = Plan::new(&m, n, replicates);
+                let r = integrate_planned(gpu, &p, plan, seed, 1 << 22, |_, _| {}).expect("integration runs");
+                assert_eq!(r.error_model, ErrorModel::Replicates { replicates });
+                r.interval_95[0] <= r.reference && r.reference <= r.interval_95[1]
+            })
+            .count();
+        let rate = covered as f64 / seeds as f64;
+        eprintln!("{} with {replicates} replicates: coverage {rate}", sampler.name());
+        if !(0.93..=0.97).contains(&rate) {
+            failures.push(format!("{}: coverage {rate} with {replicates} replicates", sampler.name()));
+        }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
 /// Each sampler's error model, as the result states it; dependent point sets report what
 /// the independent formula would have claimed, which for scrambled Sobol on a smooth
 /// integrand is far larger than the error.
