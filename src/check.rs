@@ -136,7 +136,8 @@ pub fn check_edited(
     let expected = Expected::of(warp, &table, typed);
     let mut report = evaluate(warp, &table, &samples, &xi, &expected, alpha, independent);
     report.problems.extend(failure);
-    report.problems.extend(reported_pdf_problem(&samples, &expected));
+    // The pdf a sample reports is the density it was drawn from: the warp's own table.
+    report.problems.extend(reported_pdf_problem(&samples, &Expected::of(warp, &table, [None, None])));
     let tolerance = grid_total_variation(warp, n);
     if !independent && report.total_variation > tolerance {
         report.problems.push(format!(

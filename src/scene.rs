@@ -2,7 +2,7 @@
 //! names only what it uses; everything else takes its default.
 
 use crate::integrate::integrand::{Integrand, IntegrandError, MAX_DIM};
-use crate::integrate::method::{Estimator, Method};
+use crate::integrate::method::{Estimator, Method, MethodError};
 use crate::sampling::Sampler;
 use crate::warp::{Warp, WarpError};
 use serde::Deserialize;
@@ -271,7 +271,8 @@ pub struct Scene {
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Origin {
     pub path: String,
-    /// (line, column) of the [warp] table, the typed integrand's f, and each method.
+    /// (line, column) of the warp's typed f (else its [warp] table), the typed integrand's f,
+    /// and each method.
     pub warp: (usize, usize),
     pub integrand: (usize, usize),
     pub methods: Vec<(usize, usize)>,
@@ -330,9 +331,20 @@ fn snippet_error(
 pub const MAX_FILE_BYTES: u64 = 1 << 20;
 
 /// Reads a UTF-8 text file of at most `limit` bytes; a larger file, or one that is not
-/// UTF-8, is an error that says where (line and column of the first bad byte).
+/// UTF-8, is an error that says where (line and column of the first bad byte). Only a
+/// regular file is opened: a named pipe would block until something writes to it, and a
+/// device or a directory holds no scene.
 pub fn read_text(path: &Path, limit: u64) -> std::io::Result<String> {
     use std::io::Read;
+    let kind = std::fs::metadata(path)?.file_type();
+    if !kind.is_file() {
+        let what =
+            if kind.is_dir() { "a directory" } else { "not a regular file (a pipe, socket or device?)" };
+        return Err(std::io::Error::new(
+            std::io::ErrorKind::InvalidInput,
+            format!("{what}: only a regular text file is read"),
+        ));
+    }
     let mut bytes = Vec::new();
     std::fs::File::open(path)?.take(limit + 1).read_to_end(&mut bytes)?;
     if bytes.len() as u64 > limit {
@@ -397,12 +409,21 @@ impl KeySpans {
 /// Where in the [integrate] section starting at `at` an error points: the method it
 /// numbers, or the key it names, else the section header.
 fn integrate_error_offset(keys: &KeySpans, at: usize, message: &str) -> usize {
-    if let Some(k) = message
+    if let Some((k, rest)) = message
         .strip_prefix("method ")
-        .and_then(|m| m.split(':').next())
-        .and_then(|k| k.parse::<usize>().ok())
+        .and_then(|m| m.split_once(": "))
+        .and_then(|(k, rest)| Some((k.parse::<usize>().ok()?, rest)))
     {
-        return keys.find(&format!("integrate.methods.{k}")).unwrap_or(at);
+        let method = format!("integrate.methods.{k}");
+        // The key inside the method the message names: pdf_scale = ..., or a parameter of
+        // its pdf.
+        let parameter = rest.split_once("parameter '").and_then(|(_, p)| p.split('\'').next());
+        let key = ["pdf_scale", "estimator", "sampler"]
+            .iter()
+            .find(|key| rest.starts_with(*key))
+            .map(|key| format!("{method}.{key}"))
+            .or_else(|| parameter.map(|p| format!("{method}.pdf.{p}")));
+        return key.and_then(|key| keys.find(&key)).or(keys.find(&method)).unwrap_or(at);
     }
     ["samples", "seeds", "dim", "range", "exact", "integrand", "f"]
         .iter()
@@ -455,9 +476,14 @@ fn integration_spec(section: IntegrateSection) -> Result<IntegrationSpec, String
             }
         };
         let sampler = entry.sampler.unwrap_or(Sampler::Independent);
+        let scale = entry.pdf_scale.unwrap_or(1.0);
         let method =
-            Method::new(integrand.clone(), entry.estimator, pdf, sampler, entry.pdf_scale.unwrap_or(1.0))
-                .map_err(|e| format!("method {}: {e}", i + 1))?;
+            Method::new(integrand.clone(), entry.estimator, pdf, sampler, scale).map_err(|e| match e {
+                MethodError::PdfScale(_) | MethodError::PdfScaleRange(_) => {
+                    format!("method {}: pdf_scale = {scale}: {e}", i + 1)
+                }
+                e => format!("method {}: {e}", i + 1),
+            })?;
         methods.push(method);
     }
     let samples = section.samples.unwrap_or(1 << 20);
@@ -556,6 +582,9 @@ impl Scene {
         };
         let mut inverse = None;
         let warp_at = file.warp.as_ref().map(|w| w.span().start);
+        // Where a typed density is written: what its errors, found now or when it is
+        // tabulated, point at.
+        let density_at = ["warp.f", "warp.x.f", "warp.y.f"].iter().find_map(|k| keys.find(k)).or(warp_at);
         let warp = match (file.warp, &integration) {
             (Some(spanned), _) => {
                 let warp_offset = spanned.span().start;
@@ -568,7 +597,8 @@ impl Scene {
                     None => None,
                     Some(toml::Value::String(s)) if distribution == "typed" => {
                         if let Err(e) = crate::snippet::Snippet::new(crate::snippet::Role::Inverse, &s) {
-                            return Err(snippet_error(text, &s, &e, warp_offset, &error_at));
+                            let at = keys.find("warp.inverse").unwrap_or(warp_offset);
+                            return Err(snippet_error(text, &s, &e, at, &error_at));
                         }
                         Some(s)
                     }
@@ -581,7 +611,9 @@ impl Scene {
                     }
                 };
                 Warp::from_params(&distribution, &table).map_err(|e| match &e {
-                    WarpError::Snippet(s) => snippet_error(text, &s.source_text, s, warp_offset, &error_at),
+                    WarpError::Snippet(s) => {
+                        snippet_error(text, &s.source_text, s, density_at.unwrap_or(warp_offset), &error_at)
+                    }
                     WarpError::BadParam { name, .. } | WarpError::UnknownParam { name, .. } => {
                         error_at(keys.find(&format!("warp.{name}")).unwrap_or(warp_offset), e.to_string())
                     }
@@ -593,7 +625,10 @@ impl Scene {
                 spec.methods.iter().find_map(|m| m.pdf.clone()).unwrap_or(Warp::Uniform { a: 0.0, b: 1.0 })
             }
             (None, None) => {
-                return Err(error_at(0, "a scene needs a [warp] or an [integrate] section".into()));
+                // Said where the file ends: where the missing section would have gone.
+                let message =
+                    "a scene needs a [warp] or an [integrate] section, and the file ends without one";
+                return Err(error_at(text.len(), message.into()));
             }
         };
         let sampler = file.sampler.unwrap_or(Sampler::Independent);
@@ -629,7 +664,7 @@ impl Scene {
         let at = |offset: Option<usize>| offset.map_or((1, 1), |o| line_column(text, o));
         let origin = Origin {
             path: path.into(),
-            warp: at(warp_at),
+            warp: at(density_at),
             integrand: at(keys.find("integrate.f").or(keys.find("integrate"))),
             methods: (1..)
                 .map_while(|k| keys.find(&format!("integrate.methods.{k}")).map(|o| line_column(text, o)))

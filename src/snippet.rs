@@ -146,6 +146,8 @@ impl Snippet {
             naga_error(message, e.location(source), e.emit_to_string_with_path(source, role.function()))
         })?;
         check_shape(role, &module).map_err(|(message, span)| error(message, span))?;
+        check_statements(&module).map_err(|(message, span)| error(message, span))?;
+        check_integer_constants(source, &module).map_err(|(message, span)| error(message, span))?;
         let guarded = guard_loops(source, &module);
         Ok(Snippet { role, source: source.to_string(), guarded })
     }
@@ -311,6 +313,113 @@ fn check_shape(role: Role, module: &naga::Module) -> Result<(), ShapeError> {
     Ok(())
 }
 
+/// What only a whole workgroup, a fragment shader or a bound resource can do, which a
+/// function of x evaluated one point at a time may not: barriers (undefined behaviour in
+/// non-uniform control flow on a GPU, and nothing to wait for here), subgroup operations,
+/// atomics, image and ray queries, `discard` and derivatives.
+fn check_statements(module: &naga::Module) -> Result<(), ShapeError> {
+    use naga::Statement as S;
+    fn walk(block: &naga::Block) -> Result<(), ShapeError> {
+        for (statement, span) in block.span_iter() {
+            let refused = match statement {
+                S::ControlBarrier(_) | S::MemoryBarrier(_) => {
+                    Some("a barrier (workgroupBarrier, storageBarrier, ...)")
+                }
+                S::WorkGroupUniformLoad { .. } => Some("workgroupUniformLoad"),
+                S::SubgroupBallot { .. }
+                | S::SubgroupGather { .. }
+                | S::SubgroupCollectiveOperation { .. } => Some("a subgroup operation"),
+                S::Atomic { .. } | S::ImageAtomic { .. } => Some("an atomic operation"),
+                S::ImageStore { .. } => Some("a texture store"),
+                S::Kill => Some("discard"),
+                S::RayQuery { .. } | S::RayPipelineFunction(_) => Some("a ray query"),
+                S::CooperativeStore { .. } => Some("a cooperative matrix store"),
+                S::Block(b) => walk(b).map(|_| None)?,
+                S::If { accept, reject, .. } => walk(accept).and_then(|_| walk(reject)).map(|_| None)?,
+                S::Switch { cases, .. } => cases.iter().try_for_each(|c| walk(&c.body)).map(|_| None)?,
+                S::Loop { body, continuing, .. } => {
+                    walk(body).and_then(|_| walk(continuing)).map(|_| None)?
+                }
+                _ => None,
+            };
+            if let Some(what) = refused {
+                return Err((
+                    format!(
+                        "uses {what}: f(x) is evaluated one point at a time, with no workgroup to wait for or share with; a snippet computes from x alone"
+                    ),
+                    Some(*span),
+                ));
+            }
+        }
+        Ok(())
+    }
+    for (_, function) in module.functions.iter() {
+        walk(&function.body)?;
+        for (handle, expression) in function.expressions.iter() {
+            if matches!(expression, naga::Expression::Derivative { .. }) {
+                return Err((
+                    "uses a derivative (dpdx, dpdy, fwidth): those exist in fragment shaders only".into(),
+                    Some(function.expressions.get_span(handle)),
+                ));
+            }
+        }
+    }
+    Ok(())
+}
+
+/// WGSL makes an i32 or u32 constant expression that overflows an error (a shader-creation
+/// error), but naga folds it with wrapping arithmetic, leaving only the wrapped literal:
+/// `2147483647i + 1i` becomes -2147483648. Each folded integer literal whose source is
+/// an expression of integer literals alone is evaluated again as an abstract integer (the
+/// suffixes taken off: 64 bits, checked) and must equal what was folded.
+fn check_integer_constants(source: &str, module: &naga::Module) -> Result<(), ShapeError> {
+    let check = |expression: &naga::Expression, span: naga::Span| -> Result<(), ShapeError> {
+        let folded = match expression {
+            naga::Expression::Literal(naga::Literal::I32(v)) => *v as i64,
+            naga::Expression::Literal(naga::Literal::U32(v)) => *v as i64,
+            _ => return Ok(()),
+        };
+        let Some(text) = span.to_range().and_then(|r| source.get(r)) else { return Ok(()) };
+        let operators = text.chars().any(|c| "+-*/%<>&|^~(".contains(c))
+            && text.trim_start_matches('-').contains(|c: char| !c.is_ascii_alphanumeric());
+        let literal_only =
+            text.chars().all(|c| c.is_ascii_hexdigit() || "xXiu+-*/%<>&|^~() \t\n".contains(c));
+        if !operators || !literal_only {
+            return Ok(());
+        }
+        let stripped: String = text.chars().filter(|c| *c != 'i' && *c != 'u').collect();
+        // Typed f64, so naga keeps the constant: exact for any value that fits 32 bits.
+        let exact = naga::front::wgsl::parse_str(&format!("const ws_overflow_check: f64 = {stripped};"))
+            .ok()
+            .and_then(|m| {
+                m.global_expressions.iter().find_map(|(_, e)| match e {
+                    naga::Expression::Literal(naga::Literal::F64(v)) => Some(*v),
+                    _ => None,
+                })
+            });
+        match exact {
+            Some(v) if v == folded as f64 => Ok(()),
+            // Past 64 bits, or a value the folding wrapped.
+            _ => Err((
+                format!(
+                    "`{}` overflows its integer type (it would wrap to {folded}); WGSL makes an overflowing constant expression an error",
+                    text.trim()
+                ),
+                Some(span),
+            )),
+        }
+    };
+    for (handle, expression) in module.global_expressions.iter() {
+        check(expression, module.global_expressions.get_span(handle))?;
+    }
+    for (_, function) in module.functions.iter() {
+        for (handle, expression) in function.expressions.iter() {
+            check(expression, function.expressions.get_span(handle))?;
+        }
+    }
+    Ok(())
+}
+
 /// Inserts `if ws_guard_tripped() { break; }` at the start of every loop body. naga's spans
 /// put each loop at its keyword (`for`, `while`, `loop`); its body opens at the first `{`
 /// after it outside comments, since loop headers hold no braces.
@@ -439,6 +548,52 @@ mod tests {
         );
         assert!(e.message.contains("`neg_log1m` is already defined"), "{e}");
         assert_eq!(e.location.map(|l| l.line), Some(1));
+    }
+
+    #[test]
+    fn workgroup_built_ins_are_refused() {
+        for (body, what) in [
+            ("workgroupBarrier(); return x;", "a barrier"),
+            ("storageBarrier(); return x;", "a barrier"),
+            ("if x > 0.5 { workgroupBarrier(); } return x;", "a barrier"),
+            ("for (var i = 0; i < 2; i++) { storageBarrier(); } return x;", "a barrier"),
+            ("return dpdx(x);", "a derivative"),
+        ] {
+            let e = err(Role::Density, &format!("fn f(x: f32) -> f32 {{ {body} }}"));
+            assert!(e.message.contains(what) && e.location.is_some(), "{body}: {e}");
+        }
+        let helper = "fn g() { workgroupBarrier(); }\nfn f(x: f32) -> f32 { g(); return x; }";
+        assert!(err(Role::Integrand, helper).message.contains("barrier"));
+    }
+
+    /// i32 and u32 constant expressions that overflow are errors, as WGSL says; those that
+    /// fit, abstract ones and runtime arithmetic (which wraps) are not.
+    #[test]
+    fn overflowing_integer_constants_are_refused() {
+        for body in [
+            "let a = 2147483647i + 1i; return x;",
+            "let a = 4294967295u + 1u; return x;",
+            "let a = 0u - 1u; return x;",
+            "let a = 65536i * 65536i; return x;",
+            "let a = 1i << 31u; return x + f32(a);",
+        ] {
+            let e = err(Role::Density, &format!("fn f(x: f32) -> f32 {{ {body} }}"));
+            assert!(e.message.contains("overflows") || e.message.contains("overflow"), "{body}: {e}");
+        }
+        for body in [
+            "let a = 2147483646i + 1i; return x + f32(a);",
+            "let a = -2147483647i - 1i; return x + f32(a);",
+            "let a = 0xffffffffu; return x + f32(a);",
+            "let a = (3u + 4u) * 5u; return x + f32(a);",
+            "var i = 2147483647i; i = i + 1i; return x;",
+        ] {
+            let source = format!("fn f(x: f32) -> f32 {{ {body} }}");
+            assert!(
+                Snippet::new(Role::Density, &source).is_ok(),
+                "{body}: {:?}",
+                Snippet::new(Role::Density, &source).err()
+            );
+        }
     }
 
     #[test]

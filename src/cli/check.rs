@@ -78,9 +78,14 @@ pub(super) fn check_typed(args: &CheckArgs, warp: Warp, n: u32) -> anyhow::Resul
     check_count(&gpu, n)?;
     println!("adapter: {}", gpu.describe());
     println!(
-        "f on [{a}, {b}]: c = int_a^b f(x) dx = {:.9} ({bins} bins, 8 Gauss-Legendre nodes each)",
+        "f on [{a}, {b}]: c = int_a^b f(x) dx = {:.9} ({bins} bins, 8 Gauss-Legendre nodes each, halved where f jumps)",
         pdf.c
     );
+    for x in &pdf.jumps {
+        println!(
+            "f jumps (or bends sharply) near x = {x:.7}: its bin there was integrated in halves of halves, not blamed on f"
+        );
+    }
     println!("{}", table_header());
     let case = crate::check::Case { label: "typed f".into(), warp: warp.clone(), must_fail: false };
     let rows = run_suite(&gpu, vec![case], args.sampler, n, args.seed, |row| println!("{}", table_row(row)))?;

@@ -5,7 +5,7 @@ use super::*;
 #[derive(clap::Args)]
 pub(super) struct IntegrateArgs {
     /// Integrand (see `warpscope list`).
-    #[arg(long, required_unless_present_any = ["scene", "expr"], conflicts_with = "expr")]
+    #[arg(long, required_unless_present_any = ["scene", "expr"], conflicts_with_all = ["expr", "range"])]
     integrand: Option<String>,
     /// Your own integrand as WGSL, `fn f(x: f32) -> f32 { ... }` (or @FILE).
     #[arg(long, value_name = "WGSL", requires = "range", conflicts_with = "scene")]
@@ -90,6 +90,64 @@ pub(super) fn print_result(r: &crate::integrate::IntegrationResult, formula: &st
     }
 }
 
+/// The most dispatches one integration may take: each costs a submission and a readback,
+/// so past this the run is overhead, not samples.
+pub const MAX_BATCHES: u64 = 1 << 16;
+
+/// Refuses a batch so small that N samples would take more than [`MAX_BATCHES`] dispatches.
+pub(super) fn check_batch(batch: u64, samples: u64) -> anyhow::Result<()> {
+    let least = samples.div_ceil(MAX_BATCHES).max(1);
+    if batch < least {
+        bail!(
+            "--batch {batch}: {samples} samples would take {} dispatches, at most {MAX_BATCHES} are sensible: use --batch {least} or more (the default is 16777216)",
+            samples.div_ceil(batch.max(1))
+        );
+    }
+    Ok(())
+}
+
+/// Work that would take longer than this says so before it starts.
+pub const LONG_SECONDS: f64 = 60.0;
+
+/// Times a pilot of the plan's kernel and, when all of it would take more than
+/// [`LONG_SECONDS`], says on stderr about how long: whether it did.
+pub(super) fn say_how_long(
+    gpu: &Gpu,
+    pipeline: &std::sync::Arc<crate::integrate::kernel::IntegrationPipeline>,
+    plan: &crate::integrate::kernel::Plan,
+    seed: u32,
+) -> anyhow::Result<bool> {
+    const PILOT: u64 = 1 << 24;
+    if plan.total <= 4 * PILOT {
+        return Ok(false);
+    }
+    let pilot = crate::integrate::kernel::Plan::new(&pipeline.method, PILOT, plan.replicates);
+    let start = std::time::Instant::now();
+    crate::integrate::integrate_planned(gpu, pipeline, pilot, seed, PILOT, |_, _| {})?;
+    let rate = PILOT as f64 / start.elapsed().as_secs_f64().max(1e-9);
+    let seconds = plan.total as f64 / rate;
+    if seconds <= LONG_SECONDS {
+        return Ok(false);
+    }
+    eprintln!(
+        "{} samples at about {rate:.2e} samples/s on {}: about {} (Ctrl-C stops it)",
+        plan.total,
+        gpu.describe(),
+        human_duration(seconds)
+    );
+    Ok(true)
+}
+
+/// Seconds as a person reads them: 45 s, 12 min, 3.2 h, 4.1 days.
+pub(super) fn human_duration(seconds: f64) -> String {
+    match seconds {
+        s if s < 120.0 => format!("{s:.0} s"),
+        s if s < 7200.0 => format!("{:.0} min", s / 60.0),
+        s if s < 172_800.0 => format!("{:.1} h", s / 3600.0),
+        s => format!("{:.1} days", s / 86_400.0),
+    }
+}
+
 /// Refuses a replicate count outside 2 to the most the kernel takes.
 pub(super) fn check_replicates(replicates: u32) -> anyhow::Result<()> {
     let max = crate::integrate::kernel::MAX_REPLICATES;
@@ -105,6 +163,7 @@ pub(super) fn integrate(args: IntegrateArgs) -> anyhow::Result<ExitCode> {
         let scene = integration_scene(scene)?;
         let gpu = Gpu::new()?;
         let (_, spec) = integration_of(&gpu, scene)?;
+        check_batch(args.batch, spec.samples)?;
         let mut results = Vec::new();
         for method in &spec.methods {
             let pipeline =
@@ -166,18 +225,19 @@ pub(super) fn integrate(args: IntegrateArgs) -> anyhow::Result<ExitCode> {
             args.sampler.max_count()
         );
     }
-    if args.batch == 0 {
-        bail!("--batch must be at least 1");
-    }
+    check_batch(args.batch, args.samples)?;
     check_replicates(args.replicates)?;
     let gpu = Gpu::new()?;
     let method = method.realised(&gpu).context("--expr, --range, --exact, --pdf")?;
     if let Integrand::Typed(t) = &method.integrand {
         eprintln!("{}", t.reference_note());
     }
-    let bar = (!args.json && args.samples >= 1 << 28).then(|| progress(args.samples, "samples"));
     let pipeline = std::sync::Arc::new(crate::integrate::kernel::IntegrationPipeline::new(&gpu, &method)?);
     let plan = crate::integrate::kernel::Plan::new(&method, args.samples, args.replicates);
+    // Long work says how long before it starts, with --json too, and shows its progress
+    // on a terminal.
+    let long = say_how_long(&gpu, &pipeline, &plan, args.seed)?;
+    let bar = (long || (!args.json && plan.total >= 1 << 28)).then(|| progress(plan.total, "samples"));
     let r =
         crate::integrate::integrate_planned(&gpu, &pipeline, plan, args.seed, args.batch, |done, total| {
             if let Some(bar) = &bar {

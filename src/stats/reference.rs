@@ -132,6 +132,12 @@ impl<'a> Expected<'a> {
         }
     }
 
+    /// The mass the density claims on [x0, x1] of a continuous 1D warp, from its CDF
+    /// (exact, where quadrature would straddle a table's steps); None without one.
+    pub fn mass_between(&self, x0: f64, x1: f64) -> Option<f64> {
+        Some(self.scale * (self.cdf(x1)? - self.cdf(x0)?))
+    }
+
     /// The CDF of a continuous 1D warp at x; None for the others.
     pub fn cdf(&self, x: f64) -> Option<f64> {
         match (self.warp, &self.bins[0]) {

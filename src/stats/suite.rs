@@ -4,7 +4,7 @@
 
 use super::chi2::{ChiSquare, chi_square};
 use super::ks::{KolmogorovSmirnov, kolmogorov_smirnov};
-use super::quadrature::{chart_dims, integrate_cells, to_unit};
+use super::quadrature::{chart_dims, from_unit, integrate_cells, to_unit};
 pub use super::reference::{Expected, PDF_TOLERANCE};
 use crate::warp::{Domain, Warp, mirror};
 use std::f64::consts::PI;
@@ -196,8 +196,14 @@ pub fn evaluate(
         problems.push(format!("{outside} of {n} samples lie outside the domain {}", domain.bounds_text()));
     }
 
+    // A 1D density's cells by its CDF, exactly; others by quadrature.
+    let by_cdf = || -> Option<Vec<f64>> {
+        let edge = |i: usize| from_unit(&domain, i as f64 / nx as f64, 0.0).0[0];
+        (0..nx).map(|i| expected.mass_between(edge(i), edge(i + 1))).collect()
+    };
     let masses = match &domain {
         Domain::Discrete { first, count } => (0..*count).map(|k| pdf([first + k as f64, 0.0, 0.0])).collect(),
+        d if chart_dims(d) == 1 => by_cdf().unwrap_or_else(|| integrate_cells(&domain, nx, ny, pdf)),
         _ => integrate_cells(&domain, nx, ny, pdf),
     };
     let mass: f64 = masses.iter().sum();
@@ -278,10 +284,14 @@ pub fn reported_pdf_problem(samples: &[[f32; 4]], expected: &Expected) -> Option
     })
 }
 
-/// Largest |inverse(sample(xi)) - xi| over the samples (angles compared on the circle);
-/// NaN anywhere gives NaN.
+/// Largest |inverse(sample(xi)) - xi| over the samples (angles compared on the circle),
+/// beyond what the f32 rounding of a 1D sample explains: x within 4 ulps moves its CDF by up
+/// to 4 ulp(x) p(x), which a steep density (p = 1000 on a narrow range) makes larger than
+/// [`ROUND_TRIP_TOLERANCE`]. NaN anywhere gives NaN.
 pub fn round_trip_error(warp: &Warp, table: &[f32], samples: &[[f32; 4]], xi: &[[f32; 3]]) -> Option<f64> {
     let circular = matches!(warp, Warp::DiskPolar | Warp::Sphere | Warp::Hemisphere);
+    let ulp = |x: f32| 2f64.powi((x.abs().max(f32::MIN_POSITIVE) as f64).log2().floor() as i32 - 23);
+    let resolution = |w: &Warp, x: f32| 4.0 * ulp(x) * mirror::pdf(w, table, [x as f64, 0.0, 0.0]).abs();
     let mut worst: f64 = 0.0;
     for (s, u) in samples.iter().zip(xi) {
         let back = invert(warp, table, *s)?;
@@ -295,8 +305,13 @@ pub fn round_trip_error(warp: &Warp, table: &[f32], samples: &[[f32; 4]], xi: &[
             if err.is_nan() {
                 return Some(f64::NAN);
             }
+            let allowed = match warp {
+                Warp::Product(x, y) => resolution(if d == 0 { x } else { y }, s[d]),
+                w if w.is_1d() => resolution(w, s[0]),
+                _ => 0.0,
+            };
             if !degenerate {
-                worst = worst.max(err);
+                worst = worst.max(err - allowed.min(err));
             }
         }
     }

@@ -88,7 +88,9 @@ impl TypedIntegrand {
                     ),
                 });
             }
-            let quadrature = bin_masses(&values, (b - a) / SCAN_BINS as f64).iter().sum();
+            let masses = bin_masses(&values, (b - a) / SCAN_BINS as f64);
+            // Halved where f jumps, as a density's tabulation is.
+            let quadrature = super::pdf::refine(gpu, f, a, b, masses, false)?.0.iter().sum();
             let values = points.iter().zip(&values).map(|(x, e)| (*x, e.value as f64)).collect();
             Ok(Arc::new(Scan { quadrature, values }))
         }, super::not_a_gpu_failure)?;

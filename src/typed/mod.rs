@@ -52,6 +52,12 @@ pub fn check_range(a: f64, b: f64, bins: u32) -> Result<(), TypedError> {
     if b <= a {
         return bad("empty: b must be greater than a");
     }
+    // The GPU holds a and b, and computes b - a, in f32: each must be zero or normal there.
+    for (what, x) in [("a", a), ("b", b), ("b - a", (b as f32 - a as f32) as f64)] {
+        if let Err(reason) = crate::warp::gpu_representable(x) {
+            return bad(&format!("not for f32: {what} {reason}"));
+        }
+    }
     // Vol(D) f(x) and its square are summed in f32: (b - a)^2 must leave room for f^2.
     if a.abs().max(b.abs()) > 1e15 {
         return bad("too large for f32 sums (|a|, |b| must stay below 1e15, so that (b - a)^2 f^2 fits f32)");

@@ -32,14 +32,104 @@ pub fn tabulate(gpu: &Gpu, f: &Snippet, a: f64, b: f64, bins: u32) -> Result<Arc
             let values = evaluate(gpu, f, &points)?;
             first_bad_value("f", &points, &values, true)?;
             let masses = bin_masses(&values, (b - a) / bins as f64);
+            let (masses, jumps) = refine(gpu, f, a, b, masses, true)?;
             let c: f64 = masses.iter().sum();
             if c == 0.0 {
                 return Err(TypedError::AllZero { a, b });
             }
-            Ok(Arc::new(Tabulation { masses, c }))
+            Ok(Arc::new(Tabulation { masses, c, jumps }))
         },
         super::not_a_gpu_failure,
     )
+}
+
+/// Halvings a bin may take where f jumps or bends sharply inside it: its pieces there are
+/// then 2^-20 of the bin (unless f32's spacing of x is reached first: f is evaluated at
+/// f32 points, so a piece a few ulps wide resolves nothing more).
+const MAX_HALVINGS: u32 = 20;
+/// A piece that needed this many halvings marks a jump (or a sharp bend) of f.
+const JUMP_HALVINGS: u32 = 8;
+/// The most points one round of refinement evaluates; past it the pieces left keep the
+/// estimates they have (f is rough everywhere, not at a few jumps).
+const MAX_REFINED_POINTS: usize = 1 << 22;
+
+/// Adaptive Gauss-Legendre: each bin's mass is integrated again as two halves, and where
+/// the two estimates disagree by more than f32's rounding of f could explain (a jump or a
+/// kink of f inside the bin, which 8 nodes miss), the halves are halved again, down to
+/// [`MAX_HALVINGS`]. Returns the masses, with the points that needed [`JUMP_HALVINGS`] or
+/// more: the jumps of f.
+/// `non_negative` says f must stay >= 0 at the new points (a density), as at the first ones.
+pub fn refine(
+    gpu: &Gpu,
+    f: &Snippet,
+    a: f64,
+    b: f64,
+    mut masses: Vec<f64>,
+    non_negative: bool,
+) -> Result<(Vec<f64>, Vec<f64>), TypedError> {
+    let width = (b - a) / masses.len() as f64;
+    let total: f64 = masses.iter().map(|m| m.abs()).sum();
+    // (bin, lo, hi, the mass estimated on [lo, hi])
+    let mut pieces: Vec<(usize, f64, f64, f64)> = masses
+        .iter()
+        .enumerate()
+        .map(|(k, m)| (k, a + k as f64 * width, a + (k + 1) as f64 * width, *m))
+        .collect();
+    let mut jumps = Vec::new();
+    for depth in 0..=MAX_HALVINGS {
+        if pieces.is_empty() || 2 * pieces.len() * GAUSS_LEGENDRE_8.len() > MAX_REFINED_POINTS {
+            break;
+        }
+        let halves: Vec<(f64, f64)> = pieces
+            .iter()
+            .flat_map(|&(_, lo, hi, _)| [(lo, 0.5 * (lo + hi)), (0.5 * (lo + hi), hi)])
+            .collect();
+        let points: Vec<f64> = halves
+            .iter()
+            .flat_map(|&(lo, hi)| {
+                GAUSS_LEGENDRE_8.iter().map(move |(node, _)| lo + 0.5 * (hi - lo) * (1.0 + node))
+            })
+            .collect();
+        let values = evaluate(gpu, f, &points)?;
+        first_bad_value("f", &points, &values, non_negative)?;
+        let mut next = Vec::new();
+        for (i, &(bin, lo, hi, whole)) in pieces.iter().enumerate() {
+            let nodes = GAUSS_LEGENDRE_8.len();
+            let half = |j: usize| {
+                let (l, h) = halves[2 * i + j];
+                bin_masses(&values[(2 * i + j) * nodes..(2 * i + j + 1) * nodes], h - l)[0]
+            };
+            let (left, right) = (half(0), half(1));
+            // f's f32 values carry a relative rounding of about 2^-23: estimates that agree
+            // to a few times that (of the piece, or of its share of the whole) are converged.
+            let share = total * (hi - lo) / (b - a);
+            let tolerance = 1e-6 * whole.abs().max((left + right).abs()) + 1e-9 * share;
+            let mid = 0.5 * (lo + hi);
+            // The halves are the better estimate, whether or not they agree yet.
+            masses[bin] += left + right - whole;
+            let unresolvable = hi - lo < 8.0 * f32::EPSILON as f64 * mid.abs().max(f32::MIN_POSITIVE as f64);
+            if (left + right - whole).abs() <= tolerance || depth == MAX_HALVINGS || unresolvable {
+                if depth >= JUMP_HALVINGS {
+                    jumps.push(mid);
+                }
+            } else {
+                next.push((bin, lo, mid, left));
+                next.push((bin, mid, hi, right));
+            }
+        }
+        pieces = next;
+    }
+    // The pieces around one jump, within a bin of each other, mark it once, at their middle.
+    jumps.sort_by(f64::total_cmp);
+    let mut groups: Vec<Vec<f64>> = Vec::new();
+    for x in jumps {
+        match groups.last_mut() {
+            Some(group) if x - group[group.len() - 1] <= width => group.push(x),
+            _ => groups.push(vec![x]),
+        }
+    }
+    let jumps = groups.iter().map(|g| 0.5 * (g[0] + g[g.len() - 1])).collect();
+    Ok((masses, jumps))
 }
 
 /// `warp` with every typed density in it tabulated on `gpu`.

@@ -73,6 +73,9 @@ pub struct TypedDensity {
 pub struct Tabulation {
     pub masses: Vec<f64>,
     pub c: f64,
+    /// Where f jumps (or bends too sharply for the bins' Gauss-Legendre nodes): the points
+    /// its adaptive integration could not resolve below 2^-20 of a bin.
+    pub jumps: Vec<f64>,
 }
 
 impl Density {

@@ -24,7 +24,7 @@ fn bad_distributions_and_parameters_are_explained() {
     fails_with(&["sample", "exponential", "-p", "lambda=0", "--out", "x.npy"], "must be > 0");
     fails_with(&["sample", "exponential", "-p", "lambda=nan", "--out", "x.npy"], "finite");
     fails_with(&["sample", "exponential", "-p", "rate=2", "--out", "x.npy"], "its parameters: lambda");
-    fails_with(&["sample", "linear", "-p", "a=4", "-p", "b=2", "--out", "x.npy"], "greater than a");
+    fails_with(&["sample", "linear", "-p", "a=4", "-p", "b=2", "--out", "x.npy"], "needs a < b");
     fails_with(&["sample", "discrete", "-p", "weights=1,-2,3", "--out", "x.npy"], "entry 1 is -2");
     fails_with(&["sample", "discrete", "-p", "weights=0,0", "--out", "x.npy"], "all zero");
     fails_with(&["sample", "uniform", "--out", "x.txt"], "name it .npy or .csv");

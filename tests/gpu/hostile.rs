@@ -170,11 +170,27 @@ fn typed_snippets_with_huge_variables_are_refused_before_the_gpu() {
 #[test]
 fn reads_are_bounded_and_files_are_written_whole() {
     let start = Instant::now();
+    fails(1, &["render", "/dev/zero", "--out", &temp("z.png").display().to_string()], "not a regular file");
+    // A named pipe nobody writes to would block the read forever: it is refused unopened,
+    // as a scene, a deck and a snippet's @FILE.
+    let fifo = temp("scene.fifo");
+    let c_path = std::ffi::CString::new(fifo.display().to_string()).unwrap();
+    // SAFETY: a NUL-terminated path and a mode; mkfifo touches nothing else.
+    assert_eq!(unsafe { libc::mkfifo(c_path.as_ptr(), 0o600) }, 0, "mkfifo");
+    let fifo = fifo.display().to_string();
+    fails(1, &["render", &fifo, "--out", &temp("f.png").display().to_string()], "not a regular file");
+    fails(1, &["present", &fifo, "--frames", "2"], "not a regular file");
+    let out = temp("fifo.npy").display().to_string();
+    let snippet = format!("@{fifo}");
     fails(
         1,
-        &["render", "/dev/zero", "--out", &temp("z.png").display().to_string()],
-        "larger than 1048576 bytes",
+        &["sample", "--expr", &snippet, "--range", "0,1", "-n", "10", "--out", &out],
+        "not a regular file",
     );
+    let large = temp("large.toml");
+    std::fs::write(&large, " ".repeat(2 << 20)).unwrap();
+    fails(1, &["render", &large.display().to_string(), "--out", "x.png"], "larger than 1048576 bytes");
+    fails(1, &["render", &std::env::temp_dir().display().to_string(), "--out", "x.png"], "a directory");
     assert!(start.elapsed() < Duration::from_secs(30));
     let bad = temp("bad.toml");
     std::fs::write(&bad, b"title = \"ok\"\nn = 10\ncaption = \"\xff\xfe\"\n").unwrap();
@@ -310,4 +326,80 @@ fn usage_errors_exit_2_and_say_what_is_valid() {
     let all =
         warpscope(&["integrate", "--expr", "@must_use fn f(x: f32) -> f32 { return x; }", "--range", "0,1"]);
     assert!(!text(&all).contains("reading must_use"), "{}", text(&all));
+}
+
+/// Snippets that only a workgroup could run (a barrier, even under a branch), overflowing
+/// integer constants, and ranges f32 cannot hold are refused with the reason and where.
+#[test]
+fn snippets_and_ranges_the_gpu_cannot_honour_are_refused() {
+    let out = temp("snippet.npy").display().to_string();
+    for (body, needle) in [
+        ("if x > 0.5 { workgroupBarrier(); } return x;", "uses a barrier"),
+        ("storageBarrier(); return x;", "uses a barrier"),
+        ("let a = 2147483647i + 1i; return x + f32(a);", "`2147483647i + 1i` overflows"),
+    ] {
+        let f = format!("fn f(x: f32) -> f32 {{ {body} }}");
+        let all = fails(1, &["sample", "--expr", &f, "--range", "0,1", "-n", "100", "--out", &out], needle);
+        assert!(all.contains("line 1, column"), "{all}");
+    }
+    let x = "fn f(x: f32) -> f32 { return x; }";
+    for (range, needle) in [("0,1e-40", "below f32's normal range"), ("-1e39,0", "beyond f32")] {
+        fails(1, &["integrate", "--expr", x, "--range", range], needle);
+        fails(1, &["check", "--expr", x, "--range", range], needle);
+    }
+}
+
+/// A density with jumps is tabulated in halves of halves around them: `check` finds it
+/// normalised, says where f jumps rather than blaming f, and its samples pass.
+#[test]
+fn a_density_with_jumps_passes_check_and_the_jumps_are_named() {
+    if crate::common::gpu().is_none() {
+        return;
+    }
+    let f = "fn f(x: f32) -> f32 { return abs(x - 0.3) + select(0.0, 1.0, x > 0.999); }";
+    let out = warpscope(&["check", "--expr", f, "--range", "0,1", "-n", "200000"]);
+    let all = text(&out);
+    assert!(out.status.success(), "{all}");
+    assert!(!all.contains("not normalised"), "{all}");
+    let jumps: Vec<f64> = all
+        .lines()
+        .filter(|l| l.starts_with("f jumps"))
+        .filter_map(|l| l.split("x = ").nth(1)?.split(':').next()?.parse().ok())
+        .collect();
+    assert_eq!(jumps.len(), 2, "{all}");
+    assert!((jumps[0] - 0.3).abs() < 1e-5 && (jumps[1] - 0.999).abs() < 1e-5, "{jumps:?}");
+    // c = 0.3^2 / 2 + 0.7^2 / 2 + the step's 0.001 = 0.291.
+    assert!(all.contains("c = int_a^b f(x) dx = 0.29099"), "{all}");
+}
+
+/// Work without a sensible bound is refused or says how long it will take before it
+/// starts: a batch of one sample, and 2^40 midpoint nodes (with --json, on stderr).
+#[test]
+fn long_integrations_are_bounded_or_announced() {
+    let all = fails(
+        1,
+        &["integrate", "--integrand", "quarter-circle", "--samples", "2^32", "--batch", "1"],
+        "--batch 1: 4294967296 samples would take 4294967296 dispatches",
+    );
+    assert!(all.contains("--batch 65536 or more"), "{all}");
+    if crate::common::gpu().is_none() {
+        return;
+    }
+    use std::io::BufRead;
+    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_warpscope"))
+        .args(["integrate", "--integrand", "quarter-circle", "--estimator", "midpoint", "--samples", "2^40"])
+        .arg("--json")
+        .env("XDG_RUNTIME_DIR", std::env::temp_dir())
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .expect("the binary runs");
+    let start = Instant::now();
+    let line = std::io::BufReader::new(child.stderr.take().unwrap()).lines().next();
+    let seconds = start.elapsed();
+    let _ = child.kill();
+    let _ = child.wait();
+    let line = line.expect("a line on stderr").unwrap();
+    assert!(line.starts_with("1099511627776 samples at about") && line.contains("about"), "{line}");
+    assert!(seconds < Duration::from_secs(20), "said after {seconds:?}");
 }

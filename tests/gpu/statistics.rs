@@ -390,7 +390,7 @@ fn a_typed_density_is_tested_against_its_own_quadrature() {
     let right = warpscope::typed::pdf::tabulated(gpu, &typed(None)).unwrap();
     let report = check_warp(gpu, &right, Sampler::Independent, 1 << 16, 3, ALPHA).unwrap();
     assert!(report.passed(), "{:?}", report.problems);
-    let wrong = typed(Some(Arc::new(Tabulation { masses: vec![1.0; 64], c: 64.0 })));
+    let wrong = typed(Some(Arc::new(Tabulation { masses: vec![1.0; 64], c: 64.0, jumps: Vec::new() })));
     let report = check_warp(gpu, &wrong, Sampler::Independent, 1 << 16, 3, ALPHA).unwrap();
     assert!(report.chi2.p_value < 1e-10 && !report.passed(), "{:?}", report.chi2);
 }
