@@ -126,23 +126,61 @@ fn runner(cases: u32, salt: u8) -> TestRunner {
     TestRunner::new_with_rng(config, TestRng::from_seed(RngAlgorithm::ChaCha, &[salt; 32]))
 }
 
-fn resident_bytes() -> u64 {
-    let status = std::fs::read_to_string("/proc/self/statm").unwrap_or_default();
-    status.split_whitespace().nth(1).and_then(|p| p.parse::<u64>().ok()).unwrap_or(0) * 4096
+/// The most resident memory this process has held since it started (VmHWM, the peak
+/// the kernel keeps), so a case that blew memory up and gave it back is still seen.
+fn peak_resident_bytes() -> u64 {
+    let status = std::fs::read_to_string("/proc/self/status").unwrap_or_default();
+    let kib = status
+        .lines()
+        .find_map(|l| l.strip_prefix("VmHWM:"))
+        .and_then(|v| v.trim().trim_end_matches("kB").trim().parse::<u64>().ok());
+    kib.expect("/proc/self/status has VmHWM") * 1024
 }
 
-/// Runs `case` under the invariants every kind shares: no panic, bounded time and memory.
+/// The case running now and when it must be done, watched by one thread for the whole
+/// run: a case that hangs past its deadline ends the test process by its name, rather
+/// than stalling CI until a timeout with no word of which case it was.
+static RUNNING: std::sync::Mutex<Option<(String, Instant)>> = std::sync::Mutex::new(None);
+
+fn watchdog() {
+    static STARTED: std::sync::Once = std::sync::Once::new();
+    STARTED.call_once(|| {
+        std::thread::spawn(|| {
+            loop {
+                std::thread::sleep(std::time::Duration::from_millis(100));
+                let overdue = RUNNING.lock().ok().and_then(|r| {
+                    r.as_ref()
+                        .filter(|(_, start)| start.elapsed().as_secs_f64() > CASE_SECONDS)
+                        .map(|r| r.0.clone())
+                });
+                if let Some(label) = overdue {
+                    // Past the test harness's capture, which the exit would discard.
+                    use std::io::Write;
+                    let _ =
+                        writeln!(std::io::stderr(), "\nFUZZ CASE HUNG: {label} ran past {CASE_SECONDS} s");
+                    std::process::exit(101);
+                }
+            }
+        });
+    });
+}
+
+/// Runs `case` under the invariants every kind shares: no panic, bounded time (enforced
+/// while it runs) and bounded peak memory.
 fn bounded<T>(label: &str, case: impl FnOnce() -> T) -> T {
+    watchdog();
     let start = Instant::now();
-    let out = std::panic::catch_unwind(std::panic::AssertUnwindSafe(case))
-        .unwrap_or_else(|_| panic!("{label}: panicked"));
+    *RUNNING.lock().unwrap() = Some((label.to_string(), start));
+    let out = std::panic::catch_unwind(std::panic::AssertUnwindSafe(case));
+    *RUNNING.lock().unwrap() = None;
+    let out = out.unwrap_or_else(|_| panic!("{label}: panicked"));
     let seconds = start.elapsed().as_secs_f64();
     assert!(seconds < CASE_SECONDS, "{label}: took {seconds:.1} s");
     if seconds > 1.0 {
         eprintln!("slow case ({seconds:.1} s): {label}");
     }
-    let resident = resident_bytes();
-    assert!(resident < MAX_RESIDENT_BYTES, "{label}: resident memory {} MiB", resident >> 20);
+    let peak = peak_resident_bytes();
+    assert!(peak < MAX_RESIDENT_BYTES, "{label}: peak resident memory {} MiB", peak >> 20);
     out
 }
 
@@ -181,7 +219,45 @@ fn mutation() -> impl Strategy<Value = Mutation> {
     ]
 }
 
-fn apply(text: &str, m: &Mutation) -> Vec<u8> {
+/// Where a mutation sits and what it wrote: an error about it must say the line (as
+/// `file:line:column`) or one of these words verbatim.
+#[derive(Clone, Debug, Default)]
+struct Locus {
+    /// 1-based line of the text the mutation changed.
+    line: usize,
+    /// The line of the key whose value holds it, where that is another (a multi-line
+    /// string such as a typed f).
+    key_line: Option<usize>,
+    /// A cut file: what is missing may be missed anywhere, so any `file:line:column` names it.
+    anywhere: bool,
+    /// The key it changed, the value it wrote.
+    words: Vec<String>,
+}
+
+/// The 1-based line of byte `at` in `text`.
+fn line_of(text: &[u8], at: usize) -> usize {
+    1 + text[..at.min(text.len())].iter().filter(|b| **b == b'\n').count()
+}
+
+/// The key of a `key = value` line.
+fn key_of(line: &str) -> String {
+    line.split('=').next().unwrap_or_default().trim().to_string()
+}
+
+/// The last line at or above 1-based `line` that starts with `key =`: the key whose value
+/// holds that line, and its line.
+fn key_above(lines: &[&str], line: usize) -> Option<(usize, String)> {
+    (1..=line.min(lines.len())).rev().find_map(|l| {
+        let (key, _) = lines[l - 1].split_once('=')?;
+        let key = key.trim();
+        let bare = !key.is_empty() && key.chars().all(|c| c.is_ascii_alphanumeric() || "_.-".contains(c));
+        bare.then(|| (l, key.to_string()))
+    })
+}
+
+/// `text` mutated by `m`, and where.
+fn apply(text: &str, m: &Mutation) -> (Vec<u8>, Locus) {
+    let lines: Vec<&str> = text.lines().collect();
     match m {
         Mutation::Number(k, edge) => {
             let mut spans = Vec::new();
@@ -202,55 +278,121 @@ fn apply(text: &str, m: &Mutation) -> Vec<u8> {
                 i += 1;
             }
             match spans.get(k % spans.len().max(1)) {
-                Some(&(s, e)) => format!("{}{edge}{}", &text[..s], &text[e..]).into_bytes(),
-                None => text.as_bytes().to_vec(),
+                Some(&(s, e)) => {
+                    let line = line_of(b, s);
+                    let (key_line, key) = key_above(&lines, line).unzip();
+                    let words = vec![key.unwrap_or_default(), edge.to_string()];
+                    let locus =
+                        Locus { line, key_line: key_line.filter(|l| *l != line), anywhere: false, words };
+                    (format!("{}{edge}{}", &text[..s], &text[e..]).into_bytes(), locus)
+                }
+                None => (text.as_bytes().to_vec(), Locus::default()),
             }
         }
         Mutation::Value(k, edge) => {
-            let lines: Vec<&str> = text.lines().collect();
             let keyed: Vec<usize> = (0..lines.len()).filter(|&i| lines[i].contains(" = ")).collect();
             let mut out: Vec<String> = lines.iter().map(|l| l.to_string()).collect();
+            let mut locus = Locus::default();
             if let Some(&i) = keyed.get(k % keyed.len().max(1)) {
                 let key = lines[i].split(" = ").next().unwrap_or_default();
                 out[i] = format!("{key} = {edge}");
+                locus = Locus {
+                    line: i + 1,
+                    key_line: None,
+                    anywhere: false,
+                    words: vec![key.trim().to_string(), edge.to_string()],
+                };
             }
-            out.join("\n").into_bytes()
+            (out.join("\n").into_bytes(), locus)
         }
         Mutation::UnknownKey(k) => {
-            let mut lines: Vec<String> = text.lines().map(String::from).collect();
+            let mut lines: Vec<String> = lines.iter().map(|l| l.to_string()).collect();
             let at = k % (lines.len() + 1);
             lines.insert(at, "frobnicate = 1".into());
-            lines.join("\n").into_bytes()
+            (
+                lines.join("\n").into_bytes(),
+                Locus { line: at + 1, key_line: None, anywhere: false, words: vec!["frobnicate".into()] },
+            )
         }
         Mutation::Truncate(f) => {
             let mut cut = (text.len() as f64 * f) as usize;
             while !text.is_char_boundary(cut) {
                 cut -= 1;
             }
-            text.as_bytes()[..cut].to_vec()
+            let line = line_of(text.as_bytes(), cut);
+            let key = key_of(lines.get(line - 1).copied().unwrap_or_default());
+            (
+                text.as_bytes()[..cut].to_vec(),
+                Locus { line, key_line: None, anywhere: true, words: vec![key] },
+            )
         }
         Mutation::Nest(depth) => {
-            format!("{text}\nnested = {}1{}\n", "[".repeat(*depth), "]".repeat(*depth)).into_bytes()
+            let text = format!("{text}\n");
+            let line = line_of(text.as_bytes(), text.len());
+            let text = format!("{text}nested = {}1{}\n", "[".repeat(*depth), "]".repeat(*depth));
+            (text.into_bytes(), Locus { line, key_line: None, anywhere: false, words: vec!["nested".into()] })
         }
         Mutation::Wide(count) => {
             let weights = vec!["1"; *count].join(",");
-            format!("title = \"wide\"\nn = 100\n[warp]\ndistribution = \"discrete\"\nweights = [{weights}]\n")
-                .into_bytes()
+            let text = format!(
+                "title = \"wide\"\nn = 100\n[warp]\ndistribution = \"discrete\"\nweights = [{weights}]\n"
+            );
+            // A million weights pass the size limit: the file as a whole is at fault.
+            (
+                text.into_bytes(),
+                Locus {
+                    line: 5,
+                    key_line: None,
+                    anywhere: false,
+                    words: vec!["weights".into(), "larger than".into()],
+                },
+            )
         }
         Mutation::Snippet(k) => {
             let snippet = SNIPPETS[*k].replace('\\', "\\\\").replace('"', "\\\"").replace('\n', "\\n");
-            format!(
+            let text = format!(
                 "title = \"typed\"\nn = 1000\n[warp]\ndistribution = \"typed\"\nrange = [0.0, 1.0]\nf = \"{snippet}\"\n"
-            )
-            .into_bytes()
+            );
+            (text.into_bytes(), Locus { line: 6, key_line: None, anywhere: false, words: Vec::new() })
         }
         Mutation::BadByte(f) => {
             let mut bytes = text.as_bytes().to_vec();
             let at = ((bytes.len() as f64 * f) as usize).min(bytes.len());
             bytes.insert(at, 0xff);
-            bytes
+            let line = line_of(&bytes, at);
+            (bytes, Locus { line, key_line: None, anywhere: false, words: Vec::new() })
         }
     }
+}
+
+/// Whether `message` names `word` as a word: not inside a longer name or number.
+fn names_word(message: &str, word: &str) -> bool {
+    let word = word.trim_matches('"');
+    if word.is_empty() {
+        return false;
+    }
+    let part = |c: Option<char>| c.is_some_and(|c| c.is_ascii_alphanumeric() || c == '_' || c == '.');
+    message.match_indices(word).any(|(i, _)| {
+        !part(message[..i].chars().next_back()) && !part(message[i + word.len()..].chars().next())
+    })
+}
+
+/// Whether a scene error names one of the places its mutations touched: a line, as
+/// `path:line:` or `at line L,` (a line either side too: a cut or a bad byte is
+/// reported where the parser stopped, and a later mutation may join or split lines), a key
+/// or value the mutation wrote, or for a cut file any place in it.
+fn names_a_locus(message: &str, path: &str, loci: &[Locus]) -> bool {
+    let located = message
+        .strip_prefix(path)
+        .and_then(|m| m.strip_prefix(':'))
+        .is_some_and(|m| m.split(':').take(2).all(|n| n.parse::<usize>().is_ok()));
+    loci.iter().any(|l| {
+        (l.anywhere && located)
+            || [l.line.saturating_sub(1), l.line, l.line + 1].iter().chain(&l.key_line).any(|line| {
+                message.contains(&format!("{path}:{line}:")) || message.contains(&format!("at line {line},"))
+            })
+            || l.words.iter().any(|w| names_word(message, w))
+    })
 }
 
 /// A scene that parses is one the GPU can compute: its warp samples finite values.
@@ -289,8 +431,18 @@ fn fuzz_scenes(cases: u32) {
         .run(&strategy, |(base, mutations)| {
             let (name, text) = BUILTIN_SCENES[base];
             let mut bytes = text.as_bytes().to_vec();
+            let mut loci: Vec<Locus> = Vec::new();
             for m in &mutations {
-                bytes = apply(&String::from_utf8_lossy(&bytes), m);
+                let (mutated, locus) = apply(&String::from_utf8_lossy(&bytes), m);
+                bytes = mutated;
+                // A line inserted moves the earlier mutations below it down.
+                if let Mutation::UnknownKey(_) = m {
+                    for l in loci.iter_mut() {
+                        l.line += usize::from(l.line >= locus.line);
+                        l.key_line = l.key_line.map(|k| k + usize::from(k >= locus.line));
+                    }
+                }
+                loci.push(locus);
             }
             let path = dir.join(format!("{name}.toml"));
             std::fs::write(&path, &bytes).unwrap();
@@ -308,9 +460,11 @@ fn fuzz_scenes(cases: u32) {
                 Err(e) => {
                     outcomes.set([outcomes.get()[0], outcomes.get()[1] + 1]);
                     let message = e.to_string();
+                    let file = path.display().to_string();
+                    assert!(message.contains(&file), "{label}: '{message}' names no file");
                     assert!(
-                        message.contains(&path.display().to_string()),
-                        "{label}: '{message}' names no file"
+                        names_a_locus(&message, &file, &loci),
+                        "{label}: '{message}' names neither the line nor the key nor the value mutated ({loci:?})"
                     );
                 }
             }
@@ -376,11 +530,16 @@ fn fuzz_params(cases: u32) {
                 }
                 Err(e) => {
                     let message = e.to_string();
-                    let named = message.contains(&distribution)
-                        || pairs
-                            .iter()
-                            .any(|p| p.split('=').filter(|s| !s.is_empty()).any(|s| message.contains(s)));
-                    assert!(named, "{label}: '{message}' names none of its input");
+                    // The parameter at fault, quoted, or its value (every message names the
+                    // distribution, so that alone names nothing).
+                    let named = message.contains(&format!("'{distribution}'"))
+                        || pairs.iter().any(|p| {
+                            let (key, value) = p.split_once('=').unwrap_or((p, ""));
+                            message.contains(&format!("'{key}'"))
+                                || message.contains(&format!("'{p}'"))
+                                || (value.len() > 1 && names_word(&message, value))
+                        });
+                    assert!(named, "{label}: '{message}' quotes neither the distribution nor a parameter");
                 }
             }
             Ok(())
@@ -412,7 +571,7 @@ fn fuzz_snippets(cases: u32) {
 
 /// A command line of a command that runs in this process (not the window), with small
 /// counts so valid ones finish quickly, one argument then replaced by an edge value.
-fn command_line() -> impl Strategy<Value = Vec<String>> {
+fn command_line() -> impl Strategy<Value = (Vec<String>, Vec<(String, String)>)> {
     let bases: Vec<Vec<&str>> = vec![
         vec!["sample", "exponential", "-p", "lambda=2", "-n", "1000", "--seed", "3"],
         vec!["sample", "uniform", "-p", "a=-1", "-p", "b=1", "-n", "512", "--sampler", "sobol"],
@@ -490,15 +649,32 @@ fn command_line() -> impl Strategy<Value = Vec<String>> {
                     .trim_matches('"')
                     .to_string()
             };
+            let mut mutated = Vec::new();
             if let Some(&i) = values.get(k % values.len().max(1)) {
-                args[i] = value(&args[i - 1].clone(), edge);
+                let flag = if args[i - 1].starts_with('-') { args[i - 1].clone() } else { String::new() };
+                args[i] = value(&flag, edge);
+                mutated.push((flag, args[i].clone()));
             }
             if let Some((flag, edge)) = extra {
                 args.push(flag.into());
                 args.push(value(flag, edge));
+                mutated.push((flag.to_string(), args[args.len() - 1].clone()));
             }
-            args
+            (args, mutated)
         })
+}
+
+/// Whether a command line's error names an argument a mutation wrote: its flag (or the
+/// flag's long name: `-n` is `--samples`), or the value quoted or, if longer than one
+/// character, as a word.
+fn names_an_argument(message: &str, mutated: &[(String, String)]) -> bool {
+    mutated.iter().any(|(flag, value)| {
+        let quoted = ["'", "\"", "`"].iter().any(|q| message.contains(&format!("{q}{value}{q}")));
+        let long = if flag == "-n" { "--samples" } else { flag.as_str() };
+        (!flag.is_empty() && (message.contains(flag.as_str()) || message.contains(long)))
+            || quoted
+            || (value.chars().count() > 1 && names_word(message, value))
+    })
 }
 
 fn fuzz_command_lines(cases: u32) {
@@ -506,7 +682,7 @@ fn fuzz_command_lines(cases: u32) {
     std::fs::create_dir_all(&out).unwrap();
     let codes = std::cell::Cell::new([0usize; 3]);
     runner(cases, 4)
-        .run(&command_line(), |args| {
+        .run(&command_line(), |(args, mutated)| {
             let mut full = vec!["warpscope".to_string()];
             full.extend(args.iter().cloned());
             let file = match args[0].as_str() {
@@ -537,14 +713,10 @@ fn fuzz_command_lines(cases: u32) {
                     assert!(values.iter().all(|v| v.is_finite()), "{label}: exit 0 with a non-finite sample");
                 }
                 Outcome::Failed(message) => {
-                    let named = full[1..].iter().any(|a| {
-                        message.contains(&format!("'{a}'"))
-                            || message.contains(&format!("\"{a}\""))
-                            || a.split(['=', ',']).filter(|p| !p.is_empty()).any(|p| {
-                                p.len() >= 2 && message.contains(p) || message.contains(&format!("'{p}'"))
-                            })
-                    }) || message.contains("--");
-                    assert!(named, "{label}: '{message}' names none of its input");
+                    assert!(
+                        names_an_argument(message, &mutated),
+                        "{label}: '{message}' names none of the arguments mutated ({mutated:?})"
+                    );
                 }
                 _ => {}
             }
@@ -593,7 +765,15 @@ fn fuzz_long() {
 #[test]
 fn the_mutations_do_what_they_say() {
     let text = "title = \"t\"\nn = 100\n[warp]\ndistribution = \"uniform\"\nb = 2.5\n";
-    assert_eq!(apply(text, &Mutation::Number(1, "nan")), text.replace("2.5", "nan").into_bytes());
-    assert!(String::from_utf8(apply(text, &Mutation::BadByte(0.5))).is_err());
-    assert_eq!(apply(text, &Mutation::Truncate(0.0)), Vec::<u8>::new());
+    let (bytes, locus) = apply(text, &Mutation::Number(1, "nan"));
+    assert_eq!(bytes, text.replace("2.5", "nan").into_bytes());
+    assert_eq!(
+        (locus.line, locus.key_line, locus.words),
+        (5, None, vec!["b".to_string(), "nan".to_string()])
+    );
+    assert!(String::from_utf8(apply(text, &Mutation::BadByte(0.5)).0).is_err());
+    assert_eq!(apply(text, &Mutation::Truncate(0.0)).0, Vec::<u8>::new());
+    // A word is named whole: "b" is not named by "abs" or "b2", "1" not by "10".
+    assert!(names_word("b = nan: not finite", "b") && !names_word("abs(b2)", "b"));
+    assert!(!names_word("at most 10", "1") && names_word("'1' is", "1"));
 }

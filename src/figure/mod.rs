@@ -21,7 +21,10 @@ pub enum FigureError {
     Gpu(#[from] crate::gpu::GpuError),
     #[error(transparent)]
     Method(#[from] crate::integrate::method::MethodError),
-    #[error("figure size {width}x{height}: each side must be from 64 to {} pixels", render::MAX_SIDE)]
+    #[error(
+        "--width {width} --height {height}: each side of a figure must be from 64 to {} pixels",
+        render::MAX_SIDE
+    )]
     Size { width: u32, height: u32 },
     #[error(
         "N = {n}: {adapter} binds at most {most} samples in one buffer, and a figure holds its samples in one (scenes allow up to {} where the adapter binds them)",

@@ -17,7 +17,7 @@ pub enum WarpError {
     #[error("tabulated: f(x) = {function} is {value:?} at x = {x:?}: a pdf must be finite and >= 0")]
     BadFunction { function: String, x: f64, value: f64 },
     #[error(
-        "tabulated: f(x) = {function} is zero everywhere on [{a:?}, {b:?}] (at its bins' nodes): nothing to normalise"
+        "tabulated: f(x) = {function} is zero at every node of its bins on [a, b] = [{a}, {b}]: nothing to normalise"
     )]
     ZeroFunction { function: String, a: f64, b: f64 },
     #[error("typed: {0}")]
@@ -195,8 +195,10 @@ impl Warp {
             }
         }
         let p = Params { distribution, table };
+        // Blamed on the end the user set, b unless only a was given.
         let ordered = |a: f64, b: f64| {
-            if b > a { Ok(()) } else { Err(p.bad("b", format!("must be greater than a = {a}, got {b}"))) }
+            let blamed = if table.contains_key("a") && !table.contains_key("b") { "a" } else { "b" };
+            if b > a { Ok(()) } else { Err(p.bad(blamed, format!("needs a < b, got a = {a}, b = {b}"))) }
         };
         Ok(match distribution {
             "uniform" => {
@@ -334,9 +336,16 @@ impl Warp {
             }
             "product" => {
                 let axis = |name: &str| -> Result<Warp, WarpError> {
+                    // An axis that names no distribution is the axis's error.
+                    let named = |e: WarpError| match e {
+                        WarpError::UnknownDistribution { name: d, valid } => {
+                            p.bad(name, format!("names no distribution '{d}'; valid distributions: {valid}"))
+                        }
+                        other => other,
+                    };
                     let warp = match table.get(name) {
                         None => Warp::Uniform { a: 0.0, b: 1.0 },
-                        Some(Value::String(d)) => Warp::from_params(d, &Table::new())?,
+                        Some(Value::String(d)) => Warp::from_params(d, &Table::new()).map_err(named)?,
                         Some(Value::Table(t)) => {
                             let mut t = t.clone();
                             let d = match t.remove("distribution") {
@@ -357,7 +366,7 @@ impl Warp {
                                         valid,
                                     }
                                 }
-                                other => other,
+                                other => named(other),
                             })?
                         }
                         Some(other) => {
@@ -401,11 +410,15 @@ impl Warp {
     pub fn from_cli(distribution: &str, pairs: &[String]) -> Result<Warp, WarpError> {
         let mut table = Table::new();
         for pair in pairs {
-            let Some((name, text)) = pair.split_once('=') else {
+            let named = |(name, _): &(&str, &str)| {
+                let name = name.trim();
+                !name.is_empty() && name.chars().all(|c| c.is_ascii_alphanumeric() || "_.-".contains(c))
+            };
+            let Some((name, text)) = pair.split_once('=').filter(named) else {
                 return Err(WarpError::BadParam {
                     distribution: distribution.into(),
                     name: pair.clone(),
-                    reason: "must be written name=value".into(),
+                    reason: "must be written name=value, the name of letters, digits, _, - and .".into(),
                 });
             };
             // WGSL is taken verbatim (its commas are not list separators).
@@ -444,7 +457,23 @@ impl Warp {
                 }
             }
         }
-        Warp::from_params(distribution, &table)
+        // An error about the head of a dotted name (x of x.a) names the pair as typed.
+        let dotted = |head: &str| {
+            pairs.iter().find(|p| p.split_once('.').is_some_and(|(h, _)| h.trim() == head)).cloned()
+        };
+        Warp::from_params(distribution, &table).map_err(|e| match e {
+            WarpError::UnknownParam { distribution, name, valid } => {
+                let name = dotted(&name)
+                    .and_then(|p| p.split_once('=').map(|(k, _)| k.trim().to_string()))
+                    .unwrap_or(name);
+                WarpError::UnknownParam { distribution, name, valid }
+            }
+            WarpError::BadParam { distribution, name, reason } if dotted(&name).is_some() => {
+                let given = dotted(&name).unwrap_or_default();
+                WarpError::BadParam { distribution, name, reason: format!("{reason} (given '{given}')") }
+            }
+            other => other,
+        })
     }
 }
 
