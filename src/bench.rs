@@ -310,7 +310,10 @@ pub fn run_samplers(
     use crate::integrate::kernel::IntegrationPipeline;
     use crate::integrate::method::{Estimator, Method};
     let turn = budget / SAMPLER_TURNS;
-    let batch = max_batch(gpu).min(1 << 24);
+    // Batches of 2^24 points, or of 2^20 where a turn is too short for one of those (a
+    // budget that checks the table's shape, not its rates).
+    let smallest: u32 = if turn < Duration::from_millis(20) { 1 << 20 } else { 1 << 24 };
+    let batch = max_batch(gpu).min(smallest);
     let mut rows = Vec::new();
     let mut finish = |workload: &str, turns: Vec<Vec<f64>>| {
         let workload_rows = sampler_rows(workload, &turns);
@@ -350,8 +353,8 @@ pub fn run_samplers(
             Ok(std::sync::Arc::new(IntegrationPipeline::new(gpu, &method)?))
         })
         .collect::<Result<Vec<_>, BenchError>>()?;
-    let probe = crate::integrate::integrate_with(gpu, &pipelines[0], 1 << 24, 0, 1 << 24, |_, _| {})?;
-    let n = ((probe.samples_per_second * turn.as_secs_f64()) as u64).clamp(1 << 24, 1 << 31);
+    let probe = crate::integrate::integrate_with(gpu, &pipelines[0], smallest as u64, 0, 1 << 24, |_, _| {})?;
+    let n = ((probe.samples_per_second * turn.as_secs_f64()) as u64).clamp(smallest as u64, 1 << 31);
     let turns = (0..SAMPLER_TURNS)
         .map(|seed| {
             pipelines

@@ -4,6 +4,9 @@ use super::*;
 
 #[derive(clap::Args)]
 pub(super) struct CheckArgs {
+    /// Check only these distributions (`warpscope list` names them); all of them by default.
+    #[arg(value_name = "DISTRIBUTION", conflicts_with = "expr")]
+    only: Vec<String>,
     /// Check your own density instead of the built-in warps.
     #[command(flatten)]
     typed: TypedArgs,
@@ -30,6 +33,16 @@ pub(super) fn check(args: CheckArgs) -> anyhow::Result<ExitCode> {
     if let Some(warp) = args.typed.warp()? {
         return check_typed(&args, warp, n);
     }
+    let mut cases = default_cases();
+    if !args.only.is_empty() {
+        let names: Vec<&str> = cases.iter().map(|c| c.warp.name()).collect();
+        if let Some(unknown) = args.only.iter().find(|d| !names.contains(&d.as_str())) {
+            let mut valid = names.clone();
+            valid.dedup();
+            bail!("check has no case for '{unknown}': it checks {}", valid.join(", "));
+        }
+        cases.retain(|c| args.only.iter().any(|d| d == c.warp.name()));
+    }
     let gpu = Gpu::new()?;
     check_count(&gpu, n)?;
     println!("adapter: {}", gpu.describe());
@@ -41,8 +54,7 @@ pub(super) fn check(args: CheckArgs) -> anyhow::Result<ExitCode> {
     println!("tests: {}", crate::check::what_is_tested(args.sampler));
     println!("worst ulps: each 1D warp's f32 sample at every xi = k 2^-24 against its inverse CDF in f64");
     println!("{}", table_header());
-    let rows =
-        run_suite(&gpu, default_cases(), args.sampler, n, args.seed, |row| println!("{}", table_row(row)))?;
+    let rows = run_suite(&gpu, cases, args.sampler, n, args.seed, |row| println!("{}", table_row(row)))?;
     let failed = rows.iter().filter(|r| !r.as_required()).count();
     if failed == 0 {
         println!("all {} warps behave as required", rows.len());

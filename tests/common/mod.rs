@@ -2,21 +2,49 @@
 
 use warpscope::gpu::Gpu;
 
+/// The variable that lets GPU tests pass without an adapter, for a machine that has none
+/// on purpose: the tests that needed one are counted and said at the end of the run.
+pub const SKIP_GPU: &str = "WARPSCOPE_SKIP_GPU_TESTS";
+
 /// The test GPU, opened once per test binary and shared by its tests (error scopes are
 /// per thread in wgpu, so tests running side by side do not see each other's errors).
-/// Without an adapter the test is skipped with a loud message, except in CI (`CI=true`),
-/// where a missing adapter fails the run.
+/// Without an adapter the test fails, unless `WARPSCOPE_SKIP_GPU_TESTS=1` says to skip it:
+/// then it returns None, and the run ends by saying how many tests did not run.
 pub fn gpu() -> Option<&'static Gpu> {
     static GPU: std::sync::OnceLock<Result<Gpu, String>> = std::sync::OnceLock::new();
     match GPU.get_or_init(|| Gpu::new().map_err(|e| e.to_string())) {
         Ok(gpu) => Some(gpu),
-        Err(e) if std::env::var("CI").is_ok_and(|v| v == "true" || v == "1") => {
-            panic!("CI=true and no GPU adapter: {e}")
-        }
-        Err(e) => {
-            eprintln!("\n*** SKIPPED: no GPU adapter ({e}); with CI=true this fails ***\n");
+        Err(e) if std::env::var(SKIP_GPU).is_ok_and(|v| v == "1") => {
+            skipped(e);
             None
         }
+        Err(e) => panic!("{e}; or set {SKIP_GPU}=1 to skip the tests that need one"),
+    }
+}
+
+/// Notes a test that did not run for want of an adapter (by its thread's name, which the
+/// test harness sets to the test's), and at the process's exit says how many there were.
+fn skipped(reason: &str) {
+    static SKIPPED: std::sync::Mutex<Vec<String>> = std::sync::Mutex::new(Vec::new());
+    static REASON: std::sync::OnceLock<String> = std::sync::OnceLock::new();
+    extern "C" fn report() {
+        let names = SKIPPED.lock().map(|s| s.len()).unwrap_or(0);
+        let reason = REASON.get().map(String::as_str).unwrap_or("");
+        // Written past the harness's capture, after its summary.
+        use std::io::Write;
+        let _ = writeln!(
+            std::io::stderr(),
+            "\n*** {names} tests that need a GPU did not run ({SKIP_GPU}=1; no adapter: {reason}) ***\n"
+        );
+    }
+    let name = std::thread::current().name().unwrap_or("?").to_string();
+    let mut names = SKIPPED.lock().unwrap();
+    if REASON.set(reason.to_string()).is_ok() {
+        // SAFETY: `report` is a plain function that only reads statics and writes stderr.
+        unsafe { libc::atexit(report) };
+    }
+    if !names.contains(&name) {
+        names.push(name);
     }
 }
 

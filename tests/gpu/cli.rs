@@ -163,13 +163,35 @@ fn check_passes_and_prints_a_row_per_warp() {
     if crate::common::gpu().is_none() {
         return;
     }
-    let out = warpscope(&["check", "-n", "200000"]);
+    // The whole suite runs once, in statistics.rs, which checks each row's text too; here
+    // the command runs the cases of the distributions it is given.
+    let out = warpscope(&["check", "-n", "200000", "exponential", "linear", "discrete"]);
     let all = text(&out);
     assert!(out.status.success(), "{all}");
-    assert!(all.contains("REJECTED as it must"), "{all}");
+    let cases = warpscope::check::default_cases();
+    let picked = |c: &&warpscope::check::Case| ["exponential", "linear", "discrete"].contains(&c.warp.name());
+    for case in cases.iter().filter(picked) {
+        let row = all
+            .lines()
+            .find(|l| l.starts_with(&case.label))
+            .unwrap_or_else(|| panic!("{}: {all}", case.label));
+        let verdict = if case.must_fail { "REJECTED as it must" } else { " PASS" };
+        assert!(row.contains(verdict), "{row}");
+    }
     assert_eq!(
-        all.lines().filter(|l| l.contains(" PASS")).count(),
-        warpscope::check::default_cases().len() - 1
+        all.lines().filter(|l| l.contains(" PASS") || l.contains("REJECTED")).count(),
+        cases.iter().filter(picked).count()
+    );
+    assert!(
+        all.contains(&format!("all {} warps behave as required", cases.iter().filter(picked).count())),
+        "{all}"
+    );
+    let out = warpscope(&["check", "gamma"]);
+    assert_eq!(out.status.code(), Some(1));
+    assert!(
+        text(&out).contains("check has no case for 'gamma': it checks uniform, exponential"),
+        "{}",
+        text(&out)
     );
 }
 

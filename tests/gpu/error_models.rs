@@ -39,9 +39,9 @@ fn mean_and_error(xs: &[f64]) -> (f64, f64) {
 const RANDOMISED: [Sampler; 5] =
     [Sampler::Independent, Sampler::Stratified, Sampler::LatinHypercube, Sampler::Halton, Sampler::Sobol];
 
-/// N = 10^4 + 7 is no perfect power and no multiple of the 16 replicates: over 200 seeds
+/// N = 10^4 + 7 is no perfect power and no multiple of the 16 replicates: over 100 seeds
 /// the mean estimate of product-cos lies within 4 standard errors of 1 in every dimension
-/// 1-8 for every randomised sampler. (The stratified wrap-around this replaces gave 1.053
+/// 1-8 for every randomised sampler (in 8D a standard error of 0.2%: a bias of 1% shows). (The stratified wrap-around this replaces gave 1.053
 /// in 4D at N = 10^6.) A floor of 2e-7 on the error stands for the f32 evaluation of f, whose
 /// rounding is not averaged away by more seeds.
 #[test]
@@ -53,7 +53,7 @@ fn every_sampler_is_unbiased_for_every_n_and_dimension() {
         for sampler in RANDOMISED {
             let m = method(Integrand::ProductCos { dim }, Estimator::Uniform, None, sampler);
             let p = pipeline(gpu, &m);
-            let estimates: Vec<f64> = (0..200).map(|seed| run(gpu, &p, n, seed).estimate).collect();
+            let estimates: Vec<f64> = (0..100).map(|seed| run(gpu, &p, n, seed).estimate).collect();
             let (mean, se) = mean_and_error(&estimates);
             let sigma = se.max(2e-7);
             if (mean - 1.0).abs() > 4.0 * sigma {

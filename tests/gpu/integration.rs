@@ -199,10 +199,27 @@ fn a_regular_grid_aliases_on_the_high_frequency_sine() {
 /// takes both at 8 and 2 times: 8 1550 u^2 |I| / sqrt(P) + 8 2^-53 |I|, about 1e-14.
 /// Plain f32 summation rounds the running sum of 1024 values at every step, u |S| each, and
 /// must exceed it.
+///
+/// CI runs 2^26 midpoint nodes and 2^28 Sobol points (replicates of 2^24 are still nets
+/// that put 2 points in every 2^-23 cell); the full sizes, about two minutes on llvmpipe:
+/// `cargo test --release --test gpu compensated -- --ignored`.
 #[test]
+fn compensated_sums_stay_exact_and_plain_sums_do_not() {
+    compensated_against_plain(1 << 26, 1 << 28);
+}
+
+#[test]
+#[ignore = "2^34 and 2^32 samples, two minutes: cargo test --release --test gpu compensated -- --ignored"]
 fn compensated_sums_stay_exact_over_billions_of_samples_and_plain_sums_do_not() {
+    compensated_against_plain(1 << 34, 1 << 32);
+}
+
+/// The two sums above at `nodes` midpoint nodes and `points` Sobol points (16 replicates,
+/// each at least 2^23 points so that it covers every canonical cell alike).
+fn compensated_against_plain(nodes: u64, points: u64) {
     use warpscope::integrate::integrate_planned;
     use warpscope::integrate::kernel::{Plan, Summation};
+    assert!(points >= 16 << 23, "each replicate must cover every canonical cell alike");
     let Some(gpu) = gpu() else { return };
     let quarter_circle_f32 = {
         let values = warpscope::gpu::forms::evaluate_on_grid(gpu, "f_quarter_circle(u)", None).unwrap();
@@ -212,10 +229,10 @@ fn compensated_sums_stay_exact_over_billions_of_samples_and_plain_sums_do_not() 
         sum.value() / (1u64 << 23) as f64
     };
     let cases = [
-        (method(&Integrand::Linear, Estimator::Midpoint, None, Sampler::Independent), 1u64 << 34, 0.5),
+        (method(&Integrand::Linear, Estimator::Midpoint, None, Sampler::Independent), nodes, 0.5),
         (
             method(&Integrand::QuarterCircle, Estimator::Uniform, None, Sampler::Sobol),
-            1 << 32,
+            points,
             quarter_circle_f32,
         ),
     ];
@@ -262,19 +279,29 @@ fn bad_methods_are_refused_with_reasons() {
 
 /// A regression guard on the integration kernel's speed, as a ratio in one process: the
 /// quarter circle's kernel (its sampler, the diagnostics, the compensated sums) keeps at
-/// least a tenth of the rate of the bare loop of the same shape (a hash and a plain sum a
-/// point; about a fifth measured on llvmpipe). Each rate is the best of five runs, the two
-/// alternated, 2^26 points a run of the kernel and four times as many of the loop (about as
-/// long), so a busy spell of the machine is as likely to fall on either; a change that
-/// halved the kernel's rate against the loop shows here, where no absolute time could be
-/// trusted.
+/// least [`KERNEL_FLOOR`] of the rate of the bare loop of the same shape (a hash and a plain
+/// sum a point). Each rate is the best of five runs, the two alternated, 2^26 points a run
+/// of the kernel and four times as many of the loop (about as long), so a busy spell of the
+/// machine is as likely to fall on either; no absolute time could be trusted here.
+///
+/// Measured on llvmpipe (LLVM 15), 2 cores: 0.260-0.267 over eight runs alone, 0.235-0.294
+/// over five beside two other GPU tests (the CI's two test threads); 0.21-0.25 on a slower
+/// day's machine (the README's figures). A kernel at half its rate would read 0.105-0.147:
+/// the floor sits between, 19% below the least seen and 15% above the most a halved kernel
+/// would reach.
+const KERNEL_FLOOR: f64 = 0.17;
+
 #[test]
-fn the_integration_kernel_keeps_a_tenth_of_the_rate_of_a_bare_loop() {
+fn the_integration_kernel_keeps_its_rate_against_a_bare_loop() {
     let Some(gpu) = gpu() else { return };
     let row = warpscope::bench::bare_loop_row(gpu, 1 << 26, 5).unwrap();
     // The loop did its work: pi/4 within 6 sigma (sigma = 0.223 / sqrt(n)).
     let sigma = 0.223 / (row.samples as f64).sqrt();
     assert!((row.bare_estimate - std::f64::consts::FRAC_PI_4).abs() < 6.0 * sigma, "{row:?}");
     eprintln!("{row:?}");
-    assert!(row.ratio >= 0.1, "the integration kernel runs at {:.2} of the bare loop: {row:?}", row.ratio);
+    assert!(
+        row.ratio >= KERNEL_FLOOR,
+        "the integration kernel runs at {:.3} of the bare loop, below {KERNEL_FLOOR}: {row:?}",
+        row.ratio
+    );
 }

@@ -85,6 +85,34 @@ fn texts(h: &Harness<'static, WarpscopeApp>) -> Vec<(String, egui::Rect)> {
     out
 }
 
+/// The slide's texts, one a line in the order they were painted, against
+/// tests/snapshots/NAME.txt, exactly: the pixel snapshot's tolerance could hide a changed
+/// digit at half a pixel a point. UPDATE_SNAPSHOTS=1 writes the file (and CI refuses it).
+fn text_snapshot_problem(name: &str, h: &Harness<'static, WarpscopeApp>) -> Option<String> {
+    let text: String = texts(h).iter().map(|(t, _)| format!("{}\n", t.replace('\n', "\\n"))).collect();
+    let path =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/snapshots").join(format!("{name}.txt"));
+    if std::env::var("UPDATE_SNAPSHOTS").is_ok() {
+        std::fs::write(&path, &text).expect("the text snapshot is written");
+        return None;
+    }
+    match std::fs::read_to_string(&path) {
+        Ok(want) if want == text => None,
+        Ok(want) => {
+            let (got, want): (Vec<&str>, Vec<&str>) = (text.lines().collect(), want.lines().collect());
+            let first = (0..got.len().max(want.len())).find(|&i| got.get(i) != want.get(i)).unwrap_or(0);
+            Some(format!(
+                "its text differs from {} at line {}: {:?} where the snapshot has {:?}",
+                path.display(),
+                first + 1,
+                got.get(first),
+                want.get(first)
+            ))
+        }
+        Err(e) => Some(format!("no text snapshot {} ({e}): UPDATE_SNAPSHOTS=1 writes it", path.display())),
+    }
+}
+
 /// What is wrong with the slide's layout: texts overlapping each other or a plot, or past
 /// the screen. Rectangles are shrunk by a point so touching edges do not count.
 fn layout_problems(h: &Harness<'static, WarpscopeApp>) -> Vec<String> {
@@ -124,7 +152,11 @@ fn every_slide_is_laid_out_cleanly_at(scale: f32) {
         for p in layout_problems(&h) {
             failures.push(format!("slide {} at scale {scale}: {p}", slide + 1));
         }
-        h.snapshot(format!("lecture-{scale}-slide-{:02}", slide + 1));
+        let name = format!("lecture-{scale}-slide-{:02}", slide + 1);
+        if let Some(p) = text_snapshot_problem(&name, &h) {
+            failures.push(format!("slide {} at scale {scale}: {p}", slide + 1));
+        }
+        h.snapshot(name);
         h.key_press(egui::Key::ArrowRight);
         settle(&mut h);
     }
@@ -183,6 +215,9 @@ fn typing_into_the_panel_never_moves_the_deck() {
             h.step();
             k += 1;
         }
+        // The panel has fields on every slide (its file names at least): none found means
+        // the panel was not shown, and nothing was typed.
+        assert!(k >= 2, "slide {}: {k} text fields in the panel", slide + 1);
         h.key_press(egui::Key::ArrowRight);
         settle(&mut h);
     }
@@ -220,6 +255,59 @@ fn model(figure: &warpscope::figure::Figure, scene: &warpscope::scene::Scene) ->
     out
 }
 
+/// Every measured series of a figure's charts (those with a colour: guides are the same
+/// formulas on both sides): (chart title's start, series name, points, band).
+type Measured = Vec<(String, String, Vec<[f64; 2]>, Vec<[f64; 3]>)>;
+
+fn measured_series(figure: &warpscope::figure::Figure) -> Measured {
+    use warpscope::figure::Panel;
+    let mut out = Vec::new();
+    for panel in &figure.panels {
+        if let Panel::Lines(l) = panel {
+            for s in l.series.iter().filter(|s| s.color.is_some()) {
+                out.push((l.y_label.clone(), s.name.clone(), s.points.clone(), s.band.clone()));
+            }
+        }
+    }
+    out
+}
+
+/// Where two figures' measured series differ: each point's N exactly, its value and its
+/// interval's ends within 1e-6 relative (or 1e-12 absolute). The window sizes its batches
+/// by time, so an invocation's 1024 values may be grouped otherwise than in `render`, and
+/// its f32 partial sum round otherwise: a few 1e-8 of the value, seen here below 1e-7.
+fn series_differences(window: &Measured, render: &Measured) -> Vec<String> {
+    let close = |a: f64, b: f64| a == b || (a - b).abs() <= 1e-6 * a.abs().max(b.abs()) + 1e-12;
+    let mut out = Vec::new();
+    if window.len() != render.len() {
+        out.push(format!("{} measured series in the window, {} in render", window.len(), render.len()));
+    }
+    for ((chart, name, points, band), (_, r_name, r_points, r_band)) in window.iter().zip(render) {
+        if name != r_name || points.len() != r_points.len() || band.len() != r_band.len() {
+            out.push(format!(
+                "{chart}: '{name}' ({} points) against '{r_name}' ({})",
+                points.len(),
+                r_points.len()
+            ));
+            continue;
+        }
+        for (p, q) in points.iter().zip(r_points) {
+            if p[0] != q[0] || !close(p[1], q[1]) {
+                out.push(format!(
+                    "{chart}: '{name}' at N = {}: {} against render's {} at N = {}",
+                    p[0], p[1], q[1], q[0]
+                ));
+            }
+        }
+        for (p, q) in band.iter().zip(r_band) {
+            if p[0] != q[0] || !close(p[1], q[1]) || !close(p[2], q[2]) {
+                out.push(format!("{chart}: '{name}' interval at N = {}: {p:?} against render's {q:?}", p[0]));
+            }
+        }
+    }
+    out
+}
+
 /// What differs between the window's scene and figure and those `render` makes of `scene`.
 fn window_against_render(
     gpu: &warpscope::gpu::Gpu,
@@ -238,16 +326,23 @@ fn window_against_render(
     }
     let realised = scene.realised(gpu).expect("the scene realises");
     let rendered = warpscope::figure::render_scene(gpu, &realised, 640, 360).expect("render draws it");
-    let window = model(h.state().figure().expect("a figure is shown"), &scene);
-    let render = model(&rendered.figure, &scene);
+    let shown = h.state().figure().expect("a figure is shown");
+    let (window, render) = (model(shown, &scene), model(&rendered.figure, &scene));
     if window != render {
         failures.push(format!("{name}: window {window:#?}\nrender {render:#?}"));
+    }
+    // An integration's numbers: every estimate and interval the two charts plot.
+    if scene.integration.is_some() {
+        let (window, render) = (measured_series(shown), measured_series(&rendered.figure));
+        assert!(!window.is_empty(), "{name}: an integration scene charts its methods");
+        failures.extend(series_differences(&window, &render).into_iter().map(|d| format!("{name}: {d}")));
     }
     failures
 }
 
 /// For every slide and every built-in scene, the scene the window built from its panel is
-/// the file's, and the figure it shows has the model of the one `render` draws of it.
+/// the file's, the figure it shows has the model of the one `render` draws of it, and an
+/// integration's charts plot the same N, estimates and intervals.
 #[test]
 fn the_window_shows_the_figure_render_draws() {
     let Some(gpu) = crate::common::gpu() else { return };

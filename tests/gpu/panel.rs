@@ -88,14 +88,29 @@ fn views_that_cannot_draw_the_warp_are_disabled() {
     assert!(!harness.state().0.views.iter().any(|v| v == "points"));
 }
 
+/// N and the seed typed into their fields, and a sampler picked from its list, each ask
+/// the app to restart, and the scene the panel then describes has them.
 #[test]
 fn changing_n_seed_or_sampler_restarts() {
     let mut harness = panel("exponential");
-    harness.state_mut().0.n = 777;
+    let restarts = |h: &Harness<'static, PanelState>| h.state().1.iter().filter(|a| a.restart).count();
+    let mut seen = restarts(&harness);
+    for (field, value) in [("N", "777"), ("seed", "31")] {
+        harness.get_by_label(field).focus();
+        harness.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::A);
+        harness.get_by_label(field).type_text(value);
+        harness.key_press(egui::Key::Enter);
+        harness.run();
+        assert!(restarts(&harness) > seen, "typing {value} into {field} asked for no restart");
+        seen = restarts(&harness);
+    }
+    harness.get_by_label("sampler").click();
     harness.run();
-    let controls = &harness.state().0;
-    let scene = controls.scene(&Scene::builtin("exponential").unwrap()).unwrap();
-    assert_eq!(scene.n, 777);
+    harness.get_by_label("sobol").click();
+    harness.run();
+    assert!(restarts(&harness) > seen, "picking sobol asked for no restart");
+    let scene = harness.state().0.scene(&Scene::builtin("exponential").unwrap()).unwrap();
+    assert_eq!((scene.n, scene.seed, scene.sampler), (777, 31, warpscope::sampling::Sampler::Sobol));
     assert_eq!(scene.warp, Warp::Exponential { lambda: 5.0 });
 }
 
@@ -314,4 +329,152 @@ fn the_integration_section_edits_integrand_and_methods() {
     harness.query_all_by_label("remove").next().unwrap().click();
     harness.run();
     assert_eq!(methods(&harness), 4);
+}
+
+/// The window on `scene` (a built-in name or a file), exporting into `dir`, sampled and
+/// integrated to the end.
+fn window(scene: &str, dir: &std::path::Path) -> Harness<'static, warpscope::app::WarpscopeApp> {
+    use warpscope::app::{Options, WarpscopeApp};
+    let options = Options {
+        scene: scene.into(),
+        deck: None,
+        scale: 1.0,
+        frames: None,
+        n: None,
+        screenshot: None,
+        export_dir: Some(dir.to_path_buf()),
+        screenshot_dir: None,
+    };
+    let mut h = Harness::builder()
+        .with_size(egui::vec2(1280.0, 720.0))
+        .with_pixels_per_point(0.5)
+        .wgpu()
+        .build_eframe(|cc| WarpscopeApp::new(cc, options).expect("the app starts"));
+    settle_window(&mut h);
+    h
+}
+
+fn settle_window(h: &mut Harness<'static, warpscope::app::WarpscopeApp>) {
+    for _ in 0..4000 {
+        h.step();
+        if !h.state().is_busy() {
+            break;
+        }
+    }
+    h.step();
+    assert!(!h.state().is_busy(), "the window did not settle: {}", h.state().status());
+}
+
+/// Clicks a panel button and lets the app act on it: what the status line then says.
+fn click(h: &mut Harness<'static, warpscope::app::WarpscopeApp>, label: &str) -> String {
+    h.get_by_label(label).click();
+    h.step();
+    h.step();
+    h.state().status().to_string()
+}
+
+fn wrote(status: &str) -> std::path::PathBuf {
+    std::path::PathBuf::from(
+        status.strip_prefix("wrote ").unwrap_or_else(|| panic!("no file written: {status}")),
+    )
+}
+
+/// The window's exports are what the command line writes: its PNG has `render`'s bytes at
+/// 1600 x 900, a second and third export are named -2 and -3 rather than overwriting, its
+/// .npy holds what `sample --scene` writes (all the samples of many frames' batches),
+/// and a saved scene reads back as the scene shown and renders identically. A directory
+/// that cannot be written says so.
+#[test]
+fn window_exports_are_what_render_and_sample_write() {
+    let Some(gpu) = crate::common::gpu() else { return };
+    let dir = crate::common::temp("exports", "window");
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    // As many samples as the window draws (an odd count), sampled a batch a frame: the
+    // export reads them all, in order.
+    let n = warpscope::app::controls::MAX_WINDOW_SAMPLES - 3;
+    assert!(warpscope::app::controls::default_rate(n) < n, "more than one batch");
+    let _ = gpu;
+    let scene_path = dir.join("wide.toml");
+    std::fs::write(
+        &scene_path,
+        format!("title = \"exports\"\nn = {n}\nseed = 5\nviews = [\"histogram\"]\n[warp]\ndistribution = \"exponential\"\nlambda = 2.0\n"),
+    )
+    .unwrap();
+    let scene = scene_path.display().to_string();
+    let mut h = window(&scene, &dir);
+    assert_eq!(h.state().scene().unwrap().n, n);
+
+    let png = wrote(&click(&mut h, "export PNG"));
+    assert_eq!(png, dir.join("warpscope-wide-seed5.png"));
+    let rendered = dir.join("render.png");
+    let out = crate::common::warpscope(&[
+        "render",
+        &scene,
+        "--out",
+        rendered.to_str().unwrap(),
+        "--width",
+        "1600",
+        "--height",
+        "900",
+    ]);
+    assert!(out.status.success(), "{}", crate::common::text(&out));
+    assert!(
+        std::fs::read(&png).unwrap() == std::fs::read(&rendered).unwrap(),
+        "the window's PNG is not render's"
+    );
+    assert_eq!(wrote(&click(&mut h, "export PNG")), dir.join("warpscope-wide-seed5-2.png"));
+    assert_eq!(wrote(&click(&mut h, "export PNG")), dir.join("warpscope-wide-seed5-3.png"));
+    assert_eq!(std::fs::read(&png).unwrap(), std::fs::read(dir.join("warpscope-wide-seed5-3.png")).unwrap());
+
+    let npy = wrote(&click(&mut h, "export .npy"));
+    let sampled = dir.join("sampled.npy");
+    let out = crate::common::warpscope(&["sample", "--scene", &scene, "--out", sampled.to_str().unwrap()]);
+    assert!(out.status.success(), "{}", crate::common::text(&out));
+    let read = |p: &std::path::Path| -> (Vec<u64>, Vec<f32>) {
+        let bytes = std::fs::read(p).unwrap();
+        let npy = npyz::NpyFile::new(&bytes[..]).expect("a .npy");
+        (npy.shape().to_vec(), npy.into_vec().unwrap())
+    };
+    let (window_shape, window_values) = read(&npy);
+    let (sample_shape, sample_values) = read(&sampled);
+    assert_eq!(window_shape, vec![n]);
+    assert_eq!(window_shape, sample_shape);
+    let first_difference =
+        window_values.iter().zip(&sample_values).position(|(a, b)| a.to_bits() != b.to_bits());
+    assert_eq!(first_difference, None, "the window's samples differ from sample's");
+
+    // Saved, read back and rendered: the same scene and the same pixels.
+    let saved_dir = dir.join("saved");
+    std::fs::create_dir_all(&saved_dir).unwrap();
+    let saved = saved_dir.join("wide.toml");
+    h.get_by_label("save as").focus();
+    h.get_by_label("save as").type_text(saved.to_str().unwrap());
+    h.step();
+    assert_eq!(wrote(&click(&mut h, "save scene")), saved);
+    let reread = warpscope::scene::Scene::load(saved.to_str().unwrap()).expect("the saved scene loads");
+    assert_eq!(reread.to_toml(), h.state().scene().unwrap().to_toml());
+    let again = saved_dir.join("render.png");
+    let out = crate::common::warpscope(&[
+        "render",
+        saved.to_str().unwrap(),
+        "--out",
+        again.to_str().unwrap(),
+        "--width",
+        "1600",
+        "--height",
+        "900",
+    ]);
+    assert!(out.status.success(), "{}", crate::common::text(&out));
+    assert!(
+        std::fs::read(&again).unwrap() == std::fs::read(&rendered).unwrap(),
+        "the saved scene renders otherwise"
+    );
+
+    // An export directory that is a file: the status says the export failed, and why.
+    let blocked = dir.join("blocked");
+    std::fs::write(&blocked, "not a directory").unwrap();
+    let mut h = window("exponential", &blocked);
+    let status = click(&mut h, "export PNG");
+    assert!(status.starts_with("export failed") && status.contains("blocked"), "{status}");
 }

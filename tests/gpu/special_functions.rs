@@ -4,8 +4,19 @@
 //! where it is printed for every form of every ladder, the driver's own functions included.
 
 use crate::common::gpu;
-use warpscope::stability::{Errors, LADDER_WARPS, ladder, ladder_table, measure_ladder, ulps};
+use warpscope::stability::{Errors, LADDER_WARPS, LadderReport, ladder, ladder_table, measure_ladder, ulps};
 use warpscope::warp::mirror;
+
+/// Every ladder measured on the test GPU, once for all the tests here (each takes 2^24
+/// evaluations a form).
+fn measured(warp: &str) -> &'static LadderReport {
+    static LADDERS: std::sync::OnceLock<Vec<LadderReport>> = std::sync::OnceLock::new();
+    let gpu = gpu().expect("a GPU");
+    let all = LADDERS.get_or_init(|| {
+        LADDER_WARPS.iter().map(|w| measure_ladder(gpu, &ladder(w).unwrap()).expect("ladder runs")).collect()
+    });
+    all.iter().find(|l| l.warp == warp).expect("a ladder warp")
+}
 
 /// Every form of every ladder, the driver's own functions included, stays within the bound
 /// it states (what WGSL's accuracy rules allow the built-ins it calls, or for the forms the
@@ -13,12 +24,14 @@ use warpscope::warp::mirror;
 /// 0.8, hemisphere 1.2, linear 0.9), with no NaN or Inf.
 #[test]
 fn every_form_of_every_ladder_is_within_its_bound() {
-    let Some(gpu) = gpu() else { return };
+    if gpu().is_none() {
+        return;
+    }
     let mut failures = Vec::new();
     for warp in LADDER_WARPS {
         let forms = ladder(warp).unwrap();
-        let report = measure_ladder(gpu, &forms).expect("ladder runs");
-        eprintln!("{}\n{}\n", report.title, ladder_table(&report).join("\n"));
+        let report = measured(warp);
+        eprintln!("{}\n{}\n", report.title, ladder_table(report).join("\n"));
         assert_eq!(report.forms.iter().filter(|f| f.used).count(), 1, "{warp}: one form is used");
         for (form, definition) in report.forms.iter().zip(&forms.forms) {
             let e = &form.errors;
@@ -51,8 +64,7 @@ fn the_worst_ulps_column_measures_the_composed_warp() {
         ("linear", Warp::Linear { a: 2.0, b: 4.0, normalized: true }),
     ] {
         let column = warpscope::stability::worst_ulps(gpu, &warp).unwrap().expect("a 1D warp has a column");
-        let report = measure_ladder(gpu, &ladder(name).unwrap()).unwrap();
-        let used = &report.forms.iter().find(|f| f.used).unwrap().errors;
+        let used = &measured(name).forms.iter().find(|f| f.used).unwrap().errors;
         assert_eq!(
             (column.worst_ulps, column.worst_at, column.nan, column.inf),
             (used.worst_ulps, used.worst_at, used.nan, used.inf),
@@ -82,8 +94,10 @@ fn the_worst_ulps_column_measures_the_composed_warp() {
 /// ulps, where, and its bound, and the same numbers as JSON; `--out` draws the maps.
 #[test]
 fn the_stability_command_prints_the_ladder_and_its_json() {
-    let Some(gpu) = gpu() else { return };
-    let report = measure_ladder(gpu, &ladder("sphere").unwrap()).unwrap();
+    if gpu().is_none() {
+        return;
+    }
+    let report = measured("sphere");
     let out = crate::common::warpscope(&["stability", "sphere"]);
     let text = crate::common::text(&out);
     assert!(out.status.success(), "{text}");
@@ -103,7 +117,7 @@ fn the_stability_command_prints_the_ladder_and_its_json() {
         crate::common::warpscope(&["stability", "hemisphere", "--json", "--out", png.to_str().unwrap()]);
     assert!(out.status.success(), "{}", crate::common::text(&out));
     let json: serde_json::Value = serde_json::from_slice(&out.stdout).expect("JSON");
-    let hemisphere = measure_ladder(gpu, &ladder("hemisphere").unwrap()).unwrap();
+    let hemisphere = measured("hemisphere");
     let forms = json["ladder"]["forms"].as_array().expect("forms");
     assert_eq!(forms.len(), hemisphere.forms.len());
     for (j, form) in forms.iter().zip(&hemisphere.forms) {
@@ -125,8 +139,10 @@ fn the_stability_command_prints_the_ladder_and_its_json() {
 /// naive form must then be as good as the product form, within 2 ulps.
 #[test]
 fn the_ladder_sees_cancellation_near_the_poles() {
-    let Some(gpu) = gpu() else { return };
-    let report = measure_ladder(gpu, &ladder("sphere").unwrap()).expect("ladder runs");
+    if gpu().is_none() {
+        return;
+    }
+    let report = measured("sphere");
     let naive = &report.forms[0];
     assert!(naive.label.starts_with("sqrt(1 - z^2)"));
     if naive.errors.worst_ulps <= 100.0 {

@@ -30,6 +30,12 @@ fn every_warp_passes_and_the_unnormalised_range_is_rejected() {
         })
         .collect();
     assert!(wrong.is_empty(), "{}", wrong.join("\n"));
+    // What `warpscope check` prints of each row: its label and its verdict.
+    for row in &rows {
+        let line = warpscope::check::table_row(row);
+        let verdict = if row.case.must_fail { "REJECTED as it must: " } else { " PASS" };
+        assert!(line.starts_with(&row.case.label) && line.contains(verdict), "{line}");
+    }
     let broken = rows.iter().find(|r| r.case.must_fail).expect("the failure case runs");
     let problems = broken.report.problems.join("; ");
     assert!(problems.contains("outside the domain"), "{problems}");
