@@ -68,7 +68,9 @@ pub fn refine(
     non_negative: bool,
 ) -> Result<(Vec<f64>, Vec<f64>), TypedError> {
     let width = (b - a) / masses.len() as f64;
-    let total: f64 = masses.iter().map(|m| m.abs()).sum();
+    // The largest |f| a bin averages: f's f32 values round by about 2^-23 of it (sin near
+    // its zeros is off by that much absolutely, not relatively).
+    let peak = masses.iter().fold(0.0f64, |p, m| p.max(m.abs())) / width;
     // (bin, lo, hi, the mass estimated on [lo, hi])
     let mut pieces: Vec<(usize, f64, f64, f64)> = masses
         .iter()
@@ -100,18 +102,23 @@ pub fn refine(
                 bin_masses(&values[(2 * i + j) * nodes..(2 * i + j + 1) * nodes], h - l)[0]
             };
             let (left, right) = (half(0), half(1));
-            // f's f32 values carry a relative rounding of about 2^-23: estimates that agree
-            // to a few times that (of the piece, or of its share of the whole) are converged.
-            let share = total * (hi - lo) / (b - a);
-            let tolerance = 1e-6 * whole.abs().max((left + right).abs()) + 1e-9 * share;
+            // Estimates that agree to a few times f32's rounding of f (relatively, and
+            // absolutely at the peak's scale) are converged.
+            let tolerance = 1e-6 * whole.abs().max((left + right).abs()) + 2f64.powi(-20) * peak * (hi - lo);
             let mid = 0.5 * (lo + hi);
-            // The halves are the better estimate, whether or not they agree yet.
-            masses[bin] += left + right - whole;
-            let unresolvable = hi - lo < 8.0 * f32::EPSILON as f64 * mid.abs().max(f32::MIN_POSITIVE as f64);
-            if (left + right - whole).abs() <= tolerance || depth == MAX_HALVINGS || unresolvable {
+            if (left + right - whole).abs() <= tolerance {
+                // Converged: the estimate already counted stands (a smooth f's bins keep
+                // their 8-node masses, bit for bit).
                 if depth >= JUMP_HALVINGS {
                     jumps.push(mid);
                 }
+                continue;
+            }
+            // The halves are the better estimate.
+            masses[bin] += left + right - whole;
+            let unresolvable = hi - lo < 8.0 * f32::EPSILON as f64 * mid.abs().max(f32::MIN_POSITIVE as f64);
+            if depth == MAX_HALVINGS || unresolvable {
+                jumps.push(mid);
             } else {
                 next.push((bin, lo, mid, left));
                 next.push((bin, mid, hi, right));

@@ -356,7 +356,7 @@ fn a_density_with_jumps_passes_check_and_the_jumps_are_named() {
     if crate::common::gpu().is_none() {
         return;
     }
-    let f = "fn f(x: f32) -> f32 { return abs(x - 0.3) + select(0.0, 1.0, x > 0.999); }";
+    let f = "fn f(x: f32) -> f32 { return x + select(0.0, 1.0, x > 0.3) + select(0.0, 1.0, x > 0.999); }";
     let out = warpscope(&["check", "--expr", f, "--range", "0,1", "-n", "200000"]);
     let all = text(&out);
     assert!(out.status.success(), "{all}");
@@ -368,8 +368,8 @@ fn a_density_with_jumps_passes_check_and_the_jumps_are_named() {
         .collect();
     assert_eq!(jumps.len(), 2, "{all}");
     assert!((jumps[0] - 0.3).abs() < 1e-5 && (jumps[1] - 0.999).abs() < 1e-5, "{jumps:?}");
-    // c = 0.3^2 / 2 + 0.7^2 / 2 + the step's 0.001 = 0.291.
-    assert!(all.contains("c = int_a^b f(x) dx = 0.29099"), "{all}");
+    // c = 1/2 + 0.7 + 0.001, the steps at the f32 nearest 0.3 and 0.999.
+    assert!(all.contains("c = int_a^b f(x) dx = 1.20099"), "{all}");
 }
 
 /// Work without a sensible bound is refused or says how long it will take before it

@@ -273,11 +273,12 @@ fn measured_series(figure: &warpscope::figure::Figure) -> Measured {
 }
 
 /// Where two figures' measured series differ: each point's N exactly, its value and its
-/// interval's ends within 1e-6 relative (or 1e-12 absolute). The window sizes its batches
-/// by time, so an invocation's 1024 values may be grouped otherwise than in `render`, and
-/// its f32 partial sum round otherwise: a few 1e-8 of the value, seen here below 1e-7.
+/// interval's ends within 1e-6 relative or 1e-10 absolute (the integrals are of order 1).
+/// The window sizes its batches by time, so an invocation's 1024 values may be grouped
+/// otherwise than in `render`, and its f32 partial sum round otherwise: seen here up to
+/// 1e-11 in an estimate, which an error of 1e-8 shows as 6e-4 of itself.
 fn series_differences(window: &Measured, render: &Measured) -> Vec<String> {
-    let close = |a: f64, b: f64| a == b || (a - b).abs() <= 1e-6 * a.abs().max(b.abs()) + 1e-12;
+    let close = |a: f64, b: f64| a == b || (a - b).abs() <= 1e-6 * a.abs().max(b.abs()) + 1e-10;
     let mut out = Vec::new();
     if window.len() != render.len() {
         out.push(format!("{} measured series in the window, {} in render", window.len(), render.len()));
