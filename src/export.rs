@@ -133,3 +133,36 @@ impl SampleWriter {
         std::fs::rename(&self.partial, &self.path).map_err(failed)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A sample that is not finite stops the export with an error that says which, and the
+    /// destination is never written: nothing of it, under its name or the partial one.
+    #[test]
+    fn a_non_finite_sample_stops_the_export_and_leaves_nothing() {
+        let dir = std::env::temp_dir().join(format!("warpscope-export-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        for name in ["nan.npy", "inf.csv"] {
+            let path = dir.join(name);
+            let mut w = SampleWriter::create(&path, 3, 2).unwrap();
+            w.write(&[[0.5, 0.25, 0.0, 1.0]]).unwrap();
+            let bad = if name.ends_with("npy") { f32::NAN } else { f32::INFINITY };
+            let e = w.write(&[[0.1, 0.2, 0.0, 1.0], [0.3, bad, 0.0, 1.0]]).unwrap_err();
+            assert!(matches!(e, ExportError::NonFinite { index: 2, .. }), "{e:?}");
+            assert!(e.to_string().contains(&format!("{} is not written", path.display())), "{e}");
+            drop(w);
+            assert!(!path.exists(), "{name} was written");
+            assert!(!crate::figure::render::partial_path(&path).exists(), "{name}'s partial file was left");
+        }
+        // Finite samples are written whole, under the name asked for.
+        let path = dir.join("ok.npy");
+        let mut w = SampleWriter::create(&path, 2, 1).unwrap();
+        w.write(&[[0.5, 0.0, 0.0, 1.0], [0.75, 0.0, 0.0, 1.0]]).unwrap();
+        w.finish().unwrap();
+        let bytes = std::fs::read(&path).unwrap();
+        let values: Vec<f32> = npyz::NpyFile::new(&bytes[..]).unwrap().into_vec().unwrap();
+        assert_eq!(values, vec![0.5, 0.75]);
+    }
+}

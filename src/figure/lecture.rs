@@ -446,7 +446,7 @@ mod tests {
         let panels = probability(&warp, &[], (0.5, 1.0), &[0.1, 0.6, 0.7, 2.0, 1.0]).unwrap();
         let want = (-1.0f64).exp() - (-2.0f64).exp();
         let title = &lines(&panels[0]).title;
-        assert!((number_after(title, "= ") - want).abs() < 1e-4, "{title}");
+        assert!((number_after(title, "1) = ") - want).abs() < 1e-4, "{title}");
         assert!(title.contains("60.00% of 5 samples"), "{title}");
         let cdf = &lines(&panels[1]).title;
         assert!((number_after(cdf, "P(b) - P(a) = ") - (1.0 - (-2.0f64).exp())).abs() < 1e-4, "{cdf}");
@@ -471,7 +471,13 @@ mod tests {
         ] {
             let table = warp.table().unwrap_or_default();
             let (m, v) = moments(&warp, &table).unwrap();
-            assert!((m - mean).abs() < 1e-9 && (v - var).abs() < 1e-9, "{}: {m}, {v}", warp.describe());
+            // A discrete warp's masses come from its f32 CDF: 1/6 within 2^-25.
+            let tolerance = if table.is_empty() { 1e-9 } else { 1e-6 };
+            assert!(
+                (m - mean).abs() < tolerance && (v - var).abs() < tolerance,
+                "{}: {m}, {v}",
+                warp.describe()
+            );
         }
         // The chart's last sample mean and variance are those of all the samples.
         let samples =

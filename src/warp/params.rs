@@ -584,8 +584,8 @@ mod tests {
         assert!(err("exponential", &["lambda=-1"]).contains("must be > 0"));
         assert!(err("exponential", &["lambda=nan"]).contains("finite"));
         assert!(err("exponential", &["rate=2"]).contains("its parameters: lambda"));
-        assert!(err("uniform", &["a=2", "b=1"]).contains("greater than a"));
-        assert!(err("linear", &["a=3", "b=3"]).contains("greater than a"));
+        assert!(err("uniform", &["a=2", "b=1"]).contains("needs a < b"));
+        assert!(err("linear", &["a=3", "b=3"]).contains("needs a < b"));
         assert!(err("discrete", &["weights=1,-1"]).contains("entry 1 is -1"));
         assert!(err("discrete", &["weights=0,0,0"]).contains("all zero"));
         assert!(err("gamma", &[]).contains("valid distributions: uniform, exponential"));
