@@ -61,11 +61,52 @@ pub fn unit_ulps(a: f32, b: f32) -> f32 {
 /// Runs the warpscope binary with `args` (tests of the command line as a user runs it).
 #[allow(dead_code)]
 pub fn warpscope(args: &[&str]) -> std::process::Output {
-    std::process::Command::new(env!("CARGO_BIN_EXE_warpscope"))
+    warpscope_within(args, DEADLINE)
+}
+
+/// How long one run of the binary may take in a test: past it the run is killed and the
+/// test fails by its arguments, so a command that hangs (a read that blocks, a loop with no
+/// bound) fails the suite instead of stalling it. The slowest run in the suite takes a few
+/// seconds.
+#[allow(dead_code)]
+pub const DEADLINE: std::time::Duration = std::time::Duration::from_secs(120);
+
+/// Runs the binary with `args`, killed and failed past `deadline`.
+#[allow(dead_code)]
+pub fn warpscope_within(args: &[&str], deadline: std::time::Duration) -> std::process::Output {
+    use std::io::Read;
+    use std::process::Stdio;
+    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_warpscope"))
         .args(args)
         .env("XDG_RUNTIME_DIR", std::env::temp_dir())
-        .output()
-        .expect("the binary runs")
+        .stdin(Stdio::null())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("the binary runs");
+    // Both pipes are drained as the child writes, so a full pipe never stops it.
+    let drain = |mut pipe: Box<dyn Read + Send>| {
+        std::thread::spawn(move || {
+            let mut bytes = Vec::new();
+            let _ = pipe.read_to_end(&mut bytes);
+            bytes
+        })
+    };
+    let stdout = drain(Box::new(child.stdout.take().unwrap()));
+    let stderr = drain(Box::new(child.stderr.take().unwrap()));
+    let start = std::time::Instant::now();
+    let status = loop {
+        if let Some(status) = child.try_wait().expect("the binary's status") {
+            break status;
+        }
+        if start.elapsed() > deadline {
+            let _ = child.kill();
+            let _ = child.wait();
+            panic!("warpscope {args:?} ran past {} s and was killed", deadline.as_secs());
+        }
+        std::thread::sleep(std::time::Duration::from_millis(10));
+    };
+    std::process::Output { status, stdout: stdout.join().unwrap(), stderr: stderr.join().unwrap() }
 }
 
 /// A path in this test process's own temporary folder (`tag` keeps test binaries apart).

@@ -394,12 +394,16 @@ fn long_integrations_are_bounded_or_announced() {
         .stderr(std::process::Stdio::piped())
         .spawn()
         .expect("the binary runs");
-    let start = Instant::now();
-    let line = std::io::BufReader::new(child.stderr.take().unwrap()).lines().next();
-    let seconds = start.elapsed();
+    // The first line is read on a thread and waited for 20 s: a run that never says how
+    // long fails here rather than after its hours of work.
+    let stderr = child.stderr.take().unwrap();
+    let (send, receive) = std::sync::mpsc::channel();
+    std::thread::spawn(move || {
+        let _ = send.send(std::io::BufReader::new(stderr).lines().next());
+    });
+    let line = receive.recv_timeout(Duration::from_secs(20));
     let _ = child.kill();
     let _ = child.wait();
-    let line = line.expect("a line on stderr").unwrap();
+    let line = line.expect("a line on stderr within 20 s").expect("a line on stderr").unwrap();
     assert!(line.starts_with("1099511627776 samples at about") && line.contains("about"), "{line}");
-    assert!(seconds < Duration::from_secs(20), "said after {seconds:?}");
 }
