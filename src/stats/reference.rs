@@ -177,4 +177,27 @@ mod tests {
             assert!((masses.iter().sum::<f64>() - 1.0).abs() < 1e-12, "{}", f.name());
         }
     }
+
+    /// The slack a table's pdf is allowed covers what its f32 CDF rounds away, and not
+    /// much more: on a narrow range (where a slack scaled the wrong way would be too
+    /// small) and on a wide one (where it would let anything through), 4096 bins each, so
+    /// that the small masses' rounding is beyond the relative tolerance.
+    #[test]
+    fn a_tables_pdf_slack_covers_its_f32_rounding_and_no_more() {
+        for (a, b) in [(4.0, 4.25), (-3.0, 3.0)] {
+            let warp = Warp::Tabulated { density: Density::Builtin(Function::Gaussian), a, b, bins: 4096 };
+            let table = warp.table().unwrap();
+            let expected = Expected::of(&warp, &table, [None, None]);
+            let width = (b - a) / 4096.0;
+            let mut worst = 0.0f64;
+            for k in 0..4096 {
+                let p = [a + (k as f64 + 0.5) * width, 0.0, 0.0];
+                let (got, want) = (mirror::pdf(&warp, &table, p), expected.pdf(p));
+                let beyond = (got - want).abs() - PDF_TOLERANCE * want;
+                assert!(beyond <= expected.pdf_slack(p), "[{a}, {b}] bin {k}: {got} against {want}");
+                worst = worst.max((got - want).abs() / expected.pdf_slack(p));
+            }
+            assert!(worst > 1.0 / 16.0, "[{a}, {b}]: the slack is {:.0} times the worst error", 1.0 / worst);
+        }
+    }
 }

@@ -189,7 +189,12 @@ mod tests {
         // Points at their cells' corners fill every stratum, but are not jittered.
         let corner = |i: usize, d: usize| ((i / 10usize.pow(d as u32)) % 10) as f32 / k as f32;
         let occupancy = stratified(k, 2, corner);
-        assert!(!occupancy.holds() && occupancy.on_edges > 50, "{occupancy:?}");
-        assert!(!latin_hypercube(n, 3, |i, d| ((i * [1, 3, 7][d] * 7919) % n) as f32 / n as f32).holds());
+        let on_edges = |o: &Occupancy| o.problems.iter().any(|p| p.contains("lie on cell edges"));
+        assert!(on_edges(&occupancy) && occupancy.on_edges > 50, "{occupancy:?}");
+        let occupancy = latin_hypercube(n, 3, |i, d| ((i * [1, 3, 7][d] * 7919) % n) as f32 / n as f32);
+        assert!(on_edges(&occupancy), "{occupancy:?}");
+        // The same points jittered by a little more than the edge tolerance are not flagged.
+        let off = |x: f32| x + 2.0 * EDGE as f32;
+        assert!(stratified(k, 2, |i, d| off(corner(i, d))).holds());
     }
 }
