@@ -1,6 +1,9 @@
 //! `warpscope bench`: GPU throughput against a CPU baseline measured in the same run.
 
-use super::*;
+use crate::gpu::Gpu;
+use crate::sampling::Sampler;
+use anyhow::bail;
+use std::process::ExitCode;
 
 #[derive(clap::Args)]
 pub(super) struct BenchArgs {

@@ -1,8 +1,14 @@
 //! `warpscope chart`: convergence and dimension charts (PNG and CSV).
 
-use super::*;
+use super::{integration_of, integration_scene, parse_count, progress, require_png};
+use crate::figure::render::write_png;
+use crate::gpu::Gpu;
+use crate::integrate::integrand::Integrand;
+use anyhow::bail;
+use std::path::PathBuf;
+use std::process::ExitCode;
 
-#[derive(Subcommand)]
+#[derive(clap::Subcommand)]
 pub(super) enum ChartCommand {
     /// |error| against N and time, estimate with its interval, efficiency, for every method.
     Convergence {

@@ -1,6 +1,14 @@
 //! `warpscope check`: the statistical suite on every warp (or a typed density and its inverse).
 
-use super::*;
+use super::{TypedArgs, parse_count, read_snippet, require_png};
+use crate::check::{default_cases, run_suite, table_header, table_row};
+use crate::figure::render::write_png;
+use crate::gpu::Gpu;
+use crate::sampling::Sampler;
+use crate::warp::Warp;
+use anyhow::{Context, bail};
+use std::path::PathBuf;
+use std::process::ExitCode;
 
 #[derive(clap::Args)]
 pub(super) struct CheckArgs {

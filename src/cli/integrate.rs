@@ -1,6 +1,13 @@
 //! `warpscope integrate`: one Monte Carlo or quadrature estimate with its error model and diagnostics.
 
-use super::*;
+use super::{integration_of, integration_scene, parse_count, parse_range, progress, read_snippet};
+use crate::gpu::Gpu;
+use crate::integrate::integrand::Integrand;
+use crate::integrate::method::{Estimator, Method};
+use crate::sampling::Sampler;
+use crate::warp::{Warp, distribution_specs};
+use anyhow::{Context, bail};
+use std::process::ExitCode;
 
 #[derive(clap::Args)]
 pub(super) struct IntegrateArgs {

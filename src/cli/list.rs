@@ -1,6 +1,8 @@
 //! `warpscope list`: distributions, samplers, integrands, scenes and generated WGSL.
 
-use super::*;
+use crate::sampling::Sampler;
+use crate::scene::{BUILTIN_SCENES, Scene};
+use crate::warp::{Function, distribution_specs};
 
 pub(super) fn list() {
     println!("distributions (warpscope sample NAME --param name=value):");

@@ -2,20 +2,11 @@
 //! parsers they share here (`-n 1e6`, `2^20`, ranges with `pi`, snippets and @FILE), and
 //! [`execute`], which runs a command line in process (the binary and the fuzzer call it).
 
-use crate::check::{default_cases, run_suite, table_header, table_row};
-use crate::export::SampleWriter;
-use crate::figure::render::{scene_metadata, write_png};
-use crate::figure::render_scene;
 use crate::gpu::Gpu;
-use crate::gpu::sampling::SamplePipeline;
-use crate::integrate::integrand::Integrand;
-use crate::integrate::method::{Estimator, Method};
-use crate::sampling::Sampler;
-use crate::scene::{BUILTIN_SCENES, IntegrationSpec, Scene};
-use crate::warp::{Function, Warp, distribution_specs};
+use crate::scene::{IntegrationSpec, Scene};
+use crate::warp::Warp;
 use anyhow::{Context, bail};
 use clap::{Parser, Subcommand};
-use std::path::PathBuf;
 use std::process::ExitCode;
 
 mod bench;
@@ -28,15 +19,15 @@ mod sample;
 mod stability;
 mod window;
 
-use bench::*;
-use chart::*;
-use check::*;
-use integrate::*;
-use list::*;
-use render::*;
-use sample::*;
-use stability::*;
-use window::*;
+use bench::{BenchArgs, bench};
+use chart::{ChartCommand, chart_command};
+use check::{CheckArgs, check};
+use integrate::{IntegrateArgs, integrate};
+use list::list;
+use render::{RenderArgs, render};
+use sample::{SampleArgs, sample};
+use stability::{StabilityArgs, stability};
+use window::{PresentArgs, WindowArgs, default_scene, present, window};
 
 #[derive(Parser)]
 #[command(name = "warpscope", version, about = "See and measure Monte Carlo sampling on the GPU")]

@@ -1,6 +1,14 @@
 //! `warpscope render`: a scene's figure as a PNG, headless.
 
-use super::*;
+use super::{parse_count, require_png};
+use crate::figure::render::{scene_metadata, write_png};
+use crate::figure::render_scene;
+use crate::gpu::Gpu;
+use crate::sampling::Sampler;
+use crate::scene::Scene;
+use anyhow::bail;
+use std::path::PathBuf;
+use std::process::ExitCode;
 
 #[derive(clap::Args)]
 pub(super) struct RenderArgs {

@@ -1,6 +1,15 @@
 //! `warpscope sample`: samples of a distribution or a scene, written as .npy or .csv.
 
-use super::*;
+use super::{TypedArgs, parse_count, progress};
+use crate::export::SampleWriter;
+use crate::gpu::Gpu;
+use crate::gpu::sampling::SamplePipeline;
+use crate::sampling::Sampler;
+use crate::scene::Scene;
+use crate::warp::Warp;
+use anyhow::{Context, bail};
+use std::path::PathBuf;
+use std::process::ExitCode;
 
 #[derive(clap::Args)]
 pub(super) struct SampleArgs {

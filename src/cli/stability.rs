@@ -1,6 +1,11 @@
 //! `warpscope stability`: the f32 error of each form of a warp's formula along xi.
 
-use super::*;
+use super::require_png;
+use crate::figure::render::write_png;
+use crate::gpu::Gpu;
+use anyhow::Context;
+use std::path::PathBuf;
+use std::process::ExitCode;
 
 #[derive(clap::Args)]
 pub(super) struct StabilityArgs {

@@ -1,6 +1,11 @@
 //! `warpscope window` and `present`: the interactive window and the lecture deck (and, with no command, the default scene).
 
-use super::*;
+use super::parse_count;
+use super::render::{RenderArgs, render};
+use crate::scene::Scene;
+use anyhow::bail;
+use std::path::PathBuf;
+use std::process::ExitCode;
 
 #[derive(clap::Args)]
 pub(super) struct WindowArgs {

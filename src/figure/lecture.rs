@@ -15,7 +15,7 @@ const CURVE_POINTS: usize = 4096;
 fn curve(a: f64, b: f64, f: impl Fn(f64) -> f64) -> Vec<[f64; 2]> {
     let points: Vec<[f64; 2]> =
         (0..=CURVE_POINTS).map(|i| a + (b - a) * i as f64 / CURVE_POINTS as f64).map(|x| [x, f(x)]).collect();
-    super::model::simplify_curve(&points)
+    super::simplify::simplify_curve(&points)
 }
 
 fn chart(title: String, x_label: &str, y_label: &str, series: Vec<Series>) -> Panel {

@@ -9,6 +9,7 @@ pub mod plot;
 pub mod points;
 pub mod render;
 pub mod reports;
+pub mod simplify;
 pub mod textures;
 pub mod view;
 

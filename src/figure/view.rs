@@ -1,9 +1,7 @@
 //! Drawing a [`Figure`] into an egui `Ui`: the one drawing path for the window, the PNG
 //! figures and the projector.
 
-use super::model::{
-    FieldView, Figure, GridView, Histogram, LineChart, Panel, PointView, WeightView, simplify_curve,
-};
+use super::model::{FieldView, Figure, GridView, Histogram, LineChart, Panel, PointView, WeightView};
 use super::plot::{Axes, PlotStyle};
 use super::points::{PointCloudCallback, PointStyle};
 use super::textures::{Sprites, field_cells};
@@ -374,7 +372,7 @@ fn grid_ui(painter: &egui::Painter, rect: Rect, g: &GridView, style: &PlotStyle)
         let fill = lerp_color(Color32::from_rgb(40, 75, 150), Color32::from_rgb(225, 235, 250), t as f32);
         let outline: Vec<Pos2> = cell.iter().map(|[x, y]| axes.to_screen(*x, *y)).collect();
         let centre = outline.iter().fold(Pos2::ZERO, |c, p| c + p.to_vec2() / outline.len() as f32);
-        let outline = simplify_closed(&outline, OUTLINE_TOLERANCE);
+        let outline = simplify_outline(&outline);
         let first = fills.vertices.len() as u32;
         fills.colored_vertex(centre, fill);
         for p in &outline {
@@ -396,42 +394,15 @@ fn grid_ui(painter: &egui::Painter, rect: Rect, g: &GridView, style: &PlotStyle)
 /// Pixels a simplified cell outline may stray from the warped one.
 const OUTLINE_TOLERANCE: f32 = 0.2;
 
-/// A closed outline without the points that lie within `tolerance` of what is kept
-/// (Douglas-Peucker from the first point and the one farthest from it): a straight edge
-/// keeps its ends, a curved one what its curve needs. llvmpipe pays per triangle, and a
-/// grid of straight cells drew 32 segments a cell, filled and stroked.
-fn simplify_closed(points: &[Pos2], tolerance: f32) -> Vec<Pos2> {
-    if points.len() < 4 {
-        return points.to_vec();
-    }
-    let far = (1..points.len())
-        .max_by(|&a, &b| points[0].distance_sq(points[a]).total_cmp(&points[0].distance_sq(points[b])))
-        .expect("at least four points");
-    let mut kept = Vec::new();
-    douglas_peucker(&points[..=far], tolerance, &mut kept);
-    let mut back: Vec<Pos2> = points[far..].to_vec();
-    back.push(points[0]);
-    douglas_peucker(&back, tolerance, &mut kept);
-    kept
-}
-
-/// Pushes the points of the open polyline `points` that Douglas-Peucker keeps, all but the
-/// last.
-fn douglas_peucker(points: &[Pos2], tolerance: f32, kept: &mut Vec<Pos2>) {
-    let (a, b) = (points[0], points[points.len() - 1]);
-    let distance = |p: Pos2| {
-        let ab = b - a;
-        let length = ab.length();
-        if length == 0.0 { p.distance(a) } else { (ab.x * (p.y - a.y) - ab.y * (p.x - a.x)).abs() / length }
-    };
-    let worst = (1..points.len() - 1).max_by(|&i, &j| distance(points[i]).total_cmp(&distance(points[j])));
-    match worst {
-        Some(i) if distance(points[i]) > tolerance => {
-            douglas_peucker(&points[..=i], tolerance, kept);
-            douglas_peucker(&points[i..], tolerance, kept);
-        }
-        _ => kept.push(a),
-    }
+/// A cell's outline on screen with the points within [`OUTLINE_TOLERANCE`] of what is kept
+/// left out: llvmpipe pays per triangle, and a grid of straight cells drew 32 segments a
+/// cell, filled and stroked.
+fn simplify_outline(points: &[Pos2]) -> Vec<Pos2> {
+    let points: Vec<[f64; 2]> = points.iter().map(|p| [p.x as f64, p.y as f64]).collect();
+    super::simplify::simplify_closed(&points, OUTLINE_TOLERANCE as f64)
+        .into_iter()
+        .map(|[x, y]| Pos2::new(x as f32, y as f32))
+        .collect()
 }
 
 fn lerp_color(a: Color32, b: Color32, t: f32) -> Color32 {
@@ -567,7 +538,7 @@ fn lines_ui(ui: &mut egui::Ui, rect: Rect, chart: &LineChart, style: &PlotStyle,
                 // A densely sampled curve is drawn through the points its line needs, as
                 // the figures' own curves are (llvmpipe pays per triangle).
                 let dense = points.len() > MARKED_POINTS;
-                let line = if dense { simplify_curve(&points) } else { points };
+                let line = if dense { super::simplify::simplify_curve(&points) } else { points };
                 // The line first: the legend takes the colour of a name's first item.
                 if s.color.is_none() {
                     let line = Line::new(s.name.clone(), PlotPoints::from(line))
@@ -716,7 +687,7 @@ mod tests {
     fn straight_cells_keep_their_corners_and_curved_ones_their_curve() {
         let corners = [pos2(10.0, 10.0), pos2(60.0, 12.0), pos2(58.0, 70.0), pos2(8.0, 66.0)];
         let quad = outline(|e, t| corners[e] + (corners[(e + 1) % 4] - corners[e]) * t);
-        assert_eq!(simplify_closed(&quad, OUTLINE_TOLERANCE), corners.to_vec());
+        assert_eq!(simplify_outline(&quad), corners.to_vec());
 
         // A disk cell's arcs: every point dropped lies within the tolerance of what is kept.
         let arc = |r: f32, a: f32| pos2(200.0 + r * a.cos(), 200.0 + r * a.sin());
@@ -727,7 +698,7 @@ mod tests {
             2 => arc(r1 - (r1 - r0) * t, a1),
             _ => arc(r0, a1 - (a1 - a0) * t),
         });
-        let kept = simplify_closed(&cell, OUTLINE_TOLERANCE);
+        let kept = simplify_outline(&cell);
         assert!(kept.len() > 4 && kept.len() < cell.len(), "{} of {} points kept", kept.len(), cell.len());
         for p in &cell {
             let nearest = (0..kept.len())

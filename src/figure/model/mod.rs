@@ -1,0 +1,195 @@
+//! What a figure shows, computed from a scene and its samples: histograms, point views,
+//! warped grids, and the labels and warnings around them.
+
+mod assemble;
+mod binning;
+mod gpu_views;
+mod grid;
+mod integrand_views;
+mod integration;
+mod samples;
+
+pub use binning::MAX_HISTOGRAM_BINS;
+pub use gpu_views::GpuViews;
+pub use integration::{integration_panels, trace_warnings};
+pub use samples::canonical_points;
+
+/// One panel of a figure.
+#[derive(Clone, Debug)]
+pub enum Panel {
+    Histogram(Histogram),
+    Points(PointView),
+    Grid(GridView),
+    Lines(LineChart),
+    Weights(WeightView),
+    Field(FieldView),
+}
+
+/// A hemisphere integrand seen from above: each direction (x, y, z >= 0) drawn at (x, y)
+/// and shaded by f there (radiance times cos theta), with sample directions marked.
+#[derive(Clone, Debug)]
+pub struct FieldView {
+    pub title: String,
+    /// Cells per side over [-1, 1]^2.
+    pub resolution: usize,
+    /// f per cell, row by row from y = -1 up; NaN outside the unit disk.
+    pub values: Vec<f64>,
+    pub max: f64,
+    /// (x, y) of the first sample directions.
+    pub marks: Vec<[f64; 2]>,
+    /// What the shades mean, for the line under the view.
+    pub legend: String,
+}
+
+impl Panel {
+    pub fn title(&self) -> &str {
+        match self {
+            Panel::Histogram(h) => &h.title,
+            Panel::Points(p) => &p.title,
+            Panel::Grid(g) => &g.title,
+            Panel::Lines(l) => &l.title,
+            Panel::Weights(w) => &w.title,
+            Panel::Field(f) => &f.title,
+        }
+    }
+}
+
+/// Samples of a pdf on the curve of the integrand, coloured by their weight 1/p.
+#[derive(Clone, Debug)]
+pub struct WeightView {
+    pub title: String,
+    pub x: (f64, f64),
+    pub y: (f64, f64),
+    pub curve: Vec<[f64; 2]>,
+    /// (x, f(x), 1/p(x)) of the first samples.
+    pub marks: Vec<[f64; 3]>,
+}
+
+/// Curves against a common x axis, either axis optionally logarithmic.
+#[derive(Clone, Debug)]
+pub struct LineChart {
+    pub title: String,
+    pub x_label: String,
+    pub y_label: String,
+    pub log_x: bool,
+    pub log_y: bool,
+    pub series: Vec<Series>,
+}
+
+#[derive(Clone, Debug)]
+pub struct Series {
+    pub name: String,
+    pub points: Vec<[f64; 2]>,
+    /// Index into the chart palette; reference lines use `None` (drawn grey and dashed).
+    pub color: Option<usize>,
+    /// (x, low, high) of a shaded band, such as a 95% interval.
+    pub band: Vec<[f64; 3]>,
+    /// A reference line drawn dotted rather than dashed (a second guide).
+    pub dotted: bool,
+    /// Whether each point is marked (measurements); shapes and curves are lines only.
+    pub markers: bool,
+}
+
+impl Series {
+    /// Measured points in palette colour `color`, each marked.
+    pub fn measured(name: impl Into<String>, points: Vec<[f64; 2]>, color: usize) -> Series {
+        Series {
+            name: name.into(),
+            points,
+            color: Some(color),
+            band: Vec::new(),
+            dotted: false,
+            markers: true,
+        }
+    }
+
+    /// A densely sampled curve or a shape's outline in palette colour `color`: a line only.
+    pub fn curve(name: impl Into<String>, points: Vec<[f64; 2]>, color: usize) -> Series {
+        Series { markers: false, ..Series::measured(name, points, color) }
+    }
+
+    /// A grey reference line: dashed, or dotted for a second one.
+    pub fn guide(name: impl Into<String>, points: Vec<[f64; 2]>, dotted: bool) -> Series {
+        Series { name: name.into(), points, color: None, band: Vec::new(), dotted, markers: true }
+    }
+}
+
+#[derive(Clone, Debug)]
+pub struct Histogram {
+    pub title: String,
+    pub x_label: String,
+    pub range: (f64, f64),
+    /// Bar heights: density for continuous warps, probability for discrete ones.
+    pub bars: Vec<f64>,
+    /// Bar centres for discrete warps (None: equal bins across the range).
+    pub centers: Option<Vec<f64>>,
+    /// The analytic pdf (or probabilities) to draw over the bars.
+    pub curve: Vec<[f64; 2]>,
+    pub y_max: f64,
+    /// Samples outside the drawn range.
+    pub outside: usize,
+    /// Whether the bars count the warp's own samples (which the window bins on the GPU).
+    pub of_samples: bool,
+}
+
+#[derive(Clone, Debug)]
+pub struct PointView {
+    pub title: String,
+    pub x_label: String,
+    pub y_label: String,
+    pub x: (f64, f64),
+    pub y: (f64, f64),
+    pub count: u32,
+    /// 2: draw (x, y); 3: project (x, y, z) with `view_from_world`.
+    pub dims: u32,
+    pub view_from_world: Option<glam::Mat4>,
+    /// The CDF drawn over the (X, xi) points of a 1D warp: the inversion diagram.
+    pub cdf: Vec<[f64; 2]>,
+}
+
+#[derive(Clone, Debug)]
+pub struct GridView {
+    pub title: String,
+    pub x_label: String,
+    pub y_label: String,
+    pub x: (f64, f64),
+    pub y: (f64, f64),
+    /// Outline of each cell, as a closed polyline in data space (the fills).
+    pub cells: Vec<Vec<[f64; 2]>>,
+    /// The grid's lines, xi1 = const then xi2 = const, as open polylines in data space
+    /// (`simplify_curve`d): the cells' edges, each drawn once.
+    pub lines: Vec<Vec<[f64; 2]>>,
+    /// Area change 1/p at each cell's centre.
+    pub inverse_pdf: Vec<f64>,
+}
+
+/// Everything drawn in a figure.
+#[derive(Clone, Debug)]
+pub struct Figure {
+    pub title: String,
+    pub caption: String,
+    pub footer: String,
+    pub warnings: Vec<String>,
+    pub panels: Vec<Panel>,
+}
+
+/// Default orbit of sphere and hemisphere point clouds: azimuth and elevation in radians.
+pub const DEFAULT_ORBIT: (f32, f32) = (0.43, 0.43);
+
+/// Orthographic view used for sphere and hemisphere point clouds.
+pub fn sphere_view() -> glam::Mat4 {
+    sphere_view_at(DEFAULT_ORBIT.0, DEFAULT_ORBIT.1)
+}
+
+/// Orthographic view from azimuth `yaw` and elevation `pitch` (radians), z up.
+pub fn sphere_view_at(yaw: f32, pitch: f32) -> glam::Mat4 {
+    let pitch = pitch.clamp(-1.5, 1.5);
+    let eye = 3.0 * glam::Vec3::new(pitch.cos() * yaw.cos(), pitch.cos() * yaw.sin(), pitch.sin());
+    let view = glam::Mat4::look_at_rh(eye, glam::Vec3::ZERO, glam::Vec3::Z);
+    glam::Mat4::orthographic_rh(-1.3, 1.3, -1.3, 1.3, 0.1, 10.0) * view
+}
+
+/// A figure warns of a statistical rejection only at this significance: a decisive one,
+/// so a correct warp is flagged about once in 10^4 figures and a warning on a slide is true
+/// (and stays put as samples arrive). `check` runs the suite at 0.01.
+pub const FIGURE_ALPHA: f64 = 1e-4;

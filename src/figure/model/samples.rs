@@ -1,0 +1,109 @@
+//! Views of the samples themselves: the point clouds, the CDF they sit on, the canonical
+//! points behind them and the standard library's samples of the same distribution.
+
+use super::binning::{axis_name, pad, union};
+use super::{PointView, sphere_view};
+use crate::sampling::sampler::CpuSampler;
+use crate::sampling::{Sampler, SamplerConfig};
+use crate::warp::{Domain, Warp, mirror};
+use rand::SeedableRng;
+use rand_distr::Distribution;
+
+/// Samples of the same distribution from the `rand_distr` crate, where it has one.
+pub(super) fn standard_library_samples(warp: &Warp, n: usize, seed: u32) -> Option<Vec<f64>> {
+    let mut rng = rand::rngs::StdRng::seed_from_u64(seed as u64 ^ 0xcaffe);
+    match warp {
+        Warp::Exponential { lambda } => {
+            let d = rand_distr::Exp::new(*lambda).ok()?;
+            Some((0..n).map(|_| d.sample(&mut rng)).collect())
+        }
+        Warp::Uniform { a, b } => {
+            let d = rand_distr::Uniform::new(*a, *b).ok()?;
+            Some((0..n).map(|_| d.sample(&mut rng)).collect())
+        }
+        _ => None,
+    }
+}
+
+/// The canonical points behind the samples, recomputed on the CPU.
+pub fn canonical_points(sampler: Sampler, seed: u32, n: u64, dims: u32) -> Vec<[f32; 3]> {
+    let cpu = CpuSampler::new(sampler, SamplerConfig::new(seed, n, dims));
+    (0..n).map(|i| cpu.point(i, dims)).collect()
+}
+
+/// The CDF of a 1D warp over its display range (a staircase for discrete warps).
+fn cdf_curve(warp: &Warp) -> Vec<[f64; 2]> {
+    let table = warp.table().unwrap_or_default();
+    let (lo, hi) = warp.domain().display_range();
+    if let Warp::Discrete { first, .. } = warp {
+        let mut curve = vec![[lo, 0.0]];
+        for (k, c) in table.iter().enumerate() {
+            let x = first + k as f64;
+            let before = curve.last().map_or(0.0, |p| p[1]);
+            curve.push([x, before]);
+            curve.push([x, *c as f64]);
+        }
+        curve.push([hi, 1.0]);
+        return curve;
+    }
+    (0..=400)
+        .filter_map(|i| {
+            let x = lo + (hi - lo) * i as f64 / 400.0;
+            mirror::cdf(warp, &table, x).map(|c| [x, c])
+        })
+        .collect()
+}
+
+pub(super) fn point_view(warp: &Warp, samples: &[[f32; 4]]) -> PointView {
+    let domain = warp.domain();
+    let count = samples.len() as u32;
+    match warp.dims() {
+        1 => PointView {
+            title: "(X, xi) on the CDF: each xi maps to X = P^-1(xi)".into(),
+            x_label: axis_name(warp),
+            y_label: "xi".into(),
+            x: pad(union(domain.display_range(), samples.iter().map(|s| s[0] as f64))),
+            y: pad((0.0, 1.0)),
+            count,
+            dims: 2,
+            view_from_world: None,
+            cdf: cdf_curve(warp),
+        },
+        2 => {
+            let (x, y) = match &domain {
+                Domain::Rect(dx, dy) => (dx.display_range(), dy.display_range()),
+                _ => ((-1.0, 1.0), (-1.0, 1.0)),
+            };
+            // Include where the samples really went: the unnormalised range lands outside.
+            let (x0, x1) = union(x, samples.iter().map(|s| s[0] as f64));
+            let (y0, y1) = union(y, samples.iter().map(|s| s[1] as f64));
+            let (x, y) = if matches!(domain, Domain::Rect(..)) && (x0 < x.0 || y0 < y.0) {
+                ((x0.min(0.0), x1), (y0.min(0.0), y1))
+            } else {
+                ((x0, x1), (y0, y1))
+            };
+            PointView {
+                title: "samples (X, Y)".into(),
+                x_label: "x".into(),
+                y_label: "y".into(),
+                x: pad(x),
+                y: pad(y),
+                count,
+                dims: 2,
+                view_from_world: None,
+                cdf: Vec::new(),
+            }
+        }
+        _ => PointView {
+            title: "directions on the unit sphere (orthographic view)".into(),
+            x_label: String::new(),
+            y_label: String::new(),
+            x: (-1.0, 1.0),
+            y: (-1.0, 1.0),
+            count,
+            dims: 3,
+            view_from_world: Some(sphere_view()),
+            cdf: Vec::new(),
+        },
+    }
+}
