@@ -218,7 +218,9 @@ impl Scene {
                         let at = keys.find("warp.inverse").unwrap_or(warp_offset);
                         return Err(error_at(
                             at,
-                            "inverse = \"fn inv(u: f32) -> f32 { ... }\" belongs to a typed warp".into(),
+                            format!(
+                                "inverse = \"fn inv(u: f32) -> f32 {{ ... }}\" belongs to a typed warp, and this one is distribution = \"{distribution}\""
+                            ),
                         ));
                     }
                 };

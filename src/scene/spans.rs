@@ -67,7 +67,10 @@ pub(super) fn integrate_error_offset(keys: &KeySpans, at: usize, message: &str) 
             .iter()
             .find(|key| rest.starts_with(*key))
             .map(|key| format!("{method}.{key}"))
-            .or_else(|| parameter.map(|p| format!("{method}.pdf.{p}")));
+            .or_else(|| parameter.map(|p| format!("{method}.pdf.{p}")))
+            .or_else(|| {
+                rest.starts_with("unknown distribution").then(|| format!("{method}.pdf.distribution"))
+            });
         return key.and_then(|key| keys.find(&key)).or(keys.find(&method)).unwrap_or(at);
     }
     ["samples", "seeds", "dim", "range", "exact", "integrand", "f"]

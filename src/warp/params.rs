@@ -17,7 +17,9 @@ pub enum WarpError {
     #[error("tabulated: f(x) = {function} is {value:?} at x = {x:?}: a pdf must be finite and >= 0")]
     BadFunction { function: String, x: f64, value: f64 },
     #[error(
-        "tabulated: f(x) = {function} is zero at every node of its bins on [a, b] = [{a}, {b}]: nothing to normalise"
+        "tabulated: f(x) = {function} is zero at every node of its bins on [a, b] = [{}, {}]: nothing to normalise",
+        crate::numeric::shortest(*.a),
+        crate::numeric::shortest(*.b)
     )]
     ZeroFunction { function: String, a: f64, b: f64 },
     #[error("typed: {0}")]

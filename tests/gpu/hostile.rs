@@ -407,3 +407,24 @@ fn long_integrations_are_bounded_or_announced() {
     let line = line.expect("a line on stderr within 20 s").expect("a line on stderr").unwrap();
     assert!(line.starts_with("1099511627776 samples at about") && line.contains("about"), "{line}");
 }
+
+/// What a 20000-case fuzz run found: each message names what was typed, where it was typed.
+#[test]
+fn messages_name_the_value_and_the_line_typed() {
+    // A range too wide for any node to see f: the end as typed, not 10000000000.
+    fails(1, &["sample", "tabulated", "-p", "b=1e10", "--out", "x.npy"], "[a, b] = [-3, 1e10]");
+    // An inverse on a warp that is not typed says which warp it is on.
+    let inverse = scene_file(
+        "inverse.toml",
+        "[warp]\ndistribution = \"exponential\"\ninverse = \"fn inv(u: f32) -> f32 { return u; }\"\n",
+    );
+    fails(1, &["render", &inverse, "--out", "x.png"], "inverse.toml:3:1: inverse = ");
+    fails(1, &["render", &inverse, "--out", "x.png"], "this one is distribution = \"exponential\"");
+    // A method's unknown pdf is placed on its pdf's line, not the method's header.
+    let method = scene_file(
+        "method.toml",
+        "[integrate]\nintegrand = \"quarter-circle\"\n\n[[integrate.methods]]\nestimator = \"importance\"\npdf = { distribution = \"lineer\" }\n",
+    );
+    fails(1, &["integrate", "--scene", &method], "method.toml:6:");
+    fails(1, &["integrate", "--scene", &method], "unknown distribution 'lineer'");
+}
