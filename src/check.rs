@@ -4,7 +4,7 @@ use crate::gpu::compose::{Draw, sample_kernel_source_drawing};
 use crate::gpu::sampling::{Batch, SampleLayout, SamplePipeline};
 use crate::gpu::sweep::sweep;
 use crate::gpu::{Gpu, GpuError};
-use crate::sampling::sampler::CpuSampler;
+use crate::sampling::samplers::CpuSampler;
 use crate::sampling::{Sampler, SamplerConfig};
 use crate::stats::chi2::sidak;
 use crate::stats::suite::{ALPHA, Expected, Report, evaluate, reported_pdf_problem};
@@ -68,7 +68,7 @@ pub fn test_count(cases: &[Case]) -> usize {
 /// C / 2L (1.6% for 32 cells against 1024 lines), and at least 2% is allowed.
 pub fn grid_total_variation(warp: &Warp, n: u32) -> f64 {
     let dims = warp.canonical_dims();
-    let lines = crate::sampling::sampler::cells_per_axis(n as u64, dims) as f64;
+    let lines = crate::sampling::samplers::cells_per_axis(n as u64, dims) as f64;
     let (nx, ny) = crate::stats::suite::cells_per_axis(warp, n as usize);
     let per_axis = |cells: usize| if cells > 1 { cells as f64 / (2.0 * lines) } else { 0.0 };
     (per_axis(nx) + if dims > 1 { per_axis(ny) } else { 0.0 }).max(0.02)

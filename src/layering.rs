@@ -118,3 +118,28 @@ fn groups_over_lines_and_nested_groups_are_read() {
         ["figure", "gpu", "scene"]
     );
 }
+
+/// Every shader library has its CPU twin under the same name (`shaders/lib/X.wgsl` beside
+/// `src/LAYER/X.rs`); the tables generated on the CPU name the file that writes them.
+#[test]
+fn every_shader_library_has_a_twin_of_its_name() {
+    let src = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
+    let generated = [("halton_digits", "sampling/halton.rs"), ("sobol_matrices", "sampling/sobol.rs")];
+    for file in crate::shaders::FILES.iter().filter(|f| f.kind == crate::shaders::ShaderKind::Library) {
+        let twin = match generated.iter().find(|(name, _)| *name == file.name) {
+            Some((_, writer)) => vec![src.join(writer)],
+            None => LAYERS
+                .iter()
+                .flat_map(|layer| layer.iter())
+                .map(|module| src.join(module).join(format!("{}.rs", file.name)))
+                .filter(|path| path.exists())
+                .collect(),
+        };
+        assert!(
+            twin.len() == 1 && twin[0].exists(),
+            "shaders/lib/{}.wgsl has no CPU twin src/LAYER/{}.rs: {twin:?}",
+            file.name,
+            file.name
+        );
+    }
+}

@@ -7,7 +7,7 @@
 
 use crate::gpu::forms::{evaluate_on_grid, grid_u};
 use crate::gpu::{Gpu, GpuError};
-use crate::warp::{Domain, Warp, mirror};
+use crate::warp::{Domain, Warp, warps};
 use rayon::prelude::*;
 
 /// One way of computing a formula.
@@ -376,7 +376,7 @@ pub fn worst_ulps(gpu: &Gpu, warp: &Warp) -> Result<Option<Errors>, GpuError> {
         return Err(GpuError::unrealised(f));
     }
     let table = warp.table().unwrap_or_default();
-    if mirror::inverse_cdf_f64(warp, &table, 0.5).is_none() {
+    if warps::inverse_cdf_f64(warp, &table, 0.5).is_none() {
         return Ok(None);
     }
     let floor = match warp.domain() {
@@ -385,7 +385,7 @@ pub fn worst_ulps(gpu: &Gpu, warp: &Warp) -> Result<Option<Errors>, GpuError> {
         _ => 0.0,
     };
     let values = evaluate_on_grid(gpu, "warp(vec3<f32>(u, 0.5, 0.5)).x", Some(warp))?;
-    let reference = |u: f32| mirror::inverse_cdf_f64(warp, &table, u).unwrap_or(f64::NAN);
+    let reference = |u: f32| warps::inverse_cdf_f64(warp, &table, u).unwrap_or(f64::NAN);
     Ok(Some(Errors::measure(&values, reference, floor)))
 }
 

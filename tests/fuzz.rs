@@ -16,7 +16,7 @@ use proptest::test_runner::{Config, RngAlgorithm, TestRng, TestRunner};
 use std::time::Instant;
 use warpscope::cli::{Outcome, execute};
 use warpscope::scene::{BUILTIN_SCENES, Scene};
-use warpscope::warp::{Warp, mirror};
+use warpscope::warp::{Warp, warps};
 
 const CI_CASES: u32 = 2000;
 const LONG_CASES: u32 = 100_000;
@@ -402,7 +402,7 @@ fn check_valid_scene(label: &str, scene: &Scene) {
     let table = warp.table().unwrap_or_default();
     for k in 0..=64u32 {
         let u = (k as f32 / 64.0).min(warpscope::sampling::rng::ONE_MINUS_EPSILON).max(2f32.powi(-24));
-        let s = mirror::sample(warp, &table, [u, 0.5, 0.25]);
+        let s = warps::sample(warp, &table, [u, 0.5, 0.25]);
         assert!(s[..warp.dims() as usize].iter().all(|x| x.is_finite()), "{label}: sample {s:?} at xi = {u}");
     }
 }

@@ -1,5 +1,5 @@
 // Integrands for Monte Carlo integration, each returning f at a point of its domain and 0
-// outside it. Reference values and their derivations: src/integrate/integrand.rs, which
+// outside it. Reference values and their derivations: src/integrate/integrands.rs, which
 // also mirrors these formulas on the CPU.
 
 const INTEGRAND_PI: f32 = 3.14159265358979;
@@ -42,7 +42,7 @@ fn f_product_cos_factor(x: f32) -> f32 {
 }
 
 // Hemisphere integrands: L(w) cos(theta) over directions w with z up.
-// Kept in sync with SUN_* in src/integrate/integrand.rs.
+// Kept in sync with SUN_* in src/integrate/integrands.rs.
 const SUN_ZENITH: f32 = 0.6;
 const SUN_COS_HALF_ANGLE: f32 = 0.96891242;
 const SUN_RADIANCE: f32 = 20.0;

@@ -1,10 +1,10 @@
 // Samplers: where the canonical points xi in [0,1)^d come from.
-// Mirrored by src/sampling/sampler.rs (integer outputs bit for bit, floats within ulps).
+// Mirrored by src/sampling/samplers.rs (integer outputs bit for bit, floats within ulps).
 #import rng
 #import sobol_matrices
 #import halton_digits
 
-// Laid out as `SamplerConfig` in src/sampling/sampler.rs (checked by src/layout.rs).
+// Laid out as `SamplerConfig` in src/sampling/samplers.rs (checked by src/layout.rs).
 // One randomisation of a point set: replicated estimators run several, each with its own
 // seed (replicate_seed) and its own count.
 struct SamplerConfig {
@@ -24,7 +24,7 @@ struct SamplerConfig {
     // dimensions 0 to 2 in x, y, z, the stratified order in w, filled with the keys.
     rotations: vec4<u32>,
     // Division by cells_per_axis (x, y) and by strata (z, w) as multiply and shifts
-    // (`divide_invariant`), from the host (`Divisor` in src/sampling/sampler.rs): llvmpipe
+    // (`divide_invariant`), from the host (`Divisor` in src/sampling/samplers.rs): llvmpipe
     // divides by a value it cannot see one lane at a time.
     divisors: vec4<u32>,
 }

@@ -1,5 +1,5 @@
 // Warps: canonical xi in [0,1) mapped through inverse CDFs, with their densities.
-// Each formula is written here once; src/warp/mirror.rs repeats it operation for operation
+// Each formula is written here once; src/warp/warps.rs repeats it operation for operation
 // in f32, and tests/gpu/gpu_mirror.rs checks that the two agree.
 // Every sample function is guarded where its method fails: xi near 1 (log(1 - xi)),
 // asin near 1, sqrt near 0, and rounding past the end of the domain.

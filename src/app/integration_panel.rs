@@ -2,7 +2,7 @@
 //! and an optional exact value) and the methods compared on it (estimator, the pdf as a
 //! scene file writes it, sampler). Plain state, validated into an [`IntegrationSpec`].
 
-use crate::integrate::integrand::{Integrand, IntegrandError, MAX_DIM};
+use crate::integrate::integrands::{Integrand, IntegrandError, MAX_DIM};
 use crate::integrate::method::{Estimator, Method};
 use crate::sampling::Sampler;
 use crate::scene::IntegrationSpec;

@@ -96,7 +96,7 @@ pub fn time_to_accuracy(
     budget: Duration,
     mut progress: impl FnMut(&AccuracyRow),
 ) -> Result<Vec<AccuracyRow>, BenchError> {
-    use crate::integrate::integrand::{Integrand, IntegrationDomain};
+    use crate::integrate::integrands::{Integrand, IntegrationDomain};
     use crate::integrate::method::{Estimator, Method};
     let integrands = [Integrand::QuarterCircle, Integrand::HemisphereSun, Integrand::ProductCos { dim: 4 }];
     let samplers = [Sampler::Independent, Sampler::Stratified, Sampler::LatinHypercube, Sampler::Sobol];

@@ -25,7 +25,7 @@ pub struct IntegrationBenchRow {
 /// The CPU baseline of an integration: rayon over chunks, each with its own SmallRng,
 /// summing f/p in f64, as a Rust user would write it.
 pub(super) fn cpu_integrate(method: &crate::integrate::method::Method, n: u64, seed: u64) -> f64 {
-    use crate::integrate::integrand::IntegrationDomain;
+    use crate::integrate::integrands::IntegrationDomain;
     const CHUNK: u64 = 1 << 16;
     let integrand = &method.integrand;
     let chunks = n.div_ceil(CHUNK);
@@ -75,7 +75,7 @@ pub fn run_integration(
     budget: Duration,
     mut progress: impl FnMut(&IntegrationBenchRow),
 ) -> Result<Vec<IntegrationBenchRow>, BenchError> {
-    use crate::integrate::integrand::Integrand;
+    use crate::integrate::integrands::Integrand;
     use crate::integrate::method::{Estimator, Method};
     let methods = [
         Method::new(Integrand::QuarterCircle, Estimator::Uniform, None, Sampler::Independent, 1.0),
@@ -145,7 +145,7 @@ pub struct BareLoopRow {
 /// machine is as likely to fall on either.
 pub fn bare_loop_row(gpu: &Gpu, n: u32, turns: u32) -> Result<BareLoopRow, BenchError> {
     use crate::integrate::bare::BareLoop;
-    use crate::integrate::integrand::Integrand;
+    use crate::integrate::integrands::Integrand;
     use crate::integrate::method::{Estimator, Method};
     let method = Method::new(Integrand::QuarterCircle, Estimator::Uniform, None, Sampler::Independent, 1.0)?;
     let pipeline = std::sync::Arc::new(crate::integrate::kernel::IntegrationPipeline::new(gpu, &method)?);

@@ -4,7 +4,7 @@
 mod accuracy;
 mod baseline;
 mod integration;
-mod samplers;
+mod sampler_costs;
 mod timing;
 
 pub use accuracy::{
@@ -12,7 +12,7 @@ pub use accuracy::{
     times_to_targets,
 };
 pub use integration::{BareLoopRow, IntegrationBenchRow, bare_loop_row, run_integration};
-pub use samplers::{SAMPLER_TABLE_N, SAMPLER_WARPS, SamplerRow, run_samplers};
+pub use sampler_costs::{SAMPLER_TABLE_N, SAMPLER_WARPS, SamplerRow, run_samplers};
 pub use timing::{Paired, TURNS};
 
 use crate::gpu::Gpu;

@@ -3,7 +3,7 @@
 use super::{integration_of, integration_scene, parse_count, progress, require_png};
 use crate::figure::render::write_png;
 use crate::gpu::Gpu;
-use crate::integrate::integrand::Integrand;
+use crate::integrate::integrands::Integrand;
 use anyhow::bail;
 use std::path::PathBuf;
 use std::process::ExitCode;

@@ -2,7 +2,7 @@
 
 use super::{integration_of, integration_scene, parse_count, parse_range, progress, read_snippet};
 use crate::gpu::Gpu;
-use crate::integrate::integrand::Integrand;
+use crate::integrate::integrands::Integrand;
 use crate::integrate::method::{Estimator, Method};
 use crate::sampling::Sampler;
 use crate::warp::{Warp, distribution_specs};
@@ -202,11 +202,11 @@ pub(super) fn integrate(args: IntegrateArgs) -> anyhow::Result<ExitCode> {
         None => {
             let name = args.integrand.as_deref().context("name an --integrand, an --expr or a --scene")?;
             Integrand::from_name(name, args.dim).map_err(|e| match e {
-                crate::integrate::integrand::IntegrandError::Dimensions(d) => anyhow::anyhow!(
+                crate::integrate::integrands::IntegrandError::Dimensions(d) => anyhow::anyhow!(
                     "--dim {d}: product-cos takes 1 to {} dimensions",
-                    crate::integrate::integrand::MAX_DIM
+                    crate::integrate::integrands::MAX_DIM
                 ),
-                crate::integrate::integrand::IntegrandError::NotDimensioned(_) => {
+                crate::integrate::integrands::IntegrandError::NotDimensioned(_) => {
                     anyhow::anyhow!("--dim applies to product-cos, not {name}")
                 }
                 e => anyhow::anyhow!("--integrand: {e}"),
@@ -295,7 +295,7 @@ pub(super) fn with_integrand_range(
     integrand: &Integrand,
 ) -> Vec<String> {
     let mut params = params.to_vec();
-    let crate::integrate::integrand::IntegrationDomain::Interval { a, b } = integrand.domain() else {
+    let crate::integrate::integrands::IntegrationDomain::Interval { a, b } = integrand.domain() else {
         return params;
     };
     let specs = distribution_specs();

@@ -6,7 +6,7 @@
 use crate::figure::Figure;
 use crate::figure::model::{LineChart, Panel, Series};
 use crate::gpu::Gpu;
-use crate::integrate::integrand::Integrand;
+use crate::integrate::integrands::Integrand;
 use crate::integrate::kernel::IntegrationPipeline;
 use crate::integrate::method::{Estimator, Method};
 use crate::integrate::{DEFAULT_BATCH, integrate_with};

@@ -4,8 +4,8 @@
 //! Each is a line chart (shading is a band), so one drawing path and one legend serve all.
 
 use super::model::{LineChart, Panel, Series};
-use crate::integrate::integrand::{Integrand, IntegrationDomain};
-use crate::warp::{Domain, Warp, mirror};
+use crate::integrate::integrands::{Integrand, IntegrationDomain};
+use crate::warp::{Domain, Warp, warps};
 
 /// Points a drawn curve is sampled at: 32 per period of the high-frequency integrand.
 const CURVE_POINTS: usize = 4096;
@@ -124,7 +124,7 @@ pub fn probability(
     (a, b): (f64, f64),
     samples: &[f64],
 ) -> Result<Vec<Panel>, String> {
-    let cdf = |x: f64| mirror::cdf(warp, table, x);
+    let cdf = |x: f64| warps::cdf(warp, table, x);
     let (pa, pb) = match (cdf(a), cdf(b)) {
         (Some(pa), Some(pb)) => (pa, pb),
         _ => {
@@ -136,7 +136,7 @@ pub fn probability(
     };
     let (lo, hi) = warp.domain().display_range();
     let (lo, hi) = (lo.min(a), hi.max(b));
-    let pdf = |x: f64| mirror::pdf(warp, table, [x, 0.0, 0.0]);
+    let pdf = |x: f64| warps::pdf(warp, table, [x, 0.0, 0.0]);
     let top = curve(lo, hi, pdf).iter().map(|p| p[1]).fold(0.0f64, f64::max).max(1e-9) * 1.05;
     let inside = samples.iter().filter(|&&x| a <= x && x <= b).count();
     let share = inside as f64 / samples.len().max(1) as f64;
@@ -180,7 +180,7 @@ pub fn moments(warp: &Warp, table: &[f32]) -> Option<(f64, f64)> {
             let (mut m0, mut m1, mut m2) = (0.0, 0.0, 0.0);
             for k in 0..count {
                 let x = first + k as f64;
-                let p = mirror::pdf(warp, table, [x, 0.0, 0.0]);
+                let p = warps::pdf(warp, table, [x, 0.0, 0.0]);
                 (m0, m1, m2) = (m0 + p, m1 + p * x, m2 + p * x * x);
             }
             let mean = m1 / m0;
@@ -199,7 +199,7 @@ pub fn moments(warp: &Warp, table: &[f32]) -> Option<(f64, f64)> {
                 } else {
                     2.0
                 };
-                let p = w * mirror::pdf(warp, table, [x, 0.0, 0.0]);
+                let p = w * warps::pdf(warp, table, [x, 0.0, 0.0]);
                 (m0, m1, m2) = (m0 + p, m1 + p * x, m2 + p * x * x);
             }
             let mean = m1 / m0;
@@ -335,7 +335,7 @@ pub fn segments(warp: &Warp, table: &[f32], samples: &[f64], marked: Option<(f64
     let (lo, hi) = warp.domain().display_range();
     let count = (((hi - lo) / SEGMENT).round() as usize).clamp(1, 2000);
     let n = samples.len().max(1) as f64;
-    let pdf = |x: f64| mirror::pdf(warp, table, [x, 0.0, 0.0]);
+    let pdf = |x: f64| warps::pdf(warp, table, [x, 0.0, 0.0]);
     let mut counts = vec![0usize; count];
     let mut weights = vec![0.0f64; count];
     for &x in samples {

@@ -31,7 +31,7 @@ type Updates = Arc<Mutex<Vec<TextureUpdate>>>;
 /// The egui plugin: replaces each frame's shapes by their meshes in paint callbacks.
 pub struct MeshPainter {
     updates: Updates,
-    /// Textures the resources mirror, filtered as meshes.wgsl filters.
+    /// Textures the resources warps, filtered as meshes.wgsl filters.
     mirrored: HashSet<TextureId>,
     frame: u64,
     /// The last frame's shapes as egui painted them, when asked to keep them (tests read

@@ -9,7 +9,7 @@ use crate::gpu::readback::PendingMap;
 use crate::gpu::sampling::table_buffer;
 use crate::gpu::{Gpu, GpuError, encode_dispatch};
 use crate::sampling::SamplerConfig;
-use crate::sampling::sampler::cells_per_axis;
+use crate::sampling::samplers::cells_per_axis;
 use crate::shaders::resolve_imports;
 use std::collections::VecDeque;
 use std::sync::Arc;
@@ -460,7 +460,7 @@ fn batch_size(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::integrate::integrand::Integrand;
+    use crate::integrate::integrands::Integrand;
     use crate::integrate::method::Estimator;
     use crate::sampling::Sampler;
 

@@ -2,7 +2,7 @@
 //! quadrature rule), the pdf it samples, and the sampler behind it; and the WGSL
 //! `point_value` each one generates.
 
-use super::integrand::{Integrand, IntegrationDomain};
+use super::integrands::{Integrand, IntegrationDomain};
 use crate::sampling::Sampler;
 use crate::warp::{Domain, Warp};
 use serde::{Deserialize, Serialize};

@@ -3,7 +3,7 @@
 
 pub mod bare;
 pub mod estimate;
-pub mod integrand;
+pub mod integrands;
 pub mod kernel;
 pub mod method;
 pub mod trace;
@@ -11,7 +11,7 @@ pub mod trace;
 use crate::gpu::{Gpu, GpuError};
 use crate::integrate::kernel::{DEFAULT_REPLICATES, IntegrationPipeline, Integrator, Plan};
 use estimate::{Diagnostics, ErrorModel};
-use integrand::Integrand;
+use integrands::Integrand;
 use method::Method;
 use serde::Serialize;
 use std::sync::Arc;

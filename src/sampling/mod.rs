@@ -3,7 +3,7 @@
 
 pub mod halton;
 pub mod rng;
-pub mod sampler;
+pub mod samplers;
 pub mod sobol;
 
-pub use sampler::{Sampler, SamplerConfig};
+pub use samplers::{Sampler, SamplerConfig};

@@ -3,7 +3,7 @@
 
 use super::spans::{KeySpans, integrate_error_offset, line_column};
 use super::{BUILTIN_SCENES, IntegrationSpec, MAX_SCENE_SAMPLES, Origin, Scene, SceneError, View};
-use crate::integrate::integrand::{Integrand, IntegrandError, MAX_DIM};
+use crate::integrate::integrands::{Integrand, IntegrandError, MAX_DIM};
 use crate::integrate::method::{Estimator, Method, MethodError};
 use crate::sampling::Sampler;
 use crate::warp::{Warp, WarpError};

@@ -9,7 +9,7 @@ pub use builtin::{BUILTIN_SCENES, DEFAULT_SCENE};
 pub use file::{MAX_FILE_BYTES, read_text};
 pub use spans::line_column;
 
-use crate::integrate::integrand::Integrand;
+use crate::integrate::integrands::Integrand;
 use crate::integrate::method::Method;
 use crate::sampling::Sampler;
 use crate::warp::Warp;
@@ -72,7 +72,7 @@ impl View {
                 let one_d_integrand = integration.is_some_and(|i| {
                     matches!(
                         i.integrand.domain(),
-                        crate::integrate::integrand::IntegrationDomain::Interval { .. }
+                        crate::integrate::integrands::IntegrationDomain::Interval { .. }
                     )
                 });
                 if one_d_integrand && warp.is_1d() {
@@ -91,14 +91,14 @@ impl View {
             }
             View::Radiance
                 if !integration.is_some_and(|i| {
-                    i.integrand.domain() == crate::integrate::integrand::IntegrationDomain::Hemisphere
+                    i.integrand.domain() == crate::integrate::integrands::IntegrationDomain::Hemisphere
                 }) =>
             {
                 Err("the radiance view needs an [integrate] section over the hemisphere".into())
             }
             View::Dimensions
                 if !integration.is_some_and(|i| {
-                    matches!(i.integrand, crate::integrate::integrand::Integrand::ProductCos { .. })
+                    matches!(i.integrand, crate::integrate::integrands::Integrand::ProductCos { .. })
                 }) =>
             {
                 Err("the dimensions view needs an [integrate] section with integrand = \"product-cos\""
@@ -108,7 +108,7 @@ impl View {
                 if !integration.is_some_and(|i| {
                     matches!(
                         i.integrand.domain(),
-                        crate::integrate::integrand::IntegrationDomain::Interval { .. }
+                        crate::integrate::integrands::IntegrationDomain::Interval { .. }
                     )
                 }) =>
             {

@@ -2,7 +2,7 @@
 //! and Gauss-Legendre integration of densities over those cells.
 
 use crate::numeric::GAUSS_LEGENDRE_8;
-use crate::warp::{Domain, Warp, mirror};
+use crate::warp::{Domain, Warp, warps};
 use std::f64::consts::PI;
 
 /// Sub-intervals per cell and axis, so kinks and table steps inside a cell integrate well.
@@ -138,9 +138,9 @@ pub fn integrate_cells(domain: &Domain, nx: usize, ny: usize, f: impl Fn([f64; 3
 pub fn total_mass(warp: &Warp, table: &[f32]) -> f64 {
     match warp.domain() {
         Domain::Discrete { first, count } => {
-            (0..count).map(|k| mirror::pdf(warp, table, [first + k as f64, 0.0, 0.0])).sum()
+            (0..count).map(|k| warps::pdf(warp, table, [first + k as f64, 0.0, 0.0])).sum()
         }
-        domain => integrate_cells(&domain, 1, 1, |p| mirror::pdf(warp, table, p))[0],
+        domain => integrate_cells(&domain, 1, 1, |p| warps::pdf(warp, table, p))[0],
     }
 }
 

@@ -4,7 +4,7 @@
 //! discrete warp is its raw weights over their sum; a typed f brings bin masses from a
 //! quadrature apart from its tabulation. The other warps' densities are closed forms.
 
-use crate::warp::{Density, Function, Warp, mirror};
+use crate::warp::{Density, Function, Warp, warps};
 use std::f64::consts::PI;
 
 /// An antiderivative of a built-in function, in closed form.
@@ -94,7 +94,7 @@ impl<'a> Expected<'a> {
             },
             Warp::Tabulated { .. } => 0.0,
             // A closed form: the mirror's f64 density is the definition.
-            other => mirror::pdf(other, self.table, [x, 0.0, 0.0]),
+            other => warps::pdf(other, self.table, [x, 0.0, 0.0]),
         }
     }
 
@@ -106,7 +106,7 @@ impl<'a> Expected<'a> {
                     self.pdf_1d(x, self.bins[0].as_ref(), p[0]) * self.pdf_1d(y, self.bins[1].as_ref(), p[1])
                 }
                 w if w.is_1d() => self.pdf_1d(w, self.bins[0].as_ref(), p[0]),
-                w => mirror::pdf(w, self.table, p),
+                w => warps::pdf(w, self.table, p),
             }
     }
 
@@ -148,7 +148,7 @@ impl<'a> Expected<'a> {
                 Some((before + m[k] * (t - k as f64)).clamp(0.0, 1.0))
             }
             (Warp::Tabulated { .. }, None) | (Warp::Discrete { .. }, _) => None,
-            (w, _) if w.is_1d() => mirror::cdf(w, self.table, x),
+            (w, _) if w.is_1d() => warps::cdf(w, self.table, x),
             _ => None,
         }
     }
@@ -192,7 +192,7 @@ mod tests {
             let mut worst = 0.0f64;
             for k in 0..4096 {
                 let p = [a + (k as f64 + 0.5) * width, 0.0, 0.0];
-                let (got, want) = (mirror::pdf(&warp, &table, p), expected.pdf(p));
+                let (got, want) = (warps::pdf(&warp, &table, p), expected.pdf(p));
                 let beyond = (got - want).abs() - PDF_TOLERANCE * want;
                 assert!(beyond <= expected.pdf_slack(p), "[{a}, {b}] bin {k}: {got} against {want}");
                 worst = worst.max((got - want).abs() / expected.pdf_slack(p));

@@ -6,7 +6,7 @@ use super::chi2::{ChiSquare, chi_square};
 use super::ks::{KolmogorovSmirnov, kolmogorov_smirnov};
 use super::quadrature::{chart_dims, from_unit, integrate_cells, to_unit};
 pub use super::reference::{Expected, PDF_TOLERANCE};
-use crate::warp::{Domain, Warp, mirror};
+use crate::warp::{Domain, Warp, warps};
 use std::f64::consts::PI;
 
 /// What the exhaustive sweep (all 2^24 canonical values through a 1D warp) found.
@@ -134,13 +134,13 @@ pub fn invert(warp: &Warp, table: &[f32], s: [f32; 4]) -> Option<[f64; 2]> {
     let p = [s[0] as f64, s[1] as f64, s[2] as f64];
     let angle = (p[1].atan2(p[0]) / (2.0 * PI)).rem_euclid(1.0);
     match warp {
-        Warp::Product(x, y) => Some([mirror::cdf(x, table, p[0])?, mirror::cdf(y, table, p[1])?]),
+        Warp::Product(x, y) => Some([warps::cdf(x, table, p[0])?, warps::cdf(y, table, p[1])?]),
         Warp::DiskPolar => Some([p[0] * p[0] + p[1] * p[1], angle]),
         Warp::Sphere => Some([0.5 * (1.0 - p[2]), angle]),
         Warp::Hemisphere => Some([1.0 - p[2], angle]),
         Warp::DiskConcentric | Warp::CosineHemisphere => Some(concentric_inverse(p[0], p[1])),
         Warp::Discrete { .. } => None,
-        one_d => Some([mirror::cdf(one_d, table, p[0])?, 0.0]),
+        one_d => Some([warps::cdf(one_d, table, p[0])?, 0.0]),
     }
 }
 
@@ -291,7 +291,7 @@ pub fn reported_pdf_problem(samples: &[[f32; 4]], expected: &Expected) -> Option
 pub fn round_trip_error(warp: &Warp, table: &[f32], samples: &[[f32; 4]], xi: &[[f32; 3]]) -> Option<f64> {
     let circular = matches!(warp, Warp::DiskPolar | Warp::Sphere | Warp::Hemisphere);
     let ulp = |x: f32| 2f64.powi((x.abs().max(f32::MIN_POSITIVE) as f64).log2().floor() as i32 - 23);
-    let resolution = |w: &Warp, x: f32| 4.0 * ulp(x) * mirror::pdf(w, table, [x as f64, 0.0, 0.0]).abs();
+    let resolution = |w: &Warp, x: f32| 4.0 * ulp(x) * warps::pdf(w, table, [x as f64, 0.0, 0.0]).abs();
     let mut worst: f64 = 0.0;
     for (s, u) in samples.iter().zip(xi) {
         let back = invert(warp, table, *s)?;

@@ -3,8 +3,8 @@
 //! CPU twin for tests and statistics.
 
 pub mod functions;
-pub mod mirror;
 mod params;
+pub mod warps;
 
 pub use functions::Function;
 pub use params::{

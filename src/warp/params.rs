@@ -402,10 +402,10 @@ impl Warp {
     /// dotted names (`x.lambda=2`) reach a product's axes.
     ///
     /// ```
-    /// use warpscope::warp::{Warp, mirror};
+    /// use warpscope::warp::{Warp, warps};
     /// let warp = Warp::from_cli("linear", &["a=2".into(), "b=4".into()]).unwrap();
     /// // The lecture's normalised inverse on [2, 4]: 2 sqrt(3 xi + 1).
-    /// let x = mirror::sample(&warp, &[], [0.5, 0.0, 0.0])[0];
+    /// let x = warps::sample(&warp, &[], [0.5, 0.0, 0.0])[0];
     /// assert!((x - 2.0 * (3.0f32 * 0.5 + 1.0).sqrt()).abs() < 1e-6);
     /// assert!(Warp::from_cli("exponential", &["lambda=-1".into()]).is_err());
     /// ```

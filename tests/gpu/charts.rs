@@ -4,7 +4,7 @@
 
 use crate::common::gpu;
 use warpscope::figure::chart::{Run, convergence_runs, dimension_runs, sample_counts};
-use warpscope::integrate::integrand::Integrand;
+use warpscope::integrate::integrands::Integrand;
 use warpscope::scene::Scene;
 
 /// Least-squares slope of log RMSE against log N for one method.

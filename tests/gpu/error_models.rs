@@ -7,13 +7,13 @@ use crate::common::gpu;
 use std::sync::Arc;
 use warpscope::gpu::Gpu;
 use warpscope::integrate::estimate::ErrorModel;
-use warpscope::integrate::integrand::{Integrand, IntegrationDomain};
+use warpscope::integrate::integrands::{Integrand, IntegrationDomain};
 use warpscope::integrate::kernel::{DEFAULT_REPLICATES, IntegrationPipeline, Plan};
 use warpscope::integrate::method::{Estimator, Method};
 use warpscope::integrate::{IntegrationResult, integrate_planned};
-use warpscope::sampling::sampler::CpuSampler;
+use warpscope::sampling::samplers::CpuSampler;
 use warpscope::sampling::{Sampler, SamplerConfig};
-use warpscope::warp::{Warp, mirror};
+use warpscope::warp::{Warp, warps};
 
 fn method(integrand: Integrand, estimator: Estimator, pdf: Option<Warp>, sampler: Sampler) -> Method {
     Method::new(integrand, estimator, pdf, sampler, 1.0).expect("valid method")
@@ -79,7 +79,7 @@ fn the_grid_sampler_is_the_midpoint_rule_on_the_largest_grid() {
     for dim in 1..=8 {
         let m = method(Integrand::ProductCos { dim }, Estimator::Uniform, None, Sampler::Grid);
         let r = run(gpu, &pipeline(gpu, &m), n, 0);
-        let k = warpscope::sampling::sampler::cells_per_axis(n, dim) as u64;
+        let k = warpscope::sampling::samplers::cells_per_axis(n, dim) as u64;
         assert_eq!(r.samples, k.pow(dim), "d = {dim}");
         assert_eq!(r.error_model, ErrorModel::Deterministic);
         let h = std::f64::consts::PI / (4.0 * k as f64);
@@ -255,7 +255,7 @@ fn cpu_replicate_means(m: &Method, plan: &Plan, seed: u32) -> Vec<f64> {
                     m.integrand.eval(&xi.iter().map(|&x| x as f64).collect::<Vec<_>>())
                 }
                 (Some(warp), _) => {
-                    let s = mirror::sample(warp, &table, [xi[0], *xi.get(1).unwrap_or(&0.0), 0.0]);
+                    let s = warps::sample(warp, &table, [xi[0], *xi.get(1).unwrap_or(&0.0), 0.0]);
                     let f = m.integrand.eval(&[s[0] as f64, s[1] as f64, s[2] as f64]);
                     if s[3] > 0.0 { f / s[3] as f64 } else { 0.0 }
                 }

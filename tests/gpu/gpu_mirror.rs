@@ -5,9 +5,9 @@
 use crate::common::{gpu, unit_ulps};
 use warpscope::check::default_cases;
 use warpscope::gpu::sampling::{Batch, SamplePipeline};
-use warpscope::sampling::sampler::CpuSampler;
+use warpscope::sampling::samplers::CpuSampler;
 use warpscope::sampling::{Sampler, SamplerConfig};
-use warpscope::warp::{Warp, mirror};
+use warpscope::warp::{Warp, warps};
 
 /// Samplers whose xi is pure integer arithmetic (hash bits, Sobol bits): bit-exact.
 const EXACT_SAMPLERS: [Sampler; 2] = [Sampler::Independent, Sampler::Sobol];
@@ -199,7 +199,7 @@ fn every_warp_matches_the_cpu_mirror() {
             CpuSampler::new(Sampler::Independent, SamplerConfig::new(3, n as u64, warp.canonical_dims()));
         let mut worst = [0.0f32; 4];
         for (i, s) in samples.iter().enumerate() {
-            let want = mirror::sample(warp, &table, cpu.point(i as u64, warp.canonical_dims()));
+            let want = warps::sample(warp, &table, cpu.point(i as u64, warp.canonical_dims()));
             for c in 0..4 {
                 let ulps = unit_ulps(s[c], want[c]);
                 worst[c] = worst[c].max(ulps);

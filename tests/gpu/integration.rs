@@ -4,7 +4,7 @@
 
 use crate::common::gpu;
 use warpscope::gpu::Gpu;
-use warpscope::integrate::integrand::{Integrand, IntegrationDomain};
+use warpscope::integrate::integrands::{Integrand, IntegrationDomain};
 use warpscope::integrate::kernel::IntegrationPipeline;
 use warpscope::integrate::method::{Estimator, Method};
 use warpscope::integrate::{IntegrationResult, integrate};
@@ -260,7 +260,7 @@ fn compensated_against_plain(nodes: u64, points: u64) {
 
 #[test]
 fn bad_methods_are_refused_with_reasons() {
-    use warpscope::integrate::integrand::IntegrandError;
+    use warpscope::integrate::integrands::IntegrandError;
     use warpscope::integrate::method::MethodError;
     let err = |e, pdf, s: f64| Method::new(Integrand::Cos, e, pdf, Sampler::Independent, s).unwrap_err();
     assert_eq!(err(Estimator::Importance, None, 1.0), MethodError::ImportanceNeedsPdf);

@@ -3,7 +3,7 @@
 
 use warpscope::check::default_cases;
 use warpscope::gpu::compose::{canonical_point_fn, sample_kernel_source, sweep_kernel_source, validate};
-use warpscope::integrate::integrand::Integrand;
+use warpscope::integrate::integrands::Integrand;
 use warpscope::integrate::method::{Estimator, Method};
 use warpscope::sampling::Sampler;
 use warpscope::sampling::sobol::sobol_matrices_wgsl;
@@ -107,10 +107,10 @@ fn every_integration_method_composes_into_a_valid_kernel() {
     let mut count = 0;
     for integrand in Integrand::NAMED {
         let pdfs: Vec<Option<Warp>> = match integrand.domain() {
-            warpscope::integrate::integrand::IntegrationDomain::Hemisphere => {
+            warpscope::integrate::integrands::IntegrationDomain::Hemisphere => {
                 vec![Some(Warp::CosineHemisphere), Some(Warp::Sphere)]
             }
-            warpscope::integrate::integrand::IntegrationDomain::Interval { .. } => {
+            warpscope::integrate::integrands::IntegrationDomain::Interval { .. } => {
                 vec![
                     Some(Warp::Linear { a: 0.0, b: 1.0, normalized: true }),
                     Some(Warp::Tabulated {

@@ -1,6 +1,6 @@
 //! Snapshots of the panel and of two scenes' figures, rendered headless by egui_kittest on
 //! wgpu (tolerances in kittest.toml). `UPDATE_SNAPSHOTS=1 cargo test` regenerates them.
-//! The figures use samples from the CPU mirror, so they need no GPU sampling pipeline.
+//! The figures use samples from the CPU warps, so they need no GPU sampling pipeline.
 
 use egui_kittest::Harness;
 use warpscope::app::controls::{Controls, controls_ui};
@@ -8,15 +8,15 @@ use warpscope::figure::Figure;
 use warpscope::figure::plot::PlotStyle;
 use warpscope::figure::view::figure_ui;
 use warpscope::sampling::SamplerConfig;
-use warpscope::sampling::sampler::CpuSampler;
+use warpscope::sampling::samplers::CpuSampler;
 use warpscope::scene::Scene;
-use warpscope::warp::mirror;
+use warpscope::warp::warps;
 
 fn mirror_samples(scene: &Scene) -> Vec<[f32; 4]> {
     let dims = scene.warp.canonical_dims();
     let cpu = CpuSampler::new(scene.sampler, SamplerConfig::new(scene.seed, scene.n, dims));
     let table = scene.warp.table().unwrap_or_default();
-    (0..scene.n).map(|i| mirror::sample(&scene.warp, &table, cpu.point(i, dims))).collect()
+    (0..scene.n).map(|i| warps::sample(&scene.warp, &table, cpu.point(i, dims))).collect()
 }
 
 #[test]

@@ -5,7 +5,7 @@
 
 use crate::common::gpu;
 use warpscope::stability::{Errors, LADDER_WARPS, LadderReport, ladder, ladder_table, measure_ladder, ulps};
-use warpscope::warp::mirror;
+use warpscope::warp::warps;
 
 /// Every ladder measured on the test GPU, once for all the tests here (each takes 2^24
 /// evaluations a form).
@@ -72,7 +72,7 @@ fn the_worst_ulps_column_measures_the_composed_warp() {
         );
     }
     // The mirror's -log(1 - u) is not the GPU's: the column does not come from the CPU.
-    let mirror = cpu_errors(mirror::neg_log1m, |u| -(-u).ln_1p());
+    let mirror = cpu_errors(warps::neg_log1m, |u| -(-u).ln_1p());
     let column = warpscope::stability::worst_ulps(gpu, &Warp::Exponential { lambda: 1.0 }).unwrap().unwrap();
     eprintln!(
         "exponential: GPU {} ulps at {:e}, mirror {} at {:e}",
@@ -165,13 +165,13 @@ fn cpu_errors(f: impl Fn(f32) -> f32 + Sync, reference: impl Fn(f64) -> f64 + Sy
 #[test]
 fn the_cpu_mirrors_are_accurate_over_every_xi() {
     for (name, e) in [
-        ("neg_log1m", cpu_errors(mirror::neg_log1m, |u| -(-u).ln_1p())),
-        ("asin_unit", cpu_errors(mirror::asin_unit, f64::asin)),
+        ("neg_log1m", cpu_errors(warps::neg_log1m, |u| -(-u).ln_1p())),
+        ("asin_unit", cpu_errors(warps::asin_unit, f64::asin)),
         (
             "sphere sin(theta)",
             cpu_errors(
                 |u| {
-                    let s = mirror::sample(&warpscope::warp::Warp::Sphere, &[], [u, 0.0, 0.0]);
+                    let s = warps::sample(&warpscope::warp::Warp::Sphere, &[], [u, 0.0, 0.0]);
                     s[0]
                 },
                 |u| 2.0 * (u * (1.0 - u)).sqrt(),

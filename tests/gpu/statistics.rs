@@ -5,12 +5,12 @@
 use crate::common::gpu;
 use warpscope::check::{check_warp, default_cases, run_suite, test_count};
 use warpscope::sampling::Sampler;
-use warpscope::sampling::sampler::CpuSampler;
+use warpscope::sampling::samplers::CpuSampler;
 use warpscope::sampling::{SamplerConfig, rng::rng_xi};
 use warpscope::stats::chi2::sidak;
 use warpscope::stats::ks::kolmogorov_smirnov;
 use warpscope::stats::suite::{ALPHA, Expected, Report, evaluate};
-use warpscope::warp::{Warp, mirror};
+use warpscope::warp::{Warp, warps};
 
 #[test]
 fn every_warp_passes_and_the_unnormalised_range_is_rejected() {
@@ -180,7 +180,7 @@ fn p_values_of_a_correct_warp_are_uniform() {
     for seed in 0..400 {
         let cpu = CpuSampler::new(Sampler::Independent, SamplerConfig::new(seed, n, 1));
         let xi: Vec<[f32; 3]> = (0..n).map(|i| cpu.point(i, 1)).collect();
-        let samples: Vec<[f32; 4]> = xi.iter().map(|u| mirror::sample(&warp, &table, *u)).collect();
+        let samples: Vec<[f32; 4]> = xi.iter().map(|u| warps::sample(&warp, &table, *u)).collect();
         let report =
             evaluate(&warp, &table, &samples, &xi, &Expected::of(&warp, &table, [None, None]), 0.01, true);
         chi2.push(report.chi2.p_value);
@@ -205,7 +205,7 @@ fn p_values_of_a_wrong_warp_are_not_uniform() {
         .map(|seed| {
             let cpu = CpuSampler::new(Sampler::Independent, SamplerConfig::new(seed, n, 1));
             let xi: Vec<[f32; 3]> = (0..n).map(|i| cpu.point(i, 1)).collect();
-            let samples: Vec<[f32; 4]> = xi.iter().map(|u| mirror::sample(&wrong, &table, *u)).collect();
+            let samples: Vec<[f32; 4]> = xi.iter().map(|u| warps::sample(&wrong, &table, *u)).collect();
             evaluate(&warp, &table, &samples, &xi, &Expected::of(&warp, &table, [None, None]), 0.01, true)
                 .ks
                 .unwrap()
@@ -354,7 +354,7 @@ fn tables_are_tested_against_their_definition_not_themselves() {
     let judge_table = |warp: &Warp, table: &[f32]| {
         let cpu = CpuSampler::new(Sampler::Independent, SamplerConfig::new(8, MODEST_N, 1));
         let xi: Vec<[f32; 3]> = (0..MODEST_N).map(|i| cpu.point(i, 1)).collect();
-        let samples: Vec<[f32; 4]> = xi.iter().map(|u| mirror::sample(warp, table, *u)).collect();
+        let samples: Vec<[f32; 4]> = xi.iter().map(|u| warps::sample(warp, table, *u)).collect();
         evaluate(warp, table, &samples, &xi, &Expected::of(warp, table, [None, None]), ALPHA, true)
     };
     let tabulated = |f| Warp::Tabulated { density: Density::Builtin(f), a: 0.0, b: 1.5, bins: 64 };

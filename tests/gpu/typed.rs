@@ -6,7 +6,7 @@
 use crate::common::gpu;
 use std::sync::Arc;
 use warpscope::gpu::sampling::{Batch, SamplePipeline};
-use warpscope::integrate::integrand::Integrand;
+use warpscope::integrate::integrands::Integrand;
 use warpscope::integrate::method::{Estimator, Method};
 use warpscope::sampling::Sampler;
 use warpscope::snippet::LOOP_GUARD_LIMIT;

@@ -9,7 +9,7 @@ use super::samples::{canonical_points, point_view, standard_library_samples};
 use super::{FIGURE_ALPHA, Figure, GpuViews, GridView, Histogram, Panel};
 use crate::scene::{Scene, View};
 use crate::stats::suite::{Report, evaluate};
-use crate::warp::{Density, Domain, Warp, mirror};
+use crate::warp::{Density, Domain, Warp, warps};
 
 impl Figure {
     /// Builds the figure of `scene` from its samples (as the GPU wrote them) and what the
@@ -64,7 +64,7 @@ impl Figure {
                 }
                 View::Histogram => {
                     let mut h = histogram("histogram of X, pdf in red", &xs, domain.display_range(), &|x| {
-                        mirror::pdf(warp, &table, [x, 0.0, 0.0])
+                        warps::pdf(warp, &table, [x, 0.0, 0.0])
                     });
                     h.x_label = axis_name(warp);
                     h.of_samples = true;
@@ -80,12 +80,12 @@ impl Figure {
                             "R: rand_distr's own sampler",
                             &reference,
                             domain.display_range(),
-                            &|x| mirror::pdf(warp, &table, [x, 0.0, 0.0]),
+                            &|x| warps::pdf(warp, &table, [x, 0.0, 0.0]),
                         );
                         panels.push(Panel::Histogram(h));
                     }
                     let mut h = histogram("X = P^-1(xi): warped", &xs, domain.display_range(), &|x| {
-                        mirror::pdf(warp, &table, [x, 0.0, 0.0])
+                        warps::pdf(warp, &table, [x, 0.0, 0.0])
                     });
                     h.of_samples = true;
                     panels.push(Panel::Histogram(h));
@@ -143,10 +143,10 @@ impl Figure {
                 View::Grid => {
                     let map = |u: [f32; 2]| -> [f32; 4] {
                         if warp.is_1d() {
-                            let s = mirror::sample(warp, &table, [u[0], 0.0, 0.0]);
+                            let s = warps::sample(warp, &table, [u[0], 0.0, 0.0]);
                             [s[0], u[1], 0.0, s[3]]
                         } else {
-                            mirror::sample(warp, &table, [u[0], u[1], 0.0])
+                            warps::sample(warp, &table, [u[0], u[1], 0.0])
                         }
                     };
                     let plain = grid_cells(&|u| [u[0], u[1], 0.0, 1.0]);
@@ -222,7 +222,7 @@ impl Figure {
         let warp = &scene.warp;
         let table = warp.table().unwrap_or_default();
         let range = warp.domain().display_range();
-        let cdf = |x: f64| mirror::cdf(warp, &table, x);
+        let cdf = |x: f64| warps::cdf(warp, &table, x);
         cdf(range.0)?;
         let total = counts.total();
         let wide: Vec<u64> = counts.bins.iter().map(|&c| c as u64).collect();
@@ -233,7 +233,7 @@ impl Figure {
             {
                 let mut fresh =
                     Histogram::from_counts(&h.title, &wide, outside, total as usize, range, &|x| {
-                        mirror::pdf(warp, &table, [x, 0.0, 0.0])
+                        warps::pdf(warp, &table, [x, 0.0, 0.0])
                     });
                 fresh.x_label = h.x_label.clone();
                 fresh.of_samples = true;

@@ -2,7 +2,7 @@
 
 use super::Histogram;
 use crate::figure::simplify::simplify_curve;
-use crate::warp::{Domain, Warp, mirror};
+use crate::warp::{Domain, Warp, warps};
 
 impl Histogram {
     /// A histogram of `total` values from its counts on equal bins of `range`.
@@ -103,8 +103,7 @@ pub(super) fn discrete_histogram(warp: &Warp, table: &[f32], values: &[f64]) -> 
     }
     let centers: Vec<f64> = (0..count).map(|k| first + k as f64).collect();
     let bars: Vec<f64> = counts.iter().map(|c| *c as f64 / values.len() as f64).collect();
-    let curve: Vec<[f64; 2]> =
-        centers.iter().map(|&x| [x, mirror::pdf(warp, table, [x, 0.0, 0.0])]).collect();
+    let curve: Vec<[f64; 2]> = centers.iter().map(|&x| [x, warps::pdf(warp, table, [x, 0.0, 0.0])]).collect();
     let y_max = bars.iter().chain(curve.iter().map(|c| &c[1])).fold(0.0f64, |m, v| m.max(*v)) * 1.15;
     Histogram {
         title: "histogram of outcomes, probabilities in red".into(),

@@ -40,8 +40,8 @@ impl GpuViews {
                 let seeds = spec.seeds.clamp(1, DIMENSION_SEEDS);
                 let runs = crate::figure::chart::dimension_runs(
                     gpu,
-                    |dim| crate::integrate::integrand::Integrand::ProductCos { dim },
-                    crate::integrate::integrand::MAX_DIM,
+                    |dim| crate::integrate::integrands::Integrand::ProductCos { dim },
+                    crate::integrate::integrands::MAX_DIM,
                     budget,
                     seeds,
                     |_| {},

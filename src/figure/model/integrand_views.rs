@@ -4,7 +4,7 @@
 use super::binning::pad;
 use super::{FieldView, WeightView};
 use crate::figure::simplify::simplify_curve;
-use crate::warp::{Warp, mirror};
+use crate::warp::{Warp, warps};
 
 /// Marks this many samples on the integrand in the weights view.
 const WEIGHT_MARKS: usize = 400;
@@ -14,7 +14,7 @@ const FIELD_MARKS: usize = 600;
 
 /// A hemisphere integrand from above, cells shaded by f, with the scene's samples.
 pub(super) fn radiance_view(
-    integrand: &crate::integrate::integrand::Integrand,
+    integrand: &crate::integrate::integrands::Integrand,
     warp: &Warp,
     samples: &[[f32; 4]],
 ) -> FieldView {
@@ -48,13 +48,13 @@ pub(super) fn radiance_view(
 }
 
 pub(super) fn weight_view(
-    integrand: &crate::integrate::integrand::Integrand,
+    integrand: &crate::integrate::integrands::Integrand,
     warp: &Warp,
     table: &[f32],
     samples: &[[f32; 4]],
 ) -> WeightView {
     let (a, b) = match integrand.domain() {
-        crate::integrate::integrand::IntegrationDomain::Interval { a, b } => (a, b),
+        crate::integrate::integrands::IntegrationDomain::Interval { a, b } => (a, b),
         _ => (0.0, 1.0),
     };
     let curve: Vec<[f64; 2]> =
@@ -64,7 +64,7 @@ pub(super) fn weight_view(
         .take(WEIGHT_MARKS)
         .map(|s| {
             let x = s[0] as f64;
-            let p = mirror::pdf(warp, table, [x, 0.0, 0.0]);
+            let p = warps::pdf(warp, table, [x, 0.0, 0.0]);
             [x, integrand.eval(&[x]), if p > 0.0 { 1.0 / p } else { f64::INFINITY }]
         })
         .collect();

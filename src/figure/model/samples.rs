@@ -3,9 +3,9 @@
 
 use super::binning::{axis_name, pad, union};
 use super::{PointView, sphere_view};
-use crate::sampling::sampler::CpuSampler;
+use crate::sampling::samplers::CpuSampler;
 use crate::sampling::{Sampler, SamplerConfig};
-use crate::warp::{Domain, Warp, mirror};
+use crate::warp::{Domain, Warp, warps};
 use rand::SeedableRng;
 use rand_distr::Distribution;
 
@@ -49,7 +49,7 @@ fn cdf_curve(warp: &Warp) -> Vec<[f64; 2]> {
     (0..=400)
         .filter_map(|i| {
             let x = lo + (hi - lo) * i as f64 / 400.0;
-            mirror::cdf(warp, &table, x).map(|c| [x, c])
+            warps::cdf(warp, &table, x).map(|c| [x, c])
         })
         .collect()
 }

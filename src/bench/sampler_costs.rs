@@ -51,7 +51,7 @@ pub fn run_samplers(
     budget: Duration,
     mut progress: impl FnMut(&[SamplerRow]),
 ) -> Result<Vec<SamplerRow>, BenchError> {
-    use crate::integrate::integrand::Integrand;
+    use crate::integrate::integrands::Integrand;
     use crate::integrate::kernel::IntegrationPipeline;
     use crate::integrate::method::{Estimator, Method};
     let turn = budget / SAMPLER_TURNS;
