@@ -1,6 +1,7 @@
 //! The desktop window and lecture mode: an egui side panel steering the scene, the figure
 //! drawn live from the GPU sample buffer, and a deck stepped with presentation keys.
 
+mod automation;
 pub mod controls;
 pub mod deck;
 pub mod integration_panel;
@@ -13,6 +14,7 @@ use crate::figure::view::figure_ui;
 use crate::gpu::Gpu;
 use crate::gpu::sampling::{Batch, OFFSET_ALIGNMENT, SampleBuffer, SamplePipeline};
 use crate::scene::Scene;
+use automation::Automation;
 use controls::{Controls, PanelActions, controls_ui};
 use deck::{Deck, DeckState, SHORTCUTS};
 
@@ -34,9 +36,6 @@ pub struct Options {
     /// (slide-01.png, ...) into this directory, then quit.
     pub screenshot_dir: Option<std::path::PathBuf>,
 }
-
-/// A screenshot on its way from the renderer.
-type PendingShot = std::sync::Arc<std::sync::Mutex<Option<std::sync::Arc<egui::ColorImage>>>>;
 
 /// Samples copied to the CPU for the statistics and the views drawn on the CPU; the
 /// points and the histogram of the warp's samples come from the GPU for every sample.
@@ -174,42 +173,14 @@ pub struct WarpscopeApp {
     deck: Option<(Deck, DeckState)>,
     options: Options,
     status: String,
-    frame: u32,
     /// Width the deck's marks took last frame, kept free right of the title and caption.
     marks_width: f32,
-    started: Option<std::time::Instant>,
-    /// Seconds of the timed frames spent building the UI, tessellating and recording the
-    /// frame: eframe's `cpu_usage`, which leaves out acquiring, submitting and presenting.
-    timed_cpu: f64,
-    shot: PendingShot,
-    shot_saved: bool,
-    reported: bool,
     /// Azimuth and elevation of the 3D views, dragged with the pointer.
     orbit: (f32, f32),
     /// Stability ladders measured this session, by warp (they depend on nothing else).
     ladders: std::collections::HashMap<&'static str, crate::stability::LadderReport>,
-    /// Frames the slide has been done for, and whether its screenshot is on its way
-    /// (`screenshot_dir`).
-    settled_frames: u32,
-    shot_requested: bool,
-    /// Whether the window was opened full screen: its slides are shot once it is.
-    fullscreen: bool,
-    /// Frames spent waiting for full screen (shots go ahead after FULL_SCREEN_WAIT).
-    waited_frames: u32,
-}
-
-/// Frames a slide's screenshot waits for the window to reach full screen before it is
-/// taken as it is.
-const FULL_SCREEN_WAIT: u32 = 600;
-
-/// Whether the viewport is full screen at its monitor's size (a window manager on a loaded
-/// machine answers the request some frames late).
-fn is_full_screen(v: &egui::ViewportInfo) -> bool {
-    let sized = match (v.monitor_size, v.inner_rect) {
-        (Some(monitor), Some(inner)) => (inner.size() - monitor).length() < 1.0,
-        _ => true,
-    };
-    v.fullscreen == Some(true) && sized
+    /// Frame timing, screenshots and the full-screen wait: what runs the window unattended.
+    automation: Automation,
 }
 
 /// GPU time a frame gives the scene's integrations, all methods together: each batch is
@@ -278,19 +249,10 @@ impl WarpscopeApp {
             deck,
             options,
             status: String::new(),
-            frame: 0,
             marks_width: 0.0,
-            started: None,
-            timed_cpu: 0.0,
-            shot: Default::default(),
-            shot_saved: false,
-            reported: false,
             orbit: crate::figure::model::DEFAULT_ORBIT,
             ladders: Default::default(),
-            settled_frames: 0,
-            shot_requested: false,
-            fullscreen: false,
-            waited_frames: 0,
+            automation: Automation::default(),
         };
         app.restart(rs);
         Ok(app)
@@ -590,100 +552,6 @@ impl WarpscopeApp {
         live.count < n || live.counts_pending() || live.rebuild.is_some() || live.rebuild_wanted
     }
 
-    /// Lecture mode with a screenshot directory: once the slide has settled, asks for a
-    /// screenshot, writes it, and goes on to the next slide; quits after the last.
-    fn slide_screenshots(
-        &mut self,
-        ctx: &egui::Context,
-        rs: &egui_wgpu::RenderState,
-        awaiting_full_screen: bool,
-    ) {
-        let Some(dir) = self.options.screenshot_dir.clone() else { return };
-        let Some(index) = self.slide() else { return };
-        let image = self.shot.lock().expect("not poisoned").take();
-        if let Some(image) = image {
-            let path = dir.join(format!("slide-{:02}.png", index + 1));
-            let rgba: Vec<u8> = image.pixels.iter().flat_map(|c| c.to_array()).collect();
-            let [w, h] = image.size;
-            let meta = vec![("Software".to_string(), format!("warpscope {}", crate::VERSION))];
-            match crate::figure::render::write_png(&path, w as u32, h as u32, &rgba, &meta) {
-                Ok(()) => eprintln!("wrote {}", path.display()),
-                Err(e) => eprintln!("screenshot failed: {:#}", anyhow::Error::from(e)),
-            }
-            self.shot_requested = false;
-            let Some((deck, state)) = self.deck.as_mut() else { return };
-            if state.index + 1 >= state.len {
-                ctx.send_viewport_cmd(egui::ViewportCommand::Close);
-                return;
-            }
-            state.index += 1;
-            let scene = deck.slides[state.index].scene.clone();
-            self.settled_frames = 0;
-            self.load(&scene, rs);
-            return;
-        }
-        // As projected: not before the window is full screen.
-        if awaiting_full_screen {
-            self.settled_frames = 0;
-            return;
-        }
-        // A few frames after the slide is done, so what was last drawn is on screen.
-        if !self.is_busy() {
-            self.settled_frames += 1;
-        }
-        if self.settled_frames >= 3 && !self.shot_requested {
-            let pending = self.shot.clone();
-            ctx.request_screenshot(move |image| {
-                *pending.lock().expect("not poisoned") = Some(image);
-            });
-            self.shot_requested = true;
-        }
-    }
-
-    /// Whether the window, opened full screen, is not yet at its monitor's size (for up to
-    /// FULL_SCREEN_WAIT frames). Without a window manager nothing answers the full-screen
-    /// request (bare Xvfb): the monitor is filled by hand.
-    fn awaiting_full_screen(&mut self, ctx: &egui::Context) -> bool {
-        if !self.fullscreen || self.waited_frames >= FULL_SCREEN_WAIT {
-            return false;
-        }
-        // Once there, the user may leave full screen: nothing is forced again.
-        if ctx.input(|i| is_full_screen(i.viewport())) {
-            self.waited_frames = FULL_SCREEN_WAIT;
-            return false;
-        }
-        self.waited_frames += 1;
-        if let Some(monitor) = ctx.input(|i| i.viewport().monitor_size) {
-            ctx.send_viewport_cmd(egui::ViewportCommand::OuterPosition(egui::Pos2::ZERO));
-            ctx.send_viewport_cmd(egui::ViewportCommand::InnerSize(monitor));
-        }
-        ctx.request_repaint();
-        true
-    }
-
-    /// Asks for a screenshot at frame 5 and writes it once it arrives.
-    fn screenshot_step(&mut self, ctx: &egui::Context) {
-        let Some(path) = self.options.screenshot.clone() else { return };
-        if self.frame == 5 {
-            let pending = self.shot.clone();
-            ctx.request_screenshot(move |image| {
-                *pending.lock().expect("not poisoned") = Some(image);
-            });
-        }
-        let image = self.shot.lock().expect("not poisoned").take();
-        if let Some(image) = image {
-            let rgba: Vec<u8> = image.pixels.iter().flat_map(|c| c.to_array()).collect();
-            let [w, h] = image.size;
-            let meta = vec![("Software".to_string(), format!("warpscope {}", crate::VERSION))];
-            self.status = match crate::figure::render::write_png(&path, w as u32, h as u32, &rgba, &meta) {
-                Ok(()) => format!("wrote {}", path.display()),
-                Err(e) => format!("screenshot failed: {:#}", anyhow::Error::from(e)),
-            };
-            eprintln!("{}", self.status);
-            self.shot_saved = true;
-        }
-    }
-
     /// Writes the scene the panel describes, typed snippets included.
     fn save_scene(&mut self, path: &str) {
         let Some(live) = &self.live else { return };
@@ -810,77 +678,7 @@ impl eframe::App for WarpscopeApp {
     fn ui(&mut self, ui: &mut egui::Ui, frame: &mut eframe::Frame) {
         let ctx = ui.ctx().clone();
         let Some(rs) = frame.wgpu_render_state().cloned() else { return };
-        // Frames are timed as projected: from when the window is full screen.
-        let awaiting_full_screen = self.awaiting_full_screen(&ctx);
-        if awaiting_full_screen {
-            self.frame = 0;
-        }
-        self.frame += 1;
-        if self.frame == 2 {
-            self.started = Some(std::time::Instant::now());
-            self.timed_cpu = 0.0;
-        } else if self.frame > 2 {
-            self.timed_cpu += f64::from(frame.info().cpu_usage.unwrap_or(0.0));
-        }
-        self.screenshot_step(&ctx);
-        self.slide_screenshots(&ctx, &rs, awaiting_full_screen);
-        if let Some(limit) = self.options.frames
-            && self.frame > limit
-            && !self.reported
-        {
-            if let Some(t) = self.started {
-                let seconds = t.elapsed().as_secs_f64();
-                let points = self.live.as_ref().map_or(0, |l| l.count);
-                let size = ctx.content_rect().size() * ctx.pixels_per_point();
-                let integrated: u64 =
-                    self.live.as_ref().map_or(0, |l| l.integrations.iter().map(|i| i.trace.samples()).sum());
-                let batches: Vec<String> = self
-                    .live
-                    .as_ref()
-                    .map(|l| l.integrations.iter().map(|i| i.batch.to_string()).collect())
-                    .unwrap_or_default();
-                let integration = if integrated > 0 {
-                    format!(", {integrated} integration samples merged, batches of {}", batches.join("/"))
-                } else {
-                    String::new()
-                };
-                let slide = match &self.deck {
-                    Some((deck, state)) => {
-                        format!("slide {} ({}): ", state.index + 1, deck.slides[state.index].scene)
-                    }
-                    None => String::new(),
-                };
-                let triangles = rs
-                    .renderer
-                    .read()
-                    .callback_resources
-                    .get::<crate::figure::meshes::MeshResources>()
-                    .map_or(0, |r| r.triangles_drawn().total());
-                println!(
-                    "{slide}{} frames in {seconds:.3} s: {:.1} frames/s, {:.1} ms a frame before presenting \
-                     ({points} points, {triangles} triangles, {}x{} pixels{integration})",
-                    limit - 1,
-                    (limit - 1) as f64 / seconds,
-                    1e3 * self.timed_cpu / f64::from(limit - 1),
-                    size.x.round(),
-                    size.y.round()
-                );
-            }
-            // A deck times every slide in turn.
-            match self.deck.as_mut() {
-                Some((deck, state)) if state.index + 1 < state.len => {
-                    state.index += 1;
-                    let scene = deck.slides[state.index].scene.clone();
-                    self.load(&scene, &rs);
-                    self.frame = 0;
-                    self.started = None;
-                }
-                _ => self.reported = true,
-            }
-        }
-        if self.reported && (self.options.screenshot.is_none() || self.shot_saved) {
-            ctx.send_viewport_cmd(egui::ViewportCommand::Close);
-        }
+        self.automate(&ctx, &rs, frame);
         // A focused text field takes every key: the deck and Esc act only when none has it.
         let typing = ctx.egui_wants_keyboard_input();
         let mut slide = None;
@@ -1037,7 +835,7 @@ pub fn run(options: Options, fullscreen: bool) -> anyhow::Result<()> {
         Box::new(move |cc| {
             let mut app = WarpscopeApp::new(cc, options)
                 .map_err(|e| -> Box<dyn std::error::Error + Send + Sync> { e.into() })?;
-            app.fullscreen = fullscreen;
+            app.automation.fullscreen = fullscreen;
             Ok(Box::new(app))
         }),
     )
