@@ -7,10 +7,10 @@ pub mod deck;
 pub mod integration_panel;
 
 use crate::figure::Figure;
+use crate::figure::draw::figure_ui;
 use crate::figure::model::Panel;
 use crate::figure::plot::PlotStyle;
 use crate::figure::points::PointCloudResources;
-use crate::figure::view::figure_ui;
 use crate::gpu::Gpu;
 use crate::gpu::sampling::{Batch, OFFSET_ALIGNMENT, SampleBuffer, SamplePipeline};
 use crate::scene::Scene;
@@ -74,7 +74,7 @@ struct Live {
     integrations: Vec<LiveIntegration>,
     /// What the GPU computed for the scene's views as it started (the ladder, the
     /// dimensions chart).
-    views: crate::figure::model::GpuViews,
+    views: crate::figure::model::GpuInputs,
 }
 
 impl Live {
@@ -339,18 +339,18 @@ impl WarpscopeApp {
             if ladder_name.is_some_and(|name| self.ladders.contains_key(name)) {
                 without_ladder.views.retain(|v| *v != crate::scene::View::Stability);
             }
-            let mut gpu_views = crate::figure::model::GpuViews::fixed(&self.gpu, &without_ladder)?;
+            let mut gpu_inputs = crate::figure::model::GpuInputs::fixed(&self.gpu, &without_ladder)?;
             if let Some(name) = ladder_name {
-                match &gpu_views.ladder {
+                match &gpu_inputs.ladder {
                     Some(l) => {
                         self.ladders.insert(name, l.clone());
                     }
-                    None => gpu_views.ladder = self.ladders.get(name).cloned(),
+                    None => gpu_inputs.ladder = self.ladders.get(name).cloned(),
                 }
             }
-            let (figure, _) = Figure::new(&scene, &[], &gpu_views);
+            let (figure, _) = Figure::new(&scene, &[], &gpu_inputs);
             let integration_charts = scene.integration.as_ref().map_or(0, |spec| {
-                crate::figure::model::integration_panels(spec.integrand.reference(), &gpu_views.traces).len()
+                crate::figure::model::integration_panels(spec.integrand.reference(), &gpu_inputs.traces).len()
             });
             let scene_panels = figure.panels.len() - integration_charts;
             let scene_warnings = figure.warnings.clone();
@@ -370,7 +370,7 @@ impl WarpscopeApp {
                 renderer.callback_resources.get_mut::<PointCloudResources>().expect("inserted at start");
             points.clear_views();
             let views = figure.panels.iter().filter(|p| matches!(p, Panel::Points(_))).count();
-            let slots = (0..views).map(|_| points.add_view(&buffer)).collect();
+            let slots = (0..views).map(|_| points.add_cloud(&buffer)).collect();
             let mut integrations = Vec::new();
             if let Some(spec) = &scene.integration {
                 let share = INTEGRATION_SECONDS_PER_FRAME / spec.methods.len() as f64;
@@ -405,7 +405,7 @@ impl WarpscopeApp {
                 figure_samples: 0,
                 rebuilt: None,
                 integrations,
-                views: gpu_views,
+                views: gpu_inputs,
             })
         })();
         match result {

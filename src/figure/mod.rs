@@ -2,6 +2,7 @@
 //! drawing path as the window) and written as PNG.
 
 pub mod chart;
+pub mod draw;
 pub mod lecture;
 pub mod meshes;
 pub mod model;
@@ -11,7 +12,6 @@ pub mod render;
 pub mod reports;
 pub mod simplify;
 pub mod textures;
-pub mod view;
 
 pub use model::{Figure, Panel};
 

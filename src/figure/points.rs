@@ -139,7 +139,7 @@ impl PointCloudResources {
     }
 
     /// Adds a view of `samples`; returns its slot for callbacks.
-    pub fn add_view(&mut self, samples: &SampleBuffer) -> usize {
+    pub fn add_cloud(&mut self, samples: &SampleBuffer) -> usize {
         self.slots.push(Slot { samples: samples.buffer.clone(), layout: samples.layout, density: None });
         self.slots.len() - 1
     }

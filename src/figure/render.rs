@@ -2,11 +2,11 @@
 //! and painted by egui-wgpu into a texture, read back and encoded as PNG with metadata.
 
 use super::FigureError;
+use super::draw::figure_ui;
 use super::meshes::TrianglesDrawn;
 use super::model::{Figure, Panel};
 use super::plot::PlotStyle;
 use super::points::PointCloudResources;
-use super::view::figure_ui;
 use crate::gpu::Gpu;
 use crate::gpu::readback::map_and_read;
 use crate::gpu::sampling::{Batch, OFFSET_ALIGNMENT, SampleBuffer, SamplePipeline, max_batch};
@@ -91,7 +91,7 @@ pub fn render_scene_with(
         }
     })?;
     let values = samples.read(gpu, 0, n)?;
-    let views = crate::figure::model::GpuViews::compute(gpu, scene)?;
+    let views = crate::figure::model::GpuInputs::compute(gpu, scene)?;
     let (figure, report) = Figure::new(scene, &values, &views);
     let FigurePixels { rgba, own_triangles } =
         render_figure_with(gpu, &figure, Some(&samples), width, height, meshes)?;
@@ -135,7 +135,7 @@ pub fn render_figure_with(
     let mut slots = Vec::new();
     if let Some(buffer) = points.filter(|_| point_views > 0) {
         let mut points = PointCloudResources::new(gpu, FIGURE_FORMAT)?;
-        slots = (0..point_views).map(|_| points.add_view(buffer)).collect();
+        slots = (0..point_views).map(|_| points.add_cloud(buffer)).collect();
         renderer.callback_resources.insert(points);
     }
 

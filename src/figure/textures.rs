@@ -2,7 +2,7 @@
 //! field's cells and small filled discs. Both are drawn as egui meshes on egui textures, so
 //! egui-wgpu and warpscope's own pipelines (src/figure/meshes.rs) draw them alike.
 
-use super::model::FieldView;
+use super::model::FieldPanel;
 use egui::{Color32, ColorImage, Pos2, Rect, Shape, pos2, vec2};
 use std::hash::{Hash, Hasher};
 
@@ -26,7 +26,7 @@ fn cached(
 /// of about a texel a pixel, a cell a square of texels, so filtering keeps the cells sharp:
 /// one textured rectangle, where two triangles a cell (96 x 96 of them) cost llvmpipe a
 /// third of a frame. The texture is built once for each field and size.
-pub fn field_cells(painter: &egui::Painter, rect: Rect, f: &FieldView, colour: impl Fn(f64) -> Color32) {
+pub fn field_cells(painter: &egui::Painter, rect: Rect, f: &FieldPanel, colour: impl Fn(f64) -> Color32) {
     let texels =
         ((rect.width() * painter.pixels_per_point() / f.resolution as f32).ceil() as usize).clamp(1, 16);
     let mut hasher = std::hash::DefaultHasher::new();
@@ -40,7 +40,7 @@ pub fn field_cells(painter: &egui::Painter, rect: Rect, f: &FieldView, colour: i
 }
 
 /// The field's cells, `texels` x `texels` each, row 0 at the bottom.
-fn field_image(f: &FieldView, texels: usize, colour: impl Fn(f64) -> Color32) -> ColorImage {
+fn field_image(f: &FieldPanel, texels: usize, colour: impl Fn(f64) -> Color32) -> ColorImage {
     let n = f.resolution;
     let side = n * texels;
     let mut image = ColorImage::filled([side, side], Color32::TRANSPARENT);
@@ -257,7 +257,7 @@ mod tests {
         let mut values = vec![f64::NAN; n * n];
         values[2] = 1.0; // i = 2, j = 0: the bottom row
         values[n + 3] = 0.5; // i = 3, j = 1
-        let f = FieldView {
+        let f = FieldPanel {
             title: String::new(),
             resolution: n,
             values,

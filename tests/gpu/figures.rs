@@ -120,14 +120,14 @@ fn splatted_point_counts_match_the_cpu_projection() {
     };
     // Above PIXEL_POINTS_ABOVE samples each covers one pixel; batches below it cover 2 x 2
     // and are splatted again once the cloud grows past it.
-    let at_once = points.add_view(&buffer);
+    let at_once = points.add_cloud(&buffer);
     let whole = splat(&mut points, at_once, &[n]);
-    let in_batches = points.add_view(&buffer);
+    let in_batches = points.add_cloud(&buffer);
     let batched = splat(&mut points, in_batches, &[1000, 50_000, 200_001, 250_000, n]);
     assert_eq!(whole, batched, "splatting in batches changed the counts");
-    let of_full = points.add_view(&full_buffer);
+    let of_full = points.add_cloud(&full_buffer);
     assert_eq!(splat(&mut points, of_full, &[n]), whole, "the full layout splats as the views' one");
-    let small = points.add_view(&buffer);
+    let small = points.add_cloud(&buffer);
     let blocks = splat(&mut points, small, &[1000]);
     assert_eq!(blocks.iter().sum::<u32>(), 4000, "a sparse cloud covers 2 x 2 pixels a sample");
 

@@ -7,8 +7,8 @@ use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
 use warpscope::app::deck::Deck;
 use warpscope::app::{Options, WarpscopeApp};
+use warpscope::figure::draw::{FigureLayout, layout_id};
 use warpscope::figure::meshes::MeshPainter;
-use warpscope::figure::view::{FigureLayout, layout_id};
 
 /// The app in lecture mode on a 1920 x 1080 screen at `scale`: 1920 / scale x 1080 / scale
 /// points, as eframe gives a window of that many pixels zoomed by `scale`. It is rendered at

@@ -5,8 +5,8 @@
 use egui_kittest::Harness;
 use warpscope::app::controls::{Controls, controls_ui};
 use warpscope::figure::Figure;
+use warpscope::figure::draw::figure_ui;
 use warpscope::figure::plot::PlotStyle;
-use warpscope::figure::view::figure_ui;
 use warpscope::sampling::SamplerConfig;
 use warpscope::sampling::samplers::CpuSampler;
 use warpscope::scene::Scene;

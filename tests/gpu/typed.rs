@@ -289,12 +289,12 @@ fn snippet_errors_in_a_scene_file_point_at_the_file() {
 #[test]
 fn an_unrealised_typed_scene_is_refused_by_kernels_and_warned_in_figures() {
     use warpscope::figure::Figure;
-    use warpscope::figure::model::GpuViews;
+    use warpscope::figure::model::GpuInputs;
     use warpscope::scene::Scene;
     // Parsed only: its density has not been tabulated on any device.
     let scene = Scene::builtin("derive-inverse").unwrap();
     let samples = vec![[3.0f32, 0.5, 0.0, 0.25]; 64];
-    let (figure, _) = Figure::new(&scene, &samples, &GpuViews::default());
+    let (figure, _) = Figure::new(&scene, &samples, &GpuInputs::default());
     assert!(figure.warnings[0].contains("has not been run on this device"), "{:?}", figure.warnings);
     if let Some(gpu) = gpu() {
         let e = SamplePipeline::new(gpu, &scene.warp, scene.sampler).err().expect("refused");

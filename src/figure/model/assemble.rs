@@ -6,7 +6,7 @@ use super::grid::{MappedGrid, grid_cells};
 use super::integrand_views::{radiance_view, weight_view};
 use super::integration::{integration_panels, trace_warnings};
 use super::samples::{canonical_points, point_view, standard_library_samples};
-use super::{FIGURE_ALPHA, Figure, GpuViews, GridView, Histogram, Panel};
+use super::{FIGURE_ALPHA, Figure, GpuInputs, GridPanel, Histogram, Panel};
 use crate::scene::{Scene, View};
 use crate::stats::suite::{Report, evaluate};
 use crate::warp::{Density, Domain, Warp, warps};
@@ -14,7 +14,7 @@ use crate::warp::{Density, Domain, Warp, warps};
 impl Figure {
     /// Builds the figure of `scene` from its samples (as the GPU wrote them) and what the
     /// GPU computed for its views: the figure `render` draws and the window shows.
-    pub fn new(scene: &Scene, samples: &[[f32; 4]], gpu: &GpuViews) -> (Figure, Report) {
+    pub fn new(scene: &Scene, samples: &[[f32; 4]], gpu: &GpuInputs) -> (Figure, Report) {
         let ladder = gpu.ladder.as_ref();
         let warp = &scene.warp;
         let table = warp.table().unwrap_or_default();
@@ -150,7 +150,7 @@ impl Figure {
                         }
                     };
                     let plain = grid_cells(&|u| [u[0], u[1], 0.0, 1.0]);
-                    panels.push(Panel::Grid(GridView {
+                    panels.push(Panel::Grid(GridPanel {
                         title: "regular grid in (xi1, xi2)".into(),
                         x_label: "xi1".into(),
                         y_label: "xi2".into(),
@@ -170,7 +170,7 @@ impl Figure {
                         Domain::Disk => ((-1.0, 1.0), (-1.0, 1.0)),
                         d => (union(d.display_range(), all().map(|p| p[0])), (0.0, 1.0)),
                     };
-                    panels.push(Panel::Grid(GridView {
+                    panels.push(Panel::Grid(GridPanel {
                         title: "warped: cell area = 1/p, lighter is larger".into(),
                         x_label: "x".into(),
                         y_label: if warp.is_1d() { "xi2".into() } else { "y".into() },

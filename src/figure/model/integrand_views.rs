@@ -2,7 +2,7 @@
 //! and a hemisphere integrand's radiance seen from above.
 
 use super::binning::pad;
-use super::{FieldView, WeightView};
+use super::{FieldPanel, WeightPanel};
 use crate::figure::simplify::simplify_curve;
 use crate::warp::{Warp, warps};
 
@@ -17,7 +17,7 @@ pub(super) fn radiance_view(
     integrand: &crate::integrate::integrands::Integrand,
     warp: &Warp,
     samples: &[[f32; 4]],
-) -> FieldView {
+) -> FieldPanel {
     let resolution = 96;
     let mut values = Vec::with_capacity(resolution * resolution);
     for j in 0..resolution {
@@ -34,7 +34,7 @@ pub(super) fn radiance_view(
     } else {
         Vec::new()
     };
-    FieldView {
+    FieldPanel {
         title: "what is integrated: L cos(theta) over the hemisphere, from above".into(),
         resolution,
         values,
@@ -52,7 +52,7 @@ pub(super) fn weight_view(
     warp: &Warp,
     table: &[f32],
     samples: &[[f32; 4]],
-) -> WeightView {
+) -> WeightPanel {
     let (a, b) = match integrand.domain() {
         crate::integrate::integrands::IntegrationDomain::Interval { a, b } => (a, b),
         _ => (0.0, 1.0),
@@ -70,7 +70,7 @@ pub(super) fn weight_view(
         .collect();
     let top = curve.iter().map(|c| c[1]).fold(0.0f64, f64::max).max(1e-9);
     let curve = simplify_curve(&curve);
-    WeightView {
+    WeightPanel {
         title: "f(x) with samples of p, coloured by their weight 1/p".into(),
         x: pad((a, b)),
         y: pad((0.0, top)),

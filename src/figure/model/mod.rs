@@ -3,14 +3,14 @@
 
 mod assemble;
 mod binning;
-mod gpu_views;
+mod gpu_inputs;
 mod grid;
 mod integrand_views;
 mod integration;
 mod samples;
 
 pub use binning::MAX_HISTOGRAM_BINS;
-pub use gpu_views::GpuViews;
+pub use gpu_inputs::GpuInputs;
 pub use integration::{integration_panels, trace_warnings};
 pub use samples::canonical_points;
 
@@ -18,17 +18,17 @@ pub use samples::canonical_points;
 #[derive(Clone, Debug)]
 pub enum Panel {
     Histogram(Histogram),
-    Points(PointView),
-    Grid(GridView),
+    Points(PointPanel),
+    Grid(GridPanel),
     Lines(LineChart),
-    Weights(WeightView),
-    Field(FieldView),
+    Weights(WeightPanel),
+    Field(FieldPanel),
 }
 
 /// A hemisphere integrand seen from above: each direction (x, y, z >= 0) drawn at (x, y)
 /// and shaded by f there (radiance times cos theta), with sample directions marked.
 #[derive(Clone, Debug)]
-pub struct FieldView {
+pub struct FieldPanel {
     pub title: String,
     /// Cells per side over [-1, 1]^2.
     pub resolution: usize,
@@ -56,7 +56,7 @@ impl Panel {
 
 /// Samples of a pdf on the curve of the integrand, coloured by their weight 1/p.
 #[derive(Clone, Debug)]
-pub struct WeightView {
+pub struct WeightPanel {
     pub title: String,
     pub x: (f64, f64),
     pub y: (f64, f64),
@@ -133,7 +133,7 @@ pub struct Histogram {
 }
 
 #[derive(Clone, Debug)]
-pub struct PointView {
+pub struct PointPanel {
     pub title: String,
     pub x_label: String,
     pub y_label: String,
@@ -148,7 +148,7 @@ pub struct PointView {
 }
 
 #[derive(Clone, Debug)]
-pub struct GridView {
+pub struct GridPanel {
     pub title: String,
     pub x_label: String,
     pub y_label: String,

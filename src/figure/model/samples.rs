@@ -2,7 +2,7 @@
 //! points behind them and the standard library's samples of the same distribution.
 
 use super::binning::{axis_name, pad, union};
-use super::{PointView, sphere_view};
+use super::{PointPanel, sphere_view};
 use crate::sampling::samplers::CpuSampler;
 use crate::sampling::{Sampler, SamplerConfig};
 use crate::warp::{Domain, Warp, warps};
@@ -54,11 +54,11 @@ fn cdf_curve(warp: &Warp) -> Vec<[f64; 2]> {
         .collect()
 }
 
-pub(super) fn point_view(warp: &Warp, samples: &[[f32; 4]]) -> PointView {
+pub(super) fn point_view(warp: &Warp, samples: &[[f32; 4]]) -> PointPanel {
     let domain = warp.domain();
     let count = samples.len() as u32;
     match warp.dims() {
-        1 => PointView {
+        1 => PointPanel {
             title: "(X, xi) on the CDF: each xi maps to X = P^-1(xi)".into(),
             x_label: axis_name(warp),
             y_label: "xi".into(),
@@ -82,7 +82,7 @@ pub(super) fn point_view(warp: &Warp, samples: &[[f32; 4]]) -> PointView {
             } else {
                 ((x0, x1), (y0, y1))
             };
-            PointView {
+            PointPanel {
                 title: "samples (X, Y)".into(),
                 x_label: "x".into(),
                 y_label: "y".into(),
@@ -94,7 +94,7 @@ pub(super) fn point_view(warp: &Warp, samples: &[[f32; 4]]) -> PointView {
                 cdf: Vec::new(),
             }
         }
-        _ => PointView {
+        _ => PointPanel {
             title: "directions on the unit sphere (orthographic view)".into(),
             x_label: String::new(),
             y_label: String::new(),

@@ -9,7 +9,7 @@ use crate::warp::{Density, Warp};
 /// What the GPU computes for a figure besides its samples: the stability ladder of the
 /// stability view, and an integration scene's traces.
 #[derive(Clone, Debug, Default)]
-pub struct GpuViews {
+pub struct GpuInputs {
     pub ladder: Option<crate::stability::LadderReport>,
     /// The dimensions view's chart: error against dimension at the scene's budget.
     pub dimensions: Option<Panel>,
@@ -24,10 +24,10 @@ pub struct GpuViews {
 const DIMENSION_BUDGET: u64 = 1 << 18;
 const DIMENSION_SEEDS: u32 = 8;
 
-impl GpuViews {
+impl GpuInputs {
     /// What the scene's views need that does not change as it samples: the ladder and the
     /// dimensions chart (the window computes these as a scene starts).
-    pub fn fixed(gpu: &crate::gpu::Gpu, scene: &Scene) -> Result<GpuViews, FigureError> {
+    pub fn fixed(gpu: &crate::gpu::Gpu, scene: &Scene) -> Result<GpuInputs, FigureError> {
         let ladder = match crate::stability::ladder_for(&scene.warp) {
             Some(l) if scene.views.contains(&View::Stability) => {
                 Some(crate::stability::measure_ladder(gpu, &l)?)
@@ -74,11 +74,11 @@ impl GpuViews {
             }
             _ => None,
         };
-        Ok(GpuViews { ladder, dimensions, traces: Vec::new(), estimator, inverse })
+        Ok(GpuInputs { ladder, dimensions, traces: Vec::new(), estimator, inverse })
     }
 
     /// Everything the scene's views need, its integrations run to their end (`render`).
-    pub fn compute(gpu: &crate::gpu::Gpu, scene: &Scene) -> Result<GpuViews, FigureError> {
+    pub fn compute(gpu: &crate::gpu::Gpu, scene: &Scene) -> Result<GpuInputs, FigureError> {
         let mut views = Self::fixed(gpu, scene)?;
         if let Some(spec) = &scene.integration {
             views.traces = crate::integrate::trace::run_traces(gpu, &spec.methods, spec.samples, scene.seed)?;

@@ -1,7 +1,7 @@
 //! Drawing a [`Figure`] into an egui `Ui`: the one drawing path for the window, the PNG
 //! figures and the projector.
 
-use super::model::{FieldView, Figure, GridView, Histogram, LineChart, Panel, PointView, WeightView};
+use super::model::{FieldPanel, Figure, GridPanel, Histogram, LineChart, Panel, PointPanel, WeightPanel};
 use super::plot::{Axes, PlotStyle};
 use super::points::{PointCloudCallback, PointStyle};
 use super::textures::{Sprites, field_cells};
@@ -357,7 +357,7 @@ fn histogram_ui(painter: &egui::Painter, rect: Rect, h: &Histogram, style: &Plot
     axes.draw(painter, style, &h.x_label, y_label);
 }
 
-fn grid_ui(painter: &egui::Painter, rect: Rect, g: &GridView, style: &PlotStyle) {
+fn grid_ui(painter: &egui::Painter, rect: Rect, g: &GridPanel, style: &PlotStyle) {
     let axes = Axes { rect, x: g.x, y: g.y };
     let clip = axes.painter(painter);
     let logs: Vec<f64> = g.inverse_pdf.iter().map(|a| a.max(1e-12).ln()).filter(|a| a.is_finite()).collect();
@@ -410,7 +410,7 @@ fn lerp_color(a: Color32, b: Color32, t: f32) -> Color32 {
     Color32::from_rgb(mix(a.r(), b.r()), mix(a.g(), b.g()), mix(a.b(), b.b()))
 }
 
-fn points_ui(painter: &egui::Painter, rect: Rect, p: &PointView, style: &PlotStyle, slot: Option<usize>) {
+fn points_ui(painter: &egui::Painter, rect: Rect, p: &PointPanel, style: &PlotStyle, slot: Option<usize>) {
     let axes = Axes { rect, x: p.x, y: p.y };
     let clip_from_data = match p.view_from_world {
         Some(m) => m.to_cols_array_2d(),
@@ -608,7 +608,7 @@ fn marks(input: egui_plot::GridInput, log: bool, spacing: f32) -> Vec<egui_plot:
 
 /// The field's cells as one mesh, dark (0) to light (its largest value) through a
 /// sequential palette, the horizon drawn, the sample directions on top.
-fn field_ui(painter: &egui::Painter, rect: Rect, f: &FieldView, style: &PlotStyle) {
+fn field_ui(painter: &egui::Painter, rect: Rect, f: &FieldPanel, style: &PlotStyle) {
     // A square-root scale, so a dim sky still shows beside a sun 20 times as bright.
     let shade =
         |v: f64| sequential(if f.max > 0.0 { (v / f.max).clamp(0.0, 1.0).sqrt() as f32 } else { 0.0 });
@@ -637,7 +637,7 @@ fn sequential(t: f32) -> Color32 {
 }
 
 /// Marks coloured from light (small weight 1/p: where p is high) to dark red (large weight).
-fn weights_ui(painter: &egui::Painter, rect: Rect, w: &WeightView, style: &PlotStyle) {
+fn weights_ui(painter: &egui::Painter, rect: Rect, w: &WeightPanel, style: &PlotStyle) {
     let axes = Axes { rect, x: w.x, y: w.y };
     let clip = axes.painter(painter);
     let line: Vec<Pos2> = w.curve.iter().map(|[x, y]| axes.to_screen(*x, *y)).collect();
@@ -662,7 +662,7 @@ fn weights_ui(painter: &egui::Painter, rect: Rect, w: &WeightView, style: &PlotS
 }
 
 /// The range of a weights view's 1/p, for the line under it.
-fn weights_note(w: &WeightView) -> String {
+fn weights_note(w: &WeightPanel) -> String {
     let finite: Vec<f64> = w.marks.iter().map(|m| m[2]).filter(|v| v.is_finite() && *v > 0.0).collect();
     let (lo, hi) = finite.iter().fold((f64::INFINITY, 0.0f64), |(l, h), v| (l.min(*v), h.max(*v)));
     if finite.is_empty() {
