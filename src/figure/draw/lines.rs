@@ -1,0 +1,167 @@
+//! A line chart panel: series over N (log axes where asked), their intervals and marks.
+
+use crate::figure::model::LineChart;
+use crate::figure::plot::PlotStyle;
+use crate::figure::textures::Sprites;
+use egui::{Color32, FontId, Rect};
+
+/// Distinct colours for chart series, readable on white and on a projector.
+pub const PALETTE: [Color32; 6] = [
+    Color32::from_rgb(31, 90, 180),
+    Color32::from_rgb(210, 80, 20),
+    Color32::from_rgb(30, 140, 60),
+    Color32::from_rgb(150, 40, 160),
+    Color32::from_rgb(200, 30, 60),
+    Color32::from_rgb(20, 150, 160),
+];
+
+/// A line chart drawn with egui_plot (the window can zoom, pan and hover it; figures draw it
+/// the same way headless). Logarithmic axes plot log10 values, labelled at powers of ten.
+/// Its legend is the figure's, under the panels. Returns the data area's rect.
+pub(super) fn lines_ui(
+    ui: &mut egui::Ui,
+    rect: Rect,
+    chart: &LineChart,
+    style: &PlotStyle,
+    index: usize,
+) -> Rect {
+    use egui_plot::{FilledArea, Line, LineStyle, Plot, PlotPoints};
+    let (log_x, log_y) = (chart.log_x, chart.log_y);
+    let tx = move |x: f64| if log_x { x.log10() } else { x };
+    let ty = move |y: f64| if log_y { y.log10() } else { y };
+    let usable =
+        |x: f64, y: f64| x.is_finite() && y.is_finite() && (!log_x || x > 0.0) && (!log_y || y > 0.0);
+    let tick = |v: f64, step: f64, log: bool| {
+        if !log {
+            // As many decimals as the step between marks needs, so no two marks read alike.
+            let decimals = (-step.log10().floor()).clamp(0.0, 12.0) as usize;
+            if decimals > 4 { format!("{v:.decimals$}") } else { crate::figure::plot::format_tick(v) }
+        } else if (v - v.round()).abs() < 1e-9 {
+            format!("1e{}", v.round() as i64)
+        } else {
+            String::new()
+        }
+    };
+    let mut child = ui.new_child(egui::UiBuilder::new().max_rect(rect));
+    child.set_clip_rect(rect.expand(2.0));
+    let light = style.background.r() as u32 + style.background.g() as u32 + style.background.b() as u32 > 384;
+    let mut visuals = if light { egui::Visuals::light() } else { egui::Visuals::dark() };
+    visuals.override_text_color = Some(style.text);
+    *child.visuals_mut() = visuals;
+    for text_style in [egui::TextStyle::Body, egui::TextStyle::Small, egui::TextStyle::Button] {
+        child.style_mut().text_styles.insert(text_style, FontId::proportional(style.tick_size));
+    }
+    let x_label = chart.x_label.clone();
+    let y_label = chart.y_label.clone();
+    // Marks far enough apart that egui_plot draws every label at full strength: x labels
+    // need 80 points, y labels 30 (and each its own size).
+    let x_spacing = (5.0 * style.tick_size).max(84.0);
+    let y_spacing = (2.0 * style.tick_size).max(32.0);
+    let text_color = style.text;
+    let mut markers: Vec<([f64; 2], Color32)> = Vec::new();
+    let response = Plot::new(("line-chart", index))
+        .x_grid_spacer(move |input| marks(input, log_x, x_spacing))
+        .y_grid_spacer(move |input| marks(input, log_y, y_spacing))
+        .custom_x_axes(vec![
+            egui_plot::AxisHints::new_x().label(chart.x_label.clone()).tick_label_color(text_color),
+        ])
+        .custom_y_axes(vec![
+            egui_plot::AxisHints::new_y().label(chart.y_label.clone()).tick_label_color(text_color),
+        ])
+        .width(rect.width())
+        .height(rect.height())
+        .show_background(false)
+        .grid_color(style.axis.gamma_multiply(0.35))
+        .show_x(style.interactive)
+        .show_y(style.interactive)
+        .show_crosshair(style.interactive)
+        .x_axis_formatter(move |mark, _| tick(mark.value, mark.step_size, log_x))
+        .y_axis_formatter(move |mark, _| tick(mark.value, mark.step_size, log_y))
+        .label_formatter(move |hover| {
+            let (name, p) = match hover {
+                egui_plot::HoverPosition::NearDataPoint { plot_name, position, .. } => {
+                    (*plot_name, *position)
+                }
+                egui_plot::HoverPosition::Elsewhere { position } => ("", *position),
+            };
+            let x = if log_x { 10f64.powf(p.x) } else { p.x };
+            let y = if log_y { 10f64.powf(p.y) } else { p.y };
+            Some(format!("{name}\n{x_label} = {x:.4e}\n{y_label} = {y:.4e}").trim_start().to_string())
+        })
+        .show(&mut child, |plot| {
+            for s in &chart.series {
+                let color = s.color.map_or(style.axis, |i| PALETTE[i % PALETTE.len()]);
+                let band: Vec<[f64; 3]> =
+                    s.band.iter().filter(|b| usable(b[0], b[1]) && usable(b[0], b[2])).copied().collect();
+                let points: Vec<[f64; 2]> =
+                    s.points.iter().filter(|p| usable(p[0], p[1])).map(|p| [tx(p[0]), ty(p[1])]).collect();
+                // A densely sampled curve is drawn through the points its line needs, as
+                // the figures' own curves are (llvmpipe pays per triangle).
+                let dense = points.len() > MARKED_POINTS;
+                let line = if dense { crate::figure::simplify::simplify_curve(&points) } else { points };
+                // The line first: the legend takes the colour of a name's first item.
+                if s.color.is_none() {
+                    let line = Line::new(s.name.clone(), PlotPoints::from(line))
+                        .color(color)
+                        .width(1.5)
+                        .allow_band(false);
+                    let pattern =
+                        if s.dotted { LineStyle::dotted_dense() } else { LineStyle::dashed_loose() };
+                    plot.line(line.style(pattern));
+                } else {
+                    // Measurements show their points (drawn over the plot below); a densely
+                    // sampled curve is a line.
+                    if s.markers && !dense {
+                        markers.extend(line.iter().map(|p| (*p, color)));
+                    }
+                    plot.line(
+                        Line::new(s.name.clone(), PlotPoints::from(line))
+                            .color(color)
+                            .width(2.0)
+                            .allow_band(false),
+                    );
+                }
+                if !band.is_empty() {
+                    let xs: Vec<f64> = band.iter().map(|b| tx(b[0])).collect();
+                    let lo: Vec<f64> = band.iter().map(|b| ty(b[1])).collect();
+                    let hi: Vec<f64> = band.iter().map(|b| ty(b[2])).collect();
+                    let fill = Color32::from_rgba_unmultiplied(color.r(), color.g(), color.b(), 50);
+                    plot.add(FilledArea::new(s.name.clone(), &xs, &lo, &hi).fill_color(fill));
+                }
+            }
+        });
+    // The markers as sprites, two triangles each, where egui_plot's circles took 25 to 49
+    // in the window; they are drawn over the plot's lines and bands.
+    let frame = *response.transform.frame();
+    let painter = child.painter_at(frame);
+    let mut sprites = Sprites::new(&painter);
+    for ([x, y], color) in markers {
+        sprites.disc(response.transform.position_from_point(&egui_plot::PlotPoint::new(x, y)), 3.0, color);
+    }
+    sprites.paint(&painter);
+    frame
+}
+
+/// A coloured series of at most this many points marks each point.
+pub(super) const MARKED_POINTS: usize = 64;
+
+/// Grid marks at least `spacing` points apart (egui_plot fades labels closer than 80
+/// points on x and 30 on y), at round values: whole decades on a log axis (log10 values),
+/// 1, 2 or 5 times a power of ten on a linear one.
+pub(super) fn marks(input: egui_plot::GridInput, log: bool, spacing: f32) -> Vec<egui_plot::GridMark> {
+    let (lo, hi) = input.bounds;
+    if !(lo.is_finite() && hi.is_finite() && hi > lo) {
+        return Vec::new();
+    }
+    // base_step_size is the value of egui_plot's 8-point minimum grid spacing.
+    let least = (input.base_step_size / 8.0 * spacing as f64).max(f64::MIN_POSITIVE);
+    let step = if log {
+        least.ceil().max(1.0)
+    } else {
+        let magnitude = 10f64.powf(least.log10().floor());
+        [1.0, 2.0, 5.0, 10.0].iter().map(|m| m * magnitude).find(|s| *s >= least).unwrap_or(10.0 * magnitude)
+    };
+    let first = (lo / step).ceil() as i64;
+    let last = (hi / step).floor() as i64;
+    (first..=last).map(|k| egui_plot::GridMark { value: k as f64 * step, step_size: step }).collect()
+}

@@ -1,0 +1,338 @@
+//! Drawing a [`Figure`] into an egui `Ui`: the one drawing path for the window, the PNG
+//! figures and the projector.
+
+mod field;
+mod grid;
+mod histogram;
+mod lines;
+mod points;
+mod weights;
+
+pub use lines::PALETTE;
+
+use field::field_ui;
+use grid::grid_ui;
+use histogram::histogram_ui;
+use lines::lines_ui;
+use points::points_ui;
+use weights::{weights_note, weights_ui};
+
+use super::model::{Figure, Panel};
+use super::plot::{Axes, PlotStyle};
+use egui::{Color32, FontId, Rect, Shape, Stroke, pos2, vec2};
+
+/// Where the points of the i-th point panel live in the point-cloud resources.
+pub type PointSlots = Vec<usize>;
+
+/// Where a figure was drawn: every panel's data area (tests check that no text covers one).
+#[derive(Clone, Debug, Default)]
+pub struct FigureLayout {
+    pub plots: Vec<Rect>,
+}
+
+/// The key under which `figure_ui` leaves the last frame's [`FigureLayout`] in egui's
+/// temporary data.
+pub fn layout_id() -> egui::Id {
+    egui::Id::unique("warpscope figure layout")
+}
+
+/// Space between blocks of a figure, in points.
+const GAP: f32 = 8.0;
+
+/// Text laid out to a width, wrapping.
+fn wrapped(
+    painter: &egui::Painter,
+    text: &str,
+    size: f32,
+    color: Color32,
+    width: f32,
+) -> std::sync::Arc<egui::Galley> {
+    painter.layout(text.to_string(), FontId::proportional(size), color, width.max(10.0))
+}
+
+/// One entry of a figure's legend: a series' name and how it is drawn.
+struct LegendEntry {
+    name: String,
+    color: Color32,
+    dashed: bool,
+    dotted: bool,
+}
+
+/// The legend of every line chart of a figure, each name once, in order.
+fn legend_entries(figure: &Figure, style: &PlotStyle) -> Vec<LegendEntry> {
+    let mut out: Vec<LegendEntry> = Vec::new();
+    for panel in &figure.panels {
+        if let Panel::Lines(chart) = panel {
+            for s in &chart.series {
+                if !out.iter().any(|e| e.name == s.name) {
+                    let color = s.color.map_or(style.axis, |i| PALETTE[i % PALETTE.len()]);
+                    out.push(LegendEntry {
+                        name: s.name.clone(),
+                        color,
+                        dashed: s.color.is_none(),
+                        dotted: s.dotted,
+                    });
+                }
+            }
+        }
+    }
+    out
+}
+
+/// Lays the legend out in rows across `width` (a swatch, then the name); returns each
+/// entry's galley and offset from the block's top left, and the block's height.
+fn layout_legend(
+    painter: &egui::Painter,
+    entries: &[LegendEntry],
+    style: &PlotStyle,
+    width: f32,
+) -> (Vec<(std::sync::Arc<egui::Galley>, egui::Vec2)>, f32) {
+    let swatch = 2.0 * style.tick_size;
+    let mut placed = Vec::new();
+    let (mut x, mut y, mut row) = (0.0f32, 0.0f32, 0.0f32);
+    for e in entries {
+        let galley = wrapped(painter, &e.name, style.tick_size, style.text, width - swatch - GAP);
+        let w = swatch + GAP + galley.size().x + 3.0 * GAP;
+        if x > 0.0 && x + w > width {
+            x = 0.0;
+            y += row + GAP / 2.0;
+            row = 0.0;
+        }
+        row = row.max(galley.size().y);
+        placed.push((galley, vec2(x, y)));
+        x += w;
+    }
+    (placed, if entries.is_empty() { 0.0 } else { y + row })
+}
+
+/// Draws the whole figure into `rect`: title and caption on top; footer, warnings and the
+/// legend of its line charts at the bottom; the panels between. All text is wrapped to
+/// its room, so nothing is clipped or overlaps at any scale. Returns how far the pointer
+/// dragged across a 3D point view this frame (the window orbits its camera with it).
+pub fn figure_ui(
+    ui: &mut egui::Ui,
+    rect: Rect,
+    figure: &Figure,
+    style: &PlotStyle,
+    point_slots: &PointSlots,
+) -> egui::Vec2 {
+    let mut orbit = egui::Vec2::ZERO;
+    let mut layout = FigureLayout::default();
+    // The background is the render pass's clear colour (`style.background`): a filled rect
+    // would shade every pixel once more, the largest cost of a frame on a software rasteriser.
+    let painter = ui.painter_at(rect);
+    let margin = 24.0;
+    let inner = rect.shrink(margin);
+    let width = inner.width();
+    // Type as large as the style asks, unless the title, caption, legend and footer would
+    // then leave the panels less than half the figure (a large scale on a small screen):
+    // then all of it smaller, in proportion, so nothing overlaps.
+    let style = &fitted(&painter, figure, style, inner);
+    let mut top = inner.top();
+    let header = (width - style.header_inset).max(width / 2.0);
+    let title = wrapped(&painter, &figure.title, style.title_size, style.text, header);
+    top += title.size().y;
+    painter.galley(inner.left_top(), title, style.text);
+    if !figure.caption.is_empty() {
+        let caption = wrapped(&painter, &figure.caption, style.caption_size, style.text, header);
+        painter.galley(pos2(inner.left(), top + GAP / 2.0), caption.clone(), style.text);
+        top += GAP / 2.0 + caption.size().y;
+    }
+    let mut bottom = inner.bottom();
+    let footer = wrapped(&painter, &figure.footer, style.tick_size, style.axis, width);
+    bottom -= footer.size().y;
+    painter.galley(pos2(inner.left(), bottom), footer, style.axis);
+    for warning in figure.warnings.iter().rev() {
+        let w = wrapped(&painter, &format!("warning: {warning}"), style.tick_size, style.warning, width);
+        bottom -= w.size().y + GAP / 2.0;
+        painter.galley(pos2(inner.left(), bottom), w, style.warning);
+    }
+    let entries = legend_entries(figure, style);
+    if !entries.is_empty() {
+        let (placed, height) = layout_legend(&painter, &entries, style, width);
+        bottom -= height + GAP;
+        let origin = pos2(inner.left(), bottom);
+        for ((galley, offset), e) in placed.into_iter().zip(&entries) {
+            let at = origin + offset;
+            let y = at.y + galley.size().y / 2.0;
+            let swatch = 2.0 * style.tick_size;
+            let stroke = Stroke::new(3.0, e.color);
+            if e.dotted {
+                painter.add(Shape::dotted_line(&[pos2(at.x, y), pos2(at.x + swatch, y)], e.color, 5.0, 1.5));
+            } else if e.dashed {
+                painter.add(Shape::dashed_line(&[pos2(at.x, y), pos2(at.x + swatch, y)], stroke, 5.0, 4.0));
+            } else {
+                painter.line_segment([pos2(at.x, y), pos2(at.x + swatch, y)], stroke);
+                painter.circle_filled(pos2(at.x + swatch / 2.0, y), 4.0, e.color);
+            }
+            painter.galley(pos2(at.x + swatch + GAP, at.y), galley, style.text);
+        }
+    }
+
+    let area = Rect::from_min_max(pos2(inner.left(), top + 2.0 * GAP), pos2(inner.right(), bottom - GAP));
+    let count = figure.panels.len().max(1);
+    let rows = if count > 3 { 2 } else { 1 };
+    let cols = count.div_ceil(rows);
+    let gap = 2.0 * style.tick_size;
+    let cell_width = (area.width() - gap * (cols as f32 - 1.0)) / cols as f32;
+    let cell_height = (area.height() - gap * (rows as f32 - 1.0)) / rows as f32;
+    let mut point_index = 0;
+    for (i, panel) in figure.panels.iter().enumerate() {
+        let (row, col) = (i / cols, i % cols);
+        let origin = pos2(
+            area.left() + col as f32 * (cell_width + gap),
+            area.top() + row as f32 * (cell_height + gap),
+        );
+        let cell = Rect::from_min_size(origin, vec2(cell_width, cell_height));
+        let title = wrapped(&painter, panel.title(), style.label_size, style.text, cell.width());
+        let mut plot_top = cell.top() + title.size().y + GAP;
+        painter.galley(cell.left_top(), title, style.text);
+        // A note under the plot (what the shades mean, samples beyond the axis).
+        let mut plot_bottom = cell.bottom();
+        if let Some(note) = panel_note(panel) {
+            let galley = wrapped(&painter, &note, style.tick_size, style.text, cell.width());
+            plot_bottom -= galley.size().y;
+            painter.galley(pos2(cell.left(), plot_bottom), galley, style.text);
+            plot_bottom -= GAP;
+        }
+        if plot_bottom - plot_top < 4.0 * style.tick_size {
+            // No room for a plot at all: the title says what is missing.
+            continue;
+        }
+        if let Panel::Lines(l) = panel {
+            // egui_plot lays out its own axes inside its rect; the top y label is centred on
+            // the frame's edge, so half a label of room above it.
+            let plot = Rect::from_min_max(
+                pos2(cell.left(), plot_top + style.tick_size / 2.0),
+                pos2(cell.right(), plot_bottom),
+            );
+            layout.plots.push(lines_ui(ui, plot, l, style, i));
+            continue;
+        }
+        // Room for the axes drawn around the frame: y labels left, the y name above, x
+        // ticks and the x name below.
+        let axes_y = panel_y_range(panel);
+        if axes_y.is_some() {
+            plot_top += style.label_size + GAP;
+            plot_bottom -= style.tick_size + style.label_size + 3.0 * GAP;
+        }
+        let left = match axes_y {
+            Some(y) => Axes::y_label_width(&painter, y, plot_bottom - plot_top, style) + 2.0 * GAP,
+            None => 0.0,
+        };
+        let plot =
+            Rect::from_min_max(pos2(cell.left() + left, plot_top), pos2(cell.right() - GAP, plot_bottom));
+        let plot = square_if(plot, matches!(panel, Panel::Points(_) | Panel::Grid(_) | Panel::Field(_)));
+        if plot.height() < 2.0 * style.tick_size || plot.width() < 2.0 * style.tick_size {
+            continue;
+        }
+        layout.plots.push(plot);
+        match panel {
+            Panel::Lines(_) => unreachable!("drawn above"),
+            Panel::Weights(w) => weights_ui(&painter, plot, w, style),
+            Panel::Histogram(h) => histogram_ui(&painter, plot, h, style),
+            Panel::Grid(g) => grid_ui(&painter, plot, g, style),
+            Panel::Field(f) => field_ui(&painter, plot, f, style),
+            Panel::Points(p) => {
+                let slot = point_slots.get(point_index).copied();
+                point_index += 1;
+                if p.dims == 3 {
+                    let id = ui.scope_id().with(("orbit", i));
+                    orbit += ui.interact(plot, id, egui::Sense::drag()).drag_delta();
+                }
+                points_ui(&painter, plot, p, style, slot);
+            }
+        }
+    }
+    ui.ctx().data_mut(|d| d.insert_temp(layout_id(), layout));
+    orbit
+}
+
+/// The style's type scaled down so the text around the panels takes at most half of
+/// `inner`, and each panel keeps room for its title, axes and a plot.
+fn fitted(painter: &egui::Painter, figure: &Figure, style: &PlotStyle, inner: Rect) -> PlotStyle {
+    let scaled = |t: f32| {
+        let mut s = style.clone();
+        for size in [&mut s.title_size, &mut s.caption_size, &mut s.label_size, &mut s.tick_size] {
+            *size *= t;
+        }
+        s
+    };
+    let chrome = |s: &PlotStyle| {
+        let w = inner.width();
+        let header = (w - s.header_inset).max(w / 2.0);
+        let mut h = wrapped(painter, &figure.title, s.title_size, s.text, header).size().y;
+        if !figure.caption.is_empty() {
+            h += wrapped(painter, &figure.caption, s.caption_size, s.text, header).size().y + GAP / 2.0;
+        }
+        h += wrapped(painter, &figure.footer, s.tick_size, s.axis, w).size().y;
+        for warning in &figure.warnings {
+            h += wrapped(painter, &format!("warning: {warning}"), s.tick_size, s.warning, w).size().y
+                + GAP / 2.0;
+        }
+        let entries = legend_entries(figure, s);
+        if !entries.is_empty() {
+            h += layout_legend(painter, &entries, s, w).1 + GAP;
+        }
+        // Each row of panels: the tallest of its panels' title, note and axes around a plot
+        // four ticks tall.
+        let count = figure.panels.len().max(1);
+        let rows = if count > 3 { 2 } else { 1 };
+        let cols = count.div_ceil(rows);
+        let gap = 2.0 * s.tick_size;
+        let cell_width = (w - gap * (cols as f32 - 1.0)) / cols as f32;
+        let mut panels = 0.0;
+        for row in figure.panels.chunks(cols) {
+            panels += row
+                .iter()
+                .map(|panel| {
+                    let title = wrapped(painter, panel.title(), s.label_size, s.text, cell_width).size().y;
+                    let note = panel_note(panel).map_or(0.0, |n| {
+                        wrapped(painter, &n, s.tick_size, s.text, cell_width).size().y + GAP
+                    });
+                    let axes = s.label_size + s.tick_size + s.label_size + 4.0 * GAP;
+                    title + GAP + note + axes + 4.0 * s.tick_size
+                })
+                .fold(0.0, f32::max);
+        }
+        h + 3.0 * GAP + panels + gap * (rows as f32 - 1.0)
+    };
+    let mut t = 1.0f32;
+    for _ in 0..6 {
+        let need = chrome(&scaled(t));
+        if need <= inner.height() {
+            break;
+        }
+        t *= (inner.height() / need).clamp(0.5, 0.95);
+    }
+    scaled(t.max(0.3))
+}
+
+/// The y range of a panel drawn with [`Axes`], None for panels without axes.
+fn panel_y_range(panel: &Panel) -> Option<(f64, f64)> {
+    match panel {
+        Panel::Histogram(h) => Some((0.0, h.y_max)),
+        Panel::Grid(g) => Some(g.y),
+        Panel::Weights(w) => Some(w.y),
+        Panel::Points(p) if p.view_from_world.is_none() => Some(p.y),
+        _ => None,
+    }
+}
+
+/// What a panel says under its plot.
+fn panel_note(panel: &Panel) -> Option<String> {
+    match panel {
+        Panel::Histogram(h) if h.outside > 0 => Some(format!("{} samples beyond the axis", h.outside)),
+        Panel::Weights(w) => Some(weights_note(w)),
+        Panel::Field(f) => Some(f.legend.clone()),
+        _ => None,
+    }
+}
+
+fn square_if(rect: Rect, square: bool) -> Rect {
+    if !square {
+        return rect;
+    }
+    let side = rect.width().min(rect.height());
+    Rect::from_center_size(rect.center(), vec2(side, side))
+}
