@@ -4,7 +4,10 @@
 mod automation;
 pub mod controls;
 pub mod deck;
+mod exports;
 pub mod integration_panel;
+mod live;
+mod overlays;
 
 use crate::figure::Figure;
 use crate::figure::draw::figure_ui;
@@ -16,7 +19,11 @@ use crate::gpu::sampling::{Batch, OFFSET_ALIGNMENT, SampleBuffer, SamplePipeline
 use crate::scene::Scene;
 use automation::Automation;
 use controls::{Controls, PanelActions, controls_ui};
-use deck::{Deck, DeckState, SHORTCUTS};
+use deck::{Deck, DeckState};
+pub use exports::free_path;
+use live::{CPU_SAMPLES, FRAMES_TO_TRACE, Live, LiveIntegration};
+use overlays::deck_marks_ui;
+pub use overlays::help_ui;
 
 /// How the window was started.
 #[derive(Clone, Debug)]
@@ -37,134 +44,8 @@ pub struct Options {
     pub screenshot_dir: Option<std::path::PathBuf>,
 }
 
-/// Samples copied to the CPU for the statistics and the views drawn on the CPU; the
-/// points and the histogram of the warp's samples come from the GPU for every sample.
-const CPU_SAMPLES: u32 = 1 << 16;
-
-/// The sampled state of the current scene: the GPU buffer the points are drawn from, the
-/// histogram binned on the GPU, and a CPU copy of the first samples for the statistics.
-struct Live {
-    scene: Scene,
-    pipeline: SamplePipeline,
-    buffer: SampleBuffer,
-    count: u32,
-    cpu: Vec<[f32; 4]>,
-    histogram: Option<crate::gpu::histogram::GpuHistogram>,
-    /// The last counts read back from `histogram`, and the samples they hold.
-    counts: Option<(crate::gpu::histogram::HistogramCounts, u64)>,
-    figure: Figure,
-    /// Panels of `figure` built from the scene (the integration charts follow them).
-    scene_panels: usize,
-    /// The warnings of `figure` built from the scene (the integrations' follow them).
-    scene_warnings: Vec<String>,
-    slots: Vec<usize>,
-    stale_frames: u32,
-    /// The figure being rebuilt from the CPU samples on a worker thread (its statistics
-    /// take tens of milliseconds at 10^4 samples: a frame never waits for them), with the
-    /// samples it holds, and whether samples came since it started.
-    rebuild: Option<(std::sync::mpsc::Receiver<(Figure, std::time::Duration)>, usize)>,
-    rebuild_wanted: bool,
-    /// The CPU samples `figure`'s statistics hold.
-    figure_samples: usize,
-    /// When the last rebuild came in and what it cost: while samples arrive, rebuilds are
-    /// spaced so that they take at most a fifth of the time (the worker shares the cores
-    /// with the rasteriser on a software device).
-    rebuilt: Option<(std::time::Instant, std::time::Duration)>,
-    /// The scene's integrations, advancing a batch a frame while they have samples left.
-    integrations: Vec<LiveIntegration>,
-    /// What the GPU computed for the scene's views as it started (the ladder, the
-    /// dimensions chart).
-    views: crate::figure::model::GpuInputs,
-}
-
-impl Live {
-    /// Redraws the integration charts (the figure's last panels) and their warnings from
-    /// the traces so far, with the function `render` uses.
-    fn refresh_integration_panels(&mut self) {
-        let Some(spec) = &self.scene.integration else { return };
-        let traces: Vec<_> = self.integrations.iter().map(|li| li.trace.trace.clone()).collect();
-        self.figure.panels.truncate(self.scene_panels);
-        self.figure
-            .panels
-            .extend(crate::figure::model::integration_panels(spec.integrand.reference(), &traces));
-        self.figure.warnings = self.scene_warnings.clone();
-        self.figure.warnings.extend(crate::figure::model::trace_warnings(&traces));
-    }
-
-    /// Takes in a rebuilt figure if one is done (its integration charts redrawn), and
-    /// starts the next rebuild if samples came since; returns whether a figure came in.
-    fn rebuild_figure(&mut self) -> bool {
-        let done = match &self.rebuild {
-            Some((rx, samples)) => match rx.try_recv() {
-                Ok((figure, cost)) => Some(Some((figure, cost, *samples))),
-                Err(std::sync::mpsc::TryRecvError::Empty) => None,
-                // The worker panicked: the figure stays as it was, and says so.
-                Err(std::sync::mpsc::TryRecvError::Disconnected) => {
-                    let warning = "the statistics could not be rebuilt: their worker stopped".to_string();
-                    self.figure.warnings.push(warning.clone());
-                    self.scene_warnings.push(warning);
-                    Some(None)
-                }
-            },
-            None => None,
-        };
-        let mut arrived = false;
-        if let Some(result) = done {
-            self.rebuild = None;
-            if let Some((figure, cost, samples)) = result {
-                self.rebuilt = Some((std::time::Instant::now(), cost));
-                self.figure_samples = samples;
-                self.figure = figure;
-                self.scene_warnings = self.figure.warnings.clone();
-                self.refresh_integration_panels();
-                if samples < self.count as usize {
-                    let s = &self.scene;
-                    self.figure.footer = format!(
-                        "{}  ·  N = {} on the GPU, statistics on the first {samples}  ·  seed {}  ·  sampler {}",
-                        s.warp.describe(),
-                        self.count,
-                        s.seed,
-                        s.sampler.name()
-                    );
-                }
-                arrived = true;
-            }
-        }
-        let sampling = self.count < self.scene.n as u32;
-        let spaced = self.rebuilt.is_none_or(|(at, cost)| at.elapsed() >= 4 * cost);
-        if self.rebuild_wanted && self.rebuild.is_none() && (spaced || !sampling) {
-            self.rebuild_wanted = false;
-            let (tx, rx) = std::sync::mpsc::channel();
-            let (scene, cpu, views) = (self.scene.clone(), self.cpu.clone(), self.views.clone());
-            self.rebuild = Some((rx, cpu.len()));
-            std::thread::spawn(move || {
-                let start = std::time::Instant::now();
-                let figure = Figure::new(&scene, &cpu, &views).0;
-                let _ = tx.send((figure, start.elapsed()));
-            });
-        }
-        arrived
-    }
-
-    /// Whether the GPU histogram holds samples its last counts read back do not.
-    fn counts_pending(&self) -> bool {
-        self.histogram.is_some() && self.counts.as_ref().is_none_or(|(_, binned)| *binned < self.count as u64)
-    }
-}
-
-/// One method of an integration scene, traced on the GPU a batch a frame.
-struct LiveIntegration {
-    trace: crate::integrate::trace::MethodTrace,
-    /// Samples a batch takes at most: its share of a frame's GPU time.
-    batch: u64,
-    /// Samples a frame advances at speed 1: the whole trace in about FRAMES_TO_TRACE frames,
-    /// so its points arrive one by one on the projector.
-    pace: u64,
-}
-
-/// Frames a trace takes at speed 1 (about four seconds).
-const FRAMES_TO_TRACE: u64 = 120;
-
+/// The window and lecture mode: the panel's controls, the live scene, the deck, and what runs
+/// them unattended.
 pub struct WarpscopeApp {
     gpu: Gpu,
     controls: Controls,
@@ -551,127 +432,6 @@ impl WarpscopeApp {
         }
         live.count < n || live.counts_pending() || live.rebuild.is_some() || live.rebuild_wanted
     }
-
-    /// Writes the scene the panel describes, typed snippets included.
-    fn save_scene(&mut self, path: &str) {
-        let Some(live) = &self.live else { return };
-        self.status = match self.controls.scene(&live.scene) {
-            Ok(scene) => match std::fs::write(path, scene.to_toml()) {
-                Ok(()) => format!("wrote {path}"),
-                Err(e) => format!("saving {path} failed: {e}"),
-            },
-            Err(e) => format!("not saved: {e}"),
-        };
-    }
-
-    /// Where an export goes: the panel's file name (its extension replaced), else
-    /// `warpscope-SCENE-seedS.EXT` in the export directory; a file already there is never
-    /// overwritten: the name gains -2, -3, ...
-    fn export_path(&self, scene: &Scene, ext: &str) -> std::path::PathBuf {
-        let named = self.controls.export_name.trim();
-        let base = if named.is_empty() {
-            let dir = self.options.export_dir.clone().unwrap_or_default();
-            dir.join(format!("warpscope-{}-seed{}.{ext}", scene.name, scene.seed))
-        } else {
-            std::path::PathBuf::from(named).with_extension(ext)
-        };
-        free_path(&base)
-    }
-
-    fn export(&mut self, png: bool) {
-        let Some(live) = &self.live else { return };
-        let scene = &live.scene;
-        let result = if png {
-            let path = self.export_path(scene, "png");
-            crate::figure::render_scene(&self.gpu, scene, 1600, 900).map_err(anyhow::Error::from).and_then(
-                |fig| {
-                    let meta = crate::figure::render::scene_metadata(scene, &self.gpu.describe());
-                    crate::figure::render::write_png(&path, fig.width, fig.height, &fig.rgba, &meta)?;
-                    Ok(path)
-                },
-            )
-        } else {
-            // Every sample drawn so far, read from the GPU buffer once, on request.
-            let path = self.export_path(scene, "npy");
-            live.buffer.read(&self.gpu, 0, live.count).map_err(anyhow::Error::from).and_then(|samples| {
-                let mut w = crate::export::SampleWriter::create(
-                    &path,
-                    live.count as u64,
-                    scene.warp.dims() as usize,
-                )?;
-                w.write(&samples)?;
-                w.finish()?;
-                Ok(path)
-            })
-        };
-        self.status = match result {
-            Ok(path) => format!("wrote {}", path.display()),
-            Err(e) => format!("export failed: {e:#}"),
-        };
-    }
-}
-
-/// `path`, or the first of path-2, path-3, ... that does not exist.
-pub fn free_path(path: &std::path::Path) -> std::path::PathBuf {
-    if !path.exists() {
-        return path.to_path_buf();
-    }
-    let stem = path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
-    let ext = path.extension().map(|e| format!(".{}", e.to_string_lossy())).unwrap_or_default();
-    (2..)
-        .map(|k| path.with_file_name(format!("{stem}-{k}{ext}")))
-        .find(|p| !p.exists())
-        .expect("some name is free")
-}
-
-/// What the deck shows over the slide: paused, a slide number being typed, the question
-/// before quitting.
-/// Returns the width the marks take from the right edge (0 without marks).
-fn deck_marks_ui(ctx: &egui::Context, state: &DeckState) -> f32 {
-    let mut marks = Vec::new();
-    if state.paused {
-        marks.push("paused (P resumes)".to_string());
-    }
-    if state.speed != 1.0 {
-        marks.push(format!("speed x{}", state.speed));
-    }
-    if !state.typed.is_empty() {
-        marks.push(format!("go to slide {}_ (Enter)", state.typed));
-    }
-    if state.quit_armed {
-        marks.push("press Esc again (or Q) to quit".to_string());
-    }
-    if marks.is_empty() {
-        return 0.0;
-    }
-    let shown = egui::Area::new(egui::Id::unique("deck marks"))
-        .anchor(egui::Align2::RIGHT_TOP, [-16.0, 12.0])
-        .show(ctx, |ui| {
-            egui::Frame::popup(ui.style()).show(ui, |ui| {
-                for mark in marks {
-                    ui.strong(mark);
-                }
-            });
-        });
-    // From the right edge to the marks' left, and a gap.
-    ctx.content_rect().right() - shown.response.rect.left() + 8.0
-}
-
-/// The help overlay listing the shortcuts.
-pub fn help_ui(ctx: &egui::Context) {
-    egui::Window::new("keyboard")
-        .collapsible(false)
-        .resizable(false)
-        .anchor(egui::Align2::CENTER_CENTER, [0.0, 0.0])
-        .show(ctx, |ui| {
-            egui::Grid::new("shortcuts").striped(true).show(ui, |ui| {
-                for (keys, what) in SHORTCUTS {
-                    ui.strong(*keys);
-                    ui.label(*what);
-                    ui.end_row();
-                }
-            });
-        });
 }
 
 impl eframe::App for WarpscopeApp {
