@@ -86,7 +86,7 @@ pub fn simplify_closed(points: &[[f64; 2]], tolerance: f64) -> Vec<[f64; 2]> {
 
 /// Distance from `p` to the segment from `a` to `b` (to the segment, not its line: a path
 /// may turn back), with the axes divided by `scale`.
-pub fn distance_to_segment(p: [f64; 2], a: [f64; 2], b: [f64; 2], scale: [f64; 2]) -> f64 {
+fn distance_to_segment(p: [f64; 2], a: [f64; 2], b: [f64; 2], scale: [f64; 2]) -> f64 {
     let s = |q: [f64; 2]| [q[0] / scale[0], q[1] / scale[1]];
     let (p, a, b) = (s(p), s(a), s(b));
     let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
