@@ -14,6 +14,7 @@ pub const LAYERS: &[&[&str]] = &[
     &["integrate"],
     &["scene", "check"],
     &["figure", "bench"],
+    &["session"],
     &["export"],
     &["app"],
     &["cli"],

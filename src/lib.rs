@@ -16,6 +16,7 @@ mod layout;
 pub mod numeric;
 pub mod sampling;
 pub mod scene;
+pub mod session;
 pub mod shaders;
 pub mod snippet;
 pub mod stability;

@@ -72,14 +72,16 @@ impl WarpscopeApp {
         {
             if let Some(t) = self.automation.started {
                 let seconds = t.elapsed().as_secs_f64();
-                let points = self.live.as_ref().map_or(0, |l| l.count);
+                let points = self.session.as_ref().map_or(0, |s| s.count());
                 let size = ctx.content_rect().size() * ctx.pixels_per_point();
-                let integrated: u64 =
-                    self.live.as_ref().map_or(0, |l| l.integrations.iter().map(|i| i.trace.samples()).sum());
-                let batches: Vec<String> = self
-                    .live
+                let integrated: u64 = self
+                    .session
                     .as_ref()
-                    .map(|l| l.integrations.iter().map(|i| i.batch.to_string()).collect())
+                    .map_or(0, |s| s.integrations().iter().map(|i| i.trace.samples()).sum());
+                let batches: Vec<String> = self
+                    .session
+                    .as_ref()
+                    .map(|s| s.integrations().iter().map(|i| i.batch.unwrap_or(0).to_string()).collect())
                     .unwrap_or_default();
                 let integration = if integrated > 0 {
                     format!(", {integrated} integration samples merged, batches of {}", batches.join("/"))

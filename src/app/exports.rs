@@ -7,8 +7,8 @@ use crate::scene::Scene;
 impl WarpscopeApp {
     /// Writes the scene the panel describes, typed snippets included.
     pub(super) fn save_scene(&mut self, path: &str) {
-        let Some(live) = &self.live else { return };
-        self.status = match self.controls.scene(&live.scene) {
+        let Some(session) = &self.session else { return };
+        self.status = match self.controls.scene(session.scene()) {
             Ok(scene) => match std::fs::write(path, scene.to_toml()) {
                 Ok(()) => format!("wrote {path}"),
                 Err(e) => format!("saving {path} failed: {e}"),
@@ -32,11 +32,11 @@ impl WarpscopeApp {
     }
 
     pub(super) fn export(&mut self, png: bool) {
-        let Some(live) = &self.live else { return };
-        let scene = &live.scene;
+        let Some(session) = &self.session else { return };
+        let scene = session.scene();
         let result = if png {
             let path = self.export_path(scene, "png");
-            crate::figure::render_scene(&self.gpu, scene, 1600, 900).map_err(anyhow::Error::from).and_then(
+            crate::session::render_scene(&self.gpu, scene, 1600, 900).map_err(anyhow::Error::from).and_then(
                 |fig| {
                     let meta = crate::figure::render::scene_metadata(scene, &self.gpu.describe());
                     crate::figure::render::write_png(&path, fig.width, fig.height, &fig.rgba, &meta)?;
@@ -46,12 +46,10 @@ impl WarpscopeApp {
         } else {
             // Every sample drawn so far, read from the GPU buffer once, on request.
             let path = self.export_path(scene, "npy");
-            live.buffer.read(&self.gpu, 0, live.count).map_err(anyhow::Error::from).and_then(|samples| {
-                let mut w = crate::export::SampleWriter::create(
-                    &path,
-                    live.count as u64,
-                    scene.warp.dims() as usize,
-                )?;
+            let count = session.count();
+            session.buffer().read(&self.gpu, 0, count).map_err(anyhow::Error::from).and_then(|samples| {
+                let mut w =
+                    crate::export::SampleWriter::create(&path, count as u64, scene.warp.dims() as usize)?;
                 w.write(&samples)?;
                 w.finish()?;
                 Ok(path)

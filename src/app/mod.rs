@@ -6,7 +6,6 @@ pub mod controls;
 pub mod deck;
 mod exports;
 pub mod integration_panel;
-mod live;
 mod overlays;
 
 use crate::figure::Figure;
@@ -15,13 +14,12 @@ use crate::figure::model::Panel;
 use crate::figure::plot::PlotStyle;
 use crate::figure::points::PointCloudResources;
 use crate::gpu::Gpu;
-use crate::gpu::sampling::{Batch, OFFSET_ALIGNMENT, SampleBuffer, SamplePipeline};
 use crate::scene::Scene;
+use crate::session::{Ladders, Pace, Session};
 use automation::Automation;
 use controls::{Controls, PanelActions, controls_ui};
 use deck::{Deck, DeckState};
 pub use exports::free_path;
-use live::{CPU_SAMPLES, FRAMES_TO_TRACE, Live, LiveIntegration};
 use overlays::deck_marks_ui;
 pub use overlays::help_ui;
 
@@ -50,7 +48,10 @@ pub struct WarpscopeApp {
     gpu: Gpu,
     controls: Controls,
     base: Scene,
-    live: Option<Live>,
+    /// The scene shown, as it samples.
+    session: Option<Session>,
+    /// The point clouds of the session's point panels, in the renderer's resources.
+    slots: Vec<usize>,
     deck: Option<(Deck, DeckState)>,
     options: Options,
     status: String,
@@ -58,20 +59,11 @@ pub struct WarpscopeApp {
     marks_width: f32,
     /// Azimuth and elevation of the 3D views, dragged with the pointer.
     orbit: (f32, f32),
-    /// Stability ladders measured this session, by warp (they depend on nothing else).
-    ladders: std::collections::HashMap<&'static str, crate::stability::LadderReport>,
+    /// Stability ladders measured so far (they depend on the warp alone).
+    ladders: Ladders,
     /// Frame timing, screenshots and the full-screen wait: what runs the window unattended.
     automation: Automation,
 }
-
-/// GPU time a frame gives the scene's integrations, all methods together: each batch is
-/// sized from its method's throughput, measured on a first batch that is waited for, so a
-/// long integration never holds the GPU (on a software rasteriser, the CPU) longer than a
-/// frame can spare.
-const INTEGRATION_SECONDS_PER_FRAME: f64 = 0.003;
-const CALIBRATION_BATCH: u64 = 1 << 16;
-const MIN_INTEGRATION_BATCH: u64 = 1024;
-const MAX_INTEGRATION_BATCH: u64 = 1 << 28;
 
 const STORAGE_KEY: &str = "warpscope-controls";
 
@@ -126,7 +118,8 @@ impl WarpscopeApp {
             gpu,
             controls,
             base,
-            live: None,
+            session: None,
+            slots: Vec::new(),
             deck,
             options,
             status: String::new(),
@@ -146,23 +139,17 @@ impl WarpscopeApp {
 
     /// Whether the scene is still sampling, binning or integrating.
     pub fn is_busy(&self) -> bool {
-        self.live.as_ref().is_some_and(|l| {
-            l.count < l.scene.n as u32
-                || l.counts_pending()
-                || l.rebuild.is_some()
-                || l.rebuild_wanted
-                || l.integrations.iter().any(|li| !li.trace.trace.done)
-        })
+        self.session.as_ref().is_some_and(Session::is_busy)
     }
 
     /// The scene shown, as the window built it.
     pub fn scene(&self) -> Option<&Scene> {
-        self.live.as_ref().map(|l| &l.scene)
+        self.session.as_ref().map(Session::scene)
     }
 
     /// The figure shown.
     pub fn figure(&self) -> Option<&Figure> {
-        self.live.as_ref().map(|l| &l.figure)
+        self.session.as_ref().map(Session::figure)
     }
 
     /// What went wrong last, if anything.
@@ -205,232 +192,42 @@ impl WarpscopeApp {
             Ok(s) => s,
             Err(e) => {
                 self.status = e.to_string();
-                self.live = None;
+                self.session = None;
                 return;
             }
         };
-        let result = (|| -> anyhow::Result<Live> {
-            let pipeline = SamplePipeline::for_views(&self.gpu, &scene.warp, scene.sampler)?;
-            let buffer = SampleBuffer::with_layout(&self.gpu, scene.n as u32, pipeline.layout);
-            // The ladder depends on the warp alone: measured once a session.
-            let ladder_name = crate::stability::ladder_for(&scene.warp)
-                .filter(|_| scene.views.contains(&crate::scene::View::Stability))
-                .map(|l| l.warp);
-            let mut without_ladder = scene.clone();
-            if ladder_name.is_some_and(|name| self.ladders.contains_key(name)) {
-                without_ladder.views.retain(|v| *v != crate::scene::View::Stability);
-            }
-            let mut gpu_inputs = crate::figure::model::GpuInputs::fixed(&self.gpu, &without_ladder)?;
-            if let Some(name) = ladder_name {
-                match &gpu_inputs.ladder {
-                    Some(l) => {
-                        self.ladders.insert(name, l.clone());
-                    }
-                    None => gpu_inputs.ladder = self.ladders.get(name).cloned(),
-                }
-            }
-            let (figure, _) = Figure::new(&scene, &[], &gpu_inputs);
-            let integration_charts = scene.integration.as_ref().map_or(0, |spec| {
-                crate::figure::model::integration_panels(spec.integrand.reference(), &gpu_inputs.traces).len()
-            });
-            let scene_panels = figure.panels.len() - integration_charts;
-            let scene_warnings = figure.warnings.clone();
-            // Discrete warps keep their CPU bars (one per outcome).
-            let binned_on_gpu =
-                figure.panels.iter().any(|p| matches!(p, Panel::Histogram(h) if h.of_samples))
-                    && !matches!(scene.warp, crate::warp::Warp::Discrete { .. });
-            let histogram = if binned_on_gpu {
-                let (lo, hi) = scene.warp.domain().display_range();
-                let bins = crate::figure::model::MAX_HISTOGRAM_BINS as u32;
-                Some(crate::gpu::histogram::GpuHistogram::new(&self.gpu, lo as f32, hi as f32, bins)?)
-            } else {
-                None
-            };
-            let mut renderer = rs.renderer.write();
-            let points =
-                renderer.callback_resources.get_mut::<PointCloudResources>().expect("inserted at start");
-            points.clear_views();
-            let views = figure.panels.iter().filter(|p| matches!(p, Panel::Points(_))).count();
-            let slots = (0..views).map(|_| points.add_cloud(&buffer)).collect();
-            let mut integrations = Vec::new();
-            if let Some(spec) = &scene.integration {
-                let share = INTEGRATION_SECONDS_PER_FRAME / spec.methods.len() as f64;
-                for method in &spec.methods {
-                    let trace = crate::integrate::trace::MethodTrace::new(
-                        &self.gpu,
-                        method,
-                        spec.samples,
-                        scene.seed,
-                    )?;
-                    let rate = trace.calibrate(&self.gpu, CALIBRATION_BATCH)?;
-                    let batch = ((rate * share) as u64).clamp(MIN_INTEGRATION_BATCH, MAX_INTEGRATION_BATCH);
-                    let pace = (trace.total_work() / FRAMES_TO_TRACE).max(crate::integrate::trace::FIRST_N);
-                    integrations.push(LiveIntegration { trace, batch, pace });
-                }
-            }
-            Ok(Live {
-                scene,
-                pipeline,
-                buffer,
-                count: 0,
-                cpu: Vec::new(),
-                histogram,
-                counts: None,
-                figure,
-                scene_panels,
-                scene_warnings,
-                slots,
-                stale_frames: 0,
-                rebuild: None,
-                rebuild_wanted: false,
-                figure_samples: 0,
-                rebuilt: None,
-                integrations,
-                views: gpu_inputs,
-            })
-        })();
-        match result {
-            Ok(live) => {
-                self.live = Some(live);
+        match Session::new(&self.gpu, scene, &mut self.ladders, true) {
+            Ok(session) => {
+                // Each point panel draws from the session's buffer.
+                let mut renderer = rs.renderer.write();
+                let points =
+                    renderer.callback_resources.get_mut::<PointCloudResources>().expect("inserted at start");
+                points.clear_views();
+                let views = session.figure().panels.iter().filter(|p| matches!(p, Panel::Points(_))).count();
+                self.slots = (0..views).map(|_| points.add_cloud(session.buffer())).collect();
+                self.session = Some(session);
                 self.status.clear();
             }
             Err(e) => {
                 self.status = format!("{e:#}");
-                self.live = None;
+                self.session = None;
             }
         }
     }
 
-    /// Advances the scene's integrations: one batch each in flight, merged as they finish
-    /// without waiting, paced so the traces fill over a few seconds (faster with +).
-    /// Returns whether any goes on.
-    fn step_integrations(&mut self, speed: f32, paused: bool) -> bool {
-        let Some(live) = self.live.as_mut() else { return false };
-        let mut going = false;
-        let mut changed = false;
-        for li in &mut live.integrations {
-            let before = li.trace.trace.points.len();
-            if !paused {
-                let budget = li.batch.min((li.pace as f64 * speed as f64) as u64);
-                match li.trace.step(&self.gpu, budget, false) {
-                    Ok(on) => going |= on,
-                    Err(e) => self.status = e.to_string(),
-                }
-            } else {
-                going |= !li.trace.trace.done;
-            }
-            changed |= li.trace.trace.points.len() != before;
-        }
-        if changed {
-            live.refresh_integration_panels();
-        }
-        going
-    }
-
-    /// Adds this frame's batch of samples (binned into the GPU histogram in the same
-    /// submission) and takes in histogram counts that have arrived; returns whether
-    /// sampling goes on.
+    /// Advances the session by a frame: this frame's samples at the panel's rate (all at
+    /// once unless progressive), the integrations at `speed`; returns whether it goes on.
     fn step(&mut self, speed: f32, paused: bool) -> bool {
-        let Some(live) = self.live.as_mut() else { return false };
-        let n = live.scene.n as u32;
-        let gpu = &self.gpu;
-        let mut refreshed = false;
-        if live.count < n && !paused {
-            let rate = if self.controls.progressive { (self.controls.rate as f32 * speed) as u32 } else { n };
-            let batch = rate.max(OFFSET_ALIGNMENT).min(n - live.count);
-            let batch =
-                if live.count + batch < n { batch / OFFSET_ALIGNMENT * OFFSET_ALIGNMENT } else { batch };
-            let first = live.count;
-            let done = gpu.checked(|| {
-                let mut encoder = gpu.device.create_command_encoder(&Default::default());
-                live.pipeline.encode_at(
-                    gpu,
-                    &mut encoder,
-                    &live.buffer,
-                    first,
-                    Batch { first: first as u64, count: batch, total: n as u64, seed: live.scene.seed },
-                );
-                let read = live.histogram.as_mut().map(|h| {
-                    h.add(gpu, &mut encoder, &live.buffer, first, batch);
-                    h.encode_read(&mut encoder)
-                });
-                gpu.queue.submit([encoder.finish()]);
-                if let (Some(h), Some(true)) = (live.histogram.as_mut(), read) {
-                    h.start_read();
-                }
-            });
-            if let Err(e) = done {
+        let Some(session) = self.session.as_mut() else { return false };
+        let n = session.scene().n as u32;
+        let rate = if self.controls.progressive { (self.controls.rate as f32 * speed) as u32 } else { n };
+        match session.step_paused(&self.gpu, Pace::frame(rate, speed), paused) {
+            Ok(busy) => busy,
+            Err(e) => {
                 self.status = e.to_string();
-                return false;
-            }
-            // The first samples are copied for the statistics and the CPU-drawn views.
-            let wanted = (CPU_SAMPLES.min(n)).saturating_sub(live.cpu.len() as u32).min(batch);
-            if wanted > 0 {
-                match live.buffer.read(gpu, first, wanted) {
-                    Ok(values) => live.cpu.extend_from_slice(&values),
-                    Err(e) => {
-                        self.status = e.to_string();
-                        return false;
-                    }
-                }
-            }
-            live.count += batch;
-            live.stale_frames += 1;
-            // Statistics over the copied samples: refreshed now and then, and at the end.
-            if live.stale_frames >= 30 || live.count == n || live.cpu.len() as u32 == live.count {
-                live.rebuild_wanted = true;
-                live.stale_frames = 0;
+                false
             }
         }
-        refreshed |= live.rebuild_figure();
-        // Histogram counts arrive without waiting; the last ones stay drawn.
-        if let Some(h) = live.histogram.as_mut() {
-            match h.try_read(gpu) {
-                Ok(Some(counts)) => {
-                    live.counts = Some(counts);
-                    refreshed = true;
-                }
-                Ok(None) => {}
-                Err(e) => self.status = e.to_string(),
-            }
-        }
-        // Counts still to come once sampling has stopped: ask again.
-        if live.counts_pending()
-            && let Some(h) = live.histogram.as_mut()
-        {
-            let mut encoder = gpu.device.create_command_encoder(&Default::default());
-            if h.encode_read(&mut encoder) {
-                gpu.queue.submit([encoder.finish()]);
-                h.start_read();
-            }
-        }
-        if refreshed && let Some((counts, binned)) = &live.counts {
-            let chi2 = live.figure.use_gpu_histogram(&live.scene, counts);
-            if let Some(c) = chi2 {
-                let test = match &c.failure {
-                    Some(f) => format!("chi-square: {f}"),
-                    None => format!("chi-square p = {:.3} ({} dof)", c.p_value, c.dof),
-                };
-                live.figure.footer = format!(
-                    "{}  ·  histogram of {binned} samples binned on the GPU: {test}  ·  statistics on the first {}",
-                    live.scene.warp.describe(),
-                    live.figure_samples
-                );
-            }
-        }
-        for panel in &mut live.figure.panels {
-            if let Panel::Points(p) = panel {
-                p.count = live.count;
-            }
-        }
-        if live.count < n && live.counts.is_none() && live.stale_frames > 0 {
-            live.figure.footer = format!(
-                "{}  ·  sampling: {} of {n} on the GPU, statistics refresh as they arrive",
-                live.scene.warp.describe(),
-                live.count
-            );
-        }
-        live.count < n || live.counts_pending() || live.rebuild.is_some() || live.rebuild_wanted
     }
 }
 
@@ -486,7 +283,7 @@ impl eframe::App for WarpscopeApp {
             let frame = egui::Frame::NONE.inner_margin(egui::Margin::symmetric(8, 6));
             egui::Panel::left("controls").frame(frame).resizable(true).default_size(260.0).show(ui, |ui| {
                 egui::ScrollArea::vertical().show(ui, |ui| {
-                    actions = controls_ui(ui, &mut self.controls, self.live.as_ref().map(|l| &l.scene));
+                    actions = controls_ui(ui, &mut self.controls, self.session.as_ref().map(Session::scene));
                     if !self.status.is_empty() {
                         ui.separator();
                         ui.label(&self.status);
@@ -508,7 +305,7 @@ impl eframe::App for WarpscopeApp {
         if let Some(path) = actions.save.take() {
             self.save_scene(&path);
         }
-        let sampling = self.step(speed, paused) | self.step_integrations(speed, paused);
+        let sampling = self.step(speed, paused);
         let mut style = if self.controls.dark { PlotStyle::dark() } else { PlotStyle::light() };
         style.interactive = self.options.screenshot_dir.is_none() && self.options.screenshot.is_none();
         // The title and caption wrap short of the marks drawn over the top right.
@@ -516,21 +313,22 @@ impl eframe::App for WarpscopeApp {
         // No fill: the background is the clear colour (see `clear_color`).
         egui::CentralPanel::default().frame(egui::Frame::NONE).show(ui, |ui| {
             let rect = ui.max_rect();
-            if let Some(live) = &mut self.live {
+            if let Some(session) = &mut self.session {
+                let figure = session.figure_mut();
                 if let Some((deck, state)) = &self.deck {
                     let s = &deck.slides[state.index];
-                    live.figure.title = format!("{}   ({}/{})", s.title, state.index + 1, state.len);
-                    live.figure.caption = s.caption.clone();
+                    figure.title = format!("{}   ({}/{})", s.title, state.index + 1, state.len);
+                    figure.caption = s.caption.clone();
                 }
                 let orbit = self.orbit;
-                for panel in &mut live.figure.panels {
+                for panel in &mut figure.panels {
                     if let Panel::Points(p) = panel
                         && p.dims == 3
                     {
                         p.view_from_world = Some(crate::figure::model::sphere_view_at(orbit.0, orbit.1));
                     }
                 }
-                let drag = figure_ui(ui, rect, &live.figure, &style, &live.slots);
+                let drag = figure_ui(ui, rect, figure, &style, &self.slots);
                 self.orbit.0 -= drag.x * 0.01;
                 self.orbit.1 = (self.orbit.1 + drag.y * 0.01).clamp(-1.5, 1.5);
             } else {

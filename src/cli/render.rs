@@ -2,10 +2,10 @@
 
 use super::{parse_count, require_png};
 use crate::figure::render::{scene_metadata, write_png};
-use crate::figure::render_scene;
 use crate::gpu::Gpu;
 use crate::sampling::Sampler;
 use crate::scene::Scene;
+use crate::session::render_scene;
 use anyhow::bail;
 use std::path::PathBuf;
 use std::process::ExitCode;

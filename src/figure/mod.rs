@@ -43,4 +43,3 @@ pub enum FigureError {
     #[error("cannot write {path}")]
     Csv { path: String, source: csv::Error },
 }
-pub use render::{RenderedFigure, render_scene};

@@ -1,5 +1,5 @@
-//! Offscreen rendering of a scene's figure: samples on the GPU, the figure laid out by egui
-//! and painted by egui-wgpu into a texture, read back and encoded as PNG with metadata.
+//! Offscreen drawing of a figure: laid out by egui and painted by egui-wgpu into a texture,
+//! read back and encoded as PNG with metadata (a scene's figure: src/session/render.rs).
 
 use super::FigureError;
 use super::draw::figure_ui;
@@ -9,23 +9,11 @@ use super::plot::PlotStyle;
 use super::points::PointCloudResources;
 use crate::gpu::Gpu;
 use crate::gpu::readback::map_and_read;
-use crate::gpu::sampling::{Batch, OFFSET_ALIGNMENT, SampleBuffer, SamplePipeline, max_batch};
+use crate::gpu::sampling::SampleBuffer;
 use crate::scene::Scene;
-use crate::stats::suite::Report;
 
 /// Colour format of figures: egui writes gamma-encoded colours into a non-sRGB target.
 pub const FIGURE_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
-
-pub struct RenderedFigure {
-    pub width: u32,
-    pub height: u32,
-    /// RGBA8, row-major, top row first.
-    pub rgba: Vec<u8>,
-    /// Of egui's triangles, those meshes.wgsl drew (see [`MeshPipeline`]).
-    pub own_triangles: TrianglesDrawn,
-    pub report: Report,
-    pub figure: Figure,
-}
 
 /// What draws egui's triangles. Figures and the window use their own pipeline
 /// (src/figure/meshes.rs); egui-wgpu's, the same pixels at a higher cost on llvmpipe, is
@@ -46,57 +34,6 @@ pub struct FigurePixels {
 
 /// Largest figure side in pixels.
 pub const MAX_SIDE: u32 = 8192;
-
-/// Samples `scene` on the GPU and draws its figure at `width` x `height` pixels.
-pub fn render_scene(
-    gpu: &Gpu,
-    scene: &Scene,
-    width: u32,
-    height: u32,
-) -> Result<RenderedFigure, FigureError> {
-    render_scene_with(gpu, scene, width, height, MeshPipeline::Own)
-}
-
-/// [`render_scene`], egui's triangles drawn by `meshes`.
-pub fn render_scene_with(
-    gpu: &Gpu,
-    scene: &Scene,
-    width: u32,
-    height: u32,
-    meshes: MeshPipeline,
-) -> Result<RenderedFigure, FigureError> {
-    if !(64..=MAX_SIDE).contains(&width) || !(64..=MAX_SIDE).contains(&height) {
-        return Err(FigureError::Size { width, height });
-    }
-    // One buffer holds the figure's samples; they are drawn a dispatch's worth at a time.
-    let layout = crate::gpu::sampling::SampleLayout::for_views(&scene.warp);
-    let most =
-        (gpu.limits.max_storage_buffer_binding_size / layout.bytes()).min(crate::scene::MAX_SCENE_SAMPLES);
-    let n = u32::try_from(scene.n)
-        .ok()
-        .filter(|n| *n as u64 <= most)
-        .ok_or_else(|| FigureError::TooManySamples { n: scene.n, adapter: gpu.describe(), most })?;
-    let pipeline = SamplePipeline::for_views(gpu, &scene.warp, scene.sampler)?;
-    let samples = SampleBuffer::with_layout(gpu, n, layout);
-    let chunk = max_batch(gpu) / OFFSET_ALIGNMENT * OFFSET_ALIGNMENT;
-    gpu.checked(|| {
-        let mut first = 0;
-        while first < n {
-            let count = chunk.min(n - first);
-            let mut encoder = gpu.device.create_command_encoder(&Default::default());
-            let batch = Batch { first: first as u64, count, total: n as u64, seed: scene.seed };
-            pipeline.encode_at(gpu, &mut encoder, &samples, first, batch);
-            gpu.queue.submit([encoder.finish()]);
-            first += count;
-        }
-    })?;
-    let values = samples.read(gpu, 0, n)?;
-    let views = crate::figure::model::GpuInputs::compute(gpu, scene)?;
-    let (figure, report) = Figure::new(scene, &values, &views);
-    let FigurePixels { rgba, own_triangles } =
-        render_figure_with(gpu, &figure, Some(&samples), width, height, meshes)?;
-    Ok(RenderedFigure { width, height, rgba, own_triangles, report, figure })
-}
 
 /// The style's background as a render pass clear colour (gamma-encoded, as egui blends).
 pub fn clear_color(style: &PlotStyle) -> wgpu::Color {

@@ -126,10 +126,11 @@ impl GpuHistogram {
         self.reading = Some(PendingMap::start(&self.staging));
     }
 
-    /// The counts of the last read, if it has arrived (never waits), with the samples they hold.
-    pub fn try_read(&mut self, gpu: &Gpu) -> Result<Option<(HistogramCounts, u64)>, GpuError> {
+    /// The counts of the last read, if it has arrived (with `wait`, once it has), with the
+    /// samples they hold.
+    pub fn try_read(&mut self, gpu: &Gpu, wait: bool) -> Result<Option<(HistogramCounts, u64)>, GpuError> {
         let _ = gpu.device.poll(wgpu::PollType::Poll);
-        let Some(reading) = self.reading.take_if(|r| r.is_done()) else { return Ok(None) };
+        let Some(reading) = self.reading.take_if(|r| wait || r.is_done()) else { return Ok(None) };
         Ok(Some((self.unpack(&reading.wait(gpu)?), self.read_binned)))
     }
 

@@ -1,5 +1,5 @@
 //! Warps: the distributions warpscope samples by inversion, their parameters, domains,
-//! and the WGSL that draws them. Formulas live in `shaders/lib/warps.wgsl`; `mirror` is their
+//! and the WGSL that draws them. Formulas live in `shaders/lib/warps.wgsl`; `warps` is their
 //! CPU twin for tests and statistics.
 
 pub mod functions;

@@ -3,8 +3,8 @@
 
 use crate::common::gpu;
 use warpscope::figure::render::{scene_metadata, write_png};
-use warpscope::figure::render_scene;
 use warpscope::scene::{BUILTIN_SCENES, Scene};
+use warpscope::session::render_scene;
 
 fn png_bytes(gpu: &warpscope::gpu::Gpu, scene: &Scene, w: u32, h: u32) -> Vec<u8> {
     let fig = render_scene(gpu, &scene.realised(gpu).expect("realises"), w, h).expect("renders");
@@ -150,7 +150,8 @@ fn splatted_point_counts_match_the_cpu_projection() {
 /// (a hemisphere's cells, discs) and the points drawn beside them.
 #[test]
 fn own_mesh_pipeline_draws_the_pixels_egui_wgpu_draws() {
-    use warpscope::figure::render::{MeshPipeline, render_scene_with};
+    use warpscope::figure::render::MeshPipeline;
+    use warpscope::session::render::render_scene_with;
     let Some(gpu) = gpu() else { return };
     let (mut opaque_scenes, mut flat_scenes) = (Vec::new(), 0);
     let mut triangles = std::collections::HashMap::new();

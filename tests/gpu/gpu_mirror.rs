@@ -276,7 +276,7 @@ fn gpu_histogram_counts_match_cpu_binning() {
         gpu.queue.submit([encoder.finish()]);
         batched.start_read();
         let read = loop {
-            if let Some(read) = batched.try_read(gpu).unwrap() {
+            if let Some(read) = batched.try_read(gpu, false).unwrap() {
                 break read;
             }
             std::thread::sleep(std::time::Duration::from_millis(1));

@@ -223,33 +223,24 @@ fn typing_into_the_panel_never_moves_the_deck() {
     }
 }
 
-/// What a figure's model is, without the numbers that depend on how its samples were
-/// counted: each panel's kind, axes and ranges, and the distribution the footer names.
-fn model(figure: &warpscope::figure::Figure, scene: &warpscope::scene::Scene) -> Vec<String> {
+/// Everything a figure draws but its title and caption (a deck sets its own) and its
+/// charts' measured points and intervals (compared by [`series_differences`]): every
+/// panel with its data, the warnings and the footer.
+fn model(figure: &warpscope::figure::Figure) -> Vec<String> {
     use warpscope::figure::Panel;
-    let mut out = vec![format!("footer: {}", figure.footer.split("  ·  ").next().unwrap_or(""))];
-    // Ranges drawn from the samples themselves agree when both hold every sample.
-    let all = scene.n <= 65536;
+    let mut out = vec![format!("footer: {}", figure.footer)];
+    out.extend(figure.warnings.iter().map(|w| format!("warning: {w}")));
     for panel in &figure.panels {
         out.push(match panel {
-            Panel::Histogram(h) => format!("histogram of {}, range {:?}", h.x_label, h.range),
-            Panel::Points(p) if all => {
-                format!("points {} {} {:?} {:?} dims {}", p.x_label, p.y_label, p.x, p.y, p.dims)
+            Panel::Lines(l) => {
+                let mut l = l.clone();
+                for s in l.series.iter_mut().filter(|s| s.color.is_some()) {
+                    s.points.clear();
+                    s.band.clear();
+                }
+                format!("{l:?}")
             }
-            Panel::Points(p) => format!("points {} {} dims {}", p.x_label, p.y_label, p.dims),
-            Panel::Grid(g) => {
-                format!("grid {} {} {:?} {:?} cells {}", g.x_label, g.y_label, g.x, g.y, g.cells.len())
-            }
-            Panel::Weights(w) => format!("weights {:?} {:?}", w.x, w.y),
-            Panel::Field(f) => format!("field {}", f.resolution),
-            Panel::Lines(l) => format!(
-                "lines {} against {}, log {}/{}, {} series",
-                l.y_label,
-                l.x_label,
-                l.log_x,
-                l.log_y,
-                l.series.len()
-            ),
+            p => format!("{p:?}"),
         });
     }
     out
@@ -326,11 +317,22 @@ fn window_against_render(
         ));
     }
     let realised = scene.realised(gpu).expect("the scene realises");
-    let rendered = warpscope::figure::render_scene(gpu, &realised, 640, 360).expect("render draws it");
+    let rendered = warpscope::session::render_scene(gpu, &realised, 640, 360).expect("render draws it");
     let shown = h.state().figure().expect("a figure is shown");
-    let (window, render) = (model(shown, &scene), model(&rendered.figure, &scene));
-    if window != render {
+    let (window, render) = (model(shown), model(&rendered.figure));
+    if window.len() != render.len() {
         failures.push(format!("{name}: window {window:#?}\nrender {render:#?}"));
+    }
+    for (w, r) in window.iter().zip(&render) {
+        if w != r {
+            let at = w.chars().zip(r.chars()).take_while(|(a, b)| a == b).count();
+            let near = |t: &str| t.chars().skip(at.saturating_sub(80)).take(200).collect::<String>();
+            failures.push(format!(
+                "{name}: the window draws\n  {}\nwhere render draws\n  {}",
+                near(w),
+                near(r)
+            ));
+        }
     }
     // An integration's numbers: every estimate and interval the two charts plot.
     if scene.integration.is_some() {
@@ -342,7 +344,8 @@ fn window_against_render(
 }
 
 /// For every slide and every built-in scene, the scene the window built from its panel is
-/// the file's, the figure it shows has the model of the one `render` draws of it, and an
+/// the file's, and once settled the figure it shows is the one `render` draws of it: the
+/// same panels with the same data, warnings and footer (N, chi-square, sampler), and an
 /// integration's charts plot the same N, estimates and intervals.
 #[test]
 fn the_window_shows_the_figure_render_draws() {

@@ -4,7 +4,6 @@
 use super::binning::{axis_name, discrete_histogram, histogram, pad, union};
 use super::grid::{MappedGrid, grid_cells};
 use super::integrand_views::{radiance_view, weight_view};
-use super::integration::{integration_panels, trace_warnings};
 use super::samples::{canonical_points, point_view, standard_library_samples};
 use super::{FIGURE_ALPHA, Figure, GpuInputs, GridPanel, Histogram, Panel};
 use crate::scene::{Scene, View};
@@ -13,7 +12,8 @@ use crate::warp::{Density, Domain, Warp, warps};
 
 impl Figure {
     /// Builds the figure of `scene` from its samples (as the GPU wrote them) and what the
-    /// GPU computed for its views: the figure `render` draws and the window shows.
+    /// GPU computed for its views; a session adds the integrations' charts and what the GPU
+    /// reduced (src/session/).
     pub fn new(scene: &Scene, samples: &[[f32; 4]], gpu: &GpuInputs) -> (Figure, Report) {
         let ladder = gpu.ladder.as_ref();
         let warp = &scene.warp;
@@ -183,15 +183,7 @@ impl Figure {
                 }
             }
         }
-        let chi2 = if let Some(f) = &report.chi2.failure {
-            format!("chi-square: {f}")
-        } else if !independent {
-            format!("chi-square not applied: {} points are not independent", scene.sampler.name())
-        } else if report.chi2.dof == 0 {
-            format!("chi-square not applied: {} samples are too few", samples.len())
-        } else {
-            format!("chi-square p = {:.3} ({} dof)", report.chi2.p_value, report.chi2.dof)
-        };
+        let chi2 = chi_square_text(&report, scene.sampler, samples.len());
         let footer = format!(
             "{}  ·  N = {}  ·  seed {}  ·  sampler {}  ·  {}  ·  warpscope {}",
             warp.describe(),
@@ -201,19 +193,28 @@ impl Figure {
             chi2,
             crate::VERSION,
         );
-        if let Some(spec) = &scene.integration {
-            panels.extend(integration_panels(spec.integrand.reference(), &gpu.traces));
-            warnings.extend(trace_warnings(&gpu.traces));
-        }
         let figure = Figure { title: scene.title.clone(), caption, footer, warnings, panels };
         (figure, report)
+    }
+}
+
+/// The footer's chi-square: the test of `report` over its `samples`, or why it does not apply.
+pub fn chi_square_text(report: &Report, sampler: crate::sampling::Sampler, samples: usize) -> String {
+    if let Some(f) = &report.chi2.failure {
+        format!("chi-square: {f}")
+    } else if !sampler.is_independent() {
+        format!("chi-square not applied: {} points are not independent", sampler.name())
+    } else if report.chi2.dof == 0 {
+        format!("chi-square not applied: {samples} samples are too few")
+    } else {
+        format!("chi-square p = {:.3} ({} dof)", report.chi2.p_value, report.chi2.dof)
     }
 }
 
 impl Figure {
     /// Redraws the histograms of the warp's samples from counts of every sample binned on
     /// the GPU (on `scene`'s display range), with their chi-square test against the pdf.
-    /// Returns the test, None for warps without a closed-form CDF (they keep CPU bins).
+    /// Returns the test, None for warps without a closed-form CDF.
     pub fn use_gpu_histogram(
         &mut self,
         scene: &Scene,
@@ -223,7 +224,6 @@ impl Figure {
         let table = warp.table().unwrap_or_default();
         let range = warp.domain().display_range();
         let cdf = |x: f64| warps::cdf(warp, &table, x);
-        cdf(range.0)?;
         let total = counts.total();
         let wide: Vec<u64> = counts.bins.iter().map(|&c| c as u64).collect();
         let outside = (counts.below + counts.above) as usize;

@@ -9,6 +9,7 @@ mod integrand_views;
 mod integration;
 mod samples;
 
+pub use assemble::chi_square_text;
 pub use binning::MAX_HISTOGRAM_BINS;
 pub use gpu_inputs::GpuInputs;
 pub use integration::{integration_panels, trace_warnings};

@@ -1,0 +1,67 @@
+//! An integration scene's methods, traced on the GPU a batch a step: paced so a trace
+//! fills over a few seconds in the window, run as fast as the GPU goes to settle.
+
+use crate::gpu::{Gpu, GpuError};
+use crate::integrate::method::Method;
+use crate::integrate::trace::{FIRST_N, MethodTrace};
+
+/// GPU time a frame gives the scene's integrations, all methods together: each batch is
+/// sized from its method's throughput, measured on a first batch that is waited for, so a
+/// long integration never holds the GPU (on a software rasteriser, the CPU) longer than a
+/// frame can spare.
+const INTEGRATION_SECONDS_PER_FRAME: f64 = 0.003;
+const CALIBRATION_BATCH: u64 = 1 << 16;
+const MIN_INTEGRATION_BATCH: u64 = 1024;
+const MAX_INTEGRATION_BATCH: u64 = 1 << 28;
+
+/// Frames a trace takes at speed 1 (about four seconds).
+pub const FRAMES_TO_TRACE: u64 = 120;
+
+/// One method of an integration scene and its trace.
+pub struct LiveIntegration {
+    pub trace: MethodTrace,
+    /// Samples a paced batch takes at most (its share of a frame's GPU time), measured on
+    /// the first paced step.
+    pub batch: Option<u64>,
+    /// Samples a paced step advances at speed 1: the whole trace in about
+    /// [`FRAMES_TO_TRACE`] steps, so its points arrive one by one on the projector.
+    pub pace: u64,
+    /// The frame's share of GPU time this method takes.
+    share: f64,
+}
+
+impl LiveIntegration {
+    pub(super) fn new(
+        gpu: &Gpu,
+        method: &Method,
+        n: u64,
+        seed: u32,
+        methods: usize,
+    ) -> Result<Self, GpuError> {
+        let trace = MethodTrace::new(gpu, method, n, seed)?;
+        let pace = (trace.total_work() / FRAMES_TO_TRACE).max(FIRST_N);
+        let share = INTEGRATION_SECONDS_PER_FRAME / methods.max(1) as f64;
+        Ok(LiveIntegration { trace, batch: None, pace, share })
+    }
+
+    /// Advances the trace: paced at `speed` (batches sized from a calibration run made on
+    /// the first such step), or unpaced, each batch waited for. Returns whether it goes on.
+    pub(super) fn step(&mut self, gpu: &Gpu, paced: Option<f32>) -> Result<bool, GpuError> {
+        match paced {
+            Some(speed) => {
+                let batch = match self.batch {
+                    Some(b) => b,
+                    None => {
+                        let rate = self.trace.calibrate(gpu, CALIBRATION_BATCH)?;
+                        let b =
+                            ((rate * self.share) as u64).clamp(MIN_INTEGRATION_BATCH, MAX_INTEGRATION_BATCH);
+                        *self.batch.insert(b)
+                    }
+                };
+                let budget = batch.min((self.pace as f64 * speed as f64) as u64);
+                self.trace.step(gpu, budget, false)
+            }
+            None => self.trace.step(gpu, u64::MAX, true),
+        }
+    }
+}

@@ -1,0 +1,355 @@
+//! The live state of one scene, and the one path from a scene to its figure: the samples
+//! on the GPU with their histogram binned there, a CPU copy of the first samples for the
+//! statistics, the integrations' traces, and the figure composed from them. The window
+//! advances a session a frame at a time; `render` advances one until it settles and draws
+//! the same figure. A step never waits for the GPU unless asked to: reads are mapped and
+//! taken in when they have arrived.
+
+mod copy;
+pub mod inputs;
+mod integrations;
+pub mod render;
+mod statistics;
+
+pub use copy::CPU_SAMPLES;
+pub use inputs::{Ladders, fixed_inputs};
+pub use integrations::{FRAMES_TO_TRACE, LiveIntegration};
+pub use render::{RenderedFigure, render_scene};
+
+use crate::figure::model::{GpuInputs, Panel, chi_square_text, integration_panels, trace_warnings};
+use crate::figure::{Figure, FigureError};
+use crate::gpu::histogram::{GpuHistogram, HistogramCounts};
+use crate::gpu::sampling::{Batch, OFFSET_ALIGNMENT, SampleBuffer, SamplePipeline, max_batch};
+use crate::gpu::{Gpu, GpuError};
+use crate::scene::Scene;
+use crate::stats::suite::Report;
+use copy::SampleCopy;
+use statistics::{Builder, Built, Statistics};
+
+/// How far a step advances a session.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Pace {
+    /// Samples a step adds at most.
+    pub samples: u32,
+    /// The integrations' speed, or None to run them unpaced, each batch waited for.
+    pub integration_speed: Option<f32>,
+    /// Wait for every read submitted (the headless path; a window never waits).
+    pub wait: bool,
+}
+
+impl Pace {
+    /// As fast as the GPU goes, waiting for it: `render`.
+    pub const SETTLE: Pace = Pace { samples: u32::MAX, integration_speed: None, wait: true };
+
+    /// A window's frame: `samples` more, integrations at `speed`, nothing waited for.
+    pub fn frame(samples: u32, speed: f32) -> Pace {
+        Pace { samples, integration_speed: Some(speed), wait: false }
+    }
+}
+
+/// One scene being sampled, binned, integrated and drawn.
+pub struct Session {
+    scene: Scene,
+    pipeline: SamplePipeline,
+    buffer: SampleBuffer,
+    count: u32,
+    histogram: Option<GpuHistogram>,
+    /// The last counts read back from `histogram`, and the samples they hold.
+    counts: Option<(HistogramCounts, u64)>,
+    copy: SampleCopy,
+    statistics: Statistics,
+    integrations: Vec<LiveIntegration>,
+    inputs: GpuInputs,
+    /// The figure of the CPU copy (or of no samples, before the first arrive), with its
+    /// report and the samples it holds.
+    built: Built,
+    /// `built` with what the GPU reduced since: the histogram of every sample, the
+    /// integrations' charts, the footer.
+    figure: Figure,
+    /// A problem met while stepping, shown with the figure.
+    trouble: Vec<String>,
+}
+
+impl Session {
+    /// Starts `scene` (realised) from sample 0: its pipelines and buffers, and what its
+    /// views need that does not change as it samples. A window builds figures on a worker
+    /// thread (`background`), `render` in place.
+    pub fn new(
+        gpu: &Gpu,
+        scene: Scene,
+        ladders: &mut Ladders,
+        background: bool,
+    ) -> Result<Session, FigureError> {
+        let layout = crate::gpu::sampling::SampleLayout::for_views(&scene.warp);
+        let most = (gpu.limits.max_storage_buffer_binding_size / layout.bytes())
+            .min(crate::scene::MAX_SCENE_SAMPLES);
+        let n = u32::try_from(scene.n)
+            .ok()
+            .filter(|n| *n as u64 <= most)
+            .ok_or_else(|| FigureError::TooManySamples { n: scene.n, adapter: gpu.describe(), most })?;
+        let pipeline = SamplePipeline::for_views(gpu, &scene.warp, scene.sampler)?;
+        let buffer = SampleBuffer::with_layout(gpu, n, pipeline.layout);
+        let inputs = fixed_inputs(gpu, &scene, ladders)?;
+        let built = statistics::build(&scene, &[], &inputs);
+        // The warp's own samples are binned on the GPU, every one; a discrete warp keeps its
+        // CPU bars (one per outcome).
+        let binned_on_gpu =
+            built.figure.panels.iter().any(|p| matches!(p, Panel::Histogram(h) if h.of_samples))
+                && !matches!(scene.warp, crate::warp::Warp::Discrete { .. });
+        let histogram = if binned_on_gpu {
+            let (lo, hi) = scene.warp.domain().display_range();
+            let bins = crate::figure::model::MAX_HISTOGRAM_BINS as u32;
+            Some(GpuHistogram::new(gpu, lo as f32, hi as f32, bins)?)
+        } else {
+            None
+        };
+        let mut integrations = Vec::new();
+        if let Some(spec) = &scene.integration {
+            for method in &spec.methods {
+                integrations.push(LiveIntegration::new(
+                    gpu,
+                    method,
+                    spec.samples,
+                    scene.seed,
+                    spec.methods.len(),
+                )?);
+            }
+        }
+        let builder = if background { Builder::Worker } else { Builder::InPlace };
+        let mut session = Session {
+            copy: SampleCopy::new(n, pipeline.layout),
+            scene,
+            pipeline,
+            buffer,
+            count: 0,
+            histogram,
+            counts: None,
+            statistics: Statistics::new(builder),
+            integrations,
+            inputs,
+            figure: built.figure.clone(),
+            built,
+            trouble: Vec::new(),
+        };
+        session.compose();
+        Ok(session)
+    }
+
+    /// Starts `scene` and runs it to its settled state, waiting for the GPU.
+    pub fn settled(gpu: &Gpu, scene: Scene) -> Result<Session, FigureError> {
+        let mut session = Session::new(gpu, scene, &mut Ladders::new(), false)?;
+        while session.step(gpu, Pace::SETTLE)? {}
+        Ok(session)
+    }
+
+    pub fn scene(&self) -> &Scene {
+        &self.scene
+    }
+
+    /// The figure as it stands.
+    pub fn figure(&self) -> &Figure {
+        &self.figure
+    }
+
+    /// The figure, for what the window sets on it as it draws (the deck's title, the orbit).
+    pub fn figure_mut(&mut self) -> &mut Figure {
+        &mut self.figure
+    }
+
+    /// The statistics of the samples the figure holds.
+    pub fn report(&self) -> &Report {
+        &self.built.report
+    }
+
+    /// The buffer the samples are drawn from.
+    pub fn buffer(&self) -> &SampleBuffer {
+        &self.buffer
+    }
+
+    /// Samples drawn so far.
+    pub fn count(&self) -> u32 {
+        self.count
+    }
+
+    pub fn integrations(&self) -> &[LiveIntegration] {
+        &self.integrations
+    }
+
+    /// Whether samples, counts, copies, statistics or integrations are still to come.
+    pub fn is_busy(&self) -> bool {
+        self.count < self.scene.n as u32
+            || self.counts_pending()
+            || !self.copy.is_complete()
+            || self.statistics.is_running()
+            || self.statistics.is_behind(self.copy.samples.len())
+            || self.integrations.iter().any(|li| !li.trace.trace.done)
+    }
+
+    /// Advances the session by `pace` (nothing new sampled or integrated while `paused`)
+    /// and takes in whatever the GPU and the worker have finished; returns whether it is
+    /// still busy.
+    pub fn step_paused(&mut self, gpu: &Gpu, pace: Pace, paused: bool) -> Result<bool, GpuError> {
+        let mut changed = false;
+        if !paused {
+            changed |= self.sample(gpu, pace.samples)?;
+        }
+        changed |= self.copy.collect(gpu, pace.wait)?;
+        changed |= self.take_in_statistics();
+        changed |= self.read_counts(gpu, pace.wait)?;
+        if !paused {
+            for li in &mut self.integrations {
+                let before = li.trace.trace.points.len();
+                if let Err(e) = li.step(gpu, pace.integration_speed) {
+                    self.trouble.push(e.to_string());
+                    li.trace.trace.done = true;
+                }
+                changed |= li.trace.trace.points.len() != before || li.trace.trace.done;
+            }
+        }
+        if changed {
+            self.compose();
+        }
+        Ok(self.is_busy())
+    }
+
+    /// [`Session::step_paused`], not paused.
+    pub fn step(&mut self, gpu: &Gpu, pace: Pace) -> Result<bool, GpuError> {
+        self.step_paused(gpu, pace, false)
+    }
+
+    /// Adds up to `most` samples (at least a batch's alignment), binned into the GPU
+    /// histogram and copied for the CPU in the same submissions.
+    fn sample(&mut self, gpu: &Gpu, most: u32) -> Result<bool, GpuError> {
+        let n = self.scene.n as u32;
+        if self.count >= n {
+            return Ok(false);
+        }
+        let batch = most.max(OFFSET_ALIGNMENT).min(n - self.count);
+        let batch = if self.count + batch < n { batch / OFFSET_ALIGNMENT * OFFSET_ALIGNMENT } else { batch };
+        let chunk = max_batch(gpu) / OFFSET_ALIGNMENT * OFFSET_ALIGNMENT;
+        let end = self.count + batch;
+        gpu.checked(|| {
+            let mut encoder = gpu.device.create_command_encoder(&Default::default());
+            let mut first = self.count;
+            while first < end {
+                let count = chunk.min(end - first);
+                let b = Batch { first: first as u64, count, total: n as u64, seed: self.scene.seed };
+                self.pipeline.encode_at(gpu, &mut encoder, &self.buffer, first, b);
+                if let Some(h) = self.histogram.as_mut() {
+                    h.add(gpu, &mut encoder, &self.buffer, first, count);
+                }
+                self.copy.encode(gpu, &mut encoder, &self.buffer, first, count);
+                first += count;
+            }
+            let read = self.histogram.as_mut().is_some_and(|h| h.encode_read(&mut encoder));
+            gpu.queue.submit([encoder.finish()]);
+            self.copy.submitted();
+            if read && let Some(h) = self.histogram.as_mut() {
+                h.start_read();
+            }
+        })?;
+        self.count = end;
+        Ok(true)
+    }
+
+    /// Takes in a finished build of the figure, and starts the next if samples came since.
+    fn take_in_statistics(&mut self) -> bool {
+        let mut arrived = match self.statistics.finished() {
+            Ok(Some(built)) => {
+                self.built = built;
+                true
+            }
+            Ok(None) => false,
+            Err(e) => {
+                self.trouble.push(e);
+                true
+            }
+        };
+        let final_copy = self.copy.is_complete();
+        if let Some(built) = self.statistics.start(&self.scene, &self.copy.samples, &self.inputs, final_copy)
+        {
+            self.statistics.record(&built);
+            self.built = built;
+            arrived = true;
+        }
+        arrived
+    }
+
+    /// Whether the GPU histogram holds samples its last counts read back do not.
+    fn counts_pending(&self) -> bool {
+        self.histogram.is_some() && self.counts.as_ref().is_none_or(|(_, binned)| *binned < self.count as u64)
+    }
+
+    /// Takes in histogram counts that have arrived (with `wait`, those submitted), and
+    /// asks again when samples are binned that no read holds.
+    fn read_counts(&mut self, gpu: &Gpu, wait: bool) -> Result<bool, GpuError> {
+        let Some(h) = self.histogram.as_mut() else { return Ok(false) };
+        let mut arrived = false;
+        if let Some(counts) = h.try_read(gpu, wait)? {
+            self.counts = Some(counts);
+            arrived = true;
+        }
+        if self.counts_pending()
+            && let Some(h) = self.histogram.as_mut()
+        {
+            let mut encoder = gpu.device.create_command_encoder(&Default::default());
+            if h.encode_read(&mut encoder) {
+                gpu.queue.submit([encoder.finish()]);
+                h.start_read();
+            }
+        }
+        Ok(arrived)
+    }
+
+    /// The figure: the build of the CPU copy, its histograms redrawn from the GPU's counts
+    /// of every sample, the points drawn so far, the integrations' charts, and the footer.
+    fn compose(&mut self) {
+        let mut figure = self.built.figure.clone();
+        let scene = &self.scene;
+        let gpu_test = self
+            .counts
+            .as_ref()
+            .and_then(|(counts, binned)| figure.use_gpu_histogram(scene, counts).map(|test| (test, *binned)));
+        for panel in &mut figure.panels {
+            if let Panel::Points(p) = panel {
+                p.count = self.count;
+            }
+        }
+        if let Some(spec) = &scene.integration {
+            let traces: Vec<_> = self.integrations.iter().map(|li| li.trace.trace.clone()).collect();
+            figure.panels.extend(integration_panels(spec.integrand.reference(), &traces));
+            figure.warnings.extend(trace_warnings(&traces));
+        }
+        figure.warnings.extend(self.trouble.iter().cloned());
+        let n = scene.n as u32;
+        let drawn =
+            if self.count < n { format!("N = {} of {n}, sampling", self.count) } else { format!("N = {n}") };
+        let held = self.built.samples;
+        let independent = scene.sampler.is_independent();
+        let test = match &gpu_test {
+            Some((test, binned)) if independent => {
+                let of = if *binned == self.count as u64 { "all N".to_string() } else { format!("{binned}") };
+                match &test.failure {
+                    Some(f) => format!("chi-square: {f}"),
+                    None => format!("chi-square p = {:.3} ({} dof, {of} on the GPU)", test.p_value, test.dof),
+                }
+            }
+            _ => chi_square_text(&self.built.report, scene.sampler, held),
+        };
+        let statistics = if held == self.count as usize {
+            String::new()
+        } else if held == 0 {
+            "  ·  statistics as samples arrive".to_string()
+        } else {
+            format!("  ·  other tests on the first {held}")
+        };
+        figure.footer = format!(
+            "{}  ·  {drawn}  ·  seed {}  ·  sampler {}  ·  {test}{statistics}  ·  warpscope {}",
+            scene.warp.describe(),
+            scene.seed,
+            scene.sampler.name(),
+            crate::VERSION,
+        );
+        self.figure = figure;
+    }
+}
