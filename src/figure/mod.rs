@@ -12,6 +12,7 @@ pub mod render;
 pub mod reports;
 pub mod simplify;
 pub mod textures;
+pub mod views;
 
 pub use model::{Figure, Panel};
 

@@ -6,17 +6,17 @@
 //! taken in when they have arrived.
 
 mod copy;
-pub mod inputs;
 mod integrations;
 pub mod render;
 mod statistics;
 
+pub use crate::figure::views::Ladders;
 pub use copy::CPU_SAMPLES;
-pub use inputs::{Ladders, fixed_inputs};
 pub use integrations::{FRAMES_TO_TRACE, LiveIntegration};
 pub use render::{RenderedFigure, render_scene};
 
-use crate::figure::model::{GpuInputs, Panel, chi_square_text, integration_panels, trace_warnings};
+use crate::figure::model::{Panel, chi_square_text, integration_panels, trace_warnings};
+use crate::figure::views::{self, GpuInputs};
 use crate::figure::{Figure, FigureError};
 use crate::gpu::histogram::{GpuHistogram, HistogramCounts};
 use crate::gpu::sampling::{Batch, OFFSET_ALIGNMENT, SampleBuffer, SamplePipeline, max_batch};
@@ -89,14 +89,10 @@ impl Session {
             .ok_or_else(|| FigureError::TooManySamples { n: scene.n, adapter: gpu.describe(), most })?;
         let pipeline = SamplePipeline::for_views(gpu, &scene.warp, scene.sampler)?;
         let buffer = SampleBuffer::with_layout(gpu, n, pipeline.layout);
-        let inputs = fixed_inputs(gpu, &scene, ladders)?;
+        let inputs = GpuInputs::prepare(gpu, &scene, ladders)?;
         let built = statistics::build(&scene, &[], &inputs);
-        // The warp's own samples are binned on the GPU, every one; a discrete warp keeps its
-        // CPU bars (one per outcome).
-        let binned_on_gpu =
-            built.figure.panels.iter().any(|p| matches!(p, Panel::Histogram(h) if h.of_samples))
-                && !matches!(scene.warp, crate::warp::Warp::Discrete { .. });
-        let histogram = if binned_on_gpu {
+        // The warp's own samples are binned on the GPU, every one, where a view draws them.
+        let histogram = if scene.views.iter().any(|v| views::of(*v).bins_samples(&scene)) {
             let (lo, hi) = scene.warp.domain().display_range();
             let bins = crate::figure::model::MAX_HISTOGRAM_BINS as u32;
             Some(GpuHistogram::new(gpu, lo as f32, hi as f32, bins)?)

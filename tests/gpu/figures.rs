@@ -182,3 +182,64 @@ fn own_mesh_pipeline_draws_the_pixels_egui_wgpu_draws() {
     }
     assert!(flat_scenes >= BUILTIN_SCENES.len() / 2, "{flat_scenes} scenes drew flat triangles");
 }
+
+/// A figure's histogram of the warp's own samples holds every sample, binned on the GPU,
+/// while the other statistics hold the CPU's copy of the first 65536: at N = 200000 its
+/// bars and the samples outside them add up to N, and its bars are those of all N binned
+/// on the CPU from the samples read back.
+#[test]
+fn a_figures_histogram_holds_every_sample_and_its_other_tests_the_first() {
+    use warpscope::figure::Panel;
+    use warpscope::gpu::sampling::{SampleLayout, SamplePipeline};
+    let Some(gpu) = gpu() else { return };
+    let n = 200_000u32;
+    for view in [warpscope::scene::View::Histogram, warpscope::scene::View::Histograms] {
+        let mut scene = Scene::builtin("exponential").unwrap();
+        scene.n = n as u64;
+        scene.views = vec![view];
+        let session = warpscope::session::Session::settled(gpu, scene.clone()).expect("settles");
+        let figure = session.figure();
+        assert!(
+            figure.footer.contains("all N on the GPU")
+                && figure.footer.contains("other tests on the first 65536"),
+            "{}: {}",
+            view.name(),
+            figure.footer
+        );
+        let pipeline = SamplePipeline::for_views(gpu, &scene.warp, scene.sampler).unwrap();
+        assert_eq!(pipeline.layout, SampleLayout::Plane);
+        let all = pipeline.generate(gpu, warpscope::gpu::sampling::Batch::whole(n, scene.seed)).unwrap();
+        let mut checked = 0;
+        for panel in &figure.panels {
+            let Panel::Histogram(h) = panel else { continue };
+            if !h.of_samples {
+                continue;
+            }
+            let bins = h.bars.len();
+            let width = (h.range.1 - h.range.0) / bins as f64;
+            let mut counts = vec![0u64; bins];
+            let mut outside = 0usize;
+            // Bins as shaders/kernels/histogram.wgsl takes them, on [lo, hi] in f32.
+            let (lo, hi) = (h.range.0 as f32, h.range.1 as f32);
+            for s in &all {
+                let x = s[0];
+                if lo <= x && x <= hi {
+                    let t = (x - lo) / (hi - lo) * bins as f32;
+                    counts[(t as usize).min(bins - 1)] += 1;
+                } else {
+                    outside += 1;
+                }
+            }
+            assert_eq!(h.outside, outside, "{}: samples outside the bars", h.title);
+            for (k, (bar, count)) in h.bars.iter().zip(&counts).enumerate() {
+                let expected = *count as f64 / (n as f64 * width);
+                assert!(
+                    (bar - expected).abs() <= 1e-9 * expected.max(1.0),
+                    "bin {k}: {bar} against {expected}"
+                );
+            }
+            checked += 1;
+        }
+        assert_eq!(checked, 1, "the {} view draws one histogram of the samples", view.name());
+    }
+}

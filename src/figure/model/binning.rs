@@ -38,7 +38,7 @@ impl Histogram {
     }
 }
 
-pub(super) fn union(a: (f64, f64), samples: impl Iterator<Item = f64>) -> (f64, f64) {
+pub(crate) fn union(a: (f64, f64), samples: impl Iterator<Item = f64>) -> (f64, f64) {
     let (mut lo, mut hi) = a;
     for s in samples.filter(|s| s.is_finite()) {
         lo = lo.min(s);
@@ -47,12 +47,12 @@ pub(super) fn union(a: (f64, f64), samples: impl Iterator<Item = f64>) -> (f64, 
     (lo, hi)
 }
 
-pub(super) fn pad(r: (f64, f64)) -> (f64, f64) {
+pub(crate) fn pad(r: (f64, f64)) -> (f64, f64) {
     let m = 0.03 * (r.1 - r.0).max(1e-9);
     (r.0 - m, r.1 + m)
 }
 
-pub(super) fn axis_name(warp: &Warp) -> String {
+pub(crate) fn axis_name(warp: &Warp) -> String {
     match warp {
         Warp::Discrete { .. } => "outcome".into(),
         _ => "x".into(),
@@ -66,7 +66,7 @@ fn histogram_bins(n: usize) -> usize {
 }
 pub const MAX_HISTOGRAM_BINS: usize = 80;
 
-pub(super) fn histogram(
+pub(crate) fn histogram(
     title: &str,
     values: &[f64],
     range: (f64, f64),
@@ -89,7 +89,7 @@ pub(super) fn histogram(
     Histogram::from_counts(title, &counts, outside, values.len(), range, density)
 }
 
-pub(super) fn discrete_histogram(warp: &Warp, table: &[f32], values: &[f64]) -> Histogram {
+pub(crate) fn discrete_histogram(warp: &Warp, table: &[f32], values: &[f64]) -> Histogram {
     let Domain::Discrete { first, count } = warp.domain() else { unreachable!("discrete warps only") };
     let mut counts = vec![0usize; count];
     let mut outside = 0;

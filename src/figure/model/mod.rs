@@ -1,19 +1,15 @@
-//! What a figure shows, computed from a scene and its samples: histograms, point views,
-//! warped grids, and the labels and warnings around them.
+//! What a figure shows: its panels (histograms, points, grids, charts, weights, fields),
+//! assembled from a scene's views (src/figure/views/) with the labels and warnings around
+//! them.
 
 mod assemble;
-mod binning;
-mod gpu_inputs;
-mod grid;
-mod integrand_views;
+pub(crate) mod binning;
 mod integration;
-mod samples;
 
-pub use assemble::chi_square_text;
+pub use crate::figure::views::GpuInputs;
+pub use assemble::{canonical_points, chi_square_text};
 pub use binning::MAX_HISTOGRAM_BINS;
-pub use gpu_inputs::GpuInputs;
 pub use integration::{integration_panels, trace_warnings};
-pub use samples::canonical_points;
 
 /// One panel of a figure.
 #[derive(Clone, Debug)]

@@ -1,34 +1,17 @@
-//! Views of the samples themselves: the point clouds, the CDF they sit on, the canonical
-//! points behind them and the standard library's samples of the same distribution.
+//! The samples as points: (X, xi) on the CDF for a 1D warp (the inversion diagram),
+//! (X, Y) for 2D, directions projected for 3D. Drawn from the GPU's buffer.
 
-use super::binning::{axis_name, pad, union};
-use super::{PointPanel, sphere_view};
-use crate::sampling::samplers::CpuSampler;
-use crate::sampling::{Sampler, SamplerConfig};
+use super::{Drawn, FigureView, Prepared, Samples};
+use crate::figure::model::binning::{axis_name, pad, union};
+use crate::figure::model::{Panel, PointPanel, sphere_view};
 use crate::warp::{Domain, Warp, warps};
-use rand::SeedableRng;
-use rand_distr::Distribution;
 
-/// Samples of the same distribution from the `rand_distr` crate, where it has one.
-pub(super) fn standard_library_samples(warp: &Warp, n: usize, seed: u32) -> Option<Vec<f64>> {
-    let mut rng = rand::rngs::StdRng::seed_from_u64(seed as u64 ^ 0xcaffe);
-    match warp {
-        Warp::Exponential { lambda } => {
-            let d = rand_distr::Exp::new(*lambda).ok()?;
-            Some((0..n).map(|_| d.sample(&mut rng)).collect())
-        }
-        Warp::Uniform { a, b } => {
-            let d = rand_distr::Uniform::new(*a, *b).ok()?;
-            Some((0..n).map(|_| d.sample(&mut rng)).collect())
-        }
-        _ => None,
+pub(super) struct Points;
+
+impl FigureView for Points {
+    fn draw(&self, s: &Samples<'_>, _: &Prepared, out: &mut Drawn) {
+        out.panels.push(Panel::Points(point_panel(&s.scene.warp, s.samples)));
     }
-}
-
-/// The canonical points behind the samples, recomputed on the CPU.
-pub fn canonical_points(sampler: Sampler, seed: u32, n: u64, dims: u32) -> Vec<[f32; 3]> {
-    let cpu = CpuSampler::new(sampler, SamplerConfig::new(seed, n, dims));
-    (0..n).map(|i| cpu.point(i, dims)).collect()
 }
 
 /// The CDF of a 1D warp over its display range (a staircase for discrete warps).
@@ -54,7 +37,8 @@ fn cdf_curve(warp: &Warp) -> Vec<[f64; 2]> {
         .collect()
 }
 
-pub(super) fn point_view(warp: &Warp, samples: &[[f32; 4]]) -> PointPanel {
+/// The point panel of `samples`; it draws as many as the session has drawn.
+fn point_panel(warp: &Warp, samples: &[[f32; 4]]) -> PointPanel {
     let domain = warp.domain();
     let count = samples.len() as u32;
     match warp.dims() {

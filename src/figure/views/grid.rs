@@ -1,19 +1,71 @@
-//! The warped grid: a regular grid of the unit square through a warp, cell by cell.
+//! The warped grid: a regular grid of the unit square in (xi1, xi2) beside its image
+//! through the warp, cell by cell, each cell shaded by its area change 1/p.
 
+use super::{Drawn, FigureView, Prepared, Samples};
+use crate::figure::model::binning::{pad, union};
+use crate::figure::model::{GridPanel, Panel};
 use crate::figure::simplify::simplify_curve;
+use crate::warp::{Domain, warps};
 
-pub(super) const GRID_CELLS: usize = 12;
-pub(super) const GRID_EDGE_STEPS: usize = 8;
+pub(super) struct Grid;
 
-/// A regular grid in xi mapped through `map` (x, y, z, pdf).
-pub(super) struct MappedGrid {
-    pub(super) cells: Vec<Vec<[f64; 2]>>,
-    /// 1/p at each cell's centre.
-    pub(super) inverse_pdf: Vec<f64>,
-    pub(super) lines: Vec<Vec<[f64; 2]>>,
+impl FigureView for Grid {
+    fn draw(&self, s: &Samples<'_>, _: &Prepared, out: &mut Drawn) {
+        let warp = &s.scene.warp;
+        let map = |u: [f32; 2]| -> [f32; 4] {
+            if warp.is_1d() {
+                let p = warps::sample(warp, s.table, [u[0], 0.0, 0.0]);
+                [p[0], u[1], 0.0, p[3]]
+            } else {
+                warps::sample(warp, s.table, [u[0], u[1], 0.0])
+            }
+        };
+        let plain = grid_cells(&|u| [u[0], u[1], 0.0, 1.0]);
+        out.panels.push(Panel::Grid(GridPanel {
+            title: "regular grid in (xi1, xi2)".into(),
+            x_label: "xi1".into(),
+            y_label: "xi2".into(),
+            x: pad((0.0, 1.0)),
+            y: pad((0.0, 1.0)),
+            inverse_pdf: vec![1.0; plain.cells.len()],
+            cells: plain.cells,
+            lines: plain.lines,
+        }));
+        let MappedGrid { cells, inverse_pdf, lines } = grid_cells(&map);
+        let all = || cells.iter().flatten();
+        let (x, y) = match &warp.domain() {
+            Domain::Rect(dx, dy) => (
+                union(dx.display_range(), all().map(|p| p[0])),
+                union(dy.display_range(), all().map(|p| p[1])),
+            ),
+            Domain::Disk => ((-1.0, 1.0), (-1.0, 1.0)),
+            d => (union(d.display_range(), all().map(|p| p[0])), (0.0, 1.0)),
+        };
+        out.panels.push(Panel::Grid(GridPanel {
+            title: "warped: cell area = 1/p, lighter is larger".into(),
+            x_label: "x".into(),
+            y_label: if warp.is_1d() { "xi2".into() } else { "y".into() },
+            x: pad(x),
+            y: pad(y),
+            cells,
+            inverse_pdf,
+            lines,
+        }));
+    }
 }
 
-pub(super) fn grid_cells(map: &dyn Fn([f32; 2]) -> [f32; 4]) -> MappedGrid {
+const GRID_CELLS: usize = 12;
+const GRID_EDGE_STEPS: usize = 8;
+
+/// A regular grid in xi mapped through `map` (x, y, z, pdf).
+struct MappedGrid {
+    cells: Vec<Vec<[f64; 2]>>,
+    /// 1/p at each cell's centre.
+    inverse_pdf: Vec<f64>,
+    lines: Vec<Vec<[f64; 2]>>,
+}
+
+fn grid_cells(map: &dyn Fn([f32; 2]) -> [f32; 4]) -> MappedGrid {
     let mut cells = Vec::new();
     let mut inverse_pdf = Vec::new();
     let h = 1.0 / GRID_CELLS as f32;

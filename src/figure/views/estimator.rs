@@ -1,0 +1,55 @@
+//! The estimator as a random variable: F_N over many seeds at three N, run as the session
+//! starts, centred on the integral and narrowing like sqrt(Var[f/p] / N).
+
+use super::{Drawn, FigureView, Ladders, Prepared, Samples};
+use crate::figure::FigureError;
+use crate::figure::lecture::{ESTIMATOR_NS, ESTIMATOR_SEEDS, EstimatorRuns, estimator_chart};
+use crate::gpu::Gpu;
+use crate::integrate::estimate::ErrorModel;
+use crate::integrate::kernel::{IntegrationPipeline, Integrator, Plan};
+use crate::integrate::method::Method;
+use crate::scene::Scene;
+
+pub(super) struct Estimator;
+
+impl FigureView for Estimator {
+    fn prepare(&self, gpu: &Gpu, scene: &Scene, _: &mut Ladders) -> Result<Prepared, FigureError> {
+        match &scene.integration {
+            Some(spec) => Ok(Prepared::Estimator(estimator_runs(gpu, &spec.methods[0], scene.seed)?)),
+            None => Ok(Prepared::Nothing),
+        }
+    }
+
+    fn draw(&self, _: &Samples<'_>, prepared: &Prepared, out: &mut Drawn) {
+        match prepared {
+            Prepared::Estimator(runs) => out.panels.push(estimator_chart(runs)),
+            _ => out.warnings.push("the estimator view: the runs have not been made".into()),
+        }
+    }
+}
+
+/// F_N of `method` over [`ESTIMATOR_SEEDS`] independent runs at each of [`ESTIMATOR_NS`]:
+/// one integration whose replicates are the runs.
+fn estimator_runs(gpu: &Gpu, method: &Method, seed: u32) -> Result<EstimatorRuns, FigureError> {
+    if method.estimator.is_quadrature() {
+        return Err(FigureError::FixedRule(method.label()));
+    }
+    let pipeline = std::sync::Arc::new(IntegrationPipeline::new(gpu, method)?);
+    let mut runs = Vec::new();
+    let mut variance = f64::NAN;
+    for (i, &n) in ESTIMATOR_NS.iter().enumerate() {
+        let r = ESTIMATOR_SEEDS;
+        let plan = Plan {
+            total: n * r as u64,
+            replicates: r,
+            nodes_per_axis: 0,
+            model: ErrorModel::Replicates { replicates: r },
+            notes: Vec::new(),
+        };
+        let mut it = Integrator::with_pipeline(gpu, pipeline.clone(), plan, seed.wrapping_add(i as u32))?;
+        it.run_to_end(gpu, n * r as u64, |_, _| {})?;
+        variance = it.acc.variance();
+        runs.push((n, it.acc.replicate_means()));
+    }
+    Ok(EstimatorRuns { method: method.label(), reference: method.integrand.reference(), runs, variance })
+}
