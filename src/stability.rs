@@ -340,8 +340,20 @@ pub struct LadderReport {
 
 /// Evaluates every form of `ladder` on the GPU and measures it against f64.
 pub fn measure_ladder(gpu: &Gpu, ladder: &Ladder) -> Result<LadderReport, GpuError> {
+    Ok(measure_ladder_while(gpu, ladder, &|| true)?.expect("never stopped"))
+}
+
+/// [`measure_ladder`], stopped between forms once `go_on` says no (None then).
+pub fn measure_ladder_while(
+    gpu: &Gpu,
+    ladder: &Ladder,
+    go_on: &dyn Fn() -> bool,
+) -> Result<Option<LadderReport>, GpuError> {
     let mut forms = Vec::new();
     for form in &ladder.forms {
+        if !go_on() {
+            return Ok(None);
+        }
         let values = evaluate_on_grid(gpu, form.wgsl, None)?;
         let errors = Errors::measure(&values, |u| (form.reference)(u as f64), 0.0);
         forms.push(FormReport {
@@ -353,7 +365,7 @@ pub fn measure_ladder(gpu: &Gpu, ladder: &Ladder) -> Result<LadderReport, GpuErr
             errors,
         });
     }
-    Ok(LadderReport { warp: ladder.warp.into(), title: ladder.title.into(), forms })
+    Ok(Some(LadderReport { warp: ladder.warp.into(), title: ladder.title.into(), forms }))
 }
 
 /// The largest error of a 1D warp's sample x over every u = k 2^-24 against its exact

@@ -27,6 +27,10 @@ pub(super) struct Automation {
     pub(super) fullscreen: bool,
     /// Frames spent waiting for full screen (shots go ahead after FULL_SCREEN_WAIT).
     waited_frames: u32,
+    /// When the scene shown was asked for (a key, a click, the automation), and how long
+    /// its first frame then took to begin.
+    pub(super) loaded_at: Option<std::time::Instant>,
+    pub(super) first_frame: Option<std::time::Duration>,
 }
 
 /// Frames a slide's screenshot waits for the window to reach full screen before it is
@@ -52,12 +56,19 @@ impl WarpscopeApp {
         rs: &egui_wgpu::RenderState,
         frame: &eframe::Frame,
     ) {
-        // Frames are timed as projected: from when the window is full screen.
+        // Frames are timed as projected: from when the window is full screen, and the
+        // slide's own GPU work (its views' and the integrations' set-up) is done.
         let awaiting_full_screen = self.awaiting_full_screen(ctx);
-        if awaiting_full_screen {
+        let preparing = self.session.as_ref().is_some_and(crate::session::Session::is_preparing);
+        if awaiting_full_screen || preparing && self.options.frames.is_some() {
             self.automation.frame = 0;
         }
         self.automation.frame += 1;
+        if let Some(at) = self.automation.loaded_at
+            && self.automation.first_frame.is_none()
+        {
+            self.automation.first_frame = Some(at.elapsed());
+        }
         if self.automation.frame == 2 {
             self.automation.started = Some(std::time::Instant::now());
             self.automation.timed_cpu = 0.0;
@@ -167,6 +178,16 @@ impl WarpscopeApp {
         // A few frames after the slide is done, so what was last drawn is on screen.
         if !self.is_busy() {
             self.automation.settled_frames += 1;
+            if self.automation.settled_frames == 1
+                && let (Some(at), Some(first)) = (self.automation.loaded_at, self.automation.first_frame)
+            {
+                eprintln!(
+                    "slide {}: first frame {:.0} ms after it was asked for, settled after {:.2} s",
+                    index + 1,
+                    first.as_secs_f64() * 1e3,
+                    at.elapsed().as_secs_f64()
+                );
+            }
         }
         if self.automation.settled_frames >= 3 && !self.automation.shot_requested {
             let pending = self.automation.shot.clone();

@@ -125,9 +125,10 @@ impl WarpscopeApp {
             status: String::new(),
             marks_width: 0.0,
             orbit: crate::figure::model::DEFAULT_ORBIT,
-            ladders: Default::default(),
+            ladders: Ladders::default(),
             automation: Automation::default(),
         };
+        app.automation.loaded_at = Some(std::time::Instant::now());
         app.restart(rs);
         Ok(app)
     }
@@ -158,6 +159,8 @@ impl WarpscopeApp {
     }
 
     fn load(&mut self, source: &str, rs: &egui_wgpu::RenderState) {
+        self.automation.loaded_at = Some(std::time::Instant::now());
+        self.automation.first_frame = None;
         match Scene::load(source) {
             Ok(scene) => {
                 let rate = self.controls.rate;
@@ -196,7 +199,7 @@ impl WarpscopeApp {
                 return;
             }
         };
-        match Session::new(&self.gpu, scene, &mut self.ladders, true) {
+        match Session::new(&self.gpu, scene, &self.ladders, true) {
             Ok(session) => {
                 // Each point panel draws from the session's buffer.
                 let mut renderer = rs.renderer.write();

@@ -115,7 +115,10 @@ pub(super) fn chart_command(chart: ChartCommand) -> anyhow::Result<ExitCode> {
                 max_dim,
                 budget,
                 seeds,
-                |d| bar.set_position(d as u64),
+                |d| {
+                    bar.set_position(d as u64);
+                    std::ops::ControlFlow::Continue(())
+                },
             )?;
             bar.finish_and_clear();
             let figure = crate::figure::chart::dimensions_figure(

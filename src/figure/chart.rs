@@ -235,14 +235,15 @@ pub fn write_runs_csv(path: &std::path::Path, runs: &[Run]) -> Result<(), super:
 }
 
 /// Error against dimension at a fixed budget: midpoint grids of floor(B^(1/d))^d points
-/// against B independent and B scrambled-Sobol samples (RMSE over seeds).
+/// against B independent and B scrambled-Sobol samples (RMSE over seeds). `progress` hears
+/// of each run by the dimensions done, and stops the runs by breaking.
 pub fn dimension_runs(
     gpu: &Gpu,
     integrand: impl Fn(u32) -> Integrand,
     max_dim: u32,
     budget: u64,
     seeds: u32,
-    mut progress: impl FnMut(u32),
+    mut progress: impl FnMut(u32) -> std::ops::ControlFlow<()>,
 ) -> Result<Vec<Run>, super::FigureError> {
     let mut runs = Vec::new();
     for dim in 1..=max_dim {
@@ -258,9 +259,14 @@ pub fn dimension_runs(
             for seed in 0..seeds {
                 let r = integrate_with(gpu, &pipeline, budget, seed, DEFAULT_BATCH, |_, _| {})?;
                 runs.push(Run::new(format!("{}|{dim}", method.label()), seed, &r));
+                if progress(dim - 1).is_break() {
+                    return Err(super::FigureError::Stopped);
+                }
             }
         }
-        progress(dim);
+        if progress(dim).is_break() {
+            return Err(super::FigureError::Stopped);
+        }
     }
     Ok(runs)
 }

@@ -33,6 +33,8 @@ pub enum FigureError {
         crate::scene::MAX_SCENE_SAMPLES
     )]
     TooManySamples { n: u64, adapter: String, most: u64 },
+    #[error("stopped before it was done: its scene was left")]
+    Stopped,
     #[error("the estimator view needs a Monte Carlo method; {0} is a fixed rule")]
     FixedRule(String),
     #[error("cannot write {path}")]

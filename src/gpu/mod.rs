@@ -104,7 +104,8 @@ pub fn encode_dispatch(
     pass.dispatch_workgroups(groups, 1, 1);
 }
 
-/// A device and queue with the adapter that made them.
+/// A device and queue with the adapter that made them (a clone shares them).
+#[derive(Clone)]
 pub struct Gpu {
     pub device: wgpu::Device,
     pub queue: wgpu::Queue,

@@ -11,6 +11,7 @@ use crate::integrate::trace::{FIRST_N, MethodTrace};
 /// frame can spare.
 const INTEGRATION_SECONDS_PER_FRAME: f64 = 0.003;
 const CALIBRATION_BATCH: u64 = 1 << 16;
+const CALIBRATION_RUNS: usize = 3;
 const MIN_INTEGRATION_BATCH: u64 = 1024;
 const MAX_INTEGRATION_BATCH: u64 = 1 << 28;
 
@@ -20,8 +21,8 @@ pub const FRAMES_TO_TRACE: u64 = 120;
 /// One method of an integration scene and its trace.
 pub struct LiveIntegration {
     pub trace: MethodTrace,
-    /// Samples a paced batch takes at most (its share of a frame's GPU time), measured on
-    /// the first paced step.
+    /// Samples a paced batch takes at most (its share of a frame's GPU time), measured as
+    /// the session starts (else on the first paced step).
     pub batch: Option<u64>,
     /// Samples a paced step advances at speed 1: the whole trace in about
     /// [`FRAMES_TO_TRACE`] steps, so its points arrive one by one on the projector.
@@ -44,6 +45,21 @@ impl LiveIntegration {
         Ok(LiveIntegration { trace, batch: None, pace, share })
     }
 
+    /// Measures the method's throughput on a run waited for, and sizes its paced batches
+    /// from it.
+    pub(super) fn calibrate(&mut self, gpu: &Gpu) -> Result<u64, GpuError> {
+        // A first run compiles the kernel for the device (a software device's JIT): timed,
+        // it would make the method look slow. Of the timed runs the fastest counts: a
+        // software device shares its cores with the window's drawing.
+        self.trace.calibrate(gpu, CALIBRATION_BATCH / 16)?;
+        let mut rate = 0.0f64;
+        for _ in 0..CALIBRATION_RUNS {
+            rate = rate.max(self.trace.calibrate(gpu, CALIBRATION_BATCH)?);
+        }
+        let batch = ((rate * self.share) as u64).clamp(MIN_INTEGRATION_BATCH, MAX_INTEGRATION_BATCH);
+        Ok(*self.batch.insert(batch))
+    }
+
     /// Advances the trace: paced at `speed` (batches sized from a calibration run made on
     /// the first such step), or unpaced, each batch waited for. Returns whether it goes on.
     pub(super) fn step(&mut self, gpu: &Gpu, paced: Option<f32>) -> Result<bool, GpuError> {
@@ -51,12 +67,7 @@ impl LiveIntegration {
             Some(speed) => {
                 let batch = match self.batch {
                     Some(b) => b,
-                    None => {
-                        let rate = self.trace.calibrate(gpu, CALIBRATION_BATCH)?;
-                        let b =
-                            ((rate * self.share) as u64).clamp(MIN_INTEGRATION_BATCH, MAX_INTEGRATION_BATCH);
-                        *self.batch.insert(b)
-                    }
+                    None => self.calibrate(gpu)?,
                 };
                 let budget = batch.min((self.pace as f64 * speed as f64) as u64);
                 self.trace.step(gpu, budget, false)

@@ -16,7 +16,7 @@ pub use integrations::{FRAMES_TO_TRACE, LiveIntegration};
 pub use render::{RenderedFigure, render_scene};
 
 use crate::figure::model::{Panel, chi_square_text, integration_panels, trace_warnings};
-use crate::figure::views::{self, GpuInputs};
+use crate::figure::views::{self, GpuInputs, Preparation};
 use crate::figure::{Figure, FigureError};
 use crate::gpu::histogram::{GpuHistogram, HistogramCounts};
 use crate::gpu::sampling::{Batch, OFFSET_ALIGNMENT, SampleBuffer, SamplePipeline, max_batch};
@@ -25,6 +25,8 @@ use crate::scene::Scene;
 use crate::stats::suite::Report;
 use copy::SampleCopy;
 use statistics::{Builder, Built, Statistics};
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
 
 /// How far a step advances a session.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -60,6 +62,14 @@ pub struct Session {
     statistics: Statistics,
     integrations: Vec<LiveIntegration>,
     inputs: GpuInputs,
+    /// The views' GPU work and the integrations' set-up on a worker thread, while it runs
+    /// (the window's sessions).
+    preparing: Option<std::sync::mpsc::Receiver<Result<Prepared, FigureError>>>,
+    /// Set when the session is dropped: its worker stops.
+    stop: Arc<AtomicBool>,
+    /// Whether the views' GPU work, and the integrations, are still to come from it.
+    inputs_pending: bool,
+    integrations_pending: bool,
     /// The figure of the CPU copy (or of no samples, before the first arrive), with its
     /// report and the samples it holds.
     built: Built,
@@ -72,14 +82,10 @@ pub struct Session {
 
 impl Session {
     /// Starts `scene` (realised) from sample 0: its pipelines and buffers, and what its
-    /// views need that does not change as it samples. A window builds figures on a worker
-    /// thread (`background`), `render` in place.
-    pub fn new(
-        gpu: &Gpu,
-        scene: Scene,
-        ladders: &mut Ladders,
-        background: bool,
-    ) -> Result<Session, FigureError> {
+    /// views prepare on the GPU. A window's session (`background`) prepares the views and
+    /// builds its figures on worker threads, so its first frame never waits for them;
+    /// `render`'s does both in place.
+    pub fn new(gpu: &Gpu, scene: Scene, ladders: &Ladders, background: bool) -> Result<Session, FigureError> {
         let layout = crate::gpu::sampling::SampleLayout::for_views(&scene.warp);
         let most = (gpu.limits.max_storage_buffer_binding_size / layout.bytes())
             .min(crate::scene::MAX_SCENE_SAMPLES);
@@ -89,7 +95,27 @@ impl Session {
             .ok_or_else(|| FigureError::TooManySamples { n: scene.n, adapter: gpu.describe(), most })?;
         let pipeline = SamplePipeline::for_views(gpu, &scene.warp, scene.sampler)?;
         let buffer = SampleBuffer::with_layout(gpu, n, pipeline.layout);
-        let inputs = GpuInputs::prepare(gpu, &scene, ladders)?;
+        // A window's first frame waits for none of the views' GPU work, the integrations'
+        // pipelines or their calibration: a worker does them.
+        // The integrations come first, so they run while the views' work goes on.
+        // The work stops early once the session is dropped (a slide left quickly).
+        let stop = Arc::new(AtomicBool::new(false));
+        let (inputs, integrations, preparing) = if background {
+            let (tx, rx) = std::sync::mpsc::channel();
+            let (gpu, to_prepare, ladders, stop) =
+                (gpu.clone(), scene.clone(), ladders.clone(), stop.clone());
+            std::thread::spawn(move || {
+                let p = Preparation { gpu: &gpu, ladders: &ladders, stop: &stop };
+                let integrations = set_up_integrations(&to_prepare, &p, true);
+                if tx.send(integrations.map(Prepared::Integrations)).is_ok() {
+                    let _ = tx.send(GpuInputs::prepare(&to_prepare, &p).map(Prepared::Inputs));
+                }
+            });
+            (GpuInputs::pending(&scene), Vec::new(), Some(rx))
+        } else {
+            let p = Preparation { gpu, ladders, stop: &stop };
+            (GpuInputs::prepare(&scene, &p)?, set_up_integrations(&scene, &p, false)?, None)
+        };
         let built = statistics::build(&scene, &[], &inputs);
         // The warp's own samples are binned on the GPU, every one, where a view draws them.
         let histogram = if scene.views.iter().any(|v| views::of(*v).bins_samples(&scene)) {
@@ -99,18 +125,6 @@ impl Session {
         } else {
             None
         };
-        let mut integrations = Vec::new();
-        if let Some(spec) = &scene.integration {
-            for method in &spec.methods {
-                integrations.push(LiveIntegration::new(
-                    gpu,
-                    method,
-                    spec.samples,
-                    scene.seed,
-                    spec.methods.len(),
-                )?);
-            }
-        }
         let builder = if background { Builder::Worker } else { Builder::InPlace };
         let mut session = Session {
             copy: SampleCopy::new(n, pipeline.layout),
@@ -123,6 +137,10 @@ impl Session {
             statistics: Statistics::new(builder),
             integrations,
             inputs,
+            stop,
+            inputs_pending: preparing.is_some(),
+            integrations_pending: preparing.is_some(),
+            preparing,
             figure: built.figure.clone(),
             built,
             trouble: Vec::new(),
@@ -133,7 +151,7 @@ impl Session {
 
     /// Starts `scene` and runs it to its settled state, waiting for the GPU.
     pub fn settled(gpu: &Gpu, scene: Scene) -> Result<Session, FigureError> {
-        let mut session = Session::new(gpu, scene, &mut Ladders::new(), false)?;
+        let mut session = Session::new(gpu, scene, &Ladders::default(), false)?;
         while session.step(gpu, Pace::SETTLE)? {}
         Ok(session)
     }
@@ -171,9 +189,16 @@ impl Session {
         &self.integrations
     }
 
+    /// Whether the views' GPU work or the integrations' set-up is still under way.
+    pub fn is_preparing(&self) -> bool {
+        self.inputs_pending || self.integrations_pending
+    }
+
     /// Whether samples, counts, copies, statistics or integrations are still to come.
     pub fn is_busy(&self) -> bool {
-        self.count < self.scene.n as u32
+        self.inputs_pending
+            || self.integrations_pending
+            || self.count < self.scene.n as u32
             || self.counts_pending()
             || !self.copy.is_complete()
             || self.statistics.is_running()
@@ -185,7 +210,7 @@ impl Session {
     /// and takes in whatever the GPU and the worker have finished; returns whether it is
     /// still busy.
     pub fn step_paused(&mut self, gpu: &Gpu, pace: Pace, paused: bool) -> Result<bool, GpuError> {
-        let mut changed = false;
+        let mut changed = self.take_in_inputs();
         if !paused {
             changed |= self.sample(gpu, pace.samples)?;
         }
@@ -246,6 +271,56 @@ impl Session {
         })?;
         self.count = end;
         Ok(true)
+    }
+
+    /// Takes in what the worker has set up: the integrations, then what the views
+    /// prepared (the figure is built again with it).
+    fn take_in_inputs(&mut self) -> bool {
+        let Some(rx) = &self.preparing else { return false };
+        let mut arrived = Vec::new();
+        let stopped = loop {
+            match rx.try_recv() {
+                Ok(message) => arrived.push(message),
+                Err(std::sync::mpsc::TryRecvError::Empty) => break false,
+                Err(std::sync::mpsc::TryRecvError::Disconnected) => break true,
+            }
+        };
+        let changed = !arrived.is_empty() || stopped;
+        for message in arrived {
+            match message {
+                Ok(Prepared::Integrations(integrations)) => {
+                    self.integrations = integrations;
+                    self.integrations_pending = false;
+                }
+                Ok(Prepared::Inputs(inputs)) => self.use_inputs(inputs),
+                Err(e) => self.trouble.push(e.to_string()),
+            }
+        }
+        if stopped {
+            self.preparing = None;
+            if self.inputs_pending || self.integrations_pending {
+                if self.trouble.is_empty() {
+                    self.trouble.push("the views' GPU work stopped before it was done".into());
+                }
+                self.integrations_pending = false;
+                self.use_inputs(GpuInputs::default());
+            }
+        }
+        changed
+    }
+
+    fn use_inputs(&mut self, inputs: GpuInputs) {
+        self.inputs_pending = false;
+        // Views that prepare nothing drew their panels already.
+        if self.inputs.waiting_for().is_empty() {
+            return;
+        }
+        self.inputs = inputs;
+        self.statistics.restart();
+        // The copy so far is built again at once.
+        if let Some(built) = self.statistics.start(&self.scene, &self.copy.samples, &self.inputs, true) {
+            self.built = built;
+        }
     }
 
     /// Takes in a finished build of the figure, and starts the next if samples came since.
@@ -332,6 +407,12 @@ impl Session {
             }
             _ => chi_square_text(&self.built.report, scene.sampler, held),
         };
+        let waiting = self.inputs.waiting_for();
+        let waiting = if waiting.is_empty() {
+            String::new()
+        } else {
+            format!("{} on the GPU...  ·  ", waiting.join(", "))
+        };
         let statistics = if held == self.count as usize {
             String::new()
         } else if held == 0 {
@@ -340,7 +421,7 @@ impl Session {
             format!("  ·  other tests on the first {held}")
         };
         figure.footer = format!(
-            "{}  ·  {drawn}  ·  seed {}  ·  sampler {}  ·  {test}{statistics}  ·  warpscope {}",
+            "{waiting}{}  ·  {drawn}  ·  seed {}  ·  sampler {}  ·  {test}{statistics}  ·  warpscope {}",
             scene.warp.describe(),
             scene.seed,
             scene.sampler.name(),
@@ -348,4 +429,39 @@ impl Session {
         );
         self.figure = figure;
     }
+}
+
+impl Drop for Session {
+    fn drop(&mut self) {
+        self.stop.store(true, Ordering::Relaxed);
+    }
+}
+
+/// What a session's worker sends as it is done with it.
+enum Prepared {
+    Integrations(Vec<LiveIntegration>),
+    Inputs(GpuInputs),
+}
+
+/// `scene`'s integrations, each method's pipeline built (and, to be paced, its throughput
+/// measured).
+fn set_up_integrations(
+    scene: &Scene,
+    p: &Preparation<'_>,
+    paced: bool,
+) -> Result<Vec<LiveIntegration>, FigureError> {
+    let mut integrations = Vec::new();
+    if let Some(spec) = &scene.integration {
+        for method in &spec.methods {
+            if p.is_stopped() {
+                return Err(FigureError::Stopped);
+            }
+            let mut li = LiveIntegration::new(p.gpu, method, spec.samples, scene.seed, spec.methods.len())?;
+            if paced {
+                li.calibrate(p.gpu)?;
+            }
+            integrations.push(li);
+        }
+    }
+    Ok(integrations)
 }

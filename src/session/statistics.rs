@@ -99,6 +99,14 @@ impl Statistics {
         }
     }
 
+    /// Forgets the builds so far (their inputs changed): the next starts at once, and one
+    /// running now is never taken in.
+    pub(super) fn restart(&mut self) {
+        self.running = None;
+        self.started_with = 0;
+        self.last = None;
+    }
+
     /// Records a build made in place.
     pub(super) fn record(&mut self, built: &Built) {
         self.last = Some((Instant::now(), built.cost));

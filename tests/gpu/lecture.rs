@@ -45,11 +45,12 @@ fn lecture(scale: f32) -> Harness<'static, WarpscopeApp> {
 /// busy machine calibrates smaller integration batches, so the bound is generous; a slide
 /// that settles stops stepping at once.
 fn settle(h: &mut Harness<'static, WarpscopeApp>) {
-    for _ in 0..8000 {
+    // A slide's own GPU work runs on a worker for a few seconds (the stability ladder).
+    let deadline = std::time::Instant::now() + std::time::Duration::from_secs(60);
+    // A key pressed before is taken in by the first step.
+    h.step();
+    while h.state().is_busy() && std::time::Instant::now() < deadline {
         h.step();
-        if !h.state().is_busy() {
-            break;
-        }
     }
     h.step();
     h.step();

@@ -16,6 +16,7 @@ mod integration;
 mod lecture;
 mod panel;
 mod samplers;
+mod session;
 mod shaders;
 mod snapshots;
 mod special_functions;

@@ -355,11 +355,11 @@ fn window(scene: &str, dir: &std::path::Path) -> Harness<'static, warpscope::app
 }
 
 fn settle_window(h: &mut Harness<'static, warpscope::app::WarpscopeApp>) {
-    for _ in 0..4000 {
+    let deadline = std::time::Instant::now() + std::time::Duration::from_secs(60);
+    // A key pressed before is taken in by the first step.
+    h.step();
+    while h.state().is_busy() && std::time::Instant::now() < deadline {
         h.step();
-        if !h.state().is_busy() {
-            break;
-        }
     }
     h.step();
     assert!(!h.state().is_busy(), "the window did not settle: {}", h.state().status());

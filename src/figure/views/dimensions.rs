@@ -1,12 +1,12 @@
 //! The curse of dimensionality: error against dimension at a fixed budget for a grid,
 //! Monte Carlo and quasi-Monte Carlo on product-cos integrands, run as the session starts.
 
-use super::{Drawn, FigureView, Ladders, Prepared, Samples};
+use super::{Drawn, FigureView, Preparation, Prepared, Samples};
 use crate::figure::FigureError;
 use crate::figure::chart::{dimension_runs, dimensions_figure};
-use crate::gpu::Gpu;
 use crate::integrate::integrands::{Integrand, MAX_DIM};
 use crate::scene::Scene;
+use std::ops::ControlFlow;
 
 /// The budget and seeds of the chart: small enough to draw as a slide loads.
 const DIMENSION_BUDGET: u64 = 1 << 18;
@@ -15,11 +15,16 @@ const DIMENSION_SEEDS: u32 = 8;
 pub(super) struct Dimensions;
 
 impl FigureView for Dimensions {
-    fn prepare(&self, gpu: &Gpu, scene: &Scene, _: &mut Ladders) -> Result<Prepared, FigureError> {
+    fn preparing(&self) -> Option<&'static str> {
+        Some("running the dimensions chart")
+    }
+
+    fn prepare(&self, scene: &Scene, p: &Preparation<'_>) -> Result<Prepared, FigureError> {
         let Some(spec) = &scene.integration else { return Ok(Prepared::Nothing) };
         let budget = spec.samples.min(DIMENSION_BUDGET);
         let seeds = spec.seeds.clamp(1, DIMENSION_SEEDS);
-        let runs = dimension_runs(gpu, |dim| Integrand::ProductCos { dim }, MAX_DIM, budget, seeds, |_| {})?;
+        let go_on = |_| if p.is_stopped() { ControlFlow::Break(()) } else { ControlFlow::Continue(()) };
+        let runs = dimension_runs(p.gpu, |dim| Integrand::ProductCos { dim }, MAX_DIM, budget, seeds, go_on)?;
         let figure = dimensions_figure(spec.integrand.clone(), budget, seeds, &runs);
         Ok(figure.panels.into_iter().next().map_or(Prepared::Nothing, Prepared::Dimensions))
     }
@@ -27,6 +32,7 @@ impl FigureView for Dimensions {
     fn draw(&self, _: &Samples<'_>, prepared: &Prepared, out: &mut Drawn) {
         match prepared {
             Prepared::Dimensions(panel) => out.panels.push(panel.clone()),
+            Prepared::Pending => {}
             _ => out.warnings.push("the dimensions view: the chart has not been run".into()),
         }
     }

@@ -1,7 +1,7 @@
 //! The estimator as a random variable: F_N over many seeds at three N, run as the session
 //! starts, centred on the integral and narrowing like sqrt(Var[f/p] / N).
 
-use super::{Drawn, FigureView, Ladders, Prepared, Samples};
+use super::{Drawn, FigureView, Preparation, Prepared, Samples};
 use crate::figure::FigureError;
 use crate::figure::lecture::{ESTIMATOR_NS, ESTIMATOR_SEEDS, EstimatorRuns, estimator_chart};
 use crate::gpu::Gpu;
@@ -13,9 +13,13 @@ use crate::scene::Scene;
 pub(super) struct Estimator;
 
 impl FigureView for Estimator {
-    fn prepare(&self, gpu: &Gpu, scene: &Scene, _: &mut Ladders) -> Result<Prepared, FigureError> {
+    fn preparing(&self) -> Option<&'static str> {
+        Some("running the estimator's seeds")
+    }
+
+    fn prepare(&self, scene: &Scene, p: &Preparation<'_>) -> Result<Prepared, FigureError> {
         match &scene.integration {
-            Some(spec) => Ok(Prepared::Estimator(estimator_runs(gpu, &spec.methods[0], scene.seed)?)),
+            Some(spec) => Ok(Prepared::Estimator(estimator_runs(p.gpu, &spec.methods[0], scene.seed)?)),
             None => Ok(Prepared::Nothing),
         }
     }
@@ -23,6 +27,7 @@ impl FigureView for Estimator {
     fn draw(&self, _: &Samples<'_>, prepared: &Prepared, out: &mut Drawn) {
         match prepared {
             Prepared::Estimator(runs) => out.panels.push(estimator_chart(runs)),
+            Prepared::Pending => {}
             _ => out.warnings.push("the estimator view: the runs have not been made".into()),
         }
     }

@@ -1,9 +1,9 @@
 //! A typed density's hand-derived inverse CDF checked against the numerical one, on the
 //! GPU as the session starts.
 
-use super::{Drawn, FigureView, Ladders, Prepared, Samples};
+use super::{Drawn, FigureView, Preparation, Prepared, Samples};
 use crate::figure::FigureError;
-use crate::gpu::{Gpu, GpuError};
+use crate::gpu::GpuError;
 use crate::scene::Scene;
 use crate::typed::inverse::{Tabulated, check_inverse_cached};
 use crate::warp::{Density, Warp};
@@ -11,7 +11,11 @@ use crate::warp::{Density, Warp};
 pub(super) struct Inverse;
 
 impl FigureView for Inverse {
-    fn prepare(&self, gpu: &Gpu, scene: &Scene, _: &mut Ladders) -> Result<Prepared, FigureError> {
+    fn preparing(&self) -> Option<&'static str> {
+        Some("checking the inverse")
+    }
+
+    fn prepare(&self, scene: &Scene, p: &Preparation<'_>) -> Result<Prepared, FigureError> {
         let (Some(inverse), Warp::Tabulated { density: Density::Typed(t), a, b, .. }) =
             (&scene.inverse, &scene.warp)
         else {
@@ -21,7 +25,7 @@ impl FigureView for Inverse {
         Ok(Prepared::Inverse(match &t.tabulation {
             Some(table) => {
                 let pdf = Tabulated { f: &t.f, table, a: *a, b: *b };
-                check_inverse_cached(gpu, pdf, inverse, n, scene.seed).map_err(|e| e.to_string())
+                check_inverse_cached(p.gpu, pdf, inverse, n, scene.seed).map_err(|e| e.to_string())
             }
             None => Err(GpuError::unrealised(&t.f).to_string()),
         }))

@@ -29,11 +29,17 @@ use crate::scene::{Scene, View};
 use crate::stability::LadderReport;
 use crate::typed::inverse::InverseCheck;
 use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
 
 /// One kind of view.
 pub trait FigureView: Sync {
+    /// What its GPU work is, said while it runs (None: it has none).
+    fn preparing(&self) -> Option<&'static str> {
+        None
+    }
+
     /// GPU work done once as a session starts, whose result [`FigureView::draw`] reads.
-    fn prepare(&self, _gpu: &Gpu, _scene: &Scene, _ladders: &mut Ladders) -> Result<Prepared, FigureError> {
+    fn prepare(&self, _scene: &Scene, _p: &Preparation<'_>) -> Result<Prepared, FigureError> {
         Ok(Prepared::Nothing)
     }
 
@@ -73,6 +79,8 @@ pub fn of(view: View) -> &'static dyn FigureView {
 pub enum Prepared {
     #[default]
     Nothing,
+    /// On its way: the view draws nothing yet.
+    Pending,
     /// The stability view's ladder.
     Ladder(LadderReport),
     /// The dimensions view's chart: error against dimension at the scene's budget.
@@ -90,18 +98,47 @@ pub struct GpuInputs {
 }
 
 impl GpuInputs {
-    /// Prepares every view of `scene` (ladders from `ladders` where measured before).
-    pub fn prepare(gpu: &Gpu, scene: &Scene, ladders: &mut Ladders) -> Result<GpuInputs, FigureError> {
+    /// Prepares every view of `scene`.
+    pub fn prepare(scene: &Scene, p: &Preparation<'_>) -> Result<GpuInputs, FigureError> {
         let mut prepared = Vec::new();
         for view in &scene.views {
-            prepared.push((*view, of(*view).prepare(gpu, scene, ladders)?));
+            if p.is_stopped() {
+                return Err(FigureError::Stopped);
+            }
+            prepared.push((*view, of(*view).prepare(scene, p)?));
         }
         Ok(GpuInputs { prepared })
+    }
+
+    /// Every view of `scene` that prepares, pending.
+    pub fn pending(scene: &Scene) -> GpuInputs {
+        let pending = scene.views.iter().filter(|v| of(**v).preparing().is_some());
+        GpuInputs { prepared: pending.map(|v| (*v, Prepared::Pending)).collect() }
+    }
+
+    /// What is being prepared, for the figure to say while it waits.
+    pub fn waiting_for(&self) -> Vec<&'static str> {
+        let pending = self.prepared.iter().filter(|(_, p)| matches!(p, Prepared::Pending));
+        pending.filter_map(|(v, _)| of(*v).preparing()).collect()
     }
 
     /// What `view` prepared (nothing where it was not prepared).
     pub fn of(&self, view: View) -> &Prepared {
         self.prepared.iter().find(|(v, _)| *v == view).map_or(&Prepared::Nothing, |(_, p)| p)
+    }
+}
+
+/// What the views' GPU work runs with: the device, the ladders measured so far, and
+/// whether the session it is for was left (long work stops early, then).
+pub struct Preparation<'a> {
+    pub gpu: &'a Gpu,
+    pub ladders: &'a Ladders,
+    pub stop: &'a AtomicBool,
+}
+
+impl Preparation<'_> {
+    pub fn is_stopped(&self) -> bool {
+        self.stop.load(Ordering::Relaxed)
     }
 }
 
