@@ -1,7 +1,7 @@
 //! `warpscope check`: the statistical suite over every warp, run on the GPU.
 
-use crate::gpu::compose::{Draw, sample_kernel_source_drawing};
-use crate::gpu::sampling::{Batch, SampleLayout, SamplePipeline};
+use crate::gpu::compose::Draw;
+use crate::gpu::sampling::{Batch, SampleKernel, SamplePipeline};
 use crate::gpu::sweep::sweep;
 use crate::gpu::{Gpu, GpuError};
 use crate::sampling::samplers::CpuSampler;
@@ -119,8 +119,8 @@ pub fn check_edited(
     } else {
         Draw::OnePerRandomisation
     };
-    let source = edit(sample_kernel_source_drawing(warp, sampler, draw, SampleLayout::Full)?);
-    let pipeline = SamplePipeline::from_source(gpu, warp, sampler, SampleLayout::Full, &source)?;
+    let kernel = SampleKernel::full(warp, sampler).drawing(draw);
+    let pipeline = SamplePipeline::from_source(gpu, kernel, &edit(kernel.source()?))?;
     let samples = pipeline.generate(gpu, Batch::whole(n, seed))?;
     let cpu = CpuSampler::new(sampler, SamplerConfig::new(seed, n as u64, dims));
     let xi: Vec<[f32; 3]> = match draw {

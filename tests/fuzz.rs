@@ -409,8 +409,11 @@ fn check_valid_scene(label: &str, scene: &Scene) {
 
 /// Every tenth valid scene also samples on the GPU: what it draws is finite there too.
 fn check_on_gpu(label: &str, gpu: &warpscope::gpu::Gpu, scene: &Scene) {
-    let pipeline = warpscope::gpu::sampling::SamplePipeline::new(gpu, &scene.warp, scene.sampler)
-        .unwrap_or_else(|e| panic!("{label}: a valid scene's pipeline fails: {e}"));
+    let pipeline = warpscope::gpu::sampling::SamplePipeline::new(
+        gpu,
+        warpscope::gpu::sampling::SampleKernel::full(&scene.warp, scene.sampler),
+    )
+    .unwrap_or_else(|e| panic!("{label}: a valid scene's pipeline fails: {e}"));
     let n = scene.n.min(4096) as u32;
     let batch = warpscope::gpu::sampling::Batch { first: 0, count: n, total: n as u64, seed: scene.seed };
     let samples = pipeline.generate(gpu, batch).unwrap_or_else(|e| panic!("{label}: sampling fails: {e}"));

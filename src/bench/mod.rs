@@ -16,6 +16,7 @@ pub use sampler_costs::{SAMPLER_TABLE_N, SAMPLER_WARPS, SamplerRow, run_samplers
 pub use timing::{Paired, TURNS};
 
 use crate::gpu::Gpu;
+use crate::gpu::sampling::SampleKernel;
 use crate::gpu::sampling::{Batch, SampleBuffer, SampleLayout, SamplePipeline, max_batch};
 use crate::sampling::Sampler;
 use crate::warp::Warp;
@@ -73,7 +74,7 @@ fn gpu_warp_turns(
     batch: u32,
     turn: Duration,
 ) -> Result<impl FnMut() -> Result<f64, BenchError>, BenchError> {
-    let pipeline = SamplePipeline::for_views(gpu, warp, sampler)?;
+    let pipeline = SamplePipeline::new(gpu, SampleKernel::for_views(warp, sampler))?;
     let out = SampleBuffer::with_layout(gpu, batch, pipeline.layout);
     let mut first = 0u64;
     let mut run = move || {

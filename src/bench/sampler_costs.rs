@@ -3,6 +3,7 @@
 use super::timing::{best_time, median};
 use super::{BenchError, bench_warps};
 use crate::gpu::Gpu;
+use crate::gpu::sampling::SampleKernel;
 use crate::gpu::sampling::{Batch, SampleBuffer, SamplePipeline, max_batch};
 use crate::sampling::Sampler;
 use std::time::Duration;
@@ -68,7 +69,7 @@ pub fn run_samplers(
     for (name, warp) in bench_warps().into_iter().filter(|(n, _)| SAMPLER_WARPS.contains(n)) {
         let pipelines = Sampler::ALL
             .iter()
-            .map(|&s| SamplePipeline::for_views(gpu, &warp, s))
+            .map(|&s| SamplePipeline::new(gpu, SampleKernel::for_views(&warp, s)))
             .collect::<Result<Vec<_>, _>>()?;
         let out = SampleBuffer::with_layout(gpu, batch, pipelines[0].layout);
         // Batches of one run of SAMPLER_TABLE_N points, from its start again at its end.

@@ -3,6 +3,7 @@
 use super::{TypedArgs, parse_count, progress};
 use crate::export::SampleWriter;
 use crate::gpu::Gpu;
+use crate::gpu::sampling::SampleKernel;
 use crate::gpu::sampling::SamplePipeline;
 use crate::sampling::Sampler;
 use crate::scene::Scene;
@@ -122,7 +123,7 @@ pub(super) fn write_samples(
     let gpu = Gpu::new()?;
     let warp = &source.realised(&gpu)?;
     // The export keeps the warp's coordinates only: the views' layout holds them.
-    let pipeline = SamplePipeline::for_views(&gpu, warp, sampler)?;
+    let pipeline = SamplePipeline::new(&gpu, SampleKernel::for_views(warp, sampler))?;
     let mut writer = SampleWriter::create(out, n, warp.dims() as usize)?;
     let bar = (n >= 1 << 24).then(|| progress(n, "samples"));
     pipeline.generate_all(&gpu, n, seed, |first, batch| -> anyhow::Result<()> {

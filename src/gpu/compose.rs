@@ -90,13 +90,9 @@ pub enum Draw {
     OnePerRandomisation,
 }
 
-/// Full source of the sampling kernel for a warp and sampler.
-pub fn sample_kernel_source(warp: &Warp, sampler: Sampler) -> Result<String, GpuError> {
-    sample_kernel_source_drawing(warp, sampler, Draw::PointSet, SampleLayout::Full)
-}
-
-/// As [`sample_kernel_source`], drawing as `draw` says and storing `layout`.
-pub fn sample_kernel_source_drawing(
+/// Full source of the sampling kernel for a warp and sampler, drawing as `draw` says and
+/// storing `layout` (see [`crate::gpu::sampling::SampleKernel`]).
+pub(crate) fn sample_kernel_source(
     warp: &Warp,
     sampler: Sampler,
     draw: Draw,

@@ -2,7 +2,7 @@
 //! storage buffer as the views need them ([`SampleLayout`]). Many samples per invocation,
 //! no per-sample readback.
 
-use super::compose::{Draw, sample_kernel_source_drawing, warp_kernel_pipeline};
+use super::compose::{Draw, sample_kernel_source, warp_kernel_pipeline};
 use super::{Gpu, GpuError};
 use crate::sampling::{Sampler, SamplerConfig};
 use crate::warp::Warp;
@@ -167,42 +167,57 @@ pub fn table_buffer(gpu: &Gpu, warp: &Warp) -> Result<(wgpu::Buffer, u32), GpuEr
     Ok((buffer, table.len() as u32))
 }
 
+/// What a sampling kernel is built for: a warp and a sampler, what it stores per sample
+/// and how it draws its points.
+#[derive(Clone, Copy, Debug)]
+pub struct SampleKernel<'a> {
+    pub warp: &'a Warp,
+    pub sampler: Sampler,
+    pub layout: SampleLayout,
+    pub draw: Draw,
+}
+
+impl<'a> SampleKernel<'a> {
+    /// Every component of each sample, (x, y, z, pdf), of the sampler's point set.
+    pub fn full(warp: &'a Warp, sampler: Sampler) -> SampleKernel<'a> {
+        SampleKernel { warp, sampler, layout: SampleLayout::Full, draw: Draw::PointSet }
+    }
+
+    /// What the views and exports of `warp` read ([`SampleLayout::for_views`]).
+    pub fn for_views(warp: &'a Warp, sampler: Sampler) -> SampleKernel<'a> {
+        SampleKernel { layout: SampleLayout::for_views(warp), ..Self::full(warp, sampler) }
+    }
+
+    /// Drawing its points as `draw` says.
+    pub fn drawing(self, draw: Draw) -> SampleKernel<'a> {
+        SampleKernel { draw, ..self }
+    }
+
+    /// Storing `layout` per sample.
+    pub fn storing(self, layout: SampleLayout) -> SampleKernel<'a> {
+        SampleKernel { layout, ..self }
+    }
+
+    /// The kernel's WGSL, composed.
+    pub fn source(&self) -> Result<String, GpuError> {
+        sample_kernel_source(self.warp, self.sampler, self.draw, self.layout)
+    }
+}
+
 impl SamplePipeline {
-    pub fn new(gpu: &Gpu, warp: &Warp, sampler: Sampler) -> Result<SamplePipeline, GpuError> {
-        Self::drawing(gpu, warp, sampler, Draw::PointSet)
+    /// The sampling kernel of `kernel`, compiled.
+    pub fn new(gpu: &Gpu, kernel: SampleKernel<'_>) -> Result<SamplePipeline, GpuError> {
+        Self::from_source(gpu, kernel, &kernel.source()?)
     }
 
-    /// As [`SamplePipeline::new`], writing what the views of `warp` read
-    /// ([`SampleLayout::for_views`]).
-    pub fn for_views(gpu: &Gpu, warp: &Warp, sampler: Sampler) -> Result<SamplePipeline, GpuError> {
-        Self::with_layout(gpu, warp, sampler, Draw::PointSet, SampleLayout::for_views(warp))
-    }
-
-    /// As [`SamplePipeline::new`], drawing as `draw` says.
-    pub fn drawing(gpu: &Gpu, warp: &Warp, sampler: Sampler, draw: Draw) -> Result<SamplePipeline, GpuError> {
-        Self::with_layout(gpu, warp, sampler, draw, SampleLayout::Full)
-    }
-
-    pub fn with_layout(
-        gpu: &Gpu,
-        warp: &Warp,
-        sampler: Sampler,
-        draw: Draw,
-        layout: SampleLayout,
-    ) -> Result<SamplePipeline, GpuError> {
-        let source = sample_kernel_source_drawing(warp, sampler, draw, layout)?;
-        Self::from_source(gpu, warp, sampler, layout, &source)
-    }
-
-    /// The sampling kernel compiled from `source`, a [`sample_kernel_source_drawing`] of
-    /// `warp`, `sampler` and `layout` (edited, where a test plants a bug in it).
+    /// The sampling kernel compiled from `source`, a [`SampleKernel::source`] of `kernel`
+    /// (edited, where a test plants a bug in it).
     pub fn from_source(
         gpu: &Gpu,
-        warp: &Warp,
-        sampler: Sampler,
-        layout: SampleLayout,
+        kernel: SampleKernel<'_>,
         source: &str,
     ) -> Result<SamplePipeline, GpuError> {
+        let SampleKernel { warp, sampler, layout, .. } = kernel;
         let label = format!("sample {} / {}", warp.name(), sampler.name());
         let pipeline = warp_kernel_pipeline(gpu, &label, source)?;
         let params = gpu.device.create_buffer(&wgpu::BufferDescriptor {

@@ -19,6 +19,7 @@ use crate::figure::model::{Panel, chi_square_text, integration_panels, trace_war
 use crate::figure::views::{self, GpuInputs, Preparation};
 use crate::figure::{Figure, FigureError};
 use crate::gpu::histogram::{GpuHistogram, HistogramCounts};
+use crate::gpu::sampling::SampleKernel;
 use crate::gpu::sampling::{Batch, OFFSET_ALIGNMENT, SampleBuffer, SamplePipeline, max_batch};
 use crate::gpu::{Gpu, GpuError};
 use crate::scene::Scene;
@@ -93,7 +94,7 @@ impl Session {
             .ok()
             .filter(|n| *n as u64 <= most)
             .ok_or_else(|| FigureError::TooManySamples { n: scene.n, adapter: gpu.describe(), most })?;
-        let pipeline = SamplePipeline::for_views(gpu, &scene.warp, scene.sampler)?;
+        let pipeline = SamplePipeline::new(gpu, SampleKernel::for_views(&scene.warp, scene.sampler))?;
         let buffer = SampleBuffer::with_layout(gpu, n, pipeline.layout);
         // A window's first frame waits for none of the views' GPU work, the integrations'
         // pipelines or their calibration: a worker does them.

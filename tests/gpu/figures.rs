@@ -3,6 +3,7 @@
 
 use crate::common::gpu;
 use warpscope::figure::render::{scene_metadata, write_png};
+use warpscope::gpu::sampling::SampleKernel;
 use warpscope::scene::{BUILTIN_SCENES, Scene};
 use warpscope::session::render_scene;
 
@@ -93,10 +94,13 @@ fn splatted_point_counts_match_the_cpu_projection() {
     use warpscope::warp::Warp;
     let Some(gpu) = gpu() else { return };
     let n = 300_000u32;
-    let full = SamplePipeline::new(gpu, &Warp::DiskConcentric, Sampler::Independent).unwrap();
+    let full =
+        SamplePipeline::new(gpu, SampleKernel::full(&Warp::DiskConcentric, Sampler::Independent)).unwrap();
     let samples = full.generate(gpu, Batch::whole(n, 9)).unwrap();
     // The views' layout, (x, y) per sample, is what the window and figures splat.
-    let pipeline = SamplePipeline::for_views(gpu, &Warp::DiskConcentric, Sampler::Independent).unwrap();
+    let pipeline =
+        SamplePipeline::new(gpu, SampleKernel::for_views(&Warp::DiskConcentric, Sampler::Independent))
+            .unwrap();
     let buffer = SampleBuffer::with_layout(gpu, n, pipeline.layout);
     pipeline.run(gpu, &buffer, Batch::whole(n, 9));
     let full_buffer = SampleBuffer::new(gpu, n);
@@ -206,7 +210,7 @@ fn a_figures_histogram_holds_every_sample_and_its_other_tests_the_first() {
             view.name(),
             figure.footer
         );
-        let pipeline = SamplePipeline::for_views(gpu, &scene.warp, scene.sampler).unwrap();
+        let pipeline = SamplePipeline::new(gpu, SampleKernel::for_views(&scene.warp, scene.sampler)).unwrap();
         assert_eq!(pipeline.layout, SampleLayout::Plane);
         let all = pipeline.generate(gpu, warpscope::gpu::sampling::Batch::whole(n, scene.seed)).unwrap();
         let mut checked = 0;

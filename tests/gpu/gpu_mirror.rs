@@ -4,6 +4,7 @@
 
 use crate::common::{gpu, unit_ulps};
 use warpscope::check::default_cases;
+use warpscope::gpu::sampling::SampleKernel;
 use warpscope::gpu::sampling::{Batch, SamplePipeline};
 use warpscope::sampling::samplers::CpuSampler;
 use warpscope::sampling::{Sampler, SamplerConfig};
@@ -27,7 +28,7 @@ fn canonical_numbers_match_the_cpu_mirror() {
     // A power of two, and a count whose grid and strata divide by multiply and shifts.
     for (n, sampler) in [1 << 16, 50_000].into_iter().flat_map(|n| Sampler::ALL.map(|s| (n, s))) {
         // A 1D warp keeps its canonical xi in the y slot.
-        let pipeline = SamplePipeline::new(gpu, &uniform01(), sampler).expect("pipeline");
+        let pipeline = SamplePipeline::new(gpu, SampleKernel::full(&uniform01(), sampler)).expect("pipeline");
         let samples = pipeline.generate(gpu, Batch::whole(n, 42)).expect("samples");
         let cpu = CpuSampler::new(sampler, SamplerConfig::new(42, n as u64, 1));
         let mut worst = 0.0f32;
@@ -49,7 +50,7 @@ fn two_dimensional_canonical_points_match() {
     let warp = Warp::Product(Box::new(uniform01()), Box::new(uniform01()));
     // 128^2 and 100^2 points: 100 cells per axis divide by multiply and shifts.
     for (n, sampler) in [1 << 14, 10_000].into_iter().flat_map(|n| Sampler::ALL.map(|s| (n, s))) {
-        let pipeline = SamplePipeline::new(gpu, &warp, sampler).expect("pipeline");
+        let pipeline = SamplePipeline::new(gpu, SampleKernel::full(&warp, sampler)).expect("pipeline");
         let samples = pipeline.generate(gpu, Batch::whole(n, 9)).expect("samples");
         let cpu = CpuSampler::new(sampler, SamplerConfig::new(9, n as u64, 2));
         for (i, s) in samples.iter().enumerate() {
@@ -125,7 +126,8 @@ fn every_halton_dimension_matches_the_mirror_at_any_index() {
 #[test]
 fn the_64_bit_index_carries_across_the_word_boundary() {
     let Some(gpu) = gpu() else { return };
-    let pipeline = SamplePipeline::new(gpu, &uniform01(), Sampler::Independent).expect("pipeline");
+    let pipeline =
+        SamplePipeline::new(gpu, SampleKernel::full(&uniform01(), Sampler::Independent)).expect("pipeline");
     // Across the boundary (the kernel's carrying loop), just below it, ending at it and
     // just past it (its loop that adds to the low word only).
     for first in [(1u64 << 32) - 100, (1 << 32) - 199, (1 << 32) - 200, (1 << 32) - 300, (1 << 32) + 7] {
@@ -152,10 +154,10 @@ fn the_views_layout_stores_x_and_y_of_the_full_one() {
         (Warp::DiskConcentric, Sampler::Halton),
         (Warp::Sphere, Sampler::Independent),
     ] {
-        let views = SamplePipeline::for_views(gpu, &warp, sampler).expect("pipeline");
+        let views = SamplePipeline::new(gpu, SampleKernel::for_views(&warp, sampler)).expect("pipeline");
         let expected = if warp.dims() <= 2 { SampleLayout::Plane } else { SampleLayout::Full };
         assert_eq!(views.layout, expected, "{}", warp.describe());
-        let full = SamplePipeline::new(gpu, &warp, sampler).expect("pipeline");
+        let full = SamplePipeline::new(gpu, SampleKernel::full(&warp, sampler)).expect("pipeline");
         let (a, b) = (
             views.generate(gpu, Batch::whole(n, 2)).unwrap(),
             full.generate(gpu, Batch::whole(n, 2)).unwrap(),
@@ -172,7 +174,7 @@ fn the_views_layout_stores_x_and_y_of_the_full_one() {
 fn samples_do_not_depend_on_the_batching() {
     let Some(gpu) = gpu() else { return };
     let warp = Warp::Exponential { lambda: 3.0 };
-    let pipeline = SamplePipeline::new(gpu, &warp, Sampler::Sobol).expect("pipeline");
+    let pipeline = SamplePipeline::new(gpu, SampleKernel::full(&warp, Sampler::Sobol)).expect("pipeline");
     let n = 10_000u32;
     let whole = pipeline.generate(gpu, Batch::whole(n, 1)).expect("samples");
     let mut pieces =
@@ -193,7 +195,8 @@ fn every_warp_matches_the_cpu_mirror() {
     for case in default_cases() {
         let warp = &case.warp;
         let table = warp.table().unwrap_or_default();
-        let pipeline = SamplePipeline::new(gpu, warp, Sampler::Independent).expect("pipeline");
+        let pipeline =
+            SamplePipeline::new(gpu, SampleKernel::full(warp, Sampler::Independent)).expect("pipeline");
         let samples = pipeline.generate(gpu, Batch::whole(n, 3)).expect("samples");
         let cpu =
             CpuSampler::new(Sampler::Independent, SamplerConfig::new(3, n as u64, warp.canonical_dims()));
@@ -239,11 +242,14 @@ fn gpu_histogram_counts_match_cpu_binning() {
     ];
     for (warp, passes, layout) in cases {
         // The buffer binned is in `layout`; the CPU bins the full layout's x.
-        let pipeline =
-            SamplePipeline::with_layout(gpu, &warp, Sampler::Independent, Draw::PointSet, layout).unwrap();
+        let pipeline = SamplePipeline::new(
+            gpu,
+            SampleKernel::full(&warp, Sampler::Independent).drawing(Draw::PointSet).storing(layout),
+        )
+        .unwrap();
         let buffer = SampleBuffer::with_layout(gpu, n, layout);
         pipeline.run(gpu, &buffer, Batch::whole(n, 3));
-        let full = SamplePipeline::new(gpu, &warp, Sampler::Independent).unwrap();
+        let full = SamplePipeline::new(gpu, SampleKernel::full(&warp, Sampler::Independent)).unwrap();
         let samples = full.generate(gpu, Batch::whole(n, 3)).unwrap();
         let (lo, hi) = warp.domain().display_range();
         let bins = 80u32;

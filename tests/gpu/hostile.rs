@@ -121,8 +121,10 @@ fn sample_counts_past_a_batch_or_an_export_are_handled() {
     // 2^32 + 1 a batch of 1 (a run that never ends): the first batch is a full one.
     let pipeline = warpscope::gpu::sampling::SamplePipeline::new(
         gpu,
-        &warpscope::warp::Warp::Uniform { a: 0.0, b: 1.0 },
-        warpscope::sampling::Sampler::Independent,
+        warpscope::gpu::sampling::SampleKernel::full(
+            &warpscope::warp::Warp::Uniform { a: 0.0, b: 1.0 },
+            warpscope::sampling::Sampler::Independent,
+        ),
     )
     .unwrap();
     for total in [1u64 << 32, (1 << 32) + 1] {

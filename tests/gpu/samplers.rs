@@ -6,6 +6,7 @@
 use crate::common::gpu;
 use std::f64::consts::PI;
 use std::sync::Arc;
+use warpscope::gpu::sampling::SampleKernel;
 use warpscope::gpu::sampling::{Batch, SamplePipeline};
 use warpscope::integrate::integrands::Integrand;
 use warpscope::integrate::integrate_planned;
@@ -26,7 +27,7 @@ fn unit() -> Warp {
 fn gpu_points(sampler: Sampler, n: u32, dims: usize, seed: u32) -> Vec<[f32; 2]> {
     let gpu = gpu().expect("a GPU");
     let warp = if dims == 1 { unit() } else { Warp::Product(Box::new(unit()), Box::new(unit())) };
-    let pipeline = SamplePipeline::new(gpu, &warp, sampler).expect("pipeline");
+    let pipeline = SamplePipeline::new(gpu, SampleKernel::full(&warp, sampler)).expect("pipeline");
     let samples = pipeline.generate(gpu, Batch::whole(n, seed)).expect("samples");
     samples.iter().map(|s| if dims == 1 { [s[1], 0.0] } else { [s[0], s[1]] }).collect()
 }

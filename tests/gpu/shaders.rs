@@ -2,7 +2,8 @@
 //! per-scene generated functions where a kernel needs them), for every warp and sampler.
 
 use warpscope::check::default_cases;
-use warpscope::gpu::compose::{canonical_point_fn, sample_kernel_source, sweep_kernel_source, validate};
+use warpscope::gpu::compose::{canonical_point_fn, sweep_kernel_source, validate};
+use warpscope::gpu::sampling::SampleKernel;
 use warpscope::integrate::integrands::Integrand;
 use warpscope::integrate::method::{Estimator, Method};
 use warpscope::sampling::Sampler;
@@ -52,7 +53,7 @@ fn every_warp_and_sampler_composes_into_a_valid_kernel() {
     let mut failures = Vec::new();
     for case in default_cases() {
         for sampler in Sampler::ALL {
-            let source = sample_kernel_source(&case.warp, sampler).expect("composes");
+            let source = SampleKernel::full(&case.warp, sampler).source().expect("composes");
             if let Err(e) = validate(&case.label, &source) {
                 failures.push(format!("{} / {}: {e}", case.label, sampler.name()));
             }
@@ -150,7 +151,7 @@ fn snippets_may_not_reuse_any_name_a_kernel_composed_per_scene_defines() {
     let method =
         Method::new(Integrand::QuarterCircle, Estimator::Uniform, None, Sampler::Sobol, 1.0).unwrap();
     let sources = vec![
-        sample_kernel_source(warp, Sampler::Halton).unwrap(),
+        SampleKernel::full(warp, Sampler::Halton).source().unwrap(),
         sweep_kernel_source(warp).unwrap(),
         integrate_kernel_source(&method).unwrap(),
         resolve_imports("evaluate").unwrap() + "fn user_fn(x: f32) -> vec2<f32> { return vec2<f32>(x); }\n",

@@ -4,6 +4,7 @@
 
 use crate::common::gpu;
 use warpscope::check::{check_warp, default_cases, run_suite, test_count};
+use warpscope::gpu::sampling::SampleKernel;
 use warpscope::sampling::Sampler;
 use warpscope::sampling::samplers::CpuSampler;
 use warpscope::sampling::{SamplerConfig, rng::rng_xi};
@@ -228,7 +229,8 @@ fn dependent_points_are_tested_one_per_randomisation() {
     let table = Vec::new();
     let n = 4096;
     let p_values = |draw: Draw| -> Vec<f64> {
-        let pipeline = SamplePipeline::drawing(gpu, &warp, Sampler::Sobol, draw).expect("pipeline");
+        let pipeline = SamplePipeline::new(gpu, SampleKernel::full(&warp, Sampler::Sobol).drawing(draw))
+            .expect("pipeline");
         (0..100)
             .map(|seed| {
                 let samples = pipeline.generate(gpu, Batch::whole(n, seed)).expect("samples");

@@ -5,6 +5,7 @@
 
 use crate::common::gpu;
 use std::sync::Arc;
+use warpscope::gpu::sampling::SampleKernel;
 use warpscope::gpu::sampling::{Batch, SamplePipeline};
 use warpscope::integrate::integrands::Integrand;
 use warpscope::integrate::method::{Estimator, Method};
@@ -107,7 +108,7 @@ fn loops_are_bounded_by_the_guard() {
 fn chi_square_against(warp: &Warp, a: f64, b: f64, cdf: impl Fn(f64) -> f64) -> f64 {
     let gpu = gpu().expect("checked by the caller");
     let n = 1_000_000u32;
-    let pipeline = SamplePipeline::new(gpu, warp, Sampler::Independent).unwrap();
+    let pipeline = SamplePipeline::new(gpu, SampleKernel::full(warp, Sampler::Independent)).unwrap();
     let samples = pipeline.generate(gpu, Batch::whole(n, 7)).unwrap();
     let cells = 100;
     let mut observed = vec![0.0; cells];
@@ -297,9 +298,10 @@ fn an_unrealised_typed_scene_is_refused_by_kernels_and_warned_in_figures() {
     let (figure, _) = Figure::new(&scene, &samples, &GpuInputs::default());
     assert!(figure.warnings[0].contains("has not been run on this device"), "{:?}", figure.warnings);
     if let Some(gpu) = gpu() {
-        let e = SamplePipeline::new(gpu, &scene.warp, scene.sampler).err().expect("refused");
+        let e =
+            SamplePipeline::new(gpu, SampleKernel::full(&scene.warp, scene.sampler)).err().expect("refused");
         assert!(e.to_string().contains("Scene::realise"), "{e}");
         let realised = scene.realised(gpu).unwrap();
-        assert!(SamplePipeline::new(gpu, &realised.warp, realised.sampler).is_ok());
+        assert!(SamplePipeline::new(gpu, SampleKernel::full(&realised.warp, realised.sampler)).is_ok());
     }
 }
