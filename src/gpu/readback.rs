@@ -56,12 +56,16 @@ impl PendingMap {
         self.result.lock().map_or(true, |r| r.is_some())
     }
 
-    /// Waits for the mapping, then copies the contents out and unmaps.
+    /// Waits for the mapping, then copies the contents out and unmaps. The device is polled
+    /// rather than waited on: a blocking wait holds the device lock that presenting a
+    /// frame takes (wgpu-core's `snatchable_lock`), so a worker's read would hold back the
+    /// window's frames until the worker's GPU work was done.
     pub fn wait(&self, gpu: &Gpu) -> Result<Vec<u8>, GpuError> {
         while !self.is_done() {
-            gpu.device
-                .poll(wgpu::PollType::wait_indefinitely())
-                .map_err(|e| GpuError::Readback(e.to_string()))?;
+            gpu.device.poll(wgpu::PollType::Poll).map_err(|e| GpuError::Readback(e.to_string()))?;
+            if !self.is_done() {
+                std::thread::sleep(std::time::Duration::from_micros(50));
+            }
         }
         let result = self.result.lock().map_err(|e| GpuError::Readback(e.to_string()))?.take();
         result

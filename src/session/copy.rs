@@ -88,9 +88,8 @@ impl SampleCopy {
             if !wait && !front.is_done() {
                 break;
             }
-            let bytes = front.wait(gpu)?;
-            self.in_flight.pop_front();
-            self.samples.extend(self.layout.expand(&bytes));
+            let Some(front) = self.in_flight.pop_front() else { break };
+            self.samples.extend(self.layout.expand(&front.wait(gpu)?));
             arrived = true;
         }
         Ok(arrived)

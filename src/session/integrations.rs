@@ -6,9 +6,9 @@ use crate::integrate::method::Method;
 use crate::integrate::trace::{FIRST_N, MethodTrace};
 
 /// GPU time a frame gives the scene's integrations, all methods together: each batch is
-/// sized from its method's throughput, measured on a first batch that is waited for, so a
-/// long integration never holds the GPU (on a software rasteriser, the CPU) longer than a
-/// frame can spare.
+/// sized from its method's throughput, measured as the session starts (the best of a few
+/// runs waited for, after one that compiles the kernel), so a long integration never holds
+/// the GPU (on a software rasteriser, the CPU) longer than a frame can spare.
 const INTEGRATION_SECONDS_PER_FRAME: f64 = 0.003;
 const CALIBRATION_BATCH: u64 = 1 << 16;
 const CALIBRATION_RUNS: usize = 3;

@@ -68,6 +68,12 @@ pub struct Session {
     preparing: Option<std::sync::mpsc::Receiver<Result<Prepared, FigureError>>>,
     /// Set when the session is dropped: its worker stops.
     stop: Arc<AtomicBool>,
+    /// The worker, until it starts: on the second step, once the first frame is on its way
+    /// (a device runs one queue: the worker's first dispatch would hold the frame back).
+    worker: Option<Box<dyn FnOnce() + Send>>,
+    steps: u64,
+    /// Sampling stopped on an error (a window's; `render` returns it).
+    halted: bool,
     /// Whether the views' GPU work, and the integrations, are still to come from it.
     inputs_pending: bool,
     integrations_pending: bool,
@@ -101,21 +107,21 @@ impl Session {
         // The integrations come first, so they run while the views' work goes on.
         // The work stops early once the session is dropped (a slide left quickly).
         let stop = Arc::new(AtomicBool::new(false));
-        let (inputs, integrations, preparing) = if background {
+        let (inputs, integrations, preparing, worker) = if background {
             let (tx, rx) = std::sync::mpsc::channel();
             let (gpu, to_prepare, ladders, stop) =
                 (gpu.clone(), scene.clone(), ladders.clone(), stop.clone());
-            std::thread::spawn(move || {
+            let worker: Box<dyn FnOnce() + Send> = Box::new(move || {
                 let p = Preparation { gpu: &gpu, ladders: &ladders, stop: &stop };
                 let integrations = set_up_integrations(&to_prepare, &p, true);
                 if tx.send(integrations.map(Prepared::Integrations)).is_ok() {
                     let _ = tx.send(GpuInputs::prepare(&to_prepare, &p).map(Prepared::Inputs));
                 }
             });
-            (GpuInputs::pending(&scene), Vec::new(), Some(rx))
+            (GpuInputs::pending(&scene), Vec::new(), Some(rx), Some(worker))
         } else {
             let p = Preparation { gpu, ladders, stop: &stop };
-            (GpuInputs::prepare(&scene, &p)?, set_up_integrations(&scene, &p, false)?, None)
+            (GpuInputs::prepare(&scene, &p)?, set_up_integrations(&scene, &p, false)?, None, None)
         };
         let built = statistics::build(&scene, &[], &inputs);
         // The warp's own samples are binned on the GPU, every one, where a view draws them.
@@ -139,6 +145,9 @@ impl Session {
             integrations,
             inputs,
             stop,
+            worker,
+            steps: 0,
+            halted: false,
             inputs_pending: preparing.is_some(),
             integrations_pending: preparing.is_some(),
             preparing,
@@ -197,13 +206,15 @@ impl Session {
 
     /// Whether samples, counts, copies, statistics or integrations are still to come.
     pub fn is_busy(&self) -> bool {
+        let sampling = !self.halted
+            && (self.count < self.scene.n as u32
+                || self.counts_pending()
+                || !self.copy.is_complete()
+                || self.statistics.is_running()
+                || self.statistics.is_behind(self.copy.samples.len()));
         self.inputs_pending
             || self.integrations_pending
-            || self.count < self.scene.n as u32
-            || self.counts_pending()
-            || !self.copy.is_complete()
-            || self.statistics.is_running()
-            || self.statistics.is_behind(self.copy.samples.len())
+            || sampling
             || self.integrations.iter().any(|li| !li.trace.trace.done)
     }
 
@@ -211,21 +222,43 @@ impl Session {
     /// and takes in whatever the GPU and the worker have finished; returns whether it is
     /// still busy.
     pub fn step_paused(&mut self, gpu: &Gpu, pace: Pace, paused: bool) -> Result<bool, GpuError> {
-        let mut changed = self.take_in_inputs();
-        if !paused {
-            changed |= self.sample(gpu, pace.samples)?;
+        self.steps += 1;
+        if self.steps >= 2
+            && let Some(worker) = self.worker.take()
+        {
+            std::thread::spawn(worker);
         }
-        changed |= self.copy.collect(gpu, pace.wait)?;
-        changed |= self.take_in_statistics();
-        changed |= self.read_counts(gpu, pace.wait)?;
+        let mut changed = self.take_in_inputs();
+        if !self.halted {
+            let sampled = (|| -> Result<bool, GpuError> {
+                let mut changed = !paused && self.sample(gpu, pace.samples)?;
+                changed |= self.copy.collect(gpu, pace.wait)?;
+                changed |= self.take_in_statistics();
+                Ok(changed | self.read_counts(gpu, pace.wait)?)
+            })();
+            match sampled {
+                Ok(c) => changed |= c,
+                // Settling, the error is the caller's; a window shows it with the figure
+                // and stops sampling (its samples no longer add up).
+                Err(e) if pace.wait => return Err(e),
+                Err(e) => {
+                    self.trouble.push(format!("sampling stopped: {e}"));
+                    self.halted = true;
+                    changed = true;
+                }
+            }
+        }
         if !paused {
             for li in &mut self.integrations {
-                let before = li.trace.trace.points.len();
+                let (before, was_done) = (li.trace.trace.points.len(), li.trace.trace.done);
                 if let Err(e) = li.step(gpu, pace.integration_speed) {
-                    self.trouble.push(e.to_string());
+                    if pace.wait {
+                        return Err(e);
+                    }
+                    self.trouble.push(format!("{}: {e}", li.trace.trace.label));
                     li.trace.trace.done = true;
                 }
-                changed |= li.trace.trace.points.len() != before || li.trace.trace.done;
+                changed |= li.trace.trace.points.len() != before || li.trace.trace.done != was_done;
             }
         }
         if changed {
@@ -269,7 +302,10 @@ impl Session {
             if read && let Some(h) = self.histogram.as_mut() {
                 h.start_read();
             }
-        })?;
+        })
+        // The batch was submitted even where the device refused it: counted, so the copy
+        // and the histogram stay in step with the count.
+        .inspect_err(|_| self.count = end)?;
         self.count = end;
         Ok(true)
     }
@@ -318,8 +354,10 @@ impl Session {
         }
         self.inputs = inputs;
         self.statistics.restart();
-        // The copy so far is built again at once.
-        if let Some(built) = self.statistics.start(&self.scene, &self.copy.samples, &self.inputs, true) {
+        // The copy so far is built again at once (no copy yet, as while paused: in place).
+        if self.copy.samples.is_empty() {
+            self.built = statistics::build(&self.scene, &[], &self.inputs);
+        } else if let Some(built) = self.statistics.start(&self.scene, &self.copy.samples, &self.inputs, true) {
             self.built = built;
         }
     }
@@ -408,6 +446,7 @@ impl Session {
             }
             _ => chi_square_text(&self.built.report, scene.sampler, held),
         };
+        let others = if gpu_test.is_some() && independent { "other tests" } else { "statistics" };
         let waiting = self.inputs.waiting_for();
         let waiting = if waiting.is_empty() {
             String::new()
@@ -419,7 +458,7 @@ impl Session {
         } else if held == 0 {
             "  ·  statistics as samples arrive".to_string()
         } else {
-            format!("  ·  other tests on the first {held}")
+            format!("  ·  {others} on the first {held}")
         };
         figure.footer = format!(
             "{waiting}{}  ·  {drawn}  ·  seed {}  ·  sampler {}  ·  {test}{statistics}  ·  warpscope {}",

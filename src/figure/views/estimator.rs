@@ -4,7 +4,6 @@
 use super::{Drawn, FigureView, Preparation, Prepared, Samples};
 use crate::figure::FigureError;
 use crate::figure::lecture::{ESTIMATOR_NS, ESTIMATOR_SEEDS, EstimatorRuns, estimator_chart};
-use crate::gpu::Gpu;
 use crate::integrate::estimate::ErrorModel;
 use crate::integrate::kernel::{IntegrationPipeline, Integrator, Plan};
 use crate::integrate::method::Method;
@@ -19,7 +18,7 @@ impl FigureView for Estimator {
 
     fn prepare(&self, scene: &Scene, p: &Preparation<'_>) -> Result<Prepared, FigureError> {
         match &scene.integration {
-            Some(spec) => Ok(Prepared::Estimator(estimator_runs(p.gpu, &spec.methods[0], scene.seed)?)),
+            Some(spec) => Ok(Prepared::Estimator(estimator_runs(p, &spec.methods[0], scene.seed)?)),
             None => Ok(Prepared::Nothing),
         }
     }
@@ -35,7 +34,8 @@ impl FigureView for Estimator {
 
 /// F_N of `method` over [`ESTIMATOR_SEEDS`] independent runs at each of [`ESTIMATOR_NS`]:
 /// one integration whose replicates are the runs.
-fn estimator_runs(gpu: &Gpu, method: &Method, seed: u32) -> Result<EstimatorRuns, FigureError> {
+fn estimator_runs(p: &Preparation<'_>, method: &Method, seed: u32) -> Result<EstimatorRuns, FigureError> {
+    let gpu = p.gpu;
     if method.estimator.is_quadrature() {
         return Err(FigureError::FixedRule(method.label()));
     }
@@ -43,6 +43,9 @@ fn estimator_runs(gpu: &Gpu, method: &Method, seed: u32) -> Result<EstimatorRuns
     let mut runs = Vec::new();
     let mut variance = f64::NAN;
     for (i, &n) in ESTIMATOR_NS.iter().enumerate() {
+        if p.is_stopped() {
+            return Err(FigureError::Stopped);
+        }
         let r = ESTIMATOR_SEEDS;
         let plan = Plan {
             total: n * r as u64,
