@@ -357,7 +357,8 @@ impl Session {
         // The copy so far is built again at once (no copy yet, as while paused: in place).
         if self.copy.samples.is_empty() {
             self.built = statistics::build(&self.scene, &[], &self.inputs);
-        } else if let Some(built) = self.statistics.start(&self.scene, &self.copy.samples, &self.inputs, true) {
+        } else if let Some(built) = self.statistics.start(&self.scene, &self.copy.samples, &self.inputs, true)
+        {
             self.built = built;
         }
     }
