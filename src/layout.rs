@@ -29,7 +29,16 @@ pub fn shared_structs() -> Vec<SharedStruct> {
     };
     use crate::integrate::{bare::BareParams, estimate::Partial, kernel::IntegrateParams};
     use crate::sampling::SamplerConfig;
+    use crate::warp::gpu_params::{
+        DiscreteParams, ExponentialParams, LinearParams, TabulatedParams, UniformParams, WarpParams,
+    };
     vec![
+        shared!("WarpParams", WarpParams, [x, y]),
+        shared!("UniformParams", UniformParams, [a, b]),
+        shared!("ExponentialParams", ExponentialParams, [lambda]),
+        shared!("LinearParams", LinearParams, [a, b, normalized]),
+        shared!("DiscreteParams", DiscreteParams, [first]),
+        shared!("TabulatedParams", TabulatedParams, [a, b]),
         shared!(
             "SamplerConfig",
             SamplerConfig,

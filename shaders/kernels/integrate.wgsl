@@ -21,7 +21,7 @@ struct IntegrateParams {
     // first_index + j / R of replicate j mod R.
     count: u32,
     table_len: u32,
-    warp: array<vec4<f32>, 2>,
+    warp: WarpParams,
     // Subtracted from every value before it is squared: the running estimate.
     shift: f32,
     // Quadrature on cubes: nodes per axis; the rule, 0 left / 1 midpoint / 2 trapezoid.

@@ -11,7 +11,7 @@ struct SampleParams {
     first_index: vec2<u32>,
     count: u32,
     table_len: u32,
-    warp: array<vec4<f32>, 2>,
+    warp: WarpParams,
 }
 
 @group(0) @binding(0) var<uniform> params: SampleParams;

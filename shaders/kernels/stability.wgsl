@@ -15,7 +15,7 @@ struct FormParams {
     table_len: u32,
     _pad0: u32,
     _pad1: u32,
-    warp: array<vec4<f32>, 2>,
+    warp: WarpParams,
 }
 
 @group(0) @binding(0) var<uniform> params: FormParams;

@@ -9,7 +9,7 @@ struct SweepParams {
     domain_hi: f32,
     table_len: u32,
     _pad: u32,
-    warp: array<vec4<f32>, 2>,
+    warp: WarpParams,
 }
 
 // Laid out as `SweepCounts` in src/gpu/sweep.rs (checked by src/layout.rs).

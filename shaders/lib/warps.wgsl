@@ -86,10 +86,64 @@ fn cosine_pdf(x: f32) -> f32 {
     return select(0.0, max(cos(x), 0.0), x >= 0.0 && x <= HALF_PI_BELOW);
 }
 
+// ---- The warps' parameters, as src/warp/gpu_params.rs lays them out ----
+// A 1D warp's parameters fill slot x; a product's second warp, slot y. Each warp with
+// parameters reads its slot as its own struct, by field name.
+struct WarpParams {
+    x: vec4<f32>,
+    y: vec4<f32>,
+}
+struct UniformParams {
+    a: f32,
+    b: f32,
+    _pad0: f32,
+    _pad1: f32,
+}
+fn uniform_params(s: vec4<f32>) -> UniformParams {
+    return UniformParams(s.x, s.y, s.z, s.w);
+}
+struct ExponentialParams {
+    lambda: f32,
+    _pad0: f32,
+    _pad1: f32,
+    _pad2: f32,
+}
+fn exponential_params(s: vec4<f32>) -> ExponentialParams {
+    return ExponentialParams(s.x, s.y, s.z, s.w);
+}
+// `normalized` is 1 or 0.
+struct LinearParams {
+    a: f32,
+    b: f32,
+    normalized: f32,
+    _pad0: f32,
+}
+fn linear_params(s: vec4<f32>) -> LinearParams {
+    return LinearParams(s.x, s.y, s.z, s.w);
+}
+struct DiscreteParams {
+    first: f32,
+    _pad0: f32,
+    _pad1: f32,
+    _pad2: f32,
+}
+fn discrete_params(s: vec4<f32>) -> DiscreteParams {
+    return DiscreteParams(s.x, s.y, s.z, s.w);
+}
+struct TabulatedParams {
+    a: f32,
+    b: f32,
+    _pad0: f32,
+    _pad1: f32,
+}
+fn tabulated_params(s: vec4<f32>) -> TabulatedParams {
+    return TabulatedParams(s.x, s.y, s.z, s.w);
+}
+
 // The warp's parameters (`warp` in each kernel's uniforms), copied once per invocation:
 // every kernel that imports this file starts with `warp_params = params.warp;`. A uniform
 // read inside a loop costs llvmpipe a masked gather per read; a private copy costs nothing.
-var<private> warp_params: array<vec4<f32>, 2>;
+var<private> warp_params: WarpParams;
 
 // ---- 1D tables: discrete outcomes and tabulated pdfs, both inverted by CDF search ----
 // Binding 2 of group 0 is reserved for the table in every kernel that imports this file.

@@ -16,7 +16,7 @@ pub(crate) struct FormParams {
     pub(crate) count: u32,
     pub(crate) table_len: u32,
     pub(crate) _pad: [u32; 2],
-    pub(crate) warp: [f32; 8],
+    pub(crate) warp: crate::warp::gpu_params::WarpParams,
 }
 const _: () = assert!(std::mem::size_of::<FormParams>() == 48);
 

@@ -15,7 +15,7 @@ pub struct SampleParams {
     pub first_index: [u32; 2],
     pub count: u32,
     pub table_len: u32,
-    pub warp: [f32; 8],
+    pub warp: crate::warp::gpu_params::WarpParams,
 }
 const _: () = assert!(std::mem::size_of::<SampleParams>() == 112);
 

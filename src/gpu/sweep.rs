@@ -16,7 +16,7 @@ pub(crate) struct SweepParams {
     pub(crate) domain_hi: f32,
     pub(crate) table_len: u32,
     pub(crate) _pad: u32,
-    pub(crate) warp: [f32; 8],
+    pub(crate) warp: crate::warp::gpu_params::WarpParams,
 }
 
 /// Laid out as `SweepCounts` in shaders/kernels/sweep.wgsl (checked by src/layout.rs).

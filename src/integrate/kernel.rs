@@ -22,7 +22,7 @@ pub(crate) struct IntegrateParams {
     pub(crate) first_index: [u32; 2],
     pub(crate) count: u32,
     pub(crate) table_len: u32,
-    pub(crate) warp: [f32; 8],
+    pub(crate) warp: crate::warp::gpu_params::WarpParams,
     pub(crate) shift: f32,
     pub(crate) nodes_per_axis: u32,
     pub(crate) rule: u32,

@@ -3,6 +3,7 @@
 //! CPU twin for tests and statistics.
 
 pub mod functions;
+pub mod gpu_params;
 mod params;
 pub mod warps;
 
@@ -266,77 +267,12 @@ impl Warp {
         Some(cdf)
     }
 
-    /// The parameter block passed to the shaders: eight floats, a product's y warp from slot 4.
-    pub fn gpu_params(&self) -> [f32; 8] {
-        let mut p = [0.0f32; 8];
-        match self {
-            Warp::Product(x, y) => {
-                p[..4].copy_from_slice(&x.gpu_params()[..4]);
-                p[4..].copy_from_slice(&y.gpu_params()[..4]);
-            }
-            Warp::Uniform { a, b } => {
-                p[0] = *a as f32;
-                p[1] = *b as f32;
-            }
-            Warp::Exponential { lambda } => p[0] = *lambda as f32,
-            Warp::Linear { a, b, normalized } => {
-                p[0] = *a as f32;
-                p[1] = *b as f32;
-                p[2] = if *normalized { 1.0 } else { 0.0 };
-            }
-            Warp::Discrete { first, .. } => p[0] = *first as f32,
-            Warp::Tabulated { a, b, .. } => {
-                p[0] = *a as f32;
-                p[1] = *b as f32;
-            }
-            _ => {}
-        }
-        p
-    }
-
-    /// WGSL for a 1D warp of canonical `u`, parameters from slot `base`:
-    /// (statements, expression for x, expression for the pdf at x).
-    fn wgsl_1d(&self, u: &str, base: usize, var: &str) -> (String, String) {
-        let p = |i: usize| format!("warp_params[{}][{}]", (base + i) / 4, (base + i) % 4);
-        let (sample, pdf) = match self {
-            Warp::Uniform { .. } => (
-                format!("uniform_sample({u}, {}, {})", p(0), p(1)),
-                format!("uniform_pdf({var}, {}, {})", p(0), p(1)),
-            ),
-            Warp::Exponential { .. } => {
-                (format!("exponential_sample({u}, {})", p(0)), format!("exponential_pdf({var}, {})", p(0)))
-            }
-            Warp::Linear { .. } => (
-                format!("linear_sample({u}, {}, {}, {})", p(0), p(1), p(2)),
-                format!("linear_pdf({var}, {}, {}, {})", p(0), p(1), p(2)),
-            ),
-            Warp::Cosine => (format!("cosine_sample({u})"), format!("cosine_pdf({var})")),
-            Warp::Discrete { .. } => {
-                let s = format!("    let {var}_s = discrete_sample({u}, params.table_len, {});\n", p(0));
-                return (s, format!("{var}_s"));
-            }
-            Warp::Tabulated { .. } => {
-                let s = format!(
-                    "    let {var}_s = tabulated_sample({u}, {}, {}, params.table_len);\n",
-                    p(0),
-                    p(1)
-                );
-                return (s, format!("{var}_s"));
-            }
-            _ => unreachable!("wgsl_1d is only called for 1D warps"),
-        };
-        (
-            format!("    let {var} = {sample};\n    let {var}_s = vec2<f32>({var}, {pdf});\n"),
-            format!("{var}_s"),
-        )
-    }
-
     /// The generated `fn warp(u: vec3<f32>) -> vec4<f32>` returning (x, y, z, pdf).
     pub fn wgsl_warp_fn(&self) -> String {
         let body = match self {
             Warp::Product(x, y) => {
-                let (sx, vx) = x.wgsl_1d("u.x", 0, "wx");
-                let (sy, vy) = y.wgsl_1d("u.y", 4, "wy");
+                let (sx, vx) = x.wgsl_1d("u.x", "warp_params.x", "wx");
+                let (sy, vy) = y.wgsl_1d("u.y", "warp_params.y", "wy");
                 format!("{sx}{sy}    return vec4<f32>({vx}.x, {vy}.x, 0.0, {vx}.y * {vy}.y);\n")
             }
             Warp::DiskPolar => "    let d = disk_polar_sample(u.xy);\n    return vec4<f32>(d, 0.0, disk_pdf(d));\n".into(),
@@ -349,7 +285,7 @@ impl Warp {
                 "    let w = cosine_hemisphere_sample(u.xy);\n    return vec4<f32>(w, cosine_hemisphere_pdf(w));\n".into()
             }
             one_d => {
-                let (s, v) = one_d.wgsl_1d("u.x", 0, "wx");
+                let (s, v) = one_d.wgsl_1d("u.x", "warp_params.x", "wx");
                 format!("{s}    return vec4<f32>({v}.x, u.x, 0.0, {v}.y);\n")
             }
         };
