@@ -442,7 +442,7 @@ impl Session {
                 let of = if *binned == self.count as u64 { "all N".to_string() } else { format!("{binned}") };
                 match &test.failure {
                     Some(f) => format!("chi-square: {f}"),
-                    None => format!("chi-square p = {:.3} ({} dof, {of} on the GPU)", test.p_value, test.dof),
+                    None => format!("chi-square of {of}: p = {:.3} ({} dof)", test.p_value, test.dof),
                 }
             }
             _ => chi_square_text(&self.built.report, scene.sampler, held),
@@ -462,7 +462,7 @@ impl Session {
             format!("  ·  {others} on the first {held}")
         };
         figure.footer = format!(
-            "{waiting}{}  ·  {drawn}  ·  seed {}  ·  sampler {}  ·  {test}{statistics}  ·  warpscope {}",
+            "{waiting}{}  ·  {drawn}, seed {}, {}  ·  {test}{statistics}  ·  warpscope {}",
             scene.warp.describe(),
             scene.seed,
             scene.sampler.name(),

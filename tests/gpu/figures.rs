@@ -204,7 +204,7 @@ fn a_figures_histogram_holds_every_sample_and_its_other_tests_the_first() {
         let session = warpscope::session::Session::settled(gpu, scene.clone()).expect("settles");
         let figure = session.figure();
         assert!(
-            figure.footer.contains("all N on the GPU")
+            figure.footer.contains("chi-square of all N: p = ")
                 && figure.footer.contains("other tests on the first 65536"),
             "{}: {}",
             view.name(),
