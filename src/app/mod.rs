@@ -63,6 +63,20 @@ pub struct WarpscopeApp {
     ladders: Ladders,
     /// Frame timing, screenshots and the full-screen wait: what runs the window unattended.
     automation: Automation,
+    /// What the panel asked for as it was drawn, for the next frame's `logic`.
+    actions: PanelActions,
+    /// How this frame is shown, as its `logic` found the keys.
+    shown: Shown,
+}
+
+/// How a frame is shown: the deck's speed and pause, a blank screen, the panel hidden, help.
+#[derive(Clone, Copy, Debug, Default)]
+struct Shown {
+    speed: f32,
+    paused: bool,
+    blank: bool,
+    panel_hidden: bool,
+    help: bool,
 }
 
 const STORAGE_KEY: &str = "warpscope-controls";
@@ -127,6 +141,8 @@ impl WarpscopeApp {
             orbit: crate::figure::model::DEFAULT_ORBIT,
             ladders: Ladders::default(),
             automation: Automation::default(),
+            actions: PanelActions::default(),
+            shown: Shown { speed: 1.0, ..Default::default() },
         };
         app.automation.loaded_at = Some(std::time::Instant::now());
         app.restart(rs);
@@ -235,14 +251,15 @@ impl WarpscopeApp {
 }
 
 impl eframe::App for WarpscopeApp {
-    fn ui(&mut self, ui: &mut egui::Ui, frame: &mut eframe::Frame) {
-        let ctx = ui.ctx().clone();
+    /// Advances the window a frame before it is drawn: the automation, the keys, dropped
+    /// files, what the panel asked for last frame, and a step of the session.
+    fn logic(&mut self, ctx: &egui::Context, frame: &mut eframe::Frame) {
         let Some(rs) = frame.wgpu_render_state().cloned() else { return };
-        self.automate(&ctx, &rs, frame);
+        self.automate(ctx, &rs, frame);
         // A focused text field takes every key: the deck and Esc act only when none has it.
         let typing = ctx.egui_wants_keyboard_input();
         let mut slide = None;
-        let (speed, paused, blank, panel_hidden, help) = match self.deck.as_mut() {
+        self.shown = match self.deck.as_mut() {
             Some((deck, state)) => {
                 let keys = if typing { Default::default() } else { ctx.input(|i| state.handle_keys(i)) };
                 if keys.quit {
@@ -251,13 +268,20 @@ impl eframe::App for WarpscopeApp {
                 if keys.slide_changed {
                     slide = Some(deck.slides[state.index].scene.clone());
                 }
-                (state.speed, state.paused, state.blank, state.panel_hidden, state.help)
+                Shown {
+                    speed: state.speed,
+                    paused: state.paused,
+                    blank: state.blank,
+                    panel_hidden: state.panel_hidden,
+                    help: state.help,
+                }
             }
             None => {
                 if !typing && ctx.input(|i| i.key_pressed(egui::Key::Escape)) {
                     ctx.send_viewport_cmd(egui::ViewportCommand::Close);
                 }
-                (1.0, false, false, false, ctx.input(|i| i.key_down(egui::Key::F1)))
+                let help = ctx.input(|i| i.key_down(egui::Key::F1));
+                Shown { speed: 1.0, paused: false, blank: false, panel_hidden: false, help }
             }
         };
         if let Some(scene) = slide {
@@ -270,30 +294,8 @@ impl eframe::App for WarpscopeApp {
         if let Some(path) = dropped {
             self.load(&path.display().to_string(), &rs);
         }
-        if blank {
-            egui::CentralPanel::default().frame(egui::Frame::NONE).show(ui, |_| {});
-            return;
-        }
-        let mut actions = PanelActions::default();
-        // The widgets follow the figure's theme, and the panel is drawn on the clear colour
-        // like the figure: on llvmpipe filling the panel's rectangle cost a quarter of a
-        // frame (asin-2d: 30 -> 40 frames/s without it).
-        let theme = if self.controls.dark { egui::Theme::Dark } else { egui::Theme::Light };
-        if ui.ctx().theme() != theme {
-            ui.ctx().set_theme(theme);
-        }
-        if !panel_hidden {
-            let frame = egui::Frame::NONE.inner_margin(egui::Margin::symmetric(8, 6));
-            egui::Panel::left("controls").frame(frame).resizable(true).default_size(260.0).show(ui, |ui| {
-                egui::ScrollArea::vertical().show(ui, |ui| {
-                    actions = controls_ui(ui, &mut self.controls, self.session.as_ref().map(Session::scene));
-                    if !self.status.is_empty() {
-                        ui.separator();
-                        ui.label(&self.status);
-                    }
-                });
-            });
-        }
+        // What the panel asked for as it was drawn.
+        let mut actions = std::mem::take(&mut self.actions);
         if let Some(source) = actions.load.take() {
             self.load(&source, &rs);
         } else if actions.restart {
@@ -308,7 +310,48 @@ impl eframe::App for WarpscopeApp {
         if let Some(path) = actions.save.take() {
             self.save_scene(&path);
         }
-        let sampling = self.step(speed, paused);
+        let sampling = !self.shown.blank && self.step(self.shown.speed, self.shown.paused);
+        if sampling
+            || self.options.frames.is_some()
+            || self.options.screenshot.is_some()
+            || self.options.screenshot_dir.is_some()
+        {
+            ctx.request_repaint();
+        }
+    }
+
+    /// Draws the frame: the panel (whose actions the next frame's `logic` takes), the
+    /// figure, and the deck's overlays.
+    fn ui(&mut self, ui: &mut egui::Ui, _frame: &mut eframe::Frame) {
+        let ctx = ui.ctx().clone();
+        let Shown { blank, panel_hidden, help, .. } = self.shown;
+        if blank {
+            egui::CentralPanel::default().frame(egui::Frame::NONE).show(ui, |_| {});
+            return;
+        }
+        // The widgets follow the figure's theme, and the panel is drawn on the clear colour
+        // like the figure: on llvmpipe filling the panel's rectangle cost a quarter of a
+        // frame (asin-2d: 30 -> 40 frames/s without it).
+        let theme = if self.controls.dark { egui::Theme::Dark } else { egui::Theme::Light };
+        if ui.ctx().theme() != theme {
+            ui.ctx().set_theme(theme);
+        }
+        if !panel_hidden {
+            let frame = egui::Frame::NONE.inner_margin(egui::Margin::symmetric(8, 6));
+            egui::Panel::left("controls").frame(frame).resizable(true).default_size(260.0).show(ui, |ui| {
+                egui::ScrollArea::vertical().show(ui, |ui| {
+                    self.actions =
+                        controls_ui(ui, &mut self.controls, self.session.as_ref().map(Session::scene));
+                    if !self.status.is_empty() {
+                        ui.separator();
+                        ui.label(&self.status);
+                    }
+                });
+            });
+            if self.actions != PanelActions::default() {
+                ctx.request_repaint();
+            }
+        }
         let mut style = if self.controls.dark { PlotStyle::dark() } else { PlotStyle::light() };
         style.interactive = self.options.screenshot_dir.is_none() && self.options.screenshot.is_none();
         // The title and caption wrap short of the marks drawn over the top right.
@@ -347,13 +390,6 @@ impl eframe::App for WarpscopeApp {
             self.marks_width = deck_marks_ui(&ctx, state);
         } else {
             self.marks_width = 0.0;
-        }
-        if sampling
-            || self.options.frames.is_some()
-            || self.options.screenshot.is_some()
-            || self.options.screenshot_dir.is_some()
-        {
-            ctx.request_repaint();
         }
     }
 
