@@ -27,6 +27,8 @@ pub(super) fn deck_marks_ui(ctx: &egui::Context, state: &DeckState) -> f32 {
         .anchor(egui::Align2::RIGHT_TOP, [-16.0, 12.0])
         .show(ctx, |ui| {
             egui::Frame::popup(ui.style()).show(ui, |ui| {
+                // Short marks at the screen's edge: never wrapped inside a word.
+                ui.style_mut().wrap_mode = Some(egui::TextWrapMode::Extend);
                 for mark in marks {
                     ui.strong(mark);
                 }
@@ -45,7 +47,7 @@ pub fn help_ui(ctx: &egui::Context) {
         .show(ctx, |ui| {
             egui::Grid::new("shortcuts").striped(true).show(ui, |ui| {
                 for (keys, what) in SHORTCUTS {
-                    ui.strong(*keys);
+                    ui.add(egui::Label::new(egui::RichText::new(*keys).strong()).extend());
                     ui.label(*what);
                     ui.end_row();
                 }

@@ -308,7 +308,8 @@ pub fn estimator_chart(runs: &EstimatorRuns) -> Panel {
         series.push(s);
     }
     series.push(Series::guide(
-        format!("integral {:.4}", runs.reference),
+        // Named as the integration charts name it: one legend entry for one value.
+        format!("exact {:.6}", runs.reference),
         vec![[runs.reference, 0.0], [runs.reference, top * 1.05]],
         false,
     ));

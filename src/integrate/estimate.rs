@@ -91,9 +91,9 @@ pub fn interval_note(models: impl IntoIterator<Item = ErrorModel>) -> String {
     let mut parts: Vec<String> = Vec::new();
     for model in models {
         let part = match model {
-            ErrorModel::Independent => "s/sqrt(N)".to_string(),
-            ErrorModel::Replicates { replicates } => format!("t over {replicates} replicates"),
-            ErrorModel::Deterministic => "none on grids".to_string(),
+            ErrorModel::Independent => "from s/sqrt(N)".to_string(),
+            ErrorModel::Replicates { replicates } => format!("from t over {replicates} replicates"),
+            ErrorModel::Deterministic => "rules have none".to_string(),
         };
         if !parts.contains(&part) {
             parts.push(part);

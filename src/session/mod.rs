@@ -454,15 +454,17 @@ impl Session {
         } else {
             format!("{} on the GPU...  ·  ", waiting.join(", "))
         };
-        let statistics = if held == self.count as usize {
+        let statistics = if !views::draw_samples(scene) || held == self.count as usize {
             String::new()
         } else if held == 0 {
             "  ·  statistics as samples arrive".to_string()
         } else {
             format!("  ·  {others} on the first {held}")
         };
+        // A figure that draws none of its samples tests none.
+        let test = if views::draw_samples(scene) { format!("  ·  {test}") } else { String::new() };
         figure.footer = format!(
-            "{waiting}{}  ·  {drawn}, seed {}, {}  ·  {test}{statistics}  ·  warpscope {}",
+            "{waiting}{}  ·  {drawn}, seed {}, {}{test}{statistics}  ·  warpscope {}",
             scene.warp.describe(),
             scene.seed,
             scene.sampler.name(),

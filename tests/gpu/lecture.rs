@@ -57,11 +57,35 @@ fn settle(h: &mut Harness<'static, WarpscopeApp>) {
     assert!(!h.state().is_busy(), "slide {:?} did not settle", h.state().slide());
 }
 
+/// Where a text wraps inside a word: the two pieces, for every row that ends neither at a
+/// newline nor beside a space.
+fn broken_words(galley: &egui::Galley) -> Vec<String> {
+    let mut out = Vec::new();
+    for pair in galley.rows.windows(2) {
+        let (row, next) = (&pair[0], &pair[1]);
+        let last = row.row.glyphs.last().map(|g| g.chr);
+        let first = next.row.glyphs.first().map(|g| g.chr);
+        let at_space = last.is_none_or(char::is_whitespace) || first.is_none_or(char::is_whitespace);
+        if !row.ends_with_newline && !at_space {
+            let piece =
+                |r: &egui::epaint::text::PlacedRow| r.row.glyphs.iter().map(|g| g.chr).collect::<String>();
+            out.push(format!("'{}' / '{}'", piece(row), piece(next)));
+        }
+    }
+    out
+}
+
 /// Every text the last frame painted, with its screen rectangle.
 fn texts(h: &Harness<'static, WarpscopeApp>) -> Vec<(String, egui::Rect)> {
-    fn visit(shape: &egui::Shape, out: &mut Vec<(String, egui::Rect)>) {
+    texts_and_breaks(h).0
+}
+
+/// [`texts`], and where any of them wraps inside a word.
+fn texts_and_breaks(h: &Harness<'static, WarpscopeApp>) -> (Vec<(String, egui::Rect)>, Vec<String>) {
+    fn visit(shape: &egui::Shape, out: &mut Vec<(String, egui::Rect)>, broken: &mut Vec<String>) {
         match shape {
             egui::Shape::Text(t) if !t.galley.text().trim().is_empty() => {
+                broken.extend(broken_words(&t.galley));
                 // A rotated text (a vertical axis name) turns about its anchor.
                 let r = t.galley.rect;
                 let rot = egui::emath::Rot2::from_angle(t.angle);
@@ -69,7 +93,7 @@ fn texts(h: &Harness<'static, WarpscopeApp>) -> Vec<(String, egui::Rect)> {
                     .map(|c| t.pos + rot * c.to_vec2());
                 out.push((t.galley.text().to_string(), egui::Rect::from_points(&corners)));
             }
-            egui::Shape::Vec(shapes) => shapes.iter().for_each(|s| visit(s, out)),
+            egui::Shape::Vec(shapes) => shapes.iter().for_each(|s| visit(s, out, broken)),
             _ => {}
         }
     }
@@ -78,12 +102,12 @@ fn texts(h: &Harness<'static, WarpscopeApp>) -> Vec<(String, egui::Rect)> {
         .ctx
         .with_plugin(|p: &mut MeshPainter| p.kept_shapes().to_vec())
         .expect("the app draws egui's meshes with its own pipeline");
-    let mut out = Vec::new();
+    let (mut out, mut broken) = (Vec::new(), Vec::new());
     for clipped in &shapes {
-        visit(&clipped.shape, &mut out);
+        visit(&clipped.shape, &mut out, &mut broken);
     }
     assert!(!out.is_empty(), "slide {:?} laid out no text", h.state().slide());
-    out
+    (out, broken)
 }
 
 /// The slide's texts, one a line in the order they were painted, against
@@ -114,13 +138,14 @@ fn text_snapshot_problem(name: &str, h: &Harness<'static, WarpscopeApp>) -> Opti
     }
 }
 
-/// What is wrong with the slide's layout: texts overlapping each other or a plot, or past
-/// the screen. Rectangles are shrunk by a point so touching edges do not count.
+/// What is wrong with the slide's layout: texts overlapping each other or a plot, past
+/// the screen, or wrapped inside a word. Rectangles are shrunk by a point so touching
+/// edges do not count.
 fn layout_problems(h: &Harness<'static, WarpscopeApp>) -> Vec<String> {
     let screen = h.ctx.content_rect();
     let layout: FigureLayout = h.ctx.data(|d| d.get_temp(layout_id())).expect("a figure was drawn");
-    let texts = texts(h);
-    let mut problems = Vec::new();
+    let (texts, broken) = texts_and_breaks(h);
+    let mut problems: Vec<String> = broken.into_iter().map(|b| format!("a word wraps: {b}")).collect();
     for (i, (a, ra)) in texts.iter().enumerate() {
         let ra = ra.shrink(1.0);
         if !screen.contains_rect(ra) {
@@ -160,6 +185,15 @@ fn every_slide_is_laid_out_cleanly_at(scale: f32) {
         h.snapshot(name);
         h.key_press(egui::Key::ArrowRight);
         settle(&mut h);
+    }
+    // The deck's overlays at the same scale: paused, with the help shown.
+    for key in [egui::Key::P, egui::Key::F1] {
+        h.key_press(key);
+        h.step();
+        h.step();
+    }
+    for p in layout_problems(&h).into_iter().filter(|p| p.starts_with("a word wraps")) {
+        failures.push(format!("the deck's overlays at scale {scale}: {p}"));
     }
     assert!(failures.is_empty(), "{}", failures.join("\n"));
 }

@@ -34,7 +34,7 @@ impl Figure {
             independent,
         );
         let xs: Vec<f64> = samples.iter().map(|s| s[0] as f64).collect();
-        let mut warnings = report.problems.clone();
+        let mut warnings = if views::draw_samples(scene) { report.problems.clone() } else { Vec::new() };
         // Given a scene that was not realised, say so rather than draw NaN or flat lines.
         let unscanned = scene.integration.as_ref().and_then(|s| s.integrand.unscanned());
         if let Some(f) = warp.untabulated().or(unscanned) {

@@ -78,7 +78,7 @@ pub fn integration_panels(reference: f64, traces: &[crate::integrate::trace::Tra
     }
     vec![
         Panel::Lines(LineChart {
-            title: format!("estimate and its 95% interval (error from {note})"),
+            title: format!("estimate and its 95% interval ({note})"),
             x_label: "N".into(),
             y_label: "estimate".into(),
             log_x: true,

@@ -15,6 +15,10 @@ const DIMENSION_SEEDS: u32 = 8;
 pub(super) struct Dimensions;
 
 impl FigureView for Dimensions {
+    fn draws_samples(&self) -> bool {
+        false
+    }
+
     fn preparing(&self) -> Option<&'static str> {
         Some("running the dimensions chart")
     }

@@ -12,6 +12,10 @@ use crate::scene::Scene;
 pub(super) struct Estimator;
 
 impl FigureView for Estimator {
+    fn draws_samples(&self) -> bool {
+        false
+    }
+
     fn preparing(&self) -> Option<&'static str> {
         Some("running the estimator's seeds")
     }

@@ -10,6 +10,10 @@ use crate::warp::{Domain, warps};
 pub(super) struct Grid;
 
 impl FigureView for Grid {
+    fn draws_samples(&self) -> bool {
+        false
+    }
+
     fn draw(&self, s: &Samples<'_>, _: &Prepared, out: &mut Drawn) {
         let warp = &s.scene.warp;
         let map = |u: [f32; 2]| -> [f32; 4] {

@@ -11,6 +11,10 @@ use crate::warp::{Density, Warp};
 pub(super) struct Inverse;
 
 impl FigureView for Inverse {
+    fn draws_samples(&self) -> bool {
+        false
+    }
+
     fn preparing(&self) -> Option<&'static str> {
         Some("checking the inverse")
     }

@@ -49,8 +49,19 @@ pub trait FigureView: Sync {
         false
     }
 
+    /// Whether it draws the scene's samples (or what they add up to): a figure whose views
+    /// draw none tests none (its footer and warnings say nothing of them).
+    fn draws_samples(&self) -> bool {
+        true
+    }
+
     /// Its panels (or why it has none) from the CPU's samples and what it prepared.
     fn draw(&self, samples: &Samples<'_>, prepared: &Prepared, out: &mut Drawn);
+}
+
+/// Whether any of `scene`'s views draws its samples.
+pub fn draw_samples(scene: &Scene) -> bool {
+    scene.views.iter().any(|v| of(*v).draws_samples())
 }
 
 /// The view of kind `view`: the one registry of views.

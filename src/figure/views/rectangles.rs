@@ -6,6 +6,10 @@ use crate::figure::lecture::{pieces, rectangles};
 pub(super) struct Rectangles;
 
 impl FigureView for Rectangles {
+    fn draws_samples(&self) -> bool {
+        false
+    }
+
     fn draw(&self, s: &Samples<'_>, _: &Prepared, out: &mut Drawn) {
         let integrand = s.scene.integration.as_ref().map(|spec| &spec.integrand);
         match integrand.and_then(|f| rectangles(f, pieces(s.scene.n), s.scene.interval)) {

@@ -28,6 +28,10 @@ impl Ladders {
 pub(super) struct Stability;
 
 impl FigureView for Stability {
+    fn draws_samples(&self) -> bool {
+        false
+    }
+
     fn preparing(&self) -> Option<&'static str> {
         Some("measuring the stability ladder")
     }
