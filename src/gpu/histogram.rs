@@ -61,12 +61,7 @@ impl GpuHistogram {
             usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC | wgpu::BufferUsages::COPY_DST,
             mapped_at_creation: false,
         });
-        let staging = gpu.device.create_buffer(&wgpu::BufferDescriptor {
-            label: Some("histogram readback"),
-            size,
-            usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
-            mapped_at_creation: false,
-        });
+        let staging = super::readback::staging_buffer(gpu, "histogram readback", size);
         Ok(GpuHistogram { lo, hi, bins, pipeline, counts, staging, reading: None, binned: 0, read_binned: 0 })
     }
 

@@ -311,12 +311,7 @@ impl Integrator {
                 usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC,
                 mapped_at_creation: false,
             });
-            let staging = gpu.device.create_buffer(&wgpu::BufferDescriptor {
-                label: Some("partials readback"),
-                size,
-                usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
-                mapped_at_creation: false,
-            });
+            let staging = crate::gpu::readback::staging_buffer(gpu, "partials readback", size);
             let mut encoder = gpu.device.create_command_encoder(&Default::default());
             let buffers = [&p.params, &partials, &p.table];
             encode_dispatch(gpu, &mut encoder, "integrate bindings", &p.pipeline, &buffers, groups);

@@ -53,12 +53,7 @@ impl SampleCopy {
             return;
         }
         let bytes = (end - first) as u64 * self.layout.bytes();
-        let staging = gpu.device.create_buffer(&wgpu::BufferDescriptor {
-            label: Some("sample copy"),
-            size: bytes,
-            usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
-            mapped_at_creation: false,
-        });
+        let staging = crate::gpu::readback::staging_buffer(gpu, "sample copy", bytes);
         encoder.copy_buffer_to_buffer(
             &samples.buffer,
             first as u64 * self.layout.bytes(),

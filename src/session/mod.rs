@@ -65,7 +65,7 @@ pub struct Session {
     inputs: GpuInputs,
     /// The views' GPU work and the integrations' set-up on a worker thread, while it runs
     /// (the window's sessions).
-    preparing: Option<std::sync::mpsc::Receiver<Result<Prepared, FigureError>>>,
+    preparing: Option<std::sync::mpsc::Receiver<Result<Ready, FigureError>>>,
     /// Set when the session is dropped: its worker stops.
     stop: Arc<AtomicBool>,
     /// The worker, until it starts: on the second step, once the first frame is on its way
@@ -114,8 +114,8 @@ impl Session {
             let worker: Box<dyn FnOnce() + Send> = Box::new(move || {
                 let p = Preparation { gpu: &gpu, ladders: &ladders, stop: &stop };
                 let integrations = set_up_integrations(&to_prepare, &p, true);
-                if tx.send(integrations.map(Prepared::Integrations)).is_ok() {
-                    let _ = tx.send(GpuInputs::prepare(&to_prepare, &p).map(Prepared::Inputs));
+                if tx.send(integrations.map(Ready::Integrations)).is_ok() {
+                    let _ = tx.send(GpuInputs::prepare(&to_prepare, &p).map(Ready::Inputs));
                 }
             });
             (GpuInputs::pending(&scene), Vec::new(), Some(rx), Some(worker))
@@ -325,11 +325,11 @@ impl Session {
         let changed = !arrived.is_empty() || stopped;
         for message in arrived {
             match message {
-                Ok(Prepared::Integrations(integrations)) => {
+                Ok(Ready::Integrations(integrations)) => {
                     self.integrations = integrations;
                     self.integrations_pending = false;
                 }
-                Ok(Prepared::Inputs(inputs)) => self.use_inputs(inputs),
+                Ok(Ready::Inputs(inputs)) => self.use_inputs(inputs),
                 Err(e) => self.trouble.push(e.to_string()),
             }
         }
@@ -481,7 +481,7 @@ impl Drop for Session {
 }
 
 /// What a session's worker sends as it is done with it.
-enum Prepared {
+enum Ready {
     Integrations(Vec<LiveIntegration>),
     Inputs(GpuInputs),
 }

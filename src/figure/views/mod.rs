@@ -3,6 +3,7 @@
 //! session bins on the GPU, and the panels it draws from the CPU's samples. Whether a view
 //! fits a scene is checked as the scene is read (`View::fits`, a layer below).
 
+mod area;
 mod dimensions;
 mod estimator;
 mod grid;
@@ -13,10 +14,8 @@ mod moments;
 mod points;
 mod probability;
 mod radiance;
-mod rectangles;
 mod segments;
 mod stability;
-mod trapezoids;
 mod weights;
 
 pub use stability::Ladders;
@@ -76,8 +75,8 @@ pub fn of(view: View) -> &'static dyn FigureView {
         View::Stability => &stability::Stability,
         View::Radiance => &radiance::Radiance,
         View::Dimensions => &dimensions::Dimensions,
-        View::Rectangles => &rectangles::Rectangles,
-        View::Trapezoids => &trapezoids::Trapezoids,
+        View::Rectangles => &area::RECTANGLES,
+        View::Trapezoids => &area::TRAPEZOIDS,
         View::Probability => &probability::Probability,
         View::Moments => &moments::Moments,
         View::Estimator => &estimator::Estimator,
