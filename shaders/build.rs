@@ -1,4 +1,5 @@
-//! Embeds every shader: `shaders/lib/*.wgsl` (functions kernels import) and
+//! Embeds every shader: `shaders/lib/*.wgsl` (functions kernels import),
+//! `shaders/warps/*.wgsl` (a file per warp, imported as a library) and
 //! `shaders/kernels/*.wgsl` (entry points), listed from the folders, so adding a file is
 //! all it takes.
 
@@ -12,17 +13,17 @@ fn main() {
         let path = entry.expect("readable directory entry").path();
         let name = path.file_name().and_then(|n| n.to_str()).unwrap_or_default().to_string();
         if path.extension().is_some_and(|e| e == "wgsl")
-            || (path.is_dir() && !["lib", "kernels"].contains(&name.as_str()))
+            || (path.is_dir() && !["lib", "warps", "kernels"].contains(&name.as_str()))
         {
             panic!(
-                "{}: shaders go in shaders/lib/ (imported) or shaders/kernels/ (entry points)",
+                "{}: shaders go in shaders/lib/ (imported), shaders/warps/ (a warp each) or shaders/kernels/ (entry points)",
                 path.display()
             );
         }
     }
     let mut names: Vec<String> = Vec::new();
     let mut entries = Vec::new();
-    for (folder, kind) in [("lib", "Library"), ("kernels", "Kernel")] {
+    for (folder, kind) in [("lib", "Library"), ("warps", "Library"), ("kernels", "Kernel")] {
         let dir = root.join(folder);
         println!("cargo:rerun-if-changed={}", dir.display());
         let mut files: Vec<_> = fs::read_dir(&dir)
@@ -44,7 +45,7 @@ fn main() {
             }
             names.push(name.clone());
             entries.push(format!(
-                "    ShaderFile {{ name: {name:?}, kind: ShaderKind::{kind}, text: include_str!({:?}) }},\n",
+                "    ShaderFile {{ name: {name:?}, kind: ShaderKind::{kind}, folder: {folder:?}, text: include_str!({:?}) }},\n",
                 path.display().to_string()
             ));
         }

@@ -9,6 +9,7 @@ use crate::sampling::{Sampler, SamplerConfig};
 use crate::stats::chi2::sidak;
 use crate::stats::suite::{ALPHA, Expected, Report, evaluate, reported_pdf_problem};
 use crate::warp::{Density, Warp};
+use crate::warp::{Discrete, Product, Tabulated};
 
 /// One warp under test, and whether the suite must reject it.
 pub struct Case {
@@ -58,7 +59,10 @@ pub fn default_cases() -> Vec<Case> {
 
 /// Number of hypothesis tests the suite runs over these cases (for Sidak's correction).
 pub fn test_count(cases: &[Case]) -> usize {
-    cases.iter().map(|c| if c.warp.is_1d() && !matches!(c.warp, Warp::Discrete { .. }) { 2 } else { 1 }).sum()
+    cases
+        .iter()
+        .map(|c| if c.warp.is_1d() && !matches!(c.warp, Warp::Discrete(Discrete { .. })) { 2 } else { 1 })
+        .sum()
 }
 
 /// Largest total variation distance between the cell frequencies of grid points and the
@@ -153,13 +157,13 @@ pub fn check_edited(
 /// quadrature, apart from the tabulation the samples come from.
 fn typed_references(gpu: &Gpu, warp: &Warp) -> Result<[Option<Vec<f64>>; 2], crate::typed::TypedError> {
     let masses = |w: &Warp| match w {
-        Warp::Tabulated { density: Density::Typed(t), a, b, bins } => {
+        Warp::Tabulated(Tabulated { density: Density::Typed(t), a, b, bins }) => {
             crate::typed::pdf::reference_masses(gpu, &t.f, *a, *b, *bins).map(Some)
         }
         _ => Ok(None),
     };
     Ok(match warp {
-        Warp::Product(x, y) => [masses(x)?, masses(y)?],
+        Warp::Product(Product { x, y }) => [masses(x)?, masses(y)?],
         w => [masses(w)?, None],
     })
 }
@@ -168,7 +172,7 @@ fn typed_references(gpu: &Gpu, warp: &Warp) -> Result<[Option<Vec<f64>>; 2], cra
 /// to the report.
 pub fn sweep_warp(gpu: &Gpu, warp: &Warp, report: &mut Report) -> Result<(), GpuError> {
     let sweeps: Vec<&Warp> = match warp {
-        Warp::Product(x, y) => vec![x, y],
+        Warp::Product(Product { x, y }) => vec![x, y],
         w if w.is_1d() => vec![w],
         _ => vec![],
     };

@@ -121,7 +121,8 @@ fn groups_over_lines_and_nested_groups_are_read() {
 }
 
 /// Every shader library has its CPU twin under the same name (`shaders/lib/X.wgsl` beside
-/// `src/LAYER/X.rs`); the tables generated on the CPU name the file that writes them.
+/// `src/LAYER/X.rs`, a warp's `shaders/warps/X.wgsl` beside `src/warp/kinds/X.rs`); the
+/// tables generated on the CPU name the file that writes them.
 #[test]
 fn every_shader_library_has_a_twin_of_its_name() {
     let src = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
@@ -129,6 +130,8 @@ fn every_shader_library_has_a_twin_of_its_name() {
     for file in crate::shaders::FILES.iter().filter(|f| f.kind == crate::shaders::ShaderKind::Library) {
         let twin = match generated.iter().find(|(name, _)| *name == file.name) {
             Some((_, writer)) => vec![src.join(writer)],
+            // A warp's shader and its file in the warp layer's registry.
+            None if file.folder == "warps" => vec![src.join("warp/kinds").join(format!("{}.rs", file.name))],
             None => LAYERS
                 .iter()
                 .flat_map(|layer| layer.iter())
@@ -138,7 +141,8 @@ fn every_shader_library_has_a_twin_of_its_name() {
         };
         assert!(
             twin.len() == 1 && twin[0].exists(),
-            "shaders/lib/{}.wgsl has no CPU twin src/LAYER/{}.rs: {twin:?}",
+            "shaders/{}/{}.wgsl has no CPU twin src/LAYER/{}.rs: {twin:?}",
+            file.folder,
             file.name,
             file.name
         );

@@ -29,8 +29,10 @@ pub fn shared_structs() -> Vec<SharedStruct> {
     };
     use crate::integrate::{bare::BareParams, estimate::Partial, kernel::IntegrateParams};
     use crate::sampling::SamplerConfig;
-    use crate::warp::gpu_params::{
-        DiscreteParams, ExponentialParams, LinearParams, TabulatedParams, UniformParams, WarpParams,
+    use crate::warp::gpu_params::WarpParams;
+    use crate::warp::kinds::{
+        discrete::DiscreteParams, exponential::ExponentialParams, linear::LinearParams,
+        tabulated::TabulatedParams, uniform::UniformParams,
     };
     vec![
         shared!("WarpParams", WarpParams, [x, y]),

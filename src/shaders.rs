@@ -1,5 +1,6 @@
 //! The shader files, embedded at build time from `shaders/lib/` (functions that kernels
-//! import) and `shaders/kernels/` (entry points), and the `#import name` resolver that
+//! import), `shaders/warps/` (a file per warp, imported like a library) and
+//! `shaders/kernels/` (entry points), and the `#import name` resolver that
 //! inlines a kernel's libraries. The list is read from the folders (`shaders/build.rs`).
 
 use thiserror::Error;
@@ -17,6 +18,8 @@ pub struct ShaderFile {
     /// The import name: the file name without `.wgsl`.
     pub name: &'static str,
     pub kind: ShaderKind,
+    /// The folder of shaders/ it is in: `lib`, `warps` or `kernels`.
+    pub folder: &'static str,
     pub text: &'static str,
 }
 
@@ -52,6 +55,12 @@ pub fn text(name: &str) -> Result<&'static str, UnknownShader> {
 
 /// Inlines `#import` lines depth-first, each file once.
 pub fn resolve_imports(entry: &str) -> Result<String, UnknownShader> {
+    resolve_imports_with(entry, &[])
+}
+
+/// `entry` with its imports inlined, then each of `more` (a scene's warps) with theirs,
+/// each file once.
+pub fn resolve_imports_with(entry: &str, more: &[&str]) -> Result<String, UnknownShader> {
     fn visit(name: &str, seen: &mut Vec<String>, out: &mut String) -> Result<(), UnknownShader> {
         if seen.iter().any(|s| s == name) {
             return Ok(());
@@ -68,8 +77,10 @@ pub fn resolve_imports(entry: &str) -> Result<String, UnknownShader> {
         }
         Ok(())
     }
-    let mut out = String::new();
-    visit(entry, &mut Vec::new(), &mut out)?;
+    let (mut out, mut seen) = (String::new(), Vec::new());
+    for name in std::iter::once(&entry).chain(more) {
+        visit(name, &mut seen, &mut out)?;
+    }
     Ok(out)
 }
 
@@ -117,7 +128,9 @@ mod tests {
     fn every_file_in_the_folders_is_embedded_once() {
         let root = concat!(env!("CARGO_MANIFEST_DIR"), "/shaders");
         let mut on_disk = Vec::new();
-        for (folder, kind) in [("lib", ShaderKind::Library), ("kernels", ShaderKind::Kernel)] {
+        for (folder, kind) in
+            [("lib", ShaderKind::Library), ("warps", ShaderKind::Library), ("kernels", ShaderKind::Kernel)]
+        {
             for entry in std::fs::read_dir(format!("{root}/{folder}")).expect("the folder exists") {
                 let path = entry.expect("readable").path();
                 if path.extension().is_some_and(|e| e == "wgsl") {

@@ -7,6 +7,7 @@
 
 use crate::gpu::forms::{evaluate_on_grid, grid_u};
 use crate::gpu::{Gpu, GpuError};
+use crate::warp::Product;
 use crate::warp::{Domain, Warp, warps};
 use rayon::prelude::*;
 
@@ -58,14 +59,7 @@ fn hemisphere_sin(u: f64) -> f64 {
 
 /// The ladder of a scene's warp: the linear ladder is the lecture's range [2, 4].
 pub fn ladder_for(warp: &Warp) -> Option<Ladder> {
-    match warp {
-        Warp::Exponential { .. } => ladder("exponential"),
-        Warp::Cosine => ladder("cosine"),
-        Warp::Sphere => ladder("sphere"),
-        Warp::Hemisphere => ladder("hemisphere"),
-        Warp::Linear { normalized: true, .. } => ladder("linear"),
-        _ => None,
-    }
+    warp.kind().ladder().and_then(ladder)
 }
 
 /// The ladder of `warp`, or None for a warp without one.
@@ -374,7 +368,7 @@ pub fn measure_ladder_while(
 /// ulps of the range's larger end; elsewhere in ulps of x. Products take the worse of their
 /// two warps; None for warps of more dimensions.
 pub fn worst_ulps(gpu: &Gpu, warp: &Warp) -> Result<Option<Errors>, GpuError> {
-    if let Warp::Product(x, y) = warp {
+    if let Warp::Product(Product { x, y }) = warp {
         let (ex, ey) = (worst_ulps(gpu, x)?, worst_ulps(gpu, y)?);
         return Ok(match (ex, ey) {
             (Some(a), Some(b)) => Some(a.merge(b)),

@@ -1,10 +1,16 @@
 // The stability ladder: one form of a warp's formula at every u = k 2^-24, k < 2^24 (the
 // canonical numbers are the odd k), written out for the CPU to compare against f64.
-// `form` is generated per form (src/gpu/forms.rs, from the ladders in src/stability.rs); the forms warpscope's warps use call
-// warps.wgsl itself, the others are below (integrands.wgsl is there for tests to evaluate
-// an integrand exactly as the integration kernel does).
+// `form` is generated per form (src/gpu/forms.rs, from the ladders in src/stability.rs); the
+// forms warpscope's warps use call the warps' own files (those with a ladder, imported
+// below), the others are below (integrands.wgsl is there for tests to evaluate an integrand
+// exactly as the integration kernel does).
 #import rng
 #import warps
+#import exponential
+#import cosine
+#import sphere
+#import hemisphere
+#import linear
 #import integrands
 
 // Laid out as `FormParams` in src/gpu/forms.rs (checked by src/layout.rs).

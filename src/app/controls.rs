@@ -6,6 +6,7 @@ use super::integration_panel::{IntegrationControls, integration_ui};
 use crate::sampling::Sampler;
 use crate::scene::{BUILTIN_SCENES, Scene, View};
 use crate::warp::{Density, WGSL_PARAMS, Warp, distribution_specs};
+use crate::warp::{Product, Tabulated};
 use serde::{Deserialize, Serialize};
 
 /// What the user has set; saved between runs.
@@ -158,34 +159,12 @@ pub fn warp_fields(warp: &Warp) -> (String, Vec<(String, String)>) {
     let name = warp.name().to_string();
     let specs = distribution_specs();
     let spec = specs.iter().find(|(n, _, _)| *n == name).map(|(_, _, p)| p.clone()).unwrap_or_default();
-    let value = |p: &str| -> String {
-        match (warp, p) {
-            (Warp::Uniform { a, .. }, "a")
-            | (Warp::Linear { a, .. }, "a")
-            | (Warp::Tabulated { a, .. }, "a") => a.to_string(),
-            (Warp::Uniform { b, .. }, "b")
-            | (Warp::Linear { b, .. }, "b")
-            | (Warp::Tabulated { b, .. }, "b") => b.to_string(),
-            (Warp::Exponential { lambda }, "lambda") => lambda.to_string(),
-            (Warp::Linear { normalized, .. }, "normalized") => normalized.to_string(),
-            (Warp::Discrete { weights, .. }, "weights") => {
-                weights.iter().map(|w| w.to_string()).collect::<Vec<_>>().join(",")
-            }
-            (Warp::Discrete { first, .. }, "first") => first.to_string(),
-            (Warp::Tabulated { density: Density::Builtin(f), .. }, "function") => f.name().to_string(),
-            (Warp::Tabulated { density: Density::Typed(t), .. }, "f") => t.f.source.clone(),
-            (Warp::Tabulated { a, b, .. }, "range") => format!("{a},{b}"),
-            (Warp::Tabulated { bins, .. }, "bins") => bins.to_string(),
-            (Warp::Product(x, _), "x") => x.name().to_string(),
-            (Warp::Product(_, y), "y") => y.name().to_string(),
-            _ => String::new(),
-        }
-    };
+    let value = |p: &str| warp.kind().param_text(p).unwrap_or_default();
     let mut fields = Vec::new();
     for p in &spec {
         fields.push((p.name.to_string(), value(p.name)));
         // A product's axes keep their own parameters, as dotted fields (`x.a`).
-        if let (Warp::Product(x, y), "x" | "y") = (warp, p.name) {
+        if let (Warp::Product(Product { x, y }), "x" | "y") = (warp, p.name) {
             let axis = if p.name == "x" { x } else { y };
             let (_, axis_fields) = warp_fields(axis);
             fields.extend(axis_fields.into_iter().map(|(k, v)| (format!("{}.{k}", p.name), v)));
@@ -305,7 +284,7 @@ pub fn controls_ui(ui: &mut egui::Ui, c: &mut Controls, shown: Option<&Scene>) -
     if c.distribution == "typed" {
         let label = ui.label("inverse (optional)");
         ui.add(code_editor(&mut c.inverse).hint_text("fn inv(u: f32) -> f32 { ... }")).labelled_by(label.id);
-        if let Some(Warp::Tabulated { density: Density::Typed(t), .. }) = shown.map(|s| &s.warp)
+        if let Some(Warp::Tabulated(Tabulated { density: Density::Typed(t), .. })) = shown.map(|s| &s.warp)
             && let Some(table) = &t.tabulation
             && warp.as_ref().is_ok_and(|w| w.to_table() == shown.expect("matched").warp.to_table())
         {

@@ -4,6 +4,7 @@ use super::timing::{best_run, in_turns};
 use super::{BenchError, TURNS};
 use crate::gpu::Gpu;
 use crate::sampling::Sampler;
+use crate::warp::CosineHemisphere;
 use crate::warp::Warp;
 use rand::{Rng, SeedableRng};
 use rand_distr::Distribution;
@@ -83,7 +84,7 @@ pub fn run_integration(
         Method::new(
             Integrand::HemisphereSun,
             Estimator::Importance,
-            Some(Warp::CosineHemisphere),
+            Some(Warp::CosineHemisphere(CosineHemisphere)),
             Sampler::Independent,
             1.0,
         ),

@@ -5,6 +5,7 @@ use crate::check::{default_cases, run_suite, table_header, table_row};
 use crate::figure::render::write_png;
 use crate::gpu::Gpu;
 use crate::sampling::Sampler;
+use crate::warp::Tabulated;
 use crate::warp::Warp;
 use anyhow::{Context, bail};
 use std::path::PathBuf;
@@ -93,7 +94,9 @@ pub(super) fn check_typed(args: &CheckArgs, warp: Warp, n: u32) -> anyhow::Resul
     }
     let gpu = Gpu::new()?;
     let warp = crate::typed::pdf::tabulated(&gpu, &warp).context("--expr, --range")?;
-    let Warp::Tabulated { density: Density::Typed(typed), a, b, bins } = &warp else { unreachable!("typed") };
+    let Warp::Tabulated(Tabulated { density: Density::Typed(typed), a, b, bins }) = &warp else {
+        unreachable!("typed")
+    };
     let Some(pdf) = &typed.tabulation else { unreachable!("tabulated") };
     check_count(&gpu, n)?;
     println!("adapter: {}", gpu.describe());

@@ -173,10 +173,11 @@ pub fn probability(
 /// E[X] and Var[X] of a 1D warp: closed forms where they are short, otherwise by Simpson's
 /// rule over its (bounded) domain, normalised by the mass there.
 pub fn moments(warp: &Warp, table: &[f32]) -> Option<(f64, f64)> {
-    match (warp, warp.domain()) {
-        (Warp::Exponential { lambda }, _) => Some((1.0 / lambda, 1.0 / (lambda * lambda))),
-        (Warp::Uniform { a, b }, _) => Some((0.5 * (a + b), (b - a) * (b - a) / 12.0)),
-        (_, Domain::Discrete { first, count }) => {
+    if let Some(closed) = warp.kind().moments() {
+        return Some(closed);
+    }
+    match warp.domain() {
+        Domain::Discrete { first, count } => {
             let (mut m0, mut m1, mut m2) = (0.0, 0.0, 0.0);
             for k in 0..count {
                 let x = first + k as f64;
@@ -186,7 +187,7 @@ pub fn moments(warp: &Warp, table: &[f32]) -> Option<(f64, f64)> {
             let mean = m1 / m0;
             Some((mean, m2 / m0 - mean * mean))
         }
-        (_, Domain::Interval { lo, hi }) => {
+        Domain::Interval { lo, hi } => {
             let steps = 4096;
             let h = (hi - lo) / steps as f64;
             let (mut m0, mut m1, mut m2) = (0.0, 0.0, 0.0);
@@ -391,6 +392,7 @@ pub fn segments(warp: &Warp, table: &[f32], samples: &[f64], marked: Option<(f64
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::warp::{Cosine, Discrete, DiskPolar, Exponential, Linear, Uniform};
     use std::f64::consts::{FRAC_PI_2, PI};
 
     fn lines(panel: &Panel) -> &LineChart {
@@ -443,7 +445,7 @@ mod tests {
     /// P(0.5 <= X <= 1) of exponential(2) is e^-1 - e^-2; the share of samples is counted.
     #[test]
     fn the_probability_of_a_range_is_the_cdfs_difference() {
-        let warp = Warp::Exponential { lambda: 2.0 };
+        let warp = Warp::Exponential(Exponential { lambda: 2.0 });
         let panels = probability(&warp, &[], (0.5, 1.0), &[0.1, 0.6, 0.7, 2.0, 1.0]).unwrap();
         let want = (-1.0f64).exp() - (-2.0f64).exp();
         let title = &lines(&panels[0]).title;
@@ -451,24 +453,24 @@ mod tests {
         assert!(title.contains("60.00% of 5 samples"), "{title}");
         let cdf = &lines(&panels[1]).title;
         assert!((number_after(cdf, "P(b) - P(a) = ") - (1.0 - (-2.0f64).exp())).abs() < 1e-4, "{cdf}");
-        assert!(probability(&Warp::DiskPolar, &[], (0.0, 1.0), &[]).is_err());
+        assert!(probability(&Warp::DiskPolar(DiskPolar), &[], (0.0, 1.0), &[]).is_err());
     }
 
     /// E[X] and Var[X] against closed forms: linear on [2, 4] (28/9, 10 - (28/9)^2), cosine
     /// on [0, pi/2] (pi/2 - 1, pi - 3), a fair die (7/2, 35/12), exponential(4) (1/4, 1/16).
     #[test]
     fn moments_match_their_closed_forms() {
-        let die = Warp::Discrete { weights: vec![1.0; 6], first: 1.0 };
+        let die = Warp::Discrete(Discrete { weights: vec![1.0; 6], first: 1.0 });
         let mean_linear = 28.0 / 9.0;
         for (warp, mean, var) in [
             (
-                Warp::Linear { a: 2.0, b: 4.0, normalized: true },
+                Warp::Linear(Linear { a: 2.0, b: 4.0, normalized: true }),
                 mean_linear,
                 10.0 - mean_linear * mean_linear,
             ),
-            (Warp::Cosine, FRAC_PI_2 - 1.0, PI - 3.0),
+            (Warp::Cosine(Cosine), FRAC_PI_2 - 1.0, PI - 3.0),
             (die.clone(), 3.5, 35.0 / 12.0),
-            (Warp::Exponential { lambda: 4.0 }, 0.25, 1.0 / 16.0),
+            (Warp::Exponential(Exponential { lambda: 4.0 }), 0.25, 1.0 / 16.0),
         ] {
             let table = warp.table().unwrap_or_default();
             let (m, v) = moments(&warp, &table).unwrap();
@@ -526,7 +528,7 @@ mod tests {
     /// N; the marked segment's numbers are in the titles.
     #[test]
     fn segments_count_samples_and_weigh_them_by_one_over_p() {
-        let warp = Warp::Uniform { a: 0.0, b: 1.0 };
+        let warp = Warp::Uniform(Uniform { a: 0.0, b: 1.0 });
         let samples = [0.005, 0.012, 0.013, 0.019, 0.5, 0.999];
         let panels = segments(&warp, &[], &samples, Some((0.01, 0.02)));
         let (count, weight) = (lines(&panels[0]), lines(&panels[1]));

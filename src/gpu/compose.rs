@@ -5,7 +5,7 @@
 use super::sampling::SampleLayout;
 use super::{Gpu, GpuError};
 use crate::sampling::Sampler;
-use crate::shaders::resolve_imports;
+use crate::shaders::resolve_imports_with;
 use crate::warp::Warp;
 
 /// The generated `canonical_point(index, cfg) -> vec3<f32>` for a sampler and dimension
@@ -104,7 +104,7 @@ pub(crate) fn sample_kernel_source(
     };
     Ok(format!(
         "{}\n// ---- generated for this scene ----\n{}\n{}\n{}",
-        resolve_imports("sample")?,
+        resolve_imports_with("sample", &warp.wgsl_imports())?,
         points,
         warp.wgsl_warp_fn(),
         layout.wgsl()
@@ -115,7 +115,7 @@ pub(crate) fn sample_kernel_source(
 pub fn sweep_kernel_source(warp: &Warp) -> Result<String, GpuError> {
     Ok(format!(
         "{}\n// ---- generated for this warp ----\n{}",
-        resolve_imports("sweep")?,
+        resolve_imports_with("sweep", &warp.wgsl_imports())?,
         warp.wgsl_warp_fn()
     ))
 }

@@ -5,7 +5,8 @@ use super::compose::warp_kernel_pipeline;
 use super::readback::read_buffer;
 use super::sampling::table_buffer;
 use super::{Gpu, GpuError, encode_dispatch};
-use crate::shaders::resolve_imports;
+use crate::shaders::resolve_imports_with;
+use crate::warp::Uniform;
 use crate::warp::Warp;
 use wgpu::util::DeviceExt;
 
@@ -35,7 +36,7 @@ pub fn grid_u(k: u32) -> f32 {
 pub fn form_kernel_source(expression: &str, warp: Option<&Warp>) -> Result<String, GpuError> {
     Ok(format!(
         "{}\n// ---- generated for this form ----\n{}fn form(u: f32) -> f32 {{\n    return {expression};\n}}\n",
-        resolve_imports("stability")?,
+        resolve_imports_with("stability", &warp.map(|w| w.wgsl_imports()).unwrap_or_default())?,
         warp.map(|w| w.wgsl_warp_fn()).unwrap_or_default(),
     ))
 }
@@ -45,7 +46,7 @@ pub fn form_kernel_source(expression: &str, warp: Option<&Warp>) -> Result<Strin
 pub fn evaluate_on_grid(gpu: &Gpu, expression: &str, warp: Option<&Warp>) -> Result<Vec<f32>, GpuError> {
     let source = form_kernel_source(expression, warp)?;
     let pipeline = warp_kernel_pipeline(gpu, &format!("form {expression}"), &source)?;
-    let fallback = Warp::Uniform { a: 0.0, b: 1.0 };
+    let fallback = Warp::Uniform(Uniform { a: 0.0, b: 1.0 });
     let (table, table_len) = table_buffer(gpu, warp.unwrap_or(&fallback))?;
     let form_params = FormParams {
         count: GRID_SIZE,

@@ -10,7 +10,8 @@ use crate::gpu::sampling::table_buffer;
 use crate::gpu::{Gpu, GpuError, encode_dispatch};
 use crate::sampling::SamplerConfig;
 use crate::sampling::samplers::cells_per_axis;
-use crate::shaders::resolve_imports;
+use crate::shaders::resolve_imports_with;
+use crate::warp::Uniform;
 use std::collections::VecDeque;
 use std::sync::Arc;
 
@@ -54,7 +55,7 @@ fn partial_count(groups: u32) -> u64 {
 pub fn integrate_kernel_source(method: &Method) -> Result<String, GpuError> {
     Ok(format!(
         "{}\n// ---- generated for this method ----\n{}",
-        resolve_imports("integrate")?,
+        resolve_imports_with("integrate", &method.wgsl_imports())?,
         method.wgsl()
     ))
 }
@@ -120,7 +121,7 @@ impl IntegrationPipeline {
             usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
             mapped_at_creation: false,
         });
-        let fallback = crate::warp::Warp::Uniform { a: 0.0, b: 1.0 };
+        let fallback = crate::warp::Warp::Uniform(Uniform { a: 0.0, b: 1.0 });
         let (table, table_len) = table_buffer(gpu, method.pdf.as_ref().unwrap_or(&fallback))?;
         let pdf_mass = method.pdf.as_ref().map(|w| {
             let table = w.table().unwrap_or_default();

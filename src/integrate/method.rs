@@ -4,6 +4,7 @@
 
 use super::integrands::{Integrand, IntegrationDomain};
 use crate::sampling::Sampler;
+use crate::warp::{Discrete, Hemisphere, Uniform};
 use crate::warp::{Domain, Warp};
 use serde::{Deserialize, Serialize};
 
@@ -122,8 +123,8 @@ impl Method {
                 return Err(MethodError::UniformTakesNoPdf(w.name()));
             }
             (Estimator::Uniform, None) => match domain {
-                IntegrationDomain::Interval { a, b } => Some(Warp::Uniform { a, b }),
-                IntegrationDomain::Hemisphere => Some(Warp::Hemisphere),
+                IntegrationDomain::Interval { a, b } => Some(Warp::Uniform(Uniform { a, b })),
+                IntegrationDomain::Hemisphere => Some(Warp::Hemisphere(Hemisphere)),
                 IntegrationDomain::Cube { .. } => None,
             },
             (Estimator::Importance, None) => {
@@ -148,7 +149,7 @@ impl Method {
                         },
                     });
                 }
-                if matches!(w, Warp::Discrete { .. }) {
+                if matches!(w, Warp::Discrete(Discrete { .. })) {
                     return Err(MethodError::DiscretePdf);
                 }
                 Some(w)
@@ -186,6 +187,11 @@ impl Method {
             }
             _ => format!("uniform{scale}, {}", self.sampler.name()),
         }
+    }
+
+    /// The files of shaders/warps/ its kernel imports: its pdf's.
+    pub fn wgsl_imports(&self) -> Vec<&'static str> {
+        self.pdf.as_ref().map(|w| w.wgsl_imports()).unwrap_or_default()
     }
 
     /// The generated WGSL: `fn point_value(index) -> PointValue`, with the warp and

@@ -6,6 +6,7 @@ use super::{BUILTIN_SCENES, IntegrationSpec, MAX_SCENE_SAMPLES, Origin, Scene, S
 use crate::integrate::integrands::{Integrand, IntegrandError, MAX_DIM};
 use crate::integrate::method::{Estimator, Method, MethodError};
 use crate::sampling::Sampler;
+use crate::warp::Uniform;
 use crate::warp::{Warp, WarpError};
 use serde::Deserialize;
 use std::path::Path;
@@ -235,9 +236,11 @@ impl Scene {
                 })?
             }
             // An integration scene draws the pdf of its first method that samples one.
-            (None, Some(spec)) => {
-                spec.methods.iter().find_map(|m| m.pdf.clone()).unwrap_or(Warp::Uniform { a: 0.0, b: 1.0 })
-            }
+            (None, Some(spec)) => spec
+                .methods
+                .iter()
+                .find_map(|m| m.pdf.clone())
+                .unwrap_or(Warp::Uniform(Uniform { a: 0.0, b: 1.0 })),
             (None, None) => {
                 // Said where the file ends: where the missing section would have gone.
                 let message =

@@ -13,6 +13,7 @@ use crate::integrate::integrands::Integrand;
 use crate::integrate::method::Method;
 use crate::sampling::Sampler;
 use crate::warp::Warp;
+use crate::warp::{Discrete, Tabulated};
 use serde::Deserialize;
 use thiserror::Error;
 
@@ -85,7 +86,10 @@ impl View {
                 Err(format!("the grid view draws 1D and 2D warps, not {}", warp.name()))
             }
             View::Inverse
-                if !matches!(warp, Warp::Tabulated { density: crate::warp::Density::Typed(_), .. }) =>
+                if !matches!(
+                    warp,
+                    Warp::Tabulated(Tabulated { density: crate::warp::Density::Typed(_), .. })
+                ) =>
             {
                 Err("the inverse view needs a typed warp (distribution = \"typed\")".into())
             }
@@ -118,7 +122,8 @@ impl View {
                 Err("the estimator view needs an [integrate] section".into())
             }
             View::Probability | View::Moments | View::Segments
-                if !warp.is_1d() || matches!(warp, Warp::Discrete { .. }) && self != View::Moments =>
+                if !warp.is_1d()
+                    || matches!(warp, Warp::Discrete(Discrete { .. })) && self != View::Moments =>
             {
                 Err(format!("the {} view needs a 1D warp", self.name()))
             }

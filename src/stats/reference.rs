@@ -4,6 +4,7 @@
 //! discrete warp is its raw weights over their sum; a typed f brings bin masses from a
 //! quadrature apart from its tabulation. The other warps' densities are closed forms.
 
+use crate::warp::{Cosine, Discrete, Product, Tabulated};
 use crate::warp::{Density, Function, Warp, warps};
 use std::f64::consts::PI;
 
@@ -55,17 +56,17 @@ impl<'a> Expected<'a> {
     /// without them falls back on its own tabulation.
     pub fn of(warp: &'a Warp, table: &'a [f32], typed: [Option<Vec<f64>>; 2]) -> Expected<'a> {
         let tabulated = |w: &Warp, typed: Option<Vec<f64>>| match w {
-            Warp::Tabulated { density: Density::Builtin(f), a, b, bins } => {
+            Warp::Tabulated(Tabulated { density: Density::Builtin(f), a, b, bins }) => {
                 Some(builtin_bin_masses(*f, *a, *b, *bins))
             }
-            Warp::Tabulated { density: Density::Typed(t), .. } => {
+            Warp::Tabulated(Tabulated { density: Density::Typed(t), .. }) => {
                 typed.or_else(|| t.tabulation.as_ref().map(|t| t.masses.iter().map(|m| m / t.c).collect()))
             }
             _ => None,
         };
         let [tx, ty] = typed;
         let bins = match warp {
-            Warp::Product(x, y) => [tabulated(x, tx), tabulated(y, ty)],
+            Warp::Product(Product { x, y }) => [tabulated(x, tx), tabulated(y, ty)],
             w => [tabulated(w, tx), None],
         };
         Expected { warp, table, bins, scale: 1.0 }
@@ -79,20 +80,20 @@ impl<'a> Expected<'a> {
     fn pdf_1d(&self, warp: &Warp, bins: Option<&Vec<f64>>, x: f64) -> f64 {
         let (lo, hi) = warp.domain().bounds();
         match warp {
-            Warp::Discrete { weights, first } => {
+            Warp::Discrete(Discrete { weights, first }) => {
                 let k = (x - first).round();
                 let total: f64 = weights.iter().sum();
                 let on = (x - first - k).abs() <= 1e-9 && k >= 0.0 && (k as usize) < weights.len();
                 if on { weights[k as usize] / total } else { 0.0 }
             }
-            Warp::Tabulated { a, b, .. } if x >= lo && x <= hi => match bins {
+            Warp::Tabulated(Tabulated { a, b, .. }) if x >= lo && x <= hi => match bins {
                 Some(m) => {
                     let width = (b - a) / m.len() as f64;
                     m[(((x - a) / width) as usize).min(m.len() - 1)] / width
                 }
                 None => f64::NAN,
             },
-            Warp::Tabulated { .. } => 0.0,
+            Warp::Tabulated(Tabulated { .. }) => 0.0,
             // A closed form: the mirror's f64 density is the definition.
             other => warps::pdf(other, self.table, [x, 0.0, 0.0]),
         }
@@ -102,7 +103,7 @@ impl<'a> Expected<'a> {
     pub fn pdf(&self, p: [f64; 3]) -> f64 {
         self.scale
             * match self.warp {
-                Warp::Product(x, y) => {
+                Warp::Product(Product { x, y }) => {
                     self.pdf_1d(x, self.bins[0].as_ref(), p[0]) * self.pdf_1d(y, self.bins[1].as_ref(), p[1])
                 }
                 w if w.is_1d() => self.pdf_1d(w, self.bins[0].as_ref(), p[0]),
@@ -115,13 +116,13 @@ impl<'a> Expected<'a> {
     /// allowed, over the bin's width), and WGSL allows cos an absolute error of 2^-11.
     pub fn pdf_slack(&self, p: [f64; 3]) -> f64 {
         let slack = |w: &Warp| match w {
-            Warp::Discrete { .. } => 2f64.powi(-22),
-            Warp::Tabulated { a, b, bins, .. } => 2f64.powi(-22) * *bins as f64 / (b - a),
-            Warp::Cosine => 2f64.powi(-11),
+            Warp::Discrete(Discrete { .. }) => 2f64.powi(-22),
+            Warp::Tabulated(Tabulated { a, b, bins, .. }) => 2f64.powi(-22) * *bins as f64 / (b - a),
+            Warp::Cosine(Cosine) => 2f64.powi(-11),
             _ => 0.0,
         };
         match self.warp {
-            Warp::Product(x, y) => {
+            Warp::Product(Product { x, y }) => {
                 let (px, py) = (
                     self.pdf_1d(x, self.bins[0].as_ref(), p[0]),
                     self.pdf_1d(y, self.bins[1].as_ref(), p[1]),
@@ -141,13 +142,13 @@ impl<'a> Expected<'a> {
     /// The CDF of a continuous 1D warp at x; None for the others.
     pub fn cdf(&self, x: f64) -> Option<f64> {
         match (self.warp, &self.bins[0]) {
-            (Warp::Tabulated { a, b, .. }, Some(m)) => {
+            (Warp::Tabulated(Tabulated { a, b, .. }), Some(m)) => {
                 let t = ((x - a) / (b - a) * m.len() as f64).clamp(0.0, m.len() as f64);
                 let k = (t as usize).min(m.len() - 1);
                 let before: f64 = m[..k].iter().sum();
                 Some((before + m[k] * (t - k as f64)).clamp(0.0, 1.0))
             }
-            (Warp::Tabulated { .. }, None) | (Warp::Discrete { .. }, _) => None,
+            (Warp::Tabulated(Tabulated { .. }), None) | (Warp::Discrete(Discrete { .. }), _) => None,
             (w, _) if w.is_1d() => warps::cdf(w, self.table, x),
             _ => None,
         }
@@ -185,7 +186,12 @@ mod tests {
     #[test]
     fn a_tables_pdf_slack_covers_its_f32_rounding_and_no_more() {
         for (a, b) in [(4.0, 4.25), (-3.0, 3.0)] {
-            let warp = Warp::Tabulated { density: Density::Builtin(Function::Gaussian), a, b, bins: 4096 };
+            let warp = Warp::Tabulated(Tabulated {
+                density: Density::Builtin(Function::Gaussian),
+                a,
+                b,
+                bins: 4096,
+            });
             let table = warp.table().unwrap();
             let expected = Expected::of(&warp, &table, [None, None]);
             let width = (b - a) / 4096.0;

@@ -6,8 +6,8 @@ use super::chi2::{ChiSquare, chi_square};
 use super::ks::{KolmogorovSmirnov, kolmogorov_smirnov};
 use super::quadrature::{chart_dims, from_unit, integrate_cells, to_unit};
 pub use super::reference::{Expected, PDF_TOLERANCE};
+use crate::warp::{Discrete, DiskPolar, Hemisphere, Product, Sphere, Tabulated};
 use crate::warp::{Domain, Warp, warps};
-use std::f64::consts::PI;
 
 /// What the exhaustive sweep (all 2^24 canonical values through a 1D warp) found.
 #[derive(Clone, Debug, PartialEq)]
@@ -86,7 +86,7 @@ pub fn cells_per_axis(warp: &Warp, n: usize) -> (usize, usize) {
     let one_d = (n / 20).clamp(8, 100);
     match warp {
         // Align cell edges with table steps so every cell integrates exactly.
-        Warp::Tabulated { bins, .. } => {
+        Warp::Tabulated(Tabulated { bins, .. }) => {
             let most = one_d.min(128) as u32;
             ((1..=most).rev().find(|c| bins % c == 0).unwrap_or(1) as usize, 1)
         }
@@ -131,38 +131,7 @@ fn bin(domain: &Domain, samples: &[[f32; 4]], nx: usize, ny: usize) -> (Vec<f64>
 /// Canonical coordinates that produced a sample, recovered through the inverse CDF(s);
 /// None where the warp has no closed-form inverse.
 pub fn invert(warp: &Warp, table: &[f32], s: [f32; 4]) -> Option<[f64; 2]> {
-    let p = [s[0] as f64, s[1] as f64, s[2] as f64];
-    let angle = (p[1].atan2(p[0]) / (2.0 * PI)).rem_euclid(1.0);
-    match warp {
-        Warp::Product(x, y) => Some([warps::cdf(x, table, p[0])?, warps::cdf(y, table, p[1])?]),
-        Warp::DiskPolar => Some([p[0] * p[0] + p[1] * p[1], angle]),
-        Warp::Sphere => Some([0.5 * (1.0 - p[2]), angle]),
-        Warp::Hemisphere => Some([1.0 - p[2], angle]),
-        Warp::DiskConcentric | Warp::CosineHemisphere => Some(concentric_inverse(p[0], p[1])),
-        Warp::Discrete { .. } => None,
-        one_d => Some([warps::cdf(one_d, table, p[0])?, 0.0]),
-    }
-}
-
-/// The canonical point Shirley and Chiu's concentric map takes to (x, y) on the disk: the
-/// angle, turned to [-pi/4, 7pi/4), says which of the square's four triangles it came from.
-fn concentric_inverse(x: f64, y: f64) -> [f64; 2] {
-    let r = x.hypot(y);
-    let mut theta = y.atan2(x);
-    if theta < -PI / 4.0 {
-        theta += 2.0 * PI;
-    }
-    let slope = 4.0 / PI;
-    let o = if theta < PI / 4.0 {
-        [r, theta * slope * r]
-    } else if theta < 3.0 * PI / 4.0 {
-        [(PI / 2.0 - theta) * slope * r, r]
-    } else if theta < 5.0 * PI / 4.0 {
-        [-r, -(theta - PI) * slope * r]
-    } else {
-        [-(1.5 * PI - theta) * slope * r, -r]
-    };
-    [0.5 * (o[0] + 1.0), 0.5 * (o[1] + 1.0)]
+    warps::canonical_of(warp, table, s)
 }
 
 /// Runs the suite on `samples` of `warp`. `expected` is the distribution claimed for them
@@ -222,7 +191,7 @@ pub fn evaluate(
         problems.push(format!("chi-square rejects the pdf: p = {:.3e} < {alpha:.2e}", chi2.p_value));
     }
 
-    let continuous_1d = warp.is_1d() && !matches!(warp, Warp::Discrete { .. });
+    let continuous_1d = warp.is_1d() && !matches!(warp, Warp::Discrete(Discrete { .. }));
     let ks = continuous_1d.then(|| {
         let mut xs: Vec<f64> = samples.iter().map(|s| s[0] as f64).collect();
         kolmogorov_smirnov(&mut xs, |x| expected.cdf(x).unwrap_or(f64::NAN))
@@ -289,7 +258,8 @@ pub fn reported_pdf_problem(samples: &[[f32; 4]], expected: &Expected) -> Option
 /// to 4 ulp(x) p(x), which a steep density (p = 1000 on a narrow range) makes larger than
 /// [`ROUND_TRIP_TOLERANCE`]. NaN anywhere gives NaN.
 pub fn round_trip_error(warp: &Warp, table: &[f32], samples: &[[f32; 4]], xi: &[[f32; 3]]) -> Option<f64> {
-    let circular = matches!(warp, Warp::DiskPolar | Warp::Sphere | Warp::Hemisphere);
+    let circular =
+        matches!(warp, Warp::DiskPolar(DiskPolar) | Warp::Sphere(Sphere) | Warp::Hemisphere(Hemisphere));
     let ulp = |x: f32| 2f64.powi((x.abs().max(f32::MIN_POSITIVE) as f64).log2().floor() as i32 - 23);
     let resolution = |w: &Warp, x: f32| 4.0 * ulp(x) * warps::pdf(w, table, [x as f64, 0.0, 0.0]).abs();
     let mut worst: f64 = 0.0;
@@ -306,7 +276,7 @@ pub fn round_trip_error(warp: &Warp, table: &[f32], samples: &[[f32; 4]], xi: &[
                 return Some(f64::NAN);
             }
             let allowed = match warp {
-                Warp::Product(x, y) => resolution(if d == 0 { x } else { y }, s[d]),
+                Warp::Product(Product { x, y }) => resolution(if d == 0 { x } else { y }, s[d]),
                 w if w.is_1d() => resolution(w, s[0]),
                 _ => 0.0,
             };

@@ -7,7 +7,8 @@ use crate::gpu::Gpu;
 use crate::gpu::evaluate::Evaluation;
 use crate::numeric::GAUSS_LEGENDRE_8;
 use crate::snippet::Snippet;
-use crate::warp::{Density, Tabulation, TypedDensity, Warp};
+use crate::warp::Tabulated;
+use crate::warp::{Density, Product, Tabulation, TypedDensity, Warp};
 use std::sync::Arc;
 
 pub const MAX_BINS: u32 = 1 << 20;
@@ -142,16 +143,16 @@ pub fn refine(
 /// `warp` with every typed density in it tabulated on `gpu`.
 pub fn tabulated(gpu: &Gpu, warp: &Warp) -> Result<Warp, TypedError> {
     Ok(match warp {
-        Warp::Tabulated { density: Density::Typed(t), a, b, bins } if t.tabulation.is_none() => {
+        Warp::Tabulated(Tabulated { density: Density::Typed(t), a, b, bins }) if t.tabulation.is_none() => {
             let tabulation = Some(tabulate(gpu, &t.f, *a, *b, *bins)?);
-            Warp::Tabulated {
+            Warp::Tabulated(Tabulated {
                 density: Density::Typed(TypedDensity { f: t.f.clone(), tabulation }),
                 a: *a,
                 b: *b,
                 bins: *bins,
-            }
+            })
         }
-        Warp::Product(x, y) => Warp::Product(Box::new(tabulated(gpu, x)?), Box::new(tabulated(gpu, y)?)),
+        Warp::Product(Product { x, y }) => Warp::product(tabulated(gpu, x)?, tabulated(gpu, y)?),
         other => other.clone(),
     })
 }

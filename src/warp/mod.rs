@@ -1,92 +1,72 @@
-//! Warps: the distributions warpscope samples by inversion, their parameters, domains,
-//! and the WGSL that draws them. Formulas live in `shaders/lib/warps.wgsl`; `warps` is their
-//! CPU twin for tests and statistics.
+//! Warps: the distributions warpscope samples by inversion. Each is one file in kinds/
+//! (its parameters, domain, WGSL composition and CPU twin) beside its shader in
+//! shaders/warps/ of the same name, behind [`WarpKind`]; the `warps!` registry below names
+//! them all. `warps` holds what their CPU twins share and the entry points tests use.
 
 pub mod functions;
 pub mod gpu_params;
+pub mod kind;
 mod params;
 pub mod warps;
 
 pub use functions::Function;
+pub use kind::{Registration, WarpKind};
 pub use params::{
-    DEFAULT_TYPED_BINS, DEFAULT_TYPED_F, ParamSpec, WGSL_PARAMS, WarpError, distribution_specs,
+    DEFAULT_TYPED_BINS, DEFAULT_TYPED_F, ParamSpec, Params, WGSL_PARAMS, WarpError, distribution_specs,
     gpu_representable,
 };
 
 use crate::snippet::Snippet;
-use std::f64::consts::PI;
-use std::sync::Arc;
 
-/// A validated warp with its parameters.
-#[derive(Clone, Debug, PartialEq)]
-pub enum Warp {
-    Uniform {
-        a: f64,
-        b: f64,
-    },
-    Exponential {
-        lambda: f64,
-    },
-    /// p(x) proportional to x on [a, b]; `normalized = false` is the lecture's failure.
-    Linear {
-        a: f64,
-        b: f64,
-        normalized: bool,
-    },
-    Cosine,
-    Discrete {
-        weights: Vec<f64>,
-        first: f64,
-    },
-    Tabulated {
-        density: Density,
-        a: f64,
-        b: f64,
-        bins: u32,
-    },
-    Product(Box<Warp>, Box<Warp>),
-    DiskPolar,
-    DiskConcentric,
-    Sphere,
-    Hemisphere,
-    CosineHemisphere,
-}
-
-/// What a tabulated warp normalises: a built-in f, or one the user typed as WGSL.
-#[derive(Clone, Debug, PartialEq)]
-pub enum Density {
-    Builtin(Function),
-    Typed(TypedDensity),
-}
-
-/// A density typed as WGSL. Parsing checks it with naga; its bin masses are computed on a
-/// GPU, by `typed::pdf::tabulate` (the step `Scene::realise` takes), never while parsing.
-#[derive(Clone, Debug, PartialEq)]
-pub struct TypedDensity {
-    pub f: Snippet,
-    /// The masses of f's bins, once tabulated.
-    pub tabulation: Option<Arc<Tabulation>>,
-}
-
-/// A typed f tabulated on [a, b]: the integral of f over each bin (unnormalised) and their
-/// sum c, the normalising constant.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Tabulation {
-    pub masses: Vec<f64>,
-    pub c: f64,
-    /// Where f jumps (or bends too sharply for the bins' Gauss-Legendre nodes): the points
-    /// its adaptive integration could not resolve below 2^-20 of a bin.
-    pub jumps: Vec<f64>,
-}
-
-impl Density {
-    pub fn formula(&self) -> String {
-        match self {
-            Density::Builtin(f) => f.formula().into(),
-            Density::Typed(t) => crate::snippet::one_line(&t.f.source, 60),
+/// The registry: each warp's variant of [`Warp`] and its file in kinds/. Adding a warp is
+/// its file there, its shader in shaders/warps/, and one line here.
+macro_rules! warps {
+    ($($variant:ident: $module:ident),* $(,)?) => {
+        /// One file per warp, each the CPU twin of its shader in shaders/warps/ (the same
+        /// name), implementing [`WarpKind`].
+        pub mod kinds {
+            $(pub mod $module;)*
         }
-    }
+        $(pub use kinds::$module::$variant;)*
+
+        /// A validated warp with its parameters.
+        #[derive(Clone, Debug, PartialEq)]
+        pub enum Warp {
+            $($variant($variant),)*
+        }
+
+        impl Warp {
+            /// What this warp is and does.
+            pub fn kind(&self) -> &dyn WarpKind {
+                match self {
+                    $(Warp::$variant(w) => w,)*
+                }
+            }
+        }
+
+        /// Every warp's registration, in the order `warpscope list` shows them.
+        pub fn registrations() -> impl Iterator<Item = &'static Registration> {
+            [$(kinds::$module::REGISTRATIONS),*].into_iter().flatten()
+        }
+    };
 }
+
+warps! {
+    Uniform: uniform,
+    Exponential: exponential,
+    Linear: linear,
+    Cosine: cosine,
+    Discrete: discrete,
+    Tabulated: tabulated,
+    Product: product,
+    DiskPolar: disk_polar,
+    DiskConcentric: disk_concentric,
+    Sphere: sphere,
+    Hemisphere: hemisphere,
+    CosineHemisphere: cosine_hemisphere,
+}
+
+pub use kinds::tabulated::{Density, Tabulation, TypedDensity, tabulate};
 
 /// Where a warp's samples live, and how the statistical tests chart it into cells.
 #[derive(Clone, Debug, PartialEq)]
@@ -136,73 +116,22 @@ impl Domain {
 
 impl Warp {
     pub fn name(&self) -> &'static str {
-        match self {
-            Warp::Uniform { .. } => "uniform",
-            Warp::Exponential { .. } => "exponential",
-            Warp::Linear { .. } => "linear",
-            Warp::Cosine => "cosine",
-            Warp::Discrete { .. } => "discrete",
-            Warp::Tabulated { density: Density::Typed(_), .. } => "typed",
-            Warp::Tabulated { .. } => "tabulated",
-            Warp::Product(..) => "product",
-            Warp::DiskPolar => "disk-polar",
-            Warp::DiskConcentric => "disk-concentric",
-            Warp::Sphere => "sphere",
-            Warp::Hemisphere => "hemisphere",
-            Warp::CosineHemisphere => "cosine-hemisphere",
-        }
+        self.kind().name()
     }
 
     /// Parameters as a user would type them back, e.g. `lambda=2`.
     pub fn describe(&self) -> String {
-        let num = |x: f64| format!("{x}");
-        match self {
-            Warp::Uniform { a, b } => format!("uniform(a={}, b={})", num(*a), num(*b)),
-            Warp::Exponential { lambda } => format!("exponential(lambda={})", num(*lambda)),
-            Warp::Linear { a, b, normalized } => format!(
-                "linear(a={}, b={}{})",
-                num(*a),
-                num(*b),
-                if *normalized { "" } else { ", unnormalized" }
-            ),
-            Warp::Cosine => "cosine".into(),
-            Warp::Discrete { weights, first } => {
-                let w: Vec<String> = weights.iter().map(|w| num(*w)).collect();
-                format!("discrete(weights=[{}], first={})", w.join(","), num(*first))
-            }
-            Warp::Tabulated { density: Density::Typed(t), a, b, bins } => format!(
-                "typed({} on [{}, {}], {} bins{})",
-                crate::snippet::one_line(&t.f.source, 60),
-                num(*a),
-                num(*b),
-                bins,
-                t.tabulation.as_ref().map(|t| format!(", c = {:.6}", t.c)).unwrap_or_default()
-            ),
-            Warp::Tabulated { density, a, b, bins } => {
-                format!("tabulated({} on [{}, {}], {} bins)", density.formula(), num(*a), num(*b), bins)
-            }
-            Warp::Product(x, y) => format!("product(x={}, y={})", x.describe(), y.describe()),
-            other => other.name().into(),
-        }
+        self.kind().describe()
     }
 
     /// A short form for chart legends: [`Warp::describe`], with a typed f cut short.
     pub fn label(&self) -> String {
-        match self {
-            Warp::Tabulated { density: Density::Typed(t), a, b, .. } => {
-                format!("typed({} on [{a}, {b}])", crate::snippet::short_form(&t.f.source))
-            }
-            other => other.describe(),
-        }
+        self.kind().label()
     }
 
     /// Dimension of the samples (1, 2 or 3).
     pub fn dims(&self) -> u32 {
-        match self {
-            Warp::Product(..) | Warp::DiskPolar | Warp::DiskConcentric => 2,
-            Warp::Sphere | Warp::Hemisphere | Warp::CosineHemisphere => 3,
-            _ => 1,
-        }
+        self.kind().dims()
     }
 
     /// Dimension of the canonical points it consumes.
@@ -215,41 +144,24 @@ impl Warp {
     }
 
     pub fn domain(&self) -> Domain {
-        match self {
-            Warp::Uniform { a, b } => Domain::Interval { lo: *a, hi: *b },
-            Warp::Exponential { lambda } => Domain::HalfLine { lo: 0.0, scale: 1.0 / lambda },
-            Warp::Linear { a, b, .. } => Domain::Interval { lo: *a, hi: *b },
-            Warp::Cosine => Domain::Interval { lo: 0.0, hi: PI / 2.0 },
-            Warp::Discrete { weights, first } => Domain::Discrete { first: *first, count: weights.len() },
-            Warp::Tabulated { a, b, .. } => Domain::Interval { lo: *a, hi: *b },
-            Warp::Product(x, y) => Domain::Rect(Box::new(x.domain()), Box::new(y.domain())),
-            Warp::DiskPolar | Warp::DiskConcentric => Domain::Disk,
-            Warp::Sphere => Domain::Sphere,
-            Warp::Hemisphere | Warp::CosineHemisphere => Domain::Hemisphere,
-        }
+        self.kind().domain()
+    }
+
+    /// Independent X and Y.
+    pub fn product(x: Warp, y: Warp) -> Warp {
+        Warp::Product(Product { x: Box::new(x), y: Box::new(y) })
     }
 
     /// A typed density of this warp (or of a component) that is not tabulated yet: its
     /// source, for the message that says so.
     pub fn untabulated(&self) -> Option<&Snippet> {
-        match self {
-            Warp::Tabulated { density: Density::Typed(t), .. } if t.tabulation.is_none() => Some(&t.f),
-            Warp::Product(x, y) => x.untabulated().or_else(|| y.untabulated()),
-            _ => None,
-        }
+        self.kind().untabulated()
     }
 
     /// The CDF table a discrete or tabulated warp searches (f32, last entry exactly 1); None
     /// for other warps and for a typed density not tabulated yet.
     pub fn table(&self) -> Option<Vec<f32>> {
-        let masses: Vec<f64> = match self {
-            Warp::Discrete { weights, .. } => weights.clone(),
-            Warp::Tabulated { density: Density::Builtin(f), a, b, bins } => {
-                tabulate(*f, *a, *b, *bins).ok()?
-            }
-            Warp::Tabulated { density: Density::Typed(t), .. } => t.tabulation.as_ref()?.masses.clone(),
-            _ => return None,
-        };
+        let masses = self.kind().masses()?;
         let total: f64 = masses.iter().sum();
         let mut running = 0.0;
         let mut cdf: Vec<f32> = masses
@@ -267,52 +179,18 @@ impl Warp {
         Some(cdf)
     }
 
+    /// The files of shaders/warps/ a kernel drawing this warp imports.
+    pub fn wgsl_imports(&self) -> Vec<&'static str> {
+        self.kind().wgsl_imports()
+    }
+
     /// The generated `fn warp(u: vec3<f32>) -> vec4<f32>` returning (x, y, z, pdf).
     pub fn wgsl_warp_fn(&self) -> String {
-        let body = match self {
-            Warp::Product(x, y) => {
-                let (sx, vx) = x.wgsl_1d("u.x", "warp_params.x", "wx");
-                let (sy, vy) = y.wgsl_1d("u.y", "warp_params.y", "wy");
-                format!("{sx}{sy}    return vec4<f32>({vx}.x, {vy}.x, 0.0, {vx}.y * {vy}.y);\n")
-            }
-            Warp::DiskPolar => "    let d = disk_polar_sample(u.xy);\n    return vec4<f32>(d, 0.0, disk_pdf(d));\n".into(),
-            Warp::DiskConcentric => {
-                "    let d = disk_concentric_sample(u.xy);\n    return vec4<f32>(d, 0.0, disk_pdf(d));\n".into()
-            }
-            Warp::Sphere => "    return vec4<f32>(sphere_sample(u.xy), sphere_pdf());\n".into(),
-            Warp::Hemisphere => "    let w = hemisphere_sample(u.xy);\n    return vec4<f32>(w, hemisphere_pdf(w));\n".into(),
-            Warp::CosineHemisphere => {
-                "    let w = cosine_hemisphere_sample(u.xy);\n    return vec4<f32>(w, cosine_hemisphere_pdf(w));\n".into()
-            }
-            one_d => {
-                let (s, v) = one_d.wgsl_1d("u.x", "warp_params.x", "wx");
-                format!("{s}    return vec4<f32>({v}.x, u.x, 0.0, {v}.y);\n")
-            }
-        };
-        format!("fn warp(u: vec3<f32>) -> vec4<f32> {{\n{body}}}\n")
+        format!("fn warp(u: vec3<f32>) -> vec4<f32> {{\n{}}}\n", self.kind().wgsl_body())
     }
-}
 
-/// Masses of `bins` equal bins of f on [a, b] (Gauss-Legendre per bin), checked: f must be
-/// finite and >= 0 everywhere it is evaluated, and not all zero.
-pub fn tabulate(function: Function, a: f64, b: f64, bins: u32) -> Result<Vec<f64>, WarpError> {
-    let width = (b - a) / bins as f64;
-    let mut masses = Vec::with_capacity(bins as usize);
-    for k in 0..bins {
-        let lo = a + k as f64 * width;
-        let mut mass = 0.0;
-        for (node, weight) in crate::numeric::GAUSS_LEGENDRE_8 {
-            let x = lo + 0.5 * width * (1.0 + node);
-            let f = function.eval(x);
-            if !f.is_finite() || f < 0.0 {
-                return Err(WarpError::BadFunction { function: function.formula().into(), x, value: f });
-            }
-            mass += 0.5 * width * weight * f;
-        }
-        masses.push(mass);
+    /// The parameters its kernel reads.
+    pub fn gpu_params(&self) -> gpu_params::WarpParams {
+        self.kind().gpu_params()
     }
-    if masses.iter().all(|m| *m == 0.0) {
-        return Err(WarpError::ZeroFunction { function: function.formula().into(), a, b });
-    }
-    Ok(masses)
 }

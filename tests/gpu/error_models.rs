@@ -13,6 +13,7 @@ use warpscope::integrate::method::{Estimator, Method};
 use warpscope::integrate::{IntegrationResult, integrate_planned};
 use warpscope::sampling::samplers::CpuSampler;
 use warpscope::sampling::{Sampler, SamplerConfig};
+use warpscope::warp::{CosineHemisphere, Exponential, Linear};
 use warpscope::warp::{Warp, warps};
 
 fn method(integrand: Integrand, estimator: Estimator, pdf: Option<Warp>, sampler: Sampler) -> Method {
@@ -115,8 +116,8 @@ fn intervals_cover_for_every_sampler() {
     for sampler in RANDOMISED {
         for (integrand, estimator, pdf) in [
             (Integrand::ProductCos { dim: 2 }, Estimator::Uniform, None),
-            (Integrand::Step, Estimator::Importance, Some(Warp::Exponential { lambda: 1.5 })),
-            (Integrand::HemisphereSun, Estimator::Importance, Some(Warp::CosineHemisphere)),
+            (Integrand::Step, Estimator::Importance, Some(Warp::Exponential(Exponential { lambda: 1.5 }))),
+            (Integrand::HemisphereSun, Estimator::Importance, Some(Warp::CosineHemisphere(CosineHemisphere))),
         ] {
             let m = method(integrand, estimator, pdf, sampler);
             let p = pipeline(gpu, &m);
@@ -300,11 +301,16 @@ fn gpu_estimates_equal_the_cpu_mirror_for_every_sampler() {
             method(Integrand::QuarterCircle, Estimator::Uniform, None, sampler),
             // An interval of width pi/2: the uniform estimator's constant weight.
             method(Integrand::Cos, Estimator::Uniform, None, sampler),
-            method(Integrand::HemisphereSun, Estimator::Importance, Some(Warp::CosineHemisphere), sampler),
+            method(
+                Integrand::HemisphereSun,
+                Estimator::Importance,
+                Some(Warp::CosineHemisphere(CosineHemisphere)),
+                sampler,
+            ),
             method(
                 Integrand::Step,
                 Estimator::Importance,
-                Some(Warp::Linear { a: 0.0, b: 1.0, normalized: true }),
+                Some(Warp::Linear(Linear { a: 0.0, b: 1.0, normalized: true })),
                 sampler,
             ),
         ] {

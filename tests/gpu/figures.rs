@@ -6,6 +6,7 @@ use warpscope::figure::render::{scene_metadata, write_png};
 use warpscope::gpu::sampling::SampleKernel;
 use warpscope::scene::{BUILTIN_SCENES, Scene};
 use warpscope::session::render_scene;
+use warpscope::warp::DiskConcentric;
 
 fn png_bytes(gpu: &warpscope::gpu::Gpu, scene: &Scene, w: u32, h: u32) -> Vec<u8> {
     let fig = render_scene(gpu, &scene.realised(gpu).expect("realises"), w, h).expect("renders");
@@ -94,13 +95,18 @@ fn splatted_point_counts_match_the_cpu_projection() {
     use warpscope::warp::Warp;
     let Some(gpu) = gpu() else { return };
     let n = 300_000u32;
-    let full =
-        SamplePipeline::new(gpu, SampleKernel::full(&Warp::DiskConcentric, Sampler::Independent)).unwrap();
+    let full = SamplePipeline::new(
+        gpu,
+        SampleKernel::full(&Warp::DiskConcentric(DiskConcentric), Sampler::Independent),
+    )
+    .unwrap();
     let samples = full.generate(gpu, Batch::whole(n, 9)).unwrap();
     // The views' layout, (x, y) per sample, is what the window and figures splat.
-    let pipeline =
-        SamplePipeline::new(gpu, SampleKernel::for_views(&Warp::DiskConcentric, Sampler::Independent))
-            .unwrap();
+    let pipeline = SamplePipeline::new(
+        gpu,
+        SampleKernel::for_views(&Warp::DiskConcentric(DiskConcentric), Sampler::Independent),
+    )
+    .unwrap();
     let buffer = SampleBuffer::with_layout(gpu, n, pipeline.layout);
     pipeline.run(gpu, &buffer, Batch::whole(n, 9));
     let full_buffer = SampleBuffer::new(gpu, n);

@@ -8,6 +8,7 @@ use warpscope::gpu::sampling::SampleKernel;
 use warpscope::gpu::sampling::{Batch, SamplePipeline};
 use warpscope::sampling::samplers::CpuSampler;
 use warpscope::sampling::{Sampler, SamplerConfig};
+use warpscope::warp::{Discrete, DiskConcentric, Exponential, Linear, Sphere, Uniform};
 use warpscope::warp::{Warp, warps};
 
 /// Samplers whose xi is pure integer arithmetic (hash bits, Sobol bits): bit-exact.
@@ -19,7 +20,7 @@ const ARITHMETIC_SAMPLER_ULPS: f32 = 3.0;
 const WARP_UNIT_ULPS: f32 = 8.0;
 
 fn uniform01() -> Warp {
-    Warp::Uniform { a: 0.0, b: 1.0 }
+    Warp::Uniform(Uniform { a: 0.0, b: 1.0 })
 }
 
 #[test]
@@ -47,7 +48,7 @@ fn canonical_numbers_match_the_cpu_mirror() {
 #[test]
 fn two_dimensional_canonical_points_match() {
     let Some(gpu) = gpu() else { return };
-    let warp = Warp::Product(Box::new(uniform01()), Box::new(uniform01()));
+    let warp = Warp::product(uniform01(), uniform01());
     // 128^2 and 100^2 points: 100 cells per axis divide by multiply and shifts.
     for (n, sampler) in [1 << 14, 10_000].into_iter().flat_map(|n| Sampler::ALL.map(|s| (n, s))) {
         let pipeline = SamplePipeline::new(gpu, SampleKernel::full(&warp, sampler)).expect("pipeline");
@@ -148,11 +149,11 @@ fn the_views_layout_stores_x_and_y_of_the_full_one() {
     let Some(gpu) = gpu() else { return };
     let n = 5_000u32;
     for (warp, sampler) in [
-        (Warp::Exponential { lambda: 3.0 }, Sampler::Independent),
-        (Warp::Linear { a: 2.0, b: 4.0, normalized: true }, Sampler::Sobol),
-        (Warp::Discrete { weights: vec![1.0, 2.0, 3.0], first: 1.0 }, Sampler::Stratified),
-        (Warp::DiskConcentric, Sampler::Halton),
-        (Warp::Sphere, Sampler::Independent),
+        (Warp::Exponential(Exponential { lambda: 3.0 }), Sampler::Independent),
+        (Warp::Linear(Linear { a: 2.0, b: 4.0, normalized: true }), Sampler::Sobol),
+        (Warp::Discrete(Discrete { weights: vec![1.0, 2.0, 3.0], first: 1.0 }), Sampler::Stratified),
+        (Warp::DiskConcentric(DiskConcentric), Sampler::Halton),
+        (Warp::Sphere(Sphere), Sampler::Independent),
     ] {
         let views = SamplePipeline::new(gpu, SampleKernel::for_views(&warp, sampler)).expect("pipeline");
         let expected = if warp.dims() <= 2 { SampleLayout::Plane } else { SampleLayout::Full };
@@ -173,7 +174,7 @@ fn the_views_layout_stores_x_and_y_of_the_full_one() {
 #[test]
 fn samples_do_not_depend_on_the_batching() {
     let Some(gpu) = gpu() else { return };
-    let warp = Warp::Exponential { lambda: 3.0 };
+    let warp = Warp::Exponential(Exponential { lambda: 3.0 });
     let pipeline = SamplePipeline::new(gpu, SampleKernel::full(&warp, Sampler::Sobol)).expect("pipeline");
     let n = 10_000u32;
     let whole = pipeline.generate(gpu, Batch::whole(n, 1)).expect("samples");
@@ -206,7 +207,7 @@ fn every_warp_matches_the_cpu_mirror() {
             for c in 0..4 {
                 let ulps = unit_ulps(s[c], want[c]);
                 worst[c] = worst[c].max(ulps);
-                if matches!(warp, Warp::Discrete { .. }) {
+                if matches!(warp, Warp::Discrete(Discrete { .. })) {
                     assert_eq!(s[c], want[c], "{}: discrete outcomes are exact (sample {i})", case.label);
                 }
             }
@@ -236,9 +237,9 @@ fn gpu_histogram_counts_match_cpu_binning() {
     let Some(gpu) = gpu() else { return };
     let n = 200_000u32;
     let cases = [
-        (Warp::Exponential { lambda: 2.0 }, true, SampleLayout::Full),
-        (Warp::Exponential { lambda: 2.0 }, true, SampleLayout::Plane),
-        (Warp::Linear { a: 2.0, b: 4.0, normalized: false }, false, SampleLayout::Plane),
+        (Warp::Exponential(Exponential { lambda: 2.0 }), true, SampleLayout::Full),
+        (Warp::Exponential(Exponential { lambda: 2.0 }), true, SampleLayout::Plane),
+        (Warp::Linear(Linear { a: 2.0, b: 4.0, normalized: false }), false, SampleLayout::Plane),
     ];
     for (warp, passes, layout) in cases {
         // The buffer binned is in `layout`; the CPU bins the full layout's x.

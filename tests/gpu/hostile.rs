@@ -3,6 +3,7 @@
 //! the valid range) and a non-zero exit, or works. The fuzzer is in tests/fuzz.rs.
 
 use std::path::PathBuf;
+use warpscope::warp::Uniform;
 
 fn temp(name: &str) -> PathBuf {
     crate::common::temp("hostile", name)
@@ -122,7 +123,7 @@ fn sample_counts_past_a_batch_or_an_export_are_handled() {
     let pipeline = warpscope::gpu::sampling::SamplePipeline::new(
         gpu,
         warpscope::gpu::sampling::SampleKernel::full(
-            &warpscope::warp::Warp::Uniform { a: 0.0, b: 1.0 },
+            &warpscope::warp::Warp::Uniform(Uniform { a: 0.0, b: 1.0 }),
             warpscope::sampling::Sampler::Independent,
         ),
     )

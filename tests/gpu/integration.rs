@@ -10,6 +10,7 @@ use warpscope::integrate::method::{Estimator, Method};
 use warpscope::integrate::{IntegrationResult, integrate};
 use warpscope::sampling::Sampler;
 use warpscope::warp::Warp;
+use warpscope::warp::{Cosine, CosineHemisphere, Linear, Sphere, Uniform};
 
 fn run(gpu: &Gpu, method: &Method, n: u64, seed: u32) -> IntegrationResult {
     integrate(gpu, method, n, seed, 1 << 22, |_, _| {}).expect("integration runs")
@@ -28,9 +29,13 @@ fn finite_variance_methods() -> Vec<Method> {
         }
         // Pairs whose weights f/p stay within a few times their mean.
         let pdf = match &integrand {
-            Integrand::Linear | Integrand::Cubic => Some(Warp::Linear { a: 0.0, b: 1.0, normalized: true }),
-            Integrand::Cos => Some(Warp::Cosine),
-            i if i.domain() == IntegrationDomain::Hemisphere => Some(Warp::CosineHemisphere),
+            Integrand::Linear | Integrand::Cubic => {
+                Some(Warp::Linear(Linear { a: 0.0, b: 1.0, normalized: true }))
+            }
+            Integrand::Cos => Some(Warp::Cosine(Cosine)),
+            i if i.domain() == IntegrationDomain::Hemisphere => {
+                Some(Warp::CosineHemisphere(CosineHemisphere))
+            }
             _ => None,
         };
         if let Some(pdf) = pdf {
@@ -66,9 +71,9 @@ fn estimates_lie_within_four_sigma_of_the_reference() {
 fn importance_sampling_with_p_proportional_to_f_has_zero_variance() {
     let Some(gpu) = gpu() else { return };
     for (integrand, pdf) in [
-        (Integrand::Cos, Warp::Cosine),
-        (Integrand::Linear, Warp::Linear { a: 0.0, b: 1.0, normalized: true }),
-        (Integrand::ConstantSky, Warp::CosineHemisphere),
+        (Integrand::Cos, Warp::Cosine(Cosine)),
+        (Integrand::Linear, Warp::Linear(Linear { a: 0.0, b: 1.0, normalized: true })),
+        (Integrand::ConstantSky, Warp::CosineHemisphere(CosineHemisphere)),
     ] {
         let m = method(&integrand, Estimator::Importance, Some(pdf), Sampler::Independent);
         let r = run(gpu, &m, 1 << 20, 5);
@@ -87,7 +92,7 @@ fn a_pdf_that_is_zero_where_f_is_not_is_flagged_as_biased() {
     let m = method(
         &Integrand::Cos,
         Estimator::Importance,
-        Some(Warp::Uniform { a: 0.0, b: 1.0 }),
+        Some(Warp::Uniform(Uniform { a: 0.0, b: 1.0 })),
         Sampler::Independent,
     );
     let r = run(gpu, &m, 1 << 18, 1);
@@ -112,7 +117,7 @@ fn infinite_variance_is_flagged() {
 #[test]
 fn an_unnormalised_pdf_is_flagged() {
     let Some(gpu) = gpu() else { return };
-    let pdf = Some(Warp::Cosine);
+    let pdf = Some(Warp::Cosine(Cosine));
     let m = Method::new(Integrand::Cos, Estimator::Importance, pdf, Sampler::Independent, 2.0).unwrap();
     let r = run(gpu, &m, 1 << 18, 3);
     assert!((r.estimate - 0.5).abs() < 1e-5, "dividing by 2p halves the estimate: {}", r.estimate);
@@ -265,11 +270,16 @@ fn bad_methods_are_refused_with_reasons() {
     let err = |e, pdf, s: f64| Method::new(Integrand::Cos, e, pdf, Sampler::Independent, s).unwrap_err();
     assert_eq!(err(Estimator::Importance, None, 1.0), MethodError::ImportanceNeedsPdf);
     assert!(err(Estimator::Importance, None, 1.0).to_string().contains("needs a pdf"));
-    assert_eq!(err(Estimator::Midpoint, Some(Warp::Cosine), 1.0), MethodError::RuleTakesNoPdf("midpoint"));
-    assert!(err(Estimator::Midpoint, Some(Warp::Cosine), 1.0).to_string().contains("takes no pdf"));
-    assert!(err(Estimator::Importance, Some(Warp::Sphere), 1.0).to_string().contains("needs a 1D warp"));
-    assert_eq!(err(Estimator::Importance, Some(Warp::Cosine), 0.0), MethodError::PdfScale(0.0));
-    assert!(err(Estimator::Importance, Some(Warp::Cosine), 0.0).to_string().contains("> 0"));
+    assert_eq!(
+        err(Estimator::Midpoint, Some(Warp::Cosine(Cosine)), 1.0),
+        MethodError::RuleTakesNoPdf("midpoint")
+    );
+    assert!(err(Estimator::Midpoint, Some(Warp::Cosine(Cosine)), 1.0).to_string().contains("takes no pdf"));
+    assert!(
+        err(Estimator::Importance, Some(Warp::Sphere(Sphere)), 1.0).to_string().contains("needs a 1D warp")
+    );
+    assert_eq!(err(Estimator::Importance, Some(Warp::Cosine(Cosine)), 0.0), MethodError::PdfScale(0.0));
+    assert!(err(Estimator::Importance, Some(Warp::Cosine(Cosine)), 0.0).to_string().contains("> 0"));
     let hemi = Method::new(Integrand::ConstantSky, Estimator::Trapezoid, None, Sampler::Independent, 1.0);
     assert!(hemi.unwrap_err().to_string().contains("not the hemisphere"));
     assert_eq!(Integrand::from_name("product-cos", Some(9)), Err(IntegrandError::Dimensions(9)));

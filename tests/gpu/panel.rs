@@ -7,6 +7,7 @@ use egui_kittest::kittest::Queryable;
 use warpscope::app::controls::{Controls, PanelActions, controls_ui};
 use warpscope::app::deck::{Deck, DeckState};
 use warpscope::scene::Scene;
+use warpscope::warp::Exponential;
 use warpscope::warp::Warp;
 
 type PanelState = (Controls, Vec<PanelActions>);
@@ -53,7 +54,7 @@ fn typing_an_invalid_value_shows_the_reason_and_keeps_the_scene() {
     assert!(harness.state().1.iter().all(|a| !a.restart), "an invalid value must not restart sampling");
 
     replace_text(&mut harness, "lambda", "3");
-    assert_eq!(harness.state().0.warp(), Ok(Warp::Exponential { lambda: 3.0 }));
+    assert_eq!(harness.state().0.warp(), Ok(Warp::Exponential(Exponential { lambda: 3.0 })));
     assert!(harness.state().1.iter().any(|a| a.restart), "a valid value restarts sampling");
     assert!(harness.query_by_label_contains("invalid").is_none());
 }
@@ -111,7 +112,7 @@ fn changing_n_seed_or_sampler_restarts() {
     assert!(restarts(&harness) > seen, "picking sobol asked for no restart");
     let scene = harness.state().0.scene(&Scene::builtin("exponential").unwrap()).unwrap();
     assert_eq!((scene.n, scene.seed, scene.sampler), (777, 31, warpscope::sampling::Sampler::Sobol));
-    assert_eq!(scene.warp, Warp::Exponential { lambda: 5.0 });
+    assert_eq!(scene.warp, Warp::Exponential(Exponential { lambda: 5.0 }));
 }
 
 fn deck_harness(len: usize) -> Harness<'static, DeckState> {

@@ -16,17 +16,18 @@ use warpscope::sampling::samplers::{CpuSampler, cells_per_axis};
 use warpscope::sampling::{Sampler, SamplerConfig};
 use warpscope::stats::chi2::upper_regularized_gamma;
 use warpscope::stats::strata::{self, Occupancy};
+use warpscope::warp::Uniform;
 use warpscope::warp::Warp;
 
 fn unit() -> Warp {
-    Warp::Uniform { a: 0.0, b: 1.0 }
+    Warp::Uniform(Uniform { a: 0.0, b: 1.0 })
 }
 
 /// The canonical points the GPU draws for `sampler`: n points in 1 or 2 dimensions, read
 /// from a uniform warp on [0, 1) (whose x is its xi; a 1D warp keeps its xi in y).
 fn gpu_points(sampler: Sampler, n: u32, dims: usize, seed: u32) -> Vec<[f32; 2]> {
     let gpu = gpu().expect("a GPU");
-    let warp = if dims == 1 { unit() } else { Warp::Product(Box::new(unit()), Box::new(unit())) };
+    let warp = if dims == 1 { unit() } else { Warp::product(unit(), unit()) };
     let pipeline = SamplePipeline::new(gpu, SampleKernel::full(&warp, sampler)).expect("pipeline");
     let samples = pipeline.generate(gpu, Batch::whole(n, seed)).expect("samples");
     samples.iter().map(|s| if dims == 1 { [s[1], 0.0] } else { [s[0], s[1]] }).collect()

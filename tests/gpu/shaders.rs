@@ -9,6 +9,7 @@ use warpscope::integrate::method::{Estimator, Method};
 use warpscope::sampling::Sampler;
 use warpscope::sampling::sobol::sobol_matrices_wgsl;
 use warpscope::shaders::{FILES, NEEDS_GENERATED, resolve_imports};
+use warpscope::warp::{CosineHemisphere, Linear, Sphere, Tabulated};
 
 #[test]
 fn every_shader_file_validates() {
@@ -35,6 +36,8 @@ fn every_shader_file_validates() {
             source = warpscope::gpu::forms::form_kernel_source("form_neg_log(u)", None).unwrap();
         } else if NEEDS_GENERATED.contains(name) {
             // Kernels call the functions generated per scene; give them one warp's.
+            source = warpscope::shaders::resolve_imports_with(name, &warp.wgsl_imports())
+                .expect("imports resolve");
             source += &warp.wgsl_warp_fn();
             if *name == "sample" {
                 source += &canonical_point_fn(Sampler::Independent, 1);
@@ -109,17 +112,17 @@ fn every_integration_method_composes_into_a_valid_kernel() {
     for integrand in Integrand::NAMED {
         let pdfs: Vec<Option<Warp>> = match integrand.domain() {
             warpscope::integrate::integrands::IntegrationDomain::Hemisphere => {
-                vec![Some(Warp::CosineHemisphere), Some(Warp::Sphere)]
+                vec![Some(Warp::CosineHemisphere(CosineHemisphere)), Some(Warp::Sphere(Sphere))]
             }
             warpscope::integrate::integrands::IntegrationDomain::Interval { .. } => {
                 vec![
-                    Some(Warp::Linear { a: 0.0, b: 1.0, normalized: true }),
-                    Some(Warp::Tabulated {
+                    Some(Warp::Linear(Linear { a: 0.0, b: 1.0, normalized: true })),
+                    Some(Warp::Tabulated(Tabulated {
                         density: warpscope::warp::Density::Builtin(warpscope::warp::Function::Cos),
                         a: 0.0,
                         b: 1.5,
                         bins: 64,
-                    }),
+                    })),
                 ]
             }
             _ => vec![],

@@ -5,7 +5,9 @@
 
 use crate::common::gpu;
 use warpscope::stability::{Errors, LADDER_WARPS, LadderReport, ladder, ladder_table, measure_ladder, ulps};
+use warpscope::warp::kinds::{cosine, exponential};
 use warpscope::warp::warps;
+use warpscope::warp::{Cosine, Exponential, Linear, Sphere};
 
 /// Every ladder measured on the test GPU, once for all the tests here (each takes 2^24
 /// evaluations a form).
@@ -59,9 +61,9 @@ fn the_worst_ulps_column_measures_the_composed_warp() {
     use warpscope::warp::Warp;
     let Some(gpu) = gpu() else { return };
     for (name, warp) in [
-        ("exponential", Warp::Exponential { lambda: 1.0 }),
-        ("cosine", Warp::Cosine),
-        ("linear", Warp::Linear { a: 2.0, b: 4.0, normalized: true }),
+        ("exponential", Warp::Exponential(Exponential { lambda: 1.0 })),
+        ("cosine", Warp::Cosine(Cosine)),
+        ("linear", Warp::Linear(Linear { a: 2.0, b: 4.0, normalized: true })),
     ] {
         let column = warpscope::stability::worst_ulps(gpu, &warp).unwrap().expect("a 1D warp has a column");
         let used = &measured(name).forms.iter().find(|f| f.used).unwrap().errors;
@@ -72,22 +74,24 @@ fn the_worst_ulps_column_measures_the_composed_warp() {
         );
     }
     // The mirror's -log(1 - u) is not the GPU's: the column does not come from the CPU.
-    let mirror = cpu_errors(warps::neg_log1m, |u| -(-u).ln_1p());
-    let column = warpscope::stability::worst_ulps(gpu, &Warp::Exponential { lambda: 1.0 }).unwrap().unwrap();
+    let mirror = cpu_errors(exponential::neg_log1m, |u| -(-u).ln_1p());
+    let column = warpscope::stability::worst_ulps(gpu, &Warp::Exponential(Exponential { lambda: 1.0 }))
+        .unwrap()
+        .unwrap();
     eprintln!(
         "exponential: GPU {} ulps at {:e}, mirror {} at {:e}",
         column.worst_ulps, column.worst_at, mirror.worst_ulps, mirror.worst_at
     );
     // Products take the worse of their warps; warps of more dimensions have no column.
-    let product = Warp::Product(Box::new(Warp::Cosine), Box::new(Warp::Exponential { lambda: 1.0 }));
+    let product = Warp::product(Warp::Cosine(Cosine), Warp::Exponential(Exponential { lambda: 1.0 }));
     let both = warpscope::stability::worst_ulps(gpu, &product).unwrap().unwrap();
     assert_eq!(
         both.worst_ulps,
         column
             .worst_ulps
-            .max(warpscope::stability::worst_ulps(gpu, &Warp::Cosine).unwrap().unwrap().worst_ulps)
+            .max(warpscope::stability::worst_ulps(gpu, &Warp::Cosine(Cosine)).unwrap().unwrap().worst_ulps)
     );
-    assert!(warpscope::stability::worst_ulps(gpu, &Warp::Sphere).unwrap().is_none());
+    assert!(warpscope::stability::worst_ulps(gpu, &Warp::Sphere(Sphere)).unwrap().is_none());
 }
 
 /// `warpscope stability` prints the ladder as measured: a row per form with its worst
@@ -165,13 +169,13 @@ fn cpu_errors(f: impl Fn(f32) -> f32 + Sync, reference: impl Fn(f64) -> f64 + Sy
 #[test]
 fn the_cpu_mirrors_are_accurate_over_every_xi() {
     for (name, e) in [
-        ("neg_log1m", cpu_errors(warps::neg_log1m, |u| -(-u).ln_1p())),
-        ("asin_unit", cpu_errors(warps::asin_unit, f64::asin)),
+        ("neg_log1m", cpu_errors(exponential::neg_log1m, |u| -(-u).ln_1p())),
+        ("asin_unit", cpu_errors(cosine::asin_unit, f64::asin)),
         (
             "sphere sin(theta)",
             cpu_errors(
                 |u| {
-                    let s = warps::sample(&warpscope::warp::Warp::Sphere, &[], [u, 0.0, 0.0]);
+                    let s = warps::sample(&warpscope::warp::Warp::Sphere(Sphere), &[], [u, 0.0, 0.0]);
                     s[0]
                 },
                 |u| 2.0 * (u * (1.0 - u)).sqrt(),

@@ -11,6 +11,10 @@ use warpscope::sampling::{SamplerConfig, rng::rng_xi};
 use warpscope::stats::chi2::sidak;
 use warpscope::stats::ks::kolmogorov_smirnov;
 use warpscope::stats::suite::{ALPHA, Expected, Report, evaluate};
+use warpscope::warp::{
+    Cosine, CosineHemisphere, Discrete, DiskConcentric, Exponential, Hemisphere, Linear, Sphere, Tabulated,
+    Uniform,
+};
 use warpscope::warp::{Warp, warps};
 
 #[test]
@@ -103,14 +107,14 @@ const MODEST_N: u64 = 20_000;
 
 #[test]
 fn the_correct_inverse_passes_at_modest_n() {
-    let warp = Warp::Linear { a: 2.0, b: 4.0, normalized: true };
+    let warp = Warp::Linear(Linear { a: 2.0, b: 4.0, normalized: true });
     let report = judge(&warp, MODEST_N, |u| 2.0 * (3.0 * u + 1.0).sqrt(), 1.0);
     assert!(report.passed(), "{:?}", report.problems);
 }
 
 #[test]
 fn a_pdf_off_by_a_factor_of_two_is_rejected() {
-    let warp = Warp::Exponential { lambda: 2.0 };
+    let warp = Warp::Exponential(Exponential { lambda: 2.0 });
     let report = judge(&warp, MODEST_N, |u| -(1.0 - u).ln() / 2.0, 2.0);
     assert!(!report.passed());
     assert!(report.problems.iter().any(|p| p.contains("not normalised")), "{:?}", report.problems);
@@ -120,12 +124,12 @@ fn a_pdf_off_by_a_factor_of_two_is_rejected() {
 /// p(x) = 3x^2/8 on [0, 2]: the inverse is (8 xi)^(1/3), not 8 xi^(1/3).
 #[test]
 fn a_wrong_inverse_is_rejected() {
-    let warp = Warp::Tabulated {
+    let warp = Warp::Tabulated(Tabulated {
         density: warpscope::warp::Density::Builtin(warpscope::warp::Function::Square),
         a: 0.0,
         b: 2.0,
         bins: 4096,
-    };
+    });
     let right = judge(&warp, MODEST_N, |u| (8.0 * u).cbrt(), 1.0);
     assert!(right.passed(), "the right inverse: {:?}", right.problems);
     let wrong = judge(&warp, MODEST_N, |u| 8.0 * u.cbrt(), 1.0);
@@ -136,7 +140,7 @@ fn a_wrong_inverse_is_rejected() {
 /// A wrong shape that stays inside the domain: only the statistics can catch it.
 #[test]
 fn a_wrong_shape_inside_the_domain_is_rejected() {
-    let warp = Warp::Linear { a: 2.0, b: 4.0, normalized: true };
+    let warp = Warp::Linear(Linear { a: 2.0, b: 4.0, normalized: true });
     let report = judge(&warp, MODEST_N, |u| 2.0 + 2.0 * u.sqrt(), 1.0);
     assert_eq!(report.outside, 0);
     assert!(report.chi2.p_value < 1e-6, "chi-square p = {}", report.chi2.p_value);
@@ -147,7 +151,7 @@ fn a_wrong_shape_inside_the_domain_is_rejected() {
 /// A 10% wrong rate: a subtle error, still rejected at modest N.
 #[test]
 fn a_slightly_wrong_rate_is_rejected() {
-    let warp = Warp::Exponential { lambda: 2.0 };
+    let warp = Warp::Exponential(Exponential { lambda: 2.0 });
     let report = judge(&warp, MODEST_N, |u| -(1.0 - u).ln() / 2.2, 1.0);
     assert!(report.ks.as_ref().expect("1D").p_value < 1e-4, "{:?}", report.ks);
     assert!(!report.passed());
@@ -156,14 +160,14 @@ fn a_slightly_wrong_rate_is_rejected() {
 #[test]
 fn the_forgotten_offset_is_rejected() {
     // c = 12 but no -P(a): sqrt(12 xi) lands in [0, 3.46], mostly outside [2, 4].
-    let warp = Warp::Linear { a: 2.0, b: 4.0, normalized: true };
+    let warp = Warp::Linear(Linear { a: 2.0, b: 4.0, normalized: true });
     let report = judge(&warp, MODEST_N, |u| (12.0 * u).sqrt(), 1.0);
     assert!(report.outside > 0 && !report.passed());
 }
 
 #[test]
 fn nan_samples_fail_immediately() {
-    let warp = Warp::Uniform { a: 0.0, b: 1.0 };
+    let warp = Warp::Uniform(Uniform { a: 0.0, b: 1.0 });
     let report = judge(&warp, 1000, |u| if u > 0.99 { f32::NAN } else { u }, 1.0);
     assert!(report.nonfinite > 0);
     assert!(report.problems.iter().any(|p| p.contains("NaN")), "{:?}", report.problems);
@@ -174,7 +178,7 @@ fn nan_samples_fail_immediately() {
 /// and chi-square at 0.01 rejects within a binomial 5-sigma band of 4.
 #[test]
 fn p_values_of_a_correct_warp_are_uniform() {
-    let warp = Warp::Cosine;
+    let warp = Warp::Cosine(Cosine);
     let table = Vec::new();
     let n = 2000u64;
     let (mut chi2, mut ks) = (Vec::new(), Vec::new());
@@ -198,8 +202,8 @@ fn p_values_of_a_correct_warp_are_uniform() {
 /// The uniformity test has power: p-values of a slightly wrong rate pile up near 0.
 #[test]
 fn p_values_of_a_wrong_warp_are_not_uniform() {
-    let warp = Warp::Exponential { lambda: 1.0 };
-    let wrong = Warp::Exponential { lambda: 1.05 };
+    let warp = Warp::Exponential(Exponential { lambda: 1.0 });
+    let wrong = Warp::Exponential(Exponential { lambda: 1.05 });
     let table = Vec::new();
     let n = 2000u64;
     let mut p: Vec<f64> = (0..100)
@@ -225,7 +229,7 @@ fn dependent_points_are_tested_one_per_randomisation() {
     use warpscope::gpu::compose::Draw;
     use warpscope::gpu::sampling::{Batch, SamplePipeline};
     let Some(gpu) = gpu() else { return };
-    let warp = Warp::Cosine;
+    let warp = Warp::Cosine(Cosine);
     let table = Vec::new();
     let n = 4096;
     let p_values = |draw: Draw| -> Vec<f64> {
@@ -279,7 +283,7 @@ fn the_suite_rejects_bugs_planted_in_2d_and_3d_warps() {
     let mutants: Vec<Mutant> = vec![
         (
             "disk-concentric with r = sqrt(|o|): a wrong Jacobian",
-            Warp::DiskConcentric,
+            Warp::DiskConcentric(DiskConcentric),
             vec![
                 ("return vec2<f32>(abs(o.x), ", "return vec2<f32>(sqrt(abs(o.x)), "),
                 ("return vec2<f32>(abs(o.y), ", "return vec2<f32>(sqrt(abs(o.y)), "),
@@ -288,19 +292,19 @@ fn the_suite_rejects_bugs_planted_in_2d_and_3d_warps() {
         ),
         (
             "disk-concentric whose pdf is halved",
-            Warp::DiskConcentric,
+            Warp::DiskConcentric(DiskConcentric),
             vec![("select(0.0, INV_PI, dot(x, x)", "select(0.0, 0.5 * INV_PI, dot(x, x)")],
             "the kernel's pdf",
         ),
         (
             "cosine-hemisphere whose pdf says sin(theta) for cos(theta)",
-            Warp::CosineHemisphere,
+            Warp::CosineHemisphere(CosineHemisphere),
             vec![("return max(w.z, 0.0) * INV_PI;", "return sqrt(max(0.0, 1.0 - w.z * w.z)) * INV_PI;")],
             "the kernel's pdf",
         ),
         (
             "cosine-hemisphere that takes the disk's radius r as the angle: theta = pi r / 2",
-            Warp::CosineHemisphere,
+            Warp::CosineHemisphere(CosineHemisphere),
             vec![(
                 "let d = p.x * vec2<f32>(cos(p.y), sin(p.y));\n    return vec3<f32>(d, sqrt(max(0.0, (1.0 - p.x) * (1.0 + p.x))));",
                 "let d = sin(0.5 * PI * p.x) * vec2<f32>(cos(p.y), sin(p.y));\n    return vec3<f32>(d, cos(0.5 * PI * p.x));",
@@ -309,7 +313,7 @@ fn the_suite_rejects_bugs_planted_in_2d_and_3d_warps() {
         ),
         (
             "sphere with z uniform in angle: z = cos(pi xi)",
-            Warp::Sphere,
+            Warp::Sphere(Sphere),
             vec![(
                 "fn sphere_sample(u: vec2<f32>) -> vec3<f32> {\n    let z = 1.0 - 2.0 * u.x;",
                 "fn sphere_sample(u: vec2<f32>) -> vec3<f32> {\n    let z = cos(PI * u.x);",
@@ -318,7 +322,7 @@ fn the_suite_rejects_bugs_planted_in_2d_and_3d_warps() {
         ),
         (
             "hemisphere with z uniform in angle: z = cos(pi xi / 2)",
-            Warp::Hemisphere,
+            Warp::Hemisphere(Hemisphere),
             vec![(
                 "fn hemisphere_sample(u: vec2<f32>) -> vec3<f32> {\n    let z = 1.0 - u.x;",
                 "fn hemisphere_sample(u: vec2<f32>) -> vec3<f32> {\n    let z = cos(0.5 * PI * u.x);",
@@ -359,10 +363,10 @@ fn tables_are_tested_against_their_definition_not_themselves() {
         let samples: Vec<[f32; 4]> = xi.iter().map(|u| warps::sample(warp, table, *u)).collect();
         evaluate(warp, table, &samples, &xi, &Expected::of(warp, table, [None, None]), ALPHA, true)
     };
-    let tabulated = |f| Warp::Tabulated { density: Density::Builtin(f), a: 0.0, b: 1.5, bins: 64 };
+    let tabulated = |f| Warp::Tabulated(Tabulated { density: Density::Builtin(f), a: 0.0, b: 1.5, bins: 64 });
     let cos = tabulated(Function::Cos);
-    let discrete = Warp::Discrete { weights: vec![1.0, 2.0, 3.0, 4.0], first: 0.0 };
-    let swapped = Warp::Discrete { weights: vec![1.0, 2.0, 4.0, 3.0], first: 0.0 };
+    let discrete = Warp::Discrete(Discrete { weights: vec![1.0, 2.0, 3.0, 4.0], first: 0.0 });
+    let swapped = Warp::Discrete(Discrete { weights: vec![1.0, 2.0, 4.0, 3.0], first: 0.0 });
     for (warp, right, wrong) in [
         (&cos, cos.table().unwrap(), tabulated(Function::Sin).table().unwrap()),
         (&discrete, discrete.table().unwrap(), swapped.table().unwrap()),
@@ -389,11 +393,13 @@ fn a_typed_density_is_tested_against_its_own_quadrature() {
     use warpscope::warp::{Density, Tabulation, TypedDensity};
     let Some(gpu) = gpu() else { return };
     let f = Snippet::new(Role::Density, "fn f(x: f32) -> f32 { return 2.0 * x; }").unwrap();
-    let typed = |tabulation| Warp::Tabulated {
-        density: Density::Typed(TypedDensity { f: f.clone(), tabulation }),
-        a: 0.0,
-        b: 1.0,
-        bins: 64,
+    let typed = |tabulation| {
+        Warp::Tabulated(Tabulated {
+            density: Density::Typed(TypedDensity { f: f.clone(), tabulation }),
+            a: 0.0,
+            b: 1.0,
+            bins: 64,
+        })
     };
     let right = warpscope::typed::pdf::tabulated(gpu, &typed(None)).unwrap();
     let report = check_warp(gpu, &right, Sampler::Independent, 1 << 16, 3, ALPHA).unwrap();

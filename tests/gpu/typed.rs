@@ -14,6 +14,7 @@ use warpscope::snippet::LOOP_GUARD_LIMIT;
 use warpscope::stats::chi2::chi_square;
 use warpscope::typed::inverse::{Tabulated, check_inverse};
 use warpscope::typed::{TypedError, TypedIntegrand};
+use warpscope::warp::Linear;
 use warpscope::warp::{Density, Warp};
 
 /// The typed warp as parsed: checked by naga, not yet run.
@@ -67,7 +68,9 @@ fn bad_values_name_the_first_offending_x() {
     assert!(e.contains("empty"), "{e}");
     // Very large but finite values normalise like any other: c is simply large.
     let warp = typed_warp("fn f(x: f32) -> f32 { return 1e30 * x; }", 0.0, 1.0).unwrap();
-    let Warp::Tabulated { density: Density::Typed(t), .. } = &warp else { panic!("typed") };
+    let Warp::Tabulated(warpscope::warp::Tabulated { density: Density::Typed(t), .. }) = &warp else {
+        panic!("typed")
+    };
     let pdf = t.tabulation.as_ref().expect("tabulated");
     assert!((pdf.c / 0.5e30 - 1.0).abs() < 1e-5, "c = {}", pdf.c);
 }
@@ -160,7 +163,9 @@ fn the_checker_passes_the_lectures_inverse_and_explains_the_wrong_ones() {
     }
     let gpu = gpu().expect("checked above");
     let warp = lecture_pdf();
-    let Warp::Tabulated { density: Density::Typed(t), .. } = &warp else { panic!("typed") };
+    let Warp::Tabulated(warpscope::warp::Tabulated { density: Density::Typed(t), .. }) = &warp else {
+        panic!("typed")
+    };
     let table = t.tabulation.as_ref().expect("tabulated");
     assert!((table.c - 12.0).abs() < 1e-5, "c = int_2^4 2x dx = 12, got {}", table.c);
     let pdf = Tabulated { f: &t.f, table, a: 2.0, b: 4.0 };
@@ -212,7 +217,7 @@ fn typed_integrands_converge_within_four_sigma() {
     let integrand = Integrand::Typed(Arc::new(t));
     let uniform =
         Method::new(integrand.clone(), Estimator::Uniform, None, Sampler::Independent, 1.0).unwrap();
-    let pdf = Warp::Linear { a: 0.0, b: pi, normalized: true };
+    let pdf = Warp::Linear(Linear { a: 0.0, b: pi, normalized: true });
     let importance =
         Method::new(integrand.clone(), Estimator::Importance, Some(pdf), Sampler::Independent, 1.0).unwrap();
     for method in [uniform, importance] {

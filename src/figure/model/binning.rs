@@ -2,6 +2,7 @@
 
 use super::Histogram;
 use crate::figure::simplify::simplify_curve;
+use crate::warp::Discrete;
 use crate::warp::{Domain, Warp, warps};
 
 impl Histogram {
@@ -54,7 +55,7 @@ pub(crate) fn pad(r: (f64, f64)) -> (f64, f64) {
 
 pub(crate) fn axis_name(warp: &Warp) -> String {
     match warp {
-        Warp::Discrete { .. } => "outcome".into(),
+        Warp::Discrete(Discrete { .. }) => "outcome".into(),
         _ => "x".into(),
     }
 }

@@ -5,18 +5,19 @@ use super::{Drawn, FigureView, Prepared, Samples};
 use crate::figure::model::Panel;
 use crate::figure::model::binning::{axis_name, discrete_histogram, histogram};
 use crate::scene::Scene;
+use crate::warp::Discrete;
 use crate::warp::{Warp, warps};
 
 pub(super) struct HistogramView;
 
 impl FigureView for HistogramView {
     fn bins_samples(&self, scene: &Scene) -> bool {
-        !matches!(scene.warp, Warp::Discrete { .. })
+        !matches!(scene.warp, Warp::Discrete(Discrete { .. }))
     }
 
     fn draw(&self, s: &Samples<'_>, _: &Prepared, out: &mut Drawn) {
         let warp = &s.scene.warp;
-        if matches!(warp, Warp::Discrete { .. }) {
+        if matches!(warp, Warp::Discrete(Discrete { .. })) {
             out.panels.push(Panel::Histogram(discrete_histogram(warp, s.table, s.xs)));
             return;
         }

@@ -5,6 +5,7 @@ use super::{Drawn, FigureView, Prepared, Samples};
 use crate::figure::model::Panel;
 use crate::figure::model::binning::histogram;
 use crate::scene::Scene;
+use crate::warp::{Discrete, Exponential, Uniform};
 use crate::warp::{Warp, warps};
 use rand::SeedableRng;
 use rand_distr::Distribution;
@@ -13,7 +14,7 @@ pub(super) struct Histograms;
 
 impl FigureView for Histograms {
     fn bins_samples(&self, scene: &Scene) -> bool {
-        !matches!(scene.warp, Warp::Discrete { .. })
+        !matches!(scene.warp, Warp::Discrete(Discrete { .. }))
     }
 
     fn draw(&self, s: &Samples<'_>, _: &Prepared, out: &mut Drawn) {
@@ -42,11 +43,11 @@ impl FigureView for Histograms {
 fn standard_library_samples(warp: &Warp, n: usize, seed: u32) -> Option<Vec<f64>> {
     let mut rng = rand::rngs::StdRng::seed_from_u64(seed as u64 ^ 0xcaffe);
     match warp {
-        Warp::Exponential { lambda } => {
+        Warp::Exponential(Exponential { lambda }) => {
             let d = rand_distr::Exp::new(*lambda).ok()?;
             Some((0..n).map(|_| d.sample(&mut rng)).collect())
         }
-        Warp::Uniform { a, b } => {
+        Warp::Uniform(Uniform { a, b }) => {
             let d = rand_distr::Uniform::new(*a, *b).ok()?;
             Some((0..n).map(|_| d.sample(&mut rng)).collect())
         }

@@ -20,7 +20,7 @@ impl FigureView for Inverse {
     }
 
     fn prepare(&self, scene: &Scene, p: &Preparation<'_>) -> Result<Prepared, FigureError> {
-        let (Some(inverse), Warp::Tabulated { density: Density::Typed(t), a, b, .. }) =
+        let (Some(inverse), Warp::Tabulated(crate::warp::Tabulated { density: Density::Typed(t), a, b, .. })) =
             (&scene.inverse, &scene.warp)
         else {
             return Ok(Prepared::Nothing);
@@ -36,7 +36,10 @@ impl FigureView for Inverse {
     }
 
     fn draw(&self, s: &Samples<'_>, prepared: &Prepared, out: &mut Drawn) {
-        let typed = matches!(s.scene.warp, Warp::Tabulated { density: Density::Typed(_), .. });
+        let typed = matches!(
+            s.scene.warp,
+            Warp::Tabulated(crate::warp::Tabulated { density: Density::Typed(_), .. })
+        );
         if s.scene.inverse.is_none() || !typed {
             out.warnings.push("the inverse view needs a typed warp with an inverse".into());
             return;

@@ -4,6 +4,7 @@
 use super::{Drawn, FigureView, Prepared, Samples};
 use crate::figure::model::binning::{axis_name, pad, union};
 use crate::figure::model::{Panel, PointPanel, sphere_view};
+use crate::warp::Discrete;
 use crate::warp::{Domain, Warp, warps};
 
 pub(super) struct Points;
@@ -18,7 +19,7 @@ impl FigureView for Points {
 fn cdf_curve(warp: &Warp) -> Vec<[f64; 2]> {
     let table = warp.table().unwrap_or_default();
     let (lo, hi) = warp.domain().display_range();
-    if let Warp::Discrete { first, .. } = warp {
+    if let Warp::Discrete(Discrete { first, .. }) = warp {
         let mut curve = vec![[lo, 0.0]];
         for (k, c) in table.iter().enumerate() {
             let x = first + k as f64;

@@ -1,0 +1,63 @@
+//! The unit disk, uniform, in polar coordinates: r = sqrt(xi1), phi = 2 pi xi2. CPU twin of
+//! shaders/warps/disk_polar.wgsl.
+
+use crate::warp::kind::{Registration, WarpKind};
+use crate::warp::warps::{INV_PI, TWO_PI, angle_turns};
+use crate::warp::{Domain, Warp};
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct DiskPolar;
+
+pub const REGISTRATIONS: &[Registration] = &[Registration {
+    name: "disk-polar",
+    summary: "uniform unit disk, r = sqrt(xi1), phi = 2 pi xi2",
+    params: &[],
+    parse: |_| Ok(Warp::DiskPolar(DiskPolar)),
+}];
+
+/// The disks' density, 1/pi inside (with the rounding of a point on the rim).
+pub fn disk_pdf(d: [f32; 2]) -> f32 {
+    if d[0] * d[0] + d[1] * d[1] <= 1.0 + 1e-6 { INV_PI } else { 0.0 }
+}
+
+/// The disks' density in f64.
+pub fn disk_pdf_f64(p: [f64; 3]) -> f64 {
+    if p[0] * p[0] + p[1] * p[1] <= 1.0 { std::f64::consts::FRAC_1_PI } else { 0.0 }
+}
+
+impl WarpKind for DiskPolar {
+    fn name(&self) -> &'static str {
+        "disk-polar"
+    }
+
+    fn dims(&self) -> u32 {
+        2
+    }
+
+    fn domain(&self) -> Domain {
+        Domain::Disk
+    }
+
+    fn wgsl_imports(&self) -> Vec<&'static str> {
+        vec!["disk_polar"]
+    }
+
+    fn wgsl_body(&self) -> String {
+        "    let d = disk_polar_sample(u.xy);\n    return vec4<f32>(d, 0.0, disk_pdf(d));\n".into()
+    }
+
+    fn sample(&self, _table: &[f32], u: [f32; 3]) -> [f32; 4] {
+        let r = u[0].sqrt();
+        let phi = TWO_PI * u[1];
+        let d = [r * phi.cos(), r * phi.sin()];
+        [d[0], d[1], 0.0, disk_pdf(d)]
+    }
+
+    fn pdf(&self, _table: &[f32], p: [f64; 3]) -> f64 {
+        disk_pdf_f64(p)
+    }
+
+    fn canonical_of(&self, _table: &[f32], p: [f64; 3]) -> Option<[f64; 2]> {
+        Some([p[0] * p[0] + p[1] * p[1], angle_turns(p)])
+    }
+}
