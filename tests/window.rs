@@ -48,14 +48,13 @@ fn the_window_draws_frames_and_quits_cleanly_under_xvfb() {
 }
 
 /// The lecture under Xvfb at 1920 x 1080, stepped through every slide: each is saved as a
-/// screenshot under target/slides (slide-01.png, ...) once it has settled, none is blank,
-/// and the presentation quits by itself after the last.
+/// screenshot under target/slides (slide-01.png, ...; the folder made by the presentation)
+/// once it has settled, none is blank, and the presentation quits by itself after the last.
 #[test]
 fn the_lecture_steps_through_every_slide_under_xvfb() {
     let Some(xvfb) = xvfb_run() else { return };
     let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("../slides");
     let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
     let out = Command::new(xvfb)
         .args(["-a", "-s", "-screen 0 1920x1080x24"])
         .arg(env!("CARGO_BIN_EXE_warpscope"))

@@ -1,5 +1,5 @@
-// Point clouds: every sample is splatted into a count per pixel (compute), one pixel or a
-// 2 x 2 block around it, and each pixel is then drawn as the colour of that many overlapping
+// Point clouds: every sample is splatted into a count per pixel (compute), a dot of one to
+// four pixels across around it (src/figure/points.rs chooses), and each pixel is then drawn as the colour of that many overlapping
 // points (fragment).
 // Only new samples are splatted while a view stands still, so a frame costs one pass over
 // the view's pixels, not one vertex per sample.
@@ -19,7 +19,8 @@ struct SplatUniforms {
     row: u32,
     // 1: plot (x, y); 3: project (x, y, z).
     dims: u32,
-    // Side of the square of pixels a sample covers: 1 or 2.
+    // Side of the square of pixels a sample covers, 1 to 4; from 4 its corners are left
+    // out, a round dot.
     footprint: u32,
     // f32 components per sample: 4 (x, y, z, pdf) or 2 (x, y) (src/gpu/sampling.rs).
     stride: u32,
@@ -42,13 +43,18 @@ fn splat_main(@builtin(global_invocation_id) gid: vec3<u32>) {
     }
     let clip = splat.clip_from_data * p;
     let ndc = clip.xy / clip.w;
-    // The pixel a one-pixel point at this position covers (y down); a 2 x 2 footprint
+    // The pixel a one-pixel point at this position covers (y down); a larger footprint
     // takes the block whose centre is nearest.
     let offset = 0.5 * f32(splat.footprint - 1u);
     let px = (ndc.x * 0.5 + 0.5) * f32(splat.size.x) - offset;
     let py = (0.5 - ndc.y * 0.5) * f32(splat.size.y) - offset;
     for (var dy = 0u; dy < splat.footprint; dy++) {
         for (var dx = 0u; dx < splat.footprint; dx++) {
+            let last = splat.footprint - 1u;
+            let corner = (dx == 0u || dx == last) && (dy == 0u || dy == last);
+            if splat.footprint >= 4u && corner {
+                continue;
+            }
             let x = px + f32(dx);
             let y = py + f32(dy);
             if x >= 0.0 && y >= 0.0 && x < f32(splat.size.x) && y < f32(splat.size.y) {

@@ -66,7 +66,6 @@ pub(super) fn check_scale(scale: f32) -> anyhow::Result<()> {
 
 pub(super) fn window(args: WindowArgs) -> anyhow::Result<ExitCode> {
     check_scale(args.scale)?;
-    check_dir("--export-dir", &args.export_dir)?;
     Scene::load(&args.scene)?;
     let most = crate::app::controls::MAX_WINDOW_SAMPLES;
     if let Some(n) = args.n
@@ -79,6 +78,7 @@ pub(super) fn window(args: WindowArgs) -> anyhow::Result<ExitCode> {
             "no display (DISPLAY and WAYLAND_DISPLAY are unset): use `warpscope render` for figures, or run under Xvfb"
         );
     }
+    output_dir("--export-dir", &args.export_dir)?;
     crate::app::run(
         crate::app::Options {
             scene: args.scene,
@@ -95,24 +95,25 @@ pub(super) fn window(args: WindowArgs) -> anyhow::Result<ExitCode> {
     Ok(ExitCode::SUCCESS)
 }
 
-/// Refuses a directory option that names no directory.
-pub(super) fn check_dir(flag: &str, dir: &Option<PathBuf>) -> anyhow::Result<()> {
-    if let Some(d) = dir
-        && !d.is_dir()
-    {
+/// Makes the directory an output option names (with its parents) where it does not exist;
+/// refuses one that names a file, or that cannot be made.
+pub(super) fn output_dir(flag: &str, dir: &Option<PathBuf>) -> anyhow::Result<()> {
+    let Some(d) = dir else { return Ok(()) };
+    if d.exists() && !d.is_dir() {
         bail!("{flag} {}: not a directory", d.display());
     }
+    std::fs::create_dir_all(d).map_err(|e| anyhow::anyhow!("{flag} {}: cannot make it: {e}", d.display()))?;
     Ok(())
 }
 
 pub(super) fn present(args: PresentArgs) -> anyhow::Result<ExitCode> {
     check_scale(args.scale)?;
-    check_dir("--export-dir", &args.export_dir)?;
-    check_dir("--screenshots", &args.screenshots)?;
     let deck = crate::app::deck::Deck::load(args.deck.as_deref())?;
     if !has_display() {
         bail!("no display (DISPLAY and WAYLAND_DISPLAY are unset): lecture mode needs a screen");
     }
+    output_dir("--export-dir", &args.export_dir)?;
+    output_dir("--screenshots", &args.screenshots)?;
     let options = crate::app::Options {
         scene: deck.slides[0].scene.clone(),
         deck: Some(deck),

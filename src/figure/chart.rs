@@ -4,7 +4,7 @@
 //! figure drawn like every other, with its data written as CSV beside it.
 
 use crate::figure::Figure;
-use crate::figure::model::{LineChart, Panel, Series};
+use crate::figure::model::{Hue, LineChart, MethodKind, Panel, Series};
 use crate::gpu::Gpu;
 use crate::integrate::integrands::Integrand;
 use crate::integrate::kernel::IntegrationPipeline;
@@ -122,10 +122,11 @@ pub fn convergence_figure(scene: &Scene, spec: &IntegrationSpec, runs: &[Run]) -
     let mut estimates = Vec::new();
     let mut efficiency = Vec::new();
     let mut all_n = Vec::new();
-    for (i, name) in methods.iter().enumerate() {
+    let hues = Hue::of_methods(spec.methods.iter().map(MethodKind::of_method));
+    for (name, hue) in methods.iter().zip(hues) {
         let rows = summarise(runs, name);
         all_n.extend(rows.iter().map(|r| r.0 as f64));
-        let series = |points: Vec<[f64; 2]>| Series::measured(name.clone(), points, i);
+        let series = |points: Vec<[f64; 2]>| Series::measured(name.clone(), points, hue);
         by_n.push(series(rows.iter().map(|r| [r.0 as f64, r.1]).collect()));
         by_time.push(series(rows.iter().map(|r| [r.2, r.1]).collect()));
         efficiency.push(series(rows.iter().map(|r| [r.0 as f64, 1.0 / (r.1 * r.1 * r.2)]).collect()));
@@ -142,14 +143,7 @@ pub fn convergence_figure(scene: &Scene, spec: &IntegrationSpec, runs: &[Run]) -
         by_n.push(reference_line("N^-1", anchor, &all_n, -1.0));
     }
     let reference = spec.integrand.reference();
-    estimates.push(Series {
-        name: format!("exact {reference:.6}"),
-        points: all_n.iter().map(|&n| [n, reference]).collect(),
-        color: None,
-        band: Vec::new(),
-        dotted: false,
-        markers: true,
-    });
+    estimates.push(Series::exact(reference, all_n.iter().map(|&n| [n, reference]).collect()));
     let chart = |title: &str, x: &str, y: &str, log_y: bool, series: Vec<Series>| {
         Panel::Lines(LineChart {
             title: title.into(),
@@ -248,12 +242,9 @@ pub fn dimension_runs(
     let mut runs = Vec::new();
     for dim in 1..=max_dim {
         let f = integrand(dim);
-        let methods = [
-            (Estimator::Midpoint, Sampler::Independent, 1),
-            (Estimator::Uniform, Sampler::Independent, seeds),
-            (Estimator::Uniform, Sampler::Sobol, seeds),
-        ];
-        for (estimator, sampler, seeds) in methods {
+        for (estimator, sampler) in DIMENSION_METHODS {
+            // A grid is one run: it has no seed.
+            let seeds = if estimator.is_quadrature() { 1 } else { seeds };
             let method = Method::new(f.clone(), estimator, None, sampler, 1.0)?;
             let pipeline = Arc::new(IntegrationPipeline::new(gpu, &method)?);
             for seed in 0..seeds {
@@ -271,8 +262,22 @@ pub fn dimension_runs(
     Ok(runs)
 }
 
+/// The methods of the dimensions chart: a midpoint grid, independent and Sobol samples.
+const DIMENSION_METHODS: [(Estimator, Sampler); 3] = [
+    (Estimator::Midpoint, Sampler::Independent),
+    (Estimator::Uniform, Sampler::Independent),
+    (Estimator::Uniform, Sampler::Sobol),
+];
+
 /// The curse-of-dimensionality figure.
 pub fn dimensions_figure(integrand: Integrand, budget: u64, seeds: u32, runs: &[Run]) -> Figure {
+    // Each run names its method by label; the label's method says its colour.
+    let hue_of = |name: &str| {
+        DIMENSION_METHODS
+            .iter()
+            .find(|(e, s)| Method::new(integrand.clone(), *e, None, *s, 1.0).is_ok_and(|m| m.label() == name))
+            .map_or(Hue::Ordinal(0), |(e, s)| Hue::Method(MethodKind::of(*e, *s), 0))
+    };
     let mut names: Vec<String> = Vec::new();
     for r in runs {
         let name = r.method.split('|').next().unwrap_or("").to_string();
@@ -282,8 +287,7 @@ pub fn dimensions_figure(integrand: Integrand, budget: u64, seeds: u32, runs: &[
     }
     let series: Vec<Series> = names
         .iter()
-        .enumerate()
-        .map(|(i, name)| {
+        .map(|name| {
             let mut dims: Vec<u32> = runs
                 .iter()
                 .filter_map(|r| {
@@ -300,7 +304,7 @@ pub fn dimensions_figure(integrand: Integrand, budget: u64, seeds: u32, runs: &[
                     [*d as f64, rmse]
                 })
                 .collect();
-            Series::measured(name.clone(), points, i)
+            Series::measured(name.clone(), points, hue_of(name))
         })
         .collect();
     Figure {

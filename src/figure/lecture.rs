@@ -3,7 +3,7 @@
 //! estimates, the estimator F_N as a random variable, and what 1/p does to a segment.
 //! Each is a line chart (shading is a band), so one drawing path and one legend serve all.
 
-use super::model::{LineChart, Panel, Series};
+use super::model::{Hue, LineChart, MethodKind, Panel, Series};
 use crate::integrate::integrands::{Integrand, IntegrationDomain};
 use crate::warp::{Domain, Warp, warps};
 
@@ -74,13 +74,17 @@ pub fn rectangles(integrand: &Integrand, n: usize, window: Option<(f64, f64)>) -
         }
     }
     let exact = integrand.reference();
-    let mut shaded = Series::curve(format!("{n} midpoint rectangles: sum {sum:.6}"), outline, 1);
+    let mut shaded = Series::curve(
+        format!("{n} midpoint rectangles: sum {sum:.6}"),
+        outline,
+        Hue::Method(MethodKind::Midpoint, 0),
+    );
     shaded.band = band;
     Some(chart(
         format!("area under f by {n} rectangles: {sum:.6} against F(b) - F(a) = {exact:.6}{}", shown(window)),
         "x",
         "f(x)",
-        vec![Series::curve(format!("f(x) = {}", integrand.name()), curve(lo, hi, f), 0), shaded],
+        vec![Series::curve(format!("f(x) = {}", integrand.name()), curve(lo, hi, f), Hue::Function), shaded],
     ))
 }
 
@@ -106,13 +110,17 @@ pub fn trapezoids(integrand: &Integrand, n: usize, window: Option<(f64, f64)>) -
         }
     }
     let exact = integrand.reference();
-    let mut shaded = Series::curve(format!("{n} trapezoids: sum {sum:.6}"), outline, 2);
+    let mut shaded = Series::curve(
+        format!("{n} trapezoids: sum {sum:.6}"),
+        outline,
+        Hue::Method(MethodKind::Trapezoid, 0),
+    );
     shaded.band = band;
     Some(chart(
         format!("area under f by {n} trapezoids: {sum:.6} against F(b) - F(a) = {exact:.6}{}", shown(window)),
         "x",
         "f(x)",
-        vec![Series::curve(format!("f(x) = {}", integrand.name()), curve(lo, hi, f), 0), shaded],
+        vec![Series::curve(format!("f(x) = {}", integrand.name()), curve(lo, hi, f), Hue::Function), shaded],
     ))
 }
 
@@ -140,7 +148,8 @@ pub fn probability(
     let top = curve(lo, hi, pdf).iter().map(|p| p[1]).fold(0.0f64, f64::max).max(1e-9) * 1.05;
     let inside = samples.iter().filter(|&&x| a <= x && x <= b).count();
     let share = inside as f64 / samples.len().max(1) as f64;
-    let mut shaded = Series::curve(format!("P({a} <= X <= {b}) = {:.4}", pb - pa), curve(a, b, pdf), 1);
+    let mut shaded =
+        Series::curve(format!("P({a} <= X <= {b}) = {:.4}", pb - pa), curve(a, b, pdf), Hue::Area);
     shaded.band = curve(a, b, pdf).iter().map(|p| [p[0], 0.0, p[1]]).collect();
     let bounds = |top: f64| {
         vec![
@@ -148,9 +157,10 @@ pub fn probability(
             Series::guide(format!("a = {a}, b = {b}"), vec![[b, 0.0], [b, top]], false),
         ]
     };
-    let mut density = vec![Series::curve("pdf p(x)", curve(lo, hi, pdf), 0), shaded];
+    let mut density = vec![Series::curve("pdf p(x)", curve(lo, hi, pdf), Hue::Function), shaded];
     density.extend(bounds(top));
-    let mut cumulative = vec![Series::curve("CDF P(x)", curve(lo, hi, |x| cdf(x).unwrap_or(f64::NAN)), 3)];
+    let mut cumulative =
+        vec![Series::curve("CDF P(x)", curve(lo, hi, |x| cdf(x).unwrap_or(f64::NAN)), Hue::Cdf)];
     cumulative.extend(bounds(1.0));
     cumulative.push(Series::guide(format!("P(a) = {pa:.4}, P(b) = {pb:.4}"), vec![[lo, pa], [a, pa]], true));
     cumulative.push(Series::guide(format!("P(a) = {pa:.4}, P(b) = {pb:.4}"), vec![[lo, pb], [b, pb]], true));
@@ -246,10 +256,10 @@ pub fn moments_chart(warp: &Warp, table: &[f32], samples: &[f64]) -> Result<Pane
         "N",
         "value",
         vec![
-            Series::curve("sample mean", means, 0),
-            Series::curve("sample variance", vars, 1),
-            Series::guide(format!("E[X] = {mean:.4}"), ends(mean), false),
-            Series::guide(format!("Var[X] = {var:.4}"), ends(var), true),
+            Series::curve("sample mean", means, Hue::Mean),
+            Series::curve("sample variance", vars, Hue::Variance),
+            Series::curve(format!("exact E[X] = {mean:.4}"), ends(mean), Hue::Exact),
+            Series::curve(format!("exact Var[X] = {var:.4}"), ends(var), Hue::Exact),
         ],
     );
     if let Panel::Lines(l) = &mut panel {
@@ -304,16 +314,16 @@ pub fn estimator_chart(runs: &EstimatorRuns) -> Panel {
         let sd = (estimates.iter().map(|e| (e - mean) * (e - mean)).sum::<f64>() / (count - 1.0)).sqrt();
         let predicted = (runs.variance / *n as f64).sqrt();
         spreads.push(format!("N = {n}: sd {sd:.3} (predicted {predicted:.3})"));
-        let mut s = Series::curve(format!("F_N at N = {n}: mean {mean:.4}, sd {sd:.4}"), outline, i);
+        let mut s = Series::curve(
+            format!("F_N at N = {n}: mean {mean:.4}, sd {sd:.4}"),
+            outline,
+            Hue::Ordinal(i as u8),
+        );
         s.band = band;
         series.push(s);
     }
-    series.push(Series::guide(
-        // Named as the integration charts name it: one legend entry for one value.
-        format!("exact {:.6}", runs.reference),
-        vec![[runs.reference, 0.0], [runs.reference, top * 1.05]],
-        false,
-    ));
+    // Named and drawn as the integration charts draw it: one legend entry for one value.
+    series.push(Series::exact(runs.reference, vec![[runs.reference, 0.0], [runs.reference, top * 1.05]]));
     chart(
         format!(
             "F_N ({}) over {} seeds: {}; sqrt(Var[f/p] / N) with Var[f/p] = {:.4}",
@@ -359,11 +369,11 @@ pub fn segments(warp: &Warp, table: &[f32], samples: &[f64], marked: Option<(f64
         (outline, band)
     };
     let (outline, band) = steps(&|k| counts[k] as f64);
-    let mut counted = Series::curve("samples per segment", outline, 0);
+    let mut counted = Series::curve("samples per segment", outline, Hue::Counted);
     counted.band = band;
     let expected = Series::guide("N p(x) dx", curve(lo, hi, |x| n * pdf(x) * SEGMENT), false);
     let (outline, band) = steps(&|k| weights[k] / n);
-    let mut weighted = Series::curve("sum of 1/p over N", outline, 1);
+    let mut weighted = Series::curve("sum of 1/p over N", outline, Hue::Weighted);
     weighted.band = band;
     let width = Series::guide(format!("the width {SEGMENT}"), vec![[lo, SEGMENT], [hi, SEGMENT]], false);
     let mut count_title = format!("samples of {} in segments of width {SEGMENT}", warp.name());

@@ -156,8 +156,8 @@ impl PointCloudResources {
     }
 
     /// Brings a view's counts up to `count` samples for this style and size (pixels):
-    /// only new samples are splatted unless the view changed. Clouds of up to
-    /// [`PIXEL_POINTS_ABOVE`] samples cover 2 x 2 pixels a sample, denser ones one.
+    /// only new samples are splatted unless the view changed (or the cloud grew dense
+    /// enough for smaller dots, [`footprint`]).
     #[allow(clippy::too_many_arguments)]
     pub fn splat(
         &mut self,
@@ -171,9 +171,9 @@ impl PointCloudResources {
     ) {
         let Some(s) = self.slots.get_mut(slot) else { return };
         assert!(style.dims != 3 || s.layout == SampleLayout::Full, "a 3D view of samples stored without z");
-        let footprint = if count > PIXEL_POINTS_ABOVE { 1 } else { 2 };
-        let key = (size, style.clip_from_data, style.dims, footprint);
         let pixels = size[0] as u64 * size[1] as u64;
+        let footprint = footprint(count, pixels);
+        let key = (size, style.clip_from_data, style.dims, footprint);
         if pixels == 0 {
             return;
         }
@@ -239,8 +239,25 @@ impl PointCloudResources {
     }
 }
 
-/// Above this many samples, points cover one pixel each rather than 2 x 2.
-pub const PIXEL_POINTS_ABOVE: u32 = 200_000;
+/// The largest dot, in pixels across: legible from the back of a hall at 1920 x 1080.
+pub const LARGEST_DOT: u32 = 4;
+
+/// The share of a view that a cloud's dots may cover, were none to overlap.
+const DOT_COVERAGE: f64 = 0.4;
+
+/// The side of the square (its corners cut from 4 pixels on, a round dot) that each of
+/// `count` samples covers in a view of `pixels` pixels: [`LARGEST_DOT`] while the dots
+/// leave most of the view empty, smaller only where they would cover it, one pixel for a
+/// dense cloud.
+pub fn footprint(count: u32, pixels: u64) -> u32 {
+    let side = (DOT_COVERAGE * pixels as f64 / count.max(1) as f64).sqrt().floor();
+    side.clamp(1.0, LARGEST_DOT as f64) as u32
+}
+
+/// The pixels one dot of side `footprint` covers (inside the view).
+pub fn dot_pixels(footprint: u32) -> u32 {
+    footprint * footprint - if footprint >= 4 { 4 } else { 0 }
+}
 
 /// One frame's draw of a point view.
 pub struct PointCloudCallback {

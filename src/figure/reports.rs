@@ -1,7 +1,7 @@
 //! Figures of the checks that have their own subcommands: the stability ladder
 //! (`warpscope stability WARP --out`) and the inverse-CDF checker (`check --inverse`).
 
-use super::model::{Figure, LineChart, Panel, Series};
+use super::model::{Figure, Hue, LineChart, Panel, Series};
 use crate::gpu::forms::GRID_SIZE;
 use crate::stability::LadderReport;
 use crate::typed::inverse::InverseCheck;
@@ -22,7 +22,7 @@ pub fn ladder_panels(report: &LadderReport) -> Vec<Panel> {
                         .enumerate()
                         .map(|(b, &e)| [crate::stability::bin_start(b), e.max(ULPS_FLOOR)])
                         .collect(),
-                    color: Some(i),
+                    color: Some(Hue::Ordinal(i as u8)),
                     band: Vec::new(),
                     dotted: false,
                     markers: true,
@@ -99,8 +99,8 @@ pub fn inverse_check_figure(check: &InverseCheck) -> Figure {
         log_x: false,
         log_y: false,
         series: vec![
-            series("numerical P^-1(u)", Some(0), numerical),
-            series("your inv(u)", Some(1), yours),
+            series("numerical P^-1(u)", Some(Hue::Ordinal(1)), numerical),
+            series("your inv(u)", Some(Hue::Ordinal(3)), yours),
             series(&format!("a = {}", check.a), None, ends(check.a)),
             series(&format!("b = {}", check.b), None, ends(check.b)),
         ],
@@ -112,7 +112,7 @@ pub fn inverse_check_figure(check: &InverseCheck) -> Figure {
         log_x: false,
         log_y: true,
         series: vec![
-            series("difference", Some(1), difference),
+            series("difference", Some(Hue::Ordinal(3)), difference),
             series("tolerance (two bins)", None, ends(check.tolerance)),
         ],
     };

@@ -7,7 +7,7 @@
 //! the end: both draw the same points.
 
 use super::estimate::ErrorModel;
-use super::method::Method;
+use super::method::{Estimator, Method};
 use super::result;
 use crate::gpu::{Gpu, GpuError};
 use crate::integrate::kernel::{DEFAULT_REPLICATES, IntegrationPipeline, Integrator, Plan};
@@ -31,6 +31,9 @@ pub struct TracePoint {
 #[derive(Clone, Debug, PartialEq)]
 pub struct Trace {
     pub label: String,
+    /// The method's estimator and sampler, which decide the colour a figure draws it in.
+    pub estimator: Estimator,
+    pub sampler: Sampler,
     pub model: ErrorModel,
     pub points: Vec<TracePoint>,
     /// The diagnostics' warnings: those of the method itself from the start, those of its
@@ -79,7 +82,15 @@ impl MethodTrace {
             separate_runs: method.estimator.is_quadrature()
                 || matches!(method.sampler, Sampler::Grid | Sampler::Stratified | Sampler::LatinHypercube),
             current: None,
-            trace: Trace { label: method.label(), model, points: Vec::new(), warnings, done: false },
+            trace: Trace {
+                label: method.label(),
+                estimator: method.estimator,
+                sampler: method.sampler,
+                model,
+                points: Vec::new(),
+                warnings,
+                done: false,
+            },
         })
     }
 

@@ -89,7 +89,7 @@ fn the_figure_states_the_warnings_of_the_unnormalised_range() {
 /// projection of the same samples, and splatting in batches equals splatting at once.
 #[test]
 fn splatted_point_counts_match_the_cpu_projection() {
-    use warpscope::figure::points::{PointCloudResources, PointStyle};
+    use warpscope::figure::points::{LARGEST_DOT, PointCloudResources, PointStyle, dot_pixels, footprint};
     use warpscope::gpu::sampling::{Batch, SampleBuffer, SamplePipeline};
     use warpscope::sampling::Sampler;
     use warpscope::warp::Warp;
@@ -128,8 +128,8 @@ fn splatted_point_counts_match_the_cpu_projection() {
         }
         points.read_density(gpu, slot).unwrap().unwrap()
     };
-    // Above PIXEL_POINTS_ABOVE samples each covers one pixel; batches below it cover 2 x 2
-    // and are splatted again once the cloud grows past it.
+    // A dense cloud covers a pixel a sample; the first, sparse batches are larger dots,
+    // splatted again once the cloud grows dense.
     let at_once = points.add_cloud(&buffer);
     let whole = splat(&mut points, at_once, &[n]);
     let in_batches = points.add_cloud(&buffer);
@@ -139,7 +139,14 @@ fn splatted_point_counts_match_the_cpu_projection() {
     assert_eq!(splat(&mut points, of_full, &[n]), whole, "the full layout splats as the views' one");
     let small = points.add_cloud(&buffer);
     let blocks = splat(&mut points, small, &[1000]);
-    assert_eq!(blocks.iter().sum::<u32>(), 4000, "a sparse cloud covers 2 x 2 pixels a sample");
+    let pixels = (size[0] * size[1]) as u64;
+    assert_eq!(footprint(1000, pixels), LARGEST_DOT, "a sparse cloud is drawn in the largest dots");
+    assert_eq!(footprint(n, pixels), 1, "a dense cloud covers a pixel a sample");
+    assert_eq!(
+        blocks.iter().sum::<u32>(),
+        1000 * dot_pixels(LARGEST_DOT),
+        "a sparse cloud covers a round dot of 4 x 4 pixels less the corners a sample"
+    );
 
     let mut cpu = vec![0u32; (size[0] * size[1]) as usize];
     for p in &samples {
@@ -252,4 +259,50 @@ fn a_figures_histogram_holds_every_sample_and_its_other_tests_the_first() {
         }
         assert_eq!(checked, 1, "the {} view draws one histogram of the samples", view.name());
     }
+}
+
+/// One colour per thing across every built-in scene (every slide among them): a legend
+/// label is drawn in one hue wherever it appears, a method's label in its kind's hue (the
+/// rectangles and "midpoint", "uniform, independent" on every slide), and the exact value
+/// in the exact value's own style, which no guide shares.
+#[test]
+fn one_label_has_one_colour_across_every_scene() {
+    use warpscope::figure::model::{Hue, Panel};
+    let Some(gpu) = gpu() else { return };
+    let mut hues: std::collections::BTreeMap<String, (Hue, String)> = Default::default();
+    let mut failures = Vec::new();
+    for (name, _) in BUILTIN_SCENES {
+        let scene = Scene::builtin(name).unwrap().realised(gpu).unwrap_or_else(|e| panic!("{name}: {e}"));
+        let figure = render_scene(gpu, &scene, 640, 360).expect("renders").figure;
+        for panel in &figure.panels {
+            let Panel::Lines(chart) = panel else { continue };
+            for s in &chart.series {
+                let exact = s.name.starts_with("exact ");
+                if exact != (s.color == Some(Hue::Exact)) {
+                    failures.push(format!("{name}: '{}' is drawn as {:?}", s.name, s.color));
+                }
+                let Some(hue) = s.color else { continue };
+                match hues.get(&s.name) {
+                    Some((seen, there)) if *seen != hue => {
+                        failures.push(format!("'{}' is {hue:?} in {name} but {seen:?} in {there}", s.name))
+                    }
+                    _ => {
+                        hues.insert(s.name.clone(), (hue, name.to_string()));
+                    }
+                }
+            }
+        }
+    }
+    let method = |label: &str| hues.get(label).map(|(h, _)| *h);
+    use warpscope::figure::model::MethodKind;
+    for (label, kind) in [("uniform, independent", MethodKind::Uniform), ("midpoint", MethodKind::Midpoint)] {
+        assert_eq!(method(label), Some(Hue::Method(kind, 0)), "{label}");
+    }
+    let rectangles = hues.iter().find(|(n, _)| n.contains("midpoint rectangles")).map(|(_, (h, _))| *h);
+    assert_eq!(
+        rectangles,
+        Some(Hue::Method(MethodKind::Midpoint, 0)),
+        "the rectangles are the midpoint rule's"
+    );
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
 }

@@ -1,19 +1,67 @@
 //! A line chart panel: series over N (log axes where asked), their intervals and marks.
 
-use crate::figure::model::LineChart;
+use crate::figure::model::{Hue, LineChart, MethodKind};
 use crate::figure::plot::PlotStyle;
 use crate::figure::textures::Sprites;
 use egui::{Color32, FontId, Rect};
 
-/// Distinct colours for chart series, readable on white and on a projector.
-pub const PALETTE: [Color32; 6] = [
-    Color32::from_rgb(31, 90, 180),
-    Color32::from_rgb(210, 80, 20),
+/// The colour of what a series shows, the same on every slide and in the window, readable
+/// on white and on a projector: a method kind keeps its colour wherever it is drawn (a
+/// second one of a kind in one chart a darker, a third a lighter shade of it), the function
+/// is the red of the histograms' pdf curves, the exact value near-black.
+pub fn hue_color(hue: Hue) -> Color32 {
+    let rgb = |r, g, b| Color32::from_rgb(r, g, b);
+    let base = match hue {
+        Hue::Function => return rgb(200, 40, 30),
+        Hue::Cdf => return rgb(120, 70, 30),
+        Hue::Exact => return rgb(30, 30, 30),
+        Hue::Area => return rgb(230, 150, 40),
+        Hue::Mean => return rgb(31, 90, 180),
+        Hue::Variance => return rgb(30, 140, 60),
+        Hue::Counted => return rgb(31, 90, 180),
+        Hue::Weighted => return rgb(225, 120, 0),
+        Hue::Ordinal(i) => return ORDINALS[i as usize % ORDINALS.len()],
+        Hue::Method(kind, rank) => (
+            match kind {
+                MethodKind::Uniform => rgb(31, 90, 180),
+                MethodKind::Importance => rgb(225, 120, 0),
+                MethodKind::Stratified => rgb(30, 140, 60),
+                MethodKind::LatinHypercube => rgb(120, 130, 20),
+                MethodKind::Halton => rgb(20, 150, 190),
+                MethodKind::Sobol => rgb(120, 50, 190),
+                MethodKind::Grid => rgb(90, 100, 120),
+                MethodKind::Left => rgb(70, 60, 150),
+                MethodKind::Midpoint => rgb(210, 50, 130),
+                MethodKind::Trapezoid => rgb(20, 120, 110),
+            },
+            rank,
+        ),
+    };
+    let (color, rank) = base;
+    match rank % 3 {
+        0 => color,
+        1 => Color32::from_rgb(shade(color.r(), 0.6), shade(color.g(), 0.6), shade(color.b(), 0.6)),
+        _ => Color32::from_rgb(tint(color.r()), tint(color.g()), tint(color.b())),
+    }
+}
+
+/// Curves of one quantity, told apart in order: dark to light blue, then orange and green.
+const ORDINALS: [Color32; 6] = [
+    Color32::from_rgb(20, 50, 120),
+    Color32::from_rgb(40, 100, 190),
+    Color32::from_rgb(90, 160, 230),
+    Color32::from_rgb(225, 120, 0),
     Color32::from_rgb(30, 140, 60),
     Color32::from_rgb(150, 40, 160),
-    Color32::from_rgb(200, 30, 60),
-    Color32::from_rgb(20, 150, 160),
 ];
+
+fn shade(c: u8, f: f32) -> u8 {
+    (c as f32 * f).round() as u8
+}
+
+fn tint(c: u8) -> u8 {
+    (c as f32 + 0.45 * (255.0 - c as f32)).round() as u8
+}
 
 /// A line chart drawn with egui_plot (the window can zoom, pan and hover it; figures draw it
 /// the same way headless). Logarithmic axes plot log10 values, labelled at powers of ten.
@@ -90,7 +138,7 @@ pub(super) fn lines_ui(
         })
         .show(&mut child, |plot| {
             for s in &chart.series {
-                let color = s.color.map_or(style.axis, |i| PALETTE[i % PALETTE.len()]);
+                let color = s.color.map_or(style.axis, hue_color);
                 let band: Vec<[f64; 3]> =
                     s.band.iter().filter(|b| usable(b[0], b[1]) && usable(b[0], b[2])).copied().collect();
                 let points: Vec<[f64; 2]> =

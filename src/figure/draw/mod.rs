@@ -8,7 +8,7 @@ mod lines;
 mod points;
 mod weights;
 
-pub use lines::PALETTE;
+pub use lines::hue_color;
 
 use field::field_ui;
 use grid::grid_ui;
@@ -56,6 +56,8 @@ struct LegendEntry {
     color: Color32,
     dashed: bool,
     dotted: bool,
+    /// Whether its points are marked (measurements), drawn as a disc on the swatch.
+    marked: bool,
 }
 
 /// The legend of every line chart of a figure, each name once, in order.
@@ -65,12 +67,13 @@ fn legend_entries(figure: &Figure, style: &PlotStyle) -> Vec<LegendEntry> {
         if let Panel::Lines(chart) = panel {
             for s in &chart.series {
                 if !out.iter().any(|e| e.name == s.name) {
-                    let color = s.color.map_or(style.axis, |i| PALETTE[i % PALETTE.len()]);
+                    let color = s.color.map_or(style.axis, hue_color);
                     out.push(LegendEntry {
                         name: s.name.clone(),
                         color,
                         dashed: s.color.is_none(),
                         dotted: s.dotted,
+                        marked: s.markers,
                     });
                 }
             }
@@ -163,7 +166,9 @@ pub fn figure_ui(
                 painter.add(Shape::dashed_line(&[pos2(at.x, y), pos2(at.x + swatch, y)], stroke, 5.0, 4.0));
             } else {
                 painter.line_segment([pos2(at.x, y), pos2(at.x + swatch, y)], stroke);
-                painter.circle_filled(pos2(at.x + swatch / 2.0, y), 4.0, e.color);
+                if e.marked {
+                    painter.circle_filled(pos2(at.x + swatch / 2.0, y), 4.0, e.color);
+                }
             }
             painter.galley(pos2(at.x + swatch + GAP, at.y), galley, style.text);
         }

@@ -1,20 +1,21 @@
 //! An integration's charts: estimates with their intervals, and errors, against N.
 
-use super::{LineChart, Panel, Series};
+use super::{Hue, LineChart, MethodKind, Panel, Series};
 
 /// An integration's charts: each method's estimate with its 95% interval against N, and
 /// |error| against N with the N^-1/2 and N^-1 guides, every point a complete estimate.
 pub fn integration_panels(reference: f64, traces: &[crate::integrate::trace::Trace]) -> Vec<Panel> {
     let mut estimates = Vec::new();
     let mut errors = Vec::new();
-    for (i, t) in traces.iter().enumerate() {
+    let hues = Hue::of_methods(traces.iter().map(|t| MethodKind::of(t.estimator, t.sampler)));
+    for (t, hue) in traces.iter().zip(hues) {
         let xs = |f: &dyn Fn(&crate::integrate::trace::TracePoint) -> f64| -> Vec<[f64; 2]> {
             t.points.iter().map(|p| [p.samples as f64, f(p)]).collect()
         };
         estimates.push(Series {
             name: t.label.clone(),
             points: xs(&|p| p.estimate),
-            color: Some(i),
+            color: Some(hue),
             band: t
                 .points
                 .iter()
@@ -27,7 +28,7 @@ pub fn integration_panels(reference: f64, traces: &[crate::integrate::trace::Tra
         errors.push(Series {
             name: t.label.clone(),
             points: xs(&|p| (p.estimate - reference).abs()),
-            color: Some(i),
+            color: Some(hue),
             band: Vec::new(),
             dotted: false,
             markers: true,
@@ -36,14 +37,7 @@ pub fn integration_panels(reference: f64, traces: &[crate::integrate::trace::Tra
     let ns: Vec<f64> = traces.iter().flat_map(|t| t.points.iter().map(|p| p.samples as f64)).collect();
     let (lo, hi) = ns.iter().fold((f64::INFINITY, 0.0f64), |(l, h), x| (l.min(*x), h.max(*x)));
     if hi > lo {
-        estimates.push(Series {
-            name: format!("exact {reference:.6}"),
-            points: vec![[lo, reference], [hi, reference]],
-            color: None,
-            band: Vec::new(),
-            dotted: false,
-            markers: true,
-        });
+        estimates.push(Series::exact(reference, vec![[lo, reference], [hi, reference]]));
         // Guides through the first method's first error, as the convergence chart draws them;
         // rules alone get their own orders, N^-1 and N^-2.
         let rules_only =

@@ -4,11 +4,13 @@
 
 mod assemble;
 pub(crate) mod binning;
+mod hue;
 mod integration;
 
 pub use crate::figure::views::GpuInputs;
 pub use assemble::{canonical_points, chi_square_text};
 pub use binning::MAX_HISTOGRAM_BINS;
+pub use hue::{Hue, MethodKind};
 pub use integration::{integration_panels, trace_warnings};
 
 /// One panel of a figure.
@@ -77,8 +79,9 @@ pub struct LineChart {
 pub struct Series {
     pub name: String,
     pub points: Vec<[f64; 2]>,
-    /// Index into the chart palette; reference lines use `None` (drawn grey and dashed).
-    pub color: Option<usize>,
+    /// What it shows, which decides its colour; reference lines use `None` (drawn grey
+    /// and dashed).
+    pub color: Option<Hue>,
     /// (x, low, high) of a shaded band, such as a 95% interval.
     pub band: Vec<[f64; 3]>,
     /// A reference line drawn dotted rather than dashed (a second guide).
@@ -88,8 +91,8 @@ pub struct Series {
 }
 
 impl Series {
-    /// Measured points in palette colour `color`, each marked.
-    pub fn measured(name: impl Into<String>, points: Vec<[f64; 2]>, color: usize) -> Series {
+    /// Measured points in the colour of `color`, each marked.
+    pub fn measured(name: impl Into<String>, points: Vec<[f64; 2]>, color: Hue) -> Series {
         Series {
             name: name.into(),
             points,
@@ -100,9 +103,14 @@ impl Series {
         }
     }
 
-    /// A densely sampled curve or a shape's outline in palette colour `color`: a line only.
-    pub fn curve(name: impl Into<String>, points: Vec<[f64; 2]>, color: usize) -> Series {
+    /// A densely sampled curve or a shape's outline in the colour of `color`: a line only.
+    pub fn curve(name: impl Into<String>, points: Vec<[f64; 2]>, color: Hue) -> Series {
         Series { markers: false, ..Series::measured(name, points, color) }
+    }
+
+    /// The exact value, named with it: a thin solid line, unlike every guide.
+    pub fn exact(value: f64, points: Vec<[f64; 2]>) -> Series {
+        Series::curve(format!("exact {value:.6}"), points, Hue::Exact)
     }
 
     /// A grey reference line: dashed, or dotted for a second one.

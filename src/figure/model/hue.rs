@@ -1,0 +1,83 @@
+//! What a coloured series is, so that one kind of thing has one colour on every slide and
+//! in the window: each kind of method (uniform, importance, stratified, Sobol, midpoint,
+//! trapezoid, ...), the function integrated or drawn from, its CDF, the exact value, and
+//! the few roles of the lecture's charts. The colours themselves are `figure::draw`'s.
+
+use crate::integrate::method::{Estimator, Method};
+use crate::sampling::Sampler;
+
+/// A kind of integration method, as a figure colours it: a rule by its name; a Monte
+/// Carlo method by its sampler where that is not independent (the sampler is what changes
+/// its error), and otherwise by its estimator.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum MethodKind {
+    Uniform,
+    Importance,
+    Stratified,
+    LatinHypercube,
+    Halton,
+    Sobol,
+    Grid,
+    Left,
+    Midpoint,
+    Trapezoid,
+}
+
+impl MethodKind {
+    pub fn of(estimator: Estimator, sampler: Sampler) -> MethodKind {
+        match (estimator, sampler) {
+            (Estimator::Left, _) => MethodKind::Left,
+            (Estimator::Midpoint, _) => MethodKind::Midpoint,
+            (Estimator::Trapezoid, _) => MethodKind::Trapezoid,
+            (_, Sampler::Stratified) => MethodKind::Stratified,
+            (_, Sampler::LatinHypercube) => MethodKind::LatinHypercube,
+            (_, Sampler::Halton) => MethodKind::Halton,
+            (_, Sampler::Sobol) => MethodKind::Sobol,
+            (_, Sampler::Grid) => MethodKind::Grid,
+            (Estimator::Importance, Sampler::Independent) => MethodKind::Importance,
+            (Estimator::Uniform, Sampler::Independent) => MethodKind::Uniform,
+        }
+    }
+
+    pub fn of_method(method: &Method) -> MethodKind {
+        MethodKind::of(method.estimator, method.sampler)
+    }
+}
+
+/// What a series shows, which decides its colour.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Hue {
+    /// f or p: the curve that what is measured is measured against.
+    Function,
+    Cdf,
+    /// The exact value: a thin solid line that no guide (dashed, dotted) shares.
+    Exact,
+    /// A share of the area under a curve (the probability of a range).
+    Area,
+    /// A method: its kind, and which of its kind it is in its chart (0 for the first), for
+    /// a second importance density beside the first.
+    Method(MethodKind, u8),
+    Mean,
+    Variance,
+    /// Samples counted, against their 1/p-weighted sum.
+    Counted,
+    Weighted,
+    /// One of several curves of one quantity (the estimator at successive N, a ladder's
+    /// forms, a checked inverse against the numerical one): its place among them.
+    Ordinal(u8),
+}
+
+impl Hue {
+    /// The hues of methods in one chart, in order: each its kind, a repeated kind numbered.
+    pub fn of_methods(kinds: impl IntoIterator<Item = MethodKind>) -> Vec<Hue> {
+        let mut seen: Vec<MethodKind> = Vec::new();
+        kinds
+            .into_iter()
+            .map(|k| {
+                let rank = seen.iter().filter(|s| **s == k).count() as u8;
+                seen.push(k);
+                Hue::Method(k, rank)
+            })
+            .collect()
+    }
+}
