@@ -172,15 +172,31 @@ pub fn nice_ticks(lo: f64, hi: f64, count: usize) -> Vec<f64> {
     }
     let raw = span / count.max(1) as f64;
     let magnitude = 10f64.powf(raw.log10().floor());
-    let step = [1.0, 2.0, 2.5, 5.0, 10.0]
-        .iter()
-        .map(|m| m * magnitude)
-        .find(|s| *s >= raw)
-        .unwrap_or(magnitude * 10.0);
-    let first = (lo / step).ceil() as i64;
-    let last = (hi / step + 1e-9).floor() as i64;
-    (first..=last).map(|k| k as f64 * step).collect()
+    let ticks = |step: f64| -> Vec<f64> {
+        let first = (lo / step).ceil() as i64;
+        let last = (hi / step + 1e-9).floor() as i64;
+        (first..=last).map(|k| k as f64 * step).collect()
+    };
+    // The round steps near the one `count` asks for, smallest first.
+    let steps: Vec<f64> =
+        [0.1, 1.0, 10.0].iter().flat_map(|e| [1.0, 2.0, 2.5, 5.0].map(|m| m * e * magnitude)).collect();
+    let step = steps.iter().copied().find(|s| *s >= raw).unwrap_or(magnitude * 10.0);
+    // A round step that leaves fewer than MIN_TICKS labelled ticks gives way to the next
+    // smaller one that leaves them.
+    match ticks(step) {
+        t if t.len() >= MIN_TICKS => t,
+        t => steps
+            .iter()
+            .rev()
+            .filter(|s| **s < step)
+            .map(|s| ticks(*s))
+            .find(|t| t.len() >= MIN_TICKS)
+            .unwrap_or(t),
+    }
 }
+
+/// Labelled ticks every axis has at least, so that its scale can be read.
+pub const MIN_TICKS: usize = 3;
 
 pub fn format_tick(t: f64) -> String {
     let t = if t.abs() < 1e-12 { 0.0 } else { t };
@@ -198,5 +214,9 @@ mod tests {
         let t = nice_ticks(2.0, 4.0, 5);
         assert!(t.first() == Some(&2.0) && t.last() == Some(&4.0));
         assert_eq!(format_tick(0.6000000000000001), "0.6");
+        // The inversion diagram's x axis asked for 4 ticks got 0 and 2.
+        assert_eq!(nice_ticks(-0.1, 3.9, 4), vec![0.0, 1.0, 2.0, 3.0]);
+        // Two ticks are asked for where the axis is short; three are given.
+        assert!(nice_ticks(0.0, 1.5, 2).len() >= MIN_TICKS);
     }
 }

@@ -162,6 +162,44 @@ fn layout_problems(h: &Harness<'static, WarpscopeApp>) -> Vec<String> {
             }
         }
     }
+    // Every plot tall enough to read from the back of a hall.
+    for plot in &layout.plots {
+        if plot.height() < screen.height() / 6.0 {
+            problems.push(format!(
+                "a plot is {:.0} of the screen's {:.0} points high (less than a sixth) at {plot:?}",
+                plot.height(),
+                screen.height()
+            ));
+        }
+    }
+    // Every numbered axis with at least three labelled ticks: numbers under the plot's
+    // frame, and left of it.
+    let number = |t: &str| t.trim().parse::<f64>().is_ok() || t.trim().starts_with("1e");
+    for plot in &layout.with_axes {
+        let below = texts
+            .iter()
+            .filter(|(t, r)| {
+                number(t) && r.center().y > plot.bottom() && r.top() < plot.bottom() + 2.0 * r.height()
+            })
+            .filter(|(_, r)| r.center().x >= plot.left() - 1.0 && r.center().x <= plot.right() + 1.0)
+            .count();
+        let left = texts
+            .iter()
+            .filter(|(t, r)| {
+                number(t)
+                    && r.center().x < plot.left()
+                    && r.right() > plot.left() - 2.0 * r.height() - r.width()
+            })
+            .filter(|(_, r)| r.center().y >= plot.top() - 1.0 && r.center().y <= plot.bottom() + 1.0)
+            .count();
+        for (axis, count) in [("x", below), ("y", left)] {
+            if count < 3 {
+                problems.push(format!(
+                    "the plot at {plot:?} has {count} labelled {axis} ticks, fewer than three"
+                ));
+            }
+        }
+    }
     problems
 }
 

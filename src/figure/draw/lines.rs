@@ -1,7 +1,7 @@
 //! A line chart panel: series over N (log axes where asked), their intervals and marks.
 
 use crate::figure::model::{Hue, LineChart, MethodKind};
-use crate::figure::plot::PlotStyle;
+use crate::figure::plot::{MIN_TICKS, PlotStyle};
 use crate::figure::textures::Sprites;
 use egui::{Color32, FontId, Rect};
 
@@ -44,6 +44,11 @@ pub fn hue_color(hue: Hue) -> Color32 {
         _ => Color32::from_rgb(tint(color.r()), tint(color.g()), tint(color.b())),
     }
 }
+
+/// egui_plot's spacing (in points) below which it hides tick labels and up to which it
+/// fades them: none, as `marks` spaces them and egui_plot still drops a label that would
+/// not fit beside the next.
+const FULL_STRENGTH: std::ops::RangeInclusive<f32> = 0.0..=0.5;
 
 /// Curves of one quantity, told apart in order: dark to light blue, then orange and green.
 const ORDINALS: [Color32; 6] = [
@@ -91,7 +96,9 @@ pub(super) fn lines_ui(
         }
     };
     let mut child = ui.new_child(egui::UiBuilder::new().max_rect(rect));
-    child.set_clip_rect(rect.expand(2.0));
+    // Room past the rect for the half of an end tick's label that is centred on its edge (the
+    // gap between panels is two ticks wide).
+    child.set_clip_rect(rect.expand(style.tick_size));
     let light = style.background.r() as u32 + style.background.g() as u32 + style.background.b() as u32 > 384;
     let mut visuals = if light { egui::Visuals::light() } else { egui::Visuals::dark() };
     visuals.override_text_color = Some(style.text);
@@ -101,20 +108,26 @@ pub(super) fn lines_ui(
     }
     let x_label = chart.x_label.clone();
     let y_label = chart.y_label.clone();
-    // Marks far enough apart that egui_plot draws every label at full strength: x labels
-    // need 80 points, y labels 30 (and each its own size).
-    let x_spacing = (5.0 * style.tick_size).max(84.0);
-    let y_spacing = (2.0 * style.tick_size).max(32.0);
+    // Marks far enough apart for their labels: an x label is about three ticks wide, a y
+    // label one tick high (egui_plot draws them all at full strength, FULL_STRENGTH).
+    let x_spacing = 3.5 * style.tick_size;
+    let y_spacing = 2.0 * style.tick_size;
     let text_color = style.text;
     let mut markers: Vec<([f64; 2], Color32)> = Vec::new();
     let response = Plot::new(("line-chart", index))
         .x_grid_spacer(move |input| marks(input, log_x, x_spacing))
         .y_grid_spacer(move |input| marks(input, log_y, y_spacing))
         .custom_x_axes(vec![
-            egui_plot::AxisHints::new_x().label(chart.x_label.clone()).tick_label_color(text_color),
+            egui_plot::AxisHints::new_x()
+                .label(chart.x_label.clone())
+                .tick_label_color(text_color)
+                .label_spacing(FULL_STRENGTH),
         ])
         .custom_y_axes(vec![
-            egui_plot::AxisHints::new_y().label(chart.y_label.clone()).tick_label_color(text_color),
+            egui_plot::AxisHints::new_y()
+                .label(chart.y_label.clone())
+                .tick_label_color(text_color)
+                .label_spacing(FULL_STRENGTH),
         ])
         .width(rect.width())
         .height(rect.height())
@@ -203,13 +216,28 @@ pub(super) fn marks(input: egui_plot::GridInput, log: bool, spacing: f32) -> Vec
     }
     // base_step_size is the value of egui_plot's 8-point minimum grid spacing.
     let least = (input.base_step_size / 8.0 * spacing as f64).max(f64::MIN_POSITIVE);
-    let step = if log {
-        least.ceil().max(1.0)
-    } else {
-        let magnitude = 10f64.powf(least.log10().floor());
-        [1.0, 2.0, 5.0, 10.0].iter().map(|m| m * magnitude).find(|s| *s >= least).unwrap_or(10.0 * magnitude)
+    let at = |step: f64| -> Vec<egui_plot::GridMark> {
+        let first = (lo / step).ceil() as i64;
+        let last = (hi / step).floor() as i64;
+        (first..=last).map(|k| egui_plot::GridMark { value: k as f64 * step, step_size: step }).collect()
     };
-    let first = (lo / step).ceil() as i64;
-    let last = (hi / step).floor() as i64;
-    (first..=last).map(|k| egui_plot::GridMark { value: k as f64 * step, step_size: step }).collect()
+    if log {
+        // Labels are whole powers of ten: a shorter axis has what decades it spans.
+        return at(least.ceil().max(1.0));
+    }
+    let magnitude = 10f64.powf(least.log10().floor());
+    let steps: Vec<f64> =
+        [0.1, 1.0, 10.0].iter().flat_map(|e| [1.0, 2.0, 5.0].map(|m| m * e * magnitude)).collect();
+    let step = steps.iter().copied().find(|s| *s >= least).unwrap_or(10.0 * magnitude);
+    // Too few marks for the axis to be read: the next smaller round step that gives enough.
+    match at(step) {
+        m if m.len() >= MIN_TICKS => m,
+        m => steps
+            .iter()
+            .rev()
+            .filter(|s| **s < step)
+            .map(|s| at(*s))
+            .find(|m| m.len() >= MIN_TICKS)
+            .unwrap_or(m),
+    }
 }

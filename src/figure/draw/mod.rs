@@ -28,6 +28,8 @@ pub type PointSlots = Vec<usize>;
 #[derive(Clone, Debug, Default)]
 pub struct FigureLayout {
     pub plots: Vec<Rect>,
+    /// The plots among them drawn with numbered axes (not a sphere's or a field's view).
+    pub with_axes: Vec<Rect>,
 }
 
 /// The key under which `figure_ui` leaves the last frame's [`FigureLayout`] in egui's
@@ -176,7 +178,7 @@ pub fn figure_ui(
 
     let area = Rect::from_min_max(pos2(inner.left(), top + 2.0 * GAP), pos2(inner.right(), bottom - GAP));
     let count = figure.panels.len().max(1);
-    let rows = if count > 3 { 2 } else { 1 };
+    let rows = rows_for(count);
     let cols = count.div_ceil(rows);
     let gap = 2.0 * style.tick_size;
     let cell_width = (area.width() - gap * (cols as f32 - 1.0)) / cols as f32;
@@ -211,7 +213,9 @@ pub fn figure_ui(
                 pos2(cell.left(), plot_top + style.tick_size / 2.0),
                 pos2(cell.right(), plot_bottom),
             );
-            layout.plots.push(lines_ui(ui, plot, l, style, i));
+            let drawn = lines_ui(ui, plot, l, style, i);
+            layout.plots.push(drawn);
+            layout.with_axes.push(drawn);
             continue;
         }
         // Room for the axes drawn around the frame: y labels left, the y name above, x
@@ -232,6 +236,9 @@ pub fn figure_ui(
             continue;
         }
         layout.plots.push(plot);
+        if axes_y.is_some() {
+            layout.with_axes.push(plot);
+        }
         match panel {
             Panel::Lines(_) => unreachable!("drawn above"),
             Panel::Weights(w) => weights_ui(&painter, plot, w, style),
@@ -282,7 +289,7 @@ fn fitted(painter: &egui::Painter, figure: &Figure, style: &PlotStyle, inner: Re
         // Each row of panels: the tallest of its panels' title, note and axes around a plot
         // four ticks tall.
         let count = figure.panels.len().max(1);
-        let rows = if count > 3 { 2 } else { 1 };
+        let rows = rows_for(count);
         let cols = count.div_ceil(rows);
         let gap = 2.0 * s.tick_size;
         let cell_width = (w - gap * (cols as f32 - 1.0)) / cols as f32;
@@ -340,4 +347,10 @@ fn square_if(rect: Rect, square: bool) -> Rect {
     }
     let side = rect.width().min(rect.height());
     Rect::from_center_size(rect.center(), vec2(side, side))
+}
+
+/// Rows of panels: one for up to four, side by side (each keeps the height a hall reads
+/// from the back), two beyond.
+fn rows_for(panels: usize) -> usize {
+    if panels > 4 { 2 } else { 1 }
 }

@@ -37,9 +37,26 @@ pub(super) fn points_ui(
     } else {
         axes.draw(painter, style, &p.x_label, &p.y_label);
     }
+    // The method, sample by sample: xi on the vertical axis, across to the CDF, down to X.
+    let clipped = axes.painter(painter);
+    let faint = style.text.gamma_multiply(0.45);
+    for &[x, xi] in &p.mappings {
+        let (left, bottom) = (axes.to_screen(p.x.0, xi), axes.to_screen(x, p.y.0));
+        let at = axes.to_screen(x, xi);
+        clipped.line_segment([left, at], Stroke::new(1.0, faint));
+        clipped.line_segment([at, bottom], Stroke::new(1.0, faint));
+        clipped.circle_filled(left, 3.5, style.text);
+        // An arrowhead on the x axis: where X lands.
+        let head = 6.0;
+        clipped.add(Shape::convex_polygon(
+            vec![bottom, bottom + egui::vec2(-head / 2.0, -head), bottom + egui::vec2(head / 2.0, -head)],
+            style.text,
+            Stroke::NONE,
+        ));
+    }
     if p.cdf.len() > 1 {
         let line: Vec<Pos2> = p.cdf.iter().map(|[x, y]| axes.to_screen(*x, *y)).collect();
-        axes.painter(painter).add(Shape::line(line, Stroke::new(2.0, style.curve)));
+        clipped.add(Shape::line(line, Stroke::new(2.0, style.curve)));
     }
     if let Some(slot) = slot {
         // Premultiplied and gamma-encoded, as egui writes into a non-sRGB target.

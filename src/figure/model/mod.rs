@@ -150,6 +150,9 @@ pub struct PointPanel {
     pub view_from_world: Option<glam::Mat4>,
     /// The CDF drawn over the (X, xi) points of a 1D warp: the inversion diagram.
     pub cdf: Vec<[f64; 2]>,
+    /// (X, xi) of the first few samples of a 1D warp, drawn as the lecture draws the
+    /// method: from xi on the vertical axis across to the CDF, and down to X.
+    pub mappings: Vec<[f64; 2]>,
 }
 
 #[derive(Clone, Debug)]

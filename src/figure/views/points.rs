@@ -15,10 +15,13 @@ impl FigureView for Points {
     }
 }
 
-/// The CDF of a 1D warp over its display range (a staircase for discrete warps).
-fn cdf_curve(warp: &Warp) -> Vec<[f64; 2]> {
+/// Samples the inversion diagram follows from xi to X: few enough to tell apart.
+pub const MAPPED_SAMPLES: usize = 24;
+
+/// The CDF of a 1D warp across the panel's x range `(lo, hi)` (a staircase for discrete
+/// warps), so that it reaches every sample drawn.
+fn cdf_curve(warp: &Warp, (lo, hi): (f64, f64)) -> Vec<[f64; 2]> {
     let table = warp.table().unwrap_or_default();
-    let (lo, hi) = warp.domain().display_range();
     if let Warp::Discrete(Discrete { first, .. }) = warp {
         let mut curve = vec![[lo, 0.0]];
         for (k, c) in table.iter().enumerate() {
@@ -43,17 +46,29 @@ fn point_panel(warp: &Warp, samples: &[[f32; 4]]) -> PointPanel {
     let domain = warp.domain();
     let count = samples.len() as u32;
     match warp.dims() {
-        1 => PointPanel {
-            title: "(X, xi) on the CDF: each xi maps to X = P^-1(xi)".into(),
-            x_label: axis_name(warp),
-            y_label: "xi".into(),
-            x: pad(union(domain.display_range(), samples.iter().map(|s| s[0] as f64))),
-            y: pad((0.0, 1.0)),
-            count,
-            dims: 2,
-            view_from_world: None,
-            cdf: cdf_curve(warp),
-        },
+        1 => {
+            let x = pad(union(domain.display_range(), samples.iter().map(|s| s[0] as f64)));
+            PointPanel {
+                title: format!(
+                    "(X, xi) on the CDF: xi across to the CDF and down to X = P^-1(xi), the first {}",
+                    samples.len().min(MAPPED_SAMPLES)
+                ),
+                x_label: axis_name(warp),
+                y_label: "xi".into(),
+                x,
+                y: pad((0.0, 1.0)),
+                count,
+                dims: 2,
+                view_from_world: None,
+                cdf: cdf_curve(warp, x),
+                mappings: samples
+                    .iter()
+                    .take(MAPPED_SAMPLES)
+                    .map(|s| [s[0] as f64, s[1] as f64])
+                    .filter(|p| p[0].is_finite() && p[1].is_finite())
+                    .collect(),
+            }
+        }
         2 => {
             let (x, y) = match &domain {
                 Domain::Rect(dx, dy) => (dx.display_range(), dy.display_range()),
@@ -77,6 +92,7 @@ fn point_panel(warp: &Warp, samples: &[[f32; 4]]) -> PointPanel {
                 dims: 2,
                 view_from_world: None,
                 cdf: Vec::new(),
+                mappings: Vec::new(),
             }
         }
         _ => PointPanel {
@@ -89,6 +105,7 @@ fn point_panel(warp: &Warp, samples: &[[f32; 4]]) -> PointPanel {
             dims: 3,
             view_from_world: Some(sphere_view()),
             cdf: Vec::new(),
+            mappings: Vec::new(),
         },
     }
 }
