@@ -104,7 +104,10 @@ pub struct DeckState {
 /// What a frame's keys ask of the app.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct KeyOutcome {
-    pub slide_changed: bool,
+    /// The slide left for another (`DeckState::index` is the new one).
+    pub left: Option<usize>,
+    /// The slide shown goes back to its scene as the deck gives it, its edits dropped.
+    pub reset: bool,
     pub quit: bool,
 }
 
@@ -210,13 +213,16 @@ impl DeckState {
         if pressed(Key::P) {
             self.paused = !self.paused;
         }
+        if pressed(Key::R) {
+            out.reset = true;
+        }
         if pressed(Key::Plus) || pressed(Key::Equals) {
             self.speed = (self.speed * 2.0).min(64.0);
         }
         if pressed(Key::Minus) {
             self.speed = (self.speed / 2.0).max(1.0 / 64.0);
         }
-        out.slide_changed = self.index != before;
+        out.left = (self.index != before).then_some(before);
         out
     }
 }
@@ -230,6 +236,7 @@ pub const SHORTCUTS: &[(&str, &str)] = &[
     ("B", "blank the screen"),
     ("H", "hide or show the panel"),
     ("P", "pause or resume sampling and integration"),
+    ("R", "reset the slide to its scene (edits are kept until then)"),
     ("+ / -", "sample and integrate faster / slower"),
     ("F1 or ?", "this help (Esc closes it)"),
     ("Esc twice, or Q", "quit"),

@@ -67,6 +67,9 @@ pub struct WarpscopeApp {
     actions: PanelActions,
     /// How this frame is shown, as its `logic` found the keys.
     shown: Shown,
+    /// The panel's settings of each slide left while the deck runs: a slide shown again
+    /// comes back as it was left, until R resets it.
+    slide_edits: std::collections::HashMap<usize, Controls>,
 }
 
 /// How a frame is shown: the deck's speed and pause, a blank screen, the panel hidden, help.
@@ -143,6 +146,7 @@ impl WarpscopeApp {
             automation: Automation::default(),
             actions: PanelActions::default(),
             shown: Shown { speed: 1.0, ..Default::default() },
+            slide_edits: Default::default(),
         };
         app.automation.loaded_at = Some(std::time::Instant::now());
         app.restart(rs);
@@ -172,6 +176,26 @@ impl WarpscopeApp {
     /// What went wrong last, if anything.
     pub fn status(&self) -> &str {
         &self.status
+    }
+
+    /// Shows slide `index` of the deck: as it was left, if it was edited, else its scene.
+    fn show_slide(&mut self, index: usize, source: &str, rs: &egui_wgpu::RenderState) {
+        let Some(mut edited) = self.slide_edits.get(&index).cloned() else {
+            self.load(source, rs);
+            return;
+        };
+        // The theme is the window's, not the slide's.
+        edited.dark = self.controls.dark;
+        self.automation.loaded_at = Some(std::time::Instant::now());
+        self.automation.first_frame = None;
+        match Scene::load(source) {
+            Ok(scene) => {
+                self.base = scene;
+                self.controls = edited;
+                self.restart(rs);
+            }
+            Err(e) => self.status = format!("cannot open {source}: {e}"),
+        }
     }
 
     fn load(&mut self, source: &str, rs: &egui_wgpu::RenderState) {
@@ -259,14 +283,17 @@ impl eframe::App for WarpscopeApp {
         // A focused text field takes every key: the deck and Esc act only when none has it.
         let typing = ctx.egui_wants_keyboard_input();
         let mut slide = None;
+        let mut left = None;
         self.shown = match self.deck.as_mut() {
             Some((deck, state)) => {
-                let keys = if typing { Default::default() } else { ctx.input(|i| state.handle_keys(i)) };
+                let keys: deck::KeyOutcome =
+                    if typing { Default::default() } else { ctx.input(|i| state.handle_keys(i)) };
                 if keys.quit {
                     ctx.send_viewport_cmd(egui::ViewportCommand::Close);
                 }
-                if keys.slide_changed {
-                    slide = Some(deck.slides[state.index].scene.clone());
+                if keys.left.is_some() || keys.reset {
+                    slide = Some((state.index, deck.slides[state.index].scene.clone(), keys.reset));
+                    left = keys.left;
                 }
                 Shown {
                     speed: state.speed,
@@ -284,8 +311,14 @@ impl eframe::App for WarpscopeApp {
                 Shown { speed: 1.0, paused: false, blank: false, panel_hidden: false, help }
             }
         };
-        if let Some(scene) = slide {
-            self.load(&scene, &rs);
+        if let Some(left) = left {
+            self.slide_edits.insert(left, self.controls.clone());
+        }
+        if let Some((index, scene, reset)) = slide {
+            if reset {
+                self.slide_edits.remove(&index);
+            }
+            self.show_slide(index, &scene, &rs);
         }
         // A scene file dropped on the window opens.
         let dropped = ctx.input(|i| {

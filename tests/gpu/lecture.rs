@@ -461,3 +461,47 @@ fn the_window_shows_the_figure_render_draws() {
     }
     assert!(failures.is_empty(), "{}", failures.join("\n"));
 }
+
+/// A slide edited in the panel keeps its edits while the deck runs: shown again, it is as
+/// it was left; R puts it back to the deck's scene (and the help lists the key).
+#[test]
+fn an_edited_slide_keeps_its_edits_until_r_resets_it() {
+    use warpscope::warp::{Exponential, Warp};
+    if crate::common::gpu().is_none() {
+        return;
+    }
+    let mut h = lecture(1.0);
+    let deck = Deck::builtin().unwrap();
+    let slide =
+        deck.slides.iter().position(|s| s.scene == "exponential").expect("the deck warps to exponential");
+    let lambda = |h: &Harness<'static, WarpscopeApp>| match h.state().scene().map(|s| s.warp.clone()) {
+        Some(Warp::Exponential(Exponential { lambda })) => lambda,
+        other => panic!("slide {:?} shows {other:?}", h.state().slide()),
+    };
+    for key in format!("{}", slide + 1).chars() {
+        h.key_press(egui::Key::from_name(&key.to_string()).unwrap());
+    }
+    h.key_press(egui::Key::Enter);
+    settle(&mut h);
+    let deck_lambda = lambda(&h);
+    h.key_press(egui::Key::H);
+    h.step();
+    let field = h.get_by_role_and_label(egui::accesskit::Role::TextInput, "lambda");
+    field.focus();
+    h.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::A);
+    h.get_by_role_and_label(egui::accesskit::Role::TextInput, "lambda").type_text("1.5");
+    h.step();
+    h.key_press(egui::Key::Escape);
+    settle(&mut h);
+    assert_eq!(lambda(&h), 1.5, "the panel's edit took");
+    for key in [egui::Key::ArrowRight, egui::Key::ArrowLeft] {
+        h.key_press(key);
+        settle(&mut h);
+    }
+    assert_eq!(h.state().slide(), Some(slide));
+    assert_eq!(lambda(&h), 1.5, "the slide came back without its edit");
+    h.key_press(egui::Key::R);
+    settle(&mut h);
+    assert_eq!(lambda(&h), deck_lambda, "R did not reset the slide to its scene");
+    assert!(warpscope::app::deck::SHORTCUTS.iter().any(|(k, what)| *k == "R" && what.contains("reset")));
+}
