@@ -70,6 +70,9 @@ pub struct WarpscopeApp {
     /// The panel's settings of each slide left while the deck runs: a slide shown again
     /// comes back as it was left, until R resets it.
     slide_edits: std::collections::HashMap<usize, Controls>,
+    /// Whether the scene shown was edited away from its file (its title and caption are
+    /// then derived from what it draws).
+    edited: bool,
 }
 
 /// How a frame is shown: the deck's speed and pause, a blank screen, the panel hidden, help.
@@ -147,6 +150,7 @@ impl WarpscopeApp {
             actions: PanelActions::default(),
             shown: Shown { speed: 1.0, ..Default::default() },
             slide_edits: Default::default(),
+            edited: false,
         };
         app.automation.loaded_at = Some(std::time::Instant::now());
         app.restart(rs);
@@ -229,6 +233,7 @@ impl WarpscopeApp {
                 return;
             }
         };
+        self.edited = scene.to_toml() != self.base.to_toml();
         // A scene that cannot run (its typed f fails on the GPU) shows why in place of the
         // figure: never the previous scene's figure under this one's title.
         let scene = match scene.realised(&self.gpu) {
@@ -393,11 +398,20 @@ impl eframe::App for WarpscopeApp {
         egui::CentralPanel::default().frame(egui::Frame::NONE).show(ui, |ui| {
             let rect = ui.max_rect();
             if let Some(session) = &mut self.session {
+                let edited = self.edited.then(|| crate::figure::model::edited_heading(session.scene()));
                 let figure = session.figure_mut();
-                if let Some((deck, state)) = &self.deck {
-                    let s = &deck.slides[state.index];
-                    figure.title = format!("{}   ({}/{})", s.title, state.index + 1, state.len);
-                    figure.caption = s.caption.clone();
+                match (&self.deck, edited) {
+                    (Some((_, state)), Some((title, caption))) => {
+                        figure.title = format!("{title}   ({}/{})", state.index + 1, state.len);
+                        figure.caption = format!("{caption}  ·  R resets the slide");
+                    }
+                    (Some((deck, state)), None) => {
+                        let s = &deck.slides[state.index];
+                        figure.title = format!("{}   ({}/{})", s.title, state.index + 1, state.len);
+                        figure.caption = s.caption.clone();
+                    }
+                    (None, Some((title, caption))) => (figure.title, figure.caption) = (title, caption),
+                    (None, None) => {}
                 }
                 let orbit = self.orbit;
                 for panel in &mut figure.panels {

@@ -463,7 +463,8 @@ fn the_window_shows_the_figure_render_draws() {
 }
 
 /// A slide edited in the panel keeps its edits while the deck runs: shown again, it is as
-/// it was left; R puts it back to the deck's scene (and the help lists the key).
+/// it was left, its title and caption derived from what it now draws (the deck's would
+/// claim lambda = 5); R puts it back to the deck's scene (and the help lists the key).
 #[test]
 fn an_edited_slide_keeps_its_edits_until_r_resets_it() {
     use warpscope::warp::{Exponential, Warp};
@@ -494,6 +495,10 @@ fn an_edited_slide_keeps_its_edits_until_r_resets_it() {
     h.key_press(egui::Key::Escape);
     settle(&mut h);
     assert_eq!(lambda(&h), 1.5, "the panel's edit took");
+    // The slide's title and caption claim lambda = 5 no more: they are derived from the run.
+    let title = h.state().figure().unwrap().title.clone();
+    assert!(title.starts_with("Edited: exponential(lambda=1.5)"), "{title}");
+    assert!(!title.contains(&deck.slides[slide].title), "{title}");
     for key in [egui::Key::ArrowRight, egui::Key::ArrowLeft] {
         h.key_press(key);
         settle(&mut h);
@@ -503,5 +508,7 @@ fn an_edited_slide_keeps_its_edits_until_r_resets_it() {
     h.key_press(egui::Key::R);
     settle(&mut h);
     assert_eq!(lambda(&h), deck_lambda, "R did not reset the slide to its scene");
+    let title = h.state().figure().unwrap().title.clone();
+    assert!(title.starts_with(&deck.slides[slide].title), "{title}");
     assert!(warpscope::app::deck::SHORTCUTS.iter().any(|(k, what)| *k == "R" && what.contains("reset")));
 }

@@ -9,6 +9,24 @@ use crate::scene::Scene;
 use crate::stats::suite::{Report, evaluate};
 use crate::warp::warps;
 
+/// The title and caption of a scene edited away from its file: derived from what it now
+/// draws, since the file's may claim what no longer holds (a range, a constant, a map).
+pub fn edited_heading(scene: &Scene) -> (String, String) {
+    let warp = &scene.warp;
+    let summary = crate::warp::registrations().find(|r| r.name == warp.name()).map_or("", |r| r.summary);
+    let mut caption = vec![format!("{}: {summary}", warp.name())];
+    let title = match &scene.integration {
+        Some(spec) => {
+            let methods: Vec<String> = spec.methods.iter().map(|m| m.label()).collect();
+            caption.insert(0, format!("methods: {}", methods.join("; ")));
+            format!("Edited: the integral of {}", spec.integrand.formula())
+        }
+        None => format!("Edited: {}", warp.describe()),
+    };
+    caption.push(format!("N = {}, seed {}, {} sampler", scene.n, scene.seed, scene.sampler.name()));
+    (title, caption.join("  ·  "))
+}
+
 /// The canonical points behind the samples, recomputed on the CPU.
 pub fn canonical_points(sampler: Sampler, seed: u32, n: u64, dims: u32) -> Vec<[f32; 3]> {
     let cpu = CpuSampler::new(sampler, SamplerConfig::new(seed, n, dims));

@@ -8,7 +8,7 @@ mod hue;
 mod integration;
 
 pub use crate::figure::views::GpuInputs;
-pub use assemble::{canonical_points, chi_square_text};
+pub use assemble::{canonical_points, chi_square_text, edited_heading};
 pub use binning::MAX_HISTOGRAM_BINS;
 pub use hue::{Hue, MethodKind};
 pub use integration::{integration_panels, trace_warnings};
