@@ -1,5 +1,5 @@
-// Point clouds: every sample is splatted into a count per pixel (compute), a dot of one to
-// four pixels across around it (src/figure/points.rs chooses), and each pixel is then drawn as the colour of that many overlapping
+// Point clouds: every sample is splatted into a count per pixel (compute), a round dot of
+// one to six pixels across around it (src/figure/points.rs chooses), and each pixel is then drawn as the colour of that many overlapping
 // points (fragment).
 // Only new samples are splatted while a view stands still, so a frame costs one pass over
 // the view's pixels, not one vertex per sample.
@@ -19,8 +19,7 @@ struct SplatUniforms {
     row: u32,
     // 1: plot (x, y); 3: project (x, y, z).
     dims: u32,
-    // Side of the square of pixels a sample covers, 1 to 4; from 4 its corners are left
-    // out, a round dot.
+    // Side of the square of pixels around a sample that its round dot fills (`in_dot`).
     footprint: u32,
     // f32 components per sample: 4 (x, y, z, pdf) or 2 (x, y) (src/gpu/sampling.rs).
     stride: u32,
@@ -29,6 +28,16 @@ struct SplatUniforms {
 @group(0) @binding(0) var<uniform> splat: SplatUniforms;
 @group(0) @binding(1) var<storage, read> samples: array<f32>;
 @group(0) @binding(2) var<storage, read_write> density: array<atomic<u32>>;
+
+// Whether pixel (dx, dy) of a dot's square of side `footprint` is inside the dot: the disc
+// through the middles of the square's sides (its CPU twin is `in_dot` in
+// src/figure/points.rs).
+fn in_dot(dx: u32, dy: u32, footprint: u32) -> bool {
+    let c = 0.5 * (f32(footprint) - 1.0);
+    let p = vec2<f32>(f32(dx) - c, f32(dy) - c);
+    let r = 0.5 * f32(footprint);
+    return dot(p, p) <= r * r;
+}
 
 @compute @workgroup_size(64)
 fn splat_main(@builtin(global_invocation_id) gid: vec3<u32>) {
@@ -50,9 +59,7 @@ fn splat_main(@builtin(global_invocation_id) gid: vec3<u32>) {
     let py = (0.5 - ndc.y * 0.5) * f32(splat.size.y) - offset;
     for (var dy = 0u; dy < splat.footprint; dy++) {
         for (var dx = 0u; dx < splat.footprint; dx++) {
-            let last = splat.footprint - 1u;
-            let corner = (dx == 0u || dx == last) && (dy == 0u || dy == last);
-            if splat.footprint >= 4u && corner {
+            if !in_dot(dx, dy, splat.footprint) {
                 continue;
             }
             let x = px + f32(dx);

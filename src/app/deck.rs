@@ -241,3 +241,41 @@ pub const SHORTCUTS: &[(&str, &str)] = &[
     ("F1 or ?", "this help (Esc closes it)"),
     ("Esc twice, or Q", "quit"),
 ];
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::figure::model::fill_caption;
+    use crate::integrate::trace::{Trace, TracePoint};
+
+    /// Every number a slide's or a built-in scene's caption quotes from its run is a
+    /// placeholder the run fills: none is left unfilled once each method has a point, and
+    /// none names a method the scene does not have.
+    #[test]
+    fn every_caption_placeholder_is_filled_from_the_run() {
+        let deck = Deck::builtin().unwrap();
+        let captions = deck.slides.iter().map(|s| (s.scene.clone(), s.caption.clone())).chain(
+            crate::scene::BUILTIN_SCENES
+                .iter()
+                .map(|(name, _)| (name.to_string(), crate::scene::Scene::builtin(name).unwrap().caption)),
+        );
+        for (scene, caption) in captions {
+            let methods = crate::scene::Scene::builtin(&scene)
+                .unwrap()
+                .integration
+                .map_or(0, |spec| spec.methods.len());
+            let trace = |k: usize| Trace {
+                label: format!("method {k}"),
+                estimator: crate::integrate::method::Estimator::Uniform,
+                sampler: crate::sampling::Sampler::Independent,
+                model: crate::integrate::estimate::ErrorModel::Deterministic,
+                points: vec![TracePoint { samples: 1 << 20, estimate: 1.0 + k as f64, half_width: 0.0 }],
+                warnings: Vec::new(),
+                done: true,
+            };
+            let traces: Vec<Trace> = (1..=methods).map(trace).collect();
+            let filled = fill_caption(&caption, 0.0, &traces);
+            assert!(!filled.contains('{') && !filled.contains("..."), "{scene}: {filled}");
+        }
+    }
+}

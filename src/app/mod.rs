@@ -399,6 +399,10 @@ impl eframe::App for WarpscopeApp {
             let rect = ui.max_rect();
             if let Some(session) = &mut self.session {
                 let edited = self.edited.then(|| crate::figure::model::edited_heading(session.scene()));
+                let slide_caption = self
+                    .deck
+                    .as_ref()
+                    .map(|(deck, state)| session.fill_caption(&deck.slides[state.index].caption));
                 let figure = session.figure_mut();
                 match (&self.deck, edited) {
                     (Some((_, state)), Some((title, caption))) => {
@@ -408,7 +412,7 @@ impl eframe::App for WarpscopeApp {
                     (Some((deck, state)), None) => {
                         let s = &deck.slides[state.index];
                         figure.title = format!("{}   ({}/{})", s.title, state.index + 1, state.len);
-                        figure.caption = s.caption.clone();
+                        figure.caption = slide_caption.unwrap_or_default();
                     }
                     (None, Some((title, caption))) => (figure.title, figure.caption) = (title, caption),
                     (None, None) => {}

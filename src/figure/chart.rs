@@ -111,6 +111,7 @@ fn reference_line(name: &str, anchor: (f64, f64), xs: &[f64], power: f64) -> Ser
         band: Vec::new(),
         dotted: power == -1.0,
         markers: true,
+        points_only: false,
     }
 }
 

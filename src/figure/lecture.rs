@@ -51,6 +51,9 @@ pub fn pieces(n: u64) -> usize {
     n.clamp(1, 4096) as usize
 }
 
+/// Rectangles up to this many have their midpoints marked.
+const MARKED_MIDPOINTS: usize = 64;
+
 /// The n midpoint rectangles under f on [a, b] (outline and shading) and their sum; those
 /// in `window` are drawn (all of them without one).
 pub fn rectangles(integrand: &Integrand, n: usize, window: Option<(f64, f64)>) -> Option<Panel> {
@@ -80,11 +83,29 @@ pub fn rectangles(integrand: &Integrand, n: usize, window: Option<(f64, f64)>) -
         Hue::Method(MethodKind::Midpoint, 0),
     );
     shaded.band = band;
+    let mut series =
+        vec![Series::curve(format!("f(x) = {}", integrand.name()), curve(lo, hi, f), Hue::Function), shaded];
+    // Where the rule evaluates f, marked while there are few enough to see: rectangles of
+    // zero height (on f's zeros) show nothing else.
+    if n <= MARKED_MIDPOINTS {
+        let midpoints: Vec<[f64; 2]> = (0..n)
+            .map(|i| a + (i as f64 + 0.5) * h)
+            .filter(|x| (lo - 1e-12..=hi + 1e-12).contains(x))
+            .map(|x| [x, f(x)])
+            .collect();
+        let mut marks = Series::measured(
+            format!("f at the {n} midpoints"),
+            midpoints,
+            Hue::Method(MethodKind::Midpoint, 0),
+        );
+        marks.points_only = true;
+        series.push(marks);
+    }
     Some(chart(
         format!("area under f by {n} rectangles: {sum:.6} against F(b) - F(a) = {exact:.6}{}", shown(window)),
         "x",
         "f(x)",
-        vec![Series::curve(format!("f(x) = {}", integrand.name()), curve(lo, hi, f), Hue::Function), shaded],
+        series,
     ))
 }
 

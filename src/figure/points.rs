@@ -240,23 +240,34 @@ impl PointCloudResources {
 }
 
 /// The largest dot, in pixels across: legible from the back of a hall at 1920 x 1080.
-pub const LARGEST_DOT: u32 = 4;
+pub const LARGEST_DOT: u32 = 6;
 
 /// The share of a view that a cloud's dots may cover, were none to overlap.
-const DOT_COVERAGE: f64 = 0.4;
+const DOT_COVERAGE: f64 = 0.6;
 
-/// The side of the square (its corners cut from 4 pixels on, a round dot) that each of
-/// `count` samples covers in a view of `pixels` pixels: [`LARGEST_DOT`] while the dots
-/// leave most of the view empty, smaller only where they would cover it, one pixel for a
-/// dense cloud.
+/// The side of the square around each of `count` samples in a view of `pixels` pixels
+/// that its round dot fills ([`in_dot`]): [`LARGEST_DOT`] while the dots leave most of the
+/// view empty, smaller only where they would cover it, one pixel for a dense cloud.
 pub fn footprint(count: u32, pixels: u64) -> u32 {
     let side = (DOT_COVERAGE * pixels as f64 / count.max(1) as f64).sqrt().floor();
     side.clamp(1.0, LARGEST_DOT as f64) as u32
 }
 
+/// Mirror of the splat kernel's `in_dot`: whether pixel (dx, dy) of a dot's square of side
+/// `footprint` is inside the dot, the disc through the middles of the square's sides.
+pub fn in_dot(dx: u32, dy: u32, footprint: u32) -> bool {
+    let c = 0.5 * (footprint as f32 - 1.0);
+    let (x, y) = (dx as f32 - c, dy as f32 - c);
+    let r = 0.5 * footprint as f32;
+    x * x + y * y <= r * r
+}
+
 /// The pixels one dot of side `footprint` covers (inside the view).
 pub fn dot_pixels(footprint: u32) -> u32 {
-    footprint * footprint - if footprint >= 4 { 4 } else { 0 }
+    (0..footprint)
+        .flat_map(|dy| (0..footprint).map(move |dx| (dx, dy)))
+        .filter(|&(x, y)| in_dot(x, y, footprint))
+        .count() as u32
 }
 
 /// One frame's draw of a point view.

@@ -26,6 +26,7 @@ pub fn ladder_panels(report: &LadderReport) -> Vec<Panel> {
                     band: Vec::new(),
                     dotted: false,
                     markers: true,
+                    points_only: false,
                 }
             })
             .collect()
@@ -79,6 +80,7 @@ pub fn inverse_check_figure(check: &InverseCheck) -> Figure {
         band: vec![],
         dotted: false,
         markers: true,
+        points_only: false,
     };
     let yours: Vec<[f64; 2]> =
         check.curve.iter().filter(|(_, y, _)| y.is_finite()).map(|(u, y, _)| [*u, *y]).collect();
@@ -101,12 +103,22 @@ pub fn inverse_check_figure(check: &InverseCheck) -> Figure {
         series: vec![
             series("numerical P^-1(u)", Some(Hue::Ordinal(1)), numerical),
             series("your inv(u)", Some(Hue::Ordinal(3)), yours),
-            series(&format!("a = {}", check.a), None, ends(check.a)),
-            series(&format!("b = {}", check.b), None, ends(check.b)),
+            // One guide, one legend entry: the range.
+            series(&format!("a = {}, b = {}", check.a, check.b), None, ends(check.a)),
+            series(&format!("a = {}, b = {}", check.a, check.b), None, ends(check.b)),
         ],
     };
+    // A largest difference below the floor is drawn at the floor: the title says so.
+    let below = if check.max_difference < floor {
+        format!(", below f32's resolution {floor:.1e} at the range (drawn at it)")
+    } else {
+        String::new()
+    };
     let gap = LineChart {
-        title: format!("|inv(u) - P^-1(u)|: largest {:.2e} at u = {:.3}", check.max_difference, check.at_u),
+        title: format!(
+            "|inv(u) - P^-1(u)|: largest {:.2e} at u = {:.3}{below}",
+            check.max_difference, check.at_u
+        ),
         x_label: "u".into(),
         y_label: "difference".into(),
         log_x: false,
@@ -114,6 +126,7 @@ pub fn inverse_check_figure(check: &InverseCheck) -> Figure {
         series: vec![
             series("difference", Some(Hue::Ordinal(3)), difference),
             series("tolerance (two bins)", None, ends(check.tolerance)),
+            Series { dotted: true, ..series("f32's resolution at the range", None, ends(floor)) },
         ],
     };
     Figure {

@@ -15,7 +15,7 @@ pub use copy::CPU_SAMPLES;
 pub use integrations::{FRAMES_TO_TRACE, LiveIntegration};
 pub use render::{RenderedFigure, render_scene};
 
-use crate::figure::model::{Panel, chi_square_text, integration_panels, trace_warnings};
+use crate::figure::model::{Panel, chi_square_text, fill_caption, integration_panels, trace_warnings};
 use crate::figure::views::{self, GpuInputs, Preparation};
 use crate::figure::{Figure, FigureError};
 use crate::gpu::histogram::{GpuHistogram, HistogramCounts};
@@ -197,6 +197,14 @@ impl Session {
 
     pub fn integrations(&self) -> &[LiveIntegration] {
         &self.integrations
+    }
+
+    /// `caption` with the numbers it quotes from this session's integrations filled in
+    /// ([`fill_caption`]): a deck's caption for the slide this session shows.
+    pub fn fill_caption(&self, caption: &str) -> String {
+        let Some(spec) = &self.scene.integration else { return caption.to_string() };
+        let traces: Vec<_> = self.integrations.iter().map(|li| li.trace.trace.clone()).collect();
+        fill_caption(caption, spec.integrand.reference(), &traces)
     }
 
     /// Whether the views' GPU work or the integrations' set-up is still under way.
@@ -430,6 +438,7 @@ impl Session {
             let traces: Vec<_> = self.integrations.iter().map(|li| li.trace.trace.clone()).collect();
             figure.panels.extend(integration_panels(spec.integrand.reference(), &traces));
             figure.warnings.extend(trace_warnings(&traces));
+            figure.caption = fill_caption(&figure.caption, spec.integrand.reference(), &traces);
         }
         figure.warnings.extend(self.trouble.iter().cloned());
         let n = scene.n as u32;

@@ -145,7 +145,7 @@ fn splatted_point_counts_match_the_cpu_projection() {
     assert_eq!(
         blocks.iter().sum::<u32>(),
         1000 * dot_pixels(LARGEST_DOT),
-        "a sparse cloud covers a round dot of 4 x 4 pixels less the corners a sample"
+        "a sparse cloud covers a round dot of the largest size a sample"
     );
 
     let mut cpu = vec![0u32; (size[0] * size[1]) as usize];

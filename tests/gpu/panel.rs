@@ -216,7 +216,9 @@ fn the_lecture_deck_follows_the_lecture_and_every_scene_loads() {
     }
     let deck = Deck::builtin().unwrap();
     let scenes: Vec<&str> = deck.slides.iter().map(|s| s.scene.as_str()).collect();
+    // The lecture opens with its goal, the hemisphere integral of cosine-weighted radiance.
     let order = [
+        "cosine-hemisphere",
         "area",
         "range-probability",
         "inversion",
@@ -226,6 +228,7 @@ fn the_lecture_deck_follows_the_lecture_and_every_scene_loads() {
         "range-normalized",
         "derive-inverse",
         "grid-linear",
+        "grid-linear-2d",
         "moments",
         "quarter-circle",
         "estimator",
@@ -234,7 +237,6 @@ fn the_lecture_deck_follows_the_lecture_and_every_scene_loads() {
         "typed-integrand",
         "aliasing",
         "curse",
-        "cosine-hemisphere",
         "importance",
     ];
     let positions: Vec<usize> = order

@@ -50,14 +50,15 @@ pub fn hue_color(hue: Hue) -> Color32 {
 /// not fit beside the next.
 const FULL_STRENGTH: std::ops::RangeInclusive<f32> = 0.0..=0.5;
 
-/// Curves of one quantity, told apart in order: dark to light blue, then orange and green.
+/// Curves of one quantity, told apart in order, in hues no method kind has on the same
+/// slides (vermillion, bluish green, reddish purple, sky, gold, grey).
 const ORDINALS: [Color32; 6] = [
-    Color32::from_rgb(20, 50, 120),
-    Color32::from_rgb(40, 100, 190),
-    Color32::from_rgb(90, 160, 230),
-    Color32::from_rgb(225, 120, 0),
-    Color32::from_rgb(30, 140, 60),
-    Color32::from_rgb(150, 40, 160),
+    Color32::from_rgb(213, 94, 0),
+    Color32::from_rgb(0, 158, 115),
+    Color32::from_rgb(204, 121, 167),
+    Color32::from_rgb(86, 180, 233),
+    Color32::from_rgb(200, 160, 0),
+    Color32::from_rgb(110, 110, 110),
 ];
 
 fn shade(c: u8, f: f32) -> u8 {
@@ -174,6 +175,9 @@ pub(super) fn lines_ui(
                     // sampled curve is a line.
                     if s.markers && !dense {
                         markers.extend(line.iter().map(|p| (*p, color)));
+                    }
+                    if s.points_only {
+                        continue;
                     }
                     plot.line(
                         Line::new(s.name.clone(), PlotPoints::from(line))

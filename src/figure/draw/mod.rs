@@ -60,6 +60,8 @@ struct LegendEntry {
     dotted: bool,
     /// Whether its points are marked (measurements), drawn as a disc on the swatch.
     marked: bool,
+    /// Marks alone: the swatch is the disc without a line.
+    points_only: bool,
 }
 
 /// The legend of every line chart of a figure, each name once, in order.
@@ -76,6 +78,7 @@ fn legend_entries(figure: &Figure, style: &PlotStyle) -> Vec<LegendEntry> {
                         dashed: s.color.is_none(),
                         dotted: s.dotted,
                         marked: s.markers,
+                        points_only: s.points_only,
                     });
                 }
             }
@@ -167,7 +170,9 @@ pub fn figure_ui(
             } else if e.dashed {
                 painter.add(Shape::dashed_line(&[pos2(at.x, y), pos2(at.x + swatch, y)], stroke, 5.0, 4.0));
             } else {
-                painter.line_segment([pos2(at.x, y), pos2(at.x + swatch, y)], stroke);
+                if !e.points_only {
+                    painter.line_segment([pos2(at.x, y), pos2(at.x + swatch, y)], stroke);
+                }
                 if e.marked {
                     painter.circle_filled(pos2(at.x + swatch / 2.0, y), 4.0, e.color);
                 }

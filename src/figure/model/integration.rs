@@ -24,6 +24,7 @@ pub fn integration_panels(reference: f64, traces: &[crate::integrate::trace::Tra
                 .collect(),
             dotted: false,
             markers: true,
+            points_only: false,
         });
         errors.push(Series {
             name: t.label.clone(),
@@ -32,6 +33,7 @@ pub fn integration_panels(reference: f64, traces: &[crate::integrate::trace::Tra
             band: Vec::new(),
             dotted: false,
             markers: true,
+            points_only: false,
         });
     }
     let ns: Vec<f64> = traces.iter().flat_map(|t| t.points.iter().map(|p| p.samples as f64)).collect();
@@ -53,6 +55,7 @@ pub fn integration_panels(reference: f64, traces: &[crate::integrate::trace::Tra
                     band: Vec::new(),
                     dotted: i == 1,
                     markers: true,
+                    points_only: false,
                 });
             }
         }
@@ -86,4 +89,94 @@ pub fn integration_panels(reference: f64, traces: &[crate::integrate::trace::Tra
 /// Each trace's warnings, named by its method.
 pub fn trace_warnings(traces: &[crate::integrate::trace::Trace]) -> Vec<String> {
     traces.iter().flat_map(|t| t.warnings.iter().map(move |w| format!("{}: {w}", t.label))).collect()
+}
+
+/// A caption with the numbers it quotes from the run filled in, so that none is typed by
+/// hand: `{error:K}` is method K's |error| (methods counted from 1) at the largest N it has
+/// reached, `{ratio:J/K}` method J's error over method K's there, `{n:K}` that N. A value
+/// the run has not reached yet reads "...", and an unknown name is left as written.
+pub fn fill_caption(template: &str, reference: f64, traces: &[crate::integrate::trace::Trace]) -> String {
+    let last = |k: &str| -> Option<&crate::integrate::trace::TracePoint> {
+        let k: usize = k.trim().parse().ok()?;
+        traces.get(k.checked_sub(1)?)?.points.last()
+    };
+    let error = |k: &str| last(k).map(|p| (p.estimate - reference).abs());
+    let value = |name: &str, arg: &str| -> Option<Option<String>> {
+        Some(match name {
+            "error" => error(arg).map(|e| format!("{e:.1e}")),
+            "n" => last(arg).map(|p| n_as_written(p.samples)),
+            "ratio" => {
+                let (j, k) = arg.split_once('/')?;
+                error(j).zip(error(k)).filter(|(_, b)| *b > 0.0).map(|(a, b)| {
+                    let r = a / b;
+                    if r >= 10.0 { format!("{r:.0}") } else { format!("{r:.1}") }
+                })
+            }
+            _ => return None,
+        })
+    };
+    let mut out = String::new();
+    let mut rest = template;
+    while let Some(open) = rest.find('{') {
+        let Some(close) = rest[open..].find('}').map(|c| open + c) else { break };
+        let inner = &rest[open + 1..close];
+        out.push_str(&rest[..open]);
+        match inner.split_once(':').and_then(|(name, arg)| value(name.trim(), arg)) {
+            Some(Some(v)) => out.push_str(&v),
+            Some(None) => out.push_str("..."),
+            None => out.push_str(&rest[open..=close]),
+        }
+        rest = &rest[close + 1..];
+    }
+    out.push_str(rest);
+    out
+}
+
+/// N as the lecture writes it: 10^6 for a power of ten, 2^20 for a power of two, else the
+/// number.
+fn n_as_written(n: u64) -> String {
+    let k = (n as f64).log10().round() as u32;
+    if n >= 100 && 10u64.checked_pow(k) == Some(n) {
+        format!("10^{k}")
+    } else if n >= 1024 && n.is_power_of_two() {
+        format!("2^{}", n.trailing_zeros())
+    } else {
+        n.to_string()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::integrate::estimate::ErrorModel;
+    use crate::integrate::method::Estimator;
+    use crate::integrate::trace::{Trace, TracePoint};
+    use crate::sampling::Sampler;
+
+    fn trace(estimate: f64, samples: u64) -> Trace {
+        Trace {
+            label: String::new(),
+            estimator: Estimator::Uniform,
+            sampler: Sampler::Independent,
+            model: ErrorModel::Deterministic,
+            points: vec![TracePoint { samples, estimate, half_width: 0.0 }],
+            warnings: Vec::new(),
+            done: true,
+        }
+    }
+
+    /// The numbers come from the traces: errors at their last N, their ratio, that N; a
+    /// method the run has not reached reads "...", and other braces stay as written.
+    #[test]
+    fn a_caption_quotes_the_run() {
+        let traces = [trace(1.03, 1_000_000), trace(1.002, 1_000_000)];
+        let filled = fill_caption(
+            "from {error:1} to {error:2} at N = {n:2}: {ratio:1/2} times smaller; {error:3}; {x}",
+            1.0,
+            &traces,
+        );
+        assert_eq!(filled, "from 3.0e-2 to 2.0e-3 at N = 10^6: 15 times smaller; ...; {x}");
+        assert_eq!(n_as_written(1 << 20), "2^20");
+        assert_eq!(n_as_written(4000), "4000");
+    }
 }

@@ -11,7 +11,7 @@ pub use crate::figure::views::GpuInputs;
 pub use assemble::{canonical_points, chi_square_text, edited_heading};
 pub use binning::MAX_HISTOGRAM_BINS;
 pub use hue::{Hue, MethodKind};
-pub use integration::{integration_panels, trace_warnings};
+pub use integration::{fill_caption, integration_panels, trace_warnings};
 
 /// One panel of a figure.
 #[derive(Clone, Debug)]
@@ -88,6 +88,8 @@ pub struct Series {
     pub dotted: bool,
     /// Whether each point is marked (measurements); shapes and curves are lines only.
     pub markers: bool,
+    /// Marks alone, no line through them (where a rule evaluates f).
+    pub points_only: bool,
 }
 
 impl Series {
@@ -100,6 +102,7 @@ impl Series {
             band: Vec::new(),
             dotted: false,
             markers: true,
+            points_only: false,
         }
     }
 
@@ -115,7 +118,15 @@ impl Series {
 
     /// A grey reference line: dashed, or dotted for a second one.
     pub fn guide(name: impl Into<String>, points: Vec<[f64; 2]>, dotted: bool) -> Series {
-        Series { name: name.into(), points, color: None, band: Vec::new(), dotted, markers: true }
+        Series {
+            name: name.into(),
+            points,
+            color: None,
+            band: Vec::new(),
+            dotted,
+            markers: true,
+            points_only: false,
+        }
     }
 }
 
