@@ -175,3 +175,88 @@ fn snippets_may_not_reuse_any_name_a_kernel_composed_per_scene_defines() {
     missing.dedup();
     assert!(missing.is_empty(), "names a snippet could redefine: {missing:?}");
 }
+
+/// Why `source` does not translate to Metal's and Direct3D's shading languages, as wgpu's
+/// metal and dx12 backends translate it (naga's MSL and HLSL writers, every entry point).
+fn untranslatable(name: &str, source: &str) -> Vec<String> {
+    let module = match validate(name, source) {
+        Ok(m) => m,
+        Err(e) => return vec![format!("{name}: {e}")],
+    };
+    let info = naga::valid::Validator::new(
+        naga::valid::ValidationFlags::all(),
+        naga::valid::Capabilities::default(),
+    )
+    .validate(&module)
+    .expect("validated above");
+    // Pipeline constants take their defaults, as a backend resolves them before writing.
+    let constants = naga::back::PipelineConstants::default();
+    let (module, info) =
+        match naga::back::pipeline_constants::process_overrides(&module, &info, None, &constants) {
+            Ok(resolved) => resolved,
+            Err(e) => return vec![format!("{name}: its pipeline constants: {e}")],
+        };
+    let mut problems = Vec::new();
+    // MSL 2.3, what macOS 11 (the first on Apple silicon) gives wgpu's metal backend; 2.1
+    // (macOS 10.14) is the least for `reverseBits`, which the samplers use.
+    let msl = naga::back::msl::Options { lang_version: (2, 3), ..Default::default() };
+    if let Err(e) =
+        naga::back::msl::write_string(&module, &info, &msl, &naga::back::msl::PipelineOptions::default())
+    {
+        problems.push(format!("{name} as MSL: {e}"));
+    }
+    let mut hlsl = String::new();
+    let options = naga::back::hlsl::Options::default();
+    let pipeline = naga::back::hlsl::PipelineOptions::default();
+    if let Err(e) = naga::back::hlsl::Writer::new(&mut hlsl, &options, &pipeline).write(&module, &info, None)
+    {
+        problems.push(format!("{name} as HLSL: {e}"));
+    }
+    problems
+}
+
+/// Every kernel warpscope builds, composed as a scene composes it (every warp with every
+/// sampler, the sweep, every integration method's kind, the views' and the figures'
+/// kernels), translates to MSL and HLSL: what a Mac's and a Windows machine's backends
+/// compile. Linux runs it through SPIR-V, and the browser takes the WGSL itself.
+#[test]
+fn every_kernel_translates_for_metal_and_direct3d() {
+    use warpscope::integrate::kernel::integrate_kernel_source;
+    let mut sources: Vec<(String, String)> = Vec::new();
+    for case in default_cases() {
+        for sampler in Sampler::ALL {
+            let source = SampleKernel::full(&case.warp, sampler).source().expect("composes");
+            sources.push((format!("sample {} / {}", case.label, sampler.name()), source));
+        }
+        if case.warp.is_1d() {
+            sources
+                .push((format!("sweep {}", case.label), sweep_kernel_source(&case.warp).expect("composes")));
+        }
+    }
+    for e in [Estimator::Uniform, Estimator::Midpoint, Estimator::Trapezoid] {
+        let method = Method::new(Integrand::QuarterCircle, e, None, Sampler::Sobol, 1.0).unwrap();
+        sources.push((method.label(), integrate_kernel_source(&method).unwrap()));
+    }
+    let importance = Method::new(
+        Integrand::HemisphereSun,
+        Estimator::Importance,
+        Some(warpscope::warp::Warp::CosineHemisphere(CosineHemisphere)),
+        Sampler::Halton,
+        1.0,
+    )
+    .unwrap();
+    sources.push((importance.label(), integrate_kernel_source(&importance).unwrap()));
+    sources.push((
+        "stability".into(),
+        warpscope::gpu::forms::form_kernel_source("exponential_sample(u, 1.0)", None).unwrap(),
+    ));
+    for file in FILES.iter().filter(|f| f.kind == warpscope::shaders::ShaderKind::Kernel) {
+        if !NEEDS_GENERATED.contains(&file.name) {
+            sources.push((file.name.to_string(), resolve_imports(file.name).unwrap()));
+        }
+    }
+    assert!(sources.len() > 60, "{} kernels", sources.len());
+    let problems: Vec<String> =
+        sources.iter().flat_map(|(name, source)| untranslatable(name, source)).collect();
+    assert!(problems.is_empty(), "{}", problems.join("\n"));
+}
