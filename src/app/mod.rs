@@ -464,7 +464,14 @@ impl eframe::App for WarpscopeApp {
     }
 }
 
+/// A browser has no native window: the same app runs there as a page (not built yet).
+#[cfg(target_arch = "wasm32")]
+pub fn run(_: Options, _: bool) -> anyhow::Result<()> {
+    anyhow::bail!("in a browser warpscope runs as a page, not in a native window")
+}
+
 /// Opens the window (or the full-screen presentation) and runs until it closes.
+#[cfg(not(target_arch = "wasm32"))]
 pub fn run(options: Options, fullscreen: bool) -> anyhow::Result<()> {
     let title = match &options.deck {
         Some(d) => format!("warpscope: {}", d.title),
