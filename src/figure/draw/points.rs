@@ -56,7 +56,9 @@ pub(super) fn points_ui(
     }
     if p.cdf.len() > 1 {
         let line: Vec<Pos2> = p.cdf.iter().map(|[x, y]| axes.to_screen(*x, *y)).collect();
-        clipped.add(Shape::line(line, Stroke::new(2.0, style.curve)));
+        // The CDF in its colour on every slide (the probability chart's too).
+        let cdf = crate::figure::draw::hue_color(crate::figure::model::Hue::Cdf);
+        clipped.add(Shape::line(line, Stroke::new(2.0, cdf)));
     }
     if let Some(slot) = slot {
         // Premultiplied and gamma-encoded, as egui writes into a non-sRGB target.
