@@ -276,6 +276,8 @@ mod tests {
             let traces: Vec<Trace> = (1..=methods).map(trace).collect();
             let filled = fill_caption(&caption, 0.0, &traces);
             assert!(!filled.contains('{') && !filled.contains("..."), "{scene}: {filled}");
+            // A method the scene lacks is named as written, never filled.
+            assert!(fill_caption("{error:99}", 0.0, &traces).contains('{'));
         }
     }
 }

@@ -190,15 +190,20 @@ impl WarpscopeApp {
         };
         // The theme is the window's, not the slide's.
         edited.dark = self.controls.dark;
-        self.automation.loaded_at = Some(std::time::Instant::now());
-        self.automation.first_frame = None;
         match Scene::load(source) {
-            Ok(scene) => {
+            // Edits that no longer make a scene (a field left half typed) are dropped: the
+            // slide opens as the deck gives it, never under the last slide's figure.
+            Ok(scene) if edited.scene(&scene).is_ok() => {
+                self.automation.loaded_at = Some(std::time::Instant::now());
+                self.automation.first_frame = None;
                 self.base = scene;
                 self.controls = edited;
                 self.restart(rs);
             }
-            Err(e) => self.status = format!("cannot open {source}: {e}"),
+            _ => {
+                self.slide_edits.remove(&index);
+                self.load(source, rs);
+            }
         }
     }
 
@@ -207,20 +212,26 @@ impl WarpscopeApp {
         self.automation.first_frame = None;
         match Scene::load(source) {
             Ok(scene) => {
-                let rate = self.controls.rate;
                 let dark = self.controls.dark;
-                self.controls = Controls::from_scene(&scene, source);
-                self.controls.rate = rate;
+                self.controls = self.fresh_controls(&scene, source);
                 self.controls.dark = dark;
-                if let Some(n) = self.options.n {
-                    self.controls.n = n.min(controls::MAX_WINDOW_SAMPLES);
-                    self.controls.rate = controls::default_rate(self.controls.n);
-                }
                 self.base = scene;
                 self.restart(rs);
             }
             Err(e) => self.status = format!("cannot open {source}: {e}"),
         }
+    }
+
+    /// The panel's settings for `scene` as it opens, before anything is edited: the pace
+    /// kept, and the command line's N (the window's limit on N applied).
+    fn fresh_controls(&self, scene: &Scene, source: &str) -> Controls {
+        let mut controls = Controls::from_scene(scene, source);
+        controls.rate = self.controls.rate;
+        if let Some(n) = self.options.n {
+            controls.n = n.min(controls::MAX_WINDOW_SAMPLES);
+            controls.rate = controls::default_rate(controls.n);
+        }
+        controls
     }
 
     /// Starts sampling the scene the controls describe from sample 0.
@@ -233,7 +244,9 @@ impl WarpscopeApp {
                 return;
             }
         };
-        self.edited = scene.to_toml() != self.base.to_toml();
+        // Edited: other than the scene its file opens as (with the command line's N).
+        let fresh = self.fresh_controls(&self.base, &self.controls.scene).scene(&self.base);
+        self.edited = !fresh.is_ok_and(|fresh| scene.to_toml() == fresh.to_toml());
         // A scene that cannot run (its typed f fails on the GPU) shows why in place of the
         // figure: never the previous scene's figure under this one's title.
         let scene = match scene.realised(&self.gpu) {
@@ -316,7 +329,9 @@ impl eframe::App for WarpscopeApp {
                 Shown { speed: 1.0, paused: false, blank: false, panel_hidden: false, help }
             }
         };
-        if let Some(left) = left {
+        if let Some(left) = left
+            && self.edited
+        {
             self.slide_edits.insert(left, self.controls.clone());
         }
         if let Some((index, scene, reset)) = slide {

@@ -320,7 +320,7 @@ pub fn dimensions_figure(integrand: Integrand, budget: u64, seeds: u32, runs: &[
         ),
         warnings: Vec::new(),
         panels: vec![Panel::Lines(LineChart {
-            title: "|error| against dimension".into(),
+            title: "RMSE over seeds against dimension (a grid: its one run)".into(),
             x_label: "dimension d".into(),
             y_label: "RMSE".into(),
             log_x: false,

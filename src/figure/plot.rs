@@ -214,8 +214,8 @@ mod tests {
         let t = nice_ticks(2.0, 4.0, 5);
         assert!(t.first() == Some(&2.0) && t.last() == Some(&4.0));
         assert_eq!(format_tick(0.6000000000000001), "0.6");
-        // The inversion diagram's x axis asked for 4 ticks got 0 and 2.
-        assert_eq!(nice_ticks(-0.1, 3.9, 4), vec![0.0, 1.0, 2.0, 3.0]);
+        // An axis asking for 3 ticks on [-0.1, 3.9] got a step of 2: 0 and 2 alone.
+        assert_eq!(nice_ticks(-0.1, 3.9, 3), vec![0.0, 1.0, 2.0, 3.0]);
         // Two ticks are asked for where the axis is short; three are given.
         assert!(nice_ticks(0.0, 1.5, 2).len() >= MIN_TICKS);
     }

@@ -85,13 +85,15 @@ pub fn inverse_check_figure(check: &InverseCheck) -> Figure {
     let yours: Vec<[f64; 2]> =
         check.curve.iter().filter(|(_, y, _)| y.is_finite()).map(|(u, y, _)| [*u, *y]).collect();
     let numerical: Vec<[f64; 2]> = check.curve.iter().map(|(u, _, n)| [*u, *n]).collect();
-    // Differences below f32's resolution at the range are drawn at that resolution.
+    // f32's resolution at the range, drawn as a guide: differences below it are rounding.
     let floor = 0.5 * f32::EPSILON as f64 * check.a.abs().max(check.b.abs()).max(1.0);
+    // A log axis has no zero: where the two agree exactly, no point is drawn.
     let difference: Vec<[f64; 2]> = check
         .curve
         .iter()
         .filter(|(_, y, _)| y.is_finite())
-        .map(|(u, y, n)| [*u, (y - n).abs().max(floor)])
+        .map(|(u, y, n)| [*u, (y - n).abs()])
+        .filter(|p| p[1] > 0.0)
         .collect();
     let ends = |v: f64| vec![[0.0, v], [1.0, v]];
     let inverses = LineChart {
@@ -101,16 +103,22 @@ pub fn inverse_check_figure(check: &InverseCheck) -> Figure {
         log_x: false,
         log_y: false,
         series: vec![
-            series("numerical P^-1(u)", Some(Hue::Ordinal(1)), numerical),
-            series("your inv(u)", Some(Hue::Ordinal(3)), yours),
+            series("your inv(u)", Some(Hue::Ordinal(0)), yours),
+            // The reference over yours, dashed, so that both show where they agree.
+            Series::guide("numerical P^-1(u)", numerical, false),
             // One guide, one legend entry: the range.
-            series(&format!("a = {}, b = {}", check.a, check.b), None, ends(check.a)),
-            series(&format!("a = {}, b = {}", check.a, check.b), None, ends(check.b)),
+            Series {
+                dotted: true,
+                ..series(&format!("a = {}, b = {}", check.a, check.b), None, ends(check.a))
+            },
+            Series {
+                dotted: true,
+                ..series(&format!("a = {}, b = {}", check.a, check.b), None, ends(check.b))
+            },
         ],
     };
-    // A largest difference below the floor is drawn at the floor: the title says so.
     let below = if check.max_difference < floor {
-        format!(", below f32's resolution {floor:.1e} at the range (drawn at it)")
+        format!(", below f32's resolution {floor:.1e} at the range")
     } else {
         String::new()
     };
@@ -124,7 +132,7 @@ pub fn inverse_check_figure(check: &InverseCheck) -> Figure {
         log_x: false,
         log_y: true,
         series: vec![
-            series("difference", Some(Hue::Ordinal(3)), difference),
+            series("difference", Some(Hue::Ordinal(2)), difference),
             series("tolerance (two bins)", None, ends(check.tolerance)),
             Series { dotted: true, ..series("f32's resolution at the range", None, ends(floor)) },
         ],

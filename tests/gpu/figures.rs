@@ -263,17 +263,45 @@ fn a_figures_histogram_holds_every_sample_and_its_other_tests_the_first() {
 
 /// One colour per thing across every built-in scene (every slide among them): a legend
 /// label is drawn in one hue wherever it appears, a method's label in its kind's hue (the
-/// rectangles and "midpoint", "uniform, independent" on every slide), and the exact value
-/// in the exact value's own style, which no guide shares.
+/// rectangles and "midpoint", "uniform, independent" on every slide), the exact value in
+/// the exact value's own style, which no guide shares, and two hues on one figure in
+/// colours a hall tells apart.
 #[test]
 fn one_label_has_one_colour_across_every_scene() {
+    use warpscope::figure::draw::hue_color;
     use warpscope::figure::model::{Hue, Panel};
     let Some(gpu) = gpu() else { return };
     let mut hues: std::collections::BTreeMap<String, (Hue, String)> = Default::default();
     let mut failures = Vec::new();
+    let style = warpscope::figure::plot::PlotStyle::light();
     for (name, _) in BUILTIN_SCENES {
         let scene = Scene::builtin(name).unwrap().realised(gpu).unwrap_or_else(|e| panic!("{name}: {e}"));
         let figure = render_scene(gpu, &scene, 640, 360).expect("renders").figure;
+        // Two things on one figure are told apart: their colours lie apart in RGB.
+        let mut shown: Vec<Hue> = Vec::new();
+        for panel in &figure.panels {
+            if let Panel::Lines(chart) = panel {
+                shown.extend(chart.series.iter().filter_map(|s| s.color));
+            }
+        }
+        shown.sort_by_key(|h| format!("{h:?}"));
+        shown.dedup();
+        for (i, a) in shown.iter().enumerate() {
+            for b in &shown[i + 1..] {
+                let (ca, cb) = (hue_color(*a, &style), hue_color(*b, &style));
+                let d = [
+                    ca.r() as f32 - cb.r() as f32,
+                    ca.g() as f32 - cb.g() as f32,
+                    ca.b() as f32 - cb.b() as f32,
+                ];
+                let distance = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
+                if distance < 60.0 {
+                    failures.push(format!(
+                        "{name}: {a:?} and {b:?} are {distance:.0} apart in RGB ({ca:?}, {cb:?})"
+                    ));
+                }
+            }
+        }
         for panel in &figure.panels {
             let Panel::Lines(chart) = panel else { continue };
             for s in &chart.series {

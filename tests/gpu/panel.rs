@@ -228,7 +228,6 @@ fn the_lecture_deck_follows_the_lecture_and_every_scene_loads() {
         "range-normalized",
         "derive-inverse",
         "grid-linear",
-        "grid-linear-2d",
         "moments",
         "quarter-circle",
         "estimator",

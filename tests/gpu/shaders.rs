@@ -250,6 +250,13 @@ fn every_kernel_translates_for_metal_and_direct3d() {
         "stability".into(),
         warpscope::gpu::forms::form_kernel_source("exponential_sample(u, 1.0)", None).unwrap(),
     ));
+    // A typed snippet's evaluation kernel.
+    let snippet = warpscope::snippet::Snippet::new(
+        warpscope::snippet::Role::Density,
+        "fn f(x: f32) -> f32 { var s = 0.0; for (var i = 0; i < 4; i++) { s += x; } return s; }",
+    )
+    .unwrap();
+    sources.push(("evaluate".into(), resolve_imports("evaluate").unwrap() + &snippet.wgsl("user_fn")));
     for file in FILES.iter().filter(|f| f.kind == warpscope::shaders::ShaderKind::Kernel) {
         if !NEEDS_GENERATED.contains(&file.name) {
             sources.push((file.name.to_string(), resolve_imports(file.name).unwrap()));

@@ -8,8 +8,28 @@ use egui::{Color32, FontId, Rect};
 /// The colour of what a series shows, the same on every slide and in the window, readable
 /// on white and on a projector: a method kind keeps its colour wherever it is drawn (a
 /// second one of a kind in one chart a darker, a third a lighter shade of it), the function
-/// is the red of the histograms' pdf curves, the exact value near-black.
-pub fn hue_color(hue: Hue) -> Color32 {
+/// is the style's curve (the red of the histograms' pdf curves), the exact value the text's
+/// colour; on a dark background every other colour is lightened.
+pub fn hue_color(hue: Hue, style: &PlotStyle) -> Color32 {
+    let dark = style.background.r() as u32 + style.background.g() as u32 + style.background.b() as u32 <= 384;
+    match hue {
+        Hue::Function => style.curve,
+        Hue::Exact => style.text,
+        _ if dark => {
+            let c = light_hue(hue);
+            Color32::from_rgb(lift(c.r()), lift(c.g()), lift(c.b()))
+        }
+        _ => light_hue(hue),
+    }
+}
+
+/// Lightened for a dark background.
+fn lift(c: u8) -> u8 {
+    (c as f32 + 0.35 * (255.0 - c as f32)).round() as u8
+}
+
+/// The colour of a hue on a light background.
+fn light_hue(hue: Hue) -> Color32 {
     let rgb = |r, g, b| Color32::from_rgb(r, g, b);
     let base = match hue {
         Hue::Function => return rgb(200, 40, 30),
@@ -50,15 +70,16 @@ pub fn hue_color(hue: Hue) -> Color32 {
 /// not fit beside the next.
 const FULL_STRENGTH: std::ops::RangeInclusive<f32> = 0.0..=0.5;
 
-/// Curves of one quantity, told apart in order, in hues no method kind has on the same
-/// slides (vermillion, bluish green, reddish purple, sky, gold, grey).
+/// Curves of one quantity, told apart in order (reddish purple, sky, gold, grey, bluish
+/// green, vermillion): the slides that draw them (the ladder, the estimator, an inverse's
+/// check) draw no method in the first four.
 const ORDINALS: [Color32; 6] = [
-    Color32::from_rgb(213, 94, 0),
-    Color32::from_rgb(0, 158, 115),
     Color32::from_rgb(204, 121, 167),
     Color32::from_rgb(86, 180, 233),
     Color32::from_rgb(200, 160, 0),
     Color32::from_rgb(110, 110, 110),
+    Color32::from_rgb(0, 158, 115),
+    Color32::from_rgb(213, 94, 0),
 ];
 
 fn shade(c: u8, f: f32) -> u8 {
@@ -152,7 +173,7 @@ pub(super) fn lines_ui(
         })
         .show(&mut child, |plot| {
             for s in &chart.series {
-                let color = s.color.map_or(style.axis, hue_color);
+                let color = s.color.map_or(style.axis, |h| hue_color(h, style));
                 let band: Vec<[f64; 3]> =
                     s.band.iter().filter(|b| usable(b[0], b[1]) && usable(b[0], b[2])).copied().collect();
                 let points: Vec<[f64; 2]> =

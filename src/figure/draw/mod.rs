@@ -71,7 +71,7 @@ fn legend_entries(figure: &Figure, style: &PlotStyle) -> Vec<LegendEntry> {
         if let Panel::Lines(chart) = panel {
             for s in &chart.series {
                 if !out.iter().any(|e| e.name == s.name) {
-                    let color = s.color.map_or(style.axis, hue_color);
+                    let color = s.color.map_or(style.axis, |h| hue_color(h, style));
                     out.push(LegendEntry {
                         name: s.name.clone(),
                         color,

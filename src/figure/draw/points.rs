@@ -57,7 +57,7 @@ pub(super) fn points_ui(
     if p.cdf.len() > 1 {
         let line: Vec<Pos2> = p.cdf.iter().map(|[x, y]| axes.to_screen(*x, *y)).collect();
         // The CDF in its colour on every slide (the probability chart's too).
-        let cdf = crate::figure::draw::hue_color(crate::figure::model::Hue::Cdf);
+        let cdf = crate::figure::draw::hue_color(crate::figure::model::Hue::Cdf, style);
         clipped.add(Shape::line(line, Stroke::new(2.0, cdf)));
     }
     if let Some(slot) = slot {

@@ -46,7 +46,14 @@ pub fn integration_panels(reference: f64, traces: &[crate::integrate::trace::Tra
             traces.iter().all(|t| t.model == crate::integrate::estimate::ErrorModel::Deterministic);
         let guides =
             if rules_only { [("N^-1", -1.0), ("N^-2", -2.0)] } else { [("N^-1/2", -0.5), ("N^-1", -1.0)] };
-        if let Some(first) = errors.iter().find_map(|s| s.points.first().copied()).filter(|p| p[1] > 0.0) {
+        // Anchored at the first random method's first error where there is one: a rule's
+        // error through N^-1/2 would make the guide read as its rate.
+        let random = traces
+            .iter()
+            .position(|t| t.model != crate::integrate::estimate::ErrorModel::Deterministic)
+            .unwrap_or(0);
+        if let Some(first) = errors.get(random).and_then(|s| s.points.first().copied()).filter(|p| p[1] > 0.0)
+        {
             for (i, (name, power)) in guides.into_iter().enumerate() {
                 errors.push(Series {
                     name: name.into(),
@@ -94,19 +101,22 @@ pub fn trace_warnings(traces: &[crate::integrate::trace::Trace]) -> Vec<String> 
 /// A caption with the numbers it quotes from the run filled in, so that none is typed by
 /// hand: `{error:K}` is method K's |error| (methods counted from 1) at the largest N it has
 /// reached, `{ratio:J/K}` method J's error over method K's there, `{n:K}` that N. A value
-/// the run has not reached yet reads "...", and an unknown name is left as written.
+/// the run has not reached yet reads "..."; an unknown name, or a method the scene does not
+/// have, is left as written (so that a test of the captions sees it).
 pub fn fill_caption(template: &str, reference: f64, traces: &[crate::integrate::trace::Trace]) -> String {
-    let last = |k: &str| -> Option<&crate::integrate::trace::TracePoint> {
+    // The method, if the scene has it; then its last point, if it has one yet.
+    let method = |k: &str| -> Option<&crate::integrate::trace::Trace> {
         let k: usize = k.trim().parse().ok()?;
-        traces.get(k.checked_sub(1)?)?.points.last()
+        traces.get(k.checked_sub(1)?)
     };
-    let error = |k: &str| last(k).map(|p| (p.estimate - reference).abs());
+    let error = |t: &crate::integrate::trace::Trace| t.points.last().map(|p| (p.estimate - reference).abs());
     let value = |name: &str, arg: &str| -> Option<Option<String>> {
         Some(match name {
-            "error" => error(arg).map(|e| format!("{e:.1e}")),
-            "n" => last(arg).map(|p| n_as_written(p.samples)),
+            "error" => error(method(arg)?).map(|e| format!("{e:.1e}")),
+            "n" => method(arg)?.points.last().map(|p| n_as_written(p.samples)),
             "ratio" => {
                 let (j, k) = arg.split_once('/')?;
+                let (j, k) = (method(j)?, method(k)?);
                 error(j).zip(error(k)).filter(|(_, b)| *b > 0.0).map(|(a, b)| {
                     let r = a / b;
                     if r >= 10.0 { format!("{r:.0}") } else { format!("{r:.1}") }
@@ -117,8 +127,13 @@ pub fn fill_caption(template: &str, reference: f64, traces: &[crate::integrate::
     };
     let mut out = String::new();
     let mut rest = template;
-    while let Some(open) = rest.find('{') {
-        let Some(close) = rest[open..].find('}').map(|c| open + c) else { break };
+    while let Some(close) = rest.find('}') {
+        // The name is what follows the last '{' before the '}' (a stray '{' stays text).
+        let Some(open) = rest[..close].rfind('{') else {
+            out.push_str(&rest[..=close]);
+            rest = &rest[close + 1..];
+            continue;
+        };
         let inner = &rest[open + 1..close];
         out.push_str(&rest[..open]);
         match inner.split_once(':').and_then(|(name, arg)| value(name.trim(), arg)) {
@@ -166,16 +181,20 @@ mod tests {
     }
 
     /// The numbers come from the traces: errors at their last N, their ratio, that N; a
-    /// method the run has not reached reads "...", and other braces stay as written.
+    /// method the scene lacks and other braces stay as written, one not reached reads "...".
     #[test]
     fn a_caption_quotes_the_run() {
         let traces = [trace(1.03, 1_000_000), trace(1.002, 1_000_000)];
         let filled = fill_caption(
-            "from {error:1} to {error:2} at N = {n:2}: {ratio:1/2} times smaller; {error:3}; {x}",
+            "from {error:1} to {error:2} at N = {n:2}: {ratio:1/2} times smaller; {error:3}; {x}; { {n:1}",
             1.0,
             &traces,
         );
-        assert_eq!(filled, "from 3.0e-2 to 2.0e-3 at N = 10^6: 15 times smaller; ...; {x}");
+        assert_eq!(filled, "from 3.0e-2 to 2.0e-3 at N = 10^6: 15 times smaller; {error:3}; {x}; { 10^6");
+        // A method not reached yet reads "...".
+        let mut waiting = traces.clone();
+        waiting[1].points.clear();
+        assert_eq!(fill_caption("{error:2} at {n:2}", 1.0, &waiting), "... at ...");
         assert_eq!(n_as_written(1 << 20), "2^20");
         assert_eq!(n_as_written(4000), "4000");
     }

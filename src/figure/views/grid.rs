@@ -46,7 +46,7 @@ impl FigureView for Grid {
             d => (union(d.display_range(), all().map(|p| p[0])), (0.0, 1.0)),
         };
         out.panels.push(Panel::Grid(GridPanel {
-            title: "warped: cell area = 1/p, lighter is larger".into(),
+            title: "warped: areas scaled by 1/p, lighter is larger".into(),
             x_label: "x".into(),
             y_label: if warp.is_1d() { "xi2".into() } else { "y".into() },
             x: pad(x),
