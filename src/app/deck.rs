@@ -268,6 +268,8 @@ mod tests {
                 label: format!("method {k}"),
                 estimator: crate::integrate::method::Estimator::Uniform,
                 sampler: crate::sampling::Sampler::Independent,
+                pdf: None,
+                pdf_scale: 1.0,
                 model: crate::integrate::estimate::ErrorModel::Deterministic,
                 points: vec![TracePoint { samples: 1 << 20, estimate: 1.0 + k as f64, half_width: 0.0 }],
                 warnings: Vec::new(),

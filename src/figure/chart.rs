@@ -123,7 +123,7 @@ pub fn convergence_figure(scene: &Scene, spec: &IntegrationSpec, runs: &[Run]) -
     let mut estimates = Vec::new();
     let mut efficiency = Vec::new();
     let mut all_n = Vec::new();
-    let hues = Hue::of_methods(spec.methods.iter().map(MethodKind::of_method));
+    let hues = Hue::of_methods(spec.methods.iter().map(MethodKind::shaded));
     for (name, hue) in methods.iter().zip(hues) {
         let rows = summarise(runs, name);
         all_n.extend(rows.iter().map(|r| r.0 as f64));

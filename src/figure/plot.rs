@@ -51,11 +51,24 @@ impl Axes {
     /// Frame, ticks and tick labels: the x labels below the frame (tick, then axis name),
     /// the y labels left of it and the y axis name above it, as few ticks as fit.
     pub fn draw(&self, painter: &Painter, style: &PlotStyle, x_label: &str, y_label: &str) {
+        self.draw_with_x_ticks(painter, style, x_label, y_label, None);
+    }
+
+    /// [`Axes::draw`], the x ticks at `x_ticks` where given (a die's six outcomes).
+    pub fn draw_with_x_ticks(
+        &self,
+        painter: &Painter,
+        style: &PlotStyle,
+        x_label: &str,
+        y_label: &str,
+        x_ticks: Option<&[f64]>,
+    ) {
         let stroke = Stroke::new(1.0, style.axis);
         painter.rect_stroke(self.rect, 0.0, stroke, egui::StrokeKind::Middle);
         let font = FontId::proportional(style.tick_size);
-        let x_ticks = Self::tick_count(self.rect.width(), 5.0 * style.tick_size);
-        for t in nice_ticks(self.x.0, self.x.1, x_ticks) {
+        let count = Self::tick_count(self.rect.width(), 5.0 * style.tick_size);
+        let x_ticks = x_ticks.map_or_else(|| nice_ticks(self.x.0, self.x.1, count), <[f64]>::to_vec);
+        for t in x_ticks {
             let p = self.to_screen(t, self.y.0);
             painter.line_segment([p, p + egui::vec2(0.0, 5.0)], stroke);
             painter.text(

@@ -31,9 +31,12 @@ pub struct TracePoint {
 #[derive(Clone, Debug, PartialEq)]
 pub struct Trace {
     pub label: String,
-    /// The method's estimator and sampler, which decide the colour a figure draws it in.
+    /// The method's estimator, sampler and density (its name and scale), which decide the
+    /// colour a figure draws it in.
     pub estimator: Estimator,
     pub sampler: Sampler,
+    pub pdf: Option<&'static str>,
+    pub pdf_scale: f64,
     pub model: ErrorModel,
     pub points: Vec<TracePoint>,
     /// The diagnostics' warnings: those of the method itself from the start, those of its
@@ -86,6 +89,8 @@ impl MethodTrace {
                 label: method.label(),
                 estimator: method.estimator,
                 sampler: method.sampler,
+                pdf: method.pdf.as_ref().map(|w| w.name()),
+                pdf_scale: method.pdf_scale,
                 model,
                 points: Vec::new(),
                 warnings,

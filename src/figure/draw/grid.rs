@@ -15,7 +15,10 @@ pub(super) fn grid_ui(painter: &egui::Painter, rect: Rect, g: &GridPanel, style:
     // grid's lines follow, each edge stroked once.
     let mut fills = egui::Mesh::default();
     for (cell, area) in g.cells.iter().zip(&g.inverse_pdf) {
-        let t = if hi > lo { ((area.max(1e-12).ln() - lo) / (hi - lo)).clamp(0.0, 1.0) } else { 0.5 };
+        // Unchanged area (the regular grid's cells) is the middle shade on every panel:
+        // larger cells lighter, smaller darker, on a scale symmetric in log(area).
+        let reach = lo.abs().max(hi.abs()).max(std::f64::consts::LN_2);
+        let t = (0.5 + 0.5 * area.max(1e-12).ln() / reach).clamp(0.0, 1.0);
         let fill = lerp_color(Color32::from_rgb(40, 75, 150), Color32::from_rgb(225, 235, 250), t as f32);
         let outline: Vec<Pos2> = cell.iter().map(|[x, y]| axes.to_screen(*x, *y)).collect();
         let centre = outline.iter().fold(Pos2::ZERO, |c, p| c + p.to_vec2() / outline.len() as f32);

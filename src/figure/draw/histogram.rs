@@ -4,6 +4,9 @@ use crate::figure::model::Histogram;
 use crate::figure::plot::{Axes, PlotStyle};
 use egui::{Pos2, Rect, Shape, Stroke};
 
+/// Outcomes of a discrete histogram up to which each is labelled on its axis.
+const MAX_LABELLED_OUTCOMES: usize = 12;
+
 pub(super) fn histogram_ui(painter: &egui::Painter, rect: Rect, h: &Histogram, style: &PlotStyle) {
     let axes = Axes { rect, x: h.range, y: (0.0, h.y_max) };
     let clip = axes.painter(painter);
@@ -35,5 +38,8 @@ pub(super) fn histogram_ui(painter: &egui::Painter, rect: Rect, h: &Histogram, s
         }
     }
     let y_label = if h.centers.is_some() { "probability" } else { "density" };
-    axes.draw(painter, style, &h.x_label, y_label);
+    // Every outcome labelled while there are few (a die's six), if their labels fit.
+    let fits = |c: &Vec<f64>| c.len() as f32 * 2.5 * style.tick_size <= rect.width();
+    let outcomes = h.centers.as_ref().filter(|c| c.len() <= MAX_LABELLED_OUTCOMES && fits(c));
+    axes.draw_with_x_ticks(painter, style, &h.x_label, y_label, outcomes.map(Vec::as_slice));
 }

@@ -58,6 +58,11 @@ fn light_hue(hue: Hue) -> Color32 {
         ),
     };
     let (color, rank) = base;
+    // Importance sampling's densities, often three on a slide: orange, brown and yellow,
+    // told apart from the back of a hall (a plain shade of orange is not).
+    if let Hue::Method(MethodKind::Importance, _) = hue {
+        return [rgb(225, 120, 0), rgb(140, 70, 10), rgb(200, 180, 0)][rank as usize % 3];
+    }
     match rank % 3 {
         0 => color,
         1 => Color32::from_rgb(shade(color.r(), 0.6), shade(color.g(), 0.6), shade(color.b(), 0.6)),

@@ -42,6 +42,25 @@ impl MethodKind {
     pub fn of_method(method: &Method) -> MethodKind {
         MethodKind::of(method.estimator, method.sampler)
     }
+
+    /// The shade a method of this kind takes unless another in its chart has it: for
+    /// importance sampling, its density's, so that one density keeps one shade on every
+    /// slide (a linear or cosine-weighted density the base, cos x and exponential the dark,
+    /// a table, a typed f or a scaled density the light one).
+    pub fn shade(self, pdf: Option<&str>, pdf_scale: f64) -> u8 {
+        match (self, pdf) {
+            (MethodKind::Importance, _) if pdf_scale != 1.0 => 2,
+            (MethodKind::Importance, Some("cosine" | "exponential")) => 1,
+            (MethodKind::Importance, Some("typed" | "tabulated")) => 2,
+            _ => 0,
+        }
+    }
+
+    /// [`MethodKind::of_method`] with the method's [`MethodKind::shade`].
+    pub fn shaded(method: &Method) -> (MethodKind, u8) {
+        let kind = MethodKind::of_method(method);
+        (kind, kind.shade(method.pdf.as_ref().map(|w| w.name()), method.pdf_scale))
+    }
 }
 
 /// What a series shows, which decides its colour.
@@ -68,15 +87,19 @@ pub enum Hue {
 }
 
 impl Hue {
-    /// The hues of methods in one chart, in order: each its kind, a repeated kind numbered.
-    pub fn of_methods(kinds: impl IntoIterator<Item = MethodKind>) -> Vec<Hue> {
-        let mut seen: Vec<MethodKind> = Vec::new();
-        kinds
+    /// The hues of methods in one chart, in order, from each one's kind and shade: a shade
+    /// another method of the chart took already gives way to the next free one.
+    pub fn of_methods(methods: impl IntoIterator<Item = (MethodKind, u8)>) -> Vec<Hue> {
+        let mut taken: Vec<(MethodKind, u8)> = Vec::new();
+        methods
             .into_iter()
-            .map(|k| {
-                let rank = seen.iter().filter(|s| **s == k).count() as u8;
-                seen.push(k);
-                Hue::Method(k, rank)
+            .map(|(kind, shade)| {
+                let mut shade = shade;
+                while taken.contains(&(kind, shade)) {
+                    shade += 1;
+                }
+                taken.push((kind, shade));
+                Hue::Method(kind, shade)
             })
             .collect()
     }

@@ -7,7 +7,10 @@ use super::{Hue, LineChart, MethodKind, Panel, Series};
 pub fn integration_panels(reference: f64, traces: &[crate::integrate::trace::Trace]) -> Vec<Panel> {
     let mut estimates = Vec::new();
     let mut errors = Vec::new();
-    let hues = Hue::of_methods(traces.iter().map(|t| MethodKind::of(t.estimator, t.sampler)));
+    let hues = Hue::of_methods(traces.iter().map(|t| {
+        let kind = MethodKind::of(t.estimator, t.sampler);
+        (kind, kind.shade(t.pdf, t.pdf_scale))
+    }));
     for (t, hue) in traces.iter().zip(hues) {
         let xs = |f: &dyn Fn(&crate::integrate::trace::TracePoint) -> f64| -> Vec<[f64; 2]> {
             t.points.iter().map(|p| [p.samples as f64, f(p)]).collect()
@@ -173,6 +176,8 @@ mod tests {
             label: String::new(),
             estimator: Estimator::Uniform,
             sampler: Sampler::Independent,
+            pdf: None,
+            pdf_scale: 1.0,
             model: ErrorModel::Deterministic,
             points: vec![TracePoint { samples, estimate, half_width: 0.0 }],
             warnings: Vec::new(),
