@@ -74,7 +74,7 @@ impl IntegrationControls {
                 .map(|m| MethodControls {
                     estimator: m.estimator,
                     pdf: match (&m.pdf, m.estimator) {
-                        (Some(w), Estimator::Importance) => pdf_text(w),
+                        (Some(w), Estimator::Importance | Estimator::Naive) => pdf_text(w),
                         _ => String::new(),
                     },
                     sampler: m.sampler,
@@ -191,6 +191,7 @@ pub fn integration_ui(ui: &mut egui::Ui, c: &mut IntegrationControls) -> bool {
                         for e in [
                             Estimator::Uniform,
                             Estimator::Importance,
+                            Estimator::Naive,
                             Estimator::Left,
                             Estimator::Midpoint,
                             Estimator::Trapezoid,
@@ -202,7 +203,7 @@ pub fn integration_ui(ui: &mut egui::Ui, c: &mut IntegrationControls) -> bool {
                     remove = Some(i);
                 }
             });
-            if m.estimator == Estimator::Importance {
+            if matches!(m.estimator, Estimator::Importance | Estimator::Naive) {
                 ui.horizontal(|ui| {
                     let label = ui.label("pdf");
                     ui.add(

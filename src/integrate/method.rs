@@ -7,6 +7,7 @@ use crate::sampling::Sampler;
 use crate::warp::{Discrete, Hemisphere, Uniform};
 use crate::warp::{Domain, Warp};
 use serde::{Deserialize, Serialize};
+use std::f64::consts::PI;
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum)]
 #[serde(rename_all = "kebab-case")]
@@ -15,6 +16,9 @@ pub enum Estimator {
     Uniform,
     /// 1/N sum f(X_i)/p(X_i), X drawn from a warp's pdf.
     Importance,
+    /// Vol(D)/N sum f(X_i) with X drawn from a warp's pdf that is not uniform: the
+    /// lecture's mistake, biased, kept to show it (its figure says so).
+    Naive,
     /// Left Riemann sum on a regular grid, N^d points.
     Left,
     /// Midpoint rule on a regular grid.
@@ -28,6 +32,7 @@ impl Estimator {
         match self {
             Estimator::Uniform => "uniform",
             Estimator::Importance => "importance",
+            Estimator::Naive => "naive",
             Estimator::Left => "left",
             Estimator::Midpoint => "midpoint",
             Estimator::Trapezoid => "trapezoid",
@@ -76,8 +81,8 @@ pub enum MethodError {
         "the uniform estimator samples D uniformly and takes no pdf; importance sampling draws from the {0} pdf"
     )]
     UniformTakesNoPdf(&'static str),
-    #[error("the importance estimator needs a pdf to draw from")]
-    ImportanceNeedsPdf,
+    #[error("the {0} estimator needs a pdf to draw from")]
+    ImportanceNeedsPdf(&'static str),
     #[error("a {pdf} pdf cannot sample {integrand}: it needs a {needs} warp")]
     PdfDoesNotFit { pdf: &'static str, integrand: &'static str, needs: String },
     #[error("a discrete pdf has no density to divide by")]
@@ -127,10 +132,10 @@ impl Method {
                 IntegrationDomain::Hemisphere => Some(Warp::Hemisphere(Hemisphere)),
                 IntegrationDomain::Cube { .. } => None,
             },
-            (Estimator::Importance, None) => {
-                return Err(MethodError::ImportanceNeedsPdf);
+            (e @ (Estimator::Importance | Estimator::Naive), None) => {
+                return Err(MethodError::ImportanceNeedsPdf(e.name()));
             }
-            (Estimator::Importance, Some(w)) => {
+            (Estimator::Importance | Estimator::Naive, Some(w)) => {
                 let fits = match domain {
                     IntegrationDomain::Interval { .. } => w.is_1d(),
                     IntegrationDomain::Hemisphere => w.dims() == 3,
@@ -184,6 +189,9 @@ impl Method {
             (_, e) if e.is_quadrature() => e.name().to_string(),
             (Some(w), Estimator::Importance) => {
                 format!("importance({}{scale}), {}", w.label(), self.sampler.name())
+            }
+            (Some(w), Estimator::Naive) => {
+                format!("naive Vol(D) mean f, X from {}, {}", w.label(), self.sampler.name())
             }
             _ => format!("uniform{scale}, {}", self.sampler.name()),
         }
@@ -267,16 +275,23 @@ impl Method {
                 crate::gpu::compose::canonical_point_fn(self.sampler, 1),
             );
         }
-        let (arg, inside) = match domain {
+        let (arg, inside, volume) = match domain {
             IntegrationDomain::Interval { a, b } => {
-                ("s.x".to_string(), format!("s.x >= f32({a:?}) && s.x <= f32({b:?})"))
+                ("s.x".to_string(), format!("s.x >= f32({a:?}) && s.x <= f32({b:?})"), b - a)
             }
-            IntegrationDomain::Hemisphere => ("s.xyz".to_string(), "s.z >= 0.0".to_string()),
+            IntegrationDomain::Hemisphere => ("s.xyz".to_string(), "s.z >= 0.0".to_string(), 2.0 * PI),
             IntegrationDomain::Cube { .. } => unreachable!("cubes have no pdf"),
+        };
+        // The naive estimator weighs every sample as a uniform one would be, 1/p = Vol(D),
+        // whatever density drew it: the lecture's mistake.
+        let pdf = if self.estimator == Estimator::Naive {
+            format!("{:?}", (1.0 / volume) as f32)
+        } else {
+            format!("s.w * {scale}")
         };
         format!(
             "{}\n{}\nfn point_value(index: vec2<u32>, cfg: SamplerConfig) -> PointValue {{\n    let s = warp(canonical_point(index, cfg));\n    \
-             return mc_value({f}({arg}), s.w * {scale}, {inside});\n}}\n",
+             return mc_value({f}({arg}), {pdf}, {inside});\n}}\n",
             crate::gpu::compose::canonical_point_fn(self.sampler, warp.canonical_dims()),
             warp.wgsl_warp_fn(),
         )

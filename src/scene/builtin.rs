@@ -17,6 +17,7 @@ pub const BUILTIN_SCENES: &[(&str, &str)] = &[
     ("importance-sky", include_str!("../../assets/scenes/importance-sky.toml")),
     ("importance", include_str!("../../assets/scenes/importance.toml")),
     ("hard-shadow", include_str!("../../assets/scenes/hard-shadow.toml")),
+    ("mistake", include_str!("../../assets/scenes/mistake.toml")),
     ("importance-1d", include_str!("../../assets/scenes/importance-1d.toml")),
     ("curse", include_str!("../../assets/scenes/curse.toml")),
     ("derive-inverse", include_str!("../../assets/scenes/derive-inverse.toml")),

@@ -350,7 +350,11 @@ impl Scene {
                     let mut t = toml::Table::new();
                     t.insert("estimator".into(), Value::String(m.estimator.name().into()));
                     t.insert("sampler".into(), Value::String(m.sampler.name().into()));
-                    if let Some(pdf) = m.pdf.as_ref().filter(|_| m.estimator == Estimator::Importance) {
+                    if let Some(pdf) = m
+                        .pdf
+                        .as_ref()
+                        .filter(|_| matches!(m.estimator, Estimator::Importance | Estimator::Naive))
+                    {
                         t.insert("pdf".into(), Value::Table(pdf.to_table()));
                     }
                     if m.pdf_scale != 1.0 {

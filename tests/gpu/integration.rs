@@ -268,7 +268,8 @@ fn bad_methods_are_refused_with_reasons() {
     use warpscope::integrate::integrands::IntegrandError;
     use warpscope::integrate::method::MethodError;
     let err = |e, pdf, s: f64| Method::new(Integrand::Cos, e, pdf, Sampler::Independent, s).unwrap_err();
-    assert_eq!(err(Estimator::Importance, None, 1.0), MethodError::ImportanceNeedsPdf);
+    assert_eq!(err(Estimator::Importance, None, 1.0), MethodError::ImportanceNeedsPdf("importance"));
+    assert_eq!(err(Estimator::Naive, None, 1.0), MethodError::ImportanceNeedsPdf("naive"));
     assert!(err(Estimator::Importance, None, 1.0).to_string().contains("needs a pdf"));
     assert_eq!(
         err(Estimator::Midpoint, Some(Warp::Cosine(Cosine)), 1.0),
@@ -314,4 +315,29 @@ fn the_integration_kernel_keeps_its_rate_against_a_bare_loop() {
         "the integration kernel runs at {:.3} of the bare loop, below {KERNEL_FLOOR}: {row:?}",
         row.ratio
     );
+}
+
+/// The lecture's key mistake: X drawn from p but averaged as Vol(D)/N sum f(X_i), as if
+/// uniform, converges to E_p[f], not the integral. For f = x on [0,1] and p = 2x that is
+/// the integral of 2x^2, 2/3, against 1/2: within 4 sigma of 2/3 and far from 1/2, in
+/// both the interval and the hemisphere's (the constant sky: E_p[L cos] with cosine-weighted
+/// directions is 2 pi times E[cos theta] = 2/3, so 2 pi (2/3) against pi).
+#[test]
+fn the_naive_estimator_converges_to_the_mean_of_f_under_p_not_the_integral() {
+    let Some(gpu) = gpu() else { return };
+    for (integrand, pdf, wrong) in [
+        (Integrand::Linear, Warp::Linear(Linear { a: 0.0, b: 1.0, normalized: true }), 2.0 / 3.0),
+        (Integrand::ConstantSky, Warp::CosineHemisphere(CosineHemisphere), 4.0 * std::f64::consts::PI / 3.0),
+    ] {
+        let m = method(&integrand, Estimator::Naive, Some(pdf), Sampler::Independent);
+        let r = run(gpu, &m, 1 << 20, 9);
+        assert!(
+            (r.estimate - wrong).abs() < 4.0 * r.standard_error,
+            "{}: {} against E_p[f] = {wrong} (se {})",
+            r.method,
+            r.estimate,
+            r.standard_error
+        );
+        assert!((r.estimate - r.reference).abs() > 100.0 * r.standard_error, "{}: unbiased?", r.method);
+    }
 }

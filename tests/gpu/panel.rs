@@ -231,6 +231,7 @@ fn the_lecture_deck_follows_the_lecture_and_every_scene_loads() {
         "moments",
         "quarter-circle",
         "estimator",
+        "mistake",
         "importance-1d",
         "segments",
         "typed-integrand",

@@ -45,6 +45,7 @@ fn light_hue(hue: Hue) -> Color32 {
             match kind {
                 MethodKind::Uniform => rgb(31, 90, 180),
                 MethodKind::Importance => rgb(225, 120, 0),
+                MethodKind::Naive => rgb(235, 60, 200),
                 MethodKind::Stratified => rgb(30, 140, 60),
                 MethodKind::LatinHypercube => rgb(120, 130, 20),
                 MethodKind::Halton => rgb(20, 150, 190),

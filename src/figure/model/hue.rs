@@ -13,6 +13,8 @@ use crate::sampling::Sampler;
 pub enum MethodKind {
     Uniform,
     Importance,
+    /// The lecture's mistake: X from a pdf, weighted as if uniform.
+    Naive,
     Stratified,
     LatinHypercube,
     Halton,
@@ -29,6 +31,7 @@ impl MethodKind {
             (Estimator::Left, _) => MethodKind::Left,
             (Estimator::Midpoint, _) => MethodKind::Midpoint,
             (Estimator::Trapezoid, _) => MethodKind::Trapezoid,
+            (Estimator::Naive, _) => MethodKind::Naive,
             (_, Sampler::Stratified) => MethodKind::Stratified,
             (_, Sampler::LatinHypercube) => MethodKind::LatinHypercube,
             (_, Sampler::Halton) => MethodKind::Halton,
