@@ -19,6 +19,8 @@ pub const BUILTIN_SCENES: &[(&str, &str)] = &[
     ("hard-shadow", include_str!("../../assets/scenes/hard-shadow.toml")),
     ("mistake", include_str!("../../assets/scenes/mistake.toml")),
     ("importance-1d", include_str!("../../assets/scenes/importance-1d.toml")),
+    ("canonical-uniform", include_str!("../../assets/scenes/canonical-uniform.toml")),
+    ("density-above-one", include_str!("../../assets/scenes/density-above-one.toml")),
     ("curse", include_str!("../../assets/scenes/curse.toml")),
     ("derive-inverse", include_str!("../../assets/scenes/derive-inverse.toml")),
     ("typed-integrand", include_str!("../../assets/scenes/typed-integrand.toml")),

@@ -220,6 +220,8 @@ fn the_lecture_deck_follows_the_lecture_and_every_scene_loads() {
     let order = [
         "cosine-hemisphere",
         "area",
+        "canonical-uniform",
+        "density-above-one",
         "range-probability",
         "inversion",
         "exponential",
