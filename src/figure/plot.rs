@@ -208,6 +208,9 @@ pub fn nice_ticks(lo: f64, hi: f64, count: usize) -> Vec<f64> {
     }
 }
 
+/// Outcomes of a discrete warp up to which each is labelled on its axis.
+pub const MAX_LABELLED_OUTCOMES: usize = 12;
+
 /// Labelled ticks every axis has at least, so that its scale can be read.
 pub const MIN_TICKS: usize = 3;
 

@@ -1,11 +1,8 @@
 //! A histogram panel: bars, the density over them, the axes.
 
 use crate::figure::model::Histogram;
-use crate::figure::plot::{Axes, PlotStyle};
+use crate::figure::plot::{Axes, MAX_LABELLED_OUTCOMES, PlotStyle};
 use egui::{Pos2, Rect, Shape, Stroke};
-
-/// Outcomes of a discrete histogram up to which each is labelled on its axis.
-const MAX_LABELLED_OUTCOMES: usize = 12;
 
 pub(super) fn histogram_ui(painter: &egui::Painter, rect: Rect, h: &Histogram, style: &PlotStyle) {
     let axes = Axes { rect, x: h.range, y: (0.0, h.y_max) };

@@ -164,6 +164,8 @@ pub struct PointPanel {
     /// (X, xi) of the first few samples of a 1D warp, drawn as the lecture draws the
     /// method: from xi on the vertical axis across to the CDF, and down to X.
     pub mappings: Vec<[f64; 2]>,
+    /// A discrete warp's outcomes, each labelled on the x axis (a die's six).
+    pub outcomes: Vec<f64>,
 }
 
 #[derive(Clone, Debug)]

@@ -67,6 +67,10 @@ fn point_panel(warp: &Warp, samples: &[[f32; 4]]) -> PointPanel {
                     .map(|s| [s[0] as f64, s[1] as f64])
                     .filter(|p| p[0].is_finite() && p[1].is_finite())
                     .collect(),
+                outcomes: match domain {
+                    Domain::Discrete { first, count } => (0..count).map(|k| first + k as f64).collect(),
+                    _ => Vec::new(),
+                },
             }
         }
         2 => {
@@ -93,6 +97,7 @@ fn point_panel(warp: &Warp, samples: &[[f32; 4]]) -> PointPanel {
                 view_from_world: None,
                 cdf: Vec::new(),
                 mappings: Vec::new(),
+                outcomes: Vec::new(),
             }
         }
         _ => PointPanel {
@@ -106,6 +111,7 @@ fn point_panel(warp: &Warp, samples: &[[f32; 4]]) -> PointPanel {
             view_from_world: Some(sphere_view()),
             cdf: Vec::new(),
             mappings: Vec::new(),
+            outcomes: Vec::new(),
         },
     }
 }
