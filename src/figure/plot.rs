@@ -136,6 +136,12 @@ pub struct PlotStyle {
 }
 
 impl PlotStyle {
+    /// Whether its background is light (dark text and colours on it).
+    pub fn is_light(&self) -> bool {
+        let b = self.background;
+        b.r() as u32 + b.g() as u32 + b.b() as u32 > 384
+    }
+
     /// High-contrast light style for printed figures and projectors.
     pub fn light() -> PlotStyle {
         PlotStyle {
@@ -210,6 +216,13 @@ pub fn nice_ticks(lo: f64, hi: f64, count: usize) -> Vec<f64> {
 
 /// Outcomes of a discrete warp up to which each is labelled on its axis.
 pub const MAX_LABELLED_OUTCOMES: usize = 12;
+
+/// A discrete warp's outcomes as an axis's ticks: each labelled while they are few and
+/// their labels fit the axis's `width`; None for a continuous axis.
+pub fn outcome_ticks<'a>(outcomes: &'a [f64], width: f32, style: &PlotStyle) -> Option<&'a [f64]> {
+    let fit = outcomes.len() as f32 * 2.5 * style.tick_size <= width;
+    (!outcomes.is_empty() && outcomes.len() <= MAX_LABELLED_OUTCOMES && fit).then_some(outcomes)
+}
 
 /// Labelled ticks every axis has at least, so that its scale can be read.
 pub const MIN_TICKS: usize = 3;

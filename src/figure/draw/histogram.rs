@@ -1,7 +1,7 @@
 //! A histogram panel: bars, the density over them, the axes.
 
 use crate::figure::model::Histogram;
-use crate::figure::plot::{Axes, MAX_LABELLED_OUTCOMES, PlotStyle};
+use crate::figure::plot::{Axes, PlotStyle, outcome_ticks};
 use egui::{Pos2, Rect, Shape, Stroke};
 
 pub(super) fn histogram_ui(painter: &egui::Painter, rect: Rect, h: &Histogram, style: &PlotStyle) {
@@ -36,7 +36,6 @@ pub(super) fn histogram_ui(painter: &egui::Painter, rect: Rect, h: &Histogram, s
     }
     let y_label = if h.centers.is_some() { "probability" } else { "density" };
     // Every outcome labelled while there are few (a die's six), if their labels fit.
-    let fits = |c: &Vec<f64>| c.len() as f32 * 2.5 * style.tick_size <= rect.width();
-    let outcomes = h.centers.as_ref().filter(|c| c.len() <= MAX_LABELLED_OUTCOMES && fits(c));
-    axes.draw_with_x_ticks(painter, style, &h.x_label, y_label, outcomes.map(Vec::as_slice));
+    let outcomes = h.centers.as_deref().and_then(|c| outcome_ticks(c, rect.width(), style));
+    axes.draw_with_x_ticks(painter, style, &h.x_label, y_label, outcomes);
 }

@@ -11,21 +11,18 @@ use egui::{Color32, FontId, Rect};
 /// is the style's curve (the red of the histograms' pdf curves), the exact value the text's
 /// colour; on a dark background every other colour is lightened.
 pub fn hue_color(hue: Hue, style: &PlotStyle) -> Color32 {
-    let dark = style.background.r() as u32 + style.background.g() as u32 + style.background.b() as u32 <= 384;
     match hue {
         Hue::Function => style.curve,
         Hue::Exact => style.text,
-        _ if dark => {
-            let c = light_hue(hue);
-            Color32::from_rgb(lift(c.r()), lift(c.g()), lift(c.b()))
-        }
-        _ => light_hue(hue),
+        _ if style.is_light() => light_hue(hue),
+        _ => toward(light_hue(hue), Color32::WHITE, 0.35),
     }
 }
 
-/// Lightened for a dark background.
-fn lift(c: u8) -> u8 {
-    (c as f32 + 0.35 * (255.0 - c as f32)).round() as u8
+/// `c` moved the share `t` of the way to `to`.
+fn toward(c: Color32, to: Color32, t: f32) -> Color32 {
+    let mix = |a: u8, b: u8| (a as f32 + t * (b as f32 - a as f32)).round() as u8;
+    Color32::from_rgb(mix(c.r(), to.r()), mix(c.g(), to.g()), mix(c.b(), to.b()))
 }
 
 /// The colour of a hue on a light background.
@@ -66,8 +63,8 @@ fn light_hue(hue: Hue) -> Color32 {
     }
     match rank % 3 {
         0 => color,
-        1 => Color32::from_rgb(shade(color.r(), 0.6), shade(color.g(), 0.6), shade(color.b(), 0.6)),
-        _ => Color32::from_rgb(tint(color.r()), tint(color.g()), tint(color.b())),
+        1 => toward(color, Color32::BLACK, 0.4),
+        _ => toward(color, Color32::WHITE, 0.45),
     }
 }
 
@@ -87,14 +84,6 @@ const ORDINALS: [Color32; 6] = [
     Color32::from_rgb(0, 158, 115),
     Color32::from_rgb(213, 94, 0),
 ];
-
-fn shade(c: u8, f: f32) -> u8 {
-    (c as f32 * f).round() as u8
-}
-
-fn tint(c: u8) -> u8 {
-    (c as f32 + 0.45 * (255.0 - c as f32)).round() as u8
-}
 
 /// A line chart drawn with egui_plot (the window can zoom, pan and hover it; figures draw it
 /// the same way headless). Logarithmic axes plot log10 values, labelled at powers of ten.
@@ -127,7 +116,7 @@ pub(super) fn lines_ui(
     // Room past the rect for the half of an end tick's label that is centred on its edge (the
     // gap between panels is two ticks wide).
     child.set_clip_rect(rect.expand(style.tick_size));
-    let light = style.background.r() as u32 + style.background.g() as u32 + style.background.b() as u32 > 384;
+    let light = style.is_light();
     let mut visuals = if light { egui::Visuals::light() } else { egui::Visuals::dark() };
     visuals.override_text_color = Some(style.text);
     *child.visuals_mut() = visuals;

@@ -35,10 +35,7 @@ pub(super) fn points_ui(
             Stroke::new(1.5, style.axis),
         );
     } else {
-        // A die's outcomes each labelled, while they are few and their labels fit.
-        let few = p.outcomes.len() <= crate::figure::plot::MAX_LABELLED_OUTCOMES
-            && p.outcomes.len() as f32 * 2.5 * style.tick_size <= rect.width();
-        let outcomes = (!p.outcomes.is_empty() && few).then_some(p.outcomes.as_slice());
+        let outcomes = crate::figure::plot::outcome_ticks(&p.outcomes, rect.width(), style);
         axes.draw_with_x_ticks(painter, style, &p.x_label, &p.y_label, outcomes);
     }
     // The method, sample by sample: xi on the vertical axis, across to the CDF, down to X.
