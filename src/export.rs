@@ -134,6 +134,30 @@ impl SampleWriter {
     }
 }
 
+/// Samples as the bytes of a `.npy` file (float32, shape (N,) or (N, d), the first `dims`
+/// components of each), for a download; a sample that is not finite is an error.
+pub fn npy_bytes(name: &str, samples: &[[f32; 4]], dims: usize) -> Result<Vec<u8>, ExportError> {
+    if let Some(k) = samples.iter().position(|s| s[..dims].iter().any(|x| !x.is_finite())) {
+        let sample = samples[k][..dims].to_vec();
+        return Err(ExportError::NonFinite { index: k as u64, sample, path: name.into() });
+    }
+    let n = samples.len() as u64;
+    let shape: Vec<u64> = if dims == 1 { vec![n] } else { vec![n, dims as u64] };
+    let ctx = |source| ExportError::Write { path: name.into(), source };
+    let mut out = std::io::Cursor::new(Vec::new());
+    let mut w = npyz::WriteOptions::<f32>::new()
+        .default_dtype()
+        .shape(&shape)
+        .writer(&mut out)
+        .begin_nd()
+        .map_err(ctx)?;
+    for s in samples {
+        w.extend(s[..dims].iter().copied()).map_err(ctx)?;
+    }
+    w.finish().map_err(ctx)?;
+    Ok(out.into_inner())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

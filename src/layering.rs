@@ -17,7 +17,7 @@ pub const LAYERS: &[&[&str]] = &[
     &["session"],
     &["export"],
     &["app"],
-    &["cli"],
+    &["cli", "web"],
     &["layout"],
 ];
 

@@ -23,5 +23,7 @@ pub mod stability;
 pub mod stats;
 pub mod typed;
 pub mod warp;
+#[cfg(target_arch = "wasm32")]
+pub mod web;
 
 pub const VERSION: &str = env!("CARGO_PKG_VERSION");

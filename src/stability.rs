@@ -5,7 +5,7 @@
 //! u = 0 and near u = 1 where formulas fail. `warpscope stability WARP`, the `stability`
 //! view, and the worst-ulps column of `check`.
 
-use crate::gpu::forms::{evaluate_on_grid, grid_u};
+use crate::gpu::forms::{evaluate_on_grid, evaluate_on_grid_async, grid_u};
 use crate::gpu::{Gpu, GpuError};
 use crate::warp::Product;
 use crate::warp::{Domain, Warp, warps};
@@ -334,21 +334,21 @@ pub struct LadderReport {
 
 /// Evaluates every form of `ladder` on the GPU and measures it against f64.
 pub fn measure_ladder(gpu: &Gpu, ladder: &Ladder) -> Result<LadderReport, GpuError> {
-    Ok(measure_ladder_while(gpu, ladder, &|| true)?.expect("never stopped"))
+    Ok(gpu.block_on(measure_ladder_while(gpu, ladder, &|| true))?.expect("never stopped"))
 }
 
 /// [`measure_ladder`], stopped between forms once `go_on` says no (None then).
-pub fn measure_ladder_while(
+pub async fn measure_ladder_while(
     gpu: &Gpu,
     ladder: &Ladder,
-    go_on: &dyn Fn() -> bool,
+    go_on: &(dyn Fn() -> bool + Sync),
 ) -> Result<Option<LadderReport>, GpuError> {
     let mut forms = Vec::new();
     for form in &ladder.forms {
         if !go_on() {
             return Ok(None);
         }
-        let values = evaluate_on_grid(gpu, form.wgsl, None)?;
+        let values = evaluate_on_grid_async(gpu, form.wgsl, None).await?;
         let errors = Errors::measure(&values, |u| (form.reference)(u as f64), 0.0);
         forms.push(FormReport {
             label: form.label.into(),

@@ -12,7 +12,7 @@ type PendingShot = std::sync::Arc<std::sync::Mutex<Option<std::sync::Arc<egui::C
 #[derive(Default)]
 pub(super) struct Automation {
     frame: u32,
-    started: Option<std::time::Instant>,
+    started: Option<web_time::Instant>,
     /// Seconds of the timed frames spent building the UI, tessellating and recording the
     /// frame: eframe's `cpu_usage`, which leaves out acquiring, submitting and presenting.
     timed_cpu: f64,
@@ -29,7 +29,7 @@ pub(super) struct Automation {
     waited_frames: u32,
     /// When the scene shown was asked for (a key, a click, the automation), and how long
     /// its first frame then took to begin.
-    pub(super) loaded_at: Option<std::time::Instant>,
+    pub(super) loaded_at: Option<web_time::Instant>,
     pub(super) first_frame: Option<std::time::Duration>,
 }
 
@@ -70,7 +70,7 @@ impl WarpscopeApp {
             self.automation.first_frame = Some(at.elapsed());
         }
         if self.automation.frame == 2 {
-            self.automation.started = Some(std::time::Instant::now());
+            self.automation.started = Some(web_time::Instant::now());
             self.automation.timed_cpu = 0.0;
         } else if self.automation.frame > 2 {
             self.automation.timed_cpu += f64::from(frame.info().cpu_usage.unwrap_or(0.0));

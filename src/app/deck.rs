@@ -40,6 +40,8 @@ pub enum DeckError {
     Slide { path: String, line: usize, column: usize, slide: usize, source: Box<SceneError> },
     #[error("cannot read deck {path}: {source}")]
     Io { path: String, source: std::io::Error },
+    #[error("slide {slide}: the deck has slides 1 to {len}")]
+    NoSlide { slide: usize, len: usize },
 }
 
 impl Deck {
@@ -65,6 +67,12 @@ impl Deck {
             title: file.title,
             slides: file.slides.into_iter().map(toml::Spanned::into_inner).collect(),
         })
+    }
+
+    /// The index of slide `slide`, counted from 1 (as the deck shows it).
+    pub fn slide_index(&self, slide: usize) -> Result<usize, DeckError> {
+        let len = self.slides.len();
+        if (1..=len).contains(&slide) { Ok(slide - 1) } else { Err(DeckError::NoSlide { slide, len }) }
     }
 
     /// The lecture deck.

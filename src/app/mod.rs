@@ -2,11 +2,14 @@
 //! drawn live from the GPU sample buffer, and a deck stepped with presentation keys.
 
 mod automation;
+#[cfg(target_arch = "wasm32")]
+pub mod browser;
 pub mod controls;
 pub mod deck;
 mod exports;
 pub mod integration_panel;
 mod overlays;
+pub mod page;
 
 use crate::figure::Figure;
 use crate::figure::draw::figure_ui;
@@ -28,6 +31,8 @@ pub use overlays::help_ui;
 pub struct Options {
     pub scene: String,
     pub deck: Option<Deck>,
+    /// The deck's slide to open at, counted from 0.
+    pub first_slide: usize,
     pub scale: f32,
     /// Quit after this many frames and print the frame rate.
     pub frames: Option<u32>,
@@ -73,7 +78,15 @@ pub struct WarpscopeApp {
     /// Whether the scene shown was edited away from its file (its title and caption are
     /// then derived from what it draws).
     edited: bool,
+    /// The scene to show next, its typed functions running on the GPU.
+    realising: Option<Realising>,
+    /// A page's export on its way.
+    #[cfg(target_arch = "wasm32")]
+    download: Option<exports::PendingDownload>,
 }
+
+/// A scene's typed functions running on the GPU ([`Scene::realised_async`]).
+type Realising = std::pin::Pin<Box<dyn Future<Output = Result<Scene, crate::scene::SceneError>> + Send>>;
 
 /// How a frame is shown: the deck's speed and pause, a blank screen, the panel hidden, help.
 #[derive(Clone, Copy, Debug, Default)]
@@ -111,16 +124,20 @@ impl WarpscopeApp {
         cc.egui_ctx.set_zoom_factor(options.scale);
         let deck = options.deck.clone().map(|d| {
             let mut state = DeckState::new(d.slides.len());
+            state.index = options.first_slide.min(d.slides.len() - 1);
             // Screenshots want each slide's end state, not its build-up.
             if options.screenshot_dir.is_some() {
                 state.speed = 64.0;
             }
             (d, state)
         });
-        let first = deck.as_ref().map_or(options.scene.clone(), |(d, _)| d.slides[0].scene.clone());
+        let first =
+            deck.as_ref().map_or(options.scene.clone(), |(d, state)| d.slides[state.index].scene.clone());
         let base = Scene::load(&first)?;
         // The typed functions of the first scene run before the window opens, so that a
-        // bad f is an error on the command line rather than a status line.
+        // bad f is an error on the command line rather than a status line (a page, which
+        // cannot wait, says it where the figure goes).
+        #[cfg(not(target_arch = "wasm32"))]
         base.realised(&gpu)?;
         // Settings persist between runs of the window (not of a deck, which sets its own).
         let saved: Option<Controls> = if deck.is_none() {
@@ -151,8 +168,11 @@ impl WarpscopeApp {
             shown: Shown { speed: 1.0, ..Default::default() },
             slide_edits: Default::default(),
             edited: false,
+            realising: None,
+            #[cfg(target_arch = "wasm32")]
+            download: None,
         };
-        app.automation.loaded_at = Some(std::time::Instant::now());
+        app.automation.loaded_at = Some(web_time::Instant::now());
         app.restart(rs);
         Ok(app)
     }
@@ -162,9 +182,9 @@ impl WarpscopeApp {
         self.deck.as_ref().map(|(_, state)| state.index)
     }
 
-    /// Whether the scene is still sampling, binning or integrating.
+    /// Whether the scene is still being realised, sampling, binning or integrating.
     pub fn is_busy(&self) -> bool {
-        self.session.as_ref().is_some_and(Session::is_busy)
+        self.realising.is_some() || self.session.as_ref().is_some_and(Session::is_busy)
     }
 
     /// The scene shown, as the window built it.
@@ -194,7 +214,7 @@ impl WarpscopeApp {
             // Edits that no longer make a scene (a field left half typed) are dropped: the
             // slide opens as the deck gives it, never under the last slide's figure.
             Ok(scene) if edited.scene(&scene).is_ok() => {
-                self.automation.loaded_at = Some(std::time::Instant::now());
+                self.automation.loaded_at = Some(web_time::Instant::now());
                 self.automation.first_frame = None;
                 self.base = scene;
                 self.controls = edited;
@@ -208,9 +228,19 @@ impl WarpscopeApp {
     }
 
     fn load(&mut self, source: &str, rs: &egui_wgpu::RenderState) {
-        self.automation.loaded_at = Some(std::time::Instant::now());
+        self.open(source, Scene::load(source), rs);
+    }
+
+    /// Opens `scene` (as read from `source`), or says why it cannot be.
+    fn open(
+        &mut self,
+        source: &str,
+        scene: Result<Scene, crate::scene::SceneError>,
+        rs: &egui_wgpu::RenderState,
+    ) {
+        self.automation.loaded_at = Some(web_time::Instant::now());
         self.automation.first_frame = None;
-        match Scene::load(source) {
+        match scene {
             Ok(scene) => {
                 let dark = self.controls.dark;
                 self.controls = self.fresh_controls(&scene, source);
@@ -247,13 +277,34 @@ impl WarpscopeApp {
         // Edited: other than the scene its file opens as (with the command line's N).
         let fresh = self.fresh_controls(&self.base, &self.controls.scene).scene(&self.base);
         self.edited = !fresh.is_ok_and(|fresh| scene.to_toml() == fresh.to_toml());
-        // A scene that cannot run (its typed f fails on the GPU) shows why in place of the
-        // figure: never the previous scene's figure under this one's title.
-        let scene = match scene.realised(&self.gpu) {
+        // The typed functions run on the GPU first: natively waited for, in a browser (which
+        // cannot wait) polled a frame at a time, the figure blank meanwhile.
+        let gpu = self.gpu.clone();
+        self.realising = Some(Box::pin(async move { scene.realised_async(&gpu).await }));
+        self.session = None;
+        self.take_in_realised(rs, cfg!(not(target_arch = "wasm32")));
+    }
+
+    /// Starts the session once the scene's typed functions have run (with `wait`, waiting
+    /// for them). A scene that cannot run (its typed f fails on the GPU) shows why in place
+    /// of the figure: never the previous scene's figure under this one's title.
+    fn take_in_realised(&mut self, rs: &egui_wgpu::RenderState, wait: bool) {
+        let Some(realising) = self.realising.as_mut() else { return };
+        let realised = if wait {
+            self.gpu.block_on(realising.as_mut())
+        } else {
+            self.gpu.poll();
+            let mut cx = std::task::Context::from_waker(std::task::Waker::noop());
+            match realising.as_mut().poll(&mut cx) {
+                std::task::Poll::Ready(r) => r,
+                std::task::Poll::Pending => return,
+            }
+        };
+        self.realising = None;
+        let scene = match realised {
             Ok(s) => s,
             Err(e) => {
                 self.status = e.to_string();
-                self.session = None;
                 return;
             }
         };
@@ -340,12 +391,27 @@ impl eframe::App for WarpscopeApp {
             }
             self.show_slide(index, &scene, &rs);
         }
-        // A scene file dropped on the window opens.
-        let dropped = ctx.input(|i| {
-            i.raw.dropped_files.iter().map(|f| f.path().to_path_buf()).find(|p| !p.as_os_str().is_empty())
-        });
-        if let Some(path) = dropped {
+        // A scene file dropped on the window opens (on a page it comes as its bytes).
+        let dropped = ctx.input(|i| i.raw.dropped_files.first().cloned());
+        #[cfg(not(target_arch = "wasm32"))]
+        if let Some(path) = dropped.as_ref().map(|f| f.path()).filter(|p| !p.as_os_str().is_empty()) {
             self.load(&path.display().to_string(), &rs);
+        }
+        #[cfg(target_arch = "wasm32")]
+        {
+            if let Some(file) = dropped {
+                browser::read_dropped(file);
+            }
+            if let Some((name, bytes)) = browser::take_dropped() {
+                let scene = bytes
+                    .and_then(|b| String::from_utf8(b).map_err(|e| e.to_string()))
+                    .map_err(|e| crate::scene::SceneError::Io {
+                        path: name.clone(),
+                        source: std::io::Error::new(std::io::ErrorKind::InvalidData, e),
+                    })
+                    .and_then(|text| Scene::parse(&name, &text));
+                self.open(&name, scene, &rs);
+            }
         }
         // What the panel asked for as it was drawn.
         let mut actions = std::mem::take(&mut self.actions);
@@ -363,7 +429,22 @@ impl eframe::App for WarpscopeApp {
         if let Some(path) = actions.save.take() {
             self.save_scene(&path);
         }
-        let sampling = !self.shown.blank && self.step(self.shown.speed, self.shown.paused);
+        self.take_in_realised(&rs, false);
+        #[cfg(target_arch = "wasm32")]
+        {
+            self.take_in_download();
+            if browser::take_png_request() {
+                self.start_export(true, true);
+            }
+        }
+        let sampling =
+            !self.shown.blank && (self.step(self.shown.speed, self.shown.paused) || self.realising.is_some());
+        #[cfg(target_arch = "wasm32")]
+        {
+            browser::publish(self);
+            // A page answers its script's requests (app/browser.rs) within a quarter second.
+            ctx.request_repaint_after(std::time::Duration::from_millis(250));
+        }
         if sampling
             || self.options.frames.is_some()
             || self.options.screenshot.is_some()
@@ -443,6 +524,8 @@ impl eframe::App for WarpscopeApp {
                 let drag = figure_ui(ui, rect, figure, &style, &self.slots);
                 self.orbit.0 -= drag.x * 0.01;
                 self.orbit.1 = (self.orbit.1 + drag.y * 0.01).clamp(-1.5, 1.5);
+            } else if self.realising.is_some() {
+                ui.label("running the scene's typed functions on the GPU...");
             } else {
                 ui.colored_label(style.warning, &self.status);
             }

@@ -109,7 +109,7 @@ pub(super) fn chart_command(chart: ChartCommand) -> anyhow::Result<ExitCode> {
             }
             let gpu = Gpu::new()?;
             let bar = progress(max_dim as u64, "dimensions");
-            let runs = crate::figure::chart::dimension_runs(
+            let runs = gpu.block_on(crate::figure::chart::dimension_runs(
                 &gpu,
                 |dim| Integrand::ProductCos { dim },
                 max_dim,
@@ -119,7 +119,7 @@ pub(super) fn chart_command(chart: ChartCommand) -> anyhow::Result<ExitCode> {
                     bar.set_position(d as u64);
                     std::ops::ControlFlow::Continue(())
                 },
-            )?;
+            ))?;
             bar.finish_and_clear();
             let figure = crate::figure::chart::dimensions_figure(
                 Integrand::ProductCos { dim: 2 },

@@ -129,7 +129,7 @@ pub(super) fn say_how_long(
         return Ok(false);
     }
     let pilot = crate::integrate::kernel::Plan::new(&pipeline.method, PILOT, plan.replicates);
-    let start = std::time::Instant::now();
+    let start = web_time::Instant::now();
     crate::integrate::integrate_planned(gpu, pipeline, pilot, seed, PILOT, |_, _| {})?;
     let rate = PILOT as f64 / start.elapsed().as_secs_f64().max(1e-9);
     let seconds = plan.total as f64 / rate;
@@ -235,7 +235,7 @@ pub(super) fn integrate(args: IntegrateArgs) -> anyhow::Result<ExitCode> {
     check_batch(args.batch, args.samples)?;
     check_replicates(args.replicates)?;
     let gpu = Gpu::new()?;
-    let method = method.realised(&gpu).context("--expr, --range, --exact, --pdf")?;
+    let method = gpu.block_on(method.realised(&gpu)).context("--expr, --range, --exact, --pdf")?;
     if let Integrand::Typed(t) = &method.integrand {
         eprintln!("{}", t.reference_note());
     }

@@ -37,6 +37,9 @@ pub(super) struct PresentArgs {
     /// A window instead of full screen.
     #[arg(long)]
     windowed: bool,
+    /// The slide to open at, counted from 1.
+    #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..))]
+    slide: u32,
     /// Type scale for the projector.
     #[arg(long, default_value_t = 1.5)]
     scale: f32,
@@ -82,6 +85,7 @@ pub(super) fn window(args: WindowArgs) -> anyhow::Result<ExitCode> {
     crate::app::run(
         crate::app::Options {
             scene: args.scene,
+            first_slide: 0,
             deck: None,
             scale: args.scale,
             frames: args.frames.or(args.screenshot.as_ref().map(|_| 10)),
@@ -114,8 +118,10 @@ pub(super) fn present(args: PresentArgs) -> anyhow::Result<ExitCode> {
     }
     output_dir("--export-dir", &args.export_dir)?;
     output_dir("--screenshots", &args.screenshots)?;
+    let first_slide = deck.slide_index(args.slide as usize)?;
     let options = crate::app::Options {
-        scene: deck.slides[0].scene.clone(),
+        scene: deck.slides[first_slide].scene.clone(),
+        first_slide,
         deck: Some(deck),
         scale: args.scale,
         frames: args.frames,

@@ -9,7 +9,7 @@ use crate::gpu::Gpu;
 use crate::integrate::integrands::Integrand;
 use crate::integrate::kernel::IntegrationPipeline;
 use crate::integrate::method::{Estimator, Method};
-use crate::integrate::{DEFAULT_BATCH, integrate_with};
+use crate::integrate::{DEFAULT_BATCH, integrate_with, integrate_with_async};
 use crate::sampling::Sampler;
 use crate::scene::{IntegrationSpec, Scene};
 use std::sync::Arc;
@@ -232,7 +232,7 @@ pub fn write_runs_csv(path: &std::path::Path, runs: &[Run]) -> Result<(), super:
 /// Error against dimension at a fixed budget: midpoint grids of floor(B^(1/d))^d points
 /// against B independent and B scrambled-Sobol samples (RMSE over seeds). `progress` hears
 /// of each run by the dimensions done, and stops the runs by breaking.
-pub fn dimension_runs(
+pub async fn dimension_runs(
     gpu: &Gpu,
     integrand: impl Fn(u32) -> Integrand,
     max_dim: u32,
@@ -249,7 +249,7 @@ pub fn dimension_runs(
             let method = Method::new(f.clone(), estimator, None, sampler, 1.0)?;
             let pipeline = Arc::new(IntegrationPipeline::new(gpu, &method)?);
             for seed in 0..seeds {
-                let r = integrate_with(gpu, &pipeline, budget, seed, DEFAULT_BATCH, |_, _| {})?;
+                let r = integrate_with_async(gpu, &pipeline, budget, seed, DEFAULT_BATCH, |_, _| {}).await?;
                 runs.push(Run::new(format!("{}|{dim}", method.label()), seed, &r));
                 if progress(dim - 1).is_break() {
                     return Err(super::FigureError::Stopped);

@@ -8,7 +8,7 @@ use super::model::{Figure, Panel};
 use super::plot::PlotStyle;
 use super::points::PointCloudResources;
 use crate::gpu::Gpu;
-use crate::gpu::readback::map_and_read;
+use crate::gpu::readback::PendingMap;
 use crate::gpu::sampling::SampleBuffer;
 use crate::scene::Scene;
 
@@ -55,6 +55,19 @@ pub fn render_figure(
 
 /// [`render_figure`], egui's triangles drawn by `meshes`.
 pub fn render_figure_with(
+    gpu: &Gpu,
+    figure: &Figure,
+    points: Option<&SampleBuffer>,
+    width: u32,
+    height: u32,
+    meshes: MeshPipeline,
+) -> Result<FigurePixels, FigureError> {
+    gpu.block_on(render_figure_async(gpu, figure, points, width, height, meshes))
+}
+
+/// [`render_figure_with`] as a future, ready once the pixels have been read back (a page
+/// exports the figure it shows so).
+pub async fn render_figure_async(
     gpu: &Gpu,
     figure: &Figure,
     points: Option<&SampleBuffer>,
@@ -114,7 +127,9 @@ pub fn render_figure_with(
         pixels_per_point: output.pixels_per_point,
     };
 
-    let rgba = gpu.checked(|| -> Result<Vec<u8>, FigureError> {
+    let row_bytes = width * 4;
+    let padded = row_bytes.div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT) * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
+    let staging = gpu.checked(|| -> Result<wgpu::Buffer, FigureError> {
         for (id, deltas) in &textures.set {
             for delta in deltas {
                 renderer.update_texture(&gpu.device, &gpu.queue, *id, delta);
@@ -152,9 +167,6 @@ pub fn render_figure_with(
             });
             renderer.render(&mut pass.forget_lifetime(), &jobs, &screen);
         }
-        let row_bytes = width * 4;
-        let padded =
-            row_bytes.div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT) * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
         let staging =
             crate::gpu::readback::staging_buffer(gpu, "figure readback", padded as u64 * height as u64);
         encoder.copy_texture_to_buffer(
@@ -170,13 +182,13 @@ pub fn render_figure_with(
             wgpu::Extent3d { width, height, depth_or_array_layers: 1 },
         );
         gpu.queue.submit(extra.into_iter().chain([encoder.finish()]));
-        let bytes = map_and_read(gpu, &staging)?;
-        let mut rgba = Vec::with_capacity((row_bytes * height) as usize);
-        for row in bytes.chunks(padded as usize).take(height as usize) {
-            rgba.extend_from_slice(&row[..row_bytes as usize]);
-        }
-        Ok(rgba)
+        Ok(staging)
     })??;
+    let bytes = PendingMap::start(&staging).read().await?;
+    let mut rgba = Vec::with_capacity((row_bytes * height) as usize);
+    for row in bytes.chunks(padded as usize).take(height as usize) {
+        rgba.extend_from_slice(&row[..row_bytes as usize]);
+    }
     for id in &textures.free {
         renderer.free_texture(id);
     }
@@ -215,29 +227,42 @@ pub fn write_png(
     let shown = path.display().to_string();
     let written = (|| -> Result<(), FigureError> {
         let cannot = |source| FigureError::Create { path: shown.clone(), source };
-        let png = |source| FigureError::Png { path: shown.clone(), source };
         let file = std::fs::File::create(&partial).map_err(cannot)?;
-        let mut encoder = png::Encoder::new(std::io::BufWriter::new(file), width, height);
-        encoder.set_color(png::ColorType::Rgba);
-        encoder.set_depth(png::BitDepth::Eight);
-        encoder.set_compression(png::Compression::Balanced);
-        for (key, value) in text {
-            if value.chars().all(|c| (' '..='~').contains(&c) || ('\u{a0}'..='\u{ff}').contains(&c)) {
-                encoder.add_text_chunk(key.clone(), value.clone())
-            } else {
-                encoder.add_itxt_chunk(key.clone(), value.clone())
-            }
-            .map_err(|source| FigureError::Metadata { key: key.clone(), source })?;
-        }
-        let mut writer = encoder.write_header().map_err(png)?;
-        writer.write_image_data(rgba).map_err(png)?;
-        writer.finish().map_err(png)?;
+        encode_png(std::io::BufWriter::new(file), &shown, width, height, rgba, text)?;
         std::fs::rename(&partial, path).map_err(cannot)
     })();
     if written.is_err() {
         let _ = std::fs::remove_file(&partial);
     }
     written
+}
+
+/// Encodes RGBA8 pixels as PNG into `out` (named `shown` in errors), with text chunks as
+/// [`write_png`] writes them.
+pub fn encode_png(
+    out: impl std::io::Write,
+    shown: &str,
+    width: u32,
+    height: u32,
+    rgba: &[u8],
+    text: &[(String, String)],
+) -> Result<(), FigureError> {
+    let png = |source| FigureError::Png { path: shown.to_string(), source };
+    let mut encoder = png::Encoder::new(out, width, height);
+    encoder.set_color(png::ColorType::Rgba);
+    encoder.set_depth(png::BitDepth::Eight);
+    encoder.set_compression(png::Compression::Balanced);
+    for (key, value) in text {
+        if value.chars().all(|c| (' '..='~').contains(&c) || ('\u{a0}'..='\u{ff}').contains(&c)) {
+            encoder.add_text_chunk(key.clone(), value.clone())
+        } else {
+            encoder.add_itxt_chunk(key.clone(), value.clone())
+        }
+        .map_err(|source| FigureError::Metadata { key: key.clone(), source })?;
+    }
+    let mut writer = encoder.write_header().map_err(png)?;
+    writer.write_image_data(rgba).map_err(png)?;
+    writer.finish().map_err(png)
 }
 
 /// Where a file is written before it is complete: a hidden name in the same folder.

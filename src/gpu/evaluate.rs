@@ -1,11 +1,10 @@
 //! Evaluating a typed function on the GPU at points the CPU chooses.
 
 use super::compose::create_shader_module;
-use super::readback::read_buffer;
+use super::readback::read_buffer_async;
 use super::{Gpu, GpuError, compute_pipeline, dispatch_2d};
 use crate::shaders::resolve_imports;
 use crate::snippet::Snippet;
-use wgpu::util::DeviceExt;
 
 /// Laid out as `EvaluateParams` in shaders/kernels/evaluate.wgsl (checked by src/layout.rs).
 #[repr(C)]
@@ -45,31 +44,25 @@ impl Evaluator {
         Ok(Evaluator { pipeline })
     }
 
-    /// g(x) at every input.
-    pub fn run(&self, gpu: &Gpu, inputs: &[f32]) -> Result<Vec<Evaluation>, GpuError> {
+    /// g(x) at every input: ready once the values have been read back.
+    pub async fn run(&self, gpu: &Gpu, inputs: &[f32]) -> Result<Vec<Evaluation>, GpuError> {
         let mut out = Vec::with_capacity(inputs.len());
         for chunk in inputs.chunks(CHUNK) {
-            out.extend(self.run_chunk(gpu, chunk)?);
+            out.extend(self.run_chunk(gpu, chunk).await?);
         }
         Ok(out)
     }
 
-    fn run_chunk(&self, gpu: &Gpu, inputs: &[f32]) -> Result<Vec<Evaluation>, GpuError> {
+    async fn run_chunk(&self, gpu: &Gpu, inputs: &[f32]) -> Result<Vec<Evaluation>, GpuError> {
         if inputs.is_empty() {
             return Ok(Vec::new());
         }
         let (gx, gy, row) = dispatch_2d(inputs.len() as u32, WORKGROUP_SIZE);
         let params = EvaluateParams { count: inputs.len() as u32, row, _pad: [0; 2] };
-        let uniform = gpu.device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-            label: Some("evaluate params"),
-            contents: bytemuck::bytes_of(&params),
-            usage: wgpu::BufferUsages::UNIFORM,
-        });
-        let input = gpu.device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-            label: Some("evaluate inputs"),
-            contents: bytemuck::cast_slice(inputs),
-            usage: wgpu::BufferUsages::STORAGE,
-        });
+        let uniform =
+            gpu.buffer_with("evaluate params", bytemuck::bytes_of(&params), wgpu::BufferUsages::UNIFORM);
+        let input =
+            gpu.buffer_with("evaluate inputs", bytemuck::cast_slice(inputs), wgpu::BufferUsages::STORAGE);
         let size = inputs.len() as u64 * 8;
         let output = gpu.device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("evaluate outputs"),
@@ -96,7 +89,7 @@ impl Evaluator {
             pass.dispatch_workgroups(gx, gy, 1);
         }
         gpu.queue.submit([encoder.finish()]);
-        let bytes = read_buffer(gpu, &output, size)?;
+        let bytes = read_buffer_async(gpu, &output, size).await?;
         let values: &[[f32; 2]] = bytemuck::cast_slice(&bytes);
         Ok(values.iter().map(|v| Evaluation { value: v[0], looped: v[1] != 0.0 }).collect())
     }

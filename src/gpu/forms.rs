@@ -2,13 +2,12 @@
 //! stability ladder and the worst-ulps column of `check`.
 
 use super::compose::warp_kernel_pipeline;
-use super::readback::read_buffer;
+use super::readback::read_buffer_async;
 use super::sampling::table_buffer;
 use super::{Gpu, GpuError, encode_dispatch};
 use crate::shaders::resolve_imports_with;
 use crate::warp::Uniform;
 use crate::warp::Warp;
-use wgpu::util::DeviceExt;
 
 /// Laid out as `FormParams` in shaders/kernels/stability.wgsl (checked by src/layout.rs).
 #[repr(C)]
@@ -44,6 +43,15 @@ pub fn form_kernel_source(expression: &str, warp: Option<&Warp>) -> Result<Strin
 /// `expression` at every u = k 2^-24, k < 2^24, in order. `warp` supplies the generated
 /// `warp` function and its table.
 pub fn evaluate_on_grid(gpu: &Gpu, expression: &str, warp: Option<&Warp>) -> Result<Vec<f32>, GpuError> {
+    gpu.block_on(evaluate_on_grid_async(gpu, expression, warp))
+}
+
+/// [`evaluate_on_grid`] as a future, ready once the values have been read back.
+pub async fn evaluate_on_grid_async(
+    gpu: &Gpu,
+    expression: &str,
+    warp: Option<&Warp>,
+) -> Result<Vec<f32>, GpuError> {
     let source = form_kernel_source(expression, warp)?;
     let pipeline = warp_kernel_pipeline(gpu, &format!("form {expression}"), &source)?;
     let fallback = Warp::Uniform(Uniform { a: 0.0, b: 1.0 });
@@ -56,11 +64,8 @@ pub fn evaluate_on_grid(gpu: &Gpu, expression: &str, warp: Option<&Warp>) -> Res
     };
     let size = GRID_SIZE as u64 * 4;
     let values = gpu.checked(|| {
-        let params = gpu.device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-            label: Some("form params"),
-            contents: bytemuck::bytes_of(&form_params),
-            usage: wgpu::BufferUsages::UNIFORM,
-        });
+        let params =
+            gpu.buffer_with("form params", bytemuck::bytes_of(&form_params), wgpu::BufferUsages::UNIFORM);
         let values = gpu.device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("form values"),
             size,
@@ -73,5 +78,5 @@ pub fn evaluate_on_grid(gpu: &Gpu, expression: &str, warp: Option<&Warp>) -> Res
         gpu.queue.submit([encoder.finish()]);
         values
     })?;
-    Ok(bytemuck::pod_collect_to_vec(&read_buffer(gpu, &values, size)?))
+    Ok(bytemuck::pod_collect_to_vec(&read_buffer_async(gpu, &values, size).await?))
 }

@@ -81,14 +81,16 @@ impl GpuHistogram {
         let stride = samples.layout.floats();
         let params =
             HistogramParams { lo: self.lo, hi: self.hi, bins: self.bins, first, count, row, stride, _pad: 0 };
-        let uniform = wgpu::util::DeviceExt::create_buffer_init(
-            &gpu.device,
-            &wgpu::util::BufferInitDescriptor {
-                label: Some("histogram params"),
-                contents: bytemuck::bytes_of(&params),
-                usage: wgpu::BufferUsages::UNIFORM,
-            },
-        );
+        // A buffer of its own for each batch of an encoder, written by the queue: a
+        // browser refuses buffers mapped at creation once a few hundred frames have made
+        // them (Chromium: "too large for the implementation when mappedAtCreation").
+        let uniform = gpu.device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("histogram params"),
+            size: std::mem::size_of::<HistogramParams>() as u64,
+            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        gpu.queue.write_buffer(&uniform, 0, bytemuck::bytes_of(&params));
         let bind_group = gpu.device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("histogram"),
             layout: &self.pipeline.get_bind_group_layout(0),

@@ -31,6 +31,8 @@ pub enum GpuError {
     Validation(String),
     #[error("reading back from the GPU failed: {0}")]
     Readback(String),
+    #[error("this needs to wait for the GPU, which a browser cannot do: it must run as the page's steps")]
+    WouldBlock,
 }
 
 impl GpuError {
@@ -147,6 +149,11 @@ impl Gpu {
                 adapters.into_iter().min_by_key(rank).ok_or(GpuError::NoAdapter)?
             }
         };
+        Self::from_adapter(adapter).await
+    }
+
+    /// A device of `adapter` with warpscope's limits (its storage and workgroup limits).
+    pub async fn from_adapter(adapter: wgpu::Adapter) -> Result<Gpu, GpuError> {
         let info = adapter.get_info();
         let adapter_limits = adapter.limits();
         let limits = wgpu::Limits {
@@ -172,6 +179,7 @@ impl Gpu {
     }
 
     /// Runs `f`, turning any wgpu validation error it raised into a [`GpuError`].
+    #[cfg(not(target_arch = "wasm32"))]
     pub fn checked<T>(&self, f: impl FnOnce() -> T) -> Result<T, GpuError> {
         let scope = self.device.push_error_scope(wgpu::ErrorFilter::Validation);
         let value = f();
@@ -179,5 +187,55 @@ impl Gpu {
             Some(err) => Err(GpuError::Validation(err.to_string())),
             None => Ok(value),
         }
+    }
+
+    /// Runs `f`. In a browser an error scope resolves only once the page's event loop has
+    /// run, so a validation error reaches the device's uncaptured-error handler instead
+    /// (the page reports it) rather than this call.
+    #[cfg(target_arch = "wasm32")]
+    pub fn checked<T>(&self, f: impl FnOnce() -> T) -> Result<T, GpuError> {
+        Ok(f())
+    }
+
+    /// Runs `future` to its end, polling the device until the reads it awaits arrive. A
+    /// browser cannot wait (its event loop drives GPU futures): there a future that is not
+    /// ready at once is [`GpuError::WouldBlock`], never a hang.
+    pub fn block_on<T, E: From<GpuError>>(&self, future: impl Future<Output = Result<T, E>>) -> Result<T, E> {
+        let mut future = std::pin::pin!(future);
+        let mut cx = std::task::Context::from_waker(std::task::Waker::noop());
+        loop {
+            if let std::task::Poll::Ready(value) = future.as_mut().poll(&mut cx) {
+                return value;
+            }
+            #[cfg(target_arch = "wasm32")]
+            return Err(GpuError::WouldBlock.into());
+            #[cfg(not(target_arch = "wasm32"))]
+            {
+                self.poll();
+                std::thread::sleep(std::time::Duration::from_micros(50));
+            }
+        }
+    }
+
+    /// A buffer holding `contents`, written by the queue rather than mapped at creation: a
+    /// browser refuses new buffers mapped at creation once enough are alive (wgpu's
+    /// WebGPU backend leaves a dropped buffer to the garbage collector).
+    pub fn buffer_with(&self, label: &str, contents: &[u8], usage: wgpu::BufferUsages) -> wgpu::Buffer {
+        let buffer = self.device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some(label),
+            size: (contents.len() as u64).div_ceil(wgpu::COPY_BUFFER_ALIGNMENT).max(1)
+                * wgpu::COPY_BUFFER_ALIGNMENT,
+            usage: usage | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        self.queue.write_buffer(&buffer, 0, contents);
+        buffer
+    }
+
+    /// Runs the callbacks of reads that have arrived (natively; in a browser the event
+    /// loop runs them).
+    pub fn poll(&self) {
+        #[cfg(not(target_arch = "wasm32"))]
+        let _ = self.device.poll(wgpu::PollType::Poll);
     }
 }

@@ -1,15 +1,34 @@
-//! Copying GPU buffers back to the CPU.
+//! Copying GPU buffers back to the CPU. Every read is a mapping that is ready once the
+//! device has been polled (natively) or the event loop has run (in a browser): taken when
+//! it has arrived, awaited, or (natively only) waited for.
 
 use super::{Gpu, GpuError};
 use std::sync::{Arc, Mutex};
+use std::task::{Poll, Waker};
 
-/// Reads `size` bytes of `buffer` (which needs COPY_SRC) into a Vec.
+/// Reads `size` bytes of `buffer` (which needs COPY_SRC) into a Vec, waiting for the GPU.
 pub fn read_buffer(gpu: &Gpu, buffer: &wgpu::Buffer, size: u64) -> Result<Vec<u8>, GpuError> {
-    read_buffer_range(gpu, buffer, 0, size)
+    gpu.block_on(read_buffer_async(gpu, buffer, size))
 }
 
-/// Reads `size` bytes of `buffer` from byte `offset` on.
+/// [`read_buffer`] as a future: ready once the copy has arrived (the device is polled by
+/// whoever drives it: [`Gpu::block_on`], a session's step, or the browser's event loop).
+pub async fn read_buffer_async(gpu: &Gpu, buffer: &wgpu::Buffer, size: u64) -> Result<Vec<u8>, GpuError> {
+    read_buffer_range_async(gpu, buffer, 0, size).await
+}
+
+/// Reads `size` bytes of `buffer` from byte `offset` on, waiting for the GPU.
 pub fn read_buffer_range(
+    gpu: &Gpu,
+    buffer: &wgpu::Buffer,
+    offset: u64,
+    size: u64,
+) -> Result<Vec<u8>, GpuError> {
+    gpu.block_on(read_buffer_range_async(gpu, buffer, offset, size))
+}
+
+/// [`read_buffer_range`] as a future.
+pub async fn read_buffer_range_async(
     gpu: &Gpu,
     buffer: &wgpu::Buffer,
     offset: u64,
@@ -19,7 +38,7 @@ pub fn read_buffer_range(
     let mut encoder = gpu.device.create_command_encoder(&Default::default());
     encoder.copy_buffer_to_buffer(buffer, offset, &staging, 0, size);
     gpu.queue.submit([encoder.finish()]);
-    map_and_read(gpu, &staging)
+    PendingMap::start(&staging).read().await
 }
 
 /// A buffer of `size` bytes to copy GPU results into and map for reading.
@@ -37,47 +56,89 @@ pub fn map_and_read(gpu: &Gpu, staging: &wgpu::Buffer) -> Result<Vec<u8>, GpuErr
     PendingMap::start(staging).wait(gpu)
 }
 
+/// What a mapping's callback leaves: its result, and the task to wake.
+#[derive(Default)]
+struct MapSlot {
+    result: Option<Result<(), wgpu::BufferAsyncError>>,
+    waker: Option<Waker>,
+}
+
 /// A MAP_READ buffer on its way to the CPU, whose copy has been submitted: checked each
 /// frame without waiting, or waited for.
 pub struct PendingMap {
     buffer: wgpu::Buffer,
-    result: Arc<Mutex<Option<Result<(), wgpu::BufferAsyncError>>>>,
+    slot: Arc<Mutex<MapSlot>>,
 }
 
 impl PendingMap {
     pub fn start(buffer: &wgpu::Buffer) -> PendingMap {
-        let result = Arc::new(Mutex::new(None));
-        let slot = result.clone();
+        let slot = Arc::new(Mutex::new(MapSlot::default()));
+        let callback_slot = slot.clone();
         buffer.map_async(wgpu::MapMode::Read, .., move |r| {
-            if let Ok(mut slot) = slot.lock() {
-                *slot = Some(r);
+            if let Ok(mut slot) = callback_slot.lock() {
+                slot.result = Some(r);
+                if let Some(waker) = slot.waker.take() {
+                    waker.wake();
+                }
             }
         });
-        PendingMap { buffer: buffer.clone(), result }
+        PendingMap { buffer: buffer.clone(), slot }
     }
 
     /// Whether the mapping has finished (or failed); the device must have been polled.
     pub fn is_done(&self) -> bool {
-        self.result.lock().map_or(true, |r| r.is_some())
+        self.slot.lock().map_or(true, |s| s.result.is_some())
     }
 
-    /// Waits for the mapping, then copies the contents out and unmaps. The device is polled
-    /// rather than waited on: a blocking wait holds the device lock that presenting a
-    /// frame takes (wgpu-core's `snatchable_lock`), so a worker's read would hold back the
-    /// window's frames until the worker's GPU work was done.
-    pub fn wait(&self, gpu: &Gpu) -> Result<Vec<u8>, GpuError> {
-        while !self.is_done() {
-            gpu.device.poll(wgpu::PollType::Poll).map_err(|e| GpuError::Readback(e.to_string()))?;
-            if !self.is_done() {
-                std::thread::sleep(std::time::Duration::from_micros(50));
+    /// The contents once mapped: a future that never blocks (the device must be polled
+    /// for it to be ready, or the browser's event loop run).
+    pub fn read(self) -> impl Future<Output = Result<Vec<u8>, GpuError>> {
+        std::future::poll_fn(move |cx| {
+            let mut slot = match self.slot.lock() {
+                Ok(slot) => slot,
+                Err(e) => return Poll::Ready(Err(GpuError::Readback(e.to_string()))),
+            };
+            if slot.result.is_none() {
+                slot.waker = Some(cx.waker().clone());
+                return Poll::Pending;
             }
-        }
-        let result = self.result.lock().map_err(|e| GpuError::Readback(e.to_string()))?.take();
+            drop(slot);
+            Poll::Ready(self.take())
+        })
+    }
+
+    /// The contents of a finished mapping, copied out; the buffer is unmapped.
+    fn take(&self) -> Result<Vec<u8>, GpuError> {
+        let result = self.slot.lock().map_err(|e| GpuError::Readback(e.to_string()))?.result.take();
         result
             .ok_or_else(|| GpuError::Readback("the mapping was already read".into()))?
             .map_err(|e| GpuError::Readback(e.to_string()))?;
         let bytes = self.buffer.get_mapped_range(..).map_err(|e| GpuError::Readback(e.to_string()))?.to_vec();
         self.buffer.unmap();
         Ok(bytes)
+    }
+
+    /// Waits for the mapping, then copies the contents out and unmaps. The device is polled
+    /// rather than waited on: a blocking wait holds the device lock that presenting a
+    /// frame takes (wgpu-core's `snatchable_lock`), so a worker's read would hold back the
+    /// window's frames until the worker's GPU work was done.
+    /// In a browser, which cannot wait, a mapping not yet finished is an error.
+    pub fn wait(&self, gpu: &Gpu) -> Result<Vec<u8>, GpuError> {
+        #[cfg(target_arch = "wasm32")]
+        if !self.is_done() {
+            return Err(GpuError::WouldBlock);
+        }
+        while !self.is_done() {
+            gpu.device.poll(wgpu::PollType::Poll).map_err(|e| GpuError::Readback(e.to_string()))?;
+            if !self.is_done() {
+                std::thread::sleep(std::time::Duration::from_micros(50));
+            }
+        }
+        self.take()
+    }
+
+    /// The contents if the mapping has finished (None while it has not): never waits.
+    pub fn try_take(&self) -> Option<Result<Vec<u8>, GpuError>> {
+        self.is_done().then(|| self.take())
     }
 }

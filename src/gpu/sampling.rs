@@ -154,16 +154,11 @@ pub fn max_batch(gpu: &Gpu) -> u32 {
 
 /// Uploads a warp's CDF table (a one-entry placeholder for warps without one).
 pub fn table_buffer(gpu: &Gpu, warp: &Warp) -> Result<(wgpu::Buffer, u32), GpuError> {
-    use wgpu::util::DeviceExt;
     if let Some(f) = warp.untabulated() {
         return Err(GpuError::unrealised(f));
     }
     let table = warp.table().unwrap_or_else(|| vec![1.0]);
-    let buffer = gpu.device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-        label: Some("warp table"),
-        contents: bytemuck::cast_slice(&table),
-        usage: wgpu::BufferUsages::STORAGE,
-    });
+    let buffer = gpu.buffer_with("warp table", bytemuck::cast_slice(&table), wgpu::BufferUsages::STORAGE);
     Ok((buffer, table.len() as u32))
 }
 

@@ -6,7 +6,6 @@ use super::sampling::table_buffer;
 use super::{Gpu, GpuError, encode_dispatch};
 use crate::stats::suite::SweepReport;
 use crate::warp::Warp;
-use wgpu::util::DeviceExt;
 
 /// Laid out as `SweepParams` in shaders/kernels/sweep.wgsl (checked by src/layout.rs).
 #[repr(C)]
@@ -56,16 +55,13 @@ pub fn sweep(gpu: &Gpu, warp: &Warp) -> Result<SweepReport, GpuError> {
     };
     let initial = SweepCounts { first_failure: u32::MAX, min_key: u32::MAX, ..bytemuck::Zeroable::zeroed() };
     gpu.checked(|| {
-        let params = gpu.device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-            label: Some("sweep params"),
-            contents: bytemuck::bytes_of(&params),
-            usage: wgpu::BufferUsages::UNIFORM,
-        });
-        let counts = gpu.device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-            label: Some("sweep counts"),
-            contents: bytemuck::bytes_of(&initial),
-            usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC,
-        });
+        let params =
+            gpu.buffer_with("sweep params", bytemuck::bytes_of(&params), wgpu::BufferUsages::UNIFORM);
+        let counts = gpu.buffer_with(
+            "sweep counts",
+            bytemuck::bytes_of(&initial),
+            wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC,
+        );
         let mut encoder = gpu.device.create_command_encoder(&Default::default());
         let groups = SWEEP_SIZE / (256 * XI_PER_INVOCATION);
         encode_dispatch(gpu, &mut encoder, "sweep bindings", &pipeline, &[&params, &counts, &table], groups);

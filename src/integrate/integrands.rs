@@ -195,9 +195,11 @@ impl Integrand {
 
     /// This integrand ready to integrate on `gpu`: a typed f scanned there (its values
     /// checked and its quadrature taken); built-in integrands as they are.
-    pub fn realised(&self, gpu: &crate::gpu::Gpu) -> Result<Integrand, crate::typed::TypedError> {
+    pub async fn realised(&self, gpu: &crate::gpu::Gpu) -> Result<Integrand, crate::typed::TypedError> {
         match self {
-            Integrand::Typed(t) if t.scan.is_none() => Ok(Integrand::Typed(Arc::new(t.scanned(gpu)?))),
+            Integrand::Typed(t) if t.scan.is_none() => {
+                Ok(Integrand::Typed(Arc::new(t.scanned_async(gpu).await?)))
+            }
             other => Ok(other.clone()),
         }
     }

@@ -244,6 +244,17 @@ impl Integrator {
         plan: Plan,
         seed: u32,
     ) -> Result<Integrator, GpuError> {
+        gpu.block_on(Self::with_pipeline_async(gpu, pipeline, plan, seed))
+    }
+
+    /// [`Integrator::with_pipeline`] as a future: ready at once where the pipeline's shift
+    /// is known, else once its pilot batch has been read back.
+    pub async fn with_pipeline_async(
+        gpu: &Gpu,
+        pipeline: Arc<IntegrationPipeline>,
+        plan: Plan,
+        seed: u32,
+    ) -> Result<Integrator, GpuError> {
         let mut it = Integrator {
             pipeline,
             acc: Accumulator::new(plan.model),
@@ -261,7 +272,7 @@ impl Integrator {
                 let mut pilot = Accumulator::default();
                 it.submit_range(gpu, 0, it.total.min(1024) as u32)?;
                 let batch = it.in_flight.pop_front().expect("just submitted");
-                pilot.add_batch(&Self::wait_read(gpu, &batch)?, 0.0);
+                pilot.add_batch(&Self::read(batch).await?, 0.0);
                 let mean = pilot.estimate();
                 let shift = if mean.is_finite() { mean } else { 0.0 };
                 *it.pipeline.shift_hint.lock().expect("not poisoned") = Some(shift);
@@ -343,24 +354,26 @@ impl Integrator {
         Ok(count)
     }
 
-    fn wait_read(gpu: &Gpu, batch: &InFlight) -> Result<Vec<Partial>, GpuError> {
-        let mut partials: Vec<Partial> = bytemuck::pod_collect_to_vec(&batch.staging.wait(gpu)?);
-        partials.truncate(partial_count(batch.groups) as usize);
+    /// A batch's partials once they have arrived.
+    async fn read(batch: InFlight) -> Result<Vec<Partial>, GpuError> {
+        let groups = batch.groups;
+        let mut partials: Vec<Partial> = bytemuck::pod_collect_to_vec(&batch.staging.read().await?);
+        partials.truncate(partial_count(groups) as usize);
         Ok(partials)
     }
 
-    /// Waits for the oldest batch in flight and merges it.
-    fn merge_front(&mut self, gpu: &Gpu) -> Result<(), GpuError> {
+    /// Merges the oldest batch in flight once it has arrived.
+    async fn merge_front(&mut self) -> Result<(), GpuError> {
         let Some(front) = self.in_flight.pop_front() else { return Ok(()) };
-        let partials = Self::wait_read(gpu, &front)?;
+        let (count, shift) = (front.count, front.shift);
+        let partials = Self::read(front).await?;
         let summed: u64 = partials.iter().map(|p| p.count as u64).sum();
-        if summed != front.count as u64 {
+        if summed != count as u64 {
             return Err(GpuError::Validation(format!(
-                "the GPU summed {summed} of the batch's {} points: the driver cut the kernel's loops short",
-                front.count
+                "the GPU summed {summed} of the batch's {count} points: the driver cut the kernel's loops short"
             )));
         }
-        self.acc.add_batch(&partials, front.shift);
+        self.acc.add_batch(&partials, shift);
         // Re-centre on the running estimate for the batches still to come.
         if self.acc.estimate().is_finite() {
             self.shift = self.acc.estimate();
@@ -368,24 +381,35 @@ impl Integrator {
         Ok(())
     }
 
-    /// Merges the batches that have finished, in order; with `wait`, all of them.
+    /// Merges the batches that have finished, in order; with `wait`, all of them (in a
+    /// browser, which cannot wait, that is [`GpuError::WouldBlock`] while one is out).
     /// Returns the number merged.
     pub fn collect(&mut self, gpu: &Gpu, wait: bool) -> Result<usize, GpuError> {
-        let _ = gpu.device.poll(wgpu::PollType::Poll);
+        gpu.poll();
         let mut merged = 0;
         while let Some(front) = self.in_flight.front() {
             if !wait && !front.staging.is_done() {
                 break;
             }
-            self.merge_front(gpu)?;
+            gpu.block_on(self.merge_front())?;
             merged += 1;
         }
         Ok(merged)
     }
 
     /// Runs every remaining sample in batches of `batch`, keeping two in flight;
-    /// `progress` hears (samples merged, total) after each merge.
+    /// `progress` hears (samples merged, total) after each merge. Waits for the GPU.
     pub fn run_to_end(
+        &mut self,
+        gpu: &Gpu,
+        batch: u64,
+        progress: impl FnMut(u64, u64),
+    ) -> Result<(), GpuError> {
+        gpu.block_on(self.run(gpu, batch, progress))
+    }
+
+    /// [`Integrator::run_to_end`] as a future, ready once the last batch has been merged.
+    pub async fn run(
         &mut self,
         gpu: &Gpu,
         batch: u64,
@@ -396,7 +420,7 @@ impl Integrator {
                 self.submit(gpu, batch)?;
             }
             if self.collect(gpu, false)? == 0 {
-                self.merge_front(gpu)?;
+                self.merge_front().await?;
             }
             progress(self.acc.samples, self.total);
         }

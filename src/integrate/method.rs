@@ -93,9 +93,12 @@ pub enum MethodError {
 
 impl Method {
     /// This method ready to run on `gpu`: a typed integrand scanned, a typed pdf tabulated.
-    pub fn realised(&self, gpu: &crate::gpu::Gpu) -> Result<Method, crate::typed::TypedError> {
-        let pdf = self.pdf.as_ref().map(|w| crate::typed::pdf::tabulated(gpu, w)).transpose()?;
-        Ok(Method { integrand: self.integrand.realised(gpu)?, pdf, ..self.clone() })
+    pub async fn realised(&self, gpu: &crate::gpu::Gpu) -> Result<Method, crate::typed::TypedError> {
+        let pdf = match &self.pdf {
+            Some(w) => Some(crate::typed::pdf::tabulated_async(gpu, w).await?),
+            None => None,
+        };
+        Ok(Method { integrand: self.integrand.realised(gpu).await?, pdf, ..self.clone() })
     }
 
     /// Checks that the pieces fit, choosing the uniform pdf where none is given.

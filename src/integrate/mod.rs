@@ -69,8 +69,20 @@ pub fn integrate_with(
     batch: u64,
     progress: impl FnMut(u64, u64),
 ) -> Result<IntegrationResult, GpuError> {
+    gpu.block_on(integrate_with_async(gpu, pipeline, n, seed, batch, progress))
+}
+
+/// [`integrate_with`] as a future (it never waits: the device is polled by its driver).
+pub async fn integrate_with_async(
+    gpu: &Gpu,
+    pipeline: &Arc<IntegrationPipeline>,
+    n: u64,
+    seed: u32,
+    batch: u64,
+    progress: impl FnMut(u64, u64),
+) -> Result<IntegrationResult, GpuError> {
     let plan = Plan::new(&pipeline.method, n, DEFAULT_REPLICATES);
-    integrate_planned(gpu, pipeline, plan, seed, batch, progress)
+    integrate_planned_async(gpu, pipeline, plan, seed, batch, progress).await
 }
 
 /// As [`integrate_with`], laid out by a plan (`Plan::new` chooses the replicates).
@@ -82,9 +94,21 @@ pub fn integrate_planned(
     batch: u64,
     progress: impl FnMut(u64, u64),
 ) -> Result<IntegrationResult, GpuError> {
-    let start = std::time::Instant::now();
-    let mut it = Integrator::with_pipeline(gpu, pipeline.clone(), plan, seed)?;
-    it.run_to_end(gpu, batch, progress)?;
+    gpu.block_on(integrate_planned_async(gpu, pipeline, plan, seed, batch, progress))
+}
+
+/// [`integrate_planned`] as a future.
+pub async fn integrate_planned_async(
+    gpu: &Gpu,
+    pipeline: &Arc<IntegrationPipeline>,
+    plan: Plan,
+    seed: u32,
+    batch: u64,
+    progress: impl FnMut(u64, u64),
+) -> Result<IntegrationResult, GpuError> {
+    let start = web_time::Instant::now();
+    let mut it = Integrator::with_pipeline_async(gpu, pipeline.clone(), plan, seed).await?;
+    it.run(gpu, batch, progress).await?;
     let seconds = start.elapsed().as_secs_f64();
     Ok(result(&it, seconds))
 }

@@ -103,12 +103,14 @@ impl MethodTrace {
         &self.pipeline.method
     }
 
-    /// Samples a second this method's kernel sums, from a run of `n` samples waited for.
-    pub fn calibrate(&self, gpu: &Gpu, n: u64) -> Result<f64, GpuError> {
+    /// Samples a second this method's kernel sums, from a run of `n` samples: ready once
+    /// the run has been read back (its time then includes the time its driver took to
+    /// poll the device).
+    pub async fn calibrate(&self, gpu: &Gpu, n: u64) -> Result<f64, GpuError> {
         let plan = Plan::new(&self.pipeline.method, n, DEFAULT_REPLICATES);
-        let mut it = Integrator::with_pipeline(gpu, self.pipeline.clone(), plan, self.seed)?;
-        let started = std::time::Instant::now();
-        it.run_to_end(gpu, n, |_, _| {})?;
+        let mut it = Integrator::with_pipeline_async(gpu, self.pipeline.clone(), plan, self.seed).await?;
+        let started = web_time::Instant::now();
+        it.run(gpu, n, |_, _| {}).await?;
         Ok(it.acc.samples as f64 / started.elapsed().as_secs_f64().max(1e-6))
     }
 
@@ -157,6 +159,16 @@ impl MethodTrace {
     /// Runs the whole trace, waiting for the GPU.
     pub fn run_to_end(&mut self, gpu: &Gpu) -> Result<(), GpuError> {
         while self.step(gpu, u64::MAX, true)? {}
+        Ok(())
+    }
+
+    /// Runs the pilot batch of the trace's first run (its shift, which the method's
+    /// pipeline keeps for every run after): ready once read back, so that no step after
+    /// waits for it (a browser's could not).
+    pub async fn prime(&self, gpu: &Gpu) -> Result<(), GpuError> {
+        let n = if self.separate_runs { self.pending.front().copied().unwrap_or(self.n) } else { self.n };
+        let plan = Plan::new(&self.pipeline.method, n, DEFAULT_REPLICATES);
+        Integrator::with_pipeline_async(gpu, self.pipeline.clone(), plan, self.seed).await?;
         Ok(())
     }
 

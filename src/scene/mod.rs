@@ -236,6 +236,8 @@ pub enum SceneError {
         context: String,
         source: Box<crate::typed::TypedError>,
     },
+    #[error("{0}")]
+    Gpu(#[from] crate::gpu::GpuError),
 }
 
 /// Most samples a scene may draw at once.
@@ -266,32 +268,42 @@ impl Scene {
     /// zero, loops that end). Parsing does no GPU work; everything that samples, draws or
     /// integrates a scene takes it realised. Repeated calls cost nothing.
     pub fn realise(&mut self, gpu: &crate::gpu::Gpu) -> Result<(), SceneError> {
+        *self = gpu.block_on(self.realised_async(gpu))?;
+        Ok(())
+    }
+
+    /// [`Scene::realised`] as a future, ready once every typed function's run has been
+    /// read back (a browser's window drives it a frame at a time).
+    pub async fn realised_async(&self, gpu: &crate::gpu::Gpu) -> Result<Scene, SceneError> {
+        let mut scene = self.clone();
         let origin = &self.origin;
         let failed = |(line, column): (usize, usize), context: String| {
             let path = origin.path.clone();
             move |source| SceneError::Realise { path, line, column, context, source: Box::new(source) }
         };
-        let warp =
-            crate::typed::pdf::tabulated(gpu, &self.warp).map_err(failed(origin.warp, "typed: ".into()))?;
+        let warp = crate::typed::pdf::tabulated_async(gpu, &self.warp)
+            .await
+            .map_err(failed(origin.warp, "typed: ".into()))?;
         let integration = match &self.integration {
             None => None,
             Some(spec) => {
                 let integrand =
-                    spec.integrand.realised(gpu).map_err(failed(origin.integrand, String::new()))?;
+                    spec.integrand.realised(gpu).await.map_err(failed(origin.integrand, String::new()))?;
                 let mut methods = Vec::new();
                 for (k, m) in spec.methods.iter().enumerate() {
                     let at = origin.methods.get(k).copied().unwrap_or(origin.integrand);
-                    methods.push(m.realised(gpu).map_err(failed(at, format!("method {}: typed: ", k + 1)))?);
+                    let method = m.realised(gpu).await;
+                    methods.push(method.map_err(failed(at, format!("method {}: typed: ", k + 1)))?);
                 }
                 Some(IntegrationSpec { integrand, methods, ..spec.clone() })
             }
         };
         if self.origin.derived_title {
-            self.title = warp.describe();
+            scene.title = warp.describe();
         }
-        self.warp = warp;
-        self.integration = integration;
-        Ok(())
+        scene.warp = warp;
+        scene.integration = integration;
+        Ok(scene)
     }
 
     /// [`Scene::realise`] on a copy.

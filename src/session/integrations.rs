@@ -47,32 +47,33 @@ impl LiveIntegration {
 
     /// Measures the method's throughput on a run waited for, and sizes its paced batches
     /// from it.
-    pub(super) fn calibrate(&mut self, gpu: &Gpu) -> Result<u64, GpuError> {
+    pub(super) async fn calibrate(&mut self, gpu: &Gpu) -> Result<u64, GpuError> {
         // A first run compiles the kernel for the device (a software device's JIT): timed,
         // it would make the method look slow. Of the timed runs the fastest counts: a
         // software device shares its cores with the window's drawing.
-        self.trace.calibrate(gpu, CALIBRATION_BATCH / 16)?;
+        self.trace.calibrate(gpu, CALIBRATION_BATCH / 16).await?;
         let mut rate = 0.0f64;
         for _ in 0..CALIBRATION_RUNS {
-            rate = rate.max(self.trace.calibrate(gpu, CALIBRATION_BATCH)?);
+            rate = rate.max(self.trace.calibrate(gpu, CALIBRATION_BATCH).await?);
         }
         let batch = ((rate * self.share) as u64).clamp(MIN_INTEGRATION_BATCH, MAX_INTEGRATION_BATCH);
         Ok(*self.batch.insert(batch))
     }
 
     /// Advances the trace: paced at `speed` (batches sized from a calibration run made on
-    /// the first such step), or unpaced, each batch waited for. Returns whether it goes on.
-    pub(super) fn step(&mut self, gpu: &Gpu, paced: Option<f32>) -> Result<bool, GpuError> {
+    /// the first such step), or unpaced, each batch waited for where `wait` (else taken in
+    /// once it has arrived). Returns whether it goes on.
+    pub(super) fn step(&mut self, gpu: &Gpu, paced: Option<f32>, wait: bool) -> Result<bool, GpuError> {
         match paced {
             Some(speed) => {
                 let batch = match self.batch {
                     Some(b) => b,
-                    None => self.calibrate(gpu)?,
+                    None => gpu.block_on(self.calibrate(gpu))?,
                 };
                 let budget = batch.min((self.pace as f64 * speed as f64) as u64);
                 self.trace.step(gpu, budget, false)
             }
-            None => self.trace.step(gpu, u64::MAX, true),
+            None => self.trace.step(gpu, u64::MAX, wait),
         }
     }
 }

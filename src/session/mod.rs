@@ -26,6 +26,7 @@ use crate::scene::Scene;
 use crate::stats::suite::Report;
 use copy::SampleCopy;
 use statistics::{Builder, Built, Statistics};
+use std::pin::Pin;
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 
@@ -43,6 +44,9 @@ pub struct Pace {
 impl Pace {
     /// As fast as the GPU goes, waiting for it: `render`.
     pub const SETTLE: Pace = Pace { samples: u32::MAX, integration_speed: None, wait: true };
+
+    /// As fast as the GPU goes, nothing waited for: a page that settles a scene offscreen.
+    pub const UNPACED: Pace = Pace { samples: u32::MAX, integration_speed: None, wait: false };
 
     /// A window's frame: `samples` more, integrations at `speed`, nothing waited for.
     pub fn frame(samples: u32, speed: f32) -> Pace {
@@ -63,9 +67,12 @@ pub struct Session {
     statistics: Statistics,
     integrations: Vec<LiveIntegration>,
     inputs: GpuInputs,
-    /// The views' GPU work and the integrations' set-up on a worker thread, while it runs
-    /// (the window's sessions).
+    /// What the views' GPU work and the integrations' set-up have sent, while they run.
     preparing: Option<std::sync::mpsc::Receiver<Result<Ready, FigureError>>>,
+    /// That work, where the session's steps drive it (else a worker thread does).
+    polled: Option<Pin<Box<dyn Future<Output = ()> + Send>>>,
+    /// A preparation's error, kept for `settled` to return (a window shows it instead).
+    failure: Option<FigureError>,
     /// Set when the session is dropped: its worker stops.
     stop: Arc<AtomicBool>,
     /// The worker, until it starts: on the second step, once the first frame is on its way
@@ -89,10 +96,25 @@ pub struct Session {
 
 impl Session {
     /// Starts `scene` (realised) from sample 0: its pipelines and buffers, and what its
-    /// views prepare on the GPU. A window's session (`background`) prepares the views and
-    /// builds its figures on worker threads, so its first frame never waits for them;
-    /// `render`'s does both in place.
+    /// views prepare on the GPU, a future that never waits. A native window's session
+    /// (`background`) runs that future and builds its figures on worker threads, so its
+    /// first frame never waits for them; `render`'s session, and a browser's (which has no
+    /// threads), drive the future at each step and build in place.
     pub fn new(gpu: &Gpu, scene: Scene, ladders: &Ladders, background: bool) -> Result<Session, FigureError> {
+        Session::new_with(gpu, scene, ladders, background, background)
+    }
+
+    /// [`Session::new`], its integrations `paced` (calibrated for a window's frames) or not
+    /// (run as fast as the GPU goes, as `render` runs them). In a browser the background is
+    /// the page's event loop: the preparation is a task of its own, woken as each read
+    /// arrives.
+    pub fn new_with(
+        gpu: &Gpu,
+        scene: Scene,
+        ladders: &Ladders,
+        background: bool,
+        paced: bool,
+    ) -> Result<Session, FigureError> {
         let layout = crate::gpu::sampling::SampleLayout::for_views(&scene.warp);
         let most = (gpu.limits.max_storage_buffer_binding_size / layout.bytes())
             .min(crate::scene::MAX_SCENE_SAMPLES);
@@ -107,22 +129,43 @@ impl Session {
         // The integrations come first, so they run while the views' work goes on.
         // The work stops early once the session is dropped (a slide left quickly).
         let stop = Arc::new(AtomicBool::new(false));
-        let (inputs, integrations, preparing, worker) = if background {
-            let (tx, rx) = std::sync::mpsc::channel();
-            let (gpu, to_prepare, ladders, stop) =
-                (gpu.clone(), scene.clone(), ladders.clone(), stop.clone());
-            let worker: Box<dyn FnOnce() + Send> = Box::new(move || {
-                let p = Preparation { gpu: &gpu, ladders: &ladders, stop: &stop };
-                let integrations = set_up_integrations(&to_prepare, &p, true);
-                if tx.send(integrations.map(Ready::Integrations)).is_ok() {
-                    let _ = tx.send(GpuInputs::prepare(&to_prepare, &p).map(Ready::Inputs));
-                }
-            });
-            (GpuInputs::pending(&scene), Vec::new(), Some(rx), Some(worker))
-        } else {
-            let p = Preparation { gpu, ladders, stop: &stop };
-            (GpuInputs::prepare(&scene, &p)?, set_up_integrations(&scene, &p, false)?, None, None)
+        let (tx, rx) = std::sync::mpsc::channel();
+        let (to_prepare, ladders, stopped, device) =
+            (scene.clone(), ladders.clone(), stop.clone(), gpu.clone());
+        let preparation = async move {
+            let p = Preparation { gpu: &device, ladders: &ladders, stop: &stopped };
+            let integrations = set_up_integrations(&to_prepare, &p, paced).await;
+            if tx.send(integrations.map(Ready::Integrations)).is_ok() {
+                let _ = tx.send(GpuInputs::prepare(&to_prepare, &p).await.map(Ready::Inputs));
+            }
         };
+        let on_worker = background && cfg!(not(target_arch = "wasm32"));
+        #[cfg(target_arch = "wasm32")]
+        let preparation = if background {
+            wasm_bindgen_futures::spawn_local(preparation);
+            None
+        } else {
+            Some(preparation)
+        };
+        #[cfg(not(target_arch = "wasm32"))]
+        let preparation = Some(preparation);
+        type Polled = Pin<Box<dyn Future<Output = ()> + Send>>;
+        type Worker = Box<dyn FnOnce() + Send>;
+        let (polled, worker): (Option<Polled>, Option<Worker>) = match preparation {
+            Some(preparation) if on_worker => {
+                let device = gpu.clone();
+                let run = move || {
+                    let _ = device.block_on(async move {
+                        preparation.await;
+                        Ok::<(), GpuError>(())
+                    });
+                };
+                (None, Some(Box::new(run)))
+            }
+            Some(preparation) => (Some(Box::pin(preparation)), None),
+            None => (None, None),
+        };
+        let inputs = GpuInputs::pending(&scene);
         let built = statistics::build(&scene, &[], &inputs);
         // The warp's own samples are binned on the GPU, every one, where a view draws them.
         let histogram = if scene.views.iter().any(|v| views::of(*v).bins_samples(&scene)) {
@@ -132,7 +175,7 @@ impl Session {
         } else {
             None
         };
-        let builder = if background { Builder::Worker } else { Builder::InPlace };
+        let builder = if on_worker { Builder::Worker } else { Builder::InPlace };
         let mut session = Session {
             copy: SampleCopy::new(n, pipeline.layout),
             scene,
@@ -142,15 +185,17 @@ impl Session {
             histogram,
             counts: None,
             statistics: Statistics::new(builder),
-            integrations,
+            integrations: Vec::new(),
             inputs,
             stop,
             worker,
             steps: 0,
             halted: false,
-            inputs_pending: preparing.is_some(),
-            integrations_pending: preparing.is_some(),
-            preparing,
+            inputs_pending: true,
+            integrations_pending: true,
+            preparing: Some(rx),
+            polled,
+            failure: None,
             figure: built.figure.clone(),
             built,
             trouble: Vec::new(),
@@ -159,11 +204,22 @@ impl Session {
         Ok(session)
     }
 
-    /// Starts `scene` and runs it to its settled state, waiting for the GPU.
+    /// Starts `scene` and runs it to its settled state, waiting for the GPU (which a
+    /// browser cannot: there it is [`GpuError::WouldBlock`] at once).
     pub fn settled(gpu: &Gpu, scene: Scene) -> Result<Session, FigureError> {
+        if cfg!(target_arch = "wasm32") {
+            return Err(GpuError::WouldBlock.into());
+        }
         let mut session = Session::new(gpu, scene, &Ladders::default(), false)?;
-        while session.step(gpu, Pace::SETTLE)? {}
-        Ok(session)
+        while session.step(gpu, Pace::SETTLE)? {
+            if let Some(e) = session.failure.take() {
+                return Err(e);
+            }
+        }
+        match session.failure.take() {
+            Some(e) => Err(e),
+            None => Ok(session),
+        }
     }
 
     pub fn scene(&self) -> &Scene {
@@ -234,9 +290,13 @@ impl Session {
         if self.steps >= 2
             && let Some(worker) = self.worker.take()
         {
+            #[cfg(not(target_arch = "wasm32"))]
             std::thread::spawn(worker);
+            #[cfg(target_arch = "wasm32")]
+            let _ = worker;
         }
-        let mut changed = self.take_in_inputs();
+        self.drive_preparation(gpu, pace.wait);
+        let mut changed = self.take_in_inputs(pace.wait);
         if !self.halted {
             let sampled = (|| -> Result<bool, GpuError> {
                 let mut changed = !paused && self.sample(gpu, pace.samples)?;
@@ -259,7 +319,7 @@ impl Session {
         if !paused {
             for li in &mut self.integrations {
                 let (before, was_done) = (li.trace.trace.points.len(), li.trace.trace.done);
-                if let Err(e) = li.step(gpu, pace.integration_speed) {
+                if let Err(e) = li.step(gpu, pace.integration_speed, pace.wait) {
                     if pace.wait {
                         return Err(e);
                     }
@@ -292,9 +352,11 @@ impl Session {
         let chunk = max_batch(gpu) / OFFSET_ALIGNMENT * OFFSET_ALIGNMENT;
         let end = self.count + batch;
         gpu.checked(|| {
-            let mut encoder = gpu.device.create_command_encoder(&Default::default());
+            // A submission a chunk: the pipeline's parameters are one buffer, which the
+            // queue writes before the submission runs.
             let mut first = self.count;
             while first < end {
+                let mut encoder = gpu.device.create_command_encoder(&Default::default());
                 let count = chunk.min(end - first);
                 let b = Batch { first: first as u64, count, total: n as u64, seed: self.scene.seed };
                 self.pipeline.encode_at(gpu, &mut encoder, &self.buffer, first, b);
@@ -303,12 +365,13 @@ impl Session {
                 }
                 self.copy.encode(gpu, &mut encoder, &self.buffer, first, count);
                 first += count;
-            }
-            let read = self.histogram.as_mut().is_some_and(|h| h.encode_read(&mut encoder));
-            gpu.queue.submit([encoder.finish()]);
-            self.copy.submitted();
-            if read && let Some(h) = self.histogram.as_mut() {
-                h.start_read();
+                let read =
+                    first >= end && self.histogram.as_mut().is_some_and(|h| h.encode_read(&mut encoder));
+                gpu.queue.submit([encoder.finish()]);
+                self.copy.submitted();
+                if read && let Some(h) = self.histogram.as_mut() {
+                    h.start_read();
+                }
             }
         })
         // The batch was submitted even where the device refused it: counted, so the copy
@@ -318,9 +381,28 @@ impl Session {
         Ok(true)
     }
 
-    /// Takes in what the worker has set up: the integrations, then what the views
-    /// prepared (the figure is built again with it).
-    fn take_in_inputs(&mut self) -> bool {
+    /// Advances the preparation where the steps drive it: the device polled and the future
+    /// polled once; with `wait` (natively), until it is done.
+    fn drive_preparation(&mut self, gpu: &Gpu, wait: bool) {
+        let Some(future) = self.polled.as_mut() else { return };
+        let mut cx = std::task::Context::from_waker(std::task::Waker::noop());
+        loop {
+            gpu.poll();
+            if future.as_mut().poll(&mut cx).is_ready() {
+                self.polled = None;
+                return;
+            }
+            if !wait || cfg!(target_arch = "wasm32") {
+                return;
+            }
+            std::thread::sleep(std::time::Duration::from_micros(50));
+        }
+    }
+
+    /// Takes in what the preparation has set up: the integrations, then what the views
+    /// prepared (the figure is built again with it). Its error is kept for `settled` to
+    /// return where `settling`, else shown with the figure.
+    fn take_in_inputs(&mut self, settling: bool) -> bool {
         let Some(rx) = &self.preparing else { return false };
         let mut arrived = Vec::new();
         let stopped = loop {
@@ -338,13 +420,14 @@ impl Session {
                     self.integrations_pending = false;
                 }
                 Ok(Ready::Inputs(inputs)) => self.use_inputs(inputs),
+                Err(e) if settling => self.failure = Some(e),
                 Err(e) => self.trouble.push(e.to_string()),
             }
         }
         if stopped {
             self.preparing = None;
             if self.inputs_pending || self.integrations_pending {
-                if self.trouble.is_empty() {
+                if self.trouble.is_empty() && self.failure.is_none() {
                     self.trouble.push("the views' GPU work stopped before it was done".into());
                 }
                 self.integrations_pending = false;
@@ -496,8 +579,8 @@ enum Ready {
 }
 
 /// `scene`'s integrations, each method's pipeline built (and, to be paced, its throughput
-/// measured).
-fn set_up_integrations(
+/// measured): ready once the calibration runs have been read back.
+async fn set_up_integrations(
     scene: &Scene,
     p: &Preparation<'_>,
     paced: bool,
@@ -510,7 +593,9 @@ fn set_up_integrations(
             }
             let mut li = LiveIntegration::new(p.gpu, method, spec.samples, scene.seed, spec.methods.len())?;
             if paced {
-                li.calibrate(p.gpu)?;
+                li.calibrate(p.gpu).await?;
+            } else {
+                li.trace.prime(p.gpu).await?;
             }
             integrations.push(li);
         }

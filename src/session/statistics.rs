@@ -6,8 +6,9 @@ use crate::figure::Figure;
 use crate::figure::model::GpuInputs;
 use crate::scene::Scene;
 use crate::stats::suite::Report;
-use std::sync::mpsc::{Receiver, TryRecvError, channel};
-use std::time::{Duration, Instant};
+use std::sync::mpsc::{Receiver, TryRecvError};
+use std::time::Duration;
+use web_time::Instant;
 
 /// A figure built from the first `samples` samples, and what building it cost.
 pub(super) struct Built {
@@ -70,8 +71,12 @@ impl Statistics {
         self.started_with = samples.len();
         match self.builder {
             Builder::InPlace => Some(build(scene, samples, inputs)),
+            // A browser has no threads (its sessions build in place).
+            #[cfg(target_arch = "wasm32")]
+            Builder::Worker => Some(build(scene, samples, inputs)),
+            #[cfg(not(target_arch = "wasm32"))]
             Builder::Worker => {
-                let (tx, rx) = channel();
+                let (tx, rx) = std::sync::mpsc::channel();
                 let (scene, samples, inputs) = (scene.clone(), samples.to_vec(), inputs.clone());
                 self.running = Some((rx, samples.len()));
                 std::thread::spawn(move || {

@@ -62,9 +62,14 @@ impl TypedIntegrand {
         TypedIntegrand::declare(source, a, b, exact)?.scanned(gpu)
     }
 
+    /// [`TypedIntegrand::scanned_async`], waiting for the GPU.
+    pub fn scanned(&self, gpu: &Gpu) -> Result<TypedIntegrand, TypedError> {
+        gpu.block_on(self.scanned_async(gpu))
+    }
+
     /// This integrand with f scanned on `gpu` (remembering the last few scans, errors
     /// included): f must be finite at every node and |f| at most [`MAX_ABS_VALUE`].
-    pub fn scanned(&self, gpu: &Gpu) -> Result<TypedIntegrand, TypedError> {
+    pub async fn scanned_async(&self, gpu: &Gpu) -> Result<TypedIntegrand, TypedError> {
         if self.scan.is_some() {
             return Ok(self.clone());
         }
@@ -72,9 +77,9 @@ impl TypedIntegrand {
         static RECENT: Recent<Key, Result<Arc<Scan>, TypedError>> = Recent::new(8);
         let (f, a, b) = (&self.f, self.a, self.b);
         let key = (f.source.clone(), a.to_bits(), b.to_bits());
-        let scan = RECENT.get_or_keep(key, || {
+        let scan = RECENT.get_or_keep(key, async {
             let points = nodes(a, b, SCAN_BINS);
-            let values = evaluate(gpu, f, &points)?;
+            let values = evaluate(gpu, f, &points).await?;
             first_bad_value("f", &points, &values, false)?;
             if let Some((x, e)) =
                 points.iter().zip(&values).find(|(_, e)| (e.value as f64).abs() > MAX_ABS_VALUE)
@@ -90,10 +95,10 @@ impl TypedIntegrand {
             }
             let masses = bin_masses(&values, (b - a) / SCAN_BINS as f64);
             // Halved where f jumps, as a density's tabulation is.
-            let quadrature = super::pdf::refine(gpu, f, a, b, masses, false)?.0.iter().sum();
+            let quadrature = super::pdf::refine(gpu, f, a, b, masses, false).await?.0.iter().sum();
             let values = points.iter().zip(&values).map(|(x, e)| (*x, e.value as f64)).collect();
             Ok(Arc::new(Scan { quadrature, values }))
-        }, super::not_a_gpu_failure)?;
+        }, super::not_a_gpu_failure).await?;
         Ok(TypedIntegrand { scan: Some(scan), ..self.clone() })
     }
 

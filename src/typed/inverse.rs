@@ -60,10 +60,22 @@ pub struct Tabulated<'a> {
     pub b: f64,
 }
 
-/// Checks `source` as the inverse CDF of `pdf` with `samples` samples from `seed`, on `gpu`.
+/// Checks `source` as the inverse CDF of `pdf` with `samples` samples from `seed`, on `gpu`,
+/// waiting for the GPU.
 pub fn check_inverse(
     gpu: &Gpu,
-    pdf: Tabulated,
+    pdf: Tabulated<'_>,
+    source: &str,
+    samples: usize,
+    seed: u32,
+) -> Result<InverseCheck, TypedError> {
+    gpu.block_on(check_inverse_async(gpu, pdf, source, samples, seed))
+}
+
+/// [`check_inverse`] as a future, ready once its evaluations have been read back.
+pub async fn check_inverse_async(
+    gpu: &Gpu,
+    pdf: Tabulated<'_>,
     source: &str,
     samples: usize,
     seed: u32,
@@ -79,7 +91,7 @@ pub fn check_inverse(
     let xi: Vec<f64> = (0..samples as u64).map(|i| rng_xi(i, 0, seed) as f64).collect();
     let mut points = grid.clone();
     points.extend(&xi);
-    let values = evaluate(gpu, &inv, &points)?;
+    let values = evaluate(gpu, &inv, &points).await?;
     if let Some(i) = values.iter().position(|e| e.looped) {
         return Err(TypedError::Looped { what: "inv".into(), x: points[i] });
     }
@@ -121,7 +133,7 @@ pub fn check_inverse(
     }
     let chi_square = chi_square(&observed, &expected);
 
-    let fit = fit_antiderivative(gpu, f, a, b, table.c, &grid, &yours);
+    let fit = fit_antiderivative(gpu, f, a, b, table.c, &grid, &yours).await;
     let findings = explain(&Explain {
         a,
         b,
@@ -162,9 +174,9 @@ pub fn check_inverse(
 
 /// [`check_inverse`], remembering the last few checks: figures are rebuilt as samples
 /// arrive, and the check depends only on its inputs.
-pub fn check_inverse_cached(
+pub async fn check_inverse_cached(
     gpu: &Gpu,
-    pdf: Tabulated,
+    pdf: Tabulated<'_>,
     source: &str,
     samples: usize,
     seed: u32,
@@ -174,11 +186,13 @@ pub fn check_inverse_cached(
     let bins = pdf.table.masses.len() as u32;
     let key =
         (pdf.f.source.clone(), bins, pdf.a.to_bits(), pdf.b.to_bits(), source.to_string(), samples, seed);
-    RECENT.get_or_keep(
-        key,
-        || check_inverse(gpu, pdf, source, samples, seed).map(Arc::new),
-        super::not_a_gpu_failure,
-    )
+    RECENT
+        .get_or_keep(
+            key,
+            async { check_inverse_async(gpu, pdf, source, samples, seed).await.map(Arc::new) },
+            super::not_a_gpu_failure,
+        )
+        .await
 }
 
 /// CDF at the left edge of every bin, and 1 at the end (f64).
@@ -205,7 +219,7 @@ fn numerical_inverse(masses: &[f64], edges: &[f64], a: f64, width: f64, u: f64) 
 /// Fits F(inv(u)) / c = alpha + beta u where F(x) = int_a^x f is known: f is tabulated
 /// again on a range covering [a, b] and where inv lands (at most 4 (b - a) beyond each end),
 /// outward from a until f stops being finite. Returns (alpha, beta, rms deviation).
-fn fit_antiderivative(
+async fn fit_antiderivative(
     gpu: &Gpu,
     f: &Snippet,
     a: f64,
@@ -221,7 +235,7 @@ fn fit_antiderivative(
     const BINS: u32 = 8192;
     let width = (hi - lo) / BINS as f64;
     let points = nodes(lo, hi, BINS);
-    let values = evaluate(gpu, f, &points).ok()?;
+    let values = evaluate(gpu, f, &points).await.ok()?;
     let masses: Vec<Option<f64>> =
         bin_masses(&values, width).into_iter().map(|m| m.is_finite().then_some(m)).collect();
     // Cumulative F from lo, valid on the longest run of finite bins around a.

@@ -72,19 +72,20 @@ pub fn check_range(a: f64, b: f64, bins: u32) -> Result<(), TypedError> {
 
 /// Evaluates `snippet` at `points` (f64, rounded to f32) on `gpu`, probing a few points
 /// first so a loop that never ends is found quickly.
-pub fn evaluate(gpu: &Gpu, snippet: &Snippet, points: &[f64]) -> Result<Vec<Evaluation>, TypedError> {
+pub async fn evaluate(gpu: &Gpu, snippet: &Snippet, points: &[f64]) -> Result<Vec<Evaluation>, TypedError> {
     let evaluator = Evaluator::new(gpu, snippet)?;
     let inputs: Vec<f32> = points.iter().map(|&x| x as f32).collect();
     let step = (inputs.len() / 32).max(1);
     let probe: Vec<f32> = inputs.iter().step_by(step).copied().collect();
-    if let Some(i) = evaluator.run(gpu, &probe)?.iter().position(|e| e.looped) {
+    if let Some(i) = evaluator.run(gpu, &probe).await?.iter().position(|e| e.looped) {
         // The first looping point after the last probe that finished.
         let from = i.saturating_sub(1) * step;
         let window = &inputs[from..=i * step];
-        let first = evaluator.run(gpu, window)?.iter().position(|e| e.looped).unwrap_or(window.len() - 1);
+        let first =
+            evaluator.run(gpu, window).await?.iter().position(|e| e.looped).unwrap_or(window.len() - 1);
         return Err(TypedError::Looped { what: snippet.role.function().into(), x: window[first] as f64 });
     }
-    Ok(evaluator.run(gpu, &inputs)?)
+    Ok(evaluator.run(gpu, &inputs).await?)
 }
 
 /// The first evaluation that is not a finite value (>= 0 where `non_negative`), as an error.
@@ -132,15 +133,15 @@ impl<K: PartialEq, V: Clone> Recent<K, V> {
         Recent { entries: Mutex::new(Vec::new()), capacity }
     }
 
-    /// The remembered value for `key`, else `make()`, remembered when `keep` says so (a
+    /// The remembered value for `key`, else `make`'s, remembered when `keep` says so (a
     /// GPU failure is not the snippet's fault and is tried again next time).
-    pub fn get_or_keep(&self, key: K, make: impl FnOnce() -> V, keep: impl Fn(&V) -> bool) -> V {
+    pub async fn get_or_keep(&self, key: K, make: impl Future<Output = V>, keep: impl Fn(&V) -> bool) -> V {
         if let Some(hit) =
             self.entries.lock().ok().and_then(|e| e.iter().find(|(k, _)| *k == key).map(|(_, v)| v.clone()))
         {
             return hit;
         }
-        let value = make();
+        let value = make.await;
         if keep(&value)
             && let Ok(mut entries) = self.entries.lock()
         {

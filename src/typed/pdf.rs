@@ -18,30 +18,38 @@ pub const MAX_BINS: u32 = 1 << 20;
 ///
 /// Errors name the first offending x: f < 0, NaN or Inf, a loop that does not end; or
 /// an all-zero f or an empty range.
-pub fn tabulate(gpu: &Gpu, f: &Snippet, a: f64, b: f64, bins: u32) -> Result<Arc<Tabulation>, TypedError> {
+pub async fn tabulate(
+    gpu: &Gpu,
+    f: &Snippet,
+    a: f64,
+    b: f64,
+    bins: u32,
+) -> Result<Arc<Tabulation>, TypedError> {
     type Key = (String, u64, u64, u32);
     static RECENT: Recent<Key, Result<Arc<Tabulation>, TypedError>> = Recent::new(16);
     let key = (f.source.clone(), a.to_bits(), b.to_bits(), bins);
-    RECENT.get_or_keep(
-        key,
-        || {
-            if !(1..=MAX_BINS).contains(&bins) {
-                return Err(TypedError::Bins { got: bins as f64, max: MAX_BINS });
-            }
-            check_range(a, b, bins)?;
-            let points = nodes(a, b, bins);
-            let values = evaluate(gpu, f, &points)?;
-            first_bad_value("f", &points, &values, true)?;
-            let masses = bin_masses(&values, (b - a) / bins as f64);
-            let (masses, jumps) = refine(gpu, f, a, b, masses, true)?;
-            let c: f64 = masses.iter().sum();
-            if c == 0.0 {
-                return Err(TypedError::AllZero { a, b });
-            }
-            Ok(Arc::new(Tabulation { masses, c, jumps }))
-        },
-        super::not_a_gpu_failure,
-    )
+    RECENT
+        .get_or_keep(
+            key,
+            async {
+                if !(1..=MAX_BINS).contains(&bins) {
+                    return Err(TypedError::Bins { got: bins as f64, max: MAX_BINS });
+                }
+                check_range(a, b, bins)?;
+                let points = nodes(a, b, bins);
+                let values = evaluate(gpu, f, &points).await?;
+                first_bad_value("f", &points, &values, true)?;
+                let masses = bin_masses(&values, (b - a) / bins as f64);
+                let (masses, jumps) = refine(gpu, f, a, b, masses, true).await?;
+                let c: f64 = masses.iter().sum();
+                if c == 0.0 {
+                    return Err(TypedError::AllZero { a, b });
+                }
+                Ok(Arc::new(Tabulation { masses, c, jumps }))
+            },
+            super::not_a_gpu_failure,
+        )
+        .await
 }
 
 /// Halvings a bin may take where f jumps or bends sharply inside it: its pieces there are
@@ -60,7 +68,7 @@ const MAX_REFINED_POINTS: usize = 1 << 22;
 /// [`MAX_HALVINGS`]. Returns the masses, with the points that needed [`JUMP_HALVINGS`] or
 /// more: the jumps of f.
 /// `non_negative` says f must stay >= 0 at the new points (a density), as at the first ones.
-pub fn refine(
+pub async fn refine(
     gpu: &Gpu,
     f: &Snippet,
     a: f64,
@@ -93,7 +101,7 @@ pub fn refine(
                 GAUSS_LEGENDRE_8.iter().map(move |(node, _)| lo + 0.5 * (hi - lo) * (1.0 + node))
             })
             .collect();
-        let values = evaluate(gpu, f, &points)?;
+        let values = evaluate(gpu, f, &points).await?;
         first_bad_value("f", &points, &values, non_negative)?;
         let mut next = Vec::new();
         for (i, &(bin, lo, hi, whole)) in pieces.iter().enumerate() {
@@ -140,11 +148,16 @@ pub fn refine(
     Ok((masses, jumps))
 }
 
-/// `warp` with every typed density in it tabulated on `gpu`.
+/// `warp` with every typed density in it tabulated on `gpu`, waiting for the GPU.
 pub fn tabulated(gpu: &Gpu, warp: &Warp) -> Result<Warp, TypedError> {
+    gpu.block_on(tabulated_async(gpu, warp))
+}
+
+/// [`tabulated`] as a future, ready once every tabulation has been read back.
+pub async fn tabulated_async(gpu: &Gpu, warp: &Warp) -> Result<Warp, TypedError> {
     Ok(match warp {
         Warp::Tabulated(Tabulated { density: Density::Typed(t), a, b, bins }) if t.tabulation.is_none() => {
-            let tabulation = Some(tabulate(gpu, &t.f, *a, *b, *bins)?);
+            let tabulation = Some(tabulate(gpu, &t.f, *a, *b, *bins).await?);
             Warp::Tabulated(Tabulated {
                 density: Density::Typed(TypedDensity { f: t.f.clone(), tabulation }),
                 a: *a,
@@ -152,7 +165,10 @@ pub fn tabulated(gpu: &Gpu, warp: &Warp) -> Result<Warp, TypedError> {
                 bins: *bins,
             })
         }
-        Warp::Product(Product { x, y }) => Warp::product(tabulated(gpu, x)?, tabulated(gpu, y)?),
+        Warp::Product(Product { x, y }) => {
+            let (x, y) = (Box::pin(tabulated_async(gpu, x)).await?, Box::pin(tabulated_async(gpu, y)).await?);
+            Warp::product(x, y)
+        }
         other => other.clone(),
     })
 }
@@ -194,11 +210,21 @@ fn reference_pieces(bins: u32) -> u32 {
 /// code): what `check` tests a typed density's samples against. Errors as [`tabulate`]'s,
 /// at points the tabulation did not see.
 pub fn reference_masses(gpu: &Gpu, f: &Snippet, a: f64, b: f64, bins: u32) -> Result<Vec<f64>, TypedError> {
+    gpu.block_on(reference_masses_async(gpu, f, a, b, bins))
+}
+
+async fn reference_masses_async(
+    gpu: &Gpu,
+    f: &Snippet,
+    a: f64,
+    b: f64,
+    bins: u32,
+) -> Result<Vec<f64>, TypedError> {
     check_range(a, b, bins)?;
     let pieces = reference_pieces(bins);
     let step = (b - a) / (bins as f64 * pieces as f64);
     let points: Vec<f64> = (0..bins as u64 * pieces as u64).map(|j| a + (j as f64 + 0.5) * step).collect();
-    let values = evaluate(gpu, f, &points)?;
+    let values = evaluate(gpu, f, &points).await?;
     first_bad_value("f", &points, &values, true)?;
     let masses: Vec<f64> =
         values.chunks(pieces as usize).map(|bin| bin.iter().map(|e| e.value as f64 * step).sum()).collect();

@@ -65,15 +65,16 @@ fn chart_figures_carry_the_diagnostics_of_failing_methods() {
 #[test]
 fn grid_quadrature_degrades_with_dimension_and_monte_carlo_does_not() {
     let Some(gpu) = gpu() else { return };
-    let runs = dimension_runs(
-        gpu,
-        |dim| Integrand::ProductCos { dim },
-        6,
-        1 << 16,
-        8,
-        |_| std::ops::ControlFlow::Continue(()),
-    )
-    .expect("runs");
+    let runs = gpu
+        .block_on(dimension_runs(
+            gpu,
+            |dim| Integrand::ProductCos { dim },
+            6,
+            1 << 16,
+            8,
+            |_| std::ops::ControlFlow::Continue(()),
+        ))
+        .expect("runs");
     let rmse = |name: &str, d: u32| {
         let at: Vec<&Run> = runs.iter().filter(|r| r.method == format!("{name}|{d}")).collect();
         (at.iter().map(|r| r.absolute_error.powi(2)).sum::<f64>() / at.len() as f64).sqrt()

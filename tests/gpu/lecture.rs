@@ -19,6 +19,7 @@ fn lecture(scale: f32) -> Harness<'static, WarpscopeApp> {
     let options = Options {
         scene: deck.slides[0].scene.clone(),
         deck: Some(deck),
+        first_slide: 0,
         scale,
         frames: None,
         n: None,
@@ -440,6 +441,7 @@ fn the_window_shows_the_figure_render_draws() {
         let options = Options {
             scene: name.to_string(),
             deck: None,
+            first_slide: 0,
             scale: 1.0,
             frames: None,
             n: None,

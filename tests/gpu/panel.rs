@@ -343,6 +343,7 @@ fn window(scene: &str, dir: &std::path::Path) -> Harness<'static, warpscope::app
     let options = Options {
         scene: scene.into(),
         deck: None,
+        first_slide: 0,
         scale: 1.0,
         frames: None,
         n: None,

@@ -1,7 +1,7 @@
 //! The estimator as a random variable: F_N over many seeds at three N, run as the session
 //! starts, centred on the integral and narrowing like sqrt(Var[f/p] / N).
 
-use super::{Drawn, FigureView, Preparation, Prepared, Samples};
+use super::{Drawn, FigureView, Preparation, Prepared, Preparing, Samples};
 use crate::figure::FigureError;
 use crate::figure::lecture::{ESTIMATOR_NS, ESTIMATOR_SEEDS, EstimatorRuns, estimator_chart};
 use crate::integrate::estimate::ErrorModel;
@@ -20,11 +20,13 @@ impl FigureView for Estimator {
         Some("running the estimator's seeds")
     }
 
-    fn prepare(&self, scene: &Scene, p: &Preparation<'_>) -> Result<Prepared, FigureError> {
-        match &scene.integration {
-            Some(spec) => Ok(Prepared::Estimator(estimator_runs(p, &spec.methods[0], scene.seed)?)),
-            None => Ok(Prepared::Nothing),
-        }
+    fn prepare<'a>(&'a self, scene: &'a Scene, p: &'a Preparation<'a>) -> Preparing<'a> {
+        Box::pin(async move {
+            match &scene.integration {
+                Some(spec) => Ok(Prepared::Estimator(estimator_runs(p, &spec.methods[0], scene.seed).await?)),
+                None => Ok(Prepared::Nothing),
+            }
+        })
     }
 
     fn draw(&self, _: &Samples<'_>, prepared: &Prepared, out: &mut Drawn) {
@@ -38,7 +40,11 @@ impl FigureView for Estimator {
 
 /// F_N of `method` over [`ESTIMATOR_SEEDS`] independent runs at each of [`ESTIMATOR_NS`]:
 /// one integration whose replicates are the runs.
-fn estimator_runs(p: &Preparation<'_>, method: &Method, seed: u32) -> Result<EstimatorRuns, FigureError> {
+async fn estimator_runs(
+    p: &Preparation<'_>,
+    method: &Method,
+    seed: u32,
+) -> Result<EstimatorRuns, FigureError> {
     let gpu = p.gpu;
     if method.estimator.is_quadrature() {
         return Err(FigureError::FixedRule(method.label()));
@@ -58,8 +64,9 @@ fn estimator_runs(p: &Preparation<'_>, method: &Method, seed: u32) -> Result<Est
             model: ErrorModel::Replicates { replicates: r },
             notes: Vec::new(),
         };
-        let mut it = Integrator::with_pipeline(gpu, pipeline.clone(), plan, seed.wrapping_add(i as u32))?;
-        it.run_to_end(gpu, n * r as u64, |_, _| {})?;
+        let seed = seed.wrapping_add(i as u32);
+        let mut it = Integrator::with_pipeline_async(gpu, pipeline.clone(), plan, seed).await?;
+        it.run(gpu, n * r as u64, |_, _| {}).await?;
         variance = it.acc.variance();
         runs.push((n, it.acc.replicate_means()));
     }

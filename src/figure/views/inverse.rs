@@ -1,8 +1,7 @@
 //! A typed density's hand-derived inverse CDF checked against the numerical one, on the
 //! GPU as the session starts.
 
-use super::{Drawn, FigureView, Preparation, Prepared, Samples};
-use crate::figure::FigureError;
+use super::{Drawn, FigureView, Preparation, Prepared, Preparing, Samples};
 use crate::gpu::GpuError;
 use crate::scene::Scene;
 use crate::typed::inverse::{Tabulated, check_inverse_cached};
@@ -19,20 +18,24 @@ impl FigureView for Inverse {
         Some("checking the inverse")
     }
 
-    fn prepare(&self, scene: &Scene, p: &Preparation<'_>) -> Result<Prepared, FigureError> {
-        let (Some(inverse), Warp::Tabulated(crate::warp::Tabulated { density: Density::Typed(t), a, b, .. })) =
-            (&scene.inverse, &scene.warp)
-        else {
-            return Ok(Prepared::Nothing);
-        };
-        let n = scene.n.clamp(1000, 1_000_000) as usize;
-        Ok(Prepared::Inverse(match &t.tabulation {
-            Some(table) => {
-                let pdf = Tabulated { f: &t.f, table, a: *a, b: *b };
-                check_inverse_cached(p.gpu, pdf, inverse, n, scene.seed).map_err(|e| e.to_string())
-            }
-            None => Err(GpuError::unrealised(&t.f).to_string()),
-        }))
+    fn prepare<'a>(&'a self, scene: &'a Scene, p: &'a Preparation<'a>) -> Preparing<'a> {
+        Box::pin(async move {
+            let (
+                Some(inverse),
+                Warp::Tabulated(crate::warp::Tabulated { density: Density::Typed(t), a, b, .. }),
+            ) = (&scene.inverse, &scene.warp)
+            else {
+                return Ok(Prepared::Nothing);
+            };
+            let n = scene.n.clamp(1000, 1_000_000) as usize;
+            Ok(Prepared::Inverse(match &t.tabulation {
+                Some(table) => {
+                    let pdf = Tabulated { f: &t.f, table, a: *a, b: *b };
+                    check_inverse_cached(p.gpu, pdf, inverse, n, scene.seed).await.map_err(|e| e.to_string())
+                }
+                None => Err(GpuError::unrealised(&t.f).to_string()),
+            }))
+        })
     }
 
     fn draw(&self, s: &Samples<'_>, prepared: &Prepared, out: &mut Drawn) {

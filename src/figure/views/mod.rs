@@ -27,8 +27,12 @@ use crate::gpu::Gpu;
 use crate::scene::{Scene, View};
 use crate::stability::LadderReport;
 use crate::typed::inverse::InverseCheck;
+use std::pin::Pin;
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
+
+/// A view's GPU work as it goes on ([`FigureView::prepare`]).
+pub type Preparing<'a> = Pin<Box<dyn Future<Output = Result<Prepared, FigureError>> + Send + 'a>>;
 
 /// One kind of view.
 pub trait FigureView: Sync {
@@ -37,9 +41,11 @@ pub trait FigureView: Sync {
         None
     }
 
-    /// GPU work done once as a session starts, whose result [`FigureView::draw`] reads.
-    fn prepare(&self, _scene: &Scene, _p: &Preparation<'_>) -> Result<Prepared, FigureError> {
-        Ok(Prepared::Nothing)
+    /// GPU work done once as a session starts, whose result [`FigureView::draw`] reads:
+    /// a future that never waits (its reads are ready once the device has been polled), so
+    /// a worker thread, a session's steps or a browser's event loop can drive it.
+    fn prepare<'a>(&'a self, _scene: &'a Scene, _p: &'a Preparation<'a>) -> Preparing<'a> {
+        Box::pin(async { Ok(Prepared::Nothing) })
     }
 
     /// Whether it draws the histogram of the warp's own samples, which a session bins on
@@ -108,14 +114,14 @@ pub struct GpuInputs {
 }
 
 impl GpuInputs {
-    /// Prepares every view of `scene`.
-    pub fn prepare(scene: &Scene, p: &Preparation<'_>) -> Result<GpuInputs, FigureError> {
+    /// Prepares every view of `scene`: ready once the last view's GPU work is read back.
+    pub async fn prepare(scene: &Scene, p: &Preparation<'_>) -> Result<GpuInputs, FigureError> {
         let mut prepared = Vec::new();
         for view in &scene.views {
             if p.is_stopped() {
                 return Err(FigureError::Stopped);
             }
-            prepared.push((*view, of(*view).prepare(scene, p)?));
+            prepared.push((*view, of(*view).prepare(scene, p).await?));
         }
         Ok(GpuInputs { prepared })
     }

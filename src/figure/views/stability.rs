@@ -1,7 +1,7 @@
 //! The stability ladder of the warp's formula: each of its forms in f32 against f64 near
 //! xi = 0 and near xi = 1, measured on the GPU as the session starts.
 
-use super::{Drawn, FigureView, Preparation, Prepared, Samples};
+use super::{Drawn, FigureView, Preparation, Prepared, Preparing, Samples};
 use crate::figure::FigureError;
 use crate::scene::Scene;
 use crate::stability::{LadderReport, ladder_for, measure_ladder_while};
@@ -36,15 +36,18 @@ impl FigureView for Stability {
         Some("measuring the stability ladder")
     }
 
-    fn prepare(&self, scene: &Scene, p: &Preparation<'_>) -> Result<Prepared, FigureError> {
-        let Some(ladder) = ladder_for(&scene.warp) else { return Ok(Prepared::Nothing) };
-        if let Some(measured) = p.ladders.get(ladder.warp) {
-            return Ok(Prepared::Ladder(measured));
-        }
-        let measured =
-            measure_ladder_while(p.gpu, &ladder, &|| !p.is_stopped())?.ok_or(FigureError::Stopped)?;
-        p.ladders.insert(ladder.warp, measured.clone());
-        Ok(Prepared::Ladder(measured))
+    fn prepare<'a>(&'a self, scene: &'a Scene, p: &'a Preparation<'a>) -> Preparing<'a> {
+        Box::pin(async move {
+            let Some(ladder) = ladder_for(&scene.warp) else { return Ok(Prepared::Nothing) };
+            if let Some(measured) = p.ladders.get(ladder.warp) {
+                return Ok(Prepared::Ladder(measured));
+            }
+            let measured = measure_ladder_while(p.gpu, &ladder, &|| !p.is_stopped())
+                .await?
+                .ok_or(FigureError::Stopped)?;
+            p.ladders.insert(ladder.warp, measured.clone());
+            Ok(Prepared::Ladder(measured))
+        })
     }
 
     fn draw(&self, _: &Samples<'_>, prepared: &Prepared, out: &mut Drawn) {

@@ -1,0 +1,98 @@
+//! What the app does in a page: each frame its status is published as JSON on
+//! `window.warpscopeStatus` with the device's uncaptured errors, for the page's tests and
+//! anyone who scripts it; exports arrive as downloads; a dropped file is read as the browser
+//! reads files, asynchronously; the page's script may ask for the figure as PNG.
+
+use super::WarpscopeApp;
+use std::sync::Mutex;
+use wasm_bindgen::JsCast;
+use wasm_bindgen::prelude::*;
+
+/// Validation errors the device raised outside any error scope (in a browser every GPU
+/// call's error arrives so: [`crate::gpu::Gpu::checked`]).
+static GPU_ERRORS: Mutex<Vec<String>> = Mutex::new(Vec::new());
+
+/// Records an error the device raised outside any error scope.
+pub fn record_gpu_error(error: String) {
+    if let Ok(mut errors) = GPU_ERRORS.lock() {
+        errors.push(error);
+    }
+}
+
+/// The device's uncaptured errors so far.
+pub fn gpu_errors() -> Vec<String> {
+    GPU_ERRORS.lock().map(|e| e.clone()).unwrap_or_default()
+}
+
+/// Publishes the app's status, with the device's uncaptured errors, as
+/// `window.warpscopeStatus` (a JSON string).
+pub fn publish(app: &WarpscopeApp) {
+    let mut status = app.page_status();
+    status["gpu_errors"] = serde_json::json!(gpu_errors());
+    if let Some(window) = web_sys::window() {
+        let _ = js_sys::Reflect::set(&window, &"warpscopeStatus".into(), &status.to_string().into());
+    }
+}
+
+/// A file dropped on the page, as read: its name and its bytes (or why they could not be).
+type Dropped = (String, Result<Vec<u8>, String>);
+
+/// The file dropped on the page, once the browser has read it.
+static DROPPED: Mutex<Option<Dropped>> = Mutex::new(None);
+
+/// Reads a file dropped on the page (a browser reads files asynchronously); the next
+/// frames take it with [`take_dropped`].
+pub fn read_dropped(file: egui::DroppedFileHandle) {
+    wasm_bindgen_futures::spawn_local(async move {
+        let name = file.path().display().to_string();
+        let bytes = file.bytes_async().await;
+        if let Ok(mut slot) = DROPPED.lock() {
+            *slot = Some((name, bytes));
+        }
+    });
+}
+
+/// The dropped file the browser has finished reading, if any.
+pub fn take_dropped() -> Option<Dropped> {
+    DROPPED.lock().ok()?.take()
+}
+
+/// Offers `bytes` to the browser as a download named `name`.
+pub fn download(name: &str, bytes: &[u8], mime: &str) {
+    let made = (|| -> Result<(), JsValue> {
+        let document = web_sys::window().and_then(|w| w.document()).ok_or("no document")?;
+        let parts = js_sys::Array::of1(&js_sys::Uint8Array::from(bytes));
+        let options = web_sys::BlobPropertyBag::new();
+        options.set_type(mime);
+        let blob = web_sys::Blob::new_with_u8_array_sequence_and_options(&parts, &options)?;
+        let url = web_sys::Url::create_object_url_with_blob(&blob)?;
+        let link = document.create_element("a")?.dyn_into::<web_sys::HtmlAnchorElement>()?;
+        link.set_href(&url);
+        link.set_download(name);
+        link.click();
+        web_sys::Url::revoke_object_url(&url)
+    })();
+    if let Err(e) = made {
+        web_sys::console::error_1(&e);
+    }
+}
+
+/// Whether the page's script asked for the figure as PNG (`window.warpscopeRequest =
+/// "png"`); the request is taken.
+pub fn take_png_request() -> bool {
+    let Some(window) = web_sys::window() else { return false };
+    let key = JsValue::from_str("warpscopeRequest");
+    let asked =
+        js_sys::Reflect::get(&window, &key).ok().and_then(|v| v.as_string()).is_some_and(|v| v == "png");
+    if asked {
+        let _ = js_sys::Reflect::delete_property(&window, &key);
+    }
+    asked
+}
+
+/// Leaves a PNG of the figure for the page's script, as `window.warpscopePng` (bytes).
+pub fn keep_png(bytes: &[u8]) {
+    if let Some(window) = web_sys::window() {
+        let _ = js_sys::Reflect::set(&window, &"warpscopePng".into(), &js_sys::Uint8Array::from(bytes));
+    }
+}

@@ -1,0 +1,135 @@
+//! The page's entry: the same app as the window (its session, views, kernels and deck),
+//! run by eframe's web runner on the browser's WebGPU, or a scene settled offscreen
+//! (`?offscreen`). The address picks what opens ([`crate::app::page::options_from_query`]);
+//! what the app does in a page (its status, downloads, dropped files) is in
+//! `crate::app::browser`.
+
+use crate::app::{WarpscopeApp, browser};
+use std::sync::Arc;
+use wasm_bindgen::JsCast;
+use wasm_bindgen::prelude::*;
+
+/// The id of the canvas web/index.html gives the app.
+const CANVAS_ID: &str = "warpscope";
+
+/// Starts the app on the page's canvas: the deck, a slide or a scene, as the address asks.
+/// A bad address or a failed start is shown on the page (and returned), never a blank
+/// canvas.
+pub async fn start() -> Result<(), JsValue> {
+    // wgpu's and eframe's warnings go to the browser's console, and so does a panic (the
+    // web runner installs its own handler over this one).
+    let _ = eframe::WebLogger::init(log::LevelFilter::Warn);
+    std::panic::set_hook(Box::new(|info| {
+        web_sys::console::error_1(&format!("warpscope panicked: {info}").into())
+    }));
+    let window = web_sys::window().ok_or("no window")?;
+    let document = window.document().ok_or("no document")?;
+    let canvas = document
+        .get_element_by_id(CANVAS_ID)
+        .ok_or_else(|| format!("the page has no canvas #{CANVAS_ID}"))?
+        .dyn_into::<web_sys::HtmlCanvasElement>()?;
+    let query = window.location().search().unwrap_or_default();
+    let options = match crate::app::page::options_from_query(&query) {
+        Ok(options) => options,
+        Err(e) => return Err(fail(&document, &e)),
+    };
+    if query.trim_start_matches('?').split('&').any(|p| p == "offscreen") {
+        let scene = options
+            .deck
+            .as_ref()
+            .map_or(options.scene.clone(), |d| d.slides[options.first_slide].scene.clone());
+        return offscreen(&scene).await.map_err(|e| fail(&document, &format!("offscreen: {e}")));
+    }
+    let started = eframe::WebRunner::new()
+        .start(
+            canvas,
+            eframe::WebOptions::default(),
+            Box::new(move |cc| {
+                if let Some(rs) = &cc.wgpu_render_state {
+                    rs.device.on_uncaptured_error(Arc::new(|e| browser::record_gpu_error(e.to_string())));
+                }
+                let app = WarpscopeApp::new(cc, options)
+                    .map_err(|e| -> Box<dyn std::error::Error + Send + Sync> { format!("{e:#}").into() })?;
+                Ok(Box::new(app))
+            }),
+        )
+        .await;
+    started.map_err(|e| fail(&document, &format!("warpscope could not start: {e:?}")))
+}
+
+/// Shows `message` in the page's #status element and returns it as the error.
+fn fail(document: &web_sys::Document, message: &str) -> JsValue {
+    if let Some(status) = document.get_element_by_id("status") {
+        status.set_text_content(Some(message));
+        let _ = status.set_attribute("class", "failed");
+    }
+    JsValue::from_str(message)
+}
+
+/// `?offscreen`: the scene (a slide's, with `?slide=N`) run by the same session as the
+/// window, a step an event-loop turn until it settles, and its figure drawn offscreen as
+/// `render` draws it, with no canvas presented. The status and the PNG are published as
+/// the window's are (`window.warpscopeStatus`, `window.warpscopePng`). It is how the
+/// page is checked where a browser cannot present a WebGPU canvas (headless Chromium on
+/// SwiftShader loses its device at the first present).
+async fn offscreen(name: &str) -> Result<(), String> {
+    use crate::session::{Ladders, Pace, Session};
+    let instance = wgpu::Instance::new(wgpu::InstanceDescriptor {
+        backends: wgpu::Backends::BROWSER_WEBGPU,
+        ..wgpu::InstanceDescriptor::new_without_display_handle()
+    });
+    let adapter = instance.request_adapter(&Default::default()).await.map_err(|e| e.to_string())?;
+    let gpu = crate::gpu::Gpu::from_adapter(adapter).await.map_err(|e| e.to_string())?;
+    gpu.device.on_uncaptured_error(Arc::new(|e| browser::record_gpu_error(e.to_string())));
+    let scene = crate::scene::Scene::load(name).map_err(|e| e.to_string())?;
+    let scene = scene.realised_async(&gpu).await.map_err(|e| e.to_string())?;
+    // The preparation a task of the event loop (woken as its reads arrive), the
+    // integrations unpaced, as `render` runs them.
+    let mut session =
+        Session::new_with(&gpu, scene, &Ladders::default(), true, false).map_err(|e| e.to_string())?;
+    let mut steps = 0u64;
+    let publish = |session: &Session, steps: u64| {
+        let mut status = crate::app::page::session_status(Some(session));
+        status["steps"] = serde_json::json!(steps);
+        status["gpu_errors"] = serde_json::json!(browser::gpu_errors());
+        if let Some(window) = web_sys::window() {
+            let _ = js_sys::Reflect::set(&window, &"warpscopeStatus".into(), &status.to_string().into());
+        }
+    };
+    while session.step(&gpu, Pace::UNPACED).map_err(|e| e.to_string())? {
+        steps += 1;
+        publish(&session, steps);
+        next_turn().await;
+    }
+    let figure = session.figure().clone();
+    let (width, height) = (1600, 900);
+    let meshes = crate::figure::render::MeshPipeline::Own;
+    let pixels = crate::figure::render::render_figure_async(
+        &gpu,
+        &figure,
+        Some(session.buffer()),
+        width,
+        height,
+        meshes,
+    )
+    .await
+    .map_err(|e| e.to_string())?;
+    let meta = crate::figure::render::scene_metadata(session.scene(), &gpu.describe());
+    let mut png = Vec::new();
+    crate::figure::render::encode_png(&mut png, "figure", width, height, &pixels.rgba, &meta)
+        .map_err(|e| e.to_string())?;
+    browser::keep_png(&png);
+    publish(&session, steps);
+    Ok(())
+}
+
+/// A future ready at the event loop's next turn (a zero-delay timeout), when the GPU's
+/// reads that have arrived have run their callbacks.
+async fn next_turn() {
+    let promise = js_sys::Promise::new(&mut |resolve, _| {
+        if let Some(window) = web_sys::window() {
+            let _ = window.set_timeout_with_callback_and_timeout_and_arguments_0(&resolve, 0);
+        }
+    });
+    let _ = wasm_bindgen_futures::JsFuture::from(promise).await;
+}
