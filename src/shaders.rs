@@ -195,4 +195,29 @@ mod tests {
             assert!(names.iter().any(|n| n == expected), "{expected} missing from {names:?}");
         }
     }
+
+    /// WGSL's built-in sin and cos are promised only to 2^-11 absolute (SwiftShader errs by
+    /// 1e-4): every shader calls trig.wgsl's instead.
+    #[test]
+    fn no_shader_calls_the_built_in_sine_or_cosine() {
+        let word = |c: char| c.is_ascii_alphanumeric() || c == '_';
+        for file in FILES {
+            for (n, line) in file.text.lines().enumerate() {
+                let code = line.split("//").next().unwrap_or_default();
+                for name in ["sin", "cos", "tan"] {
+                    let called = code.match_indices(name).any(|(at, _)| {
+                        let before = code[..at].chars().next_back();
+                        code[at + name.len()..].trim_start().starts_with('(') && !before.is_some_and(word)
+                    });
+                    assert!(
+                        !called,
+                        "shaders/{}/{}.wgsl:{}: {name}(...): use trig.wgsl",
+                        file.folder,
+                        file.name,
+                        n + 1
+                    );
+                }
+            }
+        }
+    }
 }

@@ -84,6 +84,8 @@ pub struct Snippet {
     pub role: Role,
     pub source: String,
     guarded: String,
+    /// The built-in sines and cosines the kernel replaces with trig.wgsl's.
+    shadowed: Vec<&'static str>,
 }
 
 impl Snippet {
@@ -131,7 +133,7 @@ impl Snippet {
                 e.emit_to_string_with_path(source, role.function()),
             )
         })?;
-        naga::valid::Validator::new(
+        let info = naga::valid::Validator::new(
             naga::valid::ValidationFlags::all(),
             naga::valid::Capabilities::default(),
         )
@@ -149,7 +151,8 @@ impl Snippet {
         check_statements(&module).map_err(|(message, span)| error(message, span))?;
         check_integer_constants(source, &module).map_err(|(message, span)| error(message, span))?;
         let guarded = guard_loops(source, &module);
-        Ok(Snippet { role, source: source.to_string(), guarded })
+        let shadowed = shadowed_trig(source, &module, &info);
+        Ok(Snippet { role, source: source.to_string(), guarded, shadowed })
     }
 
     /// Whether the snippet has loops (each guarded).
@@ -157,15 +160,24 @@ impl Snippet {
         self.guarded.contains("if ws_guard_tripped() { break; }")
     }
 
-    /// WGSL to splice into a kernel: the guard, the user's functions with guarded loops,
-    /// and `fn <wrapper>(x: f32) -> vec2<f32>` returning (value, 1 if the guard tripped).
+    /// WGSL to splice into a kernel that imports trig.wgsl: the guard, the user's functions
+    /// with guarded loops, the sin and cos they call as trig.wgsl's, and
+    /// `fn <wrapper>(x: f32) -> vec2<f32>` returning (value, 1 if the guard tripped).
     pub fn wgsl(&self, wrapper: &str) -> String {
         let name = self.role.function();
+        let shadows: String = self
+            .shadowed
+            .iter()
+            .map(|f| {
+                let part = if *f == "sin" { "y" } else { "x" };
+                format!("fn {f}(x: f32) -> f32 {{\n    return sincos(x).{part};\n}}\n")
+            })
+            .collect();
         format!(
             "// ---- typed by the user ({name}), loops guarded ----\n\
              var<private> ws_guard: u32;\n\
              fn ws_guard_tripped() -> bool {{\n    ws_guard += 1u;\n    return ws_guard > {LOOP_GUARD_LIMIT}u;\n}}\n\
-             {}\n\
+             {}\n{shadows}\
              fn {wrapper}(x: f32) -> vec2<f32> {{\n    ws_guard = 0u;\n    let y = {name}(x);\n    \
              return vec2<f32>(y, select(0.0, 1.0, ws_guard > {LOOP_GUARD_LIMIT}u));\n}}\n",
             self.guarded
@@ -317,6 +329,29 @@ fn check_shape(role: Role, module: &naga::Module) -> Result<(), ShapeError> {
 /// function of x evaluated one point at a time may not: barriers (undefined behaviour in
 /// non-uniform control flow on a GPU, and nothing to wait for here), subgroup operations,
 /// atomics, image and ray queries, `discard` and derivatives.
+/// The built-in sin and cos a snippet calls, each only where every call takes one f32 (a
+/// module-scope `fn sin(x: f32)` then shadows it; WGSL resolves declarations before
+/// built-ins), and none where the snippet has a `const`: a constant may call a built-in,
+/// never a function. WebGPU promises the built-ins only to 2^-11 absolute.
+fn shadowed_trig(source: &str, module: &naga::Module, info: &naga::valid::ModuleInfo) -> Vec<&'static str> {
+    use naga::{Expression, MathFunction, Scalar, TypeInner};
+    if source.split(|c: char| !(c.is_ascii_alphanumeric() || c == '_')).any(|w| w == "const") {
+        return Vec::new();
+    }
+    let mut called = [(MathFunction::Cos, "cos", false, true), (MathFunction::Sin, "sin", false, true)];
+    for (handle, function) in module.functions.iter() {
+        for (_, e) in function.expressions.iter() {
+            let Expression::Math { fun, arg, .. } = e else { continue };
+            let Some(entry) = called.iter_mut().find(|c| c.0 == *fun) else { continue };
+            let scalar =
+                matches!(info[handle][*arg].ty.inner_with(&module.types), TypeInner::Scalar(Scalar::F32));
+            entry.2 = true;
+            entry.3 &= scalar;
+        }
+    }
+    called.iter().filter(|c| c.2 && c.3).map(|c| c.1).collect()
+}
+
 fn check_statements(module: &naga::Module) -> Result<(), ShapeError> {
     use naga::Statement as S;
     fn walk(block: &naga::Block) -> Result<(), ShapeError> {
@@ -611,5 +646,30 @@ mod tests {
         )
         .validate(&module)
         .unwrap();
+    }
+
+    /// A snippet's scalar sin and cos are trig.wgsl's in the kernel (which validates with
+    /// it); a vector's, a constant's and the user's own sin are left as written.
+    #[test]
+    fn scalar_sines_and_cosines_are_trigs_own() {
+        let kernel = |source: &str| Snippet::new(Role::Density, source).unwrap().wgsl("user_f");
+        let both = kernel("fn f(x: f32) -> f32 { return sin(x) * cos(2.0 * x) + 1.0; }");
+        assert!(both.contains("fn sin(x: f32) -> f32") && both.contains("fn cos(x: f32) -> f32"), "{both}");
+        let module = format!("{}\n{both}", crate::shaders::resolve_imports("trig").unwrap());
+        let module = naga::front::wgsl::parse_str(&module).unwrap();
+        naga::valid::Validator::new(
+            naga::valid::ValidationFlags::all(),
+            naga::valid::Capabilities::default(),
+        )
+        .validate(&module)
+        .unwrap();
+        for (source, why) in [
+            ("fn f(x: f32) -> f32 { return sin(vec2<f32>(x, 1.0)).x + sin(x) + 1.0; }", "a vector"),
+            ("fn f(x: f32) -> f32 { const k = 2.0; return sin(k * x) + 1.0; }", "a const"),
+            ("fn sin(x: f32) -> f32 { return x; }\nfn f(x: f32) -> f32 { return sin(x); }", "its own"),
+        ] {
+            let k = kernel(source);
+            assert_eq!(k.matches("fn sin(").count(), source.matches("fn sin(").count(), "{why}: {k}");
+        }
     }
 }

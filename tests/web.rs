@@ -53,6 +53,10 @@ fn page_and_browser() -> Option<(PathBuf, PathBuf)> {
     None
 }
 
+/// Slides whose typed WGSL calls the built-in sin or cos: the browser's, which WebGPU lets
+/// err by 2^-11, so their statistical verdicts are reported rather than required equal.
+const TYPED_TRIG_SCENES: [&str; 1] = ["typed-integrand"];
+
 /// One browser at a time: a second SwiftShader GPU process beside the first gets no
 /// WebGPU adapter.
 static ONE_BROWSER: Mutex<()> = Mutex::new(());
@@ -217,9 +221,6 @@ fn colours(png_bytes: &[u8]) -> usize {
 }
 
 #[test]
-#[ignore = "fails today: on SwiftShader the hemisphere warps' samples leave the hemisphere (importance-sky \
-            integrates to 2.106 against pi) and midpoint rules err by 5e-5; run it with --ignored after \
-            assets/web/build.sh"]
 fn every_slide_settles_in_headless_chromium_with_the_native_numbers() {
     let Some((page, chromium)) = page_and_browser() else { return };
     let _one = ONE_BROWSER.lock().unwrap_or_else(|e| e.into_inner());
@@ -276,15 +277,26 @@ fn every_slide_settles_in_headless_chromium_with_the_native_numbers() {
         check(&mut differ, "scene", &s["scene"], slide.scene.as_str().into());
         check(&mut differ, "title", &s["title"], native_figure.title.as_str().into());
         check(&mut differ, "samples", &s["samples"], native.count().into());
-        // The statistical verdicts (the warnings, the footer's chi-square p) are reported,
-        // not required equal: WebGPU lets sin and cos err by 2^-11 absolute, and
-        // SwiftShader's do where lavapipe's do not, which moves samples across the tests'
-        // bins and the domain's tolerance.
+        // The statistical verdicts (the warnings, the footer's chi-square p) are equal too:
+        // warpscope's kernels compute their sines and cosines themselves (trig.wgsl). A
+        // typed function that calls WGSL's sin or cos gets the browser's, which WebGPU lets
+        // err by 2^-11 absolute (SwiftShader's do): those slides' verdicts are reported.
+        let calls_builtin_trig = TYPED_TRIG_SCENES.contains(&slide.scene.as_str());
+        if calls_builtin_trig {
+            let toml = warpscope::scene::Scene::load(&slide.scene).expect("the scene").to_toml();
+            assert!(toml.contains("return sin("), "{}: its typed WGSL no longer calls sin", slide.scene);
+        }
         let mut verdicts = Vec::new();
         check(&mut verdicts, "warnings", &s["warnings"], serde_json::json!(native_figure.warnings));
         check(&mut verdicts, "footer", &s["footer"], native_figure.footer.as_str().into());
-        if !verdicts.is_empty() {
-            reported.push(format!("slide {n} ({}):\n  {}", slide.scene, verdicts.join("\n  ")));
+        if calls_builtin_trig && !verdicts.is_empty() {
+            reported.push(format!(
+                "slide {n} ({}, typed WGSL calling sin):\n  {}",
+                slide.scene,
+                verdicts.join("\n  ")
+            ));
+        } else {
+            differ.extend(verdicts);
         }
         let page_integrations = s["integrations"].as_array().cloned().unwrap_or_default();
         check(
@@ -306,7 +318,8 @@ fn every_slide_settles_in_headless_chromium_with_the_native_numbers() {
             if !close(estimate, last.estimate, tolerance) {
                 differ.push(format!("{label}: estimate {estimate}, native {}", last.estimate));
             }
-            if !close(half, last.half_width, 1e-3 * last.half_width.abs() + 1e-12) {
+            // A zero-variance estimator's half-width is rounding noise: 1e-7 of the estimate.
+            if !close(half, last.half_width, 1e-3 * last.half_width.abs() + 1e-7 * last.estimate.abs()) {
                 differ.push(format!("{label}: half-width {half}, native {}", last.half_width));
             }
         }

@@ -1,5 +1,7 @@
 // Evaluates a typed function at a list of points: out[i] = (g(x_i), 1 if g's loops ran past
-// their guard). `user_fn` is the snippet's wrapper (src/snippet.rs).
+// their guard). `user_fn` is the snippet's wrapper (src/snippet.rs); the sin and cos it
+// calls are trig.wgsl's.
+#import trig
 
 // Laid out as `EvaluateParams` in src/gpu/evaluate.rs (checked by src/layout.rs).
 struct EvaluateParams {

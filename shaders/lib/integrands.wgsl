@@ -1,6 +1,8 @@
 // Integrands for Monte Carlo integration, each returning f at a point of its domain and 0
 // outside it. Reference values and their derivations: src/integrate/integrands.rs, which
-// also mirrors these formulas on the CPU.
+// also mirrors these formulas on the CPU. Sines and cosines are trig.wgsl's: WGSL's
+// built-ins may err by 2^-11.
+#import trig
 
 const INTEGRAND_PI: f32 = 3.14159265358979;
 
@@ -21,15 +23,15 @@ fn f_polynomial(x: f32) -> f32 {
     return select(0.0, 1.0 + x * (2.0 + 3.0 * x), x >= 0.0 && x <= 1.0);
 }
 fn f_cos(x: f32) -> f32 {
-    return select(0.0, max(cos(x), 0.0), x >= 0.0 && x <= 1.5707964);
+    return select(0.0, max(sincos(x).x, 0.0), x >= 0.0 && x <= 1.5707964);
 }
 fn f_step(x: f32) -> f32 {
     return select(0.0, select(0.25, 1.0, x < 0.5), x >= 0.0 && x <= 1.0);
 }
 // sin^2(128 pi x): 64 periods on [0, 1]. The argument is reduced exactly (64x and fract
-// are exact in f32) before sin, which loses accuracy for large arguments.
+// are exact in f32) to turns.
 fn f_high_frequency(x: f32) -> f32 {
-    let s = sin(2.0 * INTEGRAND_PI * fract(64.0 * x));
+    let s = sincos_turns(fract(64.0 * x)).y;
     return select(0.0, s * s, x >= 0.0 && x <= 1.0);
 }
 // 1/sqrt(x) on (0, 1]: infinite at 0, on purpose.
@@ -38,12 +40,14 @@ fn f_inverse_sqrt(x: f32) -> f32 {
 }
 // One factor (pi/2) cos(pi x / 2) of the separable product on [0, 1]^d.
 fn f_product_cos_factor(x: f32) -> f32 {
-    return select(0.0, 0.5 * INTEGRAND_PI * cos(0.5 * INTEGRAND_PI * x), x >= 0.0 && x <= 1.0);
+    return select(0.0, 0.5 * INTEGRAND_PI * sincos(0.5 * INTEGRAND_PI * x).x, x >= 0.0 && x <= 1.0);
 }
 
 // Hemisphere integrands: L(w) cos(theta) over directions w with z up.
 // Kept in sync with SUN_* in src/integrate/integrands.rs.
-const SUN_ZENITH: f32 = 0.6;
+// The sun's direction: zenith angle 0.6.
+const SUN_SIN_ZENITH: f32 = 0.5646425;
+const SUN_COS_ZENITH: f32 = 0.8253356;
 const SUN_COS_HALF_ANGLE: f32 = 0.96891242;
 const SUN_RADIANCE: f32 = 20.0;
 const SKY_RADIANCE: f32 = 1.0;
@@ -55,7 +59,7 @@ fn f_constant_sky(w: vec3<f32>) -> f32 {
     return select(0.0, SKY_RADIANCE * w.z, on_hemisphere(w));
 }
 fn sun_sky_radiance(w: vec3<f32>) -> f32 {
-    let sun = vec3<f32>(sin(SUN_ZENITH), 0.0, cos(SUN_ZENITH));
+    let sun = vec3<f32>(SUN_SIN_ZENITH, 0.0, SUN_COS_ZENITH);
     return select(SKY_RADIANCE, SUN_RADIANCE, dot(w, sun) >= SUN_COS_HALF_ANGLE);
 }
 fn f_hemisphere_sun(w: vec3<f32>) -> f32 {

@@ -7,7 +7,6 @@
 #import rng
 
 const PI: f32 = 3.14159265358979;
-const TWO_PI: f32 = 6.28318530717959;
 const INV_PI: f32 = 0.318309886183791;
 // Largest f32 below pi/2: f32(pi/2) rounds up, and cos of it is negative.
 const HALF_PI_BELOW: f32 = 1.5707963;

@@ -1,6 +1,7 @@
 // Cosine: p(x) = cos x on [0, pi/2), x = asin(u).
 // Its CPU twin is src/warp/kinds/cosine.rs, operation for operation in f32.
 #import warps
+#import trig
 
 // asin for u in [0, 1] by Cephes' asinf polynomial: above 1/2 through
 // asin(u) = pi/2 - 2 asin(sqrt((1 - u)/2)), where 1 - u is exact, so it stays accurate
@@ -24,5 +25,5 @@ fn cosine_sample(u: f32) -> f32 {
     return min(asin_unit(u), HALF_PI_BELOW);
 }
 fn cosine_pdf(x: f32) -> f32 {
-    return select(0.0, max(cos(x), 0.0), x >= 0.0 && x <= HALF_PI_BELOW);
+    return select(0.0, max(sincos(x).x, 0.0), x >= 0.0 && x <= HALF_PI_BELOW);
 }

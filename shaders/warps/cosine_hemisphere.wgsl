@@ -5,9 +5,8 @@
 #import disk_concentric
 
 fn cosine_hemisphere_sample(u: vec2<f32>) -> vec3<f32> {
-    let p = disk_concentric_polar(u);
-    let d = p.x * vec2<f32>(cos(p.y), sin(p.y));
-    return vec3<f32>(d, sqrt(max(0.0, (1.0 - p.x) * (1.0 + p.x))));
+    let r = disk_concentric_radius(u);
+    return vec3<f32>(disk_concentric_sample(u), sqrt(max(0.0, (1.0 - r) * (1.0 + r))));
 }
 fn cosine_hemisphere_pdf(w: vec3<f32>) -> f32 {
     return max(w.z, 0.0) * INV_PI;

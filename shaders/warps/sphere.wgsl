@@ -3,12 +3,15 @@
 // canonical xi (2 xi and 2 - 2 xi); 1 - z * z cancels near the poles (the stability ladder).
 // Its CPU twin is src/warp/kinds/sphere.rs, operation for operation in f32.
 #import warps
+#import trig
 
-fn sphere_sample(u: vec2<f32>) -> vec3<f32> {
-    let z = 1.0 - 2.0 * u.x;
+// The point at height z and azimuth 2 pi t.
+fn sphere_point(z: f32, t: f32) -> vec3<f32> {
     let r = sqrt(max(0.0, (1.0 - z) * (1.0 + z)));
-    let phi = TWO_PI * u.y;
-    return vec3<f32>(r * cos(phi), r * sin(phi), z);
+    return vec3<f32>(r * sincos_turns(t), z);
+}
+fn sphere_sample(u: vec2<f32>) -> vec3<f32> {
+    return sphere_point(1.0 - 2.0 * u.x, u.y);
 }
 fn sphere_pdf() -> f32 {
     return 0.25 * INV_PI;

@@ -7,6 +7,7 @@ pub mod functions;
 pub mod gpu_params;
 pub mod kind;
 mod params;
+pub mod trig;
 pub mod warps;
 
 pub use functions::Function;

@@ -6,7 +6,6 @@ use super::Warp;
 
 /// The largest f32 below pi/2 (f32(pi/2) rounds up).
 pub const HALF_PI_BELOW: f32 = f32::from_bits(0x3fc9_0fda);
-pub const TWO_PI: f32 = 6.283_185_5;
 pub const INV_PI: f32 = 0.318_309_87;
 
 /// Mirror of `cdf_search` in warps.wgsl.

@@ -9,15 +9,18 @@ use warpscope::gpu::sampling::{Batch, SamplePipeline};
 use warpscope::sampling::samplers::CpuSampler;
 use warpscope::sampling::{Sampler, SamplerConfig};
 use warpscope::warp::{Discrete, DiskConcentric, Exponential, Linear, Sphere, Uniform};
-use warpscope::warp::{Warp, warps};
+use warpscope::warp::{Domain, Warp, warps};
 
 /// Samplers whose xi is pure integer arithmetic (hash bits, Sobol bits): bit-exact.
 const EXACT_SAMPLERS: [Sampler; 2] = [Sampler::Independent, Sampler::Sobol];
 /// The others divide in f32; WGSL allows 2.5 ulp for division.
 const ARITHMETIC_SAMPLER_ULPS: f32 = 3.0;
-/// Warps use log, exp, sin, cos and sqrt, whose GPU accuracy differs from libm's:
-/// allowed error in f32 epsilons at max(1, |x|).
+/// Warps use log, exp and sqrt, whose GPU accuracy differs from libm's: allowed error in
+/// f32 epsilons at max(1, |x|).
 const WARP_UNIT_ULPS: f32 = 8.0;
+/// The disks and spheres compute their sines and cosines in trig.wgsl, as their twins do:
+/// they differ by a fused multiply-add at most.
+const TRIG_WARP_UNIT_ULPS: f32 = 2.0;
 
 fn uniform01() -> Warp {
     Warp::Uniform(Uniform { a: 0.0, b: 1.0 })
@@ -216,9 +219,13 @@ fn every_warp_matches_the_cpu_mirror() {
             "{:<28} x {:>5.1} y {:>5.1} z {:>5.1} pdf {:>5.1}",
             case.label, worst[0], worst[1], worst[2], worst[3]
         ));
+        let allowed = match warp.domain() {
+            Domain::Disk | Domain::Sphere | Domain::Hemisphere => TRIG_WARP_UNIT_ULPS,
+            _ => WARP_UNIT_ULPS,
+        };
         assert!(
-            worst.iter().all(|w| *w <= WARP_UNIT_ULPS),
-            "{} exceeds {WARP_UNIT_ULPS} unit ulps:\n{}",
+            worst.iter().all(|w| *w <= allowed),
+            "{} exceeds {allowed} unit ulps:\n{}",
             case.label,
             report.join("\n")
         );

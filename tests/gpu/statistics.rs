@@ -285,8 +285,8 @@ fn the_suite_rejects_bugs_planted_in_2d_and_3d_warps() {
             "disk-concentric with r = sqrt(|o|): a wrong Jacobian",
             Warp::DiskConcentric(DiskConcentric),
             vec![
-                ("return vec2<f32>(abs(o.x), ", "return vec2<f32>(sqrt(abs(o.x)), "),
-                ("return vec2<f32>(abs(o.y), ", "return vec2<f32>(sqrt(abs(o.y)), "),
+                ("return o.x * sincos_octant(", "return sign(o.x) * sqrt(abs(o.x)) * sincos_octant("),
+                ("return o.y * sincos_octant(", "return sign(o.y) * sqrt(abs(o.y)) * sincos_octant("),
             ],
             "chi-square rejects",
         ),
@@ -306,27 +306,21 @@ fn the_suite_rejects_bugs_planted_in_2d_and_3d_warps() {
             "cosine-hemisphere that takes the disk's radius r as the angle: theta = pi r / 2",
             Warp::CosineHemisphere(CosineHemisphere),
             vec![(
-                "let d = p.x * vec2<f32>(cos(p.y), sin(p.y));\n    return vec3<f32>(d, sqrt(max(0.0, (1.0 - p.x) * (1.0 + p.x))));",
-                "let d = sin(0.5 * PI * p.x) * vec2<f32>(cos(p.y), sin(p.y));\n    return vec3<f32>(d, cos(0.5 * PI * p.x));",
+                "return vec3<f32>(disk_concentric_sample(u), sqrt(max(0.0, (1.0 - r) * (1.0 + r))));",
+                "let d = disk_concentric_sample(u) / max(r, 1e-30);\n    return vec3<f32>(sin(0.5 * PI * r) * d, cos(0.5 * PI * r));",
             )],
             "chi-square rejects",
         ),
         (
             "sphere with z uniform in angle: z = cos(pi xi)",
             Warp::Sphere(Sphere),
-            vec![(
-                "fn sphere_sample(u: vec2<f32>) -> vec3<f32> {\n    let z = 1.0 - 2.0 * u.x;",
-                "fn sphere_sample(u: vec2<f32>) -> vec3<f32> {\n    let z = cos(PI * u.x);",
-            )],
+            vec![("return sphere_point(1.0 - 2.0 * u.x, u.y);", "return sphere_point(cos(PI * u.x), u.y);")],
             "chi-square rejects",
         ),
         (
             "hemisphere with z uniform in angle: z = cos(pi xi / 2)",
             Warp::Hemisphere(Hemisphere),
-            vec![(
-                "fn hemisphere_sample(u: vec2<f32>) -> vec3<f32> {\n    let z = 1.0 - u.x;",
-                "fn hemisphere_sample(u: vec2<f32>) -> vec3<f32> {\n    let z = cos(0.5 * PI * u.x);",
-            )],
+            vec![("return sphere_point(1.0 - u.x, u.y);", "return sphere_point(cos(0.5 * PI * u.x), u.y);")],
             "chi-square rejects",
         ),
     ];

@@ -1,6 +1,7 @@
 //! p(x) = cos x on [0, pi/2): x = asin(xi). CPU twin of shaders/warps/cosine.wgsl.
 
 use crate::warp::kind::{Registration, WarpKind};
+use crate::warp::trig::sincos;
 use crate::warp::warps::{HALF_PI_BELOW, clamp_cdf};
 use crate::warp::{Domain, Warp};
 use std::f64::consts::PI;
@@ -57,7 +58,7 @@ impl WarpKind for Cosine {
 
     fn sample_1d(&self, _table: &[f32], u: f32) -> (f32, f32) {
         let x = asin_unit(u).min(HALF_PI_BELOW);
-        (x, if (0.0..=HALF_PI_BELOW).contains(&x) { x.cos().max(0.0) } else { 0.0 })
+        (x, if (0.0..=HALF_PI_BELOW).contains(&x) { sincos(x)[0].max(0.0) } else { 0.0 })
     }
 
     fn pdf_1d(&self, _table: &[f32], x: f64) -> f64 {

@@ -1,7 +1,7 @@
 //! The hemisphere z >= 0, cosine-weighted, by Malley's method: the concentric disk
 //! projected up. CPU twin of shaders/warps/cosine_hemisphere.wgsl.
 
-use super::disk_concentric::{concentric_inverse, concentric_polar};
+use super::disk_concentric::{concentric_inverse, concentric_point, concentric_radius};
 use crate::warp::kind::{Registration, WarpKind};
 use crate::warp::warps::INV_PI;
 use crate::warp::{Domain, Warp};
@@ -39,8 +39,8 @@ impl WarpKind for CosineHemisphere {
     }
 
     fn sample(&self, _table: &[f32], u: [f32; 3]) -> [f32; 4] {
-        let (r, theta) = concentric_polar([u[0], u[1]]);
-        let d = [r * theta.cos(), r * theta.sin()];
+        let r = concentric_radius([u[0], u[1]]);
+        let d = concentric_point([u[0], u[1]]);
         let z = ((1.0 - r) * (1.0 + r)).max(0.0).sqrt();
         [d[0], d[1], z, z.max(0.0) * INV_PI]
     }

@@ -3,6 +3,7 @@
 
 use super::disk_polar::{disk_pdf, disk_pdf_f64};
 use crate::warp::kind::{Registration, WarpKind};
+use crate::warp::trig::{QUARTER_PI, sincos_octant};
 use crate::warp::{Domain, Warp};
 use std::f64::consts::PI;
 
@@ -16,17 +17,24 @@ pub const REGISTRATIONS: &[Registration] = &[Registration {
     parse: |_| Ok(Warp::DiskConcentric(DiskConcentric)),
 }];
 
-/// Mirror of `disk_concentric_polar`: (r, theta), r >= 0.
-pub fn concentric_polar(u: [f32; 2]) -> (f32, f32) {
+/// Mirror of `disk_concentric_radius`: max(|o.x|, |o.y|) for o = 2 xi - 1, exact.
+pub fn concentric_radius(u: [f32; 2]) -> f32 {
+    (2.0 * u[0] - 1.0).abs().max((2.0 * u[1] - 1.0).abs())
+}
+
+/// Mirror of `disk_concentric_sample`: the angle's cosine and sine within its triangle's
+/// octant, turned by the sign of o.x (left and right) or o.y (above and below).
+pub fn concentric_point(u: [f32; 2]) -> [f32; 2] {
     let o = [2.0 * u[0] - 1.0, 2.0 * u[1] - 1.0];
     if o[0] == 0.0 && o[1] == 0.0 {
-        return (0.0, 0.0);
+        return [0.0, 0.0];
     }
-    let pi = std::f32::consts::PI;
     if o[0].abs() > o[1].abs() {
-        (o[0].abs(), (pi / 4.0) * (o[1] / o[0]) + if o[0] < 0.0 { pi } else { 0.0 })
+        let [c, s] = sincos_octant(QUARTER_PI * (o[1] / o[0]));
+        [o[0] * c, o[0] * s]
     } else {
-        (o[1].abs(), (pi / 2.0) - (pi / 4.0) * (o[0] / o[1]) + if o[1] < 0.0 { pi } else { 0.0 })
+        let [c, s] = sincos_octant(QUARTER_PI * (o[0] / o[1]));
+        [o[1] * s, o[1] * c]
     }
 }
 
@@ -73,8 +81,7 @@ impl WarpKind for DiskConcentric {
     }
 
     fn sample(&self, _table: &[f32], u: [f32; 3]) -> [f32; 4] {
-        let (r, theta) = concentric_polar([u[0], u[1]]);
-        let d = [r * theta.cos(), r * theta.sin()];
+        let d = concentric_point([u[0], u[1]]);
         [d[0], d[1], 0.0, disk_pdf(d)]
     }
 

@@ -2,7 +2,8 @@
 //! shaders/warps/disk_polar.wgsl.
 
 use crate::warp::kind::{Registration, WarpKind};
-use crate::warp::warps::{INV_PI, TWO_PI, angle_turns};
+use crate::warp::trig::sincos_turns;
+use crate::warp::warps::{INV_PI, angle_turns};
 use crate::warp::{Domain, Warp};
 
 #[derive(Clone, Debug, PartialEq)]
@@ -48,8 +49,8 @@ impl WarpKind for DiskPolar {
 
     fn sample(&self, _table: &[f32], u: [f32; 3]) -> [f32; 4] {
         let r = u[0].sqrt();
-        let phi = TWO_PI * u[1];
-        let d = [r * phi.cos(), r * phi.sin()];
+        let [c, s] = sincos_turns(u[1]);
+        let d = [r * c, r * s];
         [d[0], d[1], 0.0, disk_pdf(d)]
     }
 

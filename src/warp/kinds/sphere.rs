@@ -2,7 +2,8 @@
 //! shaders/warps/sphere.wgsl.
 
 use crate::warp::kind::{Registration, WarpKind};
-use crate::warp::warps::{INV_PI, TWO_PI, angle_turns};
+use crate::warp::trig::sincos_turns;
+use crate::warp::warps::{INV_PI, angle_turns};
 use crate::warp::{Domain, Warp};
 use std::f64::consts::PI;
 
@@ -16,12 +17,12 @@ pub const REGISTRATIONS: &[Registration] = &[Registration {
     parse: |_| Ok(Warp::Sphere(Sphere)),
 }];
 
-/// The point at height z and turn u1 on the unit sphere, sin(theta) as
-/// sqrt((1 - z)(1 + z)).
-pub fn sphere_point(z: f32, u1: f32) -> [f32; 3] {
+/// Mirror of `sphere_point`: the point at height z and azimuth 2 pi t on the unit sphere,
+/// sin(theta) as sqrt((1 - z)(1 + z)).
+pub fn sphere_point(z: f32, t: f32) -> [f32; 3] {
     let r = ((1.0 - z) * (1.0 + z)).max(0.0).sqrt();
-    let phi = TWO_PI * u1;
-    [r * phi.cos(), r * phi.sin(), z]
+    let [c, s] = sincos_turns(t);
+    [r * c, r * s, z]
 }
 
 impl WarpKind for Sphere {
