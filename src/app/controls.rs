@@ -332,17 +332,21 @@ pub fn controls_ui(ui: &mut egui::Ui, c: &mut Controls, shown: Option<&Scene>) -
     ui.separator();
     ui.label("views");
     let integration = c.integration.as_ref().and_then(|i| i.spec().ok());
-    for view in View::ALL {
-        let fits = warp.as_ref().is_some_and(|w| view.fits(w, integration.as_ref()).is_ok());
-        let mut on = c.views.iter().any(|v| v == view.name());
-        if ui.add_enabled(fits, egui::Checkbox::new(&mut on, view.name())).changed() {
-            c.views.retain(|v| v != view.name());
-            if on {
-                c.views.push(view.name().to_string());
+    // Side by side, as many to a row as fit: sixteen one under another would push the
+    // exports off a laptop's screen.
+    ui.horizontal_wrapped(|ui| {
+        for view in View::ALL {
+            let fits = warp.as_ref().is_some_and(|w| view.fits(w, integration.as_ref()).is_ok());
+            let mut on = c.views.iter().any(|v| v == view.name());
+            if ui.add_enabled(fits, egui::Checkbox::new(&mut on, view.name())).changed() {
+                c.views.retain(|v| v != view.name());
+                if on {
+                    c.views.push(view.name().to_string());
+                }
+                actions.restart = true;
             }
-            actions.restart = true;
         }
-    }
+    });
     ui.separator();
     ui.horizontal(|ui| {
         let label = ui.label("export to");

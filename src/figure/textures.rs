@@ -264,6 +264,7 @@ mod tests {
             max: 1.0,
             marks: Vec::new(),
             legend: String::new(),
+            horizon: true,
         };
         let image = field_image(&f, 3, |v| if v == 1.0 { Color32::RED } else { Color32::BLUE });
         assert_eq!(image.size, [12, 12]);

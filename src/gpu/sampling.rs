@@ -290,6 +290,17 @@ impl SamplePipeline {
         out.read(gpu, 0, batch.count)
     }
 
+    /// [`SamplePipeline::generate`] as a future that never waits: ready once the device
+    /// has been polled (natively) or the event loop has turned (in a browser).
+    pub async fn generate_async(&self, gpu: &Gpu, batch: Batch) -> Result<Vec<[f32; 4]>, GpuError> {
+        let out = SampleBuffer::with_layout(gpu, batch.count, self.layout);
+        gpu.checked(|| self.run(gpu, &out, batch))?;
+        let bytes =
+            super::readback::read_buffer_async(gpu, &out.buffer, batch.count as u64 * self.layout.bytes())
+                .await?;
+        Ok(self.layout.expand(&bytes))
+    }
+
     /// Generates all N samples in batches, calling `sink` with each batch in order.
     pub fn generate_all<E: From<GpuError>>(
         &self,

@@ -31,6 +31,7 @@ pub const BUILTIN_SCENES: &[(&str, &str)] = &[
     ("estimator", include_str!("../../assets/scenes/estimator.toml")),
     ("segments", include_str!("../../assets/scenes/segments.toml")),
     ("aliasing", include_str!("../../assets/scenes/aliasing.toml")),
+    ("noisy-image", include_str!("../../assets/scenes/noisy-image.toml")),
 ];
 
 /// The scene `cargo run --release` shows.

@@ -57,6 +57,10 @@ pub enum View {
     /// Segments of width 0.01: how many samples of p fall in each (N p dx), and the weight
     /// 1/p that turns their count back into the segment's width.
     Segments,
+    /// The lecture's motivation: a ground plane under a sky, a sun and a ball, each pixel
+    /// the hemisphere estimator of its irradiance from n directions, uniform and by the
+    /// scene's warp, beside each pixel's error against directions a pixel.
+    Image,
 }
 
 impl View {
@@ -127,6 +131,9 @@ impl View {
             {
                 Err(format!("the {} view needs a 1D warp", self.name()))
             }
+            View::Image if warp.domain() != crate::warp::Domain::Hemisphere => {
+                Err(format!("the image view draws directions over the hemisphere, not {}", warp.name()))
+            }
             View::Stability if crate::stability::ladder_for(warp).is_none() => Err(format!(
                 "the stability view has ladders for {}, not {}",
                 crate::stability::LADDER_WARPS.join(", "),
@@ -136,7 +143,7 @@ impl View {
         }
     }
 
-    pub const ALL: [View; 15] = [
+    pub const ALL: [View; 16] = [
         View::Points,
         View::Histogram,
         View::Histograms,
@@ -152,6 +159,7 @@ impl View {
         View::Moments,
         View::Estimator,
         View::Segments,
+        View::Image,
     ];
 
     pub fn name(self) -> &'static str {
@@ -171,6 +179,7 @@ impl View {
             View::Moments => "moments",
             View::Estimator => "estimator",
             View::Segments => "segments",
+            View::Image => "image",
         }
     }
 }

@@ -334,3 +334,45 @@ fn one_label_has_one_colour_across_every_scene() {
     );
     assert!(failures.is_empty(), "{}", failures.join("\n"));
 }
+
+/// The noisy-image slide's pixels are honest estimates: pooled over the pixels, each warp's
+/// sits within 4 standard errors of the closed-form irradiance; the RMS error measured
+/// against the exact image is the one the pixels' variance predicts at every N of the chart
+/// (within 10%, over 4096 pixels); cosine-weighted directions are less noisy than uniform ones.
+#[test]
+fn the_noisy_images_converge_to_the_irradiance_with_the_noise_their_variance_predicts() {
+    use warpscope::figure::views::{HALF, Ladders, Preparation, exact_irradiance, ground_point, noisy_image};
+    let Some(gpu) = gpu() else { return };
+    let scene = Scene::builtin("noisy-image").expect("the scene");
+    let (ladders, stop) = (Ladders::default(), std::sync::atomic::AtomicBool::new(false));
+    let p = Preparation { gpu, ladders: &ladders, stop: &stop };
+    let image = gpu.block_on(noisy_image(&p, &scene)).expect("the images");
+    let side = (image.means[0].len() as f64).sqrt() as usize;
+    let exact: Vec<f64> =
+        (0..side * side).map(|k| exact_irradiance(ground_point(k % side, k / side))).collect();
+    for w in 0..2 {
+        let error: f64 = exact.iter().enumerate().map(|(k, e)| image.means[w][k] - e).sum();
+        let sigma = image.variances[w].iter().map(|v| v / (2 * HALF) as f64).sum::<f64>().sqrt();
+        let z = error / sigma;
+        eprintln!(
+            "warp {w}: mean error {:.3e}, z = {z:.2}; RMS error {:.4} (predicted {:.4})",
+            error / exact.len() as f64,
+            image.rmse[w],
+            image.predicted[w]
+        );
+        assert!(z.abs() < 4.0, "warp {w}: the pixels miss the closed form by {z:.1} standard errors");
+        for [n, measured, predicted] in &image.errors[w] {
+            assert!(
+                (measured / predicted - 1.0).abs() < 0.1,
+                "warp {w}, N = {n}: measured noise {measured} against predicted {predicted}"
+            );
+        }
+    }
+    // The ball is in view of most pixels: 0.56 seen.
+    assert!(
+        image.rmse[1] < 0.65 * image.rmse[0],
+        "cosine-weighted {} against uniform {}",
+        image.rmse[1],
+        image.rmse[0]
+    );
+}

@@ -12,7 +12,9 @@ pub(super) fn field_ui(painter: &egui::Painter, rect: Rect, f: &FieldPanel, styl
     let shade =
         |v: f64| sequential(if f.max > 0.0 { (v / f.max).clamp(0.0, 1.0).sqrt() as f32 } else { 0.0 });
     field_cells(painter, rect, f, shade);
-    painter.circle_stroke(rect.center(), rect.width() / 2.0, Stroke::new(1.5, style.axis));
+    if f.horizon {
+        painter.circle_stroke(rect.center(), rect.width() / 2.0, Stroke::new(1.5, style.axis));
+    }
     let to_screen = |p: [f64; 2]| {
         pos2(
             rect.center().x + p[0] as f32 * rect.width() / 2.0,

@@ -106,10 +106,8 @@ pub(super) fn lines_ui(
             // As many decimals as the step between marks needs, so no two marks read alike.
             let decimals = (-step.log10().floor()).clamp(0.0, 12.0) as usize;
             if decimals > 4 { format!("{v:.decimals$}") } else { crate::figure::plot::format_tick(v) }
-        } else if (v - v.round()).abs() < 1e-9 {
-            format!("1e{}", v.round() as i64)
         } else {
-            String::new()
+            log_tick(v)
         }
     };
     let mut child = ui.new_child(egui::UiBuilder::new().max_rect(rect));
@@ -223,6 +221,20 @@ pub(super) fn lines_ui(
     frame
 }
 
+/// The marks of a log axis that spans few decades: 1, 2 and 5 times a power of ten.
+const LOG_MANTISSAS: [f64; 3] = [1.0, 2.0, 5.0];
+
+/// A log axis's label at log10 value v: "1e-1", "2e-1", "5e-1", or nothing between marks.
+fn log_tick(v: f64) -> String {
+    let k = v.floor();
+    LOG_MANTISSAS
+        .iter()
+        .find(|m| (v - k - m.log10()).abs() < 1e-9)
+        .map(|m| format!("{m}e{}", k as i64))
+        .or_else(|| ((v - v.round()).abs() < 1e-9).then(|| format!("1e{}", v.round() as i64)))
+        .unwrap_or_default()
+}
+
 /// A coloured series of at most this many points marks each point.
 pub(super) const MARKED_POINTS: usize = 64;
 
@@ -242,8 +254,18 @@ pub(super) fn marks(input: egui_plot::GridInput, log: bool, spacing: f32) -> Vec
         (first..=last).map(|k| egui_plot::GridMark { value: k as f64 * step, step_size: step }).collect()
     };
     if log {
-        // Labels are whole powers of ten: a shorter axis has what decades it spans.
-        return at(least.ceil().max(1.0));
+        // Labels are whole powers of ten, or 1, 2 and 5 times them on an axis that spans
+        // too few decades for three (where those are far enough apart).
+        let decades = at(least.ceil().max(1.0));
+        if decades.len() >= MIN_TICKS || least > 2f64.log10() {
+            return decades;
+        }
+        let (first, last) = (lo.floor() as i64, hi.ceil() as i64);
+        return (first..=last)
+            .flat_map(|k| LOG_MANTISSAS.map(|m| k as f64 + m.log10()))
+            .filter(|v| (lo..=hi).contains(v))
+            .map(|value| egui_plot::GridMark { value, step_size: 1.0 })
+            .collect();
     }
     let magnitude = 10f64.powf(least.log10().floor());
     let steps: Vec<f64> =
@@ -259,5 +281,26 @@ pub(super) fn marks(input: egui_plot::GridInput, log: bool, spacing: f32) -> Vec
             .map(|s| at(*s))
             .find(|m| m.len() >= MIN_TICKS)
             .unwrap_or(m),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn labels(bounds: (f64, f64), least: f64) -> Vec<String> {
+        let input = egui_plot::GridInput { bounds, base_step_size: least * 8.0 / 10.0 };
+        marks(input, true, 10.0).iter().map(|m| log_tick(m.value)).collect()
+    }
+
+    /// A log axis of many decades is labelled at powers of ten; one of a decade and a half
+    /// also at 2 and 5 times them, so that it has three labels to be read by.
+    #[test]
+    fn a_short_log_axis_is_labelled_at_one_two_and_five() {
+        assert_eq!(labels((-3.2, 1.1), 0.5), ["1e-3", "1e-2", "1e-1", "1e0", "1e1"]);
+        assert_eq!(labels((-1.1, 0.4), 0.2), ["1e-1", "2e-1", "5e-1", "1e0", "2e0"]);
+        // Too little room for 1, 2, 5 apart: the decades alone.
+        assert_eq!(labels((-1.1, 0.4), 0.35), ["1e-1", "1e0"]);
+        assert_eq!(log_tick(0.5), "");
     }
 }

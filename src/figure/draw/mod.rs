@@ -341,7 +341,7 @@ fn panel_note(panel: &Panel) -> Option<String> {
     match panel {
         Panel::Histogram(h) if h.outside > 0 => Some(format!("{} samples beyond the axis", h.outside)),
         Panel::Weights(w) => Some(weights_note(w)),
-        Panel::Field(f) => Some(f.legend.clone()),
+        Panel::Field(f) if !f.legend.is_empty() => Some(f.legend.clone()),
         _ => None,
     }
 }

@@ -38,6 +38,8 @@ pub struct FieldPanel {
     pub marks: Vec<[f64; 2]>,
     /// What the shades mean, for the line under the view.
     pub legend: String,
+    /// Whether [-1, 1]^2 is the hemisphere seen from above (its horizon drawn) or an image.
+    pub horizon: bool,
 }
 
 impl Panel {

@@ -9,6 +9,7 @@ mod estimator;
 mod grid;
 mod histogram;
 mod histograms;
+mod image;
 mod inverse;
 mod moments;
 mod points;
@@ -18,6 +19,7 @@ mod segments;
 mod stability;
 mod weights;
 
+pub use image::{HALF, NoisyImage, SIDE, exact_irradiance, ground_point, noisy_image};
 pub use stability::Ladders;
 
 use super::FigureError;
@@ -87,6 +89,7 @@ pub fn of(view: View) -> &'static dyn FigureView {
         View::Moments => &moments::Moments,
         View::Estimator => &estimator::Estimator,
         View::Segments => &segments::Segments,
+        View::Image => &image::Image,
     }
 }
 
@@ -105,6 +108,8 @@ pub enum Prepared {
     Estimator(EstimatorRuns),
     /// The inverse view's check of the scene's hand-derived inverse (or why it failed).
     Inverse(Result<Arc<InverseCheck>, String>),
+    /// The image view's noisy images and their error chart.
+    Image(Arc<image::NoisyImage>),
 }
 
 /// What every view of a scene prepared, in the scene's order.

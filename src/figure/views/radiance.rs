@@ -50,5 +50,6 @@ fn radiance_panel(integrand: &Integrand, warp: &Warp, samples: &[[f32; 4]]) -> F
             "shade: L cos(theta), square-root scale, 0 (dark) to {max:.1} (light); x right, y up; dots: {} directions",
             warp.name()
         ),
+        horizon: true,
     }
 }
