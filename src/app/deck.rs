@@ -14,6 +14,27 @@ pub struct Slide {
     pub scene: String,
     pub title: String,
     pub caption: String,
+    /// Text drawn as a panel before the scene's: the lecture's code, a recipe, a derivation.
+    #[serde(default)]
+    pub aside: Option<Aside>,
+}
+
+/// A slide's text panel, set in type of one width so that code and aligned lines read.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Aside {
+    pub title: String,
+    pub text: String,
+}
+
+impl Aside {
+    /// The figure's panel of this text.
+    pub fn panel(&self) -> crate::figure::model::Panel {
+        crate::figure::model::Panel::Text(crate::figure::model::TextPanel {
+            title: self.title.clone(),
+            text: self.text.trim_end().to_string(),
+        })
+    }
 }
 
 #[derive(Clone, Debug)]

@@ -509,6 +509,12 @@ impl eframe::App for WarpscopeApp {
                         let s = &deck.slides[state.index];
                         figure.title = format!("{}   ({}/{})", s.title, state.index + 1, state.len);
                         figure.caption = slide_caption.unwrap_or_default();
+                        // The slide's text first; the figure keeps it from frame to frame.
+                        if let Some(aside) = &s.aside
+                            && !matches!(figure.panels.first(), Some(Panel::Text(_)))
+                        {
+                            figure.panels.insert(0, aside.panel());
+                        }
                     }
                     (None, Some((title, caption))) => (figure.title, figure.caption) = (title, caption),
                     (None, None) => {}

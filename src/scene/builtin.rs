@@ -32,6 +32,8 @@ pub const BUILTIN_SCENES: &[(&str, &str)] = &[
     ("segments", include_str!("../../assets/scenes/segments.toml")),
     ("aliasing", include_str!("../../assets/scenes/aliasing.toml")),
     ("noisy-image", include_str!("../../assets/scenes/noisy-image.toml")),
+    ("pseudo-code", include_str!("../../assets/scenes/pseudo-code.toml")),
+    ("quarter-circle-area", include_str!("../../assets/scenes/quarter-circle-area.toml")),
 ];
 
 /// The scene `cargo run --release` shows.

@@ -379,6 +379,7 @@ fn window_against_render(
     gpu: &warpscope::gpu::Gpu,
     h: &Harness<'static, WarpscopeApp>,
     name: &str,
+    aside: Option<&warpscope::app::deck::Aside>,
 ) -> Vec<String> {
     let scene = warpscope::scene::Scene::load(name).expect("the scene loads");
     let mut failures = Vec::new();
@@ -393,7 +394,12 @@ fn window_against_render(
     let realised = scene.realised(gpu).expect("the scene realises");
     let rendered = warpscope::session::render_scene(gpu, &realised, 640, 360).expect("render draws it");
     let shown = h.state().figure().expect("a figure is shown");
-    let (window, render) = (model(shown), model(&rendered.figure));
+    // A slide's text panel is the deck's, drawn before the scene's panels.
+    let mut expected = rendered.figure.clone();
+    if let Some(aside) = aside {
+        expected.panels.insert(0, aside.panel());
+    }
+    let (window, render) = (model(shown), model(&expected));
     if window.len() != render.len() {
         failures.push(format!("{name}: window {window:#?}\nrender {render:#?}"));
     }
@@ -419,7 +425,7 @@ fn window_against_render(
 
 /// For every slide and every built-in scene, the scene the window built from its panel is
 /// the file's, and once settled the figure it shows is the one `render` draws of it: the
-/// same panels with the same data, warnings and footer (N, chi-square, sampler), and an
+/// same panels (after the slide's text, if it has one) with the same data, warnings and footer (N, chi-square, sampler), and an
 /// integration's charts plot the same N, estimates and intervals.
 #[test]
 fn the_window_shows_the_figure_render_draws() {
@@ -428,7 +434,7 @@ fn the_window_shows_the_figure_render_draws() {
     let deck = Deck::builtin().unwrap();
     let mut failures = Vec::new();
     for (i, slide) in deck.slides.iter().enumerate() {
-        for f in window_against_render(gpu, &h, &slide.scene) {
+        for f in window_against_render(gpu, &h, &slide.scene, slide.aside.as_ref()) {
             failures.push(format!("slide {}: {f}", i + 1));
         }
         h.key_press(egui::Key::ArrowRight);
@@ -459,7 +465,7 @@ fn the_window_shows_the_figure_render_draws() {
             h.step();
         }
         settle(&mut h);
-        failures.extend(window_against_render(gpu, &h, name));
+        failures.extend(window_against_render(gpu, &h, name, None));
     }
     assert!(failures.is_empty(), "{}", failures.join("\n"));
 }

@@ -125,7 +125,8 @@ pub(super) fn lines_ui(
     let y_label = chart.y_label.clone();
     // Marks far enough apart for their labels: an x label is about three ticks wide, a y
     // label one tick high (egui_plot draws them all at full strength, FULL_STRENGTH).
-    let x_spacing = 3.5 * style.tick_size;
+    // A log axis's labels ("1e3") are shorter: about two and a half ticks.
+    let x_spacing = if log_x { 2.6 } else { 3.5 } * style.tick_size;
     let y_spacing = 2.0 * style.tick_size;
     let text_color = style.text;
     let mut markers: Vec<([f64; 2], Color32)> = Vec::new();

@@ -17,7 +17,7 @@ use lines::lines_ui;
 use points::points_ui;
 use weights::{weights_note, weights_ui};
 
-use super::model::{Figure, Panel};
+use super::model::{Figure, Panel, TextPanel};
 use super::plot::{Axes, PlotStyle};
 use egui::{Color32, FontId, Rect, Shape, Stroke, pos2, vec2};
 
@@ -186,15 +186,19 @@ pub fn figure_ui(
     let rows = rows_for(count);
     let cols = count.div_ceil(rows);
     let gap = 2.0 * style.tick_size;
-    let cell_width = (area.width() - gap * (cols as f32 - 1.0)) / cols as f32;
     let cell_height = (area.height() - gap * (rows as f32 - 1.0)) / rows as f32;
+    let cells: Vec<(f32, f32)> = figure
+        .panels
+        .chunks(cols)
+        .flat_map(|row| {
+            row_cells(row, cols, area.width(), gap, rows == 1, &|t| text_width(&painter, t, style.label_size))
+        })
+        .collect();
     let mut point_index = 0;
     for (i, panel) in figure.panels.iter().enumerate() {
-        let (row, col) = (i / cols, i % cols);
-        let origin = pos2(
-            area.left() + col as f32 * (cell_width + gap),
-            area.top() + row as f32 * (cell_height + gap),
-        );
+        let row = i / cols;
+        let (x, cell_width) = cells[i];
+        let origin = pos2(area.left() + x, area.top() + row as f32 * (cell_height + gap));
         let cell = Rect::from_min_size(origin, vec2(cell_width, cell_height));
         let title = wrapped(&painter, panel.title(), style.label_size, style.text, cell.width());
         let mut plot_top = cell.top() + title.size().y + GAP;
@@ -209,6 +213,15 @@ pub fn figure_ui(
         }
         if plot_bottom - plot_top < 4.0 * style.tick_size {
             // No room for a plot at all: the title says what is missing.
+            continue;
+        }
+        if let Panel::Text(t) = panel {
+            text_ui(
+                &painter,
+                Rect::from_min_max(pos2(cell.left(), plot_top), pos2(cell.right(), plot_bottom)),
+                t,
+                style,
+            );
             continue;
         }
         if let Panel::Lines(l) = panel {
@@ -245,7 +258,7 @@ pub fn figure_ui(
             layout.with_axes.push(plot);
         }
         match panel {
-            Panel::Lines(_) => unreachable!("drawn above"),
+            Panel::Lines(_) | Panel::Text(_) => unreachable!("drawn above"),
             Panel::Weights(w) => weights_ui(&painter, plot, w, style),
             Panel::Histogram(h) => histogram_ui(&painter, plot, h, style),
             Panel::Grid(g) => grid_ui(&painter, plot, g, style),
@@ -263,6 +276,36 @@ pub fn figure_ui(
     }
     ui.ctx().data_mut(|d| d.insert_temp(layout_id(), layout));
     orbit
+}
+
+/// A text panel's lines in type of one width, at the label size or smaller so that the
+/// longest line and all the lines fit `rect` (at most halved; beyond that a line wraps).
+fn text_ui(painter: &egui::Painter, rect: Rect, t: &TextPanel, style: &PlotStyle) {
+    let layout = |size: f32, wrap: f32| {
+        let mut job =
+            egui::text::LayoutJob::simple(t.text.clone(), FontId::monospace(size), style.text, wrap);
+        job.wrap.break_anywhere = false;
+        painter.layout_job(job)
+    };
+    let mut size = style.label_size;
+    let mut galley = layout(size, f32::INFINITY);
+    let least = style.label_size / 2.0;
+    while size > least && (galley.size().x > rect.width() || galley.size().y > rect.height()) {
+        let fit = (rect.width() / galley.size().x).min(rect.height() / galley.size().y);
+        size = (size * fit.clamp(0.5, 0.97)).max(least);
+        galley = layout(size, f32::INFINITY);
+    }
+    if galley.size().x > rect.width() {
+        galley = layout(size, rect.width());
+    }
+    let shade = if style.is_light() { Color32::from_gray(240) } else { Color32::from_gray(36) };
+    let behind = Rect::from_min_size(rect.left_top(), galley.size().min(rect.size()) + vec2(0.0, 0.0));
+    painter.rect_filled(
+        Rect::from_min_max(behind.min, pos2(rect.right(), behind.bottom())).expand(GAP / 2.0),
+        4.0,
+        shade,
+    );
+    painter.galley(rect.left_top(), galley, style.text);
 }
 
 /// The style's type scaled down so the text around the panels takes at most half of
@@ -297,12 +340,12 @@ fn fitted(painter: &egui::Painter, figure: &Figure, style: &PlotStyle, inner: Re
         let rows = rows_for(count);
         let cols = count.div_ceil(rows);
         let gap = 2.0 * s.tick_size;
-        let cell_width = (w - gap * (cols as f32 - 1.0)) / cols as f32;
         let mut panels = 0.0;
         for row in figure.panels.chunks(cols) {
             panels += row
                 .iter()
-                .map(|panel| {
+                .zip(row_cells(row, cols, w, gap, rows == 1, &|t| text_width(painter, t, s.label_size)))
+                .map(|(panel, (_, cell_width))| {
                     let title = wrapped(painter, panel.title(), s.label_size, s.text, cell_width).size().y;
                     let note = panel_note(panel).map_or(0.0, |n| {
                         wrapped(painter, &n, s.tick_size, s.text, cell_width).size().y + GAP
@@ -352,6 +395,46 @@ fn square_if(rect: Rect, square: bool) -> Rect {
     }
     let side = rect.width().min(rect.height());
     Rect::from_center_size(rect.center(), vec2(side, side))
+}
+
+/// Each panel of a row's left edge and width across `width`: equal shares, or with `weighted`
+/// a text panel's wide enough for its longest line at the label size (`text_width`), from
+/// one share up to two and a half (a row of plots keeps equal cells). A short last row
+/// keeps the full rows' cells.
+fn row_cells(
+    row: &[Panel],
+    cols: usize,
+    width: f32,
+    gap: f32,
+    weighted: bool,
+    text_width: &dyn Fn(&TextPanel) -> f32,
+) -> Vec<(f32, f32)> {
+    let room = (width - gap * (cols as f32 - 1.0)).max(0.0);
+    let others = cols as f32 - 1.0;
+    // Text of width w in a cell of k shares, the others one each: k room / (others + k) = w.
+    let weight = |p: &Panel| match p {
+        Panel::Text(t) if weighted => {
+            let w = text_width(t);
+            if w >= room { 2.5 } else { (w * others / (room - w)).clamp(1.0, 2.5) }
+        }
+        _ => 1.0,
+    };
+    let empty = cols.saturating_sub(row.len()) as f32;
+    let total: f32 = row.iter().map(weight).sum::<f32>() + empty;
+    let unit = room / total.max(1.0);
+    let mut x = 0.0;
+    row.iter()
+        .map(|p| {
+            let cell = (x, unit * weight(p));
+            x += cell.1 + gap;
+            cell
+        })
+        .collect()
+}
+
+/// The width of a text panel's longest line at `size`, in type of one width.
+fn text_width(painter: &egui::Painter, t: &TextPanel, size: f32) -> f32 {
+    painter.layout_no_wrap(t.text.clone(), FontId::monospace(size), Color32::WHITE).size().x
 }
 
 /// Rows of panels: one for up to four, side by side (each keeps the height a hall reads

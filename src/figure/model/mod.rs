@@ -22,6 +22,15 @@ pub enum Panel {
     Lines(LineChart),
     Weights(WeightPanel),
     Field(FieldPanel),
+    Text(TextPanel),
+}
+
+/// Lines of text in type of one width (code, a recipe, a derivation), drawn as large as
+/// the panel lets the longest line fit.
+#[derive(Clone, Debug, PartialEq)]
+pub struct TextPanel {
+    pub title: String,
+    pub text: String,
 }
 
 /// A hemisphere integrand seen from above: each direction (x, y, z >= 0) drawn at (x, y)
@@ -51,6 +60,7 @@ impl Panel {
             Panel::Lines(l) => &l.title,
             Panel::Weights(w) => &w.title,
             Panel::Field(f) => &f.title,
+            Panel::Text(t) => &t.title,
         }
     }
 }
