@@ -37,6 +37,21 @@ impl Aside {
     }
 }
 
+impl Slide {
+    /// A figure of this slide's scene as the deck shows it: the slide's title with its place
+    /// in the deck (slide `index` of `len`, counted from 0), its caption (filled from the
+    /// run), its text panel first. The figure may be dressed again: the text is not doubled.
+    pub fn dress(&self, figure: &mut crate::figure::Figure, index: usize, len: usize, caption: String) {
+        figure.title = format!("{}   ({}/{})", self.title, index + 1, len);
+        figure.caption = caption;
+        if let Some(aside) = &self.aside
+            && !matches!(figure.panels.first(), Some(crate::figure::model::Panel::Text(_)))
+        {
+            figure.panels.insert(0, aside.panel());
+        }
+    }
+}
+
 #[derive(Clone, Debug)]
 pub struct Deck {
     pub title: String,

@@ -7,6 +7,7 @@ pub mod browser;
 pub mod controls;
 pub mod deck;
 mod exports;
+pub mod handout;
 pub mod integration_panel;
 mod overlays;
 pub mod page;
@@ -506,15 +507,8 @@ impl eframe::App for WarpscopeApp {
                         figure.caption = format!("{caption}  ·  R resets the slide");
                     }
                     (Some((deck, state)), None) => {
-                        let s = &deck.slides[state.index];
-                        figure.title = format!("{}   ({}/{})", s.title, state.index + 1, state.len);
-                        figure.caption = slide_caption.unwrap_or_default();
-                        // The slide's text first; the figure keeps it from frame to frame.
-                        if let Some(aside) = &s.aside
-                            && !matches!(figure.panels.first(), Some(Panel::Text(_)))
-                        {
-                            figure.panels.insert(0, aside.panel());
-                        }
+                        let caption = slide_caption.unwrap_or_default();
+                        deck.slides[state.index].dress(figure, state.index, state.len, caption);
                     }
                     (None, Some((title, caption))) => (figure.title, figure.caption) = (title, caption),
                     (None, None) => {}

@@ -54,6 +54,10 @@ pub(super) struct PresentArgs {
     /// (DIR/slide-01.png, ...), then quit.
     #[arg(long, value_name = "DIR")]
     screenshots: Option<PathBuf>,
+    /// Write every slide, settled, as a page of one PDF (1920 x 1080 pixels a page), then
+    /// quit; needs no display.
+    #[arg(long, value_name = "FILE.pdf", conflicts_with_all = ["windowed", "frames", "screenshots"])]
+    handout: Option<PathBuf>,
 }
 
 pub(super) fn has_display() -> bool {
@@ -113,6 +117,9 @@ pub(super) fn output_dir(flag: &str, dir: &Option<PathBuf>) -> anyhow::Result<()
 pub(super) fn present(args: PresentArgs) -> anyhow::Result<ExitCode> {
     check_scale(args.scale)?;
     let deck = crate::app::deck::Deck::load(args.deck.as_deref())?;
+    if let Some(path) = &args.handout {
+        return handout(&deck, path);
+    }
     if !has_display() {
         bail!("no display (DISPLAY and WAYLAND_DISPLAY are unset): lecture mode needs a screen");
     }
@@ -131,6 +138,20 @@ pub(super) fn present(args: PresentArgs) -> anyhow::Result<ExitCode> {
         screenshot_dir: args.screenshots,
     };
     crate::app::run(options, !args.windowed)?;
+    Ok(ExitCode::SUCCESS)
+}
+
+/// `present --handout FILE.pdf`: the deck's slides, settled headless, one PDF.
+fn handout(deck: &crate::app::deck::Deck, path: &std::path::Path) -> anyhow::Result<ExitCode> {
+    if path.is_dir() {
+        bail!("--handout {}: a directory, not a file", path.display());
+    }
+    let gpu = crate::gpu::Gpu::new()?;
+    let len = deck.slides.len();
+    crate::app::handout::write_handout(&gpu, deck, path, |slide, seconds| {
+        eprintln!("slide {slide}/{len} ({}): drawn in {seconds:.2} s", deck.slides[slide - 1].scene);
+    })?;
+    println!("wrote {} ({len} pages)", path.display());
     Ok(ExitCode::SUCCESS)
 }
 

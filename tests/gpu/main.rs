@@ -11,6 +11,7 @@ mod cli;
 mod error_models;
 mod figures;
 mod gpu_mirror;
+mod handout;
 mod hostile;
 mod integration;
 mod lecture;
