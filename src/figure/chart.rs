@@ -112,6 +112,7 @@ fn reference_line(name: &str, anchor: (f64, f64), xs: &[f64], power: f64) -> Ser
         dotted: power == -1.0,
         markers: true,
         points_only: false,
+        segments: false,
     }
 }
 

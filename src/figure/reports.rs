@@ -27,6 +27,7 @@ pub fn ladder_panels(report: &LadderReport) -> Vec<Panel> {
                     dotted: false,
                     markers: true,
                     points_only: false,
+                    segments: false,
                 }
             })
             .collect()
@@ -81,6 +82,7 @@ pub fn inverse_check_figure(check: &InverseCheck) -> Figure {
         dotted: false,
         markers: true,
         points_only: false,
+        segments: false,
     };
     let yours: Vec<[f64; 2]> =
         check.curve.iter().filter(|(_, y, _)| y.is_finite()).map(|(u, y, _)| [*u, *y]).collect();

@@ -34,6 +34,7 @@ pub const BUILTIN_SCENES: &[(&str, &str)] = &[
     ("noisy-image", include_str!("../../assets/scenes/noisy-image.toml")),
     ("pseudo-code", include_str!("../../assets/scenes/pseudo-code.toml")),
     ("quarter-circle-area", include_str!("../../assets/scenes/quarter-circle-area.toml")),
+    ("intervals", include_str!("../../assets/scenes/intervals.toml")),
 ];
 
 /// The scene `cargo run --release` shows.

@@ -61,6 +61,9 @@ pub enum View {
     /// the hemisphere estimator of its irradiance from n directions, uniform and by the
     /// scene's warp, beside each pixel's error against directions a pixel.
     Image,
+    /// Many repeated runs' 95% intervals stacked, those that miss the integral marked, the
+    /// share that covers it, for each Monte Carlo method.
+    Intervals,
 }
 
 impl View {
@@ -125,6 +128,11 @@ impl View {
             View::Estimator if integration.is_none() => {
                 Err("the estimator view needs an [integrate] section".into())
             }
+            View::Intervals
+                if !integration.is_some_and(|i| i.methods.iter().any(|m| !m.estimator.is_quadrature())) =>
+            {
+                Err("the intervals view needs an [integrate] section with a Monte Carlo method".into())
+            }
             View::Probability | View::Moments | View::Segments
                 if !warp.is_1d()
                     || matches!(warp, Warp::Discrete(Discrete { .. })) && self != View::Moments =>
@@ -143,7 +151,7 @@ impl View {
         }
     }
 
-    pub const ALL: [View; 16] = [
+    pub const ALL: [View; 17] = [
         View::Points,
         View::Histogram,
         View::Histograms,
@@ -160,6 +168,7 @@ impl View {
         View::Estimator,
         View::Segments,
         View::Image,
+        View::Intervals,
     ];
 
     pub fn name(self) -> &'static str {
@@ -180,6 +189,7 @@ impl View {
             View::Estimator => "estimator",
             View::Segments => "segments",
             View::Image => "image",
+            View::Intervals => "intervals",
         }
     }
 }

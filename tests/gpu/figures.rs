@@ -376,3 +376,32 @@ fn the_noisy_images_converge_to_the_irradiance_with_the_noise_their_variance_pre
         image.rmse[0]
     );
 }
+
+/// The intervals slide's experiments: independent points' 95% intervals hold the integral
+/// in 95% of 400 runs (within 4 binomial standard deviations, 17 runs); stratified and
+/// Sobol points' independent-sample intervals overstate their error and hold it in at
+/// least 99%.
+#[test]
+fn independent_intervals_cover_95_percent_and_stratified_ones_more() {
+    use warpscope::figure::views::{Ladders, Preparation, interval_runs};
+    let Some(gpu) = gpu() else { return };
+    let scene = Scene::builtin("intervals").expect("the scene");
+    let (ladders, stop) = (Ladders::default(), std::sync::atomic::AtomicBool::new(false));
+    let p = Preparation { gpu, ladders: &ladders, stop: &stop };
+    let runs = gpu.block_on(interval_runs(&p, &scene)).expect("the runs");
+    assert_eq!(runs.methods.len(), 3);
+    for m in &runs.methods {
+        let (covering, total) = (m.covering(runs.reference) as f64, m.runs.len() as f64);
+        eprintln!("{}: {covering} of {total}", m.label);
+        if m.label.ends_with("independent") {
+            let sigma = (total * 0.05 * 0.95).sqrt();
+            assert!(
+                (covering - 0.95 * total).abs() < 4.0 * sigma,
+                "{}: {covering} of {total} cover",
+                m.label
+            );
+        } else {
+            assert!(covering >= 0.99 * total, "{}: only {covering} of {total} cover", m.label);
+        }
+    }
+}

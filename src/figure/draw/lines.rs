@@ -172,6 +172,23 @@ pub(super) fn lines_ui(
                     s.band.iter().filter(|b| usable(b[0], b[1]) && usable(b[0], b[2])).copied().collect();
                 let points: Vec<[f64; 2]> =
                     s.points.iter().filter(|p| usable(p[0], p[1])).map(|p| [tx(p[0]), ty(p[1])]).collect();
+                if s.segments {
+                    // Each pair its own line, one name: the legend has it once.
+                    for pair in points.chunks_exact(2) {
+                        plot.line(
+                            Line::new(s.name.clone(), PlotPoints::from(pair.to_vec()))
+                                .color(color)
+                                .width(2.0),
+                        );
+                        if s.markers {
+                            markers.push((
+                                [(pair[0][0] + pair[1][0]) / 2.0, (pair[0][1] + pair[1][1]) / 2.0],
+                                color,
+                            ));
+                        }
+                    }
+                    continue;
+                }
                 // A densely sampled curve is drawn through the points its line needs, as
                 // the figures' own curves are (llvmpipe pays per triangle).
                 let dense = points.len() > MARKED_POINTS;

@@ -28,6 +28,7 @@ pub fn integration_panels(reference: f64, traces: &[crate::integrate::trace::Tra
             dotted: false,
             markers: true,
             points_only: false,
+            segments: false,
         });
         errors.push(Series {
             name: t.label.clone(),
@@ -37,6 +38,7 @@ pub fn integration_panels(reference: f64, traces: &[crate::integrate::trace::Tra
             dotted: false,
             markers: true,
             points_only: false,
+            segments: false,
         });
     }
     let ns: Vec<f64> = traces.iter().flat_map(|t| t.points.iter().map(|p| p.samples as f64)).collect();
@@ -66,6 +68,7 @@ pub fn integration_panels(reference: f64, traces: &[crate::integrate::trace::Tra
                     dotted: i == 1,
                     markers: true,
                     points_only: false,
+                    segments: false,
                 });
             }
         }

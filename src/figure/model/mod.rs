@@ -102,6 +102,8 @@ pub struct Series {
     pub markers: bool,
     /// Marks alone, no line through them (where a rule evaluates f).
     pub points_only: bool,
+    /// Points taken in pairs, each pair a segment of its own (intervals stacked in rows).
+    pub segments: bool,
 }
 
 impl Series {
@@ -115,12 +117,19 @@ impl Series {
             dotted: false,
             markers: true,
             points_only: false,
+            segments: false,
         }
     }
 
     /// A densely sampled curve or a shape's outline in the colour of `color`: a line only.
     pub fn curve(name: impl Into<String>, points: Vec<[f64; 2]>, color: Hue) -> Series {
         Series { markers: false, ..Series::measured(name, points, color) }
+    }
+
+    /// Segments from consecutive pairs of `ends`, in the colour of `color`; `marked` puts a
+    /// mark at each one's middle.
+    pub fn segments(name: impl Into<String>, ends: Vec<[f64; 2]>, color: Hue, marked: bool) -> Series {
+        Series { markers: marked, segments: true, ..Series::measured(name, ends, color) }
     }
 
     /// The exact value, named with it: a thin solid line, unlike every guide.
@@ -138,6 +147,7 @@ impl Series {
             dotted,
             markers: true,
             points_only: false,
+            segments: false,
         }
     }
 }

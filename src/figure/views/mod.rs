@@ -10,6 +10,7 @@ mod grid;
 mod histogram;
 mod histograms;
 mod image;
+mod intervals;
 mod inverse;
 mod moments;
 mod points;
@@ -20,6 +21,7 @@ mod stability;
 mod weights;
 
 pub use image::{HALF, NoisyImage, SIDE, exact_irradiance, ground_point, noisy_image};
+pub use intervals::{INTERVAL_N, INTERVAL_RUNS, IntervalRuns, MethodIntervals, interval_runs};
 pub use stability::Ladders;
 
 use super::FigureError;
@@ -90,6 +92,7 @@ pub fn of(view: View) -> &'static dyn FigureView {
         View::Estimator => &estimator::Estimator,
         View::Segments => &segments::Segments,
         View::Image => &image::Image,
+        View::Intervals => &intervals::Intervals,
     }
 }
 
@@ -110,6 +113,8 @@ pub enum Prepared {
     Inverse(Result<Arc<InverseCheck>, String>),
     /// The image view's noisy images and their error chart.
     Image(Arc<image::NoisyImage>),
+    /// The intervals view's repeated experiments.
+    Intervals(Arc<intervals::IntervalRuns>),
 }
 
 /// What every view of a scene prepared, in the scene's order.
