@@ -334,7 +334,7 @@ pub fn estimator_chart(runs: &EstimatorRuns) -> Panel {
         let mean = estimates.iter().sum::<f64>() / count;
         let sd = (estimates.iter().map(|e| (e - mean) * (e - mean)).sum::<f64>() / (count - 1.0)).sqrt();
         let predicted = (runs.variance / *n as f64).sqrt();
-        spreads.push(format!("N = {n}: sd {sd:.3} (predicted {predicted:.3})"));
+        spreads.push(format!("{predicted:.3}"));
         let mut s = Series::curve(
             format!("F_N at N = {n}: mean {mean:.4}, sd {sd:.4}"),
             outline,
@@ -347,7 +347,7 @@ pub fn estimator_chart(runs: &EstimatorRuns) -> Panel {
     series.push(Series::exact(runs.reference, vec![[runs.reference, 0.0], [runs.reference, top * 1.05]]));
     chart(
         format!(
-            "F_N ({}) over {} seeds: {}; sqrt(Var[f/p] / N) with Var[f/p] = {:.4}",
+            "F_N of {} over {} seeds; sd predicted by sqrt(Var[f/p] / N): {} (Var[f/p] = {:.4})",
             runs.method,
             runs.runs.first().map_or(0, |r| r.1.len()),
             spreads.join(", "),
@@ -527,8 +527,8 @@ mod tests {
         assert!(chart.title.contains(&format!("sample mean {mean:.4} and variance {var:.4} of 18 samples")));
     }
 
-    /// The estimator view's spreads are the sample standard deviations over seeds, against
-    /// sqrt(Var[f/p] / N).
+    /// The estimator view's spreads are the sample standard deviations over seeds (in the
+    /// legend), against sqrt(Var[f/p] / N) (in the title).
     #[test]
     fn the_estimators_spread_is_the_sample_deviation() {
         let runs = EstimatorRuns {
@@ -543,9 +543,11 @@ mod tests {
             let m = e.iter().sum::<f64>() / e.len() as f64;
             (e.iter().map(|x| (x - m).powi(2)).sum::<f64>() / (e.len() as f64 - 1.0)).sqrt()
         };
-        for (n, e) in &runs.runs {
-            let said = format!("N = {n}: sd {:.3} (predicted {:.3})", sd(e), (0.64 / *n as f64).sqrt());
-            assert!(chart.title.contains(&said), "'{said}' in '{}'", chart.title);
+        for (k, (n, e)) in runs.runs.iter().enumerate() {
+            let said = format!("F_N at N = {n}: mean {:.4}, sd {:.4}", e.iter().sum::<f64>() / 4.0, sd(e));
+            assert_eq!(chart.series[k].name, said);
+            let predicted = format!("{:.3}", (0.64 / *n as f64).sqrt());
+            assert!(chart.title.contains(&predicted), "'{predicted}' in '{}'", chart.title);
         }
         assert!(chart.series[0].name.contains(&format!("mean {:.4}", 1.05)), "{}", chart.series[0].name);
         // Each histogram is a density over seeds: its area is 1.

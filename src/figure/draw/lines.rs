@@ -14,6 +14,7 @@ pub fn hue_color(hue: Hue, style: &PlotStyle) -> Color32 {
     match hue {
         Hue::Function => style.curve,
         Hue::Exact => style.text,
+        Hue::Miss => style.warning,
         _ if style.is_light() => light_hue(hue),
         _ => toward(light_hue(hue), Color32::WHITE, 0.35),
     }
@@ -32,6 +33,7 @@ fn light_hue(hue: Hue) -> Color32 {
         Hue::Function => return rgb(200, 40, 30),
         Hue::Cdf => return rgb(120, 70, 30),
         Hue::Exact => return rgb(30, 30, 30),
+        Hue::Miss => return rgb(190, 20, 20),
         Hue::Area => return rgb(230, 150, 40),
         Hue::Mean => return rgb(31, 90, 180),
         Hue::Variance => return rgb(30, 140, 60),

@@ -183,7 +183,7 @@ pub fn figure_ui(
 
     let area = Rect::from_min_max(pos2(inner.left(), top + 2.0 * GAP), pos2(inner.right(), bottom - GAP));
     let count = figure.panels.len().max(1);
-    let rows = rows_for(count);
+    let rows = rows_for(&figure.panels, area.width(), style, &|t| text_width(&painter, t, style.label_size));
     let cols = count.div_ceil(rows);
     let gap = 2.0 * style.tick_size;
     let cell_height = (area.height() - gap * (rows as f32 - 1.0)) / rows as f32;
@@ -337,7 +337,7 @@ fn fitted(painter: &egui::Painter, figure: &Figure, style: &PlotStyle, inner: Re
         // Each row of panels: the tallest of its panels' title, note and axes around a plot
         // four ticks tall.
         let count = figure.panels.len().max(1);
-        let rows = rows_for(count);
+        let rows = rows_for(&figure.panels, w, s, &|t| text_width(painter, t, s.label_size));
         let cols = count.div_ceil(rows);
         let gap = 2.0 * s.tick_size;
         let mut panels = 0.0;
@@ -438,7 +438,23 @@ fn text_width(painter: &egui::Painter, t: &TextPanel, size: f32) -> f32 {
 }
 
 /// Rows of panels: one for up to four, side by side (each keeps the height a hall reads
-/// from the back), two beyond.
-fn rows_for(panels: usize) -> usize {
-    if panels > 4 { 2 } else { 1 }
+/// from the back), two beyond, or where a text panel beside two or three others would
+/// leave a chart over N too narrow for its decades' labels (about fourteen ticks).
+fn rows_for(
+    panels: &[Panel],
+    width: f32,
+    style: &PlotStyle,
+    text_width: &dyn Fn(&TextPanel) -> f32,
+) -> usize {
+    let count = panels.len().max(1);
+    if count > 4 {
+        return 2;
+    }
+    let gap = 2.0 * style.tick_size;
+    let narrow = row_cells(panels, count, width, gap, true, text_width)
+        .iter()
+        .zip(panels)
+        .any(|((_, w), p)| matches!(p, Panel::Lines(l) if l.log_x) && *w < 14.0 * style.tick_size);
+    let has_text = panels.iter().any(|p| matches!(p, Panel::Text(_)));
+    if count >= 3 && has_text && narrow { 2 } else { 1 }
 }

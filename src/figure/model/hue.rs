@@ -87,6 +87,8 @@ pub enum Hue {
     /// One of several curves of one quantity (the estimator at successive N, a ladder's
     /// forms, a checked inverse against the numerical one): its place among them.
     Ordinal(u8),
+    /// What failed where it should hold: an interval that misses the integral.
+    Miss,
 }
 
 impl Hue {

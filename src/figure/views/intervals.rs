@@ -1,5 +1,5 @@
 //! Interval history: many repeated experiments' 95% intervals stacked, one row each, those
-//! that miss the integral marked, and the share that covers it, for each Monte Carlo method
+//! that miss the integral red and marked, and the share that covers it, for each Monte Carlo method
 //! of the scene (one per sampler). Each run's interval is the independent-sample one,
 //! F_N +- 1.96 s / sqrt(N): it covers 95% of the time for independent points, and more for
 //! stratified or quasi-random ones, whose error s / sqrt(N) overstates.
@@ -16,7 +16,7 @@ use std::sync::Arc;
 pub const INTERVAL_RUNS: u32 = 400;
 pub const INTERVAL_N: u64 = 256;
 /// Rows drawn of each method's runs (the share that covers counts them all).
-const ROWS: usize = 50;
+const ROWS: usize = 100;
 /// The normal quantile of a two-sided 95% interval.
 const Z95: f64 = 1.959_963_985;
 
@@ -113,7 +113,7 @@ pub async fn interval_runs(p: &Preparation<'_>, scene: &Scene) -> Result<Interva
 }
 
 /// The first [`ROWS`] runs of each method as rows of intervals, a method's block above the
-/// next, the misses marked at their estimate; the title says each method's share.
+/// next, the misses red and marked at their estimate; the title says each method's share.
 pub fn intervals_chart(runs: &IntervalRuns) -> Panel {
     let mut series = Vec::new();
     let mut shares = Vec::new();
@@ -133,7 +133,7 @@ pub fn intervals_chart(runs: &IntervalRuns) -> Panel {
         // those of its estimates in the charts beside.
         series.push(Series::segments(m.label.clone(), covers, m.hue, false));
         if !misses.is_empty() {
-            series.push(Series::segments(format!("{}: misses, marked", m.label), misses, m.hue, true));
+            series.push(Series::segments(format!("{}: misses", m.label), misses, Hue::Miss, true));
         }
     }
     series.push(Series::exact(runs.reference, vec![[runs.reference, 0.0], [runs.reference, row]]));
