@@ -24,7 +24,7 @@ fn case(label: &str, distribution: &str, params: &[&str]) -> Case {
     Case { label: label.into(), warp, must_fail: false }
 }
 
-/// Every warp, with the lecture's parameters, plus the deliberate failure.
+/// Every warp, with the lecture's parameters, plus the deliberate failures.
 pub fn default_cases() -> Vec<Case> {
     let mut cases = vec![
         case("uniform", "uniform", &[]),
@@ -51,9 +51,14 @@ pub fn default_cases() -> Vec<Case> {
         case("hemisphere", "hemisphere", &[]),
         case("cosine-hemisphere", "cosine-hemisphere", &[]),
     ];
-    let mut broken = case("linear [2,4] unnormalized", "linear", &["a=2", "b=4", "normalized=false"]);
-    broken.must_fail = true;
-    cases.push(broken);
+    for (label, distribution, params) in [
+        ("linear [2,4] unnormalized", "linear", &["a=2", "b=4", "normalized=false"][..]),
+        ("disk-polar without its Jacobian", "disk-polar", &["jacobian=false"][..]),
+    ] {
+        let mut broken = case(label, distribution, params);
+        broken.must_fail = true;
+        cases.push(broken);
+    }
     cases
 }
 

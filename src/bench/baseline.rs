@@ -5,8 +5,8 @@
 use super::timing::best_run;
 use crate::warp::Warp;
 use crate::warp::{
-    Cosine, CosineHemisphere, Discrete, DiskConcentric, DiskPolar, Exponential, Hemisphere, Linear, Sphere,
-    Tabulated, Uniform,
+    Cosine, CosineHemisphere, Discrete, DiskConcentric, Exponential, Hemisphere, Linear, Sphere, Tabulated,
+    Uniform,
 };
 use rand::{Rng, SeedableRng};
 use rand_distr::Distribution;
@@ -70,12 +70,10 @@ fn cpu_fill<const K: usize>(warp: &Warp, out: &mut [[f32; K]]) {
                     *s = pack([x, 0.0, 0.0, masses[k] as f32 / width])
                 });
             }
-            Warp::DiskConcentric(DiskConcentric) | Warp::DiskPolar(DiskPolar) => {
-                chunk.iter_mut().for_each(|s| {
-                    let [x, y]: [f32; 2] = rand_distr::UnitDisc.sample(&mut rng);
-                    *s = pack([x, y, 0.0, std::f32::consts::FRAC_1_PI])
-                })
-            }
+            Warp::DiskConcentric(DiskConcentric) | Warp::DiskPolar(_) => chunk.iter_mut().for_each(|s| {
+                let [x, y]: [f32; 2] = rand_distr::UnitDisc.sample(&mut rng);
+                *s = pack([x, y, 0.0, std::f32::consts::FRAC_1_PI])
+            }),
             Warp::Sphere(Sphere) | Warp::Hemisphere(Hemisphere) => chunk.iter_mut().for_each(|s| {
                 let [x, y, z]: [f32; 3] = rand_distr::UnitSphere.sample(&mut rng);
                 *s = pack([x, y, z, 0.25 * std::f32::consts::FRAC_1_PI])

@@ -484,7 +484,7 @@ mod tests {
         assert!(title.contains("60.00% of 5 samples"), "{title}");
         let cdf = &lines(&panels[1]).title;
         assert!((number_after(cdf, "P(b) - P(a) = ") - (1.0 - (-2.0f64).exp())).abs() < 1e-4, "{cdf}");
-        assert!(probability(&Warp::DiskPolar(DiskPolar), &[], (0.0, 1.0), &[]).is_err());
+        assert!(probability(&Warp::DiskPolar(DiskPolar::UNIFORM), &[], (0.0, 1.0), &[]).is_err());
     }
 
     /// E[X] and Var[X] against closed forms: linear on [2, 4] (28/9, 10 - (28/9)^2), cosine

@@ -265,6 +265,7 @@ mod tests {
             marks: Vec::new(),
             legend: String::new(),
             horizon: true,
+            diverging: false,
         };
         let image = field_image(&f, 3, |v| if v == 1.0 { Color32::RED } else { Color32::BLUE });
         assert_eq!(image.size, [12, 12]);

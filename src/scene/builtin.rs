@@ -35,6 +35,7 @@ pub const BUILTIN_SCENES: &[(&str, &str)] = &[
     ("pseudo-code", include_str!("../../assets/scenes/pseudo-code.toml")),
     ("quarter-circle-area", include_str!("../../assets/scenes/quarter-circle-area.toml")),
     ("intervals", include_str!("../../assets/scenes/intervals.toml")),
+    ("residuals", include_str!("../../assets/scenes/residuals.toml")),
 ];
 
 /// The scene `cargo run --release` shows.

@@ -64,6 +64,9 @@ pub enum View {
     /// Many repeated runs' 95% intervals stacked, those that miss the integral marked, the
     /// share that covers it, for each Monte Carlo method.
     Intervals,
+    /// Each chi-square cell's residual (O - E) / sqrt(E) as a diverging map: where a wrong
+    /// warp is wrong.
+    Residuals,
 }
 
 impl View {
@@ -139,6 +142,20 @@ impl View {
             {
                 Err(format!("the {} view needs a 1D warp", self.name()))
             }
+            View::Residuals
+                if !matches!(
+                    warp.domain(),
+                    crate::warp::Domain::Disk
+                        | crate::warp::Domain::Sphere
+                        | crate::warp::Domain::Hemisphere
+                        | crate::warp::Domain::Rect(..)
+                ) =>
+            {
+                Err(format!(
+                    "the residuals view maps the cells of a 2D or spherical warp, not {}",
+                    warp.name()
+                ))
+            }
             View::Image if warp.domain() != crate::warp::Domain::Hemisphere => {
                 Err(format!("the image view draws directions over the hemisphere, not {}", warp.name()))
             }
@@ -151,7 +168,7 @@ impl View {
         }
     }
 
-    pub const ALL: [View; 17] = [
+    pub const ALL: [View; 18] = [
         View::Points,
         View::Histogram,
         View::Histograms,
@@ -169,6 +186,7 @@ impl View {
         View::Segments,
         View::Image,
         View::Intervals,
+        View::Residuals,
     ];
 
     pub fn name(self) -> &'static str {
@@ -190,6 +208,7 @@ impl View {
             View::Segments => "segments",
             View::Image => "image",
             View::Intervals => "intervals",
+            View::Residuals => "residuals",
         }
     }
 }

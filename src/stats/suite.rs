@@ -6,7 +6,7 @@ use super::chi2::{ChiSquare, chi_square};
 use super::ks::{KolmogorovSmirnov, kolmogorov_smirnov};
 use super::quadrature::{chart_dims, from_unit, integrate_cells, to_unit};
 pub use super::reference::{Expected, PDF_TOLERANCE};
-use crate::warp::{Discrete, DiskPolar, Hemisphere, Product, Sphere, Tabulated};
+use crate::warp::{Discrete, Hemisphere, Product, Sphere, Tabulated};
 use crate::warp::{Domain, Warp, warps};
 
 /// What the exhaustive sweep (all 2^24 canonical values through a 1D warp) found.
@@ -258,8 +258,7 @@ pub fn reported_pdf_problem(samples: &[[f32; 4]], expected: &Expected) -> Option
 /// to 4 ulp(x) p(x), which a steep density (p = 1000 on a narrow range) makes larger than
 /// [`ROUND_TRIP_TOLERANCE`]. NaN anywhere gives NaN.
 pub fn round_trip_error(warp: &Warp, table: &[f32], samples: &[[f32; 4]], xi: &[[f32; 3]]) -> Option<f64> {
-    let circular =
-        matches!(warp, Warp::DiskPolar(DiskPolar) | Warp::Sphere(Sphere) | Warp::Hemisphere(Hemisphere));
+    let circular = matches!(warp, Warp::DiskPolar(_) | Warp::Sphere(Sphere) | Warp::Hemisphere(Hemisphere));
     let ulp = |x: f32| 2f64.powi((x.abs().max(f32::MIN_POSITIVE) as f64).log2().floor() as i32 - 23);
     let resolution = |w: &Warp, x: f32| 4.0 * ulp(x) * warps::pdf(w, table, [x as f64, 0.0, 0.0]).abs();
     let mut worst: f64 = 0.0;

@@ -405,3 +405,50 @@ fn independent_intervals_cover_95_percent_and_stratified_ones_more() {
         }
     }
 }
+
+/// The residual map of the disk with its Jacobian forgotten (r = xi1, still claiming
+/// p = 1/pi): every drawn value is its cell's (O - E) / sqrt(E), the cells of smallest r^2
+/// hold far more samples than claimed (mean residual above 4) and those at the rim fewer
+/// (below -1); the correct disk's residuals are noise, mean square within 0.15 of 1 and none
+/// beyond 5.5 over its 961 cells.
+#[test]
+fn the_residual_map_shows_where_a_forgotten_jacobian_crowds_the_samples() {
+    use warpscope::figure::Panel;
+    use warpscope::warp::{DiskPolar, Warp};
+    let Some(gpu) = gpu() else { return };
+    for jacobian in [false, true] {
+        let mut scene = Scene::builtin("residuals").expect("the scene");
+        scene.warp = Warp::DiskPolar(DiskPolar { jacobian });
+        let session = warpscope::session::Session::settled(gpu, scene).expect("it settles");
+        let field = session
+            .figure()
+            .panels
+            .iter()
+            .find_map(|p| match p {
+                Panel::Field(f) if f.diverging => Some(f.clone()),
+                _ => None,
+            })
+            .expect("the residual map");
+        let (side, cells) = (field.resolution, &session.report().cells);
+        assert_eq!(cells.len(), side * side);
+        for (v, (o, e)) in field.values.iter().zip(cells) {
+            assert!((v - (o - e) / e.sqrt()).abs() < 1e-9, "{v} for O = {o}, E = {e}");
+        }
+        let column = |i: usize| (0..side).map(|j| field.values[j * side + i]).sum::<f64>() / side as f64;
+        if jacobian {
+            let largest = field.values.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+            let mean_square = field.values.iter().map(|v| v * v).sum::<f64>() / field.values.len() as f64;
+            assert!(
+                largest < 5.5 && (mean_square - 1.0).abs() < 0.15,
+                "largest {largest}, mean square {mean_square}"
+            );
+        } else {
+            assert!(
+                column(0) > 4.0 && column(side - 1) < -1.0,
+                "centre {}, rim {}",
+                column(0),
+                column(side - 1)
+            );
+        }
+    }
+}

@@ -8,10 +8,15 @@ use egui::{Color32, Rect, Stroke, pos2};
 /// The field's cells as one mesh, dark (0) to light (its largest value) through a
 /// sequential palette, the horizon drawn, the sample directions on top.
 pub(super) fn field_ui(painter: &egui::Painter, rect: Rect, f: &FieldPanel, style: &PlotStyle) {
-    // A square-root scale, so a dim sky still shows beside a sun 20 times as bright.
-    let shade =
-        |v: f64| sequential(if f.max > 0.0 { (v / f.max).clamp(0.0, 1.0).sqrt() as f32 } else { 0.0 });
-    field_cells(painter, rect, f, shade);
+    if f.diverging {
+        let shade = |v: f64| diverging(if f.max > 0.0 { (v / f.max).clamp(-1.0, 1.0) as f32 } else { 0.0 });
+        field_cells(painter, rect, f, shade);
+    } else {
+        // A square-root scale, so a dim sky still shows beside a sun 20 times as bright.
+        let shade =
+            |v: f64| sequential(if f.max > 0.0 { (v / f.max).clamp(0.0, 1.0).sqrt() as f32 } else { 0.0 });
+        field_cells(painter, rect, f, shade);
+    }
     if f.horizon {
         painter.circle_stroke(rect.center(), rect.width() / 2.0, Stroke::new(1.5, style.axis));
     }
@@ -27,6 +32,14 @@ pub(super) fn field_ui(painter: &egui::Painter, rect: Rect, f: &FieldPanel, styl
         sprites.disc(to_screen(*m), 2.0, dot);
     }
     sprites.paint(painter);
+}
+
+/// A diverging palette for t in [-1, 1]: brown (fewer than expected), white (as expected),
+/// teal (more).
+pub(super) fn diverging(t: f32) -> Color32 {
+    let (end, u) = if t < 0.0 { ((140.0, 81.0, 10.0), -t) } else { ((1.0, 102.0, 94.0), t) };
+    let mix = |x: f32| (250.0 + (x - 250.0) * u) as u8;
+    Color32::from_rgb(mix(end.0), mix(end.1), mix(end.2))
 }
 
 /// A dark-to-light sequential palette (dark blue, teal, yellow).

@@ -58,7 +58,7 @@ impl Figure {
         if let Some(f) = warp.untabulated().or(unscanned) {
             warnings.insert(0, crate::gpu::GpuError::unrealised(f).to_string());
         }
-        let cpu = Samples { scene, table: &table, samples, xi: &xi, xs: &xs };
+        let cpu = Samples { scene, table: &table, samples, xi: &xi, xs: &xs, report: &report };
         let mut drawn = Drawn::default();
         for view in &scene.views {
             views::of(*view).draw(&cpu, gpu.of(*view), &mut drawn);

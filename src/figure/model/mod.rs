@@ -49,6 +49,9 @@ pub struct FieldPanel {
     pub legend: String,
     /// Whether [-1, 1]^2 is the hemisphere seen from above (its horizon drawn) or an image.
     pub horizon: bool,
+    /// Values in [-max, max] on a diverging scale, white at 0 (a chi-square residual), rather
+    /// than 0 to max on a sequential one.
+    pub diverging: bool,
 }
 
 impl Panel {

@@ -182,6 +182,7 @@ pub async fn noisy_image(p: &Preparation<'_>, scene: &Scene) -> Result<NoisyImag
             marks: Vec::new(),
             legend,
             horizon: false,
+            diverging: false,
         })
     };
     let mut panels: Vec<Panel> = both

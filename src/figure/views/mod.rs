@@ -16,6 +16,7 @@ mod moments;
 mod points;
 mod probability;
 mod radiance;
+mod residuals;
 mod segments;
 mod stability;
 mod weights;
@@ -93,6 +94,7 @@ pub fn of(view: View) -> &'static dyn FigureView {
         View::Segments => &segments::Segments,
         View::Image => &image::Image,
         View::Intervals => &intervals::Intervals,
+        View::Residuals => &residuals::Residuals,
     }
 }
 
@@ -179,6 +181,8 @@ pub struct Samples<'a> {
     pub xi: &'a [[f32; 3]],
     /// Their x.
     pub xs: &'a [f64],
+    /// The statistical suite's report on them (its chi-square cells).
+    pub report: &'a crate::stats::suite::Report,
 }
 
 /// What views drew: their panels, their warnings, and what they add to the caption.

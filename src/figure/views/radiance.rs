@@ -51,5 +51,6 @@ fn radiance_panel(integrand: &Integrand, warp: &Warp, samples: &[[f32; 4]]) -> F
             warp.name()
         ),
         horizon: true,
+        diverging: false,
     }
 }
