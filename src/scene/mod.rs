@@ -380,5 +380,10 @@ mod tests {
         assert!(err.contains("32-bit"), "{err}");
         let err = Scene::parse("s.toml", "n = [\n").unwrap_err().to_string();
         assert!(err.starts_with("s.toml:"), "{err}");
+        // A string opened as `"""` by mistake runs to the end of the file: its opening is named.
+        let unclosed =
+            "title = \"t\"\ncaption = \"\"\"\" runs\"\nn = 10\n[warp]\ndistribution = \"uniform\"\n";
+        let err = Scene::parse("s.toml", unclosed).unwrap_err().to_string();
+        assert!(err.starts_with("s.toml:2:11:") && err.contains("never closed"), "{err}");
     }
 }
