@@ -296,7 +296,7 @@ fn bad_methods_are_refused_with_reasons() {
 /// machine is as likely to fall on either; no absolute time could be trusted here.
 ///
 /// Measured on llvmpipe (LLVM 15), 2 cores: 0.260-0.267 over eight runs alone, 0.235-0.294
-/// over five beside two other GPU tests (the CI's two test threads); 0.21-0.25 on a slower
+/// over five beside two other GPU tests (the CI's two test threads), once 0.162; 0.21-0.25 on a slower
 /// day's machine (the README's figures). A kernel at half its rate would read 0.105-0.147:
 /// the floor sits between, 19% below the least seen and 15% above the most a halved kernel
 /// would reach.
@@ -305,7 +305,16 @@ const KERNEL_FLOOR: f64 = 0.17;
 #[test]
 fn the_integration_kernel_keeps_its_rate_against_a_bare_loop() {
     let Some(gpu) = gpu() else { return };
-    let row = warpscope::bench::bare_loop_row(gpu, 1 << 26, 5).unwrap();
+    let mut row = warpscope::bench::bare_loop_row(gpu, 1 << 26, 5).unwrap();
+    // A busy spell can outlast five runs (0.162 was seen once beside the other GPU tests):
+    // below the floor, measure once more and keep the better. A halved kernel fails both.
+    if row.ratio < KERNEL_FLOOR {
+        let again = warpscope::bench::bare_loop_row(gpu, 1 << 26, 5).unwrap();
+        eprintln!("below the floor at first: {row:?}");
+        if again.ratio > row.ratio {
+            row = again;
+        }
+    }
     // The loop did its work: pi/4 within 6 sigma (sigma = 0.223 / sqrt(n)).
     let sigma = 0.223 / (row.samples as f64).sqrt();
     assert!((row.bare_estimate - std::f64::consts::FRAC_PI_4).abs() < 6.0 * sigma, "{row:?}");
