@@ -315,7 +315,11 @@ mod tests {
                 pdf: None,
                 pdf_scale: 1.0,
                 model: crate::integrate::estimate::ErrorModel::Deterministic,
-                points: vec![TracePoint { samples: 1 << 20, estimate: 1.0 + k as f64, half_width: 0.0 }],
+                points: vec![TracePoint {
+                    samples: 1 << 20,
+                    estimate: 1.0 + k as f64,
+                    half_width: 0.1 * k as f64,
+                }],
                 warnings: Vec::new(),
                 done: true,
             };

@@ -44,7 +44,7 @@ fn light_hue(hue: Hue) -> Color32 {
             match kind {
                 MethodKind::Uniform => rgb(31, 90, 180),
                 MethodKind::Importance => rgb(225, 120, 0),
-                MethodKind::Naive => rgb(235, 60, 200),
+                MethodKind::Naive => rgb(140, 140, 140),
                 MethodKind::Stratified => rgb(30, 140, 60),
                 MethodKind::LatinHypercube => rgb(120, 130, 20),
                 MethodKind::Halton => rgb(20, 150, 190),
@@ -58,10 +58,10 @@ fn light_hue(hue: Hue) -> Color32 {
         ),
     };
     let (color, rank) = base;
-    // Importance sampling's densities, often three on a slide: orange, brown and yellow,
-    // told apart from the back of a hall (a plain shade of orange is not).
+    // Importance sampling's densities, up to four on a slide: orange, brown, yellow and
+    // salmon, told apart from the back of a hall (a plain shade of orange is not).
     if let Hue::Method(MethodKind::Importance, _) = hue {
-        return [rgb(225, 120, 0), rgb(140, 70, 10), rgb(200, 180, 0)][rank as usize % 3];
+        return [rgb(225, 120, 0), rgb(140, 70, 10), rgb(200, 180, 0), rgb(235, 120, 120)][rank as usize % 4];
     }
     match rank % 3 {
         0 => color,

@@ -49,10 +49,10 @@ impl MethodKind {
     /// The shade a method of this kind takes unless another in its chart has it: for
     /// importance sampling, its density's, so that one density keeps one shade on every
     /// slide (a linear or cosine-weighted density the base, cos x and exponential the dark,
-    /// a table, a typed f or a scaled density the light one).
+    /// a table or a typed f the light one, a density scaled away from 1 the fourth).
     pub fn shade(self, pdf: Option<&str>, pdf_scale: f64) -> u8 {
         match (self, pdf) {
-            (MethodKind::Importance, _) if pdf_scale != 1.0 => 2,
+            (MethodKind::Importance, _) if pdf_scale != 1.0 => 3,
             (MethodKind::Importance, Some("cosine" | "exponential")) => 1,
             (MethodKind::Importance, Some("typed" | "tabulated")) => 2,
             _ => 0,

@@ -106,7 +106,10 @@ pub fn trace_warnings(traces: &[crate::integrate::trace::Trace]) -> Vec<String> 
 
 /// A caption with the numbers it quotes from the run filled in, so that none is typed by
 /// hand: `{error:K}` is method K's |error| (methods counted from 1) at the largest N it has
-/// reached, `{ratio:J/K}` method J's error over method K's there, `{n:K}` that N. A value
+/// reached, `{ratio:J/K}` method J's error over method K's there, `{n:K}` that N;
+/// `{width:K}` is the half-width of method K's 95% interval there and `{narrower:J/K}`
+/// method J's over method K's: what a single run's error scatters about, so a claim that one
+/// method beats another rests on them rather than on one run's luck. A value
 /// the run has not reached yet reads "..."; an unknown name, or a method the scene does not
 /// have, is left as written (so that a test of the captions sees it).
 pub fn fill_caption(template: &str, reference: f64, traces: &[crate::integrate::trace::Trace]) -> String {
@@ -116,17 +119,22 @@ pub fn fill_caption(template: &str, reference: f64, traces: &[crate::integrate::
         traces.get(k.checked_sub(1)?)
     };
     let error = |t: &crate::integrate::trace::Trace| t.points.last().map(|p| (p.estimate - reference).abs());
+    let width = |t: &crate::integrate::trace::Trace| t.points.last().map(|p| p.half_width);
+    let ratio = |a: Option<f64>, b: Option<f64>| {
+        a.zip(b).filter(|(_, b)| *b > 0.0).map(|(a, b)| {
+            let r = a / b;
+            if r >= 10.0 { format!("{r:.0}") } else { format!("{r:.1}") }
+        })
+    };
     let value = |name: &str, arg: &str| -> Option<Option<String>> {
         Some(match name {
             "error" => error(method(arg)?).map(|e| format!("{e:.1e}")),
             "n" => method(arg)?.points.last().map(|p| n_as_written(p.samples)),
-            "ratio" => {
+            "width" => width(method(arg)?).map(|w| format!("{w:.1e}")),
+            "ratio" | "narrower" => {
                 let (j, k) = arg.split_once('/')?;
                 let (j, k) = (method(j)?, method(k)?);
-                error(j).zip(error(k)).filter(|(_, b)| *b > 0.0).map(|(a, b)| {
-                    let r = a / b;
-                    if r >= 10.0 { format!("{r:.0}") } else { format!("{r:.1}") }
-                })
+                if name == "ratio" { ratio(error(j), error(k)) } else { ratio(width(j), width(k)) }
             }
             _ => return None,
         })
@@ -199,6 +207,12 @@ mod tests {
             &traces,
         );
         assert_eq!(filled, "from 3.0e-2 to 2.0e-3 at N = 10^6: 15 times smaller; {error:3}; {x}; { 10^6");
+        // Interval half-widths and their ratio, not the errors.
+        let mut wide = traces.clone();
+        wide[0].points[0].half_width = 0.04;
+        wide[1].points[0].half_width = 0.005;
+        let filled = fill_caption("+-{width:1} to +-{width:2}, {narrower:1/2} times narrower", 1.0, &wide);
+        assert_eq!(filled, "+-4.0e-2 to +-5.0e-3, 8.0 times narrower");
         // A method not reached yet reads "...".
         let mut waiting = traces.clone();
         waiting[1].points.clear();
