@@ -23,9 +23,26 @@ echo "+ cargo build --release --target $target --bin warpscope"
 cargo build --release --target "$target" --bin warpscope
 rm -rf "$out" && mkdir -p "$out"
 wasm-bindgen --target web --no-typescript --out-dir "$out" "target/$target/release/warpscope.wasm"
-# No wasm-opt: Debian's binaryen (108) rewrites the function table that wasm-bindgen's glue
-# fills, and the page then fails as it starts (WebAssembly.Table.set: invalid argument).
 cp assets/web/index.html "$out/"
+before=$(stat -c %s "$out/warpscope_bg.wasm")
+# wasm-opt -Oz from binaryen 132, the npm registry's build (WebAssembly run by Node): Debian's
+# binaryen 108 rewrites the function table that wasm-bindgen's glue fills, and the page then
+# fails as it starts (WebAssembly.Table.set: invalid argument). WARPSCOPE_WEB_NO_OPT=1 skips
+# it (a quicker build, a larger .wasm); so does a machine without npm.
+binaryen=target/web-tools/node_modules/.bin/wasm-opt
+if [ -z "${WARPSCOPE_WEB_NO_OPT:-}" ] && command -v npm >/dev/null; then
+    if [ ! -x "$binaryen" ]; then
+        echo "+ npm install binaryen@132.0.0"
+        npm install --silent --no-audit --no-fund --prefix target/web-tools binaryen@132.0.0
+    fi
+    echo "+ wasm-opt -Oz (a few minutes)"
+    "$binaryen" -Oz --enable-bulk-memory --enable-nontrapping-float-to-int --enable-sign-ext \
+        --enable-mutable-globals --enable-reference-types --enable-multivalue \
+        "$out/warpscope_bg.wasm" -o "$out/warpscope_bg.opt.wasm"
+    mv "$out/warpscope_bg.opt.wasm" "$out/warpscope_bg.wasm"
+else
+    echo "no wasm-opt (WARPSCOPE_WEB_NO_OPT is set, or npm is missing): the .wasm is as wasm-bindgen left it"
+fi
 raw=$(stat -c %s "$out/warpscope_bg.wasm")
 gz=$(gzip -9 -c "$out/warpscope_bg.wasm" | wc -c)
-echo "built $out: warpscope_bg.wasm $raw bytes ($gz gzipped); serve it with e.g. python3 -m http.server -d $out"
+echo "built $out: warpscope_bg.wasm $raw bytes ($gz gzipped; $before before wasm-opt); serve it with e.g. python3 -m http.server -d $out"

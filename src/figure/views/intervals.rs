@@ -140,7 +140,7 @@ pub fn intervals_chart(runs: &IntervalRuns) -> Panel {
     Panel::Lines(LineChart {
         title: format!("intervals holding the integral: {}", shares.join("; ")),
         x_label: "F_N +- 1.96 s / sqrt(N)".into(),
-        y_label: format!("run ({ROWS} of {INTERVAL_RUNS} a method)"),
+        y_label: format!("runs 1 to {ROWS} of {INTERVAL_RUNS}"),
         log_x: false,
         log_y: false,
         series,
