@@ -515,12 +515,41 @@ fn body_open(source: &str, from: usize) -> Option<usize> {
 /// A snippet in a few words for legends: the expression of a lone `return`, else its
 /// first characters.
 pub fn short_form(source: &str) -> String {
-    let one = one_line(source, usize::MAX);
-    let lone_return = one.matches("return ").count() == 1;
-    match one.split_once("return ").and_then(|(_, rest)| rest.split_once(';')) {
-        Some((expression, _)) if lone_return => one_line(expression, 28),
-        _ => one_line(source, 28),
+    match lone_return(source) {
+        Some(expression) => one_line(&expression, 28),
+        None => one_line(source, 28),
     }
+}
+
+/// The expression of a function that is a single `return EXPR;`, on one line: what a
+/// footer names the function by (`f(x) = 2.0 * x`) instead of its source.
+pub fn lone_return(source: &str) -> Option<String> {
+    let one = one_line(source, usize::MAX);
+    if one.matches("return ").count() != 1 {
+        return None;
+    }
+    let (_, rest) = one.split_once("return ")?;
+    let (expression, _) = rest.split_once(';')?;
+    Some(expression.trim().to_string())
+}
+
+/// A one-parameter function whose body is a single `return EXPR;` as a formula,
+/// `fn f(v: f32) -> f32 { return 2.0 * v; }` as `f(v) = 2.0 * v`; None for any other.
+pub fn formula(source: &str) -> Option<String> {
+    let expression = lone_return(source)?;
+    let one = one_line(source, usize::MAX);
+    let (head, body) = one.split_once('{')?;
+    if !body.trim_start().starts_with("return ") {
+        return None;
+    }
+    let name = head.trim().strip_prefix("fn ")?.split('(').next()?.trim();
+    let (_, parameters) = head.split_once('(')?;
+    let (parameters, _) = parameters.split_once(')')?;
+    let parameter = match parameters.split(',').collect::<Vec<_>>()[..] {
+        [one] => one.split(':').next()?.trim(),
+        _ => return None,
+    };
+    Some(format!("{name}({parameter}) = {}", one_line(&expression, 60)))
 }
 
 /// The source on one line, shortened to `max` characters, for labels.
@@ -671,5 +700,22 @@ mod tests {
             let k = kernel(source);
             assert_eq!(k.matches("fn sin(").count(), source.matches("fn sin(").count(), "{why}: {k}");
         }
+    }
+
+    /// A lone return reads as its formula, with the function's own names; anything else is
+    /// no formula (its source is shown instead).
+    #[test]
+    fn a_lone_return_reads_as_a_formula() {
+        assert_eq!(
+            formula("fn f(v: f32) -> f32 {\n    return 2.0 * v;\n}").as_deref(),
+            Some("f(v) = 2.0 * v")
+        );
+        assert_eq!(
+            formula("fn f(x: f32) -> f32 { return sin(x) * sin(x); }").as_deref(),
+            Some("f(x) = sin(x) * sin(x)")
+        );
+        assert_eq!(formula("fn f(x: f32) -> f32 { let y = x; return y; }"), None);
+        assert_eq!(formula("fn f(x: f32) -> f32 { if x < 0.5 { return x; } return 1.0; }"), None);
+        assert_eq!(formula("fn f(x: f32, y: f32) -> f32 { return x * y; }"), None);
     }
 }

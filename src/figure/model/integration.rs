@@ -41,14 +41,13 @@ pub fn integration_panels(reference: f64, traces: &[crate::integrate::trace::Tra
             segments: false,
         });
     }
+    let rules_only = traces.iter().all(|t| t.model == crate::integrate::estimate::ErrorModel::Deterministic);
     let ns: Vec<f64> = traces.iter().flat_map(|t| t.points.iter().map(|p| p.samples as f64)).collect();
     let (lo, hi) = ns.iter().fold((f64::INFINITY, 0.0f64), |(l, h), x| (l.min(*x), h.max(*x)));
     if hi > lo {
         estimates.push(Series::exact(reference, vec![[lo, reference], [hi, reference]]));
         // Guides through the first method's first error, as the convergence chart draws them;
         // rules alone get their own orders, N^-1 and N^-2.
-        let rules_only =
-            traces.iter().all(|t| t.model == crate::integrate::estimate::ErrorModel::Deterministic);
         let guides =
             if rules_only { [("N^-1", -1.0), ("N^-2", -2.0)] } else { [("N^-1/2", -0.5), ("N^-1", -1.0)] };
         // Anchored at the first random method's first error where there is one: a rule's
@@ -75,7 +74,8 @@ pub fn integration_panels(reference: f64, traces: &[crate::integrate::trace::Tra
     }
     let note = crate::integrate::estimate::interval_note(traces.iter().map(|t| t.model));
     let error_chart = Panel::Lines(LineChart {
-        title: "|error| against N".into(),
+        // One run's errors scatter about the interval; a rule's is the error itself.
+        title: if rules_only { "|error| against N" } else { "this run's |error| against N" }.into(),
         x_label: "N".into(),
         y_label: "|error|".into(),
         log_x: true,
@@ -83,7 +83,7 @@ pub fn integration_panels(reference: f64, traces: &[crate::integrate::trace::Tra
         series: errors,
     });
     // Rules alone have no interval: their error says everything.
-    if traces.iter().all(|t| t.model == crate::integrate::estimate::ErrorModel::Deterministic) {
+    if rules_only {
         return vec![error_chart];
     }
     vec![

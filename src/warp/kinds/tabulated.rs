@@ -185,7 +185,7 @@ impl WarpKind for Tabulated {
         match density {
             Density::Typed(t) => format!(
                 "typed({} on [{a}, {b}], {bins} bins{})",
-                crate::snippet::one_line(&t.f.source, 60),
+                crate::snippet::formula(&t.f.source).unwrap_or_else(|| crate::snippet::one_line(&t.f.source, 60)),
                 t.tabulation.as_ref().map(|t| format!(", c = {:.6}", t.c)).unwrap_or_default()
             ),
             Density::Builtin(_) => format!("tabulated({} on [{a}, {b}], {bins} bins)", density.formula()),
