@@ -1,7 +1,7 @@
 //! Lecture decks: an ordered list of scenes with titles and captions, stepped with the
 //! keys a presentation clicker sends.
 
-use crate::scene::{MAX_FILE_BYTES, Scene, SceneError, line_column, read_text};
+use crate::scene::{MAX_FILE_BYTES, Scene, SceneError, line_column, read_text, toml_error};
 use serde::Deserialize;
 use thiserror::Error;
 
@@ -88,8 +88,10 @@ impl Deck {
             let (line, column) = line_column(text, offset);
             DeckError::Parse { path: path.into(), line, column, message }
         };
-        let file: DeckFile = toml::from_str(text)
-            .map_err(|e| at(e.span().map_or(0, |s| s.start), e.message().trim().into()))?;
+        let file: DeckFile = toml::from_str(text).map_err(|e| {
+            let (offset, message) = toml_error(text, &e);
+            at(offset, message)
+        })?;
         if file.slides.is_empty() {
             return Err(DeckError::Empty { path: path.into() });
         }

@@ -1,7 +1,7 @@
 //! A scene file read and parsed: its sections as written (unknown keys refused), the
 //! errors placed at the file's line and column, and a scene written back as TOML.
 
-use super::spans::{KeySpans, integrate_error_offset, line_column};
+use super::spans::{KeySpans, integrate_error_offset, line_column, toml_error};
 use super::{BUILTIN_SCENES, IntegrationSpec, MAX_SCENE_SAMPLES, Origin, Scene, SceneError, View};
 use crate::integrate::integrands::{Integrand, IntegrandError, MAX_DIM};
 use crate::integrate::method::{Estimator, Method, MethodError};
@@ -179,17 +179,8 @@ impl Scene {
             SceneError::Parse { path: path.into(), line, column, message }
         };
         let file: SceneFile = toml::from_str(text).map_err(|e| {
-            let offset = e.span().map_or(0, |s| s.start);
-            let message = e.message().trim().to_string();
-            // The parser finds an unclosed multi-line string where the file ends: name where
-            // it opens, which is where the mistake is.
-            match unclosed_multi_line_string(text, offset).filter(|_| message.contains("multi-line")) {
-                Some(open) => error_at(
-                    open,
-                    format!("{message}: the multi-line string that opens here is never closed"),
-                ),
-                None => error_at(offset, message),
-            }
+            let (offset, message) = toml_error(text, &e);
+            error_at(offset, message)
         })?;
         let keys = KeySpans::new(text);
         let integration = match file.integrate {
@@ -396,15 +387,4 @@ impl Scene {
         })?;
         Scene::parse(&format!("assets/scenes/{name}.toml"), text)
     }
-}
-
-/// Where the multi-line string (`"""` or `'''`) still open at `offset` began, if one is: its
-/// delimiters before `offset` are odd in number. (A delimiter inside another string would
-/// fool this; it only adds a location to the parser's own message.)
-fn unclosed_multi_line_string(text: &str, offset: usize) -> Option<usize> {
-    let before = text.get(..offset.min(text.len()))?;
-    ["\"\"\"", "'''"].into_iter().find_map(|delimiter| {
-        let opens: Vec<usize> = before.match_indices(delimiter).map(|(i, _)| i).collect();
-        (opens.len() % 2 == 1).then(|| opens.last().copied()).flatten()
-    })
 }

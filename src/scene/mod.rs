@@ -7,7 +7,7 @@ mod spans;
 
 pub use builtin::{BUILTIN_SCENES, DEFAULT_SCENE};
 pub use file::{MAX_FILE_BYTES, read_text};
-pub use spans::line_column;
+pub use spans::{line_column, toml_error};
 
 use crate::integrate::integrands::Integrand;
 use crate::integrate::method::Method;

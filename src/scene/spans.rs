@@ -1,5 +1,5 @@
 //! Where each key of a scene file is: toml's spans by dotted path, and the line and column
-//! of a byte offset.
+//! of a byte offset, and where a parse error is.
 
 /// The 1-based line and column of a byte offset.
 pub fn line_column(text: &str, offset: usize) -> (usize, usize) {
@@ -7,6 +7,29 @@ pub fn line_column(text: &str, offset: usize) -> (usize, usize) {
     let line = before.matches('\n').count() + 1;
     let column = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
     (line, column)
+}
+
+/// Where a toml parse error is, as a byte offset, and its message. The parser finds an
+/// unclosed multi-line string where the file ends: the offset is then where it opens, which
+/// is where the mistake is.
+pub fn toml_error(text: &str, e: &toml::de::Error) -> (usize, String) {
+    let offset = e.span().map_or(0, |s| s.start);
+    let message = e.message().trim().to_string();
+    match unclosed_multi_line_string(text, offset).filter(|_| message.contains("multi-line")) {
+        Some(open) => (open, format!("{message}: the multi-line string that opens here is never closed")),
+        None => (offset, message),
+    }
+}
+
+/// Where the multi-line string (`"""` or `'''`) still open at `offset` began, if one is: its
+/// delimiters before `offset` are odd in number. (A delimiter inside another string would
+/// fool this; it only adds a location to the parser's own message.)
+fn unclosed_multi_line_string(text: &str, offset: usize) -> Option<usize> {
+    let before = text.get(..offset.min(text.len()))?;
+    ["\"\"\"", "'''"].into_iter().find_map(|delimiter| {
+        let opens: Vec<usize> = before.match_indices(delimiter).map(|(i, _)| i).collect();
+        (opens.len() % 2 == 1).then(|| opens.last().copied()).flatten()
+    })
 }
 
 /// Where each key of a scene file is, by dotted path (`n`, `warp.y.b`,
