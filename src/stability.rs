@@ -222,6 +222,9 @@ pub fn bin_start(b: usize) -> f64 {
     2f64.powf(b as f64 / BINS_PER_OCTAVE as f64 - 24.0)
 }
 
+/// An error-map bin that no grid point fell in.
+pub const EMPTY_BIN: f64 = f64::NEG_INFINITY;
+
 /// What one form's errors were over the grid.
 #[derive(Clone, Debug, serde::Serialize)]
 pub struct Errors {
@@ -232,7 +235,8 @@ pub struct Errors {
     pub inf: u32,
     /// Whether the value at u = 0 (not a canonical number: never drawn) was NaN or Inf.
     pub nonfinite_at_zero: bool,
-    /// The largest error in log-spaced bins of u near 0 and of 1 - u near 1.
+    /// The largest error in log-spaced bins of u near 0 and of 1 - u near 1; a bin that holds
+    /// no grid point (the finest near 0 hold none or one) is [`EMPTY_BIN`].
     #[serde(skip)]
     pub near_zero: Vec<f64>,
     #[serde(skip)]
@@ -247,8 +251,8 @@ impl Errors {
             nan: 0,
             inf: 0,
             nonfinite_at_zero: false,
-            near_zero: vec![0.0; BINS],
-            near_one: vec![0.0; BINS],
+            near_zero: vec![EMPTY_BIN; BINS],
+            near_one: vec![EMPTY_BIN; BINS],
         }
     }
 
@@ -438,6 +442,17 @@ mod tests {
         assert_eq!(bin(2f64.powi(-24)), 0);
         assert_eq!(bin(0.5), BINS - 1);
         assert!(bin_start(1) > bin_start(0));
+    }
+
+    #[test]
+    fn bins_no_grid_point_reaches_stay_empty_and_exact_ones_read_zero() {
+        // u = k 2^-24 for k < 16: k = 1 falls in bin 0, k = 2 in bin 4, none in bins 1 to 3.
+        let values: Vec<f32> = (0..16).map(grid_u).collect();
+        let e = Errors::measure(&values, |u| u as f64, 0.0);
+        assert_eq!(e.near_zero[0], 0.0);
+        assert_eq!(e.near_zero[4], 0.0);
+        assert!(e.near_zero[1..4].iter().all(|&b| b == EMPTY_BIN), "{:?}", &e.near_zero[..5]);
+        assert!(e.near_one.iter().all(|&b| b == EMPTY_BIN));
     }
 
     #[test]

@@ -5,6 +5,7 @@
 
 use super::model::{Hue, LineChart, MethodKind, Panel, Series};
 use crate::integrate::integrands::{Integrand, IntegrationDomain};
+use crate::integrate::method::Estimator;
 use crate::warp::{Domain, Warp, warps};
 
 /// Points a drawn curve is sampled at: 32 per period of the high-frequency integrand.
@@ -77,11 +78,9 @@ pub fn rectangles(integrand: &Integrand, n: usize, window: Option<(f64, f64)>) -
         }
     }
     let exact = integrand.reference();
-    let mut shaded = Series::curve(
-        format!("{n} midpoint rectangles: sum {sum:.6}"),
-        outline,
-        Hue::Method(MethodKind::Midpoint, 0),
-    );
+    // Named as the rule's error is in the chart beside it, so the legend lists it once (the
+    // sum is in the panel's title).
+    let mut shaded = Series::curve(Estimator::Midpoint.name(), outline, Hue::Method(MethodKind::Midpoint, 0));
     shaded.band = band;
     let mut series =
         vec![Series::curve(format!("f(x) = {}", integrand.name()), curve(lo, hi, f), Hue::Function), shaded];
@@ -93,11 +92,8 @@ pub fn rectangles(integrand: &Integrand, n: usize, window: Option<(f64, f64)>) -
             .filter(|x| (lo - 1e-12..=hi + 1e-12).contains(x))
             .map(|x| [x, f(x)])
             .collect();
-        let mut marks = Series::measured(
-            format!("f at the {n} midpoints"),
-            midpoints,
-            Hue::Method(MethodKind::Midpoint, 0),
-        );
+        let mut marks =
+            Series::measured(Estimator::Midpoint.name(), midpoints, Hue::Method(MethodKind::Midpoint, 0));
         marks.points_only = true;
         series.push(marks);
     }
@@ -131,11 +127,8 @@ pub fn trapezoids(integrand: &Integrand, n: usize, window: Option<(f64, f64)>) -
         }
     }
     let exact = integrand.reference();
-    let mut shaded = Series::curve(
-        format!("{n} trapezoids: sum {sum:.6}"),
-        outline,
-        Hue::Method(MethodKind::Trapezoid, 0),
-    );
+    let mut shaded =
+        Series::curve(Estimator::Trapezoid.name(), outline, Hue::Method(MethodKind::Trapezoid, 0));
     shaded.band = band;
     Some(chart(
         format!("area under f by {n} trapezoids: {sum:.6} against F(b) - F(a) = {exact:.6}{}", shown(window)),
@@ -279,8 +272,9 @@ pub fn moments_chart(warp: &Warp, table: &[f32], samples: &[f64]) -> Result<Pane
         vec![
             Series::curve("sample mean", means, Hue::Mean),
             Series::curve("sample variance", vars, Hue::Variance),
-            Series::curve(format!("exact E[X] = {mean:.4}"), ends(mean), Hue::Exact),
-            Series::curve(format!("exact Var[X] = {var:.4}"), ends(var), Hue::Exact),
+            // One name, so the legend lists the two exact lines once.
+            Series::curve(format!("exact E[X] = {mean:.4}, Var[X] = {var:.4}"), ends(mean), Hue::Exact),
+            Series::curve(format!("exact E[X] = {mean:.4}, Var[X] = {var:.4}"), ends(var), Hue::Exact),
         ],
     );
     if let Panel::Lines(l) = &mut panel {
@@ -392,11 +386,13 @@ pub fn segments(warp: &Warp, table: &[f32], samples: &[f64], marked: Option<(f64
     let (outline, band) = steps(&|k| counts[k] as f64);
     let mut counted = Series::curve("samples per segment", outline, Hue::Counted);
     counted.band = band;
-    let expected = Series::guide("N p(x) dx", curve(lo, hi, |x| n * pdf(x) * SEGMENT), false);
+    // The two panels' expectations share a name, so the legend's one dashed line is both.
+    let expectation = format!("expected: N p(x) dx samples (left), {SEGMENT} (right)");
+    let expected = Series::guide(expectation.clone(), curve(lo, hi, |x| n * pdf(x) * SEGMENT), false);
     let (outline, band) = steps(&|k| weights[k] / n);
     let mut weighted = Series::curve("sum of 1/p over N", outline, Hue::Weighted);
     weighted.band = band;
-    let width = Series::guide(format!("the width {SEGMENT}"), vec![[lo, SEGMENT], [hi, SEGMENT]], false);
+    let width = Series::guide(expectation, vec![[lo, SEGMENT], [hi, SEGMENT]], false);
     let mut count_title = format!("samples of {} in segments of width {SEGMENT}", warp.name());
     let mut weight_title = "each segment's samples weighted by 1/p, over N: about its width".to_string();
     if let Some((a, _)) = marked {
@@ -456,7 +452,8 @@ mod tests {
             let trapezoid = 0.5 * h / (0.5 * h).tan();
             let r = rectangles(&Integrand::Cos, n, None).unwrap();
             let shaded = &lines(&r).series[1];
-            assert!((number_after(&shaded.name, "sum ") - midpoint).abs() < 1e-6, "{n}: {}", shaded.name);
+            let title = &lines(&r).title;
+            assert!((number_after(title, "rectangles: ") - midpoint).abs() < 1e-6, "{n}: {title}");
             assert!((number_after(&lines(&r).title, "= ") - 1.0).abs() < 1e-6, "{}", lines(&r).title);
             assert_eq!(shaded.band.len(), 2 * n);
             for (i, pair) in shaded.band.chunks(2).enumerate() {
@@ -465,7 +462,8 @@ mod tests {
             }
             let t = trapezoids(&Integrand::Cos, n, None).unwrap();
             let shaded = &lines(&t).series[1];
-            assert!((number_after(&shaded.name, "sum ") - trapezoid).abs() < 1e-6, "{n}: {}", shaded.name);
+            let title = &lines(&t).title;
+            assert!((number_after(title, "trapezoids: ") - trapezoid).abs() < 1e-6, "{n}: {title}");
             assert_eq!(shaded.band.len(), n + 1);
         }
         // Drawn on a window, only the pieces inside it are shaded; the sum is all of them.

@@ -20,6 +20,7 @@ pub fn ladder_panels(report: &LadderReport) -> Vec<Panel> {
                     points: bins
                         .iter()
                         .enumerate()
+                        .filter(|&(_, &e)| e != crate::stability::EMPTY_BIN)
                         .map(|(b, &e)| [crate::stability::bin_start(b), e.max(ULPS_FLOOR)])
                         .collect(),
                     color: Some(Hue::Ordinal(i as u8)),
@@ -106,8 +107,9 @@ pub fn inverse_check_figure(check: &InverseCheck) -> Figure {
         log_y: false,
         series: vec![
             series("your inv(u)", Some(Hue::Ordinal(0)), yours),
-            // The reference over yours, dashed, so that both show where they agree.
-            Series::guide("numerical P^-1(u)", numerical, false),
+            // The reference over yours, a thin line of its own colour, so that both show where
+            // they agree (a dashed line is the tolerance).
+            Series::curve("numerical P^-1(u)", numerical, Hue::Ordinal(1)),
             // One guide, one legend entry: the range.
             Series {
                 dotted: true,

@@ -263,9 +263,11 @@ mod tests {
             values,
             max: 1.0,
             marks: Vec::new(),
+            marks_hue: crate::figure::model::Hue::Method(crate::figure::model::MethodKind::Uniform, 0),
             legend: String::new(),
             horizon: true,
             diverging: false,
+            axes: None,
         };
         let image = field_image(&f, 3, |v| if v == 1.0 { Color32::RED } else { Color32::BLUE });
         assert_eq!(image.size, [12, 12]);

@@ -30,6 +30,8 @@ pub const BUILTIN_SCENES: &[(&str, &str)] = &[
     ("moments", include_str!("../../assets/scenes/moments.toml")),
     ("estimator", include_str!("../../assets/scenes/estimator.toml")),
     ("segments", include_str!("../../assets/scenes/segments.toml")),
+    ("fair-die", include_str!("../../assets/scenes/fair-die.toml")),
+    ("constant-weights", include_str!("../../assets/scenes/constant-weights.toml")),
     ("aliasing", include_str!("../../assets/scenes/aliasing.toml")),
     ("noisy-image", include_str!("../../assets/scenes/noisy-image.toml")),
     ("pseudo-code", include_str!("../../assets/scenes/pseudo-code.toml")),

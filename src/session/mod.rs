@@ -15,7 +15,9 @@ pub use copy::CPU_SAMPLES;
 pub use integrations::{FRAMES_TO_TRACE, LiveIntegration};
 pub use render::{RenderedFigure, render_scene};
 
-use crate::figure::model::{Panel, chi_square_text, fill_caption, integration_panels, trace_warnings};
+use crate::figure::model::{
+    Panel, chi_square_text, fill_caption, integration_panels, p_text, trace_warnings,
+};
 use crate::figure::views::{self, GpuInputs, Preparation};
 use crate::figure::{Figure, FigureError};
 use crate::gpu::histogram::{GpuHistogram, HistogramCounts};
@@ -534,7 +536,7 @@ impl Session {
                 let of = if *binned == self.count as u64 { "all N".to_string() } else { format!("{binned}") };
                 match &test.failure {
                     Some(f) => format!("chi-square: {f}"),
-                    None => format!("chi-square of {of}: p = {:.3} ({} dof)", test.p_value, test.dof),
+                    None => format!("chi-square of {of}: {}", p_text(test.p_value, test.dof)),
                 }
             }
             _ => chi_square_text(&self.built.report, scene.sampler, held),
@@ -553,15 +555,25 @@ impl Session {
         } else {
             format!("  ·  {others} on the first {held}")
         };
-        // A figure that draws none of its samples tests none.
-        let test = if views::draw_samples(scene) { format!("  ·  {test}") } else { String::new() };
-        figure.footer = format!(
-            "{waiting}{}  ·  {drawn}, seed {}, {}{test}{statistics}  ·  warpscope {}",
-            scene.warp.describe(),
-            scene.seed,
-            scene.sampler.name(),
-            crate::VERSION,
-        );
+        figure.footer = match &scene.integration {
+            // A figure that draws none of its samples names what it integrates, and the seed
+            // only where a method is random.
+            Some(spec) if !views::draw_samples(scene) => {
+                let seeded = spec.methods.iter().any(|m| !m.estimator.is_quadrature());
+                let seed = if seeded { format!("  ·  seed {}", scene.seed) } else { String::new() };
+                format!("{waiting}f = {}{seed}  ·  warpscope {}", spec.integrand.formula(), crate::VERSION)
+            }
+            _ => {
+                let test = if views::draw_samples(scene) { format!("  ·  {test}") } else { String::new() };
+                format!(
+                    "{waiting}{}  ·  {drawn}, seed {}, {}{test}{statistics}  ·  warpscope {}",
+                    scene.warp.describe(),
+                    scene.seed,
+                    scene.sampler.name(),
+                    crate::VERSION,
+                )
+            }
+        };
         self.figure = figure;
     }
 }

@@ -273,6 +273,7 @@ fn one_label_has_one_colour_across_every_scene() {
     let Some(gpu) = gpu() else { return };
     let mut hues: std::collections::BTreeMap<String, (Hue, String)> = Default::default();
     let mut failures = Vec::new();
+    let mut rectangles = Vec::new();
     let style = warpscope::figure::plot::PlotStyle::light();
     for (name, _) in BUILTIN_SCENES {
         let scene = Scene::builtin(name).unwrap().realised(gpu).unwrap_or_else(|e| panic!("{name}: {e}"));
@@ -305,6 +306,9 @@ fn one_label_has_one_colour_across_every_scene() {
         for panel in &figure.panels {
             let Panel::Lines(chart) = panel else { continue };
             for s in &chart.series {
+                if chart.title.contains("rectangles") && !s.band.is_empty() {
+                    rectangles.push((name, s.name.clone(), s.color));
+                }
                 let exact = s.name.starts_with("exact ");
                 if exact != (s.color == Some(Hue::Exact)) {
                     failures.push(format!("{name}: '{}' is drawn as {:?}", s.name, s.color));
@@ -326,12 +330,15 @@ fn one_label_has_one_colour_across_every_scene() {
     for (label, kind) in [("uniform, independent", MethodKind::Uniform), ("midpoint", MethodKind::Midpoint)] {
         assert_eq!(method(label), Some(Hue::Method(kind, 0)), "{label}");
     }
-    let rectangles = hues.iter().find(|(n, _)| n.contains("midpoint rectangles")).map(|(_, (h, _))| *h);
-    assert_eq!(
-        rectangles,
-        Some(Hue::Method(MethodKind::Midpoint, 0)),
-        "the rectangles are the midpoint rule's"
-    );
+    // The rectangles are the midpoint rule's, by name and colour: the legend lists the rule once.
+    assert!(!rectangles.is_empty());
+    for (scene, label, hue) in &rectangles {
+        assert_eq!(
+            (label.as_str(), *hue),
+            ("midpoint", Some(Hue::Method(MethodKind::Midpoint, 0))),
+            "{scene}: the rectangles are the midpoint rule's"
+        );
+    }
     assert!(failures.is_empty(), "{}", failures.join("\n"));
 }
 

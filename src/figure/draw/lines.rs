@@ -31,13 +31,13 @@ fn light_hue(hue: Hue) -> Color32 {
     let rgb = |r, g, b| Color32::from_rgb(r, g, b);
     let base = match hue {
         Hue::Function => return rgb(200, 40, 30),
-        Hue::Cdf => return rgb(120, 70, 30),
+        Hue::Cdf => return rgb(110, 30, 90),
         Hue::Exact => return rgb(30, 30, 30),
         Hue::Miss => return rgb(190, 20, 20),
         Hue::Area => return rgb(230, 150, 40),
         Hue::Mean => return rgb(31, 90, 180),
         Hue::Variance => return rgb(30, 140, 60),
-        Hue::Counted => return rgb(31, 90, 180),
+        Hue::Counted => return rgb(110, 110, 110),
         Hue::Weighted => return rgb(225, 120, 0),
         Hue::Ordinal(i) => return ORDINALS[i as usize % ORDINALS.len()],
         Hue::Method(kind, rank) => (
@@ -241,14 +241,17 @@ pub(super) fn lines_ui(
     frame
 }
 
-/// The marks of a log axis that spans few decades: 1, 2 and 5 times a power of ten.
+/// The marks of a log axis that spans few decades: 1, 2 and 5 times a power of ten, or
+/// where those would crowd (large type), 1 and 3 times it.
 const LOG_MANTISSAS: [f64; 3] = [1.0, 2.0, 5.0];
+const LOG_THIRDS: [f64; 2] = [1.0, 3.0];
 
 /// A log axis's label at log10 value v: "1e-1", "2e-1", "5e-1", or nothing between marks.
 fn log_tick(v: f64) -> String {
     let k = v.floor();
     LOG_MANTISSAS
         .iter()
+        .chain(&LOG_THIRDS)
         .find(|m| (v - k - m.log10()).abs() < 1e-9)
         .map(|m| format!("{m}e{}", k as i64))
         .or_else(|| ((v - v.round()).abs() < 1e-9).then(|| format!("1e{}", v.round() as i64)))
@@ -274,15 +277,19 @@ pub(super) fn marks(input: egui_plot::GridInput, log: bool, spacing: f32) -> Vec
         (first..=last).map(|k| egui_plot::GridMark { value: k as f64 * step, step_size: step }).collect()
     };
     if log {
-        // Labels are whole powers of ten, or 1, 2 and 5 times them on an axis that spans
-        // too few decades for three (where those are far enough apart).
+        // Labels are whole powers of ten, or on an axis that spans too few decades for
+        // three, 1, 2 and 5 times them, or 1 and 3 times them (where those are far enough
+        // apart).
         let decades = at(least.ceil().max(1.0));
-        if decades.len() >= MIN_TICKS || least > 2f64.log10() {
-            return decades;
-        }
+        let mantissas: &[f64] = match least {
+            _ if decades.len() >= MIN_TICKS => return decades,
+            l if l <= 2f64.log10() => &LOG_MANTISSAS,
+            l if l <= 3f64.log10() => &LOG_THIRDS,
+            _ => return decades,
+        };
         let (first, last) = (lo.floor() as i64, hi.ceil() as i64);
         return (first..=last)
-            .flat_map(|k| LOG_MANTISSAS.map(|m| k as f64 + m.log10()))
+            .flat_map(|k| mantissas.iter().map(move |m| k as f64 + m.log10()))
             .filter(|v| (lo..=hi).contains(v))
             .map(|value| egui_plot::GridMark { value, step_size: 1.0 })
             .collect();
@@ -316,11 +323,12 @@ mod tests {
     /// A log axis of many decades is labelled at powers of ten; one of a decade and a half
     /// also at 2 and 5 times them, so that it has three labels to be read by.
     #[test]
-    fn a_short_log_axis_is_labelled_at_one_two_and_five() {
+    fn a_short_log_axis_is_labelled_at_one_two_and_five_or_one_and_three() {
         assert_eq!(labels((-3.2, 1.1), 0.5), ["1e-3", "1e-2", "1e-1", "1e0", "1e1"]);
         assert_eq!(labels((-1.1, 0.4), 0.2), ["1e-1", "2e-1", "5e-1", "1e0", "2e0"]);
-        // Too little room for 1, 2, 5 apart: the decades alone.
-        assert_eq!(labels((-1.1, 0.4), 0.35), ["1e-1", "1e0"]);
+        // Too little room for 1, 2, 5 apart: 1 and 3; for those too, the decades alone.
+        assert_eq!(labels((-1.1, 0.4), 0.35), ["1e-1", "3e-1", "1e0"]);
+        assert_eq!(labels((-1.1, 0.4), 0.5), ["1e-1", "1e0"]);
         assert_eq!(log_tick(0.5), "");
     }
 }

@@ -250,6 +250,10 @@ pub fn figure_ui(
         let plot =
             Rect::from_min_max(pos2(cell.left() + left, plot_top), pos2(cell.right() - GAP, plot_bottom));
         let plot = square_if(plot, matches!(panel, Panel::Points(_) | Panel::Grid(_) | Panel::Field(_)));
+        let plot = match panel {
+            Panel::Field(f) => field::cells_rect(&painter, plot, f, style),
+            _ => plot,
+        };
         if plot.height() < 2.0 * style.tick_size || plot.width() < 2.0 * style.tick_size {
             continue;
         }
@@ -375,6 +379,7 @@ fn panel_y_range(panel: &Panel) -> Option<(f64, f64)> {
         Panel::Grid(g) => Some(g.y),
         Panel::Weights(w) => Some(w.y),
         Panel::Points(p) if p.view_from_world.is_none() => Some(p.y),
+        Panel::Field(f) if f.axes.is_some() => Some((0.0, 1.0)),
         _ => None,
     }
 }

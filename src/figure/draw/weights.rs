@@ -1,10 +1,15 @@
 //! A weights panel: samples on the integrand's curve, coloured by their weight 1/p.
 
 use super::grid::lerp_color;
-use crate::figure::model::WeightPanel;
+use super::hue_color;
+use crate::figure::model::{Hue, MethodKind, WeightPanel};
 use crate::figure::plot::{Axes, PlotStyle};
 use crate::figure::textures::Sprites;
 use egui::{Color32, Pos2, Rect, Shape, Stroke};
+
+/// The ends of the weight scale: small 1/p (where p is high) light, large 1/p dark red.
+const WEIGHT_LIGHT: Color32 = Color32::from_rgb(250, 200, 90);
+const WEIGHT_DARK: Color32 = Color32::from_rgb(170, 20, 40);
 
 /// Marks coloured from light (small weight 1/p: where p is high) to dark red (large weight).
 pub(super) fn weights_ui(painter: &egui::Painter, rect: Rect, w: &WeightPanel, style: &PlotStyle) {
@@ -16,12 +21,15 @@ pub(super) fn weights_ui(painter: &egui::Painter, rect: Rect, w: &WeightPanel, s
     let (lo, hi) = finite.iter().fold((f64::INFINITY, 0.0f64), |(l, h), v| (l.min(v.ln()), h.max(v.ln())));
     let mut sprites = Sprites::new(painter);
     for m in &w.marks {
-        let t = match (m[2].is_finite(), hi > lo) {
-            (false, _) => 1.0,
-            (true, true) => ((m[2].ln() - lo) / (hi - lo)) as f32,
-            (true, false) => 0.5,
+        let (t, color) = match (m[2].is_finite(), hi > lo) {
+            (false, _) => (1.0, WEIGHT_DARK),
+            (true, true) => {
+                let t = ((m[2].ln() - lo) / (hi - lo)) as f32;
+                (t, lerp_color(WEIGHT_LIGHT, WEIGHT_DARK, t))
+            }
+            // Equal weights are uniform sampling's: its colour, not a weight's.
+            (true, false) => (0.5, hue_color(Hue::Method(MethodKind::Uniform, 0), style)),
         };
-        let color = lerp_color(Color32::from_rgb(250, 200, 90), Color32::from_rgb(170, 20, 40), t);
         let base = axes.to_screen(m[0], 0.0);
         let top = axes.to_screen(m[0], m[1]);
         sprites.stem(top, base.y, color.gamma_multiply(0.5));

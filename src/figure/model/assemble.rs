@@ -95,8 +95,14 @@ pub fn chi_square_text(report: &Report, sampler: Sampler, samples: usize) -> Str
     } else if report.chi2.dof == 0 {
         format!("chi-square not applied: {samples} samples are too few")
     } else {
-        format!("chi-square p = {:.3} ({} dof)", report.chi2.p_value, report.chi2.dof)
+        format!("chi-square {}", p_text(report.chi2.p_value, report.chi2.dof))
     }
+}
+
+/// A chi-square p with its degrees of freedom and the level below which a figure rejects
+/// the pdf: a right pdf's p is uniform on [0, 1], so 0.03 is no verdict, and the footer says so.
+pub fn p_text(p: f64, dof: usize) -> String {
+    format!("p = {p:.3} ({dof} dof; rejected below {FIGURE_ALPHA:e})")
 }
 
 impl Figure {

@@ -81,7 +81,8 @@ pub enum Hue {
     Method(MethodKind, u8),
     Mean,
     Variance,
-    /// Samples counted, against their 1/p-weighted sum.
+    /// Samples counted (a neutral grey: no method's), against their 1/p-weighted sum
+    /// (importance sampling's colour, whose weights they are).
     Counted,
     Weighted,
     /// One of several curves of one quantity (the estimator at successive N, a ladder's

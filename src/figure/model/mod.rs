@@ -8,7 +8,7 @@ mod hue;
 mod integration;
 
 pub use crate::figure::views::GpuInputs;
-pub use assemble::{canonical_points, chi_square_text, edited_heading};
+pub use assemble::{canonical_points, chi_square_text, edited_heading, p_text};
 pub use binning::MAX_HISTOGRAM_BINS;
 pub use hue::{Hue, MethodKind};
 pub use integration::{fill_caption, integration_panels, trace_warnings};
@@ -43,8 +43,9 @@ pub struct FieldPanel {
     /// f per cell, row by row from y = -1 up; NaN outside the unit disk.
     pub values: Vec<f64>,
     pub max: f64,
-    /// (x, y) of the first sample directions.
+    /// (x, y) of the first sample directions, and the colour of the method that draws them.
     pub marks: Vec<[f64; 2]>,
+    pub marks_hue: Hue,
     /// What the shades mean, for the line under the view.
     pub legend: String,
     /// Whether [-1, 1]^2 is the hemisphere seen from above (its horizon drawn) or an image.
@@ -52,6 +53,9 @@ pub struct FieldPanel {
     /// Values in [-max, max] on a diverging scale, white at 0 (a chi-square residual), rather
     /// than 0 to max on a sequential one.
     pub diverging: bool,
+    /// The names of the x and y axes where the cells lie on [0, 1]^2 with axes drawn (a
+    /// residual map's chart); None for a picture (the hemisphere from above, an image).
+    pub axes: Option<(String, String)>,
 }
 
 impl Panel {

@@ -180,9 +180,11 @@ pub async fn noisy_image(p: &Preparation<'_>, scene: &Scene) -> Result<NoisyImag
             values,
             max: PI,
             marks: Vec::new(),
+            marks_hue: Hue::Method(MethodKind::Uniform, 0),
             legend,
             horizon: false,
             diverging: false,
+            axes: None,
         })
     };
     let mut panels: Vec<Panel> = both

@@ -2,7 +2,7 @@
 //! shaded by f there (radiance times cos theta), with sample directions marked.
 
 use super::{Drawn, FigureView, Prepared, Samples};
-use crate::figure::model::{FieldPanel, Panel};
+use crate::figure::model::{FieldPanel, Hue, MethodKind, Panel};
 use crate::integrate::integrands::Integrand;
 use crate::warp::Warp;
 
@@ -46,11 +46,18 @@ fn radiance_panel(integrand: &Integrand, warp: &Warp, samples: &[[f32; 4]]) -> F
         values,
         max,
         marks,
+        // Directions from a uniform density are uniform sampling's; any other is importance
+        // sampling's (what the integration beside it calls the same warp).
+        marks_hue: match warp.name() {
+            "hemisphere" | "sphere" => Hue::Method(MethodKind::Uniform, 0),
+            _ => Hue::Method(MethodKind::Importance, 0),
+        },
         legend: format!(
             "shade: L cos(theta), square-root scale, 0 (dark) to {max:.1} (light); x right, y up; dots: {} directions",
             warp.name()
         ),
         horizon: true,
         diverging: false,
+        axes: None,
     }
 }

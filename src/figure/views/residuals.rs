@@ -4,7 +4,7 @@
 //! crowds the centre).
 
 use super::{Drawn, FigureView, Prepared, Samples};
-use crate::figure::model::{FieldPanel, Panel};
+use crate::figure::model::{FieldPanel, Hue, MethodKind, Panel};
 use crate::sampling::Sampler;
 use crate::stats::suite::Report;
 use crate::warp::Domain;
@@ -25,14 +25,15 @@ impl FigureView for Residuals {
     }
 }
 
-/// What the chart's two axes are, for a domain the view maps.
-fn chart_axes(domain: &Domain) -> &'static str {
-    match domain {
-        Domain::Disk => "r^2 right, the angle phi / 2 pi up",
-        Domain::Sphere => "(1 - z) / 2 right, phi / 2 pi up",
-        Domain::Hemisphere => "1 - z right, phi / 2 pi up",
-        _ => "x right, y up, each scaled to [0, 1]",
-    }
+/// The names of the chart's axes, each on [0, 1].
+fn axis_names(domain: &Domain) -> (String, String) {
+    let (x, y) = match domain {
+        Domain::Disk => ("r^2", "phi / 2 pi"),
+        Domain::Sphere => ("(1 - z) / 2", "phi / 2 pi"),
+        Domain::Hemisphere => ("1 - z", "phi / 2 pi"),
+        _ => ("x, scaled to [0, 1]", "y, scaled to [0, 1]"),
+    };
+    (x.into(), y.into())
 }
 
 /// The residual of every cell: (O - E) / sqrt(E); 0 where nothing is expected nor seen, 1e9
@@ -66,7 +67,8 @@ pub fn residual_panel(report: &Report, domain: &Domain, sampler: Sampler) -> Opt
         .enumerate()
         .fold((0, 0.0f64), |(k, m), (i, r)| if r.abs() > m { (i, r.abs()) } else { (k, m) });
     let cell = |k: usize| ((k % side) as f64 + 0.5) / side as f64;
-    let where_ = format!("(u, v) = ({:.2}, {:.2})", cell(at), ((at / side) as f64 + 0.5) / side as f64);
+    let (x, y) = axis_names(domain);
+    let where_ = format!("{x} = {:.2}, {y} = {:.2}", cell(at), ((at / side) as f64 + 0.5) / side as f64);
     let dependent = if sampler == Sampler::Independent {
         String::new()
     } else {
@@ -81,12 +83,12 @@ pub fn residual_panel(report: &Report, domain: &Domain, sampler: Sampler) -> Opt
         values,
         max: RESIDUAL_SCALE,
         marks: Vec::new(),
+        marks_hue: Hue::Method(MethodKind::Uniform, 0),
         legend: format!(
-            "teal: more samples than the pdf claims, brown: fewer, white: as claimed (full colour at |r| >= 4); cells \
-             over {}{dependent}",
-            chart_axes(domain)
+            "teal: more samples than the pdf claims, brown: fewer, white: as claimed (full colour at |r| >= 4){dependent}"
         ),
         horizon: false,
         diverging: true,
+        axes: Some((x, y)),
     }))
 }
