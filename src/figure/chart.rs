@@ -154,6 +154,7 @@ pub fn convergence_figure(scene: &Scene, spec: &IntegrationSpec, runs: &[Run]) -
             log_x: true,
             log_y,
             series,
+            y_marks: Vec::new(),
         })
     };
     let seeds = spec.seeds;
@@ -327,6 +328,7 @@ pub fn dimensions_figure(integrand: Integrand, budget: u64, seeds: u32, runs: &[
             log_x: false,
             log_y: true,
             series,
+            y_marks: Vec::new(),
         })],
     }
 }

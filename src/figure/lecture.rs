@@ -27,6 +27,7 @@ fn chart(title: String, x_label: &str, y_label: &str, series: Vec<Series>) -> Pa
         log_x: false,
         log_y: false,
         series,
+        y_marks: Vec::new(),
     })
 }
 

@@ -41,6 +41,7 @@ pub fn ladder_panels(report: &LadderReport) -> Vec<Panel> {
             log_x: true,
             log_y: true,
             series: series(near_one),
+            y_marks: Vec::new(),
         })
     };
     vec![chart("error near xi = 0", "xi", false), chart("error near xi = 1", "1 - xi", true)]
@@ -120,6 +121,7 @@ pub fn inverse_check_figure(check: &InverseCheck) -> Figure {
                 ..series(&format!("a = {}, b = {}", check.a, check.b), None, ends(check.b))
             },
         ],
+        y_marks: Vec::new(),
     };
     let below = if check.max_difference < floor {
         format!(", below f32's resolution {floor:.1e} at the range")
@@ -140,6 +142,7 @@ pub fn inverse_check_figure(check: &InverseCheck) -> Figure {
             series("tolerance (two bins)", None, ends(check.tolerance)),
             Series { dotted: true, ..series("f32's resolution at the range", None, ends(floor)) },
         ],
+        y_marks: Vec::new(),
     };
     Figure {
         title: format!("inverse CDF check: {}", if check.passed { "correct" } else { "wrong" }),

@@ -184,17 +184,20 @@ fn layout_problems(h: &Harness<'static, WarpscopeApp>) -> Vec<String> {
             })
             .filter(|(_, r)| r.center().x >= plot.left() - 1.0 && r.center().x <= plot.right() + 1.0)
             .count();
+        // A y axis that names its marks shows each of its names.
+        let named = layout.named_y.iter().find(|(r, _)| r == plot).map(|(_, n)| *n);
         let left = texts
             .iter()
             .filter(|(t, r)| {
-                number(t)
+                (named.is_some() || number(t))
                     && r.center().x < plot.left()
                     && r.right() > plot.left() - 2.0 * r.height() - r.width()
             })
             .filter(|(_, r)| r.center().y >= plot.top() - 1.0 && r.center().y <= plot.bottom() + 1.0)
             .count();
         for (axis, count) in [("x", below), ("y", left)] {
-            if count < 3 {
+            let least = if axis == "y" { named.unwrap_or(3) } else { 3 };
+            if count < least {
                 problems.push(format!(
                     "the plot at {plot:?} has {count} labelled {axis} ticks, fewer than three"
                 ));

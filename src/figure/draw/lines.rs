@@ -131,10 +131,25 @@ pub(super) fn lines_ui(
     let x_spacing = if log_x { 2.6 } else { 3.5 } * style.tick_size;
     let y_spacing = 2.0 * style.tick_size;
     let text_color = style.text;
+    // Named marks replace the y axis's numbers where it has them.
+    let named = chart.y_marks.clone();
+    let named_ticks = named.clone();
+    let y_name = move |v: f64| named.iter().find(|(at, _)| (at - v).abs() < 1e-9).map(|(_, n)| n.clone());
     let mut markers: Vec<([f64; 2], Color32)> = Vec::new();
     let response = Plot::new(("line-chart", index))
         .x_grid_spacer(move |input| marks(input, log_x, x_spacing))
-        .y_grid_spacer(move |input| marks(input, log_y, y_spacing))
+        .y_grid_spacer(move |input| {
+            if named_ticks.is_empty() {
+                marks(input, log_y, y_spacing)
+            } else {
+                // egui_plot fades a mark by its step against the axis's span: the span itself.
+                let (lo, hi) = input.bounds;
+                named_ticks
+                    .iter()
+                    .map(|(value, _)| egui_plot::GridMark { value: *value, step_size: hi - lo })
+                    .collect()
+            }
+        })
         .custom_x_axes(vec![
             egui_plot::AxisHints::new_x()
                 .label(chart.x_label.clone())
@@ -155,7 +170,9 @@ pub(super) fn lines_ui(
         .show_y(style.interactive)
         .show_crosshair(style.interactive)
         .x_axis_formatter(move |mark, _| tick(mark.value, mark.step_size, log_x))
-        .y_axis_formatter(move |mark, _| tick(mark.value, mark.step_size, log_y))
+        .y_axis_formatter(move |mark, _| {
+            y_name(mark.value).unwrap_or_else(|| tick(mark.value, mark.step_size, log_y))
+        })
         .label_formatter(move |hover| {
             let (name, p) = match hover {
                 egui_plot::HoverPosition::NearDataPoint { plot_name, position, .. } => {

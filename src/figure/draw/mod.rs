@@ -30,6 +30,9 @@ pub struct FigureLayout {
     pub plots: Vec<Rect>,
     /// The plots among them drawn with numbered axes (not a sphere's or a field's view).
     pub with_axes: Vec<Rect>,
+    /// The plots among those whose y axis names its marks (a block of rows a method), and
+    /// how many it names.
+    pub named_y: Vec<(Rect, usize)>,
 }
 
 /// The key under which `figure_ui` leaves the last frame's [`FigureLayout`] in egui's
@@ -234,6 +237,9 @@ pub fn figure_ui(
             let drawn = lines_ui(ui, plot, l, style, i);
             layout.plots.push(drawn);
             layout.with_axes.push(drawn);
+            if !l.y_marks.is_empty() {
+                layout.named_y.push((drawn, l.y_marks.len()));
+            }
             continue;
         }
         // Room for the axes drawn around the frame: y labels left, the y name above, x
@@ -404,7 +410,8 @@ fn square_if(rect: Rect, square: bool) -> Rect {
 
 /// Each panel of a row's left edge and width across `width`: equal shares, or with `weighted`
 /// a text panel's wide enough for its longest line at the label size (`text_width`), from
-/// one share up to two and a half (a row of plots keeps equal cells). A short last row
+/// one share up to two and a half (a row of plots keeps equal cells but for a chart with
+/// named y marks, which takes 1.4 shares). A short last row
 /// keeps the full rows' cells.
 fn row_cells(
     row: &[Panel],
@@ -422,6 +429,8 @@ fn row_cells(
             let w = text_width(t);
             if w >= room { 2.5 } else { (w * others / (room - w)).clamp(1.0, 2.5) }
         }
+        // A chart whose y axis names its marks: room for the names beside its plot.
+        Panel::Lines(l) if !l.y_marks.is_empty() => 1.4,
         _ => 1.0,
     };
     let empty = cols.saturating_sub(row.len()) as f32;

@@ -81,6 +81,7 @@ pub fn integration_panels(reference: f64, traces: &[crate::integrate::trace::Tra
         log_x: true,
         log_y: true,
         series: errors,
+        y_marks: Vec::new(),
     });
     // Rules alone have no interval: their error says everything.
     if rules_only {
@@ -94,6 +95,7 @@ pub fn integration_panels(reference: f64, traces: &[crate::integrate::trace::Tra
             log_x: true,
             log_y: false,
             series: estimates,
+            y_marks: Vec::new(),
         }),
         error_chart,
     ]

@@ -92,6 +92,9 @@ pub struct LineChart {
     pub log_x: bool,
     pub log_y: bool,
     pub series: Vec<Series>,
+    /// The y axis's labels where its values are not numbers to read (blocks of rows, one a
+    /// method): each at its value; empty for numeric ticks.
+    pub y_marks: Vec<(f64, String)>,
 }
 
 #[derive(Clone, Debug)]

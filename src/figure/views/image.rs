@@ -232,6 +232,7 @@ pub async fn noisy_image(p: &Preparation<'_>, scene: &Scene) -> Result<NoisyImag
         log_x: true,
         log_y: true,
         series,
+        y_marks: Vec::new(),
     }));
     let (m0, v0) = both[0].moments();
     let (m1, v1) = both[1].moments();

@@ -117,18 +117,27 @@ pub async fn interval_runs(p: &Preparation<'_>, scene: &Scene) -> Result<Interva
 pub fn intervals_chart(runs: &IntervalRuns) -> Panel {
     let mut series = Vec::new();
     let mut shares = Vec::new();
+    // Each block is named (on the y axis and in the title) by what tells the methods apart:
+    // their samplers where those differ, else their whole labels.
+    let samplers: Vec<&str> =
+        runs.methods.iter().map(|m| m.label.rsplit(", ").next().unwrap_or(&m.label)).collect();
+    let distinct = samplers.iter().enumerate().all(|(i, s)| !samplers[..i].contains(s));
     let mut row = 0.0;
-    for m in &runs.methods {
+    let mut y_marks = Vec::new();
+    for (k, m) in runs.methods.iter().enumerate() {
+        let first = row + 1.0;
         let (mut covers, mut misses) = (Vec::new(), Vec::new());
         for &(mean, half) in m.runs.iter().take(ROWS) {
             row += 1.0;
             let ends = [[mean - half, row], [mean + half, row]];
             if (mean - runs.reference).abs() <= half { covers.extend(ends) } else { misses.extend(ends) }
         }
+        let name = if distinct { samplers[k].to_string() } else { m.label.clone() };
+        y_marks.push(((first + row) / 2.0, name.clone()));
         row += ROWS as f64 / 10.0;
         let covering = m.covering(runs.reference);
         let percent = 100.0 * covering as f64 / m.runs.len() as f64;
-        shares.push(format!("{} {covering}/{} ({percent:.0}%)", m.label, m.runs.len()));
+        shares.push(format!("{name} {covering}/{} ({percent:.0}%)", m.runs.len()));
         // The covering rows take the method's own label: its colour and legend entry are
         // those of its estimates in the charts beside.
         series.push(Series::segments(m.label.clone(), covers, m.hue, false));
@@ -140,9 +149,10 @@ pub fn intervals_chart(runs: &IntervalRuns) -> Panel {
     Panel::Lines(LineChart {
         title: format!("intervals holding the integral: {}", shares.join("; ")),
         x_label: "F_N +- 1.96 s / sqrt(N)".into(),
-        y_label: format!("{ROWS} runs a method"),
+        y_label: format!("{ROWS} runs a method, one a row"),
         log_x: false,
         log_y: false,
         series,
+        y_marks,
     })
 }
