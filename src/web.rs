@@ -40,6 +40,9 @@ pub async fn start() -> Result<(), JsValue> {
             .map_or(options.scene.clone(), |d| d.slides[options.first_slide].scene.clone());
         return offscreen(&scene).await.map_err(|e| fail(&document, &format!("offscreen: {e}")));
     }
+    // `?lose-device`: the device destroyed a second after the app starts, as a driver or a
+    // browser may take it, so that what the page does then can be seen and tested.
+    let lose_device = query.trim_start_matches('?').split('&').any(|p| p == "lose-device");
     let started = eframe::WebRunner::new()
         .start(
             canvas,
@@ -47,6 +50,13 @@ pub async fn start() -> Result<(), JsValue> {
             Box::new(move |cc| {
                 if let Some(rs) = &cc.wgpu_render_state {
                     rs.device.on_uncaptured_error(Arc::new(|e| browser::record_gpu_error(e.to_string())));
+                    if lose_device {
+                        let device = rs.device.clone();
+                        wasm_bindgen_futures::spawn_local(async move {
+                            sleep_ms(1000).await;
+                            device.destroy();
+                        });
+                    }
                 }
                 let app = WarpscopeApp::new(cc, options)
                     .map_err(|e| -> Box<dyn std::error::Error + Send + Sync> { format!("{e:#}").into() })?;
@@ -126,9 +136,14 @@ async fn offscreen(name: &str) -> Result<(), String> {
 /// A future ready at the event loop's next turn (a zero-delay timeout), when the GPU's
 /// reads that have arrived have run their callbacks.
 async fn next_turn() {
+    sleep_ms(0).await
+}
+
+/// A future ready after `ms` milliseconds (a timeout).
+async fn sleep_ms(ms: i32) {
     let promise = js_sys::Promise::new(&mut |resolve, _| {
         if let Some(window) = web_sys::window() {
-            let _ = window.set_timeout_with_callback_and_timeout_and_arguments_0(&resolve, 0);
+            let _ = window.set_timeout_with_callback_and_timeout_and_arguments_0(&resolve, ms);
         }
     });
     let _ = wasm_bindgen_futures::JsFuture::from(promise).await;

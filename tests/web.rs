@@ -376,3 +376,62 @@ fn the_deck_opens_at_the_addressed_slide_and_keys_step_it() {
     };
     assert!(said.contains(&format!("slides 1 to {}", deck.slides.len())), "{said}");
 }
+
+/// A lost device is said on the page, over the canvas a lost device no longer draws, with
+/// a button that reloads the page; the tab goes on answering, and nothing panics. The
+/// page's `?lose-device` drill destroys the device a second after the app starts, as a
+/// driver reset or a browser reclaiming its GPU would (on SwiftShader the first present to
+/// the canvas destroys it anyway: either way the page must say so).
+#[test]
+fn a_lost_device_is_said_on_the_page_with_a_reload() {
+    let Some((page, chromium)) = page_and_browser() else { return };
+    let _one = ONE_BROWSER.lock().unwrap_or_else(|e| e.into_inner());
+    let address = serve(page);
+    let browser = launch(chromium);
+    let tab = browser.new_tab().expect("a tab");
+    let console = watch_console(&tab);
+    tab.navigate_to(&format!("{address}/?slide=5&lose-device")).expect("navigates");
+    let text = |tab: &Tab, js: &str| -> String {
+        tab.evaluate(js, false)
+            .ok()
+            .and_then(|v| v.value)
+            .and_then(|v| v.as_str().map(String::from))
+            .unwrap_or_default()
+    };
+    let start = Instant::now();
+    let said = loop {
+        let said = text(&tab, "document.getElementById('status')?.textContent ?? ''");
+        if said.contains("GPU device was lost") || start.elapsed() > SETTLE_TIMEOUT {
+            break said;
+        }
+        std::thread::sleep(Duration::from_millis(200));
+    };
+    assert!(
+        said.contains("The GPU device was lost") && said.contains("reload the page"),
+        "the page says {said:?}; status {:?}; console {:?}",
+        status(&tab),
+        console.lock().unwrap()
+    );
+    assert_eq!(text(&tab, "document.getElementById('status').className"), "failed");
+    // The app goes on publishing its state, the loss in it, and has panicked nowhere.
+    // (`wait_for` stops at a page that says it failed: this one has, on purpose.)
+    let start = Instant::now();
+    let s = loop {
+        match status(&tab) {
+            Some(s) if !s["device_lost"].is_null() => break s,
+            last if start.elapsed() > Duration::from_secs(60) => panic!("no loss in the status: {last:?}"),
+            _ => std::thread::sleep(Duration::from_millis(200)),
+        }
+    };
+    assert!(s["status"].as_str().is_some_and(|t| t.starts_with("The GPU device was lost")), "{s}");
+    let logged = console.lock().unwrap().clone();
+    assert!(logged.iter().all(|m| !m.contains("panicked")), "{logged:?}");
+    assert!(logged.iter().any(|m| m.contains("GPU device was lost")), "{logged:?}");
+    // The button reloads the page at the same slide, without the drill.
+    tab.find_element("#reload").expect("a reload button").click().expect("a click");
+    let start = Instant::now();
+    while text(&tab, "window.location.search") != "?slide=5" && start.elapsed() < Duration::from_secs(60) {
+        std::thread::sleep(Duration::from_millis(200));
+    }
+    assert_eq!(text(&tab, "window.location.search"), "?slide=5");
+}

@@ -57,6 +57,37 @@ pub fn take_dropped() -> Option<Dropped> {
     DROPPED.lock().ok()?.take()
 }
 
+/// Says on the page, over the canvas (which a lost device no longer draws), that the GPU
+/// device was lost, with a button that reloads the page without the `lose-device` drill.
+pub fn device_lost(message: &str) {
+    web_sys::console::error_1(&message.into());
+    let shown = (|| -> Result<(), JsValue> {
+        let window = web_sys::window().ok_or("no window")?;
+        let document = window.document().ok_or("no document")?;
+        let status = document.get_element_by_id("status").ok_or("the page has no #status")?;
+        status.set_text_content(Some(message));
+        status.set_attribute("class", "failed")?;
+        let button = document.create_element("button")?;
+        button.set_id("reload");
+        button.set_text_content(Some("Reload"));
+        let search = window.location().search()?;
+        let again: Vec<&str> = search
+            .trim_start_matches('?')
+            .split('&')
+            .filter(|p| !p.is_empty() && *p != "lose-device")
+            .collect();
+        let address = if again.is_empty() { "?".to_string() } else { format!("?{}", again.join("&")) };
+        button.set_attribute("onclick", &format!("window.location.search = {address:?}"))?;
+        let line_break: web_sys::Node = document.create_element("br")?.into();
+        status.append_child(&line_break)?;
+        status.append_child(&button)?;
+        Ok(())
+    })();
+    if let Err(e) = shown {
+        web_sys::console::error_1(&e);
+    }
+}
+
 /// Offers `bytes` to the browser as a download named `name`.
 pub fn download(name: &str, bytes: &[u8], mime: &str) {
     let made = (|| -> Result<(), JsValue> {

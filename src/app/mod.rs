@@ -81,6 +81,8 @@ pub struct WarpscopeApp {
     edited: bool,
     /// The scene to show next, its typed functions running on the GPU.
     realising: Option<Realising>,
+    /// Set once the GPU device is lost.
+    lost: crate::gpu::LostDevice,
     /// A page's export on its way.
     #[cfg(target_arch = "wasm32")]
     download: Option<exports::PendingDownload>,
@@ -113,6 +115,12 @@ impl WarpscopeApp {
             info: rs.adapter.get_info(),
             limits: rs.device.limits(),
         };
+        #[cfg(not(target_arch = "wasm32"))]
+        let lost = crate::gpu::LostDevice::watch(&rs.device);
+        #[cfg(target_arch = "wasm32")]
+        let lost = crate::gpu::LostDevice::watch_then(&rs.device, |why| {
+            browser::device_lost(&device_lost_message(why))
+        });
         let points = PointCloudResources::new(&gpu, rs.target_format)?;
         rs.renderer.write().callback_resources.insert(points);
         let (painter, meshes) = crate::figure::meshes::mesh_painter(&gpu, rs.target_format)?;
@@ -170,6 +178,7 @@ impl WarpscopeApp {
             slide_edits: Default::default(),
             edited: false,
             realising: None,
+            lost,
             #[cfg(target_arch = "wasm32")]
             download: None,
         };
@@ -199,6 +208,11 @@ impl WarpscopeApp {
     }
 
     /// What went wrong last, if anything.
+    /// The device and queue the app draws and computes with (the window's own).
+    pub fn gpu(&self) -> &Gpu {
+        &self.gpu
+    }
+
     pub fn status(&self) -> &str {
         &self.status
     }
@@ -344,11 +358,32 @@ impl WarpscopeApp {
     }
 }
 
+/// What the app says once its GPU device is lost, and how to start again.
+pub fn device_lost_message(why: &str) -> String {
+    let again = if cfg!(target_arch = "wasm32") { "reload the page" } else { "start warpscope again" };
+    format!(
+        "The GPU device was lost ({why}): warpscope can draw and compute nothing more; {again} to start afresh."
+    )
+}
+
 impl eframe::App for WarpscopeApp {
     /// Advances the window a frame before it is drawn: the automation, the keys, dropped
     /// files, what the panel asked for last frame, and a step of the session.
     fn logic(&mut self, ctx: &egui::Context, frame: &mut eframe::Frame) {
         let Some(rs) = frame.wgpu_render_state().cloned() else { return };
+        // A lost device draws and computes nothing more: say so, once, and stop.
+        if let Some(why) = self.lost.why() {
+            if self.status != device_lost_message(&why) {
+                self.status = device_lost_message(&why);
+                self.session = None;
+                self.realising = None;
+                #[cfg(not(target_arch = "wasm32"))]
+                eprintln!("{}", self.status);
+            }
+            #[cfg(target_arch = "wasm32")]
+            browser::publish(self);
+            return;
+        }
         self.automate(ctx, &rs, frame);
         // A focused text field takes every key: the deck and Esc act only when none has it.
         let typing = ctx.egui_wants_keyboard_input();

@@ -26,8 +26,8 @@ pub fn options_from_query(query: &str) -> Result<Options, String> {
             }
             "scene" => scene = Some(value.to_string()),
             "window" => window = true,
-            // The page's offscreen check (src/web.rs), read there.
-            "offscreen" => {}
+            // The page's offscreen check and its lost-device drill (src/web.rs), read there.
+            "offscreen" | "lose-device" => {}
             _ => return Err(format!("?{key}: the page takes ?slide=N, ?scene=NAME or ?window")),
         }
     }
@@ -104,6 +104,7 @@ impl WarpscopeApp {
         status["title"] = serde_json::json!(title);
         status["settled"] = serde_json::json!(!self.is_busy() && self.session.is_some());
         status["status"] = serde_json::json!(self.status);
+        status["device_lost"] = serde_json::json!(self.lost.why());
         status
     }
 }

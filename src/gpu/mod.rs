@@ -106,6 +106,42 @@ pub fn encode_dispatch(
     pass.dispatch_workgroups(groups, 1, 1);
 }
 
+/// Whether a device was lost, and why: set by the device's lost callback (a driver reset, a
+/// browser that reclaims its GPU, a destroyed device), read by the app each frame.
+#[derive(Clone, Debug, Default)]
+pub struct LostDevice(std::sync::Arc<std::sync::Mutex<Option<String>>>);
+
+impl LostDevice {
+    /// Watches `device` (its one lost callback: the last watcher set is told).
+    pub fn watch(device: &wgpu::Device) -> LostDevice {
+        LostDevice::watch_then(device, |_| {})
+    }
+
+    /// [`LostDevice::watch`], calling `then` with why as the device is lost (a page says so
+    /// at once, whether or not its app draws another frame).
+    pub fn watch_then(device: &wgpu::Device, then: impl Fn(&str) + Send + 'static) -> LostDevice {
+        let lost = LostDevice::default();
+        let sink = lost.0.clone();
+        device.set_device_lost_callback(move |reason, message| {
+            let reason = match reason {
+                wgpu::DeviceLostReason::Destroyed => "destroyed",
+                wgpu::DeviceLostReason::Unknown => "lost by the driver or the browser",
+            };
+            let why = if message.is_empty() { reason.to_string() } else { format!("{reason}: {message}") };
+            then(&why);
+            if let Ok(mut slot) = sink.lock() {
+                slot.get_or_insert(why);
+            }
+        });
+        lost
+    }
+
+    /// Why the device was lost, once it has been.
+    pub fn why(&self) -> Option<String> {
+        self.0.lock().ok()?.clone()
+    }
+}
+
 /// A device and queue with the adapter that made them (a clone shares them).
 #[derive(Clone)]
 pub struct Gpu {

@@ -53,6 +53,10 @@ fn chart_figures_carry_the_diagnostics_of_failing_methods() {
     let mut spec = scene.integration.clone().unwrap();
     spec.samples = 1 << 14;
     spec.seeds = 2;
+    // p = 2x taken as twice itself: a pdf that integrates to 2.
+    let mut doubled = spec.methods[1].clone();
+    doubled.pdf_scale = 2.0;
+    spec.methods.push(doubled);
     let runs = convergence_runs(gpu, &spec, |_, _| {}).expect("runs");
     let figure = warpscope::figure::chart::convergence_figure(&scene, &spec, &runs);
     assert!(

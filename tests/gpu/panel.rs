@@ -309,10 +309,10 @@ fn the_integration_section_edits_integrand_and_methods() {
 
     let mut harness = panel("importance-1d");
     let methods = |h: &Harness<'static, PanelState>| h.state().0.integration.as_ref().unwrap().methods.len();
-    assert_eq!(methods(&harness), 4);
+    assert_eq!(methods(&harness), 3);
     harness.get_by_label("add method").click();
     harness.run();
-    assert_eq!(methods(&harness), 5);
+    assert_eq!(methods(&harness), 4);
     assert!(harness.state().1.iter().any(|a| a.restart), "a new method restarts the integration");
 
     // A bad pdf names the method and the reason, and does not restart.
@@ -333,7 +333,7 @@ fn the_integration_section_edits_integrand_and_methods() {
 
     harness.query_all_by_label("remove").next().unwrap().click();
     harness.run();
-    assert_eq!(methods(&harness), 4);
+    assert_eq!(methods(&harness), 3);
 }
 
 /// The window on `scene` (a built-in name or a file), exporting into `dir`, sampled and
@@ -483,4 +483,26 @@ fn window_exports_are_what_render_and_sample_write() {
     let mut h = window("exponential", &blocked);
     let status = click(&mut h, "export PNG");
     assert!(status.starts_with("export failed") && status.contains("blocked"), "{status}");
+}
+
+/// A device lost while a scene runs (destroyed here, as a driver reset or a browser that
+/// reclaims its GPU takes it) is said in the window's status, which says how to start
+/// again; the session stops and later frames run without touching the device.
+#[test]
+fn a_lost_device_is_said_and_the_window_stops_computing() {
+    let Some(_) = crate::common::gpu() else { return };
+    let dir = crate::common::temp("lost", "window");
+    let mut h = window("exponential", &dir);
+    assert!(h.state().figure().is_some() && h.state().status().is_empty(), "{}", h.state().status());
+    // The harness's device is the window's own, not the tests' shared one.
+    let device = h.state().gpu().device.clone();
+    device.destroy();
+    let _ = device.poll(wgpu::PollType::wait_indefinitely());
+    for _ in 0..3 {
+        h.step();
+    }
+    let status = h.state().status();
+    assert!(status.starts_with("The GPU device was lost (destroyed"), "{status}");
+    assert!(status.contains("start warpscope again"), "{status}");
+    assert!(h.state().figure().is_none() && !h.state().is_busy());
 }

@@ -45,10 +45,13 @@ pub(super) fn field_ui(painter: &egui::Painter, rect: Rect, f: &FieldPanel, styl
     // The method's colour on a dark rim, seen on the palette's yellow and its dark blue alike.
     let dot = super::hue_color(f.marks_hue, style);
     let rim = Color32::from_rgb(20, 20, 20);
+    // No larger than 3.3 pixels however large the type: at a large scale they would hide
+    // the field they sample.
+    let shrink = (1.5 / painter.pixels_per_point()).min(1.0);
     let mut sprites = Sprites::new(painter);
     for m in &f.marks {
-        sprites.disc(to_screen(*m), 3.0, rim);
-        sprites.disc(to_screen(*m), 2.2, dot);
+        sprites.disc(to_screen(*m), 3.0 * shrink, rim);
+        sprites.disc(to_screen(*m), 2.2 * shrink, dot);
     }
     sprites.paint(painter);
 }

@@ -16,7 +16,7 @@ use std::sync::Arc;
 pub const INTERVAL_RUNS: u32 = 400;
 pub const INTERVAL_N: u64 = 256;
 /// Rows drawn of each method's runs (the share that covers counts them all).
-const ROWS: usize = 100;
+const ROWS: usize = 40;
 /// The normal quantile of a two-sided 95% interval.
 const Z95: f64 = 1.959_963_985;
 

@@ -76,7 +76,7 @@ pub fn residual_panel(report: &Report, domain: &Domain, sampler: Sampler) -> Opt
     };
     Some(Panel::Field(FieldPanel {
         title: format!(
-            "(O - E) / sqrt(E) in each of {side} x {side} cells: largest |r| = {largest:.1} at {where_}; noise alone \
+            "z = (O - E) / sqrt(E) in each of {side} x {side} cells: largest |z| = {largest:.1} at {where_}; noise alone \
              seldom passes 4"
         ),
         resolution: side,
@@ -85,7 +85,7 @@ pub fn residual_panel(report: &Report, domain: &Domain, sampler: Sampler) -> Opt
         marks: Vec::new(),
         marks_hue: Hue::Method(MethodKind::Uniform, 0),
         legend: format!(
-            "teal: more samples than the pdf claims, brown: fewer, white: as claimed (full colour at |r| >= 4){dependent}"
+            "teal: more samples than the pdf claims, brown: fewer, white: as claimed (full colour at |z| >= 4){dependent}"
         ),
         horizon: false,
         diverging: true,
