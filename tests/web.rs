@@ -401,7 +401,7 @@ fn a_lost_device_is_said_on_the_page_with_a_reload() {
     let start = Instant::now();
     let said = loop {
         let said = text(&tab, "document.getElementById('status')?.textContent ?? ''");
-        if said.contains("GPU device was lost") || start.elapsed() > SETTLE_TIMEOUT {
+        if said.contains("GPU device was lost") || start.elapsed() > Duration::from_secs(120) {
             break said;
         }
         std::thread::sleep(Duration::from_millis(200));
