@@ -33,12 +33,30 @@ pub async fn start() -> Result<(), JsValue> {
         Ok(options) => options,
         Err(e) => return Err(fail(&document, &e)),
     };
+    // `?toml=SCENE`: a scene file carried in the address (URL-encoded), opened as a dropped
+    // file is: parsed, its typed WGSL validated by naga, in the page.
+    let linked = match query_value(&query, "toml") {
+        Some(v) => Some(
+            js_sys::decode_uri_component(&v.replace('+', " "))
+                .map(String::from)
+                .map_err(|_| fail(&document, "?toml=: not URL-encoded text"))?,
+        ),
+        None => None,
+    };
     if query.trim_start_matches('?').split('&').any(|p| p == "offscreen") {
-        let scene = options
-            .deck
-            .as_ref()
-            .map_or(options.scene.clone(), |d| d.slides[options.first_slide].scene.clone());
-        return offscreen(&scene).await.map_err(|e| fail(&document, &format!("offscreen: {e}")));
+        let scene = match &linked {
+            Some(text) => crate::scene::Scene::parse(LINKED_SCENE, text),
+            None => crate::scene::Scene::load(
+                &options
+                    .deck
+                    .as_ref()
+                    .map_or(options.scene.clone(), |d| d.slides[options.first_slide].scene.clone()),
+            ),
+        };
+        return offscreen(scene).await.map_err(|e| fail(&document, &format!("offscreen: {e}")));
+    }
+    if let Some(text) = &linked {
+        browser::offer_dropped(LINKED_SCENE, text);
     }
     // `?lose-device`: the device destroyed a second after the app starts, as a driver or a
     // browser may take it, so that what the page does then can be seen and tested.
@@ -67,6 +85,14 @@ pub async fn start() -> Result<(), JsValue> {
     started.map_err(|e| fail(&document, &format!("warpscope could not start: {e:?}")))
 }
 
+/// The name a scene carried in the address is known by in its errors.
+const LINKED_SCENE: &str = "linked.toml";
+
+/// The value of `key` in the address's query, as written (still URL-encoded).
+fn query_value<'a>(query: &'a str, key: &str) -> Option<&'a str> {
+    query.trim_start_matches('?').split('&').find_map(|p| p.strip_prefix(key)?.strip_prefix('='))
+}
+
 /// Shows `message` in the page's #status element and returns it as the error.
 fn fail(document: &web_sys::Document, message: &str) -> JsValue {
     if let Some(status) = document.get_element_by_id("status") {
@@ -76,13 +102,14 @@ fn fail(document: &web_sys::Document, message: &str) -> JsValue {
     JsValue::from_str(message)
 }
 
-/// `?offscreen`: the scene (a slide's, with `?slide=N`) run by the same session as the
+/// `?offscreen`: the scene (a slide's, with `?slide=N`; the address's, with `?toml=`) run by
+/// the same session as the
 /// window, a step an event-loop turn until it settles, and its figure drawn offscreen as
 /// `render` draws it, with no canvas presented. The status and the PNG are published as
 /// the window's are (`window.warpscopeStatus`, `window.warpscopePng`). It is how the
 /// page is checked where a browser cannot present a WebGPU canvas (headless Chromium on
 /// SwiftShader loses its device at the first present).
-async fn offscreen(name: &str) -> Result<(), String> {
+async fn offscreen(scene: Result<crate::scene::Scene, crate::scene::SceneError>) -> Result<(), String> {
     use crate::session::{Ladders, Pace, Session};
     let instance = wgpu::Instance::new(wgpu::InstanceDescriptor {
         backends: wgpu::Backends::BROWSER_WEBGPU,
@@ -91,7 +118,7 @@ async fn offscreen(name: &str) -> Result<(), String> {
     let adapter = instance.request_adapter(&Default::default()).await.map_err(|e| e.to_string())?;
     let gpu = crate::gpu::Gpu::from_adapter(adapter).await.map_err(|e| e.to_string())?;
     gpu.device.on_uncaptured_error(Arc::new(|e| browser::record_gpu_error(e.to_string())));
-    let scene = crate::scene::Scene::load(name).map_err(|e| e.to_string())?;
+    let scene = scene.map_err(|e| e.to_string())?;
     let scene = scene.realised_async(&gpu).await.map_err(|e| e.to_string())?;
     // The preparation a task of the event loop (woken as its reads arrive), the
     // integrations unpaced, as `render` runs them.

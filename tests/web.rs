@@ -435,3 +435,39 @@ fn a_lost_device_is_said_on_the_page_with_a_reload() {
     }
     assert_eq!(text(&tab, "window.location.search"), "?slide=5");
 }
+
+/// A scene carried in the address (`?toml=`, URL-encoded) is parsed in the page and its
+/// typed WGSL validated there by naga: a snippet with an error is said on the page in the
+/// words native warpscope says it for the same file.
+#[test]
+fn a_typed_snippet_with_an_error_is_said_on_the_page_as_natively() {
+    let Some((page, chromium)) = page_and_browser() else { return };
+    let _one = ONE_BROWSER.lock().unwrap_or_else(|e| e.into_inner());
+    let scene = "title = \"mine\"\nn = 1000\nviews = [\"histogram\"]\n[warp]\ndistribution = \"typed\"\n\
+                 f = \"fn f(x: f32) -> f32 { return x +* 2.0; }\"\nrange = [0.0, 1.0]\n";
+    let native = warpscope::scene::Scene::parse("linked.toml", scene).expect_err("a bad snippet").to_string();
+    assert!(native.contains("line 1, column 33"), "{native}");
+    let encoded: String = scene
+        .bytes()
+        .map(|b| if b.is_ascii_alphanumeric() { (b as char).to_string() } else { format!("%{b:02X}") })
+        .collect();
+    let address = serve(page);
+    let browser = launch(chromium);
+    let tab = browser.new_tab().expect("a tab");
+    let console = watch_console(&tab);
+    tab.navigate_to(&format!("{address}/?offscreen&toml={encoded}")).expect("navigates");
+    let start = Instant::now();
+    let said = loop {
+        let said = tab
+            .evaluate("document.getElementById('status')?.textContent ?? ''", false)
+            .ok()
+            .and_then(|v| v.value)
+            .and_then(|v| v.as_str().map(String::from))
+            .unwrap_or_default();
+        if said.starts_with("offscreen:") || start.elapsed() > Duration::from_secs(120) {
+            break said;
+        }
+        std::thread::sleep(Duration::from_millis(200));
+    };
+    assert_eq!(said, format!("offscreen: {native}"), "console {:?}", console.lock().unwrap());
+}

@@ -52,6 +52,14 @@ pub fn read_dropped(file: egui::DroppedFileHandle) {
     });
 }
 
+/// Offers `text` as if a file `name` holding it had been dropped on the page (a scene
+/// carried in the address).
+pub fn offer_dropped(name: &str, text: &str) {
+    if let Ok(mut slot) = DROPPED.lock() {
+        *slot = Some((name.to_string(), Ok(text.as_bytes().to_vec())));
+    }
+}
+
 /// The dropped file the browser has finished reading, if any.
 pub fn take_dropped() -> Option<Dropped> {
     DROPPED.lock().ok()?.take()

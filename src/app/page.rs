@@ -26,9 +26,11 @@ pub fn options_from_query(query: &str) -> Result<Options, String> {
             }
             "scene" => scene = Some(value.to_string()),
             "window" => window = true,
+            // A scene carried in the address (src/web.rs reads it): the explorer opens it.
+            "toml" => window = true,
             // The page's offscreen check and its lost-device drill (src/web.rs), read there.
             "offscreen" | "lose-device" => {}
-            _ => return Err(format!("?{key}: the page takes ?slide=N, ?scene=NAME or ?window")),
+            _ => return Err(format!("?{key}: the page takes ?slide=N, ?scene=NAME, ?toml=SCENE or ?window")),
         }
     }
     let options = |scene: String, deck: Option<Deck>, first_slide: usize| Options {
@@ -123,6 +125,9 @@ mod tests {
         let scene = options_from_query("scene=dice").expect("a scene");
         assert!(scene.deck.is_none() && scene.scene == "dice");
         assert_eq!(options_from_query("?window").expect("the explorer").scene, DEFAULT_SCENE);
+        // A scene in the address opens in the explorer (the page hands it over as a drop).
+        let linked = options_from_query("?toml=title%20%3D%20%22x%22").expect("a linked scene");
+        assert!(linked.deck.is_none() && linked.scene == DEFAULT_SCENE);
         for (query, says) in [
             ("?slide=0", "slides 1 to"),
             (&format!("?slide={}", slides.len() + 1), "slides 1 to"),
