@@ -83,8 +83,10 @@ pub fn rectangles(integrand: &Integrand, n: usize, window: Option<(f64, f64)>) -
     // sum is in the panel's title).
     let mut shaded = Series::curve(Estimator::Midpoint.name(), outline, Hue::Method(MethodKind::Midpoint, 0));
     shaded.band = band;
-    let mut series =
-        vec![Series::curve(format!("f(x) = {}", integrand.name()), curve(lo, hi, f), Hue::Function), shaded];
+    let mut series = vec![
+        Series::curve(format!("f(x) = {}", integrand.formula()), curve(lo, hi, f), Hue::Function),
+        shaded,
+    ];
     // Where the rule evaluates f, marked while there are few enough to see: rectangles of
     // zero height (on f's zeros) show nothing else.
     if n <= MARKED_MIDPOINTS {
@@ -135,7 +137,10 @@ pub fn trapezoids(integrand: &Integrand, n: usize, window: Option<(f64, f64)>) -
         format!("area under f by {n} trapezoids: {sum:.6} against F(b) - F(a) = {exact:.6}{}", shown(window)),
         "x",
         "f(x)",
-        vec![Series::curve(format!("f(x) = {}", integrand.name()), curve(lo, hi, f), Hue::Function), shaded],
+        vec![
+            Series::curve(format!("f(x) = {}", integrand.formula()), curve(lo, hi, f), Hue::Function),
+            shaded,
+        ],
     ))
 }
 
@@ -342,7 +347,7 @@ pub fn estimator_chart(runs: &EstimatorRuns) -> Panel {
     series.push(Series::exact(runs.reference, vec![[runs.reference, 0.0], [runs.reference, top * 1.05]]));
     chart(
         format!(
-            "F_N of {} over {} seeds; sd predicted by sqrt(Var[f/p] / N): {} (Var[f/p] = {:.4})",
+            "F_N of {} over {} seeds; sd predicted by sqrt(Var[f/p] / N): {} (Var[f/p] measured: {:.4})",
             runs.method,
             runs.runs.first().map_or(0, |r| r.1.len()),
             spreads.join(", "),
