@@ -184,7 +184,7 @@ pub async fn render_figure_async(
         gpu.queue.submit(extra.into_iter().chain([encoder.finish()]));
         Ok(staging)
     })??;
-    let bytes = PendingMap::start(&staging).read().await?;
+    let bytes = PendingMap::once(staging).read().await?;
     let mut rgba = Vec::with_capacity((row_bytes * height) as usize);
     for row in bytes.chunks(padded as usize).take(height as usize) {
         rgba.extend_from_slice(&row[..row_bytes as usize]);

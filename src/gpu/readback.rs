@@ -38,7 +38,7 @@ pub async fn read_buffer_range_async(
     let mut encoder = gpu.device.create_command_encoder(&Default::default());
     encoder.copy_buffer_to_buffer(buffer, offset, &staging, 0, size);
     gpu.queue.submit([encoder.finish()]);
-    PendingMap::start(&staging).read().await
+    PendingMap::once(staging).read().await
 }
 
 /// A buffer of `size` bytes to copy GPU results into and map for reading.
@@ -63,15 +63,40 @@ struct MapSlot {
     waker: Option<Waker>,
 }
 
+/// A buffer destroyed as soon as it is dropped. A browser's WebGPU frees a dropped buffer
+/// only when its garbage collector runs (wgpu's WebGPU backend never destroys one), so a
+/// page that reads back thousands of batches would otherwise hold them all.
+pub struct Transient(pub wgpu::Buffer);
+
+impl Drop for Transient {
+    fn drop(&mut self) {
+        self.0.destroy();
+    }
+}
+
 /// A MAP_READ buffer on its way to the CPU, whose copy has been submitted: checked each
 /// frame without waiting, or waited for.
 pub struct PendingMap {
     buffer: wgpu::Buffer,
     slot: Arc<Mutex<MapSlot>>,
+    /// A buffer made for this one read ([`PendingMap::once`]), destroyed with it.
+    _once: Option<Transient>,
 }
 
 impl PendingMap {
+    /// Maps `buffer`, which stays its owner's for further reads.
     pub fn start(buffer: &wgpu::Buffer) -> PendingMap {
+        Self::mapping(buffer, None)
+    }
+
+    /// Maps a staging buffer made for this one read: it is destroyed once the read is done
+    /// (or dropped).
+    pub fn once(buffer: wgpu::Buffer) -> PendingMap {
+        let owned = Transient(buffer.clone());
+        Self::mapping(&buffer, Some(owned))
+    }
+
+    fn mapping(buffer: &wgpu::Buffer, once: Option<Transient>) -> PendingMap {
         let slot = Arc::new(Mutex::new(MapSlot::default()));
         let callback_slot = slot.clone();
         buffer.map_async(wgpu::MapMode::Read, .., move |r| {
@@ -82,7 +107,7 @@ impl PendingMap {
                 }
             }
         });
-        PendingMap { buffer: buffer.clone(), slot }
+        PendingMap { buffer: buffer.clone(), slot, _once: once }
     }
 
     /// Whether the mapping has finished (or failed); the device must have been polled.

@@ -5,7 +5,7 @@
 use super::estimate::{Accumulator, ErrorModel, Partial};
 use super::method::Method;
 use crate::gpu::compose::warp_kernel_pipeline_with;
-use crate::gpu::readback::PendingMap;
+use crate::gpu::readback::{PendingMap, Transient};
 use crate::gpu::sampling::table_buffer;
 use crate::gpu::{Gpu, GpuError, encode_dispatch};
 use crate::sampling::SamplerConfig;
@@ -142,8 +142,8 @@ impl IntegrationPipeline {
 }
 
 struct InFlight {
-    /// Kept alive until the GPU has written it.
-    _partials: wgpu::Buffer,
+    /// Kept until the batch has been read; destroyed then.
+    _partials: Transient,
     staging: PendingMap,
     groups: u32,
     /// Points the batch holds.
@@ -329,7 +329,8 @@ impl Integrator {
             encode_dispatch(gpu, &mut encoder, "integrate bindings", &p.pipeline, &buffers, groups);
             encoder.copy_buffer_to_buffer(&partials, 0, &staging, 0, size);
             gpu.queue.submit([encoder.finish()]);
-            InFlight { _partials: partials, staging: PendingMap::start(&staging), groups, count, shift }
+            let (_partials, staging) = (Transient(partials), PendingMap::once(staging));
+            InFlight { _partials, staging, groups, count, shift }
         })?;
         self.in_flight.push_back(batch);
         Ok(())

@@ -68,7 +68,7 @@ impl SampleCopy {
     /// Starts mapping the copies of the submission just made.
     pub(super) fn submitted(&mut self) {
         for staging in self.encoded.drain(..) {
-            self.in_flight.push_back(PendingMap::start(&staging));
+            self.in_flight.push_back(PendingMap::once(staging));
         }
     }
 
