@@ -103,12 +103,12 @@ fn fail(document: &web_sys::Document, message: &str) -> JsValue {
 }
 
 /// `?offscreen`: the scene (a slide's, with `?slide=N`; the address's, with `?toml=`) run by
-/// the same session as the
-/// window, a step an event-loop turn until it settles, and its figure drawn offscreen as
-/// `render` draws it, with no canvas presented. The status and the PNG are published as
-/// the window's are (`window.warpscopeStatus`, `window.warpscopePng`). It is how the
-/// page is checked where a browser cannot present a WebGPU canvas (headless Chromium on
-/// SwiftShader loses its device at the first present).
+/// the same session as the window, a step an event-loop turn until it settles, and its
+/// figure drawn offscreen as `render` draws it, with no canvas presented. The status and
+/// the PNG are published as the window's are (`window.warpscopeStatus`,
+/// `window.warpscopePng`). It is how the page's numbers are compared with native
+/// `render`'s for the same scene and seed, and its figure drawn at `render`'s size whatever
+/// the browser's window.
 async fn offscreen(scene: Result<crate::scene::Scene, crate::scene::SceneError>) -> Result<(), String> {
     use crate::session::{Ladders, Pace, Session};
     let instance = wgpu::Instance::new(wgpu::InstanceDescriptor {
@@ -118,6 +118,10 @@ async fn offscreen(scene: Result<crate::scene::Scene, crate::scene::SceneError>)
     let adapter = instance.request_adapter(&Default::default()).await.map_err(|e| e.to_string())?;
     let gpu = crate::gpu::Gpu::from_adapter(adapter).await.map_err(|e| e.to_string())?;
     gpu.device.on_uncaptured_error(Arc::new(|e| browser::record_gpu_error(e.to_string())));
+    // A lost device computes nothing more, and a browser refuses it new buffers: said, not
+    // drawn.
+    let lost = crate::gpu::LostDevice::watch(&gpu.device);
+    let said = |e: String| lost.why().map_or(e, |why| crate::app::device_lost_message(&why));
     let scene = scene.map_err(|e| e.to_string())?;
     let scene = scene.realised_async(&gpu).await.map_err(|e| e.to_string())?;
     // The preparation a task of the event loop (woken as its reads arrive), the
@@ -133,10 +137,13 @@ async fn offscreen(scene: Result<crate::scene::Scene, crate::scene::SceneError>)
             let _ = js_sys::Reflect::set(&window, &"warpscopeStatus".into(), &status.to_string().into());
         }
     };
-    while session.step(&gpu, Pace::UNPACED).map_err(|e| e.to_string())? {
+    while session.step(&gpu, Pace::UNPACED).map_err(|e| said(e.to_string()))? {
         steps += 1;
         publish(&session, steps);
         next_turn().await;
+    }
+    if let Some(why) = lost.why() {
+        return Err(crate::app::device_lost_message(&why));
     }
     let figure = session.figure().clone();
     let (width, height) = (1600, 900);

@@ -2,20 +2,17 @@
 //! 127.0.0.1 and opened in headless Chromium on its software WebGPU adapter (SwiftShader),
 //! driven over the DevTools protocol. Every slide's scene settles in the page with no
 //! console error and no GPU error, draws its figure, and reports the numbers native
-//! `render` computes for the same scene and seed; the deck opens at the slide its address
-//! names and keys step it. In CI (CI=true) a missing page or browser fails the test;
-//! elsewhere it is skipped, saying so.
-//!
-//! Headless Chromium on SwiftShader destroys a WebGPU device at its first present to a
-//! canvas (a page of a few lines that clears a canvas and maps a buffer shows it: "Device
-//! was destroyed", then every mapAsync fails), so the slides' numbers and pictures are
-//! checked in the page's `?offscreen` mode: the same session, views, kernels and figure
-//! drawing, run without a canvas, the figure drawn offscreen as `render` draws it.
+//! `render` computes for the same scene and seed (the page's `?offscreen` mode: the same
+//! session, views, kernels and figure drawing, the figure drawn offscreen as `render` draws
+//! it, so that it can be compared); the deck on its canvas opens at the slide its address
+//! names, keys step it, and every slide draws its frames with no GPU error (`?frames=N`,
+//! which also reports each slide's frames per second). In CI (CI=true) a missing page or
+//! browser fails the test; elsewhere it is skipped, saying so.
 
 use headless_chrome::{Browser, LaunchOptions, Tab};
 use std::ffi::OsStr;
 use std::path::{Path, PathBuf};
-use std::sync::{Arc, Mutex};
+use std::sync::{Arc, Mutex, MutexGuard};
 use std::time::{Duration, Instant};
 
 /// How long a slide may take to settle on SwiftShader (a CPU rasteriser).
@@ -25,48 +22,36 @@ fn in_ci() -> bool {
     std::env::var("CI").is_ok_and(|v| v == "true" || v == "1")
 }
 
-/// Chromium's flags: WebGPU on SwiftShader's Vulkan, the compositor on it too.
-const CHROMIUM_FLAGS: [&str; 5] = [
+/// Chromium's flags: WebGPU on SwiftShader, and the compositor on SwiftShader's Vulkan
+/// (`Vulkan`, `--use-vulkan=swiftshader`, and the GPU process not disabled: see `launch`).
+/// Without the compositor's Vulkan, headless Chromium destroys a WebGPU device at its first
+/// present to a canvas ("Device was destroyed"). Chromium keeps the last `--enable-features`
+/// it is given: this one comes after the driver crate's own.
+const CHROMIUM_FLAGS: [&str; 7] = [
     "--enable-unsafe-webgpu",
     "--enable-unsafe-swiftshader",
     "--use-webgpu-adapter=swiftshader",
     "--use-angle=swiftshader",
+    "--enable-features=Vulkan",
+    "--use-vulkan=swiftshader",
     "--ignore-gpu-blocklist",
 ];
-
-/// The built page and the browser, or None (skipped) outside CI.
-fn page_and_browser() -> Option<(PathBuf, PathBuf)> {
-    let page = Path::new(env!("CARGO_MANIFEST_DIR")).join("target/web");
-    let chromium = ["/usr/bin/chromium", "/usr/bin/chromium-browser", "/usr/bin/google-chrome"]
-        .iter()
-        .map(PathBuf::from)
-        .find(|p| p.exists());
-    let missing = match (page.join("index.html").exists(), &chromium) {
-        (false, _) => "target/web is not built (assets/web/build.sh builds it)",
-        (_, None) => "no Chromium (Debian's chromium package)",
-        _ => return Some((page, chromium.expect("found"))),
-    };
-    if in_ci() {
-        panic!("CI=true and {missing}");
-    }
-    eprintln!("skipping the browser test: {missing}");
-    None
-}
 
 /// Slides whose typed WGSL calls the built-in sin or cos: the browser's, which WebGPU lets
 /// err by 2^-11, so their statistical verdicts are reported rather than required equal.
 const TYPED_TRIG_SCENES: [&str; 1] = ["typed-integrand"];
 
-/// One browser at a time: a second SwiftShader GPU process beside the first gets no
-/// WebGPU adapter.
-static ONE_BROWSER: Mutex<()> = Mutex::new(());
-
 /// Slides the page's check leaves out, and why.
 const NOT_IN_THE_PAGE: [(&str, &str); 1] = [(
     "curse",
-    "its chart compiles 24 integration pipelines, minutes on SwiftShader, and runs Chromium out \
-     of buffers mapped at creation (wgpu's WebGPU backend never destroys a dropped buffer)",
+    "its chart compiles 24 integration pipelines, and SwiftShader's GPU process grows in steps of \
+     0.5 to 1.4 GB as they compile until it is lost (a browser frees a dropped pipeline only when \
+     its garbage collector runs)",
 )];
+
+/// One browser at a time: a second SwiftShader GPU process beside the first gets no
+/// WebGPU adapter.
+static ONE_BROWSER: Mutex<()> = Mutex::new(());
 
 /// Serves `dir` on 127.0.0.1 (a port of its own) until the test ends.
 fn serve(dir: PathBuf) -> String {
@@ -93,6 +78,44 @@ fn serve(dir: PathBuf) -> String {
     address
 }
 
+/// The built page served, in a tab of headless Chromium whose console's errors are
+/// watched. Fields drop in order: the tab, the browser, then the one-browser lock.
+struct Page {
+    address: String,
+    tab: Arc<Tab>,
+    console: Arc<Mutex<Vec<String>>>,
+    _browser: Browser,
+    _one: MutexGuard<'static, ()>,
+}
+
+/// The page in a browser, or None (skipped) outside CI when the page or Chromium is
+/// missing.
+fn open_page() -> Option<Page> {
+    let page = Path::new(env!("CARGO_MANIFEST_DIR")).join("target/web");
+    let chromium = ["/usr/bin/chromium", "/usr/bin/chromium-browser", "/usr/bin/google-chrome"]
+        .iter()
+        .map(PathBuf::from)
+        .find(|p| p.exists());
+    let missing = match (page.join("index.html").exists(), &chromium) {
+        (false, _) => "target/web is not built (assets/web/build.sh builds it)",
+        (_, None) => "no Chromium (Debian's chromium package)",
+        (true, Some(chromium)) => {
+            let one = ONE_BROWSER.lock().unwrap_or_else(|e| e.into_inner());
+            let address = serve(page);
+            let browser = launch(chromium.clone());
+            let tab = browser.new_tab().expect("a tab");
+            let console = Arc::new(Mutex::new(Vec::new()));
+            watch_console(&tab, &console);
+            return Some(Page { address, tab, console, _browser: browser, _one: one });
+        }
+    };
+    if in_ci() {
+        panic!("CI=true and {missing}");
+    }
+    eprintln!("skipping the browser test: {missing}");
+    None
+}
+
 fn launch(chromium: PathBuf) -> Browser {
     let flags = std::env::var("WARPSCOPE_CHROMIUM_ARGS").unwrap_or_else(|_| CHROMIUM_FLAGS.join(" "));
     let args: Vec<&OsStr> = flags.split_whitespace().map(OsStr::new).collect();
@@ -101,6 +124,9 @@ fn launch(chromium: PathBuf) -> Browser {
         sandbox: false,
         path: Some(chromium),
         window_size: Some((1280, 720)),
+        // The driver crate passes --disable-gpu unless told: the compositor would then
+        // present no WebGPU canvas.
+        enable_gpu: true,
         args,
         idle_browser_timeout: Duration::from_secs(600),
         ..LaunchOptions::default()
@@ -108,52 +134,107 @@ fn launch(chromium: PathBuf) -> Browser {
     .expect("Chromium starts")
 }
 
-/// The page's status (`window.warpscopeStatus`), once it has one.
-fn status(tab: &Tab) -> Option<serde_json::Value> {
-    let value = tab.evaluate("window.warpscopeStatus ?? null", false).ok()?.value?;
-    serde_json::from_str(value.as_str()?).ok()
-}
-
-/// Waits until the page's status satisfies `done`; panics with the last status and the
-/// page's console otherwise.
-fn wait_for(
-    tab: &Tab,
-    console: &Mutex<Vec<String>>,
-    what: &str,
-    done: impl Fn(&serde_json::Value) -> bool,
-) -> serde_json::Value {
-    let start = Instant::now();
-    let mut last = None;
-    let failed = "document.getElementById('status')?.className === 'failed'";
-    while start.elapsed() < SETTLE_TIMEOUT {
-        // The page says when it could not start: no need to wait.
-        if tab.evaluate(failed, false).ok().and_then(|v| v.value).is_some_and(|v| v == true) {
-            break;
-        }
-        if let Some(s) = status(tab) {
-            if done(&s) {
-                return s;
-            }
-            last = Some(s);
-        }
-        std::thread::sleep(Duration::from_millis(200));
+impl Page {
+    /// Opens the page at `query`.
+    fn open(&mut self, query: &str) {
+        self.tab.navigate_to(&format!("{}/{query}", self.address)).expect("navigates");
+        self.tab.wait_until_navigated().expect("loads");
     }
-    let page = tab
-        .evaluate("document.getElementById('status')?.textContent ?? ''", false)
-        .ok()
-        .and_then(|v| v.value);
-    panic!(
-        "{what}: failed, or not within {SETTLE_TIMEOUT:?}; last status {last:?}; page says {page:?}; console {:?}",
-        console.lock().unwrap()
-    );
+
+    /// What `js` evaluates to in the page, as text ("" if it is not text).
+    fn text(&self, js: &str) -> String {
+        self.tab
+            .evaluate(js, false)
+            .ok()
+            .and_then(|v| v.value)
+            .and_then(|v| v.as_str().map(String::from))
+            .unwrap_or_default()
+    }
+
+    /// What the page says in its #status element.
+    fn said(&self) -> String {
+        self.text("document.getElementById('status')?.textContent ?? ''")
+    }
+
+    /// Polls `js` until its text satisfies `done` or `timeout` has passed; returns the last.
+    fn poll_text(&self, js: &str, timeout: Duration, done: impl Fn(&str) -> bool) -> String {
+        let start = Instant::now();
+        loop {
+            let text = self.text(js);
+            if done(&text) || start.elapsed() > timeout {
+                return text;
+            }
+            std::thread::sleep(Duration::from_millis(200));
+        }
+    }
+
+    /// The page's status (`window.warpscopeStatus`), once it has one.
+    fn status(&self) -> Option<serde_json::Value> {
+        serde_json::from_str(&self.text("window.warpscopeStatus ?? null")).ok()
+    }
+
+    /// Console messages of level error (and uncaught exceptions) logged so far.
+    fn errors(&self) -> Vec<String> {
+        self.console.lock().unwrap().clone()
+    }
+
+    /// Waits until the page's status satisfies `done`; panics with the last status and the
+    /// page's console otherwise, or as soon as the page says it failed.
+    fn wait_for(&self, what: &str, done: impl Fn(&serde_json::Value) -> bool) -> serde_json::Value {
+        let start = Instant::now();
+        let mut last = None;
+        let failed = "String(document.getElementById('status')?.className === 'failed')";
+        while start.elapsed() < SETTLE_TIMEOUT {
+            // The page says when it could not start: no need to wait.
+            if self.text(failed) == "true" {
+                break;
+            }
+            if let Some(s) = self.status() {
+                if done(&s) {
+                    return s;
+                }
+                last = Some(s);
+            }
+            std::thread::sleep(Duration::from_millis(200));
+        }
+        panic!(
+            "{what}: failed, or not within {SETTLE_TIMEOUT:?}; last status {last:?}; page says {:?}; console {:?}",
+            self.said(),
+            self.errors()
+        );
+    }
+
+    /// The figure the page drew offscreen, as its PNG (`window.warpscopePng`).
+    fn offscreen_png(&self, n: usize) -> Vec<u8> {
+        let fetch = "(() => { const b = window.warpscopePng; if (!b) return null; let s = ''; \
+            for (let i = 0; i < b.length; i += 8192) s += String.fromCharCode.apply(null, b.subarray(i, i + 8192)); \
+            return btoa(s); })()";
+        let text = self.poll_text(fetch, SETTLE_TIMEOUT, |t| !t.is_empty());
+        assert!(
+            !text.is_empty(),
+            "slide {n}: no PNG from the page; status {:?}; console {:?}",
+            self.status(),
+            self.errors()
+        );
+        use base64::Engine;
+        base64::engine::general_purpose::STANDARD.decode(text).expect("base64")
+    }
+
+    /// What the tab shows, as PNG.
+    fn screenshot(&self) -> Vec<u8> {
+        use headless_chrome::protocol::cdp::Page::CaptureScreenshotFormatOption;
+        self.tab
+            .capture_screenshot(CaptureScreenshotFormatOption::Png, None, None, true)
+            .expect("a screenshot")
+    }
 }
 
-/// Console messages of level error (and uncaught exceptions) the page has logged.
-fn watch_console(tab: &Arc<Tab>) -> Arc<Mutex<Vec<String>>> {
-    let errors = Arc::new(Mutex::new(Vec::new()));
+/// Collects into `sink` the console messages of level error (and uncaught exceptions) `tab`
+/// logs; WARPSCOPE_WEB_CONSOLE=1 echoes every message.
+fn watch_console(tab: &Arc<Tab>, sink: &Arc<Mutex<Vec<String>>>) {
     tab.enable_log().expect("the log domain");
     tab.enable_runtime().expect("the runtime domain");
-    let sink = errors.clone();
+    let sink = sink.clone();
     tab.add_event_listener(Arc::new(move |event: &headless_chrome::protocol::cdp::types::Event| {
         use headless_chrome::protocol::cdp::types::Event;
         if std::env::var_os("WARPSCOPE_WEB_CONSOLE").is_some() {
@@ -184,29 +265,6 @@ fn watch_console(tab: &Arc<Tab>) -> Arc<Mutex<Vec<String>>> {
         }
     }))
     .expect("a listener");
-    errors
-}
-
-/// The figure the page drew offscreen, as its PNG (`window.warpscopePng`).
-fn page_png(tab: &Tab, console: &Mutex<Vec<String>>, n: usize) -> Vec<u8> {
-    let fetch = "(() => { const b = window.warpscopePng; if (!b) return null; let s = ''; \
-        for (let i = 0; i < b.length; i += 8192) s += String.fromCharCode.apply(null, b.subarray(i, i + 8192)); \
-        return btoa(s); })()";
-    let start = Instant::now();
-    while start.elapsed() < SETTLE_TIMEOUT {
-        if let Some(text) =
-            tab.evaluate(fetch, false).ok().and_then(|v| v.value).and_then(|v| v.as_str().map(String::from))
-        {
-            use base64::Engine;
-            return base64::engine::general_purpose::STANDARD.decode(text).expect("base64");
-        }
-        std::thread::sleep(Duration::from_millis(200));
-    }
-    panic!(
-        "slide {n}: no PNG from the page; status {:?}; console {:?}",
-        status(tab),
-        console.lock().unwrap()
-    );
 }
 
 /// Distinct colours in a PNG screenshot.
@@ -222,12 +280,7 @@ fn colours(png_bytes: &[u8]) -> usize {
 
 #[test]
 fn every_slide_settles_in_headless_chromium_with_the_native_numbers() {
-    let Some((page, chromium)) = page_and_browser() else { return };
-    let _one = ONE_BROWSER.lock().unwrap_or_else(|e| e.into_inner());
-    let address = serve(page);
-    let browser = launch(chromium);
-    let tab = browser.new_tab().expect("a tab");
-    let console = watch_console(&tab);
+    let Some(mut page) = open_page() else { return };
     let deck = warpscope::app::deck::Deck::builtin().expect("the deck");
     let gpu = warpscope::gpu::Gpu::new().expect("a native adapter for the reference numbers");
     let shots = Path::new(env!("CARGO_MANIFEST_DIR")).join("target/web-shots");
@@ -248,18 +301,13 @@ fn every_slide_settles_in_headless_chromium_with_the_native_numbers() {
             continue;
         }
         let started = Instant::now();
-        tab.navigate_to(&format!("{address}/?slide={n}&offscreen")).expect("navigates");
-        tab.wait_until_navigated().expect("loads");
-        let s = wait_for(&tab, &console, &format!("slide {n}"), |s| s["settled"] == true);
+        page.open(&format!("?slide={n}&offscreen"));
+        let s = page.wait_for(&format!("slide {n}"), |s| s["settled"] == true);
         let seconds = started.elapsed().as_secs_f64();
         assert_eq!(s["gpu_errors"], serde_json::json!([]), "slide {n}: {s}");
-        assert!(
-            console.lock().unwrap().is_empty(),
-            "slide {n}: console errors {:?}",
-            console.lock().unwrap()
-        );
+        assert!(page.errors().is_empty(), "slide {n}: console errors {:?}", page.errors());
         // Kept for a look: target/web-shots/slide-NN.png.
-        let png = page_png(&tab, &console, n);
+        let png = page.offscreen_png(n);
         std::fs::write(shots.join(format!("slide-{n:02}.png")), &png).expect("the figure is written");
         assert!(colours(&png) > 16, "slide {n}: the figure is nearly blank");
         // The numbers of native render for the same scene and seed.
@@ -335,19 +383,15 @@ fn every_slide_settles_in_headless_chromium_with_the_native_numbers() {
     assert!(failures.is_empty(), "the page and native render differ:\n{}", failures.join("\n"));
 }
 
+/// The deck on its canvas, as a lecturer opens it: at the slide the address names, stepped
+/// by the arrow keys, drawn (a screenshot of the canvas is not blank), with no GPU error and
+/// its device kept; a slide out of range is said on the page with the slides there are.
 #[test]
-#[ignore = "not yet seen passing: in headless Chromium the deck's device is destroyed at its first present \
-            (see the module's comment); run it with --ignored after assets/web/build.sh"]
 fn the_deck_opens_at_the_addressed_slide_and_keys_step_it() {
-    let Some((page, chromium)) = page_and_browser() else { return };
-    let _one = ONE_BROWSER.lock().unwrap_or_else(|e| e.into_inner());
-    let address = serve(page);
-    let browser = launch(chromium);
-    let tab = browser.new_tab().expect("a tab");
-    let console = watch_console(&tab);
+    let Some(mut page) = open_page() else { return };
     let deck = warpscope::app::deck::Deck::builtin().expect("the deck");
-    tab.navigate_to(&format!("{address}/?slide=3")).expect("navigates");
-    let s = wait_for(&tab, &console, "slide 3", |s| s["slide"] == 3);
+    page.open("?slide=3");
+    let s = page.wait_for("slide 3", |s| s["slide"] == 3);
     let title = s["title"].as_str().unwrap_or_default();
     assert!(
         title.starts_with(&deck.slides[2].title),
@@ -356,25 +400,92 @@ fn the_deck_opens_at_the_addressed_slide_and_keys_step_it() {
     );
     assert_eq!(s["slides"], deck.slides.len());
     // Keys go to the canvas once it has the focus, as a lecturer's click gives it.
-    tab.find_element("canvas").expect("the canvas").click().expect("a click");
-    tab.press_key("ArrowRight").expect("a key");
-    let s = wait_for(&tab, &console, "the right arrow", |s| s["slide"] == 4);
+    page.tab.find_element("canvas").expect("the canvas").click().expect("a click");
+    page.tab.press_key("ArrowRight").expect("a key");
+    let s = page.wait_for("the right arrow", |s| s["slide"] == 4);
     assert_eq!(s["scene"], deck.slides[3].scene.as_str());
-    tab.press_key("ArrowLeft").expect("a key");
-    wait_for(&tab, &console, "the left arrow", |s| s["slide"] == 3);
+    page.tab.press_key("ArrowLeft").expect("a key");
+    page.wait_for("the left arrow", |s| s["slide"] == 3);
+    let s = page.wait_for("slide 3 settled", |s| s["settled"] == true);
+    assert_eq!(
+        (&s["device_lost"], &s["gpu_errors"]),
+        (&serde_json::Value::Null, &serde_json::json!([])),
+        "{s}"
+    );
+    assert!(page.errors().is_empty(), "console errors {:?}", page.errors());
+    // What the canvas shows: a slide, not a blank page.
+    let shot = page.screenshot();
+    let shots = Path::new(env!("CARGO_MANIFEST_DIR")).join("target/web-shots");
+    std::fs::create_dir_all(&shots).expect("a folder for the screenshots");
+    std::fs::write(shots.join("canvas-slide-03.png"), &shot).expect("the screenshot is written");
+    assert!(colours(&shot) > 16, "the canvas is nearly blank (target/web-shots/canvas-slide-03.png)");
     // A bad address says what is valid, on the page.
-    tab.navigate_to(&format!("{address}/?slide=99")).expect("navigates");
-    let start = Instant::now();
-    let said = loop {
-        let text =
-            tab.evaluate("document.getElementById('status').textContent", false).ok().and_then(|v| v.value);
-        let text = text.and_then(|v| v.as_str().map(String::from)).unwrap_or_default();
-        if text.contains("slides 1 to") || start.elapsed() > SETTLE_TIMEOUT {
-            break text;
+    page.open("?slide=99");
+    let expected = format!("slides 1 to {}", deck.slides.len());
+    let said = page.poll_text("document.getElementById('status')?.textContent ?? ''", SETTLE_TIMEOUT, |t| {
+        t.contains("slides 1 to")
+    });
+    assert!(said.contains(&expected), "{said}");
+}
+
+/// Every slide drawn on the deck's canvas, timed as `present --frames 30` times it, a slide
+/// a page (`?slide=N&frames=30`): each reports its frames with no GPU error, no console error
+/// and its device kept, and a screenshot of the canvas shows it (not blank). The frames per
+/// second are reported (target/web-shots/frames.txt), not required: SwiftShader is a CPU
+/// rasteriser.
+#[test]
+fn every_slide_draws_its_frames_on_the_canvas() {
+    let Some(mut page) = open_page() else { return };
+    let deck = warpscope::app::deck::Deck::builtin().expect("the deck");
+    let shots = Path::new(env!("CARGO_MANIFEST_DIR")).join("target/web-shots");
+    std::fs::create_dir_all(&shots).expect("a folder for the screenshots");
+    let only: Option<Vec<usize>> = std::env::var("WARPSCOPE_WEB_SLIDES")
+        .ok()
+        .map(|v| v.split(',').filter_map(|s| s.trim().parse().ok()).collect());
+    let started = Instant::now();
+    let (mut lines, mut rates) = (Vec::new(), Vec::new());
+    for (i, slide) in deck.slides.iter().enumerate() {
+        let n = i + 1;
+        if only.as_ref().is_some_and(|o| !o.contains(&n)) {
+            continue;
         }
-        std::thread::sleep(Duration::from_millis(200));
-    };
-    assert!(said.contains(&format!("slides 1 to {}", deck.slides.len())), "{said}");
+        if let Some((_, why)) = NOT_IN_THE_PAGE.iter().find(|(s, _)| *s == slide.scene) {
+            lines.push(format!("slide {n} ({}): not timed in the page: {why}", slide.scene));
+            continue;
+        }
+        page.open(&format!("?slide={n}&frames=30"));
+        let s = page.wait_for(&format!("slide {n}'s frames"), |s| {
+            s["timed"] == true || !s["device_lost"].is_null() || s["gpu_errors"] != serde_json::json!([])
+        });
+        assert_eq!(
+            (&s["device_lost"], &s["gpu_errors"]),
+            (&serde_json::Value::Null, &serde_json::json!([])),
+            "slide {n}: {s}"
+        );
+        assert!(page.errors().is_empty(), "slide {n}: console errors {:?}", page.errors());
+        let report = &s["frame_reports"][0];
+        assert_eq!(report["slide"], n, "slide {n}: {s}");
+        let rate = report["frames_per_second"].as_f64().unwrap_or(f64::NAN);
+        assert!(rate.is_finite() && rate > 0.0, "slide {n}: {report}");
+        rates.push(rate);
+        lines.push(report["text"].as_str().unwrap_or_default().to_string());
+        // Kept for a look: target/web-shots/canvas-slide-NN.png.
+        let shot = page.screenshot();
+        std::fs::write(shots.join(format!("canvas-slide-{n:02}.png")), &shot)
+            .expect("the screenshot is written");
+        assert!(colours(&shot) > 16, "slide {n}: the canvas is nearly blank");
+    }
+    let mean = rates.iter().sum::<f64>() / rates.len().max(1) as f64;
+    let slowest = rates.iter().copied().fold(f64::INFINITY, f64::min);
+    let summary = format!(
+        "{}\n{} slides timed: mean {mean:.1} frames/s, slowest {slowest:.1}; {:.0} s in all\n",
+        lines.join("\n"),
+        rates.len(),
+        started.elapsed().as_secs_f64()
+    );
+    // Kept for a look: target/web-shots/frames.txt.
+    std::fs::write(shots.join("frames.txt"), &summary).expect("the report is written");
+    eprintln!("{summary}");
 }
 
 /// A lost device is said on the page, over the canvas a lost device no longer draws, with
@@ -384,65 +495,43 @@ fn the_deck_opens_at_the_addressed_slide_and_keys_step_it() {
 /// the canvas destroys it anyway: either way the page must say so).
 #[test]
 fn a_lost_device_is_said_on_the_page_with_a_reload() {
-    let Some((page, chromium)) = page_and_browser() else { return };
-    let _one = ONE_BROWSER.lock().unwrap_or_else(|e| e.into_inner());
-    let address = serve(page);
-    let browser = launch(chromium);
-    let tab = browser.new_tab().expect("a tab");
-    let console = watch_console(&tab);
-    tab.navigate_to(&format!("{address}/?slide=5&lose-device")).expect("navigates");
-    let text = |tab: &Tab, js: &str| -> String {
-        tab.evaluate(js, false)
-            .ok()
-            .and_then(|v| v.value)
-            .and_then(|v| v.as_str().map(String::from))
-            .unwrap_or_default()
-    };
-    let start = Instant::now();
-    let said = loop {
-        let said = text(&tab, "document.getElementById('status')?.textContent ?? ''");
-        if said.contains("GPU device was lost") || start.elapsed() > Duration::from_secs(120) {
-            break said;
-        }
-        std::thread::sleep(Duration::from_millis(200));
-    };
+    let Some(mut page) = open_page() else { return };
+    page.open("?slide=5&lose-device");
+    let status_text = "document.getElementById('status')?.textContent ?? ''";
+    let said = page.poll_text(status_text, Duration::from_secs(120), |t| t.contains("GPU device was lost"));
     assert!(
         said.contains("The GPU device was lost") && said.contains("reload the page"),
         "the page says {said:?}; status {:?}; console {:?}",
-        status(&tab),
-        console.lock().unwrap()
+        page.status(),
+        page.errors()
     );
-    assert_eq!(text(&tab, "document.getElementById('status').className"), "failed");
+    assert_eq!(page.text("document.getElementById('status').className"), "failed");
     // The app goes on publishing its state, the loss in it, and has panicked nowhere.
     // (`wait_for` stops at a page that says it failed: this one has, on purpose.)
     let start = Instant::now();
     let s = loop {
-        match status(&tab) {
+        match page.status() {
             Some(s) if !s["device_lost"].is_null() => break s,
             last if start.elapsed() > Duration::from_secs(60) => panic!("no loss in the status: {last:?}"),
             _ => std::thread::sleep(Duration::from_millis(200)),
         }
     };
     assert!(s["status"].as_str().is_some_and(|t| t.starts_with("The GPU device was lost")), "{s}");
-    let logged = console.lock().unwrap().clone();
+    let logged = page.errors();
     assert!(logged.iter().all(|m| !m.contains("panicked")), "{logged:?}");
     assert!(logged.iter().any(|m| m.contains("GPU device was lost")), "{logged:?}");
     // The button reloads the page at the same slide, without the drill.
-    tab.find_element("#reload").expect("a reload button").click().expect("a click");
-    let start = Instant::now();
-    while text(&tab, "window.location.search") != "?slide=5" && start.elapsed() < Duration::from_secs(60) {
-        std::thread::sleep(Duration::from_millis(200));
-    }
-    assert_eq!(text(&tab, "window.location.search"), "?slide=5");
+    page.tab.find_element("#reload").expect("a reload button").click().expect("a click");
+    let search = page.poll_text("window.location.search", Duration::from_secs(60), |t| t == "?slide=5");
+    assert_eq!(search, "?slide=5");
 }
 
 /// A scene carried in the address (`?toml=`, URL-encoded) is parsed in the page and its
 /// typed WGSL validated there by naga: a snippet with an error is said on the page in the
-/// words native warpscope says it for the same file.
+/// words native warpscope says it for the same file, offscreen and in the explorer.
 #[test]
 fn a_typed_snippet_with_an_error_is_said_on_the_page_as_natively() {
-    let Some((page, chromium)) = page_and_browser() else { return };
-    let _one = ONE_BROWSER.lock().unwrap_or_else(|e| e.into_inner());
+    let Some(mut page) = open_page() else { return };
     let scene = "title = \"mine\"\nn = 1000\nviews = [\"histogram\"]\n[warp]\ndistribution = \"typed\"\n\
                  f = \"fn f(x: f32) -> f32 { return x +* 2.0; }\"\nrange = [0.0, 1.0]\n";
     let native = warpscope::scene::Scene::parse("linked.toml", scene).expect_err("a bad snippet").to_string();
@@ -451,23 +540,13 @@ fn a_typed_snippet_with_an_error_is_said_on_the_page_as_natively() {
         .bytes()
         .map(|b| if b.is_ascii_alphanumeric() { (b as char).to_string() } else { format!("%{b:02X}") })
         .collect();
-    let address = serve(page);
-    let browser = launch(chromium);
-    let tab = browser.new_tab().expect("a tab");
-    let console = watch_console(&tab);
-    tab.navigate_to(&format!("{address}/?offscreen&toml={encoded}")).expect("navigates");
-    let start = Instant::now();
-    let said = loop {
-        let said = tab
-            .evaluate("document.getElementById('status')?.textContent ?? ''", false)
-            .ok()
-            .and_then(|v| v.value)
-            .and_then(|v| v.as_str().map(String::from))
-            .unwrap_or_default();
-        if said.starts_with("offscreen:") || start.elapsed() > Duration::from_secs(120) {
-            break said;
-        }
-        std::thread::sleep(Duration::from_millis(200));
-    };
-    assert_eq!(said, format!("offscreen: {native}"), "console {:?}", console.lock().unwrap());
+    page.open(&format!("?offscreen&toml={encoded}"));
+    let status_text = "document.getElementById('status')?.textContent ?? ''";
+    let said = page.poll_text(status_text, Duration::from_secs(120), |t| t.starts_with("offscreen:"));
+    assert_eq!(said, format!("offscreen: {native}"), "console {:?}", page.errors());
+    // The explorer on its canvas opens the address's scene as a dropped file: its status
+    // line says the same.
+    page.open(&format!("?toml={encoded}"));
+    let s = page.wait_for("the explorer's status", |s| !s["status"].as_str().unwrap_or_default().is_empty());
+    assert_eq!(s["status"], format!("cannot open linked.toml: {native}").as_str(), "{s}");
 }

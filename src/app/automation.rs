@@ -18,7 +18,7 @@ pub(super) struct Automation {
     timed_cpu: f64,
     shot: PendingShot,
     shot_saved: bool,
-    reported: bool,
+    pub(super) reported: bool,
     /// Frames the slide has been done for, and whether its screenshot is on its way
     /// (`screenshot_dir`).
     settled_frames: u32,
@@ -31,6 +31,16 @@ pub(super) struct Automation {
     /// its first frame then took to begin.
     pub(super) loaded_at: Option<web_time::Instant>,
     pub(super) first_frame: Option<std::time::Duration>,
+    /// The timed frames' reports, one a slide (`--frames`; a page's `?frames=N`).
+    pub(super) reports: Vec<FrameReport>,
+}
+
+/// What `--frames N` measured of a slide (or the one scene).
+pub(super) struct FrameReport {
+    pub slide: Option<usize>,
+    pub frames_per_second: f64,
+    /// The line `--frames` prints.
+    pub text: String,
 }
 
 /// Frames a slide's screenshot waits for the window to reach full screen before it is
@@ -111,7 +121,7 @@ impl WarpscopeApp {
                     .callback_resources
                     .get::<crate::figure::meshes::MeshResources>()
                     .map_or(0, |r| r.triangles_drawn().total());
-                println!(
+                let report = format!(
                     "{slide}{} frames in {seconds:.3} s: {:.1} frames/s, {:.1} ms a frame before presenting \
                      ({points} points, {triangles} triangles, {}x{} pixels{integration})",
                     limit - 1,
@@ -120,10 +130,17 @@ impl WarpscopeApp {
                     size.x.round(),
                     size.y.round()
                 );
+                #[cfg(not(target_arch = "wasm32"))]
+                println!("{report}");
+                self.automation.reports.push(FrameReport {
+                    slide: self.deck.as_ref().map(|(_, state)| state.index + 1),
+                    frames_per_second: (limit - 1) as f64 / seconds,
+                    text: report,
+                });
             }
             // A deck times every slide in turn.
             match self.deck.as_mut() {
-                Some((deck, state)) if state.index + 1 < state.len => {
+                Some((deck, state)) if state.index + 1 < state.len && !self.options.time_one_slide => {
                     state.index += 1;
                     let scene = deck.slides[state.index].scene.clone();
                     self.load(&scene, rs);

@@ -35,8 +35,10 @@ pub struct Options {
     /// The deck's slide to open at, counted from 0.
     pub first_slide: usize,
     pub scale: f32,
-    /// Quit after this many frames and print the frame rate.
+    /// Quit after this many frames and print the frame rate (a deck: each slide's in turn).
     pub frames: Option<u32>,
+    /// With `frames`, time only the slide the deck opens at (a page's `?slide=K&frames=N`).
+    pub time_one_slide: bool,
     /// Override the sample count (for timing runs).
     pub n: Option<u64>,
     /// Save a screenshot of the window here (after a few frames) before quitting.
@@ -373,8 +375,9 @@ impl eframe::App for WarpscopeApp {
         let Some(rs) = frame.wgpu_render_state().cloned() else { return };
         // A lost device draws and computes nothing more: say so, once, and stop.
         if let Some(why) = self.lost.why() {
-            if self.status != device_lost_message(&why) {
-                self.status = device_lost_message(&why);
+            let message = device_lost_message(&why);
+            if self.status != message {
+                self.status = message;
                 self.session = None;
                 self.realising = None;
                 #[cfg(not(target_arch = "wasm32"))]
@@ -482,7 +485,7 @@ impl eframe::App for WarpscopeApp {
             ctx.request_repaint_after(std::time::Duration::from_millis(250));
         }
         if sampling
-            || self.options.frames.is_some()
+            || self.options.frames.is_some() && !self.automation.reported
             || self.options.screenshot.is_some()
             || self.options.screenshot_dir.is_some()
         {

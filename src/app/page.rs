@@ -1,6 +1,7 @@
 //! What a page's address asks for and what the page reports: `?slide=N` opens the deck at
 //! slide N, `?scene=NAME` a built-in scene in the explorer, `?window` the explorer with
-//! the panel at the default scene. The status is what a test (or a lecture's notes) reads
+//! the panel at the default scene, `?frames=N` times the deck's slides as `present --frames`
+//! does. The status is what a test (or a lecture's notes) reads
 //! off a running page. Both are plain Rust, tested natively; the page's entry (src/web.rs) uses them.
 
 use super::deck::Deck;
@@ -17,6 +18,7 @@ pub fn options_from_query(query: &str) -> Result<Options, String> {
     let mut slide = None;
     let mut scene = None;
     let mut window = false;
+    let mut frames = None;
     for pair in query.trim_start_matches('?').split('&').filter(|p| !p.is_empty()) {
         let (key, value) = pair.split_once('=').unwrap_or((pair, ""));
         match key {
@@ -26,11 +28,26 @@ pub fn options_from_query(query: &str) -> Result<Options, String> {
             }
             "scene" => scene = Some(value.to_string()),
             "window" => window = true,
+            // Times every slide as `present --frames N` does (with ?slide=K, slide K alone);
+            // the status reports each.
+            "frames" => {
+                frames = Some(
+                    value
+                        .parse::<u32>()
+                        .ok()
+                        .filter(|n| *n >= 2)
+                        .ok_or_else(|| format!("?frames={value}: a count of frames, at least 2"))?,
+                )
+            }
             // A scene carried in the address (src/web.rs reads it): the explorer opens it.
             "toml" => window = true,
             // The page's offscreen check and its lost-device drill (src/web.rs), read there.
             "offscreen" | "lose-device" => {}
-            _ => return Err(format!("?{key}: the page takes ?slide=N, ?scene=NAME, ?toml=SCENE or ?window")),
+            _ => {
+                return Err(format!(
+                    "?{key}: the page takes ?slide=N, ?scene=NAME, ?toml=SCENE, ?window or ?frames=N"
+                ));
+            }
         }
     }
     let options = |scene: String, deck: Option<Deck>, first_slide: usize| Options {
@@ -38,7 +55,8 @@ pub fn options_from_query(query: &str) -> Result<Options, String> {
         deck,
         first_slide,
         scale: 1.0,
-        frames: None,
+        frames,
+        time_one_slide: frames.is_some() && slide.is_some(),
         n: None,
         screenshot: None,
         export_dir: None,
@@ -107,6 +125,12 @@ impl WarpscopeApp {
         status["settled"] = serde_json::json!(!self.is_busy() && self.session.is_some());
         status["status"] = serde_json::json!(self.status);
         status["device_lost"] = serde_json::json!(self.lost.why());
+        let reports = &self.automation.reports;
+        status["frame_reports"] = reports
+            .iter()
+            .map(|r| serde_json::json!({"slide": r.slide, "frames_per_second": r.frames_per_second, "text": r.text}))
+            .collect();
+        status["timed"] = serde_json::json!(self.automation.reported);
         status
     }
 }
@@ -128,7 +152,14 @@ mod tests {
         // A scene in the address opens in the explorer (the page hands it over as a drop).
         let linked = options_from_query("?toml=title%20%3D%20%22x%22").expect("a linked scene");
         assert!(linked.deck.is_none() && linked.scene == DEFAULT_SCENE);
+        // The deck timed a slide at a time, as `present --frames 30` times it; slide 5 alone.
+        let timed = options_from_query("?frames=30").expect("a timed deck");
+        assert_eq!((timed.frames, timed.first_slide, timed.time_one_slide), (Some(30), 0, false));
+        let one = options_from_query("?frames=30&slide=5").expect("a timed slide");
+        assert_eq!((one.frames, one.first_slide, one.time_one_slide), (Some(30), 4, true));
         for (query, says) in [
+            ("?frames=1", "at least 2"),
+            ("?frames=many", "a count of frames"),
             ("?slide=0", "slides 1 to"),
             (&format!("?slide={}", slides.len() + 1), "slides 1 to"),
             ("?slide=x", "not a slide number"),

@@ -346,6 +346,7 @@ fn window(scene: &str, dir: &std::path::Path) -> Harness<'static, warpscope::app
         first_slide: 0,
         scale: 1.0,
         frames: None,
+        time_one_slide: false,
         n: None,
         screenshot: None,
         export_dir: Some(dir.to_path_buf()),
