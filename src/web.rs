@@ -43,6 +43,9 @@ pub async fn start() -> Result<(), JsValue> {
         ),
         None => None,
     };
+    // `?lose-device`: the device destroyed a second after the app starts, as a driver or a
+    // browser may take it, so that what the page does then can be seen and tested.
+    let lose_device = query.trim_start_matches('?').split('&').any(|p| p == "lose-device");
     if query.trim_start_matches('?').split('&').any(|p| p == "offscreen") {
         let scene = match &linked {
             Some(text) => crate::scene::Scene::parse(LINKED_SCENE, text),
@@ -53,14 +56,11 @@ pub async fn start() -> Result<(), JsValue> {
                     .map_or(options.scene.clone(), |d| d.slides[options.first_slide].scene.clone()),
             ),
         };
-        return offscreen(scene).await.map_err(|e| fail(&document, &format!("offscreen: {e}")));
+        return offscreen(scene, lose_device).await.map_err(|e| fail(&document, &format!("offscreen: {e}")));
     }
     if let Some(text) = &linked {
         browser::offer_dropped(LINKED_SCENE, text);
     }
-    // `?lose-device`: the device destroyed a second after the app starts, as a driver or a
-    // browser may take it, so that what the page does then can be seen and tested.
-    let lose_device = query.trim_start_matches('?').split('&').any(|p| p == "lose-device");
     let started = eframe::WebRunner::new()
         .start(
             canvas,
@@ -69,11 +69,7 @@ pub async fn start() -> Result<(), JsValue> {
                 if let Some(rs) = &cc.wgpu_render_state {
                     rs.device.on_uncaptured_error(Arc::new(|e| browser::record_gpu_error(e.to_string())));
                     if lose_device {
-                        let device = rs.device.clone();
-                        wasm_bindgen_futures::spawn_local(async move {
-                            sleep_ms(1000).await;
-                            device.destroy();
-                        });
+                        destroy_in_a_second(rs.device.clone());
                     }
                 }
                 let app = WarpscopeApp::new(cc, options)
@@ -109,7 +105,10 @@ fn fail(document: &web_sys::Document, message: &str) -> JsValue {
 /// `window.warpscopePng`). It is how the page's numbers are compared with native
 /// `render`'s for the same scene and seed, and its figure drawn at `render`'s size whatever
 /// the browser's window.
-async fn offscreen(scene: Result<crate::scene::Scene, crate::scene::SceneError>) -> Result<(), String> {
+async fn offscreen(
+    scene: Result<crate::scene::Scene, crate::scene::SceneError>,
+    lose_device: bool,
+) -> Result<(), String> {
     use crate::session::{Ladders, Pace, Session};
     let instance = wgpu::Instance::new(wgpu::InstanceDescriptor {
         backends: wgpu::Backends::BROWSER_WEBGPU,
@@ -118,16 +117,19 @@ async fn offscreen(scene: Result<crate::scene::Scene, crate::scene::SceneError>)
     let adapter = instance.request_adapter(&Default::default()).await.map_err(|e| e.to_string())?;
     let gpu = crate::gpu::Gpu::from_adapter(adapter).await.map_err(|e| e.to_string())?;
     gpu.device.on_uncaptured_error(Arc::new(|e| browser::record_gpu_error(e.to_string())));
-    // A lost device computes nothing more, and a browser refuses it new buffers: said, not
-    // drawn.
+    // A lost device computes nothing more, and a browser refuses it new buffers: what fails
+    // after a loss is said as the loss, and nothing more is drawn.
     let lost = crate::gpu::LostDevice::watch(&gpu.device);
+    if lose_device {
+        destroy_in_a_second(gpu.device.clone());
+    }
     let said = |e: String| lost.why().map_or(e, |why| crate::app::device_lost_message(&why));
     let scene = scene.map_err(|e| e.to_string())?;
-    let scene = scene.realised_async(&gpu).await.map_err(|e| e.to_string())?;
+    let scene = scene.realised_async(&gpu).await.map_err(|e| said(e.to_string()))?;
     // The preparation a task of the event loop (woken as its reads arrive), the
     // integrations unpaced, as `render` runs them.
     let mut session =
-        Session::new_with(&gpu, scene, &Ladders::default(), true, false).map_err(|e| e.to_string())?;
+        Session::new_with(&gpu, scene, &Ladders::default(), true, false).map_err(|e| said(e.to_string()))?;
     let mut steps = 0u64;
     let publish = |session: &Session, steps: u64| {
         let mut status = crate::app::page::session_status(Some(session));
@@ -138,12 +140,15 @@ async fn offscreen(scene: Result<crate::scene::Scene, crate::scene::SceneError>)
         }
     };
     while session.step(&gpu, Pace::UNPACED).map_err(|e| said(e.to_string()))? {
+        if lost.why().is_some() {
+            break;
+        }
         steps += 1;
         publish(&session, steps);
         next_turn().await;
     }
-    if let Some(why) = lost.why() {
-        return Err(crate::app::device_lost_message(&why));
+    if lost.why().is_some() {
+        return Err(said(String::new()));
     }
     let figure = session.figure().clone();
     let (width, height) = (1600, 900);
@@ -157,7 +162,7 @@ async fn offscreen(scene: Result<crate::scene::Scene, crate::scene::SceneError>)
         meshes,
     )
     .await
-    .map_err(|e| e.to_string())?;
+    .map_err(|e| said(e.to_string()))?;
     let meta = crate::figure::render::scene_metadata(session.scene(), &gpu.describe());
     let mut png = Vec::new();
     crate::figure::render::encode_png(&mut png, "figure", width, height, &pixels.rgba, &meta)
@@ -165,6 +170,14 @@ async fn offscreen(scene: Result<crate::scene::Scene, crate::scene::SceneError>)
     browser::keep_png(&png);
     publish(&session, steps);
     Ok(())
+}
+
+/// The `?lose-device` drill: destroys `device` a second from now.
+fn destroy_in_a_second(device: wgpu::Device) {
+    wasm_bindgen_futures::spawn_local(async move {
+        sleep_ms(1000).await;
+        device.destroy();
+    });
 }
 
 /// A future ready at the event loop's next turn (a zero-delay timeout), when the GPU's

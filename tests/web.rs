@@ -41,6 +41,24 @@ const CHROMIUM_FLAGS: [&str; 7] = [
 /// err by 2^-11, so their statistical verdicts are reported rather than required equal.
 const TYPED_TRIG_SCENES: [&str; 1] = ["typed-integrand"];
 
+/// What the page says in its #status element, as JavaScript.
+const SAID: &str = "document.getElementById('status')?.textContent ?? ''";
+
+/// Where the tests leave what they saw, for a look: the figures, screenshots and reports.
+fn shots_dir() -> PathBuf {
+    let shots = Path::new(env!("CARGO_MANIFEST_DIR")).join("target/web-shots");
+    std::fs::create_dir_all(&shots).expect("a folder for what the tests saw");
+    shots
+}
+
+/// Whether slide `n` is to be checked: WARPSCOPE_WEB_SLIDES=3,14 checks those only (a
+/// quick look); every slide otherwise.
+fn chosen(n: usize) -> bool {
+    std::env::var("WARPSCOPE_WEB_SLIDES")
+        .map(|v| v.split(',').filter_map(|s| s.trim().parse().ok()).any(|s: usize| s == n))
+        .unwrap_or(true)
+}
+
 /// Slides the page's check leaves out, and why.
 const NOT_IN_THE_PAGE: [(&str, &str); 1] = [(
     "curse",
@@ -116,6 +134,8 @@ fn open_page() -> Option<Page> {
     None
 }
 
+/// Starts Chromium headless (WARPSCOPE_HEADED=1: in a window) with CHROMIUM_FLAGS, or with
+/// WARPSCOPE_CHROMIUM_ARGS in their place.
 fn launch(chromium: PathBuf) -> Browser {
     let flags = std::env::var("WARPSCOPE_CHROMIUM_ARGS").unwrap_or_else(|_| CHROMIUM_FLAGS.join(" "));
     let args: Vec<&OsStr> = flags.split_whitespace().map(OsStr::new).collect();
@@ -153,7 +173,12 @@ impl Page {
 
     /// What the page says in its #status element.
     fn said(&self) -> String {
-        self.text("document.getElementById('status')?.textContent ?? ''")
+        self.text(SAID)
+    }
+
+    /// Polls what the page says until it satisfies `done` or `timeout` has passed.
+    fn poll_said(&self, timeout: Duration, done: impl Fn(&str) -> bool) -> String {
+        self.poll_text(SAID, timeout, done)
     }
 
     /// Polls `js` until its text satisfies `done` or `timeout` has passed; returns the last.
@@ -283,17 +308,12 @@ fn every_slide_settles_in_headless_chromium_with_the_native_numbers() {
     let Some(mut page) = open_page() else { return };
     let deck = warpscope::app::deck::Deck::builtin().expect("the deck");
     let gpu = warpscope::gpu::Gpu::new().expect("a native adapter for the reference numbers");
-    let shots = Path::new(env!("CARGO_MANIFEST_DIR")).join("target/web-shots");
-    std::fs::create_dir_all(&shots).expect("a folder for the figures");
-    // WARPSCOPE_WEB_SLIDES=3,14 checks those slides only (a quick look).
-    let only: Option<Vec<usize>> = std::env::var("WARPSCOPE_WEB_SLIDES")
-        .ok()
-        .map(|v| v.split(',').filter_map(|s| s.trim().parse().ok()).collect());
+    let shots = shots_dir();
     let mut failures = Vec::new();
     let mut reported = Vec::new();
     for (i, slide) in deck.slides.iter().enumerate() {
         let n = i + 1;
-        if only.as_ref().is_some_and(|o| !o.contains(&n)) {
+        if !chosen(n) {
             continue;
         }
         if let Some((_, why)) = NOT_IN_THE_PAGE.iter().find(|(s, _)| *s == slide.scene) {
@@ -415,16 +435,12 @@ fn the_deck_opens_at_the_addressed_slide_and_keys_step_it() {
     assert!(page.errors().is_empty(), "console errors {:?}", page.errors());
     // What the canvas shows: a slide, not a blank page.
     let shot = page.screenshot();
-    let shots = Path::new(env!("CARGO_MANIFEST_DIR")).join("target/web-shots");
-    std::fs::create_dir_all(&shots).expect("a folder for the screenshots");
-    std::fs::write(shots.join("canvas-slide-03.png"), &shot).expect("the screenshot is written");
+    std::fs::write(shots_dir().join("canvas-slide-03.png"), &shot).expect("the screenshot is written");
     assert!(colours(&shot) > 16, "the canvas is nearly blank (target/web-shots/canvas-slide-03.png)");
     // A bad address says what is valid, on the page.
     page.open("?slide=99");
     let expected = format!("slides 1 to {}", deck.slides.len());
-    let said = page.poll_text("document.getElementById('status')?.textContent ?? ''", SETTLE_TIMEOUT, |t| {
-        t.contains("slides 1 to")
-    });
+    let said = page.poll_said(SETTLE_TIMEOUT, |t| t.contains("slides 1 to"));
     assert!(said.contains(&expected), "{said}");
 }
 
@@ -437,16 +453,12 @@ fn the_deck_opens_at_the_addressed_slide_and_keys_step_it() {
 fn every_slide_draws_its_frames_on_the_canvas() {
     let Some(mut page) = open_page() else { return };
     let deck = warpscope::app::deck::Deck::builtin().expect("the deck");
-    let shots = Path::new(env!("CARGO_MANIFEST_DIR")).join("target/web-shots");
-    std::fs::create_dir_all(&shots).expect("a folder for the screenshots");
-    let only: Option<Vec<usize>> = std::env::var("WARPSCOPE_WEB_SLIDES")
-        .ok()
-        .map(|v| v.split(',').filter_map(|s| s.trim().parse().ok()).collect());
+    let shots = shots_dir();
     let started = Instant::now();
     let (mut lines, mut rates) = (Vec::new(), Vec::new());
     for (i, slide) in deck.slides.iter().enumerate() {
         let n = i + 1;
-        if only.as_ref().is_some_and(|o| !o.contains(&n)) {
+        if !chosen(n) {
             continue;
         }
         if let Some((_, why)) = NOT_IN_THE_PAGE.iter().find(|(s, _)| *s == slide.scene) {
@@ -455,7 +467,7 @@ fn every_slide_draws_its_frames_on_the_canvas() {
         }
         page.open(&format!("?slide={n}&frames=30"));
         let s = page.wait_for(&format!("slide {n}'s frames"), |s| {
-            s["timed"] == true || !s["device_lost"].is_null() || s["gpu_errors"] != serde_json::json!([])
+            s["timed"] == true || s["gpu_errors"] != serde_json::json!([])
         });
         assert_eq!(
             (&s["device_lost"], &s["gpu_errors"]),
@@ -463,6 +475,8 @@ fn every_slide_draws_its_frames_on_the_canvas() {
             "slide {n}: {s}"
         );
         assert!(page.errors().is_empty(), "slide {n}: console errors {:?}", page.errors());
+        // The slide's scene ran: it has samples, and nothing went wrong on the way.
+        assert!(s["samples"].as_u64().is_some_and(|k| k > 0) && s["status"] == "", "slide {n}: {s}");
         let report = &s["frame_reports"][0];
         assert_eq!(report["slide"], n, "slide {n}: {s}");
         let rate = report["frames_per_second"].as_f64().unwrap_or(f64::NAN);
@@ -491,14 +505,13 @@ fn every_slide_draws_its_frames_on_the_canvas() {
 /// A lost device is said on the page, over the canvas a lost device no longer draws, with
 /// a button that reloads the page; the tab goes on answering, and nothing panics. The
 /// page's `?lose-device` drill destroys the device a second after the app starts, as a
-/// driver reset or a browser reclaiming its GPU would (on SwiftShader the first present to
-/// the canvas destroys it anyway: either way the page must say so).
+/// driver reset or a browser reclaiming its GPU would; offscreen, what fails after the loss
+/// is said as the loss, and no figure is drawn.
 #[test]
 fn a_lost_device_is_said_on_the_page_with_a_reload() {
     let Some(mut page) = open_page() else { return };
     page.open("?slide=5&lose-device");
-    let status_text = "document.getElementById('status')?.textContent ?? ''";
-    let said = page.poll_text(status_text, Duration::from_secs(120), |t| t.contains("GPU device was lost"));
+    let said = page.poll_said(Duration::from_secs(120), |t| t.contains("GPU device was lost"));
     assert!(
         said.contains("The GPU device was lost") && said.contains("reload the page"),
         "the page says {said:?}; status {:?}; console {:?}",
@@ -524,6 +537,15 @@ fn a_lost_device_is_said_on_the_page_with_a_reload() {
     page.tab.find_element("#reload").expect("a reload button").click().expect("a click");
     let search = page.poll_text("window.location.search", Duration::from_secs(60), |t| t == "?slide=5");
     assert_eq!(search, "?slide=5");
+    // Offscreen, on a slide that takes longer than a second to settle (the hard shadow).
+    page.open("?slide=33&offscreen&lose-device");
+    let said = page.poll_said(SETTLE_TIMEOUT, |t| t.starts_with("offscreen:"));
+    assert!(
+        said.starts_with("offscreen: The GPU device was lost"),
+        "the page says {said:?}; {:?}",
+        page.status()
+    );
+    assert_eq!(page.text("String(window.warpscopePng === undefined)"), "true", "a figure was drawn");
 }
 
 /// A scene carried in the address (`?toml=`, URL-encoded) is parsed in the page and its
@@ -541,8 +563,7 @@ fn a_typed_snippet_with_an_error_is_said_on_the_page_as_natively() {
         .map(|b| if b.is_ascii_alphanumeric() { (b as char).to_string() } else { format!("%{b:02X}") })
         .collect();
     page.open(&format!("?offscreen&toml={encoded}"));
-    let status_text = "document.getElementById('status')?.textContent ?? ''";
-    let said = page.poll_text(status_text, Duration::from_secs(120), |t| t.starts_with("offscreen:"));
+    let said = page.poll_said(Duration::from_secs(120), |t| t.starts_with("offscreen:"));
     assert_eq!(said, format!("offscreen: {native}"), "console {:?}", page.errors());
     // The explorer on its canvas opens the address's scene as a dropped file: its status
     // line says the same.

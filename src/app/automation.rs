@@ -18,7 +18,8 @@ pub(super) struct Automation {
     timed_cpu: f64,
     shot: PendingShot,
     shot_saved: bool,
-    pub(super) reported: bool,
+    /// Whether every slide `--frames` times has been timed (a page publishes it as `timed`).
+    pub(super) timed: bool,
     /// Frames the slide has been done for, and whether its screenshot is on its way
     /// (`screenshot_dir`).
     settled_frames: u32,
@@ -37,6 +38,7 @@ pub(super) struct Automation {
 
 /// What `--frames N` measured of a slide (or the one scene).
 pub(super) struct FrameReport {
+    /// The slide timed, counted from 1 (None: the one scene of the window).
     pub slide: Option<usize>,
     pub frames_per_second: f64,
     /// The line `--frames` prints.
@@ -69,7 +71,9 @@ impl WarpscopeApp {
         // Frames are timed as projected: from when the window is full screen, and the
         // slide's own GPU work (its views' and the integrations' set-up) is done.
         let awaiting_full_screen = self.awaiting_full_screen(ctx);
-        let preparing = self.session.as_ref().is_some_and(crate::session::Session::is_preparing);
+        // (A page realises a typed scene over several frames, before its session exists.)
+        let preparing = self.realising.is_some()
+            || self.session.as_ref().is_some_and(crate::session::Session::is_preparing);
         if awaiting_full_screen || preparing && self.options.frames.is_some() {
             self.automation.frame = 0;
         }
@@ -89,7 +93,7 @@ impl WarpscopeApp {
         self.slide_screenshots(ctx, rs, awaiting_full_screen);
         if let Some(limit) = self.options.frames
             && self.automation.frame > limit
-            && !self.automation.reported
+            && !self.automation.timed
         {
             if let Some(t) = self.automation.started {
                 let seconds = t.elapsed().as_secs_f64();
@@ -121,11 +125,12 @@ impl WarpscopeApp {
                     .callback_resources
                     .get::<crate::figure::meshes::MeshResources>()
                     .map_or(0, |r| r.triangles_drawn().total());
+                let rate = (limit - 1) as f64 / seconds;
                 let report = format!(
                     "{slide}{} frames in {seconds:.3} s: {:.1} frames/s, {:.1} ms a frame before presenting \
                      ({points} points, {triangles} triangles, {}x{} pixels{integration})",
                     limit - 1,
-                    (limit - 1) as f64 / seconds,
+                    rate,
                     1e3 * self.automation.timed_cpu / f64::from(limit - 1),
                     size.x.round(),
                     size.y.round()
@@ -134,7 +139,7 @@ impl WarpscopeApp {
                 println!("{report}");
                 self.automation.reports.push(FrameReport {
                     slide: self.deck.as_ref().map(|(_, state)| state.index + 1),
-                    frames_per_second: (limit - 1) as f64 / seconds,
+                    frames_per_second: rate,
                     text: report,
                 });
             }
@@ -147,10 +152,12 @@ impl WarpscopeApp {
                     self.automation.frame = 0;
                     self.automation.started = None;
                 }
-                _ => self.automation.reported = true,
+                _ => self.automation.timed = true,
             }
         }
-        if self.automation.reported && (self.options.screenshot.is_none() || self.automation.shot_saved) {
+        // A page has no window to close: it goes on showing the last slide timed.
+        #[cfg(not(target_arch = "wasm32"))]
+        if self.automation.timed && (self.options.screenshot.is_none() || self.automation.shot_saved) {
             ctx.send_viewport_cmd(egui::ViewportCommand::Close);
         }
     }

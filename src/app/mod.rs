@@ -485,7 +485,7 @@ impl eframe::App for WarpscopeApp {
             ctx.request_repaint_after(std::time::Duration::from_millis(250));
         }
         if sampling
-            || self.options.frames.is_some() && !self.automation.reported
+            || self.options.frames.is_some() && !self.automation.timed
             || self.options.screenshot.is_some()
             || self.options.screenshot_dir.is_some()
         {

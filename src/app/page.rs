@@ -110,8 +110,9 @@ pub fn session_status(session: Option<&Session>) -> serde_json::Value {
 }
 
 impl WarpscopeApp {
-    /// What the app shows, as JSON: [`session_status`] with the slide, the title as shown
-    /// and the status line.
+    /// What the app shows, as JSON: [`session_status`] with the slide, the title as shown,
+    /// the status line, a lost device's cause, and the frame timings (`frame_reports`, and
+    /// `timed` once every slide asked for is timed).
     pub fn page_status(&self) -> serde_json::Value {
         let mut status = session_status(self.session.as_ref());
         status["slide"] = serde_json::json!(self.slide().map(|i| i + 1));
@@ -130,7 +131,7 @@ impl WarpscopeApp {
             .iter()
             .map(|r| serde_json::json!({"slide": r.slide, "frames_per_second": r.frames_per_second, "text": r.text}))
             .collect();
-        status["timed"] = serde_json::json!(self.automation.reported);
+        status["timed"] = serde_json::json!(self.automation.timed);
         status
     }
 }

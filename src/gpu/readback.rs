@@ -80,7 +80,7 @@ pub struct PendingMap {
     buffer: wgpu::Buffer,
     slot: Arc<Mutex<MapSlot>>,
     /// A buffer made for this one read ([`PendingMap::once`]), destroyed with it.
-    _once: Option<Transient>,
+    _destroy_with: Option<Transient>,
 }
 
 impl PendingMap {
@@ -89,8 +89,8 @@ impl PendingMap {
         Self::mapping(buffer, None)
     }
 
-    /// Maps a staging buffer made for this one read: it is destroyed once the read is done
-    /// (or dropped).
+    /// Maps a staging buffer made for this one read: it is destroyed when the PendingMap (or
+    /// its `read` future) is dropped.
     pub fn once(buffer: wgpu::Buffer) -> PendingMap {
         let owned = Transient(buffer.clone());
         Self::mapping(&buffer, Some(owned))
@@ -107,7 +107,7 @@ impl PendingMap {
                 }
             }
         });
-        PendingMap { buffer: buffer.clone(), slot, _once: once }
+        PendingMap { buffer: buffer.clone(), slot, _destroy_with: once }
     }
 
     /// Whether the mapping has finished (or failed); the device must have been polled.

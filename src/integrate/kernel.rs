@@ -329,8 +329,13 @@ impl Integrator {
             encode_dispatch(gpu, &mut encoder, "integrate bindings", &p.pipeline, &buffers, groups);
             encoder.copy_buffer_to_buffer(&partials, 0, &staging, 0, size);
             gpu.queue.submit([encoder.finish()]);
-            let (_partials, staging) = (Transient(partials), PendingMap::once(staging));
-            InFlight { _partials, staging, groups, count, shift }
+            InFlight {
+                _partials: Transient(partials),
+                staging: PendingMap::once(staging),
+                groups,
+                count,
+                shift,
+            }
         })?;
         self.in_flight.push_back(batch);
         Ok(())
