@@ -62,7 +62,8 @@ pub fn shared_structs() -> Vec<SharedStruct> {
                 replicates,
                 remainder,
                 compensate,
-                nodes
+                nodes,
+                dims
             ]
         ),
         shared!(

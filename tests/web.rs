@@ -59,14 +59,6 @@ fn chosen(n: usize) -> bool {
         .unwrap_or(true)
 }
 
-/// Slides the page's check leaves out, and why.
-const NOT_IN_THE_PAGE: [(&str, &str); 1] = [(
-    "curse",
-    "its chart compiles 24 integration pipelines, and SwiftShader's GPU process grows in steps of \
-     0.5 to 1.4 GB as they compile until it is lost (a browser frees a dropped pipeline only when \
-     its garbage collector runs)",
-)];
-
 /// One browser at a time: a second SwiftShader GPU process beside the first gets no
 /// WebGPU adapter.
 static ONE_BROWSER: Mutex<()> = Mutex::new(());
@@ -316,10 +308,6 @@ fn every_slide_settles_in_headless_chromium_with_the_native_numbers() {
         if !chosen(n) {
             continue;
         }
-        if let Some((_, why)) = NOT_IN_THE_PAGE.iter().find(|(s, _)| *s == slide.scene) {
-            eprintln!("slide {n} ({}): not checked in the page: {why}", slide.scene);
-            continue;
-        }
         let started = Instant::now();
         page.open(&format!("?slide={n}&offscreen"));
         let s = page.wait_for(&format!("slide {n}"), |s| s["settled"] == true);
@@ -456,13 +444,8 @@ fn every_slide_draws_its_frames_on_the_canvas() {
     let shots = shots_dir();
     let started = Instant::now();
     let (mut lines, mut rates) = (Vec::new(), Vec::new());
-    for (i, slide) in deck.slides.iter().enumerate() {
-        let n = i + 1;
+    for n in 1..=deck.slides.len() {
         if !chosen(n) {
-            continue;
-        }
-        if let Some((_, why)) = NOT_IN_THE_PAGE.iter().find(|(s, _)| *s == slide.scene) {
-            lines.push(format!("slide {n} ({}): not timed in the page: {why}", slide.scene));
             continue;
         }
         page.open(&format!("?slide={n}&frames=30"));

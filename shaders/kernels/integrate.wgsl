@@ -36,6 +36,8 @@ struct IntegrateParams {
     compensate: f32,
     // Nodes of a 1D rule (64-bit).
     nodes: vec2<u32>,
+    // The cube's dimension, read by kernels built for any dimension (`cube_dims`).
+    dims: u32,
 }
 
 // Laid out as `Partial` in src/integrate/estimate.rs (checked by src/layout.rs).
@@ -59,6 +61,8 @@ struct Partial {
 }
 
 @group(0) @binding(0) var<uniform> params: IntegrateParams;
+// params.dims, read once by `main` for a `point_value` built for any dimension.
+var<private> cube_dims: u32;
 @group(0) @binding(1) var<storage, read_write> partials: array<Partial>;
 
 const WORKGROUP_SIZE: u32 = 64u;
@@ -183,6 +187,7 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) 
     // The uniforms every sample reads are read once here: llvmpipe reads a uniform inside
     // a loop once per lane.
     warp_params = params.warp;
+    cube_dims = params.dims;
     let shift = params.shift;
     let compensate = params.compensate;
     // The stride is a multiple of R (the host rounds the workgroups up), so every point an

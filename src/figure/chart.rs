@@ -232,8 +232,9 @@ pub fn write_runs_csv(path: &std::path::Path, runs: &[Run]) -> Result<(), super:
 }
 
 /// Error against dimension at a fixed budget: midpoint grids of floor(B^(1/d))^d points
-/// against B independent and B scrambled-Sobol samples (RMSE over seeds). `progress` hears
-/// of each run by the dimensions done, and stops the runs by breaking.
+/// against B independent and B scrambled-Sobol samples (RMSE over seeds). Each method
+/// compiles one kernel, for any dimension. `progress` hears of each run by the dimensions
+/// done, and stops the runs by breaking.
 pub async fn dimension_runs(
     gpu: &Gpu,
     integrand: impl Fn(u32) -> Integrand,
@@ -243,13 +244,18 @@ pub async fn dimension_runs(
     mut progress: impl FnMut(u32) -> std::ops::ControlFlow<()>,
 ) -> Result<Vec<Run>, super::FigureError> {
     let mut runs = Vec::new();
+    let mut kernels: [Option<IntegrationPipeline>; DIMENSION_METHODS.len()] = Default::default();
     for dim in 1..=max_dim {
         let f = integrand(dim);
-        for (estimator, sampler) in DIMENSION_METHODS {
+        for ((estimator, sampler), kernel) in DIMENSION_METHODS.into_iter().zip(&mut kernels) {
             // A grid is one run: it has no seed.
             let seeds = if estimator.is_quadrature() { 1 } else { seeds };
             let method = Method::new(f.clone(), estimator, None, sampler, 1.0)?;
-            let pipeline = Arc::new(IntegrationPipeline::new(gpu, &method)?);
+            let kernel = match kernel {
+                Some(kernel) => kernel,
+                None => kernel.insert(IntegrationPipeline::any_dimension(gpu, &method)?),
+            };
+            let pipeline = Arc::new(kernel.for_method(gpu, &method)?);
             for seed in 0..seeds {
                 let r = integrate_with_async(gpu, &pipeline, budget, seed, DEFAULT_BATCH, |_, _| {}).await?;
                 runs.push(Run::new(format!("{}|{dim}", method.label()), seed, &r));

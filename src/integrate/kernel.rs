@@ -3,7 +3,7 @@
 //! on the CPU in f64, so a frame can add a batch without stalling.
 
 use super::estimate::{Accumulator, ErrorModel, Partial};
-use super::method::Method;
+use super::method::{CubeDimension, Method};
 use crate::gpu::compose::warp_kernel_pipeline_with;
 use crate::gpu::readback::{PendingMap, Transient};
 use crate::gpu::sampling::table_buffer;
@@ -31,8 +31,10 @@ pub(crate) struct IntegrateParams {
     pub(crate) remainder: u32,
     pub(crate) compensate: f32,
     pub(crate) nodes: [u32; 2],
+    pub(crate) dims: u32,
+    pub(crate) _pad: [u32; 3],
 }
-const _: () = assert!(std::mem::size_of::<IntegrateParams>() == 144);
+const _: () = assert!(std::mem::size_of::<IntegrateParams>() == 160);
 
 pub const WORKGROUP_SIZE: u32 = 64;
 /// Points an invocation sums, unless the integrand has loops of its own.
@@ -42,6 +44,13 @@ pub const SAMPLES_PER_INVOCATION: u32 = 1024;
 /// 32768 iterations) takes one point an invocation, so no sum is cut short. Every partial
 /// also counts the points it summed, and a batch that comes back short is an error.
 pub const SAMPLES_PER_INVOCATION_WITH_LOOPS: u32 = 1;
+// A kernel built for any dimension loops over the cube's dimensions, and a grid's or a
+// rule's node on axis d loops d times: in MAX_DIM dimensions its loops, with the
+// invocation's own, stay under llvmpipe's 65535 (checked again by each partial's count).
+const _: () = {
+    let d = crate::integrate::integrands::MAX_DIM;
+    assert!(SAMPLES_PER_INVOCATION * (d + d * (d - 1) / 2) + SAMPLES_PER_INVOCATION / 4 < 65535);
+};
 /// Replicates a replicated estimator runs unless told otherwise.
 pub const DEFAULT_REPLICATES: u32 = 16;
 /// The most replicates one integration may run.
@@ -53,10 +62,15 @@ fn partial_count(groups: u32) -> u64 {
 
 /// Full source of the integration kernel for a method.
 pub fn integrate_kernel_source(method: &Method) -> Result<String, GpuError> {
+    integrate_kernel_source_for(method, CubeDimension::Compiled)
+}
+
+/// [`integrate_kernel_source`], with a cube's dimension written in or read from the parameters.
+pub fn integrate_kernel_source_for(method: &Method, dimension: CubeDimension) -> Result<String, GpuError> {
     Ok(format!(
         "{}\n// ---- generated for this method ----\n{}",
         resolve_imports_with("integrate", &method.wgsl_imports())?,
-        method.wgsl()
+        method.wgsl_for(dimension)
     ))
 }
 
@@ -73,6 +87,8 @@ pub enum Summation {
 pub struct IntegrationPipeline {
     pub method: Method,
     pub summation: Summation,
+    /// Whether the kernel reads its cube's dimension from its parameters.
+    pub dimension: CubeDimension,
     /// Points each invocation sums.
     pub samples_per_invocation: u32,
     /// The total mass of the pdf the estimator divides by (pdf_scale included), computed
@@ -103,10 +119,58 @@ impl IntegrationPipeline {
         method: &Method,
         summation: Summation,
     ) -> Result<IntegrationPipeline, GpuError> {
+        Self::with_options(gpu, method, summation, CubeDimension::of(method))
+    }
+
+    /// A kernel that integrates `method`'s integrand on a cube of any dimension, read from
+    /// its parameters ([`CubeDimension::Parameter`]); [`IntegrationPipeline::for_method`]
+    /// lends it to the method in each dimension. Only a cube's integrand without a pdf
+    /// has one ([`Method::has_any_dimension`]).
+    pub fn any_dimension(gpu: &Gpu, method: &Method) -> Result<IntegrationPipeline, GpuError> {
+        Self::with_options(gpu, method, Summation::Compensated, CubeDimension::Parameter)
+    }
+
+    /// This kernel, built for any dimension, for `method`: the same method in another
+    /// dimension. A method whose kernel would differ is an error.
+    pub fn for_method(&self, gpu: &Gpu, method: &Method) -> Result<IntegrationPipeline, GpuError> {
+        let same_kernel = self.dimension == CubeDimension::Parameter
+            && method.has_any_dimension()
+            && method.wgsl_for(CubeDimension::Parameter) == self.method.wgsl_for(CubeDimension::Parameter)
+            && method.wgsl_imports() == self.method.wgsl_imports();
+        if !same_kernel {
+            return Err(GpuError::Shader {
+                name: format!("integrate {}", self.method.label()),
+                message: format!("its kernel is not built for any dimension of {}", method.label()),
+            });
+        }
+        Ok(IntegrationPipeline {
+            method: method.clone(),
+            params: params_buffer(gpu),
+            shift_hint: Default::default(),
+            pipeline: self.pipeline.clone(),
+            table: self.table.clone(),
+            ..*self
+        })
+    }
+
+    /// As [`IntegrationPipeline::with_summation`], choosing where a cube's dimension comes
+    /// from (tests compare the two kernels).
+    pub fn with_options(
+        gpu: &Gpu,
+        method: &Method,
+        summation: Summation,
+        dimension: CubeDimension,
+    ) -> Result<IntegrationPipeline, GpuError> {
+        if dimension == CubeDimension::Parameter && !method.has_any_dimension() {
+            return Err(GpuError::Shader {
+                name: format!("integrate {}", method.label()),
+                message: "only an integrand on a cube, without a pdf, has a kernel for any dimension".into(),
+            });
+        }
         if let Some(f) = method.integrand.unscanned() {
             return Err(GpuError::unrealised(f));
         }
-        let source = integrate_kernel_source(method)?;
+        let source = integrate_kernel_source_for(method, dimension)?;
         let label = format!("integrate {}", method.label());
         let samples_per_invocation = if method.integrand.has_loops() {
             SAMPLES_PER_INVOCATION_WITH_LOOPS
@@ -115,12 +179,7 @@ impl IntegrationPipeline {
         };
         let constants = [("SAMPLES_PER_INVOCATION", samples_per_invocation as f64)];
         let pipeline = warp_kernel_pipeline_with(gpu, &label, &source, &constants)?;
-        let params = gpu.device.create_buffer(&wgpu::BufferDescriptor {
-            label: Some("integrate params"),
-            size: std::mem::size_of::<IntegrateParams>() as u64,
-            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
-            mapped_at_creation: false,
-        });
+        let params = params_buffer(gpu);
         let fallback = crate::warp::Warp::Uniform(Uniform { a: 0.0, b: 1.0 });
         let (table, table_len) = table_buffer(gpu, method.pdf.as_ref().unwrap_or(&fallback))?;
         let pdf_mass = method.pdf.as_ref().map(|w| {
@@ -130,6 +189,7 @@ impl IntegrationPipeline {
         Ok(IntegrationPipeline {
             method: method.clone(),
             summation,
+            dimension,
             samples_per_invocation,
             pdf_mass,
             shift_hint: Default::default(),
@@ -139,6 +199,16 @@ impl IntegrationPipeline {
             table_len,
         })
     }
+}
+
+/// The uniform buffer a pipeline's batches write their `IntegrateParams` to.
+fn params_buffer(gpu: &Gpu) -> wgpu::Buffer {
+    gpu.device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some("integrate params"),
+        size: std::mem::size_of::<IntegrateParams>() as u64,
+        usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+        mapped_at_creation: false,
+    })
 }
 
 struct InFlight {
@@ -311,6 +381,8 @@ impl Integrator {
             remainder: (self.total % r as u64) as u32,
             compensate: if p.summation == Summation::Compensated { 1.0 } else { 0.0 },
             nodes: crate::sampling::rng::split_index(plan.nodes_per_axis.max(1)),
+            dims: method.dims(),
+            _pad: [0; 3],
         };
         let groups = workgroups(count, r, p.samples_per_workgroup());
         let size = partial_count(groups) * std::mem::size_of::<Partial>() as u64;

@@ -9,6 +9,36 @@ use crate::warp::{Domain, Warp};
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
 
+/// Where a kernel for an integrand on a cube takes the cube's dimension from.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum CubeDimension {
+    /// Written into the kernel, which the driver can fold: one pipeline a dimension.
+    Compiled,
+    /// Read from the kernel's parameters: one pipeline for every dimension (a chart of
+    /// error against dimension compiles one kernel a method, not one a dimension).
+    Parameter,
+}
+
+impl CubeDimension {
+    /// Dimensions a kernel is written out for; past them it reads its dimension. Written
+    /// out, a kernel's body grows with d (four samples a trip, each d coordinates), and
+    /// SwiftShader's compiler, a browser's software WebGPU, takes superlinearly long for it:
+    /// the midpoint rule's kernel compiled in 0.5 s in 2D, 2.5 s in 3D and not within 40 s in
+    /// 4D; independent samples' in 1.7 s in 4D, 20 s in 5D, and in 6D not before the
+    /// browser's GPU process, past 5 GB, lost the device. On llvmpipe the kernel written out
+    /// runs 1.5 to 7 times as fast as the one that reads d.
+    pub const MOST_WRITTEN_OUT: u32 = 3;
+
+    /// Where `method`'s kernel takes its cube's dimension from.
+    pub fn of(method: &Method) -> CubeDimension {
+        if method.has_any_dimension() && method.dims() > Self::MOST_WRITTEN_OUT {
+            CubeDimension::Parameter
+        } else {
+            CubeDimension::Compiled
+        }
+    }
+}
+
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum)]
 #[serde(rename_all = "kebab-case")]
 pub enum Estimator {
@@ -208,7 +238,65 @@ impl Method {
     /// The generated WGSL: `fn point_value(index) -> PointValue`, with the warp and
     /// canonical_point it calls.
     pub fn wgsl(&self) -> String {
-        format!("{}{}", self.integrand.wgsl_definitions(), self.point_value_wgsl())
+        self.wgsl_for(CubeDimension::Compiled)
+    }
+
+    /// [`Method::wgsl`], with a cube's dimension written in or read from the parameters.
+    pub fn wgsl_for(&self, dimension: CubeDimension) -> String {
+        let point_value = match dimension {
+            CubeDimension::Compiled => self.point_value_wgsl(),
+            CubeDimension::Parameter => self.point_value_any_dimension_wgsl(),
+        };
+        format!("{}{point_value}", self.integrand.wgsl_definitions())
+    }
+
+    /// Whether a kernel built for any dimension can integrate this method: a cube's
+    /// integrand without a pdf (the sampler or rule covers the cube itself).
+    pub fn has_any_dimension(&self) -> bool {
+        self.pdf.is_none() && matches!(self.integrand.domain(), IntegrationDomain::Cube { .. })
+    }
+
+    /// `point_value` for the method's integrand on a cube of `cube_dims` dimensions, read
+    /// as the kernel starts: one pipeline for every dimension. It computes what
+    /// [`Method::point_value_wgsl`] writes out per dimension, in the same order, so the two
+    /// agree bit for bit.
+    fn point_value_any_dimension_wgsl(&self) -> String {
+        assert!(self.has_any_dimension(), "only a cube's integrand without a pdf has any dimension");
+        let f = self.integrand.wgsl_fn();
+        if self.estimator.is_quadrature() {
+            return format!(
+                "{}fn point_value(index: vec2<u32>, cfg: SamplerConfig) -> PointValue {{\n    \
+                 var out: PointValue;\n    if cube_dims == 1u {{\n        let q = quadrature_node_1d(index);\n        \
+                 out.value = {f}(q.x);\n        out.weight = q.y;\n        return out;\n    }}\n    \
+                 out.value = 1.0;\n    out.weight = 1.0;\n    for (var d = 0u; d < cube_dims; d++) {{\n        \
+                 let q = quadrature_node(index.x, d);\n        out.value *= {f}(q.x);\n        out.weight *= q.y;\n    }}\n    \
+                 return out;\n}}\n",
+                crate::gpu::compose::prepare_sampler_fn(Sampler::Independent)
+            );
+        }
+        let scale = format!("{:?}", self.pdf_scale as f32);
+        let sample = self.sampler.wgsl_fn();
+        // Samplers that draw a point's two coordinates together do so up to two dimensions,
+        // as `canonical_point` does.
+        let joint = match self.sampler {
+            Sampler::Stratified => Some("point_stratified"),
+            Sampler::LatinHypercube => Some("point_latin_hypercube"),
+            _ => None,
+        };
+        let first = match joint {
+            Some(point) => format!(
+                "    var first = 0u;\n    if cube_dims <= 2u {{\n        let s = {point}(index, cube_dims > 1u, cfg);\n        \
+                 f *= {f}(s.x);\n        if cube_dims > 1u {{\n            f *= {f}(s.y);\n        }}\n        \
+                 first = cube_dims;\n    }}\n"
+            ),
+            None => "    let first = 0u;\n".into(),
+        };
+        format!(
+            "{}fn point_value(index: vec2<u32>, cfg: SamplerConfig) -> PointValue {{\n    var f = 1.0;\n{first}    \
+             for (var d = first; d < cube_dims; d++) {{\n        f *= {f}({sample}(index, d, cfg));\n    }}\n    \
+             return mc_value(f, {scale}, true);\n}}\n",
+            crate::gpu::compose::prepare_sampler_fn(self.sampler)
+        )
     }
 
     fn point_value_wgsl(&self) -> String {

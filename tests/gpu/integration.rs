@@ -263,6 +263,60 @@ fn compensated_against_plain(nodes: u64, points: u64) {
     }
 }
 
+/// One kernel that reads its cube's dimension from its parameters gives, in every
+/// dimension and for every sampler and rule, the same numbers bit for bit as the kernel
+/// compiled for that dimension; and it is refused for a method it was not built for.
+#[test]
+fn a_kernel_for_any_dimension_equals_the_kernel_compiled_for_each() {
+    use warpscope::integrate::integrate_with;
+    use warpscope::integrate::kernel::Summation;
+    use warpscope::integrate::method::CubeDimension;
+    let Some(gpu) = gpu() else { return };
+    let estimators = Sampler::ALL.into_iter().map(|s| (Estimator::Uniform, s)).chain(
+        [Estimator::Left, Estimator::Midpoint, Estimator::Trapezoid].map(|e| (e, Sampler::Independent)),
+    );
+    for (estimator, sampler) in estimators {
+        let at = |dim| method(&Integrand::ProductCos { dim }, estimator, None, sampler);
+        let any = IntegrationPipeline::any_dimension(gpu, &at(1)).expect("compiles");
+        for dim in [1, 2, 3, 4, 8] {
+            let m = at(dim);
+            let label = format!("{}, d = {dim}", m.label());
+            // 2^16 points fill an invocation's 1024 in the largest dimension.
+            let n = 1 << 16;
+            let written =
+                IntegrationPipeline::with_options(gpu, &m, Summation::Compensated, CubeDimension::Compiled);
+            let written = std::sync::Arc::new(written.expect("compiles"));
+            let compiled =
+                integrate_with(gpu, &written, n, 7, 1 << 22, |_, _| {}).expect("compiled kernel runs");
+            let pipeline = std::sync::Arc::new(any.for_method(gpu, &m).expect("same kernel"));
+            // Past three dimensions a method's own kernel is the one that reads d.
+            let own = IntegrationPipeline::new(gpu, &m).expect("compiles").dimension;
+            assert_eq!(own == CubeDimension::Parameter, dim > CubeDimension::MOST_WRITTEN_OUT, "{label}");
+            let read =
+                integrate_with(gpu, &pipeline, n, 7, 1 << 22, |_, _| {}).expect("any-dimension kernel runs");
+            assert_eq!(read.samples, compiled.samples, "{label}");
+            assert_eq!(
+                read.estimate.to_bits(),
+                compiled.estimate.to_bits(),
+                "{label}: {} against {}",
+                read.estimate,
+                compiled.estimate
+            );
+            assert_eq!(read.standard_error.to_bits(), compiled.standard_error.to_bits(), "{label}");
+            assert_eq!(read.replicate_estimates, compiled.replicate_estimates, "{label}");
+        }
+    }
+    let uniform = method(&Integrand::ProductCos { dim: 2 }, Estimator::Uniform, None, Sampler::Sobol);
+    let any = IntegrationPipeline::any_dimension(gpu, &uniform).unwrap();
+    let midpoint = method(&Integrand::ProductCos { dim: 2 }, Estimator::Midpoint, None, Sampler::Independent);
+    let refused = any.for_method(gpu, &midpoint).err().expect("another method's kernel is refused");
+    assert!(refused.to_string().contains("not built for any dimension of midpoint"), "{refused}");
+    let pdf = Warp::Linear(Linear { a: 0.0, b: 1.0, normalized: true });
+    let importance = method(&Integrand::Linear, Estimator::Importance, Some(pdf), Sampler::Independent);
+    let refused = IntegrationPipeline::any_dimension(gpu, &importance).err().expect("a pdf has no dimension");
+    assert!(refused.to_string().contains("only an integrand on a cube"), "{refused}");
+}
+
 #[test]
 fn bad_methods_are_refused_with_reasons() {
     use warpscope::integrate::integrands::IntegrandError;
