@@ -45,8 +45,8 @@ pub async fn start() -> Result<(), JsValue> {
     };
     // `?lose-device`: the device destroyed a second after the app starts, as a driver or a
     // browser may take it, so that what the page does then can be seen and tested.
-    let lose_device = query.trim_start_matches('?').split('&').any(|p| p == "lose-device");
-    if query.trim_start_matches('?').split('&').any(|p| p == "offscreen") {
+    let lose_device = query_flag(&query, "lose-device");
+    if query_flag(&query, "offscreen") {
         let scene = match &linked {
             Some(text) => crate::scene::Scene::parse(LINKED_SCENE, text),
             None => crate::scene::Scene::load(
@@ -87,6 +87,11 @@ const LINKED_SCENE: &str = "linked.toml";
 /// The value of `key` in the address's query, as written (still URL-encoded).
 fn query_value<'a>(query: &'a str, key: &str) -> Option<&'a str> {
     query.trim_start_matches('?').split('&').find_map(|p| p.strip_prefix(key)?.strip_prefix('='))
+}
+
+/// Whether the address's query holds `key` alone, as `?offscreen` does.
+fn query_flag(query: &str, key: &str) -> bool {
+    query.trim_start_matches('?').split('&').any(|p| p == key)
 }
 
 /// Shows `message` in the page's #status element and returns it as the error.

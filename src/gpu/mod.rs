@@ -239,17 +239,18 @@ impl Gpu {
     pub fn block_on<T, E: From<GpuError>>(&self, future: impl Future<Output = Result<T, E>>) -> Result<T, E> {
         let mut future = std::pin::pin!(future);
         let mut cx = std::task::Context::from_waker(std::task::Waker::noop());
+        #[cfg(target_arch = "wasm32")]
+        return match future.as_mut().poll(&mut cx) {
+            std::task::Poll::Ready(value) => value,
+            std::task::Poll::Pending => Err(GpuError::WouldBlock.into()),
+        };
+        #[cfg(not(target_arch = "wasm32"))]
         loop {
             if let std::task::Poll::Ready(value) = future.as_mut().poll(&mut cx) {
                 return value;
             }
-            #[cfg(target_arch = "wasm32")]
-            return Err(GpuError::WouldBlock.into());
-            #[cfg(not(target_arch = "wasm32"))]
-            {
-                self.poll();
-                std::thread::sleep(std::time::Duration::from_micros(50));
-            }
+            self.poll();
+            std::thread::sleep(std::time::Duration::from_micros(50));
         }
     }
 

@@ -466,8 +466,14 @@ impl Integrator {
         gpu.poll();
         let mut merged = 0;
         while let Some(front) = self.in_flight.front() {
-            if !wait && !front.staging.is_done() {
-                break;
+            if !front.staging.is_done() {
+                if !wait {
+                    break;
+                }
+                // A browser cannot wait: the batch stays queued for a later step.
+                if cfg!(target_arch = "wasm32") {
+                    return Err(GpuError::WouldBlock);
+                }
             }
             gpu.block_on(self.merge_front())?;
             merged += 1;

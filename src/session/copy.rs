@@ -80,8 +80,14 @@ impl SampleCopy {
             let _ = gpu.device.poll(wgpu::PollType::Poll);
         }
         while let Some(front) = self.in_flight.front() {
-            if !wait && !front.is_done() {
-                break;
+            if !front.is_done() {
+                if !wait {
+                    break;
+                }
+                // A browser cannot wait: the copy stays queued for a later step.
+                if cfg!(target_arch = "wasm32") {
+                    return Err(GpuError::WouldBlock);
+                }
             }
             let Some(front) = self.in_flight.pop_front() else { break };
             self.samples.extend(self.layout.expand(&front.wait(gpu)?));
