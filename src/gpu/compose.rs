@@ -12,13 +12,7 @@ use crate::warp::Warp;
 /// count: point `index` of the randomisation `cfg` (prepared by `prepare_sampler`, which
 /// comes with it).
 pub fn canonical_point_fn(sampler: Sampler, dims: u32) -> String {
-    // Samplers that draw a point's two coordinates together (a stratum, walks in step).
-    let point = match sampler {
-        Sampler::Stratified => Some("point_stratified"),
-        Sampler::LatinHypercube => Some("point_latin_hypercube"),
-        _ => None,
-    };
-    if let Some(point) = point.filter(|_| dims <= 2) {
+    if let Some(point) = joint_point_fn(sampler).filter(|_| dims <= 2) {
         return format!(
             "{}fn canonical_point(index: vec2<u32>, cfg: SamplerConfig) -> vec3<f32> {{\n    \
              return vec3<f32>({point}(index, {}, cfg), 0.0);\n}}\n",
@@ -38,6 +32,16 @@ pub fn canonical_point_fn(sampler: Sampler, dims: u32) -> String {
         coord(1),
         coord(2)
     )
+}
+
+/// The samplers.wgsl function of a sampler that draws a point's two coordinates together
+/// (a stratum, walks in step) up to two dimensions: `point_X(index, two, cfg)`.
+pub fn joint_point_fn(sampler: Sampler) -> Option<&'static str> {
+    match sampler {
+        Sampler::Stratified => Some("point_stratified"),
+        Sampler::LatinHypercube => Some("point_latin_hypercube"),
+        _ => None,
+    }
 }
 
 /// The generated `prepare_sampler(cfg) -> SamplerConfig`: the randomisation `cfg` with the

@@ -129,15 +129,6 @@ impl Integrand {
         }
     }
 
-    /// The same integrand on the cube of `dim` dimensions; an error for one that has no
-    /// dimension or not that one.
-    pub fn in_dimension(&self, dim: u32) -> Result<Integrand, IntegrandError> {
-        match self {
-            Integrand::ProductCos { .. } => Self::from_name(self.name(), Some(dim)),
-            _ => Err(IntegrandError::NotDimensioned(self.name().into())),
-        }
-    }
-
     pub fn formula(&self) -> String {
         match self {
             Integrand::Typed(t) => {

@@ -44,12 +44,15 @@ pub const SAMPLES_PER_INVOCATION: u32 = 1024;
 /// 32768 iterations) takes one point an invocation, so no sum is cut short. Every partial
 /// also counts the points it summed, and a batch that comes back short is an error.
 pub const SAMPLES_PER_INVOCATION_WITH_LOOPS: u32 = 1;
-// A kernel built for any dimension loops over the cube's dimensions, and a grid's or a
-// rule's node on axis d loops d times: in MAX_DIM dimensions its loops, with the
-// invocation's own, stay under llvmpipe's 65535 (checked again by each partial's count).
+// A kernel built for any dimension loops over the cube's dimensions; a grid's or a rule's
+// node on axis d loops d times, and the stratified and Latin hypercube samplers walk a
+// permutation's cycle on each axis (about two steps on average). In MAX_DIM dimensions
+// these loops, with the invocation's own (a trip per four samples), stay under llvmpipe's
+// 65535; each partial's count checks it again.
 const _: () = {
     let d = crate::integrate::integrands::MAX_DIM;
-    assert!(SAMPLES_PER_INVOCATION * (d + d * (d - 1) / 2) + SAMPLES_PER_INVOCATION / 4 < 65535);
+    let per_sample = d + d * (d - 1) / 2 + 2 * d;
+    assert!(SAMPLES_PER_INVOCATION * per_sample + SAMPLES_PER_INVOCATION / 4 < 65535);
 };
 /// Replicates a replicated estimator runs unless told otherwise.
 pub const DEFAULT_REPLICATES: u32 = 16;
@@ -60,13 +63,21 @@ fn partial_count(groups: u32) -> u64 {
     groups as u64 * WORKGROUP_SIZE as u64
 }
 
-/// Full source of the integration kernel for a method.
+/// Full source of the integration kernel for a method, as [`IntegrationPipeline::new`]
+/// compiles it.
 pub fn integrate_kernel_source(method: &Method) -> Result<String, GpuError> {
-    integrate_kernel_source_for(method, CubeDimension::Compiled)
+    integrate_kernel_source_for(method, CubeDimension::of(method))
 }
 
-/// [`integrate_kernel_source`], with a cube's dimension written in or read from the parameters.
+/// [`integrate_kernel_source`], with a cube's dimension written in or read from the
+/// parameters; only a cube's integrand without a pdf has a kernel that reads it.
 pub fn integrate_kernel_source_for(method: &Method, dimension: CubeDimension) -> Result<String, GpuError> {
+    if dimension == CubeDimension::Parameter && !method.has_any_dimension() {
+        return Err(GpuError::Shader {
+            name: format!("integrate {}", method.label()),
+            message: "only an integrand on a cube, without a pdf, has a kernel for any dimension".into(),
+        });
+    }
     Ok(format!(
         "{}\n// ---- generated for this method ----\n{}",
         resolve_imports_with("integrate", &method.wgsl_imports())?,
@@ -130,8 +141,9 @@ impl IntegrationPipeline {
         Self::with_options(gpu, method, Summation::Compensated, CubeDimension::Parameter)
     }
 
-    /// This kernel, built for any dimension, for `method`: the same method in another
-    /// dimension. A method whose kernel would differ is an error.
+    /// This kernel, built for any dimension, lent to `method`: the same integrand and
+    /// sampler in another dimension (or another rule: a rule is a parameter too). A method
+    /// whose kernel would differ is an error.
     pub fn for_method(&self, gpu: &Gpu, method: &Method) -> Result<IntegrationPipeline, GpuError> {
         let same_kernel = self.dimension == CubeDimension::Parameter
             && method.has_any_dimension()
@@ -161,12 +173,6 @@ impl IntegrationPipeline {
         summation: Summation,
         dimension: CubeDimension,
     ) -> Result<IntegrationPipeline, GpuError> {
-        if dimension == CubeDimension::Parameter && !method.has_any_dimension() {
-            return Err(GpuError::Shader {
-                name: format!("integrate {}", method.label()),
-                message: "only an integrand on a cube, without a pdf, has a kernel for any dimension".into(),
-            });
-        }
         if let Some(f) = method.integrand.unscanned() {
             return Err(GpuError::unrealised(f));
         }

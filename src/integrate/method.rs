@@ -9,6 +9,14 @@ use crate::warp::{Domain, Warp};
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
 
+/// The body of `point_value` for a rule on [0, 1]: node `index` of a 1D rule (64-bit).
+fn rule_on_the_unit_interval(f: &str) -> String {
+    format!(
+        "    let q = quadrature_node_1d(index);\n    var out: PointValue;\n    out.value = {f}(q.x);\n    \
+         out.weight = q.y;\n    return out;\n"
+    )
+}
+
 /// Where a kernel for an integrand on a cube takes the cube's dimension from.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum CubeDimension {
@@ -241,8 +249,9 @@ impl Method {
         self.wgsl_for(CubeDimension::Compiled)
     }
 
-    /// [`Method::wgsl`], with a cube's dimension written in or read from the parameters.
-    pub fn wgsl_for(&self, dimension: CubeDimension) -> String {
+    /// [`Method::wgsl`], with a cube's dimension written in or read from the parameters
+    /// (for a method that [`Method::has_any_dimension`]: `integrate_kernel_source_for` checks).
+    pub(crate) fn wgsl_for(&self, dimension: CubeDimension) -> String {
         let point_value = match dimension {
             CubeDimension::Compiled => self.point_value_wgsl(),
             CubeDimension::Parameter => self.point_value_any_dimension_wgsl(),
@@ -261,29 +270,23 @@ impl Method {
     /// [`Method::point_value_wgsl`] writes out per dimension, in the same order, so the two
     /// agree bit for bit.
     fn point_value_any_dimension_wgsl(&self) -> String {
-        assert!(self.has_any_dimension(), "only a cube's integrand without a pdf has any dimension");
         let f = self.integrand.wgsl_fn();
         if self.estimator.is_quadrature() {
             return format!(
                 "{}fn point_value(index: vec2<u32>, cfg: SamplerConfig) -> PointValue {{\n    \
-                 var out: PointValue;\n    if cube_dims == 1u {{\n        let q = quadrature_node_1d(index);\n        \
-                 out.value = {f}(q.x);\n        out.weight = q.y;\n        return out;\n    }}\n    \
+                 if cube_dims == 1u {{\n{}    }}\n    var out: PointValue;\n    \
                  out.value = 1.0;\n    out.weight = 1.0;\n    for (var d = 0u; d < cube_dims; d++) {{\n        \
                  let q = quadrature_node(index.x, d);\n        out.value *= {f}(q.x);\n        out.weight *= q.y;\n    }}\n    \
                  return out;\n}}\n",
-                crate::gpu::compose::prepare_sampler_fn(Sampler::Independent)
+                crate::gpu::compose::prepare_sampler_fn(Sampler::Independent),
+                rule_on_the_unit_interval(f)
             );
         }
         let scale = format!("{:?}", self.pdf_scale as f32);
         let sample = self.sampler.wgsl_fn();
         // Samplers that draw a point's two coordinates together do so up to two dimensions,
         // as `canonical_point` does.
-        let joint = match self.sampler {
-            Sampler::Stratified => Some("point_stratified"),
-            Sampler::LatinHypercube => Some("point_latin_hypercube"),
-            _ => None,
-        };
-        let first = match joint {
+        let first = match crate::gpu::compose::joint_point_fn(self.sampler) {
             Some(point) => format!(
                 "    var first = 0u;\n    if cube_dims <= 2u {{\n        let s = {point}(index, cube_dims > 1u, cfg);\n        \
                  f *= {f}(s.x);\n        if cube_dims > 1u {{\n            f *= {f}(s.y);\n        }}\n        \
@@ -311,10 +314,7 @@ impl Method {
                      out.weight = q.y;\n    return out;\n"
                 ),
                 // One line per dimension, with literal dimensions the driver can fold.
-                IntegrationDomain::Cube { dim: 1 } => format!(
-                    "    let q = quadrature_node_1d(index);\n    var out: PointValue;\n    out.value = {f}(q.x);\n    \
-                     out.weight = q.y;\n    return out;\n"
-                ),
+                IntegrationDomain::Cube { dim: 1 } => rule_on_the_unit_interval(f),
                 IntegrationDomain::Cube { dim } => {
                     let mut body = String::from(
                         "    var out: PointValue;\n    out.value = 1.0;\n    out.weight = 1.0;\n",

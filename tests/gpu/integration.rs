@@ -272,16 +272,17 @@ fn a_kernel_for_any_dimension_equals_the_kernel_compiled_for_each() {
     use warpscope::integrate::kernel::Summation;
     use warpscope::integrate::method::CubeDimension;
     let Some(gpu) = gpu() else { return };
-    let estimators = Sampler::ALL.into_iter().map(|s| (Estimator::Uniform, s)).chain(
-        [Estimator::Left, Estimator::Midpoint, Estimator::Trapezoid].map(|e| (e, Sampler::Independent)),
+    // Every sampler, every rule, and a pdf taken as twice itself.
+    let estimators = Sampler::ALL.into_iter().map(|s| (Estimator::Uniform, s, 1.0)).chain(
+        [Estimator::Left, Estimator::Midpoint, Estimator::Trapezoid].map(|e| (e, Sampler::Independent, 1.0)),
     );
-    for (estimator, sampler) in estimators {
-        let at = |dim| method(&Integrand::ProductCos { dim }, estimator, None, sampler);
+    for (estimator, sampler, scale) in estimators.chain([(Estimator::Uniform, Sampler::Sobol, 2.0)]) {
+        let at = |dim| Method::new(Integrand::ProductCos { dim }, estimator, None, sampler, scale).unwrap();
         let any = IntegrationPipeline::any_dimension(gpu, &at(1)).expect("compiles");
         for dim in [1, 2, 3, 4, 8] {
             let m = at(dim);
             let label = format!("{}, d = {dim}", m.label());
-            // 2^16 points fill an invocation's 1024 in the largest dimension.
+            // 2^16 points give every invocation its 1024: in 8D the most loop iterations.
             let n = 1 << 16;
             let written =
                 IntegrationPipeline::with_options(gpu, &m, Summation::Compensated, CubeDimension::Compiled);
@@ -290,8 +291,11 @@ fn a_kernel_for_any_dimension_equals_the_kernel_compiled_for_each() {
                 integrate_with(gpu, &written, n, 7, 1 << 22, |_, _| {}).expect("compiled kernel runs");
             let pipeline = std::sync::Arc::new(any.for_method(gpu, &m).expect("same kernel"));
             // Past three dimensions a method's own kernel is the one that reads d.
-            let own = IntegrationPipeline::new(gpu, &m).expect("compiles").dimension;
+            let own = CubeDimension::of(&m);
             assert_eq!(own == CubeDimension::Parameter, dim > CubeDimension::MOST_WRITTEN_OUT, "{label}");
+            if dim == 4 && sampler == Sampler::Sobol {
+                assert_eq!(IntegrationPipeline::new(gpu, &m).expect("compiles").dimension, own, "{label}");
+            }
             let read =
                 integrate_with(gpu, &pipeline, n, 7, 1 << 22, |_, _| {}).expect("any-dimension kernel runs");
             assert_eq!(read.samples, compiled.samples, "{label}");

@@ -103,9 +103,19 @@ fn sobol_matrices_wgsl_is_generated_from_the_table() {
     );
 }
 
+/// Every sampler's and every rule's kernel on a cube that reads its dimension.
+fn any_dimension_methods() -> Vec<Method> {
+    let cube = Integrand::ProductCos { dim: 5 };
+    let samplers = Sampler::ALL.map(|s| Method::new(cube.clone(), Estimator::Uniform, None, s, 1.0).unwrap());
+    let rules = [Estimator::Left, Estimator::Midpoint, Estimator::Trapezoid]
+        .map(|e| Method::new(cube.clone(), e, None, Sampler::Independent, 1.0).unwrap());
+    samplers.into_iter().chain(rules).collect()
+}
+
 #[test]
 fn every_integration_method_composes_into_a_valid_kernel() {
-    use warpscope::integrate::kernel::integrate_kernel_source;
+    use warpscope::integrate::kernel::{integrate_kernel_source, integrate_kernel_source_for};
+    use warpscope::integrate::method::CubeDimension;
     use warpscope::warp::Warp;
     let mut failures = Vec::new();
     let mut count = 0;
@@ -143,7 +153,14 @@ fn every_integration_method_composes_into_a_valid_kernel() {
             }
         }
     }
-    assert!(count > 40, "only {count} methods composed");
+    for method in any_dimension_methods() {
+        count += 1;
+        let source = integrate_kernel_source_for(&method, CubeDimension::Parameter).expect("composes");
+        if let Err(e) = validate(&method.label(), &source) {
+            failures.push(format!("{}, for any dimension: {e}", method.label()));
+        }
+    }
+    assert!(count > 50, "only {count} methods composed");
     assert!(failures.is_empty(), "{}", failures.join("\n\n"));
 }
 
@@ -221,7 +238,8 @@ fn untranslatable(name: &str, source: &str) -> Vec<String> {
 /// compile. Linux runs it through SPIR-V, and the browser takes the WGSL itself.
 #[test]
 fn every_kernel_translates_for_metal_and_direct3d() {
-    use warpscope::integrate::kernel::integrate_kernel_source;
+    use warpscope::integrate::kernel::{integrate_kernel_source, integrate_kernel_source_for};
+    use warpscope::integrate::method::CubeDimension;
     let mut sources: Vec<(String, String)> = Vec::new();
     for case in default_cases() {
         for sampler in Sampler::ALL {
@@ -236,6 +254,10 @@ fn every_kernel_translates_for_metal_and_direct3d() {
     for e in [Estimator::Uniform, Estimator::Midpoint, Estimator::Trapezoid] {
         let method = Method::new(Integrand::QuarterCircle, e, None, Sampler::Sobol, 1.0).unwrap();
         sources.push((method.label(), integrate_kernel_source(&method).unwrap()));
+    }
+    for method in any_dimension_methods() {
+        let source = integrate_kernel_source_for(&method, CubeDimension::Parameter).unwrap();
+        sources.push((format!("{}, for any dimension", method.label()), source));
     }
     let importance = Method::new(
         Integrand::HemisphereSun,
