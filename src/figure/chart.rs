@@ -244,17 +244,19 @@ pub async fn dimension_runs(
     mut progress: impl FnMut(u32) -> std::ops::ControlFlow<()>,
 ) -> Result<Vec<Run>, super::FigureError> {
     let mut runs = Vec::new();
-    let mut kernels: [Option<IntegrationPipeline>; DIMENSION_METHODS.len()] = Default::default();
+    let kernels = DIMENSION_METHODS
+        .iter()
+        .map(|&(estimator, sampler)| {
+            let method = Method::new(integrand(1), estimator, None, sampler, 1.0)?;
+            Ok(IntegrationPipeline::any_dimension(gpu, &method)?)
+        })
+        .collect::<Result<Vec<_>, super::FigureError>>()?;
     for dim in 1..=max_dim {
         let f = integrand(dim);
-        for ((estimator, sampler), kernel) in DIMENSION_METHODS.into_iter().zip(&mut kernels) {
+        for ((estimator, sampler), kernel) in DIMENSION_METHODS.into_iter().zip(&kernels) {
             // A grid is one run: it has no seed.
             let seeds = if estimator.is_quadrature() { 1 } else { seeds };
             let method = Method::new(f.clone(), estimator, None, sampler, 1.0)?;
-            let kernel = match kernel {
-                Some(kernel) => kernel,
-                None => kernel.insert(IntegrationPipeline::any_dimension(gpu, &method)?),
-            };
             let pipeline = Arc::new(kernel.for_method(gpu, &method)?);
             for seed in 0..seeds {
                 let r = integrate_with_async(gpu, &pipeline, budget, seed, DEFAULT_BATCH, |_, _| {}).await?;

@@ -79,24 +79,32 @@ impl Drop for Transient {
 pub struct PendingMap {
     buffer: wgpu::Buffer,
     slot: Arc<Mutex<MapSlot>>,
-    /// A buffer made for this one read ([`PendingMap::once`]), destroyed with it.
-    _destroy_with: Option<Transient>,
+    /// Whether the buffer was made for this one read ([`PendingMap::once`]), and is
+    /// destroyed with it.
+    once: bool,
+}
+
+impl Drop for PendingMap {
+    fn drop(&mut self) {
+        if self.once {
+            self.buffer.destroy();
+        }
+    }
 }
 
 impl PendingMap {
     /// Maps `buffer`, which stays its owner's for further reads.
     pub fn start(buffer: &wgpu::Buffer) -> PendingMap {
-        Self::mapping(buffer, None)
+        Self::mapping(buffer, false)
     }
 
     /// Maps a staging buffer made for this one read: it is destroyed when the PendingMap (or
     /// its `read` future) is dropped.
     pub fn once(buffer: wgpu::Buffer) -> PendingMap {
-        let owned = Transient(buffer.clone());
-        Self::mapping(&buffer, Some(owned))
+        Self::mapping(&buffer, true)
     }
 
-    fn mapping(buffer: &wgpu::Buffer, once: Option<Transient>) -> PendingMap {
+    fn mapping(buffer: &wgpu::Buffer, once: bool) -> PendingMap {
         let slot = Arc::new(Mutex::new(MapSlot::default()));
         let callback_slot = slot.clone();
         buffer.map_async(wgpu::MapMode::Read, .., move |r| {
@@ -107,7 +115,7 @@ impl PendingMap {
                 }
             }
         });
-        PendingMap { buffer: buffer.clone(), slot, _destroy_with: once }
+        PendingMap { buffer: buffer.clone(), slot, once }
     }
 
     /// Whether the mapping has finished (or failed); the device must have been polled.

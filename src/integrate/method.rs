@@ -244,9 +244,9 @@ impl Method {
     }
 
     /// The generated WGSL: `fn point_value(index) -> PointValue`, with the warp and
-    /// canonical_point it calls.
+    /// canonical_point it calls, as the method's own kernel takes it ([`CubeDimension::of`]).
     pub fn wgsl(&self) -> String {
-        self.wgsl_for(CubeDimension::Compiled)
+        self.wgsl_for(CubeDimension::of(self))
     }
 
     /// [`Method::wgsl`], with a cube's dimension written in or read from the parameters
