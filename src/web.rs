@@ -107,7 +107,7 @@ fn fail(document: &web_sys::Document, message: &str) -> JsValue {
 /// the same session as the window, a step an event-loop turn until it settles, and its
 /// figure drawn offscreen as `render` draws it, with no canvas presented. The status and
 /// the PNG are published as the window's are (`window.warpscopeStatus`,
-/// `window.warpscopePng`). It is how the page's numbers are compared with native
+/// `window.warpscopePng`), and the figure's model as JSON (`window.warpscopeFigure`). It is how the page's numbers are compared with native
 /// `render`'s for the same scene and seed, and its figure drawn at `render`'s size whatever
 /// the browser's window.
 async fn offscreen(
@@ -125,9 +125,9 @@ async fn offscreen(
     // A lost device computes nothing more, and a browser refuses it new buffers: what fails
     // after a loss is said as the loss, and nothing more is drawn.
     let lost = crate::gpu::LostDevice::watch(&gpu.device);
-    if lose_device {
-        destroy_in_a_second(gpu.device.clone());
-    }
+    // Offscreen, the drill destroys the device once the session's first step has been
+    // submitted: while its work is in flight, however fast the machine.
+    let mut drill = lose_device;
     let said = |e: String| lost.why().map_or(e, |why| crate::app::device_lost_message(&why));
     let scene = scene.map_err(|e| e.to_string())?;
     let scene = scene.realised_async(&gpu).await.map_err(|e| said(e.to_string()))?;
@@ -144,13 +144,29 @@ async fn offscreen(
             let _ = js_sys::Reflect::set(&window, &"warpscopeStatus".into(), &status.to_string().into());
         }
     };
-    while session.step(&gpu, Pace::UNPACED).map_err(|e| said(e.to_string()))? {
+    // The status is published every 50 ms, and at the end: a step is often far quicker.
+    let mut published: Option<web_time::Instant> = None;
+    let mut idle = 0u32;
+    loop {
+        let before = crate::gpu::readback::maps_done();
+        if !session.step(&gpu, Pace::UNPACED).map_err(|e| said(e.to_string()))? {
+            break;
+        }
+        if std::mem::take(&mut drill) {
+            gpu.device.destroy();
+        }
         if lost.why().is_some() {
             break;
         }
         steps += 1;
-        publish(&session, steps);
-        next_turn().await;
+        if published.is_none_or(|t| t.elapsed().as_secs_f64() >= 0.05) {
+            publish(&session, steps);
+            published = Some(web_time::Instant::now());
+        }
+        // The next turn at once while reads arrive; once the steps wait on the GPU, after a
+        // timeout (a page that spins takes a core from the GPU process's rasteriser).
+        idle = if crate::gpu::readback::maps_done() == before { idle + 1 } else { 0 };
+        if idle > 4 { sleep_ms(1).await } else { next_turn().await }
     }
     if lost.why().is_some() {
         return Err(said(String::new()));
@@ -173,6 +189,7 @@ async fn offscreen(
     crate::figure::render::encode_png(&mut png, "figure", width, height, &pixels.rgba, &meta)
         .map_err(|e| e.to_string())?;
     browser::keep_png(&png);
+    browser::keep_figure(&figure);
     publish(&session, steps);
     Ok(())
 }
@@ -185,10 +202,20 @@ fn destroy_in_a_second(device: wgpu::Device) {
     });
 }
 
-/// A future ready at the event loop's next turn (a zero-delay timeout), when the GPU's
-/// reads that have arrived have run their callbacks.
+/// A future ready at the event loop's next turn, when the GPU's reads that have arrived
+/// have run their callbacks: a message posted to a channel of its own, which runs as the
+/// next task. A zero-delay timeout would do the same but for the 4 ms a browser waits once
+/// timeouts nest: 5000 steps of a slide's integrations were 20 s of waiting.
 async fn next_turn() {
-    sleep_ms(0).await
+    let promise = js_sys::Promise::new(&mut |resolve, _| {
+        let Ok(channel) = web_sys::MessageChannel::new() else {
+            let _ = resolve.call0(&JsValue::NULL);
+            return;
+        };
+        channel.port1().set_onmessage(Some(&resolve));
+        let _ = channel.port2().post_message(&JsValue::NULL);
+    });
+    let _ = wasm_bindgen_futures::JsFuture::from(promise).await;
 }
 
 /// A future ready after `ms` milliseconds (a timeout).

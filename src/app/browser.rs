@@ -135,3 +135,12 @@ pub fn keep_png(bytes: &[u8]) {
         let _ = js_sys::Reflect::set(&window, &"warpscopePng".into(), &js_sys::Uint8Array::from(bytes));
     }
 }
+
+/// Leaves the figure's model (its panels, their data and labels, as JSON) for the page's
+/// script, as `window.warpscopeFigure`: what a test compares with native's.
+pub fn keep_figure(figure: &crate::figure::Figure) {
+    let Ok(json) = serde_json::to_string(figure) else { return };
+    if let Some(window) = web_sys::window() {
+        let _ = js_sys::Reflect::set(&window, &"warpscopeFigure".into(), &json.into());
+    }
+}

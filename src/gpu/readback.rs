@@ -74,6 +74,15 @@ impl Drop for Transient {
     }
 }
 
+/// Mappings finished since the process (or page) began: what a loop that steps a session
+/// without waiting tells progress by.
+static MAPS_DONE: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
+
+/// How many mappings have finished (or failed) so far.
+pub fn maps_done() -> u64 {
+    MAPS_DONE.load(std::sync::atomic::Ordering::Relaxed)
+}
+
 /// A MAP_READ buffer on its way to the CPU, whose copy has been submitted: checked each
 /// frame without waiting, or waited for.
 pub struct PendingMap {
@@ -108,6 +117,7 @@ impl PendingMap {
         let slot = Arc::new(Mutex::new(MapSlot::default()));
         let callback_slot = slot.clone();
         buffer.map_async(wgpu::MapMode::Read, .., move |r| {
+            MAPS_DONE.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
             if let Ok(mut slot) = callback_slot.lock() {
                 slot.result = Some(r);
                 if let Some(waker) = slot.waker.take() {

@@ -9,7 +9,7 @@ use crate::sampling::Sampler;
 /// A kind of integration method, as a figure colours it: a rule by its name; a Monte
 /// Carlo method by its sampler where that is not independent (the sampler is what changes
 /// its error), and otherwise by its estimator.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
 pub enum MethodKind {
     Uniform,
     Importance,
@@ -67,7 +67,7 @@ impl MethodKind {
 }
 
 /// What a series shows, which decides its colour.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
 pub enum Hue {
     /// f or p: the curve that what is measured is measured against.
     Function,

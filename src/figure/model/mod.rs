@@ -14,7 +14,8 @@ pub use hue::{Hue, MethodKind};
 pub use integration::{fill_caption, integration_panels, trace_warnings};
 
 /// One panel of a figure.
-#[derive(Clone, Debug)]
+/// Serialised (serde) as the figure's model: what the page publishes and the tests compare.
+#[derive(Clone, Debug, serde::Serialize, serde::Deserialize)]
 pub enum Panel {
     Histogram(Histogram),
     Points(PointPanel),
@@ -27,7 +28,7 @@ pub enum Panel {
 
 /// Lines of text in type of one width (code, a recipe, a derivation), drawn as large as
 /// the panel lets the longest line fit.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct TextPanel {
     pub title: String,
     pub text: String,
@@ -35,12 +36,13 @@ pub struct TextPanel {
 
 /// A hemisphere integrand seen from above: each direction (x, y, z >= 0) drawn at (x, y)
 /// and shaded by f there (radiance times cos theta), with sample directions marked.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, serde::Serialize, serde::Deserialize)]
 pub struct FieldPanel {
     pub title: String,
     /// Cells per side over [-1, 1]^2.
     pub resolution: usize,
-    /// f per cell, row by row from y = -1 up; NaN outside the unit disk.
+    /// f per cell, row by row from y = -1 up; NaN outside the unit disk (null in JSON).
+    #[serde(deserialize_with = "nan_for_null")]
     pub values: Vec<f64>,
     pub max: f64,
     /// (x, y) of the first sample directions, and the colour of the method that draws them.
@@ -73,7 +75,7 @@ impl Panel {
 }
 
 /// Samples of a pdf on the curve of the integrand, coloured by their weight 1/p.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, serde::Serialize, serde::Deserialize)]
 pub struct WeightPanel {
     pub title: String,
     pub x: (f64, f64),
@@ -84,7 +86,7 @@ pub struct WeightPanel {
 }
 
 /// Curves against a common x axis, either axis optionally logarithmic.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, serde::Serialize, serde::Deserialize)]
 pub struct LineChart {
     pub title: String,
     pub x_label: String,
@@ -97,7 +99,7 @@ pub struct LineChart {
     pub y_marks: Vec<(f64, String)>,
 }
 
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, serde::Serialize, serde::Deserialize)]
 pub struct Series {
     pub name: String,
     pub points: Vec<[f64; 2]>,
@@ -162,7 +164,7 @@ impl Series {
     }
 }
 
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, serde::Serialize, serde::Deserialize)]
 pub struct Histogram {
     pub title: String,
     pub x_label: String,
@@ -180,7 +182,7 @@ pub struct Histogram {
     pub of_samples: bool,
 }
 
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, serde::Serialize, serde::Deserialize)]
 pub struct PointPanel {
     pub title: String,
     pub x_label: String,
@@ -190,6 +192,7 @@ pub struct PointPanel {
     pub count: u32,
     /// 2: draw (x, y); 3: project (x, y, z) with `view_from_world`.
     pub dims: u32,
+    #[serde(with = "matrix")]
     pub view_from_world: Option<glam::Mat4>,
     /// The CDF drawn over the (X, xi) points of a 1D warp: the inversion diagram.
     pub cdf: Vec<[f64; 2]>,
@@ -200,7 +203,7 @@ pub struct PointPanel {
     pub outcomes: Vec<f64>,
 }
 
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, serde::Serialize, serde::Deserialize)]
 pub struct GridPanel {
     pub title: String,
     pub x_label: String,
@@ -217,13 +220,32 @@ pub struct GridPanel {
 }
 
 /// Everything drawn in a figure.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, serde::Serialize, serde::Deserialize)]
 pub struct Figure {
     pub title: String,
     pub caption: String,
     pub footer: String,
     pub warnings: Vec<String>,
     pub panels: Vec<Panel>,
+}
+
+/// Numbers of which some are NaN, which JSON writes as null: read back as NaN.
+fn nan_for_null<'de, D: serde::Deserializer<'de>>(d: D) -> Result<Vec<f64>, D::Error> {
+    use serde::Deserialize;
+    Ok(Vec::<Option<f64>>::deserialize(d)?.into_iter().map(|v| v.unwrap_or(f64::NAN)).collect())
+}
+
+/// A view matrix in the figure's model as its 16 numbers, column by column.
+mod matrix {
+    use serde::{Deserialize, Deserializer, Serialize, Serializer};
+
+    pub fn serialize<S: Serializer>(m: &Option<glam::Mat4>, s: S) -> Result<S::Ok, S::Error> {
+        m.map(|m| m.to_cols_array()).serialize(s)
+    }
+
+    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<Option<glam::Mat4>, D::Error> {
+        Ok(Option::<[f32; 16]>::deserialize(d)?.map(|a| glam::Mat4::from_cols_array(&a)))
+    }
 }
 
 /// Default orbit of sphere and hemisphere point clouds: azimuth and elevation in radians.

@@ -22,7 +22,9 @@ mod stability;
 mod weights;
 
 pub use image::{HALF, NoisyImage, SIDE, exact_irradiance, ground_point, noisy_image};
-pub use intervals::{INTERVAL_N, INTERVAL_RUNS, IntervalRuns, MethodIntervals, interval_runs};
+pub use intervals::{
+    INTERVAL_N, INTERVAL_RUNS, IntervalRuns, MethodIntervals, interval_runs, intervals_chart,
+};
 pub use stability::Ladders;
 
 use super::FigureError;
