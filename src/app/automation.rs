@@ -34,6 +34,10 @@ pub(super) struct Automation {
     pub(super) first_frame: Option<std::time::Duration>,
     /// The timed frames' reports, one a slide (`--frames`; a page's `?frames=N`).
     pub(super) reports: Vec<FrameReport>,
+    /// When the screenshots began (`screenshot_dir`, once the window is full screen), and
+    /// whether their estimate, made from the first slide's time, has been said.
+    shots_started: Option<web_time::Instant>,
+    shots_estimated: bool,
 }
 
 /// What `--frames N` measured of a slide (or the one scene).
@@ -184,6 +188,15 @@ impl WarpscopeApp {
             }
             self.automation.shot_requested = false;
             let Some((deck, state)) = self.deck.as_mut() else { return };
+            // Long work says how long, once its first part has run: the first slide's time
+            // for each of them.
+            if let (false, Some(started)) = (self.automation.shots_estimated, self.automation.shots_started) {
+                self.automation.shots_estimated = true;
+                let estimate = started.elapsed().as_secs_f64() * state.len as f64 / (state.index + 1) as f64;
+                if estimate > 10.0 && state.index + 1 < state.len {
+                    eprintln!("{} slides' screenshots: about {estimate:.0} s in all at this rate", state.len);
+                }
+            }
             if state.index + 1 >= state.len {
                 ctx.send_viewport_cmd(egui::ViewportCommand::Close);
                 return;
@@ -199,6 +212,7 @@ impl WarpscopeApp {
             self.automation.settled_frames = 0;
             return;
         }
+        self.automation.shots_started.get_or_insert_with(web_time::Instant::now);
         // A few frames after the slide is done, so what was last drawn is on screen.
         if !self.is_busy() {
             self.automation.settled_frames += 1;

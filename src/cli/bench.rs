@@ -38,11 +38,15 @@ enum Table {
 }
 
 pub(super) fn bench(args: BenchArgs) -> anyhow::Result<ExitCode> {
-    if !(args.seconds > 0.0 && args.seconds <= 600.0) {
-        bail!("--seconds must be from 0 to 600");
+    // A timing shorter than the least is the clock's resolution and a dispatch's overhead,
+    // not the GPU's rate; and a budget below one batch would still run a batch a row.
+    if !(MIN_SECONDS..=600.0).contains(&args.seconds) {
+        bail!(
+            "--seconds must be from {MIN_SECONDS} to 600: a shorter timing measures the clock, not the GPU"
+        );
     }
-    if !(0.0..=600.0).contains(&args.accuracy_seconds) {
-        bail!("--accuracy-seconds must be from 0 (no table) to 600");
+    if !(args.accuracy_seconds == 0.0 || (MIN_SECONDS..=600.0).contains(&args.accuracy_seconds)) {
+        bail!("--accuracy-seconds must be 0 (no table) or from {MIN_SECONDS} to 600");
     }
     let wants = |t: Table| args.tables.is_empty() || args.tables.contains(&t);
     let gpu = Gpu::new()?;
@@ -166,6 +170,9 @@ pub(super) fn bench(args: BenchArgs) -> anyhow::Result<ExitCode> {
     }
     Ok(ExitCode::SUCCESS)
 }
+
+/// The shortest timing budget a row takes.
+const MIN_SECONDS: f64 = 0.01;
 
 /// Points and turns of the bare-loop comparison after the integration table.
 const BARE_LOOP_SAMPLES: u32 = 1 << 27;

@@ -63,7 +63,15 @@ pub(super) fn check(args: CheckArgs) -> anyhow::Result<ExitCode> {
     println!("tests: {}", crate::check::what_is_tested(args.sampler));
     println!("worst ulps: each 1D warp's f32 sample at every xi = k 2^-24 against its inverse CDF in f64");
     println!("{}", table_header());
-    let rows = run_suite(&gpu, cases, args.sampler, n, args.seed, |row| println!("{}", table_row(row)))?;
+    let mut eta =
+        super::eta::Eta::new(format!("checking {} warps", cases.len()), cases.len() as u64, "warps");
+    let mut done = 0;
+    let rows = run_suite(&gpu, cases, args.sampler, n, args.seed, |row| {
+        println!("{}", table_row(row));
+        done += 1;
+        eta.update(done);
+    })?;
+    eta.finish();
     let failed = rows.iter().filter(|r| !r.as_required()).count();
     if failed == 0 {
         println!("all {} warps behave as required", rows.len());

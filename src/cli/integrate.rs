@@ -1,5 +1,6 @@
 //! `warpscope integrate`: one Monte Carlo or quadrature estimate with its error model and diagnostics.
 
+use super::eta::{LONG_SECONDS, human_duration};
 use super::{integration_of, integration_scene, parse_count, parse_range, progress, read_snippet};
 use crate::gpu::Gpu;
 use crate::integrate::integrands::Integrand;
@@ -113,9 +114,6 @@ pub(super) fn check_batch(batch: u64, samples: u64) -> anyhow::Result<()> {
     Ok(())
 }
 
-/// Work that would take longer than this says so before it starts.
-pub const LONG_SECONDS: f64 = 60.0;
-
 /// Times a pilot of the plan's kernel and, when all of it would take more than
 /// [`LONG_SECONDS`], says on stderr about how long: whether it did.
 pub(super) fn say_how_long(
@@ -143,16 +141,6 @@ pub(super) fn say_how_long(
         human_duration(seconds)
     );
     Ok(true)
-}
-
-/// Seconds as a person reads them: 45 s, 12 min, 3.2 h, 4.1 days.
-pub(super) fn human_duration(seconds: f64) -> String {
-    match seconds {
-        s if s < 120.0 => format!("{s:.0} s"),
-        s if s < 7200.0 => format!("{:.0} min", s / 60.0),
-        s if s < 172_800.0 => format!("{:.1} h", s / 3600.0),
-        s => format!("{:.1} days", s / 86_400.0),
-    }
 }
 
 /// Refuses a replicate count outside 2 to the most the kernel takes.

@@ -12,6 +12,7 @@ use std::process::ExitCode;
 mod bench;
 mod chart;
 mod check;
+mod eta;
 mod integrate;
 mod list;
 mod render;
@@ -22,6 +23,7 @@ mod window;
 use bench::{BenchArgs, bench};
 use chart::{ChartCommand, chart_command};
 use check::{CheckArgs, check};
+use eta::progress;
 use integrate::{IntegrateArgs, integrate};
 use list::list;
 use render::{RenderArgs, render};
@@ -97,18 +99,6 @@ impl TypedArgs {
         }
         Ok(Some(Warp::from_params("typed", &table).context("--expr, --range")?))
     }
-}
-
-/// A progress bar on stderr for long work, drawn only where stderr is a terminal (never
-/// into a pipe, a file or a CI log).
-fn progress(total: u64, unit: &str) -> indicatif::ProgressBar {
-    let bar = indicatif::ProgressBar::new(total);
-    let template = format!("{{bar:40}} {{human_pos}} of {{human_len}} {unit}, {{elapsed}} ({{eta}} left)");
-    bar.set_style(
-        indicatif::ProgressStyle::with_template(&template)
-            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
-    );
-    bar
 }
 
 /// An error and its causes, each said once: a cause whose text its effect already quotes

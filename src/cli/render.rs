@@ -1,11 +1,13 @@
 //! `warpscope render`: a scene's figure as a PNG, headless.
 
+use super::eta::Eta;
 use super::{parse_count, require_png};
-use crate::figure::render::{scene_metadata, write_png};
+use crate::figure::FigureError;
+use crate::figure::render::{MAX_SIDE, MeshPipeline, scene_metadata, write_png};
 use crate::gpu::Gpu;
 use crate::sampling::Sampler;
 use crate::scene::Scene;
-use crate::session::render_scene;
+use crate::session::{Ladders, Session, render_session};
 use anyhow::bail;
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -47,9 +49,22 @@ pub(super) fn render(args: RenderArgs) -> anyhow::Result<ExitCode> {
         scene.sampler = sampler;
     }
     require_png("--out", &args.out, "figures")?;
+    if !(64..=MAX_SIDE).contains(&args.width) || !(64..=MAX_SIDE).contains(&args.height) {
+        return Err(FigureError::Size { width: args.width, height: args.height }.into());
+    }
     let gpu = Gpu::new()?;
     scene.realise(&gpu)?;
-    let figure = render_scene(&gpu, &scene, args.width, args.height)?;
+    // A scene whose integrations take billions of samples says how long it will take.
+    let mut session = Session::new(&gpu, scene.clone(), &Ladders::default(), false)?;
+    let (_, total) = session.progress();
+    let mut eta = Eta::new(
+        format!("rendering {} ({total} samples to draw and integrate)", scene.name),
+        total,
+        "samples",
+    );
+    session.settle(&gpu, |done, _| eta.update(done))?;
+    eta.finish();
+    let figure = render_session(&gpu, &session, args.width, args.height, MeshPipeline::Own)?;
     write_png(
         &args.out,
         figure.width,

@@ -1,6 +1,7 @@
 //! `warpscope sample`: samples of a distribution or a scene, written as .npy or .csv.
 
-use super::{TypedArgs, parse_count, progress};
+use super::eta::Eta;
+use super::{TypedArgs, parse_count};
 use crate::export::SampleWriter;
 use crate::gpu::Gpu;
 use crate::gpu::sampling::SampleKernel;
@@ -34,6 +35,9 @@ pub(super) struct SampleArgs {
     /// Output file: .npy or .csv.
     #[arg(long, short = 'o')]
     out: PathBuf,
+    /// Write a file larger than 1 GB (refused without it).
+    #[arg(long)]
+    force: bool,
 }
 
 pub(super) fn sample(args: SampleArgs) -> anyhow::Result<ExitCode> {
@@ -70,12 +74,24 @@ pub(super) fn sample(args: SampleArgs) -> anyhow::Result<ExitCode> {
     let n = args.n.unwrap_or(n);
     let seed = args.seed.unwrap_or(seed);
     let sampler = args.sampler.unwrap_or(sampler);
-    write_samples(&source, sampler, n, seed, &args.out)?;
+    write_samples(&source, sampler, n, seed, &args.out, args.force)?;
     Ok(ExitCode::SUCCESS)
 }
 
 /// The most samples `sample` writes to one file.
 pub(super) const MAX_EXPORT_SAMPLES: u64 = 1 << 32;
+
+/// A file larger than this is written only with `--force`.
+pub(super) const LARGE_FILE_BYTES: u64 = 1_000_000_000;
+
+/// The size of `n` samples of `dims` coordinates as `format`: exact for .npy (f32 and a
+/// header), at least this for .csv (each value has 9 characters or more and its separator).
+fn file_bytes(format: crate::export::Format, n: u64, dims: u64) -> u64 {
+    match format {
+        crate::export::Format::Npy => 128 + n.saturating_mul(dims * 4),
+        crate::export::Format::Csv => n.saturating_mul(dims * 10),
+    }
+}
 
 /// The warp `sample` draws: from flags (with the flags to name in an error) or a scene.
 pub(super) enum WarpSource {
@@ -106,6 +122,7 @@ pub(super) fn write_samples(
     n: u64,
     seed: u32,
     out: &std::path::Path,
+    force: bool,
 ) -> anyhow::Result<()> {
     let warp = source.warp();
     if n == 0 {
@@ -120,22 +137,29 @@ pub(super) fn write_samples(
             (MAX_EXPORT_SAMPLES * 4 * warp.dims() as u64) >> 30
         );
     }
+    let format = crate::export::Format::from_path(out)?;
+    let bytes = file_bytes(format, n, warp.dims() as u64);
+    if bytes > LARGE_FILE_BYTES && !force {
+        bail!(
+            "-n {n}: {} would be {}{} (past 1 GB): add --force to write it, or take fewer samples",
+            out.display(),
+            if format == crate::export::Format::Csv { "at least " } else { "" },
+            super::eta::human_bytes(bytes)
+        );
+    }
     let gpu = Gpu::new()?;
     let warp = &source.realised(&gpu)?;
     // The export keeps the warp's coordinates only: the views' layout holds them.
     let pipeline = SamplePipeline::new(&gpu, SampleKernel::for_views(warp, sampler))?;
     let mut writer = SampleWriter::create(out, n, warp.dims() as usize)?;
-    let bar = (n >= 1 << 24).then(|| progress(n, "samples"));
+    let what = format!("writing {n} samples ({}) to {}", super::eta::human_bytes(bytes), out.display());
+    let mut eta = Eta::new(what, n, "samples");
     pipeline.generate_all(&gpu, n, seed, |first, batch| -> anyhow::Result<()> {
         writer.write(batch)?;
-        if let Some(bar) = &bar {
-            bar.set_position(first + batch.len() as u64);
-        }
+        eta.update(first + batch.len() as u64);
         Ok(())
     })?;
-    if let Some(bar) = bar {
-        bar.finish_and_clear();
-    }
+    eta.finish();
     writer.finish()?;
     eprintln!(
         "wrote {n} samples of {} ({} sampler, seed {seed}) to {}",

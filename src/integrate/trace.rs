@@ -124,6 +124,17 @@ impl MethodTrace {
         self.current.as_ref().map_or(0, |it| it.acc.samples)
     }
 
+    /// Of [`MethodTrace::total_work`], the samples summed so far: the runs recorded and the
+    /// one in progress.
+    pub fn work_done(&self) -> u64 {
+        if self.trace.done {
+            return self.total_work();
+        }
+        let recorded: u64 =
+            if self.separate_runs { self.trace.points.iter().map(|p| p.samples).sum() } else { 0 };
+        (recorded + self.samples()).min(self.total_work())
+    }
+
     /// Merges what has finished and queues up to `budget` more samples; with `wait`, waits
     /// for the batch in flight. Returns whether the trace goes on.
     pub fn step(&mut self, gpu: &Gpu, budget: u64, wait: bool) -> Result<bool, GpuError> {

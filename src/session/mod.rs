@@ -13,7 +13,7 @@ mod statistics;
 pub use crate::figure::views::Ladders;
 pub use copy::CPU_SAMPLES;
 pub use integrations::{FRAMES_TO_TRACE, LiveIntegration};
-pub use render::{RenderedFigure, render_scene};
+pub use render::{RenderedFigure, render_scene, render_session};
 
 use crate::figure::model::{
     Panel, chi_square_text, fill_caption, integration_panels, p_text, trace_warnings,
@@ -209,19 +209,37 @@ impl Session {
     /// Starts `scene` and runs it to its settled state, waiting for the GPU (which a
     /// browser cannot: there it is [`GpuError::WouldBlock`] at once).
     pub fn settled(gpu: &Gpu, scene: Scene) -> Result<Session, FigureError> {
+        let mut session = Session::new(gpu, scene, &Ladders::default(), false)?;
+        session.settle(gpu, |_, _| {})?;
+        Ok(session)
+    }
+
+    /// Steps the session, waiting for the GPU, until it settles, telling `progress` its
+    /// [`Session::progress`] after each step.
+    pub fn settle(&mut self, gpu: &Gpu, mut progress: impl FnMut(u64, u64)) -> Result<(), FigureError> {
         if cfg!(target_arch = "wasm32") {
             return Err(GpuError::WouldBlock.into());
         }
-        let mut session = Session::new(gpu, scene, &Ladders::default(), false)?;
-        while session.step(gpu, Pace::SETTLE)? {
-            if let Some(e) = session.failure.take() {
+        while self.step(gpu, Pace::SETTLE)? {
+            if let Some(e) = self.failure.take() {
                 return Err(e);
             }
+            let (done, total) = self.progress();
+            progress(done, total);
         }
-        match session.failure.take() {
+        match self.failure.take() {
             Some(e) => Err(e),
-            None => Ok(session),
+            None => Ok(()),
         }
+    }
+
+    /// The work a settled session will have done, as (done, total) samples: the scene's
+    /// own and every integration's (the views' preparations are not counted).
+    pub fn progress(&self) -> (u64, u64) {
+        let start = (self.count as u64, self.scene.n);
+        self.integrations
+            .iter()
+            .fold(start, |(done, total), li| (done + li.trace.work_done(), total + li.trace.total_work()))
     }
 
     pub fn scene(&self) -> &Scene {

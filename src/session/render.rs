@@ -42,6 +42,20 @@ pub fn render_scene_with(
         return Err(FigureError::Size { width, height });
     }
     let session = Session::settled(gpu, scene.clone())?;
+    render_session(gpu, &session, width, height, meshes)
+}
+
+/// A settled session's figure drawn at `width` x `height`, egui's triangles by `meshes`.
+pub fn render_session(
+    gpu: &Gpu,
+    session: &Session,
+    width: u32,
+    height: u32,
+    meshes: MeshPipeline,
+) -> Result<RenderedFigure, FigureError> {
+    if !(64..=MAX_SIDE).contains(&width) || !(64..=MAX_SIDE).contains(&height) {
+        return Err(FigureError::Size { width, height });
+    }
     let figure = session.figure().clone();
     let FigurePixels { rgba, own_triangles } =
         render_figure_with(gpu, &figure, Some(session.buffer()), width, height, meshes)?;
