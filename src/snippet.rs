@@ -104,6 +104,16 @@ impl Snippet {
             let report = location.as_ref().map(|l| caret_report(source, l)).unwrap_or_default();
             SnippetError { role, source_text: source.to_string(), message, location, report }
         };
+        // An error that names no place in the text is placed where the snippet's function
+        // is (or its text begins): every error about a snippet says a line and a column.
+        let placed = |mut e: SnippetError| {
+            if e.location.is_none() {
+                let l = location(source, whole_function_span(source, role.function()));
+                e.report = caret_report(source, &l);
+                e.location = Some(l);
+            }
+            e
+        };
         if source.len() > MAX_SNIPPET_BYTES {
             return Err(error(
                 format!("is {} bytes; snippets are limited to {MAX_SNIPPET_BYTES}", source.len()),
@@ -127,11 +137,11 @@ impl Snippet {
             report,
         };
         let module = naga::front::wgsl::parse_str(source).map_err(|e| {
-            naga_error(
+            placed(naga_error(
                 e.message().to_string(),
                 e.location(source),
                 e.emit_to_string_with_path(source, role.function()),
-            )
+            ))
         })?;
         let info = naga::valid::Validator::new(
             naga::valid::ValidationFlags::all(),
@@ -145,11 +155,16 @@ impl Snippet {
                 message = format!("{message}: {c}");
                 cause = c.source();
             }
-            naga_error(message, e.location(source), e.emit_to_string_with_path(source, role.function()))
+            placed(naga_error(
+                message,
+                e.location(source),
+                e.emit_to_string_with_path(source, role.function()),
+            ))
         })?;
-        check_shape(role, &module).map_err(|(message, span)| error(message, span))?;
-        check_statements(&module).map_err(|(message, span)| error(message, span))?;
-        check_integer_constants(source, &module).map_err(|(message, span)| error(message, span))?;
+        let shape = |(message, span): ShapeError| placed(error(message, span));
+        check_shape(role, source, &module).map_err(shape)?;
+        check_statements(&module).map_err(shape)?;
+        check_integer_constants(source, &module).map_err(shape)?;
         let guarded = guard_loops(source, &module);
         let shadowed = shadowed_trig(source, &module, &info);
         Ok(Snippet { role, source: source.to_string(), guarded, shadowed })
@@ -193,6 +208,28 @@ fn location(source: &str, span: naga::Span) -> Location {
         offset: l.offset as usize,
         length: l.length as usize,
     }
+}
+
+/// Where `fn NAME` is written in `source`, else where its first word is: the place of an
+/// error about the snippet as a whole.
+fn whole_function_span(source: &str, name: &str) -> naga::Span {
+    let defined = source.match_indices("fn ").find(|(at, _)| {
+        source[at + 3..]
+            .trim_start()
+            .strip_prefix(name)
+            .is_some_and(|rest| !rest.starts_with(|c: char| c.is_alphanumeric() || c == '_'))
+    });
+    match defined {
+        Some((at, _)) => naga::Span::new(at as u32, (at + 3 + name.len()) as u32),
+        None => text_span(source, source.trim_start()),
+    }
+}
+
+/// The span of the first word of `text`, a suffix of `source`.
+fn text_span(source: &str, text: &str) -> naga::Span {
+    let at = source.len() - text.len();
+    let word = text.find(char::is_whitespace).unwrap_or(text.len()).max(1).min(text.len());
+    naga::Span::new(at as u32, (at + word) as u32)
 }
 
 /// The offending line with a caret under the span, as naga renders its own errors.
@@ -246,11 +283,11 @@ fn check_variable_sizes(module: &naga::Module) -> Result<(), ShapeError> {
 }
 
 /// The function the role needs, with the right signature, and nothing a kernel would clash with.
-fn check_shape(role: Role, module: &naga::Module) -> Result<(), ShapeError> {
+fn check_shape(role: Role, source: &str, module: &naga::Module) -> Result<(), ShapeError> {
     if let Some(entry) = module.entry_points.first() {
         return Err((
             format!("declares the entry point `{}`; a snippet defines functions only", entry.name),
-            None,
+            Some(whole_function_span(source, &entry.name)),
         ));
     }
     for (handle, global) in module.global_variables.iter() {
@@ -299,7 +336,9 @@ fn check_shape(role: Role, module: &naga::Module) -> Result<(), ShapeError> {
         } else {
             format!("only {}", defined.iter().map(|n| format!("`{n}`")).collect::<Vec<_>>().join(", "))
         };
-        return Err((format!("defines {found}; it must define `{}`", role.signature()), None));
+        // Placed at the first function defined, the one that is not the role's.
+        let first = module.functions.iter().next().map(|(h, _)| module.functions.get_span(h));
+        return Err((format!("defines {found}; it must define `{}`", role.signature()), first));
     };
     let is_f32 = |ty: naga::Handle<naga::Type>| {
         matches!(module.types[ty].inner, naga::TypeInner::Scalar(naga::Scalar::F32))

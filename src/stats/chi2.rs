@@ -176,9 +176,19 @@ mod tests {
         assert_eq!(r.dof, 2);
     }
 
+    /// Šidák's level is the one at which m independent tests, each at it, reject one or
+    /// more with probability alpha: 1 - (1 - a)^m = alpha, to rounding. Bonferroni's
+    /// alpha / m is smaller and misses that family-wise level (for m = 20, 0.009953).
     #[test]
-    fn sidak_is_exact_for_one_test() {
+    fn sidak_gives_the_family_wise_level_exactly() {
         assert!((sidak(0.01, 1) - 0.01).abs() < 1e-15);
-        assert!(sidak(0.01, 20) < 0.01 / 19.0);
+        for (alpha, m) in [(0.01, 20usize), (0.05, 3), (0.001, 1000), (0.01, 64)] {
+            let level = sidak(alpha, m);
+            let family_wise = 1.0 - (1.0 - level).powi(m as i32);
+            assert!((family_wise - alpha).abs() < 1e-9 * alpha, "m = {m}: {family_wise}");
+            let bonferroni = 1.0 - (1.0 - alpha / m as f64).powi(m as i32);
+            assert!(alpha - bonferroni > 1e-4 * alpha, "m = {m}: Bonferroni's {bonferroni} is as close");
+            assert!(level > alpha / m as f64, "m = {m}: {level} is no larger than alpha / m");
+        }
     }
 }
