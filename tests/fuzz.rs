@@ -365,15 +365,25 @@ fn apply(text: &str, m: &Mutation) -> (Vec<u8>, Locus) {
     }
 }
 
-/// Whether `message` names `word` as a word: not inside a longer name or number.
+/// Whether `message` names `word` as a word: not inside a longer name or number. A word of
+/// one or two characters (`a`, `n`, `1`, `[]`) is named only where the message quotes it
+/// (`'a'`, `"a"`, `` `a` ``) or gives it as a key (`a =`): "a" as an article, or a 1 in
+/// another number's place, is not the value the mutation wrote.
 fn names_word(message: &str, word: &str) -> bool {
     let word = word.trim_matches('"');
     if word.is_empty() {
         return false;
     }
     let part = |c: Option<char>| c.is_some_and(|c| c.is_ascii_alphanumeric() || c == '_' || c == '.');
+    let short = word.chars().count() <= 2;
+    let quote = |c: Option<char>| c.is_some_and(|c| matches!(c, '\'' | '"' | '`'));
     message.match_indices(word).any(|(i, _)| {
-        !part(message[..i].chars().next_back()) && !part(message[i + word.len()..].chars().next())
+        let (before, after) = (&message[..i], &message[i + word.len()..]);
+        let (left, right) = (before.chars().next_back(), after.chars().next());
+        if part(left) || part(right) {
+            return false;
+        }
+        !short || (quote(left) && quote(right)) || after.starts_with(" =") || after.starts_with('=')
     })
 }
 
@@ -565,7 +575,25 @@ fn fuzz_snippets(cases: u32) {
             let text = &full[..at];
             let label = format!("snippet {role:?} {text:?}");
             if let Err(e) = bounded(&label, || Snippet::new(role, text)) {
-                assert!(!e.to_string().is_empty(), "{label}: an empty error");
+                // Every error is placed in the snippet: its line and column, said in the
+                // message, within the text (none of these is empty or over the size limit,
+                // the two errors about the whole text).
+                let message = e.to_string();
+                let at = e.location.as_ref().unwrap_or_else(|| panic!("{label}: '{message}' says no place"));
+                let lines: Vec<&str> = text.split('\n').collect();
+                assert!(
+                    at.line >= 1
+                        && at.line <= lines.len() as u32
+                        && at.column >= 1
+                        && at.column as usize <= lines[at.line as usize - 1].len() + 1,
+                    "{label}: '{message}' at line {}, column {}, past the text",
+                    at.line,
+                    at.column
+                );
+                assert!(
+                    message.contains(&format!("at line {}, column {}", at.line, at.column)),
+                    "{label}: '{message}' does not say the line and column"
+                );
             }
             Ok(())
         })

@@ -4,12 +4,14 @@ use warpscope::gpu::Gpu;
 
 /// The variable that lets GPU tests pass without an adapter, for a machine that has none
 /// on purpose: the tests that needed one are counted and said at the end of the run.
+#[allow(dead_code)]
 pub const SKIP_GPU: &str = "WARPSCOPE_SKIP_GPU_TESTS";
 
 /// The test GPU, opened once per test binary and shared by its tests (error scopes are
 /// per thread in wgpu, so tests running side by side do not see each other's errors).
 /// Without an adapter the test fails, unless `WARPSCOPE_SKIP_GPU_TESTS=1` says to skip it:
 /// then it returns None, and the run ends by saying how many tests did not run.
+#[allow(dead_code)]
 pub fn gpu() -> Option<&'static Gpu> {
     static GPU: std::sync::OnceLock<Result<Gpu, String>> = std::sync::OnceLock::new();
     match GPU.get_or_init(|| Gpu::new().map_err(|e| e.to_string())) {
@@ -23,29 +25,57 @@ pub fn gpu() -> Option<&'static Gpu> {
 }
 
 /// Notes a test that did not run for want of an adapter (by its thread's name, which the
-/// test harness sets to the test's), and at the process's exit says how many there were.
+/// test harness sets to the test's); the process's exit says how many there were.
+#[allow(dead_code)]
 fn skipped(reason: &str) {
-    static SKIPPED: std::sync::Mutex<Vec<String>> = std::sync::Mutex::new(Vec::new());
-    static REASON: std::sync::OnceLock<String> = std::sync::OnceLock::new();
+    not_run(&format!("{SKIP_GPU}=1; no adapter: {reason}"), "need a GPU");
+}
+
+/// Notes that the calling test did not run its work, for `why` (the opt-out variable and
+/// the missing thing), or left part of it out: at the process's exit, past the harness's
+/// capture and after its summary, one line a reason says how many tests and which.
+#[allow(dead_code)]
+pub fn not_run(why: &str, what: &str) {
+    type Notes = Vec<(String, String, Vec<String>)>;
+    static NOTES: std::sync::Mutex<Notes> = std::sync::Mutex::new(Vec::new());
+    static REPORT: std::sync::Once = std::sync::Once::new();
     extern "C" fn report() {
-        let names = SKIPPED.lock().map(|s| s.len()).unwrap_or(0);
-        let reason = REASON.get().map(String::as_str).unwrap_or("");
-        // Written past the harness's capture, after its summary.
         use std::io::Write;
-        let _ = writeln!(
-            std::io::stderr(),
-            "\n*** {names} tests that need a GPU did not run ({SKIP_GPU}=1; no adapter: {reason}) ***\n"
-        );
+        let notes = NOTES.lock().map(|n| n.clone()).unwrap_or_default();
+        for (why, what, names) in notes {
+            let _ = writeln!(
+                std::io::stderr(),
+                "\n*** {} tests that {what} did not run in full ({why}): {} ***\n",
+                names.len(),
+                names.join(", ")
+            );
+        }
     }
+    // SAFETY: `report` is a plain function that only reads a static and writes stderr.
+    REPORT.call_once(|| unsafe {
+        libc::atexit(report);
+    });
     let name = std::thread::current().name().unwrap_or("?").to_string();
-    let mut names = SKIPPED.lock().unwrap();
-    if REASON.set(reason.to_string()).is_ok() {
-        // SAFETY: `report` is a plain function that only reads statics and writes stderr.
-        unsafe { libc::atexit(report) };
+    let mut notes = NOTES.lock().unwrap_or_else(|e| e.into_inner());
+    match notes.iter_mut().find(|(w, _, _)| w == why) {
+        Some((_, _, names)) if !names.contains(&name) => names.push(name),
+        Some(_) => {}
+        None => notes.push((why.to_string(), what.to_string(), vec![name])),
     }
-    if !names.contains(&name) {
-        names.push(name);
-    }
+}
+
+/// Whether the opt-out variable `name` is set to 1: the tests it names may then not run,
+/// saying so at the end of the run; otherwise a test that cannot run fails.
+#[allow(dead_code)]
+pub fn opted_out(name: &str) -> bool {
+    std::env::var(name).is_ok_and(|v| v == "1")
+}
+
+/// The cargo target folder the tests were built in (`CARGO_TARGET_DIR` where it is moved).
+#[allow(dead_code)]
+pub fn target_dir() -> std::path::PathBuf {
+    let tmp = std::path::Path::new(env!("CARGO_TARGET_TMPDIR"));
+    tmp.parent().unwrap_or(tmp).to_path_buf()
 }
 
 /// Distance in units of f32 epsilon at the larger magnitude (at least 1), so values near
@@ -74,16 +104,27 @@ pub const DEADLINE: std::time::Duration = std::time::Duration::from_secs(120);
 /// Runs the binary with `args`, killed and failed past `deadline`.
 #[allow(dead_code)]
 pub fn warpscope_within(args: &[&str], deadline: std::time::Duration) -> std::process::Output {
+    let mut command = std::process::Command::new(env!("CARGO_BIN_EXE_warpscope"));
+    command.args(args).env("XDG_RUNTIME_DIR", std::env::temp_dir());
+    run_within(command, deadline)
+}
+
+/// Runs `command` to its end with its stdin closed and both outputs collected; past
+/// `deadline` its process group (a wrapper such as xvfb-run and what it started) is killed
+/// and the test fails by the command line.
+#[allow(dead_code)]
+pub fn run_within(mut command: std::process::Command, deadline: std::time::Duration) -> std::process::Output {
     use std::io::Read;
+    use std::os::unix::process::CommandExt;
     use std::process::Stdio;
-    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_warpscope"))
-        .args(args)
-        .env("XDG_RUNTIME_DIR", std::env::temp_dir())
+    let shown = format!("{:?}", command);
+    let mut child = command
         .stdin(Stdio::null())
         .stdout(Stdio::piped())
         .stderr(Stdio::piped())
+        .process_group(0)
         .spawn()
-        .expect("the binary runs");
+        .unwrap_or_else(|e| panic!("{shown} does not start: {e}"));
     // Both pipes are drained as the child writes, so a full pipe never stops it.
     let drain = |mut pipe: Box<dyn Read + Send>| {
         std::thread::spawn(move || {
@@ -96,13 +137,14 @@ pub fn warpscope_within(args: &[&str], deadline: std::time::Duration) -> std::pr
     let stderr = drain(Box::new(child.stderr.take().unwrap()));
     let start = std::time::Instant::now();
     let status = loop {
-        if let Some(status) = child.try_wait().expect("the binary's status") {
+        if let Some(status) = child.try_wait().expect("the command's status") {
             break status;
         }
         if start.elapsed() > deadline {
-            let _ = child.kill();
+            // SAFETY: kill(2) on the child's own process group, which `process_group(0)` made.
+            unsafe { libc::kill(-(child.id() as i32), libc::SIGKILL) };
             let _ = child.wait();
-            panic!("warpscope {args:?} ran past {} s and was killed", deadline.as_secs());
+            panic!("{shown} ran past {} s and was killed", deadline.as_secs());
         }
         std::thread::sleep(std::time::Duration::from_millis(10));
     };
@@ -123,11 +165,11 @@ pub fn text(out: &std::process::Output) -> String {
     format!("{}{}", String::from_utf8_lossy(&out.stdout), String::from_utf8_lossy(&out.stderr))
 }
 
-/// Writes a failing statistical test's table to `target/test-dumps/NAME.csv` (as Nori's
+/// Writes a failing statistical test's table to `test-dumps/NAME.csv` in the target folder (as Nori's
 /// and Mitsuba's chi-square tests do) and returns the path for the failure message.
 #[allow(dead_code)]
 pub fn dump_table(name: &str, header: &str, rows: impl IntoIterator<Item = String>) -> String {
-    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("target/test-dumps");
+    let dir = target_dir().join("test-dumps");
     let path =
         dir.join(format!("{}.csv", name.replace(|c: char| !c.is_ascii_alphanumeric() && c != '-', "_")));
     let text: String = std::iter::once(header.to_string()).chain(rows).map(|r| r + "\n").collect();

@@ -2,7 +2,7 @@
 //! for quasi-random points, the dimension runs show the curse of dimensionality, and the
 //! chart commands write a PNG with its CSV.
 
-use crate::common::gpu;
+use crate::common::{gpu, warpscope};
 use warpscope::figure::chart::{Run, convergence_runs, dimension_runs, sample_counts};
 use warpscope::integrate::integrands::Integrand;
 use warpscope::scene::Scene;
@@ -94,23 +94,19 @@ fn chart_commands_write_png_and_csv() {
     let Some(_gpu) = gpu() else { return };
     let dir = std::env::temp_dir().join(format!("warpscope-charts-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
-    let bin = env!("CARGO_BIN_EXE_warpscope");
     let png = dir.join("conv.png");
-    let out = std::process::Command::new(bin)
-        .args([
-            "chart",
-            "convergence",
-            "--scene",
-            "assets/scenes/importance.toml",
-            "--samples",
-            "65536",
-            "--seeds",
-            "4",
-        ])
-        .arg("--out")
-        .arg(&png)
-        .output()
-        .unwrap();
+    let out = warpscope(&[
+        "chart",
+        "convergence",
+        "--scene",
+        "assets/scenes/importance.toml",
+        "--samples",
+        "65536",
+        "--seeds",
+        "4",
+        "--out",
+        png.to_str().unwrap(),
+    ]);
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     assert!(std::fs::read(&png).unwrap().starts_with(b"\x89PNG"));
     let csv = std::fs::read_to_string(dir.join("conv.csv")).unwrap();
@@ -119,19 +115,22 @@ fn chart_commands_write_png_and_csv() {
     assert_eq!(csv.lines().count(), 1 + 3 * 6 * 4);
 
     let png = dir.join("curse.png");
-    let out = std::process::Command::new(bin)
-        .args(["chart", "dimensions", "--max-dim", "3", "--budget", "4096", "--seeds", "2"])
-        .arg("--out")
-        .arg(&png)
-        .output()
-        .unwrap();
+    let out = warpscope(&[
+        "chart",
+        "dimensions",
+        "--max-dim",
+        "3",
+        "--budget",
+        "4096",
+        "--seeds",
+        "2",
+        "--out",
+        png.to_str().unwrap(),
+    ]);
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     assert!(dir.join("curse.csv").exists());
 
-    let out = std::process::Command::new(bin)
-        .args(["chart", "convergence", "--scene", "exponential", "--out", "x.png"])
-        .output()
-        .unwrap();
+    let out = warpscope(&["chart", "convergence", "--scene", "exponential", "--out", "x.png"]);
     assert_eq!(out.status.code(), Some(1));
     assert!(String::from_utf8_lossy(&out.stderr).contains("no [integrate] section"));
 }
@@ -139,21 +138,18 @@ fn chart_commands_write_png_and_csv() {
 #[test]
 fn integrate_prints_json_with_every_field() {
     let Some(_gpu) = gpu() else { return };
-    let out = std::process::Command::new(env!("CARGO_BIN_EXE_warpscope"))
-        .args([
-            "integrate",
-            "--integrand",
-            "quarter-circle",
-            "--estimator",
-            "uniform",
-            "--samples",
-            "1e6",
-            "--seed",
-            "3",
-            "--json",
-        ])
-        .output()
-        .unwrap();
+    let out = warpscope(&[
+        "integrate",
+        "--integrand",
+        "quarter-circle",
+        "--estimator",
+        "uniform",
+        "--samples",
+        "1e6",
+        "--seed",
+        "3",
+        "--json",
+    ]);
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).expect("JSON");
     for key in [
@@ -174,28 +170,49 @@ fn integrate_prints_json_with_every_field() {
     }
     assert_eq!(v["samples"], 1_000_000);
     assert_eq!(v["error_model"]["kind"], "independent");
-    assert!((v["reference"].as_f64().unwrap() - std::f64::consts::FRAC_PI_4).abs() < 1e-15);
+    let quarter = std::f64::consts::FRAC_PI_4;
+    assert!((v["reference"].as_f64().unwrap() - quarter).abs() < 1e-15);
+    // The numbers are the run's: the estimate within 5 of its standard errors of pi/4, the
+    // standard error sqrt(Var[f] / N) to 2%, with Var[f] = integral of (1 - x^2) - (pi/4)^2
+    // = 2/3 - pi^2/16; the interval, the errors and the rate follow from them.
+    let number = |key: &str| v[key].as_f64().unwrap_or_else(|| panic!("{key} is not a number: {v}"));
+    let (estimate, se) = (number("estimate"), number("standard_error"));
+    let sigma = ((2.0 / 3.0 - quarter * quarter) / 1e6).sqrt();
+    assert!((se / sigma - 1.0).abs() < 0.02, "standard error {se}, expected {sigma}");
+    assert!((estimate - quarter).abs() < 5.0 * sigma, "estimate {estimate}, pi/4 = {quarter}");
+    let interval = [v["interval_95"][0].as_f64().unwrap(), v["interval_95"][1].as_f64().unwrap()];
+    for (end, sign) in interval.iter().zip([-1.0, 1.0]) {
+        assert!((end - (estimate + sign * 1.96 * se)).abs() < 1e-3 * se, "interval {interval:?}");
+    }
+    assert!((number("absolute_error") - (estimate - quarter).abs()).abs() < 1e-15);
+    assert!((number("relative_error") - (estimate - quarter).abs() / quarter).abs() < 1e-15);
+    assert!((number("independent_formula_error") - se).abs() < 1e-12, "{v}");
+    let rate = number("samples_per_second") * number("seconds");
+    assert!((rate / 1e6 - 1.0).abs() < 1e-9, "samples_per_second x seconds = {rate}");
 
     // A dependent sampler says how its error is known, and from what.
-    let out = std::process::Command::new(env!("CARGO_BIN_EXE_warpscope"))
-        .args(["integrate", "--integrand", "cos", "--sampler", "sobol", "--replicates", "8", "--json"])
-        .output()
-        .unwrap();
+    let out =
+        warpscope(&["integrate", "--integrand", "cos", "--sampler", "sobol", "--replicates", "8", "--json"]);
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).expect("JSON");
     assert_eq!(v["error_model"]["kind"], "replicates");
     assert_eq!(v["error_model"]["replicates"], 8);
-    assert_eq!(v["replicate_estimates"].as_array().map(|a| a.len()), Some(8));
-    let out = std::process::Command::new(env!("CARGO_BIN_EXE_warpscope"))
-        .args(["integrate", "--integrand", "cos", "--sampler", "sobol", "--replicates", "1"])
-        .output()
-        .unwrap();
+    let replicates: Vec<f64> =
+        v["replicate_estimates"].as_array().expect("replicates").iter().filter_map(|r| r.as_f64()).collect();
+    assert_eq!(replicates.len(), 8);
+    // The estimate is the replicates' mean, its error their spread: the standard error of
+    // a mean of 8, and sin(pi/2) - sin(0) = 1 within 5 of it.
+    let mean = replicates.iter().sum::<f64>() / 8.0;
+    let spread = (replicates.iter().map(|r| (r - mean).powi(2)).sum::<f64>() / 7.0 / 8.0).sqrt();
+    let (estimate, se) = (v["estimate"].as_f64().unwrap(), v["standard_error"].as_f64().unwrap());
+    assert!((estimate - mean).abs() < 1e-12, "estimate {estimate}, replicates' mean {mean}");
+    assert!((se - spread).abs() < 1e-9 * spread.max(1e-12), "standard error {se}, replicates' {spread}");
+    assert_eq!(v["reference"].as_f64(), Some(1.0));
+    assert!(se > 0.0 && (estimate - 1.0).abs() < 5.0 * se, "{estimate} +- {se} against 1");
+    let out = warpscope(&["integrate", "--integrand", "cos", "--sampler", "sobol", "--replicates", "1"]);
     assert!(String::from_utf8_lossy(&out.stderr).contains("--replicates must be from 2"));
 
-    let out = std::process::Command::new(env!("CARGO_BIN_EXE_warpscope"))
-        .args(["integrate", "--scene", "importance", "--json"])
-        .output()
-        .unwrap();
+    let out = warpscope(&["integrate", "--scene", "importance", "--json"]);
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).expect("JSON");
     assert_eq!(v.as_array().map(|a| a.len()), Some(3));
@@ -204,7 +221,7 @@ fn integrate_prints_json_with_every_field() {
 #[test]
 fn integrate_rejects_bad_input_with_reasons() {
     let run = |args: &[&str]| {
-        let out = std::process::Command::new(env!("CARGO_BIN_EXE_warpscope")).args(args).output().unwrap();
+        let out = warpscope(args);
         (out.status.code(), String::from_utf8_lossy(&out.stderr).into_owned())
     };
     let (code, err) = run(&["integrate", "--integrand", "gauss"]);

@@ -214,16 +214,59 @@ fn render_writes_a_png_and_the_default_command_renders_the_default_scene() {
     assert!(out.status.success(), "{}", text(&out));
     assert!(std::fs::read(&path).unwrap().starts_with(b"\x89PNG"));
 
+    // The bare command, where there is no display, renders the default scene: the lecture's
+    // exponential warp with its own parameters, the same picture `render exponential`
+    // draws at the same size, pixel for pixel.
     let dir = temp("default");
     std::fs::create_dir_all(&dir).unwrap();
-    let out = Command::new(env!("CARGO_BIN_EXE_warpscope"))
-        .current_dir(&dir)
+    let mut bare = Command::new(env!("CARGO_BIN_EXE_warpscope"));
+    bare.current_dir(&dir)
         .env("XDG_RUNTIME_DIR", std::env::temp_dir())
-        .output()
-        .unwrap();
+        .env_remove("DISPLAY")
+        .env_remove("WAYLAND_DISPLAY");
+    let out = crate::common::run_within(bare, crate::common::DEADLINE);
     assert!(out.status.success(), "{}", text(&out));
     assert!(text(&out).contains("warpscope-default.png"));
-    assert!(dir.join("warpscope-default.png").exists());
+    let default = dir.join("warpscope-default.png");
+    let (meta, pixels) = png_text_and_pixels(&default);
+    let scene = warpscope::scene::Scene::builtin(warpscope::scene::DEFAULT_SCENE).unwrap();
+    assert_eq!(warpscope::scene::DEFAULT_SCENE, "exponential");
+    for (key, value) in [
+        ("warpscope:scene", "exponential".to_string()),
+        ("warpscope:warp", scene.warp.describe()),
+        ("warpscope:n", scene.n.to_string()),
+        ("warpscope:seed", scene.seed.to_string()),
+        ("warpscope:sampler", scene.sampler.name().to_string()),
+        ("Title", scene.title.clone()),
+    ] {
+        assert_eq!(meta.get(key), Some(&value), "{key} in {}: {meta:?}", default.display());
+    }
+    assert!(scene.warp.describe().contains("lambda"), "{}", scene.warp.describe());
+    let named = temp("named-exponential.png");
+    let out = warpscope(&["render", "exponential", "--out", named.to_str().unwrap()]);
+    assert!(out.status.success(), "{}", text(&out));
+    let (_, rendered) = png_text_and_pixels(&named);
+    assert_eq!(rendered.0, pixels.0, "the default figure is not 1600 x 900 as render's default");
+    assert!(rendered.1 == pixels.1, "the default figure is not `render exponential`'s");
+}
+
+/// A PNG's text chunks by keyword, and its size and pixels.
+type PngFile = (std::collections::HashMap<String, String>, ((u32, u32), Vec<u8>));
+
+/// A PNG's text chunks (tEXt and iTXt) by keyword, and its size and RGBA pixels.
+fn png_text_and_pixels(path: &std::path::Path) -> PngFile {
+    let file = std::fs::File::open(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    let mut reader = png::Decoder::new(std::io::BufReader::new(file)).read_info().expect("a PNG");
+    let mut buf = vec![0; reader.output_buffer_size().expect("a size")];
+    let frame = reader.next_frame(&mut buf).expect("a frame");
+    buf.truncate(frame.buffer_size());
+    let info = reader.info();
+    let mut text: std::collections::HashMap<String, String> =
+        info.uncompressed_latin1_text.iter().map(|t| (t.keyword.clone(), t.text.clone())).collect();
+    for t in &info.utf8_text {
+        text.insert(t.keyword.clone(), t.get_text().unwrap_or_default());
+    }
+    (text, ((frame.width, frame.height), buf))
 }
 
 const GAUSSIAN: &str = "fn f(x: f32) -> f32 { return exp(-x * x); }";

@@ -382,6 +382,36 @@ fn the_noisy_images_converge_to_the_irradiance_with_the_noise_their_variance_pre
         image.rmse[1],
         image.rmse[0]
     );
+    // The images' titles say their RMS errors, `rmse`, which is the chart's measured point at
+    // the scene's N; and the image drawn has about that error against the exact image drawn
+    // beside it (one of the two images `rmse` pools: within 10% over 4096 pixels).
+    use warpscope::figure::Panel;
+    let spp = (scene.n as usize).min(HALF);
+    let fields: Vec<&warpscope::figure::model::FieldPanel> =
+        image.panels.iter().filter_map(|p| if let Panel::Field(f) = p { Some(f) } else { None }).collect();
+    let exact_drawn =
+        fields.iter().find(|f| f.title.starts_with("the exact irradiance")).expect("the exact image");
+    for (w, field) in fields.iter().take(2).enumerate() {
+        let title = &field.title;
+        assert!(
+            title.ends_with(&format!("N = {spp}: RMS error {:.2}", image.rmse[w])),
+            "{title}: rmse {}",
+            image.rmse[w]
+        );
+        let at_spp = image.errors[w].iter().find(|e| e[0] == spp as f64).expect("the chart's point at N");
+        assert_eq!(at_spp[1], image.rmse[w], "warp {w}: the chart's point at N = {spp}");
+        let drawn =
+            (fields[w].values.iter().zip(&exact_drawn.values).map(|(v, e)| (v - e).powi(2)).sum::<f64>()
+                / exact.len() as f64)
+                .sqrt();
+        assert!(
+            (drawn / image.rmse[w] - 1.0).abs() < 0.1,
+            "warp {w}: the image drawn is {drawn} off, its title says {}",
+            image.rmse[w]
+        );
+    }
+    let chart = image.panels.iter().find(|p| p.title().starts_with("RMS error")).expect("the chart");
+    assert_eq!(chart.title(), format!("RMS error: {:.1} times less noise", image.rmse[0] / image.rmse[1]));
 }
 
 /// The intervals slide's experiments: independent points' 95% intervals hold the integral
@@ -410,6 +440,46 @@ fn independent_intervals_cover_95_percent_and_stratified_ones_more() {
         } else {
             assert!(covering >= 0.99 * total, "{}: only {covering} of {total} cover", m.label);
         }
+    }
+    // The chart draws each method's first 40 runs a row each, in the miss colour exactly
+    // where the interval drawn leaves out the integral, and its title says each method's
+    // share, counted here from the runs.
+    use warpscope::figure::Panel;
+    use warpscope::figure::model::Hue;
+    let Panel::Lines(chart) = warpscope::figure::views::intervals_chart(&runs) else {
+        panic!("a line chart")
+    };
+    for m in &runs.methods {
+        let (mut covers, mut misses) = (0, 0);
+        for series in
+            chart.series.iter().filter(|s| s.name == m.label || s.name == format!("{}: misses", m.label))
+        {
+            let missing = series.name.ends_with(": misses");
+            assert_eq!(series.color == Some(Hue::Miss), missing, "{}: its colour", series.name);
+            for ends in series.points.chunks(2) {
+                let (low, high) = (ends[0][0], ends[1][0]);
+                let holds = low <= runs.reference && runs.reference <= high;
+                assert_eq!(
+                    holds, !missing,
+                    "{}: row {} [{low}, {high}] is drawn as it is not",
+                    series.name, ends[0][1]
+                );
+                if missing { misses += 1 } else { covers += 1 }
+            }
+        }
+        assert_eq!(covers + misses, m.runs.len().min(40), "{}: rows drawn", m.label);
+        let holding = m
+            .runs
+            .iter()
+            .filter(|(mean, half)| mean - half <= runs.reference && runs.reference <= mean + half)
+            .count();
+        let name = m.label.rsplit(", ").next().unwrap();
+        let share = format!(
+            "{name} {holding}/{} ({:.0}%)",
+            m.runs.len(),
+            100.0 * holding as f64 / m.runs.len() as f64
+        );
+        assert!(chart.title.contains(&share), "{}: the title says {}", share, chart.title);
     }
 }
 
@@ -441,6 +511,19 @@ fn the_residual_map_shows_where_a_forgotten_jacobian_crowds_the_samples() {
         for (v, (o, e)) in field.values.iter().zip(cells) {
             assert!((v - (o - e) / e.sqrt()).abs() < 1e-9, "{v} for O = {o}, E = {e}");
         }
+        // The title says the largest |z| and its cell, as the values have them.
+        let (at, largest) = field
+            .values
+            .iter()
+            .enumerate()
+            .fold((0, 0.0f64), |(k, m), (i, v)| if v.abs() > m { (i, v.abs()) } else { (k, m) });
+        let centre = |k: usize| (k as f64 + 0.5) / side as f64;
+        let said = format!(
+            "largest |z| = {largest:.1} at r^2 = {:.2}, phi / 2 pi = {:.2}",
+            centre(at % side),
+            centre(at / side)
+        );
+        assert!(field.title.contains(&said), "{}: not '{said}'", field.title);
         let column = |i: usize| (0..side).map(|j| field.values[j * side + i]).sum::<f64>() / side as f64;
         if jacobian {
             let largest = field.values.iter().fold(0.0f64, |m, v| m.max(v.abs()));

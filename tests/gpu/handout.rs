@@ -2,7 +2,7 @@
 
 use crate::common::{gpu, text, warpscope};
 use warpscope::app::deck::Deck;
-use warpscope::app::handout::{PAGE_PIXELS, slide_figure, slide_pixels};
+use warpscope::app::handout::{PAGE_PIXELS, slide_figure};
 
 /// The streams of a PDF's image objects, inflated.
 fn images(pdf: &[u8]) -> Vec<Vec<u8>> {
@@ -20,8 +20,8 @@ fn images(pdf: &[u8]) -> Vec<Vec<u8>> {
 }
 
 /// A two-slide deck's handout has two pages, each the slide as the deck shows it (its place
-/// in the title, its text panel first), the image its settled figure rendered at 1920 x
-/// 1080; a handout that cannot be written says why.
+/// in the title, its text panel first), an image of 1920 x 1080; a handout that cannot be
+/// written says why.
 #[test]
 fn the_handout_has_every_slide_as_a_page() {
     let Some(gpu) = gpu() else { return };
@@ -54,16 +54,14 @@ fn the_handout_has_every_slide_as_a_page() {
     );
     let (second, _) = slide_figure(gpu, &deck, 1).unwrap();
     assert!(second.caption.starts_with("|error| ") && !second.caption.contains('{'), "{}", second.caption);
+    // Each page one image of the page's pixels (that it is the slide as projected is
+    // tests/window.rs's `the_handout_pages_are_the_slides_as_projected`, by another path).
     let images = images(&pdf);
     assert_eq!(images.len(), 2);
     let [w, h] = PAGE_PIXELS;
     for (k, image) in images.iter().enumerate() {
-        let rgba = slide_pixels(gpu, &deck, k).unwrap();
-        let rgb: Vec<u8> = rgba.chunks_exact(4).flat_map(|p| [p[0], p[1], p[2]]).collect();
         assert_eq!(image.len(), (w * h * 3) as usize, "page {} is not {w} x {h}", k + 1);
-        assert!(*image == rgb, "page {} is not the slide's figure", k + 1);
     }
-    assert!(images[0] != images[1], "the two pages are the same picture");
 
     let out = warpscope(&["present", deck_path.to_str().unwrap(), "--handout", "/nonexistent/dir/x.pdf"]);
     assert!(!out.status.success());

@@ -346,42 +346,130 @@ fn bad_methods_are_refused_with_reasons() {
     assert!(Integrand::from_name("gauss", None).unwrap_err().to_string().contains("valid integrands"));
 }
 
-/// A regression guard on the integration kernel's speed, as a ratio in one process: the
-/// quarter circle's kernel (its sampler, the diagnostics, the compensated sums) keeps at
-/// least [`KERNEL_FLOOR`] of the rate of the bare loop of the same shape (a hash and a plain
-/// sum a point). Each rate is the best of five runs, the two alternated, 2^26 points a run
-/// of the kernel and four times as many of the loop (about as long), so a busy spell of the
-/// machine is as likely to fall on either; no absolute time could be trusted here.
-///
-/// Measured on llvmpipe (LLVM 15), 2 cores: 0.260-0.267 over eight runs alone, 0.235-0.294
-/// over five beside two other GPU tests (the CI's two test threads), once 0.162; 0.21-0.25 on a slower
-/// day's machine (the README's figures). A kernel at half its rate would read 0.105-0.147:
-/// the floor sits between, 19% below the least seen and 15% above the most a halved kernel
-/// would reach.
-const KERNEL_FLOOR: f64 = 0.17;
-
+/// The shape the integration kernel's speed rests on, read from naga's IR of the kernels
+/// warpscope generates (its rate against a bare loop is `warpscope bench`'s, a ratio in one
+/// run): each invocation sums its points in registers and stores its partial once, after
+/// its loop (llvmpipe blends every store inside a loop with the lanes' mask); the uniforms
+/// are read before the loop (llvmpipe reads a uniform inside a loop once per lane); a trip
+/// of the loop takes four points as one chain, each with its own call of `point_value`.
 #[test]
-fn the_integration_kernel_keeps_its_rate_against_a_bare_loop() {
-    let Some(gpu) = gpu() else { return };
-    let mut row = warpscope::bench::bare_loop_row(gpu, 1 << 26, 5).unwrap();
-    // A busy spell can outlast five runs (0.162 was seen once beside the other GPU tests):
-    // below the floor, measure once more and keep the better. A halved kernel fails both.
-    if row.ratio < KERNEL_FLOOR {
-        let again = warpscope::bench::bare_loop_row(gpu, 1 << 26, 5).unwrap();
-        eprintln!("below the floor at first: {row:?}");
-        if again.ratio > row.ratio {
-            row = again;
+fn the_integration_kernel_stores_its_sums_once_an_invocation() {
+    use warpscope::integrate::kernel::integrate_kernel_source;
+    let uniform = |i: Integrand, s| method(&i, Estimator::Uniform, None, s);
+    let linear = Warp::Linear(Linear { a: 0.0, b: 1.0, normalized: true });
+    for m in [
+        uniform(Integrand::QuarterCircle, Sampler::Independent),
+        uniform(Integrand::QuarterCircle, Sampler::Sobol),
+        uniform(Integrand::ProductCos { dim: 6 }, Sampler::Halton),
+        method(&Integrand::Linear, Estimator::Importance, Some(linear), Sampler::Stratified),
+        method(
+            &Integrand::ConstantSky,
+            Estimator::Importance,
+            Some(Warp::CosineHemisphere(CosineHemisphere)),
+            Sampler::Independent,
+        ),
+    ] {
+        let source = integrate_kernel_source(&m).expect("a kernel");
+        let module = naga::front::wgsl::parse_str(&source).expect("the kernel parses");
+        let global = |name: &str| {
+            module.global_variables.iter().find(|(_, g)| g.name.as_deref() == Some(name)).expect(name).0
+        };
+        let (partials, params) = (global("partials"), global("params"));
+        let point_value = module
+            .functions
+            .iter()
+            .find(|(_, f)| f.name.as_deref() == Some("point_value"))
+            .expect("point_value")
+            .0;
+        let main = &module.entry_points.iter().find(|e| e.name == "main").expect("main").function;
+        let mut seen = Seen::default();
+        walk(&main.body, main, 0, &Targets { partials, params, point_value }, &mut seen);
+        let label = m.label();
+        assert_eq!(seen.stores_after_loops, 1, "{label}: stores of the partial outside the loop");
+        assert_eq!(seen.stores_in_loops, 0, "{label}: stores of the partial inside the loop");
+        assert_eq!(seen.uniform_loads_in_loops, 0, "{label}: loads of params inside the loop");
+        // Four points a trip in one chain, and the one-point trip beside it.
+        assert_eq!(seen.point_calls_in_loops, 5, "{label}: point_value calls inside the loop");
+        // Nothing else writes the partials: no function stores to them.
+        for (_, f) in module.functions.iter() {
+            let mut other = Seen::default();
+            walk(&f.body, f, 0, &Targets { partials, params, point_value }, &mut other);
+            assert_eq!(
+                other.stores_after_loops + other.stores_in_loops,
+                0,
+                "{label}: {:?} stores the partials",
+                f.name
+            );
         }
     }
-    // The loop did its work: pi/4 within 6 sigma (sigma = 0.223 / sqrt(n)).
-    let sigma = 0.223 / (row.samples as f64).sqrt();
-    assert!((row.bare_estimate - std::f64::consts::FRAC_PI_4).abs() < 6.0 * sigma, "{row:?}");
-    eprintln!("{row:?}");
-    assert!(
-        row.ratio >= KERNEL_FLOOR,
-        "the integration kernel runs at {:.3} of the bare loop, below {KERNEL_FLOOR}: {row:?}",
-        row.ratio
-    );
+}
+
+/// The globals and the function the kernel's shape is counted by.
+struct Targets {
+    partials: naga::Handle<naga::GlobalVariable>,
+    params: naga::Handle<naga::GlobalVariable>,
+    point_value: naga::Handle<naga::Function>,
+}
+
+/// What a walk of a function's statements counted.
+#[derive(Default, Debug)]
+struct Seen {
+    stores_after_loops: usize,
+    stores_in_loops: usize,
+    uniform_loads_in_loops: usize,
+    point_calls_in_loops: usize,
+}
+
+/// The global variable a pointer expression is into, if any (through its accesses).
+fn root(
+    f: &naga::Function,
+    mut e: naga::Handle<naga::Expression>,
+) -> Option<naga::Handle<naga::GlobalVariable>> {
+    loop {
+        match f.expressions[e] {
+            naga::Expression::Access { base, .. } | naga::Expression::AccessIndex { base, .. } => e = base,
+            naga::Expression::GlobalVariable(g) => return Some(g),
+            _ => return None,
+        }
+    }
+}
+
+/// Counts, in `block` at loop depth `depth`, the stores to the partials, the loads of the
+/// uniforms and the calls of `point_value`.
+fn walk(block: &naga::Block, f: &naga::Function, depth: usize, t: &Targets, seen: &mut Seen) {
+    use naga::Statement as S;
+    for statement in block.iter() {
+        match statement {
+            S::Store { pointer, .. } if root(f, *pointer) == Some(t.partials) => {
+                if depth == 0 {
+                    seen.stores_after_loops += 1
+                } else {
+                    seen.stores_in_loops += 1
+                }
+            }
+            S::Emit(range) if depth > 0 => {
+                for e in range.clone() {
+                    if let naga::Expression::Load { pointer } = f.expressions[e] {
+                        seen.uniform_loads_in_loops += usize::from(root(f, pointer) == Some(t.params));
+                    }
+                }
+            }
+            S::Call { function, .. } if depth > 0 && *function == t.point_value => {
+                seen.point_calls_in_loops += 1
+            }
+            S::Block(b) => walk(b, f, depth, t, seen),
+            S::If { accept, reject, .. } => {
+                walk(accept, f, depth, t, seen);
+                walk(reject, f, depth, t, seen);
+            }
+            S::Switch { cases, .. } => cases.iter().for_each(|c| walk(&c.body, f, depth, t, seen)),
+            S::Loop { body, continuing, .. } => {
+                walk(body, f, depth + 1, t, seen);
+                walk(continuing, f, depth + 1, t, seen);
+            }
+            _ => {}
+        }
+    }
 }
 
 /// The lecture's key mistake: X drawn from p but averaged as Vol(D)/N sum f(X_i), as if

@@ -509,9 +509,18 @@ fn an_edited_slide_keeps_its_edits_until_r_resets_it() {
     settle(&mut h);
     assert_eq!(lambda(&h), 1.5, "the panel's edit took");
     // The slide's title and caption claim lambda = 5 no more: they are derived from the run.
-    let title = h.state().figure().unwrap().title.clone();
+    let figure = h.state().figure().unwrap();
+    let (title, caption) = (figure.title.clone(), figure.caption.clone());
     assert!(title.starts_with("Edited: exponential(lambda=1.5)"), "{title}");
     assert!(!title.contains(&deck.slides[slide].title), "{title}");
+    // The caption is the edited run's too: what the warp is, and this run's N, seed and
+    // sampler; none of the deck's words, which describe the scene before the edit.
+    let shown = h.state().scene().unwrap().clone();
+    assert!(caption.starts_with("exponential: "), "{caption}");
+    let run = format!("N = {}, seed {}, {} sampler", shown.n, shown.seed, shown.sampler.name());
+    assert!(caption.contains(&run), "{caption} does not say {run}");
+    let deck_words: String = deck.slides[slide].caption.chars().take(40).collect();
+    assert!(!caption.contains(&deck_words), "{caption}");
     for key in [egui::Key::ArrowRight, egui::Key::ArrowLeft] {
         h.key_press(key);
         settle(&mut h);
@@ -521,7 +530,9 @@ fn an_edited_slide_keeps_its_edits_until_r_resets_it() {
     h.key_press(egui::Key::R);
     settle(&mut h);
     assert_eq!(lambda(&h), deck_lambda, "R did not reset the slide to its scene");
-    let title = h.state().figure().unwrap().title.clone();
-    assert!(title.starts_with(&deck.slides[slide].title), "{title}");
+    let figure = h.state().figure().unwrap();
+    assert!(figure.title.starts_with(&deck.slides[slide].title), "{}", figure.title);
+    let deck_words: String = deck.slides[slide].caption.chars().take(40).collect();
+    assert!(figure.caption.starts_with(&deck_words), "{}", figure.caption);
     assert!(warpscope::app::deck::SHORTCUTS.iter().any(|(k, what)| *k == "R" && what.contains("reset")));
 }

@@ -78,9 +78,12 @@ fn the_worst_ulps_column_measures_the_composed_warp() {
     let column = warpscope::stability::worst_ulps(gpu, &Warp::Exponential(Exponential { lambda: 1.0 }))
         .unwrap()
         .unwrap();
-    eprintln!(
-        "exponential: GPU {} ulps at {:e}, mirror {} at {:e}",
-        column.worst_ulps, column.worst_at, mirror.worst_ulps, mirror.worst_at
+    // The two err differently (llvmpipe's log against the mirror's atanh series): the
+    // column's worst error and where it falls are not the mirror's.
+    assert_ne!(
+        (column.worst_ulps, column.worst_at),
+        (mirror.worst_ulps, mirror.worst_at),
+        "exponential: the column is the CPU mirror's, not the GPU's"
     );
     // Products take the worse of their warps; warps of more dimensions have no column.
     let product = Warp::product(Warp::Cosine(Cosine), Warp::Exponential(Exponential { lambda: 1.0 }));
