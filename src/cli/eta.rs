@@ -70,6 +70,19 @@ impl Eta {
     /// `done` of the total units are done: once the first part has run, an estimate past
     /// [`LONG_SECONDS`] is said, and the bar shown; the bar follows.
     pub(super) fn update(&mut self, done: u64) {
+        self.update_of(done, self.total);
+    }
+
+    /// [`Eta::update`] for work whose total is known as it goes (a session sets up its
+    /// integrations after its first steps): a larger total is judged anew.
+    pub(super) fn update_of(&mut self, done: u64, total: u64) {
+        if total > self.total {
+            self.total = total;
+            self.judged = self.bar.is_some();
+            if let Some(bar) = &self.bar {
+                bar.set_length(total);
+            }
+        }
         let elapsed = self.started.elapsed().as_secs_f64();
         let share = done as f64 / self.total as f64;
         if !self.judged && done > 0 && (share >= FIRST_SHARE || elapsed >= FIRST_SECONDS) {
@@ -77,8 +90,10 @@ impl Eta {
             let estimate = elapsed / share.min(1.0);
             if done < self.total && estimate > LONG_SECONDS {
                 eprintln!(
-                    "{}: about {} in all at this rate (Ctrl-C stops it)",
+                    "{}: {done} of {} {} done, about {} in all at this rate (Ctrl-C stops it)",
                     self.what,
+                    self.total,
+                    self.unit,
                     human_duration(estimate)
                 );
                 self.bar = Some(progress(self.total, self.unit));

@@ -56,13 +56,8 @@ pub(super) fn render(args: RenderArgs) -> anyhow::Result<ExitCode> {
     scene.realise(&gpu)?;
     // A scene whose integrations take billions of samples says how long it will take.
     let mut session = Session::new(&gpu, scene.clone(), &Ladders::default(), false)?;
-    let (_, total) = session.progress();
-    let mut eta = Eta::new(
-        format!("rendering {} ({total} samples to draw and integrate)", scene.name),
-        total,
-        "samples",
-    );
-    session.settle(&gpu, |done, _| eta.update(done))?;
+    let mut eta = Eta::new(format!("rendering {}", scene.name), session.progress().1, "samples");
+    session.settle(&gpu, |done, total| eta.update_of(done, total))?;
     eta.finish();
     let figure = render_session(&gpu, &session, args.width, args.height, MeshPipeline::Own)?;
     write_png(

@@ -431,3 +431,73 @@ fn messages_name_the_value_and_the_line_typed() {
     fails(1, &["integrate", "--scene", &method], "method.toml:6:");
     fails(1, &["integrate", "--scene", &method], "unknown distribution 'lineer'");
 }
+
+/// The first line `warpscope ARGS` writes on stderr, waited for `seconds`; the run is then
+/// killed (work that never says how long fails here, not after its hours).
+fn first_stderr_line(args: &[&str], seconds: u64) -> String {
+    use std::io::BufRead;
+    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_warpscope"))
+        .args(args)
+        .env("XDG_RUNTIME_DIR", std::env::temp_dir())
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .expect("the binary runs");
+    let stderr = child.stderr.take().unwrap();
+    let (send, receive) = std::sync::mpsc::channel();
+    std::thread::spawn(move || {
+        let _ = send.send(std::io::BufReader::new(stderr).lines().next());
+    });
+    let line = receive.recv_timeout(Duration::from_secs(seconds));
+    let _ = child.kill();
+    let _ = child.wait();
+    line.unwrap_or_else(|_| panic!("{args:?}: no line on stderr within {seconds} s"))
+        .expect("a line on stderr")
+        .unwrap()
+}
+
+/// What the last 2,500 hostile cases found: a timing budget too small to time anything is
+/// refused; a file past 1 GB is written only with --force; and long work says how long it
+/// will take once its first part has run, sample and render alike.
+#[test]
+fn tiny_budgets_huge_files_and_long_work_are_refused_or_announced() {
+    fails(1, &["bench", "--seconds", "1e-300"], "--seconds must be from 0.01 to 600");
+    fails(
+        1,
+        &["bench", "--accuracy-seconds", "1e-9"],
+        "--accuracy-seconds must be 0 (no table) or from 0.01",
+    );
+    let big = temp("big.npy");
+    let all = fails(
+        1,
+        &["sample", "uniform", "--sampler", "sobol", "-n", "1e9", "--out", big.to_str().unwrap()],
+        "add --force",
+    );
+    assert!(all.contains("would be 4.0 GB (past 1 GB)"), "{all}");
+    assert!(!big.exists());
+    fails(1, &["sample", "sphere", "-n", "4e7", "--out", "x.csv"], "would be at least 1.2 GB");
+    if crate::common::gpu().is_none() {
+        return;
+    }
+    // 2^32 directions of the sphere, 51 GB: announced after its first batch, then stopped.
+    // (In a folder of its own, removed with the part written before the run was stopped.)
+    let folder = temp("huge");
+    std::fs::create_dir_all(&folder).unwrap();
+    let huge = folder.join("huge.npy");
+    let line = first_stderr_line(
+        &["sample", "sphere", "-n", "2^32", "--force", "--out", huge.to_str().unwrap()],
+        60,
+    );
+    let _ = std::fs::remove_dir_all(&folder);
+    assert!(line.starts_with("writing 4294967296 samples (51.5 GB) to") && line.contains("about"), "{line}");
+    // A scene whose integration asks for 2^40 samples says so before its hours of rendering.
+    let scene = scene_file(
+        "long.toml",
+        "title = \"long\"\nn = 1000\n[warp]\ndistribution = \"uniform\"\n[integrate]\nintegrand = \"quarter-circle\"\nsamples = 1099511627776\nseeds = 1\n[[integrate.methods]]\nestimator = \"uniform\"\n",
+    );
+    let line = first_stderr_line(&["render", &scene, "--out", temp("long.png").to_str().unwrap()], 60);
+    assert!(
+        line.starts_with("rendering long: ") && line.contains("1099511628776 samples done, about"),
+        "{line}"
+    );
+}

@@ -162,8 +162,22 @@ fn the_handout_pages_are_the_slides_as_projected() {
     let pdf = dir.join("two.pdf");
     let out = common::warpscope(&["present", deck.to_str().unwrap(), "--handout", pdf.to_str().unwrap()]);
     assert!(out.status.success(), "{}", common::text(&out));
+    // Rasterised at the resolution that puts one of the page's image pixels on one pixel:
+    // half a pixel under 1920 across its MediaBox's width in points, which poppler rounds to
+    // 1920 and draws the image at without resampling (at 1920 exactly its rounding lands a
+    // hair above 1:1, where it interpolates, and 1.7% of the pixels move).
+    let bytes = std::fs::read(&pdf).unwrap();
+    let text = String::from_utf8_lossy(&bytes);
+    let media: Vec<f64> = text
+        .split("/MediaBox [")
+        .nth(1)
+        .and_then(|rest| rest.split(']').next())
+        .map(|b| b.split_whitespace().filter_map(|v| v.parse().ok()).collect())
+        .unwrap_or_default();
+    assert_eq!(media.len(), 4, "the page's MediaBox");
+    let dpi = 72.0 * 1919.5 / (media[2] - media[0]);
     let mut pdftoppm = Command::new("pdftoppm");
-    pdftoppm.args(["-png", "-scale-to-x", "1920", "-scale-to-y", "1080"]).arg(&pdf).arg(dir.join("page"));
+    pdftoppm.args(["-png", "-r", &dpi.to_string()]).arg(&pdf).arg(dir.join("page"));
     let out = common::run_within(pdftoppm, Duration::from_secs(120));
     assert!(out.status.success(), "pdftoppm: {}", common::text(&out));
     let mut pages = Vec::new();
