@@ -79,6 +79,14 @@ fn the_page_in_headless_chromium() {
             a_typed_snippet_with_an_error_is_said_on_the_page_as_natively,
         ),
     ];
+    // The page and the browser are looked for once: without them no check runs.
+    if let Err(missing) = page_and_browser() {
+        if common::opted_out(SKIP_WEB) {
+            common::not_run(&format!("{SKIP_WEB}=1; {missing}"), "open the page");
+            return;
+        }
+        panic!("{missing}: or set {SKIP_WEB}=1 to skip the browser tests");
+    }
     let mut failed = Vec::new();
     for (name, check) in checks {
         let started = Instant::now();
@@ -161,29 +169,36 @@ struct Page {
 /// WARPSCOPE_SKIP_WEB_TESTS=1 (the test is then noted as not run); otherwise a missing one
 /// fails the test.
 fn open_page() -> Option<Page> {
+    match page_and_browser() {
+        Ok((page, chromium)) => {
+            let one = ONE_BROWSER.lock().unwrap_or_else(|e| e.into_inner());
+            let address = serve(page);
+            let browser = launch(chromium);
+            let tab = browser.new_tab().expect("a tab");
+            let console = Arc::new(Mutex::new(Vec::new()));
+            watch_console(&tab, &console);
+            Some(Page { address, tab, console, _browser: browser, _one: one })
+        }
+        Err(missing) if common::opted_out(SKIP_WEB) => {
+            common::not_run(&format!("{SKIP_WEB}=1; {missing}"), "open the page");
+            None
+        }
+        Err(missing) => panic!("{missing}: or set {SKIP_WEB}=1 to skip the browser tests"),
+    }
+}
+
+/// The built page's folder and Chromium's path, or what is missing.
+fn page_and_browser() -> Result<(PathBuf, PathBuf), &'static str> {
     let page = common::target_dir().join("web");
     let chromium = ["/usr/bin/chromium", "/usr/bin/chromium-browser", "/usr/bin/google-chrome"]
         .iter()
         .map(PathBuf::from)
         .find(|p| p.exists());
-    let missing = match (page.join("index.html").exists(), &chromium) {
-        (false, _) => "the page is not built (assets/web/build.sh builds it)",
-        (_, None) => "no Chromium (Debian's chromium package)",
-        (true, Some(chromium)) => {
-            let one = ONE_BROWSER.lock().unwrap_or_else(|e| e.into_inner());
-            let address = serve(page);
-            let browser = launch(chromium.clone());
-            let tab = browser.new_tab().expect("a tab");
-            let console = Arc::new(Mutex::new(Vec::new()));
-            watch_console(&tab, &console);
-            return Some(Page { address, tab, console, _browser: browser, _one: one });
-        }
-    };
-    if common::opted_out(SKIP_WEB) {
-        common::not_run(&format!("{SKIP_WEB}=1; {missing}"), "open the page");
-        return None;
+    match (page.join("index.html").exists(), chromium) {
+        (false, _) => Err("the page is not built (assets/web/build.sh builds it)"),
+        (_, None) => Err("no Chromium (Debian's chromium package)"),
+        (true, Some(chromium)) => Ok((page, chromium)),
     }
-    panic!("{missing}: or set {SKIP_WEB}=1 to skip the browser tests")
 }
 
 /// Starts Chromium headless (WARPSCOPE_HEADED=1: in a window) with CHROMIUM_FLAGS, or with
