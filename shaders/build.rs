@@ -6,7 +6,11 @@
 use std::{env, fs, path::Path};
 
 fn main() {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("shaders");
+    // The checkout being built, as cargo says when it runs the script: `env!` would be the
+    // checkout the script was compiled in, which a target folder shared between checkouts
+    // keeps (and would embed that one's shaders).
+    let manifest = env::var("CARGO_MANIFEST_DIR").expect("cargo sets CARGO_MANIFEST_DIR");
+    let root = Path::new(&manifest).join("shaders");
     println!("cargo:rerun-if-changed={}", root.display());
     // A shader anywhere else would be silently left out: refuse it.
     for entry in fs::read_dir(&root).unwrap_or_else(|e| panic!("{}: {e}", root.display())) {

@@ -146,9 +146,8 @@ async fn offscreen(
     };
     // The status is published every 50 ms, and at the end: a step is often far quicker.
     let mut published: Option<web_time::Instant> = None;
-    let mut idle = 0u32;
+    let (mut idle, mut maps) = (0u32, crate::gpu::readback::maps_done());
     loop {
-        let before = crate::gpu::readback::maps_done();
         if !session.step(&gpu, Pace::UNPACED).map_err(|e| said(e.to_string()))? {
             break;
         }
@@ -163,9 +162,12 @@ async fn offscreen(
             publish(&session, steps);
             published = Some(web_time::Instant::now());
         }
-        // The next turn at once while reads arrive; once the steps wait on the GPU, after a
+        // The next turn at once while reads arrive (their callbacks run during the turns,
+        // so the count is compared across them); once the steps wait on the GPU, after a
         // timeout (a page that spins takes a core from the GPU process's rasteriser).
-        idle = if crate::gpu::readback::maps_done() == before { idle + 1 } else { 0 };
+        let now = crate::gpu::readback::maps_done();
+        idle = if now == maps { idle + 1 } else { 0 };
+        maps = now;
         if idle > 4 { sleep_ms(1).await } else { next_turn().await }
     }
     if lost.why().is_some() {

@@ -38,6 +38,10 @@ before=$(stat -c %s "$out/warpscope_bg.wasm")
 binaryen_version=132.0.0
 tools=$target_dir/web-tools
 binaryen=$tools/node_modules/.bin/wasm-opt
+if [ -n "${CI:-}" ] && ! command -v npm >/dev/null; then
+    echo "CI is set and npm is missing: the page CI tests is the optimised one (install Node.js and npm)" >&2
+    exit 1
+fi
 if [ -z "${WARPSCOPE_WEB_NO_OPT:-}" ] && command -v npm >/dev/null; then
     if [ "$("$binaryen" --version 2>/dev/null | grep -o 'version [0-9]*' | cut -d' ' -f2)" != "${binaryen_version%%.*}" ]; then
         echo "+ npm install binaryen@$binaryen_version"

@@ -49,6 +49,9 @@ pub(super) struct Eta {
     unit: &'static str,
     total: u64,
     started: Instant,
+    /// Where the rate is measured from: when, and how much was done then (the start, or
+    /// where the total last grew).
+    since: (Instant, u64),
     judged: bool,
     bar: Option<indicatif::ProgressBar>,
 }
@@ -57,11 +60,13 @@ impl Eta {
     /// `total` units of work (samples, cases, slides), said as `what` ("writing 10^9
     /// samples to x.npy").
     pub(super) fn new(what: impl Into<String>, total: u64, unit: &'static str) -> Eta {
+        let now = Instant::now();
         Eta {
             what: what.into(),
             unit,
             total: total.max(1),
-            started: Instant::now(),
+            started: now,
+            since: (now, 0),
             judged: false,
             bar: None,
         }
@@ -76,18 +81,22 @@ impl Eta {
     /// [`Eta::update`] for work whose total is known as it goes (a session sets up its
     /// integrations after its first steps): a larger total is judged anew.
     pub(super) fn update_of(&mut self, done: u64, total: u64) {
+        // A larger total is new work: its rate is measured from here, so that what the
+        // first steps did (a pipeline's set-up, a view's preparation) does not stand for it.
         if total > self.total {
             self.total = total;
+            self.since = (Instant::now(), done);
             self.judged = self.bar.is_some();
             if let Some(bar) = &self.bar {
                 bar.set_length(total);
             }
         }
-        let elapsed = self.started.elapsed().as_secs_f64();
-        let share = done as f64 / self.total as f64;
-        if !self.judged && done > 0 && (share >= FIRST_SHARE || elapsed >= FIRST_SECONDS) {
+        let (since, from) = self.since;
+        let elapsed = since.elapsed().as_secs_f64();
+        let share = done.saturating_sub(from) as f64 / self.total.saturating_sub(from).max(1) as f64;
+        if !self.judged && share > 0.0 && (share >= FIRST_SHARE || elapsed >= FIRST_SECONDS) {
             self.judged = true;
-            let estimate = elapsed / share.min(1.0);
+            let estimate = (since - self.started).as_secs_f64() + elapsed / share.min(1.0);
             if done < self.total && estimate > LONG_SECONDS {
                 eprintln!(
                     "{}: {done} of {} {} done, about {} in all at this rate (Ctrl-C stops it)",
@@ -101,6 +110,14 @@ impl Eta {
         }
         if let Some(bar) = &self.bar {
             bar.set_position(done);
+        }
+    }
+
+    /// A line on stderr, above the bar where there is one.
+    pub(super) fn say(&self, line: &str) {
+        match &self.bar {
+            Some(bar) => bar.suspend(|| eprintln!("{line}")),
+            None => eprintln!("{line}"),
         }
     }
 

@@ -2,8 +2,7 @@
 
 use super::eta::Eta;
 use super::{parse_count, require_png};
-use crate::figure::FigureError;
-use crate::figure::render::{MAX_SIDE, MeshPipeline, scene_metadata, write_png};
+use crate::figure::render::{MeshPipeline, check_size, scene_metadata, write_png};
 use crate::gpu::Gpu;
 use crate::sampling::Sampler;
 use crate::scene::Scene;
@@ -49,9 +48,7 @@ pub(super) fn render(args: RenderArgs) -> anyhow::Result<ExitCode> {
         scene.sampler = sampler;
     }
     require_png("--out", &args.out, "figures")?;
-    if !(64..=MAX_SIDE).contains(&args.width) || !(64..=MAX_SIDE).contains(&args.height) {
-        return Err(FigureError::Size { width: args.width, height: args.height }.into());
-    }
+    check_size(args.width, args.height)?;
     let gpu = Gpu::new()?;
     scene.realise(&gpu)?;
     // A scene whose integrations take billions of samples says how long it will take.

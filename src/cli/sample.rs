@@ -85,7 +85,8 @@ pub(super) const MAX_EXPORT_SAMPLES: u64 = 1 << 32;
 pub(super) const LARGE_FILE_BYTES: u64 = 1_000_000_000;
 
 /// The size of `n` samples of `dims` coordinates as `format`: exact for .npy (f32 and a
-/// header), at least this for .csv (each value has 9 characters or more and its separator).
+/// header), about this for .csv (a value of f32's shortest round-trip text, 0.12345678, is
+/// some ten characters with its separator).
 fn file_bytes(format: crate::export::Format, n: u64, dims: u64) -> u64 {
     match format {
         crate::export::Format::Npy => 128 + n.saturating_mul(dims * 4),
@@ -143,7 +144,7 @@ pub(super) fn write_samples(
         bail!(
             "-n {n}: {} would be {}{} (past 1 GB): add --force to write it, or take fewer samples",
             out.display(),
-            if format == crate::export::Format::Csv { "at least " } else { "" },
+            if format == crate::export::Format::Csv { "about " } else { "" },
             super::eta::human_bytes(bytes)
         );
     }

@@ -152,7 +152,7 @@ fn handout(deck: &crate::app::deck::Deck, path: &std::path::Path) -> anyhow::Res
     let len = deck.slides.len();
     let mut eta = super::eta::Eta::new(format!("the handout's {len} slides"), len as u64, "slides");
     crate::app::handout::write_handout(&gpu, deck, path, |slide, seconds| {
-        eprintln!("slide {slide}/{len} ({}): drawn in {seconds:.2} s", deck.slides[slide - 1].scene);
+        eta.say(&format!("slide {slide}/{len} ({}): drawn in {seconds:.2} s", deck.slides[slide - 1].scene));
         eta.update(slide as u64);
     })?;
     eta.finish();

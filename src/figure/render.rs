@@ -35,6 +35,14 @@ pub struct FigurePixels {
 /// Largest figure side in pixels.
 pub const MAX_SIDE: u32 = 8192;
 
+/// Refuses a figure of a side under 64 or past [`MAX_SIDE`] pixels.
+pub fn check_size(width: u32, height: u32) -> Result<(), FigureError> {
+    if !(64..=MAX_SIDE).contains(&width) || !(64..=MAX_SIDE).contains(&height) {
+        return Err(FigureError::Size { width, height });
+    }
+    Ok(())
+}
+
 /// The style's background as a render pass clear colour (gamma-encoded, as egui blends).
 pub fn clear_color(style: &PlotStyle) -> wgpu::Color {
     let [r, g, b, a] = style.background.to_normalized_gamma_f32().map(f64::from);
@@ -75,9 +83,7 @@ pub async fn render_figure_async(
     height: u32,
     meshes: MeshPipeline,
 ) -> Result<FigurePixels, FigureError> {
-    if !(64..=MAX_SIDE).contains(&width) || !(64..=MAX_SIDE).contains(&height) {
-        return Err(FigureError::Size { width, height });
-    }
+    check_size(width, height)?;
     let mut renderer =
         egui_wgpu::Renderer::new(&gpu.device, FIGURE_FORMAT, egui_wgpu::RendererOptions::PREDICTABLE);
     // The point pipeline is built only when the figure has a point view.

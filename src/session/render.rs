@@ -3,7 +3,7 @@
 
 use super::Session;
 use crate::figure::meshes::TrianglesDrawn;
-use crate::figure::render::{FigurePixels, MAX_SIDE, MeshPipeline, render_figure_with};
+use crate::figure::render::{FigurePixels, MeshPipeline, check_size, render_figure_with};
 use crate::figure::{Figure, FigureError};
 use crate::gpu::Gpu;
 use crate::scene::Scene;
@@ -38,9 +38,8 @@ pub fn render_scene_with(
     height: u32,
     meshes: MeshPipeline,
 ) -> Result<RenderedFigure, FigureError> {
-    if !(64..=MAX_SIDE).contains(&width) || !(64..=MAX_SIDE).contains(&height) {
-        return Err(FigureError::Size { width, height });
-    }
+    // Refused before the scene is settled, not after.
+    check_size(width, height)?;
     let session = Session::settled(gpu, scene.clone())?;
     render_session(gpu, &session, width, height, meshes)
 }
@@ -53,9 +52,6 @@ pub fn render_session(
     height: u32,
     meshes: MeshPipeline,
 ) -> Result<RenderedFigure, FigureError> {
-    if !(64..=MAX_SIDE).contains(&width) || !(64..=MAX_SIDE).contains(&height) {
-        return Err(FigureError::Size { width, height });
-    }
     let figure = session.figure().clone();
     let FigurePixels { rgba, own_triangles } =
         render_figure_with(gpu, &figure, Some(session.buffer()), width, height, meshes)?;

@@ -148,6 +148,10 @@ pub fn run_within(mut command: std::process::Command, deadline: std::time::Durat
         }
         std::thread::sleep(std::time::Duration::from_millis(10));
     };
+    // What the command left running (a server xvfb-run started) holds the pipes open: the
+    // group goes with it, so the reads end.
+    // SAFETY: kill(2) on the child's own process group, which `process_group(0)` made.
+    unsafe { libc::kill(-(child.id() as i32), libc::SIGKILL) };
     std::process::Output { status, stdout: stdout.join().unwrap(), stderr: stderr.join().unwrap() }
 }
 

@@ -388,10 +388,11 @@ fn model_differences(
     use serde_json::Value;
     /// Two f32 backends may round a sum otherwise in its last bits: relative to the
     /// number, and absolutely, for an error chart's |error| at f32's floor (an estimate of
-    /// order 1 rounds by some 1e-7: its |error| of 1e-8 may read 5e-8 on the other GPU).
-    /// An integration's estimates are held tighter by the integrations' own check.
+    /// order 1 rounds by a few f32 epsilons, 1.2e-7 each: an |error| of 1e-8 read 5e-8 on
+    /// the other GPU, 7.8e-8 apart at most over the deck). An integration's estimates are
+    /// held tighter by the integrations' own check.
     const RELATIVE: f64 = 1e-4;
-    const ABSOLUTE: f64 = 1e-6;
+    const ABSOLUTE: f64 = 5e-7;
     if out.len() > 40 {
         return;
     }
@@ -438,9 +439,11 @@ fn pixel_differences(page: &[u8], native: &[u8]) -> (usize, u8) {
     (differing, worst)
 }
 
-/// The share of a figure's pixels that may differ past the tolerance: an edge here and
-/// there, never a panel, a curve or a line of text (each far more than this).
-const MOST_DIFFERING: f64 = 1e-3;
+/// The pixels of a figure that may differ past the tolerance between the page's drawing
+/// of its model and native's of the same model (the same triangles through two
+/// rasterisers): at most 380 over the deck, one column where a bar's edge meets the frame
+/// (the segments slide); twice that, less than a curve, a panel or a line of text.
+const MOST_DIFFERING: usize = 760;
 
 fn every_slide_settles_in_headless_chromium_with_the_native_numbers() {
     let Some(mut page) = open_page() else { return };
@@ -449,6 +452,7 @@ fn every_slide_settles_in_headless_chromium_with_the_native_numbers() {
     let shots = shots_dir();
     let mut failures = Vec::new();
     let mut reported = Vec::new();
+    let mut most_differing = 0;
     for n in chosen(deck.slides.len()) {
         let slide = &deck.slides[n - 1];
         let started = Instant::now();
@@ -457,7 +461,7 @@ fn every_slide_settles_in_headless_chromium_with_the_native_numbers() {
         let seconds = started.elapsed().as_secs_f64();
         assert_eq!(s["gpu_errors"], serde_json::json!([]), "slide {n}: {s}");
         assert!(page.errors().is_empty(), "slide {n}: console errors {:?}", page.errors());
-        // Kept for a look: target/web-shots/slide-NN.png.
+        // Kept for a look: web-shots/slide-NN.png in the target folder.
         let png = page.offscreen_png(n);
         std::fs::write(shots.join(format!("slide-{n:02}.png")), &png).expect("the figure is written");
         assert!(colours(&png) > 16, "slide {n}: the figure is nearly blank");
@@ -489,7 +493,8 @@ fn every_slide_settles_in_headless_chromium_with_the_native_numbers() {
         )
         .expect("native draws the page's figure");
         let (differing, worst) = pixel_differences(&page_pixels, &drawn.rgba);
-        if differing as f64 > MOST_DIFFERING * (width * height) as f64 {
+        most_differing = most_differing.max(differing);
+        if differing > MOST_DIFFERING {
             let path = shots.join(format!("slide-{n:02}-native.png"));
             warpscope::figure::render::write_png(&path, width, height, &drawn.rgba, &[]).expect("written");
             differ.push(format!(
@@ -575,10 +580,11 @@ fn every_slide_settles_in_headless_chromium_with_the_native_numbers() {
         }
         eprintln!("slide {n} ({}): settled in the page in {seconds:.1} s", slide.scene);
     }
-    // Kept for a look: target/web-shots/verdicts.txt.
+    // Kept for a look: web-shots/verdicts.txt in the target folder.
     let verdicts = if reported.is_empty() { "none\n".to_string() } else { reported.join("\n") + "\n" };
     std::fs::write(shots.join("verdicts.txt"), &verdicts).expect("the report is written");
     eprintln!("statistical verdicts that differ from native:\n{verdicts}");
+    eprintln!("most pixels of a figure off by more than the tolerance: {most_differing}");
     assert!(failures.is_empty(), "the page and native render differ:\n{}", failures.join("\n"));
 }
 
@@ -614,7 +620,10 @@ fn the_deck_opens_at_the_addressed_slide_and_keys_step_it() {
     // What the canvas shows: a slide, not a blank page.
     let shot = page.screenshot();
     std::fs::write(shots_dir().join("canvas-slide-03.png"), &shot).expect("the screenshot is written");
-    assert!(colours(&shot) > 16, "the canvas is nearly blank (target/web-shots/canvas-slide-03.png)");
+    assert!(
+        colours(&shot) > 16,
+        "the canvas is nearly blank (web-shots/canvas-slide-03.png in the target folder)"
+    );
     // A bad address says what is valid, on the page.
     page.open("?slide=99");
     let expected = format!("slides 1 to {}", deck.slides.len());

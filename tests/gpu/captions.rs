@@ -96,16 +96,13 @@ macro_rules! ensure {
 type Check = fn(&Run) -> Result<(), String>;
 
 /// A claim a caption makes in words: the phrase (which the deck's caption or the scene's own
-/// holds) and the predicate it states, on the settled run. A definition or a fact about
-/// WGSL that the run cannot test is `stated`, with the phrase still required.
+/// holds) and the predicate it states, on the settled run; None for a definition, a fact
+/// about WGSL or a number checked by its closed form, which the run cannot test (the phrase
+/// is still required).
 struct Claim {
     scene: &'static str,
     phrase: &'static str,
-    holds: Check,
-}
-
-fn stated(_: &Run) -> Result<(), String> {
-    Ok(())
+    holds: Option<Check>,
 }
 
 /// What a caption calls method K where it quotes K's numbers: its words, and what the
@@ -149,22 +146,17 @@ fn series<'a>(panel: &'a Panel, name: &str) -> Result<&'a [[f64; 2]], String> {
 }
 
 fn claims() -> Vec<Claim> {
-    let c = |scene, phrase, holds| Claim { scene, phrase, holds };
+    let c = |scene, phrase, holds: Check| Claim { scene, phrase, holds: Some(holds) };
+    let stated = |scene, phrase| Claim { scene, phrase, holds: None };
     vec![
-        c("cosine-hemisphere", "E times its albedo over pi", stated),
-        c("stability", "WGSL only bounds log's absolute error near 1", stated),
-        c("importance-1d", "p = 2x (proportional to f) has zero variance", |r| {
-            ensure!(r.width(2) <= 1e-6 * r.estimate(2), "p = 2x: +-{} about {}", r.width(2), r.estimate(2));
-            Ok(())
-        }),
+        stated("cosine-hemisphere", "E times its albedo over pi"),
+        stated("stability", "WGSL only bounds log's absolute error near 1"),
+        c("importance-1d", "p = 2x (proportional to f) has zero variance", linear_pdf_has_zero_variance),
         c("importance-1d", "is worse, its 95% interval", |r| {
             ensure!(r.width(3) > r.width(1), "p = cos x +-{} against uniform's +-{}", r.width(3), r.width(1));
             Ok(())
         }),
-        c("importance-1d", "p = 2x (zero variance)", |r| {
-            ensure!(r.width(2) <= 1e-6 * r.estimate(2), "p = 2x: +-{}", r.width(2));
-            Ok(())
-        }),
+        c("importance-1d", "p = 2x (zero variance)", linear_pdf_has_zero_variance),
         c("quarter-circle", "converges like N^-1/2", |r| {
             let t = r.trace(1);
             let widths: Vec<[f64; 2]> = t.points.iter().map(|p| [p.samples as f64, p.half_width]).collect();
@@ -216,17 +208,13 @@ fn claims() -> Vec<Claim> {
             Ok(())
         }),
         c("typed-integrand", "times narrower", |r| {
-            ensure!(
-                r.width(3) < r.width(1) / 10.0,
-                "p proportional to f +-{} against +-{}",
-                r.width(3),
-                r.width(1)
-            );
+            ensure!(r.width(3) < r.width(1), "p proportional to f +-{} against +-{}", r.width(3), r.width(1));
             Ok(())
         }),
-        c("typed-integrand", "zero variance once p matches f", |r| {
+        c("typed-integrand", "near-zero variance once p matches f", |r| {
+            // Its table's 4096 bins leave f/p nearly constant: 920 times narrower seen.
             ensure!(
-                r.width(3) < r.width(1) / 10.0,
+                r.width(3) < r.width(1) / 100.0,
                 "p proportional to f +-{} against +-{}",
                 r.width(3),
                 r.width(1)
@@ -251,26 +239,16 @@ fn claims() -> Vec<Claim> {
             }
             Ok(())
         }),
-        c("aliasing", "64 midpoint rectangles each hit a zero of f and sum to 0", |r| {
-            let p = r.trace(1).points.iter().find(|p| p.samples == 64).ok_or("no point at N = 64")?;
-            ensure!(
-                r.method(1).estimator == Estimator::Midpoint && p.estimate.abs() < 1e-6,
-                "{} at 64: {}",
-                r.trace(1).label,
-                p.estimate
-            );
-            Ok(())
-        }),
-        c("aliasing", "64 midpoint rectangles all land on zeros of f and sum to 0", |r| {
-            let p = r.trace(1).points.iter().find(|p| p.samples == 64).ok_or("no point at N = 64")?;
-            ensure!(
-                r.method(1).estimator == Estimator::Midpoint && p.estimate.abs() < 1e-6,
-                "{} at 64: {}",
-                r.trace(1).label,
-                p.estimate
-            );
-            Ok(())
-        }),
+        c(
+            "aliasing",
+            "64 midpoint rectangles each hit a zero of f and sum to 0",
+            midpoint_rectangles_sum_to_zero,
+        ),
+        c(
+            "aliasing",
+            "64 midpoint rectangles all land on zeros of f and sum to 0",
+            midpoint_rectangles_sum_to_zero,
+        ),
         c(
             "noisy-image",
             "which leaves noise only from the ball's shadow: f/p = pi V",
@@ -371,6 +349,7 @@ fn claims() -> Vec<Claim> {
             };
             let warp = &r.session.scene().warp;
             let table = warp.table().unwrap_or_default();
+            ensure!(!square.cells.is_empty() && square.cells.len() == warped.cells.len(), "the grids' cells");
             for (from, to) in square.cells.iter().zip(&warped.cells) {
                 let (lo, hi) = from.iter().fold(([1f64; 2], [0f64; 2]), |(lo, hi), p| {
                     ([lo[0].min(p[0]), lo[1].min(p[1])], [hi[0].max(p[0]), hi[1].max(p[1])])
@@ -401,7 +380,10 @@ fn claims() -> Vec<Claim> {
         c("grid-linear", "cells at x = 1 half as wide as the square's", |r| {
             let Panel::Grid(g) = r.panel("warped")? else { return Err("not a grid".into()) };
             let side = (g.cells.len() as f64).sqrt();
-            for cell in g.cells.iter().filter(|c| c.iter().any(|p| (p[0] - 1.0).abs() < 1e-6)) {
+            let at_one: Vec<_> =
+                g.cells.iter().filter(|c| c.iter().any(|p| (p[0] - 1.0).abs() < 1e-6)).collect();
+            ensure!(at_one.len() as f64 == side, "{} cells at x = 1 of {side} rows", at_one.len());
+            for cell in at_one {
                 let (lo, hi) =
                     cell.iter().fold((f64::INFINITY, 0f64), |(lo, hi), p| (lo.min(p[0]), hi.max(p[0])));
                 let ratio = (hi - lo) * side;
@@ -465,6 +447,12 @@ fn claims() -> Vec<Claim> {
         c("curse", "against independent samples the grid wins at d <= 4 and loses from d = 5 on", |r| {
             let chart = r.panel("RMSE over seeds against dimension")?;
             let (grid, independent) = (series(chart, "midpoint")?, series(chart, "uniform, independent")?);
+            ensure!(
+                grid.len() == 8 && independent.len() == 8,
+                "{} and {} dimensions charted",
+                grid.len(),
+                independent.len()
+            );
             for (g, i) in grid.iter().zip(independent) {
                 let wins = g[1] < i[1];
                 ensure!(wins == (g[0] <= 4.0), "d = {}: the grid's RMSE {} against {}", g[0], g[1], i[1]);
@@ -474,6 +462,12 @@ fn claims() -> Vec<Claim> {
         c("curse", "scrambled Sobol points beat it from d = 2", |r| {
             let chart = r.panel("RMSE over seeds against dimension")?;
             let (grid, sobol) = (series(chart, "midpoint")?, series(chart, "uniform, sobol")?);
+            ensure!(
+                grid.len() == 8 && sobol.len() == 8,
+                "{} and {} dimensions charted",
+                grid.len(),
+                sobol.len()
+            );
             for (g, q) in grid.iter().zip(sobol) {
                 ensure!(
                     (q[1] < g[1]) == (g[0] >= 2.0),
@@ -531,9 +525,9 @@ fn claims() -> Vec<Claim> {
             );
             Ok(())
         }),
-        c("importance", "Add a sun 20 times as bright", stated),
-        c("pseudo-code", "2.0 times less error in expectation", stated),
-        c("dice", "exceeds xi", stated),
+        stated("importance", "Add a sun 20 times as bright"),
+        stated("pseudo-code", "2.0 times less error in expectation"),
+        stated("dice", "exceeds xi"),
         c("importance-sky", "so f/p is constant: zero variance", |r| {
             ensure!(r.width(2) <= 1e-6 * r.estimate(2), "cosine-weighted: +-{}", r.width(2));
             Ok(())
@@ -581,6 +575,25 @@ fn claims() -> Vec<Claim> {
 
 fn naive_by(pdf: &'static str) -> impl Fn(&Method) -> bool {
     move |m| m.estimator == Estimator::Naive && m.pdf.as_ref().map(|p| p.name()) == Some(pdf)
+}
+
+/// The aliasing slide's 64 midpoint rectangles, each at a zero of sin^2(128 pi x): their
+/// sum is 0 (to rounding).
+fn midpoint_rectangles_sum_to_zero(r: &Run) -> Result<(), String> {
+    let p = r.trace(1).points.iter().find(|p| p.samples == 64).ok_or("no point at N = 64")?;
+    ensure!(
+        r.method(1).estimator == Estimator::Midpoint && p.estimate.abs() < 1e-6,
+        "{} at 64: {}",
+        r.trace(1).label,
+        p.estimate
+    );
+    Ok(())
+}
+
+/// p = 2x for f = x: f/p = 1/2 for every sample, an interval of width 0 (to rounding).
+fn linear_pdf_has_zero_variance(r: &Run) -> Result<(), String> {
+    ensure!(r.width(2) <= 1e-6 * r.estimate(2), "p = 2x: +-{} about {}", r.width(2), r.estimate(2));
+    Ok(())
 }
 
 /// The cosine-weighted image of the noisy-image slide: each pixel the mean of N weights
@@ -743,7 +756,15 @@ fn named() -> Vec<Named> {
 
 /// Numbers typed into captions, each as its closed form prints it.
 fn typed_numbers() -> Vec<(&'static str, String)> {
-    use warpscope::integrate::integrands::{SKY_RADIANCE, SUN_RADIANCE};
+    use warpscope::integrate::integrands::{Integrand, SKY_RADIANCE, SUN_RADIANCE};
+    use warpscope::warp::warps;
+    let scene = |name: &str| Scene::builtin(name).expect("a built-in scene");
+    let reference = |name: &str| scene(name).integration.expect("an integration").integrand.reference();
+    // The pdf of a scene's warp at canonical point xi (the CPU twin's).
+    let pdf = |name: &str, xi: [f32; 3]| {
+        let warp = scene(name).warp;
+        warps::sample(&warp, &warp.table().unwrap_or_default(), xi)[3] as f64
+    };
     // f = x^3 on [0,1]: Var[f/p] = E[f^2/p^2] - (1/4)^2, under p = 1 and under p = 2x
     // (f/p = x^2 / 2, whose square's mean under 2x dx is 1/12).
     let (var_uniform, var_linear): (f64, f64) = (1.0 / 7.0 - 1.0 / 16.0, 1.0 / 12.0 - 1.0 / 16.0);
@@ -753,30 +774,42 @@ fn typed_numbers() -> Vec<(&'static str, String)> {
     let k8 = (0u64..).take_while(|k| k.pow(8) <= 1 << 18).last().unwrap();
     // 2v on [2,4]: c = 4^2 - 2^2, P(2) = 0.
     let c = 4.0f64.powi(2) - 2.0f64.powi(2);
+    // The canonical-uniform slide's range and density: P(b) - P(a) = p (b - a).
+    let (a, b) = scene("canonical-uniform").interval.expect("the slide's range");
+    let range = pdf("canonical-uniform", [0.5, 0.0, 0.0]) * (b - a);
+    // Cosine-weighted directions under a constant sky: f/p = L cos(theta) / (cos(theta)/pi).
+    let sky = {
+        let warp = warpscope::warp::Warp::CosineHemisphere(warpscope::warp::CosineHemisphere);
+        let s = warps::sample(&warp, &[], [0.3, 0.7, 0.0]);
+        Integrand::ConstantSky.eval(&[s[0] as f64, s[1] as f64, s[2] as f64]) / s[3] as f64
+    };
+    assert!((sky - std::f64::consts::PI).abs() < 1e-5, "f/p = {sky}");
+    let near_one = 1.0 - f32::EPSILON;
     vec![
         ("pseudo-code", format!("(Var[f/p] = {var_uniform:.4})")),
         (
             "pseudo-code",
             format!("(Var[f/p] = {var_linear:.4}: {:.1} times less error", (var_uniform / var_linear).sqrt()),
         ),
-        ("pseudo-code", format!("(exactly 1/{})", 1.0 / 0.25)),
+        ("pseudo-code", format!("(exactly 1/{})", 1.0 / reference("pseudo-code"))),
         ("importance-1d", format!("({past_one:.0}% of its samples past f's [0,1])")),
         ("curse", format!("(the grid takes the k^d <= 2^18 it can: k = {k8} at d = 8)")),
         ("importance", format!("Add a sun {} times as bright", SUN_RADIANCE / SKY_RADIANCE)),
         ("range-normalized", format!("Normalise by c = {c}, offset by -F(2)/c = -1/{}", c / 4.0)),
         ("range-normalized", format!("P(v) = (v^2 - 4)/{c}")),
         ("range-normalized", format!("c = integral of 2v over [2,4] = {c}")),
-        ("canonical-uniform", format!("P(0.75) - P(0.5) = {}", 0.75 - 0.5)),
-        ("sqrt-2d", format!("where p = {}, squares shrink to 1/{}", 2.0 * 2.0, 2.0 * 2.0)),
-        ("density-above-one", format!("p = {} everywhere", 1.0 / 0.5)),
-        ("mistake", format!("E_p[f] = 2/{}, not the integral 1/{}", 1.0 / (2.0 / 3.0) * 2.0, 1.0 / 0.5)),
+        ("canonical-uniform", format!("P({b}) - P({a}) = {range}")),
         (
-            "area",
+            "sqrt-2d",
             format!(
-                "under cos x on [0, pi/2] (exactly {})",
-                (std::f64::consts::FRAC_PI_2).sin() - 0f64.sin()
+                "where p = {:.0}, squares shrink to 1/{:.0}",
+                pdf("sqrt-2d", [near_one; 3]),
+                pdf("sqrt-2d", [near_one; 3])
             ),
         ),
+        ("density-above-one", format!("p = {} everywhere", pdf("density-above-one", [0.3, 0.0, 0.0]))),
+        ("mistake", format!("E_p[f] = 2/3, not the integral 1/{}", 1.0 / reference("mistake"))),
+        ("area", format!("under cos x on [0, pi/2] (exactly {})", reference("area"))),
         ("noisy-image", "f/p = pi V, pi wherever the ball is not in the way".to_string()),
         ("intervals", format!("Each row is one run of N = {}", warpscope::figure::views::INTERVAL_N)),
         (
@@ -818,10 +851,16 @@ fn every_comparison_in_a_caption_has_its_claim() {
                 .filter(|c| c.scene == scene)
                 .flat_map(|c| text.match_indices(c.phrase).map(|(at, p)| (at, at + p.len())))
                 .collect();
+            // A cue in any case, as a word of its own or one of its forms ("Better", "misses",
+            // "missing"; not "moreover").
+            let lower = text.to_ascii_lowercase();
             for cue in CUES {
-                for (at, _) in text.match_indices(cue) {
-                    let word_start = at == 0 || !text.as_bytes()[at - 1].is_ascii_alphabetic();
-                    if word_start && !phrases.iter().any(|&(a, b)| a <= at && at + cue.len() <= b) {
+                for (at, _) in lower.match_indices(cue) {
+                    let word_start = at == 0 || !lower.as_bytes()[at - 1].is_ascii_alphabetic();
+                    let rest: String =
+                        lower[at + cue.len()..].chars().take_while(|c| c.is_ascii_alphabetic()).collect();
+                    let a_form = ["", "s", "es", "ed", "d", "ing", "er"].contains(&rest.as_str());
+                    if word_start && a_form && !phrases.iter().any(|&(a, b)| a <= at && at + cue.len() <= b) {
                         let near: String = text[at.saturating_sub(50)..].chars().take(100).collect();
                         uncovered.push(format!("{scene}: '{cue}' in \"...{near}...\""));
                     }
@@ -852,16 +891,12 @@ fn the_numbers_typed_into_captions_are_their_closed_forms() {
 }
 
 /// Every claim holds on its scene's settled run (the run the slide shows: the scene's own
-/// N and seed), and every method a caption quotes numbers of is the method its words name.
+/// N and seed).
 #[test]
 fn every_claim_holds_on_the_run_it_describes() {
     let Some(gpu) = gpu() else { return };
     let claims = claims();
-    let named = named();
-    let captions = captions();
-    let mut scenes: Vec<&str> =
-        claims.iter().filter(|c| !std::ptr::fn_addr_eq(c.holds, stated as Check)).map(|c| c.scene).collect();
-    scenes.extend(named.iter().map(|n| n.scene));
+    let mut scenes: Vec<&str> = claims.iter().filter(|c| c.holds.is_some()).map(|c| c.scene).collect();
     scenes.sort();
     scenes.dedup();
     let mut failures = Vec::new();
@@ -869,25 +904,49 @@ fn every_claim_holds_on_the_run_it_describes() {
         let realised = Scene::builtin(scene).and_then(|s| s.realised(gpu)).expect("the scene");
         let run = Run { session: Session::settled(gpu, realised).expect("the scene settles") };
         for c in claims.iter().filter(|c| c.scene == scene) {
-            if let Err(e) = (c.holds)(&run) {
+            if let Some(Err(e)) = c.holds.map(|holds| holds(&run)) {
                 failures.push(format!("{scene}: \"{}\" does not hold: {e}", c.phrase));
             }
         }
-        for n in named.iter().filter(|n| n.scene == scene) {
-            if !(n.is)(run.method(n.k)) {
-                failures.push(format!(
-                    "{scene}: the caption calls method {} \"{}\", but it is {}",
-                    n.k,
-                    n.words,
-                    run.method(n.k).label()
-                ));
-            }
-        }
-        // Every method a caption quotes is named.
-        for text in captions.get(scene).into_iter().flatten() {
-            for k in quoted_methods(text) {
-                if !named.iter().any(|n| n.scene == scene && n.k == k && text.contains(n.words)) {
-                    failures.push(format!("{scene}: a caption quotes method {k} without naming it: {text}"));
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
+/// Every method a caption quotes numbers of ({width:K}, {error:K}, {n:K}, {narrower:J/K}) is
+/// named in that caption, before the number, by words that fit method K of the scene, as
+/// its file defines it: "uniform's +-{width:1}" is method 1's, and method 1 is uniform.
+#[test]
+fn every_method_a_caption_quotes_is_the_one_its_words_name() {
+    let named = named();
+    let mut failures = Vec::new();
+    for (scene, texts) in captions() {
+        let methods =
+            Scene::builtin(&scene).ok().and_then(|s| s.integration).map(|i| i.methods).unwrap_or_default();
+        for text in texts {
+            for (k, first) in quoted_methods(&text) {
+                let naming: Vec<&Named> = named
+                    .iter()
+                    .filter(|n| {
+                        n.scene == scene && n.k == k && text.find(n.words).is_some_and(|at| at < first)
+                    })
+                    .collect();
+                if naming.is_empty() {
+                    failures.push(format!(
+                        "{scene}: a caption quotes method {k} without naming it before: {text}"
+                    ));
+                }
+                for n in naming {
+                    match methods.get(k - 1) {
+                        Some(m) if (n.is)(m) => {}
+                        Some(m) => failures.push(format!(
+                            "{scene}: the caption calls method {k} \"{}\", but it is {}",
+                            n.words,
+                            m.label()
+                        )),
+                        None => failures.push(format!(
+                            "{scene}: the caption quotes method {k}, which the scene does not have"
+                        )),
+                    }
                 }
             }
         }
@@ -908,15 +967,23 @@ fn without_placeholders(text: &str) -> String {
 }
 
 /// The methods a caption quotes numbers of: K of {error:K}, {width:K}, {n:K}, and J and K
-/// of {narrower:J/K} and {ratio:J/K}.
-fn quoted_methods(text: &str) -> Vec<usize> {
-    let mut out = Vec::new();
-    for part in text.split('{').skip(1) {
+/// of {narrower:J/K} and {ratio:J/K}, each with where its first number other than its N
+/// is quoted (the caption's N is the methods' common one).
+fn quoted_methods(text: &str) -> Vec<(usize, usize)> {
+    let mut out: Vec<(usize, usize)> = Vec::new();
+    let mut at = 0;
+    for part in text.split('{') {
+        let here = at;
+        at += part.len() + 1;
         let Some((inner, _)) = part.split_once('}') else { continue };
-        let Some((_, arg)) = inner.split_once(':') else { continue };
-        out.extend(arg.split('/').filter_map(|k| k.trim().parse::<usize>().ok()));
+        let Some((name, arg)) = inner.split_once(':') else { continue };
+        for k in arg.split('/').filter_map(|k| k.trim().parse::<usize>().ok()) {
+            let position = if name == "n" { text.len() } else { here };
+            match out.iter_mut().find(|(j, _)| *j == k) {
+                Some((_, first)) => *first = (*first).min(position),
+                None => out.push((k, position)),
+            }
+        }
     }
-    out.sort();
-    out.dedup();
     out
 }

@@ -55,13 +55,14 @@ fn the_handout_has_every_slide_as_a_page() {
     let (second, _) = slide_figure(gpu, &deck, 1).unwrap();
     assert!(second.caption.starts_with("|error| ") && !second.caption.contains('{'), "{}", second.caption);
     // Each page one image of the page's pixels (that it is the slide as projected is
-    // tests/window.rs's `the_handout_pages_are_the_slides_as_projected`, by another path).
+    // tests/gpu/window.rs's `the_handout_pages_are_the_slides_as_projected`, by another path).
     let images = images(&pdf);
     assert_eq!(images.len(), 2);
     let [w, h] = PAGE_PIXELS;
     for (k, image) in images.iter().enumerate() {
         assert_eq!(image.len(), (w * h * 3) as usize, "page {} is not {w} x {h}", k + 1);
     }
+    assert!(images[0] != images[1], "the two pages are the same picture");
 
     let out = warpscope(&["present", deck_path.to_str().unwrap(), "--handout", "/nonexistent/dir/x.pdf"]);
     assert!(!out.status.success());

@@ -475,7 +475,7 @@ fn tiny_budgets_huge_files_and_long_work_are_refused_or_announced() {
     );
     assert!(all.contains("would be 4.0 GB (past 1 GB)"), "{all}");
     assert!(!big.exists());
-    fails(1, &["sample", "sphere", "-n", "4e7", "--out", "x.csv"], "would be at least 1.2 GB");
+    fails(1, &["sample", "sphere", "-n", "4e7", "--out", "x.csv"], "would be about 1.2 GB");
     if crate::common::gpu().is_none() {
         return;
     }

@@ -350,7 +350,8 @@ fn bad_methods_are_refused_with_reasons() {
 /// warpscope generates (its rate against a bare loop is `warpscope bench`'s, a ratio in one
 /// run): each invocation sums its points in registers and stores its partial once, after
 /// its loop (llvmpipe blends every store inside a loop with the lanes' mask); the uniforms
-/// are read before the loop (llvmpipe reads a uniform inside a loop once per lane); a trip
+/// are read before the loop, not in it nor in what it calls (llvmpipe reads a uniform inside
+/// a loop once per lane); a trip
 /// of the loop takes four points as one chain, each with its own call of `point_value`.
 #[test]
 fn the_integration_kernel_stores_its_sums_once_an_invocation() {
@@ -383,9 +384,9 @@ fn the_integration_kernel_stores_its_sums_once_an_invocation() {
             .0;
         let main = &module.entry_points.iter().find(|e| e.name == "main").expect("main").function;
         let mut seen = Seen::default();
-        walk(&main.body, main, 0, &Targets { partials, params, point_value }, &mut seen);
+        walk(&module, &main.body, main, 0, &Targets { partials, params, point_value }, &mut seen);
         let label = m.label();
-        assert_eq!(seen.stores_after_loops, 1, "{label}: stores of the partial outside the loop");
+        assert_eq!(seen.stores_outside_loops, 1, "{label}: stores of the partial outside the loop");
         assert_eq!(seen.stores_in_loops, 0, "{label}: stores of the partial inside the loop");
         assert_eq!(seen.uniform_loads_in_loops, 0, "{label}: loads of params inside the loop");
         // Four points a trip in one chain, and the one-point trip beside it.
@@ -393,9 +394,9 @@ fn the_integration_kernel_stores_its_sums_once_an_invocation() {
         // Nothing else writes the partials: no function stores to them.
         for (_, f) in module.functions.iter() {
             let mut other = Seen::default();
-            walk(&f.body, f, 0, &Targets { partials, params, point_value }, &mut other);
+            walk(&module, &f.body, f, 0, &Targets { partials, params, point_value }, &mut other);
             assert_eq!(
-                other.stores_after_loops + other.stores_in_loops,
+                other.stores_outside_loops + other.stores_in_loops,
                 0,
                 "{label}: {:?} stores the partials",
                 f.name
@@ -414,7 +415,7 @@ struct Targets {
 /// What a walk of a function's statements counted.
 #[derive(Default, Debug)]
 struct Seen {
-    stores_after_loops: usize,
+    stores_outside_loops: usize,
     stores_in_loops: usize,
     uniform_loads_in_loops: usize,
     point_calls_in_loops: usize,
@@ -434,15 +435,23 @@ fn root(
     }
 }
 
-/// Counts, in `block` at loop depth `depth`, the stores to the partials, the loads of the
-/// uniforms and the calls of `point_value`.
-fn walk(block: &naga::Block, f: &naga::Function, depth: usize, t: &Targets, seen: &mut Seen) {
+/// Counts, in `block` of `f` at loop depth `depth`, the stores to the partials, the loads of
+/// the uniforms and the calls of `point_value`; a function called inside a loop is walked as
+/// inside it (WGSL has no recursion, so the walk ends).
+fn walk(
+    module: &naga::Module,
+    block: &naga::Block,
+    f: &naga::Function,
+    depth: usize,
+    t: &Targets,
+    seen: &mut Seen,
+) {
     use naga::Statement as S;
     for statement in block.iter() {
         match statement {
             S::Store { pointer, .. } if root(f, *pointer) == Some(t.partials) => {
                 if depth == 0 {
-                    seen.stores_after_loops += 1
+                    seen.stores_outside_loops += 1
                 } else {
                     seen.stores_in_loops += 1
                 }
@@ -454,18 +463,20 @@ fn walk(block: &naga::Block, f: &naga::Function, depth: usize, t: &Targets, seen
                     }
                 }
             }
-            S::Call { function, .. } if depth > 0 && *function == t.point_value => {
-                seen.point_calls_in_loops += 1
+            S::Call { function, .. } if depth > 0 => {
+                seen.point_calls_in_loops += usize::from(*function == t.point_value);
+                let callee = &module.functions[*function];
+                walk(module, &callee.body, callee, depth, t, seen);
             }
-            S::Block(b) => walk(b, f, depth, t, seen),
+            S::Block(b) => walk(module, b, f, depth, t, seen),
             S::If { accept, reject, .. } => {
-                walk(accept, f, depth, t, seen);
-                walk(reject, f, depth, t, seen);
+                walk(module, accept, f, depth, t, seen);
+                walk(module, reject, f, depth, t, seen);
             }
-            S::Switch { cases, .. } => cases.iter().for_each(|c| walk(&c.body, f, depth, t, seen)),
+            S::Switch { cases, .. } => cases.iter().for_each(|c| walk(module, &c.body, f, depth, t, seen)),
             S::Loop { body, continuing, .. } => {
-                walk(body, f, depth + 1, t, seen);
-                walk(continuing, f, depth + 1, t, seen);
+                walk(module, body, f, depth + 1, t, seen);
+                walk(module, continuing, f, depth + 1, t, seen);
             }
             _ => {}
         }

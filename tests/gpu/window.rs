@@ -66,7 +66,7 @@ fn the_window_draws_frames_and_quits_cleanly_under_xvfb() {
 }
 
 /// The lecture under Xvfb at 1920 x 1080, stepped through every slide: each is saved as a
-/// screenshot under target/slides (slide-01.png, ...; the folder made by the presentation)
+/// screenshot under slides/ in the target folder (slide-01.png, ...; made by the presentation)
 /// once it has settled, none is blank, and the presentation quits by itself after the last.
 #[test]
 fn the_lecture_steps_through_every_slide_under_xvfb() {

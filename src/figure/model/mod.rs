@@ -42,10 +42,11 @@ pub struct FieldPanel {
     /// Cells per side over [-1, 1]^2.
     pub resolution: usize,
     /// f per cell, row by row from y = -1 up; NaN outside the unit disk (null in JSON).
-    #[serde(deserialize_with = "nan_for_null")]
+    #[serde(deserialize_with = "lenient::numbers")]
     pub values: Vec<f64>,
     pub max: f64,
     /// (x, y) of the first sample directions, and the colour of the method that draws them.
+    #[serde(deserialize_with = "lenient::points")]
     pub marks: Vec<[f64; 2]>,
     pub marks_hue: Hue,
     /// What the shades mean, for the line under the view.
@@ -80,8 +81,10 @@ pub struct WeightPanel {
     pub title: String,
     pub x: (f64, f64),
     pub y: (f64, f64),
+    #[serde(deserialize_with = "lenient::points")]
     pub curve: Vec<[f64; 2]>,
     /// (x, f(x), 1/p(x)) of the first samples.
+    #[serde(deserialize_with = "lenient::points")]
     pub marks: Vec<[f64; 3]>,
 }
 
@@ -102,11 +105,13 @@ pub struct LineChart {
 #[derive(Clone, Debug, serde::Serialize, serde::Deserialize)]
 pub struct Series {
     pub name: String,
+    #[serde(deserialize_with = "lenient::points")]
     pub points: Vec<[f64; 2]>,
     /// What it shows, which decides its colour; reference lines use `None` (drawn grey
     /// and dashed).
     pub color: Option<Hue>,
     /// (x, low, high) of a shaded band, such as a 95% interval.
+    #[serde(deserialize_with = "lenient::points")]
     pub band: Vec<[f64; 3]>,
     /// A reference line drawn dotted rather than dashed (a second guide).
     pub dotted: bool,
@@ -170,10 +175,12 @@ pub struct Histogram {
     pub x_label: String,
     pub range: (f64, f64),
     /// Bar heights: density for continuous warps, probability for discrete ones.
+    #[serde(deserialize_with = "lenient::numbers")]
     pub bars: Vec<f64>,
     /// Bar centres for discrete warps (None: equal bins across the range).
     pub centers: Option<Vec<f64>>,
     /// The analytic pdf (or probabilities) to draw over the bars.
+    #[serde(deserialize_with = "lenient::points")]
     pub curve: Vec<[f64; 2]>,
     pub y_max: f64,
     /// Samples outside the drawn range.
@@ -195,11 +202,14 @@ pub struct PointPanel {
     #[serde(with = "matrix")]
     pub view_from_world: Option<glam::Mat4>,
     /// The CDF drawn over the (X, xi) points of a 1D warp: the inversion diagram.
+    #[serde(deserialize_with = "lenient::points")]
     pub cdf: Vec<[f64; 2]>,
     /// (X, xi) of the first few samples of a 1D warp, drawn as the lecture draws the
     /// method: from xi on the vertical axis across to the CDF, and down to X.
+    #[serde(deserialize_with = "lenient::points")]
     pub mappings: Vec<[f64; 2]>,
     /// A discrete warp's outcomes, each labelled on the x axis (a die's six).
+    #[serde(deserialize_with = "lenient::numbers")]
     pub outcomes: Vec<f64>,
 }
 
@@ -211,11 +221,14 @@ pub struct GridPanel {
     pub x: (f64, f64),
     pub y: (f64, f64),
     /// Outline of each cell, as a closed polyline in data space (the fills).
+    #[serde(deserialize_with = "lenient::polylines")]
     pub cells: Vec<Vec<[f64; 2]>>,
     /// The grid's lines, xi1 = const then xi2 = const, as open polylines in data space
     /// (`simplify_curve`d): the cells' edges, each drawn once.
+    #[serde(deserialize_with = "lenient::polylines")]
     pub lines: Vec<Vec<[f64; 2]>>,
     /// Area change 1/p at each cell's centre.
+    #[serde(deserialize_with = "lenient::numbers")]
     pub inverse_pdf: Vec<f64>,
 }
 
@@ -229,10 +242,34 @@ pub struct Figure {
     pub panels: Vec<Panel>,
 }
 
-/// Numbers of which some are NaN, which JSON writes as null: read back as NaN.
-fn nan_for_null<'de, D: serde::Deserializer<'de>>(d: D) -> Result<Vec<f64>, D::Error> {
-    use serde::Deserialize;
-    Ok(Vec::<Option<f64>>::deserialize(d)?.into_iter().map(|v| v.unwrap_or(f64::NAN)).collect())
+/// The model's numbers as JSON writes them, where a NaN or an infinity (a pixel outside the
+/// disk, a weight 1/p where p = 0) is null: read back as NaN.
+mod lenient {
+    use serde::{Deserialize, Deserializer};
+
+    pub struct Number(f64);
+
+    impl<'de> Deserialize<'de> for Number {
+        fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Number, D::Error> {
+            Ok(Number(Option::<f64>::deserialize(d)?.unwrap_or(f64::NAN)))
+        }
+    }
+
+    pub fn numbers<'de, D: Deserializer<'de>>(d: D) -> Result<Vec<f64>, D::Error> {
+        Ok(Vec::<Number>::deserialize(d)?.into_iter().map(|n| n.0).collect())
+    }
+
+    pub fn points<'de, D: Deserializer<'de>, const K: usize>(d: D) -> Result<Vec<[f64; K]>, D::Error>
+    where
+        [Number; K]: Deserialize<'de>,
+    {
+        Ok(Vec::<[Number; K]>::deserialize(d)?.into_iter().map(|p| p.map(|n| n.0)).collect())
+    }
+
+    pub fn polylines<'de, D: Deserializer<'de>>(d: D) -> Result<Vec<Vec<[f64; 2]>>, D::Error> {
+        let lines = Vec::<Vec<[Number; 2]>>::deserialize(d)?;
+        Ok(lines.into_iter().map(|l| l.into_iter().map(|p| p.map(|n| n.0)).collect()).collect())
+    }
 }
 
 /// A view matrix in the figure's model as its 16 numbers, column by column.
@@ -268,3 +305,48 @@ pub fn sphere_view_at(yaw: f32, pitch: f32) -> glam::Mat4 {
 /// so a correct warp is flagged about once in 10^4 figures and a warning on a slide is true
 /// (and stays put as samples arrive). `check` runs the suite at 0.01.
 pub const FIGURE_ALPHA: f64 = 1e-4;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A figure read back from its JSON is the figure, its NaNs and infinities (which JSON
+    /// writes as null) as NaN, and its view matrix whole.
+    #[test]
+    fn the_model_reads_back_from_its_json() {
+        let weights = WeightPanel {
+            title: "w".into(),
+            x: (0.0, 1.0),
+            y: (0.0, 2.0),
+            curve: vec![[0.0, 1.0], [1.0, f64::NAN]],
+            marks: vec![[0.5, 1.0, f64::INFINITY], [0.25, 1.0, 2.0]],
+        };
+        let points = PointPanel {
+            title: "p".into(),
+            x_label: "x".into(),
+            y_label: "y".into(),
+            x: (-1.0, 1.0),
+            y: (-1.0, 1.0),
+            count: 3,
+            dims: 3,
+            view_from_world: Some(sphere_view()),
+            cdf: Vec::new(),
+            mappings: Vec::new(),
+            outcomes: Vec::new(),
+        };
+        let figure = Figure {
+            title: "t".into(),
+            caption: "c".into(),
+            footer: "f".into(),
+            warnings: Vec::new(),
+            panels: vec![Panel::Weights(weights), Panel::Points(points)],
+        };
+        let back: Figure = serde_json::from_value(serde_json::to_value(&figure).unwrap()).unwrap();
+        let Panel::Weights(w) = &back.panels[0] else { panic!("{back:?}") };
+        assert_eq!(w.curve[0], [0.0, 1.0]);
+        assert!(w.curve[1][1].is_nan() && w.marks[0][2].is_nan() && w.marks[1] == [0.25, 1.0, 2.0]);
+        let Panel::Points(p) = &back.panels[1] else { panic!("{back:?}") };
+        assert_eq!(p.view_from_world, Some(sphere_view()));
+        assert_eq!(format!("{:?}", back.panels[1]), format!("{:?}", figure.panels[1]));
+    }
+}
