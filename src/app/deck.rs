@@ -13,10 +13,19 @@ pub struct Slide {
     /// A built-in scene name or a scene file path.
     pub scene: String,
     pub title: String,
+    /// At most two lines in the hall's type: what the slide shows.
     pub caption: String,
+    /// The speaker's notes: the lecture's words for the slide and what its caption leaves
+    /// out, with the same placeholders a caption fills from the run. Not projected.
+    #[serde(default)]
+    pub notes: String,
     /// Text drawn as a panel before the scene's: the lecture's code, a recipe, a derivation.
     #[serde(default)]
     pub aside: Option<Aside>,
+    /// The scene's panels this slide leaves to the explorer, by the start of their titles
+    /// (a slide shows at most three panels). A point view is always shown.
+    #[serde(default)]
+    pub hide: Vec<String>,
 }
 
 /// A slide's text panel, set in type of one width so that code and aligned lines read.
@@ -38,12 +47,18 @@ impl Aside {
 }
 
 impl Slide {
+    /// Whether the slide leaves `panel` out.
+    pub fn hides(&self, panel: &crate::figure::model::Panel) -> bool {
+        self.hide.iter().any(|start| panel.title().starts_with(start.as_str()))
+    }
+
     /// A figure of this slide's scene as the deck shows it: the slide's title with its place
     /// in the deck (slide `index` of `len`, counted from 0), its caption (filled from the
     /// run), its text panel first. The figure may be dressed again: the text is not doubled.
     pub fn dress(&self, figure: &mut crate::figure::Figure, index: usize, len: usize, caption: String) {
         figure.title = format!("{}   ({}/{})", self.title, index + 1, len);
         figure.caption = caption;
+        figure.panels.retain(|p| matches!(p, crate::figure::model::Panel::Points(_)) || !self.hides(p));
         if let Some(aside) = &self.aside
             && !matches!(figure.panels.first(), Some(crate::figure::model::Panel::Text(_)))
         {
@@ -138,6 +153,8 @@ pub struct DeckState {
     pub blank: bool,
     pub panel_hidden: bool,
     pub help: bool,
+    /// The footer's chi-square, dof and seed shown (key I): hidden on the projector.
+    pub footer: bool,
     pub paused: bool,
     /// Multiplies the samples added per frame (keys + and -).
     pub speed: f32,
@@ -178,6 +195,7 @@ impl DeckState {
             blank: false,
             panel_hidden: true,
             help: false,
+            footer: false,
             paused: false,
             speed: 1.0,
             typed: String::new(),
@@ -256,6 +274,9 @@ impl DeckState {
         if pressed(Key::F1) || input.events.iter().any(|e| matches!(e, egui::Event::Text(t) if t == "?")) {
             self.help = !self.help;
         }
+        if pressed(Key::I) {
+            self.footer = !self.footer;
+        }
         if pressed(Key::P) {
             self.paused = !self.paused;
         }
@@ -282,6 +303,7 @@ pub const SHORTCUTS: &[(&str, &str)] = &[
     ("B", "blank the screen"),
     ("H", "hide or show the panel"),
     ("P", "pause or resume sampling and integration"),
+    ("I", "show or hide the footer (chi-square, dof, seed)"),
     ("R", "reset the slide to its scene (edits are kept until then)"),
     ("+ / -", "sample and integrate faster / slower"),
     ("F1 or ?", "this help (Esc closes it)"),
@@ -300,11 +322,13 @@ mod tests {
     #[test]
     fn every_caption_placeholder_is_filled_from_the_run() {
         let deck = Deck::builtin().unwrap();
-        let captions = deck.slides.iter().map(|s| (s.scene.clone(), s.caption.clone())).chain(
-            crate::scene::BUILTIN_SCENES
+        let captions =
+            deck.slides
                 .iter()
-                .map(|(name, _)| (name.to_string(), crate::scene::Scene::builtin(name).unwrap().caption)),
-        );
+                .flat_map(|s| [(s.scene.clone(), s.caption.clone()), (s.scene.clone(), s.notes.clone())])
+                .chain(crate::scene::BUILTIN_SCENES.iter().map(|(name, _)| {
+                    (name.to_string(), crate::scene::Scene::builtin(name).unwrap().caption)
+                }));
         for (scene, caption) in captions {
             let methods = crate::scene::Scene::builtin(&scene)
                 .unwrap()
@@ -327,7 +351,10 @@ mod tests {
             };
             let traces: Vec<Trace> = (1..=methods).map(trace).collect();
             let filled = fill_caption(&caption, 0.0, &traces);
-            assert!(!filled.contains('{') && !filled.contains("..."), "{scene}: {filled}");
+            // Notes may quote code: its braces are not placeholders.
+            let placeholders = ["{width:", "{error:", "{n:", "{narrower:", "{ratio:", "..."];
+            assert!(!placeholders.iter().any(|p| filled.contains(p)), "{scene}: {filled}");
+            assert!(caption.contains("void ") || !filled.contains('{'), "{scene}: {filled}");
             // A method the scene lacks is named as written, never filled.
             assert!(fill_caption("{error:99}", 0.0, &traces).contains('{'));
         }

@@ -3,7 +3,7 @@
 //! one PDF, for the lecturer to share.
 
 use super::deck::Deck;
-use crate::figure::render::render_figure;
+use crate::figure::render::render_slide;
 use crate::figure::{Figure, FigureError};
 use crate::gpu::Gpu;
 use crate::scene::{Scene, SceneError};
@@ -51,7 +51,7 @@ pub fn slide_figure(gpu: &Gpu, deck: &Deck, index: usize) -> Result<(Figure, Ses
 pub fn slide_pixels(gpu: &Gpu, deck: &Deck, index: usize) -> Result<Vec<u8>, HandoutError> {
     let (figure, session) = slide_figure(gpu, deck, index)?;
     let [w, h] = PAGE_PIXELS;
-    render_figure(gpu, &figure, Some(session.buffer()), w, h).map_err(|source| HandoutError::Figure {
+    render_slide(gpu, &figure, Some(session.buffer()), w, h).map_err(|source| HandoutError::Figure {
         slide: index + 1,
         scene: deck.slides[index].scene.clone(),
         source: Box::new(source),

@@ -15,7 +15,7 @@ pub mod page;
 use crate::figure::Figure;
 use crate::figure::draw::figure_ui;
 use crate::figure::model::Panel;
-use crate::figure::plot::PlotStyle;
+use crate::figure::plot::{PlotStyle, SLIDE_POINTS_HIGH};
 use crate::figure::points::PointCloudResources;
 use crate::gpu::Gpu;
 use crate::scene::Scene;
@@ -34,7 +34,11 @@ pub struct Options {
     pub deck: Option<Deck>,
     /// The deck's slide to open at, counted from 0.
     pub first_slide: usize,
+    /// The window's zoom; with a deck, the slide's type scale (1: the hall's sizes at any
+    /// resolution, see [`lecture_zoom`]).
     pub scale: f32,
+    /// With a deck, whether the footer (chi-square, dof, seed) shows from the start (key I).
+    pub footer: bool,
     /// Quit after this many frames and print the frame rate (a deck: each slide's in turn).
     pub frames: Option<u32>,
     /// With `frames`, time only the slide the deck opens at (a page's `?slide=K&frames=N`).
@@ -101,6 +105,14 @@ struct Shown {
     blank: bool,
     panel_hidden: bool,
     help: bool,
+    footer: bool,
+}
+
+/// The zoom that makes a slide [`SLIDE_POINTS_HIGH`] points high at `scale` 1 on a screen
+/// `pixels_high` physical pixels high with `native_pixels_per_point` (the display's own).
+pub fn lecture_zoom(pixels_high: f32, native_pixels_per_point: f32, scale: f32) -> f32 {
+    let zoom = scale * pixels_high / SLIDE_POINTS_HIGH / native_pixels_per_point.max(1e-3);
+    if zoom.is_finite() { zoom.clamp(0.2, 16.0) } else { scale }
 }
 
 const STORAGE_KEY: &str = "warpscope-controls";
@@ -136,6 +148,7 @@ impl WarpscopeApp {
         let deck = options.deck.clone().map(|d| {
             let mut state = DeckState::new(d.slides.len());
             state.index = options.first_slide.min(d.slides.len() - 1);
+            state.footer = options.footer;
             // Screenshots want each slide's end state, not its build-up.
             if options.screenshot_dir.is_some() {
                 state.speed = 64.0;
@@ -373,6 +386,17 @@ impl eframe::App for WarpscopeApp {
     /// files, what the panel asked for last frame, and a step of the session.
     fn logic(&mut self, ctx: &egui::Context, frame: &mut eframe::Frame) {
         let Some(rs) = frame.wgpu_render_state().cloned() else { return };
+        // A slide is the same share of the screen at every resolution: its zoom follows
+        // the screen's height (a page's too, as the browser is resized).
+        if self.deck.is_some() {
+            let native = ctx.pixels_per_point() / ctx.zoom_factor();
+            let high = ctx.content_rect().height() * ctx.pixels_per_point();
+            let zoom = lecture_zoom(high, native, self.options.scale);
+            if (zoom - ctx.zoom_factor()).abs() > 1e-3 {
+                ctx.set_zoom_factor(zoom);
+                ctx.request_repaint();
+            }
+        }
         // A lost device draws and computes nothing more: say so, once, and stop.
         if let Some(why) = self.lost.why() {
             let message = device_lost_message(&why);
@@ -409,6 +433,7 @@ impl eframe::App for WarpscopeApp {
                     blank: state.blank,
                     panel_hidden: state.panel_hidden,
                     help: state.help,
+                    footer: state.footer,
                 }
             }
             None => {
@@ -416,7 +441,7 @@ impl eframe::App for WarpscopeApp {
                     ctx.send_viewport_cmd(egui::ViewportCommand::Close);
                 }
                 let help = ctx.input(|i| i.key_down(egui::Key::F1));
-                Shown { speed: 1.0, paused: false, blank: false, panel_hidden: false, help }
+                Shown { speed: 1.0, paused: false, blank: false, panel_hidden: false, help, footer: true }
             }
         };
         if let Some(left) = left
@@ -525,7 +550,11 @@ impl eframe::App for WarpscopeApp {
                 ctx.request_repaint();
             }
         }
-        let mut style = if self.controls.dark { PlotStyle::dark() } else { PlotStyle::light() };
+        let mut style = match self.deck {
+            Some(_) => PlotStyle::slide(self.controls.dark),
+            None if self.controls.dark => PlotStyle::dark(),
+            None => PlotStyle::light(),
+        };
         style.interactive = self.options.screenshot_dir.is_none() && self.options.screenshot.is_none();
         // The title and caption wrap short of the marks drawn over the top right.
         style.header_inset = self.marks_width;
@@ -539,6 +568,10 @@ impl eframe::App for WarpscopeApp {
                     .as_ref()
                     .map(|(deck, state)| session.fill_caption(&deck.slides[state.index].caption));
                 let figure = session.figure_mut();
+                let footer = std::mem::take(&mut figure.footer);
+                if self.shown.footer {
+                    figure.footer.clone_from(&footer);
+                }
                 match (&self.deck, edited) {
                     (Some((_, state)), Some((title, caption))) => {
                         figure.title = format!("{title}   ({}/{})", state.index + 1, state.len);
@@ -560,6 +593,7 @@ impl eframe::App for WarpscopeApp {
                     }
                 }
                 let drag = figure_ui(ui, rect, figure, &style, &self.slots);
+                session.figure_mut().footer = footer;
                 self.orbit.0 -= drag.x * 0.01;
                 self.orbit.1 = (self.orbit.1 + drag.y * 0.01).clamp(-1.5, 1.5);
             } else if self.realising.is_some() {

@@ -29,8 +29,9 @@ pub(super) fn deck_marks_ui(ctx: &egui::Context, state: &DeckState) -> f32 {
             egui::Frame::popup(ui.style()).show(ui, |ui| {
                 // Short marks at the screen's edge: never wrapped inside a word.
                 ui.style_mut().wrap_mode = Some(egui::TextWrapMode::Extend);
+                // In the hall's type, as the slide's smallest.
                 for mark in marks {
-                    ui.strong(mark);
+                    ui.label(egui::RichText::new(mark).strong().size(crate::figure::plot::SLIDE_SMALLEST));
                 }
             });
         });

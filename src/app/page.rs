@@ -55,6 +55,7 @@ pub fn options_from_query(query: &str) -> Result<Options, String> {
         deck,
         first_slide,
         scale: 1.0,
+        footer: false,
         frames,
         time_one_slide: frames.is_some() && slide.is_some(),
         n: None,

@@ -40,9 +40,13 @@ pub(super) struct PresentArgs {
     /// The slide to open at, counted from 1.
     #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..))]
     slide: u32,
-    /// Type scale for the projector.
-    #[arg(long, default_value_t = 1.5)]
+    /// Type scale for the projector: 1 sets captions 1/22 of the screen's height (48
+    /// pixels on 1080) and nothing under 1/30 (36), at any resolution; 1.2 is a fifth larger.
+    #[arg(long, default_value_t = 1.0)]
     scale: f32,
+    /// Show the footer (chi-square, dof, seed) from the start; key I toggles it.
+    #[arg(long)]
+    footer: bool,
     /// Time this many frames on every slide in turn, printing each slide's frame rate,
     /// then quit (a timing mode; at least 2, as the first frame is not timed).
     #[arg(long, value_parser = clap::value_parser!(u32).range(2..))]
@@ -92,6 +96,7 @@ pub(super) fn window(args: WindowArgs) -> anyhow::Result<ExitCode> {
             first_slide: 0,
             deck: None,
             scale: args.scale,
+            footer: false,
             frames: args.frames.or(args.screenshot.as_ref().map(|_| 10)),
             time_one_slide: false,
             n: args.n,
@@ -132,6 +137,7 @@ pub(super) fn present(args: PresentArgs) -> anyhow::Result<ExitCode> {
         first_slide,
         deck: Some(deck),
         scale: args.scale,
+        footer: args.footer,
         frames: args.frames,
         time_one_slide: false,
         n: None,

@@ -113,9 +113,9 @@ impl Axes {
     }
 }
 
-/// Colours and type sizes of a figure. Sizes are in points: on a 1080-pixel projector at
-/// the presentation scale (1.5) the smallest, 18, is 27 pixels, 1/40 of the screen's
-/// height. Every text colour has a contrast of at least 4.5:1 with the background.
+/// Colours and type sizes of a figure. Sizes are in points; a figure is 1280 points wide
+/// (a PNG of 1920 pixels is drawn at 1.5 pixels a point). Every text colour has a contrast
+/// of at least 4.5:1 with the background.
 #[derive(Clone, Debug)]
 pub struct PlotStyle {
     pub background: Color32,
@@ -133,7 +133,24 @@ pub struct PlotStyle {
     pub interactive: bool,
     /// Width kept free right of the title and caption (the lecture's marks sit there).
     pub header_inset: f32,
+    /// The sizes are kept whatever the figure holds (a slide's type is the hall's, not
+    /// what fits): a figure's own style shrinks them until the panels keep half the room.
+    pub fixed_type: bool,
 }
+
+/// The height of a slide in points at every resolution: the projector's pixels a point are
+/// its height over this, times the deck's scale, so that type is the same share of the
+/// screen at 720, 1080 and 2160 pixels.
+pub const SLIDE_POINTS_HIGH: f32 = 720.0;
+
+/// Type sizes of a slide in points, at [`SLIDE_POINTS_HIGH`]: on a 1080-pixel projector
+/// (1.5 pixels a point) a caption is 51 pixels and nothing is under 39, so that what OCR
+/// reads back of them (hOCR's line height, some 4% under the font's) is at least 48 and 36:
+/// 36 is 18 pt on a 1080-pixel screen, the usual floor for projection; 48 (24 pt) a large
+/// hall's body text.
+pub const SLIDE_TITLE: f32 = 42.0;
+pub const SLIDE_CAPTION: f32 = 34.0;
+pub const SLIDE_SMALLEST: f32 = 26.0;
 
 impl PlotStyle {
     /// Whether its background is light (dark text and colours on it).
@@ -158,6 +175,7 @@ impl PlotStyle {
             tick_size: 18.0,
             interactive: true,
             header_inset: 0.0,
+            fixed_type: false,
         }
     }
 }
@@ -179,6 +197,22 @@ impl PlotStyle {
             tick_size: 18.0,
             interactive: true,
             header_inset: 0.0,
+            fixed_type: false,
+        }
+    }
+}
+
+impl PlotStyle {
+    /// A slide's style for a hall: `light` or `dark` with the slide's type sizes, kept.
+    pub fn slide(dark: bool) -> PlotStyle {
+        let base = if dark { PlotStyle::dark() } else { PlotStyle::light() };
+        PlotStyle {
+            title_size: SLIDE_TITLE,
+            caption_size: SLIDE_CAPTION,
+            label_size: SLIDE_SMALLEST,
+            tick_size: SLIDE_SMALLEST,
+            fixed_type: true,
+            ..base
         }
     }
 }

@@ -73,6 +73,19 @@ pub fn render_figure_with(
     gpu.block_on(render_figure_async(gpu, figure, points, width, height, meshes))
 }
 
+/// A slide drawn as projected: [`render_figure`] in the hall's type ([`PlotStyle::slide`]).
+pub fn render_slide(
+    gpu: &Gpu,
+    figure: &Figure,
+    points: Option<&SampleBuffer>,
+    width: u32,
+    height: u32,
+) -> Result<Vec<u8>, FigureError> {
+    let style = PlotStyle { interactive: false, ..PlotStyle::slide(false) };
+    let drawn = render_styled_async(gpu, figure, points, width, height, MeshPipeline::Own, &style);
+    Ok(gpu.block_on(drawn)?.rgba)
+}
+
 /// [`render_figure_with`] as a future, ready once the pixels have been read back (a page
 /// exports the figure it shows so).
 pub async fn render_figure_async(
@@ -82,6 +95,19 @@ pub async fn render_figure_async(
     width: u32,
     height: u32,
     meshes: MeshPipeline,
+) -> Result<FigurePixels, FigureError> {
+    let style = PlotStyle { interactive: false, ..PlotStyle::light() };
+    render_styled_async(gpu, figure, points, width, height, meshes, &style).await
+}
+
+async fn render_styled_async(
+    gpu: &Gpu,
+    figure: &Figure,
+    points: Option<&SampleBuffer>,
+    width: u32,
+    height: u32,
+    meshes: MeshPipeline,
+    style: &PlotStyle,
 ) -> Result<FigurePixels, FigureError> {
     check_size(width, height)?;
     let mut renderer =
@@ -103,7 +129,6 @@ pub async fn render_figure_async(
     }
 
     let pixels_per_point = (width as f32 / 1280.0).clamp(0.5, 4.0);
-    let style = PlotStyle { interactive: false, ..PlotStyle::light() };
     let mut input = egui::RawInput {
         screen_rect: Some(egui::Rect::from_min_size(
             egui::Pos2::ZERO,
@@ -121,7 +146,7 @@ pub async fn render_figure_async(
     for _ in 0..2 {
         let out = ctx.run_ui(input.clone(), |ui| {
             let rect = ui.max_rect();
-            figure_ui(ui, rect, figure, &style, &slots);
+            figure_ui(ui, rect, figure, style, &slots);
         });
         textures.append(out.textures_delta.clone());
         output = Some(out);
@@ -162,7 +187,7 @@ pub async fn render_figure_async(
                     depth_slice: None,
                     resolve_target: None,
                     ops: wgpu::Operations {
-                        load: wgpu::LoadOp::Clear(clear_color(&style)),
+                        load: wgpu::LoadOp::Clear(clear_color(style)),
                         store: wgpu::StoreOp::Store,
                     },
                 })],

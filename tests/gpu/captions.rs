@@ -829,6 +829,9 @@ fn captions() -> BTreeMap<String, Vec<String>> {
     let mut out: BTreeMap<String, Vec<String>> = BTreeMap::new();
     for slide in &warpscope::app::deck::Deck::builtin().unwrap().slides {
         out.entry(slide.scene.clone()).or_default().push(slide.caption.clone());
+        if !slide.notes.is_empty() {
+            out.entry(slide.scene.clone()).or_default().push(slide.notes.clone());
+        }
     }
     for (name, _) in warpscope::scene::BUILTIN_SCENES {
         out.entry(name.to_string()).or_default().push(Scene::builtin(name).unwrap().caption);

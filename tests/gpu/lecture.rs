@@ -1,6 +1,7 @@
 //! The lecture as projected: the whole app in lecture mode, driven headless by egui_kittest
-//! on wgpu. Every slide at 1920 x 1080 at scales 1.5 and 3 is laid out with no text over
-//! other text or a plot, and none past the screen's edge (snapshots in tests/snapshots);
+//! on wgpu. Every slide, 1280 x 720 points at every 16:9 resolution, is laid out with no
+//! text over other text or a plot, none past the screen's edge, and the hall's type sizes
+//! at 720, 1080 and 2160 pixels (snapshots in tests/snapshots);
 //! typing into the panel never moves the deck; the window shows the figure `render` draws.
 
 use egui_kittest::Harness;
@@ -10,10 +11,10 @@ use warpscope::app::{Options, WarpscopeApp};
 use warpscope::figure::draw::{FigureLayout, layout_id};
 use warpscope::figure::meshes::MeshPainter;
 
-/// The app in lecture mode on a 1920 x 1080 screen at `scale`: 1920 / scale x 1080 / scale
-/// points, as eframe gives a window of that many pixels zoomed by `scale`. It is rendered at
-/// half resolution (a native 0.5 pixels per point, so snapshots are 960 x 540): the layout,
-/// in points, is the one the projector gets.
+/// The app in lecture mode on a 16:9 screen at `scale`: 1280 / scale x 720 / scale points,
+/// as the deck's zoom gives a screen of any height ([`warpscope::app::lecture_zoom`]). It is
+/// rendered at half a pixel a point times `scale` (snapshots 640 x 360): the layout, in
+/// points, is the one the projector gets.
 fn lecture(scale: f32) -> Harness<'static, WarpscopeApp> {
     let deck = Deck::builtin().expect("the lecture deck loads");
     let options = Options {
@@ -21,6 +22,7 @@ fn lecture(scale: f32) -> Harness<'static, WarpscopeApp> {
         deck: Some(deck),
         first_slide: 0,
         scale,
+        footer: false,
         frames: None,
         time_one_slide: false,
         n: None,
@@ -29,7 +31,7 @@ fn lecture(scale: f32) -> Harness<'static, WarpscopeApp> {
         screenshot_dir: None,
     };
     let mut h = Harness::builder()
-        .with_size(egui::vec2(1920.0, 1080.0) / scale)
+        .with_size(egui::vec2(1280.0, 720.0) / scale)
         .with_pixels_per_point(0.5)
         .wgpu()
         .build_eframe(|cc| WarpscopeApp::new(cc, options).expect("the app starts"));
@@ -140,6 +142,85 @@ fn text_snapshot_problem(name: &str, h: &Harness<'static, WarpscopeApp>) -> Opti
     }
 }
 
+/// Every text the last frame painted: its words, its smallest type in points, its rows.
+fn text_sizes(h: &Harness<'static, WarpscopeApp>) -> Vec<(String, f32, usize)> {
+    fn visit(shape: &egui::Shape, out: &mut Vec<(String, f32, usize)>) {
+        match shape {
+            egui::Shape::Text(t) if !t.galley.text().trim().is_empty() => {
+                let size =
+                    t.galley.job.sections.iter().map(|s| s.format.font_id.size).fold(f32::INFINITY, f32::min);
+                out.push((t.galley.text().to_string(), size, t.galley.rows.len()));
+            }
+            egui::Shape::Vec(shapes) => shapes.iter().for_each(|s| visit(s, out)),
+            _ => {}
+        }
+    }
+    let shapes = h
+        .ctx
+        .with_plugin(|p: &mut MeshPainter| p.kept_shapes().to_vec())
+        .expect("the app draws egui's meshes with its own pipeline");
+    let mut out = Vec::new();
+    for clipped in &shapes {
+        visit(&clipped.shape, &mut out);
+    }
+    out
+}
+
+/// The projector's heights the type rules are held at, in pixels.
+const RESOLUTIONS: [(f32, f32); 3] = [(1280.0, 720.0), (1920.0, 1080.0), (3840.0, 2160.0)];
+
+/// The hall's type rules on the slide shown, at every resolution of [`RESOLUTIONS`]: the
+/// caption at least 48 pixels on a 1080-pixel screen and at most two lines, nothing under
+/// 36, the title larger than the caption (on 720 and 2160 pixels the same in proportion),
+/// at most three panels. Pixels are the type's points times the pixels a point the deck
+/// sets on that screen ([`warpscope::app::lecture_zoom`], the display's own 1 pixel a
+/// point); the slide's layout in points is the same on all three.
+fn type_problems(h: &Harness<'static, WarpscopeApp>, scale: f32) -> Vec<String> {
+    let figure = h.state().figure().expect("a figure");
+    let sizes = text_sizes(h);
+    let mut problems = Vec::new();
+    let find = |text: &str| sizes.iter().find(|(t, _, _)| t == text);
+    let caption = find(&figure.caption);
+    let title = find(&figure.title);
+    match (title, caption) {
+        (Some((_, title, _)), Some((_, caption, rows))) => {
+            if title <= caption {
+                problems.push(format!(
+                    "the title's type ({title} pt) is not larger than the caption's ({caption} pt)"
+                ));
+            }
+            if *rows > 2 {
+                problems.push(format!("the caption takes {rows} lines (at most 2): {:?}", figure.caption));
+            }
+        }
+        _ if figure.caption.is_empty() => problems.push("no caption".into()),
+        _ => problems.push(format!("the title or caption was not drawn as one text: {:?}", figure.title)),
+    }
+    if figure.panels.len() > 3 {
+        problems.push(format!("{} panels (at most 3)", figure.panels.len()));
+    }
+    for (width, high) in RESOLUTIONS {
+        let per_point = warpscope::app::lecture_zoom(high, 1.0, scale);
+        let least = 36.0 * high / 1080.0;
+        let least_caption = 48.0 * high / 1080.0;
+        for (text, size, _) in &sizes {
+            let pixels = size * per_point;
+            let (rule, what) = if Some(text) == caption.map(|c| &c.0) {
+                (least_caption, "the caption")
+            } else {
+                (least, "a text")
+            };
+            if pixels < rule - 0.01 {
+                problems.push(format!(
+                    "at {width}x{high}: {what} is {pixels:.0} pixels high (at least {rule:.0}): {:?}",
+                    text.chars().take(60).collect::<String>()
+                ));
+            }
+        }
+    }
+    problems
+}
+
 /// What is wrong with the slide's layout: texts overlapping each other or a plot, past
 /// the screen, or wrapped inside a word. Rectangles are shrunk by a point so touching
 /// edges do not count.
@@ -221,6 +302,9 @@ fn every_slide_is_laid_out_cleanly_at(scale: f32) {
         for p in layout_problems(&h) {
             failures.push(format!("slide {} at scale {scale}: {p}", slide + 1));
         }
+        for p in type_problems(&h, scale) {
+            failures.push(format!("slide {} at scale {scale}: {p}", slide + 1));
+        }
         let name = format!("lecture-{scale}-slide-{:02}", slide + 1);
         if let Some(p) = text_snapshot_problem(&name, &h) {
             failures.push(format!("slide {} at scale {scale}: {p}", slide + 1));
@@ -242,13 +326,8 @@ fn every_slide_is_laid_out_cleanly_at(scale: f32) {
 }
 
 #[test]
-fn every_slide_is_laid_out_cleanly_at_the_presentation_scale() {
-    every_slide_is_laid_out_cleanly_at(1.5);
-}
-
-#[test]
-fn every_slide_is_laid_out_cleanly_at_scale_3() {
-    every_slide_is_laid_out_cleanly_at(3.0);
+fn every_slide_is_laid_out_cleanly_in_the_halls_type() {
+    every_slide_is_laid_out_cleanly_at(1.0);
 }
 
 /// With the deck running and the panel shown, every text field of every slide takes what
@@ -383,7 +462,7 @@ fn window_against_render(
     gpu: &warpscope::gpu::Gpu,
     h: &Harness<'static, WarpscopeApp>,
     name: &str,
-    aside: Option<&warpscope::app::deck::Aside>,
+    slide: Option<&warpscope::app::deck::Slide>,
 ) -> Vec<String> {
     let scene = warpscope::scene::Scene::load(name).expect("the scene loads");
     let mut failures = Vec::new();
@@ -398,10 +477,20 @@ fn window_against_render(
     let realised = scene.realised(gpu).expect("the scene realises");
     let rendered = warpscope::session::render_scene(gpu, &realised, 640, 360).expect("render draws it");
     let shown = h.state().figure().expect("a figure is shown");
-    // A slide's text panel is the deck's, drawn before the scene's panels.
+    // A slide's text panel is the deck's, drawn before the scene's panels; the panels it
+    // hides are left out.
     let mut expected = rendered.figure.clone();
-    if let Some(aside) = aside {
-        expected.panels.insert(0, aside.panel());
+    if let Some(slide) = slide {
+        for start in &slide.hide {
+            if !expected.panels.iter().any(|p| p.title().starts_with(start.as_str())) {
+                failures
+                    .push(format!("{name}: the slide hides '{start}...', a panel the scene does not draw"));
+            }
+        }
+        expected.panels.retain(|p| !slide.hides(p));
+        if let Some(aside) = &slide.aside {
+            expected.panels.insert(0, aside.panel());
+        }
     }
     let (window, render) = (model(shown), model(&expected));
     if window.len() != render.len() {
@@ -420,7 +509,7 @@ fn window_against_render(
     }
     // An integration's numbers: every estimate and interval the two charts plot.
     if scene.integration.is_some() {
-        let (window, render) = (measured_series(shown), measured_series(&rendered.figure));
+        let (window, render) = (measured_series(shown), measured_series(&expected));
         assert!(!window.is_empty(), "{name}: an integration scene charts its methods");
         failures.extend(series_differences(&window, &render).into_iter().map(|d| format!("{name}: {d}")));
     }
@@ -434,11 +523,11 @@ fn window_against_render(
 #[test]
 fn the_window_shows_the_figure_render_draws() {
     let Some(gpu) = crate::common::gpu() else { return };
-    let mut h = lecture(1.5);
+    let mut h = lecture(1.0);
     let deck = Deck::builtin().unwrap();
     let mut failures = Vec::new();
     for (i, slide) in deck.slides.iter().enumerate() {
-        for f in window_against_render(gpu, &h, &slide.scene, slide.aside.as_ref()) {
+        for f in window_against_render(gpu, &h, &slide.scene, Some(slide)) {
             failures.push(format!("slide {}: {f}", i + 1));
         }
         h.key_press(egui::Key::ArrowRight);
@@ -453,6 +542,7 @@ fn the_window_shows_the_figure_render_draws() {
             deck: None,
             first_slide: 0,
             scale: 1.0,
+            footer: false,
             frames: None,
             time_one_slide: false,
             n: None,

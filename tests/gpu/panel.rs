@@ -345,6 +345,7 @@ fn window(scene: &str, dir: &std::path::Path) -> Harness<'static, warpscope::app
         deck: None,
         first_slide: 0,
         scale: 1.0,
+        footer: false,
         frames: None,
         time_one_slide: false,
         n: None,

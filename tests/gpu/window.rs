@@ -156,7 +156,14 @@ fn the_handout_pages_are_the_slides_as_projected() {
     )
     .unwrap();
     let shots = dir.join("shots");
-    let args = [OsStr::new("present"), deck.as_os_str(), OsStr::new("--screenshots"), shots.as_os_str()];
+    // The handout keeps the footer the projector hides: the window shows it too (--footer).
+    let args = [
+        OsStr::new("present"),
+        deck.as_os_str(),
+        OsStr::new("--footer"),
+        OsStr::new("--screenshots"),
+        shots.as_os_str(),
+    ];
     let (ok, log) = under_xvfb(xvfb, "1920x1080", &args, Duration::from_secs(300));
     assert!(ok, "the presentation failed:\n{log}");
     let pdf = dir.join("two.pdf");

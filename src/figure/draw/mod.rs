@@ -299,7 +299,8 @@ fn text_ui(painter: &egui::Painter, rect: Rect, t: &TextPanel, style: &PlotStyle
     };
     let mut size = style.label_size;
     let mut galley = layout(size, f32::INFINITY);
-    let least = style.label_size / 2.0;
+    // A slide's type is kept: its lines wrap instead.
+    let least = if style.fixed_type { style.label_size } else { style.label_size / 2.0 };
     while size > least && (galley.size().x > rect.width() || galley.size().y > rect.height()) {
         let fit = (rect.width() / galley.size().x).min(rect.height() / galley.size().y);
         size = (size * fit.clamp(0.5, 0.97)).max(least);
@@ -321,6 +322,9 @@ fn text_ui(painter: &egui::Painter, rect: Rect, t: &TextPanel, style: &PlotStyle
 /// The style's type scaled down so the text around the panels takes at most half of
 /// `inner`, and each panel keeps room for its title, axes and a plot.
 fn fitted(painter: &egui::Painter, figure: &Figure, style: &PlotStyle, inner: Rect) -> PlotStyle {
+    if style.fixed_type {
+        return style.clone();
+    }
     let scaled = |t: f32| {
         let mut s = style.clone();
         for size in [&mut s.title_size, &mut s.caption_size, &mut s.label_size, &mut s.tick_size] {
