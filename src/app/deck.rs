@@ -52,11 +52,12 @@ impl Slide {
         self.hide.iter().any(|start| panel.title().starts_with(start.as_str()))
     }
 
-    /// A figure of this slide's scene as the deck shows it: the slide's title with its place
-    /// in the deck (slide `index` of `len`, counted from 0), its caption (filled from the
-    /// run), its text panel first. The figure may be dressed again: the text is not doubled.
-    pub fn dress(&self, figure: &mut crate::figure::Figure, index: usize, len: usize, caption: String) {
-        figure.title = format!("{}   ({}/{})", self.title, index + 1, len);
+    /// A figure of this slide's scene as the deck shows it: the slide's title with its
+    /// `place` in the deck ([`Deck::place`]), its caption (filled from the run), its text
+    /// panel first, the panels it hides left out. The figure may be dressed again: the text
+    /// is not doubled.
+    pub fn dress(&self, figure: &mut crate::figure::Figure, place: &str, caption: String) {
+        figure.title = format!("{}   ({place})", self.title);
         figure.caption = caption;
         figure.panels.retain(|p| matches!(p, crate::figure::model::Panel::Points(_)) || !self.hides(p));
         if let Some(aside) = &self.aside
@@ -70,15 +71,21 @@ impl Slide {
 #[derive(Clone, Debug)]
 pub struct Deck {
     pub title: String,
+    /// The lecture's slides, then the appendix's.
     pub slides: Vec<Slide>,
+    /// How many of them are the lecture's: the appendix starts there.
+    pub lecture: usize,
 }
 
-/// A deck as its file holds it, each slide with its place in the text.
+/// A deck as its file holds it, each slide with its place in the text: the lecture's
+/// `[[slides]]`, then `[[appendix]]` slides of what the lecture does not have.
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct DeckFile {
     title: String,
     slides: Vec<toml::Spanned<Slide>>,
+    #[serde(default)]
+    appendix: Vec<toml::Spanned<Slide>>,
 }
 
 #[derive(Debug, Error)]
@@ -110,7 +117,9 @@ impl Deck {
         if file.slides.is_empty() {
             return Err(DeckError::Empty { path: path.into() });
         }
-        for (i, slide) in file.slides.iter().enumerate() {
+        let lecture = file.slides.len();
+        let slides: Vec<toml::Spanned<Slide>> = file.slides.into_iter().chain(file.appendix).collect();
+        for (i, slide) in slides.iter().enumerate() {
             Scene::load(&slide.get_ref().scene).map_err(|source| {
                 let (line, column) = line_column(text, slide.span().start);
                 DeckError::Slide { path: path.into(), line, column, slide: i + 1, source: Box::new(source) }
@@ -118,8 +127,19 @@ impl Deck {
         }
         Ok(Deck {
             title: file.title,
-            slides: file.slides.into_iter().map(toml::Spanned::into_inner).collect(),
+            slides: slides.into_iter().map(toml::Spanned::into_inner).collect(),
+            lecture,
         })
+    }
+
+    /// Where slide `index` (from 0) is, as its title says: "3/31" in the lecture,
+    /// "appendix 1/3" after it.
+    pub fn place(&self, index: usize) -> String {
+        if index < self.lecture {
+            format!("{}/{}", index + 1, self.lecture)
+        } else {
+            format!("appendix {}/{}", index - self.lecture + 1, self.slides.len() - self.lecture)
+        }
     }
 
     /// The index of slide `slide`, counted from 1 (as the deck shows it).
@@ -150,6 +170,8 @@ impl Deck {
 pub struct DeckState {
     pub index: usize,
     pub len: usize,
+    /// The first of the appendix's slides (`len` when the deck has none).
+    pub appendix: usize,
     pub blank: bool,
     pub panel_hidden: bool,
     pub help: bool,
@@ -192,6 +214,7 @@ impl DeckState {
         DeckState {
             index: 0,
             len,
+            appendix: len,
             blank: false,
             panel_hidden: true,
             help: false,
@@ -263,7 +286,11 @@ impl DeckState {
             self.index = 0;
         }
         if pressed(Key::End) {
-            self.index = self.len - 1;
+            self.index = self.appendix.min(self.len) - 1;
+        }
+        // A: to the appendix, and back to the lecture's last slide.
+        if pressed(Key::A) && self.appendix < self.len {
+            self.index = if self.index < self.appendix { self.appendix } else { self.appendix - 1 };
         }
         if pressed(Key::B) {
             self.blank = !self.blank;
@@ -298,7 +325,8 @@ impl DeckState {
 pub const SHORTCUTS: &[(&str, &str)] = &[
     ("Right, Space, PageDown", "next slide"),
     ("Left, PageUp, Backspace", "previous slide"),
-    ("Home / End", "first / last slide"),
+    ("Home / End", "first / last slide of the lecture"),
+    ("A", "the appendix: what warpscope adds to the lecture (A again: back)"),
     ("digits, then Enter", "go to that slide (15 Enter)"),
     ("B", "blank the screen"),
     ("H", "hide or show the panel"),

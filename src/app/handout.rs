@@ -43,7 +43,7 @@ pub fn slide_figure(gpu: &Gpu, deck: &Deck, index: usize) -> Result<(Figure, Ses
     };
     let session = Session::settled(gpu, scene).map_err(figure_error)?;
     let mut figure = session.figure().clone();
-    slide.dress(&mut figure, index, deck.slides.len(), session.fill_caption(&slide.caption));
+    slide.dress(&mut figure, &deck.place(index), session.fill_caption(&slide.caption));
     Ok((figure, session))
 }
 

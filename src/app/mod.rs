@@ -147,6 +147,7 @@ impl WarpscopeApp {
         cc.egui_ctx.set_zoom_factor(options.scale);
         let deck = options.deck.clone().map(|d| {
             let mut state = DeckState::new(d.slides.len());
+            state.appendix = d.lecture;
             state.index = options.first_slide.min(d.slides.len() - 1);
             state.footer = options.footer;
             // Screenshots want each slide's end state, not its build-up.
@@ -573,13 +574,13 @@ impl eframe::App for WarpscopeApp {
                     figure.footer.clone_from(&footer);
                 }
                 match (&self.deck, edited) {
-                    (Some((_, state)), Some((title, caption))) => {
-                        figure.title = format!("{title}   ({}/{})", state.index + 1, state.len);
+                    (Some((deck, state)), Some((title, caption))) => {
+                        figure.title = format!("{title}   ({})", deck.place(state.index));
                         figure.caption = format!("{caption}  ·  R resets the slide");
                     }
                     (Some((deck, state)), None) => {
                         let caption = slide_caption.unwrap_or_default();
-                        deck.slides[state.index].dress(figure, state.index, state.len, caption);
+                        deck.slides[state.index].dress(figure, &deck.place(state.index), caption);
                     }
                     (None, Some((title, caption))) => (figure.title, figure.caption) = (title, caption),
                     (None, None) => {}

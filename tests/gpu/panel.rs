@@ -170,6 +170,18 @@ fn presentation_keys_step_through_the_deck() {
     assert!(h.state().paused);
     press(&mut h, egui::Key::Plus);
     assert_eq!(h.state().speed, 2.0);
+    // A deck of 9 lecture slides and a 3-slide appendix: End is the lecture's last, the
+    // right arrow goes on into the appendix, A jumps there and back.
+    let mut h = deck_harness(12);
+    h.state_mut().appendix = 9;
+    assert_eq!(press(&mut h, egui::Key::End), 8);
+    assert_eq!(press(&mut h, egui::Key::ArrowRight), 9);
+    assert_eq!(press(&mut h, egui::Key::A), 8);
+    assert_eq!(press(&mut h, egui::Key::Home), 0);
+    assert_eq!(press(&mut h, egui::Key::A), 9);
+    assert_eq!(press(&mut h, egui::Key::A), 8);
+    let mut h = deck_harness(12);
+    assert_eq!(press(&mut h, egui::Key::A), 0, "no appendix: A stays");
 }
 
 /// Esc closes the help first, then asks; a second Esc (or Q) quits; any other key between
@@ -216,36 +228,49 @@ fn the_lecture_deck_follows_the_lecture_and_every_scene_loads() {
     }
     let deck = Deck::builtin().unwrap();
     let scenes: Vec<&str> = deck.slides.iter().map(|s| s.scene.as_str()).collect();
-    // The lecture opens with its goal, the hemisphere integral of cosine-weighted radiance.
-    let order = [
-        "cosine-hemisphere",
-        "area",
-        "canonical-uniform",
-        "density-above-one",
-        "range-probability",
-        "inversion",
-        "exponential",
-        "asin-2d",
-        "range-unnormalized",
-        "range-normalized",
-        "derive-inverse",
-        "grid-linear",
-        "moments",
-        "quarter-circle",
-        "estimator",
-        "mistake",
-        "importance-1d",
-        "segments",
-        "typed-integrand",
-        "aliasing",
-        "curse",
-        "importance",
+    // Each of the lecture's slides with the slide of the lecture it shows
+    // (../shared/seed: its slides 52-58 motivate Monte Carlo before uniform Monte Carlo at
+    // 59; the inversion method at 28, completed at 41 after the [2,4] failure at 38).
+    let lecture = [
+        ("cosine-hemisphere", 2),
+        ("noisy-image", 2),
+        ("area", 12),
+        ("quarter-circle-area", 14),
+        ("fair-die", 17),
+        ("canonical-uniform", 18),
+        ("range-probability", 20),
+        ("density-above-one", 24),
+        ("dice", 25),
+        ("inversion", 28),
+        ("exponential", 29),
+        ("asin-2d", 35),
+        ("sqrt-2d", 36),
+        ("range-unnormalized", 38),
+        ("range-normalized", 40),
+        ("derive-inverse", 41),
+        ("grid-linear", 44),
+        ("moments", 49),
+        ("hard-shadow", 52),
+        ("curse", 55),
+        ("aliasing", 58),
+        ("quarter-circle", 59),
+        ("mistake", 60),
+        ("importance-1d", 60),
+        ("constant-weights", 61),
+        ("segments", 62),
+        ("estimator", 64),
+        ("typed-integrand", 66),
+        ("importance-sky", 68),
+        ("importance", 69),
+        ("pseudo-code", 71),
     ];
-    let positions: Vec<usize> = order
-        .iter()
-        .map(|s| scenes.iter().position(|x| x == s).unwrap_or_else(|| panic!("{s} missing")))
-        .collect();
-    assert!(positions.windows(2).all(|w| w[0] < w[1]), "out of the lecture's order: {scenes:?}");
+    let shown: Vec<&str> = scenes[..deck.lecture].to_vec();
+    let expected: Vec<&str> = lecture.iter().map(|(s, _)| *s).collect();
+    assert_eq!(shown, expected, "the deck's lecture is not the lecture's order");
+    assert!(lecture.windows(2).all(|w| w[0].1 <= w[1].1));
+    // What the lecture does not have comes after it.
+    assert_eq!(scenes[deck.lecture..], ["stability", "residuals", "intervals"]);
+    assert_eq!((deck.place(0), deck.place(deck.lecture)), ("1/31".to_string(), "appendix 1/3".to_string()));
     assert!(deck.slides.iter().all(|s| !s.title.is_empty() && !s.caption.is_empty()));
     let err = Deck::parse("bad.toml", "title = \"x\"\n").unwrap_err().to_string();
     assert!(err.starts_with("bad.toml:1:1:"), "{err}");
