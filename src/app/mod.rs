@@ -144,6 +144,7 @@ impl WarpscopeApp {
         // stand out from the light theme's white.
         cc.egui_ctx
             .style_mut_of(egui::Theme::Light, |s| s.visuals.extreme_bg_color = egui::Color32::from_gray(234));
+        crate::figure::fonts::install(&cc.egui_ctx);
         cc.egui_ctx.set_zoom_factor(options.scale);
         let deck = options.deck.clone().map(|d| {
             let mut state = DeckState::new(d.slides.len());

@@ -3,9 +3,11 @@
 
 pub mod chart;
 pub mod draw;
+pub mod fonts;
 pub mod lecture;
 pub mod meshes;
 pub mod model;
+pub mod notation;
 pub mod plot;
 pub mod points;
 pub mod render;

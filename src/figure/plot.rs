@@ -94,14 +94,14 @@ impl Axes {
         painter.text(
             pos2(self.rect.center().x, self.rect.bottom() + style.tick_size + 12.0),
             Align2::CENTER_TOP,
-            x_label,
+            super::notation::notation(x_label),
             label.clone(),
             style.text,
         );
         painter.text(
             pos2(self.rect.left(), self.rect.top() - 6.0),
             Align2::LEFT_BOTTOM,
-            y_label,
+            super::notation::notation(y_label),
             label,
             style.text,
         );

@@ -122,6 +122,7 @@ async fn render_styled_async(
     }
 
     let ctx = egui::Context::default();
+    super::fonts::install(&ctx);
     if meshes == MeshPipeline::Own {
         let (painter, resources) = super::meshes::mesh_painter(gpu, FIGURE_FORMAT)?;
         renderer.callback_resources.insert(resources);

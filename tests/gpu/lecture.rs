@@ -10,6 +10,7 @@ use warpscope::app::deck::Deck;
 use warpscope::app::{Options, WarpscopeApp};
 use warpscope::figure::draw::{FigureLayout, layout_id};
 use warpscope::figure::meshes::MeshPainter;
+use warpscope::figure::notation::notation;
 
 /// The app in lecture mode on a 16:9 screen at `scale`: 1280 / scale x 720 / scale points,
 /// as the deck's zoom gives a screen of any height ([`warpscope::app::lecture_zoom`]). It is
@@ -143,13 +144,15 @@ fn text_snapshot_problem(name: &str, h: &Harness<'static, WarpscopeApp>) -> Opti
 }
 
 /// Every text the last frame painted: its words, its smallest type in points, its rows.
-fn text_sizes(h: &Harness<'static, WarpscopeApp>) -> Vec<(String, f32, usize)> {
-    fn visit(shape: &egui::Shape, out: &mut Vec<(String, f32, usize)>) {
+fn text_sizes(h: &Harness<'static, WarpscopeApp>) -> Vec<(String, f32, usize, egui::FontId)> {
+    fn visit(shape: &egui::Shape, out: &mut Vec<(String, f32, usize, egui::FontId)>) {
         match shape {
             egui::Shape::Text(t) if !t.galley.text().trim().is_empty() => {
                 let size =
                     t.galley.job.sections.iter().map(|s| s.format.font_id.size).fold(f32::INFINITY, f32::min);
-                out.push((t.galley.text().to_string(), size, t.galley.rows.len()));
+                let font =
+                    t.galley.job.sections.first().map(|s| s.format.font_id.clone()).unwrap_or_default();
+                out.push((t.galley.text().to_string(), size, t.galley.rows.len(), font));
             }
             egui::Shape::Vec(shapes) => shapes.iter().for_each(|s| visit(s, out)),
             _ => {}
@@ -179,11 +182,11 @@ fn type_problems(h: &Harness<'static, WarpscopeApp>, scale: f32) -> Vec<String> 
     let figure = h.state().figure().expect("a figure");
     let sizes = text_sizes(h);
     let mut problems = Vec::new();
-    let find = |text: &str| sizes.iter().find(|(t, _, _)| t == text);
+    let find = |text: &str| sizes.iter().find(|(t, ..)| *t == notation(text));
     let caption = find(&figure.caption);
     let title = find(&figure.title);
     match (title, caption) {
-        (Some((_, title, _)), Some((_, caption, rows))) => {
+        (Some((_, title, ..)), Some((_, caption, rows, _))) => {
             if title <= caption {
                 problems.push(format!(
                     "the title's type ({title} pt) is not larger than the caption's ({caption} pt)"
@@ -196,6 +199,26 @@ fn type_problems(h: &Harness<'static, WarpscopeApp>, scale: f32) -> Vec<String> 
         _ if figure.caption.is_empty() => problems.push("no caption".into()),
         _ => problems.push(format!("the title or caption was not drawn as one text: {:?}", figure.title)),
     }
+    // The lecture's notation, every glyph of it drawn: never the ASCII a file typed, never
+    // a scene file's syntax.
+    for (text, _, _, font) in &sizes {
+        let short: String = text.chars().take(60).collect();
+        if notation(text) != *text {
+            problems.push(format!(
+                "{short:?} is drawn as typed, not in the lecture's notation ({:?})",
+                notation(text)
+            ));
+        }
+        if ["importance(", "(a=", "lambda="].iter().any(|s| text.contains(s)) {
+            problems.push(format!("{short:?} speaks a scene file's syntax"));
+        }
+        let drawn: String = text.chars().filter(|c| !c.is_whitespace()).collect();
+        if !h.ctx.fonts_mut(|f| f.has_glyphs(font, &drawn)) {
+            let missing: String =
+                drawn.chars().filter(|c| !h.ctx.fonts_mut(|f| f.has_glyph(font, *c))).collect();
+            problems.push(format!("{short:?}: the fonts lack {missing:?}"));
+        }
+    }
     if figure.panels.len() > 3 {
         problems.push(format!("{} panels (at most 3)", figure.panels.len()));
     }
@@ -203,7 +226,7 @@ fn type_problems(h: &Harness<'static, WarpscopeApp>, scale: f32) -> Vec<String> 
         let per_point = warpscope::app::lecture_zoom(high, 1.0, scale);
         let least = 36.0 * high / 1080.0;
         let least_caption = 48.0 * high / 1080.0;
-        for (text, size, _) in &sizes {
+        for (text, size, ..) in &sizes {
             let pixels = size * per_point;
             let (rule, what) = if Some(text) == caption.map(|c| &c.0) {
                 (least_caption, "the caption")
@@ -257,7 +280,13 @@ fn layout_problems(h: &Harness<'static, WarpscopeApp>) -> Vec<String> {
     }
     // Every numbered axis with at least three labelled ticks: numbers under the plot's
     // frame, and left of it.
-    let number = |t: &str| t.trim().parse::<f64>().is_ok() || t.trim().starts_with("1e");
+    // A number as an axis labels it: 0.5, 100, 10⁻³, 2·10⁶.
+    let number = |t: &str| {
+        let t = t.trim();
+        t.parse::<f64>().is_ok()
+            || (t.starts_with("10") || t.contains('·'))
+                && t.chars().all(|c| "0123456789.·⁻⁰¹²³⁴⁵⁶⁷⁸⁹".contains(c))
+    };
     for plot in &layout.with_axes {
         let below = texts
             .iter()

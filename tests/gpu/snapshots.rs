@@ -41,7 +41,8 @@ fn figure_snapshot(name: &str) {
     }
     let scene = Scene::builtin(name).unwrap();
     let (figure, _) = Figure::new(&scene, &mirror_samples(&scene), &Default::default());
-    let mut harness = Harness::builder().with_size(egui::vec2(960.0, 540.0)).build_ui(|ui| {
+    let builder = Harness::builder().with_size(egui::vec2(960.0, 540.0));
+    let mut harness = builder.with_context_setup(warpscope::figure::fonts::install).build_ui(|ui| {
         let rect = ui.max_rect();
         // The window and `render` clear to the background; the harness does not.
         ui.painter().rect_filled(rect, 0.0, PlotStyle::light().background);

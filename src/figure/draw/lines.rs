@@ -123,11 +123,11 @@ pub(super) fn lines_ui(
     for text_style in [egui::TextStyle::Body, egui::TextStyle::Small, egui::TextStyle::Button] {
         child.style_mut().text_styles.insert(text_style, FontId::proportional(style.tick_size));
     }
-    let x_label = chart.x_label.clone();
-    let y_label = chart.y_label.clone();
+    let x_label = crate::figure::notation::notation(&chart.x_label);
+    let y_label = crate::figure::notation::notation(&chart.y_label);
     // Marks far enough apart for their labels: an x label is about three ticks wide, a y
     // label one tick high (egui_plot draws them all at full strength, FULL_STRENGTH).
-    // A log axis's labels ("1e3") are shorter: about two and a half ticks.
+    // A log axis's labels ("10⁴") are shorter: about two and a half ticks.
     let x_spacing = if log_x { 2.6 } else { 3.5 } * style.tick_size;
     let y_spacing = 2.0 * style.tick_size;
     let text_color = style.text;
@@ -152,13 +152,13 @@ pub(super) fn lines_ui(
         })
         .custom_x_axes(vec![
             egui_plot::AxisHints::new_x()
-                .label(chart.x_label.clone())
+                .label(x_label.clone())
                 .tick_label_color(text_color)
                 .label_spacing(FULL_STRENGTH),
         ])
         .custom_y_axes(vec![
             egui_plot::AxisHints::new_y()
-                .label(chart.y_label.clone())
+                .label(y_label.clone())
                 .tick_label_color(text_color)
                 .label_spacing(FULL_STRENGTH),
         ])
@@ -263,16 +263,28 @@ pub(super) fn lines_ui(
 const LOG_MANTISSAS: [f64; 3] = [1.0, 2.0, 5.0];
 const LOG_THIRDS: [f64; 2] = [1.0, 3.0];
 
-/// A log axis's label at log10 value v: "1e-1", "2e-1", "5e-1", or nothing between marks.
+/// A log axis's label at log10 value v: "10⁻¹", "2·10⁻¹", "1", "10", "10³", or nothing between marks.
 fn log_tick(v: f64) -> String {
     let k = v.floor();
-    LOG_MANTISSAS
+    let mark = LOG_MANTISSAS
         .iter()
         .chain(&LOG_THIRDS)
         .find(|m| (v - k - m.log10()).abs() < 1e-9)
-        .map(|m| format!("{m}e{}", k as i64))
-        .or_else(|| ((v - v.round()).abs() < 1e-9).then(|| format!("1e{}", v.round() as i64)))
-        .unwrap_or_default()
+        .map(|m| (*m, k as i32))
+        .or_else(|| ((v - v.round()).abs() < 1e-9).then(|| (1.0, v.round() as i32)));
+    let Some((mantissa, exponent)) = mark else { return String::new() };
+    // 1, 10 and 100 (and 2, 50, ...) as numbers; other decades as powers: 10⁻³, 2·10⁶.
+    if (0..=2).contains(&exponent) {
+        return crate::figure::plot::format_tick(mantissa * 10f64.powi(exponent));
+    }
+    let power = format!("10{}", superscript(exponent));
+    if mantissa == 1.0 { power } else { format!("{mantissa}·{power}") }
+}
+
+/// `n` in superscript digits: -3 is ⁻³.
+pub fn superscript(n: i32) -> String {
+    const DIGITS: [char; 10] = ['⁰', '¹', '²', '³', '⁴', '⁵', '⁶', '⁷', '⁸', '⁹'];
+    n.to_string().chars().map(|c| c.to_digit(10).map_or('⁻', |d| DIGITS[d as usize])).collect()
 }
 
 /// A coloured series of at most this many points marks each point.
@@ -341,11 +353,12 @@ mod tests {
     /// also at 2 and 5 times them, so that it has three labels to be read by.
     #[test]
     fn a_short_log_axis_is_labelled_at_one_two_and_five_or_one_and_three() {
-        assert_eq!(labels((-3.2, 1.1), 0.5), ["1e-3", "1e-2", "1e-1", "1e0", "1e1"]);
-        assert_eq!(labels((-1.1, 0.4), 0.2), ["1e-1", "2e-1", "5e-1", "1e0", "2e0"]);
+        assert_eq!(labels((-3.2, 1.1), 0.5), ["10⁻³", "10⁻²", "10⁻¹", "1", "10"]);
+        assert_eq!(labels((-1.1, 0.4), 0.2), ["10⁻¹", "2·10⁻¹", "5·10⁻¹", "1", "2"]);
         // Too little room for 1, 2, 5 apart: 1 and 3; for those too, the decades alone.
-        assert_eq!(labels((-1.1, 0.4), 0.35), ["1e-1", "3e-1", "1e0"]);
-        assert_eq!(labels((-1.1, 0.4), 0.5), ["1e-1", "1e0"]);
+        assert_eq!(labels((-1.1, 0.4), 0.35), ["10⁻¹", "3·10⁻¹", "1"]);
+        assert_eq!(labels((-1.1, 0.4), 0.5), ["10⁻¹", "1"]);
+        assert_eq!(labels((1.9, 6.1), 1.5), ["100", "10⁴", "10⁶"]);
         assert_eq!(log_tick(0.5), "");
     }
 }

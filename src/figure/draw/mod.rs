@@ -52,7 +52,9 @@ fn wrapped(
     color: Color32,
     width: f32,
 ) -> std::sync::Arc<egui::Galley> {
-    painter.layout(text.to_string(), FontId::proportional(size), color, width.max(10.0))
+    // Every text a figure draws is in the lecture's notation (ξ, λ, P⁻¹), whatever the
+    // file typed.
+    painter.layout(super::notation::notation(text), FontId::proportional(size), color, width.max(10.0))
 }
 
 /// One entry of a figure's legend: a series' name and how it is drawn.
@@ -73,10 +75,11 @@ fn legend_entries(figure: &Figure, style: &PlotStyle) -> Vec<LegendEntry> {
     for panel in &figure.panels {
         if let Panel::Lines(chart) = panel {
             for s in &chart.series {
-                if !out.iter().any(|e| e.name == s.name) {
+                let name = super::notation::legend(&s.name);
+                if !out.iter().any(|e| e.name == name) {
                     let color = s.color.map_or(style.axis, |h| hue_color(h, style));
                     out.push(LegendEntry {
-                        name: s.name.clone(),
+                        name,
                         color,
                         dashed: s.color.is_none(),
                         dotted: s.dotted,
@@ -292,8 +295,12 @@ pub fn figure_ui(
 /// longest line and all the lines fit `rect` (at most halved; beyond that a line wraps).
 fn text_ui(painter: &egui::Painter, rect: Rect, t: &TextPanel, style: &PlotStyle) {
     let layout = |size: f32, wrap: f32| {
-        let mut job =
-            egui::text::LayoutJob::simple(t.text.clone(), FontId::monospace(size), style.text, wrap);
+        let mut job = egui::text::LayoutJob::simple(
+            super::notation::notation(&t.text),
+            FontId::monospace(size),
+            style.text,
+            wrap,
+        );
         job.wrap.break_anywhere = false;
         painter.layout_job(job)
     };
@@ -452,7 +459,10 @@ fn row_cells(
 
 /// The width of a text panel's longest line at `size`, in type of one width.
 fn text_width(painter: &egui::Painter, t: &TextPanel, size: f32) -> f32 {
-    painter.layout_no_wrap(t.text.clone(), FontId::monospace(size), Color32::WHITE).size().x
+    painter
+        .layout_no_wrap(super::notation::notation(&t.text), FontId::monospace(size), Color32::WHITE)
+        .size()
+        .x
 }
 
 /// Rows of panels: one for up to four, side by side (each keeps the height a hall reads
