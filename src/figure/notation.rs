@@ -5,7 +5,7 @@
 //! `importance(linear(a=0, b=1)), independent`.
 
 /// Literal rewrites, longest first where one starts another.
-const LITERALS: [(&str, &str); 17] = [
+const LITERALS: [(&str, &str); 19] = [
     ("N^-1/2", "1/√N"),
     ("N^-1.5", "1/(N√N)"),
     ("N^-1", "1/N"),
@@ -23,10 +23,12 @@ const LITERALS: [(&str, &str); 17] = [
     ("sum_i", "Σᵢ"),
     ("proportional to ", "∝ "),
     ("dw", "dω"),
+    ("directions w", "directions ω"),
+    ("-inf", "−∞"),
 ];
 
 /// Words drawn as symbols.
-const WORDS: [(&str, &str); 8] = [
+const WORDS: [(&str, &str); 9] = [
     ("xi", "ξ"),
     ("xi1", "ξ₁"),
     ("xi2", "ξ₂"),
@@ -35,6 +37,7 @@ const WORDS: [(&str, &str); 8] = [
     ("theta", "θ"),
     ("phi", "φ"),
     ("pi", "π"),
+    ("sobol", "Sobol"),
 ];
 
 const SUPERSCRIPTS: [char; 10] = ['⁰', '¹', '²', '³', '⁴', '⁵', '⁶', '⁷', '⁸', '⁹'];
@@ -227,6 +230,11 @@ fn typed_density(label: &str) -> Option<String> {
     let inner = label.strip_prefix("typed(")?.strip_suffix(')')?;
     let (expr, _) = inner.rsplit_once(" on [")?;
     let mut out = String::new();
+    // f · f is f².
+    let expr = match expr.split_once(" * ") {
+        Some((a, b)) if a == b && !a.contains(' ') => format!("{a}^2"),
+        _ => expr.to_string(),
+    };
     let chars: Vec<char> = expr.replace(" * ", "·").chars().collect();
     for (i, c) in chars.iter().enumerate() {
         // 1.0 is 1: a ".0" ending a number goes.
@@ -284,6 +292,10 @@ mod tests {
                 "pixels, axis, a pipeline, x-axis, e^(−x), 2^1.5, F_N",
             ),
             ("cosine-weighted, 1e3x, 2e-1", "cosine-weighted, 1e3x, 2·10⁻¹"),
+            (
+                "random directions w, from -inf to x, sobol 400/400",
+                "random directions ω, from −∞ to x, Sobol 400/400",
+            ),
         ];
         for (ascii, drawn) in cases {
             assert_eq!(notation(ascii), drawn, "{ascii}");
@@ -306,7 +318,7 @@ mod tests {
             ("importance(linear(a=0, b=3.14159265)), independent", "p(x) ∝ x on [0, π]"),
             ("4. warp each canonical xi_i", "4. warp each canonical ξᵢ"),
             ("importance(typed(1.0 + 3.0 * x on [0, 1])), independent", "p ∝ 1 + 3·x"),
-            ("importance(typed(sin(x) * sin(x) on [0, 3.14159265])), sobol", "p ∝ sin(x)·sin(x), Sobol"),
+            ("importance(typed(sin(x) * sin(x) on [0, 3.14159265])), sobol", "p ∝ sin(x)², Sobol"),
             ("importance(typed(2.05 * x on [0, 1])), independent", "p ∝ 2.05·x"),
             ("midpoint", "midpoint"),
             ("N^-1/2", "1/√N"),

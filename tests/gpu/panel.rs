@@ -247,7 +247,6 @@ fn the_lecture_deck_follows_the_lecture_and_every_scene_loads() {
         ("sqrt-2d", 36),
         ("range-unnormalized", 38),
         ("range-normalized", 40),
-        ("derive-inverse", 41),
         ("grid-linear", 44),
         ("moments", 49),
         ("hard-shadow", 52),
@@ -269,8 +268,8 @@ fn the_lecture_deck_follows_the_lecture_and_every_scene_loads() {
     assert_eq!(shown, expected, "the deck's lecture is not the lecture's order");
     assert!(lecture.windows(2).all(|w| w[0].1 <= w[1].1));
     // What the lecture does not have comes after it.
-    assert_eq!(scenes[deck.lecture..], ["stability", "residuals", "intervals"]);
-    assert_eq!((deck.place(0), deck.place(deck.lecture)), ("1/31".to_string(), "appendix 1/3".to_string()));
+    assert_eq!(scenes[deck.lecture..], ["stability", "residuals", "intervals", "derive-inverse"]);
+    assert_eq!((deck.place(0), deck.place(deck.lecture)), ("1/30".to_string(), "appendix 1/4".to_string()));
     assert!(deck.slides.iter().all(|s| !s.title.is_empty() && !s.caption.is_empty()));
     let err = Deck::parse("bad.toml", "title = \"x\"\n").unwrap_err().to_string();
     assert!(err.starts_with("bad.toml:1:1:"), "{err}");

@@ -132,7 +132,8 @@ pub(super) fn lines_ui(
     let y_spacing = 2.0 * style.tick_size;
     let text_color = style.text;
     // Named marks replace the y axis's numbers where it has them.
-    let named = chart.y_marks.clone();
+    let named: Vec<(f64, String)> =
+        chart.y_marks.iter().map(|(at, n)| (*at, crate::figure::notation::notation(n))).collect();
     let named_ticks = named.clone();
     let y_name = move |v: f64| named.iter().find(|(at, _)| (at - v).abs() < 1e-9).map(|(_, n)| n.clone());
     let mut markers: Vec<([f64; 2], Color32)> = Vec::new();

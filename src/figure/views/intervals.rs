@@ -149,7 +149,7 @@ pub fn intervals_chart(runs: &IntervalRuns) -> Panel {
     Panel::Lines(LineChart {
         title: format!("intervals holding the integral: {}", shares.join("; ")),
         x_label: "F_N +- 1.96 s / sqrt(N)".into(),
-        y_label: format!("{ROWS} runs each"),
+        y_label: format!("{ROWS} runs of each method"),
         log_x: false,
         log_y: false,
         series,
