@@ -388,26 +388,20 @@ fn long_integrations_are_bounded_or_announced() {
     if crate::common::gpu().is_none() {
         return;
     }
-    use std::io::BufRead;
-    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_warpscope"))
-        .args(["integrate", "--integrand", "quarter-circle", "--estimator", "midpoint", "--samples", "2^40"])
-        .arg("--json")
-        .env("XDG_RUNTIME_DIR", std::env::temp_dir())
-        .stdout(std::process::Stdio::null())
-        .stderr(std::process::Stdio::piped())
-        .spawn()
-        .expect("the binary runs");
-    // The first line is read on a thread and waited for 20 s: a run that never says how
-    // long fails here rather than after its hours of work.
-    let stderr = child.stderr.take().unwrap();
-    let (send, receive) = std::sync::mpsc::channel();
-    std::thread::spawn(move || {
-        let _ = send.send(std::io::BufReader::new(stderr).lines().next());
-    });
-    let line = receive.recv_timeout(Duration::from_secs(20));
-    let _ = child.kill();
-    let _ = child.wait();
-    let line = line.expect("a line on stderr within 20 s").expect("a line on stderr").unwrap();
+    // A run that never says how long fails within 20 s rather than after its hours of work.
+    let line = first_stderr_line(
+        &[
+            "integrate",
+            "--integrand",
+            "quarter-circle",
+            "--estimator",
+            "midpoint",
+            "--samples",
+            "2^40",
+            "--json",
+        ],
+        20,
+    );
     assert!(line.starts_with("1099511627776 samples at about") && line.contains("about"), "{line}");
 }
 
